@@ -1,0 +1,18 @@
+# Compile options every vipro target links through vipro_options (an INTERFACE target), never at
+# directory scope.
+add_library(vipro_options INTERFACE)
+add_library(vipro::options ALIAS vipro_options)
+
+# Bit-identical runs: no FMA contraction, no fast-math, on every compiler and -march.
+target_compile_options(vipro_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off -fno-fast-math>)
+
+target_compile_options(vipro_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+     -Woverloaded-virtual -Wcast-align -Wimplicit-fallthrough -Wdouble-promotion>)
+if(VIPRO_WARNINGS_AS_ERRORS)
+  target_compile_options(vipro_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
+endif()
+if(VIPRO_NATIVE)
+  target_compile_options(vipro_options INTERFACE -march=native)
+endif()

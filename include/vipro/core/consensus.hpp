@@ -1,0 +1,95 @@
+#pragma once
+// The discrete-time consensus protocol with a uniform communication delay (DESIGN.md §1).
+//
+//   neighbor rule (the paper's):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k))
+//   full rule (classic variant):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k-d))
+//
+// While k - d < 0 every agent uses the initial state x(0) ("the robot agent assumes the initial
+// state of its neighbour"). Each of the D state coordinates runs the same protocol.
+//
+// Model / state split as in MuJoCo: `Consensus` is immutable once built and validated;
+// `ConsensusState` holds everything that changes and is advanced by `step(model, state)`, which
+// allocates nothing.
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "vipro/core/gain.hpp"
+#include "vipro/core/graph.hpp"
+
+namespace vipro::core {
+
+enum class UpdateRule { neighbor, full };
+
+struct ConsensusDef {
+  Graph graph;                          // who hears whom, with weights a_ij
+  std::int32_t delay = 50;              // d, steps, uniform over links, >= 0
+  UpdateRule rule = UpdateRule::neighbor;
+  GainDef gain;                         // a(k)
+  std::int32_t dimensions = 1;          // D, state coordinates per agent: 1 or 2
+  std::vector<double> initial;          // x(0), agent-major: initial[i * D + c]   (N*D)
+};
+
+// The immutable model. Construction validates the definition once (std::invalid_argument).
+class Consensus {
+ public:
+  static constexpr std::int32_t max_dimensions = 2;
+
+  explicit Consensus(ConsensusDef def);
+
+  const ConsensusDef& def() const { return def_; }
+  const Graph& graph() const { return def_.graph; }
+  std::int32_t agents() const { return def_.graph.agents(); }
+  std::int32_t dimensions() const { return def_.dimensions; }
+  std::int32_t delay() const { return def_.delay; }
+  // x_c(0) for coordinate c, coordinate-major                                    (N)
+  std::span<const double> initial(std::int32_t c) const;
+  double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
+  // bytes the state's delay history takes: (d + 2) rows of N*D doubles
+  std::int64_t history_bytes() const;
+
+ private:
+  ConsensusDef def_;
+  std::vector<double> initial_by_coordinate_;  // (D x N)
+  double initial_disagreement_ = 0.0;
+};
+
+// Largest per-coordinate spread max_i x_i - min_i x_i over D coordinates stored one after another.
+double disagreement(std::span<const double> coordinate_major, std::int32_t agents,
+                    std::int32_t dimensions);
+
+// Everything that changes during a run.
+class ConsensusState {
+ public:
+  explicit ConsensusState(const Consensus& model);  // allocates the whole delay history once
+
+  std::int64_t step() const { return step_; }                 // k
+  std::span<const double> x(std::int32_t c) const;            // x_c(k)              (N)
+  std::span<const double> delayed(std::int32_t c) const;      // x_c(k - d), x_c(0) while k < d
+  double disagreement() const { return disagreement_; }       // δ(k)
+  double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
+  bool finite() const { return finite_; }                     // false once a value is inf or NaN
+
+ private:
+  friend void step(const Consensus& model, ConsensusState& state);
+  const double* row(std::int64_t k) const;
+  double* row(std::int64_t k);
+
+  std::int32_t agents_ = 0;
+  std::int32_t dimensions_ = 1;
+  std::int32_t delay_ = 0;
+  std::int64_t step_ = 0;
+  double disagreement_ = 0.0;
+  double gain_ = 0.0;
+  bool finite_ = true;
+  std::vector<double> initial_;  // x(0), kept apart from the ring    (D x N)
+  std::vector<double> history_;  // ring of d + 2 rows; row k at slot k mod (d + 2)   ((d+2) x D x N)
+};
+
+// Advances x(k) to x(k+1), computing δ(k+1) in the same pass and then a(k+1).
+// Once the state is not finite, the step does nothing more.
+void step(const Consensus& model, ConsensusState& state);
+
+}  // namespace vipro::core

@@ -1,0 +1,82 @@
+#pragma once
+// Communication graphs as sparse neighbour lists (CSR).
+//
+// Agent i receives from its neighbours j with weight a_ij > 0. Row i of the CSR lists i's neighbours
+// in ascending order (the ring lists i-1 before i+1), which fixes the order of the floating-point sum
+// in the consensus update, so every graph builder gives a bit-reproducible run.
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vipro::core {
+
+// A graph that cannot be built (disconnected, malformed); the scene loader adds the position.
+class GraphError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class Topology { ring, path, star, complete, grid, random, custom };
+
+std::string_view to_string(Topology t);
+
+// One weighted directed edge: `to` receives from `from` with weight `weight` (a_{to,from}).
+struct Edge {
+  std::int32_t to = 0;
+  std::int32_t from = 0;
+  double weight = 1.0;
+};
+
+class Graph {
+ public:
+  Graph() = default;
+
+  // Builders. Each throws GraphError with a message a user can act on.
+  static Graph ring(std::int32_t n);                  // n >= 3: i-1 and i+1 modulo n
+  static Graph path(std::int32_t n);                  // n >= 2: i-1 and i+1 where they exist
+  static Graph star(std::int32_t n);                  // n >= 2: agent 0 is the hub
+  static Graph complete(std::int32_t n);              // n >= 2: everyone hears everyone
+  static Graph grid(std::int32_t rows, std::int32_t cols);  // 4-neighbour lattice, no wrap
+  // Erdős–Rényi G(n, p): each pair i < j is linked when a numpy-compatible draw from `seed` is
+  // below p; redrawn (continuing the same stream) until connected, at most max_tries draws.
+  static Graph erdos_renyi(std::int32_t n, double p, std::uint32_t seed, int max_tries);
+  // Arbitrary weighted edges. undirected: every edge is mirrored and duplicates are an error;
+  // directed: a_ij need not equal a_ji. Must be connected (directed: some agent's information
+  // reaches every other agent).
+  static Graph from_edges(std::int32_t n, std::span<const Edge> edges, bool directed, Topology kind);
+
+  std::int32_t agents() const { return static_cast<std::int32_t>(offsets_.size()) - 1; }
+  std::int64_t edge_count() const { return static_cast<std::int64_t>(neighbours_.size()); }
+  Topology topology() const { return topology_; }
+  bool directed() const { return directed_; }
+  bool unit_weights() const { return unit_weights_; }  // every a_ij == 1
+
+  // CSR arrays: neighbours of i are neighbours()[offsets()[i] .. offsets()[i+1])
+  std::span<const std::int64_t> offsets() const { return offsets_; }
+  std::span<const std::int32_t> neighbours() const { return neighbours_; }
+  std::span<const double> weights() const { return weights_; }
+
+  std::span<const std::int32_t> neighbours(std::int32_t i) const;
+  std::span<const double> weights(std::int32_t i) const;
+  double degree(std::int32_t i) const;  // weighted in-degree Σ_j a_ij
+  double max_degree() const;
+  bool regular() const;                 // every weighted degree equal
+  bool symmetric() const;               // a_ij == a_ji for all i, j
+  bool connected() const;               // undirected: one component; directed: a root reaches all
+
+ private:
+  Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind);
+
+  std::vector<std::int64_t> offsets_{0};
+  std::vector<std::int32_t> neighbours_;
+  std::vector<double> weights_;
+  Topology topology_ = Topology::custom;
+  bool directed_ = false;
+  bool unit_weights_ = true;
+};
+
+}  // namespace vipro::core

@@ -1,0 +1,13 @@
+#pragma once
+// What a run records ([output]).
+
+#include <cstdint>
+
+namespace vipro::io {
+
+struct OutputDef {
+  bool states = true;       // false: metrics only (large-N runs)
+  std::int64_t every = 1;   // keep every n-th row of states.csv; >= 1 (metrics use every step)
+};
+
+}  // namespace vipro::io

@@ -1,0 +1,43 @@
+#pragma once
+// states.csv and metrics.json (DESIGN.md §5).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vipro/io/files.hpp"
+#include "vipro/metrics/metrics.hpp"
+#include "vipro/scene/scene.hpp"
+#include "vipro/sim/simulation.hpp"
+
+namespace vipro::io {
+
+// states.csv: header `step,gain,disagreement,x0,...,x{N-1}` (2-D states: x0,y0,x1,y1,...), one row
+// per kept step k, numbers with 17 significant digits so that they read back exactly.
+// Every `every`-th row is kept, and the last row always.
+class StatesWriter final : public sim::StepObserver {
+ public:
+  StatesWriter(const std::filesystem::path& file, const scene::Model& model);
+  void on_step(const core::ConsensusState& state) override;
+  void on_finish(const metrics::Summary& summary) override;  // writes a pending last row, commits
+
+ private:
+  void write_row(const core::ConsensusState& state);
+
+  AtomicFile file_;
+  std::int64_t every_;
+  std::int64_t steps_;
+  std::int32_t dimensions_;
+  std::string line_;  // reused for every row: no allocation per step once it has grown
+};
+
+// the JSON text of metrics.json for one run and its checked expectations
+std::string metrics_json(const scene::Model& model, const metrics::Summary& summary,
+                         const std::vector<metrics::Check>& checks);
+
+void write_file(const std::filesystem::path& file, const std::string& text);  // atomically
+
+// A double with 17 significant digits (reads back exactly); appended to out.
+void append_number(std::string& out, double v);
+
+}  // namespace vipro::io

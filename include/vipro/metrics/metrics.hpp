@@ -1,0 +1,118 @@
+#pragma once
+// Whether and when the agents agreed (DESIGN.md §1, "Agreement").
+//
+// δ(k) = max_i x_i(k) - min_i x_i(k); the threshold is τ = tolerance · reference. Two verdicts, both
+// always reported, never one in place of the other:
+//   first-hit (the paper's): the first k >= 1 with δ(k) <= τ;
+//   settled:                 the smallest k with δ(j) <= τ for every j from k to the last step.
+// With delays δ oscillates, so the two can lie thousands of steps apart.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vipro::metrics {
+
+enum class Reference {
+  mean,      // |mean x(0)|, the paper's "0.1 % of the ideal consensus value"
+  spread,    // δ(0), the initial disagreement
+  absolute,  // 1: tolerance is the threshold itself, in state units
+};
+
+std::string_view to_string(Reference r);
+
+struct ConvergenceDef {
+  double tolerance = 0.001;             // fraction of the reference; >= 0 (paper: 0.1 %)
+  Reference reference = Reference::mean;
+};
+
+// τ for a run whose initial state has the given largest |mean| over coordinates and spread δ(0)
+double threshold(const ConvergenceDef& def, double initial_mean_abs, double initial_disagreement);
+
+// Online first-hit and settled verdicts: feed δ(k) for k = 0, 1, 2, ... in order. O(1) memory.
+class Tracker {
+ public:
+  explicit Tracker(double threshold) : threshold_(threshold) {}
+
+  void observe(std::int64_t k, double disagreement) {
+    last_ = k;
+    if (disagreement <= threshold_) {
+      if (!first_hit_ && k >= 1) first_hit_ = k;
+    } else {
+      last_above_ = k;  // NaN lands here too
+    }
+  }
+
+  double threshold() const { return threshold_; }
+  std::optional<std::int64_t> first_hit() const { return first_hit_; }
+  std::optional<std::int64_t> settled() const {
+    if (last_ < 0 || last_above_ == last_) return std::nullopt;
+    return last_above_ + 1;
+  }
+
+ private:
+  double threshold_;
+  std::int64_t last_ = -1;        // last k observed
+  std::int64_t last_above_ = -1;  // last k with δ(k) > τ
+  std::optional<std::int64_t> first_hit_;
+};
+
+// Everything metrics.json reports about the consensus of one run.
+struct Summary {
+  std::string scene;
+  std::int32_t agents = 0;
+  std::int32_t dimensions = 1;
+  std::int32_t delay = 0;
+  std::int64_t steps = 0;          // steps requested
+  std::int64_t steps_run = 0;      // steps completed (fewer when the state diverged)
+  double tolerance = 0.0;
+  Reference reference = Reference::mean;
+  double threshold = 0.0;          // τ
+  double initial_disagreement = 0.0;
+  std::vector<double> initial_mean;     // mean x(0) per coordinate           (D)
+  std::vector<double> consensus_value;  // mean of the final state per coordinate (D)
+  double drift = 0.0;              // largest |mean x(K) - mean x(0)| over coordinates
+  double final_disagreement = 0.0;
+  std::optional<std::int64_t> convergence_step;  // first-hit
+  std::optional<std::int64_t> settling_step;     // settled
+  bool diverged = false;
+  std::optional<std::int64_t> divergence_step;   // first k whose state was not finite
+
+  bool converged() const { return convergence_step.has_value(); }
+  bool settled() const { return settling_step.has_value(); }
+};
+
+// [expect]: any subset; checked by `vipro check` and reported by `vipro run`.
+struct ExpectDef {
+  std::optional<bool> converged;               // a first-hit exists
+  std::optional<std::int64_t> within;          // first-hit step <= within
+  std::optional<std::int64_t> later_than;      // first-hit step > later_than
+  std::optional<bool> settled;                 // a settling step exists
+  std::optional<std::int64_t> settled_within;  // settling step <= settled_within
+  std::optional<bool> diverged;                // the state stopped being finite
+  std::optional<double> final_disagreement_below;  // δ(K) < this
+  std::optional<double> max_drift;             // |mean x(K) - mean x(0)| <= this
+  std::optional<double> consensus_value;       // |consensus value - this| <= consensus_tolerance
+  double consensus_tolerance = 1e-9;
+  std::string claim;                           // the claim in words, shown by `vipro check`
+
+  bool empty() const {
+    return !converged && !within && !later_than && !settled && !settled_within && !diverged &&
+           !final_disagreement_below && !max_drift && !consensus_value;
+  }
+};
+
+struct Check {
+  std::string key;       // "within"
+  std::string expected;  // "first-hit <= 900"
+  std::string actual;    // "first-hit 800"
+  bool pass = false;
+};
+
+std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);
+
+std::string format_step(const std::optional<std::int64_t>& step);  // "800" or "none"
+
+}  // namespace vipro::metrics

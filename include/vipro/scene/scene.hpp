@@ -1,0 +1,59 @@
+#pragma once
+// Scene files (TOML, DESIGN.md §3) -> an immutable Model. Nothing else in vipro reads TOML.
+//
+// Every section is parsed and validated here, including those of modules that come later, so a
+// scene written today keeps working. An unknown key, a wrong type or a value out of range throws
+// InputError naming file, line, column and key. `--set KEY=VALUE` overrides go through the same
+// validation, their positions pointing into the argument.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+#include "vipro/io/output_def.hpp"
+#include "vipro/metrics/metrics.hpp"
+#include "vipro/physics/physics_def.hpp"
+#include "vipro/render/render_def.hpp"
+#include "vipro/scene/error.hpp"
+
+namespace vipro::scene {
+
+// Documented limits of a scene (README, "Scene reference").
+inline constexpr std::int64_t max_steps = 1'000'000'000;
+inline constexpr std::int64_t max_agents = 100'000'000;
+inline constexpr std::int64_t max_delay = 1'000'000;
+
+struct Model {
+  std::string name;           // output folder name; default: the file's stem
+  std::string source;         // the scene file, or "<default>"
+  std::uint32_t seed = 302;   // initial states (and the random graph unless network.graph_seed)
+  std::int64_t steps = 2000;  // consensus steps K; 1..max_steps
+  double memory_limit_gib = 16.0;  // refuse a run whose state would take more
+  core::Consensus consensus;
+  // how the graph was described, for summaries (the graph itself is in consensus)
+  std::string topology_label;
+  metrics::ConvergenceDef convergence;
+  metrics::ExpectDef expect;
+  physics::PhysicsDef physics;
+  physics::RobotsDef robots;
+  render::RenderDef render;
+  io::OutputDef output;
+  // valid but questionable settings (a gain past the convexity bound, τ = 0); printed unless --quiet
+  std::vector<std::string> warnings;
+};
+
+// overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
+Model load_file(const std::filesystem::path& path, std::span<const std::string> overrides = {});
+Model load_string(std::string_view toml_text, const std::string& source_name,
+                  std::span<const std::string> overrides = {});
+// The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
+Model load_default(std::span<const std::string> overrides = {});
+
+// Every *.toml under each path (a file or a folder, searched recursively), sorted.
+std::vector<std::filesystem::path> collect_scene_files(std::span<const std::string> paths);
+
+}  // namespace vipro::scene

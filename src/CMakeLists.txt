@@ -1,0 +1,32 @@
+# One library target per layer; links point one way:
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
+  ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
+
+function(vipro_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(vipro_${name} STATIC ${L_SOURCES})
+  add_library(vipro::${name} ALIAS vipro_${name})
+  set_target_properties(vipro_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(vipro_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(vipro_${name} PUBLIC ${L_PUBLIC} PRIVATE vipro::options ${L_PRIVATE})
+  target_compile_features(vipro_${name} PUBLIC cxx_std_20)
+endfunction()
+
+include(GNUInstallDirs)
+
+# pure: no I/O, no Box2D, no GL
+vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/consensus.cpp)
+vipro_layer(metrics SOURCES metrics/metrics.cpp)
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
+  PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)
+vipro_layer(sim SOURCES sim/simulation.cpp PUBLIC vipro::scene)
+vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(vipro app/main.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp)
+target_link_libraries(vipro PRIVATE vipro::io vipro::options CLI11::CLI11)
+# build/<preset>/vipro, the path the README uses
+set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,81 @@
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "vipro/sim/simulation.hpp"
+
+namespace vipro::app {
+
+namespace {
+
+struct Row {
+  std::vector<std::string> cells;
+  bool pass = true;
+  std::vector<metrics::Check> failures;
+};
+
+void print_table(const std::vector<std::string>& header, const std::vector<Row>& rows) {
+  std::vector<std::size_t> width(header.size());
+  // display width: count UTF-8 code points, not bytes
+  auto cols = [](const std::string& s) {
+    return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) {
+      return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    }));
+  };
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = cols(header[c]);
+  for (const Row& r : rows)
+    for (std::size_t c = 0; c < r.cells.size(); ++c) width[c] = std::max(width[c], cols(r.cells[c]));
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string out;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      out += cells[c];
+      if (c + 1 < cells.size()) out += std::string(width[c] - cols(cells[c]) + 2, ' ');
+    }
+    std::printf("%s\n", out.c_str());
+  };
+  line(header);
+  for (const Row& r : rows) line(r.cells);
+}
+
+}  // namespace
+
+int check_command(const CheckOptions& o) {
+  // setup: load and validate every scene before running any
+  const auto files = scene::collect_scene_files(o.paths);
+  std::vector<scene::Model> models;
+  models.reserve(files.size());
+  for (const auto& f : files) models.push_back(scene::load_file(f, o.overrides));
+
+  std::vector<Row> rows;
+  int passed = 0, failed_count = 0;
+  for (const scene::Model& m : models) {
+    const metrics::Summary s = sim::run(m);
+    const auto checks = metrics::evaluate(m.expect, s);
+    Row r;
+    for (const auto& c : checks)
+      if (!c.pass) r.failures.push_back(c);
+    r.pass = r.failures.empty() && (!s.diverged || m.expect.diverged.value_or(false));
+    const std::string verdict = checks.empty() ? (r.pass ? "no expectations" : "FAIL (diverged)")
+                                               : (r.pass ? "pass" : "FAIL");
+    r.cells = {m.name,
+               std::to_string(m.consensus.delay()),
+               describe_gain(m),
+               s.diverged ? "diverged@" + metrics::format_step(s.divergence_step)
+                          : metrics::format_step(s.convergence_step),
+               metrics::format_step(s.settling_step),
+               m.expect.claim.empty() ? "-" : m.expect.claim,
+               verdict};
+    (r.pass ? passed : failed_count)++;
+    rows.push_back(std::move(r));
+  }
+  if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "claim", "verdict"}, rows);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (const metrics::Check& c : rows[i].failures)
+      std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
+                   c.actual.c_str());
+  std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);
+  return failed_count == 0 ? ok : failed;
+}
+
+}  // namespace vipro::app

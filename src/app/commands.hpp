@@ -1,0 +1,36 @@
+#pragma once
+// The `vipro` subcommands. Each one validates all of its input first (setup) and only then
+// creates files (run), so bad input (exit 2) never leaves anything behind.
+
+#include <string>
+#include <vector>
+
+#include "vipro/metrics/metrics.hpp"
+#include "vipro/scene/scene.hpp"
+
+namespace vipro::app {
+
+enum Exit : int { ok = 0, failed = 1, bad_input = 2 };
+
+struct RunOptions {
+  std::string scene;                   // empty: the built-in default
+  std::string out;                     // empty: renders/<name>
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  bool no_render = false;
+  bool quiet = false;
+};
+
+struct CheckOptions {
+  std::vector<std::string> paths;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+int run_command(const RunOptions& options);
+int check_command(const CheckOptions& options);
+
+// one-line descriptions shared by run and check
+std::string describe_gain(const scene::Model& model);
+std::string describe_network(const scene::Model& model);
+
+}  // namespace vipro::app

@@ -1,0 +1,26 @@
+#include <cstdio>
+
+#include "commands.hpp"
+
+namespace vipro::app {
+
+std::string describe_gain(const scene::Model& m) {
+  const core::GainDef& g = m.consensus.def().gain;
+  char buf[96];
+  if (g.mode == core::GainMode::constant)
+    std::snprintf(buf, sizeof buf, "constant %g", g.value);
+  else
+    std::snprintf(buf, sizeof buf, "adaptive [%g, %g]", g.min, g.max);
+  return buf;
+}
+
+std::string describe_network(const scene::Model& m) {
+  const core::Consensus& c = m.consensus;
+  std::string s = m.topology_label + " of " + std::to_string(c.agents()) + " agents";
+  if (c.dimensions() > 1) s += " (" + std::to_string(c.dimensions()) + "-D state)";
+  s += ", delay " + std::to_string(c.delay());
+  s += c.def().rule == core::UpdateRule::neighbor ? ", neighbor model" : ", full model";
+  return s;
+}
+
+}  // namespace vipro::app

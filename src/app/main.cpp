@@ -1,0 +1,68 @@
+// vipro: the command line (DESIGN.md §4). Parses arguments, loads and validates everything, and
+// only then opens output files. Exit codes: 0 success; 1 an expectation failed or the run failed;
+// 2 bad input (arguments or scene), in which case nothing is written.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "vipro/io/files.hpp"
+#include "vipro/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace vipro::app;
+  CLI::App cli{"vipro: a headless co-simulator for networked mobile robots.\n"
+               "A consensus protocol with communication delays, its metrics, and scene files that\n"
+               "carry their own expectations.",
+               "vipro"};
+  cli.set_version_flag("--version", std::string("vipro ") + vipro::version);
+  cli.require_subcommand(1);
+  cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input.\n"
+             "Scene keys and outputs: see README.md.");
+
+  RunOptions run;
+  CLI::App* run_cmd = cli.add_subcommand("run", "Run one scene (default: the paper's ring of 6, d = 50, adaptive gain)");
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML)");
+  run_cmd->add_option("--out", run.out, "Output folder (default: renders/<name>)");
+  run_cmd->add_option("--set", run.overrides, "Override a scene key, e.g. --set network.delay=70")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  run_cmd->add_flag("--no-render", run.no_render, "Write no frames, video or figures");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
+
+  CheckOptions check;
+  CLI::App* check_cmd = cli.add_subcommand("check", "Run scenes and compare their [expect] sections");
+  check_cmd->add_option("paths", check.paths, "Scene files or folders")->required();
+  check_cmd->add_option("--set", check.overrides, "Override a key in every scene")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  check_cmd->add_flag("--quiet,-q", check.quiet, "Print only the closing line and failures");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "command line: %s\nRun 'vipro --help' for usage.\n", e.what());
+    return bad_input;
+  }
+
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*check_cmd) return check_command(check);
+  } catch (const vipro::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return bad_input;
+  } catch (const vipro::io::OutputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return failed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vipro: internal error: %s\n", e.what());
+    return failed;
+  }
+  return bad_input;
+}

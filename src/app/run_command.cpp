@@ -1,0 +1,132 @@
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "vipro/io/writers.hpp"
+#include "vipro/sim/simulation.hpp"
+
+namespace vipro::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A progress bar on stderr for long runs on a terminal. Wall-clock time only paces the display;
+// the simulation never sees it.
+class ProgressBar final : public sim::StepObserver {
+ public:
+  explicit ProgressBar(std::int64_t steps) : steps_(steps), start_(clock::now()), last_(start_) {}
+
+  void on_step(const core::ConsensusState& s) override {
+    if ((s.step() & 255) != 0) return;
+    const auto now = clock::now();
+    if (now - last_ < std::chrono::milliseconds(100) || now - start_ < std::chrono::milliseconds(500))
+      return;
+    last_ = now;
+    draw(s.step());
+  }
+  void on_finish(const metrics::Summary&) override {
+    if (last_ != start_) std::fprintf(stderr, "\r%*s\r", 72, "");
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  void draw(std::int64_t k) const {
+    const int width = 40;
+    const double f = static_cast<double>(k) / static_cast<double>(steps_);
+    const int filled = static_cast<int>(f * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  step %lld/%lld", filled,
+                 "########################################", width - filled, "",
+                 static_cast<int>(f * 100.0), static_cast<long long>(k),
+                 static_cast<long long>(steps_));
+    std::fflush(stderr);
+  }
+  std::int64_t steps_;
+  clock::time_point start_, last_;
+};
+
+void print_summary(const scene::Model& m, const metrics::Summary& s,
+                   const std::vector<metrics::Check>& checks) {
+  std::printf("%s: %s, %s gain, %lld steps\n", m.name.c_str(), describe_network(m).c_str(),
+              describe_gain(m).c_str(), static_cast<long long>(s.steps));
+  const char* ref = s.reference == metrics::Reference::mean     ? "|mean x(0)|"
+                    : s.reference == metrics::Reference::spread ? "the initial spread"
+                                                                : "1 (absolute)";
+  std::printf("  threshold   %.6g (tolerance %g of %s)\n", s.threshold, s.tolerance, ref);
+  std::printf("  first-hit   %s\n", s.convergence_step
+                                        ? ("step " + std::to_string(*s.convergence_step)).c_str()
+                                        : "none within the run");
+  std::printf("  settled     %s\n", s.settling_step
+                                        ? ("step " + std::to_string(*s.settling_step)).c_str()
+                                        : "no (δ is above the threshold at the last step)");
+  if (s.diverged) {
+    std::printf("  DIVERGED    the state stopped being finite at step %lld; states are recorded up "
+                "to step %lld\n",
+                static_cast<long long>(*s.divergence_step), static_cast<long long>(s.steps_run));
+  } else {
+    std::printf("  final δ     %.6g\n", s.final_disagreement);
+    std::printf("  consensus   %.17g (initial mean %.17g, drift %.3g)\n", s.consensus_value[0],
+                s.initial_mean[0], s.drift);
+  }
+  for (const metrics::Check& c : checks)
+    std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
+                c.pass ? "pass" : "FAIL");
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  // setup: everything that can be wrong with the input is found before any file is touched
+  const scene::Model model = o.scene.empty() ? scene::load_default(o.overrides)
+                                             : scene::load_file(o.scene, o.overrides);
+  const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
+  if (!o.quiet) {
+    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (model.physics.enabled)
+      std::fprintf(stderr, "note: this build has no physics module yet; the consensus runs alone "
+                           "(physics.enabled = false to silence this)\n");
+    if (model.render.enabled && !o.no_render)
+      std::fprintf(stderr, "note: this build has no renderer yet; no frames or video are written "
+                           "(--no-render to silence this)\n");
+  }
+
+  // run
+  io::ensure_directory(dir);
+  std::vector<sim::StepObserver*> observers;
+  std::unique_ptr<io::StatesWriter> states;
+  if (model.output.states) {
+    states = std::make_unique<io::StatesWriter>(dir / "states.csv", model);
+    observers.push_back(states.get());
+  }
+  std::unique_ptr<ProgressBar> bar;
+  const double work = static_cast<double>(model.steps) * model.consensus.agents();
+  if (!o.quiet && ::isatty(STDERR_FILENO) && work > 5e7) {
+    bar = std::make_unique<ProgressBar>(model.steps);
+    observers.push_back(bar.get());
+  }
+  const metrics::Summary summary = sim::run(model, observers);
+  const std::vector<metrics::Check> checks = metrics::evaluate(model.expect, summary);
+  io::write_file(dir / "metrics.json", io::metrics_json(model, summary, checks));
+
+  bool pass = true;
+  for (const metrics::Check& c : checks) pass = pass && c.pass;
+  const bool diverged_unexpectedly = summary.diverged && !model.expect.diverged.value_or(false);
+  if (!o.quiet) {
+    print_summary(model, summary, checks);
+    std::printf("  wrote       %s\n", (dir / (model.output.states ? "{states.csv,metrics.json}"
+                                                                   : "metrics.json")).c_str());
+  }
+  if (diverged_unexpectedly)
+    std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
+                 model.source.c_str(), static_cast<long long>(*summary.divergence_step));
+  return pass && !diverged_unexpectedly ? ok : failed;
+}
+
+}  // namespace vipro::app

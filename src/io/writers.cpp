@@ -1,0 +1,146 @@
+#include "vipro/io/writers.hpp"
+
+#include <charconv>
+#include <nlohmann/json.hpp>
+
+namespace vipro::io {
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+namespace {
+
+void append_integer(std::string& out, std::int64_t v) {
+  char buf[24];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+}  // namespace
+
+StatesWriter::StatesWriter(const std::filesystem::path& file, const scene::Model& model)
+    : file_(file),
+      every_(model.output.every),
+      steps_(model.steps),
+      dimensions_(model.consensus.dimensions()) {
+  const std::int32_t n = model.consensus.agents();
+  line_.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(dimensions_) * 25 + 64);
+  line_ = "step,gain,disagreement";
+  for (std::int32_t i = 0; i < n; ++i) {
+    if (dimensions_ == 1) {
+      line_ += ",x";
+      append_integer(line_, i);
+    } else {
+      line_ += ",x";
+      append_integer(line_, i);
+      line_ += ",y";
+      append_integer(line_, i);
+    }
+  }
+  line_ += '\n';
+  file_.write(line_);
+}
+
+void StatesWriter::write_row(const core::ConsensusState& s) {
+  line_.clear();
+  append_integer(line_, s.step());
+  line_ += ',';
+  append_number(line_, s.gain());
+  line_ += ',';
+  append_number(line_, s.disagreement());
+  if (dimensions_ == 1) {
+    for (double v : s.x(0)) {
+      line_ += ',';
+      append_number(line_, v);
+    }
+  } else {
+    auto xs = s.x(0), ys = s.x(1);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      line_ += ',';
+      append_number(line_, xs[i]);
+      line_ += ',';
+      append_number(line_, ys[i]);
+    }
+  }
+  line_ += '\n';
+  file_.write(line_);
+}
+
+void StatesWriter::on_step(const core::ConsensusState& s) {
+  if (s.step() % every_ == 0 || s.step() == steps_) write_row(s);
+}
+
+void StatesWriter::on_finish(const metrics::Summary&) { file_.commit(); }
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json step_or_null(const std::optional<std::int64_t>& s) { return s ? json(*s) : json(nullptr); }
+
+json per_coordinate(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  if (v.size() == 1) return v[0];
+  return v;
+}
+
+}  // namespace
+
+std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
+                         const std::vector<metrics::Check>& checks) {
+  const core::ConsensusDef& def = m.consensus.def();
+  json gain;
+  gain["mode"] = std::string(core::to_string(def.gain.mode));
+  if (def.gain.mode == core::GainMode::constant) {
+    gain["value"] = def.gain.value;
+  } else {
+    gain["min"] = def.gain.min;
+    gain["max"] = def.gain.max;
+  }
+  json j;
+  j["scene"] = s.scene;
+  j["source"] = m.source;
+  j["agents"] = s.agents;
+  j["dimensions"] = s.dimensions;
+  j["topology"] = m.topology_label;
+  j["model"] = def.rule == core::UpdateRule::neighbor ? "neighbor" : "full";
+  j["delay"] = s.delay;
+  j["gain"] = gain;
+  j["seed"] = m.seed;
+  j["steps"] = s.steps;
+  j["steps_run"] = s.steps_run;
+  j["tolerance"] = s.tolerance;
+  j["reference"] = std::string(metrics::to_string(s.reference));
+  j["threshold"] = s.threshold;
+  j["initial_disagreement"] = s.initial_disagreement;
+  j["initial_mean"] = per_coordinate(s.initial_mean);
+  j["consensus_value"] = per_coordinate(s.consensus_value);
+  j["drift"] = s.diverged ? json(nullptr) : json(s.drift);
+  j["final_disagreement"] = s.diverged ? json(nullptr) : json(s.final_disagreement);
+  j["converged"] = s.converged();
+  j["convergence_step"] = step_or_null(s.convergence_step);
+  j["settled"] = s.settled();
+  j["settling_step"] = step_or_null(s.settling_step);
+  j["diverged"] = s.diverged;
+  j["divergence_step"] = step_or_null(s.divergence_step);
+  json expect = json::array();
+  bool pass = true;
+  for (const metrics::Check& c : checks) {
+    expect.push_back({{"key", c.key}, {"expected", c.expected}, {"actual", c.actual}, {"pass", c.pass}});
+    pass = pass && c.pass;
+  }
+  j["expectations"] = expect;
+  j["expectations_met"] = pass;
+  return j.dump(2) + "\n";
+}
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  AtomicFile f(file);
+  f.write(text);
+  f.commit();
+}
+
+}  // namespace vipro::io

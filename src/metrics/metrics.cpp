@@ -1,0 +1,84 @@
+#include "vipro/metrics/metrics.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace vipro::metrics {
+
+std::string_view to_string(Reference r) {
+  switch (r) {
+    case Reference::mean: return "mean";
+    case Reference::spread: return "spread";
+    case Reference::absolute: return "absolute";
+  }
+  return "?";
+}
+
+double threshold(const ConvergenceDef& def, double initial_mean_abs, double initial_disagreement) {
+  switch (def.reference) {
+    case Reference::mean: return def.tolerance * initial_mean_abs;
+    case Reference::spread: return def.tolerance * initial_disagreement;
+    case Reference::absolute: return def.tolerance;
+  }
+  return def.tolerance;
+}
+
+std::string format_step(const std::optional<std::int64_t>& step) {
+  return step ? std::to_string(*step) : std::string("none");
+}
+
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string yes_no(bool b) { return b ? "true" : "false"; }
+
+}  // namespace
+
+std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
+  std::vector<Check> out;
+  const std::string hit = "first-hit " + format_step(s.convergence_step);
+  const std::string set = "settled " + format_step(s.settling_step);
+  if (e.converged)
+    out.push_back({"converged", "converged = " + yes_no(*e.converged), hit,
+                   s.converged() == *e.converged});
+  if (e.within)
+    out.push_back({"within", "first-hit <= " + std::to_string(*e.within), hit,
+                   s.convergence_step && *s.convergence_step <= *e.within});
+  if (e.later_than)
+    out.push_back({"later_than", "first-hit > " + std::to_string(*e.later_than), hit,
+                   s.convergence_step && *s.convergence_step > *e.later_than});
+  if (e.settled)
+    out.push_back({"settled", "settled = " + yes_no(*e.settled), set, s.settled() == *e.settled});
+  if (e.settled_within)
+    out.push_back({"settled_within", "settled <= " + std::to_string(*e.settled_within), set,
+                   s.settling_step && *s.settling_step <= *e.settled_within});
+  if (e.diverged)
+    out.push_back({"diverged", "diverged = " + yes_no(*e.diverged),
+                   s.diverged ? "diverged at step " + format_step(s.divergence_step) : "finite",
+                   s.diverged == *e.diverged});
+  if (e.final_disagreement_below)
+    out.push_back({"final_disagreement_below", "final δ < " + number(*e.final_disagreement_below),
+                   "final δ " + number(s.final_disagreement),
+                   s.final_disagreement < *e.final_disagreement_below});
+  if (e.max_drift)
+    out.push_back({"max_drift", "drift <= " + number(*e.max_drift), "drift " + number(s.drift),
+                   s.drift <= *e.max_drift});
+  if (e.consensus_value) {
+    double worst = 0.0;
+    for (double v : s.consensus_value) worst = std::fmax(worst, std::fabs(v - *e.consensus_value));
+    out.push_back({"consensus_value",
+                   "consensus value " + number(*e.consensus_value) + " ± " +
+                       number(e.consensus_tolerance),
+                   "consensus value " + (s.consensus_value.empty() ? std::string("none")
+                                                                   : number(s.consensus_value[0])),
+                   !s.diverged && worst <= e.consensus_tolerance});
+  }
+  return out;
+}
+
+}  // namespace vipro::metrics

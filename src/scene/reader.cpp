@@ -1,0 +1,252 @@
+#include "reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "vipro/scene/error.hpp"
+
+namespace vipro::scene::detail {
+
+namespace {
+
+std::string fmt_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1] ? 1u : 0u)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+bool bare_word(std::string_view v) {
+  if (v.empty() || !(std::isalpha(static_cast<unsigned char>(v[0])) || v[0] == '_')) return false;
+  return std::all_of(v.begin(), v.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+}  // namespace
+
+void fail_at(const toml::source_region& where, const Origin& origin, const std::string& message) {
+  const std::string file = where.path ? *where.path : origin.file;
+  throw InputError(file, static_cast<std::int64_t>(where.begin.line),
+                   static_cast<std::int64_t>(where.begin.column), message);
+}
+
+void fail_at(const toml::node& node, const Origin& origin, const std::string& message) {
+  fail_at(node.source(), origin, message);
+}
+
+std::string describe(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string ('" + std::string(*n.value<std::string_view>()) + "')";
+    case toml::node_type::integer: return "an integer (" + std::to_string(*n.value<std::int64_t>()) + ")";
+    case toml::node_type::floating_point: return "a float (" + fmt_number(*n.value<double>()) + ")";
+    case toml::node_type::boolean: return *n.value<bool>() ? "a boolean (true)" : "a boolean (false)";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    case toml::node_type::none: break;
+  }
+  return "nothing";
+}
+
+std::string did_you_mean(std::string_view word, const std::set<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = 3;  // suggest only near misses: at most 2 edits
+  for (const std::string& c : candidates) {
+    std::string_view tail = c;
+    // compare against the last component too ("dealy" ~ "network.delay")
+    if (word.find('.') == std::string_view::npos)
+      if (auto dot = tail.rfind('.'); dot != std::string_view::npos) tail = tail.substr(dot + 1);
+    const std::size_t d = edit_distance(word, tail);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+Overrides::Overrides(std::span<const std::string> args) {
+  int index = 0;
+  for (const std::string& arg : args) {
+    ++index;
+    const std::string source = "--set[" + std::to_string(index) + "] '" + arg + "'";
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(source, 1, 1, "expected KEY=VALUE, for example network.delay=70");
+    const std::string key = arg.substr(0, eq);
+    const std::string value = arg.substr(eq + 1);
+    if (value.empty())
+      throw InputError(source, 1, static_cast<std::int64_t>(eq) + 2, "missing value after '='");
+    toml::table parsed;
+    try {
+      parsed = toml::parse(arg, source);
+    } catch (const toml::parse_error& e) {
+      if (!bare_word(value)) {
+        throw InputError(source, static_cast<std::int64_t>(e.source().begin.line),
+                         static_cast<std::int64_t>(e.source().begin.column),
+                         "not a valid KEY=VALUE: " + std::string(e.description()));
+      }
+      try {  // a bare word is a string: --set gain.mode=constant
+        parsed = toml::parse(key + "=\"" + value + "\"", source);
+      } catch (const toml::parse_error& e2) {
+        throw InputError(source, 1, static_cast<std::int64_t>(e2.source().begin.column),
+                         "not a valid KEY=VALUE: " + std::string(e2.description()));
+      }
+    }
+    auto owned = std::make_unique<toml::table>(std::move(parsed));
+    std::function<void(const toml::table&, const std::string&)> flatten =
+        [&](const toml::table& t, const std::string& prefix) {
+          for (const auto& [k, v] : t) {
+            const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+            if (const toml::table* sub = v.as_table())
+              flatten(*sub, path);
+            else
+              leaves_[path] = &v;  // a later --set of the same key wins
+          }
+        };
+    flatten(*owned, "");
+    storage_.push_back(std::move(owned));
+  }
+}
+
+const toml::node* Overrides::take(const std::string& dotted) {
+  auto it = leaves_.find(dotted);
+  if (it == leaves_.end()) return nullptr;
+  used_.insert(dotted);
+  return it->second;
+}
+
+void Overrides::check_all_used(const std::set<std::string>& known) const {
+  for (const auto& [key, node] : leaves_)
+    if (!used_.contains(key))
+      fail_at(*node, Origin{"--set"}, "unknown key '" + key + "'" + did_you_mean(key, known));
+}
+
+Section::Section(const toml::table* table, std::string name, Overrides& overrides,
+                 const Origin& origin, std::set<std::string>& known)
+    : table_(table), name_(std::move(name)), overrides_(overrides), origin_(origin), known_(known) {}
+
+std::string Section::key_name(std::string_view key) const {
+  return name_.empty() ? std::string(key) : name_ + "." + std::string(key);
+}
+
+const toml::node* Section::find(std::string_view key) {
+  const std::string full = key_name(key);
+  known_.insert(full);
+  local_.insert(std::string(key));
+  if (const toml::node* o = overrides_.take(full)) return o;
+  return table_ ? table_->get(key) : nullptr;
+}
+
+void Section::fail(std::string_view key, const std::string& message) {
+  if (const toml::node* n = find(key)) fail_at(*n, origin_, message);
+  if (table_) fail_at(*table_, origin_, message);
+  throw InputError(origin_.file, 0, 0, message);
+}
+
+void Section::fail(const toml::node& node, const std::string& message) const {
+  fail_at(node, origin_, message);
+}
+
+std::int64_t Section::integer(std::string_view key, std::int64_t fallback, std::int64_t lo,
+                              std::int64_t hi) {
+  return optional_integer(key, lo, hi).value_or(fallback);
+}
+
+std::optional<std::int64_t> Section::optional_integer(std::string_view key, std::int64_t lo,
+                                                      std::int64_t hi) {
+  const toml::node* n = find(key);
+  if (!n) return std::nullopt;
+  const std::string k = key_name(key);
+  if (!n->is_integer()) fail(*n, k + ": expected an integer, found " + describe(*n));
+  const std::int64_t v = *n->value<std::int64_t>();
+  if (v < lo || v > hi)
+    fail(*n, k + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                 ", found " + std::to_string(v));
+  return v;
+}
+
+double Section::number(std::string_view key, double fallback, double lo, double hi, bool lo_open) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  const std::string k = key_name(key);
+  if (!n->is_number()) fail(*n, k + ": expected a number, found " + describe(*n));
+  const double v = *n->value<double>();
+  if (!std::isfinite(v)) fail(*n, k + ": expected a finite number, found " + fmt_number(v));
+  if ((lo_open ? !(v > lo) : !(v >= lo)) || v > hi)
+    fail(*n, k + ": expected a number in " + (lo_open ? "(" : "[") + fmt_number(lo) + ", " +
+                 fmt_number(hi) + "], found " + fmt_number(v));
+  return v;
+}
+
+std::optional<double> Section::optional_number(std::string_view key, double lo, double hi) {
+  if (!has(key)) return std::nullopt;
+  return number(key, 0.0, lo, hi);
+}
+
+bool Section::boolean(std::string_view key, bool fallback) {
+  return optional_boolean(key).value_or(fallback);
+}
+
+std::optional<bool> Section::optional_boolean(std::string_view key) {
+  const toml::node* n = find(key);
+  if (!n) return std::nullopt;
+  if (!n->is_boolean()) fail(*n, key_name(key) + ": expected true or false, found " + describe(*n));
+  return *n->value<bool>();
+}
+
+std::string Section::text(std::string_view key, std::string fallback) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  if (!n->is_string()) fail(*n, key_name(key) + ": expected a string, found " + describe(*n));
+  return std::string(*n->value<std::string_view>());
+}
+
+std::size_t Section::choice(std::string_view key, std::size_t fallback,
+                            std::span<const std::string_view> choices) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  std::string list;
+  std::set<std::string> names;
+  for (std::string_view c : choices) {
+    list += (list.empty() ? "" : " | ") + std::string(c);
+    names.insert(std::string(c));
+  }
+  if (!n->is_string())
+    fail(*n, key_name(key) + ": expected one of " + list + ", found " + describe(*n));
+  const std::string v(*n->value<std::string_view>());
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    if (choices[i] == v) return i;
+  std::string hint = did_you_mean(v, names);
+  fail(*n, key_name(key) + ": expected one of " + list + ", found '" + v + "'" + hint);
+}
+
+void Section::finish() const {
+  if (!table_) return;
+  for (const auto& [k, v] : *table_) {
+    const std::string key(k.str());
+    if (local_.contains(key)) continue;
+    std::set<std::string> here;
+    for (const std::string& s : local_) here.insert(s);
+    std::string hint = did_you_mean(key, here);
+    if (hint.empty()) hint = did_you_mean(key, known_);
+    const std::string what = v.is_table() ? "unknown section [" + key_name(key) + "]"
+                                          : "unknown key '" + key_name(key) + "'";
+    fail_at(k.source(), origin_, what + hint);
+  }
+}
+
+}  // namespace vipro::scene::detail

@@ -1,0 +1,491 @@
+#include "vipro/scene/scene.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "reader.hpp"
+#include "vipro/core/rng.hpp"
+
+namespace vipro::scene {
+
+namespace fs = std::filesystem;
+using detail::Section;
+
+namespace {
+
+constexpr std::array<std::string_view, 7> topology_names{"ring", "path", "star", "complete",
+                                                         "grid", "random", "custom"};
+constexpr std::array<std::string_view, 2> rule_names{"neighbor", "full"};
+constexpr std::array<std::string_view, 2> gain_names{"constant", "adaptive"};
+constexpr std::array<std::string_view, 3> reference_names{"mean", "spread", "absolute"};
+constexpr std::array<std::string_view, 2> coupling_names{"reference", "feedback"};
+constexpr std::array<std::string_view, 2> mapping_names{"lanes", "plane"};
+constexpr std::array<std::string_view, 9> section_names{
+    "network", "initial", "gain", "convergence", "expect", "physics", "robots", "render", "output"};
+
+// A section of the top-level table: absent, or a table (anything else is an error).
+const toml::table* section_table(Section& top, std::string_view key) {
+  const toml::node* n = top.find(key);
+  if (!n) return nullptr;
+  if (!n->is_table())
+    top.fail(*n, "'" + std::string(key) + "' must be a section ([" + std::string(key) + "]), found " +
+                     detail::describe(*n));
+  return n->as_table();
+}
+
+// keys that make sense for one topology only
+void only_for(Section& s, std::string_view key, core::Topology actual, std::string_view wanted) {
+  if (s.has(key) && core::to_string(actual) != wanted)
+    s.fail(key, s.key_name(key) + " applies to topology = \"" + std::string(wanted) +
+                    "\" only (this scene's topology is \"" + std::string(core::to_string(actual)) +
+                    "\")");
+}
+
+std::vector<double> read_numbers(Section& s, const toml::array& arr, const std::string& what) {
+  std::vector<double> out;
+  out.reserve(arr.size());
+  for (const toml::node& v : arr) {
+    if (!v.is_number()) s.fail(v, what + ": expected a number, found " + detail::describe(v));
+    const double d = *v.value<double>();
+    if (!std::isfinite(d)) s.fail(v, what + ": expected a finite number");
+    out.push_back(d);
+  }
+  return out;
+}
+
+const toml::array& expect_array(Section& s, const toml::node& n, const std::string& what) {
+  if (!n.is_array()) s.fail(n, what + ": expected an array, found " + detail::describe(n));
+  return *n.as_array();
+}
+
+struct NetworkParse {
+  std::int32_t agents = 6;
+  core::Topology topology = core::Topology::ring;
+  std::int32_t delay = 50;
+  core::UpdateRule rule = core::UpdateRule::neighbor;
+  std::int32_t dimensions = 1;
+  core::Graph graph;
+  std::string label;
+};
+
+NetworkParse read_network(Section& net, std::uint32_t seed) {
+  NetworkParse out;
+  out.topology = static_cast<core::Topology>(net.choice("topology", 0, topology_names));
+  out.delay = static_cast<std::int32_t>(net.integer("delay", 50, 0, max_delay));
+  out.rule = static_cast<core::UpdateRule>(net.choice("model", 0, rule_names));
+  out.dimensions = static_cast<std::int32_t>(net.integer("dimensions", 1, 1, core::Consensus::max_dimensions));
+  const auto agents = net.optional_integer("agents", 2, max_agents);
+  out.agents = static_cast<std::int32_t>(agents.value_or(6));
+
+  for (std::string_view k : {"rows", "cols"}) only_for(net, k, out.topology, "grid");
+  for (std::string_view k : {"p", "graph_seed", "max_tries"}) only_for(net, k, out.topology, "random");
+  for (std::string_view k : {"adjacency", "edges", "directed"}) only_for(net, k, out.topology, "custom");
+
+  auto build = [&](auto&& make) {
+    try {
+      return make();
+    } catch (const core::GraphError& e) {
+      net.fail("topology", std::string("network: ") + e.what());
+    }
+  };
+
+  using core::Topology;
+  switch (out.topology) {
+    case Topology::ring:
+      if (out.agents < 3)
+        net.fail("agents", "network.agents: a ring needs at least 3 agents (use path or complete for 2)");
+      out.graph = core::Graph::ring(out.agents);
+      break;
+    case Topology::path: out.graph = core::Graph::path(out.agents); break;
+    case Topology::star: out.graph = core::Graph::star(out.agents); break;
+    case Topology::complete:
+      out.graph = build([&] { return core::Graph::complete(out.agents); });
+      break;
+    case Topology::grid: {
+      auto rows = net.optional_integer("rows", 1, max_agents);
+      auto cols = net.optional_integer("cols", 1, max_agents);
+      if (rows && cols) {
+        if (*rows * *cols > max_agents) net.fail("rows", "network.rows x network.cols exceeds the agent limit");
+        if (agents && *agents != *rows * *cols)
+          net.fail("agents", "network.agents = " + std::to_string(*agents) + " but rows x cols = " +
+                                 std::to_string(*rows * *cols));
+      } else if (rows || cols) {
+        const std::int64_t given = rows ? *rows : *cols;
+        if (out.agents % given != 0)
+          net.fail(rows ? "rows" : "cols", "network.agents = " + std::to_string(out.agents) +
+                                               " is not a multiple of " + std::to_string(given));
+        (rows ? cols : rows) = out.agents / given;
+      } else {  // the most square factorisation of agents
+        std::int64_t r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(out.agents)));
+        while (out.agents % r != 0) --r;
+        rows = r;
+        cols = out.agents / r;
+      }
+      out.agents = static_cast<std::int32_t>(*rows * *cols);
+      if (out.agents < 2) net.fail("rows", "network: a grid needs at least 2 agents");
+      out.graph = core::Graph::grid(static_cast<std::int32_t>(*rows), static_cast<std::int32_t>(*cols));
+      out.label = "grid " + std::to_string(*rows) + "x" + std::to_string(*cols);
+      break;
+    }
+    case Topology::random: {
+      const double n = out.agents;
+      const double p = net.number("p", std::min(1.0, 2.0 * std::log(n) / n), 0.0, 1.0, true);
+      const auto gseed = static_cast<std::uint32_t>(net.integer("graph_seed", seed, 0, 4294967295LL));
+      const int tries = static_cast<int>(net.integer("max_tries", 100, 1, 1'000'000));
+      out.graph = build([&] { return core::Graph::erdos_renyi(out.agents, p, gseed, tries); });
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "random G(n, p = %.3g)", p);
+      out.label = buf;
+      break;
+    }
+    case Topology::custom: {
+      const bool directed = net.boolean("directed", false);
+      const toml::node* adj = net.find("adjacency");
+      const toml::node* edges = net.find("edges");
+      if (!adj == !edges)
+        net.fail(adj ? "edges" : "topology",
+                 "network: topology = \"custom\" needs exactly one of network.adjacency (an N x N "
+                 "matrix) or network.edges (a list of [from, to] or [from, to, weight])");
+      std::vector<core::Edge> list;
+      if (adj) {
+        const toml::array& rows = expect_array(net, *adj, "network.adjacency");
+        const auto n = static_cast<std::int64_t>(rows.size());
+        if (n < 2) net.fail(*adj, "network.adjacency: expected an N x N matrix with N >= 2");
+        if (agents && *agents != n)
+          net.fail(*adj, "network.adjacency has " + std::to_string(n) + " rows but network.agents = " +
+                             std::to_string(*agents));
+        out.agents = static_cast<std::int32_t>(n);
+        for (std::int64_t i = 0; i < n; ++i) {
+          const toml::node& rn = *rows.get(static_cast<std::size_t>(i));
+          const std::string what = "network.adjacency row " + std::to_string(i);
+          const auto vals = read_numbers(net, expect_array(net, rn, what), what);
+          if (static_cast<std::int64_t>(vals.size()) != n)
+            net.fail(rn, what + ": expected " + std::to_string(n) + " entries, found " +
+                             std::to_string(vals.size()));
+          for (std::int64_t j = 0; j < n; ++j) {
+            const double w = vals[static_cast<std::size_t>(j)];
+            if (w < 0.0) net.fail(rn, what + ": weights must be >= 0");
+            if (i == j && w != 0.0) net.fail(rn, what + ": the diagonal must be 0 (no self-links)");
+            if (w > 0.0 && (directed || j > i))
+              list.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), w});
+          }
+        }
+        if (!directed)
+          for (std::int64_t i = 0; i < n; ++i)
+            for (std::int64_t j = i + 1; j < n; ++j) {
+              const double aij = *rows[static_cast<std::size_t>(i)].as_array()->get(static_cast<std::size_t>(j))->value<double>();
+              const double aji = *rows[static_cast<std::size_t>(j)].as_array()->get(static_cast<std::size_t>(i))->value<double>();
+              if (aij != aji)
+                net.fail(*rows.get(static_cast<std::size_t>(j)),
+                         "network.adjacency is not symmetric: a[" + std::to_string(i) + "][" +
+                             std::to_string(j) + "] != a[" + std::to_string(j) + "][" +
+                             std::to_string(i) + "] (set network.directed = true for a directed graph)");
+            }
+      } else {
+        const toml::array& arr = expect_array(net, *edges, "network.edges");
+        if (!agents) {  // agents default to the largest index named, plus one
+          double top_index = 0.0;
+          for (const toml::node& e : arr)
+            if (const toml::array* pair = e.as_array())
+              for (std::size_t q = 0; q < std::min<std::size_t>(2, pair->size()); ++q)
+                if (auto v = pair->get(q)->value<double>()) top_index = std::max(top_index, *v);
+          out.agents = static_cast<std::int32_t>(std::min<double>(top_index + 1.0, max_agents));
+        }
+        for (const toml::node& e : arr) {
+          const std::string what = "network.edges entry";
+          const auto vals = read_numbers(net, expect_array(net, e, what), what);
+          if (vals.size() != 2 && vals.size() != 3)
+            net.fail(e, what + ": expected [from, to] or [from, to, weight]");
+          for (std::size_t q = 0; q < 2; ++q)
+            if (vals[q] != std::floor(vals[q]) || vals[q] < 0 || vals[q] >= out.agents)
+              net.fail(e, what + ": agent indices must be integers in 0.." + std::to_string(out.agents - 1));
+          // [from, to]: information flows from `from` to `to`
+          list.push_back({static_cast<std::int32_t>(vals[1]), static_cast<std::int32_t>(vals[0]),
+                          vals.size() == 3 ? vals[2] : 1.0});
+        }
+      }
+      try {
+        out.graph = core::Graph::from_edges(out.agents, list, directed, Topology::custom);
+      } catch (const core::GraphError& e) {
+        net.fail(adj ? "adjacency" : "edges", std::string("network: ") + e.what());
+      }
+      out.label = directed ? "custom (directed)" : "custom";
+      break;
+    }
+  }
+  if (out.label.empty()) out.label = std::string(core::to_string(out.topology));
+  return out;
+}
+
+std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims,
+                                 std::uint32_t seed) {
+  const std::size_t count = static_cast<std::size_t>(agents) * static_cast<std::size_t>(dims);
+  const bool has_range = init.has("low") || init.has("high");
+  const double low = init.number("low", -5.0, -1e300, 1e300);
+  const double high = init.number("high", 5.0, -1e300, 1e300);
+  if (const toml::node* values = init.find("values")) {
+    if (has_range)
+      init.fail(*values, "initial.values and initial.low/high exclude each other: give the states or "
+                         "the range to draw them from");
+    const toml::array& arr = expect_array(init, *values, "initial.values");
+    if (arr.size() != static_cast<std::size_t>(agents))
+      init.fail(*values, "initial.values: expected " + std::to_string(agents) +
+                             " entries (network.agents), found " + std::to_string(arr.size()));
+    std::vector<double> out;
+    out.reserve(count);
+    if (dims == 1) return read_numbers(init, arr, "initial.values");
+    for (const toml::node& e : arr) {
+      const std::string what = "initial.values entry";
+      auto v = read_numbers(init, expect_array(init, e, what), what);
+      if (v.size() != static_cast<std::size_t>(dims))
+        init.fail(e, what + ": expected [x, y] (network.dimensions = 2)");
+      out.insert(out.end(), v.begin(), v.end());
+    }
+    return out;
+  }
+  if (!(low < high)) init.fail(init.has("low") ? "low" : "high", "initial: low must be below high");
+  if (!std::isfinite(high - low)) init.fail("high", "initial: high - low overflows a double");
+  // numpy.random.RandomState(seed).uniform(low, high, (agents, dims)), row-major
+  std::vector<double> out(count);
+  core::NumpyRandom rng(seed);
+  rng.uniform(low, high, out);
+  return out;
+}
+
+core::GainDef read_gain(Section& g) {
+  core::GainDef def;
+  def.mode = static_cast<core::GainMode>(g.choice("mode", 1, gain_names));
+  def.value = g.number("value", def.value, 0.0, 1e6, true);
+  def.min = g.number("min", def.min, 0.0, 1e6, true);
+  def.max = g.number("max", def.max, 0.0, 1e6, true);
+  if (def.mode == core::GainMode::adaptive && def.min > def.max)
+    g.fail(g.has("min") ? "min" : "max", "gain: min must not exceed max");
+  return def;
+}
+
+metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
+  metrics::ExpectDef d;
+  d.converged = e.optional_boolean("converged");
+  d.within = e.optional_integer("within", 0, steps);
+  d.later_than = e.optional_integer("later_than", 0, steps);
+  d.settled = e.optional_boolean("settled");
+  d.settled_within = e.optional_integer("settled_within", 0, steps);
+  d.diverged = e.optional_boolean("diverged");
+  d.final_disagreement_below = e.optional_number("final_disagreement_below", 0.0, 1e300);
+  d.max_drift = e.optional_number("max_drift", 0.0, 1e300);
+  d.consensus_value = e.optional_number("consensus_value", -1e300, 1e300);
+  d.consensus_tolerance = e.number("consensus_tolerance", d.consensus_tolerance, 0.0, 1e300);
+  d.claim = e.text("claim", "");
+  if (d.within && d.later_than && *d.later_than >= *d.within)
+    e.fail("later_than", "expect: later_than must be below within");
+  return d;
+}
+
+std::string valid_name(Section& top, std::string name) {
+  const bool ok = !name.empty() && name != "." && name != ".." &&
+                  std::all_of(name.begin(), name.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+                  });
+  if (!ok)
+    top.fail("name", "name: expected letters, digits, '-', '_' or '.' (it names the output folder), found '" +
+                         name + "'");
+  return name;
+}
+
+Model build(const toml::table& root, const std::string& file, std::string default_name,
+            std::span<const std::string> override_args) {
+  detail::Overrides overrides(override_args);
+  const detail::Origin origin{file};
+  std::set<std::string> known;
+  Section top(&root, "", overrides, origin, known);
+
+  std::string name = top.text("name", std::move(default_name));
+  name = valid_name(top, name);
+  const auto seed = static_cast<std::uint32_t>(top.integer("seed", 302, 0, 4294967295LL));
+  const std::int64_t steps = top.integer("steps", 2000, 1, max_steps);
+  const double memory_limit = top.number("memory_limit_gib", 16.0, 0.0, 1e6, true);
+
+  std::map<std::string_view, const toml::table*> tables;
+  for (std::string_view s : section_names) tables[s] = section_table(top, s);
+  auto section = [&](std::string_view s) {
+    return Section(tables[s], std::string(s), overrides, origin, known);
+  };
+
+  Section net = section("network");
+  NetworkParse network = read_network(net, seed);
+  Section init = section("initial");
+  std::vector<double> x0 = read_initial(init, network.agents, network.dimensions, seed);
+  Section gain_s = section("gain");
+  core::GainDef gain = read_gain(gain_s);
+
+  Section conv = section("convergence");
+  metrics::ConvergenceDef convergence;
+  convergence.tolerance = conv.number("tolerance", convergence.tolerance, 0.0, 1e300);
+  convergence.reference = static_cast<metrics::Reference>(conv.choice("reference", 0, reference_names));
+
+  Section exp = section("expect");
+  metrics::ExpectDef expect = read_expect(exp, steps);
+
+  Section phys = section("physics");
+  physics::PhysicsDef physics;
+  physics.enabled = phys.boolean("enabled", physics.enabled);
+  physics.coupling = static_cast<physics::Coupling>(phys.choice("coupling", 0, coupling_names));
+  physics.period = phys.number("period", physics.period, 0.0, 3600.0, true);
+  physics.substeps = static_cast<std::int32_t>(phys.integer("substeps", physics.substeps, 1, 1000));
+  physics.velocity_iterations =
+      static_cast<std::int32_t>(phys.integer("velocity_iterations", physics.velocity_iterations, 1, 100));
+  physics.position_iterations =
+      static_cast<std::int32_t>(phys.integer("position_iterations", physics.position_iterations, 1, 100));
+
+  Section rob = section("robots");
+  physics::RobotsDef robots;
+  const std::size_t default_mapping = network.dimensions == 2 ? 1 : 0;
+  robots.mapping = static_cast<physics::Mapping>(rob.choice("mapping", default_mapping, mapping_names));
+  if (physics.enabled) {
+    if (robots.mapping == physics::Mapping::lanes && network.dimensions != 1)
+      rob.fail("mapping", "robots.mapping = \"lanes\" needs network.dimensions = 1");
+    if (robots.mapping == physics::Mapping::plane && network.dimensions != 2)
+      rob.fail("mapping", "robots.mapping = \"plane\" needs network.dimensions = 2");
+  }
+
+  Section ren = section("render");
+  render::RenderDef render;
+  render.enabled = ren.boolean("enabled", render.enabled);
+  render.width = static_cast<std::int32_t>(ren.integer("width", render.width, 16, 7680));
+  render.height = static_cast<std::int32_t>(ren.integer("height", render.height, 16, 4320));
+  render.fps = static_cast<std::int32_t>(ren.integer("fps", render.fps, 1, 240));
+  render.every = static_cast<std::int32_t>(ren.integer("every", render.every, 1, max_steps));
+  render.frames = ren.boolean("frames", render.frames);
+  render.video = ren.boolean("video", render.video);
+
+  Section outp = section("output");
+  io::OutputDef output;
+  output.states = outp.boolean("states", output.states);
+  output.every = outp.integer("every", output.every, 1, max_steps);
+
+  // unknown keys last, once every known key has been registered (for the suggestions)
+  top.finish();
+  for (Section* s : {&net, &init, &gain_s, &conv, &exp, &phys, &rob, &ren, &outp}) s->finish();
+  overrides.check_all_used(known);
+
+  core::ConsensusDef cdef;
+  cdef.graph = std::move(network.graph);
+  cdef.delay = network.delay;
+  cdef.rule = network.rule;
+  cdef.gain = gain;
+  cdef.dimensions = network.dimensions;
+  cdef.initial = std::move(x0);
+
+  const double need = (static_cast<double>(network.delay) + 2.0) * network.agents * network.dimensions * 8.0 +
+                      static_cast<double>(cdef.graph.edge_count()) * 12.0;
+  const double need_gib = need / (1024.0 * 1024.0 * 1024.0);
+  if (need_gib > memory_limit) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "network: this run needs about %.2f GiB ((delay + 2) x agents x dimensions doubles of "
+                  "history), above memory_limit_gib = %.3g; raise memory_limit_gib or lower "
+                  "network.delay or network.agents",
+                  need_gib, memory_limit);
+    net.fail(net.has("delay") ? "delay" : "agents", buf);
+  }
+
+  std::vector<std::string> warnings;
+  const double bound = cdef.graph.max_degree() * gain.largest();
+  if (network.rule == core::UpdateRule::neighbor && bound > 1.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "gain %.4g x largest degree %.4g = %.4g > 1: the update is no longer a convex "
+                  "combination and the states may leave their initial range",
+                  gain.largest(), cdef.graph.max_degree(), bound);
+    warnings.emplace_back(buf);
+  }
+
+  try {
+    core::Consensus consensus(std::move(cdef));
+    Model m{.name = name,
+            .source = file,
+            .seed = seed,
+            .steps = steps,
+            .memory_limit_gib = memory_limit,
+            .consensus = std::move(consensus),
+            .topology_label = network.label,
+            .convergence = convergence,
+            .expect = std::move(expect),
+            .physics = physics,
+            .robots = robots,
+            .render = render,
+            .output = output,
+            .warnings = std::move(warnings)};
+    return m;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, 0, e.what());  // every case is caught above with a position
+  }
+}
+
+std::string read_text(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, 0, "is a folder, expected a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, 0, std::string("cannot read the scene file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path.string(), 0, 0, "error while reading the scene file");
+  return ss.str();
+}
+
+}  // namespace
+
+Model load_string(std::string_view text, const std::string& source_name,
+                  std::span<const std::string> overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name, static_cast<std::int64_t>(e.source().begin.line),
+                     static_cast<std::int64_t>(e.source().begin.column),
+                     "not valid TOML: " + std::string(e.description()));
+  }
+  std::string stem = fs::path(source_name).stem().string();
+  return build(root, source_name, stem.empty() ? "scene" : stem, overrides);
+}
+
+Model load_file(const fs::path& path, std::span<const std::string> overrides) {
+  return load_string(read_text(path), path.string(), overrides);
+}
+
+Model load_default(std::span<const std::string> overrides) {
+  return build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+}
+
+std::vector<fs::path> collect_scene_files(std::span<const std::string> paths) {
+  std::vector<fs::path> out;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    const fs::path path(p);
+    if (fs::is_directory(path, ec)) {
+      std::vector<fs::path> found;
+      for (auto it = fs::recursive_directory_iterator(path, ec); !ec && it != fs::recursive_directory_iterator();
+           it.increment(ec))
+        if (it->is_regular_file() && it->path().extension() == ".toml") found.push_back(it->path());
+      if (ec) throw InputError(p, 0, 0, "cannot list the folder: " + ec.message());
+      if (found.empty()) throw InputError(p, 0, 0, "no *.toml scene files in this folder");
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+    } else if (fs::exists(path, ec)) {
+      out.push_back(path);
+    } else {
+      throw InputError(p, 0, 0, "no such file or folder");
+    }
+  }
+  return out;
+}
+
+}  // namespace vipro::scene
