@@ -1,1 +1,23 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+# one Catch2 main, compiled once
+add_library(vipro_test_main OBJECT test_main.cpp)
+target_link_libraries(vipro_test_main PUBLIC Catch2::Catch2)
+
+# tests mirror the source tree: tests/<module>/ for src/<module>/
+function(vipro_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE vipro_test_main ${T_LIBS} vipro::options)
+  target_compile_definitions(${name} PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_consensus.cpp
+  core/test_oracle.cpp LIBS vipro::core)
+vipro_test(test_metrics SOURCES metrics/test_metrics.cpp LIBS vipro::metrics)
+vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
+vipro_test(test_sim SOURCES sim/test_simulation.cpp LIBS vipro::io)
+
+add_subdirectory(cli)

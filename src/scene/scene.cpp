@@ -76,7 +76,7 @@ struct NetworkParse {
   std::string label;
 };
 
-NetworkParse read_network(Section& net, std::uint32_t seed) {
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib) {
   NetworkParse out;
   out.topology = static_cast<core::Topology>(net.choice("topology", 0, topology_names));
   out.delay = static_cast<std::int32_t>(net.integer("delay", 50, 0, max_delay));
@@ -88,6 +88,24 @@ NetworkParse read_network(Section& net, std::uint32_t seed) {
   for (std::string_view k : {"rows", "cols"}) only_for(net, k, out.topology, "grid");
   for (std::string_view k : {"p", "graph_seed", "max_tries"}) only_for(net, k, out.topology, "random");
   for (std::string_view k : {"adjacency", "edges", "directed"}) only_for(net, k, out.topology, "custom");
+
+  // Refuse a run that would not fit before allocating any of it: the delay history
+  // ((d + 2) rows of N x D doubles), three more copies of x(0), and the graph with its build lists.
+  auto guard = [&](double agents_n, double links) {
+    const double bytes = (static_cast<double>(out.delay) + 5.0) * agents_n * out.dimensions * 8.0 + links * 40.0;
+    const double gib = bytes / (1024.0 * 1024.0 * 1024.0);
+    if (gib <= memory_limit_gib) return;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
+                  "dimensions doubles, and the graph), above memory_limit_gib = %.3g; raise "
+                  "memory_limit_gib or lower network.delay or network.agents",
+                  gib, memory_limit_gib);
+    net.fail(net.has("delay") ? "delay" : "agents", buf);
+  };
+  const double n_agents = out.agents;
+  if (out.topology != core::Topology::grid && out.topology != core::Topology::custom)
+    guard(n_agents, out.topology == core::Topology::complete ? n_agents * n_agents : 2.0 * n_agents);
 
   auto build = [&](auto&& make) {
     try {
@@ -129,6 +147,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed) {
         rows = r;
         cols = out.agents / r;
       }
+      guard(static_cast<double>(*rows * *cols), 4.0 * static_cast<double>(*rows * *cols));
       out.agents = static_cast<std::int32_t>(*rows * *cols);
       if (out.agents < 2) net.fail("rows", "network: a grid needs at least 2 agents");
       out.graph = core::Graph::grid(static_cast<std::int32_t>(*rows), static_cast<std::int32_t>(*cols));
@@ -140,6 +159,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed) {
       const double p = net.number("p", std::min(1.0, 2.0 * std::log(n) / n), 0.0, 1.0, true);
       const auto gseed = static_cast<std::uint32_t>(net.integer("graph_seed", seed, 0, 4294967295LL));
       const int tries = static_cast<int>(net.integer("max_tries", 100, 1, 1'000'000));
+      guard(n, p * n * n);
       out.graph = build([&] { return core::Graph::erdos_renyi(out.agents, p, gseed, tries); });
       char buf[64];
       std::snprintf(buf, sizeof buf, "random G(n, p = %.3g)", p);
@@ -212,6 +232,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed) {
                           vals.size() == 3 ? vals[2] : 1.0});
         }
       }
+      guard(out.agents, static_cast<double>(list.size()) * 2.0);
       try {
         out.graph = core::Graph::from_edges(out.agents, list, directed, Topology::custom);
       } catch (const core::GraphError& e) {
@@ -301,7 +322,7 @@ std::string valid_name(Section& top, std::string name) {
 }
 
 Model build(const toml::table& root, const std::string& file, std::string default_name,
-            std::span<const std::string> override_args) {
+            const std::vector<std::string>& override_args) {
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
@@ -320,7 +341,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   };
 
   Section net = section("network");
-  NetworkParse network = read_network(net, seed);
+  NetworkParse network = read_network(net, seed, memory_limit);
   Section init = section("initial");
   std::vector<double> x0 = read_initial(init, network.agents, network.dimensions, seed);
   Section gain_s = section("gain");
@@ -384,19 +405,6 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   cdef.dimensions = network.dimensions;
   cdef.initial = std::move(x0);
 
-  const double need = (static_cast<double>(network.delay) + 2.0) * network.agents * network.dimensions * 8.0 +
-                      static_cast<double>(cdef.graph.edge_count()) * 12.0;
-  const double need_gib = need / (1024.0 * 1024.0 * 1024.0);
-  if (need_gib > memory_limit) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "network: this run needs about %.2f GiB ((delay + 2) x agents x dimensions doubles of "
-                  "history), above memory_limit_gib = %.3g; raise memory_limit_gib or lower "
-                  "network.delay or network.agents",
-                  need_gib, memory_limit);
-    net.fail(net.has("delay") ? "delay" : "agents", buf);
-  }
-
   std::vector<std::string> warnings;
   const double bound = cdef.graph.max_degree() * gain.largest();
   if (network.rule == core::UpdateRule::neighbor && bound > 1.0) {
@@ -444,7 +452,7 @@ std::string read_text(const fs::path& path) {
 }  // namespace
 
 Model load_string(std::string_view text, const std::string& source_name,
-                  std::span<const std::string> overrides) {
+                  const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, source_name);
@@ -457,11 +465,11 @@ Model load_string(std::string_view text, const std::string& source_name,
   return build(root, source_name, stem.empty() ? "scene" : stem, overrides);
 }
 
-Model load_file(const fs::path& path, std::span<const std::string> overrides) {
+Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
   return load_string(read_text(path), path.string(), overrides);
 }
 
-Model load_default(std::span<const std::string> overrides) {
+Model load_default(const std::vector<std::string>& overrides) {
   return build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
 }
 

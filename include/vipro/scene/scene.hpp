@@ -47,11 +47,11 @@ struct Model {
 };
 
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
-Model load_file(const std::filesystem::path& path, std::span<const std::string> overrides = {});
+Model load_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 Model load_string(std::string_view toml_text, const std::string& source_name,
-                  std::span<const std::string> overrides = {});
+                  const std::vector<std::string>& overrides = {});
 // The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
-Model load_default(std::span<const std::string> overrides = {});
+Model load_default(const std::vector<std::string>& overrides = {});
 
 // Every *.toml under each path (a file or a folder, searched recursively), sorted.
 std::vector<std::filesystem::path> collect_scene_files(std::span<const std::string> paths);

@@ -1,0 +1,179 @@
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "vipro/scene/scene.hpp"
+
+using namespace vipro;
+
+namespace {
+
+// the error a scene text produces, as "line:column: message"
+std::string error_of(const std::string& text, std::vector<std::string> sets = {}) {
+  try {
+    scene::load_string(text, "s.toml", sets);
+  } catch (const InputError& e) {
+    return std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " + e.message() +
+           " @" + e.file();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("the built-in default is the paper's ring of 6 with d = 50 and the adaptive gain", "[scene]") {
+  const scene::Model m = scene::load_default();
+  CHECK(m.name == "ring6-d50-adaptive");
+  CHECK(m.seed == 302);
+  CHECK(m.steps == 2000);
+  CHECK(m.consensus.agents() == 6);
+  CHECK(m.consensus.delay() == 50);
+  CHECK(m.consensus.graph().topology() == core::Topology::ring);
+  CHECK(m.consensus.def().gain.mode == core::GainMode::adaptive);
+  CHECK(m.consensus.initial(0)[0] == 1.3628121215540805);
+  CHECK(m.convergence.tolerance == 0.001);
+  CHECK(m.physics.enabled);
+  CHECK(m.render.width == 1280);
+  CHECK(m.output.every == 1);
+  CHECK(m.warnings.empty());
+}
+
+TEST_CASE("every section of DESIGN.md §3 is read", "[scene]") {
+  const scene::Model m = scene::load_string(R"(
+name = "x"
+seed = 7
+steps = 300
+[network]
+agents = 12
+topology = "grid"
+rows = 3
+delay = 4
+model = "full"
+[initial]
+low = 1.0
+high = 2.0
+[gain]
+mode = "constant"
+value = 0.05
+[convergence]
+tolerance = 0.01
+reference = "spread"
+[expect]
+converged = true
+within = 250
+claim = "fast"
+[physics]
+enabled = false
+coupling = "feedback"
+period = 0.1
+substeps = 8
+[robots]
+mapping = "lanes"
+[render]
+enabled = false
+width = 640
+height = 360
+fps = 24
+every = 2
+frames = false
+video = false
+[output]
+states = false
+every = 10
+)", "s.toml");
+  CHECK(m.name == "x");
+  CHECK(m.consensus.agents() == 12);
+  CHECK(m.topology_label == "grid 3x4");
+  CHECK(m.consensus.def().rule == core::UpdateRule::full);
+  CHECK(m.consensus.def().gain.value == 0.05);
+  CHECK(m.convergence.reference == metrics::Reference::spread);
+  CHECK(m.expect.within == 250);
+  CHECK(m.expect.claim == "fast");
+  CHECK(m.physics.coupling == physics::Coupling::feedback);
+  CHECK(m.physics.substeps == 8);
+  CHECK(m.render.fps == 24);
+  CHECK_FALSE(m.output.states);
+  CHECK(m.output.every == 10);
+  for (double v : m.consensus.initial(0)) {
+    CHECK(v >= 1.0);
+    CHECK(v < 2.0);
+  }
+}
+
+TEST_CASE("custom graphs from a matrix or an edge list and explicit initial values", "[scene]") {
+  const scene::Model a = scene::load_string(R"(
+[network]
+topology = "custom"
+adjacency = [[0, 1, 0], [1, 0, 2], [0, 2, 0]]
+[initial]
+values = [1.0, 2.0, 4.0]
+)", "a.toml");
+  CHECK(a.consensus.agents() == 3);
+  CHECK(a.consensus.graph().degree(1) == 3.0);
+  CHECK(a.consensus.initial(0)[2] == 4.0);
+  CHECK(a.name == "a");
+  const scene::Model b = scene::load_string(R"(
+[network]
+topology = "custom"
+edges = [[0, 1], [1, 2, 0.5], [2, 3]]
+)", "b.toml");
+  CHECK(b.consensus.agents() == 4);
+  CHECK(b.consensus.graph().degree(2) == 1.5);
+  const scene::Model c = scene::load_string(R"(
+[network]
+dimensions = 2
+agents = 3
+topology = "path"
+[initial]
+values = [[0, 1], [2, 3], [4, 5]]
+)", "c.toml");
+  CHECK(c.consensus.initial(1)[2] == 5.0);
+  CHECK(c.robots.mapping == physics::Mapping::plane);
+}
+
+TEST_CASE("overrides given with --set go through the same validation as the file", "[scene]") {
+  const scene::Model m = scene::load_default({"network.delay=70", "gain.mode=constant", "initial.values=[1,2,3,4,5,6]"});
+  CHECK(m.consensus.delay() == 70);
+  CHECK(m.consensus.def().gain.mode == core::GainMode::constant);
+  CHECK(m.consensus.initial(0)[5] == 6.0);
+  CHECK_THAT(error_of("", {"network.delay=-1"}), Catch::StartsWith("1:15: network.delay: expected an integer in 0..") &&
+                                                    Catch::EndsWith("@--set[1] 'network.delay=-1'"));
+  CHECK_THAT(error_of("", {"network.dealy=3"}), Catch::Contains("unknown key 'network.dealy' (did you mean 'network.delay'?)"));
+  CHECK_THAT(error_of("", {"network.delay"}), Catch::Contains("expected KEY=VALUE"));
+  CHECK_THAT(error_of("", {"gain.value=[1,"}), Catch::Contains("not a valid KEY=VALUE"));
+}
+
+TEST_CASE("bad scenes name the line, the column and the key", "[scene]") {
+  CHECK_THAT(error_of("[network]\ndealy = 3\n"), Catch::StartsWith("2:1: unknown key 'network.dealy' (did you mean 'delay'?)"));
+  CHECK_THAT(error_of("[netwrok]\n"), Catch::StartsWith("1:2: unknown section [netwrok] (did you mean 'network'?)"));
+  CHECK_THAT(error_of("steps = \"many\"\n"), Catch::StartsWith("1:9: steps: expected an integer, found a string ('many')"));
+  CHECK_THAT(error_of("[network]\nagents = 1\n"), Catch::StartsWith("2:10: network.agents: expected an integer in 2..100000000"));
+  CHECK_THAT(error_of("[network]\ndelay = -5\n"), Catch::StartsWith("2:9: network.delay"));
+  CHECK_THAT(error_of("[gain]\nmode = \"constant\"\nvalue = 0\n"), Catch::StartsWith("3:9: gain.value: expected a number in (0"));
+  CHECK_THAT(error_of("[gain]\nmin = 0.2\nmax = 0.1\n"), Catch::StartsWith("2:7: gain: min must not exceed max"));
+  CHECK_THAT(error_of("[initial]\nlow = 3\nhigh = 1\n"), Catch::StartsWith("2:7: initial: low must be below high"));
+  CHECK_THAT(error_of("[initial]\nvalues = [1, 2]\n"), Catch::StartsWith("2:10: initial.values: expected 6 entries"));
+  CHECK_THAT(error_of("[initial]\nlow = nan\n"), Catch::StartsWith("2:7: initial.low: expected a finite number"));
+  CHECK_THAT(error_of("[gain]\nmax = inf\n"), Catch::StartsWith("2:7: gain.max: expected a finite number"));
+  CHECK_THAT(error_of("steps = 1000000001\n"), Catch::StartsWith("1:9: steps: expected an integer in 1..1000000000"));
+  CHECK_THAT(error_of("[network]\ntopology = \"rign\"\n"), Catch::Contains("found 'rign' (did you mean 'ring'?)"));
+  CHECK_THAT(error_of("[network]\ntopology = \"custom\"\nadjacency = [[0,1,0,0],[1,0,0,0],[0,0,0,1],[0,0,1,0]]\n"),
+             Catch::StartsWith("3:13: network: the graph is not connected"));
+  CHECK_THAT(error_of("[network]\ntopology = \"custom\"\nadjacency = [[0,1],[2,0]]\n"),
+             Catch::Contains("not symmetric"));
+  CHECK_THAT(error_of("[network]\nagents = 2\n"), Catch::Contains("a ring needs at least 3 agents"));
+  CHECK_THAT(error_of("[network]\nrows = 2\n"), Catch::Contains("network.rows applies to topology = \"grid\" only"));
+  CHECK_THAT(error_of("network = 3\n"), Catch::StartsWith("1:11: 'network' must be a section"));
+  CHECK_THAT(error_of("[network\n"), Catch::StartsWith("1:9: not valid TOML"));
+  CHECK_THAT(error_of("name = \"../up\"\n"), Catch::Contains("names the output folder"));
+  CHECK_THAT(error_of("[network]\ndimensions = 2\n[robots]\nmapping = \"lanes\"\n"),
+             Catch::Contains("needs network.dimensions = 1"));
+  CHECK_THAT(error_of("[network]\nagents = 100000000\ndelay = 1000\n"), Catch::Contains("memory_limit_gib"));
+  CHECK_THAT(error_of("x = \"\xff\xfe\"\n"), Catch::Contains("not valid TOML"));
+}
+
+TEST_CASE("warnings for valid but questionable settings", "[scene]") {
+  const scene::Model m = scene::load_default({"gain.max=0.6"});
+  REQUIRE(m.warnings.size() == 1);
+  CHECK_THAT(m.warnings[0], Catch::Contains("convex"));
+}

@@ -1,0 +1,139 @@
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vipro/io/writers.hpp"
+#include "vipro/sim/simulation.hpp"
+
+using namespace vipro;
+
+namespace {
+
+// FNV-1a over the bytes of every state of a run, as Box2D's determinism test hashes a trajectory
+class TrajectoryHash final : public sim::StepObserver {
+ public:
+  void on_step(const core::ConsensusState& s) override {
+    for (std::int32_t c = 0; c < 2 && c < static_cast<std::int32_t>(dims); ++c)
+      for (double v : s.x(c)) mix(&v, sizeof v);
+    const double g = s.gain(), d = s.disagreement();
+    mix(&g, sizeof g);
+    mix(&d, sizeof d);
+  }
+  std::uint64_t hash = 1469598103934665603ull;
+  std::size_t dims = 1;
+
+ private:
+  void mix(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) hash = (hash ^ b[i]) * 1099511628211ull;
+  }
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("the paper's default run has a fixed trajectory hash", "[sim][determinism]") {
+  const scene::Model m = scene::load_default();
+  TrajectoryHash h;
+  sim::StepObserver* obs[] = {&h};
+  const metrics::Summary s = sim::run(m, obs);
+  CHECK(s.convergence_step == 800);
+  CHECK(s.settling_step == 1419);
+  // Changing this number means every published result of vipro changes: do it only on purpose.
+  CHECK(h.hash == 0xfc316038cc5e46f2ull);
+}
+
+TEST_CASE("the paper's table: first-hit and settled for the eight runs", "[sim]") {
+  struct Case { const char* mode; int d; std::optional<std::int64_t> hit, settled; };
+  const Case cases[] = {{"constant", 0, 58, 58},     {"constant", 10, 250, 381},
+                        {"constant", 20, 890, 1816}, {"constant", 50, {}, {}},
+                        {"constant", 70, {}, {}},    {"adaptive", 20, 463, 463},
+                        {"adaptive", 50, 800, 1419}, {"adaptive", 70, 1117, {}}};
+  for (const Case& c : cases) {
+    const std::vector<std::string> sets{std::string("gain.mode=") + c.mode,
+                                        "network.delay=" + std::to_string(c.d)};
+    const metrics::Summary s = sim::run(scene::load_default(sets));
+    INFO(c.mode << " d = " << c.d);
+    CHECK(s.convergence_step == c.hit);
+    CHECK(s.settling_step == c.settled);
+    CHECK(s.drift < 1e-14);  // the ring is regular: the mean is kept
+  }
+}
+
+TEST_CASE("a diverging run records where it diverged and writes no NaN", "[sim]") {
+  const scene::Model m = scene::load_default({"network.model=full", "gain.mode=constant", "gain.value=0.5", "steps=100000"});
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_test_diverge";
+  std::filesystem::create_directories(dir);
+  metrics::Summary s;
+  {
+    io::StatesWriter w(dir / "states.csv", m);
+    sim::StepObserver* obs[] = {&w};
+    s = sim::run(m, obs);
+  }
+  REQUIRE(s.diverged);
+  CHECK(s.divergence_step.has_value());
+  CHECK(s.steps_run == *s.divergence_step - 1);
+  CHECK_FALSE(s.settling_step);
+  const std::string csv = slurp(dir / "states.csv");
+  CHECK(csv.find("nan") == std::string::npos);
+  CHECK(csv.find("inf") == std::string::npos);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == s.steps_run + 2);  // header + rows 0..steps_run
+  const std::string json = io::metrics_json(m, s, {});
+  CHECK(json.find("\"diverged\": true") != std::string::npos);
+  CHECK(json.find("\"final_disagreement\": null") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("states.csv keeps every n-th row and the last and its numbers read back exactly", "[sim][io]") {
+  const scene::Model m = scene::load_default({"output.every=7", "steps=100"});
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_test_every";
+  std::filesystem::create_directories(dir);
+  TrajectoryHash h;
+  {
+    io::StatesWriter w(dir / "states.csv", m);
+    sim::StepObserver* obs[] = {&w, &h};
+    sim::run(m, obs);
+  }
+  std::istringstream csv(slurp(dir / "states.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line == "step,gain,disagreement,x0,x1,x2,x3,x4,x5");
+  std::vector<long> steps;
+  while (std::getline(csv, line)) steps.push_back(std::stol(line.substr(0, line.find(','))));
+  CHECK(steps.size() == 16);  // 0, 7, ..., 98, and 100
+  CHECK(steps.front() == 0);
+  CHECK(steps[1] == 7);
+  CHECK(steps.back() == 100);
+  std::string s;
+  io::append_number(s, 0.1);
+  CHECK(s == "0.10000000000000001");
+  CHECK(std::stod(s) == 0.1);
+  s.clear();
+  io::append_number(s, -1.5835526557374999);
+  CHECK(std::stod(s) == -1.5835526557374999);
+  CHECK_FALSE(std::filesystem::exists(dir / ".states.csv.tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("an output file that is not committed leaves nothing under its final name", "[io]") {
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_test_atomic";
+  std::filesystem::create_directories(dir);
+  {
+    io::AtomicFile f(dir / "out.txt");
+    f.write("half");
+    CHECK(std::filesystem::exists(dir / ".out.txt.tmp"));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir / "out.txt"));
+  CHECK_FALSE(std::filesystem::exists(dir / ".out.txt.tmp"));
+  CHECK_THROWS_AS(io::AtomicFile(dir / "no" / "such" / "dir.txt"), io::OutputError);
+  std::filesystem::remove_all(dir);
+}
