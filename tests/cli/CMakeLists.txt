@@ -1,1 +1,80 @@
+# Command-line tests: exit codes, messages with positions, nothing written on bad input.
+set(cli_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(bad ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+set(good ${CMAKE_CURRENT_SOURCE_DIR}/good)
 
+function(vipro_cli name)
+  cmake_parse_arguments(C "" "EXIT;STDERR;STDOUT;ABSENT;KEEP;EXPECT_FILES;CLEAN" "ARGS" ${ARGN})
+  list(JOIN C_ARGS "|" joined)
+  set(defs -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=${joined}" -DEXIT=${C_EXIT} -DWORKDIR=${cli_work})
+  foreach(opt STDERR STDOUT ABSENT KEEP EXPECT_FILES CLEAN)
+    if(DEFINED C_${opt})
+      list(APPEND defs "-D${opt}=${C_${opt}}")
+    endif()
+  endforeach()
+  add_test(NAME "cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+endfunction()
+file(MAKE_DIRECTORY ${cli_work})
+
+# --- bad input: exit 2, file:line:column, nothing written ----------------------------------------
+function(vipro_bad_scene file regex)
+  vipro_cli("bad scene ${file}" ARGS run ${bad}/${file}.toml --out ${cli_work}/bad-${file}
+    EXIT 2 STDERR "${regex}" ABSENT ${cli_work}/bad-${file})
+endfunction()
+vipro_bad_scene(unknown-key "unknown-key.toml:2:1: unknown key 'network.dealy' \\(did you mean 'delay'\\?\\)")
+vipro_bad_scene(wrong-type "wrong-type.toml:1:9: steps: expected an integer, found a string")
+vipro_bad_scene(few-agents "few-agents.toml:2:10: network.agents: expected an integer in 2\\.\\.")
+vipro_bad_scene(negative-delay "negative-delay.toml:2:9: network.delay: expected an integer in 0\\.\\.")
+vipro_bad_scene(zero-gain "zero-gain.toml:3:9: gain.value: expected a number in \\(0, ")
+vipro_bad_scene(min-above-max "min-above-max.toml:3:7: gain: min must not exceed max")
+vipro_bad_scene(low-above-high "low-above-high.toml:2:7: initial: low must be below high")
+vipro_bad_scene(values-length "values-length.toml:5:10: initial.values: expected 6 entries \\(network.agents\\), found 3")
+vipro_bad_scene(disconnected "disconnected.toml:3:9: network: the graph is not connected")
+vipro_bad_scene(nan "nan.toml:2:7: initial.low: expected a finite number, found nan")
+vipro_bad_scene(inf "inf.toml:2:7: gain.max: expected a finite number, found inf")
+vipro_bad_scene(steps-limit "steps-limit.toml:1:9: steps: expected an integer in 1\\.\\.1000000000")
+vipro_bad_scene(syntax "syntax.toml:2:9: not valid TOML")
+vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
+
+vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
+  EXIT 2 STDERR "no-such.toml: cannot read the scene file: No such file or directory" ABSENT ${cli_work}/bad-missing)
+vipro_cli("scene path is a folder" ARGS run ${bad} --out ${cli_work}/bad-folder
+  EXIT 2 STDERR "bad: is a folder, expected a scene file" ABSENT ${cli_work}/bad-folder)
+vipro_cli("--set without a value" ARGS run --set network.delay --out ${cli_work}/bad-set1
+  EXIT 2 STDERR "--set\\[1\\] 'network.delay':1:1: expected KEY=VALUE" ABSENT ${cli_work}/bad-set1)
+vipro_cli("--set with a wrong type" ARGS run --set network.delay=abc --out ${cli_work}/bad-set2
+  EXIT 2 STDERR "--set\\[1\\] 'network.delay=abc':1:15: network.delay: expected an integer, found a string \\('abc'\\)"
+  ABSENT ${cli_work}/bad-set2)
+vipro_cli("--set of an unknown key" ARGS run --set gain.vlaue=0.1 --out ${cli_work}/bad-set3
+  EXIT 2 STDERR "unknown key 'gain.vlaue' \\(did you mean 'gain.value'\\?\\)" ABSENT ${cli_work}/bad-set3)
+vipro_cli("--set out of range" ARGS run --set steps=0 --out ${cli_work}/bad-set4
+  EXIT 2 STDERR "--set\\[1\\] 'steps=0':1:7: steps: expected an integer in 1\\.\\." ABSENT ${cli_work}/bad-set4)
+vipro_cli("bad input leaves earlier outputs untouched" ARGS run --set network.delay=-1 --out ${cli_work}/kept
+  EXIT 2 STDERR "network.delay" KEEP ${cli_work}/kept/metrics.json)
+vipro_cli("unknown flag" ARGS run --bogus EXIT 2 STDERR "command line: .*--bogus")
+vipro_cli("no subcommand" ARGS EXIT 2 STDERR "command line: ")
+vipro_cli("--out names a file" ARGS run --out ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake EXIT 2
+  STDERR "--out: .*run_case.cmake exists and is not a folder")
+vipro_cli("check refuses a folder with a bad scene before running any" ARGS check ${good} ${bad}/nan.toml
+  EXIT 2 STDERR "nan.toml:2:7:" STDOUT "^$")
+
+# --- commands that work ---------------------------------------------------------------------------
+vipro_cli("help" ARGS --help EXIT 0 STDOUT "run.*check")
+vipro_cli("version" ARGS --version EXIT 0 STDOUT "vipro ${PROJECT_VERSION}")
+vipro_cli("run the built-in default" ARGS run --out ${cli_work}/default EXIT 0 CLEAN ${cli_work}/default
+  STDOUT "first-hit   step 800.*settled     step 1419"
+  EXPECT_FILES "${cli_work}/default/states.csv|${cli_work}/default/metrics.json")
+vipro_cli("metrics only when output.states = false" ARGS run --set output.states=false --out ${cli_work}/nostates
+  EXIT 0 CLEAN ${cli_work}/nostates ABSENT ${cli_work}/nostates/states.csv EXPECT_FILES ${cli_work}/nostates/metrics.json)
+vipro_cli("the paper's table" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper EXIT 0
+  STDOUT "paper-constant-d00 +0 +constant 0.12 +58 +58 .*paper-constant-d50 +50 +constant 0.12 +none +none .*paper-adaptive-d50 +50 +adaptive \\[0.02, 0.12\\] +800 +1419 .*8 scenes: 8 passed, 0 failed")
+vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
+vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
+  STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
+vipro_cli("an unexpected divergence exits 1" ARGS run ${good}/diverges.toml --out ${cli_work}/diverges --quiet
+  EXIT 1 CLEAN ${cli_work}/diverges STDERR "diverged at step [0-9]+")
+
+add_test(NAME "cli: two runs give byte-identical outputs"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|network.delay=70"
+    "-DFILES=states.csv|metrics.json" -DWORK=${cli_work}/determinism
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)

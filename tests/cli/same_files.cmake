@@ -1,0 +1,17 @@
+# Runs `vipro ARGS --out A` and `vipro ARGS --out B` and requires byte-identical FILES in A and B.
+string(REPLACE "|" ";" args "${ARGS}")
+string(REPLACE "|" ";" files "${FILES}")
+file(REMOVE_RECURSE "${WORK}")
+foreach(run a b)
+  execute_process(COMMAND "${VIPRO}" ${args} --out "${WORK}/${run}" --quiet RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "run ${run} exited ${rc}")
+  endif()
+endforeach()
+foreach(f IN LISTS files)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/a/${f}" "${WORK}/b/${f}"
+    RESULT_VARIABLE diff)
+  if(NOT diff EQUAL 0)
+    message(FATAL_ERROR "${f} differs between two runs of the same scene")
+  endif()
+endforeach()
