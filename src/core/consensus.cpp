@@ -1,6 +1,13 @@
 #include "vipro/core/consensus.hpp"
 
+#include "kernels.hpp"
+
+// The vector helpers below are always inlined into functions compiled for one instruction set;
+// GCC's note that passing 32/64-byte vectors by value changed ABI does not apply to them.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -62,26 +69,182 @@ inline double update_ring(const double* cur, const double* del, std::int64_t i, 
     return cur[i] + a * ((del[l] - del[i]) + (del[r] - del[i]));
 }
 
+// W doubles in one register (GCC/Clang vector extension: SSE2, AVX2, AVX-512 or NEON). Every
+// operation is element-wise and min/max are exact, so each width gives the same bits.
+typedef double v2d __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef double v8d __attribute__((vector_size(64)));
+typedef long long m2 __attribute__((vector_size(16)));  // shuffle masks
+typedef long long m4 __attribute__((vector_size(32)));
+typedef long long m8 __attribute__((vector_size(64)));
+template <int W> struct WideType;
+template <> struct WideType<2> { using type = v2d; };
+template <> struct WideType<4> { using type = v4d; };
+template <> struct WideType<8> { using type = v8d; };
+
+template <int W>
+struct Wide {
+  using type = typename WideType<W>::type;
+  [[gnu::always_inline]] static type load(const double* p) {
+    type v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  [[gnu::always_inline]] static void store(double* p, type v) { __builtin_memcpy(p, &v, sizeof v); }
+  // (p[W-1], s[0], ..., s[W-2]): one shuffle
+  [[gnu::always_inline]] static type shift_in(type p, type s) {
+#if defined(__clang__)
+    if constexpr (W == 2) return __builtin_shufflevector(p, s, 1, 2);
+    else if constexpr (W == 4) return __builtin_shufflevector(p, s, 3, 4, 5, 6);
+    else return __builtin_shufflevector(p, s, 7, 8, 9, 10, 11, 12, 13, 14);
+#else
+    if constexpr (W == 2) return __builtin_shuffle(p, s, m2{1, 2});
+    else if constexpr (W == 4) return __builtin_shuffle(p, s, m4{3, 4, 5, 6});
+    else return __builtin_shuffle(p, s, m8{7, 8, 9, 10, 11, 12, 13, 14});
+#endif
+  }
+  // (s[1], ..., s[W-1], q[0]): one shuffle
+  [[gnu::always_inline]] static type shift_out(type s, type q) {
+#if defined(__clang__)
+    if constexpr (W == 2) return __builtin_shufflevector(s, q, 1, 2);
+    else if constexpr (W == 4) return __builtin_shufflevector(s, q, 1, 2, 3, 4);
+    else return __builtin_shufflevector(s, q, 1, 2, 3, 4, 5, 6, 7, 8);
+#else
+    if constexpr (W == 2) return __builtin_shuffle(s, q, m2{1, 2});
+    else if constexpr (W == 4) return __builtin_shuffle(s, q, m4{1, 2, 3, 4});
+    else return __builtin_shuffle(s, q, m8{1, 2, 3, 4, 5, 6, 7, 8});
+#endif
+  }
+  [[gnu::always_inline]] static type splat(double x) {
+    type v;
+    for (int j = 0; j < W; ++j) v[j] = x;
+    return v;
+  }
+};
+
+// How far ahead (in doubles) the stale row x(k - d) is prefetched. It was written d steps ago and
+// lives in DRAM for large N; the hardware prefetcher alone leaves ~15 % on the table
+// (tools/bench: BM_Step/1000000).
+constexpr std::int64_t prefetch_ahead = 1024;
+
 // Ring fast path: neighbours i-1 and i+1 with unit weights; bit-identical to the generic kernel.
+//
+// It writes in place: `out` may be the very row `del` (the slot of x(k-d) receives x(k+1), so the
+// history needs d + 1 rows, not d + 2), and for d = 0 `cur` is that row too. Every value is read
+// before its slot is overwritten: the vector loop loads each block of x(k-d) once, aligned, one
+// block ahead of the store, and builds both neighbour vectors from registers by shuffles; agents 0
+// and n-1, whose neighbours wrap around, are stored last. Rows start on 64-byte lines and have
+// `row_padding` spare doubles at the end (the one-block-ahead load may read them).
+// Writing into lines just read also saves the read-for-ownership of a fresh row: at N = 10^6 the
+// step is bound by DRAM (tools/bench).
+template <UpdateRule R, int W>
+[[gnu::always_inline]] inline Range ring_body(const double* cur, const double* del, double* out,
+                                              std::int64_t n, double a) {
+  using V = Wide<W>;
+  using vec = typename V::type;
+  Range range;
+  auto add = [&](double v) {
+    range.lo = v < range.lo ? v : range.lo;
+    range.hi = v > range.hi ? v : range.hi;
+    range.bad += v - v;
+  };
+  auto scalar = [&](double c, double self, double left, double right) {
+    return R == UpdateRule::neighbor ? c + a * ((left - c) + (right - c))
+                                     : c + a * ((left - self) + (right - self));
+  };
+  // the wrap-around agents first, from untouched rows; stored at the end
+  const double first = scalar(cur[0], del[0], del[n - 1], del[1]);
+  const double del_first = del[0];
+  // scalar head up to the first aligned block, carrying the original left neighbour
+  double left = del_first;
+  std::int64_t i = 1;
+  for (; i < std::min<std::int64_t>(W, n - 1); ++i) {
+    const double self = del[i];
+    const double v = scalar(cur[i], self, left, del[i + 1]);
+    left = self;
+    out[i] = v;
+    add(v);
+  }
+  if (i + W < n - 1) {  // at least one whole block with its right neighbour inside the ring
+    vec lo = V::splat(std::numeric_limits<double>::infinity());
+    vec hi = V::splat(-std::numeric_limits<double>::infinity());
+    vec bad = V::splat(0.0);
+    const vec av = V::splat(a);
+    vec prev = V::splat(left);   // last lane: the original del[i - 1]
+    vec self = V::load(del + i); // the original del[i .. i + W)
+    for (; i + W < n - 1; i += W) {
+      __builtin_prefetch(del + i + prefetch_ahead, 1);
+      const vec next = V::load(del + i + W);  // not yet overwritten; may reach into the padding
+      const vec c = V::load(cur + i);
+      const vec l = V::shift_in(prev, self);   // del[i - 1 .. i + W - 1)
+      const vec r = V::shift_out(self, next);  // del[i + 1 .. i + W + 1)
+      vec v;
+      if constexpr (R == UpdateRule::neighbor)
+        v = c + av * ((l - c) + (r - c));
+      else
+        v = c + av * ((l - self) + (r - self));
+      V::store(out + i, v);
+      lo = v < lo ? v : lo;
+      hi = v > hi ? v : hi;
+      bad += v - v;
+      prev = self;
+      self = next;
+    }
+    for (int j = 0; j < W; ++j) {
+      range.lo = lo[j] < range.lo ? lo[j] : range.lo;
+      range.hi = hi[j] > range.hi ? hi[j] : range.hi;
+      range.bad += bad[j];
+    }
+    left = prev[W - 1];
+  }
+  // scalar tail up to n - 2
+  for (; i < n - 1; ++i) {
+    const double self = del[i];
+    const double v = scalar(cur[i], self, left, del[i + 1]);
+    left = self;
+    out[i] = v;
+    add(v);
+  }
+  // agent n - 1 hears n - 2 (original in `left`) and 0 (original saved before any store)
+  const double last = scalar(cur[n - 1], del[n - 1], left, del_first);
+  out[n - 1] = last;
+  out[0] = first;
+  add(first);
+  add(last);
+  return range;
+}
+
+template <UpdateRule R>
+Range ring_generic(const double* cur, const double* del, double* out, std::int64_t n, double a) {
+  return ring_body<R, 2>(cur, del, out, n, a);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+template <UpdateRule R>
+[[gnu::target("avx2")]] Range ring_avx2(const double* cur, const double* del, double* out,
+                                        std::int64_t n, double a) {
+  return ring_body<R, 4>(cur, del, out, n, a);
+}
+template <UpdateRule R>
+[[gnu::target("avx512f")]] Range ring_avx512(const double* cur, const double* del, double* out,
+                                             std::int64_t n, double a) {
+  return ring_body<R, 8>(cur, del, out, n, a);
+}
+#endif
+
+// The widest vectors this processor has, chosen once; every choice gives the same bits.
 template <UpdateRule R>
 Range ring_kernel(const double* cur, const double* del, double* out, std::int64_t n, double a) {
-  LaneRange lr;
-  out[0] = update_ring<R>(cur, del, 0, n - 1, 1, a);
-  lr.add(0, out[0]);
-  std::int64_t i = 1;
-  for (; i + lanes <= n - 1; i += lanes)
-    for (int j = 0; j < lanes; ++j) {
-      const double v = update_ring<R>(cur, del, i + j, i + j - 1, i + j + 1, a);
-      out[i + j] = v;
-      lr.add(j, v);
-    }
-  for (; i < n - 1; ++i) {
-    out[i] = update_ring<R>(cur, del, i, i - 1, i + 1, a);
-    lr.add(0, out[i]);
-  }
-  out[n - 1] = update_ring<R>(cur, del, n - 1, n - 2, 0, a);
-  lr.add(0, out[n - 1]);
-  return lr.fold();
+  using Kernel = Range (*)(const double*, const double*, double*, std::int64_t, double);
+  static const Kernel kernel = [] {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) return static_cast<Kernel>(&ring_avx512<R>);
+    if (__builtin_cpu_supports("avx2")) return static_cast<Kernel>(&ring_avx2<R>);
+#endif
+    return static_cast<Kernel>(&ring_generic<R>);
+  }();
+  return kernel(cur, del, out, n, a);
 }
 
 // Any graph: CSR rows, weights a_ij.
@@ -107,14 +270,46 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
   return lr.fold();
 }
 
+// the ring kernel may write over the row it reads x(k - d) from; the generic one may not
+bool writes_in_place(const Graph& g) { return g.topology() == Topology::ring && g.unit_weights(); }
+
 template <UpdateRule R>
 Range advance(const Graph& g, const double* cur, const double* del, double* out, double a) {
-  if (g.topology() == Topology::ring && g.unit_weights())
-    return ring_kernel<R>(cur, del, out, g.agents(), a);
+  if (writes_in_place(g)) return ring_kernel<R>(cur, del, out, g.agents(), a);
   return csr_kernel<R>(g, cur, UniformDelivery{del}, out, a);
 }
 
 }  // namespace
+
+namespace detail {
+
+bool ring_width_supported(int width) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  __builtin_cpu_init();
+  if (width == 8) return __builtin_cpu_supports("avx512f");
+  if (width == 4) return __builtin_cpu_supports("avx2");
+#endif
+  return width == 2;
+}
+
+RowRange ring_update(int width, UpdateRule rule, const double* cur, const double* del, double* out,
+                     std::int64_t n, double a) {
+  Range r;
+  const bool nb = rule == UpdateRule::neighbor;
+  switch (width) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    case 8: r = nb ? ring_avx512<UpdateRule::neighbor>(cur, del, out, n, a)
+                   : ring_avx512<UpdateRule::full>(cur, del, out, n, a); break;
+    case 4: r = nb ? ring_avx2<UpdateRule::neighbor>(cur, del, out, n, a)
+                   : ring_avx2<UpdateRule::full>(cur, del, out, n, a); break;
+#endif
+    default: r = nb ? ring_generic<UpdateRule::neighbor>(cur, del, out, n, a)
+                    : ring_generic<UpdateRule::full>(cur, del, out, n, a); break;
+  }
+  return {r.lo, r.hi, r.bad == 0.0};
+}
+
+}  // namespace detail
 
 Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
   const std::int32_t n = def_.graph.agents();
@@ -145,8 +340,8 @@ std::span<const double> Consensus::initial(std::int32_t c) const {
 }
 
 std::int64_t Consensus::history_bytes() const {
-  return (static_cast<std::int64_t>(delay()) + 2) * agents() * dimensions() *
-         static_cast<std::int64_t>(sizeof(double));
+  const std::int64_t rows = static_cast<std::int64_t>(delay()) + (writes_in_place(graph()) ? 1 : 2);
+  return rows * agents() * dimensions() * static_cast<std::int64_t>(sizeof(double));
 }
 
 double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t dimensions) {
@@ -167,21 +362,31 @@ ConsensusState::ConsensusState(const Consensus& model)
       dimensions_(model.dimensions()),
       delay_(model.delay()),
       disagreement_(model.initial_disagreement()) {
-  const auto row_size = static_cast<std::size_t>(agents_) * static_cast<std::size_t>(dimensions_);
-  initial_.resize(row_size);
+  // rows of D coordinate blocks, each starting on a 64-byte line, with row_padding spare doubles
+  constexpr std::size_t line = 64 / sizeof(double);
+  const std::size_t n = static_cast<std::size_t>(agents_);
+  stride_ = static_cast<std::int64_t>((n + line - 1) / line * line + row_padding);
+  const std::size_t row_size = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(dimensions_);
+  const std::size_t slots = static_cast<std::size_t>(delay_) + 1;
+  const bool spare = !writes_in_place(model.graph());
+  const std::size_t rows = slots + (spare ? 1 : 0) + 1;  // + x(0)
+  history_.assign(rows * row_size + line, 0.0);
+  double* base = history_.data();
+  while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
+  for (std::size_t k = 0; k < slots; ++k) ring_.push_back(base + k * row_size);
+  if (spare) spare_ = base + slots * row_size;
+  initial_ = base + (rows - 1) * row_size;
   for (std::int32_t c = 0; c < dimensions_; ++c) {
     auto x0 = model.initial(c);
-    std::copy(x0.begin(), x0.end(), initial_.begin() + static_cast<std::ptrdiff_t>(c) * agents_);
+    std::copy(x0.begin(), x0.end(), initial_ + c * stride_);
+    std::copy(x0.begin(), x0.end(), ring_[0] + c * stride_);
   }
-  history_.resize(row_size * (static_cast<std::size_t>(delay_) + 2));
-  std::copy(initial_.begin(), initial_.end(), history_.begin());
   gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
 }
 
 const double* ConsensusState::row(std::int64_t k) const {
-  if (k < 0) return initial_.data();
-  const auto slot = static_cast<std::size_t>(k % (static_cast<std::int64_t>(delay_) + 2));
-  return history_.data() + slot * static_cast<std::size_t>(agents_) * static_cast<std::size_t>(dimensions_);
+  if (k < 0) return initial_;
+  return ring_[static_cast<std::size_t>(k % (static_cast<std::int64_t>(delay_) + 1))];
 }
 
 double* ConsensusState::row(std::int64_t k) {
@@ -189,12 +394,11 @@ double* ConsensusState::row(std::int64_t k) {
 }
 
 std::span<const double> ConsensusState::x(std::int32_t c) const {
-  return {row(step_) + static_cast<std::ptrdiff_t>(c) * agents_, static_cast<std::size_t>(agents_)};
+  return {row(step_) + c * stride_, static_cast<std::size_t>(agents_)};
 }
 
 std::span<const double> ConsensusState::delayed(std::int32_t c) const {
-  return {row(step_ - delay_) + static_cast<std::ptrdiff_t>(c) * agents_,
-          static_cast<std::size_t>(agents_)};
+  return {row(step_ - delay_) + c * stride_, static_cast<std::size_t>(agents_)};
 }
 
 void step(const Consensus& model, ConsensusState& s) {
@@ -202,18 +406,22 @@ void step(const Consensus& model, ConsensusState& s) {
   const Graph& g = model.graph();
   const double* cur = s.row(s.step_);
   const double* del = s.row(s.step_ - s.delay_);
-  double* out = s.row(s.step_ + 1);
-  const std::ptrdiff_t n = s.agents_;
+  // x(k+1) takes the slot of x(k - d): in place for the ring kernel, else through the spare row
+  double* out = s.spare_ ? s.spare_ : s.row(s.step_ + 1);
   double worst = 0.0;
   bool finite = true;
   for (std::int32_t c = 0; c < s.dimensions_; ++c) {
-    const std::ptrdiff_t o = c * n;
+    const std::ptrdiff_t o = c * s.stride_;
     const Range r = model.def().rule == UpdateRule::neighbor
                         ? advance<UpdateRule::neighbor>(g, cur + o, del + o, out + o, s.gain_)
                         : advance<UpdateRule::full>(g, cur + o, del + o, out + o, s.gain_);
     const double spread = r.hi - r.lo;
     finite = finite && r.bad == 0.0 && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
+  }
+  if (s.spare_) {
+    const auto slot = static_cast<std::size_t>((s.step_ + 1) % (static_cast<std::int64_t>(s.delay_) + 1));
+    std::swap(s.ring_[slot], s.spare_);
   }
   ++s.step_;
   s.finite_ = finite;

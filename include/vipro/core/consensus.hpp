@@ -47,7 +47,8 @@ class Consensus {
   // x_c(0) for coordinate c, coordinate-major                                    (N)
   std::span<const double> initial(std::int32_t c) const;
   double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
-  // bytes the state's delay history takes: (d + 2) rows of N*D doubles
+  // bytes the state's delay history takes: d + 1 rows of N*D doubles (d + 2 when the graph's kernel
+  // cannot write in place: every graph but the ring)
   std::int64_t history_bytes() const;
 
  private:
@@ -64,6 +65,9 @@ double disagreement(std::span<const double> coordinate_major, std::int32_t agent
 class ConsensusState {
  public:
   explicit ConsensusState(const Consensus& model);  // allocates the whole delay history once
+  ConsensusState(const ConsensusState&) = delete;  // ring_ points into history_
+  ConsensusState& operator=(const ConsensusState&) = delete;
+  ConsensusState(ConsensusState&&) = default;  // vector moves keep the buffers
 
   std::int64_t step() const { return step_; }                 // k
   std::span<const double> x(std::int32_t c) const;            // x_c(k)              (N)
@@ -84,8 +88,14 @@ class ConsensusState {
   double disagreement_ = 0.0;
   double gain_ = 0.0;
   bool finite_ = true;
-  std::vector<double> initial_;  // x(0), kept apart from the ring    (D x N)
-  std::vector<double> history_;  // ring of d + 2 rows; row k at slot k mod (d + 2)   ((d+2) x D x N)
+  // A row holds D coordinate blocks of `stride_` doubles (N rounded up to a 64-byte line, plus
+  // row_padding), each block starting on a line: the kernels load whole aligned vectors.
+  static constexpr std::int64_t row_padding = 8;
+  std::int64_t stride_ = 0;
+  std::vector<double> history_;  // storage of every row below, plus alignment slack
+  std::vector<double*> ring_;    // row k of the history is ring_[k mod (d + 1)]           (d + 1)
+  double* spare_ = nullptr;      // where x(k+1) is written when the kernel cannot work in place
+  double* initial_ = nullptr;    // x(0), kept apart from the ring
 };
 
 // Advances x(k) to x(k+1), computing δ(k+1) in the same pass and then a(k+1).

@@ -1,0 +1,110 @@
+// Core step throughput (agent-updates per second) and whole paper runs.
+//
+//   build/release/tools/bench/vipro_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//
+// BM_PlainKernel is the yardstick the core issue names: the same arithmetic as a plain loop, then a
+// second pass for the spread of the new row. BM_Step is vipro's step, which fuses the spread into
+// the update. Both report items_per_second = agent-updates per second.
+#include <benchmark/benchmark.h>
+
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include <algorithm>
+#include <filesystem>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+#include "vipro/core/rng.hpp"
+#include "vipro/io/writers.hpp"
+#include "vipro/sim/simulation.hpp"
+
+using namespace vipro;
+
+namespace {
+
+constexpr int delay = 70;
+
+core::ConsensusDef ring_def(std::int32_t n) {
+  core::ConsensusDef def;
+  def.graph = core::Graph::ring(n);
+  def.delay = delay;
+  def.gain.mode = core::GainMode::adaptive;
+  def.initial.resize(static_cast<std::size_t>(n));
+  core::NumpyRandom(302).uniform(-5.0, 5.0, def.initial);
+  return def;
+}
+
+void BM_Step(benchmark::State& st) {
+  const auto n = static_cast<std::int32_t>(st.range(0));
+  const core::Consensus model(ring_def(n));
+  core::ConsensusState s(model);
+  for (int k = 0; k < delay + 2; ++k) core::step(model, s);  // touch the whole history once
+  for (auto _ : st) {
+    core::step(model, s);
+    benchmark::DoNotOptimize(s.disagreement());
+  }
+  st.SetItemsProcessed(st.iterations() * n);
+}
+
+// The yardstick: x_new = x + a((l - x) + (r - x)) over a history of d + 2 rows, then the spread of
+// the new row in a second pass, then the adaptive gain. Compiled twice: for the portable x86-64
+// baseline and for AVX2 (what `-O3 -march=native` gives a plain C loop on these machines).
+template <int Isa>
+[[gnu::always_inline]] inline void plain_kernel(benchmark::State& st) {
+  const auto n = static_cast<std::size_t>(st.range(0));
+  const std::size_t slots = delay + 2;
+  std::vector<double> hist(slots * n);
+  core::NumpyRandom rng(302);
+  rng.uniform(-5.0, 5.0, hist);
+  double a = 0.12, d0 = 10.0;
+  std::size_t k = delay + 1;
+  for (auto _ : st) {
+    const double* cur = &hist[(k % slots) * n];
+    const double* del = &hist[((k - delay) % slots) * n];
+    double* out = &hist[((k + 1) % slots) * n];
+    out[0] = cur[0] + a * ((del[n - 1] - cur[0]) + (del[1] - cur[0]));
+    for (std::size_t i = 1; i + 1 < n; ++i)
+      out[i] = cur[i] + a * ((del[i - 1] - cur[i]) + (del[i + 1] - cur[i]));
+    out[n - 1] = cur[n - 1] + a * ((del[n - 2] - cur[n - 1]) + (del[0] - cur[n - 1]));
+    double lo = out[0], hi = out[0];
+    for (std::size_t i = 1; i < n; ++i) {
+      lo = out[i] < lo ? out[i] : lo;
+      hi = out[i] > hi ? out[i] : hi;
+    }
+    a = 0.02 + 0.1 * std::min(1.0, (hi - lo) / d0);
+    benchmark::DoNotOptimize(a);
+    ++k;
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
+}
+
+void BM_PlainKernel(benchmark::State& st) { plain_kernel<0>(st); }
+[[gnu::target("avx2")]] void BM_PlainKernelAvx2(benchmark::State& st) { plain_kernel<1>(st); }
+
+// One paper scene end to end, without output files and with states.csv.
+void BM_PaperRun(benchmark::State& st) {
+  const scene::Model m = scene::load_default({"physics.enabled=false", "render.enabled=false"});
+  for (auto _ : st) benchmark::DoNotOptimize(sim::run(m).convergence_step);
+  st.SetItemsProcessed(st.iterations() * m.steps * m.consensus.agents());
+}
+
+void BM_PaperRunWithStatesCsv(benchmark::State& st) {
+  const scene::Model m = scene::load_default({"physics.enabled=false", "render.enabled=false"});
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_bench";
+  std::filesystem::create_directories(dir);
+  for (auto _ : st) {
+    io::StatesWriter w(dir / "states.csv", m);
+    sim::StepObserver* obs[] = {&w};
+    benchmark::DoNotOptimize(sim::run(m, obs).convergence_step);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Step)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
+BENCHMARK(BM_PlainKernel)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
+BENCHMARK(BM_PlainKernelAvx2)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
+BENCHMARK(BM_PaperRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperRunWithStatesCsv)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
