@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs what vipro needs to build and test, from Debian 12 packages. Safe to run again: when
+# every package is already installed it does nothing (no apt-get update, no network).
+set -euo pipefail
+
+packages=(
+  g++ cmake ninja-build pkg-config     # toolchain
+  libtomlplusplus-dev                  # scene files (TOML)
+  libcli11-dev                         # command line
+  nlohmann-json3-dev                   # metrics.json
+  libeigen3-dev                        # spectral analysis
+  catch2                               # unit tests (Catch2 2.13)
+  libbenchmark-dev                     # tools/bench (Google Benchmark)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: run as root or install sudo" >&2; exit 1; }
+  sudo=sudo
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
