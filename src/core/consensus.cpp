@@ -59,16 +59,6 @@ struct UniformDelivery {
   double own(std::int32_t i) const { return delayed[i]; }
 };
 
-template <UpdateRule R>
-inline double update_ring(const double* cur, const double* del, std::int64_t i, std::int64_t l,
-                          std::int64_t r, double a) {
-  // Σ over the two neighbours in CSR order (i-1, then i+1), as the generic kernel sums them
-  if constexpr (R == UpdateRule::neighbor)
-    return cur[i] + a * ((del[l] - cur[i]) + (del[r] - cur[i]));
-  else
-    return cur[i] + a * ((del[l] - del[i]) + (del[r] - del[i]));
-}
-
 // W doubles in one register (GCC/Clang vector extension: SSE2, AVX2, AVX-512 or NEON). Every
 // operation is element-wise and min/max are exact, so each width gives the same bits.
 typedef double v2d __attribute__((vector_size(16)));
