@@ -26,6 +26,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(box2d 2.4 REQUIRED)
 
 add_subdirectory(src)
 

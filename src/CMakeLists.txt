@@ -1,5 +1,5 @@
 # One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command)
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); physics <- sim
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
 
@@ -23,7 +23,10 @@ vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/consensus.cpp)
 vipro_layer(metrics SOURCES metrics/metrics.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)
-vipro_layer(sim SOURCES sim/simulation.cpp PUBLIC vipro::scene)
+# the only layer that sees Box2D (privately)
+vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/world.cpp
+  PRIVATE box2d::box2d)
+vipro_layer(sim SOURCES sim/simulation.cpp PUBLIC vipro::scene vipro::physics)
 vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(vipro app/main.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp)

@@ -8,6 +8,7 @@ packages=(
   libtomlplusplus-dev                  # scene files (TOML)
   libcli11-dev                         # command line
   nlohmann-json3-dev                   # metrics.json
+  libbox2d-dev                         # robots (Box2D 2.4.1)
   libeigen3-dev                        # spectral analysis
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)

@@ -21,7 +21,8 @@ class ProgressBar final : public sim::StepObserver {
  public:
   explicit ProgressBar(std::int64_t steps) : steps_(steps), start_(clock::now()), last_(start_) {}
 
-  void on_step(const core::ConsensusState& s) override {
+  void on_step(const sim::StepView& v) override {
+    const core::ConsensusState& s = v.consensus;
     if ((s.step() & 255) != 0) return;
     const auto now = clock::now();
     if (now - last_ < std::chrono::milliseconds(100) || now - start_ < std::chrono::milliseconds(500))
@@ -72,6 +73,18 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
     std::printf("  consensus   %.17g (initial mean %.17g, drift %.3g)\n", s.consensus_value[0],
                 s.initial_mean[0], s.drift);
   }
+  if (s.physics) {
+    const metrics::PhysicalSummary& p = *s.physics;
+    std::printf("  robots      %s coupling, %.4g s of robot time; physical first-hit %s, settled %s "
+                "(threshold %.4g)\n",
+                m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback", p.robot_time,
+                metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
+                p.threshold);
+    std::printf("              tracking error rms %.4g m, max %.4g m; collisions %lld robot, %lld wall; "
+                "largest wheel force %.3g N\n",
+                p.tracking_rms, p.tracking_max, static_cast<long long>(p.robot_contacts),
+                static_cast<long long>(p.wall_contacts), p.max_wheel_force);
+  }
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
                 c.pass ? "pass" : "FAIL");
@@ -89,9 +102,6 @@ int run_command(const RunOptions& o) {
     throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    if (model.physics.enabled)
-      std::fprintf(stderr, "note: this build has no physics module yet; the consensus runs alone "
-                           "(physics.enabled = false to silence this)\n");
     if (model.render.enabled && !o.no_render)
       std::fprintf(stderr, "note: this build has no renderer yet; no frames or video are written "
                            "(--no-render to silence this)\n");
@@ -105,8 +115,14 @@ int run_command(const RunOptions& o) {
     states = std::make_unique<io::StatesWriter>(dir / "states.csv", model);
     observers.push_back(states.get());
   }
+  std::unique_ptr<io::RobotsWriter> robots;
+  if (model.physics.enabled && model.output.robots) {
+    robots = std::make_unique<io::RobotsWriter>(dir / "robots.csv", model);
+    observers.push_back(robots.get());
+  }
   std::unique_ptr<ProgressBar> bar;
-  const double work = static_cast<double>(model.steps) * model.consensus.agents();
+  const double work = static_cast<double>(model.steps) * model.consensus.agents() *
+                      (model.physics.enabled ? 200.0 : 1.0);  // a robot costs ~200 agent-updates
   if (!o.quiet && ::isatty(STDERR_FILENO) && work > 5e7) {
     bar = std::make_unique<ProgressBar>(model.steps);
     observers.push_back(bar.get());
@@ -120,8 +136,11 @@ int run_command(const RunOptions& o) {
   const bool diverged_unexpectedly = summary.diverged && !model.expect.diverged.value_or(false);
   if (!o.quiet) {
     print_summary(model, summary, checks);
-    std::printf("  wrote       %s\n", (dir / (model.output.states ? "{states.csv,metrics.json}"
-                                                                   : "metrics.json")).c_str());
+    std::string files;
+    if (states) files += "states.csv, ";
+    if (robots) files += "robots.csv, ";
+    files += "metrics.json";
+    std::printf("  wrote       %s in %s\n", files.c_str(), dir.c_str());
   }
   if (diverged_unexpectedly)
     std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",

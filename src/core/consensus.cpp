@@ -420,3 +420,27 @@ void step(const Consensus& model, ConsensusState& s) {
 }
 
 }  // namespace vipro::core
+
+namespace vipro::core {
+
+void overwrite_current(const Consensus& model, ConsensusState& s, std::span<const double> values) {
+  const std::int32_t n = s.agents_;
+  double* row = s.row(s.step_);
+  double worst = 0.0;
+  bool finite = true;
+  for (std::int32_t c = 0; c < s.dimensions_; ++c) {
+    const double* v = values.data() + static_cast<std::ptrdiff_t>(c) * n;
+    double* dst = row + c * s.stride_;
+    for (std::int32_t i = 0; i < n; ++i) dst[i] = v[i];
+    const double spread = disagreement(values.subspan(static_cast<std::size_t>(c) * static_cast<std::size_t>(n),
+                                                      static_cast<std::size_t>(n)),
+                                       n, 1);
+    finite = finite && std::isfinite(spread);
+    worst = spread > worst ? spread : worst;
+  }
+  s.finite_ = finite;
+  s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
+  s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+}
+
+}  // namespace vipro::core

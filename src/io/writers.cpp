@@ -69,11 +69,40 @@ void StatesWriter::write_row(const core::ConsensusState& s) {
   file_.write(line_);
 }
 
-void StatesWriter::on_step(const core::ConsensusState& s) {
-  if (s.step() % every_ == 0 || s.step() == steps_) write_row(s);
+void StatesWriter::on_step(const sim::StepView& v) {
+  const std::int64_t k = v.consensus.step();
+  if (k % every_ == 0 || k == steps_) write_row(v.consensus);
 }
 
 void StatesWriter::on_finish(const metrics::Summary&) { file_.commit(); }
+
+RobotsWriter::RobotsWriter(const std::filesystem::path& file, const scene::Model& model)
+    : file_(file), every_(model.output.every), steps_(model.steps) {
+  line_.reserve(4096);
+  file_.write("time,step,robot,x,y,theta,v,omega,target_x,target_y\n");
+}
+
+void RobotsWriter::on_step(const sim::StepView& v) {
+  const std::int64_t k = v.consensus.step();
+  if (k % every_ != 0 && k != steps_) return;
+  for (std::size_t i = 0; i < v.robots.size(); ++i) {
+    const physics::RobotSample& r = v.robots[i];
+    line_.clear();
+    append_number(line_, v.time);
+    line_ += ',';
+    append_integer(line_, k);
+    line_ += ',';
+    append_integer(line_, static_cast<std::int64_t>(i));
+    for (double x : {r.pose.x, r.pose.y, r.pose.theta, r.v, r.omega, r.target.x, r.target.y}) {
+      line_ += ',';
+      append_number(line_, x);
+    }
+    line_ += '\n';
+    file_.write(line_);
+  }
+}
+
+void RobotsWriter::on_finish(const metrics::Summary&) { file_.commit(); }
 
 namespace {
 
@@ -126,6 +155,25 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   j["settling_step"] = step_or_null(s.settling_step);
   j["diverged"] = s.diverged;
   j["divergence_step"] = step_or_null(s.divergence_step);
+  if (s.physics) {
+    const metrics::PhysicalSummary& p = *s.physics;
+    j["physics"] = {{"coupling", m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback"},
+                    {"robot_time", p.robot_time},
+                    {"threshold", p.threshold},
+                    {"converged", p.convergence_step.has_value()},
+                    {"convergence_step", step_or_null(p.convergence_step)},
+                    {"settled", p.settling_step.has_value()},
+                    {"settling_step", step_or_null(p.settling_step)},
+                    {"final_disagreement", p.final_disagreement},
+                    {"tracking_rms", p.tracking_rms},
+                    {"tracking_max", p.tracking_max},
+                    {"robot_collisions", p.robot_contacts},
+                    {"wall_collisions", p.wall_contacts},
+                    {"max_wheel_force", p.max_wheel_force},
+                    {"path_length", p.path_length}};
+  } else {
+    j["physics"] = nullptr;
+  }
   json expect = json::array();
   bool pass = true;
   for (const metrics::Check& c : checks) {

@@ -78,6 +78,30 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                                                                    : number(s.consensus_value[0])),
                    !s.diverged && worst <= e.consensus_tolerance});
   }
+  if (e.needs_physics()) {
+    const PhysicalSummary* p = s.physics ? &*s.physics : nullptr;
+    const std::string none = "no physics in this run";
+    const std::string phit = p ? "physical first-hit " + format_step(p->convergence_step) : none;
+    if (e.physical_converged)
+      out.push_back({"physical_converged", "physical_converged = " + yes_no(*e.physical_converged), phit,
+                     p && p->convergence_step.has_value() == *e.physical_converged});
+    if (e.physical_within)
+      out.push_back({"physical_within", "physical first-hit <= " + std::to_string(*e.physical_within), phit,
+                     p && p->convergence_step && *p->convergence_step <= *e.physical_within});
+    if (e.physical_settled)
+      out.push_back({"physical_settled", "physical_settled = " + yes_no(*e.physical_settled),
+                     p ? "physically settled " + format_step(p->settling_step) : none,
+                     p && p->settling_step.has_value() == *e.physical_settled});
+    if (e.max_collisions) {
+      const std::int64_t c = p ? p->robot_contacts + p->wall_contacts : 0;
+      out.push_back({"max_collisions", "collisions <= " + std::to_string(*e.max_collisions),
+                     p ? std::to_string(c) + " collisions" : none, p && c <= *e.max_collisions});
+    }
+    if (e.tracking_max_below)
+      out.push_back({"tracking_max_below", "tracking error < " + number(*e.tracking_max_below) + " m",
+                     p ? "tracking error " + number(p->tracking_max) + " m" : none,
+                     p && p->tracking_max < *e.tracking_max_below});
+  }
   return out;
 }
 

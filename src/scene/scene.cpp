@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <set>
@@ -28,6 +29,8 @@ constexpr std::array<std::string_view, 2> gain_names{"constant", "adaptive"};
 constexpr std::array<std::string_view, 3> reference_names{"mean", "spread", "absolute"};
 constexpr std::array<std::string_view, 2> coupling_names{"reference", "feedback"};
 constexpr std::array<std::string_view, 2> mapping_names{"lanes", "plane"};
+constexpr std::array<std::string_view, 2> shape_names{"box", "disc"};
+constexpr std::array<std::string_view, 4> formation_names{"none", "circle", "grid", "custom"};
 constexpr std::array<std::string_view, 9> section_names{
     "network", "initial", "gain", "convergence", "expect", "physics", "robots", "render", "output"};
 
@@ -305,8 +308,79 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.consensus_value = e.optional_number("consensus_value", -1e300, 1e300);
   d.consensus_tolerance = e.number("consensus_tolerance", d.consensus_tolerance, 0.0, 1e300);
   d.claim = e.text("claim", "");
+  d.physical_converged = e.optional_boolean("physical_converged");
+  d.physical_within = e.optional_integer("physical_within", 0, steps);
+  d.physical_settled = e.optional_boolean("physical_settled");
+  d.max_collisions = e.optional_integer("max_collisions", 0, std::numeric_limits<std::int64_t>::max());
+  d.tracking_max_below = e.optional_number("tracking_max_below", 0.0, 1e300);
   if (d.within && d.later_than && *d.later_than >= *d.within)
     e.fail("later_than", "expect: later_than must be below within");
+  return d;
+}
+
+physics::PhysicsDef read_physics(Section& s) {
+  physics::PhysicsDef d;
+  d.enabled = s.boolean("enabled", d.enabled);
+  d.coupling = static_cast<physics::Coupling>(s.choice("coupling", 0, coupling_names));
+  d.period = s.number("period", d.period, 0.0, 3600.0, true);
+  d.substeps = static_cast<std::int32_t>(s.integer("substeps", d.substeps, 1, 1000));
+  d.velocity_iterations = static_cast<std::int32_t>(s.integer("velocity_iterations", d.velocity_iterations, 1, 100));
+  d.position_iterations = static_cast<std::int32_t>(s.integer("position_iterations", d.position_iterations, 1, 100));
+  d.arena_width = s.number("arena_width", d.arena_width, 0.0, 1e6);
+  d.arena_height = s.number("arena_height", d.arena_height, 0.0, 1e6);
+  d.arena_margin = s.number("arena_margin", d.arena_margin, 0.0, 1e6);
+  d.gravity = s.number("gravity", d.gravity, 0.0, 1e3, true);
+  return d;
+}
+
+physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, bool enabled) {
+  physics::RobotsDef d;
+  const std::size_t default_mapping = dims == 2 ? 1 : 0;
+  d.mapping = static_cast<physics::Mapping>(s.choice("mapping", default_mapping, mapping_names));
+  if (enabled) {
+    if (d.mapping == physics::Mapping::lanes && dims != 1)
+      s.fail("mapping", "robots.mapping = \"lanes\" needs network.dimensions = 1");
+    if (d.mapping == physics::Mapping::plane && dims != 2)
+      s.fail("mapping", "robots.mapping = \"plane\" needs network.dimensions = 2");
+  }
+  constexpr double big = 1e6;
+  d.scale = s.number("scale", d.scale, 0.0, big, true);
+  d.origin_x = s.number("origin_x", d.origin_x, -big, big);
+  d.origin_y = s.number("origin_y", d.origin_y, -big, big);
+  d.lane_spacing = s.number("lane_spacing", d.lane_spacing, 0.0, big, true);
+  d.formation = static_cast<physics::Formation>(s.choice("formation", 1, formation_names));
+  d.formation_spacing = s.number("formation_spacing", d.formation_spacing, 0.0, big, true);
+  if (const toml::node* off = s.find("offsets")) {
+    if (d.formation != physics::Formation::custom)
+      s.fail(*off, "robots.offsets needs robots.formation = \"custom\"");
+    const toml::array& arr = expect_array(s, *off, "robots.offsets");
+    if (arr.size() != static_cast<std::size_t>(agents))
+      s.fail(*off, "robots.offsets: expected " + std::to_string(agents) + " [dx, dy] pairs (network.agents), found " +
+                       std::to_string(arr.size()));
+    for (const toml::node& e : arr) {
+      auto v = read_numbers(s, expect_array(s, e, "robots.offsets entry"), "robots.offsets entry");
+      if (v.size() != 2) s.fail(e, "robots.offsets entry: expected [dx, dy] in metres");
+      d.offsets.emplace_back(v[0], v[1]);
+    }
+  } else if (d.formation == physics::Formation::custom) {
+    s.fail("formation", "robots.formation = \"custom\" needs robots.offsets");
+  }
+  d.shape = static_cast<physics::Shape>(s.choice("shape", 0, shape_names));
+  d.length = s.number("length", d.length, 0.0, 100.0, true);
+  d.width = s.number("width", d.width, 0.0, 100.0, true);
+  d.radius = s.number("radius", d.radius, 0.0, 100.0, true);
+  d.mass = s.number("mass", d.mass, 0.0, 1e6, true);
+  d.wheel_base = s.number("wheel_base", d.wheel_base, 0.0, 100.0, true);
+  d.max_wheel_speed = s.number("max_wheel_speed", d.max_wheel_speed, 0.0, 100.0, true);
+  d.max_wheel_accel = s.number("max_wheel_accel", d.max_wheel_accel, 0.0, 1e4, true);
+  d.wheel_force = s.number("wheel_force", d.wheel_force, 0.0, 1e6, true);
+  d.wheel_gain = s.number("wheel_gain", d.wheel_gain, 0.0, 1e6, true);
+  d.lateral_friction = s.number("lateral_friction", d.lateral_friction, 0.0, 100.0);
+  d.restitution = s.number("restitution", d.restitution, 0.0, 1.0);
+  d.friction = s.number("friction", d.friction, 0.0, 100.0);
+  d.k_distance = s.number("k_distance", d.k_distance, 0.0, 1e4, true);
+  d.k_heading = s.number("k_heading", d.k_heading, 0.0, 1e4, true);
+  d.position_tolerance = s.number("position_tolerance", d.position_tolerance, 0.0, 100.0, true);
   return d;
 }
 
@@ -356,26 +430,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   metrics::ExpectDef expect = read_expect(exp, steps);
 
   Section phys = section("physics");
-  physics::PhysicsDef physics;
-  physics.enabled = phys.boolean("enabled", physics.enabled);
-  physics.coupling = static_cast<physics::Coupling>(phys.choice("coupling", 0, coupling_names));
-  physics.period = phys.number("period", physics.period, 0.0, 3600.0, true);
-  physics.substeps = static_cast<std::int32_t>(phys.integer("substeps", physics.substeps, 1, 1000));
-  physics.velocity_iterations =
-      static_cast<std::int32_t>(phys.integer("velocity_iterations", physics.velocity_iterations, 1, 100));
-  physics.position_iterations =
-      static_cast<std::int32_t>(phys.integer("position_iterations", physics.position_iterations, 1, 100));
-
+  physics::PhysicsDef physics = read_physics(phys);
   Section rob = section("robots");
-  physics::RobotsDef robots;
-  const std::size_t default_mapping = network.dimensions == 2 ? 1 : 0;
-  robots.mapping = static_cast<physics::Mapping>(rob.choice("mapping", default_mapping, mapping_names));
-  if (physics.enabled) {
-    if (robots.mapping == physics::Mapping::lanes && network.dimensions != 1)
-      rob.fail("mapping", "robots.mapping = \"lanes\" needs network.dimensions = 1");
-    if (robots.mapping == physics::Mapping::plane && network.dimensions != 2)
-      rob.fail("mapping", "robots.mapping = \"plane\" needs network.dimensions = 2");
-  }
+  physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
 
   Section ren = section("render");
   render::RenderDef render;
@@ -391,6 +448,10 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   io::OutputDef output;
   output.states = outp.boolean("states", output.states);
   output.every = outp.integer("every", output.every, 1, max_steps);
+  output.robots = outp.boolean("robots", output.robots);
+  if (expect.needs_physics() && !physics.enabled)
+    exp.fail("claim", "expect: physical expectations (physical_*, max_collisions, tracking_max_below) need "
+                      "physics.enabled = true");
 
   // unknown keys last, once every known key has been registered (for the suggestions)
   top.finish();

@@ -2,6 +2,12 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vipro/physics/mapping.hpp"
+#include "vipro/physics/world.hpp"
 
 namespace vipro::sim {
 
@@ -17,6 +23,97 @@ std::vector<double> means(const core::Consensus& model, const core::ConsensusSta
   }
   return out;
 }
+
+// The robots of a run: the Box2D world, the mapping, and the physical metrics gathered online.
+class Robots {
+ public:
+  Robots(const scene::Model& m, double consensus_threshold)
+      : model_(m),
+        map_(m.robots, m.consensus.agents()),
+        measured_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
+        tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale) {
+    std::vector<physics::Vec2> targets(static_cast<std::size_t>(m.consensus.agents()));
+    const bool two_d = m.consensus.dimensions() == 2;
+    for (std::int32_t i = 0; i < m.consensus.agents(); ++i)
+      targets[static_cast<std::size_t>(i)] =
+          map_.target(i, m.consensus.initial(0)[static_cast<std::size_t>(i)],
+                      two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0);
+    std::vector<physics::Pose> start;  // on the targets of x(0), facing +x
+    for (const physics::Vec2& t : targets) start.push_back({t.x, t.y, 0.0});
+    world_ = std::make_unique<physics::World>(m.physics, m.robots, start,
+                                              physics::fit_arena(m.physics, m.robots, targets));
+  }
+
+  std::span<const physics::RobotSample> samples() const { return world_->samples(); }
+
+  // row k: the robots' spread in state units and their tracking error
+  void observe(std::int64_t k) {
+    measure();
+    const std::int32_t n = model_.consensus.agents();
+    tracker_.observe(k, core::disagreement(measured_, n, model_.consensus.dimensions()));
+    if (k == 0) return;
+    for (const physics::RobotSample& r : world_->samples()) {
+      const double e = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
+      sum_sq_ += e * e;
+      max_ = std::fmax(max_, e);
+      ++samples_;
+    }
+  }
+
+  // drive towards x(k+1) for one period; in feedback coupling, x(k+1) becomes where they got to
+  void advance(core::ConsensusState& state) {
+    const std::int32_t n = model_.consensus.agents();
+    const bool two_d = model_.consensus.dimensions() == 2;
+    auto x = state.x(0);
+    auto y = two_d ? state.x(1) : state.x(0);
+    for (std::int32_t i = 0; i < n; ++i)
+      world_->set_target(i, map_.target(i, x[static_cast<std::size_t>(i)], two_d ? y[static_cast<std::size_t>(i)] : 0.0));
+    world_->advance();
+    if (model_.physics.coupling == physics::Coupling::feedback) {
+      measure();
+      core::overwrite_current(model_.consensus, state, measured_);
+    }
+  }
+
+  metrics::PhysicalSummary summary() const {
+    metrics::PhysicalSummary p;
+    const physics::WorldStats& st = world_->stats();
+    p.threshold = tracker_.threshold();
+    p.convergence_step = tracker_.first_hit();
+    p.settling_step = tracker_.settled();
+    p.final_disagreement = core::disagreement(measured_, model_.consensus.agents(), model_.consensus.dimensions());
+    p.tracking_rms = samples_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : 0.0;
+    p.tracking_max = max_;
+    p.robot_contacts = st.robot_contacts;
+    p.wall_contacts = st.wall_contacts;
+    p.max_wheel_force = st.max_wheel_force;
+    p.path_length = st.path_length;
+    p.robot_time = world_->time();
+    return p;
+  }
+
+ private:
+  // robot positions in state units, coordinate-major (D x N)
+  void measure() {
+    const std::int32_t n = model_.consensus.agents();
+    const bool two_d = model_.consensus.dimensions() == 2;
+    auto s = world_->samples();
+    for (std::int32_t i = 0; i < n; ++i) {
+      double x = 0.0, y = 0.0;
+      map_.to_state(i, s[static_cast<std::size_t>(i)].pose, x, y);
+      measured_[static_cast<std::size_t>(i)] = x;
+      if (two_d) measured_[static_cast<std::size_t>(n + i)] = y;
+    }
+  }
+
+  const scene::Model& model_;
+  physics::TargetMap map_;
+  std::unique_ptr<physics::World> world_;
+  std::vector<double> measured_;  // (D x N)
+  metrics::Tracker tracker_;
+  double sum_sq_ = 0.0, max_ = 0.0;
+  std::int64_t samples_ = 0;
+};
 
 }  // namespace
 
@@ -38,12 +135,23 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
 
   metrics::Tracker tracker(s.threshold);
   core::ConsensusState state(cons);
+  std::optional<Robots> robots;
+  if (model.physics.enabled) robots.emplace(model, s.threshold);
   for (;;) {
     tracker.observe(state.step(), state.disagreement());
-    for (StepObserver* o : observers) o->on_step(state);
+    if (robots) robots->observe(state.step());
+    const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
+                        robots ? static_cast<double>(state.step()) * model.physics.period : 0.0};
+    for (StepObserver* o : observers) o->on_step(view);
     if (state.step() == model.steps) break;
     core::step(cons, state);
     if (!state.finite()) {
+      s.diverged = true;
+      s.divergence_step = state.step();
+      break;
+    }
+    if (robots) robots->advance(state);
+    if (!state.finite()) {  // feedback coupling can bring a non-finite measurement
       s.diverged = true;
       s.divergence_step = state.step();
       break;
@@ -61,6 +169,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     for (std::size_t c = 0; c < s.consensus_value.size(); ++c)
       s.drift = std::fmax(s.drift, std::fabs(s.consensus_value[c] - s.initial_mean[c]));
   }
+  if (robots) s.physics = robots->summary();
   for (StepObserver* o : observers) o->on_finish(s);
   return s;
 }

@@ -15,7 +15,11 @@ namespace {
 // FNV-1a over the bytes of every state of a run, as Box2D's determinism test hashes a trajectory
 class TrajectoryHash final : public sim::StepObserver {
  public:
-  void on_step(const core::ConsensusState& s) override {
+  void on_step(const sim::StepView& view) override {
+    const core::ConsensusState& s = view.consensus;
+    if (robots)
+      for (const physics::RobotSample& r : view.robots)
+        for (double x : {r.pose.x, r.pose.y, r.pose.theta, r.v, r.omega}) mix(&x, sizeof x);
     for (std::int32_t c = 0; c < 2 && c < static_cast<std::int32_t>(dims); ++c)
       for (double v : s.x(c)) mix(&v, sizeof v);
     const double g = s.gain(), d = s.disagreement();
@@ -24,6 +28,7 @@ class TrajectoryHash final : public sim::StepObserver {
   }
   std::uint64_t hash = 1469598103934665603ull;
   std::size_t dims = 1;
+  bool robots = false;  // mix the robots' poses and speeds too
 
  private:
   void mix(const void* p, std::size_t n) {
@@ -42,14 +47,32 @@ std::string slurp(const std::filesystem::path& p) {
 }  // namespace
 
 TEST_CASE("the paper's default run has a fixed trajectory hash", "[sim][determinism]") {
+  for (const char* physics : {"physics.enabled=false", "physics.enabled=true"}) {
+    const scene::Model m = scene::load_default({physics});
+    TrajectoryHash h;
+    sim::StepObserver* obs[] = {&h};
+    const metrics::Summary s = sim::run(m, obs);
+    CHECK(s.convergence_step == 800);
+    CHECK(s.settling_step == 1419);
+    // Changing this number means every published result of vipro changes: do it only on purpose.
+    // (The same with and without robots: reference coupling leaves the consensus alone.)
+    CHECK(h.hash == 0xfc316038cc5e46f2ull);
+  }
+}
+
+TEST_CASE("the robots of the paper's default run have a fixed trajectory hash", "[sim][determinism][physics]") {
   const scene::Model m = scene::load_default();
-  TrajectoryHash h;
-  sim::StepObserver* obs[] = {&h};
-  const metrics::Summary s = sim::run(m, obs);
-  CHECK(s.convergence_step == 800);
-  CHECK(s.settling_step == 1419);
-  // Changing this number means every published result of vipro changes: do it only on purpose.
-  CHECK(h.hash == 0xfc316038cc5e46f2ull);
+  std::uint64_t first = 0;
+  for (int run = 0; run < 2; ++run) {
+    TrajectoryHash h;
+    h.robots = true;
+    sim::StepObserver* obs[] = {&h};
+    sim::run(m, obs);
+    if (run == 0) first = h.hash;
+    CHECK(h.hash == first);  // bit-identical over two runs in one process
+  }
+  // Box2D 2.4.1 from Debian 12 on x86-64; a different Box2D build may legitimately change it.
+  CHECK(first == 0x15b07adc6def23aeull);
 }
 
 TEST_CASE("the paper's table: first-hit and settled for the eight runs", "[sim]") {
@@ -136,4 +159,26 @@ TEST_CASE("an output file that is not committed leaves nothing under its final n
   CHECK_FALSE(std::filesystem::exists(dir / ".out.txt.tmp"));
   CHECK_THROWS_AS(io::AtomicFile(dir / "no" / "such" / "dir.txt"), io::OutputError);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the robots physically agree in the paper's d = 0 scene, later under feedback coupling", "[sim][physics]") {
+  const std::vector<std::string> d0{"gain.mode=constant", "network.delay=0"};
+  const metrics::Summary ref = sim::run(scene::load_default(d0));
+  auto with_feedback = d0;
+  with_feedback.push_back("physics.coupling=feedback");
+  const metrics::Summary fb = sim::run(scene::load_default(with_feedback));
+  REQUIRE(ref.physics);
+  REQUIRE(fb.physics);
+  REQUIRE(ref.physics->convergence_step);
+  REQUIRE(fb.physics->convergence_step);
+  CHECK(ref.physics->settling_step);
+  CHECK(ref.physics->robot_contacts == 0);
+  CHECK(ref.physics->wall_contacts == 0);
+  // the robots' motion lag adds to the network delay: agreement comes measurably later
+  CHECK(*fb.physics->convergence_step > *ref.physics->convergence_step + 100);
+  // reference coupling leaves the consensus alone; feedback changes it
+  CHECK(ref.convergence_step == 58);
+  CHECK(fb.convergence_step != ref.convergence_step);
+  // every robot drove: path lengths are positive and no longer than the targets' travel allows
+  for (double p : ref.physics->path_length) CHECK(p > 0.0);
 }

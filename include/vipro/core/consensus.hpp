@@ -78,6 +78,7 @@ class ConsensusState {
 
  private:
   friend void step(const Consensus& model, ConsensusState& state);
+  friend void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
   const double* row(std::int64_t k) const;
   double* row(std::int64_t k);
 
@@ -97,6 +98,11 @@ class ConsensusState {
   double* spare_ = nullptr;      // where x(k+1) is written when the kernel cannot work in place
   double* initial_ = nullptr;    // x(0), kept apart from the ring
 };
+
+// Replaces x(k) by measured values (feedback coupling: what the agents broadcast and use is where
+// the robots really are), then recomputes δ(k) and a(k). `values` is coordinate-major (D x N).
+// Later steps hear these values after the delay, like any other row.
+void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
 
 // Advances x(k) to x(k+1), computing δ(k+1) in the same pass and then a(k+1).
 // Once the state is not finite, the step does nothing more.

@@ -7,6 +7,7 @@ namespace vipro::io {
 
 struct OutputDef {
   bool states = true;       // false: metrics only (large-N runs)
+  bool robots = true;       // robots.csv when the physics runs
   std::int64_t every = 1;   // keep every n-th row of states.csv; >= 1 (metrics use every step)
 };
 

@@ -18,7 +18,7 @@ namespace vipro::io {
 class StatesWriter final : public sim::StepObserver {
  public:
   StatesWriter(const std::filesystem::path& file, const scene::Model& model);
-  void on_step(const core::ConsensusState& state) override;
+  void on_step(const sim::StepView& view) override;
   void on_finish(const metrics::Summary& summary) override;  // writes a pending last row, commits
 
  private:
@@ -29,6 +29,21 @@ class StatesWriter final : public sim::StepObserver {
   std::int64_t steps_;
   std::int32_t dimensions_;
   std::string line_;  // reused for every row: no allocation per step once it has grown
+};
+
+// robots.csv: `time,step,robot,x,y,theta,v,omega,target_x,target_y`, one row per robot per kept
+// consensus step (the same rows as states.csv keeps).
+class RobotsWriter final : public sim::StepObserver {
+ public:
+  RobotsWriter(const std::filesystem::path& file, const scene::Model& model);
+  void on_step(const sim::StepView& view) override;
+  void on_finish(const metrics::Summary& summary) override;
+
+ private:
+  AtomicFile file_;
+  std::int64_t every_;
+  std::int64_t steps_;
+  std::string line_;
 };
 
 // the JSON text of metrics.json for one run and its checked expectations

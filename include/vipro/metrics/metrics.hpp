@@ -59,6 +59,21 @@ class Tracker {
   std::optional<std::int64_t> first_hit_;
 };
 
+// What the robots did (metrics.json "physics"), when the physics runs.
+struct PhysicalSummary {
+  double threshold = 0.0;            // τ + 2 position_tolerance / scale, in state units
+  std::optional<std::int64_t> convergence_step;  // first k >= 1 with the robots' spread <= threshold
+  std::optional<std::int64_t> settling_step;
+  double final_disagreement = 0.0;   // spread of the robots' positions in state units at the end
+  double tracking_rms = 0.0;         // m, |robot - target| over robots and steps k >= 1
+  double tracking_max = 0.0;         // m
+  std::int64_t robot_contacts = 0;   // collisions begun between robots
+  std::int64_t wall_contacts = 0;    // collisions begun with the arena walls
+  double max_wheel_force = 0.0;      // N
+  std::vector<double> path_length;   // m per robot
+  double robot_time = 0.0;           // s
+};
+
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
   std::string scene;
@@ -80,6 +95,8 @@ struct Summary {
   bool diverged = false;
   std::optional<std::int64_t> divergence_step;   // first k whose state was not finite
 
+  std::optional<PhysicalSummary> physics;
+
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }
 };
@@ -96,11 +113,16 @@ struct ExpectDef {
   std::optional<double> max_drift;             // |mean x(K) - mean x(0)| <= this
   std::optional<double> consensus_value;       // |consensus value - this| <= consensus_tolerance
   double consensus_tolerance = 1e-9;
+  // the robots (need physics.enabled): physical agreement, collisions, tracking
+  std::optional<bool> physical_converged;      // the robots' spread hits the physical threshold
+  std::optional<std::int64_t> physical_within; // ... by this step
+  std::optional<bool> physical_settled;
+  std::optional<std::int64_t> max_collisions;  // robot-robot plus robot-wall contacts <= this
+  std::optional<double> tracking_max_below;    // m: the largest |robot - target| below this
   std::string claim;                           // the claim in words, shown by `vipro check`
 
-  bool empty() const {
-    return !converged && !within && !later_than && !settled && !settled_within && !diverged &&
-           !final_disagreement_below && !max_drift && !consensus_value;
+  bool needs_physics() const {
+    return physical_converged || physical_within || physical_settled || max_collisions || tracking_max_below;
   }
 };
 

@@ -1,28 +1,40 @@
 #pragma once
-// One run of a scene: the consensus loop, the online metrics, and the observers that record it.
-// (Physics and frames join this loop with their own issues; observers see plain state only.)
+// One run of a scene: the consensus loop, the robots (when [physics] is on), the online metrics,
+// and the observers that record it.
+//
+// per consensus step k:   observers see row k  ->  consensus x(k) -> x(k+1)  ->  mapping to targets
+//                         -> physics: substeps of (controller, wheel forces, Box2D)  ->  feedback
+//                         coupling: x(k+1) replaced by the robots' measured positions
 
 #include <cstdint>
 #include <span>
 
 #include "vipro/core/consensus.hpp"
 #include "vipro/metrics/metrics.hpp"
+#include "vipro/physics/robot.hpp"
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::sim {
 
-// Sees every row k = 0, 1, ..., K of a run, in order, before the update that leaves it.
-// state.step() == k; state.gain() is a(k), the gain of the update k -> k+1; state.disagreement()
-// is δ(k). A diverging run stops at the last finite row.
+// Row k of a run, as observers see it. consensus.step() == k; consensus.gain() is a(k), the gain of
+// the update k -> k+1; consensus.disagreement() is δ(k). robots is empty without physics; with it,
+// robots[i] is robot i at time k · period, with the target of x(k).
+struct StepView {
+  const core::ConsensusState& consensus;
+  std::span<const physics::RobotSample> robots;
+  double time = 0.0;  // s of robot time: k · period
+};
+
+// Sees every row k = 0, 1, ..., K of a run, in order. A diverging run stops at the last finite row.
 class StepObserver {
  public:
   virtual ~StepObserver() = default;
-  virtual void on_step(const core::ConsensusState& state) = 0;
+  virtual void on_step(const StepView& view) = 0;
   virtual void on_finish(const metrics::Summary& /*summary*/) {}
 };
 
-// Runs model.steps consensus steps (fewer if the state diverges). Allocates the state once, then
-// nothing inside the loop.
+// Runs model.steps consensus steps (fewer if the state diverges), with the robots when
+// model.physics.enabled. Allocates everything up front, then nothing inside the loop.
 metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> observers = {});
 
 }  // namespace vipro::sim

@@ -1,0 +1,35 @@
+#pragma once
+// What the rest of vipro sees of a robot: plain numbers, no Box2D types.
+
+#include <cmath>
+
+namespace vipro::physics {
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+struct Pose {
+  double x = 0.0;      // m
+  double y = 0.0;      // m
+  double theta = 0.0;  // rad, heading of the chassis, counter-clockwise from +x
+};
+
+struct RobotSample {
+  Pose pose;
+  double v = 0.0;      // m/s, forward speed of the axle centre
+  double omega = 0.0;  // rad/s
+  double lateral = 0.0;  // m/s, sideways speed of the axle centre (the no-slip constraint keeps it ~0)
+  Vec2 target;         // m
+};
+
+inline double wrap_angle(double a) {  // to (-π, π]
+  const double two_pi = 6.283185307179586;
+  a = std::fmod(a, two_pi);
+  if (a <= -3.141592653589793) a += two_pi;
+  if (a > 3.141592653589793) a -= two_pi;
+  return a;
+}
+
+}  // namespace vipro::physics

@@ -1,0 +1,57 @@
+#include "vipro/physics/mapping.hpp"
+
+#include <cmath>
+
+namespace vipro::physics {
+
+TargetMap::TargetMap(const RobotsDef& def, std::int32_t robots) : def_(def) {
+  const auto n = static_cast<std::size_t>(robots);
+  offset_.resize(n);
+  if (def.mapping == Mapping::lanes) {
+    for (std::size_t i = 0; i < n; ++i)
+      offset_[i] = {0.0, (static_cast<double>(i) - (static_cast<double>(n) - 1.0) / 2.0) * def.lane_spacing};
+    return;
+  }
+  switch (def.formation) {
+    case Formation::none: break;
+    case Formation::circle: {
+      // neighbours on the circle formation_spacing apart (chord), at least one spacing from the centre
+      const double step = 6.283185307179586 / static_cast<double>(n);
+      const double r = n < 2 ? 0.0 : std::fmax(def.formation_spacing / (2.0 * std::sin(step / 2.0)), def.formation_spacing);
+      for (std::size_t i = 0; i < n; ++i)
+        offset_[i] = {r * std::cos(step * static_cast<double>(i)), r * std::sin(step * static_cast<double>(i))};
+      break;
+    }
+    case Formation::grid: {
+      const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+      const std::size_t rows = (n + cols - 1) / cols;
+      for (std::size_t i = 0; i < n; ++i)
+        offset_[i] = {(static_cast<double>(i % cols) - (static_cast<double>(cols) - 1.0) / 2.0) * def.formation_spacing,
+                      (static_cast<double>(i / cols) - (static_cast<double>(rows) - 1.0) / 2.0) * def.formation_spacing};
+      break;
+    }
+    case Formation::custom:
+      for (std::size_t i = 0; i < n && i < def.offsets.size(); ++i)
+        offset_[i] = {def.offsets[i].first, def.offsets[i].second};
+      break;
+  }
+}
+
+Vec2 TargetMap::target(std::int32_t i, double x, double y) const {
+  const Vec2 o = offset_[static_cast<std::size_t>(i)];
+  if (def_.mapping == Mapping::lanes) return {def_.origin_x + def_.scale * x, def_.origin_y + o.y};
+  return {def_.origin_x + def_.scale * x + o.x, def_.origin_y + def_.scale * y + o.y};
+}
+
+void TargetMap::to_state(std::int32_t i, const Pose& p, double& x, double& y) const {
+  const Vec2 o = offset_[static_cast<std::size_t>(i)];
+  if (def_.mapping == Mapping::lanes) {
+    x = (p.x - def_.origin_x) / def_.scale;
+    y = 0.0;
+    return;
+  }
+  x = (p.x - o.x - def_.origin_x) / def_.scale;
+  y = (p.y - o.y - def_.origin_y) / def_.scale;
+}
+
+}  // namespace vipro::physics

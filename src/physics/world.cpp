@@ -1,0 +1,180 @@
+// The only file in vipro that includes Box2D.
+#include "vipro/physics/world.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "vipro/physics/controller.hpp"
+
+namespace vipro::physics {
+
+namespace {
+
+float f(double v) { return static_cast<float>(v); }
+
+// wheels: left at +b/2 across the chassis (body +y), right at -b/2
+constexpr int left_wheel = 0, right_wheel = 1;
+
+}  // namespace
+
+struct World::Impl final : b2ContactListener {
+  PhysicsDef physics;
+  RobotsDef def;
+  Arena arena;
+  b2World world{b2Vec2(0.0f, 0.0f)};
+  std::vector<b2Body*> bodies;
+  std::vector<RobotSample> samples;
+  std::vector<double> set_speed;  // rate-limited wheel set speeds, m/s        (robots x 2)
+  WorldStats stats;
+  double dt = 0.0;
+  std::int64_t substeps_done = 0;
+
+  // fixtures carry 1 + robot index; walls carry 0
+  void BeginContact(b2Contact* contact) override {
+    const uintptr_t a = contact->GetFixtureA()->GetUserData().pointer;
+    const uintptr_t b = contact->GetFixtureB()->GetUserData().pointer;
+    if (a != 0 && b != 0)
+      ++stats.robot_contacts;
+    else if (a != 0 || b != 0)
+      ++stats.wall_contacts;
+  }
+
+  void sample(std::size_t i) {
+    const b2Body* body = bodies[i];
+    const b2Vec2 p = body->GetPosition();
+    const b2Vec2 v = body->GetLinearVelocity();
+    const b2Vec2 fwd = body->GetWorldVector(b2Vec2(1.0f, 0.0f));
+    const b2Vec2 side = body->GetWorldVector(b2Vec2(0.0f, 1.0f));
+    RobotSample& s = samples[i];
+    s.pose = {p.x, p.y, wrap_angle(body->GetAngle())};
+    s.v = b2Dot(v, fwd);
+    s.lateral = b2Dot(v, side);
+    s.omega = body->GetAngularVelocity();
+  }
+
+  void substep() {
+    const double accel_step = def.max_wheel_accel * dt;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      b2Body* body = bodies[i];
+      const WheelCommand cmd = go_to(samples[i].pose, samples[i].target, def);
+      const double want[2] = {cmd.left, cmd.right};
+      const b2Vec2 fwd = body->GetWorldVector(b2Vec2(1.0f, 0.0f));
+      const b2Vec2 side = body->GetWorldVector(b2Vec2(0.0f, 1.0f));
+      for (int w = 0; w < 2; ++w) {
+        double& set = set_speed[2 * i + static_cast<std::size_t>(w)];
+        set += std::clamp(want[w] - set, -accel_step, accel_step);
+        const float across = f((w == left_wheel ? 0.5 : -0.5) * def.wheel_base);
+        const b2Vec2 point = body->GetWorldPoint(b2Vec2(0.0f, across));
+        const double speed = b2Dot(body->GetLinearVelocityFromWorldPoint(point), fwd);
+        const double force = std::clamp(def.wheel_gain * (set - speed), -def.wheel_force, def.wheel_force);
+        stats.max_wheel_force = std::max(stats.max_wheel_force, std::fabs(force));
+        body->ApplyForce(f(force) * fwd, point, false);
+      }
+      // no-slip: cancel the axle's sideways velocity, as far as friction allows
+      const double mass = body->GetMass();
+      const double lateral = b2Dot(body->GetLinearVelocity(), side);
+      const double limit = def.lateral_friction * mass * physics.gravity * dt;
+      const double impulse = std::clamp(-mass * lateral, -limit, limit);
+      body->ApplyLinearImpulseToCenter(f(impulse) * side, false);
+    }
+    world.Step(f(dt), physics.velocity_iterations, physics.position_iterations);
+    ++substeps_done;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const Pose before = samples[i].pose;
+      sample(i);
+      stats.path_length[i] += std::hypot(samples[i].pose.x - before.x, samples[i].pose.y - before.y);
+    }
+  }
+};
+
+Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets) {
+  double lo_x = targets.empty() ? 0.0 : targets[0].x, hi_x = lo_x;
+  double lo_y = targets.empty() ? 0.0 : targets[0].y, hi_y = lo_y;
+  for (const Vec2& t : targets) {
+    lo_x = std::min(lo_x, t.x), hi_x = std::max(hi_x, t.x);
+    lo_y = std::min(lo_y, t.y), hi_y = std::max(hi_y, t.y);
+  }
+  const double body = robots.shape == Shape::disc ? robots.radius : std::hypot(robots.length, robots.width) / 2.0;
+  const double m = physics.arena_margin + body;
+  Arena a{lo_x - m, lo_y - m, hi_x + m, hi_y + m};
+  const double cx = (lo_x + hi_x) / 2.0, cy = (lo_y + hi_y) / 2.0;
+  if (physics.arena_width > 0.0) a.min_x = cx - physics.arena_width / 2.0, a.max_x = cx + physics.arena_width / 2.0;
+  if (physics.arena_height > 0.0) a.min_y = cy - physics.arena_height / 2.0, a.max_y = cy + physics.arena_height / 2.0;
+  return a;
+}
+
+World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Pose> start, const Arena& arena)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.physics = physics;
+  w.def = def;
+  w.arena = arena;
+  w.dt = physics.period / physics.substeps;
+  w.world.SetAllowSleeping(false);
+  w.world.SetContactListener(&w);
+
+  // arena walls: one static body, four edges
+  b2BodyDef wall_def;
+  b2Body* walls = w.world.CreateBody(&wall_def);
+  const b2Vec2 corner[4] = {{f(arena.min_x), f(arena.min_y)}, {f(arena.max_x), f(arena.min_y)},
+                            {f(arena.max_x), f(arena.max_y)}, {f(arena.min_x), f(arena.max_y)}};
+  for (int k = 0; k < 4; ++k) {
+    b2EdgeShape edge;
+    edge.SetTwoSided(corner[k], corner[(k + 1) % 4]);
+    b2FixtureDef fd;
+    fd.shape = &edge;
+    fd.friction = f(def.friction);
+    fd.userData.pointer = 0;
+    walls->CreateFixture(&fd);
+  }
+
+  b2PolygonShape box;
+  box.SetAsBox(f(def.length / 2.0), f(def.width / 2.0));
+  b2CircleShape disc;
+  disc.m_radius = f(def.radius);
+  const double area = def.shape == Shape::box ? def.length * def.width : 3.141592653589793 * def.radius * def.radius;
+  const std::size_t n = start.size();
+  w.samples.resize(n);
+  w.set_speed.assign(2 * n, 0.0);
+  w.stats.path_length.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position = b2Vec2(f(start[i].x), f(start[i].y));
+    bd.angle = f(start[i].theta);
+    bd.allowSleep = false;
+    b2Body* body = w.world.CreateBody(&bd);
+    b2FixtureDef fd;
+    fd.shape = def.shape == Shape::box ? static_cast<const b2Shape*>(&box) : &disc;
+    fd.density = f(def.mass / area);
+    fd.friction = f(def.friction);
+    fd.restitution = f(def.restitution);
+    fd.userData.pointer = i + 1;
+    body->CreateFixture(&fd);
+    w.bodies.push_back(body);
+    w.sample(i);
+    w.samples[i].target = {start[i].x, start[i].y};
+  }
+}
+
+World::~World() = default;
+
+std::int32_t World::robots() const { return static_cast<std::int32_t>(impl_->bodies.size()); }
+
+void World::set_target(std::int32_t i, Vec2 target) { impl_->samples[static_cast<std::size_t>(i)].target = target; }
+
+void World::advance() {
+  for (std::int32_t s = 0; s < impl_->physics.substeps; ++s) impl_->substep();
+}
+
+double World::time() const { return static_cast<double>(impl_->substeps_done) * impl_->dt; }
+
+std::span<const RobotSample> World::samples() const { return impl_->samples; }
+
+const WorldStats& World::stats() const { return impl_->stats; }
+
+const Arena& World::arena() const { return impl_->arena; }
+
+}  // namespace vipro::physics
