@@ -2,3 +2,8 @@
 find_package(benchmark REQUIRED)
 add_executable(vipro_bench bench_core.cpp)
 target_link_libraries(vipro_bench PRIVATE vipro::io vipro::options benchmark::benchmark)
+
+# physics: compares with a bare Box2D world, so it links Box2D itself
+add_executable(vipro_bench_physics bench_physics.cpp)
+target_link_libraries(vipro_bench_physics PRIVATE vipro::sim vipro::options benchmark::benchmark box2d::box2d)
+target_compile_definitions(vipro_bench_physics PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
