@@ -9,7 +9,7 @@ target_compile_options(vipro_options INTERFACE
 
 target_compile_options(vipro_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-     -Woverloaded-virtual -Wcast-align -Wimplicit-fallthrough -Wdouble-promotion>)
+     -Woverloaded-virtual -Wcast-align -Wimplicit-fallthrough>)
 if(VIPRO_WARNINGS_AS_ERRORS)
   target_compile_options(vipro_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
 endif()

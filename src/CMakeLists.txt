@@ -1,5 +1,6 @@
 # One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command); physics <- sim
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); physics <- sim; render <- app
+#   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
 
@@ -26,10 +27,14 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
 # the only layer that sees Box2D (privately)
 vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/world.cpp
   PRIVATE box2d::box2d)
-vipro_layer(sim SOURCES sim/simulation.cpp PUBLIC vipro::scene vipro::physics)
+vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
+# the only layer that sees OpenGL (OSMesa), libpng and stb; it reads plain snapshots only
+vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
+  render/compose.cpp PRIVATE PkgConfig::osmesa PkgConfig::stb PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(vipro app/main.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp)
-target_link_libraries(vipro PRIVATE vipro::io vipro::options CLI11::CLI11)
+add_executable(vipro app/main.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
+  app/render_output.cpp)
+target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::options CLI11::CLI11)
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

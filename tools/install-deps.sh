@@ -9,6 +9,9 @@ packages=(
   libcli11-dev                         # command line
   nlohmann-json3-dev                   # metrics.json
   libbox2d-dev                         # robots (Box2D 2.4.1)
+  libosmesa6-dev libpng-dev libstb-dev # off-screen rendering, PNG, text (stb_truetype)
+  fonts-dejavu-core                    # DejaVu Sans for the frames and figures
+  ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)

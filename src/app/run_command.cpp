@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "render_output.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -102,10 +103,11 @@ int run_command(const RunOptions& o) {
     throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    if (model.render.enabled && !o.no_render)
-      std::fprintf(stderr, "note: this build has no renderer yet; no frames or video are written "
-                           "(--no-render to silence this)\n");
   }
+
+  // the GL context before any file: a machine that cannot render fails before writing
+  std::unique_ptr<RenderOutput> render;
+  if (model.render.enabled && !o.no_render) render = std::make_unique<RenderOutput>(model, describe_network(model) + " · " + describe_gain(model) + " gain");
 
   // run
   io::ensure_directory(dir);
@@ -120,6 +122,7 @@ int run_command(const RunOptions& o) {
     robots = std::make_unique<io::RobotsWriter>(dir / "robots.csv", model);
     observers.push_back(robots.get());
   }
+  if (render) render->attach(dir, observers);
   std::unique_ptr<ProgressBar> bar;
   const double work = static_cast<double>(model.steps) * model.consensus.agents() *
                       (model.physics.enabled ? 200.0 : 1.0);  // a robot costs ~200 agent-updates
@@ -130,6 +133,9 @@ int run_command(const RunOptions& o) {
   const metrics::Summary summary = sim::run(model, observers);
   const std::vector<metrics::Check> checks = metrics::evaluate(model.expect, summary);
   io::write_file(dir / "metrics.json", io::metrics_json(model, summary, checks));
+  std::string render_note;
+  bool render_failed = false;
+  if (render) render_failed = !render->finish(dir, render_note);
 
   bool pass = true;
   for (const metrics::Check& c : checks) pass = pass && c.pass;
@@ -140,12 +146,14 @@ int run_command(const RunOptions& o) {
     if (states) files += "states.csv, ";
     if (robots) files += "robots.csv, ";
     files += "metrics.json";
+    if (render) files += render->written();
     std::printf("  wrote       %s in %s\n", files.c_str(), dir.c_str());
   }
   if (diverged_unexpectedly)
     std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
                  model.source.c_str(), static_cast<long long>(*summary.divergence_step));
-  return pass && !diverged_unexpectedly ? ok : failed;
+  if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
+  return pass && !diverged_unexpectedly && !render_failed ? ok : failed;
 }
 
 }  // namespace vipro::app

@@ -30,6 +30,9 @@ constexpr std::array<std::string_view, 3> reference_names{"mean", "spread", "abs
 constexpr std::array<std::string_view, 2> coupling_names{"reference", "feedback"};
 constexpr std::array<std::string_view, 2> mapping_names{"lanes", "plane"};
 constexpr std::array<std::string_view, 2> shape_names{"box", "disc"};
+constexpr std::array<std::string_view, 3> antialiasing_names{"shader", "msaa", "none"};
+constexpr std::array<std::string_view, 9> preset_names{"ultrafast", "superfast", "veryfast", "faster", "fast",
+                                                       "medium", "slow", "slower", "veryslow"};
 constexpr std::array<std::string_view, 4> formation_names{"none", "circle", "grid", "custom"};
 constexpr std::array<std::string_view, 9> section_names{
     "network", "initial", "gain", "convergence", "expect", "physics", "robots", "render", "output"};
@@ -384,6 +387,41 @@ physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agent
   return d;
 }
 
+render::Rgb read_colour(Section& s, const toml::node& n, const std::string& what) {
+  const auto text = n.value<std::string_view>();
+  auto hex = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : std::tolower(c) - 'a' + 10; };
+  const bool ok = text && text->size() == 7 && (*text)[0] == '#' &&
+                  std::all_of(text->begin() + 1, text->end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+  if (!ok) s.fail(n, what + ": expected a colour \"#rrggbb\", found " + detail::describe(n));
+  auto byte = [&](int k) { return static_cast<float>(hex((*text)[1 + 2 * k]) * 16 + hex((*text)[2 + 2 * k])) / 255.0f; };
+  return {byte(0), byte(1), byte(2)};
+}
+
+render::RenderDef read_render(Section& s) {
+  render::RenderDef d;
+  d.enabled = s.boolean("enabled", d.enabled);
+  d.width = static_cast<std::int32_t>(s.integer("width", d.width, 16, 7680));
+  d.height = static_cast<std::int32_t>(s.integer("height", d.height, 16, 4320));
+  d.fps = static_cast<std::int32_t>(s.integer("fps", d.fps, 1, 240));
+  d.every = static_cast<std::int32_t>(s.integer("every", d.every, 1, max_steps));
+  d.frames = s.boolean("frames", d.frames);
+  d.video = s.boolean("video", d.video);
+  d.figures = s.boolean("figures", d.figures);
+  d.antialiasing = static_cast<render::Antialiasing>(s.choice("antialiasing", 0, antialiasing_names));
+  d.samples = static_cast<std::int32_t>(s.integer("samples", d.samples, 1, 64));
+  d.trail = static_cast<std::int32_t>(s.integer("trail", d.trail, 0, 10000));
+  d.video_preset = std::string(preset_names[s.choice("video_preset", 2, preset_names)]);
+  d.video_crf = static_cast<std::int32_t>(s.integer("video_crf", d.video_crf, 0, 51));
+  if (const toml::node* bg = s.find("background")) d.background = read_colour(s, *bg, "render.background");
+  if (const toml::node* pal = s.find("palette")) {
+    const toml::array& arr = expect_array(s, *pal, "render.palette");
+    if (arr.empty()) s.fail(*pal, "render.palette: expected at least one colour");
+    for (const toml::node& c : arr) d.palette.push_back(read_colour(s, c, "render.palette entry"));
+  }
+  d.font = s.text("font", d.font);
+  return d;
+}
+
 std::string valid_name(Section& top, std::string name) {
   const bool ok = !name.empty() && name != "." && name != ".." &&
                   std::all_of(name.begin(), name.end(), [](char c) {
@@ -435,14 +473,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
 
   Section ren = section("render");
-  render::RenderDef render;
-  render.enabled = ren.boolean("enabled", render.enabled);
-  render.width = static_cast<std::int32_t>(ren.integer("width", render.width, 16, 7680));
-  render.height = static_cast<std::int32_t>(ren.integer("height", render.height, 16, 4320));
-  render.fps = static_cast<std::int32_t>(ren.integer("fps", render.fps, 1, 240));
-  render.every = static_cast<std::int32_t>(ren.integer("every", render.every, 1, max_steps));
-  render.frames = ren.boolean("frames", render.frames);
-  render.video = ren.boolean("video", render.video);
+  render::RenderDef render = read_render(ren);
 
   Section outp = section("output");
   io::OutputDef output;

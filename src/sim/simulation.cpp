@@ -117,6 +117,12 @@ class Robots {
 
 }  // namespace
 
+double threshold(const scene::Model& model) {
+  double mean_abs = 0.0;
+  for (double m : means(model.consensus, nullptr)) mean_abs = std::fmax(mean_abs, std::fabs(m));
+  return metrics::threshold(model.convergence, mean_abs, model.consensus.initial_disagreement());
+}
+
 metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> observers) {
   const core::Consensus& cons = model.consensus;
   metrics::Summary s;
@@ -129,9 +135,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   s.reference = model.convergence.reference;
   s.initial_disagreement = cons.initial_disagreement();
   s.initial_mean = means(cons, nullptr);
-  double mean_abs = 0.0;
-  for (double m : s.initial_mean) mean_abs = std::fmax(mean_abs, std::fabs(m));
-  s.threshold = metrics::threshold(model.convergence, mean_abs, s.initial_disagreement);
+  s.threshold = threshold(model);
 
   metrics::Tracker tracker(s.threshold);
   core::ConsensusState state(cons);

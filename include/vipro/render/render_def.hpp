@@ -1,9 +1,22 @@
 #pragma once
 // Definition of the off-screen renderer ([render]); parsed and validated by the scene loader.
 
+#include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace vipro::render {
+
+enum class Antialiasing {
+  shader,  // analytic coverage in the fragment shader (default: as good as 4x MSAA here, and faster)
+  msaa,    // a multisampled framebuffer resolved with glBlitFramebuffer
+  none,
+};
+
+struct Rgb {
+  float r = 0.0f, g = 0.0f, b = 0.0f;  // 0..1
+};
 
 struct RenderDef {
   bool enabled = true;        // `--no-render` is the same as false
@@ -13,6 +26,18 @@ struct RenderDef {
   std::int32_t every = 4;     // consensus steps per frame; >= 1
   bool frames = true;         // PNG sequence in DIR/frames/
   bool video = true;          // DIR/video.mp4 when ffmpeg is available
+  bool figures = true;        // states.png, disagreement.png, gain.png at the end of a run
+  Antialiasing antialiasing = Antialiasing::shader;
+  std::int32_t samples = 4;   // msaa samples, clamped to GL_MAX_SAMPLES
+  std::int32_t trail = 30;    // frames of trail behind each robot; 0: none
+  std::string video_preset = "veryfast";  // libx264 preset
+  std::int32_t video_crf = 20;            // libx264 quality, 0..51 (lower: better)
+  Rgb background{1.0f, 1.0f, 1.0f};
+  std::vector<Rgb> palette;   // robot colours; empty: the built-in ten (matplotlib's tab10)
+  std::string font;           // a TrueType file; "": DejaVu Sans, or a built-in stroke font without it
 };
+
+// robot i's colour: the palette, cycled
+Rgb agent_colour(const RenderDef& def, std::int32_t i);
 
 }  // namespace vipro::render

@@ -33,6 +33,9 @@ class StepObserver {
   virtual void on_finish(const metrics::Summary& /*summary*/) {}
 };
 
+// τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)
+double threshold(const scene::Model& model);
+
 // Runs model.steps consensus steps (fewer if the state diverges), with the robots when
 // model.physics.enabled. Allocates everything up front, then nothing inside the loop.
 metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> observers = {});

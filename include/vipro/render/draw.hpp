@@ -1,0 +1,98 @@
+#pragma once
+// A frame as a list of anti-aliasable primitives in pixel coordinates (origin top-left, y down),
+// tessellated on the CPU; the GL backend draws the whole list with one shader. Each quad carries
+// its local coordinates, so the fragment shader computes exact edge coverage (shader AA).
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "vipro/render/render_def.hpp"
+
+namespace vipro::render {
+
+struct Rgba {
+  float r = 0.0f, g = 0.0f, b = 0.0f, a = 1.0f;
+};
+inline Rgba with_alpha(Rgb c, float a) { return {c.r, c.g, c.b, a}; }
+
+// one vertex: position (px), colour, local coordinates (px from the shape's centre, in its frame;
+// for text: atlas uv), half sizes (px), kind (0 rect, 1 disc, 2 text, 3 ring)
+struct Vertex {
+  float x, y, r, g, b, a, u, v, hx, hy, kind;
+};
+
+class Font;
+
+class DrawList {
+ public:
+  explicit DrawList(const Font* font = nullptr) : font_(font) {}
+
+  void clear() { vertices_.clear(); }
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+
+  // filled rectangle centred at (cx, cy), half sizes (hx, hy), rotated by `angle` (rad, counter-
+  // clockwise on screen)
+  void rect(float cx, float cy, float hx, float hy, float angle, Rgba c);
+  void disc(float cx, float cy, float radius, Rgba c);
+  void ring(float cx, float cy, float radius, float thickness, Rgba c);
+  void line(float x0, float y0, float x1, float y1, float width, Rgba c);
+  // polyline through n points (x, y interleaved)
+  void polyline(const float* xy, std::size_t n, float width, Rgba c);
+  // text with its baseline at y; align: 0 left, 0.5 centre, 1 right; returns the width in px
+  float text(float x, float y, std::string_view utf8, float size, Rgba c, float align = 0.0f);
+  float text_width(std::string_view utf8, float size) const;
+
+ private:
+  void quad(float cx, float cy, float hx, float hy, float cosa, float sina, float pad, Rgba c,
+            float kind, float khx, float khy);
+
+  const Font* font_;
+  std::vector<Vertex> vertices_;
+};
+
+// Glyphs: DejaVu Sans through stb_truetype (two sizes packed into one atlas), or stb_easy_font's
+// built-in strokes when the font file is missing.
+class Font {
+ public:
+  explicit Font(const std::string& path);  // "" or missing: the built-in fallback
+  ~Font();
+  Font(const Font&) = delete;
+  Font& operator=(const Font&) = delete;
+
+  bool has_truetype() const { return !atlas_.empty(); }
+  const std::vector<std::uint8_t>& atlas() const { return atlas_; }  // R8       (atlas_size^2)
+  static constexpr int atlas_size = 512;
+
+  // appends the glyph quads of `utf8` at (x, baseline y) of pixel height `size`
+  float layout(std::string_view utf8, float x, float y, float size, Rgba c, std::vector<Vertex>* out) const;
+
+ private:
+  struct Packed;
+  std::vector<std::uint8_t> atlas_;
+  std::vector<std::uint8_t> ttf_;
+  Packed* packed_ = nullptr;
+};
+
+// Off-screen OpenGL through OSMesa (llvmpipe: no X server, no DISPLAY, no GPU). One context,
+// a framebuffer resized to each draw's size, one shader program.
+class GlCanvas {
+ public:
+  GlCanvas(Antialiasing aa, std::int32_t samples, const Font& font);  // throws std::runtime_error
+  ~GlCanvas();
+  GlCanvas(const GlCanvas&) = delete;
+  GlCanvas& operator=(const GlCanvas&) = delete;
+
+  // draws the list on a cleared background and reads back the image, top row first,
+  // RGB 8-bit                                                          (height x width x 3)
+  void draw(const DrawList& list, std::int32_t width, std::int32_t height, Rgb background);
+  void read_rgb(std::vector<std::uint8_t>& out, bool top_first = true);
+  std::int32_t samples() const { return samples_; }  // after clamping to GL_MAX_SAMPLES
+
+ private:
+  struct Impl;
+  Impl* impl_;
+  std::int32_t samples_ = 0;
+};
+
+}  // namespace vipro::render

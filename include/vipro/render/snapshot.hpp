@@ -1,0 +1,72 @@
+#pragma once
+// What one frame shows, as plain numbers (MuJoCo's mjvScene): the simulation fills it, the renderer
+// only reads it. Positions are metres in the arena frame.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vipro::render {
+
+struct RobotGlyph {
+  double x = 0.0, y = 0.0, theta = 0.0;  // chassis pose
+  double target_x = 0.0, target_y = 0.0; // its target, from x(k)
+  double ghost_x = 0.0, ghost_y = 0.0;   // where the others believe it is: the target of x(k - d)
+};
+
+// a value on its way from `from` to `to`, `progress` of the delay done (0: just sent, 1: arriving)
+struct Message {
+  std::int32_t from = 0, to = 0;
+  double progress = 0.0;
+};
+
+struct RobotShape {
+  bool disc = false;
+  double length = 0.2, width = 0.15, radius = 0.1, wheel_base = 0.14;  // m
+};
+
+struct FrameSnapshot {
+  // heads-up line
+  std::int64_t step = 0;
+  std::int64_t steps = 0;
+  double time = 0.0;                  // s of robot time
+  double gain = 0.0;                  // a(k)
+  double disagreement = 0.0;          // δ(k)
+  double threshold = 0.0;             // τ
+  std::optional<std::int64_t> first_hit;  // so far
+  bool below = false;                 // δ(k) <= τ now
+  std::int32_t delay = 0;
+  std::string caption;                // "ring of 6 agents · delay 50 · adaptive gain [0.02, 0.12]"
+  // the arena
+  double min_x = 0.0, min_y = 0.0, max_x = 1.0, max_y = 1.0;  // m
+  RobotShape shape;
+  std::vector<RobotGlyph> robots;                 // (robots)
+  std::vector<std::pair<std::int32_t, std::int32_t>> edges;  // undirected communication links
+  std::vector<Message> messages;                  // in flight
+  std::int32_t trail_length = 0;                  // positions per robot in `trail`
+  std::vector<float> trail;                       // robot-major (x, y), oldest first  (robots x trail_length x 2)
+  // inset plot: agent states against the step, so far
+  std::vector<std::int64_t> plot_steps;           // (points)
+  std::vector<float> plot_states;                 // agent-major                      (plot_agents x points)
+  std::int32_t plot_agents = 0;
+  double plot_lo = 0.0, plot_hi = 1.0;            // y range (the initial states')
+  double consensus_estimate = 0.0;                // centre of the threshold band: the current mean
+};
+
+// The whole run for the end-of-run figures (states.png, disagreement.png, gain.png).
+struct Series {
+  std::vector<std::int64_t> steps;     // (points)
+  std::vector<double> gain;            // a(k)                    (points)
+  std::vector<double> disagreement;    // δ(k)                    (points)
+  std::vector<float> states;           // agent-major             (agents x points), coordinate 0
+  std::int32_t agents = 0;
+  double threshold = 0.0;
+  double consensus_value = 0.0;
+  std::optional<std::int64_t> first_hit, settled;
+  std::int64_t total_steps = 0;
+  std::string title;
+};
+
+}  // namespace vipro::render

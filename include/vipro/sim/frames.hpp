@@ -1,0 +1,49 @@
+#pragma once
+// Observers that turn a run into what the renderer reads: a FrameSnapshot every `render.every`
+// steps, and the whole run's Series for the end-of-run figures. They read the simulation; the
+// renderer only ever sees their plain output.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vipro/physics/mapping.hpp"
+#include "vipro/render/render_def.hpp"
+#include "vipro/render/snapshot.hpp"
+#include "vipro/sim/simulation.hpp"
+
+namespace vipro::sim {
+
+class FrameSource final : public StepObserver {
+ public:
+  using Sink = std::function<void(const render::FrameSnapshot&)>;
+  FrameSource(const scene::Model& model, std::string caption, Sink sink);
+  void on_step(const StepView& view) override;
+  std::int64_t frames() const { return frames_; }
+
+ private:
+  const scene::Model& model_;
+  physics::TargetMap map_;
+  Sink sink_;
+  render::FrameSnapshot snap_;
+  std::vector<float> trail_ring_;  // (robots x trail x 2), slot = frame mod trail
+  std::int64_t frames_ = 0;
+  std::int64_t message_spacing_ = 1;
+};
+
+class SeriesRecorder final : public StepObserver {
+ public:
+  static constexpr std::int64_t max_points = 20000;
+  static constexpr std::int32_t max_agents = 64;
+  SeriesRecorder(const scene::Model& model, std::string title);
+  void on_step(const StepView& view) override;
+  void on_finish(const metrics::Summary& summary) override;
+  const render::Series& series() const { return series_; }
+
+ private:
+  render::Series series_;
+  std::int64_t stride_;
+  std::vector<std::vector<float>> by_agent_;
+};
+
+}  // namespace vipro::sim

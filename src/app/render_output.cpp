@@ -1,0 +1,91 @@
+#include "render_output.hpp"
+
+namespace vipro::app {
+
+namespace fs = std::filesystem;
+
+RenderOutput::RenderOutput(const scene::Model& model, std::string caption)
+    : model_(model),
+      caption_(std::move(caption)),
+      font_(model.render.font),
+      canvas_(model.render.antialiasing, model.render.samples, font_),
+      list_(&font_) {}
+
+void RenderOutput::attach(const fs::path& dir, std::vector<sim::StepObserver*>& observers) {
+  const render::RenderDef& def = model_.render;
+  if (def.frames) {  // frames of an earlier, longer run must not linger
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "frames", ec))
+      if (e.path().filename().string().rfind("frame_", 0) == 0) fs::remove(e.path(), ec);
+  }
+  if (def.frames || def.video) {
+    encoder_ = std::make_unique<render::Encoder>(dir, def, def.frames, def.video);
+    frames_ = std::make_unique<sim::FrameSource>(model_, caption_,
+                                                 [this](const render::FrameSnapshot& s) { render_frame(s); });
+    observers.push_back(frames_.get());
+  }
+  if (def.figures) {
+    series_ = std::make_unique<sim::SeriesRecorder>(model_, model_.name);
+    observers.push_back(series_.get());
+  }
+}
+
+void RenderOutput::render_frame(const render::FrameSnapshot& s) {
+  const render::RenderDef& def = model_.render;
+  render::compose_frame(s, def, def.width, def.height, list_);
+  canvas_.draw(list_, def.width, def.height, def.background);
+  auto img = std::make_shared<render::Image>();
+  img->width = def.width;
+  img->height = def.height;
+  canvas_.read_rgb(img->rgb);
+  encoder_->push(std::move(img));
+}
+
+void write_figures(render::GlCanvas& canvas, render::DrawList& list, const render::Series& series,
+                   const render::RenderDef& def, const fs::path& dir) {
+  constexpr std::int32_t w = 1200, h = 700;
+  const std::pair<render::Figure, const char*> figures[] = {{render::Figure::states, "states.png"},
+                                                            {render::Figure::disagreement, "disagreement.png"},
+                                                            {render::Figure::gain, "gain.png"}};
+  for (const auto& [which, name] : figures) {
+    render::compose_figure(which, series, def, w, h, list);
+    canvas.draw(list, w, h, {1, 1, 1});
+    render::Image img{w, h, {}};
+    canvas.read_rgb(img.rgb);
+    render::write_png(dir / name, img);
+  }
+}
+
+bool RenderOutput::finish(const fs::path& dir, std::string& note) {
+  bool ok = true;
+  if (encoder_) {
+    result_ = encoder_->finish();
+    if (!result_.notice.empty()) note = "note: " + result_.notice;
+    if (!result_.error.empty()) {
+      note += (note.empty() ? "" : "\n") + result_.error;
+      ok = false;
+    }
+  }
+  if (font_.has_truetype() == false)
+    note += (note.empty() ? "" : "\n") + std::string("note: DejaVu Sans not found (fonts-dejavu-core): text uses a built-in stroke font");
+  if (series_) {
+    try {
+      write_figures(canvas_, list_, series_->series(), model_.render, dir);
+      figures_written_ = true;
+    } catch (const std::exception& e) {
+      note += (note.empty() ? "" : "\n") + std::string(e.what());
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+std::string RenderOutput::written() const {
+  std::string s;
+  if (model_.render.frames && frames_) s += ", frames/ (" + std::to_string(frames_->frames()) + " PNG)";
+  if (result_.video) s += ", video.mp4";
+  if (figures_written_) s += ", states.png, disagreement.png, gain.png";
+  return s;
+}
+
+}  // namespace vipro::app

@@ -1,0 +1,43 @@
+#pragma once
+// What `vipro run` renders: frames (PNG and MP4, encoded beside the run) and, at the end, the
+// figures. Owns the GL canvas; the simulation reaches it only through FrameSource's snapshots.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vipro/render/compose.hpp"
+#include "vipro/render/encode.hpp"
+#include "vipro/sim/frames.hpp"
+
+namespace vipro::app {
+
+class RenderOutput {
+ public:
+  RenderOutput(const scene::Model& model, std::string caption);  // creates the GL context
+  void attach(const std::filesystem::path& dir, std::vector<sim::StepObserver*>& observers);
+  // finishes encoding and writes the figures; false when something failed (message in `note`)
+  bool finish(const std::filesystem::path& dir, std::string& note);
+  std::string written() const;  // ", frames/ (501), video.mp4, states.png, ..."
+
+ private:
+  void render_frame(const render::FrameSnapshot& s);
+
+  const scene::Model& model_;
+  std::string caption_;
+  render::Font font_;
+  render::GlCanvas canvas_;
+  render::DrawList list_;
+  std::unique_ptr<render::Encoder> encoder_;
+  std::unique_ptr<sim::FrameSource> frames_;
+  std::unique_ptr<sim::SeriesRecorder> series_;
+  render::EncodeResult result_;
+  bool figures_written_ = false;
+};
+
+// a Series' three figures into dir (states.png, disagreement.png, gain.png)
+void write_figures(render::GlCanvas& canvas, render::DrawList& list, const render::Series& series,
+                   const render::RenderDef& def, const std::filesystem::path& dir);
+
+}  // namespace vipro::app

@@ -1,0 +1,354 @@
+#include "vipro/render/compose.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace vipro::render {
+
+namespace {
+
+constexpr Rgba ink{0.15f, 0.15f, 0.15f, 1.0f};
+constexpr Rgba faint{0.55f, 0.55f, 0.55f, 1.0f};
+constexpr Rgba grid_ink{0.88f, 0.88f, 0.88f, 1.0f};
+constexpr Rgba good{0.10f, 0.55f, 0.20f, 1.0f};
+constexpr Rgba bad{0.80f, 0.20f, 0.15f, 1.0f};
+constexpr Rgba settle_ink{0.20f, 0.35f, 0.80f, 1.0f};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string tick_label(double v, double step) {
+  if (v == 0.0) return "0";
+  const double a = std::fabs(v);
+  if (a >= 1e5 || a < 1e-3) return fmt("%.0e", v);
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+// frame, ticks, labels and title of a plot
+void draw_axes(DrawList& d, const Axes& a, const std::string& title, const std::string& xlabel,
+               const std::string& ylabel, float u) {
+  const float fs = 13.0f * u;
+  d.rect((a.left + a.right) / 2, (a.top + a.bottom) / 2, (a.right - a.left) / 2, (a.bottom - a.top) / 2, 0,
+         {1, 1, 1, 1});
+  // y ticks
+  if (a.log_y) {
+    for (int e = static_cast<int>(std::floor(std::log10(a.y_lo))); e <= static_cast<int>(std::ceil(std::log10(a.y_hi))); ++e) {
+      const double v = std::pow(10.0, e);
+      if (v < a.y_lo * 0.999 || v > a.y_hi * 1.001) continue;
+      const float y = a.py(v);
+      d.line(a.left, y, a.right, y, 1.0f * u, grid_ink);
+      d.text(a.left - 6 * u, y + 4.5f * u, "1e" + std::to_string(e), fs, ink, 1.0f);
+    }
+  } else {
+    const auto ticks = nice_ticks(a.y_lo, a.y_hi, 6);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    for (double v : ticks) {
+      const float y = a.py(v);
+      d.line(a.left, y, a.right, y, 1.0f * u, grid_ink);
+      d.text(a.left - 6 * u, y + 4.5f * u, tick_label(v, step), fs, ink, 1.0f);
+    }
+  }
+  const auto xt = nice_ticks(a.x_lo, a.x_hi, 7);
+  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
+  for (double v : xt) {
+    const float x = a.px(v);
+    d.line(x, a.top, x, a.bottom, 1.0f * u, grid_ink);
+    d.line(x, a.bottom, x, a.bottom + 4 * u, 1.2f * u, ink);
+    d.text(x, a.bottom + 18 * u, tick_label(v, xstep), fs, ink, 0.5f);
+  }
+  // the box
+  d.line(a.left, a.top, a.right, a.top, 1.2f * u, ink);
+  d.line(a.left, a.bottom, a.right, a.bottom, 1.2f * u, ink);
+  d.line(a.left, a.top, a.left, a.bottom, 1.2f * u, ink);
+  d.line(a.right, a.top, a.right, a.bottom, 1.2f * u, ink);
+  if (!title.empty()) d.text((a.left + a.right) / 2, a.top - 10 * u, title, 16.0f * u, ink, 0.5f);
+  if (!xlabel.empty()) d.text((a.left + a.right) / 2, a.bottom + 38 * u, xlabel, fs, ink, 0.5f);
+  if (!ylabel.empty()) d.text(a.left, a.top - 10 * u + (title.empty() ? 0 : -18 * u), ylabel, fs, faint, 0.0f);
+}
+
+// a data series clipped to the plot box
+void draw_series(DrawList& d, const Axes& a, const std::int64_t* xs, const float* ys, std::size_t n,
+                 std::size_t stride, float width, Rgba c) {
+  std::vector<float> pts;
+  pts.reserve(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double y = ys[i * stride];
+    if (!std::isfinite(y)) continue;
+    pts.push_back(a.px(static_cast<double>(xs[i])));
+    pts.push_back(std::clamp(a.py(y), a.top, a.bottom));
+  }
+  d.polyline(pts.data(), pts.size() / 2, width, c);
+}
+
+void draw_series(DrawList& d, const Axes& a, const std::vector<std::int64_t>& xs, const std::vector<double>& ys,
+                 float width, Rgba c) {
+  std::vector<float> f(ys.begin(), ys.end());
+  draw_series(d, a, xs.data(), f.data(), xs.size(), 1, width, c);
+}
+
+void vertical_mark(DrawList& d, const Axes& a, std::int64_t step, const std::string& label, Rgba c, float u, float row) {
+  const float x = a.px(static_cast<double>(step));
+  for (float y = a.top; y < a.bottom; y += 10 * u) d.line(x, y, x, std::min(y + 6 * u, a.bottom), 1.5f * u, c);
+  d.text(x + 4 * u, a.top + (16 + 16 * row) * u, label, 13.0f * u, c, 0.0f);
+}
+
+}  // namespace
+
+float Axes::px(double x) const {
+  return left + static_cast<float>((x - x_lo) / (x_hi - x_lo)) * (right - left);
+}
+
+float Axes::py(double y) const {
+  double t;
+  if (log_y) {
+    const double ly = std::log10(std::max(y, y_lo * 1e-3));
+    t = (ly - std::log10(y_lo)) / (std::log10(y_hi) - std::log10(y_lo));
+  } else {
+    t = (y - y_lo) / (y_hi - y_lo);
+  }
+  return bottom - static_cast<float>(t) * (bottom - top);
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int count) {
+  std::vector<double> out;
+  if (!(hi > lo) || !std::isfinite(hi - lo)) return out;
+  const double raw = (hi - lo) / std::max(1, count);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step)
+    out.push_back(std::fabs(v) < step * 1e-9 ? 0.0 : v);
+  return out;
+}
+
+Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height) {
+  const float u = static_cast<float>(height) / 720.0f;
+  const float left = 12 * u, top = 48 * u, right = 0.655f * static_cast<float>(width), bottom = static_cast<float>(height) - 12 * u;
+  // uniform scale: the arena keeps its shape, centred in the box
+  const double w = s.max_x - s.min_x, h = s.max_y - s.min_y;
+  const double scale = std::min((right - left) / w, (bottom - top) / h);
+  const double cx = (left + right) / 2.0, cy = (top + bottom) / 2.0;
+  Axes a;
+  a.left = static_cast<float>(cx - w * scale / 2), a.right = static_cast<float>(cx + w * scale / 2);
+  a.top = static_cast<float>(cy - h * scale / 2), a.bottom = static_cast<float>(cy + h * scale / 2);
+  a.x_lo = s.min_x, a.x_hi = s.max_x, a.y_lo = s.min_y, a.y_hi = s.max_y;
+  return a;
+}
+
+void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
+  d.clear();
+  const float u = static_cast<float>(height) / 720.0f;
+  const Axes a = frame_arena(s, width, height);
+  const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);  // pixels per metre
+  auto X = [&](double x) { return a.px(x); };
+  auto Y = [&](double y) { return a.py(y); };
+
+  // arena floor, metric grid, walls
+  d.rect((a.left + a.right) / 2, (a.top + a.bottom) / 2, (a.right - a.left) / 2, (a.bottom - a.top) / 2, 0,
+         {0.985f, 0.985f, 0.98f, 1});
+  const auto gx = nice_ticks(s.min_x, s.max_x, 12);
+  const double grid_step = gx.size() > 1 ? gx[1] - gx[0] : 1.0;
+  for (double x : gx) d.line(X(x), a.top, X(x), a.bottom, 1.0f * u, grid_ink);
+  for (double y = std::ceil(s.min_y / grid_step) * grid_step; y <= s.max_y; y += grid_step)
+    d.line(a.left, Y(y), a.right, Y(y), 1.0f * u, grid_ink);
+  for (int k = 0; k < 4; ++k) {
+    const float xs[5] = {a.left, a.right, a.right, a.left, a.left}, ys[5] = {a.top, a.top, a.bottom, a.bottom, a.top};
+    d.line(xs[k], ys[k], xs[k + 1], ys[k + 1], 3.0f * u, {0.35f, 0.35f, 0.38f, 1});
+  }
+  // scale bar: one grid step
+  {
+    const float x0 = a.left + 14 * u, y0 = a.bottom - 14 * u, len = static_cast<float>(grid_step * ppm);
+    d.rect(x0 + len / 2, y0, len / 2, 2.5f * u, 0, ink);
+    d.text(x0 + len / 2, y0 - 7 * u, tick_label(grid_step, grid_step) + " m", 13.0f * u, ink, 0.5f);
+  }
+
+  const std::size_t n = s.robots.size();
+  // communication graph, with the values in flight along it
+  for (const auto& [i, j] : s.edges) {
+    const RobotGlyph& p = s.robots[static_cast<std::size_t>(i)];
+    const RobotGlyph& q = s.robots[static_cast<std::size_t>(j)];
+    d.line(X(p.x), Y(p.y), X(q.x), Y(q.y), 1.2f * u, {0.45f, 0.45f, 0.5f, 0.35f});
+  }
+  for (const Message& m : s.messages) {
+    const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
+    const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];
+    const double x = p.x + (q.x - p.x) * m.progress, y = p.y + (q.y - p.y) * m.progress;
+    d.disc(X(x), Y(y), 2.6f * u, with_alpha(agent_colour(def, m.from), 0.85f));
+  }
+  const float body_px = static_cast<float>((s.shape.disc ? 2 * s.shape.radius : s.shape.width) * ppm);
+  // trails, ghosts (the stale positions the others are using), targets
+  for (std::size_t i = 0; i < n; ++i) {
+    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i));
+    if (s.trail_length > 1) {
+      std::vector<float> pts;
+      const float* t = s.trail.data() + i * static_cast<std::size_t>(s.trail_length) * 2;
+      for (std::int32_t k = 0; k < s.trail_length; ++k) {
+        pts.push_back(X(t[2 * k]));
+        pts.push_back(Y(t[2 * k + 1]));
+      }
+      d.polyline(pts.data(), pts.size() / 2, 1.6f * u, with_alpha(c, 0.35f));
+    }
+    const RobotGlyph& r = s.robots[i];
+    d.disc(X(r.ghost_x), Y(r.ghost_y), std::max(3.0f * u, 0.45f * body_px), with_alpha(c, 0.22f));
+    d.ring(X(r.target_x), Y(r.target_y), std::max(3.0f * u, 0.35f * body_px), 1.5f * u, with_alpha(c, 0.9f));
+  }
+  // robots: chassis, wheels, heading
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotGlyph& r = s.robots[i];
+    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i));
+    const float cx = X(r.x), cy = Y(r.y), th = static_cast<float>(r.theta);
+    const float ct = std::cos(th), st = std::sin(th);
+    const float hl = static_cast<float>((s.shape.disc ? s.shape.radius : s.shape.length / 2) * ppm);
+    const float hw = static_cast<float>((s.shape.disc ? s.shape.radius : s.shape.width / 2) * ppm);
+    const float wb = static_cast<float>(s.shape.wheel_base / 2 * ppm);
+    for (float side : {1.0f, -1.0f})  // wheels: across the heading, world (−sin, cos) · side · b/2
+      d.rect(cx - st * side * wb, cy - ct * side * wb, std::max(1.5f, 0.45f * hl), std::max(1.0f, 0.18f * hw), th,
+             {0.12f, 0.12f, 0.14f, 1});
+    if (s.shape.disc)
+      d.disc(cx, cy, hw, with_alpha(c, 1.0f));
+    else
+      d.rect(cx, cy, hl, hw, th, with_alpha(c, 1.0f));
+    d.line(cx, cy, cx + ct * hl * 0.95f, cy - st * hl * 0.95f, std::max(1.2f, 0.25f * hw), {1, 1, 1, 0.9f});
+  }
+
+  // heads-up line
+  {
+    std::string hud = "step " + std::to_string(s.step) + " / " + std::to_string(s.steps) + "    t = " +
+                      fmt("%.2f s", s.time) + "    a(k) = " + fmt("%.4f", s.gain) + "    δ = " +
+                      fmt("%.3e", s.disagreement) + (s.below ? " ≤ " : " > ") + "τ = " + fmt("%.3e", s.threshold);
+    d.rect(static_cast<float>(width) / 2, 18 * u, static_cast<float>(width) / 2, 18 * u, 0, {0.95f, 0.95f, 0.96f, 1});
+    const float w = d.text(14 * u, 25 * u, hud, 17.0f * u, ink);
+    const std::string flags = s.first_hit ? "    first-hit at " + std::to_string(*s.first_hit) : "    no first-hit yet";
+    d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
+    d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
+  }
+
+  // inset: the states so far against the step, with the threshold band
+  {
+    Axes p;
+    p.left = 0.655f * static_cast<float>(width) + 62 * u;
+    p.right = static_cast<float>(width) - 16 * u;
+    p.top = 86 * u;
+    p.bottom = 0.62f * static_cast<float>(height);
+    p.x_lo = 0, p.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.steps));
+    const double pad = 0.05 * (s.plot_hi - s.plot_lo);
+    p.y_lo = s.plot_lo - pad, p.y_hi = s.plot_hi + pad;
+    draw_axes(d, p, "agent states", "step", "", u);
+    const float band_lo = p.py(s.consensus_estimate - s.threshold / 2), band_hi = p.py(s.consensus_estimate + s.threshold / 2);
+    d.rect((p.left + p.right) / 2, (band_lo + band_hi) / 2, (p.right - p.left) / 2, std::max(0.75f, (band_lo - band_hi) / 2), 0,
+           {0.10f, 0.55f, 0.20f, 0.25f});
+    const std::size_t pts = s.plot_steps.size();
+    for (std::int32_t i = 0; i < s.plot_agents; ++i)
+      draw_series(d, p, s.plot_steps.data(), s.plot_states.data() + static_cast<std::size_t>(i) * pts, pts, 1, 1.6f * u,
+                  with_alpha(agent_colour(def, i), 1.0f));
+    if (pts > 0) d.line(p.px(static_cast<double>(s.step)), p.top, p.px(static_cast<double>(s.step)), p.bottom, 1.0f * u, faint);
+  }
+  // caption
+  float y = 0.62f * static_cast<float>(height) + 62 * u;
+  d.text(0.655f * static_cast<float>(width) + 16 * u, y, s.caption, 14.0f * u, ink);
+  y += 22 * u;
+  d.text(0.655f * static_cast<float>(width) + 16 * u, y, "ring: target   faint disc: the value the others hold (k - d)", 13.0f * u, faint);
+  y += 20 * u;
+  d.text(0.655f * static_cast<float>(width) + 16 * u, y, "dots: values in flight along the links", 13.0f * u, faint);
+}
+
+void compose_figure(Figure which, const Series& s, const RenderDef& def, std::int32_t width, std::int32_t height,
+                    DrawList& d, Axes* out_axes) {
+  d.clear();
+  const float u = static_cast<float>(height) / 700.0f;
+  Axes a;
+  a.left = 90 * u, a.right = static_cast<float>(width) - 30 * u, a.top = 70 * u, a.bottom = static_cast<float>(height) - 70 * u;
+  a.x_lo = 0, a.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
+  const std::size_t n = s.steps.size();
+  std::string title = s.title, ylabel;
+  if (which == Figure::states) {
+    double lo = 1e300, hi = -1e300;
+    for (float v : s.states)
+      if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
+    if (!(hi > lo)) lo -= 1, hi += 1;
+    const double pad = 0.05 * (hi - lo);
+    a.y_lo = lo - pad, a.y_hi = hi + pad;
+    title += ": agent states";
+    ylabel = "x_i(k)";
+  } else if (which == Figure::disagreement) {
+    double lo = s.threshold > 0 ? s.threshold : 1e300, hi = 0;
+    for (double v : s.disagreement)
+      if (std::isfinite(v) && v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(hi > 0)) hi = 1;
+    if (!(lo < hi)) lo = hi / 10;
+    a.log_y = true;
+    a.y_lo = std::pow(10.0, std::floor(std::log10(lo))), a.y_hi = std::pow(10.0, std::ceil(std::log10(hi)));
+    title += ": disagreement δ(k), log scale";
+    ylabel = "δ(k)";
+  } else {
+    double lo = 1e300, hi = -1e300;
+    for (double v : s.gain) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(hi > lo)) lo = lo * 0.9, hi = hi * 1.1 + 1e-12;
+    const double pad = 0.08 * (hi - lo);
+    a.y_lo = std::max(0.0, lo - pad), a.y_hi = hi + pad;
+    title += ": gain a(k)";
+    ylabel = "a(k)";
+  }
+  draw_axes(d, a, title, "discrete-time step k", ylabel, u);
+  if (which == Figure::states) {
+    const float b0 = a.py(s.consensus_value - s.threshold / 2), b1 = a.py(s.consensus_value + s.threshold / 2);
+    d.rect((a.left + a.right) / 2, (b0 + b1) / 2, (a.right - a.left) / 2, std::max(0.75f, (b0 - b1) / 2), 0,
+           {0.10f, 0.55f, 0.20f, 0.30f});
+    for (std::int32_t i = 0; i < s.agents; ++i)
+      draw_series(d, a, s.steps.data(), s.states.data() + static_cast<std::size_t>(i) * n, n, 1, 1.8f * u,
+                  with_alpha(agent_colour(def, i), 1.0f));
+  } else if (which == Figure::disagreement) {
+    if (s.threshold > 0) {
+      d.line(a.left, a.py(s.threshold), a.right, a.py(s.threshold), 1.5f * u, bad);
+      d.text(a.right - 6 * u, a.py(s.threshold) - 6 * u, "τ = " + fmt("%.3g", s.threshold), 13.0f * u, bad, 1.0f);
+    }
+    draw_series(d, a, s.steps, s.disagreement, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
+  } else {
+    draw_series(d, a, s.steps, s.gain, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
+  }
+  if (s.first_hit) vertical_mark(d, a, *s.first_hit, "first-hit " + std::to_string(*s.first_hit), good, u, 0);
+  if (s.settled) vertical_mark(d, a, *s.settled, "settled " + std::to_string(*s.settled), settle_ink, u, 1);
+  if (out_axes) *out_axes = a;
+}
+
+void compose_panel(std::span<const Series> runs, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
+  d.clear();
+  const std::size_t n = runs.size();
+  const std::size_t cols = n <= 4 ? n : (n + 1) / 2, rows = n <= 4 ? 1 : 2;
+  const float u = static_cast<float>(height) / (360.0f * static_cast<float>(rows));
+  const float cw = static_cast<float>(width) / static_cast<float>(cols), ch = static_cast<float>(height) / static_cast<float>(rows);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Series& s = runs[k];
+    Axes a;
+    a.left = static_cast<float>(k % cols) * cw + 58 * u;
+    a.right = static_cast<float>(k % cols + 1) * cw - 14 * u;
+    a.top = static_cast<float>(k / cols) * ch + 40 * u;
+    a.bottom = static_cast<float>(k / cols + 1) * ch - 46 * u;
+    a.x_lo = 0, a.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
+    double lo = 1e300, hi = -1e300;
+    for (float v : s.states)
+      if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
+    if (!(hi > lo)) lo -= 1, hi += 1;
+    a.y_lo = lo - 0.05 * (hi - lo), a.y_hi = hi + 0.05 * (hi - lo);
+    draw_axes(d, a, s.title, "step", "", u);
+    const std::size_t pts = s.steps.size();
+    for (std::int32_t i = 0; i < s.agents; ++i)
+      draw_series(d, a, s.steps.data(), s.states.data() + static_cast<std::size_t>(i) * pts, pts, 1, 1.4f * u,
+                  with_alpha(agent_colour(def, i), 1.0f));
+    if (s.first_hit) vertical_mark(d, a, *s.first_hit, "hit " + std::to_string(*s.first_hit), good, u, 0);
+    if (s.settled) vertical_mark(d, a, *s.settled, "settled " + std::to_string(*s.settled), settle_ink, u, 1);
+  }
+}
+
+}  // namespace vipro::render

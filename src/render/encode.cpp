@@ -1,0 +1,265 @@
+#include "vipro/render/encode.hpp"
+
+#include <png.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <cerrno>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+extern char** environ;
+
+namespace vipro::render {
+
+namespace fs = std::filesystem;
+
+void write_png(const fs::path& file, const Image& img) {
+  std::string name(1, '.');  // appended: GCC 12 gives a false -Wrestrict for "." + string + ".tmp"
+  name.append(file.filename().string()).append(".tmp");
+  const fs::path temp = file.parent_path() / name;
+  std::FILE* f = std::fopen(temp.c_str(), "wb");
+  if (!f) throw std::runtime_error(file.string() + ": cannot create: " + std::strerror(errno));
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    fs::remove(temp);
+    throw std::runtime_error(file.string() + ": PNG encoding failed");
+  }
+  png_init_io(png, f);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, 0, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  const std::size_t row = static_cast<std::size_t>(img.width) * 3;
+  for (std::int32_t y = 0; y < img.height; ++y)
+    png_write_row(png, img.rgb.data() + static_cast<std::size_t>(y) * row);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  const bool bad = std::fflush(f) != 0 || std::ferror(f);
+  const int e = errno;
+  if (std::fclose(f) != 0 || bad) {
+    fs::remove(temp);
+    throw std::runtime_error(file.string() + ": write failed: " + std::strerror(e));
+  }
+  std::error_code ec;
+  fs::rename(temp, file, ec);
+  if (ec) throw std::runtime_error(file.string() + ": cannot rename into place: " + ec.message());
+}
+
+Image read_png(const fs::path& file) {
+  png_image im;
+  std::memset(&im, 0, sizeof im);
+  im.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&im, file.c_str()))
+    throw std::runtime_error(file.string() + ": cannot read PNG: " + im.message);
+  im.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<std::int32_t>(im.width);
+  out.height = static_cast<std::int32_t>(im.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(im));
+  if (!png_image_finish_read(&im, nullptr, out.rgb.data(), 0, nullptr))
+    throw std::runtime_error(file.string() + ": cannot read PNG: " + im.message);
+  return out;
+}
+
+std::optional<fs::path> find_ffmpeg() {
+  const char* path = std::getenv("PATH");
+  if (!path) return std::nullopt;
+  std::string p(path);
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = std::min(p.find(':', start), p.size());
+    const fs::path candidate = fs::path(p.substr(start, end - start)) / "ffmpeg";
+    if (end > start && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return std::nullopt;
+}
+
+// A consumer thread with a bounded queue.
+struct Encoder::Sink {
+  std::mutex m;
+  std::condition_variable cv;
+  std::deque<std::shared_ptr<const Image>> queue;
+  static constexpr std::size_t capacity = 4;
+  bool closing = false;
+  std::string error;
+  std::int64_t count = 0;
+  std::function<void(const Image&, std::int64_t)> consume;
+  std::function<void()> close;  // after the last frame (and on error)
+  std::thread thread;
+
+  void start() {
+    thread = std::thread([this] {
+      for (;;) {
+        std::shared_ptr<const Image> img;
+        {
+          std::unique_lock lock(m);
+          cv.wait(lock, [&] { return !queue.empty() || closing; });
+          if (queue.empty()) break;
+          img = std::move(queue.front());
+          queue.pop_front();
+        }
+        cv.notify_all();
+        if (error.empty()) {
+          try {
+            consume(*img, count++);
+          } catch (const std::exception& e) {
+            std::lock_guard lock(m);
+            error = e.what();
+          }
+        }
+      }
+      try {
+        if (close) close();
+      } catch (const std::exception& e) {
+        if (error.empty()) error = e.what();
+      }
+    });
+  }
+  void push(std::shared_ptr<const Image> img) {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return queue.size() < capacity; });
+    queue.push_back(std::move(img));
+    cv.notify_all();
+  }
+  void join() {
+    {
+      std::lock_guard lock(m);
+      closing = true;
+    }
+    cv.notify_all();
+    if (thread.joinable()) thread.join();
+  }
+};
+
+Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool video) {
+  if (frames) {
+    auto sink = std::make_unique<Sink>();
+    const fs::path folder = dir / "frames";
+    fs::create_directories(folder);
+    sink->consume = [folder](const Image& img, std::int64_t n) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(n));
+      write_png(folder / name, img);
+    };
+    sinks_.push_back(std::move(sink));
+  }
+  if (video) {
+    const auto ffmpeg = find_ffmpeg();
+    if (!ffmpeg) {
+      notice_ = "ffmpeg is not on PATH: no video.mp4, PNG frames only";
+    } else {
+      auto sink = std::make_unique<Sink>();
+      struct Pipe {
+        int fd = -1;
+        pid_t pid = -1;
+        std::int32_t width = 0, height = 0;
+      };
+      auto pipe_state = std::make_shared<Pipe>();
+      const fs::path final_path = dir / "video.mp4";
+      const fs::path temp = dir / ".video.mp4.tmp";
+      const fs::path log = dir / ".ffmpeg.log";
+      const std::string ff = ffmpeg->string();
+      const RenderDef d = def;
+      std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg shows up as EPIPE, not a killed vipro
+      sink->consume = [=](const Image& img, std::int64_t) {
+        Pipe& p = *pipe_state;
+        if (p.pid < 0) {
+          int fds[2];
+          if (::pipe(fds) != 0) throw std::runtime_error("video: cannot create a pipe to ffmpeg");
+          const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+          const std::string fps = std::to_string(d.fps), crf = std::to_string(d.video_crf);
+          std::vector<std::string> args = {ff, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
+                                           "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps,
+                                           "-i", "pipe:0", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                           "-c:v", "libx264", "-preset", d.video_preset, "-crf", crf,
+                                           "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
+                                           temp.string()};
+          std::vector<char*> argv;
+          for (auto& a : args) argv.push_back(a.data());
+          argv.push_back(nullptr);
+          posix_spawn_file_actions_t fa;
+          posix_spawn_file_actions_init(&fa);
+          posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
+          posix_spawn_file_actions_addclose(&fa, fds[1]);
+          posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+          const int rc = posix_spawn(&p.pid, ff.c_str(), &fa, nullptr, argv.data(), environ);
+          posix_spawn_file_actions_destroy(&fa);
+          ::close(fds[0]);
+          if (rc != 0) {
+            ::close(fds[1]);
+            p.pid = -1;
+            throw std::runtime_error("video: cannot start ffmpeg: " + std::string(std::strerror(rc)));
+          }
+          p.fd = fds[1];
+          p.width = img.width, p.height = img.height;
+        }
+        const std::uint8_t* data = img.rgb.data();
+        std::size_t left = img.rgb.size();
+        while (left > 0) {
+          const ssize_t w = ::write(p.fd, data, left);
+          if (w < 0 && errno == EINTR) continue;
+          if (w <= 0) throw std::runtime_error("video: ffmpeg stopped taking frames (see " + log.string() + ")");
+          data += w;
+          left -= static_cast<std::size_t>(w);
+        }
+      };
+      sink->close = [=]() {
+        Pipe& p = *pipe_state;
+        if (p.pid < 0) return;
+        ::close(p.fd);
+        int status = 0;
+        while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+          std::error_code ec;
+          fs::remove(temp, ec);
+          throw std::runtime_error("video: ffmpeg failed (exit " + std::to_string(WEXITSTATUS(status)) +
+                                   "; see " + log.string() + ")");
+        }
+        std::error_code ec;
+        fs::rename(temp, final_path, ec);
+        if (ec) throw std::runtime_error(final_path.string() + ": cannot rename into place: " + ec.message());
+        fs::remove(log, ec);
+      };
+      sinks_.push_back(std::move(sink));
+      result_.video = true;
+    }
+  }
+  for (auto& s : sinks_) s->start();
+}
+
+Encoder::~Encoder() { finish(); }
+
+void Encoder::push(std::shared_ptr<const Image> frame) {
+  for (auto& s : sinks_) s->push(frame);
+  ++result_.frames;
+}
+
+EncodeResult Encoder::finish() {
+  if (finished_) return result_;
+  finished_ = true;
+  for (auto& s : sinks_) {
+    s->join();
+    if (result_.error.empty() && !s->error.empty()) result_.error = s->error;
+  }
+  if (!result_.error.empty() && result_.error.rfind("video:", 0) == 0) result_.video = false;
+  result_.notice = notice_;
+  return result_;
+}
+
+}  // namespace vipro::render

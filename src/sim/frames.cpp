@@ -1,0 +1,145 @@
+#include "vipro/sim/frames.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vipro/physics/world.hpp"
+
+namespace vipro::sim {
+
+FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
+    : model_(m), map_(m.robots, m.consensus.agents()), sink_(std::move(sink)) {
+  const core::Consensus& c = m.consensus;
+  const std::int32_t n = c.agents();
+  const bool two_d = c.dimensions() == 2;
+  std::vector<physics::Vec2> targets;
+  for (std::int32_t i = 0; i < n; ++i)
+    targets.push_back(map_.target(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
+  const physics::Arena arena = physics::fit_arena(m.physics, m.robots, targets);
+  snap_.min_x = arena.min_x, snap_.min_y = arena.min_y, snap_.max_x = arena.max_x, snap_.max_y = arena.max_y;
+  snap_.steps = m.steps;
+  snap_.threshold = threshold(m);
+  snap_.delay = c.delay();
+  snap_.caption = std::move(caption);
+  snap_.shape = {m.robots.shape == physics::Shape::disc, m.robots.length, m.robots.width, m.robots.radius,
+                 m.robots.wheel_base};
+  snap_.robots.resize(static_cast<std::size_t>(n));
+  const core::Graph& g = c.graph();
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t j : g.neighbours(i))
+      if (j > i || (g.directed() && std::find(g.neighbours(j).begin(), g.neighbours(j).end(), i) == g.neighbours(j).end()))
+        snap_.edges.emplace_back(i, j);
+  snap_.trail_length = 0;
+  trail_ring_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(std::max(1, m.render.trail)) * 2, 0.0f);
+  snap_.plot_agents = std::min(n, SeriesRecorder::max_agents);
+  auto x0 = c.initial(0);
+  snap_.plot_lo = *std::min_element(x0.begin(), x0.end());
+  snap_.plot_hi = *std::max_element(x0.begin(), x0.end());
+  if (!(snap_.plot_hi > snap_.plot_lo)) snap_.plot_lo -= 1, snap_.plot_hi += 1;
+  message_spacing_ = std::max<std::int64_t>(1, (c.delay() + 2) / 3);
+}
+
+void FrameSource::on_step(const StepView& v) {
+  const core::ConsensusState& s = v.consensus;
+  const std::int64_t k = s.step();
+  // the first hit is watched on every step, not only on frames
+  if (!snap_.first_hit && k >= 1 && s.disagreement() <= snap_.threshold) snap_.first_hit = k;
+  if (k % model_.render.every != 0 && k != model_.steps) return;
+  const core::Consensus& c = model_.consensus;
+  const std::int32_t n = c.agents();
+  const bool two_d = c.dimensions() == 2;
+  snap_.step = k;
+  snap_.time = static_cast<double>(k) * model_.physics.period;
+  snap_.gain = s.gain();
+  snap_.disagreement = s.disagreement();
+  snap_.below = s.disagreement() <= snap_.threshold;
+  auto x = s.x(0), y = two_d ? s.x(1) : s.x(0);
+  auto dx = s.delayed(0), dy = two_d ? s.delayed(1) : s.delayed(0);
+  double mean = 0.0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    render::RobotGlyph& r = snap_.robots[u];
+    const physics::Vec2 t = map_.target(i, x[u], two_d ? y[u] : 0.0);
+    const physics::Vec2 ghost = map_.target(i, dx[u], two_d ? dy[u] : 0.0);
+    r.target_x = t.x, r.target_y = t.y, r.ghost_x = ghost.x, r.ghost_y = ghost.y;
+    if (!v.robots.empty()) {  // the robots' real poses; without physics they stand on their targets
+      r.x = v.robots[u].pose.x, r.y = v.robots[u].pose.y, r.theta = v.robots[u].pose.theta;
+    } else {
+      r.x = t.x, r.y = t.y, r.theta = 0.0;
+    }
+    mean += x[u];
+  }
+  snap_.consensus_estimate = mean / n;
+  // values in flight: sent at steps s in (k - d, k], a few per link, spaced so they glide
+  snap_.messages.clear();
+  const std::int32_t d = c.delay();
+  if (d > 0) {
+    for (const auto& [i, j] : snap_.edges)
+      for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - d && sent >= 0; sent -= message_spacing_) {
+        const double progress = static_cast<double>(k - sent) / d;
+        snap_.messages.push_back({i, j, progress});
+        if (!c.graph().directed()) snap_.messages.push_back({j, i, progress});
+      }
+  }
+  // trails: the last `trail` frames' positions, oldest first
+  const std::int32_t trail = model_.render.trail;
+  if (trail > 0) {
+    const auto slot = static_cast<std::size_t>(frames_ % trail);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2] = static_cast<float>(snap_.robots[i].x);
+      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2 + 1] = static_cast<float>(snap_.robots[i].y);
+    }
+    const auto have = static_cast<std::int32_t>(std::min<std::int64_t>(frames_ + 1, trail));
+    snap_.trail_length = have;
+    snap_.trail.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(have) * 2);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
+      for (std::int32_t q = 0; q < have; ++q) {
+        const auto src = static_cast<std::size_t>((frames_ - have + 1 + q) % trail);
+        for (int e = 0; e < 2; ++e)
+          snap_.trail[(i * static_cast<std::size_t>(have) + static_cast<std::size_t>(q)) * 2 + static_cast<std::size_t>(e)] =
+              trail_ring_[(i * static_cast<std::size_t>(trail) + src) * 2 + static_cast<std::size_t>(e)];
+      }
+  }
+  // inset plot: append this frame's states (agent-major: rebuild the layout with one more column)
+  const std::size_t before = snap_.plot_steps.size();
+  snap_.plot_steps.push_back(k);
+  std::vector<float> grown((before + 1) * static_cast<std::size_t>(snap_.plot_agents));
+  for (std::int32_t i = 0; i < snap_.plot_agents; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    std::copy_n(snap_.plot_states.begin() + static_cast<std::ptrdiff_t>(u * before), before,
+                grown.begin() + static_cast<std::ptrdiff_t>(u * (before + 1)));
+    grown[u * (before + 1) + before] = static_cast<float>(x[u]);
+  }
+  snap_.plot_states.swap(grown);
+  ++frames_;
+  sink_(snap_);
+}
+
+SeriesRecorder::SeriesRecorder(const scene::Model& m, std::string title)
+    : stride_(std::max<std::int64_t>(1, (m.steps + max_points - 1) / max_points)) {
+  series_.agents = std::min(m.consensus.agents(), max_agents);
+  series_.total_steps = m.steps;
+  series_.title = std::move(title);
+  by_agent_.resize(static_cast<std::size_t>(series_.agents));
+}
+
+void SeriesRecorder::on_step(const StepView& v) {
+  const std::int64_t k = v.consensus.step();
+  if (k % stride_ != 0 && k != series_.total_steps) return;
+  series_.steps.push_back(k);
+  series_.gain.push_back(v.consensus.gain());
+  series_.disagreement.push_back(v.consensus.disagreement());
+  auto x = v.consensus.x(0);
+  for (std::size_t i = 0; i < by_agent_.size(); ++i) by_agent_[i].push_back(static_cast<float>(x[i]));
+}
+
+void SeriesRecorder::on_finish(const metrics::Summary& s) {
+  series_.threshold = s.threshold;
+  series_.consensus_value = s.consensus_value.empty() ? s.initial_mean[0] : s.consensus_value[0];
+  series_.first_hit = s.convergence_step;
+  series_.settled = s.settling_step;
+  series_.states.clear();
+  for (const auto& a : by_agent_) series_.states.insert(series_.states.end(), a.begin(), a.end());
+}
+
+}  // namespace vipro::sim
