@@ -19,6 +19,7 @@ vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_con
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp LIBS vipro::metrics)
 vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
 vipro_test(test_physics SOURCES physics/test_physics.cpp LIBS vipro::physics)
+vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp LIBS vipro::io)
 
 add_subdirectory(cli)

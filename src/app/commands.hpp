@@ -32,5 +32,6 @@ int check_command(const CheckOptions& options);
 // one-line descriptions shared by run and check
 std::string describe_gain(const scene::Model& model);
 std::string describe_network(const scene::Model& model);
+std::string describe_caption(const scene::Model& model);  // parts joined by " · " (the frame's caption)
 
 }  // namespace vipro::app

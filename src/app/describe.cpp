@@ -23,4 +23,16 @@ std::string describe_network(const scene::Model& m) {
   return s;
 }
 
+std::string describe_caption(const scene::Model& m) {
+  const core::Consensus& c = m.consensus;
+  std::string s = m.topology_label + " of " + std::to_string(c.agents()) + " agents · delay " +
+                  std::to_string(c.delay()) + " steps, " +
+                  (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model · " +
+                  describe_gain(m) + " gain";
+  if (m.physics.enabled)
+    s += std::string(" · robots: ") + (m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback") +
+         " coupling";
+  return s;
+}
+
 }  // namespace vipro::app

@@ -107,7 +107,7 @@ int run_command(const RunOptions& o) {
 
   // the GL context before any file: a machine that cannot render fails before writing
   std::unique_ptr<RenderOutput> render;
-  if (model.render.enabled && !o.no_render) render = std::make_unique<RenderOutput>(model, describe_network(model) + " · " + describe_gain(model) + " gain");
+  if (model.render.enabled && !o.no_render) render = std::make_unique<RenderOutput>(model, describe_caption(model));
 
   // run
   io::ensure_directory(dir);

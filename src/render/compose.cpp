@@ -178,7 +178,7 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
   for (const auto& [i, j] : s.edges) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(i)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(j)];
-    d.line(X(p.x), Y(p.y), X(q.x), Y(q.y), 1.2f * u, {0.45f, 0.45f, 0.5f, 0.35f});
+    d.line(X(p.x), Y(p.y), X(q.x), Y(q.y), 1.3f * u, {0.40f, 0.40f, 0.46f, 0.5f});
   }
   for (const Message& m : s.messages) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
@@ -254,10 +254,18 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
                   with_alpha(agent_colour(def, i), 1.0f));
     if (pts > 0) d.line(p.px(static_cast<double>(s.step)), p.top, p.px(static_cast<double>(s.step)), p.bottom, 1.0f * u, faint);
   }
-  // caption
+  // caption, one line per " · " part
   float y = 0.62f * static_cast<float>(height) + 62 * u;
-  d.text(0.655f * static_cast<float>(width) + 16 * u, y, s.caption, 14.0f * u, ink);
-  y += 22 * u;
+  const float cx = 0.655f * static_cast<float>(width) + 16 * u;
+  for (std::size_t start = 0; start <= s.caption.size();) {
+    const std::size_t dot = s.caption.find(" · ", start);
+    const std::size_t end = dot == std::string::npos ? s.caption.size() : dot;
+    d.text(cx, y, s.caption.substr(start, end - start), 14.0f * u, ink);
+    y += 20 * u;
+    if (dot == std::string::npos) break;
+    start = dot + std::string_view(" · ").size();
+  }
+  y += 6 * u;
   d.text(0.655f * static_cast<float>(width) + 16 * u, y, "ring: target   faint disc: the value the others hold (k - d)", 13.0f * u, faint);
   y += 20 * u;
   d.text(0.655f * static_cast<float>(width) + 16 * u, y, "dots: values in flight along the links", 13.0f * u, faint);

@@ -171,6 +171,12 @@ GlCanvas::GlCanvas(Antialiasing aa, std::int32_t samples, const Font& font) : im
                GL_UNSIGNED_BYTE, tt ? font.atlas().data() : blank.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  if (aa == Antialiasing::msaa) {
+    // the shapes' edges are decided in the fragment shader, so it must run per sample for the
+    // samples to differ (plain MSAA only smooths triangle edges)
+    glEnable(GL_SAMPLE_SHADING);
+    glMinSampleShading(1.0f);
+  }
   glEnable(GL_BLEND);
   // colour blends over; alpha stays 1 on the opaque background
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

@@ -61,10 +61,10 @@ vipro_cli("check refuses a folder with a bad scene before running any" ARGS chec
 # --- commands that work ---------------------------------------------------------------------------
 vipro_cli("help" ARGS --help EXIT 0 STDOUT "run.*check")
 vipro_cli("version" ARGS --version EXIT 0 STDOUT "vipro ${PROJECT_VERSION}")
-vipro_cli("run the built-in default" ARGS run --out ${cli_work}/default EXIT 0 CLEAN ${cli_work}/default
+vipro_cli("run the built-in default" ARGS run --no-render --out ${cli_work}/default EXIT 0 CLEAN ${cli_work}/default
   STDOUT "first-hit   step 800.*settled     step 1419"
   EXPECT_FILES "${cli_work}/default/states.csv|${cli_work}/default/robots.csv|${cli_work}/default/metrics.json")
-vipro_cli("metrics only when output.states = false" ARGS run --set output.states=false --out ${cli_work}/nostates
+vipro_cli("metrics only when output.states = false" ARGS run --no-render --set output.states=false --out ${cli_work}/nostates
   EXIT 0 CLEAN ${cli_work}/nostates ABSENT ${cli_work}/nostates/states.csv EXPECT_FILES ${cli_work}/nostates/metrics.json)
 vipro_cli("the paper's table" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper EXIT 0
   STDOUT "paper-constant-d00 +0 +constant 0.12 +58 +58 .*paper-constant-d50 +50 +constant 0.12 +none +none .*paper-adaptive-d50 +50 +adaptive \\[0.02, 0.12\\] +800 +1419 .*8 scenes: 8 passed, 0 failed")
@@ -75,11 +75,11 @@ vipro_cli("an unexpected divergence exits 1" ARGS run ${good}/diverges.toml --ou
   EXIT 1 CLEAN ${cli_work}/diverges STDERR "diverged at step [0-9]+")
 
 add_test(NAME "cli: two runs give byte-identical outputs"
-  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|network.delay=70"
-    "-DFILES=states.csv|robots.csv|metrics.json" -DWORK=${cli_work}/determinism
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|network.delay=70|--set|steps=400|--set|render.width=320|--set|render.height=180"
+    "-DFILES=states.csv|robots.csv|metrics.json|frames/frame_000050.png|states.png|disagreement.png|video.mp4" -DWORK=${cli_work}/determinism
     -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
 add_test(NAME "cli: reference coupling leaves states.csv as the run without physics"
-  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|network.delay=20"
-    "-DARGS_B=run|--set|network.delay=20|--set|physics.enabled=false"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--no-render|--set|network.delay=20"
+    "-DARGS_B=run|--no-render|--set|network.delay=20|--set|physics.enabled=false"
     "-DFILES=states.csv" -DWORK=${cli_work}/reference-coupling
     -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
