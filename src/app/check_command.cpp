@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "render_output.hpp"
+#include "vipro/io/files.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
@@ -48,9 +50,14 @@ int check_command(const CheckOptions& o) {
   for (const auto& f : files) models.push_back(scene::load_file(f, o.overrides));
 
   std::vector<Row> rows;
+  std::vector<render::Series> series;
   int passed = 0, failed_count = 0;
   for (const scene::Model& m : models) {
-    const metrics::Summary s = sim::run(m);
+    sim::SeriesRecorder recorder(m, m.name);
+    std::vector<sim::StepObserver*> observers;
+    if (!o.figures.empty()) observers.push_back(&recorder);
+    const metrics::Summary s = sim::run(m, observers);
+    if (!o.figures.empty()) series.push_back(recorder.series());
     const auto checks = metrics::evaluate(m.expect, s);
     Row r;
     for (const auto& c : checks)
@@ -74,6 +81,24 @@ int check_command(const CheckOptions& o) {
     for (const metrics::Check& c : rows[i].failures)
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
                    c.actual.c_str());
+  if (!o.figures.empty()) {
+    // all runs side by side, four to a row
+    io::ensure_directory(o.figures);
+    render::Font font("");
+    render::GlCanvas canvas(render::Antialiasing::shader, 4, font);
+    render::DrawList list(&font);
+    const render::RenderDef def;
+    const auto cols = static_cast<std::int32_t>(std::min<std::size_t>(4, series.size()));
+    const auto rows_n = static_cast<std::int32_t>((series.size() + 3) / 4);
+    const std::int32_t w = 420 * cols, h = 360 * rows_n;
+    render::compose_panel(series, def, w, h, list);
+    canvas.draw(list, w, h, {1, 1, 1});
+    render::Image img{w, h, {}};
+    canvas.read_rgb(img.rgb);
+    const std::filesystem::path out = std::filesystem::path(o.figures) / "check.png";
+    render::write_png(out, img);
+    if (!o.quiet) std::printf("wrote %s\n", out.c_str());
+  }
   std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);
   return failed_count == 0 ? ok : failed;
 }

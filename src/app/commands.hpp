@@ -22,6 +22,7 @@ struct RunOptions {
 
 struct CheckOptions {
   std::vector<std::string> paths;
+  std::string figures;  // non-empty: write DIR/check.png with every run's states side by side
   std::vector<std::string> overrides;
   bool quiet = false;
 };

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--set", check.overrides, "Override a key in every scene")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
+  check_cmd->add_option("--figures", check.figures, "Write DIR/check.png: every run's states, side by side")
+      ->type_name("DIR");
   check_cmd->add_flag("--quiet,-q", check.quiet, "Print only the closing line and failures");
 
   try {

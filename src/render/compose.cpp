@@ -35,8 +35,6 @@ std::string tick_label(double v, double step) {
 void draw_axes(DrawList& d, const Axes& a, const std::string& title, const std::string& xlabel,
                const std::string& ylabel, float u) {
   const float fs = 13.0f * u;
-  d.rect((a.left + a.right) / 2, (a.top + a.bottom) / 2, (a.right - a.left) / 2, (a.bottom - a.top) / 2, 0,
-         {1, 1, 1, 1});
   // y ticks
   if (a.log_y) {
     for (int e = static_cast<int>(std::floor(std::log10(a.y_lo))); e <= static_cast<int>(std::ceil(std::log10(a.y_hi))); ++e) {
@@ -154,9 +152,8 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
   auto X = [&](double x) { return a.px(x); };
   auto Y = [&](double y) { return a.py(y); };
 
-  // arena floor, metric grid, walls
-  d.rect((a.left + a.right) / 2, (a.top + a.bottom) / 2, (a.right - a.left) / 2, (a.bottom - a.top) / 2, 0,
-         {0.985f, 0.985f, 0.98f, 1});
+  // metric grid and walls (the floor is the background: a full-arena quad would cost a third of the
+  // frame's shading time on llvmpipe)
   const auto gx = nice_ticks(s.min_x, s.max_x, 12);
   const double grid_step = gx.size() > 1 ? gx[1] - gx[0] : 1.0;
   for (double x : gx) d.line(X(x), a.top, X(x), a.bottom, 1.0f * u, grid_ink);
@@ -230,7 +227,9 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
     d.rect(static_cast<float>(width) / 2, 18 * u, static_cast<float>(width) / 2, 18 * u, 0, {0.95f, 0.95f, 0.96f, 1});
     const float w = d.text(14 * u, 25 * u, hud, 17.0f * u, ink);
     const std::string flags = s.first_hit ? "    first-hit at " + std::to_string(*s.first_hit) : "    no first-hit yet";
-    d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
+    const float w2 = d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
+    if (s.below_since)
+      d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u, settle_ink);
     d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
   }
 
@@ -333,7 +332,7 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
 void compose_panel(std::span<const Series> runs, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
   d.clear();
   const std::size_t n = runs.size();
-  const std::size_t cols = n <= 4 ? n : (n + 1) / 2, rows = n <= 4 ? 1 : 2;
+  const std::size_t cols = std::min<std::size_t>(4, n), rows = (n + 3) / 4;
   const float u = static_cast<float>(height) / (360.0f * static_cast<float>(rows));
   const float cw = static_cast<float>(width) / static_cast<float>(cols), ch = static_cast<float>(height) / static_cast<float>(rows);
   for (std::size_t k = 0; k < n; ++k) {

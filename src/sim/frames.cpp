@@ -43,7 +43,10 @@ void FrameSource::on_step(const StepView& v) {
   const core::ConsensusState& s = v.consensus;
   const std::int64_t k = s.step();
   // the first hit is watched on every step, not only on frames
-  if (!snap_.first_hit && k >= 1 && s.disagreement() <= snap_.threshold) snap_.first_hit = k;
+  const bool below = s.disagreement() <= snap_.threshold;
+  if (!snap_.first_hit && k >= 1 && below) snap_.first_hit = k;
+  if (!below) snap_.below_since.reset();
+  else if (!snap_.below_since) snap_.below_since = k;
   if (k % model_.render.every != 0 && k != model_.steps) return;
   const core::Consensus& c = model_.consensus;
   const std::int32_t n = c.agents();

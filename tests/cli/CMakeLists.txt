@@ -68,6 +68,8 @@ vipro_cli("metrics only when output.states = false" ARGS run --no-render --set o
   EXIT 0 CLEAN ${cli_work}/nostates ABSENT ${cli_work}/nostates/states.csv EXPECT_FILES ${cli_work}/nostates/metrics.json)
 vipro_cli("the paper's table" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper EXIT 0
   STDOUT "paper-constant-d00 +0 +constant 0.12 +58 +58 .*paper-constant-d50 +50 +constant 0.12 +none +none .*paper-adaptive-d50 +50 +adaptive \\[0.02, 0.12\\] +800 +1419 .*8 scenes: 8 passed, 0 failed")
+vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper --figures ${cli_work}/figs
+  --quiet EXIT 0 CLEAN ${cli_work}/figs EXPECT_FILES ${cli_work}/figs/check.png)
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")

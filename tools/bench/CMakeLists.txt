@@ -7,3 +7,6 @@ target_link_libraries(vipro_bench PRIVATE vipro::io vipro::options benchmark::be
 add_executable(vipro_bench_physics bench_physics.cpp)
 target_link_libraries(vipro_bench_physics PRIVATE vipro::sim vipro::options benchmark::benchmark box2d::box2d)
 target_compile_definitions(vipro_bench_physics PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(vipro_bench_render bench_render.cpp)
+target_link_libraries(vipro_bench_render PRIVATE vipro::render vipro::sim vipro::options benchmark::benchmark)

@@ -37,6 +37,7 @@ struct FrameSnapshot {
   double threshold = 0.0;             // τ
   std::optional<std::int64_t> first_hit;  // so far
   bool below = false;                 // δ(k) <= τ now
+  std::optional<std::int64_t> below_since;  // the step from which δ has stayed <= τ (settled so far)
   std::int32_t delay = 0;
   std::string caption;                // "ring of 6 agents · delay 50 · adaptive gain [0.02, 0.12]"
   // the arena
