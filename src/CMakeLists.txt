@@ -33,8 +33,11 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp 
   render/compose.cpp PRIVATE PkgConfig::osmesa PkgConfig::stb PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(vipro app/main.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
+vipro_layer(analysis SOURCES analysis/spectrum.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
+
+add_executable(vipro app/main.cpp app/analyze_command.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
   app/render_output.cpp)
-target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::options CLI11::CLI11)
+target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

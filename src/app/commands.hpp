@@ -27,7 +27,16 @@ struct CheckOptions {
   bool quiet = false;
 };
 
+struct AnalyzeOptions {
+  std::string scene;                   // empty: the built-in default
+  std::vector<std::string> overrides;
+  std::vector<std::string> maps;       // gain=LO:HI:N, delay=LO:HI:N
+  std::string out;                     // folder of the stability map (default renders/<name>)
+  bool json = false;
+};
+
 int run_command(const RunOptions& options);
+int analyze_command(const AnalyzeOptions& options);
 int check_command(const CheckOptions& options);
 
 // one-line descriptions shared by run and check

@@ -40,6 +40,16 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   check_cmd->add_flag("--quiet,-q", check.quiet, "Print only the closing line and failures");
 
+  AnalyzeOptions analyze;
+  CLI::App* analyze_cmd = cli.add_subcommand("analyze", "Spectral analysis: ρ, predicted steps, best constant gain, stability map");
+  analyze_cmd->add_option("scene", analyze.scene, "Scene file (TOML); default: the built-in scene");
+  analyze_cmd->add_option("--set", analyze.overrides, "Override a scene key")->type_name("KEY=VALUE")->allow_extra_args(false);
+  analyze_cmd->add_option("--map", analyze.maps, "Stability map axes: gain=LO:HI:N and delay=LO:HI:N")
+      ->type_name("AXIS=LO:HI:N")
+      ->allow_extra_args(false);
+  analyze_cmd->add_option("--out", analyze.out, "Folder for stability.csv and stability.png (default renders/<name>)");
+  analyze_cmd->add_flag("--json", analyze.json, "Print JSON instead of text");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -56,6 +66,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check);
+    if (*analyze_cmd) return analyze_command(analyze);
   } catch (const vipro::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return bad_input;

@@ -1,0 +1,247 @@
+#include "vipro/analysis/spectrum.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vipro/core/rng.hpp"
+
+namespace vipro::analysis {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double pi = 3.141592653589793;
+
+Eigen::MatrixXd adjacency(const core::Graph& g) {
+  const std::int32_t n = g.agents();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (std::int32_t i = 0; i < n; ++i) {
+    auto nb = g.neighbours(i);
+    auto w = g.weights(i);
+    for (std::size_t k = 0; k < nb.size(); ++k) a(i, nb[k]) = w[k];
+  }
+  return a;
+}
+
+double period_of(cd z) {
+  const double arg = std::fabs(std::arg(z));
+  return arg > 1e-12 ? 2.0 * pi / arg : 0.0;
+}
+
+}  // namespace
+
+Spectrum laplacian_spectrum(const core::Graph& g) {
+  Spectrum s;
+  const Eigen::MatrixXd a = adjacency(g);
+  Eigen::MatrixXd l = -a;
+  for (std::int32_t i = 0; i < g.agents(); ++i) l(i, i) += g.degree(i);
+  s.symmetric = g.symmetric();
+  if (!s.symmetric) l = (l + l.transpose()) / 2.0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(l, Eigen::EigenvaluesOnly);
+  s.laplacian.assign(eig.eigenvalues().data(), eig.eigenvalues().data() + eig.eigenvalues().size());
+  s.lambda2 = s.laplacian.size() > 1 ? s.laplacian[1] : 0.0;
+  s.lambda_max = s.laplacian.back();
+  s.degree_min = std::numeric_limits<double>::infinity();
+  for (std::int32_t i = 0; i < g.agents(); ++i) {
+    s.degree_min = std::min(s.degree_min, g.degree(i));
+    s.degree_max = std::max(s.degree_max, g.degree(i));
+  }
+  s.regular = g.regular();
+  return s;
+}
+
+std::vector<cd> mode_roots(core::UpdateRule rule, double a, std::int32_t d, double degree, double lambda) {
+  // monic p(z) = z^{d+1} + c_d z^d + c_0
+  const double c_d = rule == core::UpdateRule::neighbor ? -(1.0 - a * degree) : -1.0;
+  const double c_0 = rule == core::UpdateRule::neighbor ? -a * (degree - lambda) : a * lambda;
+  const int n = d + 1;
+  std::vector<cd> roots;
+  if (n == 1) {
+    roots.push_back(-(c_d + c_0));
+    return roots;
+  }
+  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
+  comp(0, n - 1) = -c_0;  // last column: -c_0 .. -c_{n-1}
+  comp(n - 1, n - 1) = -c_d;
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(comp, false);
+  for (int i = 0; i < n; ++i) {
+    cd z = eig.eigenvalues()[i];
+    for (int it = 0; it < 4; ++it) {  // Newton: p(z) = z^n + c_d z^{n-1} + c_0
+      const cd zn1 = std::pow(z, n - 1);
+      const cd p = zn1 * z + c_d * zn1 + c_0;
+      const cd dp = static_cast<double>(n) * zn1 + c_d * static_cast<double>(n - 1) * (n > 1 ? std::pow(z, n - 2) : cd(0));
+      if (std::abs(dp) < 1e-300) break;
+      const cd step = p / dp;
+      z -= step;
+      if (std::abs(step) < 1e-15 * std::max(1.0, std::abs(z))) break;
+    }
+    roots.push_back(z);
+  }
+  return roots;
+}
+
+Radius radius_from_modes(const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
+  Radius r;
+  r.method = "modes";
+  r.accuracy = 1e-12;
+  const double degree = s.degree_max;
+  double last = -1.0;
+  for (std::size_t m = 1; m < s.laplacian.size(); ++m) {  // m = 0 is the consensus mode (λ = 0)
+    const double lambda = s.laplacian[m];
+    if (std::fabs(lambda - last) < 1e-9) continue;  // repeated eigenvalue: same polynomial
+    last = lambda;
+    for (const cd& z : mode_roots(rule, a, d, degree, lambda))
+      if (std::abs(z) > r.rho) {
+        r.rho = std::abs(z);
+        r.root = z;
+        r.mode_laplacian = lambda;
+      }
+  }
+  r.period = period_of(r.root);
+  return r;
+}
+
+Radius radius_lifted(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d) {
+  const std::int32_t n = g.agents();
+  const Eigen::MatrixXd adj = adjacency(g);
+  Eigen::VectorXd deg(n);
+  for (std::int32_t i = 0; i < n; ++i) deg(i) = g.degree(i);
+  // blocks of x(k+1): B0 multiplies x(k), Bd multiplies x(k-d)
+  Eigen::MatrixXd b0 = Eigen::MatrixXd::Identity(n, n), bd = Eigen::MatrixXd::Zero(n, n);
+  if (rule == core::UpdateRule::neighbor) {
+    b0.diagonal() -= a * deg;
+    bd = a * adj;
+  } else {
+    bd = a * adj;
+    bd.diagonal() -= a * deg;
+  }
+  // On a regular symmetric graph every block keeps 1^⊥ invariant: work in an orthonormal basis P
+  // of 1^⊥, which removes the whole consensus direction of every delay slot. Otherwise keep all
+  // of R^N and drop the simple eigenvalue at 1.
+  const bool reduce = g.regular() && g.symmetric();
+  Eigen::MatrixXd p;
+  std::int32_t m = n;
+  if (reduce) {
+    Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(n, n);
+    basis.col(0).setOnes();
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(basis);
+    p = (qr.householderQ() * Eigen::MatrixXd::Identity(n, n)).rightCols(n - 1);
+    b0 = p.transpose() * b0 * p;
+    bd = p.transpose() * bd * p;
+    m = n - 1;
+  }
+  const std::int32_t size = m * (d + 1);
+  Eigen::MatrixXd big = Eigen::MatrixXd::Zero(size, size);
+  big.topLeftCorner(m, m) += b0;
+  big.block(0, m * d, m, m) += bd;
+  for (std::int32_t s = 1; s <= d; ++s) big.block(m * s, m * (s - 1), m, m).setIdentity();
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(big, false);
+  Radius r;
+  r.method = reduce ? "lifted (dense, 1^⊥ per slot)" : "lifted (dense)";
+  r.accuracy = 1e-9;
+  bool dropped_one = reduce;  // the reduced matrix has no consensus eigenvalue
+  std::vector<cd> ev(eig.eigenvalues().data(), eig.eigenvalues().data() + size);
+  if (!dropped_one) {  // drop the eigenvalue nearest 1 (the consensus mode)
+    auto it = std::min_element(ev.begin(), ev.end(), [](cd x, cd y) { return std::abs(x - 1.0) < std::abs(y - 1.0); });
+    ev.erase(it);
+  }
+  for (const cd& z : ev)
+    if (std::abs(z) > r.rho) r.rho = std::abs(z), r.root = z;
+  r.period = period_of(r.root);
+  return r;
+}
+
+namespace {
+
+// ρ from the recurrence itself: δ of a seeded random start, its growth per step over the last half
+// of a long run (δ ignores the consensus direction); accuracy from the spread of window rates
+Radius radius_power(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d) {
+  core::ConsensusDef def;
+  def.graph = g;
+  def.delay = d;
+  def.rule = rule;
+  def.gain = core::GainDef{core::GainMode::constant, a, a, a};
+  def.initial.resize(static_cast<std::size_t>(g.agents()));
+  core::NumpyRandom(1).uniform(-1.0, 1.0, def.initial);
+  const core::Consensus model(def);
+  core::ConsensusState s(model);
+  const int windows = 20, window = std::max(50, 4 * (d + 1));
+  std::vector<double> logs;  // ln δ at the end of each window of the second half
+  for (int w = 0; w < 2 * windows; ++w) {
+    for (int k = 0; k < window; ++k) {
+      core::step(model, s);
+      if (!s.finite()) break;
+    }
+    if (!s.finite() || s.disagreement() == 0.0) break;
+    if (w >= windows) logs.push_back(std::log(s.disagreement()));
+  }
+  Radius r;
+  r.method = "power iteration";
+  if (logs.size() < 2) {
+    r.rho = s.finite() ? 0.0 : std::numeric_limits<double>::infinity();
+    r.accuracy = 1.0;
+    return r;
+  }
+  const double rate = (logs.back() - logs.front()) / (static_cast<double>(logs.size() - 1) * window);
+  r.rho = std::exp(rate);
+  double worst = 0.0;
+  for (std::size_t i = 1; i < logs.size(); ++i)
+    worst = std::max(worst, std::fabs(std::exp((logs[i] - logs[i - 1]) / window) - r.rho));
+  r.accuracy = worst;
+  return r;
+}
+
+}  // namespace
+
+Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
+  if (s.regular && s.symmetric) return radius_from_modes(s, rule, a, d);
+  if (static_cast<std::int64_t>(g.agents()) * (d + 1) <= 2500) return radius_lifted(g, rule, a, d);
+  return radius_power(g, rule, a, d);
+}
+
+double critical_gain_full(double lambda_max, std::int32_t d) {
+  return 2.0 * std::sin(pi / (2.0 * (2.0 * d + 1.0))) / lambda_max;
+}
+
+double convexity_bound(const core::Graph& g) { return 1.0 / g.max_degree(); }
+
+BestGain best_constant_gain(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, std::int32_t d,
+                            double upper) {
+  auto rho = [&](double a) { return spectral_radius(g, s, rule, a, d).rho; };
+  const int grid = 80;
+  double best_a = upper, best = rho(upper);
+  for (int i = 1; i < grid; ++i) {
+    const double a = upper * i / grid;
+    const double r = rho(a);
+    if (r < best) best = r, best_a = a;
+  }
+  // golden section inside the best grid cell's neighbours
+  double lo = std::max(upper / grid * 0.5, best_a - upper / grid), hi = std::min(upper, best_a + upper / grid);
+  const double phi = 0.6180339887498949;
+  double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = rho(x1), f2 = rho(x2);
+  for (int it = 0; it < 50 && hi - lo > 1e-10 * upper; ++it) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - phi * (hi - lo), f1 = rho(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + phi * (hi - lo), f2 = rho(x2);
+    }
+  }
+  const double a = f1 < f2 ? x1 : x2;
+  BestGain b;
+  b.gain = rho(a) < best ? a : best_a;
+  b.radius = spectral_radius(g, s, rule, b.gain, d);
+  return b;
+}
+
+double predicted_steps(double rho, double initial_disagreement, double threshold) {
+  if (!(rho < 1.0) || !(threshold > 0.0)) return std::numeric_limits<double>::infinity();
+  if (initial_disagreement <= threshold) return 0.0;
+  if (rho <= 0.0) return 1.0;
+  return std::log(initial_disagreement / threshold) / std::log(1.0 / rho);
+}
+
+}  // namespace vipro::analysis
