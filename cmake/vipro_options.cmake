@@ -10,6 +10,11 @@ target_compile_options(vipro_options INTERFACE
 target_compile_options(vipro_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
      -Woverloaded-virtual -Wcast-align -Wimplicit-fallthrough>)
+# GCC 12's -Wrestrict reports overlapping memcpy in libstdc++'s operator+ on strings at -O3, a known
+# false positive (GCC bug 105329); it finds nothing real in vipro
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(vipro_options INTERFACE -Wno-restrict)
+endif()
 if(VIPRO_WARNINGS_AS_ERRORS)
   target_compile_options(vipro_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
 endif()

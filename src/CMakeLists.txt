@@ -35,9 +35,9 @@ vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlo
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 
-add_executable(vipro app/main.cpp app/analyze_command.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
+add_executable(vipro app/main.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
   app/render_output.cpp)
 target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json Threads::Threads)
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -96,13 +96,12 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
     for (int i = 0; i < gain.count; ++i) {
       const double r = cell(i, j);
       render::Rgba c;
-      if (r < 1.0) {
-        const float t = static_cast<float>(std::clamp(1.0 - r, 0.0, 0.5) / 0.5);  // 0 at ρ = 1, 1 at ρ <= 0.5
+      // log scale of |1 - ρ| from 1e-4 (pale) to 1 (deep): slow and fast decay both stay visible
+      const float t = static_cast<float>(std::clamp((std::log10(std::max(std::fabs(1.0 - r), 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
+      if (r < 1.0)
         c = {1.0f - 0.85f * t, 1.0f - 0.55f * t, 1.0f, 1.0f};
-      } else {
-        const float t = static_cast<float>(std::clamp(r - 1.0, 0.0, 0.5) / 0.5);
+      else
         c = {1.0f, 0.85f - 0.6f * t, 0.8f - 0.6f * t, 1.0f};
-      }
       d.rect(a.left + (static_cast<float>(i) + 0.5f) * cw, a.bottom - (static_cast<float>(j) + 0.5f) * ch, cw / 2 + 0.5f,
              ch / 2 + 0.5f, 0, c);
     }
@@ -126,7 +125,7 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   d.text(a.left, a.top - 12, "delay d (steps)", 14, {0.15f, 0.15f, 0.15f, 1});
   d.text((a.left + a.right) / 2, 30,
          m.name + ": spectral radius ρ (" + std::string(rule == core::UpdateRule::neighbor ? "neighbor" : "full") +
-             " model); blue converges, red does not, black: ρ = 1",
+             " model): blue converges, red diverges, deeper = faster (log |1 - ρ|), black: ρ = 1",
          16, {0.15f, 0.15f, 0.15f, 1}, 0.5f);
   canvas.draw(d, w, h, {1, 1, 1});
   render::Image img{w, h, {}};

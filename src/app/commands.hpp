@@ -35,7 +35,19 @@ struct AnalyzeOptions {
   bool json = false;
 };
 
+struct SweepOptions {
+  std::string scene;
+  std::vector<std::string> vary;       // KEY=LIST
+  std::vector<std::string> overrides;  // --set, for every run
+  std::string out;                     // CSV file (default renders/<name>/sweep.csv)
+  int jobs = 0;                        // 0: every core
+  bool resume = false;
+  bool with_physics = false;
+  bool quiet = false;
+};
+
 int run_command(const RunOptions& options);
+int sweep_command(const SweepOptions& options);
 int analyze_command(const AnalyzeOptions& options);
 int check_command(const CheckOptions& options);
 

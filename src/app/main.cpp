@@ -50,6 +50,20 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--out", analyze.out, "Folder for stability.csv and stability.png (default renders/<name>)");
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON instead of text");
 
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = cli.add_subcommand("sweep", "Run the Cartesian product of --vary values on all cores, one CSV row per run");
+  sweep_cmd->add_option("scene", sweep.scene, "Scene file (TOML); default: the built-in scene");
+  sweep_cmd->add_option("--vary", sweep.vary, "KEY=LIST: LO:HI (whole numbers), LO:HI:N (N values) or a,b,c")
+      ->type_name("KEY=LIST")
+      ->required()
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--set", sweep.overrides, "Override a key in every run")->type_name("KEY=VALUE")->allow_extra_args(false);
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Threads (default: every core)")->check(CLI::Range(1, 4096));
+  sweep_cmd->add_option("--out", sweep.out, "CSV file (default renders/<name>/sweep.csv)");
+  sweep_cmd->add_flag("--resume", sweep.resume, "Continue a killed sweep from its .partial file");
+  sweep_cmd->add_flag("--with-physics", sweep.with_physics, "Run the robots too (default: the consensus alone)");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -67,6 +81,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run_command(run);
     if (*check_cmd) return check_command(check);
     if (*analyze_cmd) return analyze_command(analyze);
+    if (*sweep_cmd) return sweep_command(sweep);
   } catch (const vipro::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return bad_input;

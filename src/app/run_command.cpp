@@ -88,7 +88,7 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
   }
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
-                c.pass ? "pass" : "FAIL");
+                c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
 }
 
 }  // namespace

@@ -78,8 +78,10 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                                                                    : number(s.consensus_value[0])),
                    !s.diverged && worst <= e.consensus_tolerance});
   }
-  if (e.needs_physics()) {
-    const PhysicalSummary* p = s.physics ? &*s.physics : nullptr;
+  if (e.needs_physics() && !s.physics) {
+    out.push_back({"physics", "physical expectations", "skipped: the robots did not run", true, true});
+  } else if (e.needs_physics()) {
+    const PhysicalSummary* p = &*s.physics;
     const std::string none = "no physics in this run";
     const std::string phit = p ? "physical first-hit " + format_step(p->convergence_step) : none;
     if (e.physical_converged)

@@ -456,6 +456,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   NetworkParse network = read_network(net, seed, memory_limit);
   Section init = section("initial");
   std::vector<double> x0 = read_initial(init, network.agents, network.dimensions, seed);
+  const bool drawn = !init.has("values");
+  const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
+  const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
   Section gain_s = section("gain");
   core::GainDef gain = read_gain(gain_s);
 
@@ -480,9 +483,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   output.states = outp.boolean("states", output.states);
   output.every = outp.integer("every", output.every, 1, max_steps);
   output.robots = outp.boolean("robots", output.robots);
-  if (expect.needs_physics() && !physics.enabled)
-    exp.fail("claim", "expect: physical expectations (physical_*, max_collisions, tracking_max_below) need "
-                      "physics.enabled = true");
+
 
   // unknown keys last, once every known key has been registered (for the suggestions)
   top.finish();
@@ -523,6 +524,10 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
             .robots = robots,
             .render = render,
             .output = output,
+            .initial_drawn = drawn,
+            .initial_low = low,
+            .initial_high = high,
+            .graph_uses_seed = graph_uses_seed,
             .warnings = std::move(warnings)};
     return m;
   } catch (const std::invalid_argument& e) {
@@ -563,6 +568,31 @@ Model load_file(const fs::path& path, const std::vector<std::string>& overrides)
 
 Model load_default(const std::vector<std::string>& overrides) {
   return build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+}
+
+std::optional<Model> reseed(const Model& m, std::uint32_t seed) {
+  if (m.graph_uses_seed) return std::nullopt;
+  core::ConsensusDef def = m.consensus.def();
+  if (m.initial_drawn) core::NumpyRandom(seed).uniform(m.initial_low, m.initial_high, def.initial);
+  Model out{.name = m.name,
+            .source = m.source,
+            .seed = seed,
+            .steps = m.steps,
+            .memory_limit_gib = m.memory_limit_gib,
+            .consensus = core::Consensus(std::move(def)),
+            .topology_label = m.topology_label,
+            .convergence = m.convergence,
+            .expect = m.expect,
+            .physics = m.physics,
+            .robots = m.robots,
+            .render = m.render,
+            .output = m.output,
+            .initial_drawn = m.initial_drawn,
+            .initial_low = m.initial_low,
+            .initial_high = m.initial_high,
+            .graph_uses_seed = m.graph_uses_seed,
+            .warnings = m.warnings};
+  return out;
 }
 
 std::vector<fs::path> collect_scene_files(std::span<const std::string> paths) {

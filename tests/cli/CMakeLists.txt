@@ -85,3 +85,22 @@ add_test(NAME "cli: reference coupling leaves states.csv as the run without phys
     "-DARGS_B=run|--no-render|--set|network.delay=20|--set|physics.enabled=false"
     "-DFILES=states.csv" -DWORK=${cli_work}/reference-coupling
     -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
+
+# --- sweeps ---------------------------------------------------------------------------------------
+set(sweep_args "${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50|--vary|seed=0:149")
+add_test(NAME "cli: a sweep gives byte-identical CSVs with 1 and 2 threads"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=sweep|${sweep_args}|--jobs|1"
+    "-DARGS_B=sweep|${sweep_args}|--jobs|2" "-DFILES=sweep.csv|sweep.summary.csv" -DWORK=${cli_work}/sweep-threads
+    -DOUT_IS_FILE=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
+add_test(NAME "cli: a killed sweep resumes with no duplicate and no missing row"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50,70|--vary|seed=0:2999|--jobs|2"
+    -DWORK=${cli_work}/sweep-resume -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.cmake)
+vipro_cli("sweep rejects a bad --vary before writing" ARGS sweep --vary seed=5:x --out ${cli_work}/bad-sweep/s.csv
+  EXIT 2 STDERR "--vary\\[1\\] 'seed=5:x':1:6: expected LO:HI" ABSENT ${cli_work}/bad-sweep)
+vipro_cli("sweep rejects a bad value in a list before writing" ARGS sweep --vary network.delay=1,-4 --out ${cli_work}/bad-sweep2/s.csv
+  EXIT 2 STDERR "network.delay: expected an integer in 0" ABSENT ${cli_work}/bad-sweep2)
+vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=constant --set network.delay=0
+  EXIT 0 STDOUT "λ₂ = 1, λ_max = 4.*constant    a = 0.12: ρ = 0.88 ")
+vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
+  EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
+vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")

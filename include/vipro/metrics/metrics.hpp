@@ -130,7 +130,8 @@ struct Check {
   std::string key;       // "within"
   std::string expected;  // "first-hit <= 900"
   std::string actual;    // "first-hit 800"
-  bool pass = false;
+  bool pass = false;     // true for a skipped check too
+  bool skipped = false;  // a physical expectation in a run without robots
 };
 
 std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);

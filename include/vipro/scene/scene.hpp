@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -42,6 +43,10 @@ struct Model {
   physics::RobotsDef robots;
   render::RenderDef render;
   io::OutputDef output;
+  // how x(0) was given, so that a sweep can redraw it for another seed without parsing again
+  bool initial_drawn = true;      // false: initial.values
+  double initial_low = -5.0, initial_high = 5.0;
+  bool graph_uses_seed = false;   // a random graph drawn from `seed` (no network.graph_seed)
   // valid but questionable settings (a gain past the convexity bound, τ = 0); printed unless --quiet
   std::vector<std::string> warnings;
 };
@@ -52,6 +57,10 @@ Model load_string(std::string_view toml_text, const std::string& source_name,
                   const std::vector<std::string>& overrides = {});
 // The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
 Model load_default(const std::vector<std::string>& overrides = {});
+
+// The same scene with another seed: x(0) redrawn, everything else shared. nullopt when the seed
+// also draws the graph (topology = "random" without graph_seed): load the scene again then.
+std::optional<Model> reseed(const Model& model, std::uint32_t seed);
 
 // Every *.toml under each path (a file or a folder, searched recursively), sorted.
 std::vector<std::filesystem::path> collect_scene_files(std::span<const std::string> paths);
