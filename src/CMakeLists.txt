@@ -39,5 +39,11 @@ add_executable(vipro app/main.cpp app/analyze_command.cpp app/sweep_command.cpp 
   app/render_output.cpp)
 target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
   nlohmann_json::nlohmann_json Threads::Threads)
+if(MPI_CXX_FOUND)
+  target_link_libraries(vipro PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vipro PRIVATE VIPRO_HAVE_MPI=1)
+else()
+  target_compile_definitions(vipro PRIVATE VIPRO_HAVE_MPI=0)
+endif()
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -15,6 +15,7 @@ packages=(
   libeigen3-dev                        # spectral analysis
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)
+  libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
 )
 
 missing=()

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -23,9 +25,61 @@
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
 
+#if VIPRO_HAVE_MPI
+#include <mpi.h>
+#endif
+
 namespace vipro::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// This process's place in an MPI launch (mpirun, srun); one process of one otherwise.
+struct Ranks {
+  int rank = 0, size = 1;
+  bool mpi = false;
+};
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+#if VIPRO_HAVE_MPI
+struct MpiSession {
+  Ranks ranks;
+  MpiSession() {
+    if (!launched_by_mpi()) return;
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &ranks.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks.size);
+    ranks.mpi = ranks.size > 1;
+    initialised = true;
+  }
+  ~MpiSession() {
+    if (initialised) MPI_Finalize();
+  }
+  bool initialised = false;
+};
+constexpr int tag_row = 1, tag_failure = 2;
+#else
+struct MpiSession {
+  MpiSession() {
+    if (launched_by_mpi())
+      std::fprintf(stderr, "warning: launched by MPI, but this vipro was built without MPI (VIPRO_WITH_MPI): "
+                           "every process runs the whole sweep\n");
+  }
+  Ranks ranks;
+};
+#endif
+
+// runs are dealt to ranks in blocks of this many, round robin
+constexpr std::int64_t block = 16;
+
+}  // namespace
 
 std::vector<std::string> expand_values(const std::string& list, const std::string& where, std::size_t offset) {
   std::vector<std::string> out;
@@ -252,7 +306,9 @@ std::string summarise(const fs::path& file, const SweepPlan& p) {
 
 }  // namespace
 
-int sweep_command(const SweepOptions& o) {
+namespace {
+
+int sweep_on(const SweepOptions& o, const Ranks& ranks) {
   // setup: the scene once, every listed value once, before any file
   std::string text;
   std::string source = "<default>";
@@ -313,20 +369,32 @@ int sweep_command(const SweepOptions& o) {
   const bool physics = o.with_physics;
   const std::string header = sweep_header(plan, physics);
 
-  // resume where a killed sweep stopped
-  if (!out.parent_path().empty()) io::ensure_directory(out.parent_path());
+  // resume where a killed sweep stopped (rank 0 owns the file)
+  const bool writer = ranks.rank == 0;
   const fs::path partial = out.string() + ".partial";
   std::int64_t start = 0;
-  std::uintmax_t good = 0;
-  if (o.resume && fs::exists(partial)) {
-    start = complete_rows(partial, header, good);
-    if (start < 0) throw InputError(partial.string(), 1, 1, "its header is not this sweep's: rerun without --resume");
-    fs::resize_file(partial, good);  // drop a half-written row
-  } else if (o.resume && fs::exists(out)) {
-    start = plan.runs;  // already complete
+  if (writer) {
+    if (!out.parent_path().empty()) io::ensure_directory(out.parent_path());
+    std::uintmax_t good = 0;
+    if (o.resume && fs::exists(partial)) {
+      start = complete_rows(partial, header, good);
+      if (start >= 0) fs::resize_file(partial, good);  // drop a half-written row
+    } else if (o.resume && fs::exists(out)) {
+      start = plan.runs;  // already complete
+    }
   }
+#if VIPRO_HAVE_MPI
+  if (ranks.mpi) MPI_Bcast(&start, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+#endif
+  if (start < 0) throw InputError(partial.string(), 1, 1, "its header is not this sweep's: rerun without --resume");
+  // which runs this process computes: blocks dealt round robin over the ranks
+  auto owner = [&](std::int64_t run) { return static_cast<int>(((run - start) / block) % ranks.size); };
+  auto owned = [&](std::int64_t p) {  // this rank's p-th run
+    const std::int64_t b = p / block;
+    return start + (b * ranks.size + ranks.rank) * block + p % block;
+  };
   std::FILE* f = nullptr;
-  if (start < plan.runs) {
+  if (writer && start < plan.runs) {
     f = std::fopen(partial.c_str(), start > 0 ? "ab" : "wb");
     if (!f) throw io::OutputError(partial.string() + ": cannot open: " + std::strerror(errno));
     if (start == 0) std::fputs(header.c_str(), f);
@@ -336,12 +404,13 @@ int sweep_command(const SweepOptions& o) {
   std::mutex m;
   std::condition_variable cv;
   std::map<std::int64_t, std::string> done;
-  std::atomic<std::int64_t> next{start};
+  std::atomic<std::int64_t> next{0};  // this rank's next run, counted in owned() positions
+  std::atomic<bool> stop{false};
   std::string failure;
   auto worker = [&] {
     for (;;) {
-      const std::int64_t run = next.fetch_add(1);
-      if (run >= plan.runs) return;
+      const std::int64_t run = owned(next.fetch_add(1));
+      if (run >= plan.runs || stop) return;
       std::string row;
       try {
         const auto values = plan.assignment(run);
@@ -350,7 +419,7 @@ int sweep_command(const SweepOptions& o) {
       } catch (const std::exception& e) {
         std::lock_guard lock(m);
         if (failure.empty()) failure = "run " + std::to_string(run) + ": " + e.what();
-        next = plan.runs;
+        stop = true;
       }
       {
         std::lock_guard lock(m);
@@ -361,17 +430,63 @@ int sweep_command(const SweepOptions& o) {
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < jobs && start < plan.runs; ++t) pool.emplace_back(worker);
-  const bool bar = !o.quiet && ::isatty(STDERR_FILENO);
+  const bool bar = writer && !o.quiet && ::isatty(STDERR_FILENO);
   auto last_draw = std::chrono::steady_clock::now();
-  for (std::int64_t written = start; written < plan.runs;) {
-    std::string row;
-    {
-      std::unique_lock lock(m);
-      cv.wait(lock, [&] { return done.count(written) || !failure.empty(); });
-      if (!failure.empty() && !done.count(written)) break;
-      row = std::move(done[written]);
-      done.erase(written);
+  // a finished run of this rank, in run order; "" when a run failed
+  auto take_local = [&](std::int64_t run) {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return done.count(run) || !failure.empty(); });
+    if (!done.count(run)) return std::string();
+    std::string row = std::move(done[run]);
+    done.erase(run);
+    return row;
+  };
+#if VIPRO_HAVE_MPI
+  if (ranks.mpi && !writer) {  // send every row of this rank to rank 0, in order
+    for (std::int64_t p = 0;; ++p) {
+      const std::int64_t run = owned(p);
+      if (run >= plan.runs) break;
+      const std::string row = take_local(run);
+      if (row.empty()) {
+        MPI_Send(failure.data(), static_cast<int>(failure.size()), MPI_CHAR, 0, tag_failure, MPI_COMM_WORLD);
+        break;
+      }
+      MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, tag_row, MPI_COMM_WORLD);
     }
+    for (auto& t : pool) t.join();
+    return failure.empty() ? ok : failed;
+  }
+  std::vector<std::deque<std::string>> inbox(static_cast<std::size_t>(ranks.size));  // rows from each rank, in order
+#endif
+  auto take = [&](std::int64_t run) -> std::string {
+#if VIPRO_HAVE_MPI
+    const int from = owner(run);
+    if (ranks.mpi && from != 0) {
+      auto& q = inbox[static_cast<std::size_t>(from)];
+      while (q.empty()) {  // rows of one rank arrive in its run order; keep others' for later
+        MPI_Status st;
+        MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        int n = 0;
+        MPI_Get_count(&st, MPI_CHAR, &n);
+        std::string msg(static_cast<std::size_t>(n), '\0');
+        MPI_Recv(msg.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (st.MPI_TAG == tag_failure) {
+          std::lock_guard lock(m);
+          failure = "rank " + std::to_string(st.MPI_SOURCE) + ", " + msg;
+          return std::string();
+        }
+        inbox[static_cast<std::size_t>(st.MPI_SOURCE)].push_back(std::move(msg));
+      }
+      std::string row = std::move(q.front());
+      q.pop_front();
+      return row;
+    }
+#endif
+    (void)owner;
+    return take_local(run);
+  };
+  for (std::int64_t written = start; written < plan.runs;) {
+    const std::string row = take(written);
     if (row.empty()) break;
     if (std::fputs(row.c_str(), f) < 0 || std::fflush(f) != 0)
       throw io::OutputError(partial.string() + ": write failed: " + std::strerror(errno));
@@ -381,11 +496,15 @@ int sweep_command(const SweepOptions& o) {
       std::fprintf(stderr, "\r%lld / %lld runs", static_cast<long long>(written), static_cast<long long>(plan.runs));
     }
   }
+  stop = !failure.empty() || stop;
   for (auto& t : pool) t.join();
   if (bar) std::fprintf(stderr, "\r%*s\r", 40, "");
   if (f && std::fclose(f) != 0) throw io::OutputError(partial.string() + ": write failed: " + std::strerror(errno));
   if (!failure.empty()) {
     std::fprintf(stderr, "%s\n", failure.c_str());
+#if VIPRO_HAVE_MPI
+    if (ranks.mpi) MPI_Abort(MPI_COMM_WORLD, failed);
+#endif
     return failed;
   }
   if (fs::exists(partial)) fs::rename(partial, out);
@@ -395,11 +514,26 @@ int sweep_command(const SweepOptions& o) {
   summary_path.replace_extension(".summary.csv");
   io::write_file(summary_path, summary);
   if (!o.quiet) {
-    std::printf("%lld runs (%lld run now) x %d threads -> %s\n", static_cast<long long>(plan.runs),
-                static_cast<long long>(plan.runs - start), jobs, out.c_str());
+    std::printf("%lld runs (%lld run now) x %d threads x %d processes -> %s\n", static_cast<long long>(plan.runs),
+                static_cast<long long>(plan.runs - start), jobs, ranks.size, out.c_str());
     std::printf("%s", summary.c_str());
   }
   return ok;
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& o) {
+  MpiSession session;
+  if (session.ranks.rank == 0) return sweep_on(o, session.ranks);
+  // other ranks: the same validation, but only rank 0 speaks
+  try {
+    return sweep_on(o, session.ranks);
+  } catch (const InputError&) {
+    return bad_input;
+  } catch (const std::exception&) {
+    return failed;
+  }
 }
 
 }  // namespace vipro::app

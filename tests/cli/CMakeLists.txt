@@ -104,3 +104,9 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME "cli: a sweep over 2 MPI ranks writes the single-process CSV"
+    COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+      "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50|--vary|seed=0:199"
+      -DWORK=${cli_work}/sweep-mpi -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep.cmake)
+endif()

@@ -1,7 +1,7 @@
 # Speed targets are checked here, not by timed tests. Run: build/release/tools/bench/vipro_bench
 find_package(benchmark REQUIRED)
 add_executable(vipro_bench bench_core.cpp)
-target_link_libraries(vipro_bench PRIVATE vipro::io vipro::options benchmark::benchmark)
+target_link_libraries(vipro_bench PRIVATE vipro::io vipro::analysis vipro::options benchmark::benchmark Threads::Threads)
 
 # physics: compares with a bare Box2D world, so it links Box2D itself
 add_executable(vipro_bench_physics bench_physics.cpp)

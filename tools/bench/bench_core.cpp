@@ -10,9 +10,13 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include <algorithm>
+#include <atomic>
+#include <string>
+#include <thread>
 #include <filesystem>
 #include <vector>
 
+#include "vipro/analysis/spectrum.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/io/writers.hpp"
@@ -100,8 +104,58 @@ void BM_PaperRunWithStatesCsv(benchmark::State& st) {
   std::filesystem::remove_all(dir);
 }
 
+// The paper's eight runs over 1000 seeds (8000 runs of 2000 steps, no robots, no frames) on two
+// threads, as vipro sweep runs them: each scene parsed once, reseeded per seed.
+void BM_PaperSweep8000(benchmark::State& st) {
+  std::vector<scene::Model> scenes;
+  for (const char* mode : {"constant", "adaptive"})
+    for (int d : {0, 10, 20, 50, 70}) {
+      if (std::string(mode) == "adaptive" && d < 20) continue;
+      scenes.push_back(scene::load_default({std::string("gain.mode=") + mode, "network.delay=" + std::to_string(d),
+                                            "physics.enabled=false", "render.enabled=false"}));
+    }
+  for (auto _ : st) {
+    std::atomic<int> next{0};
+    std::atomic<std::int64_t> hits{0};
+    auto worker = [&] {
+      for (int i; (i = next.fetch_add(1)) < 8000;) {
+        const auto m = scene::reseed(scenes[static_cast<std::size_t>(i / 1000)], static_cast<std::uint32_t>(i % 1000));
+        if (sim::run(*m).convergence_step) ++hits;
+      }
+    };
+    std::thread a(worker), b(worker);
+    a.join();
+    b.join();
+    benchmark::DoNotOptimize(hits.load());
+  }
+  st.SetItemsProcessed(st.iterations() * 8000);
+}
+
+// vipro analyze's parts for the ring of 6 at d = 70: the spectrum and ρ by modes, the dense lifted
+// matrix (420 x 420), and the best-constant-gain search
+void BM_AnalyzeRadius(benchmark::State& st) {
+  const core::Graph ring = core::Graph::ring(6);
+  for (auto _ : st) {
+    const auto s = analysis::laplacian_spectrum(ring);
+    benchmark::DoNotOptimize(analysis::radius_from_modes(s, core::UpdateRule::neighbor, 0.12, 70).rho);
+  }
+}
+void BM_AnalyzeLifted(benchmark::State& st) {
+  const core::Graph ring = core::Graph::ring(6);
+  for (auto _ : st) benchmark::DoNotOptimize(analysis::radius_lifted(ring, core::UpdateRule::neighbor, 0.12, 70).rho);
+}
+void BM_AnalyzeBestGain(benchmark::State& st) {
+  const core::Graph ring = core::Graph::ring(6);
+  const auto s = analysis::laplacian_spectrum(ring);
+  for (auto _ : st) benchmark::DoNotOptimize(analysis::best_constant_gain(ring, s, core::UpdateRule::neighbor, 70, 0.5).gain);
+}
+
 }  // namespace
 
+BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeBestGain)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperSweep8000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Step)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
 BENCHMARK(BM_PlainKernel)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
 BENCHMARK(BM_PlainKernelAvx2)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
