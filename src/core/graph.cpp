@@ -214,8 +214,8 @@ bool Graph::connected() const {
   std::vector<std::vector<std::int32_t>> hears(static_cast<std::size_t>(n));
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t j : neighbours(i)) hears[static_cast<std::size_t>(j)].push_back(i);
-  auto reaches_all = [&](std::int32_t root) {
-    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+  // marks everything `root`'s information reaches; returns how many were newly marked
+  auto visit = [&](std::int32_t root, std::vector<char>& seen) {
     std::vector<std::int32_t> stack{root};
     seen[static_cast<std::size_t>(root)] = 1;
     std::int32_t count = 1;
@@ -229,28 +229,22 @@ bool Graph::connected() const {
           stack.push_back(i);
         }
     }
-    return count == n;
+    return count;
+  };
+  auto reaches_all = [&](std::int32_t root) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    return visit(root, seen) == n;
   };
   if (!directed_) return reaches_all(0);
-  // directed: a root exists iff the last vertex to finish in a DFS forest is one (Kosaraju's
-  // observation); checking that single candidate keeps this O(N + E)
+  // directed: a root exists iff the start of the last DFS tree reaches everyone (the last vertex
+  // to finish is the only candidate, Kosaraju's observation); that keeps this O(N + E)
   std::vector<char> seen(static_cast<std::size_t>(n), 0);
   std::int32_t last = 0;
-  for (std::int32_t s = 0; s < n; ++s) {
-    if (seen[static_cast<std::size_t>(s)]) continue;
-    last = s;  // the start of the last DFS tree finishes last
-    std::vector<std::int32_t> stack{s};
-    seen[static_cast<std::size_t>(s)] = 1;
-    while (!stack.empty()) {
-      const std::int32_t j = stack.back();
-      stack.pop_back();
-      for (std::int32_t i : hears[static_cast<std::size_t>(j)])
-        if (!seen[static_cast<std::size_t>(i)]) {
-          seen[static_cast<std::size_t>(i)] = 1;
-          stack.push_back(i);
-        }
+  for (std::int32_t s = 0; s < n; ++s)
+    if (!seen[static_cast<std::size_t>(s)]) {
+      last = s;
+      visit(s, seen);
     }
-  }
   return reaches_all(last);
 }
 
