@@ -110,3 +110,9 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
       "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50|--vary|seed=0:199"
       -DWORK=${cli_work}/sweep-mpi -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep.cmake)
 endif()
+if(TEST "cli: a sweep over 2 MPI ranks writes the single-process CSV")
+  # OpenMPI leaks from plugins it has unloaded by exit (no module name for a suppression to match);
+  # leak checks are off for this test only, memory-error checks stay on
+  set_tests_properties("cli: a sweep over 2 MPI ranks writes the single-process CSV" PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
