@@ -66,7 +66,7 @@ int check_command(const CheckOptions& o) {
     const std::string verdict = checks.empty() ? (r.pass ? "no expectations" : "FAIL (diverged)")
                                                : (r.pass ? "pass" : "FAIL");
     r.cells = {m.name,
-               std::to_string(m.consensus.delay()),
+               describe_delay(m),
                describe_gain(m),
                s.diverged ? "diverged@" + metrics::format_step(s.divergence_step)
                           : metrics::format_step(s.convergence_step),

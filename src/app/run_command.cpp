@@ -86,6 +86,10 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 p.tracking_rms, p.tracking_max, static_cast<long long>(p.robot_contacts),
                 static_cast<long long>(p.wall_contacts), p.max_wheel_force);
   }
+  if (s.network)
+    std::printf("  network     %lld messages, %lld lost (%.4g); age of the values used: mean %.3g, max %lld steps\n",
+                static_cast<long long>(s.network->messages), static_cast<long long>(s.network->lost),
+                s.network->loss_rate, s.network->mean_age, static_cast<long long>(s.network->max_age));
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
                 c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
@@ -117,6 +121,11 @@ int run_command(const RunOptions& o) {
     states = std::make_unique<io::StatesWriter>(dir / "states.csv", model);
     observers.push_back(states.get());
   }
+  std::unique_ptr<io::MessagesWriter> messages;
+  if (model.output.messages && model.consensus.def().network.active()) {
+    messages = std::make_unique<io::MessagesWriter>(dir / "messages.csv");
+    observers.push_back(messages.get());
+  }
   std::unique_ptr<io::RobotsWriter> robots;
   if (model.physics.enabled && model.output.robots) {
     robots = std::make_unique<io::RobotsWriter>(dir / "robots.csv", model);
@@ -145,6 +154,7 @@ int run_command(const RunOptions& o) {
     std::string files;
     if (states) files += "states.csv, ";
     if (robots) files += "robots.csv, ";
+    if (messages) files += "messages.csv, ";
     files += "metrics.json";
     if (render) files += render->written();
     std::printf("  wrote       %s in %s\n", files.c_str(), dir.c_str());

@@ -238,6 +238,14 @@ Range ring_kernel(const double* cur, const double* del, double* out, std::int64_
 }
 
 // Any graph: CSR rows, weights a_ij.
+// What agent i holds when links differ: the values the network delivered, per link.
+struct NetworkDelivery {
+  const double* held;  // per link, this coordinate   (E)
+  const double* own;   // the receiver's value at the held message's send step   (E)
+  double neighbour(std::int64_t edge, std::int32_t /*j*/) const { return held[edge]; }
+  double own_at(std::int64_t edge) const { return own[edge]; }
+};
+
 template <UpdateRule R, class Delivery>
 Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double* out, double a) {
   const std::int64_t* off = g.offsets().data();
@@ -247,11 +255,16 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
   LaneRange lr;
   for (std::int32_t i = 0; i < n; ++i) {
     const std::int64_t b = off[i], e = off[i + 1];
-    const double self = R == UpdateRule::neighbor ? cur[i] : held.own(i);
     double v = cur[i];
     if (b < e) {
-      double acc = w[b] * (held.neighbour(b, nb[b]) - self);
-      for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self);
+      // the full rule subtracts the receiver's own value as of the held message (x_i(k - d))
+      auto self = [&](std::int64_t k) {
+        if constexpr (R == UpdateRule::neighbor) return cur[i];
+        else if constexpr (requires { held.own_at(k); }) return held.own_at(k);
+        else return held.own(i);
+      };
+      double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
+      for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
       v = cur[i] + a * acc;
     }
     out[i] = v;
@@ -262,6 +275,7 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
 
 // the ring kernel may write over the row it reads x(k - d) from; the generic one may not
 bool writes_in_place(const Graph& g) { return g.topology() == Topology::ring && g.unit_weights(); }
+bool writes_in_place(const Consensus& m) { return !m.def().network.active() && writes_in_place(m.graph()); }
 
 template <UpdateRule R>
 Range advance(const Graph& g, const double* cur, const double* del, double* out, double a) {
@@ -319,6 +333,21 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
     for (std::size_t c = 0; c < dims; ++c)
       initial_by_coordinate_[c * static_cast<std::size_t>(n) + i] = def_.initial[i * dims + c];
+  const NetworkDef& net = def_.network;
+  history_delay_ = def_.delay;
+  if (net.active()) {
+    if (!net.link_delay.empty() && net.link_delay.size() != static_cast<std::size_t>(def_.graph.edge_count()))
+      throw std::invalid_argument("network: one delay per link expected");
+    if (!net.link_loss.empty() && net.link_loss.size() != static_cast<std::size_t>(def_.graph.edge_count()))
+      throw std::invalid_argument("network: one loss rate per link expected");
+    std::int32_t top = net.link_delay.empty() ? def_.delay : 0;  // per-link delays replace `delay`
+    for (std::int32_t d : net.link_delay) {
+      if (d < 0) throw std::invalid_argument("network: link delays must be >= 0");
+      top = std::max(top, d);
+    }
+    if (net.jitter_max < 0) throw std::invalid_argument("network.jitter_max must be >= 0");
+    history_delay_ = top + (net.jitter == Jitter::none ? 0 : net.jitter_max);
+  }
   initial_disagreement_ = disagreement(initial_by_coordinate_, n, def_.dimensions);
   if (!std::isfinite(initial_disagreement_))
     throw std::invalid_argument("the initial spread overflows a double");
@@ -330,7 +359,7 @@ std::span<const double> Consensus::initial(std::int32_t c) const {
 }
 
 std::int64_t Consensus::history_bytes() const {
-  const std::int64_t rows = static_cast<std::int64_t>(delay()) + (writes_in_place(graph()) ? 1 : 2);
+  const std::int64_t rows = static_cast<std::int64_t>(history_delay()) + (writes_in_place(*this) ? 1 : 2);
   return rows * agents() * dimensions() * static_cast<std::int64_t>(sizeof(double));
 }
 
@@ -357,8 +386,9 @@ ConsensusState::ConsensusState(const Consensus& model)
   const std::size_t n = static_cast<std::size_t>(agents_);
   stride_ = static_cast<std::int64_t>((n + line - 1) / line * line + row_padding);
   const std::size_t row_size = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(dimensions_);
+  delay_ = model.history_delay();
   const std::size_t slots = static_cast<std::size_t>(delay_) + 1;
-  const bool spare = !writes_in_place(model.graph());
+  const bool spare = !writes_in_place(model);
   const std::size_t rows = slots + (spare ? 1 : 0) + 1;  // + x(0)
   history_.assign(rows * row_size + line, 0.0);
   double* base = history_.data();
@@ -372,6 +402,32 @@ ConsensusState::ConsensusState(const Consensus& model)
     std::copy(x0.begin(), x0.end(), ring_[0] + c * stride_);
   }
   gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
+
+  if (model.def().network.active()) {  // every link starts out holding x_j(0)
+    const Graph& g = model.graph();
+    const auto e = static_cast<std::size_t>(g.edge_count());
+    const std::size_t window = slots;  // arrivals up to H steps ahead
+    held_.resize(e * static_cast<std::size_t>(dimensions_));
+    held_own_.resize(held_.size());
+    receiver_.resize(e);
+    for (std::int32_t i = 0; i < agents_; ++i)
+      for (auto k = g.offsets()[static_cast<std::size_t>(i)]; k < g.offsets()[static_cast<std::size_t>(i) + 1]; ++k)
+        receiver_[static_cast<std::size_t>(k)] = i;
+    for (std::int32_t c = 0; c < dimensions_; ++c)
+      for (std::size_t k = 0; k < e; ++k) {
+        held_[c * e + k] = initial_[c * stride_ + g.neighbours()[k]];
+        held_own_[c * e + k] = initial_[c * stride_ + receiver_[k]];
+      }
+    held_sent_.assign(e, 0);
+    calendar_.assign(e * window, -1);  // link-major: a link's window of arrivals on one or two lines
+    last_arrival_.assign(e, 0);
+    bad_.assign(e, 0);
+    age_sum_.assign(e, 0.0);
+    age_max_.assign(e, 0);
+    link_sent_.assign(e, 0);
+    link_lost_.assign(e, 0);
+    if (model.def().network.trace) events_.reserve(3 * e);
+  }
 }
 
 const double* ConsensusState::row(std::int64_t k) const {
@@ -398,13 +454,23 @@ void step(const Consensus& model, ConsensusState& s) {
   const double* del = s.row(s.step_ - s.delay_);
   // x(k+1) takes the slot of x(k - d): in place for the ring kernel, else through the spare row
   double* out = s.spare_ ? s.spare_ : s.row(s.step_ + 1);
+  const bool networked = model.def().network.active();
+  if (networked) s.exchange(model);
+  const auto links = static_cast<std::ptrdiff_t>(g.edge_count());
   double worst = 0.0;
   bool finite = true;
   for (std::int32_t c = 0; c < s.dimensions_; ++c) {
     const std::ptrdiff_t o = c * s.stride_;
-    const Range r = model.def().rule == UpdateRule::neighbor
-                        ? advance<UpdateRule::neighbor>(g, cur + o, del + o, out + o, s.gain_)
-                        : advance<UpdateRule::full>(g, cur + o, del + o, out + o, s.gain_);
+    Range r;
+    if (networked) {
+      const NetworkDelivery held{s.held_.data() + c * links, s.held_own_.data() + c * links};
+      r = model.def().rule == UpdateRule::neighbor ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, s.gain_)
+                                                   : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, s.gain_);
+    } else {
+      r = model.def().rule == UpdateRule::neighbor
+              ? advance<UpdateRule::neighbor>(g, cur + o, del + o, out + o, s.gain_)
+              : advance<UpdateRule::full>(g, cur + o, del + o, out + o, s.gain_);
+    }
     const double spread = r.hi - r.lo;
     finite = finite && r.bad == 0.0 && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
@@ -441,6 +507,110 @@ void overwrite_current(const Consensus& model, ConsensusState& s, std::span<cons
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
   s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+}
+
+}  // namespace vipro::core
+
+namespace vipro::core {
+
+double counter_uniform(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
+  return static_cast<double>(counter_bits(seed, link, step, stream) >> 11) * 0x1.0p-53;
+}
+
+std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
+  // SplitMix64 finaliser over a mix of the four words: independent draws per (link, step, stream)
+  std::uint64_t z = seed ^ (link * 0x9E3779B97F4A7C15ull) ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+void ConsensusState::exchange(const Consensus& model) {
+  const NetworkDef& net = model.def().network;
+  const Graph& g = model.graph();
+  const std::int32_t* from = g.neighbours().data();
+  const auto e_count = static_cast<std::size_t>(g.edge_count());
+  const std::int64_t k = step_;
+  const auto window = static_cast<std::int64_t>(delay_) + 1;
+  const std::int64_t k_slot = k % window;
+  const double* now = row(k);
+  if (net.trace) events_.clear();
+  enum : std::uint64_t { stream_message = 1, stream_state = 3 };
+  // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
+  auto row_of = [&](std::int64_t sent) -> const double* {
+    if (sent < 0) return initial_;
+    std::int64_t slot = k_slot - (k - sent);
+    if (slot < 0) slot += window;
+    return ring_[static_cast<std::size_t>(slot)];
+  };
+  const bool uniform_jitter = net.jitter == Jitter::uniform, geometric = net.jitter == Jitter::geometric;
+  const double jitter_span = static_cast<double>(net.jitter_max + 1);
+  std::int32_t* cal = calendar_.data();
+  std::int64_t lost_here = 0;
+
+  // each link on its own: the message of step k goes out, then whatever arrives at k comes in
+  for (std::size_t e = 0; e < e_count; ++e) {
+    ++link_sent_[e];
+    // one draw decides loss (its low 26 bits) and jitter (its high 27 bits): independent bits
+    const std::uint64_t bits = counter_bits(net.seed, e, static_cast<std::uint64_t>(k), stream_message);
+    const double u_jitter = static_cast<double>(bits >> 11) * 0x1.0p-53;
+    const double u_loss = static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) * 0x1.0p-26;
+    bool lost = false;
+    if (net.loss_model == LossModel::bernoulli) {
+      const double p = net.link_loss.empty() ? net.loss : net.link_loss[e];
+      lost = u_loss < p;
+    } else if (net.loss_model == LossModel::gilbert_elliott) {
+      const double flip = counter_uniform(net.seed, e, static_cast<std::uint64_t>(k), stream_state);
+      bad_[e] = bad_[e] ? (flip < net.ge_bad_to_good ? 0 : 1) : (flip < net.ge_good_to_bad ? 1 : 0);
+      lost = u_loss < (bad_[e] ? net.ge_loss_bad : net.ge_loss_good);
+    }
+    if (lost) {
+      ++link_lost_[e];
+      ++lost_here;
+      if (net.trace) events_.push_back({k, -1, from[e], receiver_[e], now[from[e]], false});
+    } else {
+      std::int64_t d = net.link_delay.empty() ? model.delay() : net.link_delay[e];
+      if (uniform_jitter) {
+        d += static_cast<std::int64_t>(u_jitter * jitter_span);
+      } else if (geometric) {  // P(extra = m) ∝ (1-p) p^m, truncated at jitter_max
+        double tail = net.jitter_p;
+        std::int64_t extra = 0;
+        while (extra < net.jitter_max && u_jitter < tail) ++extra, tail *= net.jitter_p;
+        d += extra;
+      }
+      std::int64_t arrival = k + d;
+      if (net.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
+      last_arrival_[e] = arrival;
+      std::int64_t slot_index = k_slot + (arrival - k);
+      if (slot_index >= window) slot_index -= window;
+      std::int32_t& slot = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(slot_index)];
+      if (slot >= 0 && net.trace)  // two messages land on one step: the older one is superseded
+        events_.push_back({slot, arrival, from[e], receiver_[e], row_of(slot)[from[e]], false});
+      slot = static_cast<std::int32_t>(k);  // sends come in step order: this one is the freshest
+    }
+    // deliveries of step k
+    std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
+    if (here >= 0) {
+      const std::int64_t sent = here;
+      here = -1;
+      const bool fresher = sent >= held_sent_[e];
+      if (fresher) {
+        held_sent_[e] = sent;
+        const double* r = row_of(sent);
+        for (std::int32_t c = 0; c < dimensions_; ++c) {
+          held_[c * e_count + e] = r[c * stride_ + from[e]];
+          held_own_[c * e_count + e] = r[c * stride_ + receiver_[e]];
+        }
+      }
+      if (net.trace) events_.push_back({sent, k, from[e], receiver_[e], row_of(sent)[from[e]], fresher});
+    }
+    const std::int64_t age = k - held_sent_[e];
+    age_sum_[e] += static_cast<double>(age);
+    age_max_[e] = std::max(age_max_[e], age);
+  }
+  sent_ += static_cast<std::int64_t>(e_count);
+  lost_ += lost_here;
 }
 
 }  // namespace vipro::core

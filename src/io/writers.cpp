@@ -104,6 +104,33 @@ void RobotsWriter::on_step(const sim::StepView& v) {
 
 void RobotsWriter::on_finish(const metrics::Summary&) { file_.commit(); }
 
+MessagesWriter::MessagesWriter(const std::filesystem::path& file) : file_(file) {
+  line_.reserve(256);
+  file_.write("send_step,receive_step,from,to,value,age,dropped,used\n");
+}
+
+void MessagesWriter::on_step(const sim::StepView& v) {
+  for (const core::MessageEvent& m : v.consensus.events()) {
+    line_.clear();
+    append_integer(line_, m.sent);
+    line_ += ',';
+    if (m.arrival >= 0) append_integer(line_, m.arrival);
+    line_ += ',';
+    append_integer(line_, m.from);
+    line_ += ',';
+    append_integer(line_, m.to);
+    line_ += ',';
+    append_number(line_, m.value);
+    line_ += ',';
+    if (m.arrival >= 0) append_integer(line_, m.arrival - m.sent);
+    line_ += m.arrival < 0 ? ",true," : ",false,";
+    line_ += m.used ? "true\n" : "false\n";
+    file_.write(line_);
+  }
+}
+
+void MessagesWriter::on_finish(const metrics::Summary&) { file_.commit(); }
+
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -173,6 +200,14 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"path_length", p.path_length}};
   } else {
     j["physics"] = nullptr;
+  }
+  if (s.network) {
+    const metrics::NetworkSummary& n = *s.network;
+    j["network"] = {{"messages", n.messages}, {"lost", n.lost}, {"loss_rate", n.loss_rate},
+                    {"mean_age", n.mean_age}, {"max_age", n.max_age},
+                    {"link_mean_age", n.link_mean_age.empty() ? json(nullptr) : json(n.link_mean_age)},
+                    {"link_max_age", n.link_max_age.empty() ? json(nullptr) : json(n.link_max_age)},
+                    {"link_loss_rate", n.link_loss_rate.empty() ? json(nullptr) : json(n.link_loss_rate)}};
   }
   json expect = json::array();
   bool pass = true;

@@ -30,6 +30,9 @@ constexpr std::array<std::string_view, 3> reference_names{"mean", "spread", "abs
 constexpr std::array<std::string_view, 2> coupling_names{"reference", "feedback"};
 constexpr std::array<std::string_view, 2> mapping_names{"lanes", "plane"};
 constexpr std::array<std::string_view, 2> shape_names{"box", "disc"};
+constexpr std::array<std::string_view, 3> jitter_names{"none", "uniform", "geometric"};
+constexpr std::array<std::string_view, 2> delivery_names{"latest", "fifo"};
+constexpr std::array<std::string_view, 2> loss_model_names{"bernoulli", "gilbert-elliott"};
 constexpr std::array<std::string_view, 3> antialiasing_names{"shader", "msaa", "none"};
 constexpr std::array<std::string_view, 9> preset_names{"ultrafast", "superfast", "veryfast", "faster", "fast",
                                                        "medium", "slow", "slower", "veryslow"};
@@ -72,6 +75,78 @@ const toml::array& expect_array(Section& s, const toml::node& n, const std::stri
   return *n.as_array();
 }
 
+// per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
+core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
+  core::NetworkDef d;
+  const auto e = static_cast<std::size_t>(g.edge_count());
+  d.seed = static_cast<std::uint64_t>(net.integer("link_seed", seed, 0, 4294967295LL));
+  const auto dmin = net.optional_integer("delay_min", 0, max_delay);
+  const auto dmax = net.optional_integer("delay_max", 0, max_delay);
+  if (dmin.has_value() != dmax.has_value())
+    net.fail(dmin ? "delay_min" : "delay_max", "network: delay_min and delay_max go together (per-link delays drawn from that range)");
+  if (dmin) {
+    if (*dmin > *dmax) net.fail("delay_min", "network: delay_min must not exceed delay_max");
+    if (net.has("delay")) net.fail("delay", "network.delay and delay_min/delay_max exclude each other");
+    d.link_delay.resize(e);
+    for (std::size_t k = 0; k < e; ++k)  // one draw per directed link, from link_seed
+      d.link_delay[k] = static_cast<std::int32_t>(*dmin + static_cast<std::int64_t>(
+                            core::counter_uniform(d.seed, k, 0, 7) * static_cast<double>(*dmax - *dmin + 1)));
+  }
+  if (const toml::node* links = net.find("link")) {
+    const toml::array* arr = links->as_array();
+    if (!arr) net.fail(*links, "network.link: expected [[network.link]] tables with from, to and delay");
+    if (d.link_delay.empty()) d.link_delay.assign(e, delay);
+    for (const toml::node& entry : *arr) {
+      const toml::table* t = entry.as_table();
+      if (!t) net.fail(entry, "network.link: expected a table {from, to, delay}");
+      for (const auto& [key, v] : *t)
+        if (key.str() != "from" && key.str() != "to" && key.str() != "delay" && key.str() != "loss")
+          detail::fail_at(key.source(), detail::Origin{""}, "network.link: unknown key '" + std::string(key.str()) +
+                                                                "' (expected from, to, delay, loss)");
+      auto get_int = [&](const char* k, std::int64_t hi) -> std::int64_t {
+        const toml::node* v = t->get(k);
+        if (!v || !v->is_integer()) net.fail(entry, std::string("network.link: '") + k + "' must be an integer");
+        const auto x = *v->value<std::int64_t>();
+        if (x < 0 || x > hi) net.fail(*v, std::string("network.link.") + k + ": out of range 0.." + std::to_string(hi));
+        return x;
+      };
+      const auto from = static_cast<std::int32_t>(get_int("from", g.agents() - 1));
+      const auto to = static_cast<std::int32_t>(get_int("to", g.agents() - 1));
+      auto nb = g.neighbours(to);
+      const auto it = std::find(nb.begin(), nb.end(), from);
+      if (it == nb.end())
+        net.fail(entry, "network.link: there is no link from " + std::to_string(from) + " to " + std::to_string(to) + " in this graph");
+      const auto k = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(to)] + (it - nb.begin()));
+      if (t->get("delay")) d.link_delay[k] = static_cast<std::int32_t>(get_int("delay", max_delay));
+      if (const toml::node* l = t->get("loss")) {
+        if (!l->is_number() || !(*l->value<double>() >= 0.0 && *l->value<double>() <= 1.0))
+          net.fail(*l, "network.link.loss: expected a number in [0, 1]");
+        if (d.link_loss.empty()) d.link_loss.assign(e, 0.0);
+        d.link_loss[k] = *l->value<double>();
+        d.loss_model = core::LossModel::bernoulli;
+      }
+    }
+  }
+  d.jitter = static_cast<core::Jitter>(net.choice("jitter", 0, jitter_names));
+  d.jitter_max = static_cast<std::int32_t>(net.integer("jitter_max", d.jitter == core::Jitter::none ? 0 : 5, 0, max_delay));
+  d.jitter_p = net.number("jitter_p", d.jitter_p, 0.0, 1.0);
+  d.delivery = static_cast<core::Delivery>(net.choice("delivery", 0, delivery_names));
+  const bool ge = net.has("loss_model") && net.choice("loss_model", 0, loss_model_names) == 1;
+  d.loss = net.number("loss", 0.0, 0.0, 1.0);
+  if (d.loss > 0.0 && !d.link_loss.empty())
+    for (double& l : d.link_loss) l = std::max(l, 0.0), l = l == 0.0 ? d.loss : l;
+  if (d.loss > 0.0 && d.loss_model == core::LossModel::none) d.loss_model = core::LossModel::bernoulli;
+  d.ge_good_to_bad = net.number("ge_good_to_bad", d.ge_good_to_bad, 0.0, 1.0);
+  d.ge_bad_to_good = net.number("ge_bad_to_good", d.ge_bad_to_good, 0.0, 1.0, true);
+  d.ge_loss_good = net.number("ge_loss_good", d.ge_loss_good, 0.0, 1.0);
+  d.ge_loss_bad = net.number("ge_loss_bad", d.ge_loss_bad, 0.0, 1.0);
+  if (ge) {
+    if (d.loss > 0.0) net.fail("loss", "network.loss is Bernoulli loss; with loss_model = \"gilbert-elliott\" use ge_loss_good/ge_loss_bad");
+    d.loss_model = core::LossModel::gilbert_elliott;
+  }
+  return d;
+}
+
 struct NetworkParse {
   std::int32_t agents = 6;
   core::Topology topology = core::Topology::ring;
@@ -80,6 +155,7 @@ struct NetworkParse {
   std::int32_t dimensions = 1;
   core::Graph graph;
   std::string label;
+  core::NetworkDef links;
 };
 
 NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib) {
@@ -249,6 +325,13 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
     }
   }
   if (out.label.empty()) out.label = std::string(core::to_string(out.topology));
+  out.links = read_links(net, out.graph, out.delay, seed);
+  if (out.links.active()) {  // the calendar of arrivals: one send step per link per step of the window
+    std::int32_t top = out.delay;
+    for (std::int32_t v : out.links.link_delay) top = std::max(top, v);
+    const double window = top + (out.links.jitter == core::Jitter::none ? 0 : out.links.jitter_max) + 1.0;
+    guard(out.agents, static_cast<double>(out.graph.edge_count()) * window / 5.0 + out.graph.edge_count());
+  }
   return out;
 }
 
@@ -483,6 +566,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   output.states = outp.boolean("states", output.states);
   output.every = outp.integer("every", output.every, 1, max_steps);
   output.robots = outp.boolean("robots", output.robots);
+  output.messages = outp.boolean("messages", output.messages);
 
 
   // unknown keys last, once every known key has been registered (for the suggestions)
@@ -497,6 +581,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   cdef.gain = gain;
   cdef.dimensions = network.dimensions;
   cdef.initial = std::move(x0);
+  cdef.network = std::move(network.links);
+  cdef.network.trace = output.messages;
 
   std::vector<std::string> warnings;
   const double bound = cdef.graph.max_degree() * gain.largest();

@@ -1,5 +1,6 @@
 #include "vipro/sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -174,6 +175,29 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
       s.drift = std::fmax(s.drift, std::fabs(s.consensus_value[c] - s.initial_mean[c]));
   }
   if (robots) s.physics = robots->summary();
+  if (cons.def().network.active()) {
+    metrics::NetworkSummary n;
+    n.messages = state.messages_sent();
+    n.lost = state.messages_lost();
+    n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
+    const auto sums = state.age_sum();
+    const auto maxes = state.age_max();
+    const double steps = static_cast<double>(std::max<std::int64_t>(1, s.steps_run));
+    double total = 0.0;
+    for (std::size_t e = 0; e < sums.size(); ++e) {
+      total += sums[e];
+      n.max_age = std::max(n.max_age, maxes[e]);
+    }
+    n.mean_age = sums.empty() ? 0.0 : total / (steps * static_cast<double>(sums.size()));
+    if (sums.size() <= 1000)
+      for (std::size_t e = 0; e < sums.size(); ++e) {
+        n.link_mean_age.push_back(sums[e] / steps);
+        n.link_max_age.push_back(maxes[e]);
+        const auto sent = state.link_sent()[e];
+        n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(state.link_lost()[e]) / static_cast<double>(sent) : 0.0);
+      }
+    s.network = n;
+  }
   for (StepObserver* o : observers) o->on_finish(s);
   return s;
 }

@@ -116,3 +116,9 @@ if(TEST "cli: a sweep over 2 MPI ranks writes the single-process CSV")
   set_tests_properties("cli: a sweep over 2 MPI ranks writes the single-process CSV" PROPERTIES
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+add_test(NAME "cli: the same seed gives the same message trace"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro>
+    "-DARGS=run|${PROJECT_SOURCE_DIR}/scenes/examples/lossy-links.toml|--set|output.messages=true|--set|steps=600"
+    "-DFILES=messages.csv|states.csv|metrics.json" -DWORK=${cli_work}/trace -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
+vipro_cli("a link that is not in the graph" ARGS run ${bad}/no-such-link.toml --out ${cli_work}/bad-link
+  EXIT 2 STDERR "no-such-link.toml:3:1: network.link: there is no link from 0 to 3" ABSENT ${cli_work}/bad-link)

@@ -150,8 +150,29 @@ void BM_AnalyzeBestGain(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(analysis::best_constant_gain(ring, s, core::UpdateRule::neighbor, 70, 0.5).gain);
 }
 
+// Per-link network on a ring of 10^5: Bernoulli loss 5 %, uniform jitter up to 5 steps on a base
+// delay of 20 (target: 100 M agent-updates/s). Arg 0: latest delivery, 1: fifo.
+void BM_NetworkLossJitter(benchmark::State& st) {
+  core::ConsensusDef def = ring_def(100000);
+  def.delay = 20;
+  def.network.jitter = core::Jitter::uniform;
+  def.network.jitter_max = 5;
+  def.network.loss_model = core::LossModel::bernoulli;
+  def.network.loss = 0.05;
+  def.network.delivery = st.range(0) == 0 ? core::Delivery::latest : core::Delivery::fifo;
+  const core::Consensus model(def);
+  core::ConsensusState s(model);
+  for (int k = 0; k < 30; ++k) core::step(model, s);
+  for (auto _ : st) {
+    core::step(model, s);
+    benchmark::DoNotOptimize(s.disagreement());
+  }
+  st.SetItemsProcessed(st.iterations() * 100000);
+}
+
 }  // namespace
 
+BENCHMARK(BM_NetworkLossJitter)->Arg(0)->Arg(1)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeBestGain)->Unit(benchmark::kMillisecond);

@@ -18,6 +18,7 @@
 
 #include "vipro/core/gain.hpp"
 #include "vipro/core/graph.hpp"
+#include "vipro/core/network.hpp"
 
 namespace vipro::core {
 
@@ -30,6 +31,7 @@ struct ConsensusDef {
   GainDef gain;                         // a(k)
   std::int32_t dimensions = 1;          // D, state coordinates per agent: 1 or 2
   std::vector<double> initial;          // x(0), agent-major: initial[i * D + c]   (N*D)
+  NetworkDef network;                   // per-link delays, jitter, loss; inactive: the uniform delay
 };
 
 // The immutable model. Construction validates the definition once (std::invalid_argument).
@@ -44,6 +46,8 @@ class Consensus {
   std::int32_t agents() const { return def_.graph.agents(); }
   std::int32_t dimensions() const { return def_.dimensions; }
   std::int32_t delay() const { return def_.delay; }
+  // the oldest step a message can come from: max link delay + jitter_max (= delay when uniform)
+  std::int32_t history_delay() const { return history_delay_; }
   // x_c(0) for coordinate c, coordinate-major                                    (N)
   std::span<const double> initial(std::int32_t c) const;
   double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
@@ -55,6 +59,7 @@ class Consensus {
   ConsensusDef def_;
   std::vector<double> initial_by_coordinate_;  // (D x N)
   double initial_disagreement_ = 0.0;
+  std::int32_t history_delay_ = 0;
 };
 
 // Largest per-coordinate spread max_i x_i - min_i x_i over D coordinates stored one after another.
@@ -75,6 +80,15 @@ class ConsensusState {
   double disagreement() const { return disagreement_; }       // δ(k)
   double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
   bool finite() const { return finite_; }                     // false once a value is inf or NaN
+
+  // per-link network (when the model's network is active)
+  std::int64_t messages_sent() const { return sent_; }
+  std::int64_t messages_lost() const { return lost_; }
+  std::span<const MessageEvent> events() const { return events_; }  // this step's, when tracing
+  std::span<const double> age_sum() const { return age_sum_; }       // per link, over steps   (E)
+  std::span<const std::int64_t> age_max() const { return age_max_; } // per link              (E)
+  std::span<const std::int64_t> link_sent() const { return link_sent_; }
+  std::span<const std::int64_t> link_lost() const { return link_lost_; }
 
  private:
   friend void step(const Consensus& model, ConsensusState& state);
@@ -97,6 +111,19 @@ class ConsensusState {
   std::vector<double*> ring_;    // row k of the history is ring_[k mod (d + 1)]           (d + 1)
   double* spare_ = nullptr;      // where x(k+1) is written when the kernel cannot work in place
   double* initial_ = nullptr;    // x(0), kept apart from the ring
+  void exchange(const Consensus& model);  // this step's sends and deliveries (network active)
+  // network state, per CSR link e (receiver-major)                                        (E ...)
+  std::vector<double> held_;            // the value used, coordinate-major               (D x E)
+  std::vector<double> held_own_;        // the receiver's own value at that send step      (D x E)
+  std::vector<std::int64_t> held_sent_; // its send step
+  std::vector<std::int32_t> calendar_;  // send step arriving at slot t mod (H+1), -1 none (E x (H+1))
+  std::vector<std::int64_t> last_arrival_;  // fifo
+  std::vector<std::uint8_t> bad_;       // Gilbert–Elliott state
+  std::vector<std::int32_t> receiver_;  // receiver of each link
+  std::vector<double> age_sum_;
+  std::vector<std::int64_t> age_max_, link_sent_, link_lost_;
+  std::vector<MessageEvent> events_;
+  std::int64_t sent_ = 0, lost_ = 0;
 };
 
 // Replaces x(k) by measured values (feedback coupling: what the agents broadcast and use is where

@@ -46,6 +46,20 @@ class RobotsWriter final : public sim::StepObserver {
   std::string line_;
 };
 
+// messages.csv (output.messages with a per-link network): one row per message,
+// `send_step,receive_step,from,to,value,age,dropped,used` (receive_step and age empty when dropped;
+// used = false for a message that arrived after a fresher one and was discarded)
+class MessagesWriter final : public sim::StepObserver {
+ public:
+  explicit MessagesWriter(const std::filesystem::path& file);
+  void on_step(const sim::StepView& view) override;
+  void on_finish(const metrics::Summary& summary) override;
+
+ private:
+  AtomicFile file_;
+  std::string line_;
+};
+
 // the JSON text of metrics.json for one run and its checked expectations
 std::string metrics_json(const scene::Model& model, const metrics::Summary& summary,
                          const std::vector<metrics::Check>& checks);

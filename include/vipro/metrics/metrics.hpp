@@ -74,6 +74,17 @@ struct PhysicalSummary {
   double robot_time = 0.0;           // s
 };
 
+// What a per-link network did (metrics.json "network"): the age of information the agents used
+// and the messages lost. Per-link arrays only for graphs of at most 1000 links.
+struct NetworkSummary {
+  std::int64_t messages = 0, lost = 0;
+  double loss_rate = 0.0;
+  double mean_age = 0.0;       // steps, over links and steps
+  std::int64_t max_age = 0;
+  std::vector<double> link_mean_age, link_loss_rate;  // (links)
+  std::vector<std::int64_t> link_max_age;             // (links)
+};
+
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
   std::string scene;
@@ -96,6 +107,7 @@ struct Summary {
   std::optional<std::int64_t> divergence_step;   // first k whose state was not finite
 
   std::optional<PhysicalSummary> physics;
+  std::optional<NetworkSummary> network;
 
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }

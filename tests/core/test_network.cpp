@@ -1,0 +1,176 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+#include "vipro/core/rng.hpp"
+
+using namespace vipro::core;
+
+namespace {
+
+ConsensusDef base(Graph g, std::int32_t d, UpdateRule rule = UpdateRule::neighbor) {
+  ConsensusDef def;
+  def.graph = std::move(g);
+  def.delay = d;
+  def.rule = rule;
+  def.gain = GainDef{GainMode::adaptive, 0.1, 0.02, 0.12};
+  def.initial.resize(static_cast<std::size_t>(def.graph.agents()));
+  NumpyRandom(302).uniform(-5.0, 5.0, def.initial);
+  return def;
+}
+
+std::vector<std::vector<double>> trajectory(const ConsensusDef& def, int steps) {
+  const Consensus m(def);
+  ConsensusState s(m);
+  std::vector<std::vector<double>> out{{s.x(0).begin(), s.x(0).end()}};
+  for (int k = 0; k < steps; ++k) {
+    step(m, s);
+    out.emplace_back(s.x(0).begin(), s.x(0).end());
+  }
+  return out;
+}
+
+bool same_bits(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].size() != b[k].size() || std::memcmp(a[k].data(), b[k].data(), a[k].size() * sizeof(double)) != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("per-link delays all equal to d reproduce the uniform-delay run bit for bit", "[network]") {
+  for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
+    for (std::int32_t d : {0, 1, 7, 50}) {
+      for (int which = 0; which < 2; ++which) {
+        ConsensusDef uniform = base(which == 0 ? Graph::ring(6) : Graph::grid(3, 4), d, rule);
+        if (rule == UpdateRule::full) uniform.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
+        ConsensusDef links = uniform;
+        links.network.link_delay.assign(static_cast<std::size_t>(links.graph.edge_count()), d);
+        INFO("d = " << d << ", graph " << which);
+        CHECK(same_bits(trajectory(uniform, 600), trajectory(links, 600)));
+      }
+    }
+}
+
+// Two agents 0 - 1, base delay 0, uniform jitter up to 2 steps. We pick the link seed so that on the
+// link 0 -> 1 the message sent at step 0 takes 2 steps and the one sent at step 1 takes 0 (it
+// overtakes), while on 1 -> 0 both take 0. With constant a and x(0) = (p, q), by hand:
+//   x0(1) = p + a (q - p)             agent 0 holds q (sent at 0, arrived at 0)
+//   x1(1) = q + a (p - q)             agent 1 holds its initial view p (the step-0 message is late)
+//   x0(2) = x0(1) + a (x1(1) - x0(1))
+//   latest: x1(2) = x1(1) + a (x0(1) - x1(1))   the step-1 message arrives at 1 and is used
+//   fifo:   x1(2) = x1(1) + a (p - x1(1))       it may not pass the step-0 one: both arrive at 2
+TEST_CASE("a message that overtakes an older one: latest and fifo give the values derived by hand", "[network]") {
+  // link indices: agent 0 hears 1 on link 0; agent 1 hears 0 on link 1
+  auto jitter = [](std::uint64_t seed, std::uint64_t link, std::uint64_t step) {
+    return static_cast<int>(counter_uniform(seed, link, step, 1) * 3);  // the message draw, jitter_max 2
+  };
+  std::uint64_t seed = 0;
+  while (!(jitter(seed, 1, 0) == 2 && jitter(seed, 1, 1) == 0 && jitter(seed, 0, 0) == 0 && jitter(seed, 0, 1) == 0)) ++seed;
+  const double p = 1.0, q = 4.0, a = 0.25;
+  for (Delivery rule : {Delivery::latest, Delivery::fifo}) {
+    ConsensusDef def;
+    def.graph = Graph::path(2);
+    def.delay = 0;
+    def.gain = GainDef{GainMode::constant, a, a, a};
+    def.initial = {p, q};
+    def.network.jitter = Jitter::uniform;
+    def.network.jitter_max = 2;
+    def.network.delivery = rule;
+    def.network.seed = seed;
+    const auto x = trajectory(def, 2);
+    const double x01 = p + a * (q - p), x11 = q + a * (p - q);
+    CHECK(x[1][0] == x01);
+    CHECK(x[1][1] == x11);
+    CHECK(x[2][0] == x01 + a * (x11 - x01));
+    const double x12 = rule == Delivery::latest ? x11 + a * (x01 - x11) : x11 + a * (p - x11);
+    INFO((rule == Delivery::latest ? "latest" : "fifo") << ", seed " << seed);
+    CHECK(x[2][1] == x12);
+  }
+}
+
+// A ring of 5 whose link 0 - 4 loses every message, both ways. Agents 0 and 4 keep what they last
+// received, which is each other's initial state, forever. So the run is the path 0-1-2-3-4 plus a
+// constant input at each end:
+//   x_0(k+1) = x_0 + a ((x_4(0) - x_0) + (x_1(k-d) - x_0)),   x_4(k+1) = x_4 + a ((x_3(k-d) - x_4) + (x_0(0) - x_4))
+// and path updates inside. (It is not the plain path-graph run: the ends still weigh two links.)
+TEST_CASE("loss 1 on one ring link: a path whose ends still hear the other's initial state", "[network]") {
+  const std::int32_t d = 3;
+  const double a = 0.1;
+  ConsensusDef def = base(Graph::ring(5), d);
+  def.gain = GainDef{GainMode::constant, a, a, a};
+  def.network.loss_model = LossModel::bernoulli;
+  def.network.link_loss.assign(10, 0.0);
+  // ring rows are [i-1, i+1]: agent 0 hears 4 on link 0; agent 4 hears 0 on link 9
+  def.network.link_loss[0] = 1.0;
+  def.network.link_loss[9] = 1.0;
+  const auto got = trajectory(def, 400);
+  // the derivation, computed directly
+  std::vector<std::vector<double>> x{def.initial};
+  auto at = [&](std::int64_t k) { return k < 0 ? x[0] : x[static_cast<std::size_t>(k)]; };
+  for (int k = 0; k < 400; ++k) {
+    const auto& c = x.back();
+    const auto old = at(k - d);
+    std::vector<double> n(5);
+    n[0] = c[0] + a * ((x[0][4] - c[0]) + (old[1] - c[0]));
+    for (int i = 1; i < 4; ++i) n[static_cast<std::size_t>(i)] = c[static_cast<std::size_t>(i)] + a * ((old[static_cast<std::size_t>(i - 1)] - c[static_cast<std::size_t>(i)]) + (old[static_cast<std::size_t>(i + 1)] - c[static_cast<std::size_t>(i)]));
+    n[4] = c[4] + a * ((old[3] - c[4]) + (x[0][0] - c[4]));
+    x.push_back(n);
+  }
+  for (std::size_t k = 0; k < x.size(); ++k)
+    for (std::size_t i = 0; i < 5; ++i) REQUIRE(got[k][i] == Approx(x[k][i]).margin(1e-12));
+}
+
+TEST_CASE("Gilbert–Elliott loss over 10^6 messages is within 0.003 of its stationary rate", "[network]") {
+  ConsensusDef def = base(Graph::ring(10), 2);
+  def.network.loss_model = LossModel::gilbert_elliott;
+  def.network.ge_good_to_bad = 0.01;
+  def.network.ge_bad_to_good = 0.2;
+  def.network.ge_loss_good = 0.0;
+  def.network.ge_loss_bad = 0.5;
+  def.network.seed = 9;
+  const Consensus m(def);
+  ConsensusState s(m);
+  for (int k = 0; k < 50000; ++k) step(m, s);  // 20 links x 50000 steps
+  REQUIRE(s.messages_sent() == 1'000'000);
+  const double measured = static_cast<double>(s.messages_lost()) / 1e6;
+  const double stationary = def.network.ge_stationary_loss();  // 0.5 x 0.01 / 0.21 = 0.0238
+  CHECK(stationary == Approx(0.5 * 0.01 / 0.21));
+  // bursts of mean length 1/0.2 make the standard error about 5e-4; the bound is 6 of them
+  CHECK(std::fabs(measured - stationary) < 0.003);
+}
+
+TEST_CASE("the trace's ages match its send and receive steps, within the delay bounds", "[network]") {
+  ConsensusDef def = base(Graph::ring(8), 4);
+  def.network.jitter = Jitter::geometric;
+  def.network.jitter_max = 6;
+  def.network.jitter_p = 0.5;
+  def.network.loss_model = LossModel::bernoulli;
+  def.network.loss = 0.1;
+  def.network.trace = true;
+  const Consensus m(def);
+  ConsensusState s(m);
+  std::int64_t delivered = 0, dropped = 0, late = 0;
+  for (int k = 0; k < 300; ++k) {
+    step(m, s);
+    for (const MessageEvent& e : s.events()) {
+      if (e.arrival < 0) {
+        ++dropped;
+        continue;
+      }
+      ++delivered;
+      REQUIRE(e.arrival - e.sent >= 4);
+      REQUIRE(e.arrival - e.sent <= 10);
+      // a used message is reported the step it arrives; a superseded one when the fresher one is sent
+      REQUIRE((e.used ? e.arrival == k : e.arrival >= k));
+      late += e.used ? 0 : 1;
+    }
+  }
+  CHECK(dropped > 0);
+  CHECK(delivered > 1000);
+  CHECK(late > 0);  // with jitter, some arrive after a fresher message
+  for (std::size_t e = 0; e < s.age_max().size(); ++e) CHECK(s.age_max()[e] >= 4);
+}
