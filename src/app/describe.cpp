@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <string>
 #include <cstdio>
 
 #include "commands.hpp"
@@ -11,7 +12,7 @@ std::string describe_gain(const scene::Model& m) {
   if (g.mode == core::GainMode::constant)
     std::snprintf(buf, sizeof buf, "constant %g", g.value);
   else
-    std::snprintf(buf, sizeof buf, "adaptive [%g, %g]", g.min, g.max);
+    std::snprintf(buf, sizeof buf, "%s [%g, %g]", std::string(core::to_string(g.mode)).c_str(), g.min, g.max);
   return buf;
 }
 

@@ -246,8 +246,18 @@ struct NetworkDelivery {
   double own_at(std::int64_t edge) const { return own[edge]; }
 };
 
-template <UpdateRule R, class Delivery>
-Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double* out, double a) {
+// the gain of agent i's update: one for all, or one each (local and age gains)
+struct ScalarGain {
+  double a;
+  double operator()(std::int32_t) const { return a; }
+};
+struct AgentGain {
+  const double* a;  // (N)
+  double operator()(std::int32_t i) const { return a[i]; }
+};
+
+template <UpdateRule R, class Delivery, class Gain = ScalarGain>
+Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double* out, Gain a) {
   const std::int64_t* off = g.offsets().data();
   const std::int32_t* nb = g.neighbours().data();
   const double* w = g.weights().data();
@@ -265,7 +275,7 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
       };
       double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
       for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
-      v = cur[i] + a * acc;
+      v = cur[i] + a(i) * acc;
     }
     out[i] = v;
     lr.add(i % lanes, v);
@@ -275,12 +285,14 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
 
 // the ring kernel may write over the row it reads x(k - d) from; the generic one may not
 bool writes_in_place(const Graph& g) { return g.topology() == Topology::ring && g.unit_weights(); }
-bool writes_in_place(const Consensus& m) { return !m.def().network.active() && writes_in_place(m.graph()); }
+bool writes_in_place(const Consensus& m) {
+  return !m.def().network.active() && !m.def().gain.per_agent() && writes_in_place(m.graph());
+}
 
 template <UpdateRule R>
 Range advance(const Graph& g, const double* cur, const double* del, double* out, double a) {
   if (writes_in_place(g)) return ring_kernel<R>(cur, del, out, g.agents(), a);
-  return csr_kernel<R>(g, cur, UniformDelivery{del}, out, a);
+  return csr_kernel<R>(g, cur, UniformDelivery{del}, out, ScalarGain{a});
 }
 
 }  // namespace
@@ -428,6 +440,13 @@ ConsensusState::ConsensusState(const Consensus& model)
     link_lost_.assign(e, 0);
     if (model.def().network.trace) events_.reserve(3 * e);
   }
+  if (model.def().gain.per_agent()) {
+    gains_.assign(static_cast<std::size_t>(agents_), 0.0);
+    initial_spread_.assign(static_cast<std::size_t>(agents_), 0.0);
+  }
+  prepare(model);
+  if (model.def().gain.per_agent()) initial_spread_ = seen_spread_;  // s_i(0)
+  if (model.def().gain.per_agent()) prepare(model);
 }
 
 const double* ConsensusState::row(std::int64_t k) const {
@@ -455,17 +474,30 @@ void step(const Consensus& model, ConsensusState& s) {
   // x(k+1) takes the slot of x(k - d): in place for the ring kernel, else through the spare row
   double* out = s.spare_ ? s.spare_ : s.row(s.step_ + 1);
   const bool networked = model.def().network.active();
-  if (networked) s.exchange(model);
+  const bool agent_gains = model.def().gain.per_agent();
   const auto links = static_cast<std::ptrdiff_t>(g.edge_count());
   double worst = 0.0;
   bool finite = true;
   for (std::int32_t c = 0; c < s.dimensions_; ++c) {
     const std::ptrdiff_t o = c * s.stride_;
     Range r;
+    const bool nb_rule = model.def().rule == UpdateRule::neighbor;
     if (networked) {
       const NetworkDelivery held{s.held_.data() + c * links, s.held_own_.data() + c * links};
-      r = model.def().rule == UpdateRule::neighbor ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, s.gain_)
-                                                   : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, s.gain_);
+      if (agent_gains) {
+        const AgentGain a{s.gains_.data()};
+        r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
+                    : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, a);
+      } else {
+        const ScalarGain a{s.gain_};
+        r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
+                    : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, a);
+      }
+    } else if (agent_gains) {
+      const UniformDelivery held{del + o};
+      const AgentGain a{s.gains_.data()};
+      r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
+                  : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, a);
     } else {
       r = model.def().rule == UpdateRule::neighbor
               ? advance<UpdateRule::neighbor>(g, cur + o, del + o, out + o, s.gain_)
@@ -483,6 +515,7 @@ void step(const Consensus& model, ConsensusState& s) {
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
   s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+  if (finite) s.prepare(model);
 }
 
 }  // namespace vipro::core
@@ -507,6 +540,17 @@ void overwrite_current(const Consensus& model, ConsensusState& s, std::span<cons
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
   s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+  if (model.def().network.active()) {  // values delivered at once (delay 0) are the measured ones
+    const auto links = s.held_sent_.size();
+    const std::int32_t* from = model.graph().neighbours().data();
+    for (std::size_t e = 0; e < links; ++e)
+      if (s.held_sent_[e] == s.step_)
+        for (std::int32_t c = 0; c < s.dimensions_; ++c) {
+          s.held_[static_cast<std::size_t>(c) * links + e] = row[c * s.stride_ + from[e]];
+          s.held_own_[static_cast<std::size_t>(c) * links + e] = row[c * s.stride_ + s.receiver_[e]];
+        }
+  }
+  if (model.def().gain.per_agent() && finite) s.compute_gains(model);  // from the measured state
 }
 
 }  // namespace vipro::core
@@ -524,6 +568,59 @@ std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+void ConsensusState::prepare(const Consensus& model) {
+  if (model.def().network.active()) exchange(model);
+  if (model.def().gain.per_agent()) compute_gains(model);
+}
+
+void ConsensusState::compute_gains(const Consensus& model) {
+  // what each agent sees: its own state and the neighbour values it holds, and their age
+  const Graph& g = model.graph();
+  const GainDef& gd = model.def().gain;
+  const std::int64_t* off = g.offsets().data();
+  const std::int32_t* nb = g.neighbours().data();
+  const bool networked = model.def().network.active();
+  const auto links = static_cast<std::size_t>(g.edge_count());
+  const double* cur = row(step_);
+  const double* del = row(step_ - delay_);
+  seen_spread_.resize(static_cast<std::size_t>(agents_));
+  double sum = 0.0;
+  for (std::int32_t i = 0; i < agents_; ++i) {
+    double spread = 0.0, age = 0.0;
+    for (std::int32_t c = 0; c < dimensions_; ++c) {
+      double lo = cur[c * stride_ + i], hi = lo;
+      for (std::int64_t e = off[i]; e < off[i + 1]; ++e) {
+        const double v = networked ? held_[static_cast<std::size_t>(c) * links + static_cast<std::size_t>(e)]
+                                   : del[c * stride_ + nb[e]];
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+      }
+      spread = std::max(spread, hi - lo);
+    }
+    const std::int64_t deg = off[i + 1] - off[i];
+    if (deg > 0) {
+      if (networked) {
+        for (std::int64_t e = off[i]; e < off[i + 1]; ++e) age += static_cast<double>(step_ - held_sent_[static_cast<std::size_t>(e)]);
+        age /= static_cast<double>(deg);
+      } else {
+        age = static_cast<double>(std::min<std::int64_t>(step_, delay_));  // x(k - d), or x(0) while k < d
+      }
+    }
+    seen_spread_[static_cast<std::size_t>(i)] = spread;
+    double a;
+    if (gd.mode == GainMode::local) {
+      const double s0 = initial_spread_.empty() ? 0.0 : initial_spread_[static_cast<std::size_t>(i)];
+      const double e_i = s0 > 0.0 ? std::min(1.0, spread / s0) : (spread > 0.0 ? 1.0 : 0.0);
+      a = gd.min + (gd.max - gd.min) * e_i;
+    } else {
+      a = gd.min + (gd.max - gd.min) / (1.0 + age / gd.age_scale);
+    }
+    gains_[static_cast<std::size_t>(i)] = a;
+    sum += a;
+  }
+  gain_ = sum / agents_;  // reported as a(k): the mean over agents
 }
 
 void ConsensusState::exchange(const Consensus& model) {

@@ -25,7 +25,7 @@ namespace {
 constexpr std::array<std::string_view, 7> topology_names{"ring", "path", "star", "complete",
                                                          "grid", "random", "custom"};
 constexpr std::array<std::string_view, 2> rule_names{"neighbor", "full"};
-constexpr std::array<std::string_view, 2> gain_names{"constant", "adaptive"};
+constexpr std::array<std::string_view, 4> gain_names{"constant", "adaptive", "local", "age"};
 constexpr std::array<std::string_view, 3> reference_names{"mean", "spread", "absolute"};
 constexpr std::array<std::string_view, 2> coupling_names{"reference", "feedback"};
 constexpr std::array<std::string_view, 2> mapping_names{"lanes", "plane"};
@@ -376,7 +376,8 @@ core::GainDef read_gain(Section& g) {
   def.value = g.number("value", def.value, 0.0, 1e6, true);
   def.min = g.number("min", def.min, 0.0, 1e6, true);
   def.max = g.number("max", def.max, 0.0, 1e6, true);
-  if (def.mode == core::GainMode::adaptive && def.min > def.max)
+  def.age_scale = g.number("age_scale", def.age_scale, 0.0, 1e9, true);
+  if (def.mode != core::GainMode::constant && def.min > def.max)
     g.fail(g.has("min") ? "min" : "max", "gain: min must not exceed max");
   return def;
 }

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -134,7 +135,7 @@ TEST_CASE("Gilbert–Elliott loss over 10^6 messages is within 0.003 of its stat
   def.network.seed = 9;
   const Consensus m(def);
   ConsensusState s(m);
-  for (int k = 0; k < 50000; ++k) step(m, s);  // 20 links x 50000 steps
+  for (int k = 0; k < 49999; ++k) step(m, s);  // 20 links x 50000 rows (0 .. 49999) of sends
   REQUIRE(s.messages_sent() == 1'000'000);
   const double measured = static_cast<double>(s.messages_lost()) / 1e6;
   const double stationary = def.network.ge_stationary_loss();  // 0.5 x 0.01 / 0.21 = 0.0238
@@ -156,6 +157,7 @@ TEST_CASE("the trace's ages match its send and receive steps, within the delay b
   std::int64_t delivered = 0, dropped = 0, late = 0;
   for (int k = 0; k < 300; ++k) {
     step(m, s);
+    (void)k;
     for (const MessageEvent& e : s.events()) {
       if (e.arrival < 0) {
         ++dropped;
@@ -164,8 +166,9 @@ TEST_CASE("the trace's ages match its send and receive steps, within the delay b
       ++delivered;
       REQUIRE(e.arrival - e.sent >= 4);
       REQUIRE(e.arrival - e.sent <= 10);
-      // a used message is reported the step it arrives; a superseded one when the fresher one is sent
-      REQUIRE((e.used ? e.arrival == k : e.arrival >= k));
+      // events belong to the current row: a used message arrives at it; a superseded one was
+      // overtaken by a message sent at it
+      REQUIRE((e.used ? e.arrival == s.step() : e.arrival >= s.step()));
       late += e.used ? 0 : 1;
     }
   }
@@ -173,4 +176,54 @@ TEST_CASE("the trace's ages match its send and receive steps, within the delay b
   CHECK(delivered > 1000);
   CHECK(late > 0);  // with jitter, some arrive after a fresher message
   for (std::size_t e = 0; e < s.age_max().size(); ++e) CHECK(s.age_max()[e] >= 4);
+}
+
+TEST_CASE("the local gain equals the global adaptive gain where every agent sees everything at once", "[network][gain]") {
+  // complete graph, d = 0: each agent's view {x_i(k)} ∪ {x_j(k)} is the whole state, so s_i = δ
+  ConsensusDef global = base(Graph::complete(6), 0);
+  global.gain = GainDef{GainMode::adaptive, 0.1, 0.02, 0.15};
+  ConsensusDef local = global;
+  local.gain.mode = GainMode::local;
+  CHECK(same_bits(trajectory(global, 300), trajectory(local, 300)));
+}
+
+TEST_CASE("the age gain follows min + (max - min) / (1 + age / age_scale)", "[network][gain]") {
+  ConsensusDef def = base(Graph::ring(6), 12);
+  def.gain = GainDef{GainMode::age, 0.1, 0.02, 0.12};
+  def.gain.age_scale = 4.0;
+  const Consensus m(def);
+  ConsensusState s(m);
+  for (int k = 0; k <= 40; ++k) {
+    const double age = std::min(k, 12);  // x(0) is sent at step 0: its age grows until the delay
+    for (double a : s.agent_gains()) REQUIRE(a == Approx(0.02 + 0.1 / (1.0 + age / 4.0)).epsilon(1e-14));
+    step(m, s);
+  }
+  // under jitter each agent's gain follows the mean age of what it holds, agent by agent
+  def.network.jitter = Jitter::uniform;
+  def.network.jitter_max = 6;
+  const Consensus mj(def);
+  ConsensusState sj(mj);
+  for (int k = 0; k < 50; ++k) step(mj, sj);
+  const auto gains = sj.agent_gains();
+  CHECK(*std::max_element(gains.begin(), gains.end()) > *std::min_element(gains.begin(), gains.end()));
+  for (double a : gains) {
+    CHECK(a >= 0.02);
+    CHECK(a <= 0.02 + 0.1 / (1.0 + 12.0 / 4.0) + 1e-12);  // every value is at least 12 steps old
+  }
+}
+
+TEST_CASE("local and age gains keep the neighbor rule convex: states stay in their initial range", "[network][gain]") {
+  for (GainMode mode : {GainMode::local, GainMode::age}) {
+    ConsensusDef def = base(Graph::grid(4, 5), 9);
+    def.gain = GainDef{mode, 0.1, 0.02, 0.25};  // 0.25 x degree 4 = 1: the convexity bound
+    def.network.loss_model = LossModel::bernoulli;
+    def.network.loss = 0.2;
+    const double lo = *std::min_element(def.initial.begin(), def.initial.end());
+    const double hi = *std::max_element(def.initial.begin(), def.initial.end());
+    for (const auto& x : trajectory(def, 1500))
+      for (double v : x) {
+        REQUIRE(v >= lo - 1e-12);
+        REQUIRE(v <= hi + 1e-12);
+      }
+  }
 }

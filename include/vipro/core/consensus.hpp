@@ -79,6 +79,8 @@ class ConsensusState {
   std::span<const double> delayed(std::int32_t c) const;      // x_c(k - d), x_c(0) while k < d
   double disagreement() const { return disagreement_; }       // δ(k)
   double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
+                                                              // (local, age: the mean over agents)
+  std::span<const double> agent_gains() const { return gains_; }  // a_i(k) (local, age)    (N)
   bool finite() const { return finite_; }                     // false once a value is inf or NaN
 
   // per-link network (when the model's network is active)
@@ -111,7 +113,14 @@ class ConsensusState {
   std::vector<double*> ring_;    // row k of the history is ring_[k mod (d + 1)]           (d + 1)
   double* spare_ = nullptr;      // where x(k+1) is written when the kernel cannot work in place
   double* initial_ = nullptr;    // x(0), kept apart from the ring
-  void exchange(const Consensus& model);  // this step's sends and deliveries (network active)
+  // once row k is complete: the network's sends and deliveries of step k, then the per-agent
+  // gains from what each agent holds at k (so observers of row k see a(k))
+  void prepare(const Consensus& model);
+  void exchange(const Consensus& model);
+  void compute_gains(const Consensus& model);
+  std::vector<double> gains_;           // a_i(k), local and age gains                     (N)
+  std::vector<double> initial_spread_;  // s_i(0)                                           (N)
+  std::vector<double> seen_spread_;     // s_i(k)                                           (N)
   // network state, per CSR link e (receiver-major)                                        (E ...)
   std::vector<double> held_;            // the value used, coordinate-major               (D x E)
   std::vector<double> held_own_;        // the receiver's own value at that send step      (D x E)
