@@ -242,6 +242,8 @@ Range ring_kernel(const double* cur, const double* del, double* out, std::int64_
 struct NetworkDelivery {
   const double* held;  // per link, this coordinate   (E)
   const double* own;   // the receiver's value at the held message's send step   (E)
+  const std::uint8_t* up = nullptr;  // switching topologies: which links exist now; null: all
+  bool link_up(std::int64_t edge) const { return up == nullptr || up[edge] != 0; }
   double neighbour(std::int64_t edge, std::int32_t /*j*/) const { return held[edge]; }
   double own_at(std::int64_t edge) const { return own[edge]; }
 };
@@ -266,13 +268,23 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
   for (std::int32_t i = 0; i < n; ++i) {
     const std::int64_t b = off[i], e = off[i + 1];
     double v = cur[i];
-    if (b < e) {
-      // the full rule subtracts the receiver's own value as of the held message (x_i(k - d))
-      auto self = [&](std::int64_t k) {
-        if constexpr (R == UpdateRule::neighbor) return cur[i];
-        else if constexpr (requires { held.own_at(k); }) return held.own_at(k);
-        else return held.own(i);
-      };
+    // the full rule subtracts the receiver's own value as of the held message (x_i(k - d))
+    auto self = [&](std::int64_t k) {
+      if constexpr (R == UpdateRule::neighbor) return cur[i];
+      else if constexpr (requires { held.own_at(k); }) return held.own_at(k);
+      else return held.own(i);
+    };
+    if constexpr (requires { held.link_up(b); }) {  // links may be down (switching topologies)
+      bool any = false;
+      double acc = 0.0;
+      for (std::int64_t k = b; k < e; ++k) {
+        if (!held.link_up(k)) continue;
+        const double term = w[k] * (held.neighbour(k, nb[k]) - self(k));
+        acc = any ? acc + term : term;  // the first term alone, as the plain sum starts
+        any = true;
+      }
+      if (any) v = cur[i] + a(i) * acc;
+    } else if (b < e) {
       double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
       for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
       v = cur[i] + a(i) * acc;
@@ -358,6 +370,9 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
       top = std::max(top, d);
     }
     if (net.jitter_max < 0) throw std::invalid_argument("network.jitter_max must be >= 0");
+    for (const NetworkDef::Phase& p : net.schedule)
+      if (p.links.size() != static_cast<std::size_t>(def_.graph.edge_count()))
+        throw std::invalid_argument("network.schedule: one entry per link expected");
     history_delay_ = top + (net.jitter == Jitter::none ? 0 : net.jitter_max);
   }
   initial_disagreement_ = disagreement(initial_by_coordinate_, n, def_.dimensions);
@@ -483,7 +498,7 @@ void step(const Consensus& model, ConsensusState& s) {
     Range r;
     const bool nb_rule = model.def().rule == UpdateRule::neighbor;
     if (networked) {
-      const NetworkDelivery held{s.held_.data() + c * links, s.held_own_.data() + c * links};
+      const NetworkDelivery held{s.held_.data() + c * links, s.held_own_.data() + c * links, s.link_up_};
       if (agent_gains) {
         const AgentGain a{s.gains_.data()};
         r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
@@ -592,6 +607,7 @@ void ConsensusState::compute_gains(const Consensus& model) {
     for (std::int32_t c = 0; c < dimensions_; ++c) {
       double lo = cur[c * stride_ + i], hi = lo;
       for (std::int64_t e = off[i]; e < off[i + 1]; ++e) {
+        if (link_up_ && !link_up_[e]) continue;
         const double v = networked ? held_[static_cast<std::size_t>(c) * links + static_cast<std::size_t>(e)]
                                    : del[c * stride_ + nb[e]];
         lo = v < lo ? v : lo;
@@ -599,10 +615,12 @@ void ConsensusState::compute_gains(const Consensus& model) {
       }
       spread = std::max(spread, hi - lo);
     }
-    const std::int64_t deg = off[i + 1] - off[i];
+    std::int64_t deg = 0;
+    for (std::int64_t e = off[i]; e < off[i + 1]; ++e) deg += (link_up_ && !link_up_[e]) ? 0 : 1;
     if (deg > 0) {
       if (networked) {
-        for (std::int64_t e = off[i]; e < off[i + 1]; ++e) age += static_cast<double>(step_ - held_sent_[static_cast<std::size_t>(e)]);
+        for (std::int64_t e = off[i]; e < off[i + 1]; ++e)
+          if (!link_up_ || link_up_[e]) age += static_cast<double>(step_ - held_sent_[static_cast<std::size_t>(e)]);
         age /= static_cast<double>(deg);
       } else {
         age = static_cast<double>(std::min<std::int64_t>(step_, delay_));  // x(k - d), or x(0) while k < d
@@ -646,8 +664,25 @@ void ConsensusState::exchange(const Consensus& model) {
   std::int32_t* cal = calendar_.data();
   std::int64_t lost_here = 0;
 
+  // the phase of the schedule in force at step k
+  link_up_ = nullptr;
+  for (const NetworkDef::Phase& p : net.schedule)
+    if (p.step <= k) link_up_ = p.links.data();
   // each link on its own: the message of step k goes out, then whatever arrives at k comes in
   for (std::size_t e = 0; e < e_count; ++e) {
+    if (link_up_ && !link_up_[e]) {  // a broken link carries nothing; what was in flight still lands
+      std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
+      if (here >= 0 && here >= held_sent_[e]) {
+        held_sent_[e] = here;
+        const double* r = row_of(here);
+        for (std::int32_t c = 0; c < dimensions_; ++c) {
+          held_[c * e_count + e] = r[c * stride_ + from[e]];
+          held_own_[c * e_count + e] = r[c * stride_ + receiver_[e]];
+        }
+      }
+      here = -1;
+      continue;
+    }
     ++link_sent_[e];
     // one draw decides loss (its low 26 bits) and jitter (its high 27 bits): independent bits
     const std::uint64_t bits = counter_bits(net.seed, e, static_cast<std::uint64_t>(k), stream_message);

@@ -227,3 +227,38 @@ TEST_CASE("local and age gains keep the neighbor rule convex: states stay in the
       }
   }
 }
+
+namespace {
+// a mask over a graph's links with the undirected link a - b down
+std::vector<std::uint8_t> without(const Graph& g, std::int32_t a, std::int32_t b) {
+  std::vector<std::uint8_t> up(static_cast<std::size_t>(g.edge_count()), 1);
+  for (std::int32_t i = 0; i < g.agents(); ++i) {
+    auto nb = g.neighbours(i);
+    for (std::size_t k = 0; k < nb.size(); ++k)
+      if ((i == a && nb[k] == b) || (i == b && nb[k] == a)) up[static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]) + k] = 0;
+  }
+  return up;
+}
+}  // namespace
+
+TEST_CASE("a ring whose link 0 - 5 is down from the start runs exactly as the path graph", "[network][schedule]") {
+  for (std::int32_t d : {0, 4, 20}) {
+    ConsensusDef ring = base(Graph::ring(6), d);
+    ring.network.schedule.push_back({0, without(ring.graph, 0, 5)});
+    ConsensusDef path = base(Graph::path(6), d);
+    INFO("d = " << d);
+    CHECK(same_bits(trajectory(ring, 800), trajectory(path, 800)));
+  }
+}
+
+TEST_CASE("a link that breaks and comes back: the ring's run until the break, then agreement", "[network][schedule]") {
+  ConsensusDef plain = base(Graph::ring(6), 10);
+  ConsensusDef broken = plain;
+  std::vector<std::uint8_t> all(static_cast<std::size_t>(plain.graph.edge_count()), 1);
+  broken.network.schedule = {{0, all}, {100, without(plain.graph, 0, 5)}, {300, all}};
+  const auto a = trajectory(plain, 1500), b = trajectory(broken, 1500);
+  CHECK(same_bits({a.begin(), a.begin() + 101}, {b.begin(), b.begin() + 101}));  // x(0) .. x(100)
+  CHECK_FALSE(same_bits({a.begin(), a.begin() + 102}, {b.begin(), b.begin() + 102}));
+  const auto& last = b.back();
+  CHECK(*std::max_element(last.begin(), last.end()) - *std::min_element(last.begin(), last.end()) < 1e-3);
+}

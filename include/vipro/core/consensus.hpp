@@ -132,6 +132,7 @@ class ConsensusState {
   std::vector<double> age_sum_;
   std::vector<std::int64_t> age_max_, link_sent_, link_lost_;
   std::vector<MessageEvent> events_;
+  const std::uint8_t* link_up_ = nullptr;  // the schedule's links at this step; null: all
   std::int64_t sent_ = 0, lost_ = 0;
 };
 

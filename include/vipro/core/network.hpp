@@ -38,9 +38,18 @@ struct NetworkDef {
   double ge_loss_bad = 0.5;              //                  loss rate in the bad state
   std::uint64_t seed = 0;
   bool trace = false;                    // record every message (messages.csv)
+  // switching topologies: from `step` on, the links whose mask entry is 1 exist (the graph is the
+  // union of every phase's links); the first phase starts at step 0
+  struct Phase {
+    std::int64_t step = 0;
+    std::vector<std::uint8_t> links;     // per CSR link of the union graph                  (E)
+  };
+  std::vector<Phase> schedule;
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
-  bool active() const { return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none; }
+  bool active() const {
+    return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty();
+  }
   // stationary loss rate of the Gilbert–Elliott chain
   double ge_stationary_loss() const {
     const double bad = ge_good_to_bad / (ge_good_to_bad + ge_bad_to_good);
