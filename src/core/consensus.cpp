@@ -274,7 +274,17 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
       else if constexpr (requires { held.own_at(k); }) return held.own_at(k);
       else return held.own(i);
     };
-    if constexpr (requires { held.link_up(b); }) {  // links may be down (switching topologies)
+    if constexpr (requires { held.up; }) {  // links may be down (switching topologies)
+      if (held.up == nullptr) {  // no schedule: the plain sum
+        if (b < e) {
+          double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
+          for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
+          v = cur[i] + a(i) * acc;
+        }
+        out[i] = v;
+        lr.add(i % lanes, v);
+        continue;
+      }
       bool any = false;
       double acc = 0.0;
       for (std::int64_t k = b; k < e; ++k) {
@@ -641,7 +651,93 @@ void ConsensusState::compute_gains(const Consensus& model) {
   gain_ = sum / agents_;  // reported as a(k): the mean over agents
 }
 
+namespace {
+
+// counter_bits, inlined for the fast exchange (same bits)
+inline std::uint64_t mix_bits(std::uint64_t seed_step, std::uint64_t link) {
+  std::uint64_t z = seed_step ^ (link * 0x9E3779B97F4A7C15ull);
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+// The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
+// jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
+bool ConsensusState::exchange_fast(const Consensus& model) {
+  const NetworkDef& net = model.def().network;
+  if (net.trace || !net.schedule.empty() || !net.link_loss.empty() || net.loss_model == LossModel::gilbert_elliott ||
+      net.jitter == Jitter::geometric || dimensions_ != 1)
+    return false;
+  const Graph& g = model.graph();
+  const std::int32_t* from = g.neighbours().data();
+  const auto e_count = static_cast<std::size_t>(g.edge_count());
+  const std::int64_t k = step_;
+  const auto window = static_cast<std::int64_t>(delay_) + 1;
+  const std::int64_t k_slot = k % window;
+  const std::uint64_t seed_step = net.seed ^ (static_cast<std::uint64_t>(k) * 0xC2B2AE3D27D4EB4Full) ^
+                                  (std::uint64_t{1} * 0x165667B19E3779F9ull);  // stream_message = 1
+  // loss: u_loss = (bits & (2^26 - 1)) / 2^26 < p  <=>  (bits & (2^26 - 1)) < p 2^26
+  const bool lossy = net.loss_model == LossModel::bernoulli && net.loss > 0.0;
+  const double loss_scaled = net.loss * 67108864.0;
+  const bool jitter = net.jitter == Jitter::uniform;
+  const double span = static_cast<double>(net.jitter_max + 1);
+  const bool fifo = net.delivery == Delivery::fifo;
+  const bool full_rule = model.def().rule == UpdateRule::full;
+  const std::int32_t* link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
+  const std::int64_t base = model.delay();
+  std::int32_t* cal = calendar_.data();
+  std::int64_t* held_sent = held_sent_.data();
+  double* held = held_.data();
+  double* own = held_own_.data();
+  double* age_sum = age_sum_.data();
+  std::int64_t* age_max = age_max_.data();
+  std::int64_t lost_here = 0;
+  const auto w = static_cast<std::size_t>(window);
+  for (std::size_t e = 0; e < e_count; ++e) {
+    const std::uint64_t bits = mix_bits(seed_step, e);
+    std::int32_t* c = cal + e * w;
+    if (lossy && static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) < loss_scaled) {
+      ++link_lost_[e];
+      ++lost_here;
+    } else {
+      std::int64_t d = link_delay ? link_delay[e] : base;
+      if (jitter) d += static_cast<std::int64_t>(static_cast<double>(bits >> 11) * 0x1.0p-53 * span);
+      std::int64_t arrival = k + d;
+      if (fifo) {
+        arrival = std::max(arrival, last_arrival_[e]);
+        last_arrival_[e] = arrival;
+      }
+      std::int64_t slot = k_slot + (arrival - k);
+      if (slot >= window) slot -= window;
+      c[slot] = static_cast<std::int32_t>(k);
+    }
+    const std::int32_t sent = c[k_slot];
+    if (sent >= 0) {
+      c[k_slot] = -1;
+      if (sent >= held_sent[e]) {
+        held_sent[e] = sent;
+        std::int64_t r = k_slot - (k - sent);
+        if (r < 0) r += window;
+        const double* row_s = ring_[static_cast<std::size_t>(r)];
+        held[e] = row_s[from[e]];
+        if (full_rule) own[e] = row_s[receiver_[e]];
+      }
+    }
+    const std::int64_t age = k - held_sent[e];
+    age_sum[e] += static_cast<double>(age);
+    age_max[e] = age > age_max[e] ? age : age_max[e];
+  }
+  for (std::size_t e = 0; e < e_count; ++e) ++link_sent_[e];
+  sent_ += static_cast<std::int64_t>(e_count);
+  lost_ += lost_here;
+  return true;
+}
+
 void ConsensusState::exchange(const Consensus& model) {
+  if (exchange_fast(model)) return;
   const NetworkDef& net = model.def().network;
   const Graph& g = model.graph();
   const std::int32_t* from = g.neighbours().data();

@@ -262,3 +262,22 @@ TEST_CASE("a link that breaks and comes back: the ring's run until the break, th
   const auto& last = b.back();
   CHECK(*std::max_element(last.begin(), last.end()) - *std::min_element(last.begin(), last.end()) < 1e-3);
 }
+
+TEST_CASE("the fast exchange and the general one give the same run, bit for bit", "[network]") {
+  // tracing forces the general loop and changes nothing else
+  for (Delivery delivery : {Delivery::latest, Delivery::fifo})
+    for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full}) {
+      ConsensusDef fast = base(Graph::ring(50), 6, rule);
+      if (rule == UpdateRule::full) fast.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
+      fast.network.jitter = Jitter::uniform;
+      fast.network.jitter_max = 4;
+      fast.network.loss_model = LossModel::bernoulli;
+      fast.network.loss = 0.15;
+      fast.network.delivery = delivery;
+      fast.network.link_delay.assign(100, 6);
+      fast.network.link_delay[7] = 2;
+      ConsensusDef general = fast;
+      general.network.trace = true;
+      CHECK(same_bits(trajectory(fast, 500), trajectory(general, 500)));
+    }
+}

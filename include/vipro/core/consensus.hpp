@@ -117,6 +117,7 @@ class ConsensusState {
   // gains from what each agent holds at k (so observers of row k see a(k))
   void prepare(const Consensus& model);
   void exchange(const Consensus& model);
+  bool exchange_fast(const Consensus& model);  // the common case; false: not applicable
   void compute_gains(const Consensus& model);
   std::vector<double> gains_;           // a_i(k), local and age gains                     (N)
   std::vector<double> initial_spread_;  // s_i(0)                                           (N)
