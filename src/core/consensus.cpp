@@ -274,27 +274,22 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
       else if constexpr (requires { held.own_at(k); }) return held.own_at(k);
       else return held.own(i);
     };
-    if constexpr (requires { held.up; }) {  // links may be down (switching topologies)
-      if (held.up == nullptr) {  // no schedule: the plain sum
-        if (b < e) {
-          double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
-          for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
-          v = cur[i] + a(i) * acc;
+    bool masked = false;  // links may be down (switching topologies)
+    if constexpr (requires { held.up; }) {
+      if (held.up != nullptr) {
+        masked = true;
+        bool any = false;
+        double acc = 0.0;
+        for (std::int64_t k = b; k < e; ++k) {
+          if (!held.link_up(k)) continue;
+          const double term = w[k] * (held.neighbour(k, nb[k]) - self(k));
+          acc = any ? acc + term : term;  // the first term alone, as the plain sum starts
+          any = true;
         }
-        out[i] = v;
-        lr.add(i % lanes, v);
-        continue;
+        if (any) v = cur[i] + a(i) * acc;
       }
-      bool any = false;
-      double acc = 0.0;
-      for (std::int64_t k = b; k < e; ++k) {
-        if (!held.link_up(k)) continue;
-        const double term = w[k] * (held.neighbour(k, nb[k]) - self(k));
-        acc = any ? acc + term : term;  // the first term alone, as the plain sum starts
-        any = true;
-      }
-      if (any) v = cur[i] + a(i) * acc;
-    } else if (b < e) {
+    }
+    if (!masked && b < e) {
       double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
       for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
       v = cur[i] + a(i) * acc;
