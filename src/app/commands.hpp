@@ -10,7 +10,7 @@
 
 namespace vipro::app {
 
-enum Exit : int { ok = 0, failed = 1, bad_input = 2 };
+enum Exit : int { ok = 0, failed = 1, bad_input = 2, interrupted_exit = 130 };  // 130: 128 + SIGINT
 
 struct RunOptions {
   std::string scene;                   // empty: the built-in default

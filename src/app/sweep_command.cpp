@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -78,6 +79,23 @@ struct MpiSession {
 
 // runs are dealt to ranks in blocks of this many, round robin
 constexpr std::int64_t block = 16;
+
+// SIGINT / SIGTERM during a sweep: stop taking runs, flush the rows finished in order, exit 130.
+// (A signal is process-wide by nature; this flag is the only state the handler touches.)
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void on_interrupt(int) { interrupted = 1; }
+
+struct InterruptGuard {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  InterruptGuard() : old_int(std::signal(SIGINT, on_interrupt)), old_term(std::signal(SIGTERM, on_interrupt)) {
+    interrupted = 0;
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+};
 
 }  // namespace
 
@@ -410,7 +428,7 @@ int sweep_on(const SweepOptions& o, const Ranks& ranks) {
   auto worker = [&] {
     for (;;) {
       const std::int64_t run = owned(next.fetch_add(1));
-      if (run >= plan.runs || stop) return;
+      if (run >= plan.runs || stop || interrupted) return;
       std::string row;
       try {
         const auto values = plan.assignment(run);
@@ -428,6 +446,7 @@ int sweep_on(const SweepOptions& o, const Ranks& ranks) {
       cv.notify_all();
     }
   };
+  const InterruptGuard guard;
   std::vector<std::thread> pool;
   for (int t = 0; t < jobs && start < plan.runs; ++t) pool.emplace_back(worker);
   const bool bar = writer && !o.quiet && ::isatty(STDERR_FILENO);
@@ -435,7 +454,8 @@ int sweep_on(const SweepOptions& o, const Ranks& ranks) {
   // a finished run of this rank, in run order; "" when a run failed
   auto take_local = [&](std::int64_t run) {
     std::unique_lock lock(m);
-    cv.wait(lock, [&] { return done.count(run) || !failure.empty(); });
+    while (!cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done.count(run) || !failure.empty(); }))
+      if (interrupted) return std::string();
     if (!done.count(run)) return std::string();
     std::string row = std::move(done[run]);
     done.erase(run);
@@ -485,7 +505,8 @@ int sweep_on(const SweepOptions& o, const Ranks& ranks) {
     (void)owner;
     return take_local(run);
   };
-  for (std::int64_t written = start; written < plan.runs;) {
+  std::int64_t written = start;
+  while (written < plan.runs) {
     const std::string row = take(written);
     if (row.empty()) break;
     if (std::fputs(row.c_str(), f) < 0 || std::fflush(f) != 0)
@@ -506,6 +527,11 @@ int sweep_on(const SweepOptions& o, const Ranks& ranks) {
     if (ranks.mpi) MPI_Abort(MPI_COMM_WORLD, failed);
 #endif
     return failed;
+  }
+  if (interrupted && written < plan.runs) {
+    std::fprintf(stderr, "interrupted: %lld of %lld runs are in %s; --resume continues\n",
+                 static_cast<long long>(written), static_cast<long long>(plan.runs), partial.c_str());
+    return interrupted_exit;
   }
   if (fs::exists(partial)) fs::rename(partial, out);
 

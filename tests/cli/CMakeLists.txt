@@ -122,3 +122,6 @@ add_test(NAME "cli: the same seed gives the same message trace"
     "-DFILES=messages.csv|states.csv|metrics.json" -DWORK=${cli_work}/trace -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
 vipro_cli("a link that is not in the graph" ARGS run ${bad}/no-such-link.toml --out ${cli_work}/bad-link
   EXIT 2 STDERR "no-such-link.toml:3:1: network.link: there is no link from 0 to 3" ABSENT ${cli_work}/bad-link)
+add_test(NAME "cli: SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50,70|--vary|seed=0:4999|--jobs|2"
+    -DWORK=${cli_work}/sweep-int -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt.cmake)
