@@ -125,3 +125,20 @@ vipro_cli("a link that is not in the graph" ARGS run ${bad}/no-such-link.toml --
 add_test(NAME "cli: SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50,70|--vary|seed=0:4999|--jobs|2"
     -DWORK=${cli_work}/sweep-int -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt.cmake)
+
+# --- faults while writing ---------------------------------------------------------------------------
+set(small_render --set steps=40 --set render.width=160 --set render.height=96 --set render.every=4)
+add_test(NAME "cli: without ffmpeg the frames are written and a notice says why there is no video"
+  COMMAND ${CMAKE_COMMAND} -E env PATH=/nonexistent
+    ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|steps=40|--set|render.width=160|--set|render.height=96|--out|${cli_work}/no-ffmpeg"
+    -DEXIT=0 "-DSTDERR=ffmpeg is not on PATH: no video.mp4, PNG frames only" -DCLEAN=${cli_work}/no-ffmpeg
+    "-DEXPECT_FILES=${cli_work}/no-ffmpeg/frames/frame_000010.png|${cli_work}/no-ffmpeg/states.png"
+    -DABSENT=${cli_work}/no-ffmpeg/video.mp4 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+add_test(NAME "cli: an ffmpeg that exits at once: a clear message, PNG frames kept, exit 1"
+  COMMAND ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg:/usr/bin:/bin
+    ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|steps=40|--set|render.width=160|--set|render.height=96|--out|${cli_work}/bad-ffmpeg"
+    -DEXIT=1 "-DSTDERR=video: (ffmpeg stopped taking frames|ffmpeg failed)" -DCLEAN=${cli_work}/bad-ffmpeg
+    "-DEXPECT_FILES=${cli_work}/bad-ffmpeg/frames/frame_000010.png|${cli_work}/bad-ffmpeg/metrics.json"
+    -DABSENT=${cli_work}/bad-ffmpeg/video.mp4 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+add_test(NAME "cli: a full disk (ulimit -f) names the file and leaves nothing under its final name"
+  COMMAND sh -c "rm -rf '${cli_work}/full'; ( ulimit -f 64; exec '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out '${cli_work}/full' ) 2>'${cli_work}/full.err'; rc=$?; cat '${cli_work}/full.err'; test $rc -eq 1 && grep -q 'states.csv: write failed: File too large' '${cli_work}/full.err' && test ! -e '${cli_work}/full/states.csv' && ! ls -A '${cli_work}/full' | grep -q tmp")
