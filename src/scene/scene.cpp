@@ -450,7 +450,14 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
                              " entries (network.agents), found " + std::to_string(arr.size()));
     std::vector<double> out;
     out.reserve(count);
-    if (dims == 1) return read_numbers(init, arr, "initial.values");
+    auto checked = [&](std::vector<double> v) {  // δ(0) and the mean must be finite doubles
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      if (!v.empty() && !std::isfinite(*hi - *lo))
+        init.fail(*values, "initial.values: the spread of the states overflows a double (largest minus smallest "
+                           "is beyond 1.8e308); scale the states down");
+      return v;
+    };
+    if (dims == 1) return checked(read_numbers(init, arr, "initial.values"));
     for (const toml::node& e : arr) {
       const std::string what = "initial.values entry";
       auto v = read_numbers(init, expect_array(init, e, what), what);
@@ -458,7 +465,7 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
         init.fail(e, what + ": expected [x, y] (network.dimensions = 2)");
       out.insert(out.end(), v.begin(), v.end());
     }
-    return out;
+    return checked(std::move(out));
   }
   if (!(low < high)) init.fail(init.has("low") ? "low" : "high", "initial: low must be below high");
   if (!std::isfinite(high - low)) init.fail("high", "initial: high - low overflows a double");
