@@ -300,6 +300,28 @@ Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double
   return lr.fold();
 }
 
+// The ring over a per-link network, neighbor rule, one gain: agent i holds held[2i] from i-1 and
+// held[2i+1] from i+1 (the ring's CSR order); the same arithmetic as csr_kernel, in blocks.
+Range ring_held_kernel(const double* cur, const double* held, double* out, std::int64_t n, double a) {
+  LaneRange lr;
+  std::int64_t i = 0;
+  for (; i + lanes <= n; i += lanes)
+    for (int j = 0; j < lanes; ++j) {
+      const std::int64_t q = i + j;
+      const double c = cur[q];
+      const double v = c + a * ((held[2 * q] - c) + (held[2 * q + 1] - c));
+      out[q] = v;
+      lr.add(j, v);
+    }
+  for (; i < n; ++i) {
+    const double c = cur[i];
+    const double v = c + a * ((held[2 * i] - c) + (held[2 * i + 1] - c));
+    out[i] = v;
+    lr.add(0, v);
+  }
+  return lr.fold();
+}
+
 // the ring kernel may write over the row it reads x(k - d) from; the generic one may not
 bool writes_in_place(const Graph& g) { return g.topology() == Topology::ring && g.unit_weights(); }
 bool writes_in_place(const Consensus& m) {
@@ -508,6 +530,8 @@ void step(const Consensus& model, ConsensusState& s) {
         const AgentGain a{s.gains_.data()};
         r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
                     : csr_kernel<UpdateRule::full>(g, cur + o, held, out + o, a);
+      } else if (nb_rule && !s.link_up_ && g.topology() == Topology::ring && g.unit_weights()) {
+        r = ring_held_kernel(cur + o, held.held, out + o, g.agents(), s.gain_);
       } else {
         const ScalarGain a{s.gain_};
         r = nb_rule ? csr_kernel<UpdateRule::neighbor>(g, cur + o, held, out + o, a)
@@ -661,6 +685,55 @@ inline std::uint64_t mix_bits(std::uint64_t seed_step, std::uint64_t link) {
 
 // The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
 // jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
+namespace {
+
+// Pass 1 of the fast exchange: each link's fate this step, from the same draw as the general loop:
+// -1 lost, else the calendar slot of its arrival. No stores but `fate`: it vectorises (with
+// AVX-512DQ's 64-bit multiplies where the processor has them).
+struct FateParams {
+  std::uint64_t seed_step;
+  bool lossy;
+  double loss_scaled;  // p * 2^26
+  bool jitter;
+  double span;         // jitter_max + 1
+  std::int64_t base, k_slot, window;
+  const std::int32_t* link_delay;  // null: base for all
+};
+
+template <int Isa>
+[[gnu::always_inline]] inline void fates_body(const FateParams& p, std::size_t n, std::int32_t* fate) {
+  for (std::size_t e = 0; e < n; ++e) {
+    const std::uint64_t bits = mix_bits(p.seed_step, e);
+    const bool lost = p.lossy && static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) < p.loss_scaled;
+    std::int64_t d = p.link_delay ? p.link_delay[e] : p.base;
+    if (p.jitter) d += static_cast<std::int64_t>(static_cast<double>(bits >> 11) * 0x1.0p-53 * p.span);
+    std::int64_t slot = p.k_slot + d;
+    slot = slot >= p.window ? slot - p.window : slot;
+    fate[e] = lost ? -1 : static_cast<std::int32_t>(slot);
+  }
+}
+void fates_generic(const FateParams& p, std::size_t n, std::int32_t* fate) { fates_body<0>(p, n, fate); }
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx512f,avx512dq")]] void fates_avx512(const FateParams& p, std::size_t n, std::int32_t* fate) {
+  fates_body<1>(p, n, fate);
+}
+#endif
+void fates(const FateParams& p, std::size_t n, std::int32_t* fate) {
+  using Fn = void (*)(const FateParams&, std::size_t, std::int32_t*);
+  static const Fn fn = [] {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return static_cast<Fn>(&fates_avx512);
+#endif
+    return static_cast<Fn>(&fates_generic);
+  }();
+  fn(p, n, fate);
+}
+
+}  // namespace
+
+// The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
+// jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
 bool ConsensusState::exchange_fast(const Consensus& model) {
   const NetworkDef& net = model.def().network;
   if (net.trace || !net.schedule.empty() || !net.link_loss.empty() || net.loss_model == LossModel::gilbert_elliott ||
@@ -672,39 +745,43 @@ bool ConsensusState::exchange_fast(const Consensus& model) {
   const std::int64_t k = step_;
   const auto window = static_cast<std::int64_t>(delay_) + 1;
   const std::int64_t k_slot = k % window;
-  const std::uint64_t seed_step = net.seed ^ (static_cast<std::uint64_t>(k) * 0xC2B2AE3D27D4EB4Full) ^
-                                  (std::uint64_t{1} * 0x165667B19E3779F9ull);  // stream_message = 1
-  // loss: u_loss = (bits & (2^26 - 1)) / 2^26 < p  <=>  (bits & (2^26 - 1)) < p 2^26
-  const bool lossy = net.loss_model == LossModel::bernoulli && net.loss > 0.0;
-  const double loss_scaled = net.loss * 67108864.0;
-  const bool jitter = net.jitter == Jitter::uniform;
-  const double span = static_cast<double>(net.jitter_max + 1);
+  FateParams p;
+  p.seed_step = net.seed ^ (static_cast<std::uint64_t>(k) * 0xC2B2AE3D27D4EB4Full) ^
+                (std::uint64_t{1} * 0x165667B19E3779F9ull);  // stream_message = 1
+  p.lossy = net.loss_model == LossModel::bernoulli && net.loss > 0.0;
+  p.loss_scaled = net.loss * 67108864.0;
+  p.jitter = net.jitter == Jitter::uniform;
+  p.span = static_cast<double>(net.jitter_max + 1);
+  p.base = model.delay();
+  p.k_slot = k_slot;
+  p.window = window;
+  p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
+  fate_.resize(e_count);
+  fates(p, e_count, fate_.data());
+
   const bool fifo = net.delivery == Delivery::fifo;
   const bool full_rule = model.def().rule == UpdateRule::full;
-  const std::int32_t* link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
-  const std::int64_t base = model.delay();
   std::int32_t* cal = calendar_.data();
   std::int64_t* held_sent = held_sent_.data();
   double* held = held_.data();
   double* own = held_own_.data();
   double* age_sum = age_sum_.data();
   std::int64_t* age_max = age_max_.data();
+  const std::int32_t* fate = fate_.data();
   std::int64_t lost_here = 0;
   const auto w = static_cast<std::size_t>(window);
   for (std::size_t e = 0; e < e_count; ++e) {
-    const std::uint64_t bits = mix_bits(seed_step, e);
     std::int32_t* c = cal + e * w;
-    if (lossy && static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) < loss_scaled) {
+    const std::int32_t f = fate[e];
+    if (f < 0) {
       ++link_lost_[e];
       ++lost_here;
-    } else {
-      std::int64_t d = link_delay ? link_delay[e] : base;
-      if (jitter) d += static_cast<std::int64_t>(static_cast<double>(bits >> 11) * 0x1.0p-53 * span);
-      std::int64_t arrival = k + d;
-      if (fifo) {
-        arrival = std::max(arrival, last_arrival_[e]);
-        last_arrival_[e] = arrival;
-      }
+    } else if (!fifo) {
+      c[f] = static_cast<std::int32_t>(k);
+    } else {  // in send order: not before the previous message of this link
+      std::int64_t arrival = k + (f - k_slot + (f < k_slot ? window : 0));
+      arrival = std::max(arrival, last_arrival_[e]);
+      last_arrival_[e] = arrival;
       std::int64_t slot = k_slot + (arrival - k);
       if (slot >= window) slot -= window;
       c[slot] = static_cast<std::int32_t>(k);

@@ -118,6 +118,7 @@ class ConsensusState {
   void prepare(const Consensus& model);
   void exchange(const Consensus& model);
   bool exchange_fast(const Consensus& model);  // the common case; false: not applicable
+  std::vector<std::int32_t> fate_;      // fast exchange: this step's fate per link        (E)
   void compute_gains(const Consensus& model);
   std::vector<double> gains_;           // a_i(k), local and age gains                     (N)
   std::vector<double> initial_spread_;  // s_i(0)                                           (N)
