@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -15,6 +16,33 @@ namespace vipro::app {
 namespace fs = std::filesystem;
 
 namespace {
+
+// SIGINT / SIGTERM during a run: the step in progress finishes, then the run unwinds, so every
+// output still being written is removed (its temporary file) and the complete ones stay.
+volatile std::sig_atomic_t run_interrupted = 0;
+extern "C" void on_run_interrupt(int) { run_interrupted = 1; }
+
+struct Interrupted {
+  std::int64_t step;
+};
+
+class InterruptWatch final : public sim::StepObserver {
+ public:
+  InterruptWatch() : old_int_(std::signal(SIGINT, on_run_interrupt)), old_term_(std::signal(SIGTERM, on_run_interrupt)) {
+    run_interrupted = 0;
+  }
+  ~InterruptWatch() override {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  void on_step(const sim::StepView& v) override {
+    if (run_interrupted) throw Interrupted{v.consensus.step()};
+  }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
 
 // A progress bar on stderr for long runs on a terminal. Wall-clock time only paces the display;
 // the simulation never sees it.
@@ -139,7 +167,17 @@ int run_command(const RunOptions& o) {
     bar = std::make_unique<ProgressBar>(model.steps);
     observers.push_back(bar.get());
   }
-  const metrics::Summary summary = sim::run(model, observers);
+  InterruptWatch watch;
+  observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
+  metrics::Summary summary;
+  try {
+    summary = sim::run(model, observers);
+  } catch (const Interrupted& i) {
+    std::fprintf(stderr, "interrupted at step %lld of %lld: outputs still being written were removed, %s\n",
+                 static_cast<long long>(i.step), static_cast<long long>(model.steps),
+                 "complete files from earlier runs are untouched");
+    return interrupted_exit;
+  }
   const std::vector<metrics::Check> checks = metrics::evaluate(model.expect, summary);
   io::write_file(dir / "metrics.json", io::metrics_json(model, summary, checks));
   std::string render_note;
