@@ -16,6 +16,7 @@ packages=(
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
+  clang                                # libFuzzer for the scene loader (tools/fuzz.sh)
 )
 
 missing=()

@@ -1,0 +1,4 @@
+# cmake --preset fuzz && cmake --build --preset fuzz && tools/fuzz.sh   (libFuzzer, clang)
+add_executable(fuzz_scene fuzz_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE vipro::scene vipro::options)
+target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
