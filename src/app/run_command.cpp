@@ -127,8 +127,9 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
 
 int run_command(const RunOptions& o) {
   // setup: everything that can be wrong with the input is found before any file is touched
-  const scene::Model model = o.scene.empty() ? scene::load_default(o.overrides)
-                                             : scene::load_file(o.scene, o.overrides);
+  std::vector<std::string> sets = o.overrides;
+  if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
+  const scene::Model model = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
   const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))

@@ -161,7 +161,7 @@ Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool vi
   if (video) {
     const auto ffmpeg = find_ffmpeg();
     if (!ffmpeg) {
-      notice_ = "ffmpeg is not on PATH: no video.mp4, PNG frames only";
+      result_.error = "video: ffmpeg is not on PATH (Debian: apt-get install ffmpeg): no video.mp4, PNG frames only";
     } else {
       auto sink = std::make_unique<Sink>();
       struct Pipe {
@@ -253,10 +253,12 @@ void Encoder::push(std::shared_ptr<const Image> frame) {
 EncodeResult Encoder::finish() {
   if (finished_) return result_;
   finished_ = true;
+  const std::string earlier = result_.error;  // found before any frame (no ffmpeg)
   for (auto& s : sinks_) {
     s->join();
     if (result_.error.empty() && !s->error.empty()) result_.error = s->error;
   }
+  if (result_.error.empty()) result_.error = earlier;
   if (!result_.error.empty() && result_.error.rfind("video:", 0) == 0) result_.video = false;
   result_.notice = notice_;
   return result_;

@@ -635,6 +635,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   const auto seed = static_cast<std::uint32_t>(top.integer("seed", 302, 0, 4294967295LL));
   const std::int64_t steps = top.integer("steps", 2000, 1, max_steps);
   const double memory_limit = top.number("memory_limit_gib", 16.0, 0.0, 1e6, true);
+  const double output_limit = top.number("output_limit_gib", 20.0, 0.0, 1e9, true);
 
   std::map<std::string_view, const toml::table*> tables;
   for (std::string_view s : section_names) tables[s] = section_table(top, s);
@@ -690,6 +691,34 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   cdef.initial = std::move(x0);
   cdef.network = std::move(network.links);
   cdef.network.trace = output.messages;
+
+  // what the run would write, estimated before anything is written (the run itself may be fine:
+  // 10^9 steps without files are only time)
+  {
+    const double rows = static_cast<double>(steps / output.every + 2);
+    const double per_agent = network.agents * static_cast<double>(network.dimensions);
+    double bytes = 0.0;
+    std::string biggest = "states.csv";
+    double biggest_bytes = 0.0;
+    auto add = [&](const char* what, double b) {
+      bytes += b;
+      if (b > biggest_bytes) biggest_bytes = b, biggest = what;
+    };
+    if (output.states) add("states.csv", rows * (3.0 + per_agent) * 22.0);
+    if (physics.enabled && output.robots) add("robots.csv", rows * network.agents * 200.0);
+    if (render.enabled && render.frames)
+      add("frames/", static_cast<double>(steps / render.every + 2) * render.width * render.height * 0.25);
+    const double gib = bytes / (1024.0 * 1024.0 * 1024.0);
+    if (gib > output_limit) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
+                    "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
+                    "(output.states, output.robots, render.frames)",
+                    gib, biggest.c_str(), output_limit);
+      top.fail("steps", buf);
+    }
+  }
 
   std::vector<std::string> warnings;
   const double bound = cdef.graph.max_degree() * gain.largest();
