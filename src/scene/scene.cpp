@@ -451,6 +451,10 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
     std::vector<double> out;
     out.reserve(count);
     auto checked = [&](std::vector<double> v) {  // δ(0) and the mean must be finite doubles
+      for (double x : v)  // so that (x_j - x_i) + (x_k - x_i) in the update cannot overflow
+        if (std::fabs(x) > 1e300)
+          init.fail(*values, "initial.values: states must lie within ±1e300 (the update's differences and sums "
+                             "must stay finite doubles); found " + std::to_string(x));
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
       if (!v.empty() && !std::isfinite(*hi - *lo))
         init.fail(*values, "initial.values: the spread of the states overflows a double (largest minus smallest "

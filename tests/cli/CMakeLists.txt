@@ -149,3 +149,11 @@ vipro_cli("an output folder that cannot be created is named with the error" ARGS
 vipro_cli("a run that would write too much is refused before it starts" ARGS run --set network.agents=100000 --set steps=1000000
   --out ${cli_work}/too-big EXIT 2 STDERR "steps=1000000':1:7: this run would write about [0-9.e+]+ GiB \\(most of it robots.csv\\), above output_limit_gib = 20"
   ABSENT ${cli_work}/too-big)
+vipro_cli("10^5 agents with d = 500 run" ARGS run --no-render --set physics.enabled=false --set output.states=false
+  --set network.agents=100000 --set network.delay=500 --set steps=300 --quiet --out ${cli_work}/big-d EXIT 0
+  CLEAN ${cli_work}/big-d EXPECT_FILES ${cli_work}/big-d/metrics.json)
+vipro_cli("steps at the documented maximum with the default outputs are refused up front" ARGS run --set steps=1000000000
+  --out ${cli_work}/max-steps EXIT 2 STDERR "steps=1000000000':1:7: this run would write about" ABSENT ${cli_work}/max-steps)
+vipro_cli("a history beyond memory_limit_gib is refused up front, and the key raises it" ARGS run --set network.agents=10000000
+  --set network.delay=1000 --out ${cli_work}/too-much-memory EXIT 2 STDERR "needs about .* GiB .*raise memory_limit_gib"
+  ABSENT ${cli_work}/too-much-memory)

@@ -7,6 +7,7 @@
 //   full rule:      y(k+1) = y(k) - 4 a(k) y(k-d)
 // and δ(k) = 2|y(k)|, δ(0) = 2, so the adaptive gain is a(k) = a_min + (a_max - a_min) min(1, |y(k)|).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -149,4 +150,28 @@ TEST_CASE("a path graph with delay agrees on the value the telescoped sum predic
   ConsensusState s(model);
   for (int k = 0; k < 20000; ++k) step(model, s);
   for (double v : s.x(0)) CHECK(v == Approx(c).margin(1e-10));
+}
+
+TEST_CASE("gains at the convexity bound 1/deg keep every state in the initial range", "[oracle][limits]") {
+  for (int which = 0; which < 2; ++which)
+    for (std::int32_t d : {0, 3, 40}) {
+      ConsensusDef def;
+      def.graph = which == 0 ? Graph::ring(9) : Graph::grid(3, 5);
+      def.delay = d;
+      def.gain = GainDef{GainMode::constant, 1.0 / def.graph.max_degree(), 0.02, 0.12};
+      def.initial.resize(static_cast<std::size_t>(def.graph.agents()));
+      NumpyRandom(21).uniform(-1e300, 1e300, def.initial);  // and states at the documented extreme
+      const double lo = *std::min_element(def.initial.begin(), def.initial.end());
+      const double hi = *std::max_element(def.initial.begin(), def.initial.end());
+      const Consensus model(def);
+      ConsensusState s(model);
+      for (int k = 0; k < 3000; ++k) {
+        step(model, s);
+        REQUIRE(s.finite());
+        for (double v : s.x(0)) {
+          REQUIRE(v >= lo);
+          REQUIRE(v <= hi);
+        }
+      }
+    }
 }

@@ -171,7 +171,7 @@ TEST_CASE("bad scenes name the line, the column and the key", "[scene]") {
   CHECK_THAT(error_of("[network]\nagents = 100000000\ndelay = 1000\n"), Catch::Contains("memory_limit_gib"));
   CHECK_THAT(error_of("x = \"\xff\xfe\"\n"), Catch::Contains("not valid TOML"));
   CHECK_THAT(error_of("[initial]\nvalues = [1.7e308, -1.7e308, 0, 0, 0, 0]\n"),
-             Catch::StartsWith("2:10: initial.values: the spread of the states overflows a double"));
+             Catch::StartsWith("2:10: initial.values: states must lie within ±1e300"));
   CHECK_THAT(error_of("[initial]\nlow = -1e308\nhigh = 1e308\n"), Catch::StartsWith("2:7: initial.low: expected a number in [-1.0000000000000001e+300"));
 }
 
