@@ -157,3 +157,8 @@ vipro_cli("steps at the documented maximum with the default outputs are refused 
 vipro_cli("a history beyond memory_limit_gib is refused up front, and the key raises it" ARGS run --set network.agents=10000000
   --set network.delay=1000 --out ${cli_work}/too-much-memory EXIT 2 STDERR "needs about .* GiB .*raise memory_limit_gib"
   ABSENT ${cli_work}/too-much-memory)
+# a read-only file system (root ignores permission bits, so a read-only tmpfs stands in for a
+# read-only folder); skipped where mounting is not allowed
+add_test(NAME "cli: a read-only output folder is named with the error"
+  COMMAND sh -c "d='${cli_work}/ro'; mkdir -p \"$d\"; mount -t tmpfs -o ro,size=1m tmpfs \"$d\" 2>/dev/null || { echo 'cannot mount: skipped'; exit 77; }; '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out \"$d/out\" 2>\"$d.err\"; rc=$?; umount \"$d\"; cat \"$d.err\"; test $rc -eq 1 && grep -q \"$d/out: cannot create the output folder: Read-only file system\" \"$d.err\"")
+set_tests_properties("cli: a read-only output folder is named with the error" PROPERTIES SKIP_RETURN_CODE 77)
