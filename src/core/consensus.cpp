@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace vipro::core {
 
@@ -68,9 +69,9 @@ typedef long long m2 __attribute__((vector_size(16)));  // shuffle masks
 typedef long long m4 __attribute__((vector_size(32)));
 typedef long long m8 __attribute__((vector_size(64)));
 template <int W> struct WideType;
-template <> struct WideType<2> { using type = v2d; };
-template <> struct WideType<4> { using type = v4d; };
-template <> struct WideType<8> { using type = v8d; };
+template <> struct WideType<2> { using type = v2d; using mask = m2; };
+template <> struct WideType<4> { using type = v4d; using mask = m4; };
+template <> struct WideType<8> { using type = v8d; using mask = m8; };
 
 template <int W>
 struct Wide {
@@ -81,29 +82,23 @@ struct Wide {
     return v;
   }
   [[gnu::always_inline]] static void store(double* p, type v) { __builtin_memcpy(p, &v, sizeof v); }
-  // (p[W-1], s[0], ..., s[W-2]): one shuffle
-  [[gnu::always_inline]] static type shift_in(type p, type s) {
+  // W consecutive lanes of the concatenation (a, b), from lane Start: one shuffle
+  template <int Start, int... I>
+  [[gnu::always_inline]] static type window(type a, type b, std::integer_sequence<int, I...>) {
 #if defined(__clang__)
-    if constexpr (W == 2) return __builtin_shufflevector(p, s, 1, 2);
-    else if constexpr (W == 4) return __builtin_shufflevector(p, s, 3, 4, 5, 6);
-    else return __builtin_shufflevector(p, s, 7, 8, 9, 10, 11, 12, 13, 14);
+    return __builtin_shufflevector(a, b, (Start + I)...);
 #else
-    if constexpr (W == 2) return __builtin_shuffle(p, s, m2{1, 2});
-    else if constexpr (W == 4) return __builtin_shuffle(p, s, m4{3, 4, 5, 6});
-    else return __builtin_shuffle(p, s, m8{7, 8, 9, 10, 11, 12, 13, 14});
+    using mask = typename WideType<W>::mask;
+    return __builtin_shuffle(a, b, mask{(Start + I)...});
 #endif
   }
-  // (s[1], ..., s[W-1], q[0]): one shuffle
+  // (p[W-1], s[0], ..., s[W-2]): the left neighbours of block s
+  [[gnu::always_inline]] static type shift_in(type p, type s) {
+    return window<W - 1>(p, s, std::make_integer_sequence<int, W>{});
+  }
+  // (s[1], ..., s[W-1], q[0]): the right neighbours of block s
   [[gnu::always_inline]] static type shift_out(type s, type q) {
-#if defined(__clang__)
-    if constexpr (W == 2) return __builtin_shufflevector(s, q, 1, 2);
-    else if constexpr (W == 4) return __builtin_shufflevector(s, q, 1, 2, 3, 4);
-    else return __builtin_shufflevector(s, q, 1, 2, 3, 4, 5, 6, 7, 8);
-#else
-    if constexpr (W == 2) return __builtin_shuffle(s, q, m2{1, 2});
-    else if constexpr (W == 4) return __builtin_shuffle(s, q, m4{1, 2, 3, 4});
-    else return __builtin_shuffle(s, q, m8{1, 2, 3, 4, 5, 6, 7, 8});
-#endif
+    return window<1>(s, q, std::make_integer_sequence<int, W>{});
   }
   [[gnu::always_inline]] static type splat(double x) {
     type v;
