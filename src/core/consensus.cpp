@@ -471,7 +471,7 @@ ConsensusState::ConsensusState(const Consensus& model)
     calendar_.assign(e * window, -1);  // link-major: a link's window of arrivals on one or two lines
     last_arrival_.assign(e, 0);
     bad_.assign(e, 0);
-    age_sum_.assign(e, 0.0);
+    age_sum_.assign(e, 0);
     age_max_.assign(e, 0);
     link_sent_.assign(e, 0);
     link_lost_.assign(e, 0);
@@ -760,7 +760,7 @@ bool ConsensusState::exchange_fast(const Consensus& model) {
   std::int64_t* held_sent = held_sent_.data();
   double* held = held_.data();
   double* own = held_own_.data();
-  double* age_sum = age_sum_.data();
+  std::int64_t* age_sum = age_sum_.data();
   std::int64_t* age_max = age_max_.data();
   const std::int32_t* fate = fate_.data();
   std::int64_t lost_here = 0;
@@ -794,7 +794,7 @@ bool ConsensusState::exchange_fast(const Consensus& model) {
       }
     }
     const std::int64_t age = k - held_sent[e];
-    age_sum[e] += static_cast<double>(age);
+    age_sum[e] += age;
     age_max[e] = age > age_max[e] ? age : age_max[e];
   }
   for (std::size_t e = 0; e < e_count; ++e) ++link_sent_[e];
@@ -901,7 +901,7 @@ void ConsensusState::exchange(const Consensus& model) {
       if (net.trace) events_.push_back({sent, k, from[e], receiver_[e], row_of(sent)[from[e]], fresher});
     }
     const std::int64_t age = k - held_sent_[e];
-    age_sum_[e] += static_cast<double>(age);
+    age_sum_[e] += age;
     age_max_[e] = std::max(age_max_[e], age);
   }
   sent_ += static_cast<std::int64_t>(e_count);

@@ -185,13 +185,13 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     const double steps = static_cast<double>(std::max<std::int64_t>(1, s.steps_run));
     double total = 0.0;
     for (std::size_t e = 0; e < sums.size(); ++e) {
-      total += sums[e];
+      total += static_cast<double>(sums[e]);
       n.max_age = std::max(n.max_age, maxes[e]);
     }
     n.mean_age = sums.empty() ? 0.0 : total / (steps * static_cast<double>(sums.size()));
     if (sums.size() <= 1000)
       for (std::size_t e = 0; e < sums.size(); ++e) {
-        n.link_mean_age.push_back(sums[e] / steps);
+        n.link_mean_age.push_back(static_cast<double>(sums[e]) / steps);
         n.link_max_age.push_back(maxes[e]);
         const auto sent = state.link_sent()[e];
         n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(state.link_lost()[e]) / static_cast<double>(sent) : 0.0);

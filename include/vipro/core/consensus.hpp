@@ -87,7 +87,7 @@ class ConsensusState {
   std::int64_t messages_sent() const { return sent_; }
   std::int64_t messages_lost() const { return lost_; }
   std::span<const MessageEvent> events() const { return events_; }  // this step's, when tracing
-  std::span<const double> age_sum() const { return age_sum_; }       // per link, over steps   (E)
+  std::span<const std::int64_t> age_sum() const { return age_sum_; } // per link, over steps   (E)
   std::span<const std::int64_t> age_max() const { return age_max_; } // per link              (E)
   std::span<const std::int64_t> link_sent() const { return link_sent_; }
   std::span<const std::int64_t> link_lost() const { return link_lost_; }
@@ -131,7 +131,7 @@ class ConsensusState {
   std::vector<std::int64_t> last_arrival_;  // fifo
   std::vector<std::uint8_t> bad_;       // Gilbert–Elliott state
   std::vector<std::int32_t> receiver_;  // receiver of each link
-  std::vector<double> age_sum_;
+  std::vector<std::int64_t> age_sum_;
   std::vector<std::int64_t> age_max_, link_sent_, link_lost_;
   std::vector<MessageEvent> events_;
   const std::uint8_t* link_up_ = nullptr;  // the schedule's links at this step; null: all
