@@ -600,13 +600,26 @@ double counter_uniform(std::uint64_t seed, std::uint64_t link, std::uint64_t ste
   return static_cast<double>(counter_bits(seed, link, step, stream) >> 11) * 0x1.0p-53;
 }
 
-std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
-  // SplitMix64 finaliser over a mix of the four words: independent draws per (link, step, stream)
-  std::uint64_t z = seed ^ (link * 0x9E3779B97F4A7C15ull) ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
+namespace {
+
+// the (seed, step, stream) part of a counter draw: one word per step, shared by all links
+inline std::uint64_t step_key(std::uint64_t seed, std::uint64_t step, std::uint64_t stream) {
+  return seed ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
+}
+
+// SplitMix64's finaliser over the step word and the link: independent draws per (link, step, stream)
+inline std::uint64_t mix_bits(std::uint64_t key, std::uint64_t link) {
+  std::uint64_t z = key ^ (link * 0x9E3779B97F4A7C15ull);
   z += 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+}  // namespace
+
+std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
+  return mix_bits(step_key(seed, step, stream), link);
 }
 
 void ConsensusState::prepare(const Consensus& model) {
@@ -664,19 +677,6 @@ void ConsensusState::compute_gains(const Consensus& model) {
   }
   gain_ = sum / agents_;  // reported as a(k): the mean over agents
 }
-
-namespace {
-
-// counter_bits, inlined for the fast exchange (same bits)
-inline std::uint64_t mix_bits(std::uint64_t seed_step, std::uint64_t link) {
-  std::uint64_t z = seed_step ^ (link * 0x9E3779B97F4A7C15ull);
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 // The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
 // jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
@@ -741,8 +741,7 @@ bool ConsensusState::exchange_fast(const Consensus& model) {
   const auto window = static_cast<std::int64_t>(delay_) + 1;
   const std::int64_t k_slot = k % window;
   FateParams p;
-  p.seed_step = net.seed ^ (static_cast<std::uint64_t>(k) * 0xC2B2AE3D27D4EB4Full) ^
-                (std::uint64_t{1} * 0x165667B19E3779F9ull);  // stream_message = 1
+  p.seed_step = step_key(net.seed, static_cast<std::uint64_t>(k), 1);  // stream_message = 1
   p.lossy = net.loss_model == LossModel::bernoulli && net.loss > 0.0;
   p.loss_scaled = net.loss * 67108864.0;
   p.jitter = net.jitter == Jitter::uniform;
@@ -827,6 +826,15 @@ void ConsensusState::exchange(const Consensus& model) {
   std::int32_t* cal = calendar_.data();
   std::int64_t lost_here = 0;
 
+  // link e now holds the message sent at `sent`
+  auto hold = [&](std::size_t e, std::int64_t sent) {
+    held_sent_[e] = sent;
+    const double* r = row_of(sent);
+    for (std::int32_t c = 0; c < dimensions_; ++c) {
+      held_[c * e_count + e] = r[c * stride_ + from[e]];
+      held_own_[c * e_count + e] = r[c * stride_ + receiver_[e]];
+    }
+  };
   // the phase of the schedule in force at step k
   link_up_ = nullptr;
   for (const NetworkDef::Phase& p : net.schedule)
@@ -835,14 +843,7 @@ void ConsensusState::exchange(const Consensus& model) {
   for (std::size_t e = 0; e < e_count; ++e) {
     if (link_up_ && !link_up_[e]) {  // a broken link carries nothing; what was in flight still lands
       std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
-      if (here >= 0 && here >= held_sent_[e]) {
-        held_sent_[e] = here;
-        const double* r = row_of(here);
-        for (std::int32_t c = 0; c < dimensions_; ++c) {
-          held_[c * e_count + e] = r[c * stride_ + from[e]];
-          held_own_[c * e_count + e] = r[c * stride_ + receiver_[e]];
-        }
-      }
+      if (here >= 0 && here >= held_sent_[e]) hold(e, here);
       here = -1;
       continue;
     }
@@ -890,14 +891,7 @@ void ConsensusState::exchange(const Consensus& model) {
       const std::int64_t sent = here;
       here = -1;
       const bool fresher = sent >= held_sent_[e];
-      if (fresher) {
-        held_sent_[e] = sent;
-        const double* r = row_of(sent);
-        for (std::int32_t c = 0; c < dimensions_; ++c) {
-          held_[c * e_count + e] = r[c * stride_ + from[e]];
-          held_own_[c * e_count + e] = r[c * stride_ + receiver_[e]];
-        }
-      }
+      if (fresher) hold(e, sent);
       if (net.trace) events_.push_back({sent, k, from[e], receiver_[e], row_of(sent)[from[e]], fresher});
     }
     const std::int64_t age = k - held_sent_[e];

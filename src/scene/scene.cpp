@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -75,6 +76,17 @@ const toml::array& expect_array(Section& s, const toml::node& n, const std::stri
   return *n.as_array();
 }
 
+// the keys of an entry of a [[...]] list: anything else is an error at its position
+void check_keys(const toml::table& t, std::string_view what, std::initializer_list<std::string_view> allowed) {
+  for (const auto& [key, v] : t) {
+    if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
+    std::string list;
+    for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    detail::fail_at(key.source(), detail::Origin{""},
+                    std::string(what) + ": unknown key '" + std::string(key.str()) + "' (expected " + list + ")");
+  }
+}
+
 // per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
 core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
   core::NetworkDef d;
@@ -99,10 +111,7 @@ core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t del
     for (const toml::node& entry : *arr) {
       const toml::table* t = entry.as_table();
       if (!t) net.fail(entry, "network.link: expected a table {from, to, delay}");
-      for (const auto& [key, v] : *t)
-        if (key.str() != "from" && key.str() != "to" && key.str() != "delay" && key.str() != "loss")
-          detail::fail_at(key.source(), detail::Origin{""}, "network.link: unknown key '" + std::string(key.str()) +
-                                                                "' (expected from, to, delay, loss)");
+      check_keys(*t, "network.link", {"from", "to", "delay", "loss"});
       auto get_int = [&](const char* k, std::int64_t hi) -> std::int64_t {
         const toml::node* v = t->get(k);
         if (!v || !v->is_integer()) net.fail(entry, std::string("network.link: '") + k + "' must be an integer");
@@ -189,10 +198,7 @@ void read_schedule(Section& net, NetworkParse& out) {
   for (const toml::node& entry : *arr) {
     const toml::table* t = entry.as_table();
     if (!t) net.fail(entry, "network.schedule: expected a table");
-    for (const auto& [key, v] : *t)
-      if (key.str() != "step" && key.str() != "topology" && key.str() != "off" && key.str() != "on")
-        detail::fail_at(key.source(), detail::Origin{""}, "network.schedule: unknown key '" + std::string(key.str()) +
-                                                              "' (expected step, topology, off, on)");
+    check_keys(*t, "network.schedule", {"step", "topology", "off", "on"});
     const toml::node* sn = t->get("step");
     if (!sn || !sn->is_integer() || *sn->value<std::int64_t>() <= last_step || *sn->value<std::int64_t>() > max_steps)
       net.fail(sn ? *sn : entry, "network.schedule.step: expected a step above the previous entry's (and above 0)");

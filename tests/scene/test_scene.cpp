@@ -175,6 +175,13 @@ TEST_CASE("bad scenes name the line, the column and the key", "[scene]") {
   CHECK_THAT(error_of("[initial]\nlow = -1e308\nhigh = 1e308\n"), Catch::StartsWith("2:7: initial.low: expected a number in [-1.0000000000000001e+300"));
 }
 
+TEST_CASE("entries of [[network.link]] and [[network.schedule]] name an unknown key", "[scene]") {
+  CHECK_THAT(error_of("[[network.link]]\nfrom = 0\nto = 1\ndelai = 3\n"),
+             Catch::StartsWith("4:1: network.link: unknown key 'delai' (expected from, to, delay, loss)"));
+  CHECK_THAT(error_of("[[network.schedule]]\nstep = 5\noff = [[0, 1]]\nstepp = 6\n"),
+             Catch::StartsWith("4:1: network.schedule: unknown key 'stepp' (expected step, topology, off, on)"));
+}
+
 TEST_CASE("warnings for valid but questionable settings", "[scene]") {
   const scene::Model m = scene::load_default({"gain.max=0.6"});
   REQUIRE(m.warnings.size() == 1);
