@@ -20,7 +20,7 @@ endfunction()
 include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
-vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/consensus.cpp)
+vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/consensus.cpp core/exchange.cpp)
 vipro_layer(metrics SOURCES metrics/metrics.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)

@@ -1,5 +1,7 @@
 #include "vipro/core/consensus.hpp"
 
+#include "counter.hpp"
+#include "exchange.hpp"
 #include "kernels.hpp"
 
 // The vector helpers below are always inlined into functions compiled for one instruction set;
@@ -319,8 +321,12 @@ Range ring_held_kernel(const double* cur, const double* held, double* out, std::
 
 // the ring kernel may write over the row it reads x(k - d) from; the generic one may not
 bool writes_in_place(const Graph& g) { return g.topology() == Topology::ring && g.unit_weights(); }
+// Whether x(k+1) goes straight into the slot of x(k - H), with no spare row. Under a per-link
+// network it always can: its kernels read x(k) and the held values only, and the exchange of step
+// k was the last to read x(k - H). The rows then never move (the windowed exchange relies on it).
 bool writes_in_place(const Consensus& m) {
-  return !m.def().network.active() && !m.def().gain.per_agent() && writes_in_place(m.graph());
+  if (m.def().network.active()) return true;
+  return !m.def().gain.per_agent() && writes_in_place(m.graph());
 }
 
 template <UpdateRule R>
@@ -468,12 +474,21 @@ ConsensusState::ConsensusState(const Consensus& model)
         held_own_[c * e + k] = initial_[c * stride_ + receiver_[k]];
       }
     held_sent_.assign(e, 0);
-    calendar_.assign(e * window, -1);  // link-major: a link's window of arrivals on one or two lines
-    last_arrival_.assign(e, 0);
-    bad_.assign(e, 0);
+    const NetworkDef& net = model.def().network;
+    windowed_ = !net.trace && net.schedule.empty() && net.loss_model != LossModel::gilbert_elliott &&
+                (net.jitter == Jitter::none ||
+                 (net.jitter == Jitter::uniform && net.jitter_max <= detail::window_jitter_max));
+    if (windowed_) {
+      queue_.assign(e, 0);
+      for (double p : net.link_loss) loss_threshold_.push_back(p * 67108864.0);  // exact: p * 2^26
+    } else {
+      calendar_.assign(e * window, -1);  // link-major: a link's window of arrivals on one or two lines
+      last_arrival_.assign(e, 0);
+      bad_.assign(e, 0);
+    }
     age_sum_.assign(e, 0);
     age_max_.assign(e, 0);
-    link_sent_.assign(e, 0);
+    link_down_.assign(e, 0);
     link_lost_.assign(e, 0);
     if (model.def().network.trace) events_.reserve(3 * e);
   }
@@ -600,26 +615,8 @@ double counter_uniform(std::uint64_t seed, std::uint64_t link, std::uint64_t ste
   return static_cast<double>(counter_bits(seed, link, step, stream) >> 11) * 0x1.0p-53;
 }
 
-namespace {
-
-// the (seed, step, stream) part of a counter draw: one word per step, shared by all links
-inline std::uint64_t step_key(std::uint64_t seed, std::uint64_t step, std::uint64_t stream) {
-  return seed ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
-}
-
-// SplitMix64's finaliser over the step word and the link: independent draws per (link, step, stream)
-inline std::uint64_t mix_bits(std::uint64_t key, std::uint64_t link) {
-  std::uint64_t z = key ^ (link * 0x9E3779B97F4A7C15ull);
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
-
 std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
-  return mix_bits(step_key(seed, step, stream), link);
+  return detail::mix_bits(detail::step_key(seed, step, stream), link);
 }
 
 void ConsensusState::prepare(const Consensus& model) {
@@ -678,132 +675,38 @@ void ConsensusState::compute_gains(const Consensus& model) {
   gain_ = sum / agents_;  // reported as a(k): the mean over agents
 }
 
-// The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
-// jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
-namespace {
-
-// Pass 1 of the fast exchange: each link's fate this step, from the same draw as the general loop:
-// -1 lost, else the calendar slot of its arrival. No stores but `fate`: it vectorises (with
-// AVX-512DQ's 64-bit multiplies where the processor has them).
-struct FateParams {
-  std::uint64_t seed_step;
-  bool lossy;
-  double loss_scaled;  // p * 2^26
-  bool jitter;
-  double span;         // jitter_max + 1
-  std::int64_t base, k_slot, window;
-  const std::int32_t* link_delay;  // null: base for all
-};
-
-template <int Isa>
-[[gnu::always_inline]] inline void fates_body(const FateParams& p, std::size_t n, std::int32_t* fate) {
-  for (std::size_t e = 0; e < n; ++e) {
-    const std::uint64_t bits = mix_bits(p.seed_step, e);
-    const bool lost = p.lossy && static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) < p.loss_scaled;
-    std::int64_t d = p.link_delay ? p.link_delay[e] : p.base;
-    if (p.jitter) d += static_cast<std::int64_t>(static_cast<double>(bits >> 11) * 0x1.0p-53 * p.span);
-    std::int64_t slot = p.k_slot + d;
-    slot = slot >= p.window ? slot - p.window : slot;
-    fate[e] = lost ? -1 : static_cast<std::int32_t>(slot);
-  }
-}
-void fates_generic(const FateParams& p, std::size_t n, std::int32_t* fate) { fates_body<0>(p, n, fate); }
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-[[gnu::target("avx512f,avx512dq")]] void fates_avx512(const FateParams& p, std::size_t n, std::int32_t* fate) {
-  fates_body<1>(p, n, fate);
-}
-#endif
-void fates(const FateParams& p, std::size_t n, std::int32_t* fate) {
-  using Fn = void (*)(const FateParams&, std::size_t, std::int32_t*);
-  static const Fn fn = [] {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return static_cast<Fn>(&fates_avx512);
-#endif
-    return static_cast<Fn>(&fates_generic);
-  }();
-  fn(p, n, fate);
-}
-
-}  // namespace
-
-// The common case, tight: no trace, no schedule, one Bernoulli loss rate (or none), uniform
-// jitter (or none), one coordinate. Same draws and same results as the general loop (tested).
-bool ConsensusState::exchange_fast(const Consensus& model) {
+// the common case: what detail::window_exchange needs of the model and the state
+void ConsensusState::exchange_windowed(const Consensus& model) {
   const NetworkDef& net = model.def().network;
-  if (net.trace || !net.schedule.empty() || !net.link_loss.empty() || net.loss_model == LossModel::gilbert_elliott ||
-      net.jitter == Jitter::geometric || dimensions_ != 1)
-    return false;
   const Graph& g = model.graph();
-  const std::int32_t* from = g.neighbours().data();
-  const auto e_count = static_cast<std::size_t>(g.edge_count());
-  const std::int64_t k = step_;
-  const auto window = static_cast<std::int64_t>(delay_) + 1;
-  const std::int64_t k_slot = k % window;
-  FateParams p;
-  p.seed_step = step_key(net.seed, static_cast<std::uint64_t>(k), 1);  // stream_message = 1
-  p.lossy = net.loss_model == LossModel::bernoulli && net.loss > 0.0;
-  p.loss_scaled = net.loss * 67108864.0;
-  p.jitter = net.jitter == Jitter::uniform;
-  p.span = static_cast<double>(net.jitter_max + 1);
+  detail::WindowStep p;
+  p.seed = net.seed;
+  p.k = step_;
   p.base = model.delay();
-  p.k_slot = k_slot;
-  p.window = window;
   p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
-  fate_.resize(e_count);
-  fates(p, e_count, fate_.data());
-
-  const bool fifo = net.delivery == Delivery::fifo;
-  const bool full_rule = model.def().rule == UpdateRule::full;
-  std::int32_t* cal = calendar_.data();
-  std::int64_t* held_sent = held_sent_.data();
-  double* held = held_.data();
-  double* own = held_own_.data();
-  std::int64_t* age_sum = age_sum_.data();
-  std::int64_t* age_max = age_max_.data();
-  const std::int32_t* fate = fate_.data();
-  std::int64_t lost_here = 0;
-  const auto w = static_cast<std::size_t>(window);
-  for (std::size_t e = 0; e < e_count; ++e) {
-    std::int32_t* c = cal + e * w;
-    const std::int32_t f = fate[e];
-    if (f < 0) {
-      ++link_lost_[e];
-      ++lost_here;
-    } else if (!fifo) {
-      c[f] = static_cast<std::int32_t>(k);
-    } else {  // in send order: not before the previous message of this link
-      std::int64_t arrival = k + (f - k_slot + (f < k_slot ? window : 0));
-      arrival = std::max(arrival, last_arrival_[e]);
-      last_arrival_[e] = arrival;
-      std::int64_t slot = k_slot + (arrival - k);
-      if (slot >= window) slot -= window;
-      c[slot] = static_cast<std::int32_t>(k);
-    }
-    const std::int32_t sent = c[k_slot];
-    if (sent >= 0) {
-      c[k_slot] = -1;
-      if (sent >= held_sent[e]) {
-        held_sent[e] = sent;
-        std::int64_t r = k_slot - (k - sent);
-        if (r < 0) r += window;
-        const double* row_s = ring_[static_cast<std::size_t>(r)];
-        held[e] = row_s[from[e]];
-        if (full_rule) own[e] = row_s[receiver_[e]];
-      }
-    }
-    const std::int64_t age = k - held_sent[e];
-    age_sum[e] += age;
-    age_max[e] = age > age_max[e] ? age : age_max[e];
-  }
-  for (std::size_t e = 0; e < e_count; ++e) ++link_sent_[e];
-  sent_ += static_cast<std::int64_t>(e_count);
-  lost_ += lost_here;
-  return true;
+  p.lossy = net.loss_model == LossModel::bernoulli;
+  p.loss_threshold = net.loss * 67108864.0;
+  p.link_threshold = loss_threshold_.empty() ? nullptr : loss_threshold_.data();
+  p.jitter_span = net.jitter == Jitter::uniform ? net.jitter_max + 1 : 1;
+  p.fifo = net.delivery == Delivery::fifo;
+  p.history = ring_[0];  // no spare row under a network: the rows never move
+  p.row_size = dimensions_ * stride_;
+  p.window = static_cast<std::int64_t>(delay_) + 1;
+  p.dimensions = dimensions_;
+  p.stride = stride_;
+  p.links = static_cast<std::size_t>(g.edge_count());
+  p.from = g.neighbours().data();
+  p.to = receiver_.data();
+  const bool own = model.def().rule == UpdateRule::full;
+  const detail::WindowLinks l{queue_.data(),   held_sent_.data(), held_.data(),     own ? held_own_.data() : nullptr,
+                              age_sum_.data(), age_max_.data(),   link_lost_.data()};
+  lost_ += detail::window_exchange(detail::window_best_isa(), p, l);
+  sent_ += static_cast<std::int64_t>(p.links);
+  ++exchanges_;
 }
 
 void ConsensusState::exchange(const Consensus& model) {
-  if (exchange_fast(model)) return;
+  if (windowed_) return exchange_windowed(model);
   const NetworkDef& net = model.def().network;
   const Graph& g = model.graph();
   const std::int32_t* from = g.neighbours().data();
@@ -813,7 +716,7 @@ void ConsensusState::exchange(const Consensus& model) {
   const std::int64_t k_slot = k % window;
   const double* now = row(k);
   if (net.trace) events_.clear();
-  enum : std::uint64_t { stream_message = 1, stream_state = 3 };
+  using detail::stream_message, detail::stream_state;
   // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
   auto row_of = [&](std::int64_t sent) -> const double* {
     if (sent < 0) return initial_;
@@ -845,13 +748,13 @@ void ConsensusState::exchange(const Consensus& model) {
       std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
       if (here >= 0 && here >= held_sent_[e]) hold(e, here);
       here = -1;
+      ++link_down_[e];
       continue;
     }
-    ++link_sent_[e];
-    // one draw decides loss (its low 26 bits) and jitter (its high 27 bits): independent bits
+    // one draw decides loss and jitter (counter.hpp)
     const std::uint64_t bits = counter_bits(net.seed, e, static_cast<std::uint64_t>(k), stream_message);
-    const double u_jitter = static_cast<double>(bits >> 11) * 0x1.0p-53;
-    const double u_loss = static_cast<double>(bits & ((std::uint64_t{1} << 26) - 1)) * 0x1.0p-26;
+    const double u_jitter = detail::jitter_uniform(bits);
+    const double u_loss = detail::loss_uniform(bits);
     bool lost = false;
     if (net.loss_model == LossModel::bernoulli) {
       const double p = net.link_loss.empty() ? net.loss : net.link_loss[e];
@@ -898,7 +801,8 @@ void ConsensusState::exchange(const Consensus& model) {
     age_sum_[e] += age;
     age_max_[e] = std::max(age_max_[e], age);
   }
-  sent_ += static_cast<std::int64_t>(e_count);
+  ++exchanges_;
+  for (std::size_t e = 0; e < e_count; ++e) sent_ += link_up_ && !link_up_[e] ? 0 : 1;
   lost_ += lost_here;
 }
 

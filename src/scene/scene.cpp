@@ -263,8 +263,9 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
 
   // Refuse a run that would not fit before allocating any of it: the delay history
   // ((d + 2) rows of N x D doubles), three more copies of x(0), and the graph with its build lists.
-  auto guard = [&](double agents_n, double links) {
-    const double bytes = (static_cast<double>(out.delay) + 5.0) * agents_n * out.dimensions * 8.0 + links * 40.0;
+  auto guard = [&](double agents_n, double links, double history = -1.0) {
+    if (history < 0.0) history = out.delay;  // the oldest row kept, in steps
+    const double bytes = (history + 5.0) * agents_n * out.dimensions * 8.0 + links * 40.0;
     const double gib = bytes / (1024.0 * 1024.0 * 1024.0);
     if (gib <= memory_limit_gib) return;
     char buf[320];
@@ -431,11 +432,11 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
       out.links.schedule.push_back(std::move(p));
     }
   }
-  if (out.links.active()) {  // the calendar of arrivals: one send step per link per step of the window
-    std::int32_t top = out.delay;
+  if (out.links.active()) {  // history to the longest delay plus jitter; per link, at most a
+    std::int32_t top = out.delay;  // calendar of one send step per step of that window, and counters
     for (std::int32_t v : out.links.link_delay) top = std::max(top, v);
     const double window = top + (out.links.jitter == core::Jitter::none ? 0 : out.links.jitter_max) + 1.0;
-    guard(out.agents, static_cast<double>(out.graph.edge_count()) * window / 5.0 + out.graph.edge_count());
+    guard(out.agents, static_cast<double>(out.graph.edge_count()) * (window / 10.0 + 2.0), window - 1.0);
   }
   return out;
 }

@@ -193,7 +193,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
       for (std::size_t e = 0; e < sums.size(); ++e) {
         n.link_mean_age.push_back(static_cast<double>(sums[e]) / steps);
         n.link_max_age.push_back(maxes[e]);
-        const auto sent = state.link_sent()[e];
+        const auto sent = state.link_sent(e);
         n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(state.link_lost()[e]) / static_cast<double>(sent) : 0.0);
       }
     s.network = n;

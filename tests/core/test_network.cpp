@@ -40,6 +40,38 @@ bool same_bits(const std::vector<std::vector<double>>& a, const std::vector<std:
   return true;
 }
 
+// What a run leaves in the state: the trajectory and every network counter.
+struct NetworkRun {
+  std::vector<std::vector<double>> x;
+  std::int64_t sent = 0, lost = 0;
+  std::vector<std::int64_t> age_sum, age_max, link_sent, link_lost;
+  bool operator==(const NetworkRun& o) const {
+    return same_bits(x, o.x) && sent == o.sent && lost == o.lost && age_sum == o.age_sum && age_max == o.age_max &&
+           link_sent == o.link_sent && link_lost == o.link_lost;
+  }
+};
+
+NetworkRun network_run(const ConsensusDef& def, int steps) {
+  const Consensus m(def);
+  ConsensusState s(m);
+  NetworkRun r;
+  auto record = [&] {
+    for (std::int32_t c = 0; c < m.dimensions(); ++c) r.x.emplace_back(s.x(c).begin(), s.x(c).end());
+  };
+  record();
+  for (int k = 0; k < steps; ++k) {
+    step(m, s);
+    record();
+  }
+  r.sent = s.messages_sent();
+  r.lost = s.messages_lost();
+  r.age_sum.assign(s.age_sum().begin(), s.age_sum().end());
+  r.age_max.assign(s.age_max().begin(), s.age_max().end());
+  r.link_lost.assign(s.link_lost().begin(), s.link_lost().end());
+  for (std::size_t e = 0; e < r.age_sum.size(); ++e) r.link_sent.push_back(s.link_sent(e));
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("per-link delays all equal to d reproduce the uniform-delay run bit for bit", "[network]") {
@@ -261,23 +293,53 @@ TEST_CASE("a link that breaks and comes back: the ring's run until the break, th
   CHECK_FALSE(same_bits({a.begin(), a.begin() + 102}, {b.begin(), b.begin() + 102}));
   const auto& last = b.back();
   CHECK(*std::max_element(last.begin(), last.end()) - *std::min_element(last.begin(), last.end()) < 1e-3);
+  // a broken link sends nothing: exchanges at steps 0 .. 1500, the two directions of 0 - 5 down
+  // for steps 100 .. 299
+  const NetworkRun r = network_run(broken, 1500);
+  std::int64_t sum = 0;
+  for (std::size_t e = 0; e < r.link_sent.size(); ++e) {
+    const bool cut = r.link_sent[e] != 1501;
+    CHECK(r.link_sent[e] == (cut ? 1501 - 200 : 1501));
+    sum += r.link_sent[e];
+  }
+  CHECK(r.sent == sum);
+  CHECK(r.sent == 12 * 1501 - 2 * 200);
 }
 
-TEST_CASE("the fast exchange and the general one give the same run, bit for bit", "[network]") {
+TEST_CASE("the windowed exchange and the general one give the same run and counters, bit for bit", "[network]") {
   // tracing forces the general loop and changes nothing else
   for (Delivery delivery : {Delivery::latest, Delivery::fifo})
-    for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full}) {
-      ConsensusDef fast = base(Graph::ring(50), 6, rule);
-      if (rule == UpdateRule::full) fast.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
-      fast.network.jitter = Jitter::uniform;
-      fast.network.jitter_max = 4;
-      fast.network.loss_model = LossModel::bernoulli;
-      fast.network.loss = 0.15;
-      fast.network.delivery = delivery;
-      fast.network.link_delay.assign(100, 6);
-      fast.network.link_delay[7] = 2;
-      ConsensusDef general = fast;
-      general.network.trace = true;
-      CHECK(same_bits(trajectory(fast, 500), trajectory(general, 500)));
-    }
+    for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
+      for (std::int32_t dims : {1, 2})
+        for (std::int32_t jitter_max : {0, 1, 4, 7})
+          for (int variant = 0; variant < 3; ++variant) {  // uniform; per-link delays; per-link loss
+            ConsensusDef fast = base(Graph::ring(50), 6, rule);
+            if (rule == UpdateRule::full) fast.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
+            fast.dimensions = dims;
+            if (dims == 2) {
+              fast.initial.resize(100);
+              NumpyRandom(7).uniform(-5.0, 5.0, fast.initial);
+            }
+            fast.network.seed = 11 + static_cast<std::uint64_t>(variant);
+            fast.network.jitter = jitter_max > 0 ? Jitter::uniform : Jitter::none;
+            fast.network.jitter_max = jitter_max;
+            fast.network.loss_model = LossModel::bernoulli;
+            fast.network.loss = 0.15;
+            fast.network.delivery = delivery;
+            if (variant == 1) {
+              fast.network.link_delay.assign(100, 6);
+              fast.network.link_delay[7] = 2;
+              fast.network.link_delay[8] = 0;
+              fast.network.link_delay[99] = 9;
+            }
+            if (variant == 2)
+              for (int e = 0; e < 100; ++e) fast.network.link_loss.push_back(e % 3 == 0 ? 0.0 : 0.05 * (e % 7));
+            ConsensusDef general = fast;
+            general.network.trace = true;
+            INFO("delivery " << int(delivery) << ", rule " << int(rule) << ", D " << dims << ", jitter_max "
+                              << jitter_max << ", variant " << variant);
+            const NetworkRun a = network_run(fast, 300), b = network_run(general, 300);
+            CHECK(a == b);
+            CHECK(a.lost > 0);
+          }
 }

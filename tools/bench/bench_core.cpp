@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "vipro/analysis/spectrum.hpp"
+#include "../../src/core/exchange.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/io/writers.hpp"
@@ -150,11 +151,16 @@ void BM_AnalyzeBestGain(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(analysis::best_constant_gain(ring, s, core::UpdateRule::neighbor, 70, 0.5).gain);
 }
 
-// Per-link network on a ring of 10^5: Bernoulli loss 5 %, uniform jitter up to 5 steps on a base
-// delay of 20 (target: 100 M agent-updates/s). Arg 0: latest delivery, 1: fifo.
+// Per-link network on a ring: Bernoulli loss 5 %, uniform jitter up to 5 steps on a base delay of
+// 20 (target at 10^5 agents: 100 M agent-updates/s). Args: delivery (0 latest, 1 fifo), agents,
+// delays (0: the base for every link, 1: drawn per link from 15 .. 25).
 void BM_NetworkLossJitter(benchmark::State& st) {
-  core::ConsensusDef def = ring_def(100000);
+  const std::int32_t n = static_cast<std::int32_t>(st.range(1));
+  core::ConsensusDef def = ring_def(n);
   def.delay = 20;
+  if (st.range(2) == 1)
+    for (std::int32_t e = 0; e < 2 * n; ++e)
+      def.network.link_delay.push_back(15 + static_cast<std::int32_t>(core::counter_bits(7, e, 0, 0) % 11));
   def.network.jitter = core::Jitter::uniform;
   def.network.jitter_max = 5;
   def.network.loss_model = core::LossModel::bernoulli;
@@ -167,12 +173,51 @@ void BM_NetworkLossJitter(benchmark::State& st) {
     core::step(model, s);
     benchmark::DoNotOptimize(s.disagreement());
   }
-  st.SetItemsProcessed(st.iterations() * 100000);
+  st.SetItemsProcessed(st.iterations() * n);
+}
+
+// The exchange alone (no consensus update) at each instruction set, on the ring of 10^5 above:
+// Arg 0 is the portable loop, what a processor without AVX-512 runs; 1 is AVX-512.
+void BM_WindowExchange(benchmark::State& st) {
+  const int isa = static_cast<int>(st.range(0));
+  if (!core::detail::window_isa_supported(isa)) return st.SkipWithError("not supported on this processor");
+  constexpr std::int32_t n = 100000, base = 20, jitter_max = 5;
+  const core::Graph ring = core::Graph::ring(n);
+  const auto links = static_cast<std::size_t>(ring.edge_count());
+  std::vector<std::int32_t> to;
+  for (std::int32_t i = 0; i < n; ++i) to.insert(to.end(), 2, i);
+  const std::int64_t window = base + jitter_max + 1;
+  std::vector<double> history(static_cast<std::size_t>(window * n), 1.0);
+  std::vector<std::uint64_t> queue(links, 0);
+  std::vector<std::int64_t> held_sent(links, 0), age_sum(links, 0), age_max(links, 0), lost(links, 0);
+  std::vector<double> held(links, 0.0);
+  core::detail::WindowStep p;
+  p.base = base;
+  p.lossy = true;
+  p.loss_threshold = 0.05 * 67108864.0;
+  p.jitter_span = jitter_max + 1;
+  p.history = history.data();
+  p.row_size = n;
+  p.window = window;
+  p.stride = n;
+  p.links = links;
+  p.from = ring.neighbours().data();
+  p.to = to.data();
+  const core::detail::WindowLinks l{queue.data(), held_sent.data(), held.data(), nullptr,
+                                    age_sum.data(), age_max.data(), lost.data()};
+  std::int64_t k = 0;
+  for (; k < 30; ++k) p.k = k, core::detail::window_exchange(isa, p, l);
+  for (auto _ : st) {
+    p.k = k++;
+    benchmark::DoNotOptimize(core::detail::window_exchange(isa, p, l));
+  }
+  st.SetItemsProcessed(st.iterations() * n);
 }
 
 }  // namespace
 
-BENCHMARK(BM_NetworkLossJitter)->Arg(0)->Arg(1)->UseRealTime();
+BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->UseRealTime();
+BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeBestGain)->Unit(benchmark::kMillisecond);

@@ -51,8 +51,9 @@ class Consensus {
   // x_c(0) for coordinate c, coordinate-major                                    (N)
   std::span<const double> initial(std::int32_t c) const;
   double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
-  // bytes the state's delay history takes: d + 1 rows of N*D doubles (d + 2 when the graph's kernel
-  // cannot write in place: every graph but the ring)
+  // bytes the state's delay history takes: H + 1 rows of N*D doubles (H + 2 without a per-link
+  // network when the graph's kernel cannot write in place: every graph but the ring, or with
+  // local or age gains)
   std::int64_t history_bytes() const;
 
  private:
@@ -89,7 +90,7 @@ class ConsensusState {
   std::span<const MessageEvent> events() const { return events_; }  // this step's, when tracing
   std::span<const std::int64_t> age_sum() const { return age_sum_; } // per link, over steps   (E)
   std::span<const std::int64_t> age_max() const { return age_max_; } // per link              (E)
-  std::span<const std::int64_t> link_sent() const { return link_sent_; }
+  std::int64_t link_sent(std::size_t e) const { return exchanges_ - link_down_[e]; }
   std::span<const std::int64_t> link_lost() const { return link_lost_; }
 
  private:
@@ -117,8 +118,8 @@ class ConsensusState {
   // gains from what each agent holds at k (so observers of row k see a(k))
   void prepare(const Consensus& model);
   void exchange(const Consensus& model);
-  bool exchange_fast(const Consensus& model);  // the common case; false: not applicable
-  std::vector<std::int32_t> fate_;      // fast exchange: this step's fate per link        (E)
+  void exchange_windowed(const Consensus& model);  // the common case (src/core/exchange.hpp)
+  bool windowed_ = false;               // the model's network fits the windowed exchange
   void compute_gains(const Consensus& model);
   std::vector<double> gains_;           // a_i(k), local and age gains                     (N)
   std::vector<double> initial_spread_;  // s_i(0)                                           (N)
@@ -127,12 +128,15 @@ class ConsensusState {
   std::vector<double> held_;            // the value used, coordinate-major               (D x E)
   std::vector<double> held_own_;        // the receiver's own value at that send step      (D x E)
   std::vector<std::int64_t> held_sent_; // its send step
-  std::vector<std::int32_t> calendar_;  // send step arriving at slot t mod (H+1), -1 none (E x (H+1))
-  std::vector<std::int64_t> last_arrival_;  // fifo
+  std::vector<std::int32_t> calendar_;  // general: send step arriving at t mod (H+1), -1 none (E x (H+1))
+  std::vector<std::int64_t> last_arrival_;  // general, fifo
+  std::vector<std::uint64_t> queue_;    // windowed: the next jitter_max + 1 steps' arrivals
+  std::vector<double> loss_threshold_;  // windowed: per-link loss rate * 2^26
   std::vector<std::uint8_t> bad_;       // Gilbert–Elliott state
   std::vector<std::int32_t> receiver_;  // receiver of each link
   std::vector<std::int64_t> age_sum_;
-  std::vector<std::int64_t> age_max_, link_sent_, link_lost_;
+  std::vector<std::int64_t> age_max_, link_down_, link_lost_;  // link_down_: steps a link was down
+  std::int64_t exchanges_ = 0;          // steps exchanged
   std::vector<MessageEvent> events_;
   const std::uint8_t* link_up_ = nullptr;  // the schedule's links at this step; null: all
   std::int64_t sent_ = 0, lost_ = 0;

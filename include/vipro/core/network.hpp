@@ -12,6 +12,12 @@
 //
 // With equal delays, no jitter and no loss this is exactly the uniform delay (tested byte for byte),
 // and the uniform case never goes through it.
+//
+// Two implementations, one result (tested bit for bit, counters included): the general loop keeps a
+// calendar of arrivals per link (H + 1 send steps) and handles everything; the windowed exchange
+// (src/core/exchange.hpp) reads each message's fate when it can first arrive and keeps a link's next
+// jitter_max + 1 arrivals in one 64-bit word. The windowed one runs whenever the network has no
+// trace, no schedule, no Gilbert–Elliott loss and no geometric jitter, and jitter_max <= 7.
 
 #include <cstdint>
 #include <span>

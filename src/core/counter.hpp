@@ -1,0 +1,43 @@
+#pragma once
+// Internal: the counter-based draws behind counter_bits (network.hpp), inline for the exchange
+// loops. A draw is SplitMix64's finaliser over a word per (seed, step, stream) and the link, so a
+// loop over links computes the step word once.
+
+#include <cstdint>
+
+namespace vipro::core::detail {
+
+inline constexpr std::uint64_t golden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
+inline constexpr std::uint64_t mix1 = 0xBF58476D1CE4E5B9ull, mix2 = 0x94D049BB133111EBull;
+inline constexpr std::uint64_t stream_message = 1, stream_state = 3;
+
+// the (seed, step, stream) part of a draw: one word per step, shared by all links
+inline std::uint64_t step_key(std::uint64_t seed, std::uint64_t step, std::uint64_t stream) {
+  return seed ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
+}
+
+// 64 independent bits per (key, link)
+inline std::uint64_t mix_bits(std::uint64_t key, std::uint64_t link) {
+  std::uint64_t z = key ^ (link * golden);
+  z += golden;
+  z = (z ^ (z >> 30)) * mix1;
+  z = (z ^ (z >> 27)) * mix2;
+  return z ^ (z >> 31);
+}
+
+// a message's draw: loss from its low 26 bits, jitter from its high 53. They share bits 11-25,
+// which move the jitter's uniform by less than 2^-38: independent to that precision.
+inline constexpr std::uint64_t loss_bits = (std::uint64_t{1} << 26) - 1;
+// (converted through int64: exact either way, one instruction without AVX-512)
+inline double jitter_uniform(std::uint64_t bits) {
+  return static_cast<double>(static_cast<std::int64_t>(bits >> 11)) * 0x1.0p-53;
+}
+inline double loss_uniform(std::uint64_t bits) {
+  return static_cast<double>(static_cast<std::int64_t>(bits & loss_bits)) * 0x1.0p-26;
+}
+// the loss test on a threshold of P(loss) * 2^26 (exact: u * 2^-26 < p  <=>  u < p * 2^26)
+inline bool lost_at(std::uint64_t bits, double threshold) {
+  return static_cast<double>(static_cast<std::int64_t>(bits & loss_bits)) < threshold;
+}
+
+}  // namespace vipro::core::detail

@@ -1,0 +1,258 @@
+#include "exchange.hpp"
+
+#include "counter.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// GCC 12's AVX-512 headers trip its own -Wmaybe-uninitialized (GCC bug 105593, fixed in 13)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#define VIPRO_WINDOW_AVX512 1
+#endif
+
+namespace vipro::core::detail {
+
+namespace {
+
+// the history row of step `sent` (k - window < sent <= k), without a division
+inline std::int64_t row_slot(std::int64_t k_slot, std::int64_t window, std::int64_t age) {
+  const std::int64_t r = k_slot - age;
+  return r < 0 ? r + window : r;
+}
+
+// The history rows deliveries read were written base delay steps ago or more and have left the
+// core's caches, and gathers do not train the hardware prefetcher: they are fetched `ahead` links
+// early. Under one base delay, these are the jitter_max + 1 rows a delivery can read, a line per
+// 16 links (8 agents' values). Per-link delays spread a step's deliveries over many rows, a line
+// for nearly every link: fetching each link's own line early was measured and gained nothing
+// there, as the loop is then bound by the lines it reads, not by waiting for them.
+struct RowPrefetch {
+  static constexpr std::size_t ahead = 256, every = 16;  // links
+  const double* rows[window_jitter_max + 1];
+  int count = 0;
+  RowPrefetch(const WindowStep& p, std::int64_t k_slot) {
+    if (p.link_delay) return;
+    for (std::int64_t o = 0; o < p.jitter_span; ++o) {
+      const std::int64_t sent = p.k - p.base - o;
+      if (sent >= 0) rows[count++] = p.history + row_slot(k_slot, p.window, p.k - sent) * p.row_size;
+    }
+  }
+  // inlined: GCC deems a call that only prefetches free of effects and drops it
+  [[gnu::always_inline]] void operator()(const WindowStep& p, std::size_t e) const {
+    if (e % every != 0 || e + ahead >= p.links) return;
+    const std::int32_t j = p.from[e + ahead];
+    for (int r = 0; r < count; ++r)
+      for (std::int32_t c = 0; c < p.dimensions; ++c) __builtin_prefetch(rows[r] + c * p.stride + j);
+  }
+};
+
+// Written without data-dependent branches (losses, arrivals and fresher values are coin flips that a
+// branch predictor gets wrong a quarter of the time): every link's arrays are read and written.
+std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
+  // everything in locals: the stores below could otherwise alias p's and l's fields
+  const std::int64_t k = p.k, base = p.base, window = p.window, stride = p.stride, row_size = p.row_size;
+  const std::int32_t dims = p.dimensions;
+  const std::uint64_t seed = p.seed;
+  const std::uint64_t key_sent = step_key(seed, static_cast<std::uint64_t>(k), stream_message);
+  const std::uint64_t key_queued = step_key(seed, static_cast<std::uint64_t>(k - base), stream_message);
+  const std::int64_t k_slot = k % window;
+  const double span = static_cast<double>(p.jitter_span), loss_threshold = p.loss_threshold;
+  const bool lossy = p.lossy, jitter = p.jitter_span > 1, fifo = p.fifo;
+  const std::int32_t *link_delay = p.link_delay, *from = p.from, *to = p.to;
+  const double *link_threshold = p.link_threshold, *history = p.history;
+  std::uint64_t* queue = l.queue;
+  std::int64_t *held_sent = l.held_sent, *age_sum = l.age_sum, *age_max = l.age_max, *lost = l.lost;
+  double *held = l.held, *held_own = l.held_own;
+  const std::size_t n = p.links;
+  const RowPrefetch prefetch(p, k_slot);
+  std::int64_t lost_now = 0;
+  for (std::size_t e = 0; e < n; ++e) {
+    prefetch(p, e);
+    const double threshold = link_threshold ? link_threshold[e] : loss_threshold;
+    // the message sent now: counted now if it is lost
+    const bool gone_now = lossy && lost_at(mix_bits(key_sent, e), threshold);
+    lost[e] += gone_now;
+    lost_now += gone_now;
+    // the message sent at s = k - d_e can first arrive now: queued at k + its jitter, unless lost
+    const std::int64_t s = k - (link_delay ? link_delay[e] : base);
+    std::uint64_t q = queue[e];
+    {
+      const std::uint64_t key = link_delay ? step_key(seed, static_cast<std::uint64_t>(s), stream_message) : key_queued;
+      const std::uint64_t bits = mix_bits(key, e);
+      const bool queued = s >= 0 && !(lossy && lost_at(bits, threshold));
+      std::int64_t o = jitter ? static_cast<std::int64_t>(jitter_uniform(bits) * span) : 0;
+      if (fifo) {  // not before the last message queued on this link (q | 1: none gives 0)
+        const std::int64_t last = (63 - __builtin_clzll(q | 1)) / 8;
+        o = o > last ? o : last;
+      }
+      const int shift = static_cast<int>(8 * o);  // a message landing on the same step is older
+      const std::uint64_t with = (q & ~(std::uint64_t{0xFF} << shift)) | (static_cast<std::uint64_t>(o + 1) << shift);
+      q = queued ? with : q;
+    }
+    // what lands now; the receiver keeps it if it is fresher than what it holds
+    const std::int64_t b = static_cast<std::int64_t>(q & 0xFF);
+    queue[e] = q >> 8;
+    const std::int64_t sent = s - (b - (b != 0));  // b = 0: a row in the window, not used
+    const std::int64_t before = held_sent[e];
+    const bool fresher = b != 0 && sent >= before;
+    const std::int64_t now_held = fresher ? sent : before;
+    held_sent[e] = now_held;
+    const double* row = history + row_slot(k_slot, window, k - sent) * row_size;
+    for (std::int32_t c = 0; c < dims; ++c) {  // loads made unconditional, so that they select
+      double& v = held[static_cast<std::size_t>(c) * n + e];
+      const double heard = row[c * stride + from[e]];
+      v = fresher ? heard : v;
+      if (held_own) {
+        double& w = held_own[static_cast<std::size_t>(c) * n + e];
+        const double own = row[c * stride + to[e]];
+        w = fresher ? own : w;
+      }
+    }
+    const std::int64_t age = k - now_held;
+    age_sum[e] += age;
+    age_max[e] = age > age_max[e] ? age : age_max[e];
+  }
+  return lost_now;
+}
+
+#ifdef VIPRO_WINDOW_AVX512
+// The same steps, eight links at a time. Every operation is an integer one or an exact conversion,
+// apart from the jitter's product, which is the same IEEE multiply: the bits match the loop above.
+#define VIPRO_AVX512 gnu::target("avx512f,avx512dq,avx512cd"), gnu::always_inline
+[[VIPRO_AVX512]] inline __m512i mix8(__m512i key, __m512i link_golden) {
+  __m512i z = _mm512_add_epi64(_mm512_xor_si512(key, link_golden), _mm512_set1_epi64(static_cast<long long>(golden)));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 30)), _mm512_set1_epi64(static_cast<long long>(mix1)));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)), _mm512_set1_epi64(static_cast<long long>(mix2)));
+  return _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
+}
+// eight 32-bit integers, widened
+[[VIPRO_AVX512]] inline __m512i load_i32(__mmask8 m, const std::int32_t* at) {
+  return _mm512_cvtepi32_epi64(_mm512_castsi512_si256(_mm512_maskz_loadu_epi32(m, at)));
+}
+[[VIPRO_AVX512]] inline __mmask8 lost8(__m512i bits, __m512d threshold) {
+  const __m512d u = _mm512_cvtepu64_pd(_mm512_and_si512(bits, _mm512_set1_epi64(static_cast<long long>(loss_bits))));
+  return _mm512_cmp_pd_mask(u, threshold, _CMP_LT_OQ);
+}
+
+[[gnu::target("avx512f,avx512dq,avx512cd")]] std::int64_t exchange_avx512(const WindowStep& p, const WindowLinks& l) {
+  const std::int64_t k = p.k;
+  const __m512i vk = _mm512_set1_epi64(k);
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
+  const __m512i key_sent = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k), stream_message)));
+  const __m512i key_queued =
+      _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k - p.base), stream_message)));
+  const __m512i seed_stream = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, 0, stream_message)));
+  const __m512i step_mul = _mm512_set1_epi64(static_cast<long long>(0xC2B2AE3D27D4EB4Full));
+  const std::int64_t k_slot = k % p.window;
+  const __m512i v_slot = _mm512_set1_epi64(k_slot), v_window = _mm512_set1_epi64(p.window);
+  const __m512d span = _mm512_set1_pd(static_cast<double>(p.jitter_span));
+  const __m512d threshold_all = _mm512_set1_pd(p.loss_threshold);
+  const bool jitter = p.jitter_span > 1;
+  const std::size_t n = p.links;
+  __m512i link_golden = _mm512_mullo_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), _mm512_set1_epi64(static_cast<long long>(golden)));
+  const __m512i golden8 = _mm512_set1_epi64(static_cast<long long>(8 * golden));
+  const RowPrefetch prefetch(p, k_slot);
+  // where the rows of k - base - o start, o = 0 .. jitter_max, in doubles from the history's start
+  alignas(64) long long candidate_rows[8] = {};
+  for (std::int64_t o = 0; o < p.jitter_span; ++o) candidate_rows[o] = row_slot(k_slot, p.window, p.base + o) * p.row_size;
+  const __m512i candidates = _mm512_load_si512(candidate_rows);
+  const __m512i row_size = _mm512_set1_epi64(p.row_size);
+  std::int64_t lost_now = 0;
+  for (std::size_t e = 0; e < n; e += 8, link_golden = _mm512_add_epi64(link_golden, golden8)) {
+    prefetch(p, e);
+    const __mmask8 m = n - e >= 8 ? __mmask8{0xFF} : static_cast<__mmask8>((1u << (n - e)) - 1);
+    const __m512d threshold = p.link_threshold ? _mm512_maskz_loadu_pd(m, p.link_threshold + e) : threshold_all;
+    if (p.lossy) {
+      const __mmask8 gone = m & lost8(mix8(key_sent, link_golden), threshold);
+      // every lane, lost or not: a dense stream the hardware prefetcher follows
+      lost_now += __builtin_popcount(gone);
+      const __m512i c = _mm512_maskz_loadu_epi64(m, l.lost + e);
+      _mm512_mask_storeu_epi64(l.lost + e, m, _mm512_mask_add_epi64(c, gone, c, one));
+    }
+    const __m512i d = p.link_delay ? load_i32(m, p.link_delay + e)
+                                   : _mm512_set1_epi64(p.base);
+    const __m512i s = _mm512_sub_epi64(vk, d);
+    __mmask8 queued = m & _mm512_cmpge_epi64_mask(s, zero);
+    __m512i q = _mm512_maskz_loadu_epi64(m, l.queue + e);
+    if (queued) {
+      const __m512i key = p.link_delay ? _mm512_xor_si512(seed_stream, _mm512_mullo_epi64(s, step_mul)) : key_queued;
+      const __m512i bits = mix8(key, link_golden);
+      if (p.lossy) queued &= ~lost8(bits, threshold);
+      __m512i o = zero;
+      if (jitter) {
+        const __m512d u = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
+        o = _mm512_cvttpd_epi64(_mm512_mul_pd(u, span));
+      }
+      if (p.fifo)  // highest occupied byte; lzcnt(0) = 64 gives -1
+        o = _mm512_max_epi64(o, _mm512_srai_epi64(_mm512_sub_epi64(_mm512_set1_epi64(63), _mm512_lzcnt_epi64(q)), 3));
+      const __m512i shift = _mm512_slli_epi64(o, 3);
+      const __m512i cleared = _mm512_andnot_si512(_mm512_sllv_epi64(_mm512_set1_epi64(0xFF), shift), q);
+      q = _mm512_mask_mov_epi64(q, queued, _mm512_or_si512(cleared, _mm512_sllv_epi64(_mm512_add_epi64(o, one), shift)));
+    }
+    const __m512i b = _mm512_and_si512(q, _mm512_set1_epi64(0xFF));
+    _mm512_mask_storeu_epi64(l.queue + e, m, _mm512_srli_epi64(q, 8));
+    __m512i held_sent = _mm512_maskz_loadu_epi64(m, l.held_sent + e);
+    const __mmask8 landed = m & _mm512_cmpneq_epi64_mask(b, zero);
+    if (landed) {
+      const __m512i sent = _mm512_sub_epi64(s, _mm512_sub_epi64(b, one));
+      const __mmask8 fresher = landed & _mm512_cmpge_epi64_mask(sent, held_sent);
+      if (fresher) {
+        held_sent = _mm512_mask_mov_epi64(held_sent, fresher, sent);
+        _mm512_mask_storeu_epi64(l.held_sent + e, fresher, held_sent);
+        __m512i row;  // where the row of `sent` starts, in doubles
+        if (p.link_delay) {
+          __m512i r = _mm512_sub_epi64(v_slot, _mm512_sub_epi64(vk, sent));
+          r = _mm512_mask_add_epi64(r, _mm512_cmplt_epi64_mask(r, zero), r, v_window);
+          row = _mm512_mullo_epi64(r, row_size);
+        } else {  // one of the jitter_max + 1 rows k - base - o, o = b - 1
+          row = _mm512_permutexvar_epi64(_mm512_sub_epi64(b, one), candidates);
+        }
+        const __m512i from = _mm512_add_epi64(row, load_i32(fresher, p.from + e));
+        const __m512i to = l.held_own ? _mm512_add_epi64(row, load_i32(fresher, p.to + e)) : zero;
+        for (std::int32_t c = 0; c < p.dimensions; ++c) {
+          const double* block = p.history + c * p.stride;
+          const __m512d v = _mm512_mask_i64gather_pd(_mm512_setzero_pd(), fresher, from, block, 8);
+          _mm512_mask_storeu_pd(l.held + c * n + e, fresher, v);
+          if (l.held_own) {
+            const __m512d w = _mm512_mask_i64gather_pd(_mm512_setzero_pd(), fresher, to, block, 8);
+            _mm512_mask_storeu_pd(l.held_own + c * n + e, fresher, w);
+          }
+        }
+      }
+    }
+    const __m512i age = _mm512_sub_epi64(vk, held_sent);
+    _mm512_mask_storeu_epi64(l.age_sum + e, m, _mm512_add_epi64(_mm512_maskz_loadu_epi64(m, l.age_sum + e), age));
+    _mm512_mask_storeu_epi64(l.age_max + e, m, _mm512_max_epi64(_mm512_maskz_loadu_epi64(m, l.age_max + e), age));
+  }
+  return lost_now;
+}
+#undef VIPRO_AVX512
+#endif
+
+}  // namespace
+
+bool window_isa_supported(int isa) {
+  if (isa == 0) return true;
+#ifdef VIPRO_WINDOW_AVX512
+  __builtin_cpu_init();
+  if (isa == 1)
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd");
+#endif
+  return false;
+}
+
+int window_best_isa() {
+  static const int best = window_isa_supported(1) ? 1 : 0;
+  return best;
+}
+
+std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l) {
+#ifdef VIPRO_WINDOW_AVX512
+  if (isa == 1) return exchange_avx512(p, l);
+#endif
+  (void)isa;
+  return exchange_generic(p, l);
+}
+
+}  // namespace vipro::core::detail

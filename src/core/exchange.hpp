@@ -1,0 +1,60 @@
+#pragma once
+// Internal: the windowed exchange, the common case of the per-link network (network.hpp), at a
+// chosen instruction set, so that the tests can hold each one against the general loop.
+//
+// A message's fate (lost or not, its jitter) is a pure function of its own draw (seed, link, send
+// step), so it can be read when the message can first arrive rather than when it is sent: message
+// s on link e (base delay d_e) is queued at step s + d_e and arrives within jitter_max steps of it.
+// A link's arrivals are then known for jitter_max + 1 steps only, one byte each in a 64-bit word
+// (byte j: the message arriving at k + j, as 1 + its queueing offset; 0: none), instead of a
+// calendar of max delay + jitter_max + 1 send steps. Under fifo, the last arrival is the word's
+// highest byte. A lost message is counted when it is sent, as in the general loop.
+//
+// Applies without a trace or a schedule, with no or Bernoulli loss (one rate or per link), no or
+// uniform jitter, jitter_max <= 7; other networks go through the general loop.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace vipro::core::detail {
+
+inline constexpr std::int32_t window_jitter_max = 7;  // a link's window fits one 64-bit word
+
+// per-link arrays (E each; held and held_own: D x E, coordinate-major)
+struct WindowLinks {
+  std::uint64_t* queue;
+  std::int64_t* held_sent;
+  double* held;
+  double* held_own;      // null: not kept (neighbor rule)
+  std::int64_t* age_sum;
+  std::int64_t* age_max;
+  std::int64_t* lost;
+};
+
+struct WindowStep {
+  std::uint64_t seed = 0;
+  std::int64_t k = 0;                          // this step: message k is sent, arrivals at k land
+  std::int32_t base = 0;                       // the base delay, when link_delay is null
+  const std::int32_t* link_delay = nullptr;    // per link                                     (E)
+  bool lossy = false;
+  double loss_threshold = 0.0;                 // P(loss) * 2^26, when link_threshold is null
+  const double* link_threshold = nullptr;      // per link                                     (E)
+  std::int32_t jitter_span = 1;                // jitter_max + 1 (1: no jitter)
+  bool fifo = false;
+  const double* history = nullptr;             // step t's row starts at history + (t mod window) * row_size
+  std::int64_t row_size = 0;                   // doubles from one row to the next
+  std::int64_t window = 1;                     // history_delay + 1
+  std::int32_t dimensions = 1;
+  std::int64_t stride = 0;                     // a row's coordinate blocks, doubles apart
+  std::size_t links = 0;                       // E
+  const std::int32_t* from = nullptr;          // sender of each link                          (E)
+  const std::int32_t* to = nullptr;            // receiver of each link                        (E)
+};
+
+// instruction sets: 0 portable C++ (always), 1 AVX-512 F+DQ+CD (where the processor has it)
+bool window_isa_supported(int isa);
+int window_best_isa();
+// one step over every link; returns the messages lost this step
+std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l);
+
+}  // namespace vipro::core::detail
