@@ -3,12 +3,13 @@
 #include "counter.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-// GCC 12's AVX-512 headers trip its own -Wmaybe-uninitialized (GCC bug 105593, fixed in 13)
+// GCC 12's AVX-512 headers trip its own -W(maybe-)uninitialized (GCC bug 105593, fixed in 13)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
-#define VIPRO_WINDOW_AVX512 1
+#define VIPRO_WINDOW_X86 1
 #endif
 
 namespace vipro::core::detail {
@@ -47,33 +48,36 @@ struct RowPrefetch {
   }
 };
 
-// Written without data-dependent branches (losses, arrivals and fresher values are coin flips that a
-// branch predictor gets wrong a quarter of the time): every link's arrays are read and written.
-std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
-  // everything in locals: the stores below could otherwise alias p's and l's fields
-  const std::int64_t k = p.k, base = p.base, window = p.window, stride = p.stride, row_size = p.row_size;
-  const std::int32_t dims = p.dimensions;
-  const std::uint64_t seed = p.seed;
-  const std::uint64_t key_sent = step_key(seed, static_cast<std::uint64_t>(k), stream_message);
-  const std::uint64_t key_queued = step_key(seed, static_cast<std::uint64_t>(k - base), stream_message);
-  const std::int64_t k_slot = k % window;
-  const double span = static_cast<double>(p.jitter_span), loss_threshold = p.loss_threshold;
-  const bool lossy = p.lossy, jitter = p.jitter_span > 1, fifo = p.fifo;
-  const std::int32_t *link_delay = p.link_delay, *from = p.from, *to = p.to;
-  const double *link_threshold = p.link_threshold, *history = p.history;
-  std::uint64_t* queue = l.queue;
-  std::int64_t *held_sent = l.held_sent, *age_sum = l.age_sum, *age_max = l.age_max, *lost = l.lost;
-  double *held = l.held, *held_own = l.held_own;
-  const std::size_t n = p.links;
-  const RowPrefetch prefetch(p, k_slot);
-  std::int64_t lost_now = 0;
-  for (std::size_t e = 0; e < n; ++e) {
-    prefetch(p, e);
+// One link's step, written without data-dependent branches (losses, arrivals and fresher values are
+// coin flips that a branch predictor gets wrong a quarter of the time). Everything in members: the
+// stores could otherwise alias p's and l's fields. Returns 1 if the message sent now is lost.
+struct PortableLink {
+  std::int64_t k, base, window, stride, row_size, k_slot;
+  std::int32_t dims;
+  std::uint64_t seed, key_sent, key_queued;
+  double span, loss_threshold;
+  bool lossy, jitter, fifo;
+  const std::int32_t *link_delay, *from, *to;
+  const double *link_threshold, *history;
+  std::uint64_t* queue;
+  std::int64_t *held_sent, *age_sum, *age_max, *lost;
+  double *held, *held_own;
+  std::size_t n;
+
+  PortableLink(const WindowStep& p, const WindowLinks& l)
+      : k(p.k), base(p.base), window(p.window), stride(p.stride), row_size(p.row_size), k_slot(p.k % p.window),
+        dims(p.dimensions), seed(p.seed), key_sent(step_key(p.seed, static_cast<std::uint64_t>(p.k), stream_message)),
+        key_queued(step_key(p.seed, static_cast<std::uint64_t>(p.k - p.base), stream_message)),
+        span(static_cast<double>(p.jitter_span)), loss_threshold(p.loss_threshold), lossy(p.lossy),
+        jitter(p.jitter_span > 1), fifo(p.fifo), link_delay(p.link_delay), from(p.from), to(p.to),
+        link_threshold(p.link_threshold), history(p.history), queue(l.queue), held_sent(l.held_sent),
+        age_sum(l.age_sum), age_max(l.age_max), lost(l.lost), held(l.held), held_own(l.held_own), n(p.links) {}
+
+  [[gnu::always_inline]] std::int64_t operator()(std::size_t e) const {
     const double threshold = link_threshold ? link_threshold[e] : loss_threshold;
     // the message sent now: counted now if it is lost
     const bool gone_now = lossy && lost_at(mix_bits(key_sent, e), threshold);
     lost[e] += gone_now;
-    lost_now += gone_now;
     // the message sent at s = k - d_e can first arrive now: queued at k + its jitter, unless lost
     const std::int64_t s = k - (link_delay ? link_delay[e] : base);
     std::uint64_t q = queue[e];
@@ -112,11 +116,145 @@ std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
     const std::int64_t age = k - now_held;
     age_sum[e] += age;
     age_max[e] = age > age_max[e] ? age : age_max[e];
+    return gone_now;
+  }
+};
+
+std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
+  const PortableLink link(p, l);
+  const RowPrefetch prefetch(p, link.k_slot);
+  std::int64_t lost_now = 0;
+  for (std::size_t e = 0; e < p.links; ++e) {
+    prefetch(p, e);
+    lost_now += link(e);
   }
   return lost_now;
 }
 
-#ifdef VIPRO_WINDOW_AVX512
+#ifdef VIPRO_WINDOW_X86
+// The same steps, four links at a time with AVX2, which lacks 64-bit multiplies, conversions
+// between doubles and 64-bit integers, and 64-bit max: each is built from exact pieces, so the bits
+// match the portable loop. The last links (fewer than four) go through that loop.
+#define VIPRO_AVX2 gnu::target("avx2"), gnu::always_inline
+[[VIPRO_AVX2]] inline __m256i set4(std::uint64_t v) { return _mm256_set1_epi64x(static_cast<long long>(v)); }
+// a * b mod 2^64 from 32-bit halves
+[[VIPRO_AVX2]] inline __m256i mul64(__m256i a, __m256i b) {
+  const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(a, 32), b),
+                                         _mm256_mul_epu32(a, _mm256_srli_epi64(b, 32)));
+  return _mm256_add_epi64(_mm256_mul_epu32(a, b), _mm256_slli_epi64(cross, 32));
+}
+[[VIPRO_AVX2]] inline __m256i mix4(__m256i key, __m256i link_golden) {
+  __m256i z = _mm256_add_epi64(_mm256_xor_si256(key, link_golden), set4(golden));
+  z = mul64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)), set4(mix1));
+  z = mul64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)), set4(mix2));
+  return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
+}
+// exact doubles of integers below 2^52 (2^52 + x has x as its low mantissa bits), and below 2^53
+[[VIPRO_AVX2]] inline __m256d small_double(__m256i x) {
+  const __m256d magic = _mm256_set1_pd(0x1.0p52);
+  return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(x, _mm256_castpd_si256(magic))), magic);
+}
+[[VIPRO_AVX2]] inline __m256d double53(__m256i x) {  // hi * 2^26 + lo: both exact, and so the sum
+  const __m256d hi = _mm256_mul_pd(small_double(_mm256_srli_epi64(x, 26)), _mm256_set1_pd(0x1.0p26));
+  return _mm256_add_pd(hi, small_double(_mm256_and_si256(x, set4(loss_bits))));
+}
+[[VIPRO_AVX2]] inline __m256i lost4(__m256i bits, __m256d threshold) {  // all ones where lost
+  return _mm256_castpd_si256(_mm256_cmp_pd(small_double(_mm256_and_si256(bits, set4(loss_bits))), threshold, _CMP_LT_OQ));
+}
+// the jitter's extra steps, floor(jitter_uniform(bits) * span), as in the portable loop
+[[VIPRO_AVX2]] inline __m256i jitter4(__m256i bits, __m256d span) {
+  const __m256d u = _mm256_mul_pd(double53(_mm256_srli_epi64(bits, 11)), _mm256_set1_pd(0x1.0p-53));
+  return _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(_mm256_mul_pd(u, span)));
+}
+[[VIPRO_AVX2]] inline __m256i max64(__m256i a, __m256i b) { return _mm256_blendv_epi8(a, b, _mm256_cmpgt_epi64(b, a)); }
+[[VIPRO_AVX2]] inline __m256i load_i32x4(const std::int32_t* at) {
+  return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)));
+}
+
+[[gnu::target("avx2")]] std::int64_t exchange_avx2(const WindowStep& p, const WindowLinks& l) {
+  const PortableLink tail(p, l);
+  const RowPrefetch prefetch(p, tail.k_slot);
+  const std::int64_t k = p.k;
+  const __m256i vk = _mm256_set1_epi64x(k), zero = _mm256_setzero_si256(), one = _mm256_set1_epi64x(1);
+  const __m256i key_sent = set4(tail.key_sent), key_queued = set4(tail.key_queued);
+  const __m256i seed_stream = set4(step_key(p.seed, 0, stream_message)), step_mul = set4(0xC2B2AE3D27D4EB4Full);
+  const __m256i v_slot = _mm256_set1_epi64x(tail.k_slot), v_window = _mm256_set1_epi64x(p.window);
+  const __m256i row_size = _mm256_set1_epi64x(p.row_size);  // below 2^32 (checked by the dispatcher)
+  const __m256d span = _mm256_set1_pd(static_cast<double>(p.jitter_span));
+  const __m256d threshold_all = _mm256_set1_pd(p.loss_threshold);
+  const bool jitter = p.jitter_span > 1;
+  const std::size_t n = p.links;
+  __m256i link_golden = _mm256_set_epi64x(static_cast<long long>(3 * golden), static_cast<long long>(2 * golden),
+                                          static_cast<long long>(golden), 0);
+  const __m256i golden4 = set4(4 * golden);
+  std::int64_t lost_now = 0;
+  std::size_t e = 0;
+  for (; e + 4 <= n; e += 4, link_golden = _mm256_add_epi64(link_golden, golden4)) {
+    prefetch(p, e);
+    const __m256d threshold = p.link_threshold ? _mm256_loadu_pd(p.link_threshold + e) : threshold_all;
+    if (p.lossy) {  // every lane, as in the AVX-512 loop
+      const __m256i gone = lost4(mix4(key_sent, link_golden), threshold);
+      lost_now += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(gone))));
+      auto* c = reinterpret_cast<__m256i*>(l.lost + e);
+      _mm256_storeu_si256(c, _mm256_sub_epi64(_mm256_loadu_si256(c), gone));
+    }
+    const __m256i s = _mm256_sub_epi64(vk, p.link_delay ? load_i32x4(p.link_delay + e) : _mm256_set1_epi64x(p.base));
+    __m256i queued = _mm256_cmpgt_epi64(s, _mm256_set1_epi64x(-1));
+    auto* qp = reinterpret_cast<__m256i*>(l.queue + e);
+    __m256i q = _mm256_loadu_si256(qp);
+    const __m256i bits = mix4(p.link_delay ? _mm256_xor_si256(seed_stream, mul64(s, step_mul)) : key_queued, link_golden);
+    if (p.lossy) queued = _mm256_andnot_si256(lost4(bits, threshold), queued);
+    __m256i o = zero;
+    if (jitter) o = jitter4(bits, span);
+    if (p.fifo) {  // highest occupied byte: q's top byte is at most 8, so signed compares do
+      __m256i last = zero;
+      for (int j = 1; j < 8; ++j)
+        last = _mm256_sub_epi64(last, _mm256_cmpgt_epi64(q, set4((std::uint64_t{1} << (8 * j)) - 1)));
+      o = max64(o, last);
+    }
+    const __m256i shift = _mm256_slli_epi64(o, 3);
+    const __m256i with = _mm256_or_si256(_mm256_andnot_si256(_mm256_sllv_epi64(set4(0xFF), shift), q),
+                                         _mm256_sllv_epi64(_mm256_add_epi64(o, one), shift));
+    q = _mm256_blendv_epi8(q, with, queued);
+    const __m256i b = _mm256_and_si256(q, set4(0xFF));
+    _mm256_storeu_si256(qp, _mm256_srli_epi64(q, 8));
+    auto* hp = reinterpret_cast<__m256i*>(l.held_sent + e);
+    __m256i held_sent = _mm256_loadu_si256(hp);
+    const __m256i landed = _mm256_cmpgt_epi64(b, zero);
+    const __m256i sent = _mm256_sub_epi64(s, _mm256_add_epi64(b, landed));  // s - (b - 1) where landed
+    const __m256i fresher = _mm256_and_si256(landed, _mm256_cmpgt_epi64(sent, _mm256_sub_epi64(held_sent, one)));
+    if (!_mm256_testz_si256(fresher, fresher)) {
+      held_sent = _mm256_blendv_epi8(held_sent, sent, fresher);
+      _mm256_storeu_si256(hp, held_sent);
+      __m256i r = _mm256_sub_epi64(v_slot, _mm256_sub_epi64(vk, sent));
+      r = _mm256_add_epi64(r, _mm256_and_si256(v_window, _mm256_cmpgt_epi64(zero, r)));
+      const __m256i row = _mm256_mul_epu32(r, row_size);  // where the row starts, in doubles
+      const __m256i from = _mm256_add_epi64(row, load_i32x4(p.from + e));
+      const __m256i to = l.held_own ? _mm256_add_epi64(row, load_i32x4(p.to + e)) : zero;
+      const __m256d take = _mm256_castsi256_pd(fresher);
+      for (std::int32_t c = 0; c < p.dimensions; ++c) {
+        const double* block = p.history + c * p.stride;
+        double* held = l.held + c * n + e;
+        _mm256_storeu_pd(held, _mm256_mask_i64gather_pd(_mm256_loadu_pd(held), block, from, take, 8));
+        if (l.held_own) {
+          double* own = l.held_own + c * n + e;
+          _mm256_storeu_pd(own, _mm256_mask_i64gather_pd(_mm256_loadu_pd(own), block, to, take, 8));
+        }
+      }
+    }
+    const __m256i age = _mm256_sub_epi64(vk, held_sent);
+    auto* sum = reinterpret_cast<__m256i*>(l.age_sum + e);
+    auto* top = reinterpret_cast<__m256i*>(l.age_max + e);
+    _mm256_storeu_si256(sum, _mm256_add_epi64(_mm256_loadu_si256(sum), age));
+    _mm256_storeu_si256(top, max64(_mm256_loadu_si256(top), age));
+  }
+  for (; e < n; ++e) lost_now += tail(e);
+  return lost_now;
+}
+#undef VIPRO_AVX2
+#endif
+
+#ifdef VIPRO_WINDOW_X86
 // The same steps, eight links at a time. Every operation is an integer one or an exact conversion,
 // apart from the jitter's product, which is the same IEEE multiply: the bits match the loop above.
 #define VIPRO_AVX512 gnu::target("avx512f,avx512dq,avx512cd"), gnu::always_inline
@@ -125,6 +263,10 @@ std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
   z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 30)), _mm512_set1_epi64(static_cast<long long>(mix1)));
   z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)), _mm512_set1_epi64(static_cast<long long>(mix2)));
   return _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
+}
+[[VIPRO_AVX512]] inline __m512i jitter8(__m512i bits, __m512d span) {
+  const __m512d u = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
+  return _mm512_cvttpd_epi64(_mm512_mul_pd(u, span));
 }
 // eight 32-bit integers, widened
 [[VIPRO_AVX512]] inline __m512i load_i32(__mmask8 m, const std::int32_t* at) {
@@ -180,10 +322,7 @@ std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
       const __m512i bits = mix8(key, link_golden);
       if (p.lossy) queued &= ~lost8(bits, threshold);
       __m512i o = zero;
-      if (jitter) {
-        const __m512d u = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
-        o = _mm512_cvttpd_epi64(_mm512_mul_pd(u, span));
-      }
+      if (jitter) o = jitter8(bits, span);
       if (p.fifo)  // highest occupied byte; lzcnt(0) = 64 gives -1
         o = _mm512_max_epi64(o, _mm512_srai_epi64(_mm512_sub_epi64(_mm512_set1_epi64(63), _mm512_lzcnt_epi64(q)), 3));
       const __m512i shift = _mm512_slli_epi64(o, 3);
@@ -234,25 +373,49 @@ std::int64_t exchange_generic(const WindowStep& p, const WindowLinks& l) {
 
 bool window_isa_supported(int isa) {
   if (isa == 0) return true;
-#ifdef VIPRO_WINDOW_AVX512
+#ifdef VIPRO_WINDOW_X86
   __builtin_cpu_init();
-  if (isa == 1)
+  if (isa == 1) return __builtin_cpu_supports("avx2");
+  if (isa == 2)
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd");
 #endif
   return false;
 }
 
 int window_best_isa() {
-  static const int best = window_isa_supported(1) ? 1 : 0;
+  static const int best = window_isa_supported(2) ? 2 : window_isa_supported(1) ? 1 : 0;
   return best;
 }
 
-std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l) {
-#ifdef VIPRO_WINDOW_AVX512
-  if (isa == 1) return exchange_avx512(p, l);
+#ifdef VIPRO_WINDOW_X86
+namespace {
+[[gnu::target("avx2")]] std::int64_t jitter_avx2(std::uint64_t bits, std::int32_t span) {
+  return _mm256_extract_epi64(jitter4(set4(bits), _mm256_set1_pd(span)), 0);
+}
+[[gnu::target("avx512f,avx512dq,avx512cd")]] std::int64_t jitter_avx512(std::uint64_t bits, std::int32_t span) {
+  alignas(64) long long o[8];
+  _mm512_store_si512(o, jitter8(_mm512_set1_epi64(static_cast<long long>(bits)), _mm512_set1_pd(span)));
+  return o[0];
+}
+}  // namespace
+#endif
+
+std::int64_t window_jitter(int isa, std::uint64_t bits, std::int32_t span) {
+#ifdef VIPRO_WINDOW_X86
+  if (isa == 2) return jitter_avx512(bits, span);
+  if (isa == 1) return jitter_avx2(bits, span);
 #endif
   (void)isa;
-  return exchange_generic(p, l);
+  return static_cast<std::int64_t>(jitter_uniform(bits) * static_cast<double>(span));
+}
+
+std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l) {
+#ifdef VIPRO_WINDOW_X86
+  if (isa == 2) return exchange_avx512(p, l);
+  if (isa == 1 && p.row_size < (std::int64_t{1} << 32)) return exchange_avx2(p, l);  // 32-bit row offsets
+#endif
+  (void)isa;
+  return exchange_portable(p, l);
 }
 
 }  // namespace vipro::core::detail

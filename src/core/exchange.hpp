@@ -51,9 +51,12 @@ struct WindowStep {
   const std::int32_t* to = nullptr;            // receiver of each link                        (E)
 };
 
-// instruction sets: 0 portable C++ (always), 1 AVX-512 F+DQ+CD (where the processor has it)
+// instruction sets: 0 portable C++ (always), 1 AVX2, 2 AVX-512 F+DQ+CD (where the processor has them)
 bool window_isa_supported(int isa);
 int window_best_isa();
+// a message's extra steps of jitter from its draw, 0 .. span - 1, as that instruction set computes
+// them (for the tests: a wrong conversion shows only where bits sit next to a step boundary)
+std::int64_t window_jitter(int isa, std::uint64_t bits, std::int32_t span);
 // one step over every link; returns the messages lost this step
 std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l);
 

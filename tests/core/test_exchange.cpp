@@ -36,10 +36,11 @@ struct Links {
 }  // namespace
 
 TEST_CASE("windowed exchange: every instruction set gives the portable loop's bits", "[network][kernel]") {
-  if (!detail::window_isa_supported(1)) {
-    WARN("AVX-512 F+DQ+CD is not supported here; only the portable loop runs");
-    return;
-  }
+  std::vector<int> isas;
+  for (int isa : {1, 2})
+    if (detail::window_isa_supported(isa)) isas.push_back(isa);
+    else WARN("instruction set " << isa << " (1 AVX2, 2 AVX-512 F+DQ+CD) is not supported here; not tested");
+  if (isas.empty()) return;
   NumpyRandom rng(2024);
   int configurations = 0;
   for (std::size_t n : {1, 7, 8, 9, 16, 61})
@@ -78,20 +79,51 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           for (std::size_t i = 0; i < storage.size(); ++i) storage[i] = static_cast<double>(i) + 0.5;
           p.history = storage.data();
           p.row_size = p.stride * dims;
-          Links portable(n, dims, variant == 3), vector(n, dims, variant == 3);
-          INFO("links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max << ", variant " << variant);
-          bool same = true;
-          std::int64_t lost = 0;
-          for (std::int64_t k = 0; k < 200 && same; ++k) {
-            p.k = k;
-            const std::int64_t a = detail::window_exchange(0, p, portable.view());
-            const std::int64_t b = detail::window_exchange(1, p, vector.view());
-            same = a == b && portable == vector;
-            lost += a;
+          for (int isa : isas) {
+            Links portable(n, dims, variant == 3), vector(n, dims, variant == 3);
+            INFO("isa " << isa << ", links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max
+                        << ", variant " << variant);
+            bool same = true;
+            std::int64_t lost = 0;
+            for (std::int64_t k = 0; k < 200 && same; ++k) {
+              p.k = k;
+              const std::int64_t a = detail::window_exchange(0, p, portable.view());
+              const std::int64_t b = detail::window_exchange(isa, p, vector.view());
+              same = a == b && portable == vector;
+              lost += a;
+            }
+            CHECK(same);
+            CHECK(lost > 0);
           }
-          CHECK(same);
-          CHECK(lost > 0);
           ++configurations;
         }
   CHECK(configurations == 144);
+}
+
+TEST_CASE("windowed exchange: every instruction set draws the same jitter at the step boundaries", "[network][kernel]") {
+  // u = (bits >> 11) 2^-53; the extra steps floor(u * span) change where u * span crosses an integer,
+  // so the draws on either side of each crossing, and the extremes, tell a conversion that is off
+  // by one bit anywhere in the 53
+  std::vector<std::uint64_t> draws = {0, ~std::uint64_t{0}, std::uint64_t{1} << 63, (std::uint64_t{1} << 11) - 1};
+  for (std::int32_t span = 2; span <= 8; ++span)
+    for (std::int32_t m = 1; m < span; ++m) {
+      const std::uint64_t x = ((std::uint64_t{1} << 53) * static_cast<std::uint64_t>(m) + static_cast<std::uint64_t>(span) - 1) /
+                              static_cast<std::uint64_t>(span);  // the first x with x * span >= m 2^53
+      for (std::uint64_t near : {x - 2, x - 1, x, x + 1}) draws.push_back(near << 11 | 0x5A5);
+    }
+  NumpyRandom rng(5);
+  for (int i = 0; i < 2000; ++i)
+    draws.push_back(static_cast<std::uint64_t>(rng.uniform(0.0, 1.0) * 0x1.0p53) << 11 | static_cast<std::uint64_t>(i));
+  for (int isa : {1, 2}) {
+    if (!detail::window_isa_supported(isa)) continue;
+    int wrong = 0;
+    for (std::int32_t span = 1; span <= 8; ++span)
+      for (std::uint64_t bits : draws) {
+        const std::int64_t want = detail::window_jitter(0, bits, span), got = detail::window_jitter(isa, bits, span);
+        wrong += got != want;
+        if (got < 0 || got >= span) ++wrong;
+      }
+    INFO("isa " << isa);
+    CHECK(wrong == 0);
+  }
 }

@@ -177,7 +177,7 @@ void BM_NetworkLossJitter(benchmark::State& st) {
 }
 
 // The exchange alone (no consensus update) at each instruction set, on the ring of 10^5 above:
-// Arg 0 is the portable loop, what a processor without AVX-512 runs; 1 is AVX-512.
+// Arg 0 is the portable loop, 1 AVX2 (what a processor without AVX-512 runs), 2 AVX-512.
 void BM_WindowExchange(benchmark::State& st) {
   const int isa = static_cast<int>(st.range(0));
   if (!core::detail::window_isa_supported(isa)) return st.SkipWithError("not supported on this processor");
@@ -217,7 +217,7 @@ void BM_WindowExchange(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->UseRealTime();
-BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->UseRealTime();
+BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeBestGain)->Unit(benchmark::kMillisecond);
