@@ -398,6 +398,11 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
       top = std::max(top, d);
     }
     if (net.jitter_max < 0) throw std::invalid_argument("network.jitter_max must be >= 0");
+    auto probability = [](double p) { return p >= 0.0 && p <= 1.0; };  // false for NaN too
+    for (double p : {net.jitter_p, net.loss, net.ge_good_to_bad, net.ge_bad_to_good, net.ge_loss_good, net.ge_loss_bad})
+      if (!probability(p)) throw std::invalid_argument("network: probabilities must be in [0, 1]");
+    for (double p : net.link_loss)
+      if (!probability(p)) throw std::invalid_argument("network: probabilities must be in [0, 1]");
     for (const NetworkDef::Phase& p : net.schedule)
       if (p.links.size() != static_cast<std::size_t>(def_.graph.edge_count()))
         throw std::invalid_argument("network.schedule: one entry per link expected");
@@ -475,12 +480,19 @@ ConsensusState::ConsensusState(const Consensus& model)
       }
     held_sent_.assign(e, 0);
     const NetworkDef& net = model.def().network;
-    windowed_ = !net.trace && net.schedule.empty() && net.loss_model != LossModel::gilbert_elliott &&
-                (net.jitter == Jitter::none ||
-                 (net.jitter == Jitter::uniform && net.jitter_max <= detail::window_jitter_max));
+    std::int32_t longest = model.delay();
+    for (std::int32_t d : net.link_delay) longest = std::max(longest, d);
+    const bool gilbert = net.loss_model == LossModel::gilbert_elliott;
+    windowed_ = !net.trace && net.schedule.empty() &&
+                (net.jitter == Jitter::none || net.jitter_max <= detail::window_jitter_max) &&
+                (!gilbert || longest <= detail::window_chain_delay_max);
     if (windowed_) {
       queue_.assign(e, 0);
+      if (gilbert) chain_.assign(e, 0);  // every link starts good
       for (double p : net.link_loss) loss_threshold_.push_back(p * 67108864.0);  // exact: p * 2^26
+      if (net.jitter == Jitter::geometric)  // the general loop's tails: p, p*p, ... by products
+        for (double tail = net.jitter_p; geometric_tail_.size() < static_cast<std::size_t>(net.jitter_max); tail *= net.jitter_p)
+          geometric_tail_.push_back(tail);
     } else {
       calendar_.assign(e * window, -1);  // link-major: a link's window of arrivals on one or two lines
       last_arrival_.assign(e, 0);
@@ -684,10 +696,16 @@ void ConsensusState::exchange_windowed(const Consensus& model) {
   p.k = step_;
   p.base = model.delay();
   p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
-  p.lossy = net.loss_model == LossModel::bernoulli;
-  p.loss_threshold = net.loss * 67108864.0;
+  p.lossy = net.loss_model != LossModel::none;
+  p.loss_threshold = net.loss * 67108864.0;  // exact: p * 2^26
   p.link_threshold = loss_threshold_.empty() ? nullptr : loss_threshold_.data();
-  p.jitter_span = net.jitter == Jitter::uniform ? net.jitter_max + 1 : 1;
+  p.jitter_span = net.jitter == Jitter::none ? 1 : net.jitter_max + 1;
+  p.geometric_tail = net.jitter == Jitter::geometric ? geometric_tail_.data() : nullptr;
+  p.gilbert = net.loss_model == LossModel::gilbert_elliott;
+  p.good_to_bad = net.ge_good_to_bad;
+  p.bad_to_good = net.ge_bad_to_good;
+  p.threshold_good = net.ge_loss_good * 67108864.0;
+  p.threshold_bad = net.ge_loss_bad * 67108864.0;
   p.fifo = net.delivery == Delivery::fifo;
   p.history = ring_[0];  // no spare row under a network: the rows never move
   p.row_size = dimensions_ * stride_;
@@ -698,8 +716,8 @@ void ConsensusState::exchange_windowed(const Consensus& model) {
   p.from = g.neighbours().data();
   p.to = receiver_.data();
   const bool own = model.def().rule == UpdateRule::full;
-  const detail::WindowLinks l{queue_.data(),   held_sent_.data(), held_.data(),     own ? held_own_.data() : nullptr,
-                              age_sum_.data(), age_max_.data(),   link_lost_.data()};
+  const detail::WindowLinks l{queue_.data(),   held_sent_.data(), held_.data(),      own ? held_own_.data() : nullptr,
+                              age_sum_.data(), age_max_.data(),   link_lost_.data(), chain_.empty() ? nullptr : chain_.data()};
   lost_ += detail::window_exchange(detail::window_best_isa(), p, l);
   sent_ += static_cast<std::int64_t>(p.links);
   ++exchanges_;

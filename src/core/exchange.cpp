@@ -60,10 +60,14 @@ struct PortableLink {
   std::int32_t dims;
   std::uint64_t seed, key_sent, key_queued;
   double span, loss_threshold;
-  bool lossy, jitter, fifo;
+  bool lossy, jitter, fifo, gilbert;
+  std::int32_t jitter_max;
+  const double* geometric_tail;
+  std::uint64_t key_state;
+  double good_to_bad, bad_to_good, threshold_good, threshold_bad;
   const std::int32_t *link_delay, *from, *to;
   const double *link_threshold, *history;
-  std::uint64_t* queue;
+  std::uint64_t *queue, *chain;
   std::int64_t *held_sent, *age_sum, *age_max, *lost;
   double *held, *held_own;
   std::size_t n;
@@ -73,23 +77,41 @@ struct PortableLink {
         dims(p.dimensions), seed(p.seed), key_sent(step_key(p.seed, static_cast<std::uint64_t>(p.k), stream_message)),
         key_queued(step_key(p.seed, static_cast<std::uint64_t>(p.k - p.base), stream_message)),
         span(static_cast<double>(p.jitter_span)), loss_threshold(p.loss_threshold), lossy(p.lossy),
-        jitter(p.jitter_span > 1), fifo(p.fifo), link_delay(p.link_delay), from(p.from), to(p.to),
-        link_threshold(p.link_threshold), history(p.history), queue(l.queue), held_sent(l.held_sent),
+        jitter(p.jitter_span > 1), fifo(p.fifo), gilbert(p.gilbert), jitter_max(p.jitter_span - 1),
+        geometric_tail(p.geometric_tail), key_state(step_key(p.seed, static_cast<std::uint64_t>(p.k), stream_state)),
+        good_to_bad(p.good_to_bad), bad_to_good(p.bad_to_good), threshold_good(p.threshold_good),
+        threshold_bad(p.threshold_bad), link_delay(p.link_delay), from(p.from), to(p.to),
+        link_threshold(p.link_threshold), history(p.history), queue(l.queue), chain(l.chain), held_sent(l.held_sent),
         age_sum(l.age_sum), age_max(l.age_max), lost(l.lost), held(l.held), held_own(l.held_own), n(p.links) {}
 
   [[gnu::always_inline]] std::int64_t operator()(std::size_t e) const {
-    const double threshold = link_threshold ? link_threshold[e] : loss_threshold;
+    const std::int64_t d = link_delay ? link_delay[e] : base;
+    double threshold_now = link_threshold ? link_threshold[e] : loss_threshold, threshold_then = threshold_now;
+    if (gilbert) {  // the chain moves at each send; its state then sets that message's loss rate
+      const double flip = jitter_uniform(mix_bits(key_state, e));
+      const std::uint64_t h = chain[e];
+      const bool bad = (h & 1) ? !(flip < bad_to_good) : flip < good_to_bad;
+      chain[e] = h << 1 | static_cast<std::uint64_t>(bad);
+      threshold_now = bad ? threshold_bad : threshold_good;
+      threshold_then = (chain[e] >> d & 1) ? threshold_bad : threshold_good;  // at step k - d
+    }
     // the message sent now: counted now if it is lost
-    const bool gone_now = lossy && lost_at(mix_bits(key_sent, e), threshold);
+    const bool gone_now = lossy && lost_at(mix_bits(key_sent, e), threshold_now);
     lost[e] += gone_now;
     // the message sent at s = k - d_e can first arrive now: queued at k + its jitter, unless lost
-    const std::int64_t s = k - (link_delay ? link_delay[e] : base);
+    const std::int64_t s = k - d;
     std::uint64_t q = queue[e];
     {
       const std::uint64_t key = link_delay ? step_key(seed, static_cast<std::uint64_t>(s), stream_message) : key_queued;
       const std::uint64_t bits = mix_bits(key, e);
-      const bool queued = s >= 0 && !(lossy && lost_at(bits, threshold));
-      std::int64_t o = jitter ? static_cast<std::int64_t>(jitter_uniform(bits) * span) : 0;
+      const bool queued = s >= 0 && !(lossy && lost_at(bits, threshold_then));
+      std::int64_t o = 0;
+      if (geometric_tail) {  // P(extra = m) ∝ (1-p) p^m: the tails it passes (they only decrease)
+        const double u = jitter_uniform(bits);
+        for (std::int32_t m = 0; m < jitter_max; ++m) o += u < geometric_tail[m];
+      } else if (jitter) {
+        o = static_cast<std::int64_t>(jitter_uniform(bits) * span);
+      }
       if (fifo) {  // not before the last message queued on this link (q | 1: none gives 0)
         const std::int64_t last = (63 - __builtin_clzll(q | 1)) / 8;
         o = o > last ? o : last;
@@ -165,10 +187,15 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
 [[VIPRO_AVX2]] inline __m256i lost4(__m256i bits, __m256d threshold) {  // all ones where lost
   return _mm256_castpd_si256(_mm256_cmp_pd(small_double(_mm256_and_si256(bits, set4(loss_bits))), threshold, _CMP_LT_OQ));
 }
+[[VIPRO_AVX2]] inline __m256d uniform4(__m256i bits) {  // jitter_uniform
+  return _mm256_mul_pd(double53(_mm256_srli_epi64(bits, 11)), _mm256_set1_pd(0x1.0p-53));
+}
+[[VIPRO_AVX2]] inline __m256i below4(__m256d u, double threshold) {  // all ones where u < threshold
+  return _mm256_castpd_si256(_mm256_cmp_pd(u, _mm256_set1_pd(threshold), _CMP_LT_OQ));
+}
 // the jitter's extra steps, floor(jitter_uniform(bits) * span), as in the portable loop
 [[VIPRO_AVX2]] inline __m256i jitter4(__m256i bits, __m256d span) {
-  const __m256d u = _mm256_mul_pd(double53(_mm256_srli_epi64(bits, 11)), _mm256_set1_pd(0x1.0p-53));
-  return _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(_mm256_mul_pd(u, span)));
+  return _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(_mm256_mul_pd(uniform4(bits), span)));
 }
 [[VIPRO_AVX2]] inline __m256i max64(__m256i a, __m256i b) { return _mm256_blendv_epi8(a, b, _mm256_cmpgt_epi64(b, a)); }
 [[VIPRO_AVX2]] inline __m256i load_i32x4(const std::int32_t* at) {
@@ -180,7 +207,8 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   const RowPrefetch prefetch(p, tail.k_slot);
   const std::int64_t k = p.k;
   const __m256i vk = _mm256_set1_epi64x(k), zero = _mm256_setzero_si256(), one = _mm256_set1_epi64x(1);
-  const __m256i key_sent = set4(tail.key_sent), key_queued = set4(tail.key_queued);
+  const __m256i key_sent = set4(tail.key_sent), key_queued = set4(tail.key_queued), key_state = set4(tail.key_state);
+  const __m256d good = _mm256_set1_pd(p.threshold_good), bad = _mm256_set1_pd(p.threshold_bad);
   const __m256i seed_stream = set4(step_key(p.seed, 0, stream_message)), step_mul = set4(0xC2B2AE3D27D4EB4Full);
   const __m256i v_slot = _mm256_set1_epi64x(tail.k_slot), v_window = _mm256_set1_epi64x(p.window);
   const __m256i row_size = _mm256_set1_epi64x(p.row_size);  // below 2^32 (checked by the dispatcher)
@@ -195,21 +223,41 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   std::size_t e = 0;
   for (; e + 4 <= n; e += 4, link_golden = _mm256_add_epi64(link_golden, golden4)) {
     prefetch(p, e);
-    const __m256d threshold = p.link_threshold ? _mm256_loadu_pd(p.link_threshold + e) : threshold_all;
+    const __m256i d = p.link_delay ? load_i32x4(p.link_delay + e) : _mm256_set1_epi64x(p.base);
+    __m256d threshold_now = p.link_threshold ? _mm256_loadu_pd(p.link_threshold + e) : threshold_all;
+    __m256d threshold_then = threshold_now;
+    if (p.gilbert) {  // the chain moves; the states now and at step k - d set the two loss rates
+      const __m256d flip = uniform4(mix4(key_state, link_golden));
+      auto* cp = reinterpret_cast<__m256i*>(l.chain + e);
+      const __m256i h = _mm256_loadu_si256(cp);
+      const __m256i was_bad = _mm256_cmpeq_epi64(_mm256_and_si256(h, one), one);
+      const __m256i now_bad = _mm256_or_si256(_mm256_andnot_si256(below4(flip, p.bad_to_good), was_bad),
+                                              _mm256_andnot_si256(was_bad, below4(flip, p.good_to_bad)));
+      const __m256i moved = _mm256_or_si256(_mm256_slli_epi64(h, 1), _mm256_and_si256(now_bad, one));
+      _mm256_storeu_si256(cp, moved);
+      threshold_now = _mm256_blendv_pd(good, bad, _mm256_castsi256_pd(now_bad));
+      const __m256i then_bad = _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_srlv_epi64(moved, d), one), one);
+      threshold_then = _mm256_blendv_pd(good, bad, _mm256_castsi256_pd(then_bad));
+    }
     if (p.lossy) {  // every lane, as in the AVX-512 loop
-      const __m256i gone = lost4(mix4(key_sent, link_golden), threshold);
+      const __m256i gone = lost4(mix4(key_sent, link_golden), threshold_now);
       lost_now += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(gone))));
       auto* c = reinterpret_cast<__m256i*>(l.lost + e);
       _mm256_storeu_si256(c, _mm256_sub_epi64(_mm256_loadu_si256(c), gone));
     }
-    const __m256i s = _mm256_sub_epi64(vk, p.link_delay ? load_i32x4(p.link_delay + e) : _mm256_set1_epi64x(p.base));
+    const __m256i s = _mm256_sub_epi64(vk, d);
     __m256i queued = _mm256_cmpgt_epi64(s, _mm256_set1_epi64x(-1));
     auto* qp = reinterpret_cast<__m256i*>(l.queue + e);
     __m256i q = _mm256_loadu_si256(qp);
     const __m256i bits = mix4(p.link_delay ? _mm256_xor_si256(seed_stream, mul64(s, step_mul)) : key_queued, link_golden);
-    if (p.lossy) queued = _mm256_andnot_si256(lost4(bits, threshold), queued);
+    if (p.lossy) queued = _mm256_andnot_si256(lost4(bits, threshold_then), queued);
     __m256i o = zero;
-    if (jitter) o = jitter4(bits, span);
+    if (p.geometric_tail) {
+      const __m256d u = uniform4(bits);
+      for (std::int32_t t = 0; t + 1 < p.jitter_span; ++t) o = _mm256_sub_epi64(o, below4(u, p.geometric_tail[t]));
+    } else if (jitter) {
+      o = jitter4(bits, span);
+    }
     if (p.fifo) {  // highest occupied byte: q's top byte is at most 8, so signed compares do
       __m256i last = zero;
       for (int j = 1; j < 8; ++j)
@@ -268,9 +316,14 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)), _mm512_set1_epi64(static_cast<long long>(mix2)));
   return _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
 }
+[[VIPRO_AVX512]] inline __m512d uniform8(__m512i bits) {  // jitter_uniform
+  return _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
+}
+[[VIPRO_AVX512]] inline __mmask8 below8(__m512d u, double threshold) {
+  return _mm512_cmp_pd_mask(u, _mm512_set1_pd(threshold), _CMP_LT_OQ);
+}
 [[VIPRO_AVX512]] inline __m512i jitter8(__m512i bits, __m512d span) {
-  const __m512d u = _mm512_mul_pd(_mm512_cvtepu64_pd(_mm512_srli_epi64(bits, 11)), _mm512_set1_pd(0x1.0p-53));
-  return _mm512_cvttpd_epi64(_mm512_mul_pd(u, span));
+  return _mm512_cvttpd_epi64(_mm512_mul_pd(uniform8(bits), span));
 }
 // eight 32-bit integers, widened
 [[VIPRO_AVX512]] inline __m512i load_i32(__mmask8 m, const std::int32_t* at) {
@@ -288,6 +341,8 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   const __m512i key_sent = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k), stream_message)));
   const __m512i key_queued =
       _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k - p.base), stream_message)));
+  const __m512i key_state = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k), stream_state)));
+  const __m512d good = _mm512_set1_pd(p.threshold_good), bad = _mm512_set1_pd(p.threshold_bad);
   const __m512i seed_stream = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, 0, stream_message)));
   const __m512i step_mul = _mm512_set1_epi64(static_cast<long long>(0xC2B2AE3D27D4EB4Full));
   const std::int64_t k_slot = k % p.window;
@@ -308,25 +363,40 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   for (std::size_t e = 0; e < n; e += 8, link_golden = _mm512_add_epi64(link_golden, golden8)) {
     prefetch(p, e);
     const __mmask8 m = n - e >= 8 ? __mmask8{0xFF} : static_cast<__mmask8>((1u << (n - e)) - 1);
-    const __m512d threshold = p.link_threshold ? _mm512_maskz_loadu_pd(m, p.link_threshold + e) : threshold_all;
+    const __m512i d = p.link_delay ? load_i32(m, p.link_delay + e) : _mm512_set1_epi64(p.base);
+    __m512d threshold_now = p.link_threshold ? _mm512_maskz_loadu_pd(m, p.link_threshold + e) : threshold_all;
+    __m512d threshold_then = threshold_now;
+    if (p.gilbert) {  // the chain moves; the states now and at step k - d set the two loss rates
+      const __m512d flip = uniform8(mix8(key_state, link_golden));
+      const __m512i h = _mm512_maskz_loadu_epi64(m, l.chain + e);
+      const __mmask8 was_bad = _mm512_test_epi64_mask(h, one);
+      const __mmask8 now_bad = (was_bad & ~below8(flip, p.bad_to_good)) | (~was_bad & below8(flip, p.good_to_bad));
+      const __m512i moved = _mm512_or_si512(_mm512_slli_epi64(h, 1), _mm512_maskz_mov_epi64(now_bad, one));
+      _mm512_mask_storeu_epi64(l.chain + e, m, moved);
+      threshold_now = _mm512_mask_blend_pd(now_bad, good, bad);
+      threshold_then = _mm512_mask_blend_pd(_mm512_test_epi64_mask(_mm512_srlv_epi64(moved, d), one), good, bad);
+    }
     if (p.lossy) {
-      const __mmask8 gone = m & lost8(mix8(key_sent, link_golden), threshold);
+      const __mmask8 gone = m & lost8(mix8(key_sent, link_golden), threshold_now);
       // every lane, lost or not: a dense stream the hardware prefetcher follows
       lost_now += __builtin_popcount(gone);
       const __m512i c = _mm512_maskz_loadu_epi64(m, l.lost + e);
       _mm512_mask_storeu_epi64(l.lost + e, m, _mm512_mask_add_epi64(c, gone, c, one));
     }
-    const __m512i d = p.link_delay ? load_i32(m, p.link_delay + e)
-                                   : _mm512_set1_epi64(p.base);
     const __m512i s = _mm512_sub_epi64(vk, d);
     __mmask8 queued = m & _mm512_cmpge_epi64_mask(s, zero);
     __m512i q = _mm512_maskz_loadu_epi64(m, l.queue + e);
     if (queued) {
       const __m512i key = p.link_delay ? _mm512_xor_si512(seed_stream, _mm512_mullo_epi64(s, step_mul)) : key_queued;
       const __m512i bits = mix8(key, link_golden);
-      if (p.lossy) queued &= ~lost8(bits, threshold);
+      if (p.lossy) queued &= ~lost8(bits, threshold_then);
       __m512i o = zero;
-      if (jitter) o = jitter8(bits, span);
+      if (p.geometric_tail) {
+        const __m512d u = uniform8(bits);
+        for (std::int32_t t = 0; t + 1 < p.jitter_span; ++t) o = _mm512_mask_add_epi64(o, below8(u, p.geometric_tail[t]), o, one);
+      } else if (jitter) {
+        o = jitter8(bits, span);
+      }
       if (p.fifo)  // highest occupied byte; lzcnt(0) = 64 gives -1
         o = _mm512_max_epi64(o, _mm512_srai_epi64(_mm512_sub_epi64(_mm512_set1_epi64(63), _mm512_lzcnt_epi64(q)), 3));
       const __m512i shift = _mm512_slli_epi64(o, 3);

@@ -10,15 +10,21 @@
 // calendar of max delay + jitter_max + 1 send steps. Under fifo, the last arrival is the word's
 // highest byte. A lost message is counted when it is sent, as in the general loop.
 //
-// Applies without a trace or a schedule, with no or Bernoulli loss (one rate or per link), no or
-// uniform jitter, jitter_max <= 7; other networks go through the general loop.
+// Gilbert–Elliott loss depends on the link's chain state at the send step, which the draws alone do
+// not give: the chain advances at each send as in the general loop, and a 64-bit word per link
+// keeps its last 64 states, so the state at send step k - d_e is bit d_e.
+//
+// Applies without a trace or a schedule, with jitter_max <= 7 (any jitter, any loss), and with
+// Gilbert–Elliott loss only while every link delay is at most 63; other networks go through the
+// general loop.
 
 #include <cstddef>
 #include <cstdint>
 
 namespace vipro::core::detail {
 
-inline constexpr std::int32_t window_jitter_max = 7;  // a link's window fits one 64-bit word
+inline constexpr std::int32_t window_jitter_max = 7;     // a link's window fits one 64-bit word
+inline constexpr std::int32_t window_chain_delay_max = 63;  // a link's chain states: one word
 
 // per-link arrays (E each; held and held_own: D x E, coordinate-major)
 struct WindowLinks {
@@ -29,6 +35,7 @@ struct WindowLinks {
   std::int64_t* age_sum;
   std::int64_t* age_max;
   std::int64_t* lost;
+  std::uint64_t* chain;  // Gilbert–Elliott: bit j, the state (1 bad) at step k - j; null without
 };
 
 struct WindowStep {
@@ -40,6 +47,12 @@ struct WindowStep {
   double loss_threshold = 0.0;                 // P(loss) * 2^26, when link_threshold is null
   const double* link_threshold = nullptr;      // per link                                     (E)
   std::int32_t jitter_span = 1;                // jitter_max + 1 (1: no jitter)
+  const double* geometric_tail = nullptr;      // geometric jitter: p^(m+1) for m < jitter_max, by
+                                               // repeated products as the general loop forms them;
+                                               // null: uniform jitter
+  bool gilbert = false;                        // Gilbert–Elliott loss (lossy too), with:
+  double good_to_bad = 0.0, bad_to_good = 0.0; //   the chain's transition probabilities
+  double threshold_good = 0.0, threshold_bad = 0.0;  // P(loss) * 2^26 in each state
   bool fifo = false;
   const double* history = nullptr;             // step t's row starts at history + (t mod window) * row_size
   std::int64_t row_size = 0;                   // doubles from one row to the next

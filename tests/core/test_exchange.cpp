@@ -14,19 +14,19 @@ namespace {
 
 // everything the exchange reads and writes, for n links over a history of `window` rows
 struct Links {
-  std::vector<std::uint64_t> queue;
+  std::vector<std::uint64_t> queue, chain;
   std::vector<std::int64_t> held_sent, age_sum, age_max, lost;
   std::vector<double> held, held_own;
-  Links(std::size_t n, std::int32_t dims, bool own)
-      : queue(n, 0), held_sent(n, 0), age_sum(n, 0), age_max(n, 0), lost(n, 0),
+  Links(std::size_t n, std::int32_t dims, bool own, bool gilbert)
+      : queue(n, 0), chain(gilbert ? n : 0, 0), held_sent(n, 0), age_sum(n, 0), age_max(n, 0), lost(n, 0),
         held(n * static_cast<std::size_t>(dims), -1.0), held_own(own ? held.size() : 0, -1.0) {}
   detail::WindowLinks view() {
     return {queue.data(),   held_sent.data(), held.data(), held_own.empty() ? nullptr : held_own.data(),
-            age_sum.data(), age_max.data(),   lost.data()};
+            age_sum.data(), age_max.data(),   lost.data(), chain.empty() ? nullptr : chain.data()};
   }
   bool operator==(const Links& o) const {
-    return queue == o.queue && held_sent == o.held_sent && age_sum == o.age_sum && age_max == o.age_max &&
-           lost == o.lost && same_bits(held, o.held) && same_bits(held_own, o.held_own);
+    return queue == o.queue && chain == o.chain && held_sent == o.held_sent && age_sum == o.age_sum &&
+           age_max == o.age_max && lost == o.lost && same_bits(held, o.held) && same_bits(held_own, o.held_own);
   }
   static bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
@@ -46,8 +46,11 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
   for (std::size_t n : {1, 7, 8, 9, 16, 61})
     for (bool fifo : {false, true})
       for (std::int32_t jitter_max : {0, 3, 7})
-        for (int variant = 0; variant < 4; ++variant) {  // plain; per-link delays; per-link loss; D = 2 with own
+        for (int variant = 0; variant < 6; ++variant) {
+          // plain; per-link delays; per-link loss; D = 2 with own; geometric jitter; Gilbert–Elliott
+          // loss with per-link delays
           const std::int32_t dims = variant == 3 ? 2 : 1;
+          const bool gilbert = variant == 5;
           const std::int32_t base = 5;
           std::vector<std::int32_t> delay, from, to;
           std::vector<double> threshold;
@@ -62,13 +65,23 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           detail::WindowStep p;
           p.seed = 99 + static_cast<std::uint64_t>(configurations);
           p.base = base;
-          p.link_delay = variant == 1 ? delay.data() : nullptr;
+          p.link_delay = variant == 1 || gilbert ? delay.data() : nullptr;
           p.lossy = true;
           p.loss_threshold = 0.2 * 67108864.0;
           p.link_threshold = variant == 2 ? threshold.data() : nullptr;
           p.jitter_span = jitter_max + 1;
+          std::vector<double> tail;  // geometric, p = 0.6
+          for (double t = 0.6; tail.size() < static_cast<std::size_t>(jitter_max); t *= 0.6) tail.push_back(t);
+          if (variant == 4) p.geometric_tail = tail.data();
+          if (gilbert) {  // long bursts, so that the state at the send step matters
+            p.gilbert = true;
+            p.good_to_bad = 0.1;
+            p.bad_to_good = 0.2;
+            p.threshold_good = 0.02 * 67108864.0;
+            p.threshold_bad = 0.7 * 67108864.0;
+          }
           p.fifo = fifo;
-          p.window = (variant == 1 ? top : base) + jitter_max + 1;
+          p.window = (p.link_delay ? top : base) + jitter_max + 1;
           p.dimensions = dims;
           p.stride = 48;
           p.links = n;
@@ -80,7 +93,7 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           p.history = storage.data();
           p.row_size = p.stride * dims;
           for (int isa : isas) {
-            Links portable(n, dims, variant == 3), vector(n, dims, variant == 3);
+            Links portable(n, dims, variant == 3, gilbert), vector(n, dims, variant == 3, gilbert);
             INFO("isa " << isa << ", links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max
                         << ", variant " << variant);
             bool same = true;
@@ -97,7 +110,7 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           }
           ++configurations;
         }
-  CHECK(configurations == 144);
+  CHECK(configurations == 216);
 }
 
 TEST_CASE("windowed exchange: every instruction set draws the same jitter at the step boundaries", "[network][kernel]") {

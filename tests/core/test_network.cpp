@@ -45,6 +45,7 @@ struct NetworkRun {
   std::vector<std::vector<double>> x;
   std::int64_t sent = 0, lost = 0;
   std::vector<std::int64_t> age_sum, age_max, link_sent, link_lost;
+  bool windowed = false;
   bool operator==(const NetworkRun& o) const {
     return same_bits(x, o.x) && sent == o.sent && lost == o.lost && age_sum == o.age_sum && age_max == o.age_max &&
            link_sent == o.link_sent && link_lost == o.link_lost;
@@ -63,6 +64,7 @@ NetworkRun network_run(const ConsensusDef& def, int steps) {
     step(m, s);
     record();
   }
+  r.windowed = s.windowed_exchange();
   r.sent = s.messages_sent();
   r.lost = s.messages_lost();
   r.age_sum.assign(s.age_sum().begin(), s.age_sum().end());
@@ -312,7 +314,9 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
     for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
       for (std::int32_t dims : {1, 2})
         for (std::int32_t jitter_max : {0, 1, 4, 7})
-          for (int variant = 0; variant < 3; ++variant) {  // uniform; per-link delays; per-link loss
+          for (int variant = 0; variant < 6; ++variant) {
+            // uniform; per-link delays; per-link loss; geometric jitter; Gilbert–Elliott loss;
+            // Gilbert–Elliott with a delay above 63 (the general loop both times)
             ConsensusDef fast = base(Graph::ring(50), 6, rule);
             if (rule == UpdateRule::full) fast.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
             fast.dimensions = dims;
@@ -334,11 +338,27 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
             }
             if (variant == 2)
               for (int e = 0; e < 100; ++e) fast.network.link_loss.push_back(e % 3 == 0 ? 0.0 : 0.05 * (e % 7));
+            if (variant == 3 && jitter_max > 0) {
+              fast.network.jitter = Jitter::geometric;
+              fast.network.jitter_p = 0.7;
+            }
+            if (variant >= 4) {
+              fast.network.loss_model = LossModel::gilbert_elliott;
+              fast.network.loss = 0.0;
+              fast.network.ge_good_to_bad = 0.1;
+              fast.network.ge_bad_to_good = 0.2;
+              fast.network.ge_loss_good = 0.02;
+              fast.network.ge_loss_bad = 0.7;
+              fast.network.link_delay.assign(100, 6);
+              fast.network.link_delay[3] = variant == 5 ? 70 : 63;
+            }
             ConsensusDef general = fast;
             general.network.trace = true;
             INFO("delivery " << int(delivery) << ", rule " << int(rule) << ", D " << dims << ", jitter_max "
                               << jitter_max << ", variant " << variant);
             const NetworkRun a = network_run(fast, 300), b = network_run(general, 300);
+            CHECK(a.windowed == (variant != 5));
+            CHECK_FALSE(b.windowed);
             CHECK(a == b);
             CHECK(a.lost > 0);
           }

@@ -153,7 +153,8 @@ void BM_AnalyzeBestGain(benchmark::State& st) {
 
 // Per-link network on a ring: Bernoulli loss 5 %, uniform jitter up to 5 steps on a base delay of
 // 20 (target at 10^5 agents: 100 M agent-updates/s). Args: delivery (0 latest, 1 fifo), agents,
-// delays (0: the base for every link, 1: drawn per link from 15 .. 25).
+// variant (0: the base delay for every link; 1: delays drawn per link from 15 .. 25; 2: Gilbert–
+// Elliott loss at the same 5 % and geometric jitter).
 void BM_NetworkLossJitter(benchmark::State& st) {
   const std::int32_t n = static_cast<std::int32_t>(st.range(1));
   core::ConsensusDef def = ring_def(n);
@@ -165,6 +166,14 @@ void BM_NetworkLossJitter(benchmark::State& st) {
   def.network.jitter_max = 5;
   def.network.loss_model = core::LossModel::bernoulli;
   def.network.loss = 0.05;
+  if (st.range(2) == 2) {  // stationary loss 0.05: P(bad) = 0.01 / (0.01 + 0.09) = 0.1, half lost there
+    def.network.jitter = core::Jitter::geometric;
+    def.network.loss_model = core::LossModel::gilbert_elliott;
+    def.network.ge_good_to_bad = 0.01;
+    def.network.ge_bad_to_good = 0.09;
+    def.network.ge_loss_good = 0.0;
+    def.network.ge_loss_bad = 0.5;
+  }
   def.network.delivery = st.range(0) == 0 ? core::Delivery::latest : core::Delivery::fifo;
   const core::Consensus model(def);
   core::ConsensusState s(model);
@@ -203,8 +212,8 @@ void BM_WindowExchange(benchmark::State& st) {
   p.links = links;
   p.from = ring.neighbours().data();
   p.to = to.data();
-  const core::detail::WindowLinks l{queue.data(), held_sent.data(), held.data(), nullptr,
-                                    age_sum.data(), age_max.data(), lost.data()};
+  const core::detail::WindowLinks l{queue.data(),   held_sent.data(), held.data(), nullptr,
+                                    age_sum.data(), age_max.data(),   lost.data(), nullptr};
   std::int64_t k = 0;
   for (; k < 30; ++k) p.k = k, core::detail::window_exchange(isa, p, l);
   for (auto _ : st) {
@@ -216,7 +225,7 @@ void BM_WindowExchange(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->UseRealTime();
+BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->Args({0, 100000, 2})->UseRealTime();
 BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);

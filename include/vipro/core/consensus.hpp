@@ -85,6 +85,7 @@ class ConsensusState {
   bool finite() const { return finite_; }                     // false once a value is inf or NaN
 
   // per-link network (when the model's network is active)
+  bool windowed_exchange() const { return windowed_; }  // the fast implementation (network.hpp)
   std::int64_t messages_sent() const { return sent_; }
   std::int64_t messages_lost() const { return lost_; }
   std::span<const MessageEvent> events() const { return events_; }  // this step's, when tracing
@@ -131,8 +132,10 @@ class ConsensusState {
   std::vector<std::int32_t> calendar_;  // general: send step arriving at t mod (H+1), -1 none (E x (H+1))
   std::vector<std::int64_t> last_arrival_;  // general, fifo
   std::vector<std::uint64_t> queue_;    // windowed: the next jitter_max + 1 steps' arrivals
+  std::vector<std::uint64_t> chain_;    // windowed, Gilbert–Elliott: the last 64 states per link
   std::vector<double> loss_threshold_;  // windowed: per-link loss rate * 2^26
-  std::vector<std::uint8_t> bad_;       // Gilbert–Elliott state
+  std::vector<double> geometric_tail_;  // windowed, geometric jitter: p^(m+1), m < jitter_max
+  std::vector<std::uint8_t> bad_;       // general, Gilbert–Elliott state
   std::vector<std::int32_t> receiver_;  // receiver of each link
   std::vector<std::int64_t> age_sum_;
   std::vector<std::int64_t> age_max_, link_down_, link_lost_;  // link_down_: steps a link was down

@@ -17,7 +17,8 @@
 // calendar of arrivals per link (H + 1 send steps) and handles everything; the windowed exchange
 // (src/core/exchange.hpp) reads each message's fate when it can first arrive and keeps a link's next
 // jitter_max + 1 arrivals in one 64-bit word. The windowed one runs whenever the network has no
-// trace, no schedule, no Gilbert–Elliott loss and no geometric jitter, and jitter_max <= 7.
+// trace and no schedule, jitter_max <= 7, and, with Gilbert–Elliott loss, no link delay above 63
+// (ConsensusState::windowed_exchange() tells).
 
 #include <cstdint>
 #include <span>
