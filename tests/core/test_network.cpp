@@ -313,7 +313,7 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
   for (Delivery delivery : {Delivery::latest, Delivery::fifo})
     for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
       for (std::int32_t dims : {1, 2})
-        for (std::int32_t jitter_max : {0, 1, 4, 7})
+        for (std::int32_t jitter_max : {0, 1, 4, 7, 9})  // 9: beyond the window, the general loop
           for (int variant = 0; variant < 6; ++variant) {
             // uniform; per-link delays; per-link loss; geometric jitter; Gilbert–Elliott loss;
             // Gilbert–Elliott with a delay above 63 (the general loop both times)
@@ -357,7 +357,7 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
             INFO("delivery " << int(delivery) << ", rule " << int(rule) << ", D " << dims << ", jitter_max "
                               << jitter_max << ", variant " << variant);
             const NetworkRun a = network_run(fast, 300), b = network_run(general, 300);
-            CHECK(a.windowed == (variant != 5));
+            CHECK(a.windowed == (variant != 5 && jitter_max <= 7));
             CHECK_FALSE(b.windowed);
             CHECK(a == b);
             CHECK(a.lost > 0);
