@@ -3,7 +3,7 @@
 #include "counter.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-// GCC 12's AVX-512 headers trip its own -W(maybe-)uninitialized (GCC bug 105593, fixed in 13)
+// GCC 12's AVX-512 headers trip its own -W(maybe-)uninitialized (a false positive: GCC bug 105593)
 #if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -52,9 +52,9 @@ struct RowPrefetch {
   }
 };
 
-// One link's step, written without data-dependent branches (losses, arrivals and fresher values are
-// coin flips that a branch predictor gets wrong a quarter of the time). Everything in members: the
-// stores could otherwise alias p's and l's fields. Returns 1 if the message sent now is lost.
+// One link's step, with selects rather than branches on losses, arrivals and fresher values (coin
+// flips to a branch predictor). Everything in members: the stores could otherwise alias p's and
+// l's fields. Returns 1 if the message sent now is lost.
 struct PortableLink {
   std::int64_t k, base, window, stride, row_size, k_slot;
   std::int32_t dims;
