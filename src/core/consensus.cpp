@@ -489,7 +489,7 @@ ConsensusState::ConsensusState(const Consensus& model)
     if (windowed_) {
       queue_.assign(e, 0);
       if (gilbert) chain_.assign(e, 0);  // every link starts good
-      for (double p : net.link_loss) loss_threshold_.push_back(p * 67108864.0);  // exact: p * 2^26
+      for (double p : net.link_loss) loss_threshold_.push_back(detail::loss_threshold(p));
       if (net.jitter == Jitter::geometric)  // the general loop's tails: p, p*p, ... by products
         for (double tail = net.jitter_p; geometric_tail_.size() < static_cast<std::size_t>(net.jitter_max); tail *= net.jitter_p)
           geometric_tail_.push_back(tail);
@@ -624,7 +624,7 @@ void overwrite_current(const Consensus& model, ConsensusState& s, std::span<cons
 namespace vipro::core {
 
 double counter_uniform(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
-  return static_cast<double>(counter_bits(seed, link, step, stream) >> 11) * 0x1.0p-53;
+  return detail::jitter_uniform(counter_bits(seed, link, step, stream));  // 53 bits in [0, 1)
 }
 
 std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream) {
@@ -697,15 +697,15 @@ void ConsensusState::exchange_windowed(const Consensus& model) {
   p.base = model.delay();
   p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
   p.lossy = net.loss_model != LossModel::none;
-  p.loss_threshold = net.loss * 67108864.0;  // exact: p * 2^26
+  p.loss_threshold = detail::loss_threshold(net.loss);
   p.link_threshold = loss_threshold_.empty() ? nullptr : loss_threshold_.data();
   p.jitter_span = net.jitter == Jitter::none ? 1 : net.jitter_max + 1;
   p.geometric_tail = net.jitter == Jitter::geometric ? geometric_tail_.data() : nullptr;
   p.gilbert = net.loss_model == LossModel::gilbert_elliott;
   p.good_to_bad = net.ge_good_to_bad;
   p.bad_to_good = net.ge_bad_to_good;
-  p.threshold_good = net.ge_loss_good * 67108864.0;
-  p.threshold_bad = net.ge_loss_bad * 67108864.0;
+  p.threshold_good = detail::loss_threshold(net.ge_loss_good);
+  p.threshold_bad = detail::loss_threshold(net.ge_loss_bad);
   p.fifo = net.delivery == Delivery::fifo;
   p.history = ring_[0];  // no spare row under a network: the rows never move
   p.row_size = dimensions_ * stride_;
@@ -745,7 +745,7 @@ void ConsensusState::exchange(const Consensus& model) {
   const bool uniform_jitter = net.jitter == Jitter::uniform, geometric = net.jitter == Jitter::geometric;
   const double jitter_span = static_cast<double>(net.jitter_max + 1);
   std::int32_t* cal = calendar_.data();
-  std::int64_t lost_here = 0;
+  std::int64_t lost_here = 0, down_here = 0;
 
   // link e now holds the message sent at `sent`
   auto hold = [&](std::size_t e, std::int64_t sent) {
@@ -767,6 +767,7 @@ void ConsensusState::exchange(const Consensus& model) {
       if (here >= 0 && here >= held_sent_[e]) hold(e, here);
       here = -1;
       ++link_down_[e];
+      ++down_here;
       continue;
     }
     // one draw decides loss and jitter (counter.hpp)
@@ -820,7 +821,7 @@ void ConsensusState::exchange(const Consensus& model) {
     age_max_[e] = std::max(age_max_[e], age);
   }
   ++exchanges_;
-  for (std::size_t e = 0; e < e_count; ++e) sent_ += link_up_ && !link_up_[e] ? 0 : 1;
+  sent_ += static_cast<std::int64_t>(e_count) - down_here;
   lost_ += lost_here;
 }
 
