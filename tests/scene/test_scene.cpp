@@ -169,6 +169,9 @@ TEST_CASE("bad scenes name the line, the column and the key", "[scene]") {
   CHECK_THAT(error_of("[network]\ndimensions = 2\n[robots]\nmapping = \"lanes\"\n"),
              Catch::Contains("needs network.dimensions = 1"));
   CHECK_THAT(error_of("[network]\nagents = 100000000\ndelay = 1000\n"), Catch::Contains("memory_limit_gib"));
+  // per-link delays set the history too (delay keeps its default)
+  CHECK_THAT(error_of("[network]\nagents = 100000\ndelay_min = 20000\ndelay_max = 20000\n"),
+             Catch::Contains("memory_limit_gib"));
   CHECK_THAT(error_of("x = \"\xff\xfe\"\n"), Catch::Contains("not valid TOML"));
   CHECK_THAT(error_of("[initial]\nvalues = [1.7e308, -1.7e308, 0, 0, 0, 0]\n"),
              Catch::StartsWith("2:10: initial.values: states must lie within ±1e300"));
