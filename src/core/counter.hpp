@@ -12,8 +12,9 @@ inline constexpr std::uint64_t mix1 = 0xBF58476D1CE4E5B9ull, mix2 = 0x94D049BB13
 inline constexpr std::uint64_t stream_message = 1, stream_state = 3;
 
 // the (seed, step, stream) part of a draw: one word per step, shared by all links
+inline constexpr std::uint64_t step_multiplier = 0xC2B2AE3D27D4EB4Full;
 inline std::uint64_t step_key(std::uint64_t seed, std::uint64_t step, std::uint64_t stream) {
-  return seed ^ (step * 0xC2B2AE3D27D4EB4Full) ^ (stream * 0x165667B19E3779F9ull);
+  return seed ^ (step * step_multiplier) ^ (stream * 0x165667B19E3779F9ull);
 }
 
 // 64 independent bits per (key, link)

@@ -209,7 +209,7 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
   const __m256i vk = _mm256_set1_epi64x(k), zero = _mm256_setzero_si256(), one = _mm256_set1_epi64x(1);
   const __m256i key_sent = set4(tail.key_sent), key_queued = set4(tail.key_queued), key_state = set4(tail.key_state);
   const __m256d good = _mm256_set1_pd(p.threshold_good), bad = _mm256_set1_pd(p.threshold_bad);
-  const __m256i seed_stream = set4(step_key(p.seed, 0, stream_message)), step_mul = set4(0xC2B2AE3D27D4EB4Full);
+  const __m256i seed_stream = set4(step_key(p.seed, 0, stream_message)), step_mul = set4(step_multiplier);
   const __m256i v_slot = _mm256_set1_epi64x(tail.k_slot), v_window = _mm256_set1_epi64x(p.window);
   const __m256i row_size = _mm256_set1_epi64x(p.row_size);  // below 2^32 (checked by the dispatcher)
   const __m256d span = _mm256_set1_pd(static_cast<double>(p.jitter_span));
@@ -325,6 +325,7 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
 [[VIPRO_AVX512]] inline __m512i jitter8(__m512i bits, __m512d span) {
   return _mm512_cvttpd_epi64(_mm512_mul_pd(uniform8(bits), span));
 }
+[[VIPRO_AVX512]] inline __m512i set8(std::uint64_t v) { return _mm512_set1_epi64(static_cast<long long>(v)); }
 // eight 32-bit integers, widened
 [[VIPRO_AVX512]] inline __m512i load_i32(__mmask8 m, const std::int32_t* at) {
   return _mm512_cvtepi32_epi64(_mm512_castsi512_si256(_mm512_maskz_loadu_epi32(m, at)));
@@ -335,17 +336,13 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
 }
 
 [[gnu::target("avx512f,avx512dq,avx512cd")]] std::int64_t exchange_avx512(const WindowStep& p, const WindowLinks& l) {
-  const std::int64_t k = p.k;
+  const PortableLink step(p, l);  // this step's draw keys and slot
+  const std::int64_t k = p.k, k_slot = step.k_slot;
   const __m512i vk = _mm512_set1_epi64(k);
   const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
-  const __m512i key_sent = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k), stream_message)));
-  const __m512i key_queued =
-      _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k - p.base), stream_message)));
-  const __m512i key_state = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, static_cast<std::uint64_t>(k), stream_state)));
+  const __m512i key_sent = set8(step.key_sent), key_queued = set8(step.key_queued), key_state = set8(step.key_state);
   const __m512d good = _mm512_set1_pd(p.threshold_good), bad = _mm512_set1_pd(p.threshold_bad);
-  const __m512i seed_stream = _mm512_set1_epi64(static_cast<long long>(step_key(p.seed, 0, stream_message)));
-  const __m512i step_mul = _mm512_set1_epi64(static_cast<long long>(0xC2B2AE3D27D4EB4Full));
-  const std::int64_t k_slot = k % p.window;
+  const __m512i seed_stream = set8(step_key(p.seed, 0, stream_message)), step_mul = set8(step_multiplier);
   const __m512i v_slot = _mm512_set1_epi64(k_slot), v_window = _mm512_set1_epi64(p.window);
   const __m512d span = _mm512_set1_pd(static_cast<double>(p.jitter_span));
   const __m512d threshold_all = _mm512_set1_pd(p.loss_threshold);
