@@ -25,3 +25,4 @@ vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::
 vipro_test(test_sim SOURCES sim/test_simulation.cpp LIBS vipro::io)
 
 add_subdirectory(cli)
+add_subdirectory(regression)
