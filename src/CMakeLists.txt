@@ -20,7 +20,9 @@ endfunction()
 include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
-vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/consensus.cpp core/exchange.cpp)
+vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp
+  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp
+  core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
 vipro_layer(metrics SOURCES metrics/metrics.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)

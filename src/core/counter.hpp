@@ -1,15 +1,18 @@
 #pragma once
-// Internal: the counter-based draws behind counter_bits (network.hpp), inline for the exchange
+// Internal: the counter-based draws behind counter_bits (counter_rng.hpp), inline for the exchange
 // loops. A draw is SplitMix64's finaliser over a word per (seed, step, stream) and the link, so a
 // loop over links computes the step word once.
 
 #include <cstdint>
 
+#include "vipro/core/counter_rng.hpp"
+
 namespace vipro::core::detail {
 
 inline constexpr std::uint64_t golden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
 inline constexpr std::uint64_t mix1 = 0xBF58476D1CE4E5B9ull, mix2 = 0x94D049BB133111EBull;
-inline constexpr std::uint64_t stream_message = 1, stream_state = 3;
+inline constexpr std::uint64_t stream_message = static_cast<std::uint64_t>(Stream::message);
+inline constexpr std::uint64_t stream_state = static_cast<std::uint64_t>(Stream::chain);
 
 // the (seed, step, stream) part of a draw: one word per step, shared by all links
 inline constexpr std::uint64_t step_multiplier = 0xC2B2AE3D27D4EB4Full;

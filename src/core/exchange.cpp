@@ -52,6 +52,14 @@ struct RowPrefetch {
   }
 };
 
+// what a step without a trace tells: nothing (compiled away)
+struct NoTrace {
+  static constexpr bool enabled = false;
+  void lost(std::size_t, std::int64_t, double) {}
+  void superseded(std::size_t, std::int64_t, std::int64_t, double) {}
+  void delivered(std::size_t, std::int64_t, std::int64_t, double, bool) {}
+};
+
 // One link's step, with selects rather than branches on losses, arrivals and fresher values (coin
 // flips to a branch predictor). Everything in members: the stores could otherwise alias p's and
 // l's fields. Returns 1 if the message sent now is lost.
@@ -85,6 +93,13 @@ struct PortableLink {
         age_sum(l.age_sum), age_max(l.age_max), lost(l.lost), held(l.held), held_own(l.held_own), n(p.links) {}
 
   [[gnu::always_inline]] std::int64_t operator()(std::size_t e) const {
+    NoTrace none;
+    return step(e, none);
+  }
+
+  // the same step, telling `trace` of every message's fate (lost, superseded, delivered)
+  template <class Trace>
+  [[gnu::always_inline]] std::int64_t step(std::size_t e, Trace& trace) const {
     const std::int64_t d = link_delay ? link_delay[e] : base;
     double threshold_now = link_threshold ? link_threshold[e] : loss_threshold, threshold_then = threshold_now;
     if (gilbert) {  // the chain moves at each send; its state then sets that message's loss rate
@@ -98,6 +113,7 @@ struct PortableLink {
     // the message sent now: counted now if it is lost
     const bool gone_now = lossy && lost_at(mix_bits(key_sent, e), threshold_now);
     lost[e] += gone_now;
+    if (gone_now) trace.lost(e, k, history[k_slot * row_size + from[e]]);
     // the message sent at s = k - d_e can first arrive now: queued at k + its jitter, unless lost
     const std::int64_t s = k - d;
     std::uint64_t q = queue[e];
@@ -117,6 +133,13 @@ struct PortableLink {
         o = o > last ? o : last;
       }
       const int shift = static_cast<int>(8 * o);  // a message landing on the same step is older
+      if constexpr (Trace::enabled) {
+        const std::int64_t older = static_cast<std::int64_t>(q >> shift & 0xFF);
+        if (queued && older != 0) {  // it was queued at offset older - 1 from its own queueing step
+          const std::int64_t sent_older = s + o - (older - 1);
+          trace.superseded(e, sent_older, k + o, history[row_slot(k_slot, window, k - sent_older) * row_size + from[e]]);
+        }
+      }
       const std::uint64_t with = (q & ~(std::uint64_t{0xFF} << shift)) | (static_cast<std::uint64_t>(o + 1) << shift);
       q = queued ? with : q;
     }
@@ -128,7 +151,10 @@ struct PortableLink {
     const bool fresher = b != 0 && sent >= before;
     const std::int64_t now_held = fresher ? sent : before;
     held_sent[e] = now_held;
-    const double* row = history + row_slot(k_slot, window, k - sent) * row_size;
+    // b = 0: no arrival; row k stands in, so that the loads below stay unconditional and read only
+    // rows that were written
+    const double* row = history + row_slot(k_slot, window, b != 0 ? k - sent : 0) * row_size;
+    if (b != 0) trace.delivered(e, sent, k, row[from[e]], fresher);
     for (std::int32_t c = 0; c < dims; ++c) {  // loads made unconditional, so that they select
       double& v = held[static_cast<std::size_t>(c) * n + e];
       const double heard = row[c * stride + from[e]];
@@ -143,6 +169,20 @@ struct PortableLink {
     age_sum[e] += age;
     age_max[e] = age > age_max[e] ? age : age_max[e];
     return gone_now;
+  }
+};
+
+// events for a MessageObserver, as the general exchange forms them
+struct ObserverTrace {
+  static constexpr bool enabled = true;
+  const WindowStep& p;
+  MessageObserver& to;
+  void lost(std::size_t e, std::int64_t k, double value) { to.on_message({k, -1, p.from[e], p.to[e], value, false}); }
+  void superseded(std::size_t e, std::int64_t sent, std::int64_t arrival, double value) {
+    to.on_message({sent, arrival, p.from[e], p.to[e], value, false});
+  }
+  void delivered(std::size_t e, std::int64_t sent, std::int64_t k, double value, bool used) {
+    to.on_message({sent, k, p.from[e], p.to[e], value, used});
   }
 };
 
@@ -441,6 +481,14 @@ std::int64_t exchange_portable(const WindowStep& p, const WindowLinks& l) {
 #endif
 
 }  // namespace
+
+std::int64_t window_exchange_traced(const WindowStep& p, const WindowLinks& l, MessageObserver& observer) {
+  const PortableLink link(p, l);
+  ObserverTrace trace{p, observer};
+  std::int64_t lost_now = 0;
+  for (std::size_t e = 0; e < p.links; ++e) lost_now += link.step(e, trace);
+  return lost_now;
+}
 
 bool window_isa_supported(int isa) {
   if (isa == 0) return true;

@@ -14,12 +14,14 @@
 // not give: the chain advances at each send as in the general loop, and a 64-bit word per link
 // keeps its last 64 states, so the state at send step k - d_e is bit d_e.
 //
-// Applies without a trace or a schedule, with jitter_max <= 7 (any jitter, any loss), and with
-// Gilbert–Elliott loss only while every link delay is at most 63; other networks go through the
-// general loop.
+// Applies without a schedule, with jitter_max <= 7 (any jitter, any loss), and with Gilbert–Elliott
+// loss only while every link delay is at most 63 (exchange_kind() in link_network.hpp); other
+// networks go through the general loop.
 
 #include <cstddef>
 #include <cstdint>
+
+#include "vipro/core/link_network.hpp"
 
 namespace vipro::core::detail {
 
@@ -72,5 +74,7 @@ int window_best_isa();
 std::int64_t window_jitter(int isa, std::uint64_t bits, std::int32_t span);
 // one step over every link; returns the messages lost this step
 std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l);
+// the same in portable C++, telling the observer of every message's fate
+std::int64_t window_exchange_traced(const WindowStep& p, const WindowLinks& l, MessageObserver& observer);
 
 }  // namespace vipro::core::detail

@@ -109,8 +109,8 @@ MessagesWriter::MessagesWriter(const std::filesystem::path& file) : file_(file) 
   file_.write("send_step,receive_step,from,to,value,age,dropped,used\n");
 }
 
-void MessagesWriter::on_step(const sim::StepView& v) {
-  for (const core::MessageEvent& m : v.consensus.events()) {
+void MessagesWriter::on_message(const core::MessageEvent& m) {
+  {
     line_.clear();
     append_integer(line_, m.sent);
     line_ += ',';

@@ -102,7 +102,7 @@ core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t del
     d.link_delay.resize(e);
     for (std::size_t k = 0; k < e; ++k)  // one draw per directed link, from link_seed
       d.link_delay[k] = static_cast<std::int32_t>(*dmin + static_cast<std::int64_t>(
-                            core::counter_uniform(d.seed, k, 0, 7) * static_cast<double>(*dmax - *dmin + 1)));
+                            core::counter_uniform(d.seed, k, 0, core::Stream::link_delay) * static_cast<double>(*dmax - *dmin + 1)));
   }
   if (const toml::node* links = net.find("link")) {
     const toml::array* arr = links->as_array();
@@ -701,7 +701,6 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   cdef.dimensions = network.dimensions;
   cdef.initial = std::move(x0);
   cdef.network = std::move(network.links);
-  cdef.network.trace = output.messages;
 
   // what the run would write, estimated before anything is written (the run itself may be fine:
   // 10^9 steps without files are only time)

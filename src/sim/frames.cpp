@@ -37,6 +37,35 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.plot_hi = *std::max_element(x0.begin(), x0.end());
   if (!(snap_.plot_hi > snap_.plot_lo)) snap_.plot_lo -= 1, snap_.plot_hi += 1;
   message_spacing_ = std::max<std::int64_t>(1, (c.delay() + 2) / 3);
+  believed_.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(c.dimensions()));
+}
+
+const std::vector<double>& FrameSource::believed(const core::ConsensusState& s) {
+  const core::Consensus& c = model_.consensus;
+  const auto n = static_cast<std::size_t>(c.agents());
+  const core::LinkState* links = s.links();
+  if (!links) {
+    for (std::int32_t d = 0; d < c.dimensions(); ++d) {
+      auto row = s.delayed(d);
+      std::copy(row.begin(), row.end(), believed_.begin() + static_cast<std::ptrdiff_t>(d * n));
+    }
+    return believed_;
+  }
+  // per sender, the link whose value is the oldest; an agent nobody hears keeps its own state
+  std::vector<std::int64_t>& oldest = oldest_sent_;
+  oldest.assign(n, s.step() + 1);
+  for (std::int32_t d = 0; d < c.dimensions(); ++d) {
+    auto row = s.x(d);
+    std::copy(row.begin(), row.end(), believed_.begin() + static_cast<std::ptrdiff_t>(d * n));
+  }
+  const auto senders = c.graph().neighbours();
+  for (std::size_t e = 0; e < links->links(); ++e) {
+    const auto j = static_cast<std::size_t>(senders[e]);
+    if (links->held_sent[e] >= oldest[j]) continue;
+    oldest[j] = links->held_sent[e];
+    for (std::int32_t d = 0; d < c.dimensions(); ++d) believed_[d * n + j] = links->held_values(d)[e];
+  }
+  return believed_;
 }
 
 void FrameSource::on_step(const StepView& v) {
@@ -57,13 +86,15 @@ void FrameSource::on_step(const StepView& v) {
   snap_.disagreement = s.disagreement();
   snap_.below = s.disagreement() <= snap_.threshold;
   auto x = s.x(0), y = two_d ? s.x(1) : s.x(0);
-  auto dx = s.delayed(0), dy = two_d ? s.delayed(1) : s.delayed(0);
+  // where the others believe each robot is: x(k - d) under the uniform delay; under a per-link
+  // network the stalest value any neighbour really holds of it
+  const std::vector<double>& seen = believed(s);
   double mean = 0.0;
   for (std::int32_t i = 0; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
     render::RobotGlyph& r = snap_.robots[u];
     const physics::Vec2 t = map_.target(i, x[u], two_d ? y[u] : 0.0);
-    const physics::Vec2 ghost = map_.target(i, dx[u], two_d ? dy[u] : 0.0);
+    const physics::Vec2 ghost = map_.target(i, seen[u], two_d ? seen[u + static_cast<std::size_t>(n)] : 0.0);
     r.target_x = t.x, r.target_y = t.y, r.ghost_x = ghost.x, r.ghost_y = ghost.y;
     if (!v.robots.empty()) {  // the robots' real poses; without physics they stand on their targets
       r.x = v.robots[u].pose.x, r.y = v.robots[u].pose.y, r.theta = v.robots[u].pose.theta;
@@ -73,17 +104,18 @@ void FrameSource::on_step(const StepView& v) {
     mean += x[u];
   }
   snap_.consensus_estimate = mean / n;
-  // values in flight: sent at steps s in (k - d, k], a few per link, spaced so they glide
+  // values in flight on each link: sent at steps s in (k - d_e, k], a few per link, spaced so they
+  // glide; d_e is the link's own base delay
   snap_.messages.clear();
-  const std::int32_t d = c.delay();
-  if (d > 0) {
-    for (const auto& [i, j] : snap_.edges)
-      for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - d && sent >= 0; sent -= message_spacing_) {
-        const double progress = static_cast<double>(k - sent) / d;
-        snap_.messages.push_back({i, j, progress});
-        if (!c.graph().directed()) snap_.messages.push_back({j, i, progress});
-      }
-  }
+  const core::Graph& g = c.graph();
+  const core::NetworkDef& net = c.def().network;
+  for (std::int32_t to = 0; to < n; ++to)
+    for (auto e = g.offsets()[static_cast<std::size_t>(to)]; e < g.offsets()[static_cast<std::size_t>(to) + 1]; ++e) {
+      const std::int32_t from = g.neighbours()[static_cast<std::size_t>(e)];
+      const std::int64_t d = net.link_delay.empty() ? c.delay() : net.link_delay[static_cast<std::size_t>(e)];
+      for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - d && sent >= 0; sent -= message_spacing_)
+        snap_.messages.push_back({from, to, static_cast<double>(k - sent) / static_cast<double>(d)});
+    }
   // trails: the last `trail` frames' positions, oldest first
   const std::int32_t trail = model_.render.trail;
   if (trail > 0) {

@@ -139,7 +139,10 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   s.threshold = threshold(model);
 
   metrics::Tracker tracker(s.threshold);
-  core::ConsensusState state(cons);
+  core::ConsensusState::Options options;
+  for (StepObserver* o : observers)  // the message trace: one observer at most (messages.csv)
+    if (core::MessageObserver* m = o->messages()) options.trace = m;
+  core::ConsensusState state(cons, options);
   std::optional<Robots> robots;
   if (model.physics.enabled) robots.emplace(model, s.threshold);
   for (;;) {
@@ -177,24 +180,23 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   if (robots) s.physics = robots->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;
-    n.messages = state.messages_sent();
-    n.lost = state.messages_lost();
+    const core::LinkState& l = *state.links();
+    n.messages = l.messages_sent;
+    n.lost = l.messages_lost;
     n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
-    const auto sums = state.age_sum();
-    const auto maxes = state.age_max();
     const double steps = static_cast<double>(std::max<std::int64_t>(1, s.steps_run));
     double total = 0.0;
-    for (std::size_t e = 0; e < sums.size(); ++e) {
-      total += static_cast<double>(sums[e]);
-      n.max_age = std::max(n.max_age, maxes[e]);
+    for (std::size_t e = 0; e < l.links(); ++e) {
+      total += static_cast<double>(l.age_sum[e]);
+      n.max_age = std::max(n.max_age, l.age_max[e]);
     }
-    n.mean_age = sums.empty() ? 0.0 : total / (steps * static_cast<double>(sums.size()));
-    if (sums.size() <= 1000)
-      for (std::size_t e = 0; e < sums.size(); ++e) {
-        n.link_mean_age.push_back(static_cast<double>(sums[e]) / steps);
-        n.link_max_age.push_back(maxes[e]);
-        const auto sent = state.link_sent(e);
-        n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(state.link_lost()[e]) / static_cast<double>(sent) : 0.0);
+    n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
+    if (l.links() <= 1000)
+      for (std::size_t e = 0; e < l.links(); ++e) {
+        n.link_mean_age.push_back(static_cast<double>(l.age_sum[e]) / steps);
+        n.link_max_age.push_back(l.age_max[e]);
+        const auto sent = l.link_sent(e);
+        n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(l.lost[e]) / static_cast<double>(sent) : 0.0);
       }
     s.network = n;
   }

@@ -90,7 +90,9 @@ TEST_CASE("while k < d every agent hears x(0); afterwards x(k - d)", "[consensus
     rows.emplace_back(s.x(0).begin(), s.x(0).end());
   }
   CHECK(s.step() == 10);
-  CHECK(model.history_bytes() == 4 * 6 * 8);  // d + 1 rows of N doubles, whatever the step count
+  // d + 1 rows and x(0), each of N doubles rounded up to a 64-byte line plus 8 of padding (16 for
+  // N = 6), whatever the step count
+  CHECK(model.history_bytes() == (4 + 1) * 16 * 8);
 }
 
 TEST_CASE("two coordinates run the same protocol independently under a constant gain", "[consensus]") {

@@ -62,7 +62,7 @@ TEST_CASE("ring kernel: every width, every size, separate and aliased rows", "[k
         const double a = 0.11;
         // separate rows
         auto want = reference(rule, r.cur, r.del, n, a);
-        auto got = detail::ring_update(width, rule, r.cur, r.del, r.out, n, a);
+        auto got = detail::ring_kernel(width, rule)(r.cur, r.del, r.out, n, a);
         CHECK(same(want, r.out));
         double lo = want[0], hi = want[0];
         for (double v : want) lo = std::fmin(lo, v), hi = std::fmax(hi, v);
@@ -71,11 +71,11 @@ TEST_CASE("ring kernel: every width, every size, separate and aliased rows", "[k
         CHECK(got.finite);
         // in place over x(k - d), as the history does once k >= d
         want = reference(rule, r.cur, r.del, n, a);
-        detail::ring_update(width, rule, r.cur, r.del, r.del, n, a);
+        detail::ring_kernel(width, rule)(r.cur, r.del, r.del, n, a);
         CHECK(same(want, r.del));
         // d = 0: cur, del and out are one row
         want = reference(rule, r.cur, r.cur, n, a);
-        detail::ring_update(width, rule, r.cur, r.cur, r.cur, n, a);
+        detail::ring_kernel(width, rule)(r.cur, r.cur, r.cur, n, a);
         CHECK(same(want, r.cur));
       }
   }
@@ -88,7 +88,7 @@ TEST_CASE("ring kernel: an infinite or NaN value anywhere in the row is reported
       Rows r(41, 5);
       r.del[where] = std::numeric_limits<double>::quiet_NaN();
       INFO("width " << width << ", NaN at " << where);
-      CHECK_FALSE(detail::ring_update(width, UpdateRule::neighbor, r.cur, r.del, r.out, 41, 0.1).finite);
+      CHECK_FALSE(detail::ring_kernel(width, UpdateRule::neighbor)(r.cur, r.del, r.out, 41, 0.1).finite);
     }
   }
 }

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <tuple>
 #include <vector>
 
 #include "vipro/core/consensus.hpp"
@@ -52,9 +54,9 @@ struct NetworkRun {
   }
 };
 
-NetworkRun network_run(const ConsensusDef& def, int steps) {
+NetworkRun network_run(const ConsensusDef& def, int steps, std::optional<ExchangeKind> exchange = std::nullopt) {
   const Consensus m(def);
-  ConsensusState s(m);
+  ConsensusState s(m, {.exchange = exchange});
   NetworkRun r;
   auto record = [&] {
     for (std::int32_t c = 0; c < m.dimensions(); ++c) r.x.emplace_back(s.x(c).begin(), s.x(c).end());
@@ -64,13 +66,14 @@ NetworkRun network_run(const ConsensusDef& def, int steps) {
     step(m, s);
     record();
   }
-  r.windowed = s.windowed_exchange();
+  const LinkState& l = *s.links();
+  r.windowed = s.exchange_kind() == ExchangeKind::windowed;
   r.sent = s.messages_sent();
   r.lost = s.messages_lost();
-  r.age_sum.assign(s.age_sum().begin(), s.age_sum().end());
-  r.age_max.assign(s.age_max().begin(), s.age_max().end());
-  r.link_lost.assign(s.link_lost().begin(), s.link_lost().end());
-  for (std::size_t e = 0; e < r.age_sum.size(); ++e) r.link_sent.push_back(s.link_sent(e));
+  r.age_sum = l.age_sum;
+  r.age_max = l.age_max;
+  r.link_lost = l.lost;
+  for (std::size_t e = 0; e < r.age_sum.size(); ++e) r.link_sent.push_back(l.link_sent(e));
   return r;
 }
 
@@ -101,7 +104,7 @@ TEST_CASE("per-link delays all equal to d reproduce the uniform-delay run bit fo
 TEST_CASE("a message that overtakes an older one: latest and fifo give the values derived by hand", "[network]") {
   // link indices: agent 0 hears 1 on link 0; agent 1 hears 0 on link 1
   auto jitter = [](std::uint64_t seed, std::uint64_t link, std::uint64_t step) {
-    return static_cast<int>(counter_uniform(seed, link, step, 1) * 3);  // the message draw, jitter_max 2
+    return static_cast<int>(counter_uniform(seed, link, step, Stream::message) * 3);  // the message draw, jitter_max 2
   };
   std::uint64_t seed = 0;
   while (!(jitter(seed, 1, 0) == 2 && jitter(seed, 1, 1) == 0 && jitter(seed, 0, 0) == 0 && jitter(seed, 0, 1) == 0)) ++seed;
@@ -178,38 +181,88 @@ TEST_CASE("Gilbert–Elliott loss over 10^6 messages is within 0.003 of its stat
   CHECK(std::fabs(measured - stationary) < 0.003);
 }
 
-TEST_CASE("the trace's ages match its send and receive steps, within the delay bounds", "[network]") {
+namespace {
+
+// every message's fate, with the step whose exchange told it
+struct Collect final : MessageObserver {
+  std::vector<std::pair<std::int64_t, MessageEvent>> events;
+  std::int64_t now = 0;
+  void on_message(const MessageEvent& e) override { events.emplace_back(now, e); }
+};
+
+ConsensusDef traced_ring() {
   ConsensusDef def = base(Graph::ring(8), 4);
   def.network.jitter = Jitter::geometric;
   def.network.jitter_max = 6;
   def.network.jitter_p = 0.5;
   def.network.loss_model = LossModel::bernoulli;
   def.network.loss = 0.1;
-  def.network.trace = true;
+  return def;
+}
+
+Collect trace(const ConsensusDef& def, ExchangeKind kind, int steps) {
   const Consensus m(def);
-  ConsensusState s(m);
-  std::int64_t delivered = 0, dropped = 0, late = 0;
-  for (int k = 0; k < 300; ++k) {
+  Collect c;
+  ConsensusState s(m, {.exchange = kind, .trace = &c});
+  for (int k = 0; k < steps; ++k) {
+    c.now = k + 1;
     step(m, s);
-    (void)k;
-    for (const MessageEvent& e : s.events()) {
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the trace's ages match its send and receive steps, within the delay bounds", "[network]") {
+  for (ExchangeKind kind : {ExchangeKind::general, ExchangeKind::windowed}) {
+    INFO("exchange " << (kind == ExchangeKind::general ? "general" : "windowed"));
+    const Collect c = trace(traced_ring(), kind, 300);
+    std::int64_t delivered = 0, dropped = 0, late = 0;
+    for (const auto& [now, e] : c.events) {
       if (e.arrival < 0) {
         ++dropped;
+        REQUIRE(e.sent == now);  // a loss is told when the message is sent
         continue;
       }
       ++delivered;
       REQUIRE(e.arrival - e.sent >= 4);
       REQUIRE(e.arrival - e.sent <= 10);
-      // events belong to the current row: a used message arrives at it; a superseded one was
-      // overtaken by a message sent at it
-      REQUIRE((e.used ? e.arrival == s.step() : e.arrival >= s.step()));
+      // a used message is told when it arrives; a superseded one no later than its arrival
+      REQUIRE((e.used ? e.arrival == now : e.arrival >= now));
       late += e.used ? 0 : 1;
     }
+    CHECK(dropped > 0);
+    CHECK(delivered > 1000);
+    CHECK(late > 0);  // with jitter, some arrive after a fresher message
   }
-  CHECK(dropped > 0);
-  CHECK(delivered > 1000);
-  CHECK(late > 0);  // with jitter, some arrive after a fresher message
-  for (std::size_t e = 0; e < s.age_max().size(); ++e) CHECK(s.age_max()[e] >= 4);
+}
+
+TEST_CASE("both exchanges tell the trace the same messages", "[network]") {
+  for (Delivery delivery : {Delivery::latest, Delivery::fifo}) {
+    ConsensusDef def = traced_ring();
+    def.network.delivery = delivery;
+    // messages sent before the last H = 10 steps: the two tell a superseded message at different
+    // steps (general: when the newer one is sent; windowed: when it is queued), so only these are
+    // told by both within the run
+    auto sorted = [](Collect c) {
+      std::vector<std::tuple<std::int64_t, std::int64_t, std::int32_t, std::int32_t, double, bool>> v;
+      for (const auto& [now, e] : c.events)
+        if (e.sent < 300 - 10) v.emplace_back(e.sent, e.arrival, e.from, e.to, e.value, e.used);
+      std::sort(v.begin(), v.end());
+      return v;
+    };
+    const auto general = sorted(trace(def, ExchangeKind::general, 300));
+    const auto windowed = sorted(trace(def, ExchangeKind::windowed, 300));
+    CHECK(general.size() > 2000);
+    CHECK(general == windowed);
+  }
+}
+
+TEST_CASE("a trace does not change which exchange runs", "[network]") {
+  const Consensus m(traced_ring());
+  Collect c;
+  CHECK(ConsensusState(m, {.trace = &c}).exchange_kind() == ExchangeKind::windowed);
+  CHECK(ConsensusState(m).exchange_kind() == ExchangeKind::windowed);
 }
 
 TEST_CASE("the local gain equals the global adaptive gain where every agent sees everything at once", "[network][gain]") {
@@ -352,11 +405,9 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
               fast.network.link_delay.assign(100, 6);
               fast.network.link_delay[3] = variant == 5 ? 70 : 63;
             }
-            ConsensusDef general = fast;
-            general.network.trace = true;
             INFO("delivery " << int(delivery) << ", rule " << int(rule) << ", D " << dims << ", jitter_max "
                               << jitter_max << ", variant " << variant);
-            const NetworkRun a = network_run(fast, 300), b = network_run(general, 300);
+            const NetworkRun a = network_run(fast, 300), b = network_run(fast, 300, ExchangeKind::general);
             CHECK(a.windowed == (variant != 5 && jitter_max <= 7));
             CHECK_FALSE(b.windowed);
             CHECK(a == b);

@@ -161,7 +161,7 @@ void BM_NetworkLossJitter(benchmark::State& st) {
   def.delay = 20;
   if (st.range(2) == 1)
     for (std::int32_t e = 0; e < 2 * n; ++e)
-      def.network.link_delay.push_back(15 + static_cast<std::int32_t>(core::counter_bits(7, e, 0, 0) % 11));
+      def.network.link_delay.push_back(15 + static_cast<std::int32_t>(core::counter_bits(7, e, 0, core::Stream{0}) % 11));
   def.network.jitter = core::Jitter::uniform;
   def.network.jitter_max = 5;
   def.network.loss_model = core::LossModel::bernoulli;

@@ -1,28 +1,34 @@
 #pragma once
-// The discrete-time consensus protocol with a uniform communication delay (DESIGN.md §1).
+// The discrete-time consensus protocol with communication delays (docs/model.md).
 //
-//   neighbor rule (the paper's):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k))
-//   full rule (classic variant):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k-d))
+// Model / state split as in MuJoCo: `Consensus` is immutable once built and validated; it picks
+// the update law (protocol.hpp) and the history depth once. `ConsensusState` holds everything that
+// changes and is advanced by `step(model, state)`, which allocates nothing. It is made of three
+// parts with seams of their own: the delay history (history.hpp), the link network when links are
+// not all alike (link_network.hpp), and the per-agent gains.
 //
 // While k - d < 0 every agent uses the initial state x(0) ("the robot agent assumes the initial
 // state of its neighbour"). Each of the D state coordinates runs the same protocol.
-//
-// Model / state split as in MuJoCo: `Consensus` is immutable once built and validated;
-// `ConsensusState` holds everything that changes and is advanced by `step(model, state)`, which
-// allocates nothing.
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <vector>
 
 #include "vipro/core/gain.hpp"
 #include "vipro/core/graph.hpp"
+#include "vipro/core/history.hpp"
+#include "vipro/core/link_network.hpp"
 #include "vipro/core/network.hpp"
+#include "vipro/core/protocol.hpp"
 
 namespace vipro::core {
 
-enum class UpdateRule { neighbor, full };
+namespace detail {
+class AgentGains;
+}
 
 struct ConsensusDef {
   Graph graph;                          // who hears whom, with weights a_ij
@@ -46,21 +52,24 @@ class Consensus {
   std::int32_t agents() const { return def_.graph.agents(); }
   std::int32_t dimensions() const { return def_.dimensions; }
   std::int32_t delay() const { return def_.delay; }
-  // the oldest step a message can come from: max link delay + jitter_max (= delay when uniform)
-  std::int32_t history_delay() const { return history_delay_; }
+  // H: the oldest step a message can come from, k - H (network.hpp's history_depth)
+  std::int32_t history_depth() const { return history_depth_; }
   // x_c(0) for coordinate c, coordinate-major                                    (N)
   std::span<const double> initial(std::int32_t c) const;
+  std::span<const double> initial() const { return initial_by_coordinate_; }  // (D x N)
   double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
-  // bytes the state's delay history takes: H + 1 rows of N*D doubles (H + 2 without a per-link
-  // network when the graph's kernel cannot write in place: every graph but the ring, or with
-  // local or age gains)
+  const Protocol& protocol() const { return *protocol_; }
+  // the link network's view of the model (when the network is active)
+  LinkModel link_model() const { return {def_.graph, def_.network, def_.delay, def_.rule == UpdateRule::full}; }
+  // bytes the state's delay history takes (History::bytes for this model)
   std::int64_t history_bytes() const;
 
  private:
   ConsensusDef def_;
   std::vector<double> initial_by_coordinate_;  // (D x N)
   double initial_disagreement_ = 0.0;
-  std::int32_t history_delay_ = 0;
+  std::int32_t history_depth_ = 0;
+  std::shared_ptr<const Protocol> protocol_;  // shared: the model is copied, the law never changes
 };
 
 // Largest per-coordinate spread max_i x_i - min_i x_i over D coordinates stored one after another.
@@ -70,79 +79,56 @@ double disagreement(std::span<const double> coordinate_major, std::int32_t agent
 // Everything that changes during a run.
 class ConsensusState {
  public:
-  explicit ConsensusState(const Consensus& model);  // allocates the whole delay history once
-  ConsensusState(const ConsensusState&) = delete;  // ring_ points into history_
+  // How a state runs, beyond the model: which link exchange (by default what exchange_kind()
+  // picks; ExchangeKind::general forces the general one, so tests can hold the two against each
+  // other) and who is told of every message's fate (null: nobody; not owned, must outlive the state).
+  struct Options {
+    std::optional<ExchangeKind> exchange = std::nullopt;
+    MessageObserver* trace = nullptr;
+  };
+  // allocates the whole delay history once
+  explicit ConsensusState(const Consensus& model) : ConsensusState(model, Options{}) {}
+  ConsensusState(const Consensus& model, Options options);
+  ConsensusState(const ConsensusState&) = delete;
   ConsensusState& operator=(const ConsensusState&) = delete;
-  ConsensusState(ConsensusState&&) = default;  // vector moves keep the buffers
+  ConsensusState(ConsensusState&&) noexcept;
+  ~ConsensusState();
 
   std::int64_t step() const { return step_; }                 // k
   std::span<const double> x(std::int32_t c) const;            // x_c(k)              (N)
-  std::span<const double> delayed(std::int32_t c) const;      // x_c(k - d), x_c(0) while k < d
+  // x_c(k - d), x_c(0) while k < d: what every neighbour holds under the uniform delay. Under a
+  // per-link network each link holds its own value: read links() (std::logic_error here)
+  std::span<const double> delayed(std::int32_t c) const;
   double disagreement() const { return disagreement_; }       // δ(k)
   double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
                                                               // (local, age: the mean over agents)
-  std::span<const double> agent_gains() const { return gains_; }  // a_i(k) (local, age)    (N)
+  std::span<const double> agent_gains() const;                // a_i(k) (local, age)    (N)
   bool finite() const { return finite_; }                     // false once a value is inf or NaN
+  const History& history() const { return history_; }
 
-  // per-link network (when the model's network is active)
-  bool windowed_exchange() const { return windowed_; }  // the fast implementation (network.hpp)
-  std::int64_t messages_sent() const { return sent_; }
-  std::int64_t messages_lost() const { return lost_; }
-  std::span<const MessageEvent> events() const { return events_; }  // this step's, when tracing
-  std::span<const std::int64_t> age_sum() const { return age_sum_; } // per link, over steps   (E)
-  std::span<const std::int64_t> age_max() const { return age_max_; } // per link              (E)
-  std::int64_t link_sent(std::size_t e) const { return exchanges_ - link_down_[e]; }
-  std::span<const std::int64_t> link_lost() const { return link_lost_; }
+  // the per-link network (when the model's network is active; null otherwise)
+  const LinkState* links() const { return links_.get(); }
+  ExchangeKind exchange_kind() const;                         // which implementation runs
+  std::int64_t messages_sent() const { return links_ ? links_->messages_sent : 0; }
+  std::int64_t messages_lost() const { return links_ ? links_->messages_lost : 0; }
 
  private:
   friend void step(const Consensus& model, ConsensusState& state);
   friend void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
-  const double* row(std::int64_t k) const;
-  double* row(std::int64_t k);
+  // once row k is complete: the network's sends and deliveries of step k, then the per-agent gains
+  // from what each agent holds at k (so observers of row k see a(k))
+  void prepare(const Consensus& model);
+  void update_gains(const Consensus& model);
 
-  std::int32_t agents_ = 0;
-  std::int32_t dimensions_ = 1;
-  std::int32_t delay_ = 0;
   std::int64_t step_ = 0;
   double disagreement_ = 0.0;
   double gain_ = 0.0;
   bool finite_ = true;
-  // A row holds D coordinate blocks of `stride_` doubles (N rounded up to a 64-byte line, plus
-  // row_padding), each block starting on a line: the kernels load whole aligned vectors.
-  static constexpr std::int64_t row_padding = 8;
-  std::int64_t stride_ = 0;
-  std::vector<double> history_;  // storage of every row below, plus alignment slack
-  std::vector<double*> ring_;    // row k of the history is ring_[k mod (d + 1)]           (d + 1)
-  double* spare_ = nullptr;      // where x(k+1) is written when the kernel cannot work in place
-  double* initial_ = nullptr;    // x(0), kept apart from the ring
-  // once row k is complete: the network's sends and deliveries of step k, then the per-agent
-  // gains from what each agent holds at k (so observers of row k see a(k))
-  void prepare(const Consensus& model);
-  void exchange(const Consensus& model);
-  void exchange_windowed(const Consensus& model);  // the common case (src/core/exchange.hpp)
-  bool windowed_ = false;               // the model's network fits the windowed exchange
-  void compute_gains(const Consensus& model);
-  std::vector<double> gains_;           // a_i(k), local and age gains                     (N)
-  std::vector<double> initial_spread_;  // s_i(0)                                           (N)
-  std::vector<double> seen_spread_;     // s_i(k)                                           (N)
-  // network state, per CSR link e (receiver-major)                                        (E ...)
-  std::vector<double> held_;            // the value used, coordinate-major               (D x E)
-  std::vector<double> held_own_;        // the receiver's own value at that send step      (D x E)
-  std::vector<std::int64_t> held_sent_; // its send step
-  std::vector<std::int32_t> calendar_;  // general: send step arriving at t mod (H+1), -1 none (E x (H+1))
-  std::vector<std::int64_t> last_arrival_;  // general, fifo
-  std::vector<std::uint64_t> queue_;    // windowed: the next jitter_max + 1 steps' arrivals
-  std::vector<std::uint64_t> chain_;    // windowed, Gilbert–Elliott: the last 64 states per link
-  std::vector<double> loss_threshold_;  // windowed: per-link loss rate * 2^26
-  std::vector<double> geometric_tail_;  // windowed, geometric jitter: p^(m+1), m < jitter_max
-  std::vector<std::uint8_t> bad_;       // general, Gilbert–Elliott state
-  std::vector<std::int32_t> receiver_;  // receiver of each link
-  std::vector<std::int64_t> age_sum_;
-  std::vector<std::int64_t> age_max_, link_down_, link_lost_;  // link_down_: steps a link was down
-  std::int64_t exchanges_ = 0;          // steps exchanged
-  std::vector<MessageEvent> events_;
-  const std::uint8_t* link_up_ = nullptr;  // the schedule's links at this step; null: all
-  std::int64_t sent_ = 0, lost_ = 0;
+  History history_;
+  std::unique_ptr<LinkState> links_;         // per-link network; null under the uniform delay
+  std::unique_ptr<LinkExchange> exchange_;
+  std::unique_ptr<detail::AgentGains> gains_;  // local and age gains; null otherwise
+  MessageObserver* trace_ = nullptr;
 };
 
 // Replaces x(k) by measured values (feedback coupling: what the agents broadcast and use is where

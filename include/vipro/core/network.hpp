@@ -13,16 +13,13 @@
 // With equal delays, no jitter and no loss this is exactly the uniform delay (tested byte for byte),
 // and the uniform case never goes through it.
 //
-// Two implementations, one result (tested bit for bit, counters included): the general loop keeps a
-// calendar of arrivals per link (H + 1 send steps) and handles everything; the windowed exchange
-// (src/core/exchange.hpp) reads each message's fate when it can first arrive and keeps a link's next
-// jitter_max + 1 arrivals in one 64-bit word. The windowed one runs whenever the network has no
-// trace and no schedule, jitter_max <= 7, and, with Gilbert–Elliott loss, no link delay above 63
-// (ConsensusState::windowed_exchange() tells).
+// The exchange that implements it is in link_network.hpp.
 
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include "vipro/core/counter_rng.hpp"
 
 namespace vipro::core {
 
@@ -44,7 +41,6 @@ struct NetworkDef {
   double ge_loss_good = 0.0;             //                  loss rate in the good state
   double ge_loss_bad = 0.5;              //                  loss rate in the bad state
   std::uint64_t seed = 0;
-  bool trace = false;                    // record every message (messages.csv)
   // switching topologies: from `step` on, the links whose mask entry is 1 exist (the graph is the
   // union of every phase's links); the first phase starts at step 0
   struct Phase {
@@ -57,24 +53,23 @@ struct NetworkDef {
   bool active() const {
     return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty();
   }
+  // the longest base delay of any link (base_delay for links without one of their own)
+  std::int32_t longest_delay(std::int32_t base_delay) const {
+    std::int32_t top = link_delay.empty() ? base_delay : 0;
+    for (std::int32_t d : link_delay) top = d > top ? d : top;
+    return top;
+  }
+  // H, the history depth: the oldest step a message can come from, k - H (the longest link delay
+  // plus jitter_max); the uniform delay itself when the network is inactive
+  std::int32_t history_depth(std::int32_t base_delay) const {
+    if (!active()) return base_delay;
+    return longest_delay(base_delay) + (jitter == Jitter::none ? 0 : jitter_max);
+  }
   // stationary loss rate of the Gilbert–Elliott chain
   double ge_stationary_loss() const {
     const double bad = ge_good_to_bad / (ge_good_to_bad + ge_bad_to_good);
     return (1.0 - bad) * ge_loss_good + bad * ge_loss_bad;
   }
 };
-
-// one message, for the trace: arrival is -1 when it was lost
-struct MessageEvent {
-  std::int64_t sent = 0;
-  std::int64_t arrival = -1;
-  std::int32_t from = 0, to = 0;
-  double value = 0.0;  // coordinate 0
-  bool used = true;    // false: arrived after a fresher one (latest) and was discarded
-};
-
-// counter-based draws from (seed, link, step, stream): 64 random bits, or a double in [0, 1)
-std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream);
-double counter_uniform(std::uint64_t seed, std::uint64_t link, std::uint64_t step, std::uint64_t stream);
 
 }  // namespace vipro::core

@@ -49,11 +49,13 @@ class RobotsWriter final : public sim::StepObserver {
 // messages.csv (output.messages with a per-link network): one row per message,
 // `send_step,receive_step,from,to,value,age,dropped,used` (receive_step and age empty when dropped;
 // used = false for a message that arrived after a fresher one and was discarded)
-class MessagesWriter final : public sim::StepObserver {
+class MessagesWriter final : public sim::StepObserver, public core::MessageObserver {
  public:
   explicit MessagesWriter(const std::filesystem::path& file);
-  void on_step(const sim::StepView& view) override;
+  void on_step(const sim::StepView&) override {}
   void on_finish(const metrics::Summary& summary) override;
+  core::MessageObserver* messages() override { return this; }
+  void on_message(const core::MessageEvent& event) override;
 
  private:
   AtomicFile file_;

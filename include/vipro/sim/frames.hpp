@@ -29,6 +29,10 @@ class FrameSource final : public StepObserver {
   std::vector<float> trail_ring_;  // (robots x trail x 2), slot = frame mod trail
   std::int64_t frames_ = 0;
   std::int64_t message_spacing_ = 1;
+  // what the others believe of each agent, coordinate-major (D x N)
+  const std::vector<double>& believed(const core::ConsensusState& s);
+  std::vector<double> believed_;
+  std::vector<std::int64_t> oldest_sent_;
 };
 
 class SeriesRecorder final : public StepObserver {

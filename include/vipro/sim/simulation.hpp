@@ -31,6 +31,8 @@ class StepObserver {
   virtual ~StepObserver() = default;
   virtual void on_step(const StepView& view) = 0;
   virtual void on_finish(const metrics::Summary& /*summary*/) {}
+  // an observer that also wants every message's fate on a per-link network (messages.csv)
+  virtual core::MessageObserver* messages() { return nullptr; }
 };
 
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)

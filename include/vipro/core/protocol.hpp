@@ -1,0 +1,63 @@
+#pragma once
+// The protocol seam: the update law, from what an agent has at step k (its own state, the values
+// delivered to it, its gain) to its next state. The paper's two laws are its implementations
+// (docs/model.md, "The update laws"):
+//
+//   neighbor (the paper's):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k))
+//   full (classic variant):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k-d))
+//
+// A protocol is chosen once, when the model is built (make_protocol); it picks its kernel then too
+// (the ring's vector kernel, the held-value ring kernel or the CSR kernel, with one gain or one per
+// agent), so a step never branches on the law. docs/design.md says how to add one.
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+
+#include "vipro/core/graph.hpp"
+
+namespace vipro::core {
+
+enum class UpdateRule { neighbor, full };
+std::string_view to_string(UpdateRule r);
+
+// the range of a row just written, for δ: lo and hi over the agents; finite false once a value is
+// inf or NaN
+struct RowRange {
+  double lo, hi;
+  bool finite;
+};
+
+// What one coordinate's update reads. Under the uniform delay the neighbours' values are the row
+// x(k - d); under a per-link network each link holds its own (link_network.hpp).
+struct Delivered {
+  const double* current = nullptr;   // x(k)                                                     (N)
+  const double* delayed = nullptr;   // uniform delay: x(k - d); null under a per-link network   (N)
+  const double* held = nullptr;      // per-link network: the value link e holds                  (E)
+  const double* held_own = nullptr;  // per-link network: the receiver's own value at that send   (E)
+  const std::uint8_t* up = nullptr;  // switching topologies: 1 for the links that exist now; null: all (E)
+  double gain = 0.0;                 // a(k), when gains is null
+  const double* gains = nullptr;     // a_i(k), one per agent (local and age gains)              (N)
+};
+
+// How the model feeds a protocol, known when it is built.
+struct ProtocolInputs {
+  bool per_link = false;     // a per-link network delivers the values (held), not the row x(k - d)
+  bool per_agent_gain = false;
+  bool switching = false;    // links go up and down ([[network.schedule]])
+};
+
+class Protocol {
+ public:
+  virtual ~Protocol() = default;
+  virtual UpdateRule rule() const = 0;
+  // whether x(k+1) may be written over the row x(k - d) it reads (then the history needs no spare row)
+  virtual bool writes_in_place() const = 0;
+  // x(k+1) of one coordinate into `next` (N); returns its range. graph: the model's, the one the
+  // protocol was made for
+  virtual RowRange advance(const Graph& graph, const Delivered& in, double* next) const = 0;
+};
+
+std::unique_ptr<const Protocol> make_protocol(UpdateRule rule, const Graph& graph, const ProtocolInputs& inputs);
+
+}  // namespace vipro::core

@@ -1,0 +1,179 @@
+// The paper's two update laws behind the protocol seam, and the CSR kernels for any graph.
+#include "vipro/core/protocol.hpp"
+
+#include "kernels.hpp"
+#include "row_range.hpp"
+
+#include <type_traits>
+
+namespace vipro::core {
+
+std::string_view to_string(UpdateRule r) { return r == UpdateRule::neighbor ? "neighbor" : "full"; }
+
+namespace {
+
+using detail::LaneRange;
+using detail::lanes;
+
+// What agent i holds of its neighbours: under a uniform delay, the row x(k - d).
+struct UniformDelivery {
+  const double* delayed;  // x_c(k - d)   (N)
+  static constexpr bool masked = false;
+  double neighbour(std::int64_t /*edge*/, std::int32_t j) const { return delayed[j]; }
+  double own(std::int64_t /*edge*/, std::int32_t i) const { return delayed[i]; }
+  bool link_up(std::int64_t) const { return true; }
+};
+
+// What agent i holds when links differ: the values the network delivered, per link.
+template <bool Masked>
+struct LinkDelivery {
+  const double* held;  // per link, this coordinate   (E)
+  const double* own_then;  // the receiver's value at the held message's send step   (E)
+  const std::uint8_t* up;  // switching topologies: which links exist now
+  static constexpr bool masked = Masked;
+  double neighbour(std::int64_t edge, std::int32_t /*j*/) const { return held[edge]; }
+  double own(std::int64_t edge, std::int32_t /*i*/) const { return own_then[edge]; }
+  bool link_up(std::int64_t edge) const { return up[edge] != 0; }
+};
+
+// the gain of agent i's update: one for all, or one each (local and age gains)
+struct ScalarGain {
+  double a;
+  double operator()(std::int32_t) const { return a; }
+};
+struct AgentGain {
+  const double* a;  // (N)
+  double operator()(std::int32_t i) const { return a[i]; }
+};
+
+// Any graph: CSR rows, weights a_ij. The full law subtracts the receiver's own value as of the held
+// message (x_i(k - d)); the neighbor law its current one.
+template <UpdateRule R, class Delivery, class Gain>
+detail::Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double* out, Gain a) {
+  const std::int64_t* off = g.offsets().data();
+  const std::int32_t* nb = g.neighbours().data();
+  const double* w = g.weights().data();
+  const std::int32_t n = g.agents();
+  LaneRange lr;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const std::int64_t b = off[i], e = off[i + 1];
+    double v = cur[i];
+    auto self = [&](std::int64_t k) {
+      if constexpr (R == UpdateRule::neighbor) return cur[i];
+      else return held.own(k, i);
+    };
+    if constexpr (Delivery::masked) {  // links may be down: the sum of those up, none if all are down
+      bool any = false;
+      double acc = 0.0;
+      for (std::int64_t k = b; k < e; ++k) {
+        if (!held.link_up(k)) continue;
+        const double term = w[k] * (held.neighbour(k, nb[k]) - self(k));
+        acc = any ? acc + term : term;  // the first term alone, as the plain sum starts
+        any = true;
+      }
+      if (any) v = cur[i] + a(i) * acc;
+    } else if (b < e) {
+      double acc = w[b] * (held.neighbour(b, nb[b]) - self(b));
+      for (std::int64_t k = b + 1; k < e; ++k) acc += w[k] * (held.neighbour(k, nb[k]) - self(k));
+      v = cur[i] + a(i) * acc;
+    }
+    out[i] = v;
+    lr.add(i % lanes, v);
+  }
+  return lr.fold();
+}
+
+// The ring over a per-link network, neighbor law, one gain: agent i holds held[2i] from i-1 and
+// held[2i+1] from i+1 (the ring's CSR order); the same arithmetic as csr_kernel, in blocks.
+detail::Range ring_held_kernel(const double* cur, const double* held, double* out, std::int64_t n, double a) {
+  LaneRange lr;
+  std::int64_t i = 0;
+  for (; i + lanes <= n; i += lanes)
+    for (int j = 0; j < lanes; ++j) {
+      const std::int64_t q = i + j;
+      const double c = cur[q];
+      const double v = c + a * ((held[2 * q] - c) + (held[2 * q + 1] - c));
+      out[q] = v;
+      lr.add(j, v);
+    }
+  for (; i < n; ++i) {
+    const double c = cur[i];
+    const double v = c + a * ((held[2 * i] - c) + (held[2 * i + 1] - c));
+    out[i] = v;
+    lr.add(0, v);
+  }
+  return lr.fold();
+}
+
+// One coordinate's update, as chosen for the model: a plain function, so a step costs one indirect
+// call per coordinate whatever the law, the graph and the delivery.
+using Kernel = RowRange (*)(const Graph& g, const Delivered& in, double* next, detail::RingKernel ring);
+
+template <UpdateRule R, class Gain>
+Gain gain_of(const Delivered& in) {
+  if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
+  else return ScalarGain{in.gain};
+}
+
+template <UpdateRule R, class Gain>
+RowRange csr_uniform(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
+  return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, gain_of<R, Gain>(in)).row_range();
+}
+template <UpdateRule R, class Gain, bool Masked>
+RowRange csr_links(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
+  return csr_kernel<R>(g, in.current, LinkDelivery<Masked>{in.held, in.held_own, in.up}, next, gain_of<R, Gain>(in))
+      .row_range();
+}
+RowRange ring_uniform(const Graph& g, const Delivered& in, double* next, detail::RingKernel ring) {
+  return ring(in.current, in.delayed, next, g.agents(), in.gain);
+}
+RowRange ring_links(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
+  return ring_held_kernel(in.current, in.held, next, g.agents(), in.gain).row_range();
+}
+
+template <UpdateRule R>
+Kernel choose_kernel(const Graph& g, const ProtocolInputs& in) {
+  const bool ring = g.topology() == Topology::ring && g.unit_weights();
+  if (in.per_link) {
+    if (in.per_agent_gain)
+      return in.switching ? &csr_links<R, AgentGain, true> : &csr_links<R, AgentGain, false>;
+    if (R == UpdateRule::neighbor && ring && !in.switching) return &ring_links;
+    return in.switching ? &csr_links<R, ScalarGain, true> : &csr_links<R, ScalarGain, false>;
+  }
+  if (in.per_agent_gain) return &csr_uniform<R, AgentGain>;
+  if (ring) return &ring_uniform;
+  return &csr_uniform<R, ScalarGain>;
+}
+
+// The paper's laws: the neighbor law and the full law differ only in whose delayed value is
+// subtracted, so one template serves both.
+template <UpdateRule R>
+class LinearConsensus final : public Protocol {
+ public:
+  LinearConsensus(const Graph& g, const ProtocolInputs& in)
+      : kernel_(choose_kernel<R>(g, in)), ring_(detail::ring_kernel(detail::ring_best_width(), R)) {}
+  UpdateRule rule() const override { return R; }
+  // the ring's vector kernel writes over x(k - d); the per-link kernels read x(k) and the held
+  // values only, so x(k+1) may take the slot of the row the exchange read last. The CSR kernel on
+  // the uniform delay may not (it reads x_j(k - d) after writing x_i(k+1)).
+  bool writes_in_place() const override { return kernel_ == &ring_uniform || !uniform_csr(); }
+  RowRange advance(const Graph& g, const Delivered& in, double* next) const override {
+    return kernel_(g, in, next, ring_);
+  }
+
+ private:
+  bool uniform_csr() const {
+    return kernel_ == &csr_uniform<R, ScalarGain> || kernel_ == &csr_uniform<R, AgentGain>;
+  }
+  Kernel kernel_;
+  detail::RingKernel ring_;
+};
+
+}  // namespace
+
+std::unique_ptr<const Protocol> make_protocol(UpdateRule rule, const Graph& graph, const ProtocolInputs& inputs) {
+  if (rule == UpdateRule::neighbor) return std::make_unique<LinearConsensus<UpdateRule::neighbor>>(graph, inputs);
+  return std::make_unique<LinearConsensus<UpdateRule::full>>(graph, inputs);
+}
+
+}  // namespace vipro::core

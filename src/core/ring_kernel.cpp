@@ -1,0 +1,207 @@
+// The ring kernel: neighbours i-1 and i+1 with unit weights, the paper's graph, at the widest
+// vectors this processor has. Bit-identical to the CSR kernel of protocol.cpp (tested).
+#include "kernels.hpp"
+#include "row_range.hpp"
+
+// The vector helpers below are always inlined into functions compiled for one instruction set;
+// GCC's note that passing 32/64-byte vectors by value changed ABI does not apply to them.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+namespace vipro::core::detail {
+
+namespace {
+
+// W doubles in one register (GCC/Clang vector extension: SSE2, AVX2, AVX-512 or NEON). Every
+// operation is element-wise and min/max are exact, so each width gives the same bits.
+typedef double v2d __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef double v8d __attribute__((vector_size(64)));
+typedef long long m2 __attribute__((vector_size(16)));  // shuffle masks
+typedef long long m4 __attribute__((vector_size(32)));
+typedef long long m8 __attribute__((vector_size(64)));
+template <int W> struct WideType;
+template <> struct WideType<2> { using type = v2d; using mask = m2; };
+template <> struct WideType<4> { using type = v4d; using mask = m4; };
+template <> struct WideType<8> { using type = v8d; using mask = m8; };
+
+template <int W>
+struct Wide {
+  using type = typename WideType<W>::type;
+  [[gnu::always_inline]] static type load(const double* p) {
+    type v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  [[gnu::always_inline]] static void store(double* p, type v) { __builtin_memcpy(p, &v, sizeof v); }
+  // W consecutive lanes of the concatenation (a, b), from lane Start: one shuffle
+  template <int Start, int... I>
+  [[gnu::always_inline]] static type window(type a, type b, std::integer_sequence<int, I...>) {
+#if defined(__clang__)
+    return __builtin_shufflevector(a, b, (Start + I)...);
+#else
+    using mask = typename WideType<W>::mask;
+    return __builtin_shuffle(a, b, mask{(Start + I)...});
+#endif
+  }
+  // (p[W-1], s[0], ..., s[W-2]): the left neighbours of block s
+  [[gnu::always_inline]] static type shift_in(type p, type s) {
+    return window<W - 1>(p, s, std::make_integer_sequence<int, W>{});
+  }
+  // (s[1], ..., s[W-1], q[0]): the right neighbours of block s
+  [[gnu::always_inline]] static type shift_out(type s, type q) {
+    return window<1>(s, q, std::make_integer_sequence<int, W>{});
+  }
+  [[gnu::always_inline]] static type splat(double x) {
+    type v;
+    for (int j = 0; j < W; ++j) v[j] = x;
+    return v;
+  }
+};
+
+// How far ahead (in doubles) the stale row x(k - d) is prefetched. It was written d steps ago and
+// lives in DRAM for large N; the hardware prefetcher alone leaves ~15 % on the table
+// (tools/bench: BM_Step/1000000).
+constexpr std::int64_t prefetch_ahead = 1024;
+
+// Ring fast path: neighbours i-1 and i+1 with unit weights; bit-identical to the generic kernel.
+//
+// It writes in place: `out` may be the very row `del` (the slot of x(k-d) receives x(k+1), so the
+// history needs d + 1 rows, not d + 2), and for d = 0 `cur` is that row too. Every value is read
+// before its slot is overwritten: the vector loop loads each block of x(k-d) once, aligned, one
+// block ahead of the store, and builds both neighbour vectors from registers by shuffles; agents 0
+// and n-1, whose neighbours wrap around, are stored last. Rows start on 64-byte lines and have
+// `row_padding` spare doubles at the end (the one-block-ahead load may read them).
+// Writing into lines just read also saves the read-for-ownership of a fresh row: at N = 10^6 the
+// step is bound by DRAM (tools/bench).
+template <UpdateRule R, int W>
+[[gnu::always_inline]] inline Range ring_body(const double* cur, const double* del, double* out,
+                                              std::int64_t n, double a) {
+  using V = Wide<W>;
+  using vec = typename V::type;
+  Range range;
+  auto add = [&](double v) {
+    range.lo = v < range.lo ? v : range.lo;
+    range.hi = v > range.hi ? v : range.hi;
+    range.bad += v - v;
+  };
+  auto scalar = [&](double c, double self, double left, double right) {
+    return R == UpdateRule::neighbor ? c + a * ((left - c) + (right - c))
+                                     : c + a * ((left - self) + (right - self));
+  };
+  // the wrap-around agents first, from untouched rows; stored at the end
+  const double first = scalar(cur[0], del[0], del[n - 1], del[1]);
+  const double del_first = del[0];
+  // scalar head up to the first aligned block, carrying the original left neighbour
+  double left = del_first;
+  std::int64_t i = 1;
+  for (; i < std::min<std::int64_t>(W, n - 1); ++i) {
+    const double self = del[i];
+    const double v = scalar(cur[i], self, left, del[i + 1]);
+    left = self;
+    out[i] = v;
+    add(v);
+  }
+  if (i + W < n - 1) {  // at least one whole block with its right neighbour inside the ring
+    vec lo = V::splat(std::numeric_limits<double>::infinity());
+    vec hi = V::splat(-std::numeric_limits<double>::infinity());
+    vec bad = V::splat(0.0);
+    const vec av = V::splat(a);
+    vec prev = V::splat(left);   // last lane: the original del[i - 1]
+    vec self = V::load(del + i); // the original del[i .. i + W)
+    for (; i + W < n - 1; i += W) {
+      __builtin_prefetch(del + i + prefetch_ahead, 1);
+      const vec next = V::load(del + i + W);  // not yet overwritten; may reach into the padding
+      const vec c = V::load(cur + i);
+      const vec l = V::shift_in(prev, self);   // del[i - 1 .. i + W - 1)
+      const vec r = V::shift_out(self, next);  // del[i + 1 .. i + W + 1)
+      vec v;
+      if constexpr (R == UpdateRule::neighbor)
+        v = c + av * ((l - c) + (r - c));
+      else
+        v = c + av * ((l - self) + (r - self));
+      V::store(out + i, v);
+      lo = v < lo ? v : lo;
+      hi = v > hi ? v : hi;
+      bad += v - v;
+      prev = self;
+      self = next;
+    }
+    for (int j = 0; j < W; ++j) {
+      range.lo = lo[j] < range.lo ? lo[j] : range.lo;
+      range.hi = hi[j] > range.hi ? hi[j] : range.hi;
+      range.bad += bad[j];
+    }
+    left = prev[W - 1];
+  }
+  // scalar tail up to n - 2
+  for (; i < n - 1; ++i) {
+    const double self = del[i];
+    const double v = scalar(cur[i], self, left, del[i + 1]);
+    left = self;
+    out[i] = v;
+    add(v);
+  }
+  // agent n - 1 hears n - 2 (original in `left`) and 0 (original saved before any store)
+  const double last = scalar(cur[n - 1], del[n - 1], left, del_first);
+  out[n - 1] = last;
+  out[0] = first;
+  add(first);
+  add(last);
+  return range;
+}
+
+template <UpdateRule R>
+RowRange ring_generic(const double* cur, const double* del, double* out, std::int64_t n, double a) {
+  return ring_body<R, 2>(cur, del, out, n, a).row_range();
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define VIPRO_RING_X86 1
+template <UpdateRule R>
+[[gnu::target("avx2")]] RowRange ring_avx2(const double* cur, const double* del, double* out,
+                                           std::int64_t n, double a) {
+  return ring_body<R, 4>(cur, del, out, n, a).row_range();
+}
+template <UpdateRule R>
+[[gnu::target("avx512f")]] RowRange ring_avx512(const double* cur, const double* del, double* out,
+                                                std::int64_t n, double a) {
+  return ring_body<R, 8>(cur, del, out, n, a).row_range();
+}
+#endif
+
+template <UpdateRule R>
+RingKernel ring_at(int width) {
+#ifdef VIPRO_RING_X86
+  if (width == 8) return &ring_avx512<R>;
+  if (width == 4) return &ring_avx2<R>;
+#endif
+  (void)width;
+  return &ring_generic<R>;
+}
+
+}  // namespace
+
+bool ring_width_supported(int width) {
+#ifdef VIPRO_RING_X86
+  __builtin_cpu_init();
+  if (width == 8) return __builtin_cpu_supports("avx512f");
+  if (width == 4) return __builtin_cpu_supports("avx2");
+#endif
+  return width == 2;
+}
+
+RingKernel ring_kernel(int width, UpdateRule rule) {
+  return rule == UpdateRule::neighbor ? ring_at<UpdateRule::neighbor>(width) : ring_at<UpdateRule::full>(width);
+}
+
+int ring_best_width() {
+  static const int width = ring_width_supported(8) ? 8 : ring_width_supported(4) ? 4 : 2;
+  return width;
+}
+
+}  // namespace vipro::core::detail
