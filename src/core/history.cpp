@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <new>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace vipro::core {
 
 namespace {
@@ -23,9 +27,18 @@ History::History(std::int32_t agents, std::int32_t dimensions, std::int32_t dept
                  std::span<const double> x0)
     : agents_(agents), dimensions_(dimensions), depth_(depth), stride_(stride_for(agents)) {
   const std::int64_t bytes_needed = bytes(agents, dimensions, depth, spare_row);
-  // aligned_alloc: large blocks come straight from the kernel as untouched pages
-  storage_.reset(static_cast<double*>(std::aligned_alloc(64, static_cast<std::size_t>(bytes_needed))));
+  // Large blocks come straight from the kernel as untouched pages. Each first touch of a 4 KiB page
+  // is a fault, and at 10^6 agents and d = 70 the faults cost more than the steps; on 2 MiB pages
+  // (transparent huge pages, where the kernel allows them) there are 512 times fewer.
+  constexpr std::size_t huge = std::size_t{2} << 20;
+  const bool large = bytes_needed >= static_cast<std::int64_t>(2 * huge);
+  const std::size_t align = large ? huge : 64;
+  const std::size_t size = (static_cast<std::size_t>(bytes_needed) + align - 1) / align * align;
+  storage_.reset(static_cast<double*>(std::aligned_alloc(align, size)));
   if (!storage_) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (large) ::madvise(storage_.get(), size, MADV_HUGEPAGE);  // a hint: refused, it changes nothing
+#endif
   double* base = storage_.get();
   const std::int64_t rows = bytes_needed / static_cast<std::int64_t>(sizeof(double)) / row_size();
   for (std::int64_t r = 0; r < rows; ++r)  // the padding only: the kernels may load it

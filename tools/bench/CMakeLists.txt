@@ -10,3 +10,9 @@ target_compile_definitions(vipro_bench_physics PRIVATE VIPRO_SOURCE_DIR="${PROJE
 
 add_executable(vipro_bench_render bench_render.cpp)
 target_link_libraries(vipro_bench_render PRIVATE vipro::render vipro::sim vipro::options benchmark::benchmark)
+
+# whole runs as a process against a plain loop (the start-up target of the architecture issue)
+add_executable(vipro_bench_run bench_whole_run.cpp)
+target_link_libraries(vipro_bench_run PRIVATE vipro::core vipro::options benchmark::benchmark)
+target_compile_definitions(vipro_bench_run PRIVATE VIPRO_BINARY="$<TARGET_FILE:vipro>")
+add_dependencies(vipro_bench_run vipro)
