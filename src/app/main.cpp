@@ -1,4 +1,4 @@
-// vipro: the command line (DESIGN.md §4). Parses arguments, loads and validates everything, and
+// vipro: the command line (README, "Command line"). Parses arguments, loads and validates everything, and
 // only then opens output files. Exit codes: 0 success; 1 an expectation failed or the run failed;
 // 2 bad input (arguments or scene), in which case nothing is written.
 

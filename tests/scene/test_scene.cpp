@@ -38,7 +38,7 @@ TEST_CASE("the built-in default is the paper's ring of 6 with d = 50 and the ada
   CHECK(m.warnings.empty());
 }
 
-TEST_CASE("every section of DESIGN.md §3 is read", "[scene]") {
+TEST_CASE("every section of a scene file is read", "[scene]") {
   const scene::Model m = scene::load_string(R"(
 name = "x"
 seed = 7

@@ -1,5 +1,5 @@
 #pragma once
-// The consensus gain a(k) (DESIGN.md §1).
+// The consensus gain a(k) (docs/model.md, "The gain").
 //
 //   constant:  a(k) = value
 //   adaptive:  a(k) = min + (max - min) E(k),  E(k) = min(1, δ(k) / δ(0))

@@ -1,5 +1,5 @@
 #pragma once
-// states.csv and metrics.json (DESIGN.md §5).
+// states.csv and metrics.json (README, "Output files").
 
 #include <filesystem>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Whether and when the agents agreed (DESIGN.md §1, "Agreement").
+// Whether and when the agents agreed (docs/model.md, "Agreement").
 //
 // δ(k) = max_i x_i(k) - min_i x_i(k); the threshold is τ = tolerance · reference. Two verdicts, both
 // always reported, never one in place of the other:

@@ -1,5 +1,5 @@
 #pragma once
-// Scene files (TOML, DESIGN.md §3) -> an immutable Model. Nothing else in vipro reads TOML.
+// Scene files (TOML; the keys: README, "Scene reference") -> an immutable Model. Nothing else in vipro reads TOML.
 //
 // Every section is parsed and validated here, including those of modules that come later, so a
 // scene written today keeps working. An unknown key, a wrong type or a value out of range throws
