@@ -92,7 +92,7 @@ double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t
 ConsensusState::ConsensusState(const Consensus& model, Options options)
     : disagreement_(model.initial_disagreement()),
       history_(model.agents(), model.dimensions(), model.history_depth(), !model.protocol().writes_in_place(),
-               model.initial()) {
+               model.initial(), /*huge_pages=*/!model.def().network.active()) {
   gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
   if (model.def().network.active()) {
     links_ = std::make_unique<LinkState>(model.graph(), history_);

@@ -24,19 +24,24 @@ std::int64_t History::bytes(std::int32_t agents, std::int32_t dimensions, std::i
 }
 
 History::History(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, bool spare_row,
-                 std::span<const double> x0)
+                 std::span<const double> x0, bool huge_pages)
     : agents_(agents), dimensions_(dimensions), depth_(depth), stride_(stride_for(agents)) {
   const std::int64_t bytes_needed = bytes(agents, dimensions, depth, spare_row);
   // Large blocks come straight from the kernel as untouched pages. Each first touch of a 4 KiB page
   // is a fault, and at 10^6 agents and d = 70 the faults cost more than the steps; on 2 MiB pages
-  // (transparent huge pages, where the kernel allows them) there are 512 times fewer.
+  // (transparent huge pages, where the kernel allows them) there are 512 times fewer. The caller
+  // asks for them only where they were measured to help: under the windowed exchange, whose
+  // gathers read scattered lines of many rows, they made BM_NetworkLossJitter/0/100000/0 slower
+  // (65 against 108 M agent-updates/s in one run).
   constexpr std::size_t huge = std::size_t{2} << 20;
-  const bool large = bytes_needed >= static_cast<std::int64_t>(2 * huge);
+  const bool large = huge_pages && bytes_needed >= static_cast<std::int64_t>(2 * huge);
   const std::size_t align = large ? huge : 64;
   const std::size_t size = (static_cast<std::size_t>(bytes_needed) + align - 1) / align * align;
   storage_.reset(static_cast<double*>(std::aligned_alloc(align, size)));
   if (!storage_) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
+#if !defined(__linux__) || !defined(MADV_HUGEPAGE)
+  (void)huge_pages;
+#else
   if (large) ::madvise(storage_.get(), size, MADV_HUGEPAGE);  // a hint: refused, it changes nothing
 #endif
   double* base = storage_.get();

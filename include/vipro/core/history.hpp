@@ -24,8 +24,10 @@ class History {
  public:
   static constexpr std::int64_t padding = 8;  // doubles after each block's last agent
 
-  // x0 is coordinate-major (D x N)
-  History(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, bool spare_row, std::span<const double> x0);
+  // x0 is coordinate-major (D x N); huge_pages: back a large history with 2 MiB pages where the
+  // kernel allows (fewer faults on first touch; history.cpp says where it was measured to help)
+  History(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, bool spare_row, std::span<const double> x0,
+          bool huge_pages = false);
   History(History&&) noexcept = default;
   History& operator=(History&&) noexcept = default;
 
