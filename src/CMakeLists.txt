@@ -31,21 +31,31 @@ vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/w
   PRIVATE box2d::box2d)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng and stb; it reads plain snapshots only
+# atomic output files, the base of io, shared with render
+vipro_layer(files SOURCES io/files.cpp)
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
-  render/compose.cpp PRIVATE PkgConfig::osmesa PkgConfig::stb PNG::PNG Threads::Threads)
-vipro_layer(io SOURCES io/files.cpp io/writers.cpp PUBLIC vipro::sim PRIVATE nlohmann_json::nlohmann_json)
+  render/compose.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb PNG::PNG Threads::Threads)
+vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 
-add_executable(vipro app/main.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp app/check_command.cpp app/describe.cpp
-  app/render_output.cpp)
-target_link_libraries(vipro PRIVATE vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
+# the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
+add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp
+  app/sweep/record.cpp app/sweep/resume.cpp app/sweep/summary.cpp)
+target_include_directories(vipro_sweep PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
+target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Threads::Threads)
+
+add_executable(vipro app/main.cpp app/signals.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp
+  app/check_command.cpp app/describe.cpp app/render_output.cpp)
+target_link_libraries(vipro PRIVATE vipro_sweep vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
   nlohmann_json::nlohmann_json Threads::Threads)
-if(MPI_CXX_FOUND)
-  target_link_libraries(vipro PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(vipro PRIVATE VIPRO_HAVE_MPI=1)
-else()
-  target_compile_definitions(vipro PRIVATE VIPRO_HAVE_MPI=0)
-endif()
+foreach(target vipro vipro_sweep)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(${target} PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(${target} PRIVATE VIPRO_HAVE_MPI=1)
+  else()
+    target_compile_definitions(${target} PRIVATE VIPRO_HAVE_MPI=0)
+  endif()
+endforeach()
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -23,6 +23,7 @@ vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp LIBS vipro::analysis
 vipro_test(test_physics SOURCES physics/test_physics.cpp LIBS vipro::physics)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp LIBS vipro::io)
+vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
 
 add_subdirectory(cli)
 add_subdirectory(regression)

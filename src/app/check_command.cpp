@@ -58,11 +58,12 @@ int check_command(const CheckOptions& o) {
     if (!o.figures.empty()) observers.push_back(&recorder);
     const metrics::Summary s = sim::run(m, observers);
     if (!o.figures.empty()) series.push_back(recorder.series());
-    const auto checks = metrics::evaluate(m.expect, s);
+    const metrics::Judgement judged = metrics::judge(m.expect, s);
+    const auto& checks = judged.checks;
     Row r;
     for (const auto& c : checks)
       if (!c.pass) r.failures.push_back(c);
-    r.pass = r.failures.empty() && (!s.diverged || m.expect.diverged.value_or(false));
+    r.pass = judged.pass;
     const std::string verdict = checks.empty() ? (r.pass ? "no expectations" : "FAIL (diverged)")
                                                : (r.pass ? "pass" : "FAIL");
     r.cells = {m.name,

@@ -3,18 +3,16 @@
 // 2 bad input (arguments or scene), in which case nothing is written.
 
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cstdio>
 
 #include "commands.hpp"
+#include "signals.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace vipro::app;
-  // a file over `ulimit -f` must fail its write with EFBIG (and a message naming the file), not
-  // kill the process
-  std::signal(SIGXFSZ, SIG_IGN);
+  install_signal_handlers();
   CLI::App cli{"vipro: a headless co-simulator for networked mobile robots.\n"
                "A consensus protocol with communication delays, its metrics, and scene files that\n"
                "carry their own expectations.",

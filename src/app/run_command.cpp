@@ -1,13 +1,13 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
 #include "render_output.hpp"
+#include "signals.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -17,31 +17,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// SIGINT / SIGTERM during a run: the step in progress finishes, then the run unwinds, so every
-// output still being written is removed (its temporary file) and the complete ones stay.
-volatile std::sig_atomic_t run_interrupted = 0;
-extern "C" void on_run_interrupt(int) { run_interrupted = 1; }
-
+// SIGINT / SIGTERM during a run (signals.hpp): the step in progress finishes, then the run
+// unwinds, so every output still being written is removed (its temporary file) and the complete
+// ones stay.
 struct Interrupted {
   std::int64_t step;
 };
 
 class InterruptWatch final : public sim::StepObserver {
  public:
-  InterruptWatch() : old_int_(std::signal(SIGINT, on_run_interrupt)), old_term_(std::signal(SIGTERM, on_run_interrupt)) {
-    run_interrupted = 0;
-  }
-  ~InterruptWatch() override {
-    std::signal(SIGINT, old_int_);
-    std::signal(SIGTERM, old_term_);
-  }
   void on_step(const sim::StepView& v) override {
-    if (run_interrupted) throw Interrupted{v.consensus.step()};
+    if (interrupted()) throw Interrupted{v.consensus.step()};
   }
-
- private:
-  void (*old_int_)(int);
-  void (*old_term_)(int);
 };
 
 // A progress bar on stderr for long runs on a terminal. Wall-clock time only paces the display;
@@ -168,6 +155,7 @@ int run_command(const RunOptions& o) {
     bar = std::make_unique<ProgressBar>(model.steps);
     observers.push_back(bar.get());
   }
+  catch_stop_signals();
   InterruptWatch watch;
   observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
   metrics::Summary summary;
@@ -179,15 +167,14 @@ int run_command(const RunOptions& o) {
                  "complete files from earlier runs are untouched");
     return interrupted_exit;
   }
-  const std::vector<metrics::Check> checks = metrics::evaluate(model.expect, summary);
+  const metrics::Judgement judgement = metrics::judge(model.expect, summary);
+  const std::vector<metrics::Check>& checks = judgement.checks;
   io::write_file(dir / "metrics.json", io::metrics_json(model, summary, checks));
   std::string render_note;
   bool render_failed = false;
   if (render) render_failed = !render->finish(dir, render_note);
 
-  bool pass = true;
-  for (const metrics::Check& c : checks) pass = pass && c.pass;
-  const bool diverged_unexpectedly = summary.diverged && !model.expect.diverged.value_or(false);
+  const bool diverged_unexpectedly = judgement.diverged_unexpectedly;
   if (!o.quiet) {
     print_summary(model, summary, checks);
     std::string files;
@@ -202,7 +189,7 @@ int run_command(const RunOptions& o) {
     std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
                  model.source.c_str(), static_cast<long long>(*summary.divergence_step));
   if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
-  return pass && !diverged_unexpectedly && !render_failed ? ok : failed;
+  return judgement.pass && !render_failed ? ok : failed;
 }
 
 }  // namespace vipro::app

@@ -1,11 +1,47 @@
 #include "vipro/io/files.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 
 namespace vipro::io {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// `.NAME.XXXXXX.tmp` beside `final`, created exclusively; returns its descriptor
+int make_temp(const fs::path& final_path, fs::path& temp) {
+  std::string name(1, '.');  // appended: GCC 12 gives a false -Wrestrict for "." + string + ".tmp"
+  name.append(final_path.filename().string()).append(".XXXXXX.tmp");
+  std::string full = (final_path.parent_path() / name).string();
+  std::vector<char> buf(full.begin(), full.end());
+  buf.push_back('\0');
+  const int fd = ::mkstemps(buf.data(), 4);
+  if (fd < 0) {
+    const int e = errno;
+    throw OutputError(final_path.string() + ": cannot create: " + std::strerror(e));
+  }
+  temp = fs::path(buf.data());
+  return fd;
+}
+
+void rename_into_place(const fs::path& temp, const fs::path& final_path) {
+  std::error_code ec;
+  fs::rename(temp, final_path, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw OutputError(final_path.string() + ": cannot rename into place: " + ec.message());
+  }
+}
+
+constexpr std::size_t buffer = 1 << 20;
+
+}  // namespace
 
 void ensure_directory(const fs::path& dir) {
   std::error_code ec;
@@ -14,55 +50,102 @@ void ensure_directory(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) throw OutputError(dir.string() + ": exists and is not a folder");
 }
 
+TempPath::TempPath(fs::path final_path) : final_(std::move(final_path)) { fd_ = make_temp(final_, temp_); }
+
+TempPath::~TempPath() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!done_) discard();
+}
+
+int TempPath::take_descriptor() {
+  const int fd = fd_;
+  fd_ = -1;
+  return fd;
+}
+
+void TempPath::commit() {
+  if (fd_ >= 0) ::close(fd_), fd_ = -1;
+  done_ = true;
+  rename_into_place(temp_, final_);
+}
+
+void TempPath::discard() {
+  done_ = true;
+  std::error_code ec;
+  fs::remove(temp_, ec);
+}
+
 AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {
-  // built with append: GCC 12 gives a false -Wrestrict for "." + string + ".tmp"
-  std::string name(1, '.');
-  name.append(final_.filename().string()).append(".tmp");
-  temp_ = final_.parent_path() / name;
-  file_ = std::fopen(temp_.c_str(), "wb");
-  if (!file_) fail("cannot create", errno);
-  static constexpr std::size_t buffer = 1 << 20;
+  const int fd = make_temp(final_, temp_);
+  file_ = ::fdopen(fd, "wb");
+  if (!file_) {
+    const int e = errno;
+    ::close(fd);
+    std::error_code ec;
+    fs::remove(temp_, ec);
+    throw OutputError(final_.string() + ": cannot create: " + std::strerror(e));
+  }
   std::setvbuf(file_, nullptr, _IOFBF, buffer);
 }
 
-AtomicFile::~AtomicFile() {
-  if (file_) {
-    std::fclose(file_);
-    std::error_code ec;
-    fs::remove(temp_, ec);
+AtomicFile::AtomicFile(fs::path final_path, Resume resume)
+    : final_(std::move(final_path)), temp_(std::move(resume.partial)), keep_partial_(true) {
+  // O_NOFOLLOW: a partial file that is a symbolic link is refused, not followed
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int e = errno;
+    throw OutputError(temp_.string() + ": cannot open: " + std::strerror(e));
   }
+  if (::ftruncate(fd, static_cast<off_t>(resume.keep_bytes)) != 0 ||
+      ::lseek(fd, static_cast<off_t>(resume.keep_bytes), SEEK_SET) < 0) {
+    const int e = errno;
+    ::close(fd);
+    throw OutputError(temp_.string() + ": cannot resume: " + std::strerror(e));
+  }
+  file_ = ::fdopen(fd, "wb");
+  if (!file_) {
+    const int e = errno;
+    ::close(fd);
+    throw OutputError(temp_.string() + ": cannot open: " + std::strerror(e));
+  }
+  std::setvbuf(file_, nullptr, _IOFBF, buffer);
 }
 
+void AtomicFile::close_and_remove() {
+  if (file_) std::fclose(file_), file_ = nullptr;
+  if (keep_partial_) return;
+  std::error_code ec;
+  fs::remove(temp_, ec);
+}
+
+AtomicFile::~AtomicFile() { close_and_remove(); }
+
 void AtomicFile::fail(const std::string& what, int error) {
-  if (file_) {
-    std::fclose(file_);
-    file_ = nullptr;
-    std::error_code ec;
-    fs::remove(temp_, ec);
-  }
-  throw OutputError(final_.string() + ": " + what + ": " + std::strerror(error));
+  close_and_remove();
+  throw OutputError((keep_partial_ ? temp_ : final_).string() + ": " + what + ": " + std::strerror(error));
 }
 
 void AtomicFile::write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail("write failed", errno);
 }
 
-void AtomicFile::commit() {
+void AtomicFile::flush() {
   if (std::fflush(file_) != 0) fail("write failed", errno);
+}
+
+std::FILE* AtomicFile::stream() { return file_; }
+
+void AtomicFile::commit() {
+  if (std::fflush(file_) != 0 || std::ferror(file_)) fail("write failed", errno ? errno : EIO);
   std::FILE* f = file_;
   file_ = nullptr;
   if (std::fclose(f) != 0) {
     const int e = errno;
     std::error_code ec;
-    fs::remove(temp_, ec);
+    if (!keep_partial_) fs::remove(temp_, ec);
     throw OutputError(final_.string() + ": write failed: " + std::strerror(e));
   }
-  std::error_code ec;
-  fs::rename(temp_, final_, ec);
-  if (ec) {
-    fs::remove(temp_, ec);
-    throw OutputError(final_.string() + ": cannot rename into place: " + ec.message());
-  }
+  rename_into_place(temp_, final_);
 }
 
 }  // namespace vipro::io

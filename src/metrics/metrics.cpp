@@ -107,4 +107,13 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
   return out;
 }
 
+Judgement judge(const ExpectDef& expect, const Summary& summary) {
+  Judgement j;
+  j.checks = evaluate(expect, summary);
+  j.diverged_unexpectedly = summary.diverged && !expect.diverged.value_or(false);
+  j.pass = !j.diverged_unexpectedly;
+  for (const Check& c : j.checks) j.pass = j.pass && c.pass;
+  return j;
+}
+
 }  // namespace vipro::metrics

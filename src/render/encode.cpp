@@ -9,10 +9,13 @@
 
 #include <cerrno>
 #include <condition_variable>
+#include <pthread.h>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <deque>
+
+#include "vipro/io/files.hpp"
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -24,20 +27,14 @@ namespace vipro::render {
 namespace fs = std::filesystem;
 
 void write_png(const fs::path& file, const Image& img) {
-  std::string name(1, '.');  // appended: GCC 12 gives a false -Wrestrict for "." + string + ".tmp"
-  name.append(file.filename().string()).append(".tmp");
-  const fs::path temp = file.parent_path() / name;
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f) throw std::runtime_error(file.string() + ": cannot create: " + std::strerror(errno));
+  io::AtomicFile out(file);
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    fs::remove(temp);
-    throw std::runtime_error(file.string() + ": PNG encoding failed");
+    throw io::OutputError(file.string() + ": PNG encoding failed");  // out removes its temporary file
   }
-  png_init_io(png, f);
+  png_init_io(png, out.stream());
   png_set_compression_level(png, 1);
   png_set_filter(png, 0, PNG_FILTER_SUB);
   png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8,
@@ -48,15 +45,7 @@ void write_png(const fs::path& file, const Image& img) {
     png_write_row(png, img.rgb.data() + static_cast<std::size_t>(y) * row);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  const bool bad = std::fflush(f) != 0 || std::ferror(f);
-  const int e = errno;
-  if (std::fclose(f) != 0 || bad) {
-    fs::remove(temp);
-    throw std::runtime_error(file.string() + ": write failed: " + std::strerror(e));
-  }
-  std::error_code ec;
-  fs::rename(temp, file, ec);
-  if (ec) throw std::runtime_error(file.string() + ": cannot rename into place: " + ec.message());
+  out.commit();
 }
 
 Image read_png(const fs::path& file) {
@@ -104,6 +93,12 @@ struct Encoder::Sink {
 
   void start() {
     thread = std::thread([this] {
+      // A dead ffmpeg must show up as EPIPE on this thread's writes, not as a SIGPIPE that kills
+      // the process: blocked here, on this thread only, so the library sets no process-wide handler.
+      sigset_t pipe_only;
+      sigemptyset(&pipe_only);
+      sigaddset(&pipe_only, SIGPIPE);
+      pthread_sigmask(SIG_BLOCK, &pipe_only, nullptr);
       for (;;) {
         std::shared_ptr<const Image> img;
         {
@@ -171,11 +166,13 @@ Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool vi
       };
       auto pipe_state = std::make_shared<Pipe>();
       const fs::path final_path = dir / "video.mp4";
-      const fs::path temp = dir / ".video.mp4.tmp";
+      // ffmpeg writes the video under a fresh temporary name, renamed into place when it succeeds
+      auto temp_file = std::make_shared<io::TempPath>(final_path);
+      ::close(temp_file->take_descriptor());
+      const fs::path temp = temp_file->temp();
       const fs::path log = dir / ".ffmpeg.log";
       const std::string ff = ffmpeg->string();
       const RenderDef d = def;
-      std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg shows up as EPIPE, not a killed vipro
       sink->consume = [=](const Image& img, std::int64_t) {
         Pipe& p = *pipe_state;
         if (p.pid < 0) {
@@ -226,14 +223,12 @@ Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool vi
         while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
         }
         if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-          std::error_code ec;
-          fs::remove(temp, ec);
+          temp_file->discard();
           throw std::runtime_error("video: ffmpeg failed (exit " + std::to_string(WEXITSTATUS(status)) +
                                    "; see " + log.string() + ")");
         }
+        temp_file->commit();
         std::error_code ec;
-        fs::rename(temp, final_path, ec);
-        if (ec) throw std::runtime_error(final_path.string() + ": cannot rename into place: " + ec.message());
         fs::remove(log, ec);
       };
       sinks_.push_back(std::move(sink));

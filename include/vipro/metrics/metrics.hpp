@@ -148,6 +148,16 @@ struct Check {
 
 std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);
 
+// A run judged against its scene's expectations: the one pass/fail that vipro run, check and sweep
+// all report. It passes when every check holds and the state stayed finite, unless the scene
+// expects the divergence (`[expect] diverged = true`).
+struct Judgement {
+  std::vector<Check> checks;
+  bool diverged_unexpectedly = false;
+  bool pass = true;
+};
+Judgement judge(const ExpectDef& expect, const Summary& summary);
+
 std::string format_step(const std::optional<std::int64_t>& step);  // "800" or "none"
 
 }  // namespace vipro::metrics

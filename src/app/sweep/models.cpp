@@ -1,0 +1,57 @@
+#include "models.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vipro::app::sweep {
+
+Models::Models(const std::string& scene, std::vector<std::string> base_overrides, const Plan& plan)
+    : source_(scene.empty() ? "<default>" : scene), default_scene_(scene.empty()), base_(std::move(base_overrides)),
+      plan_(plan), seed_index_(plan.key_index("seed")) {
+  if (!default_scene_) {
+    std::ifstream in(scene, std::ios::binary);
+    if (!in || std::filesystem::is_directory(scene)) throw InputError(scene, 0, 0, "cannot read the scene file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text_ = ss.str();
+  }
+}
+
+scene::Model Models::load(const std::vector<std::string>& values) const {
+  std::vector<std::string> sets = base_;
+  for (std::size_t k = 0; k < plan_.keys.size(); ++k) sets.push_back(plan_.keys[k] + "=" + values[k]);
+  return default_scene_ ? scene::load_default(sets) : scene::load_string(text_, source_, sets);
+}
+
+scene::Model Models::model_for(const std::vector<std::string>& values) {
+  if (seed_index_ < 0) return load(values);
+  const auto seed_at = static_cast<std::size_t>(seed_index_);
+  std::vector<std::string> rest = values;
+  rest[seed_at] = plan_.values[seed_at][0];
+  std::shared_ptr<const scene::Model> base_model;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = cache_.find(rest);
+    if (it != cache_.end()) base_model = it->second;
+  }
+  if (!base_model) {
+    base_model = std::make_shared<const scene::Model>(load(rest));
+    std::lock_guard lock(mutex_);
+    cache_.emplace(rest, base_model);
+  }
+  auto again = scene::reseed(*base_model, static_cast<std::uint32_t>(std::stoull(values[seed_at])));
+  return again ? std::move(*again) : load(values);
+}
+
+void Models::validate_each_value() const {
+  for (std::size_t k = 0; k < plan_.keys.size(); ++k)
+    for (const std::string& v : plan_.values[k]) {
+      std::vector<std::string> sets = base_;
+      sets.push_back(plan_.keys[k] + "=" + v);
+      if (default_scene_) scene::load_default(sets);
+      else scene::load_string(text_, source_, sets);
+    }
+}
+
+}  // namespace vipro::app::sweep

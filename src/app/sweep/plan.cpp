@@ -1,0 +1,83 @@
+#include "plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "vipro/io/writers.hpp"
+#include "vipro/scene/error.hpp"
+
+namespace vipro::app::sweep {
+
+std::vector<std::string> expand_values(const std::string& list, const std::string& where, std::size_t offset) {
+  std::vector<std::string> out;
+  if (list.find(':') != std::string::npos && list.find(',') == std::string::npos && list.find('[') == std::string::npos) {
+    double lo = 0, hi = 0;
+    long long n = 0;
+    char tail = 0;
+    const int got = std::sscanf(list.c_str(), "%lf:%lf:%lld%c", &lo, &hi, &n, &tail);
+    if (got == 2 && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7) {
+      for (long long v = static_cast<long long>(lo); v <= static_cast<long long>(hi); ++v) out.push_back(std::to_string(v));
+      return out;
+    }
+    if (got == 3 && n >= 1 && n <= 10'000'000 && hi >= lo && std::isfinite(lo) && std::isfinite(hi)) {
+      for (long long i = 0; i < n; ++i) {
+        std::string s;
+        io::append_number(s, n == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
+        out.push_back(s);
+      }
+      return out;
+    }
+    throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
+                     "expected LO:HI (whole numbers, inclusive), LO:HI:N (N values), or a comma-separated list");
+  }
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw InputError(where, 1, static_cast<std::int64_t>(offset + start) + 1, "empty value in the list");
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+Plan make_plan(const std::vector<std::string>& vary) {
+  Plan p;
+  for (std::size_t i = 0; i < vary.size(); ++i) {
+    const std::string& v = vary[i];
+    const std::string where = "--vary[" + std::to_string(i + 1) + "] '" + v + "'";
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError(where, 1, 1, "expected KEY=LIST, for example seed=0:999");
+    const std::string key = v.substr(0, eq);
+    if (std::find(p.keys.begin(), p.keys.end(), key) != p.keys.end())
+      throw InputError(where, 1, 1, "the key '" + key + "' is varied twice");
+    p.keys.push_back(key);
+    p.values.push_back(expand_values(v.substr(eq + 1), where, eq + 1));
+  }
+  p.runs = 1;
+  for (const auto& vals : p.values) {
+    if (p.runs > 100'000'000 / static_cast<std::int64_t>(vals.size()))
+      throw InputError("--vary", 0, 0, "more than 10^8 runs: narrow the lists");
+    p.runs *= static_cast<std::int64_t>(vals.size());
+  }
+  return p;
+}
+
+std::vector<std::string> Plan::assignment(std::int64_t run) const {
+  std::vector<std::string> out(keys.size());
+  for (std::size_t k = keys.size(); k-- > 0;) {  // the last --vary varies fastest
+    const auto n = static_cast<std::int64_t>(values[k].size());
+    out[k] = values[k][static_cast<std::size_t>(run % n)];
+    run /= n;
+  }
+  return out;
+}
+
+std::int64_t Plan::key_index(const std::string& key) const {
+  const auto it = std::find(keys.begin(), keys.end(), key);
+  return it == keys.end() ? -1 : static_cast<std::int64_t>(it - keys.begin());
+}
+
+}  // namespace vipro::app::sweep

@@ -1,0 +1,28 @@
+#pragma once
+// vipro sweep, one run's result: the row of the CSV, and what the summary needs of it. A record is
+// made from a run (from_run) or read back from a kept row when a sweep resumes (csv.hpp).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vipro/metrics/metrics.hpp"
+
+namespace vipro::app::sweep {
+
+struct Record {
+  std::int64_t run = 0;
+  std::vector<std::string> values;              // the plan's values of this run
+  std::optional<std::int64_t> first_hit, settled;
+  bool expected = false;           // the scene's [expect] held (metrics::judge)
+  bool expected_if_settled = false;  // ... with every first-hit claim judged on the settling step
+  std::string row;                 // the CSV line, newline included
+};
+
+// the columns after run and the varied keys
+std::string header(const std::vector<std::string>& keys, bool physics);
+Record from_run(std::int64_t run, std::vector<std::string> values, const metrics::Summary& s,
+                const metrics::ExpectDef& expect, bool physics);
+
+}  // namespace vipro::app::sweep

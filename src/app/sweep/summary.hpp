@@ -1,0 +1,17 @@
+#pragma once
+// vipro sweep's summary: one row per combination of the non-seed keys, from the runs' records in
+// memory: how many runs agreed (first-hit and settled), the 10th, 50th and 90th percentiles of
+// their steps, and how often the scene's expectations held.
+
+#include <string>
+#include <vector>
+
+#include "plan.hpp"
+#include "record.hpp"
+
+namespace vipro::app::sweep {
+
+std::string summary_csv(const Plan& plan, const std::vector<Record>& records);
+double quantile(std::vector<double> values, double q);  // linear between order statistics; NaN if empty
+
+}  // namespace vipro::app::sweep

@@ -1,0 +1,122 @@
+// vipro sweep's units: the plan, the resume and the summary (src/app/sweep/).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "sweep/plan.hpp"
+#include "sweep/record.hpp"
+#include "sweep/resume.hpp"
+#include "sweep/summary.hpp"
+#include "vipro/scene/error.hpp"
+
+using namespace vipro::app::sweep;
+
+namespace {
+
+// a run's record as a sweep makes it, from a summary with the given steps
+Record record(const Plan& plan, std::int64_t run, std::optional<std::int64_t> hit, std::optional<std::int64_t> set) {
+  vipro::metrics::Summary s;
+  s.convergence_step = hit;
+  s.settling_step = set;
+  s.consensus_value = {0.5};
+  vipro::metrics::ExpectDef e;
+  e.converged = true;
+  return from_run(run, plan.assignment(run), s, e, false);
+}
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("plan: lists, ranges and counts; the last key varies fastest", "[sweep]") {
+  const Plan p = make_plan({"network.delay=0,10,20", "seed=5:7"});
+  CHECK(p.runs == 9);
+  CHECK(p.assignment(0) == std::vector<std::string>{"0", "5"});
+  CHECK(p.assignment(1) == std::vector<std::string>{"0", "6"});
+  CHECK(p.assignment(3) == std::vector<std::string>{"10", "5"});
+  CHECK(p.assignment(8) == std::vector<std::string>{"20", "7"});
+  CHECK(p.key_index("seed") == 1);
+  CHECK(p.key_index("gain.value") == -1);
+  CHECK(expand_values("0.1:0.2:3", "w", 0) == std::vector<std::string>{"0.10000000000000001", "0.15000000000000002", "0.20000000000000001"});
+}
+
+TEST_CASE("plan: bad lists are refused at their position", "[sweep]") {
+  CHECK_THROWS_AS(make_plan({"seed"}), vipro::InputError);
+  CHECK_THROWS_AS(make_plan({"seed=1,,2"}), vipro::InputError);
+  CHECK_THROWS_AS(make_plan({"seed=1:2", "seed=3"}), vipro::InputError);
+  CHECK_THROWS_AS(make_plan({"seed=5:1"}), vipro::InputError);
+  try {
+    make_plan({"a=1", "b=1,,2"});
+    FAIL("no error");
+  } catch (const vipro::InputError& e) {
+    CHECK(std::string(e.what()).find("--vary[2]") != std::string::npos);
+  }
+}
+
+TEST_CASE("resume: complete rows of this plan are kept; a cut row, a wrong value or a wrong header is not", "[sweep]") {
+  const Plan plan = make_plan({"network.delay=0,10", "seed=1:3"});
+  const std::string head = header(plan.keys, false);
+  std::string rows;
+  for (std::int64_t r = 0; r < 4; ++r) rows += record(plan, r, r == 2 ? std::nullopt : std::optional<std::int64_t>{100 + r}, 200 + r).row;
+
+  SECTION("every complete row") {
+    const Kept k = read_partial(write_file("vipro_resume_a.csv", head + rows), head, plan);
+    REQUIRE(k.header_matches);
+    REQUIRE(k.records.size() == 4);
+    CHECK(k.bytes == head.size() + rows.size());
+    CHECK(k.records[1].first_hit == 101);
+    CHECK_FALSE(k.records[2].first_hit);
+    CHECK(k.records[3].settled == 203);
+    CHECK(k.records[0].expected);
+    CHECK_FALSE(k.records[2].expected);  // converged = true expected, none found
+  }
+  SECTION("a row cut by the kill is dropped") {
+    const std::string cut = head + rows + rows.substr(0, 10);
+    const Kept k = read_partial(write_file("vipro_resume_b.csv", cut), head, plan);
+    CHECK(k.records.size() == 4);
+    CHECK(k.bytes == head.size() + rows.size());
+  }
+  SECTION("rows of another sweep (other values) end what is kept") {
+    const Plan other = make_plan({"network.delay=0,20", "seed=1:3"});
+    std::string mixed = record(plan, 0, 1, 1).row + record(other, 1, 1, 1).row;  // run 1: (0, 2) in both
+    mixed += record(other, 3, 1, 1).row;                                         // run 3: (20, 1) vs (10, 1)
+    const Kept k = read_partial(write_file("vipro_resume_c.csv", head + mixed), head, plan);
+    CHECK(k.records.size() == 2);
+  }
+  SECTION("another header refuses the resume") {
+    const Kept k = read_partial(write_file("vipro_resume_d.csv", header({"seed"}, false) + rows), head, plan);
+    CHECK_FALSE(k.header_matches);
+  }
+}
+
+TEST_CASE("summary: one row per non-seed group, from the records, with quantiles of the steps", "[sweep]") {
+  const Plan plan = make_plan({"network.delay=0,10", "seed=1:5"});
+  std::vector<Record> records;
+  for (std::int64_t r = 0; r < plan.runs; ++r)
+    records.push_back(record(plan, r, r < 5 ? std::optional<std::int64_t>{10 * (r + 1)} : std::nullopt, r < 5 ? std::optional<std::int64_t>{100} : std::nullopt));
+  const std::string s = summary_csv(plan, records);
+  CHECK(s == "network.delay,runs,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,"
+             "settled_median,settled_p90,expected,expected_if_settled\n"
+             "0,5,1,1,14,30,46,100,100,100,1,1\n"
+             "10,5,0,0,,,,,,,0,0\n");
+  CHECK(quantile({3, 1, 2}, 0.5) == 2);
+  CHECK(quantile({1, 2}, 0.25) == 1.25);
+  CHECK(std::isnan(quantile({}, 0.5)));
+}
+
+TEST_CASE("a record's expectations count an unexpected divergence as a failure", "[sweep]") {
+  const Plan plan = make_plan({"seed=1"});
+  vipro::metrics::Summary s;
+  s.diverged = true;
+  s.divergence_step = 40;
+  const Record r = from_run(0, plan.assignment(0), s, {}, false);
+  CHECK_FALSE(r.expected);
+  vipro::metrics::ExpectDef expects_it;
+  expects_it.diverged = true;
+  CHECK(from_run(0, plan.assignment(0), s, expects_it, false).expected);
+}
