@@ -24,7 +24,8 @@ vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/counter.cpp core/hist
   core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp
   core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
 vipro_layer(metrics SOURCES metrics/metrics.cpp)
-vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp
+  scene/read_sections.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)
 # the only layer that sees Box2D (privately)
 vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/world.cpp

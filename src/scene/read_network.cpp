@@ -1,0 +1,391 @@
+// [network]: the topology and its graph, [[network.schedule]] and the per-link network
+// ([[network.link]], delays, jitter, loss), with the memory budget checked before the graph is built.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "budget.hpp"
+#include "names.hpp"
+#include "sections.hpp"
+#include "values.hpp"
+#include "vipro/scene/scene.hpp"
+
+namespace vipro::scene::detail {
+
+namespace {
+
+// per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
+core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
+  core::NetworkDef d;
+  const auto e = static_cast<std::size_t>(g.edge_count());
+  d.seed = static_cast<std::uint64_t>(net.integer("link_seed", seed, 0, 4294967295LL));
+  const auto dmin = net.optional_integer("delay_min", 0, max_delay);
+  const auto dmax = net.optional_integer("delay_max", 0, max_delay);
+  if (dmin.has_value() != dmax.has_value())
+    net.fail(dmin ? "delay_min" : "delay_max", "network: delay_min and delay_max go together (per-link delays drawn from that range)");
+  if (dmin) {
+    if (*dmin > *dmax) net.fail("delay_min", "network: delay_min must not exceed delay_max");
+    if (net.has("delay")) net.fail("delay", "network.delay and delay_min/delay_max exclude each other");
+    d.link_delay.resize(e);
+    for (std::size_t k = 0; k < e; ++k)  // one draw per directed link, from link_seed
+      d.link_delay[k] = static_cast<std::int32_t>(*dmin + static_cast<std::int64_t>(
+                            core::counter_uniform(d.seed, k, 0, core::Stream::link_delay) * static_cast<double>(*dmax - *dmin + 1)));
+  }
+  if (const toml::node* links = net.find("link")) {
+    const toml::array* arr = links->as_array();
+    if (!arr) net.fail(*links, "network.link: expected [[network.link]] tables with from, to and delay");
+    if (d.link_delay.empty()) d.link_delay.assign(e, delay);
+    for (const toml::node& entry : *arr) {
+      const toml::table* t = entry.as_table();
+      if (!t) net.fail(entry, "network.link: expected a table {from, to, delay}");
+      check_keys(*t, "network.link", {"from", "to", "delay", "loss"});
+      auto get_int = [&](const char* k, std::int64_t hi) -> std::int64_t {
+        const toml::node* v = t->get(k);
+        if (!v || !v->is_integer()) net.fail(entry, std::string("network.link: '") + k + "' must be an integer");
+        const auto x = *v->value<std::int64_t>();
+        if (x < 0 || x > hi) net.fail(*v, std::string("network.link.") + k + ": out of range 0.." + std::to_string(hi));
+        return x;
+      };
+      const auto from = static_cast<std::int32_t>(get_int("from", g.agents() - 1));
+      const auto to = static_cast<std::int32_t>(get_int("to", g.agents() - 1));
+      auto nb = g.neighbours(to);
+      const auto it = std::find(nb.begin(), nb.end(), from);
+      if (it == nb.end())
+        net.fail(entry, "network.link: there is no link from " + std::to_string(from) + " to " + std::to_string(to) + " in this graph");
+      const auto k = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(to)] + (it - nb.begin()));
+      if (t->get("delay")) d.link_delay[k] = static_cast<std::int32_t>(get_int("delay", max_delay));
+      if (const toml::node* l = t->get("loss")) {
+        if (!l->is_number() || !(*l->value<double>() >= 0.0 && *l->value<double>() <= 1.0))
+          net.fail(*l, "network.link.loss: expected a number in [0, 1]");
+        if (d.link_loss.empty()) d.link_loss.assign(e, 0.0);
+        d.link_loss[k] = *l->value<double>();
+        d.loss_model = core::LossModel::bernoulli;
+      }
+    }
+  }
+  d.jitter = choose(net, "jitter", core::Jitter::none, jitters);
+  d.jitter_max = static_cast<std::int32_t>(net.integer("jitter_max", d.jitter == core::Jitter::none ? 0 : 5, 0, max_delay));
+  d.jitter_p = net.number("jitter_p", d.jitter_p, 0.0, 1.0);
+  d.delivery = choose(net, "delivery", core::Delivery::latest, deliveries);
+  const bool ge = net.has("loss_model") && choose(net, "loss_model", core::LossModel::bernoulli, loss_models) == core::LossModel::gilbert_elliott;
+  d.loss = net.number("loss", 0.0, 0.0, 1.0);
+  if (d.loss > 0.0 && !d.link_loss.empty())
+    for (double& l : d.link_loss) l = std::max(l, 0.0), l = l == 0.0 ? d.loss : l;
+  if (d.loss > 0.0 && d.loss_model == core::LossModel::none) d.loss_model = core::LossModel::bernoulli;
+  d.ge_good_to_bad = net.number("ge_good_to_bad", d.ge_good_to_bad, 0.0, 1.0);
+  d.ge_bad_to_good = net.number("ge_bad_to_good", d.ge_bad_to_good, 0.0, 1.0, true);
+  d.ge_loss_good = net.number("ge_loss_good", d.ge_loss_good, 0.0, 1.0);
+  d.ge_loss_bad = net.number("ge_loss_bad", d.ge_loss_bad, 0.0, 1.0);
+  if (ge) {
+    if (d.loss > 0.0) net.fail("loss", "network.loss is Bernoulli loss; with loss_model = \"gilbert-elliott\" use ge_loss_good/ge_loss_bad");
+    d.loss_model = core::LossModel::gilbert_elliott;
+  }
+  return d;
+}
+
+// [[network.schedule]]: {step, topology} or {step, off = [[a, b]], on = [[a, b]]} (undirected pairs).
+// The run's graph becomes the union of every phase's links; each phase says which of them exist.
+void read_schedule(Section& net, NetworkParse& out) {
+  const toml::node* node = net.find("schedule");
+  if (!node) return;
+  const toml::array* arr = node->as_array();
+  if (!arr || arr->empty()) net.fail(*node, "network.schedule: expected [[network.schedule]] tables {step, topology} or {step, off, on}");
+  using Links = std::set<std::pair<std::int32_t, std::int32_t>>;
+  auto links_of = [](const core::Graph& g) {
+    Links l;
+    for (std::int32_t i = 0; i < g.agents(); ++i)
+      for (std::int32_t j : g.neighbours(i)) l.insert({i, j});
+    return l;
+  };
+  Links current = links_of(out.graph), all = current;
+  std::vector<core::Edge> union_edges;
+  for (std::int32_t i = 0; i < out.graph.agents(); ++i) {
+    auto nb = out.graph.neighbours(i);
+    auto w = out.graph.weights(i);
+    for (std::size_t k = 0; k < nb.size(); ++k) union_edges.push_back({i, nb[k], w[k]});
+  }
+  out.schedule.push_back({0, current});
+  std::int64_t last_step = 0;
+  for (const toml::node& entry : *arr) {
+    const toml::table* t = entry.as_table();
+    if (!t) net.fail(entry, "network.schedule: expected a table");
+    check_keys(*t, "network.schedule", {"step", "topology", "off", "on"});
+    const toml::node* sn = t->get("step");
+    if (!sn || !sn->is_integer() || *sn->value<std::int64_t>() <= last_step || *sn->value<std::int64_t>() > max_steps)
+      net.fail(sn ? *sn : entry, "network.schedule.step: expected a step above the previous entry's (and above 0)");
+    last_step = *sn->value<std::int64_t>();
+    if (const toml::node* tn = t->get("topology")) {
+      const auto name = tn->value<std::string_view>();
+      const std::int32_t n = out.agents;
+      core::Graph g;
+      if (name == "ring" && n >= 3) g = core::Graph::ring(n);
+      else if (name == "path") g = core::Graph::path(n);
+      else if (name == "star") g = core::Graph::star(n);
+      else if (name == "complete") g = core::Graph::complete(n);
+      else net.fail(*tn, "network.schedule.topology: expected ring, path, star or complete");
+      current = links_of(g);
+    }
+    for (const char* what : {"off", "on"})
+      if (const toml::node* ln = t->get(what)) {
+        const toml::array* pairs = ln->as_array();
+        if (!pairs) net.fail(*ln, std::string("network.schedule.") + what + ": expected a list of [a, b] links");
+        for (const toml::node& p : *pairs) {
+          const toml::array* ab = p.as_array();
+          if (!ab || ab->size() != 2 || !(*ab)[0].is_integer() || !(*ab)[1].is_integer())
+            net.fail(p, std::string("network.schedule.") + what + ": expected [a, b] with agent indices");
+          const auto a = static_cast<std::int32_t>(*(*ab)[0].value<std::int64_t>());
+          const auto b = static_cast<std::int32_t>(*(*ab)[1].value<std::int64_t>());
+          if (a < 0 || b < 0 || a >= out.agents || b >= out.agents || a == b)
+            net.fail(p, "network.schedule: agent indices must be distinct and in 0.." + std::to_string(out.agents - 1));
+          if (std::string(what) == "off") {
+            current.erase({a, b}), current.erase({b, a});
+          } else {
+            current.insert({a, b}), current.insert({b, a});
+          }
+        }
+      }
+    for (const auto& l : current)
+      if (all.insert(l).second) union_edges.push_back({l.first, l.second, 1.0});
+    out.schedule.push_back({last_step, current});
+  }
+  if (all.size() != static_cast<std::size_t>(out.graph.edge_count())) {
+    try {
+      out.graph = core::Graph::from_edges(out.agents, std::vector<core::Edge>(union_edges.begin(), union_edges.end()), true,
+                                          core::Topology::custom);
+    } catch (const core::GraphError& e) {
+      net.fail(*node, std::string("network.schedule: ") + e.what());
+    }
+  }
+  out.label += " (switching)";
+}
+
+}  // namespace
+
+namespace {
+
+// Refuses a run that would not fit before allocating any of it (budget.hpp).
+struct MemoryGuard {
+  Section& net;
+  double limit_gib;
+  std::int32_t dimensions, delay;
+  void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1) const {
+    const double need = gib(memory_bytes({.agents = agents, .dimensions = dimensions,
+                                          .history_depth = depth < 0 ? delay : depth, .links = links,
+                                          .link_window = link_window}));
+    if (need <= limit_gib) return;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
+                  "dimensions doubles, and the graph), above memory_limit_gib = %.3g; raise "
+                  "memory_limit_gib or lower network.delay or network.agents",
+                  need, limit_gib);
+    net.fail(net.has("delay") ? "delay" : "agents", buf);
+  }
+};
+
+template <class Make>
+core::Graph built(Section& net, Make make) {
+  try {
+    return make();
+  } catch (const core::GraphError& e) {
+    net.fail("topology", std::string("network: ") + e.what());
+  }
+}
+
+// topology = "grid": rows x cols, from either, both, or the most square factorisation of agents
+void read_grid(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, const MemoryGuard& guard) {
+  auto rows = net.optional_integer("rows", 1, max_agents);
+  auto cols = net.optional_integer("cols", 1, max_agents);
+  if (rows && cols) {
+    if (*rows * *cols > max_agents) net.fail("rows", "network.rows x network.cols exceeds the agent limit");
+    if (agents && *agents != *rows * *cols)
+      net.fail("agents", "network.agents = " + std::to_string(*agents) + " but rows x cols = " +
+                             std::to_string(*rows * *cols));
+  } else if (rows || cols) {
+    const std::int64_t given = rows ? *rows : *cols;
+    if (out.agents % given != 0)
+      net.fail(rows ? "rows" : "cols", "network.agents = " + std::to_string(out.agents) +
+                                           " is not a multiple of " + std::to_string(given));
+    (rows ? cols : rows) = out.agents / given;
+  } else {  // the most square factorisation of agents
+    std::int64_t r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(out.agents)));
+    while (out.agents % r != 0) --r;
+    rows = r;
+    cols = out.agents / r;
+  }
+  guard(static_cast<double>(*rows * *cols), 4.0 * static_cast<double>(*rows * *cols));
+  out.agents = static_cast<std::int32_t>(*rows * *cols);
+  if (out.agents < 2) net.fail("rows", "network: a grid needs at least 2 agents");
+  out.graph = core::Graph::grid(static_cast<std::int32_t>(*rows), static_cast<std::int32_t>(*cols));
+  out.label = "grid " + std::to_string(*rows) + "x" + std::to_string(*cols);
+}
+
+// topology = "random": G(n, p), drawn from graph_seed (by default the scene's seed)
+void read_random(Section& net, NetworkParse& out, std::uint32_t seed, const MemoryGuard& guard) {
+  const double n = out.agents;
+  const double p = net.number("p", std::min(1.0, 2.0 * std::log(n) / n), 0.0, 1.0, true);
+  const auto gseed = static_cast<std::uint32_t>(net.integer("graph_seed", seed, 0, 4294967295LL));
+  const int tries = static_cast<int>(net.integer("max_tries", 100, 1, 1'000'000));
+  guard(n, p * n * n);
+  out.graph = built(net, [&] { return core::Graph::erdos_renyi(out.agents, p, gseed, tries); });
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "random G(n, p = %.3g)", p);
+  out.label = buf;
+}
+
+// network.adjacency: an N x N matrix of weights (symmetric unless directed)
+std::vector<core::Edge> read_adjacency(Section& net, NetworkParse& out, const toml::node* adj,
+                                       std::optional<std::int64_t> agents, bool directed) {
+  std::vector<core::Edge> list;
+  const toml::array& rows = expect_array(net, *adj, "network.adjacency");
+  const auto n = static_cast<std::int64_t>(rows.size());
+  if (n < 2) net.fail(*adj, "network.adjacency: expected an N x N matrix with N >= 2");
+  if (agents && *agents != n)
+    net.fail(*adj, "network.adjacency has " + std::to_string(n) + " rows but network.agents = " +
+                       std::to_string(*agents));
+  out.agents = static_cast<std::int32_t>(n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    const toml::node& rn = *rows.get(static_cast<std::size_t>(i));
+    const std::string what = "network.adjacency row " + std::to_string(i);
+    const auto vals = read_numbers(net, expect_array(net, rn, what), what);
+    if (static_cast<std::int64_t>(vals.size()) != n)
+      net.fail(rn, what + ": expected " + std::to_string(n) + " entries, found " +
+                       std::to_string(vals.size()));
+    for (std::int64_t j = 0; j < n; ++j) {
+      const double w = vals[static_cast<std::size_t>(j)];
+      if (w < 0.0) net.fail(rn, what + ": weights must be >= 0");
+      if (i == j && w != 0.0) net.fail(rn, what + ": the diagonal must be 0 (no self-links)");
+      if (w > 0.0 && (directed || j > i))
+        list.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), w});
+    }
+  }
+  if (!directed)
+    for (std::int64_t i = 0; i < n; ++i)
+      for (std::int64_t j = i + 1; j < n; ++j) {
+        const double aij = *rows[static_cast<std::size_t>(i)].as_array()->get(static_cast<std::size_t>(j))->value<double>();
+        const double aji = *rows[static_cast<std::size_t>(j)].as_array()->get(static_cast<std::size_t>(i))->value<double>();
+        if (aij != aji)
+          net.fail(*rows.get(static_cast<std::size_t>(j)),
+                   "network.adjacency is not symmetric: a[" + std::to_string(i) + "][" +
+                       std::to_string(j) + "] != a[" + std::to_string(j) + "][" +
+                       std::to_string(i) + "] (set network.directed = true for a directed graph)");
+      }
+  return list;
+}
+
+// network.edges: [from, to] or [from, to, weight]; information flows from `from` to `to`
+std::vector<core::Edge> read_edge_list(Section& net, NetworkParse& out, const toml::node* edges,
+                                       std::optional<std::int64_t> agents) {
+  std::vector<core::Edge> list;
+  const toml::array& arr = expect_array(net, *edges, "network.edges");
+  if (!agents) {  // agents default to the largest index named, plus one
+    double top_index = 0.0;
+    for (const toml::node& e : arr)
+      if (const toml::array* pair = e.as_array())
+        for (std::size_t q = 0; q < std::min<std::size_t>(2, pair->size()); ++q)
+          if (auto v = pair->get(q)->value<double>()) top_index = std::max(top_index, *v);
+    out.agents = static_cast<std::int32_t>(std::min<double>(top_index + 1.0, max_agents));
+  }
+  for (const toml::node& e : arr) {
+    const std::string what = "network.edges entry";
+    const auto vals = read_numbers(net, expect_array(net, e, what), what);
+    if (vals.size() != 2 && vals.size() != 3)
+      net.fail(e, what + ": expected [from, to] or [from, to, weight]");
+    for (std::size_t q = 0; q < 2; ++q)
+      if (vals[q] != std::floor(vals[q]) || vals[q] < 0 || vals[q] >= out.agents)
+        net.fail(e, what + ": agent indices must be integers in 0.." + std::to_string(out.agents - 1));
+    // [from, to]: information flows from `from` to `to`
+    list.push_back({static_cast<std::int32_t>(vals[1]), static_cast<std::int32_t>(vals[0]),
+                    vals.size() == 3 ? vals[2] : 1.0});
+  }
+  return list;
+}
+
+// topology = "custom": exactly one of network.adjacency or network.edges
+void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, const MemoryGuard& guard) {
+  const bool directed = net.boolean("directed", false);
+  const toml::node* adj = net.find("adjacency");
+  const toml::node* edges = net.find("edges");
+  if (!adj == !edges)
+    net.fail(adj ? "edges" : "topology",
+             "network: topology = \"custom\" needs exactly one of network.adjacency (an N x N "
+             "matrix) or network.edges (a list of [from, to] or [from, to, weight])");
+  const std::vector<core::Edge> list =
+      adj ? read_adjacency(net, out, adj, agents, directed) : read_edge_list(net, out, edges, agents);
+  guard(out.agents, static_cast<double>(list.size()) * 2.0);
+  try {
+    out.graph = core::Graph::from_edges(out.agents, list, directed, core::Topology::custom);
+  } catch (const core::GraphError& e) {
+    net.fail(adj ? "adjacency" : "edges", std::string("network: ") + e.what());
+  }
+  out.label = directed ? "custom (directed)" : "custom";
+}
+
+void read_graph(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, std::uint32_t seed,
+                const MemoryGuard& guard) {
+  using core::Topology;
+  const double n_agents = out.agents;
+  if (out.topology != Topology::grid && out.topology != Topology::custom)
+    guard(n_agents, out.topology == Topology::complete ? n_agents * n_agents : 2.0 * n_agents);
+  switch (out.topology) {
+    case Topology::ring:
+      if (out.agents < 3)
+        net.fail("agents", "network.agents: a ring needs at least 3 agents (use path or complete for 2)");
+      out.graph = core::Graph::ring(out.agents);
+      break;
+    case Topology::path: out.graph = core::Graph::path(out.agents); break;
+    case Topology::star: out.graph = core::Graph::star(out.agents); break;
+    case Topology::complete: out.graph = built(net, [&] { return core::Graph::complete(out.agents); }); break;
+    case Topology::grid: read_grid(net, out, agents, guard); break;
+    case Topology::random: read_random(net, out, seed, guard); break;
+    case Topology::custom: read_custom(net, out, agents, guard); break;
+  }
+  if (out.label.empty()) out.label = std::string(core::to_string(out.topology));
+}
+
+// the schedule's phases as masks over the union graph's links, in CSR order
+void schedule_masks(NetworkParse& out) {
+  const core::Graph& g = out.graph;
+  for (const auto& [step, pairs] : out.schedule) {
+    core::NetworkDef::Phase p;
+    p.step = step;
+    p.links.assign(static_cast<std::size_t>(g.edge_count()), 0);
+    for (std::int32_t i = 0; i < g.agents(); ++i) {
+      auto nb = g.neighbours(i);
+      for (std::size_t k = 0; k < nb.size(); ++k)
+        if (pairs.count({i, nb[k]})) p.links[static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]) + k] = 1;
+    }
+    out.links.schedule.push_back(std::move(p));
+  }
+}
+
+}  // namespace
+
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib) {
+  NetworkParse out;
+  out.topology = choose(net, "topology", core::Topology::ring, topologies);
+  out.delay = static_cast<std::int32_t>(net.integer("delay", 50, 0, max_delay));
+  out.rule = choose(net, "model", core::UpdateRule::neighbor, update_rules);
+  out.dimensions = static_cast<std::int32_t>(net.integer("dimensions", 1, 1, core::Consensus::max_dimensions));
+  const auto agents = net.optional_integer("agents", 2, max_agents);
+  out.agents = static_cast<std::int32_t>(agents.value_or(6));
+  for (std::string_view k : {"rows", "cols"}) only_for(net, k, out.topology, "grid");
+  for (std::string_view k : {"p", "graph_seed", "max_tries"}) only_for(net, k, out.topology, "random");
+  for (std::string_view k : {"adjacency", "edges", "directed"}) only_for(net, k, out.topology, "custom");
+
+  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay};
+  read_graph(net, out, agents, seed, guard);
+  read_schedule(net, out);
+  out.links = read_links(net, out.graph, out.delay, seed);
+  if (!out.schedule.empty()) schedule_masks(out);
+  if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
+    const std::int32_t depth = out.links.history_depth(out.delay);
+    guard(out.agents, static_cast<double>(out.graph.edge_count()), depth + 1.0, depth);
+  }
+  return out;
+}
+
+}  // namespace vipro::scene::detail

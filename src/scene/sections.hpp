@@ -1,0 +1,46 @@
+#pragma once
+// Internal: one reader per section family of a scene file. Each reads its keys through a Section
+// (reader.hpp), so every value is validated and every error points at its file, line and column;
+// build() in scene.cpp puts them together.
+
+#include <cstdint>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "reader.hpp"
+#include "vipro/core/consensus.hpp"
+#include "vipro/io/output_def.hpp"
+#include "vipro/metrics/metrics.hpp"
+#include "vipro/physics/physics_def.hpp"
+#include "vipro/render/render_def.hpp"
+
+namespace vipro::scene::detail {
+
+// [network]: the graph, the delay and the per-link network (read_network.cpp)
+struct NetworkParse {
+  std::int32_t agents = 6;
+  core::Topology topology = core::Topology::ring;
+  std::int32_t delay = 50;
+  core::UpdateRule rule = core::UpdateRule::neighbor;
+  std::int32_t dimensions = 1;
+  core::Graph graph;
+  std::string label;
+  core::NetworkDef links;
+  // switching topologies: from each step on, the set of directed links (receiver, sender)
+  std::vector<std::pair<std::int64_t, std::set<std::pair<std::int32_t, std::int32_t>>>> schedule;
+};
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib);
+
+// the other sections (read_sections.cpp)
+std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims, std::uint32_t seed);
+core::GainDef read_gain(Section& g);
+metrics::ConvergenceDef read_convergence(Section& c);
+metrics::ExpectDef read_expect(Section& e, std::int64_t steps);
+physics::PhysicsDef read_physics(Section& s);
+physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, bool enabled);
+render::RenderDef read_render(Section& s);
+io::OutputDef read_output(Section& s);
+
+}  // namespace vipro::scene::detail
