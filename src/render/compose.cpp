@@ -97,6 +97,48 @@ void vertical_mark(DrawList& d, const Axes& a, std::int64_t step, const std::str
   d.text(x + 4 * u, a.top + (16 + 16 * row) * u, label, 13.0f * u, c, 0.0f);
 }
 
+// the y range of agent states (finite values only), padded by `pad` of the span
+void states_range(const std::vector<float>& states, double pad, double& lo_out, double& hi_out) {
+  double lo = 1e300, hi = -1e300;
+  for (float v : states)
+    if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
+  if (!(hi > lo)) lo -= 1, hi += 1;
+  lo_out = lo - pad * (hi - lo), hi_out = hi + pad * (hi - lo);
+}
+
+// What a plot of the agent states shows: one line per agent over the steps, and the threshold
+// band around the consensus value. The frame's inset, the states figure and the check panel all
+// draw it here.
+struct StatesPlot {
+  const std::int64_t* steps;   // (points)
+  const float* states;         // agent-major: states[i * points + p]    (agents x points)
+  std::size_t points;
+  std::int32_t agents;
+  double band_centre = 0.0, band_width = 0.0;  // width 0: no band
+  float band_alpha = 0.25f;
+  float line_width = 1.6f;     // in units of u
+};
+
+void plot_states(DrawList& d, const Axes& a, const StatesPlot& p, const RenderDef& def, float u) {
+  if (p.band_width > 0.0) {
+    const float b0 = a.py(p.band_centre - p.band_width / 2), b1 = a.py(p.band_centre + p.band_width / 2);
+    d.rect((a.left + a.right) / 2, (b0 + b1) / 2, (a.right - a.left) / 2, std::max(0.75f, (b0 - b1) / 2), 0,
+           {0.10f, 0.55f, 0.20f, p.band_alpha});
+  }
+  for (std::int32_t i = 0; i < p.agents; ++i)
+    draw_series(d, a, p.steps, p.states + static_cast<std::size_t>(i) * p.points, p.points, 1, p.line_width * u,
+                with_alpha(agent_colour(def, i), 1.0f));
+}
+
+// Where the parts of a frame go, from its size: the arena on the left, the side panel (inset
+// plot, caption, legend) on the right, all in units of u = height / 720.
+struct FrameLayout {
+  float u, panel_left, inset_top, inset_bottom, caption_top;
+  FrameLayout(std::int32_t width, std::int32_t height)
+      : u(static_cast<float>(height) / 720.0f), panel_left(0.655f * static_cast<float>(width)),
+        inset_top(86 * u), inset_bottom(0.62f * static_cast<float>(height)), caption_top(inset_bottom + 62 * u) {}
+};
+
 }  // namespace
 
 float Axes::px(double x) const {
@@ -131,8 +173,9 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
 }
 
 Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height) {
-  const float u = static_cast<float>(height) / 720.0f;
-  const float left = 12 * u, top = 48 * u, right = 0.655f * static_cast<float>(width), bottom = static_cast<float>(height) - 12 * u;
+  const FrameLayout layout(width, height);
+  const float u = layout.u;
+  const float left = 12 * u, top = 48 * u, right = layout.panel_left, bottom = static_cast<float>(height) - 12 * u;
   // uniform scale: the arena keeps its shape, centred in the box
   const double w = s.max_x - s.min_x, h = s.max_y - s.min_y;
   const double scale = std::min((right - left) / w, (bottom - top) / h);
@@ -144,16 +187,14 @@ Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height
   return a;
 }
 
-void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
-  d.clear();
-  const float u = static_cast<float>(height) / 720.0f;
-  const Axes a = frame_arena(s, width, height);
+namespace {
+
+// metric grid, walls and a scale bar (the floor is the background: a full-arena quad would cost a
+// third of the frame's shading time on llvmpipe)
+void draw_arena(const FrameSnapshot& s, const Axes& a, float u, DrawList& d) {
   const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);  // pixels per metre
   auto X = [&](double x) { return a.px(x); };
   auto Y = [&](double y) { return a.py(y); };
-
-  // metric grid and walls (the floor is the background: a full-arena quad would cost a third of the
-  // frame's shading time on llvmpipe)
   const auto gx = nice_ticks(s.min_x, s.max_x, 12);
   const double grid_step = gx.size() > 1 ? gx[1] - gx[0] : 1.0;
   for (double x : gx) d.line(X(x), a.top, X(x), a.bottom, 1.0f * u, grid_ink);
@@ -169,9 +210,12 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
     d.rect(x0 + len / 2, y0, len / 2, 2.5f * u, 0, ink);
     d.text(x0 + len / 2, y0 - 7 * u, tick_label(grid_step, grid_step) + " m", 13.0f * u, ink, 0.5f);
   }
+}
 
-  const std::size_t n = s.robots.size();
-  // communication graph, with the values in flight along it
+// the communication graph, with the values in flight along it
+void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, float u, DrawList& d) {
+  auto X = [&](double x) { return a.px(x); };
+  auto Y = [&](double y) { return a.py(y); };
   for (const auto& [i, j] : s.edges) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(i)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(j)];
@@ -183,6 +227,14 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
     const double x = p.x + (q.x - p.x) * m.progress, y = p.y + (q.y - p.y) * m.progress;
     d.disc(X(x), Y(y), 2.6f * u, with_alpha(agent_colour(def, m.from), 0.85f));
   }
+}
+
+// trails, ghosts (the stale positions the others are using), targets, then the robots
+void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, float u, DrawList& d) {
+  const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);
+  auto X = [&](double x) { return a.px(x); };
+  auto Y = [&](double y) { return a.py(y); };
+  const std::size_t n = s.robots.size();
   const float body_px = static_cast<float>((s.shape.disc ? 2 * s.shape.radius : s.shape.width) * ppm);
   // trails, ghosts (the stale positions the others are using), targets
   for (std::size_t i = 0; i < n; ++i) {
@@ -218,44 +270,47 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
       d.rect(cx, cy, hl, hw, th, with_alpha(c, 1.0f));
     d.line(cx, cy, cx + ct * hl * 0.95f, cy - st * hl * 0.95f, std::max(1.2f, 0.25f * hw), {1, 1, 1, 0.9f});
   }
+}
 
-  // heads-up line
-  {
-    std::string hud = "step " + std::to_string(s.step) + " / " + std::to_string(s.steps) + "    t = " +
-                      fmt("%.2f s", s.time) + "    a(k) = " + fmt("%.4f", s.gain) + "    δ = " +
-                      fmt("%.3e", s.disagreement) + (s.below ? " ≤ " : " > ") + "τ = " + fmt("%.3e", s.threshold);
-    d.rect(static_cast<float>(width) / 2, 18 * u, static_cast<float>(width) / 2, 18 * u, 0, {0.95f, 0.95f, 0.96f, 1});
-    const float w = d.text(14 * u, 25 * u, hud, 17.0f * u, ink);
-    const std::string flags = s.first_hit ? "    first-hit at " + std::to_string(*s.first_hit) : "    no first-hit yet";
-    const float w2 = d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
-    if (s.below_since)
-      d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u, settle_ink);
-    d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
-  }
+// the heads-up line: step, time, gain, δ against τ, first-hit and settled-so-far
+void draw_hud(const FrameSnapshot& s, std::int32_t width, float u, DrawList& d) {
+  std::string hud = "step " + std::to_string(s.step) + " / " + std::to_string(s.steps) + "    t = " +
+                    fmt("%.2f s", s.time) + "    a(k) = " + fmt("%.4f", s.gain) + "    δ = " +
+                    fmt("%.3e", s.disagreement) + (s.below ? " ≤ " : " > ") + "τ = " + fmt("%.3e", s.threshold);
+  d.rect(static_cast<float>(width) / 2, 18 * u, static_cast<float>(width) / 2, 18 * u, 0, {0.95f, 0.95f, 0.96f, 1});
+  const float w = d.text(14 * u, 25 * u, hud, 17.0f * u, ink);
+  const std::string flags = s.first_hit ? "    first-hit at " + std::to_string(*s.first_hit) : "    no first-hit yet";
+  const float w2 = d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
+  if (s.below_since)
+    d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u, settle_ink);
+  d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
+}
 
-  // inset: the states so far against the step, with the threshold band
-  {
-    Axes p;
-    p.left = 0.655f * static_cast<float>(width) + 62 * u;
-    p.right = static_cast<float>(width) - 16 * u;
-    p.top = 86 * u;
-    p.bottom = 0.62f * static_cast<float>(height);
-    p.x_lo = 0, p.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.steps));
-    const double pad = 0.05 * (s.plot_hi - s.plot_lo);
-    p.y_lo = s.plot_lo - pad, p.y_hi = s.plot_hi + pad;
-    draw_axes(d, p, "agent states", "step", "", u);
-    const float band_lo = p.py(s.consensus_estimate - s.threshold / 2), band_hi = p.py(s.consensus_estimate + s.threshold / 2);
-    d.rect((p.left + p.right) / 2, (band_lo + band_hi) / 2, (p.right - p.left) / 2, std::max(0.75f, (band_lo - band_hi) / 2), 0,
-           {0.10f, 0.55f, 0.20f, 0.25f});
-    const std::size_t pts = s.plot_steps.size();
-    for (std::int32_t i = 0; i < s.plot_agents; ++i)
-      draw_series(d, p, s.plot_steps.data(), s.plot_states.data() + static_cast<std::size_t>(i) * pts, pts, 1, 1.6f * u,
-                  with_alpha(agent_colour(def, i), 1.0f));
-    if (pts > 0) d.line(p.px(static_cast<double>(s.step)), p.top, p.px(static_cast<double>(s.step)), p.bottom, 1.0f * u, faint);
-  }
+// the side panel's inset: the states so far against the step, with the threshold band
+void draw_inset(const FrameSnapshot& s, const RenderDef& def, const FrameLayout& L, std::int32_t width, DrawList& d) {
+  const float u = L.u;
+  Axes p;
+  p.left = L.panel_left + 62 * u;
+  p.right = static_cast<float>(width) - 16 * u;
+  p.top = L.inset_top;
+  p.bottom = L.inset_bottom;
+  p.x_lo = 0, p.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.steps));
+  const double pad = 0.05 * (s.plot_hi - s.plot_lo);
+  p.y_lo = s.plot_lo - pad, p.y_hi = s.plot_hi + pad;
+  draw_axes(d, p, "agent states", "step", "", u);
+  const std::size_t pts = s.plot_steps.size();
+  plot_states(d, p, {.steps = s.plot_steps.data(), .states = s.plot_states.data(), .points = pts, .agents = s.plot_agents,
+                     .band_centre = s.consensus_estimate, .band_width = s.threshold, .band_alpha = 0.25f, .line_width = 1.6f},
+              def, u);
+  if (pts > 0) d.line(p.px(static_cast<double>(s.step)), p.top, p.px(static_cast<double>(s.step)), p.bottom, 1.0f * u, faint);
+}
+
+// the caption, one line per " · " part, and the legend
+void draw_caption(const FrameSnapshot& s, const FrameLayout& L, DrawList& d) {
+  const float u = L.u;
   // caption, one line per " · " part
-  float y = 0.62f * static_cast<float>(height) + 62 * u;
-  const float cx = 0.655f * static_cast<float>(width) + 16 * u;
+  float y = L.caption_top;
+  const float cx = L.panel_left + 16 * u;
   for (std::size_t start = 0; start <= s.caption.size();) {
     const std::size_t dot = s.caption.find(" · ", start);
     const std::size_t end = dot == std::string::npos ? s.caption.size() : dot;
@@ -265,9 +320,23 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
     start = dot + std::string_view(" · ").size();
   }
   y += 6 * u;
-  d.text(0.655f * static_cast<float>(width) + 16 * u, y, "ring: target   faint disc: the value the others hold (k - d)", 13.0f * u, faint);
+  d.text(cx, y, "ring: target   faint disc: the value the others hold (k - d)", 13.0f * u, faint);
   y += 20 * u;
-  d.text(0.655f * static_cast<float>(width) + 16 * u, y, "dots: values in flight along the links", 13.0f * u, faint);
+  d.text(cx, y, "dots: values in flight along the links", 13.0f * u, faint);
+}
+
+}  // namespace
+
+void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
+  d.clear();
+  const FrameLayout layout(width, height);
+  const Axes a = frame_arena(s, width, height);
+  draw_arena(s, a, layout.u, d);
+  draw_links(s, def, a, layout.u, d);
+  draw_robots(s, def, a, layout.u, d);
+  draw_hud(s, width, layout.u, d);
+  draw_inset(s, def, layout, width, d);
+  draw_caption(s, layout, d);
 }
 
 void compose_figure(Figure which, const Series& s, const RenderDef& def, std::int32_t width, std::int32_t height,
@@ -280,12 +349,7 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
   const std::size_t n = s.steps.size();
   std::string title = s.title, ylabel;
   if (which == Figure::states) {
-    double lo = 1e300, hi = -1e300;
-    for (float v : s.states)
-      if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
-    if (!(hi > lo)) lo -= 1, hi += 1;
-    const double pad = 0.05 * (hi - lo);
-    a.y_lo = lo - pad, a.y_hi = hi + pad;
+    states_range(s.states, 0.05, a.y_lo, a.y_hi);
     title += ": agent states";
     ylabel = "x_i(k)";
   } else if (which == Figure::disagreement) {
@@ -309,12 +373,9 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
   }
   draw_axes(d, a, title, "discrete-time step k", ylabel, u);
   if (which == Figure::states) {
-    const float b0 = a.py(s.consensus_value - s.threshold / 2), b1 = a.py(s.consensus_value + s.threshold / 2);
-    d.rect((a.left + a.right) / 2, (b0 + b1) / 2, (a.right - a.left) / 2, std::max(0.75f, (b0 - b1) / 2), 0,
-           {0.10f, 0.55f, 0.20f, 0.30f});
-    for (std::int32_t i = 0; i < s.agents; ++i)
-      draw_series(d, a, s.steps.data(), s.states.data() + static_cast<std::size_t>(i) * n, n, 1, 1.8f * u,
-                  with_alpha(agent_colour(def, i), 1.0f));
+    plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
+                       .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
+                def, u);
   } else if (which == Figure::disagreement) {
     if (s.threshold > 0) {
       d.line(a.left, a.py(s.threshold), a.right, a.py(s.threshold), 1.5f * u, bad);
@@ -343,16 +404,11 @@ void compose_panel(std::span<const Series> runs, const RenderDef& def, std::int3
     a.top = static_cast<float>(k / cols) * ch + 40 * u;
     a.bottom = static_cast<float>(k / cols + 1) * ch - 46 * u;
     a.x_lo = 0, a.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
-    double lo = 1e300, hi = -1e300;
-    for (float v : s.states)
-      if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
-    if (!(hi > lo)) lo -= 1, hi += 1;
-    a.y_lo = lo - 0.05 * (hi - lo), a.y_hi = hi + 0.05 * (hi - lo);
+    states_range(s.states, 0.05, a.y_lo, a.y_hi);
     draw_axes(d, a, s.title, "step", "", u);
-    const std::size_t pts = s.steps.size();
-    for (std::int32_t i = 0; i < s.agents; ++i)
-      draw_series(d, a, s.steps.data(), s.states.data() + static_cast<std::size_t>(i) * pts, pts, 1, 1.4f * u,
-                  with_alpha(agent_colour(def, i), 1.0f));
+    plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = s.steps.size(), .agents = s.agents,
+                       .line_width = 1.4f},
+                def, u);
     if (s.first_hit) vertical_mark(d, a, *s.first_hit, "hit " + std::to_string(*s.first_hit), good, u, 0);
     if (s.settled) vertical_mark(d, a, *s.settled, "settled " + std::to_string(*s.settled), settle_ink, u, 1);
   }

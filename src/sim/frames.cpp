@@ -25,10 +25,18 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
                  m.robots.wheel_base};
   snap_.robots.resize(static_cast<std::size_t>(n));
   const core::Graph& g = c.graph();
+  // the CSR link on which `to` hears `from`, -1 if none
+  auto link = [&](std::int32_t to, std::int32_t from) -> std::int64_t {
+    const auto nb = g.neighbours(to);
+    const auto it = std::find(nb.begin(), nb.end(), from);
+    return it == nb.end() ? -1 : g.offsets()[static_cast<std::size_t>(to)] + (it - nb.begin());
+  };
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t j : g.neighbours(i))
-      if (j > i || (g.directed() && std::find(g.neighbours(j).begin(), g.neighbours(j).end(), i) == g.neighbours(j).end()))
+      if (j > i || (g.directed() && link(j, i) < 0)) {
         snap_.edges.emplace_back(i, j);
+        edge_links_.push_back({link(j, i), link(i, j)});  // i -> j, j -> i
+      }
   snap_.trail_length = 0;
   trail_ring_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(std::max(1, m.render.trail)) * 2, 0.0f);
   snap_.plot_agents = std::min(n, SeriesRecorder::max_agents);
@@ -107,15 +115,20 @@ void FrameSource::on_step(const StepView& v) {
   // values in flight on each link: sent at steps s in (k - d_e, k], a few per link, spaced so they
   // glide; d_e is the link's own base delay
   snap_.messages.clear();
-  const core::Graph& g = c.graph();
   const core::NetworkDef& net = c.def().network;
-  for (std::int32_t to = 0; to < n; ++to)
-    for (auto e = g.offsets()[static_cast<std::size_t>(to)]; e < g.offsets()[static_cast<std::size_t>(to) + 1]; ++e) {
-      const std::int32_t from = g.neighbours()[static_cast<std::size_t>(e)];
-      const std::int64_t d = net.link_delay.empty() ? c.delay() : net.link_delay[static_cast<std::size_t>(e)];
-      for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - d && sent >= 0; sent -= message_spacing_)
-        snap_.messages.push_back({from, to, static_cast<double>(k - sent) / static_cast<double>(d)});
+  auto delay_of = [&](std::int64_t e) -> std::int64_t {
+    if (e < 0) return 0;  // no such link: nothing in flight
+    return net.link_delay.empty() ? c.delay() : net.link_delay[static_cast<std::size_t>(e)];
+  };
+  for (std::size_t q = 0; q < snap_.edges.size(); ++q) {
+    const auto [i, j] = snap_.edges[q];
+    const std::int64_t d_ij = delay_of(edge_links_[q][0]), d_ji = delay_of(edge_links_[q][1]);
+    for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - std::max(d_ij, d_ji) && sent >= 0;
+         sent -= message_spacing_) {
+      if (sent > k - d_ij) snap_.messages.push_back({i, j, static_cast<double>(k - sent) / static_cast<double>(d_ij)});
+      if (sent > k - d_ji) snap_.messages.push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
     }
+  }
   // trails: the last `trail` frames' positions, oldest first
   const std::int32_t trail = model_.render.trail;
   if (trail > 0) {

@@ -3,6 +3,7 @@
 // steps, and the whole run's Series for the end-of-run figures. They read the simulation; the
 // renderer only ever sees their plain output.
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ class FrameSource final : public StepObserver {
   const std::vector<double>& believed(const core::ConsensusState& s);
   std::vector<double> believed_;
   std::vector<std::int64_t> oldest_sent_;
+  std::vector<std::array<std::int64_t, 2>> edge_links_;  // per drawn edge (i, j): the links i -> j, j -> i (-1: none)
 };
 
 class SeriesRecorder final : public StepObserver {
