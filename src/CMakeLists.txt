@@ -23,6 +23,16 @@ include(GNUInstallDirs)
 vipro_layer(core SOURCES core/graph.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp
   core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp
   core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
+# The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
+# -m flags and picked at run time (src/core/exchange.cpp); its results are bit-identical (tested).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(vipro_core PRIVATE core/exchange_avx2.cpp core/exchange_avx512.cpp)
+  set_source_files_properties(core/exchange_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(core/exchange_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
+  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=1)
+else()
+  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
+endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp
   scene/read_sections.cpp

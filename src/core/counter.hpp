@@ -5,19 +5,17 @@
 
 #include <cstdint>
 
+#include "draw_constants.hpp"
 #include "vipro/core/counter_rng.hpp"
 
 namespace vipro::core::detail {
 
-inline constexpr std::uint64_t golden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
-inline constexpr std::uint64_t mix1 = 0xBF58476D1CE4E5B9ull, mix2 = 0x94D049BB133111EBull;
 inline constexpr std::uint64_t stream_message = static_cast<std::uint64_t>(Stream::message);
 inline constexpr std::uint64_t stream_state = static_cast<std::uint64_t>(Stream::chain);
 
 // the (seed, step, stream) part of a draw: one word per step, shared by all links
-inline constexpr std::uint64_t step_multiplier = 0xC2B2AE3D27D4EB4Full;
 inline std::uint64_t step_key(std::uint64_t seed, std::uint64_t step, std::uint64_t stream) {
-  return seed ^ (step * step_multiplier) ^ (stream * 0x165667B19E3779F9ull);
+  return seed ^ (step * step_multiplier) ^ (stream * stream_multiplier);
 }
 
 // 64 independent bits per (key, link)
@@ -31,7 +29,6 @@ inline std::uint64_t mix_bits(std::uint64_t key, std::uint64_t link) {
 
 // a message's draw: loss from its low 26 bits, jitter from its high 53. They share bits 11-25,
 // which move the jitter's uniform by less than 2^-38: independent to that precision.
-inline constexpr std::uint64_t loss_bits = (std::uint64_t{1} << 26) - 1;
 // (converted through int64: exact either way, one instruction without AVX-512)
 inline double jitter_uniform(std::uint64_t bits) {
   return static_cast<double>(static_cast<std::int64_t>(bits >> 11)) * 0x1.0p-53;

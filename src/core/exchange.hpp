@@ -22,49 +22,9 @@
 #include <cstdint>
 
 #include "vipro/core/link_network.hpp"
+#include "window_step.hpp"
 
 namespace vipro::core::detail {
-
-inline constexpr std::int32_t window_jitter_max = 7;     // a link's window fits one 64-bit word
-inline constexpr std::int32_t window_chain_delay_max = 63;  // a link's chain states: one word
-
-// per-link arrays (E each; held and held_own: D x E, coordinate-major)
-struct WindowLinks {
-  std::uint64_t* queue;
-  std::int64_t* held_sent;
-  double* held;
-  double* held_own;      // null: not kept (neighbor rule)
-  std::int64_t* age_sum;
-  std::int64_t* age_max;
-  std::int64_t* lost;
-  std::uint64_t* chain;  // Gilbert–Elliott: bit j, the state (1 bad) at step k - j; null without
-};
-
-struct WindowStep {
-  std::uint64_t seed = 0;
-  std::int64_t k = 0;                          // this step: message k is sent, arrivals at k land
-  std::int32_t base = 0;                       // the base delay, when link_delay is null
-  const std::int32_t* link_delay = nullptr;    // per link                                     (E)
-  bool lossy = false;
-  double loss_threshold = 0.0;                 // P(loss) * 2^26, when link_threshold is null
-  const double* link_threshold = nullptr;      // per link                                     (E)
-  std::int32_t jitter_span = 1;                // jitter_max + 1 (1: no jitter)
-  const double* geometric_tail = nullptr;      // geometric jitter: p^(m+1) for m < jitter_max, by
-                                               // repeated products as the general loop forms them;
-                                               // null: uniform jitter
-  bool gilbert = false;                        // Gilbert–Elliott loss (lossy too), with:
-  double good_to_bad = 0.0, bad_to_good = 0.0; //   the chain's transition probabilities
-  double threshold_good = 0.0, threshold_bad = 0.0;  // P(loss) * 2^26 in each state
-  bool fifo = false;
-  const double* history = nullptr;             // step t's row starts at history + (t mod window) * row_size
-  std::int64_t row_size = 0;                   // doubles from one row to the next
-  std::int64_t window = 1;                     // history_delay + 1
-  std::int32_t dimensions = 1;
-  std::int64_t stride = 0;                     // a row's coordinate blocks, doubles apart
-  std::size_t links = 0;                       // E
-  const std::int32_t* from = nullptr;          // sender of each link                          (E)
-  const std::int32_t* to = nullptr;            // receiver of each link                        (E)
-};
 
 // instruction sets: 0 portable C++ (always), 1 AVX2, 2 AVX-512 F+DQ+CD (where the processor has them)
 bool window_isa_supported(int isa);
