@@ -105,68 +105,56 @@ detail::Range ring_held_kernel(const double* cur, const double* held, double* ou
   return lr.fold();
 }
 
-// One coordinate's update, as chosen for the model: a plain function, so a step costs one indirect
-// call per coordinate whatever the law, the graph and the delivery.
-using Kernel = RowRange (*)(const Graph& g, const Delivered& in, double* next, detail::RingKernel ring);
-
-template <UpdateRule R, class Gain>
-Gain gain_of(const Delivered& in) {
-  if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
-  else return ScalarGain{in.gain};
-}
-
-template <UpdateRule R, class Gain>
-RowRange csr_uniform(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
-  return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, gain_of<R, Gain>(in)).row_range();
-}
-template <UpdateRule R, class Gain, bool Masked>
-RowRange csr_links(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
-  return csr_kernel<R>(g, in.current, LinkDelivery<Masked>{in.held, in.held_own, in.up}, next, gain_of<R, Gain>(in))
-      .row_range();
-}
-RowRange ring_uniform(const Graph& g, const Delivered& in, double* next, detail::RingKernel ring) {
-  return ring(in.current, in.delayed, next, g.agents(), in.gain);
-}
-RowRange ring_links(const Graph& g, const Delivered& in, double* next, detail::RingKernel) {
-  return ring_held_kernel(in.current, in.held, next, g.agents(), in.gain).row_range();
-}
-
-template <UpdateRule R>
-Kernel choose_kernel(const Graph& g, const ProtocolInputs& in) {
-  const bool ring = g.topology() == Topology::ring && g.unit_weights();
-  if (in.per_link) {
-    if (in.per_agent_gain)
-      return in.switching ? &csr_links<R, AgentGain, true> : &csr_links<R, AgentGain, false>;
-    if (R == UpdateRule::neighbor && ring && !in.switching) return &ring_links;
-    return in.switching ? &csr_links<R, ScalarGain, true> : &csr_links<R, ScalarGain, false>;
-  }
-  if (in.per_agent_gain) return &csr_uniform<R, AgentGain>;
-  if (ring) return &ring_uniform;
-  return &csr_uniform<R, ScalarGain>;
-}
-
 // The paper's laws: the neighbor law and the full law differ only in whose delayed value is
-// subtracted, so one template serves both.
+// subtracted, so one template serves both. Its kernels are static members, so that the one the
+// constructor picks is what Protocol::advance calls.
 template <UpdateRule R>
 class LinearConsensus final : public Protocol {
  public:
   LinearConsensus(const Graph& g, const ProtocolInputs& in)
-      : kernel_(choose_kernel<R>(g, in)), ring_(detail::ring_kernel(detail::ring_best_width(), R)) {}
+      : Protocol(choose(g, in)), ring_(detail::ring_kernel(detail::ring_best_width(), R)) {}
   UpdateRule rule() const override { return R; }
   // the ring's vector kernel writes over x(k - d); the per-link kernels read x(k) and the held
   // values only, so x(k+1) may take the slot of the row the exchange read last. The CSR kernel on
   // the uniform delay may not (it reads x_j(k - d) after writing x_i(k+1)).
-  bool writes_in_place() const override { return kernel_ == &ring_uniform || !uniform_csr(); }
-  RowRange advance(const Graph& g, const Delivered& in, double* next) const override {
-    return kernel_(g, in, next, ring_);
+  bool writes_in_place() const override {
+    return kernel() != &csr_uniform<ScalarGain> && kernel() != &csr_uniform<AgentGain>;
   }
 
  private:
-  bool uniform_csr() const {
-    return kernel_ == &csr_uniform<R, ScalarGain> || kernel_ == &csr_uniform<R, AgentGain>;
+  template <class Gain>
+  static Gain gain_of(const Delivered& in) {
+    if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
+    else return ScalarGain{in.gain};
   }
-  Kernel kernel_;
-  detail::RingKernel ring_;
+  template <class Gain>
+  static RowRange csr_uniform(const Protocol&, const Graph& g, const Delivered& in, double* next) {
+    return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, gain_of<Gain>(in)).row_range();
+  }
+  template <class Gain, bool Masked>
+  static RowRange csr_links(const Protocol&, const Graph& g, const Delivered& in, double* next) {
+    return csr_kernel<R>(g, in.current, LinkDelivery<Masked>{in.held, in.held_own, in.up}, next, gain_of<Gain>(in))
+        .row_range();
+  }
+  static RowRange ring_uniform(const Protocol& self, const Graph& g, const Delivered& in, double* next) {
+    return static_cast<const LinearConsensus&>(self).ring_(in.current, in.delayed, next, g.agents(), in.gain);
+  }
+  static RowRange ring_links(const Protocol&, const Graph& g, const Delivered& in, double* next) {
+    return ring_held_kernel(in.current, in.held, next, g.agents(), in.gain).row_range();
+  }
+  static Kernel choose(const Graph& g, const ProtocolInputs& in) {
+    const bool ring = g.topology() == Topology::ring && g.unit_weights();
+    if (in.per_link) {
+      if (in.per_agent_gain) return in.switching ? &csr_links<AgentGain, true> : &csr_links<AgentGain, false>;
+      if (R == UpdateRule::neighbor && ring && !in.switching) return &ring_links;
+      return in.switching ? &csr_links<ScalarGain, true> : &csr_links<ScalarGain, false>;
+    }
+    if (in.per_agent_gain) return &csr_uniform<AgentGain>;
+    if (ring) return &ring_uniform;
+    return &csr_uniform<ScalarGain>;
+  }
+
+  detail::RingKernel ring_;  // the widest vectors this processor has
 };
 
 }  // namespace

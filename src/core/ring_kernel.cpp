@@ -84,11 +84,7 @@ template <UpdateRule R, int W>
   using V = Wide<W>;
   using vec = typename V::type;
   Range range;
-  auto add = [&](double v) {
-    range.lo = v < range.lo ? v : range.lo;
-    range.hi = v > range.hi ? v : range.hi;
-    range.bad += v - v;
-  };
+  auto add = [&](double v) { range.add(v); };
   auto scalar = [&](double c, double self, double left, double right) {
     return R == UpdateRule::neighbor ? c + a * ((left - c) + (right - c))
                                      : c + a * ((left - self) + (right - self));
