@@ -28,106 +28,137 @@ class GeneralExchange final : public LinkExchange {
   std::vector<std::uint8_t> bad_;          // Gilbert–Elliott state                         (E)
 };
 
-void GeneralExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
-  const NetworkDef& net = m.network;
-  const std::int32_t* from = m.graph.neighbours().data();
-  const std::int32_t* to = l.receiver.data();
-  const auto e_count = l.links();
-  const std::int64_t window = window_;
-  const std::int64_t k_slot = k % window;
-  const double* now = h.row(k);
-  const std::int64_t stride = h.stride();
-  // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
-  auto row_of = [&](std::int64_t sent) -> const double* {
-    if (sent < 0) return h.initial();
-    std::int64_t slot = k_slot - (k - sent);
-    if (slot < 0) slot += window;
-    return h.slot_row(slot);
-  };
-  const bool uniform_jitter = net.jitter == Jitter::uniform, geometric = net.jitter == Jitter::geometric;
-  const double jitter_span = static_cast<double>(net.jitter_max + 1);
-  std::int32_t* cal = calendar_.data();
-  std::int64_t lost_here = 0, down_here = 0;
-  auto tell = [&](std::int64_t sent, std::int64_t arrival, std::size_t e, double value, bool used) {
-    if (trace) trace->on_message({sent, arrival, from[e], to[e], value, used});
-  };
+// One step k of the general exchange: each link on its own, the message of step k goes out, then
+// whatever arrives at k comes in.
+class GeneralStep {
+ public:
+  GeneralStep(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace,
+              std::int64_t window, std::int32_t* calendar, std::int64_t* last_arrival, std::uint8_t* bad)
+      : net_(m.network), base_delay_(m.base_delay), h_(h), k_(k), l_(l), trace_(trace), window_(window),
+        k_slot_(k % window), from_(m.graph.neighbours().data()), to_(l.receiver.data()), links_(l.links()),
+        calendar_(calendar), last_arrival_(last_arrival), bad_(bad),
+        message_key_(step_key(m.network.seed, static_cast<std::uint64_t>(k), stream_message)),
+        state_key_(step_key(m.network.seed, static_cast<std::uint64_t>(k), stream_state)) {}
 
-  // link e now holds the message sent at `sent`
-  auto hold = [&](std::size_t e, std::int64_t sent) {
-    l.held_sent[e] = sent;
-    const double* r = row_of(sent);
-    for (std::int32_t c = 0; c < l.dimensions; ++c) {
-      l.held[c * e_count + e] = r[c * stride + from[e]];
-      l.held_own[c * e_count + e] = r[c * stride + to[e]];
-    }
-  };
-  // the phase of the schedule in force at step k
-  l.up = nullptr;
-  for (const NetworkDef::Phase& p : net.schedule)
-    if (p.step <= k) l.up = p.links.data();
-  // each link on its own: the message of step k goes out, then whatever arrives at k comes in
-  for (std::size_t e = 0; e < e_count; ++e) {
-    if (l.up && !l.up[e]) {  // a broken link carries nothing; what was in flight still lands
-      std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
-      if (here >= 0 && here >= l.held_sent[e]) hold(e, here);
-      here = -1;
-      ++l.down[e];
-      ++down_here;
-      continue;
-    }
-    // one draw decides loss and jitter (counter.hpp)
-    const std::uint64_t bits = mix_bits(step_key(net.seed, static_cast<std::uint64_t>(k), stream_message), e);
-    const double u_jitter = jitter_uniform(bits);
-    const double u_loss = loss_uniform(bits);
-    bool lost = false;
-    if (net.loss_model == LossModel::bernoulli) {
-      const double p = net.link_loss.empty() ? net.loss : net.link_loss[e];
-      lost = u_loss < p;
-    } else if (net.loss_model == LossModel::gilbert_elliott) {
-      const double flip = jitter_uniform(mix_bits(step_key(net.seed, static_cast<std::uint64_t>(k), stream_state), e));
-      bad_[e] = bad_[e] ? (flip < net.ge_bad_to_good ? 0 : 1) : (flip < net.ge_good_to_bad ? 1 : 0);
-      lost = u_loss < (bad_[e] ? net.ge_loss_bad : net.ge_loss_good);
-    }
-    if (lost) {
-      ++l.lost[e];
-      ++lost_here;
-      tell(k, -1, e, now[from[e]], false);
-    } else {
-      std::int64_t d = net.link_delay.empty() ? m.base_delay : net.link_delay[e];
-      if (uniform_jitter) {
-        d += static_cast<std::int64_t>(u_jitter * jitter_span);
-      } else if (geometric) {  // P(extra = m) ∝ (1-p) p^m, truncated at jitter_max
-        double tail = net.jitter_p;
-        std::int64_t extra = 0;
-        while (extra < net.jitter_max && u_jitter < tail) ++extra, tail *= net.jitter_p;
-        d += extra;
+  void run() {
+    l_.up = nullptr;  // the phase of the schedule in force at step k
+    for (const NetworkDef::Phase& p : net_.schedule)
+      if (p.step <= k_) l_.up = p.links.data();
+    for (std::size_t e = 0; e < links_; ++e) {
+      if (l_.up && !l_.up[e]) {
+        down(e);
+        continue;
       }
-      std::int64_t arrival = k + d;
-      if (net.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
-      last_arrival_[e] = arrival;
-      std::int64_t slot_index = k_slot + (arrival - k);
-      if (slot_index >= window) slot_index -= window;
-      std::int32_t& slot = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(slot_index)];
-      if (slot >= 0)  // two messages land on one step: the older one is superseded
-        tell(slot, arrival, e, row_of(slot)[from[e]], false);
-      slot = static_cast<std::int32_t>(k);  // sends come in step order: this one is the freshest
+      send(e);
+      deliver(e);
+      const std::int64_t age = k_ - l_.held_sent[e];
+      l_.age_sum[e] += age;
+      l_.age_max[e] = std::max(l_.age_max[e], age);
     }
-    // deliveries of step k
-    std::int32_t& here = cal[e * static_cast<std::size_t>(window) + static_cast<std::size_t>(k_slot)];
-    if (here >= 0) {
-      const std::int64_t sent = here;
-      here = -1;
-      const bool fresher = sent >= l.held_sent[e];
-      if (fresher) hold(e, sent);
-      tell(sent, k, e, row_of(sent)[from[e]], fresher);
-    }
-    const std::int64_t age = k - l.held_sent[e];
-    l.age_sum[e] += age;
-    l.age_max[e] = std::max(l.age_max[e], age);
+    ++l_.exchanges;
+    l_.messages_sent += static_cast<std::int64_t>(links_) - down_here_;
+    l_.messages_lost += lost_here_;
   }
-  ++l.exchanges;
-  l.messages_sent += static_cast<std::int64_t>(e_count) - down_here;
-  l.messages_lost += lost_here;
+
+ private:
+  // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
+  const double* row_of(std::int64_t sent) const {
+    if (sent < 0) return h_.initial();
+    std::int64_t slot = k_slot_ - (k_ - sent);
+    if (slot < 0) slot += window_;
+    return h_.slot_row(slot);
+  }
+  std::int32_t& calendar(std::size_t e, std::int64_t slot) const {
+    return calendar_[e * static_cast<std::size_t>(window_) + static_cast<std::size_t>(slot)];
+  }
+  void tell(std::int64_t sent, std::int64_t arrival, std::size_t e, double value, bool used) const {
+    if (trace_) trace_->on_message({sent, arrival, from_[e], to_[e], value, used});
+  }
+  // link e now holds the message sent at `sent`
+  void hold(std::size_t e, std::int64_t sent) {
+    l_.held_sent[e] = sent;
+    const double* r = row_of(sent);
+    for (std::int32_t c = 0; c < l_.dimensions; ++c) {
+      l_.held[c * links_ + e] = r[c * h_.stride() + from_[e]];
+      l_.held_own[c * links_ + e] = r[c * h_.stride() + to_[e]];
+    }
+  }
+  // a broken link carries nothing; what was in flight still lands
+  void down(std::size_t e) {
+    std::int32_t& here = calendar(e, k_slot_);
+    if (here >= 0 && here >= l_.held_sent[e]) hold(e, here);
+    here = -1;
+    ++l_.down[e];
+    ++down_here_;
+  }
+  // whether the message sent now on link e is lost (the Gilbert–Elliott chain moves first)
+  bool lost(std::size_t e, double u_loss) {
+    if (net_.loss_model == LossModel::bernoulli) return u_loss < (net_.link_loss.empty() ? net_.loss : net_.link_loss[e]);
+    if (net_.loss_model != LossModel::gilbert_elliott) return false;
+    const double flip = jitter_uniform(mix_bits(state_key_, e));
+    bad_[e] = bad_[e] ? (flip < net_.ge_bad_to_good ? 0 : 1) : (flip < net_.ge_good_to_bad ? 1 : 0);
+    return u_loss < (bad_[e] ? net_.ge_loss_bad : net_.ge_loss_good);
+  }
+  // the message's delay: the link's base delay plus its jitter
+  std::int64_t delay(std::size_t e, double u_jitter) const {
+    std::int64_t d = net_.link_delay.empty() ? base_delay_ : net_.link_delay[e];
+    if (net_.jitter == Jitter::uniform) {
+      d += static_cast<std::int64_t>(u_jitter * static_cast<double>(net_.jitter_max + 1));
+    } else if (net_.jitter == Jitter::geometric) {  // P(extra = m) ∝ (1-p) p^m, truncated at jitter_max
+      double tail = net_.jitter_p;
+      std::int64_t extra = 0;
+      while (extra < net_.jitter_max && u_jitter < tail) ++extra, tail *= net_.jitter_p;
+      d += extra;
+    }
+    return d;
+  }
+  // the message of step k on link e: lost, or put in the calendar at its arrival step
+  void send(std::size_t e) {
+    const std::uint64_t bits = mix_bits(message_key_, e);  // one draw decides loss and jitter (counter.hpp)
+    if (lost(e, loss_uniform(bits))) {
+      ++l_.lost[e];
+      ++lost_here_;
+      tell(k_, -1, e, h_.row(k_)[from_[e]], false);
+      return;
+    }
+    std::int64_t arrival = k_ + delay(e, jitter_uniform(bits));
+    if (net_.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
+    last_arrival_[e] = arrival;
+    std::int64_t slot_index = k_slot_ + (arrival - k_);
+    if (slot_index >= window_) slot_index -= window_;
+    std::int32_t& slot = calendar(e, slot_index);
+    if (slot >= 0) tell(slot, arrival, e, row_of(slot)[from_[e]], false);  // two land on one step: the older is superseded
+    slot = static_cast<std::int32_t>(k_);  // sends come in step order: this one is the freshest
+  }
+  // what arrives at k on link e; the receiver keeps it if it is fresher than what it holds
+  void deliver(std::size_t e) {
+    std::int32_t& here = calendar(e, k_slot_);
+    if (here < 0) return;
+    const std::int64_t sent = here;
+    here = -1;
+    const bool fresher = sent >= l_.held_sent[e];
+    if (fresher) hold(e, sent);
+    tell(sent, k_, e, row_of(sent)[from_[e]], fresher);
+  }
+
+  const NetworkDef& net_;
+  std::int32_t base_delay_;
+  const History& h_;
+  std::int64_t k_;
+  LinkState& l_;
+  MessageObserver* trace_;
+  std::int64_t window_, k_slot_;
+  const std::int32_t *from_, *to_;
+  std::size_t links_;
+  std::int32_t* calendar_;
+  std::int64_t* last_arrival_;
+  std::uint8_t* bad_;
+  std::uint64_t message_key_, state_key_;
+  std::int64_t lost_here_ = 0, down_here_ = 0;
+};
+
+void GeneralExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
+  GeneralStep(m, h, k, l, trace, window_, calendar_.data(), last_arrival_.data(), bad_.data()).run();
 }
 
 }  // namespace

@@ -49,15 +49,47 @@ std::string valid_name(Section& top, std::string name) {
   return name;
 }
 
+// refuses a run that would write more than output_limit_gib, at its `steps` key (the run itself may
+// be fine: 10^9 steps without files are only time)
+void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network, const io::OutputDef& output,
+                   const physics::PhysicsDef& physics, const render::RenderDef& render, double output_limit) {
+  const detail::OutputEstimate writes = detail::output_bytes(
+      {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
+       .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
+       .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
+       .height = render.height});
+  if (detail::gib(writes.bytes) <= output_limit) return;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
+                "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
+                "(output.states, output.robots, render.frames)",
+                detail::gib(writes.bytes), writes.largest.c_str(), output_limit);
+  top.fail("steps", buf);
+}
+
+// valid but questionable settings, printed unless --quiet
+std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
+  std::vector<std::string> warnings;
+  const double bound = def.graph.max_degree() * def.gain.largest();
+  if (def.rule == core::UpdateRule::neighbor && bound > 1.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "gain %.4g x largest degree %.4g = %.4g > 1: the update is no longer a convex "
+                  "combination and the states may leave their initial range",
+                  def.gain.largest(), def.graph.max_degree(), bound);
+    warnings.emplace_back(buf);
+  }
+  return warnings;
+}
+
 Model build(const toml::table& root, const std::string& file, std::string default_name,
             const std::vector<std::string>& override_args) {
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
   Section top(&root, "", overrides, origin, known);
-
-  std::string name = top.text("name", std::move(default_name));
-  name = valid_name(top, name);
+  std::string name = valid_name(top, top.text("name", std::move(default_name)));
   const auto seed = static_cast<std::uint32_t>(top.integer("seed", 302, 0, 4294967295LL));
   const std::int64_t steps = top.integer("steps", 2000, 1, max_steps);
   const double memory_limit = top.number("memory_limit_gib", 16.0, 0.0, 1e6, true);
@@ -65,100 +97,52 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
 
   std::map<std::string_view, const toml::table*> tables;
   for (std::string_view s : detail::section_names) tables[s] = section_table(top, s);
-  auto section = [&](std::string_view s) {
-    return Section(tables[s], std::string(s), overrides, origin, known);
-  };
+  auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known); };
+  Section net = section("network"), init = section("initial"), gain = section("gain"), conv = section("convergence"),
+          exp = section("expect"), phys = section("physics"), rob = section("robots"), ren = section("render"),
+          outp = section("output");
 
-  Section net = section("network");
   NetworkParse network = read_network(net, seed, memory_limit);
-  Section init = section("initial");
-  std::vector<double> x0 = read_initial(init, network.agents, network.dimensions, seed);
+  core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
+                         .gain = {}, .dimensions = network.dimensions,
+                         .initial = read_initial(init, network.agents, network.dimensions, seed),
+                         .network = std::move(network.links)};
   const bool drawn = !init.has("values");
   const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
-  Section gain_s = section("gain");
-  core::GainDef gain = read_gain(gain_s);
-
-  Section conv = section("convergence");
+  def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   const metrics::ConvergenceDef convergence = read_convergence(conv);
-
-  Section exp = section("expect");
   metrics::ExpectDef expect = read_expect(exp, steps);
-
-  Section phys = section("physics");
-  physics::PhysicsDef physics = read_physics(phys);
-  Section rob = section("robots");
-  physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
-
-  Section ren = section("render");
-  render::RenderDef render = read_render(ren);
-
-  Section outp = section("output");
+  const physics::PhysicsDef physics = read_physics(phys);
+  const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
+  const render::RenderDef render = read_render(ren);
   const io::OutputDef output = read_output(outp);
 
   // unknown keys last, once every known key has been registered (for the suggestions)
   top.finish();
-  for (Section* s : {&net, &init, &gain_s, &conv, &exp, &phys, &rob, &ren, &outp}) s->finish();
+  for (Section* s : {&net, &init, &gain, &conv, &exp, &phys, &rob, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
-
-  core::ConsensusDef cdef;
-  cdef.graph = std::move(network.graph);
-  cdef.delay = network.delay;
-  cdef.rule = network.rule;
-  cdef.gain = gain;
-  cdef.dimensions = network.dimensions;
-  cdef.initial = std::move(x0);
-  cdef.network = std::move(network.links);
-
-  // what the run would write, estimated before anything is written (the run itself may be fine:
-  // 10^9 steps without files are only time)
-  const detail::OutputEstimate writes = detail::output_bytes(
-      {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
-       .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
-       .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
-       .height = render.height});
-  if (detail::gib(writes.bytes) > output_limit) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
-                  "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
-                  "(output.states, output.robots, render.frames)",
-                  detail::gib(writes.bytes), writes.largest.c_str(), output_limit);
-    top.fail("steps", buf);
-  }
-
-  std::vector<std::string> warnings;
-  const double bound = cdef.graph.max_degree() * gain.largest();
-  if (network.rule == core::UpdateRule::neighbor && bound > 1.0) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "gain %.4g x largest degree %.4g = %.4g > 1: the update is no longer a convex "
-                  "combination and the states may leave their initial range",
-                  gain.largest(), cdef.graph.max_degree(), bound);
-    warnings.emplace_back(buf);
-  }
-
+  check_outputs(top, steps, network, output, physics, render, output_limit);
+  std::vector<std::string> warnings = warnings_for(def);
   try {
-    core::Consensus consensus(std::move(cdef));
-    Model m{.name = name,
-            .source = file,
-            .seed = seed,
-            .steps = steps,
-            .memory_limit_gib = memory_limit,
-            .consensus = std::move(consensus),
-            .topology_label = network.label,
-            .convergence = convergence,
-            .expect = std::move(expect),
-            .physics = physics,
-            .robots = robots,
-            .render = render,
-            .output = output,
-            .initial_drawn = drawn,
-            .initial_low = low,
-            .initial_high = high,
-            .graph_uses_seed = graph_uses_seed,
-            .warnings = std::move(warnings)};
-    return m;
+    return Model{.name = std::move(name),
+                 .source = file,
+                 .seed = seed,
+                 .steps = steps,
+                 .memory_limit_gib = memory_limit,
+                 .consensus = core::Consensus(std::move(def)),
+                 .topology_label = network.label,
+                 .convergence = convergence,
+                 .expect = std::move(expect),
+                 .physics = physics,
+                 .robots = robots,
+                 .render = render,
+                 .output = output,
+                 .initial_drawn = drawn,
+                 .initial_low = low,
+                 .initial_high = high,
+                 .graph_uses_seed = graph_uses_seed,
+                 .warnings = std::move(warnings)};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position
   }
