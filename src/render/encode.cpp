@@ -141,6 +141,85 @@ struct Encoder::Sink {
   }
 };
 
+namespace {
+
+// ffmpeg fed raw RGB frames through a pipe, writing the video under a fresh temporary name that is
+// renamed onto video.mp4 only when ffmpeg exits 0 (its stderr goes to DIR/.ffmpeg.log)
+class FfmpegPipe {
+ public:
+  FfmpegPipe(const fs::path& dir, const RenderDef& def, fs::path ffmpeg)
+      : def_(def), ffmpeg_(std::move(ffmpeg)), temp_(dir / "video.mp4"), log_(dir / ".ffmpeg.log") {
+    ::close(temp_.take_descriptor());  // ffmpeg opens the name itself
+  }
+  void write(const Image& img) {
+    if (pid_ < 0) start(img.width, img.height);  // the first frame gives the size
+    const std::uint8_t* data = img.rgb.data();
+    std::size_t left = img.rgb.size();
+    while (left > 0) {
+      const ssize_t w = ::write(fd_, data, left);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) throw std::runtime_error("video: ffmpeg stopped taking frames (see " + log_.string() + ")");
+      data += w;
+      left -= static_cast<std::size_t>(w);
+    }
+  }
+  void close() {
+    if (pid_ < 0) return;
+    ::close(fd_);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      temp_.discard();
+      throw std::runtime_error("video: ffmpeg failed (exit " + std::to_string(WEXITSTATUS(status)) + "; see " +
+                               log_.string() + ")");
+    }
+    temp_.commit();
+    std::error_code ec;
+    fs::remove(log_, ec);
+  }
+
+ private:
+  void start(std::int32_t width, std::int32_t height) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("video: cannot create a pipe to ffmpeg");
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    const std::string fps = std::to_string(def_.fps), crf = std::to_string(def_.video_crf);
+    std::vector<std::string> args = {ffmpeg_.string(), "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
+                                     "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps,
+                                     "-i", "pipe:0", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                     "-c:v", "libx264", "-preset", def_.video_preset, "-crf", crf,
+                                     "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
+                                     temp_.temp().string()};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
+    posix_spawn_file_actions_addclose(&fa, fds[1]);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int rc = posix_spawn(&pid_, args[0].c_str(), &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(fds[0]);
+    if (rc != 0) {
+      ::close(fds[1]);
+      pid_ = -1;
+      throw std::runtime_error("video: cannot start ffmpeg: " + std::string(std::strerror(rc)));
+    }
+    fd_ = fds[1];
+  }
+
+  RenderDef def_;
+  fs::path ffmpeg_;
+  io::TempPath temp_;
+  fs::path log_;
+  int fd_ = -1;
+  pid_t pid_ = -1;
+};
+
+}  // namespace
+
 Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool video) {
   if (frames) {
     auto sink = std::make_unique<Sink>();
@@ -154,85 +233,15 @@ Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool vi
     sinks_.push_back(std::move(sink));
   }
   if (video) {
-    const auto ffmpeg = find_ffmpeg();
-    if (!ffmpeg) {
-      result_.error = "video: ffmpeg is not on PATH (Debian: apt-get install ffmpeg): no video.mp4, PNG frames only";
-    } else {
+    if (const auto ffmpeg = find_ffmpeg()) {
+      auto pipe = std::make_shared<FfmpegPipe>(dir, def, *ffmpeg);
       auto sink = std::make_unique<Sink>();
-      struct Pipe {
-        int fd = -1;
-        pid_t pid = -1;
-        std::int32_t width = 0, height = 0;
-      };
-      auto pipe_state = std::make_shared<Pipe>();
-      const fs::path final_path = dir / "video.mp4";
-      // ffmpeg writes the video under a fresh temporary name, renamed into place when it succeeds
-      auto temp_file = std::make_shared<io::TempPath>(final_path);
-      ::close(temp_file->take_descriptor());
-      const fs::path temp = temp_file->temp();
-      const fs::path log = dir / ".ffmpeg.log";
-      const std::string ff = ffmpeg->string();
-      const RenderDef d = def;
-      sink->consume = [=](const Image& img, std::int64_t) {
-        Pipe& p = *pipe_state;
-        if (p.pid < 0) {
-          int fds[2];
-          if (::pipe(fds) != 0) throw std::runtime_error("video: cannot create a pipe to ffmpeg");
-          const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
-          const std::string fps = std::to_string(d.fps), crf = std::to_string(d.video_crf);
-          std::vector<std::string> args = {ff, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
-                                           "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps,
-                                           "-i", "pipe:0", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                           "-c:v", "libx264", "-preset", d.video_preset, "-crf", crf,
-                                           "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
-                                           temp.string()};
-          std::vector<char*> argv;
-          for (auto& a : args) argv.push_back(a.data());
-          argv.push_back(nullptr);
-          posix_spawn_file_actions_t fa;
-          posix_spawn_file_actions_init(&fa);
-          posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
-          posix_spawn_file_actions_addclose(&fa, fds[1]);
-          posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-          const int rc = posix_spawn(&p.pid, ff.c_str(), &fa, nullptr, argv.data(), environ);
-          posix_spawn_file_actions_destroy(&fa);
-          ::close(fds[0]);
-          if (rc != 0) {
-            ::close(fds[1]);
-            p.pid = -1;
-            throw std::runtime_error("video: cannot start ffmpeg: " + std::string(std::strerror(rc)));
-          }
-          p.fd = fds[1];
-          p.width = img.width, p.height = img.height;
-        }
-        const std::uint8_t* data = img.rgb.data();
-        std::size_t left = img.rgb.size();
-        while (left > 0) {
-          const ssize_t w = ::write(p.fd, data, left);
-          if (w < 0 && errno == EINTR) continue;
-          if (w <= 0) throw std::runtime_error("video: ffmpeg stopped taking frames (see " + log.string() + ")");
-          data += w;
-          left -= static_cast<std::size_t>(w);
-        }
-      };
-      sink->close = [=]() {
-        Pipe& p = *pipe_state;
-        if (p.pid < 0) return;
-        ::close(p.fd);
-        int status = 0;
-        while (::waitpid(p.pid, &status, 0) < 0 && errno == EINTR) {
-        }
-        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-          temp_file->discard();
-          throw std::runtime_error("video: ffmpeg failed (exit " + std::to_string(WEXITSTATUS(status)) +
-                                   "; see " + log.string() + ")");
-        }
-        temp_file->commit();
-        std::error_code ec;
-        fs::remove(log, ec);
-      };
+      sink->consume = [pipe](const Image& img, std::int64_t) { pipe->write(img); };
+      sink->close = [pipe] { pipe->close(); };
       sinks_.push_back(std::move(sink));
       result_.video = true;
+    } else {
+      result_.error = "video: ffmpeg is not on PATH (Debian: apt-get install ffmpeg): no video.mp4, PNG frames only";
     }
   }
   for (auto& s : sinks_) s->start();
