@@ -133,20 +133,25 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   render::write_png(dir / "stability.png", img);
 }
 
-}  // namespace
-
-int analyze_command(const AnalyzeOptions& o) {
-  // setup
+// the scene (physics and render off) and the --map axes, validated before anything runs
+scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   std::vector<std::string> sets = o.overrides;
   sets.emplace_back("physics.enabled=false");
   sets.emplace_back("render.enabled=false");
-  const scene::Model m = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
-  std::vector<Range> maps;
+  scene::Model m = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
   for (std::size_t i = 0; i < o.maps.size(); ++i) maps.push_back(parse_map(o.maps[i], static_cast<int>(i) + 1));
   if (!maps.empty() && (maps.size() != 2 || maps[0].key == maps[1].key))
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
   if (m.consensus.agents() > 4000)
     throw InputError(m.source, 0, 0, "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)");
+  return m;
+}
+
+}  // namespace
+
+int analyze_command(const AnalyzeOptions& o) {
+  std::vector<Range> maps;
+  const scene::Model m = analysis_model(o, maps);
   const fs::path dir = o.out.empty() ? fs::path("renders") / m.name : fs::path(o.out);
 
   // the graph

@@ -10,19 +10,12 @@
 #include "vipro/io/files.hpp"
 #include "vipro/version.hpp"
 
-int main(int argc, char** argv) {
-  using namespace vipro::app;
-  install_signal_handlers();
-  CLI::App cli{"vipro: a headless co-simulator for networked mobile robots.\n"
-               "A consensus protocol with communication delays, its metrics, and scene files that\n"
-               "carry their own expectations.",
-               "vipro"};
-  cli.set_version_flag("--version", std::string("vipro ") + vipro::version);
-  cli.require_subcommand(1);
-  cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input.\n"
-             "Scene keys and outputs: see README.md.");
+namespace {
 
-  RunOptions run;
+using namespace vipro::app;
+
+// `vipro run`: its options into `run`
+CLI::App* add_run(CLI::App& cli, RunOptions& run) {
   CLI::App* run_cmd = cli.add_subcommand("run", "Run one scene (default: the paper's ring of 6, d = 50, adaptive gain)");
   run_cmd->add_option("scene", run.scene, "Scene file (TOML)");
   run_cmd->add_option("--out", run.out, "Output folder (default: renders/<name>)");
@@ -31,8 +24,11 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run_cmd->add_flag("--no-render", run.no_render, "Write no frames, video or figures");
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
+  return run_cmd;
+}
 
-  CheckOptions check;
+// `vipro check`: its options into `check`
+CLI::App* add_check(CLI::App& cli, CheckOptions& check) {
   CLI::App* check_cmd = cli.add_subcommand("check", "Run scenes and compare their [expect] sections");
   check_cmd->add_option("paths", check.paths, "Scene files or folders")->required();
   check_cmd->add_option("--set", check.overrides, "Override a key in every scene")
@@ -41,8 +37,11 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--figures", check.figures, "Write DIR/check.png: every run's states, side by side")
       ->type_name("DIR");
   check_cmd->add_flag("--quiet,-q", check.quiet, "Print only the closing line and failures");
+  return check_cmd;
+}
 
-  AnalyzeOptions analyze;
+// `vipro analyze`: its options into `analyze`
+CLI::App* add_analyze(CLI::App& cli, AnalyzeOptions& analyze) {
   CLI::App* analyze_cmd = cli.add_subcommand("analyze", "Spectral analysis: ρ, predicted steps, best constant gain, stability map");
   analyze_cmd->add_option("scene", analyze.scene, "Scene file (TOML); default: the built-in scene");
   analyze_cmd->add_option("--set", analyze.overrides, "Override a scene key")->type_name("KEY=VALUE")->allow_extra_args(false);
@@ -51,8 +50,11 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   analyze_cmd->add_option("--out", analyze.out, "Folder for stability.csv and stability.png (default renders/<name>)");
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON instead of text");
+  return analyze_cmd;
+}
 
-  SweepOptions sweep;
+// `vipro sweep`: its options into `sweep`
+CLI::App* add_sweep(CLI::App& cli, SweepOptions& sweep) {
   CLI::App* sweep_cmd = cli.add_subcommand("sweep", "Run the Cartesian product of --vary values on all cores, one CSV row per run");
   sweep_cmd->add_option("scene", sweep.scene, "Scene file (TOML); default: the built-in scene");
   sweep_cmd->add_option("--vary", sweep.vary, "KEY=LIST: LO:HI (whole numbers), LO:HI:N (N values) or a,b,c")
@@ -65,6 +67,30 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--resume", sweep.resume, "Continue a killed sweep from its .partial file");
   sweep_cmd->add_flag("--with-physics", sweep.with_physics, "Run the robots too (default: the consensus alone)");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "Print nothing but errors");
+  return sweep_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  install_signal_handlers();
+  CLI::App cli{"vipro: a headless co-simulator for networked mobile robots.\n"
+               "A consensus protocol with communication delays, its metrics, and scene files that\n"
+               "carry their own expectations.",
+               "vipro"};
+  cli.set_version_flag("--version", std::string("vipro ") + vipro::version);
+  cli.require_subcommand(1);
+  cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input.\n"
+             "Scene keys and outputs: see README.md.");
+
+  RunOptions run;
+  CheckOptions check;
+  AnalyzeOptions analyze;
+  SweepOptions sweep;
+  CLI::App* run_cmd = add_run(cli, run);
+  CLI::App* check_cmd = add_check(cli, check);
+  CLI::App* analyze_cmd = add_analyze(cli, analyze);
+  CLI::App* sweep_cmd = add_sweep(cli, sweep);
 
   try {
     cli.parse(argc, argv);

@@ -113,6 +113,25 @@ sweep::Kept resume_point(const SweepOptions& o, const fs::path& out, const fs::p
   return kept;
 }
 
+// rows in run order from `take` until every run is in or take returns none (a failure or an
+// interrupt); each row is flushed, so a killed sweep keeps every row written so far
+template <class Take>
+void append_rows(std::vector<Record>& records, std::int64_t runs, Take& take, io::AtomicFile& csv, bool progress) {
+  auto last_draw = std::chrono::steady_clock::now();
+  while (static_cast<std::int64_t>(records.size()) < runs) {
+    auto rec = take(static_cast<std::int64_t>(records.size()));
+    if (!rec) break;
+    csv.write(rec->row);
+    csv.flush();
+    records.push_back(std::move(*rec));
+    if (progress && std::chrono::steady_clock::now() - last_draw > std::chrono::milliseconds(100)) {
+      last_draw = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "\r%zu / %lld runs", records.size(), static_cast<long long>(runs));
+    }
+  }
+  if (progress) std::fprintf(stderr, "\r%*s\r", 40, "");
+}
+
 int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   // setup: the scene once, every listed value once, before any file
   const sweep::Plan plan = sweep::make_plan(o.vary);
@@ -160,20 +179,7 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   std::optional<io::AtomicFile> csv;
   if (!finished) csv.emplace(out, io::AtomicFile::Resume{.partial = partial, .keep_bytes = dealing.start > 0 ? kept.bytes : 0});
   if (dealing.start == 0) csv->write(header);
-  const bool bar = !o.quiet && ::isatty(STDERR_FILENO);
-  auto last_draw = std::chrono::steady_clock::now();
-  while (static_cast<std::int64_t>(records.size()) < plan.runs) {
-    auto rec = take(static_cast<std::int64_t>(records.size()));
-    if (!rec) break;
-    csv->write(rec->row);
-    csv->flush();  // a killed sweep keeps every row written so far
-    records.push_back(std::move(*rec));
-    if (bar && std::chrono::steady_clock::now() - last_draw > std::chrono::milliseconds(100)) {
-      last_draw = std::chrono::steady_clock::now();
-      std::fprintf(stderr, "\r%zu / %lld runs", records.size(), static_cast<long long>(plan.runs));
-    }
-  }
-  if (bar) std::fprintf(stderr, "\r%*s\r", 40, "");
+  if (csv) append_rows(records, plan.runs, take, *csv, !o.quiet && ::isatty(STDERR_FILENO));
   const auto written = static_cast<std::int64_t>(records.size());
   if (!failure.empty()) {
     std::fprintf(stderr, "%s\n", failure.c_str());
