@@ -76,6 +76,49 @@ const std::vector<double>& FrameSource::believed(const core::ConsensusState& s) 
   return believed_;
 }
 
+// values in flight on each link: sent at steps s in (k - d_e, k], a few per link, spaced so they
+// glide; d_e is the link's own base delay
+void FrameSource::place_messages(std::int64_t k) {
+  const core::Consensus& c = model_.consensus;
+  snap_.messages.clear();
+  const core::NetworkDef& net = c.def().network;
+  auto delay_of = [&](std::int64_t e) -> std::int64_t {
+    if (e < 0) return 0;  // no such link: nothing in flight
+    return net.link_delay.empty() ? c.delay() : net.link_delay[static_cast<std::size_t>(e)];
+  };
+  for (std::size_t q = 0; q < snap_.edges.size(); ++q) {
+    const auto [i, j] = snap_.edges[q];
+    const std::int64_t d_ij = delay_of(edge_links_[q][0]), d_ji = delay_of(edge_links_[q][1]);
+    for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - std::max(d_ij, d_ji) && sent >= 0;
+         sent -= message_spacing_) {
+      if (sent > k - d_ij) snap_.messages.push_back({i, j, static_cast<double>(k - sent) / static_cast<double>(d_ij)});
+      if (sent > k - d_ji) snap_.messages.push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
+    }
+  }
+}
+
+// trails: the last `trail` frames' positions, oldest first
+void FrameSource::append_trails(std::int32_t n) {
+  const std::int32_t trail = model_.render.trail;
+  if (trail > 0) {
+    const auto slot = static_cast<std::size_t>(frames_ % trail);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2] = static_cast<float>(snap_.robots[i].x);
+      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2 + 1] = static_cast<float>(snap_.robots[i].y);
+    }
+    const auto have = static_cast<std::int32_t>(std::min<std::int64_t>(frames_ + 1, trail));
+    snap_.trail_length = have;
+    snap_.trail.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(have) * 2);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
+      for (std::int32_t q = 0; q < have; ++q) {
+        const auto src = static_cast<std::size_t>((frames_ - have + 1 + q) % trail);
+        for (int e = 0; e < 2; ++e)
+          snap_.trail[(i * static_cast<std::size_t>(have) + static_cast<std::size_t>(q)) * 2 + static_cast<std::size_t>(e)] =
+              trail_ring_[(i * static_cast<std::size_t>(trail) + src) * 2 + static_cast<std::size_t>(e)];
+      }
+  }
+}
+
 void FrameSource::on_step(const StepView& v) {
   const core::ConsensusState& s = v.consensus;
   const std::int64_t k = s.step();
@@ -112,42 +155,8 @@ void FrameSource::on_step(const StepView& v) {
     mean += x[u];
   }
   snap_.consensus_estimate = mean / n;
-  // values in flight on each link: sent at steps s in (k - d_e, k], a few per link, spaced so they
-  // glide; d_e is the link's own base delay
-  snap_.messages.clear();
-  const core::NetworkDef& net = c.def().network;
-  auto delay_of = [&](std::int64_t e) -> std::int64_t {
-    if (e < 0) return 0;  // no such link: nothing in flight
-    return net.link_delay.empty() ? c.delay() : net.link_delay[static_cast<std::size_t>(e)];
-  };
-  for (std::size_t q = 0; q < snap_.edges.size(); ++q) {
-    const auto [i, j] = snap_.edges[q];
-    const std::int64_t d_ij = delay_of(edge_links_[q][0]), d_ji = delay_of(edge_links_[q][1]);
-    for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - std::max(d_ij, d_ji) && sent >= 0;
-         sent -= message_spacing_) {
-      if (sent > k - d_ij) snap_.messages.push_back({i, j, static_cast<double>(k - sent) / static_cast<double>(d_ij)});
-      if (sent > k - d_ji) snap_.messages.push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
-    }
-  }
-  // trails: the last `trail` frames' positions, oldest first
-  const std::int32_t trail = model_.render.trail;
-  if (trail > 0) {
-    const auto slot = static_cast<std::size_t>(frames_ % trail);
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2] = static_cast<float>(snap_.robots[i].x);
-      trail_ring_[(i * static_cast<std::size_t>(trail) + slot) * 2 + 1] = static_cast<float>(snap_.robots[i].y);
-    }
-    const auto have = static_cast<std::int32_t>(std::min<std::int64_t>(frames_ + 1, trail));
-    snap_.trail_length = have;
-    snap_.trail.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(have) * 2);
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
-      for (std::int32_t q = 0; q < have; ++q) {
-        const auto src = static_cast<std::size_t>((frames_ - have + 1 + q) % trail);
-        for (int e = 0; e < 2; ++e)
-          snap_.trail[(i * static_cast<std::size_t>(have) + static_cast<std::size_t>(q)) * 2 + static_cast<std::size_t>(e)] =
-              trail_ring_[(i * static_cast<std::size_t>(trail) + src) * 2 + static_cast<std::size_t>(e)];
-      }
-  }
+  place_messages(k);
+  append_trails(n);
   // inset plot: append this frame's states (agent-major: rebuild the layout with one more column)
   const std::size_t before = snap_.plot_steps.size();
   snap_.plot_steps.push_back(k);

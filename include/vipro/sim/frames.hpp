@@ -32,6 +32,8 @@ class FrameSource final : public StepObserver {
   std::int64_t message_spacing_ = 1;
   // what the others believe of each agent, coordinate-major (D x N)
   const std::vector<double>& believed(const core::ConsensusState& s);
+  void place_messages(std::int64_t k);
+  void append_trails(std::int32_t n);
   std::vector<double> believed_;
   std::vector<std::int64_t> oldest_sent_;
   std::vector<std::array<std::int64_t, 2>> edge_links_;  // per drawn edge (i, j): the links i -> j, j -> i (-1: none)
