@@ -115,13 +115,13 @@ ConsensusState::ConsensusState(ConsensusState&&) noexcept = default;
 ConsensusState::~ConsensusState() = default;
 
 std::span<const double> ConsensusState::x(std::int32_t c) const {
-  return {history_.row(step_) + c * history_.stride(), static_cast<std::size_t>(history_.agents())};
+  return {history_.newest() + c * history_.stride(), static_cast<std::size_t>(history_.agents())};
 }
 
 std::span<const double> ConsensusState::delayed(std::int32_t c) const {
   if (links_) throw std::logic_error("delayed(): the network is per link; read what each link holds in links()");
   // the uniform delay: H = d
-  return {history_.row(step_ - history_.depth()) + c * history_.stride(), static_cast<std::size_t>(history_.agents())};
+  return {history_.oldest() + c * history_.stride(), static_cast<std::size_t>(history_.agents())};
 }
 
 std::span<const double> ConsensusState::agent_gains() const {
@@ -142,8 +142,9 @@ void ConsensusState::update_gains(const Consensus& model) {
 void step(const Consensus& model, ConsensusState& s) {
   if (!s.finite_) return;
   History& h = s.history_;
-  const std::int64_t k = s.step_;
-  double* out = h.next(k);  // the slot of x(k - H), or the spare row
+  double* out = h.next();  // the slot of x(k - H), or the spare row
+  const double* current = h.newest();
+  const double* delayed = h.oldest();  // x(k - d): under the uniform delay H = d
   Delivered in;
   in.gain = s.gain_;
   if (s.gains_) in.gains = s.gains_->gains().data();
@@ -153,19 +154,19 @@ void step(const Consensus& model, ConsensusState& s) {
   bool finite = true;
   for (std::int32_t c = 0; c < h.dimensions(); ++c) {
     const std::ptrdiff_t o = c * h.stride();
-    in.current = h.row(k) + o;
+    in.current = current + o;
     if (s.links_) {
       in.held = s.links_->held.data() + c * links;
       in.held_own = s.links_->held_own.data() + c * links;
     } else {
-      in.delayed = h.row(k - h.depth()) + o;
+      in.delayed = delayed + o;
     }
     const RowRange r = model.protocol().advance(model.graph(), in, out + o);
     const double spread = r.hi - r.lo;
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
   }
-  h.written(k + 1);
+  h.advance();
   ++s.step_;
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();

@@ -47,10 +47,17 @@ class History {
   const double* initial() const { return initial_; }
   // the row in slot s (0 <= s <= H), for loops that track slots by subtraction instead of k mod (H + 1)
   const double* slot_row(std::int64_t s) const { return ring_[static_cast<std::size_t>(s)]; }
-  // where x(k+1) is written: the slot of x(k - H), or the spare row (then call `written(k + 1)`)
-  double* next(std::int64_t k) { return spare_ ? spare_ : row(k + 1); }
-  void written(std::int64_t k1) {
-    if (spare_) std::swap(ring_[static_cast<std::size_t>(k1 % slots())], spare_);
+  // The step loop's accessors, which follow the newest row's slot instead of dividing by H + 1:
+  // x(k), x(k - H) (x(0) while k < H), and where x(k+1) is written (the slot of x(k - H), or the
+  // spare row); advance() then makes x(k+1) the newest row.
+  const double* newest() const { return ring_[newest_slot_]; }
+  const double* oldest() const { return newest_ >= depth_ ? ring_[oldest_slot()] : initial_; }
+  double* next() { return spare_ ? spare_ : ring_[oldest_slot()]; }
+  void advance() {
+    const std::size_t slot = oldest_slot();
+    if (spare_) std::swap(ring_[slot], spare_);
+    newest_slot_ = slot;
+    ++newest_;
   }
   // the slots' storage when there is no spare row (the rows then never move): slot s starts at
   // base() + s * row_size()
@@ -71,6 +78,9 @@ class History {
   std::vector<double*> ring_;                // slot s: row k with k mod (H + 1) = s           (H + 1)
   double* spare_ = nullptr;
   double* initial_ = nullptr;
+  std::int64_t newest_ = 0;       // k, the newest row's step
+  std::size_t newest_slot_ = 0;   // k mod (H + 1)
+  std::size_t oldest_slot() const { return newest_slot_ + 1 == ring_.size() ? 0 : newest_slot_ + 1; }
 };
 
 }  // namespace vipro::core
