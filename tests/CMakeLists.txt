@@ -27,3 +27,8 @@ vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
 
 add_subdirectory(cli)
 add_subdirectory(regression)
+
+# the per-ISA translation units keep everything but their entry points internal
+add_test(NAME "core: the AVX2 and AVX-512 units export only their entry points"
+  COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:vipro_core>,|>" -DNM=${CMAKE_NM}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/core/isa_symbols.cmake)

@@ -113,6 +113,7 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
 }  // namespace
 
 int run_command(const RunOptions& o) {
+  catch_stop_signals();  // from the start: an interrupt while loading stops the run before its first step
   // setup: everything that can be wrong with the input is found before any file is touched
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
@@ -155,7 +156,6 @@ int run_command(const RunOptions& o) {
     bar = std::make_unique<ProgressBar>(model.steps);
     observers.push_back(bar.get());
   }
-  catch_stop_signals();
   InterruptWatch watch;
   observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
   metrics::Summary summary;

@@ -3,8 +3,8 @@
 // (never by a library object's constructor):
 //   SIGXFSZ          ignored, by main: a file over `ulimit -f` fails its write with EFBIG and a
 //                    message naming it, instead of killing the process
-//   SIGINT, SIGTERM  caught by `vipro run` and `vipro sweep` (catch_stop_signals) and turned into
-//                    one flag they poll: run finishes the step in progress and unwinds (outputs
+//   SIGINT, SIGTERM  caught by `vipro run` and `vipro sweep` from their start (catch_stop_signals): one
+//                    flag they poll: run finishes the step in progress and unwinds (outputs
 //                    still being written are removed, complete ones stay); sweep stops taking runs
 //                    and keeps the rows finished in order. Other commands keep the default: they stop.
 // (SIGPIPE from a dead ffmpeg is blocked on the encoder's own thread, src/render/encode.cpp.)

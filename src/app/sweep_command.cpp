@@ -154,7 +154,6 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   const sweep::Dealing dealing{.start = static_cast<std::int64_t>(kept.records.size()), .ranks = ranks};
 
   // run: the pool computes this rank's runs; rank 0 appends every row in run order
-  catch_stop_signals();
   sweep::OrderedPool pool(jobs, dealing, plan.runs, [&](std::int64_t run) {
     auto values = plan.assignment(run);
     const scene::Model model = models.model_for(values);
@@ -210,6 +209,7 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
 }  // namespace
 
 int sweep_command(const SweepOptions& o) {
+  catch_stop_signals();  // from the start: an interrupt while loading stops before the first run
   sweep::MpiSession session;
   if (session.ranks().rank == 0) return sweep_on(o, session.ranks());
   // other ranks: the same validation, but only rank 0 speaks

@@ -1,45 +1,7 @@
-// The windowed exchange's loop with AVX-512 (window_loop.hpp over window_lanes_avx512.hpp). This file
-// is compiled with -mavx512f -mavx512dq -mavx512cd (src/CMakeLists.txt): it includes only plain structs, constants and
-// intrinsics, and everything it defines but the two entry points has internal linkage, so no code
-// built for AVX-512 can be shared with a caller on a processor without it.
-// GCC 12's AVX-512 headers trip its own -W(maybe-)uninitialized (a false positive: GCC bug 105593)
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#endif
-#include <immintrin.h>
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-
-#include <cstddef>
-#include <cstdint>
-
-#include "draw_constants.hpp"
-#include "isa_exchanges.hpp"
-#include "window_step.hpp"
-
-// the lane types are always inlined; GCC's note that passing wide vectors by value changed ABI
-// does not apply to them
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-namespace vipro::core::detail {
-
-namespace {
-#include "window_lanes_scalar.hpp"
-#include "window_lanes_avx512.hpp"
-#include "window_loop.hpp"
-}  // namespace
-
-std::int64_t window_exchange_avx512(const WindowStep& p, const WindowLinks& l, const WindowKeys& keys) {
-  return window_links<Avx512Lanes>(p, l, keys);
-}
-
-std::int64_t window_jitter_avx512(std::uint64_t bits, std::int32_t span) {
-  using L = Avx512Lanes;
-  const L::F u = L::mulf(L::u53_to_f(L::shr<11>(L::set(bits))), L::setf(0x1.0p-53));  // as WindowLoop::uniform
-  return static_cast<std::int64_t>(L::lane0(L::trunc_small(L::mulf(u, L::setf(static_cast<double>(span))))));
-}
-
-}  // namespace vipro::core::detail
+// The windowed exchange's loop with AVX-512 F+DQ+CD: window_loop.hpp over window_lanes_avx512.hpp,
+// compiled with -mavx512f -mavx512dq -mavx512cd (src/CMakeLists.txt).
+#define VIPRO_LANES_HEADER "window_lanes_avx512.hpp"
+#define VIPRO_LANES Avx512Lanes
+#define VIPRO_EXCHANGE window_exchange_avx512
+#define VIPRO_JITTER window_jitter_avx512
+#include "exchange_isa.inc"

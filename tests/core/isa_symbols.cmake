@@ -1,0 +1,26 @@
+# The translation units built with AVX2 / AVX-512 flags (src/core/exchange_avx*.cpp) must define no
+# global or weak symbol but their entry points: a shared inline function compiled with those flags
+# could be picked by the linker for a caller on a processor without them.
+# Inputs: OBJECTS (the core library's object files, ;-separated as '|'), NM.
+string(REPLACE "|" ";" objects "${OBJECTS}")
+set(checked 0)
+foreach(obj IN LISTS objects)
+  if(NOT obj MATCHES "exchange_avx(2|512)\\.cpp\\.o$")
+    continue()
+  endif()
+  math(EXPR checked "${checked} + 1")
+  execute_process(COMMAND "${NM}" --defined-only --extern-only -C "${obj}" OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "nm failed on ${obj}")
+  endif()
+  string(REPLACE "\n" ";" lines "${symbols}")
+  foreach(line IN LISTS lines)
+    if(line STREQUAL "" OR line MATCHES "window_(exchange|jitter)_avx(2|512)\\(")
+      continue()
+    endif()
+    message(FATAL_ERROR "${obj} exports a symbol it must keep internal: ${line}")
+  endforeach()
+endforeach()
+if(checked EQUAL 0)
+  message(STATUS "no per-ISA translation units in this build (not x86-64): nothing to check")
+endif()
