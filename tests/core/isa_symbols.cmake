@@ -1,5 +1,5 @@
 # The translation units built with AVX2 / AVX-512 flags (src/core/exchange_avx*.cpp) must define no
-# global or weak symbol but their entry points: a shared inline function compiled with those flags
+# global or weak function but their entry points: a shared inline function compiled with those flags
 # could be picked by the linker for a caller on a processor without them.
 # Inputs: OBJECTS (the core library's object files, ;-separated as '|'), NM.
 string(REPLACE "|" ";" objects "${OBJECTS}")
@@ -15,7 +15,9 @@ foreach(obj IN LISTS objects)
   endif()
   string(REPLACE "\n" ";" lines "${symbols}")
   foreach(line IN LISTS lines)
-    if(line STREQUAL "" OR line MATCHES "window_(exchange|jitter)_avx(2|512)\\(")
+    # code only (T text, W weak, i indirect): data (a weak personality reference under ASan, say)
+    # is the same on every processor
+    if(line STREQUAL "" OR NOT line MATCHES "^[0-9a-f]* [TWi] " OR line MATCHES "window_(exchange|jitter)_avx(2|512)\\(")
       continue()
     endif()
     message(FATAL_ERROR "${obj} exports a symbol it must keep internal: ${line}")
