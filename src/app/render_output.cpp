@@ -13,11 +13,6 @@ RenderOutput::RenderOutput(const scene::Model& model, std::string caption)
 
 void RenderOutput::attach(const fs::path& dir, std::vector<sim::StepObserver*>& observers) {
   const render::RenderDef& def = model_.render;
-  if (def.frames) {  // frames of an earlier, longer run must not linger
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir / "frames", ec))
-      if (e.path().filename().string().rfind("frame_", 0) == 0) fs::remove(e.path(), ec);
-  }
   if (def.frames || def.video) {
     encoder_ = std::make_unique<render::Encoder>(dir, def, def.frames, def.video);
     frames_ = std::make_unique<sim::FrameSource>(model_, caption_,

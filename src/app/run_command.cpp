@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -110,6 +111,11 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
 }
 
+// everything a run may leave in its output folder; a folder that holds anything else is refused
+constexpr std::array<std::string_view, 10> run_outputs = {
+    "states.csv", "robots.csv", "messages.csv", "metrics.json", "frames", "video.mp4",
+    "states.png", "disagreement.png", "gain.png", ".ffmpeg.log"};
+
 }  // namespace
 
 int run_command(const RunOptions& o) {
@@ -122,6 +128,9 @@ int run_command(const RunOptions& o) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
+  if (const auto n = io::OutputFolder::foreign_entry(dir, run_outputs))
+    throw InputError("--out", 0, 0, dir.string() + " holds '" + *n + "', which vipro did not write; give another "
+                     "--out or move it away (a run replaces the whole folder)");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
@@ -130,25 +139,26 @@ int run_command(const RunOptions& o) {
   std::unique_ptr<RenderOutput> render;
   if (model.render.enabled && !o.no_render) render = std::make_unique<RenderOutput>(model, describe_caption(model));
 
-  // run
-  io::ensure_directory(dir);
+  // run: every output goes into a staging folder, swapped into place whole when the run is done
+  io::OutputFolder folder(dir, run_outputs);
+  const fs::path& staging = folder.staging();
   std::vector<sim::StepObserver*> observers;
   std::unique_ptr<io::StatesWriter> states;
   if (model.output.states) {
-    states = std::make_unique<io::StatesWriter>(dir / "states.csv", model);
+    states = std::make_unique<io::StatesWriter>(staging / "states.csv", model);
     observers.push_back(states.get());
   }
   std::unique_ptr<io::MessagesWriter> messages;
   if (model.output.messages && model.consensus.def().network.active()) {
-    messages = std::make_unique<io::MessagesWriter>(dir / "messages.csv");
+    messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv");
     observers.push_back(messages.get());
   }
   std::unique_ptr<io::RobotsWriter> robots;
   if (model.physics.enabled && model.output.robots) {
-    robots = std::make_unique<io::RobotsWriter>(dir / "robots.csv", model);
+    robots = std::make_unique<io::RobotsWriter>(staging / "robots.csv", model);
     observers.push_back(robots.get());
   }
-  if (render) render->attach(dir, observers);
+  if (render) render->attach(staging, observers);
   std::unique_ptr<ProgressBar> bar;
   const double work = static_cast<double>(model.steps) * model.consensus.agents() *
                       (model.physics.enabled ? 200.0 : 1.0);  // a robot costs ~200 agent-updates
@@ -162,17 +172,17 @@ int run_command(const RunOptions& o) {
   try {
     summary = sim::run(model, observers);
   } catch (const Interrupted& i) {
-    std::fprintf(stderr, "interrupted at step %lld of %lld: outputs still being written were removed, %s\n",
-                 static_cast<long long>(i.step), static_cast<long long>(model.steps),
-                 "complete files from earlier runs are untouched");
+    std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
+                 static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
     return interrupted_exit;
   }
   const metrics::Judgement judgement = metrics::judge(model.expect, summary);
   const std::vector<metrics::Check>& checks = judgement.checks;
-  io::write_file(dir / "metrics.json", io::metrics_json(model, summary, checks));
+  io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
   std::string render_note;
   bool render_failed = false;
-  if (render) render_failed = !render->finish(dir, render_note);
+  if (render) render_failed = !render->finish(staging, render_note);
+  folder.commit();  // the run is complete (a failed video is reported, and the frames are kept)
 
   const bool diverged_unexpectedly = judgement.diverged_unexpectedly;
   if (!o.quiet) {

@@ -1,11 +1,13 @@
 #include "vipro/io/files.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <vector>
 
 namespace vipro::io {
@@ -146,6 +148,114 @@ void AtomicFile::commit() {
     throw OutputError(final_.string() + ": write failed: " + std::strerror(e));
   }
   rename_into_place(temp_, final_);
+}
+
+namespace {
+
+std::string hidden_beside(const fs::path& target, const char* suffix) {
+  std::string name(1, '.');
+  name.append(target.filename().string()).append(suffix);
+  return (target.parent_path() / name).string();
+}
+
+// staging folders of earlier runs into this target that were killed before they could clean up
+void remove_stale_staging(const fs::path& target) {
+  const std::string prefix = "." + target.filename().string() + ".";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(target.parent_path(), ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(prefix, 0) == 0 && n.size() == prefix.size() + 6 + 8 && n.ends_with(".staging") &&
+        e.is_directory(ec) && !e.is_symlink(ec))
+      fs::remove_all(e.path(), ec);
+  }
+}
+
+}  // namespace
+
+std::optional<std::string> OutputFolder::foreign_entry(const fs::path& target,
+                                                       std::span<const std::string_view> names) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(target, ec))) return std::nullopt;
+  for (const auto& e : fs::directory_iterator(target, ec)) {
+    const std::string n = e.path().filename().string();
+    if (std::find(names.begin(), names.end(), n) == names.end() && !(n.starts_with(".") && n.ends_with(".tmp")))
+      return n;
+  }
+  return std::nullopt;
+}
+
+OutputFolder::OutputFolder(fs::path target, std::span<const std::string_view> names) {
+  target_ = fs::absolute(std::move(target)).lexically_normal();
+  if (target_.filename().empty()) target_ = target_.parent_path();  // a trailing slash
+  const std::string shown = target_.string();
+  if (target_ == target_.root_path() || target_.filename().empty())
+    throw OutputError(shown + ": cannot be the output folder (give a folder of its own)");
+  std::error_code ec;
+  const auto status = fs::symlink_status(target_, ec);
+  if (fs::is_symlink(status)) throw OutputError(shown + ": is a symbolic link; give the folder itself as --out");
+  if (fs::exists(status) && !fs::is_directory(status)) throw OutputError(shown + ": exists and is not a folder");
+  if (const auto n = foreign_entry(target_, names))
+    throw OutputError(shown + ": holds '" + *n + "', which vipro did not write; give another --out or move it away "
+                      "(a run replaces the whole folder)");
+  const fs::path parent = target_.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) throw OutputError(shown + ": cannot create the output folder: " + ec.message());
+  // one run at a time into a target: the lock file stays (removing it would race with a waiter)
+  lock_ = ::open(hidden_beside(target_, ".lock").c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (lock_ < 0) {
+    const int e = errno;
+    throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
+  }
+  if (::flock(lock_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_);
+    lock_ = -1;
+    throw OutputError(shown + ": another vipro run is writing into this folder; wait for it or give another --out");
+  }
+  remove_stale_staging(target_);
+  // mkdtemp needs the X's last: make the folder exclusively, then give it the suffix
+  std::string base = hidden_beside(target_, ".XXXXXX");
+  std::vector<char> made(base.begin(), base.end());
+  made.push_back('\0');
+  if (!::mkdtemp(made.data())) {
+    const int e = errno;
+    throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
+  }
+  staging_ = fs::path(std::string(made.data()) + ".staging");
+  fs::rename(made.data(), staging_, ec);
+  if (ec) {
+    fs::remove(made.data(), ec);
+    throw OutputError(shown + ": cannot create the output folder: " + ec.message());
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  std::error_code ec;
+  if (!committed_ && !staging_.empty()) fs::remove_all(staging_, ec);
+  if (lock_ >= 0) ::close(lock_);
+}
+
+void OutputFolder::commit() {
+  std::error_code ec;
+  const bool earlier = fs::exists(fs::symlink_status(target_, ec));
+  if (!earlier) {
+    fs::rename(staging_, target_, ec);
+    if (ec) throw OutputError(target_.string() + ": cannot move the outputs into place: " + ec.message());
+  } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
+    // no atomic exchange on this file system: the earlier folder aside, then the new one in
+    const std::string aside = staging_.string() + ".old";
+    fs::rename(target_, aside, ec);
+    if (ec) throw OutputError(target_.string() + ": cannot move the earlier outputs aside: " + ec.message());
+    fs::rename(staging_, target_, ec);
+    if (ec) {
+      fs::rename(aside, target_, ec);
+      throw OutputError(target_.string() + ": cannot move the outputs into place: " + ec.message());
+    }
+    fs::remove_all(aside, ec);
+    committed_ = true;
+    return;
+  }
+  committed_ = true;
+  if (earlier) fs::remove_all(staging_, ec);  // after the exchange it holds the earlier outputs
 }
 
 }  // namespace vipro::io

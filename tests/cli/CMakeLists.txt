@@ -162,3 +162,9 @@ vipro_cli("a history beyond memory_limit_gib is refused up front, and the key ra
 add_test(NAME "cli: a read-only output folder is named with the error"
   COMMAND sh -c "d='${cli_work}/ro'; mkdir -p \"$d\"; mount -t tmpfs -o ro,size=1m tmpfs \"$d\" 2>/dev/null || { echo 'cannot mount: skipped'; exit 77; }; '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out \"$d/out\" 2>\"$d.err\"; rc=$?; umount \"$d\"; cat \"$d.err\"; test $rc -eq 1 && grep -q \"$d/out: cannot create the output folder: Read-only file system\" \"$d.err\"")
 set_tests_properties("cli: a read-only output folder is named with the error" PROPERTIES SKIP_RETURN_CODE 77)
+
+# a run is a transaction on its output folder
+foreach(case interrupted stale foreign concurrent root)
+  add_test(NAME "cli: output folder transaction: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
+endforeach()

@@ -11,6 +11,8 @@
 // renderer can use it too.
 
 #include <cstdint>
+#include <span>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -80,6 +82,36 @@ class AtomicFile {
   std::filesystem::path temp_;
   std::FILE* file_ = nullptr;
   bool keep_partial_ = false;
+};
+
+// A run's output folder as one transaction. The run writes into a fresh staging folder beside the
+// target (`.NAME.XXXXXX.staging`, made by mkdtemp: never a name someone prepared); commit() swaps
+// it into place whole (renameat2 RENAME_EXCHANGE where the file system has it) and removes what an
+// earlier run left. Until then the target is exactly as it was: a run that is interrupted, fails
+// or is killed leaves it untouched, and its staging folder is removed (a kill -9 leaves the
+// staging folder; the next run into the same target removes it). Two runs into one target: the
+// second fails at once (an flock on `.NAME.lock` beside it), never a mixed folder.
+class OutputFolder {
+ public:
+  // names: the entries a run may leave in the folder (files and sub-folders); a target that holds
+  // anything else was not written by vipro and is refused (OutputError), as is a target that is a
+  // file, a symbolic link or the root
+  OutputFolder(std::filesystem::path target, std::span<const std::string_view> names);
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  ~OutputFolder();  // not committed: removes the staging folder; releases the lock
+
+  // the first entry of `target` that is not one of `names` (and not a temporary file), if any
+  static std::optional<std::string> foreign_entry(const std::filesystem::path& target,
+                                                  std::span<const std::string_view> names);
+  const std::filesystem::path& staging() const { return staging_; }  // where the run writes
+  const std::filesystem::path& target() const { return target_; }
+  void commit();  // the staging folder becomes the target; the earlier outputs are removed
+
+ private:
+  std::filesystem::path target_, staging_;
+  int lock_ = -1;
+  bool committed_ = false;
 };
 
 }  // namespace vipro::io
