@@ -52,9 +52,10 @@ vipro_layer(analysis SOURCES analysis/spectrum.cpp PUBLIC vipro::core PRIVATE Ei
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp
-  app/sweep/record.cpp app/sweep/resume.cpp app/sweep/summary.cpp)
+  app/sweep/record.cpp app/sweep/resume.cpp app/sweep/summary.cpp app/sweep/fingerprint.cpp)
 target_include_directories(vipro_sweep PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Threads::Threads)
+target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
 add_executable(vipro app/main.cpp app/signals.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp
   app/check_command.cpp app/describe.cpp app/render_output.cpp)

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "signals.hpp"
+#include "sweep/fingerprint.hpp"
 #include "sweep/models.hpp"
 #include "sweep/plan.hpp"
 #include "sweep/pool.hpp"
@@ -90,25 +91,50 @@ int send_rows(sweep::OrderedPool& pool, const sweep::Dealing& dealing, std::int6
 }
 #endif
 
-// the runs already done: in the partial file of a killed sweep, or all of them in a finished one
-// (rank 0 reads; every rank learns how many)
-sweep::Kept resume_point(const SweepOptions& o, const fs::path& out, const fs::path& partial,
+// Where a sweep's files are: OUT, OUT.partial while it runs, and their fingerprints.
+struct SweepFiles {
+  fs::path out, partial, partial_fingerprint, fingerprint;
+  explicit SweepFiles(const fs::path& o)
+      : out(o), partial(o.string() + ".partial"), partial_fingerprint(partial.string() + ".fingerprint"),
+        fingerprint(o.string() + ".fingerprint") {}
+};
+
+// Why --resume refuses (rank 0's message), or "" to go on.
+std::string resume_refusal(const SweepFiles& f, bool finished, const sweep::Fingerprint& now) {
+  const fs::path& file = finished ? f.fingerprint : f.partial_fingerprint;
+  const auto earlier = sweep::Fingerprint::read(file);
+  if (!earlier)
+    return "--resume: " + file.string() + " is missing, so what " + (finished ? f.out : f.partial).string() +
+           " holds cannot be checked; rerun without --resume";
+  const std::string diff = now.difference(*earlier);
+  if (diff.empty()) return "";
+  return "--resume: this is not the sweep in " + (finished ? f.out : f.partial).string() + ": " + diff +
+         "; rerun without --resume to start it again";
+}
+
+// the runs already done: in the partial file of a killed sweep, or all of them in a finished one,
+// when the fingerprint says it is this sweep (rank 0 reads; every rank learns how many)
+sweep::Kept resume_point(const SweepOptions& o, const SweepFiles& f, const sweep::Fingerprint& fingerprint,
                          const std::string& header, const sweep::Plan& plan, const sweep::Ranks& ranks) {
   sweep::Kept kept;
   kept.header_matches = true;
   std::int64_t start = 0;
+  std::string refusal;
   if (ranks.rank == 0 && o.resume) {
-    const bool finished = !fs::exists(partial) && fs::exists(out);
-    if (finished || fs::exists(partial)) {
-      kept = sweep::read_partial(finished ? out : partial, header, plan);
+    const bool finished = !fs::exists(f.partial) && fs::exists(f.out);
+    if (finished || fs::exists(f.partial)) {
+      refusal = resume_refusal(f, finished, fingerprint);
+      kept = sweep::read_partial(finished ? f.out : f.partial, header, plan);
       start = kept.header_matches ? static_cast<std::int64_t>(kept.records.size()) : -1;
       if (finished && start != plan.runs) start = -1;
+      if (!refusal.empty()) start = -2;
     }
   }
 #if VIPRO_HAVE_MPI
   if (ranks.mpi) MPI_Bcast(&start, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
 #endif
-  if (start < 0) throw InputError(partial.string(), 1, 1, "its header is not this sweep's: rerun without --resume");
+  if (start == -2) throw InputError(f.partial.string(), 0, 0, refusal.empty() ? "--resume refused (see rank 0)" : refusal);
+  if (start < 0) throw InputError(f.partial.string(), 1, 1, "its header is not this sweep's: rerun without --resume");
   if (ranks.rank != 0) kept.records.resize(static_cast<std::size_t>(start));
   return kept;
 }
@@ -148,9 +174,12 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   const std::string header = sweep::header(plan.keys, physics);
 
   const bool writer = ranks.rank == 0;
-  const fs::path partial = out.string() + ".partial";
+  const SweepFiles files(out);
+  const fs::path& partial = files.partial;
+  const sweep::Fingerprint fingerprint =
+      sweep::Fingerprint::of(models.source(), models.text(), o.overrides, o.vary, o.with_physics);
   if (writer && !out.parent_path().empty()) io::ensure_directory(out.parent_path());
-  sweep::Kept kept = resume_point(o, out, partial, header, plan, ranks);
+  sweep::Kept kept = resume_point(o, files, fingerprint, header, plan, ranks);
   const sweep::Dealing dealing{.start = static_cast<std::int64_t>(kept.records.size()), .ranks = ranks};
 
   // run: the pool computes this rank's runs; rank 0 appends every row in run order
@@ -177,7 +206,10 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   // the partial file survives a failure or an interrupt for --resume; renamed onto out when complete
   std::optional<io::AtomicFile> csv;
   if (!finished) csv.emplace(out, io::AtomicFile::Resume{.partial = partial, .keep_bytes = dealing.start > 0 ? kept.bytes : 0});
-  if (dealing.start == 0) csv->write(header);
+  if (dealing.start == 0 && csv) {  // a new sweep: what it is, beside its partial file
+    io::write_file(files.partial_fingerprint, fingerprint.text());
+    csv->write(header);
+  }
   if (csv) append_rows(records, plan.runs, take, *csv, !o.quiet && ::isatty(STDERR_FILENO));
   const auto written = static_cast<std::int64_t>(records.size());
   if (!failure.empty()) {
@@ -192,7 +224,12 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
                  static_cast<long long>(written), static_cast<long long>(plan.runs), partial.c_str());
     return interrupted_exit;
   }
-  if (csv) csv->commit();
+  if (csv) {
+    csv->commit();
+    std::error_code ec;
+    fs::rename(files.partial_fingerprint, files.fingerprint, ec);
+    if (ec) throw io::OutputError(files.fingerprint.string() + ": cannot rename into place: " + ec.message());
+  }
 
   const std::string summary = sweep::summary_csv(plan, records);
   fs::path summary_path = out;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sweep/fingerprint.hpp"
 #include "sweep/plan.hpp"
 #include "sweep/record.hpp"
 #include "sweep/resume.hpp"
@@ -119,4 +120,25 @@ TEST_CASE("a record's expectations count an unexpected divergence as a failure",
   vipro::metrics::ExpectDef expects_it;
   expects_it.diverged = true;
   CHECK(from_run(0, plan.assignment(0), s, expects_it, false).expected);
+}
+
+TEST_CASE("fingerprint: the same sweep matches; another scene text, --set, --vary or physics says what differs", "[sweep]") {
+  using vipro::app::sweep::Fingerprint;
+  const Fingerprint a = Fingerprint::of("s.toml", "steps = 10\n", {"gain.min=0.03"}, {"seed=0:9"}, false);
+  CHECK(a.difference(a).empty());
+  CHECK(a.difference(Fingerprint::of("s.toml", "steps = 11\n", {"gain.min=0.03"}, {"seed=0:9"}, false)).find("scene s.toml") !=
+        std::string::npos);
+  CHECK(Fingerprint::of("s.toml", "steps = 10\n", {}, {"seed=0:9"}, false).difference(a) == "'set gain.min=0.03' is not there now");
+  CHECK(Fingerprint::of("s.toml", "steps = 10\n", {"gain.min=0.03"}, {"seed=0:19"}, false).difference(a) ==
+        "'vary seed=0:19' now, 'vary seed=0:9' before");
+  CHECK(Fingerprint::of("s.toml", "steps = 10\n", {"gain.min=0.03"}, {"seed=0:9"}, true).difference(a) ==
+        "'physics on' now, 'physics off' before");
+  CHECK(Fingerprint::of("s.toml", "", {"a=1", "b=2"}, {}, false)
+            .difference(Fingerprint::of("s.toml", "", {"b=2", "a=1"}, {}, false)) == "the order of --set or --vary");
+  const auto file = std::filesystem::temp_directory_path() / "vipro_fingerprint.txt";
+  std::ofstream(file, std::ios::binary) << a.text();
+  const auto back = Fingerprint::read(file);
+  REQUIRE(back);
+  CHECK(back->difference(a).empty());
+  CHECK_FALSE(Fingerprint::read(file.string() + ".none"));
 }

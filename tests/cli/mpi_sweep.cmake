@@ -9,5 +9,6 @@ run_vipro("the single-process sweep" "${VIPRO}" sweep ${args} --out "${WORK}/one
 run_vipro("mpirun -np 2" ${mpi} "${VIPRO}" sweep ${args} --jobs 1 --out "${WORK}/two.csv" --quiet)
 same_file("${WORK}/one.csv" "${WORK}/two.csv" "the 2-rank sweep")
 cut_copy("${WORK}/one.csv" "${WORK}/resumed.csv.partial" 3 5)
+file(COPY_FILE "${WORK}/one.csv.fingerprint" "${WORK}/resumed.csv.partial.fingerprint")  # the same sweep
 run_vipro("the resumed 2-rank sweep" ${mpi} "${VIPRO}" sweep ${args} --jobs 1 --resume --out "${WORK}/resumed.csv" --quiet)
 same_file("${WORK}/one.csv" "${WORK}/resumed.csv" "the resumed 2-rank sweep")

@@ -14,8 +14,23 @@ same_file("${WORK}/whole.csv" "${WORK}/killed.csv" "killed and resumed")
 
 # 2. a .partial cut in the middle of a row
 cut_copy("${WORK}/whole.csv" "${WORK}/cut.csv.partial" 2 7)
+file(COPY_FILE "${WORK}/whole.csv.fingerprint" "${WORK}/cut.csv.partial.fingerprint")  # the same sweep
 run_vipro("resuming a cut .partial" "${VIPRO}" sweep ${args} --out "${WORK}/cut.csv" --resume --quiet)
 same_file("${WORK}/whole.csv" "${WORK}/cut.csv" "a cut .partial, resumed")
-if(EXISTS "${WORK}/cut.csv.partial")
-  message(FATAL_ERROR "the .partial file was not renamed when the sweep completed")
+if(EXISTS "${WORK}/cut.csv.partial" OR EXISTS "${WORK}/cut.csv.partial.fingerprint")
+  message(FATAL_ERROR "the .partial file or its fingerprint was not renamed when the sweep completed")
+endif()
+
+# 3. a resume of another sweep is refused, saying what differs, and touches nothing
+cut_copy("${WORK}/whole.csv" "${WORK}/other.csv.partial" 2 7)
+file(COPY_FILE "${WORK}/whole.csv.fingerprint" "${WORK}/other.csv.partial.fingerprint")
+file(SHA256 "${WORK}/other.csv.partial" before)
+execute_process(COMMAND "${VIPRO}" sweep ${args} --set gain.min=0.03 --out "${WORK}/other.csv" --resume --quiet
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(SHA256 "${WORK}/other.csv.partial" after)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "not the sweep in .*'set gain.min=0.03. now was not there before")
+  message(FATAL_ERROR "a resume with another --set: exit ${rc}, ${err}")
+endif()
+if(NOT before STREQUAL after OR EXISTS "${WORK}/other.csv")
+  message(FATAL_ERROR "a refused resume changed the partial file or wrote the CSV")
 endif()

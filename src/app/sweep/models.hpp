@@ -22,6 +22,8 @@ class Models {
   scene::Model model_for(const std::vector<std::string>& values);  // cached parse, reseeded
   // every listed value parsed once, alone, so a bad value is reported before any run
   void validate_each_value() const;
+  const std::string& text() const { return text_; }      // the scene file's text ("" for the default)
+  const std::string& source() const { return source_; }
 
  private:
   std::string text_, source_;
