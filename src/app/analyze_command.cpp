@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/render/compose.hpp"
@@ -150,6 +151,7 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
 }  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
+  exit_on_stop_signals();  // it writes nothing until the end: SIGINT/SIGTERM end it at once, exit 130
   std::vector<Range> maps;
   const scene::Model m = analysis_model(o, maps);
   const fs::path dir = o.out.empty() ? fs::path("renders") / m.name : fs::path(o.out);

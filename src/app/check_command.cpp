@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "render_output.hpp"
+#include "signals.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -43,6 +44,7 @@ void print_table(const std::vector<std::string>& header, const std::vector<Row>&
 }  // namespace
 
 int check_command(const CheckOptions& o) {
+  exit_on_stop_signals();  // it writes nothing until its figures: SIGINT/SIGTERM end it at once, exit 130
   // setup: load and validate every scene before running any
   const auto files = scene::collect_scene_files(o.paths);
   std::vector<scene::Model> models;

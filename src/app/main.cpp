@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <new>
 
 #include "commands.hpp"
 #include "signals.hpp"
@@ -115,6 +116,9 @@ int main(int argc, char** argv) {
     return bad_input;
   } catch (const vipro::io::OutputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return failed;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "vipro: out of memory (lower the scene's size, or memory_limit_gib if it let this through)\n");
     return failed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vipro: internal error: %s\n", e.what());

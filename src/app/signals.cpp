@@ -1,5 +1,7 @@
 #include "signals.hpp"
 
+#include <unistd.h>
+
 #include <csignal>
 
 namespace vipro::app {
@@ -8,6 +10,11 @@ namespace {
 // a signal is process-wide by nature; this flag is the only state the handler touches
 volatile std::sig_atomic_t stop_requested = 0;
 extern "C" void on_stop_signal(int) { stop_requested = 1; }
+extern "C" void exit_at_once(int) {
+  static const char message[] = "interrupted\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, message, sizeof message - 1);  // async-signal-safe
+  ::_exit(130);
+}
 }  // namespace
 
 void install_signal_handlers() { std::signal(SIGXFSZ, SIG_IGN); }
@@ -19,5 +26,10 @@ void catch_stop_signals() {
 }
 
 bool interrupted() { return stop_requested != 0; }
+
+void exit_on_stop_signals() {
+  std::signal(SIGINT, exit_at_once);
+  std::signal(SIGTERM, exit_at_once);
+}
 
 }  // namespace vipro::app

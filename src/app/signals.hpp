@@ -6,7 +6,9 @@
 //   SIGINT, SIGTERM  caught by `vipro run` and `vipro sweep` from their start (catch_stop_signals): one
 //                    flag they poll: run finishes the step in progress and unwinds (outputs
 //                    still being written are removed, complete ones stay); sweep stops taking runs
-//                    and keeps the rows finished in order. Other commands keep the default: they stop.
+//                    and keeps the rows finished in order. `vipro check` and `vipro analyze`, which
+//                    write nothing until they are done, end at once with exit 130
+//                    (exit_on_stop_signals).
 // (SIGPIPE from a dead ffmpeg is blocked on the encoder's own thread, src/render/encode.cpp.)
 
 namespace vipro::app {
@@ -14,5 +16,6 @@ namespace vipro::app {
 void install_signal_handlers();  // main, once
 void catch_stop_signals();       // run and sweep, once, before their first step
 bool interrupted();              // SIGINT or SIGTERM arrived since catch_stop_signals
+void exit_on_stop_signals();     // check and analyze: SIGINT or SIGTERM print "interrupted" and exit 130
 
 }  // namespace vipro::app

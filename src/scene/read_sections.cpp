@@ -84,6 +84,8 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.consensus_value = e.optional_number("consensus_value", -1e300, 1e300);
   d.consensus_tolerance = e.number("consensus_tolerance", d.consensus_tolerance, 0.0, 1e300);
   d.claim = e.text("claim", "");
+  for (unsigned char c : d.claim)  // it is printed to the terminal and into a table row
+    if (c < 0x20 || c == 0x7F) e.fail("claim", "expect.claim: control characters are not allowed (one line of text)");
   d.physical_converged = e.optional_boolean("physical_converged");
   d.physical_within = e.optional_integer("physical_within", 0, steps);
   d.physical_settled = e.optional_boolean("physical_settled");

@@ -82,12 +82,17 @@ Overrides::Overrides(std::span<const std::string> args) {
   int index = 0;
   for (const std::string& arg : args) {
     ++index;
-    const std::string source = "--set[" + std::to_string(index) + "] '" + arg + "'";
+    std::string shown;  // the argument as the message shows it: a line break as \n
+    for (char c : arg) shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
+    const std::string source = "--set[" + std::to_string(index) + "] '" + shown + "'";
     const auto eq = arg.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError(source, 1, 1, "expected KEY=VALUE, for example network.delay=70");
     const std::string key = arg.substr(0, eq);
     const std::string value = arg.substr(eq + 1);
+    // one --set is one key: a line break would let it set several keys and whole tables
+    if (const auto at = arg.find_first_of("\n\r"); at != std::string::npos)
+      throw InputError(source, 1, static_cast<std::int64_t>(at) + 1, "a --set holds one KEY=VALUE on one line");
     if (value.empty())
       throw InputError(source, 1, static_cast<std::int64_t>(eq) + 2, "missing value after '='");
     toml::table parsed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -148,15 +149,32 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   }
 }
 
+// scene files are small: anything larger is not one (and /dev/zero must not fill the memory)
+constexpr std::uintmax_t max_scene_bytes = 64u << 20;
+
 std::string read_text(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path.string(), 0, 0, "is a folder, expected a scene file");
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw InputError(path.string(), 0, 0, "is not a regular file, expected a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, 0, std::string("cannot read the scene file: ") + std::strerror(errno));
+  if (fs::file_size(path, ec) > max_scene_bytes)
+    throw InputError(path.string(), 0, 0, "is larger than 64 MiB, which no scene file is");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path.string(), 0, 0, "error while reading the scene file");
   return ss.str();
+}
+
+// the output folder's name when the scene gives none: the file's stem, with anything but letters,
+// digits, '-', '_' and '.' made '-' (a file the user named "my scene.toml" is not refused for it)
+std::string default_name(const std::string& source_name) {
+  std::string stem = fs::path(source_name).stem().string();
+  for (char& c : stem)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '-';
+  if (stem.empty() || stem == "." || stem == "..") return "scene";
+  return stem;
 }
 
 }  // namespace
@@ -171,8 +189,7 @@ Model load_string(std::string_view text, const std::string& source_name,
                      static_cast<std::int64_t>(e.source().begin.column),
                      "not valid TOML: " + std::string(e.description()));
   }
-  std::string stem = fs::path(source_name).stem().string();
-  return build(root, source_name, stem.empty() ? "scene" : stem, overrides);
+  return build(root, source_name, default_name(source_name), overrides);
 }
 
 Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {

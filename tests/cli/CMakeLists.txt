@@ -168,3 +168,22 @@ foreach(case interrupted stale foreign concurrent root)
   add_test(NAME "cli: output folder transaction: ${case}"
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
 endforeach()
+
+# small inputs that used to hang, crash or surprise (issue 13, item 7)
+vipro_cli("a device is not a scene file" ARGS run /dev/zero --out ${cli_work}/dev-zero
+  EXIT 2 STDERR "/dev/zero: is not a regular file, expected a scene file" ABSENT ${cli_work}/dev-zero)
+vipro_cli("a --set holds one line" ARGS run "--set=steps=10\nseed=3" --out ${cli_work}/set-newline
+  EXIT 2 STDERR "a --set holds one KEY=VALUE on one line" ABSENT ${cli_work}/set-newline)
+vipro_cli("control characters in a claim are refused at their position" ARGS check ${bad}/claim-control.toml
+  EXIT 2 STDERR "claim-control.toml:2:9: expect.claim: control characters are not allowed")
+add_test(NAME "cli: a scene file named with a space gets a folder name from its stem"
+  COMMAND sh -c "d='${cli_work}/spaced'; rm -rf \"$d\"; mkdir -p \"$d\"; cp '${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml' \"$d/my scene.toml\"; cd \"$d\" && '$<TARGET_FILE:vipro>' check \"my scene.toml\" | grep -q '1 scenes: 1 passed'")
+foreach(cmd analyze check)
+  if(cmd STREQUAL "analyze")
+    set(args "analyze --set network.delay=500")
+  else()
+    set(args "check ${PROJECT_SOURCE_DIR}/scenes/examples/swarm-1000.toml")
+  endif()
+  add_test(NAME "cli: SIGINT ends ${cmd} with exit 130"
+    COMMAND sh -c "timeout --preserve-status -s INT 1 '$<TARGET_FILE:vipro>' ${args} 2>'${cli_work}/int-${cmd}.err'; rc=$?; test $rc -eq 130 && grep -q interrupted '${cli_work}/int-${cmd}.err'")
+endforeach()
