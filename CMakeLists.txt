@@ -37,6 +37,7 @@ if(VIPRO_WITH_MPI)
   endif()
 endif()
 find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)  # fonts: a parser made for untrusted files
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(osmesa REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)

@@ -41,11 +41,11 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
 vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/world.cpp
   PRIVATE box2d::box2d)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
-# the only layer that sees OpenGL (OSMesa), libpng and stb; it reads plain snapshots only
+# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render
 vipro_layer(files SOURCES io/files.cpp)
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
-  render/compose.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb PNG::PNG Threads::Threads)
+  render/compose.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)

@@ -9,7 +9,8 @@ packages=(
   libcli11-dev                         # command line
   nlohmann-json3-dev                   # metrics.json
   libbox2d-dev                         # robots (Box2D 2.4.1)
-  libosmesa6-dev libpng-dev libstb-dev # off-screen rendering, PNG, text (stb_truetype)
+  libosmesa6-dev libpng-dev libstb-dev # off-screen rendering, PNG, stb (glyph quads, stroke font)
+  libfreetype-dev                      # fonts: FreeType reads font files safely
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis

@@ -137,7 +137,12 @@ int run_command(const RunOptions& o) {
 
   // the GL context before any file: a machine that cannot render fails before writing
   std::unique_ptr<RenderOutput> render;
-  if (model.render.enabled && !o.no_render) render = std::make_unique<RenderOutput>(model, describe_caption(model));
+  if (model.render.enabled && !o.no_render) try {
+      render = std::make_unique<RenderOutput>(model, describe_caption(model));
+    } catch (const render::FontError& e) {  // at the scene's key: the font is the input
+      throw InputError(model.render.font_file, model.render.font_line, model.render.font_column,
+                       std::string("render.font: ") + e.what());
+    }
 
   // run: every output goes into a staging folder, swapped into place whole when the run is done
   io::OutputFolder folder(dir, run_outputs);

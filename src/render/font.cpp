@@ -1,10 +1,17 @@
-// Text: DejaVu Sans through stb_truetype, or stb_easy_font's strokes when the font is missing.
+// Text: a font rasterised by FreeType (DejaVu Sans by default), or stb_easy_font's strokes when no
+// font is installed. stb_truetype is used for its glyph-quad arithmetic only (stbtt_GetPackedQuad):
+// its own parser is not safe on untrusted font files, so it never reads one.
+#include <ft2build.h>
+#include FT_FREETYPE_H
 #include <stb_easy_font.h>
 #include <stb_truetype.h>
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iterator>
 
 #include "vipro/render/draw.hpp"
@@ -54,36 +61,116 @@ const char* ascii_for(std::uint32_t cp) {
 }  // namespace
 
 struct Font::Packed {
-  stbtt_packedchar ascii[2][95];
+  stbtt_packedchar ascii[2][95];  // stb_truetype's struct: the atlas box and offsets of a glyph
   stbtt_packedchar extra[2][n_extra];
 };
 
-Font::Font(const std::string& path) {
-  std::string file = path.empty() ? "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" : path;
+namespace {
+
+constexpr int oversample = 2;  // glyphs rasterised at twice their size, sampled down by the GPU
+
+std::vector<std::uint8_t> read_font_file(const std::string& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) throw FontError(file + ": no such font file");
+  if (!std::filesystem::is_regular_file(status)) throw FontError(file + ": not a regular file, expected a font file");
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec || size > Font::max_file_bytes) throw FontError(file + ": larger than 64 MiB, which no font is");
   std::ifstream in(file, std::ios::binary);
-  if (!in) return;  // the fallback
-  ttf_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  atlas_.assign(static_cast<std::size_t>(atlas_size) * atlas_size, 0);
-  packed_ = new Packed();
-  stbtt_pack_context pc;
-  bool ok = stbtt_PackBegin(&pc, atlas_.data(), atlas_size, atlas_size, 0, 1, nullptr) != 0;
-  if (ok) {
-    stbtt_PackSetOversampling(&pc, 2, 2);
-    stbtt_pack_range ranges[4];
-    std::memset(ranges, 0, sizeof ranges);
-    int* cps = const_cast<int*>(extra_codepoints);
-    for (int s = 0; s < 2; ++s) {
-      ranges[2 * s] = {sizes[s], 32, nullptr, 95, packed_->ascii[s], 0, 0};
-      ranges[2 * s + 1] = {sizes[s], 0, cps, n_extra, packed_->extra[s], 0, 0};
+  if (!in) throw FontError(file + ": cannot read the font file");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// a shelf packer over the atlas, one pixel apart
+struct Shelves {
+  int x = 1, y = 1, row = 0;
+  bool place(int w, int h, int& px, int& py) {
+    if (x + w + 1 > Font::atlas_size) x = 1, y += row + 1, row = 0;
+    if (w + 2 > Font::atlas_size || y + h + 1 > Font::atlas_size) return false;
+    px = x, py = y;
+    x += w + 1;
+    row = std::max(row, h);
+    return true;
+  }
+};
+
+struct Library {
+  FT_Library lib = nullptr;
+  FT_Face face = nullptr;
+  ~Library() {
+    if (face) FT_Done_Face(face);
+    if (lib) FT_Done_FreeType(lib);
+  }
+};
+
+}  // namespace
+
+Font::Font(const std::string& path) {
+  if (path.empty()) {  // the default: DejaVu Sans where it is installed, else the strokes
+    const std::string dejavu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    try {
+      rasterise(read_font_file(dejavu));
+    } catch (const FontError&) {
     }
-    ok = stbtt_PackFontRanges(&pc, ttf_.data(), 0, ranges, 4) != 0;
-    stbtt_PackEnd(&pc);
+    return;
   }
-  if (!ok) {  // not a font stb_truetype can read: the fallback
-    atlas_.clear();
-    delete packed_;
-    packed_ = nullptr;
+  rasterise(read_font_file(path));
+}
+
+Font Font::from_bytes(std::vector<std::uint8_t> bytes) {
+  Font f;
+  f.rasterise(bytes);
+  return f;
+}
+
+Font::Font(Font&& o) noexcept : atlas_(std::move(o.atlas_)), packed_(o.packed_) { o.packed_ = nullptr; }
+
+void Font::rasterise(const std::vector<std::uint8_t>& bytes) {
+  Library ft;
+  if (FT_Init_FreeType(&ft.lib) != 0) throw FontError("font: FreeType did not start");
+  if (bytes.empty() || FT_New_Memory_Face(ft.lib, bytes.data(), static_cast<FT_Long>(bytes.size()), 0, &ft.face) != 0)
+    throw FontError("not a font FreeType can read (TrueType or OpenType)");
+  if (!FT_IS_SCALABLE(ft.face)) throw FontError("not a scalable font (TrueType or OpenType)");
+  auto packed = std::make_unique<Packed>();
+  std::vector<std::uint8_t> atlas(static_cast<std::size_t>(atlas_size) * atlas_size, 0);
+  Shelves shelves;
+  // one glyph at the current size into the atlas; a code point the font lacks takes its '?'
+  auto glyph = [&](std::uint32_t cp, stbtt_packedchar& out) {
+    FT_UInt index = FT_Get_Char_Index(ft.face, cp);
+    if (index == 0) index = FT_Get_Char_Index(ft.face, '?');
+    if (FT_Load_Glyph(ft.face, index, FT_LOAD_NO_HINTING | FT_LOAD_RENDER) != 0)
+      throw FontError("a glyph FreeType cannot render (U+" + std::to_string(cp) + ")");
+    const FT_GlyphSlot g = ft.face->glyph;
+    const FT_Bitmap& bm = g->bitmap;
+    if (bm.pixel_mode != FT_PIXEL_MODE_GRAY && bm.rows > 0) throw FontError("a glyph that is not a grey bitmap");
+    const int w = static_cast<int>(bm.width), h = static_cast<int>(bm.rows);
+    int px = 0, py = 0;
+    if (!shelves.place(w, h, px, py)) throw FontError("glyphs too large for the atlas");
+    for (int r = 0; r < h; ++r)
+      std::memcpy(atlas.data() + static_cast<std::size_t>(py + r) * atlas_size + static_cast<std::size_t>(px),
+                  bm.buffer + static_cast<std::ptrdiff_t>(r) * bm.pitch, static_cast<std::size_t>(w));
+    const float k = 1.0f / oversample;
+    out.x0 = static_cast<unsigned short>(px), out.y0 = static_cast<unsigned short>(py);
+    out.x1 = static_cast<unsigned short>(px + w), out.y1 = static_cast<unsigned short>(py + h);
+    out.xoff = static_cast<float>(g->bitmap_left) * k, out.yoff = -static_cast<float>(g->bitmap_top) * k;
+    out.xoff2 = out.xoff + static_cast<float>(w) * k, out.yoff2 = out.yoff + static_cast<float>(h) * k;
+    out.xadvance = static_cast<float>(g->advance.x) / 64.0f * k;
+  };
+  // a size is the height from the lowest descender to the highest ascender, as the layout (and
+  // stb_truetype's ScaleForPixelHeight before FreeType) counts it, not the em
+  const double line_units = static_cast<double>(ft.face->ascender) - static_cast<double>(ft.face->descender);
+  if (!(line_units > 0.0)) throw FontError("a font without ascender and descender");
+  const double em_per_height = static_cast<double>(ft.face->units_per_EM) / line_units;
+  for (int s = 0; s < 2; ++s) {
+    const double em_pixels = sizes[s] * oversample * em_per_height;
+    if (!(em_pixels > 1.0 && em_pixels < 1000.0) ||
+        FT_Set_Char_Size(ft.face, 0, static_cast<FT_F26Dot6>(em_pixels * 64.0 + 0.5), 72, 72) != 0)
+      throw FontError("a font FreeType cannot scale");
+    for (int c = 0; c < 95; ++c) glyph(static_cast<std::uint32_t>(32 + c), packed->ascii[s][c]);
+    for (int e = 0; e < n_extra; ++e) glyph(static_cast<std::uint32_t>(extra_codepoints[e]), packed->extra[s][e]);
   }
+  atlas_ = std::move(atlas);
+  packed_ = packed.release();
 }
 
 Font::~Font() { delete packed_; }

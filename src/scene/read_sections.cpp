@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "names.hpp"
@@ -173,6 +175,22 @@ render::Rgb read_colour(Section& s, const toml::node& n, const std::string& what
   return {byte(0), byte(1), byte(2)};
 }
 
+// render.font: a regular file of at most 64 MiB that starts like a TrueType or OpenType font (the
+// renderer reads it with FreeType, and says so at this key if FreeType cannot use it)
+void check_font_file(Section& s, const std::string& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) s.fail("font", "render.font: no such file '" + file + "'");
+  if (!std::filesystem::is_regular_file(status)) s.fail("font", "render.font: '" + file + "' is not a regular file");
+  if (std::filesystem::file_size(file, ec) > (64u << 20)) s.fail("font", "render.font: '" + file + "' is larger than 64 MiB");
+  std::ifstream in(file, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  const std::string m(magic, 4);
+  if (!in || !(m == std::string("\0\1\0\0", 4) || m == "true" || m == "OTTO" || m == "ttcf"))
+    s.fail("font", "render.font: '" + file + "' is not a TrueType or OpenType font");
+}
+
 }  // namespace
 
 render::RenderDef read_render(Section& s) {
@@ -197,6 +215,13 @@ render::RenderDef read_render(Section& s) {
     for (const toml::node& c : arr) d.palette.push_back(read_colour(s, c, "render.palette entry"));
   }
   d.font = s.text("font", d.font);
+  if (const toml::node* f = s.find("font")) {
+    check_font_file(s, d.font);
+    const auto& where = f->source();
+    d.font_file = where.path ? *where.path : s.origin_file();
+    d.font_line = static_cast<std::int64_t>(where.begin.line);
+    d.font_column = static_cast<std::int64_t>(where.begin.column);
+  }
   return d;
 }
 

@@ -49,6 +49,7 @@ class Section {
           std::set<std::string>& known);
 
   const std::string& name() const { return name_; }
+  const std::string& origin_file() const { return origin_.file; }  // the scene file (or "<default>")
   std::string key_name(std::string_view key) const;  // "network.delay"
 
   // the node for key, an override first; registers key as known

@@ -187,3 +187,15 @@ foreach(cmd analyze check)
   add_test(NAME "cli: SIGINT ends ${cmd} with exit 130"
     COMMAND sh -c "timeout --preserve-status -s INT 1 '$<TARGET_FILE:vipro>' ${args} 2>'${cli_work}/int-${cmd}.err'; rc=$?; test $rc -eq 130 && grep -q interrupted '${cli_work}/int-${cmd}.err'")
 endforeach()
+
+# a font the user names is checked at its key, and read by FreeType, never by stb_truetype
+foreach(font_case "font-text.txt|is not a TrueType or OpenType font" "font-random.ttf|not a font FreeType can read"
+                  "no-such.ttf|no such file" "../bad|is not a regular file")
+  string(REPLACE "|" ";" parts "${font_case}")
+  list(GET parts 0 font)
+  list(GET parts 1 why)
+  vipro_cli("a broken font is an error at its key: ${font}" ARGS run --set "render.font=\"${bad}/${font}\""
+    --set steps=5 --out ${cli_work}/font-${font} EXIT 2 STDERR "render.font[^\n]*${why}" ABSENT ${cli_work}/font-${font})
+endforeach()
+vipro_cli("/dev/zero is not a font" ARGS run --set "render.font=\"/dev/zero\"" --set steps=5 --out ${cli_work}/font-zero
+  EXIT 2 STDERR "render.font: '/dev/zero' is not a regular file" ABSENT ${cli_work}/font-zero)

@@ -1,4 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -226,8 +229,11 @@ TEST_CASE("figures: the plotted curves lie where the data says", "[render]") {
   CHECK(std::abs(row_of(img, x, a.py(0.093), {0.122f, 0.467f, 0.706f}) - a.py(0.093)) <= 2.0f);
 }
 
-TEST_CASE("text falls back to built-in strokes when the font file is missing", "[render]") {
-  render::Font missing("/no/such/font.ttf");
+TEST_CASE("text: the built-in strokes stand in for a missing default font, and a font the user names must load", "[render]") {
+  CHECK_THROWS_AS(render::Font("/no/such/font.ttf"), render::FontError);
+  CHECK_THROWS_AS(render::Font("/dev/zero"), render::FontError);
+  CHECK_THROWS_AS(render::Font(VIPRO_SOURCE_DIR "/README.md"), render::FontError);
+  render::Font missing = render::Font::strokes();
   CHECK_FALSE(missing.has_truetype());
   render::Font dejavu("");
   render::DrawList a(&missing), b(&dejavu);
@@ -240,4 +246,38 @@ TEST_CASE("nice ticks step by 1, 2 or 5 times a power of ten", "[render]") {
   CHECK(render::nice_ticks(0, 2000, 7) == std::vector<double>{0, 500, 1000, 1500, 2000});
   CHECK(render::nice_ticks(-1.6, 3.3, 6) == std::vector<double>{-1, 0, 1, 2, 3});
   CHECK(render::nice_ticks(0.02, 0.12, 5).size() == 6);
+}
+
+// The font loader on broken fonts: DejaVu Sans cut short and with bytes flipped, deterministically.
+// Each must load or throw FontError (under ASan in CI: and touch no memory it should not).
+TEST_CASE("broken fonts load or are refused with a FontError, never worse", "[render]") {
+  std::ifstream in("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", std::ios::binary);
+  if (!in) {
+    WARN("DejaVu Sans is not installed: no font to break");
+    return;
+  }
+  const std::vector<std::uint8_t> good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_NOTHROW(render::Font::from_bytes(good));
+  std::uint64_t state = 12345;
+  auto next = [&] {  // SplitMix64: a fixed sequence of cuts and flips
+    state += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  int refused = 0;
+  for (int t = 0; t < 60; ++t) {
+    std::vector<std::uint8_t> bad = good;
+    if (t % 3 == 0) bad.resize(next() % bad.size());
+    const int flips = 1 + static_cast<int>(next() % 64);
+    for (int f = 0; f < flips && !bad.empty(); ++f) bad[next() % std::min<std::size_t>(bad.size(), 4096)] ^= static_cast<std::uint8_t>(next());
+    try {
+      (void)render::Font::from_bytes(bad);
+    } catch (const render::FontError&) {
+      ++refused;
+    }
+  }
+  CHECK(refused > 0);
+  CHECK_THROWS_AS(render::Font::from_bytes({}), render::FontError);
 }

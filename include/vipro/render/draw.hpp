@@ -4,6 +4,8 @@
 // its local coordinates, so the fragment shader computes exact edge coverage (shader AA).
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -51,26 +53,42 @@ class DrawList {
   std::vector<Vertex> vertices_;
 };
 
-// Glyphs: DejaVu Sans through stb_truetype (two sizes packed into one atlas), or stb_easy_font's
-// built-in strokes when the font file is missing.
+// A font that cannot be used: the message says why (missing, not a regular file, too large, not a
+// font FreeType can read, glyphs that do not fit the atlas).
+class FontError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Glyphs: a TrueType/OpenType font rasterised by FreeType (a parser made for untrusted files) at
+// two sizes, 2x oversampled, into one atlas; or stb_easy_font's built-in strokes. The font is read
+// only from a regular file of at most 64 MiB.
 class Font {
  public:
-  explicit Font(const std::string& path);  // "" or missing: the built-in fallback
+  // path "": DejaVu Sans, or the built-in strokes when it is not installed. A path the user gave:
+  // FontError when it cannot be used (the scene's key is where to say so).
+  explicit Font(const std::string& path);
+  // the font in `bytes` (the fuzz target's way in); FontError when FreeType cannot use it
+  static Font from_bytes(std::vector<std::uint8_t> bytes);
+  static Font strokes() { return Font(); }  // the built-in strokes, whatever is installed
   ~Font();
+  Font(Font&&) noexcept;
   Font(const Font&) = delete;
   Font& operator=(const Font&) = delete;
 
   bool has_truetype() const { return !atlas_.empty(); }
   const std::vector<std::uint8_t>& atlas() const { return atlas_; }  // R8       (atlas_size^2)
   static constexpr int atlas_size = 512;
+  static constexpr std::uintmax_t max_file_bytes = 64u << 20;
 
   // appends the glyph quads of `utf8` at (x, baseline y) of pixel height `size`
   float layout(std::string_view utf8, float x, float y, float size, Rgba c, std::vector<Vertex>* out) const;
 
  private:
+  Font() = default;
+  void rasterise(const std::vector<std::uint8_t>& bytes);  // FontError on failure; nothing kept then
   struct Packed;
   std::vector<std::uint8_t> atlas_;
-  std::vector<std::uint8_t> ttf_;
   Packed* packed_ = nullptr;
 };
 

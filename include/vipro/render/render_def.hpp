@@ -35,6 +35,9 @@ struct RenderDef {
   Rgb background{1.0f, 1.0f, 1.0f};
   std::vector<Rgb> palette;   // robot colours; empty: the built-in ten (matplotlib's tab10)
   std::string font;           // a TrueType file; "": DejaVu Sans, or a built-in stroke font without it
+  // where the scene gave `font` (file, line, column), for an error found when the font is read
+  std::string font_file;
+  std::int64_t font_line = 0, font_column = 0;
 };
 
 // robot i's colour: the palette, cycled
