@@ -75,6 +75,7 @@ CLI::App* add_sweep(CLI::App& cli, SweepOptions& sweep) {
 
 int main(int argc, char** argv) {
   install_signal_handlers();
+  catch_stop_signals();  // from the first moment; check and analyze replace it with an immediate exit
   CLI::App cli{"vipro: a headless co-simulator for networked mobile robots.\n"
                "A consensus protocol with communication delays, its metrics, and scene files that\n"
                "carry their own expectations.",

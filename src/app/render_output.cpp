@@ -51,28 +51,29 @@ void write_figures(render::GlCanvas& canvas, render::DrawList& list, const rende
   }
 }
 
-bool RenderOutput::finish(const fs::path& dir, std::string& note) {
-  bool ok = true;
+RenderOutput::Status RenderOutput::finish(const fs::path& dir, std::string& note) {
+  Status status = Status::complete;
+  auto add = [&](const std::string& line) { note += (note.empty() ? "" : "\n") + line; };
   if (encoder_) {
     result_ = encoder_->finish();
-    if (!result_.notice.empty()) note = "note: " + result_.notice;
+    if (!result_.notice.empty()) add("note: " + result_.notice);
     if (!result_.error.empty()) {
-      note += (note.empty() ? "" : "\n") + result_.error;
-      ok = false;
+      add(result_.error);
+      status = result_.failed ? Status::incomplete : Status::without_video;
     }
   }
-  if (font_.has_truetype() == false)
-    note += (note.empty() ? "" : "\n") + std::string("note: DejaVu Sans not found (fonts-dejavu-core): text uses a built-in stroke font");
+  if (!font_.has_truetype())
+    add("note: DejaVu Sans not found (fonts-dejavu-core): text uses a built-in stroke font");
   if (series_) {
     try {
       write_figures(canvas_, list_, series_->series(), model_.render, dir);
       figures_written_ = true;
     } catch (const std::exception& e) {
-      note += (note.empty() ? "" : "\n") + std::string(e.what());
-      ok = false;
+      add(e.what());
+      status = Status::incomplete;
     }
   }
-  return ok;
+  return status;
 }
 
 std::string RenderOutput::written() const {

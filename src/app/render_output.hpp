@@ -17,8 +17,13 @@ class RenderOutput {
  public:
   RenderOutput(const scene::Model& model, std::string caption);  // creates the GL context
   void attach(const std::filesystem::path& dir, std::vector<sim::StepObserver*>& observers);
-  // finishes encoding and writes the figures; false when something failed (message in `note`)
-  bool finish(const std::filesystem::path& dir, std::string& note);
+  // finishes encoding and writes the figures (what happened in `note`)
+  enum class Status {
+    complete,
+    without_video,  // no ffmpeg: frames and figures only (known before the first frame)
+    incomplete,     // a frame, the video or a figure failed part-way
+  };
+  Status finish(const std::filesystem::path& dir, std::string& note);
   std::string written() const;  // ", frames/ (501), video.mp4, states.png, ..."
 
  private:

@@ -119,7 +119,6 @@ constexpr std::array<std::string_view, 10> run_outputs = {
 }  // namespace
 
 int run_command(const RunOptions& o) {
-  catch_stop_signals();  // from the start: an interrupt while loading stops the run before its first step
   // setup: everything that can be wrong with the input is found before any file is touched
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
@@ -185,9 +184,16 @@ int run_command(const RunOptions& o) {
   const std::vector<metrics::Check>& checks = judgement.checks;
   io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
   std::string render_note;
-  bool render_failed = false;
-  if (render) render_failed = !render->finish(staging, render_note);
-  folder.commit();  // the run is complete (a failed video is reported, and the frames are kept)
+  const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
+  const bool render_failed = rendered != RenderOutput::Status::complete;
+  fs::path kept = dir;
+  if (rendered == RenderOutput::Status::incomplete) {  // the earlier outputs stay; this run's beside them
+    kept = folder.keep_incomplete();
+    render_note += "\nthis run's outputs are incomplete: they are in " + kept.string() + "; " + dir.string() +
+                   " is as it was";
+  } else {
+    folder.commit();  // complete, or complete but for a video there was no ffmpeg to make
+  }
 
   const bool diverged_unexpectedly = judgement.diverged_unexpectedly;
   if (!o.quiet) {
@@ -198,7 +204,7 @@ int run_command(const RunOptions& o) {
     if (messages) files += "messages.csv, ";
     files += "metrics.json";
     if (render) files += render->written();
-    std::printf("  wrote       %s in %s\n", files.c_str(), dir.c_str());
+    std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
   }
   if (diverged_unexpectedly)
     std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",

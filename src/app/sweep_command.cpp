@@ -246,7 +246,6 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
 }  // namespace
 
 int sweep_command(const SweepOptions& o) {
-  catch_stop_signals();  // from the start: an interrupt while loading stops before the first run
   sweep::MpiSession session;
   if (session.ranks().rank == 0) return sweep_on(o, session.ranks());
   // other ranks: the same validation, but only rank 0 speaks

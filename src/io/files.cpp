@@ -258,4 +258,15 @@ void OutputFolder::commit() {
   if (earlier) fs::remove_all(staging_, ec);  // after the exchange it holds the earlier outputs
 }
 
+fs::path OutputFolder::keep_incomplete() {
+  fs::path kept = target_;
+  kept += ".incomplete";
+  std::error_code ec;
+  if (fs::is_directory(fs::symlink_status(kept, ec))) fs::remove_all(kept, ec);
+  fs::rename(staging_, kept, ec);
+  if (ec) throw OutputError(kept.string() + ": cannot keep this run's outputs there: " + ec.message());
+  committed_ = true;
+  return kept;
+}
+
 }  // namespace vipro::io

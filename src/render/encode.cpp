@@ -260,6 +260,7 @@ EncodeResult Encoder::finish() {
   const std::string earlier = result_.error;  // found before any frame (no ffmpeg)
   for (auto& s : sinks_) {
     s->join();
+    if (!s->error.empty()) result_.failed = true;
     if (result_.error.empty() && !s->error.empty()) result_.error = s->error;
   }
   if (result_.error.empty()) result_.error = earlier;

@@ -134,16 +134,17 @@ add_test(NAME "cli: without ffmpeg the frames are written, a message says why th
     -DEXIT=1 "-DSTDERR=video: ffmpeg is not on PATH .*: no video.mp4, PNG frames only" -DCLEAN=${cli_work}/no-ffmpeg
     "-DEXPECT_FILES=${cli_work}/no-ffmpeg/frames/frame_000010.png|${cli_work}/no-ffmpeg/states.png"
     -DABSENT=${cli_work}/no-ffmpeg/video.mp4 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
-add_test(NAME "cli: an ffmpeg that exits at once: a clear message, PNG frames kept, exit 1"
+add_test(NAME "cli: an ffmpeg that exits at once: a clear message, the run's outputs kept in OUT.incomplete, exit 1"
   COMMAND ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg:/usr/bin:/bin
-    ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|steps=40|--set|render.width=160|--set|render.height=96|--out|${cli_work}/bad-ffmpeg"
-    -DEXIT=1 "-DSTDERR=video: (ffmpeg stopped taking frames|ffmpeg failed)" -DCLEAN=${cli_work}/bad-ffmpeg
-    "-DEXPECT_FILES=${cli_work}/bad-ffmpeg/frames/frame_000010.png|${cli_work}/bad-ffmpeg/metrics.json"
-    -DABSENT=${cli_work}/bad-ffmpeg/video.mp4 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+    ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|steps=40|--set|render.width=160|--set|render.height=96|--out|${cli_work}/ffmpeg-dies"
+    -DEXIT=1 "-DSTDERR=video: (ffmpeg stopped taking frames|ffmpeg failed).*incomplete: they are in .*ffmpeg-dies.incomplete"
+    -DCLEAN=${cli_work}/ffmpeg-dies.incomplete
+    "-DEXPECT_FILES=${cli_work}/ffmpeg-dies.incomplete/frames/frame_000010.png|${cli_work}/ffmpeg-dies.incomplete/metrics.json"
+    -DABSENT=${cli_work}/ffmpeg-dies -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 add_test(NAME "cli: a full disk (ulimit -f) names the file and leaves nothing under its final name"
   COMMAND sh -c "rm -rf '${cli_work}/full'; ( ulimit -f 64; exec '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out '${cli_work}/full' ) 2>'${cli_work}/full.err'; rc=$?; cat '${cli_work}/full.err'; test $rc -eq 1 && grep -q 'states.csv: write failed: File too large' '${cli_work}/full.err' && test ! -e '${cli_work}/full/states.csv' && ! ls -A '${cli_work}/full' | grep -q tmp")
 add_test(NAME "cli: SIGINT during a run exits 130 and leaves no partial file"
-  COMMAND sh -c "rm -rf '${cli_work}/int-run'; mkdir -p '${cli_work}/int-run'; echo old > '${cli_work}/int-run/metrics.json'; timeout --preserve-status -s INT 0.5 '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --set network.agents=100000 --set steps=1000000 --set output.every=1000 --out '${cli_work}/int-run' 2>'${cli_work}/int-run.err'; rc=$?; cat '${cli_work}/int-run.err'; test $rc -eq 130 && grep -q 'interrupted at step' '${cli_work}/int-run.err' && test ! -e '${cli_work}/int-run/states.csv' && test \"$(cat '${cli_work}/int-run/metrics.json')\" = old && ! ls -A '${cli_work}/int-run' | grep -q tmp")
+  COMMAND sh -c "rm -rf '${cli_work}/int-run'; mkdir -p '${cli_work}/int-run'; echo old > '${cli_work}/int-run/metrics.json'; timeout --preserve-status -s INT 2 '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --set network.agents=100000 --set steps=1000000 --set output.every=1000 --out '${cli_work}/int-run' 2>'${cli_work}/int-run.err'; rc=$?; cat '${cli_work}/int-run.err'; test $rc -eq 130 && grep -q 'interrupted at step' '${cli_work}/int-run.err' && test ! -e '${cli_work}/int-run/states.csv' && test \"$(cat '${cli_work}/int-run/metrics.json')\" = old && ! ls -A '${cli_work}/int-run' | grep -q tmp")
 vipro_cli("an output folder that cannot be created is named with the error" ARGS run --no-render --out /dev/null/sub
   EXIT 1 STDERR "/dev/null/sub: cannot create the output folder: Not a directory")
 vipro_cli("a run that would write too much is refused before it starts" ARGS run --set network.agents=100000 --set steps=1000000

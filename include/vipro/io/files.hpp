@@ -107,6 +107,9 @@ class OutputFolder {
   const std::filesystem::path& staging() const { return staging_; }  // where the run writes
   const std::filesystem::path& target() const { return target_; }
   void commit();  // the staging folder becomes the target; the earlier outputs are removed
+  // a run that finished but whose outputs are incomplete: the staging folder becomes TARGET.incomplete
+  // (replacing an older one), the target stays as it was; returns that folder
+  std::filesystem::path keep_incomplete();
 
  private:
   std::filesystem::path target_, staging_;

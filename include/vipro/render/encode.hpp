@@ -31,6 +31,7 @@ struct EncodeResult {
   std::int64_t frames = 0;        // frames encoded by each enabled sink
   bool video = false;             // video.mp4 was written
   std::string error;              // the first error of any sink ("" if none)
+  bool failed = false;            // a sink failed part-way (not: no ffmpeg to start with)
   std::string notice;             // e.g. "ffmpeg not found: PNG frames only"
 };
 
