@@ -165,8 +165,8 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   if (!o.with_physics) base.emplace_back("physics.enabled=false");
   base.emplace_back("render.enabled=false");
   sweep::Models models(o.scene, base, plan);
+  models.validate_each_value();  // first: a bad value is named as the --vary it came from
   const scene::Model first = models.load(plan.assignment(0));
-  models.validate_each_value();
   const fs::path out = o.out.empty() ? fs::path("renders") / first.name / "sweep.csv" : fs::path(o.out);
   if (fs::is_directory(out)) throw InputError("--out", 0, 0, out.string() + " is a folder, expected a file name");
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

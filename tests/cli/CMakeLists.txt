@@ -200,3 +200,7 @@ foreach(font_case "font-text.txt|is not a TrueType or OpenType font" "font-rando
 endforeach()
 vipro_cli("/dev/zero is not a font" ARGS run --set "render.font=\"/dev/zero\"" --set steps=5 --out ${cli_work}/font-zero
   EXIT 2 STDERR "render.font: '/dev/zero' is not a regular file" ABSENT ${cli_work}/font-zero)
+vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml
+  --vary seed=1:2 --vary network.delay=0:80:10 --out ${cli_work}/vary-label.csv
+  EXIT 2 STDERR "--vary\\[2\\] network.delay, value '8.8888888888888893': network.delay: expected an integer"
+  ABSENT ${cli_work}/vary-label.csv)

@@ -45,12 +45,20 @@ scene::Model Models::model_for(const std::vector<std::string>& values) {
 }
 
 void Models::validate_each_value() const {
+  // the value goes in as the last override; an error there is the --vary's, and says so
+  const std::string label = "--set[" + std::to_string(base_.size() + 1) + "]";
   for (std::size_t k = 0; k < plan_.keys.size(); ++k)
     for (const std::string& v : plan_.values[k]) {
       std::vector<std::string> sets = base_;
       sets.push_back(plan_.keys[k] + "=" + v);
-      if (default_scene_) scene::load_default(sets);
-      else scene::load_string(text_, source_, sets);
+      try {
+        if (default_scene_) scene::load_default(sets);
+        else scene::load_string(text_, source_, sets);
+      } catch (const InputError& e) {
+        if (e.file().rfind(label, 0) != 0) throw;
+        throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0,
+                         e.message());
+      }
     }
 }
 
