@@ -47,7 +47,7 @@ concurrent)  # a second run into a folder that a run is writing fails at once, w
   "$vipro" run --quiet --no-render --set network.agents=100000 --set steps=1000000 --set physics.enabled=false \
     --set output.states=false --out "$out" &
   first=$!
-  sleep 1
+  sleep 2  # the first run holds the lock by then, even under ASan on a loaded machine
   "$vipro" run --quiet --no-render --out "$out" 2> "$work/err"
   rc=$?
   kill -INT $first; wait $first
