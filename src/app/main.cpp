@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
   } catch (const vipro::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return bad_input;
+  } catch (const vipro::io::OutputRefused& e) {  // before anything was written
+    std::fprintf(stderr, "%s\n", e.what());
+    return bad_input;
   } catch (const vipro::io::OutputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return failed;

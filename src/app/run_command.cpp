@@ -127,9 +127,6 @@ int run_command(const RunOptions& o) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
-  if (const auto n = io::OutputFolder::foreign_entry(dir, run_outputs))
-    throw InputError("--out", 0, 0, dir.string() + " holds '" + *n + "', which vipro did not write; give another "
-                     "--out or move it away (a run replaces the whole folder)");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }

@@ -38,8 +38,5 @@ inline double loss_uniform(std::uint64_t bits) {
 }
 // the loss test on a threshold of P(loss) * 2^26 (exact: u * 2^-26 < p  <=>  u < p * 2^26)
 inline double loss_threshold(double p) { return p * 0x1.0p26; }
-inline bool lost_at(std::uint64_t bits, double threshold) {
-  return static_cast<double>(static_cast<std::int64_t>(bits & loss_bits)) < threshold;
-}
 
 }  // namespace vipro::core::detail

@@ -189,13 +189,13 @@ OutputFolder::OutputFolder(fs::path target, std::span<const std::string_view> na
   if (target_.filename().empty()) target_ = target_.parent_path();  // a trailing slash
   const std::string shown = target_.string();
   if (target_ == target_.root_path() || target_.filename().empty())
-    throw OutputError(shown + ": cannot be the output folder (give a folder of its own)");
+    throw OutputRefused(shown + ": cannot be the output folder (give a folder of its own)");
   std::error_code ec;
   const auto status = fs::symlink_status(target_, ec);
-  if (fs::is_symlink(status)) throw OutputError(shown + ": is a symbolic link; give the folder itself as --out");
-  if (fs::exists(status) && !fs::is_directory(status)) throw OutputError(shown + ": exists and is not a folder");
+  if (fs::is_symlink(status)) throw OutputRefused(shown + ": is a symbolic link; give the folder itself as --out");
+  if (fs::exists(status) && !fs::is_directory(status)) throw OutputRefused(shown + ": exists and is not a folder");
   if (const auto n = foreign_entry(target_, names))
-    throw OutputError(shown + ": holds '" + *n + "', which vipro did not write; give another --out or move it away "
+    throw OutputRefused(shown + ": holds '" + *n + "', which vipro did not write; give another --out or move it away "
                       "(a run replaces the whole folder)");
   const fs::path parent = target_.parent_path();
   fs::create_directories(parent, ec);

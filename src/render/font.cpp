@@ -75,7 +75,7 @@ std::vector<std::uint8_t> read_font_file(const std::string& file) {
   if (!std::filesystem::exists(status)) throw FontError(file + ": no such font file");
   if (!std::filesystem::is_regular_file(status)) throw FontError(file + ": not a regular file, expected a font file");
   const auto size = std::filesystem::file_size(file, ec);
-  if (ec || size > Font::max_file_bytes) throw FontError(file + ": larger than 64 MiB, which no font is");
+  if (ec || size > max_font_bytes) throw FontError(file + ": larger than 64 MiB, which no font is");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw FontError(file + ": cannot read the font file");
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

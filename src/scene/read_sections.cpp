@@ -182,7 +182,8 @@ void check_font_file(Section& s, const std::string& file) {
   const auto status = std::filesystem::status(file, ec);
   if (!std::filesystem::exists(status)) s.fail("font", "render.font: no such file '" + file + "'");
   if (!std::filesystem::is_regular_file(status)) s.fail("font", "render.font: '" + file + "' is not a regular file");
-  if (std::filesystem::file_size(file, ec) > (64u << 20)) s.fail("font", "render.font: '" + file + "' is larger than 64 MiB");
+  if (std::filesystem::file_size(file, ec) > render::max_font_bytes)
+    s.fail("font", "render.font: '" + file + "' is larger than 64 MiB");
   std::ifstream in(file, std::ios::binary);
   char magic[4] = {};
   in.read(magic, 4);

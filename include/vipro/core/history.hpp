@@ -62,7 +62,6 @@ class History {
   // the slots' storage when there is no spare row (the rows then never move): slot s starts at
   // base() + s * row_size()
   const double* base() const { return ring_.empty() ? nullptr : ring_[0]; }
-  bool has_spare() const { return spare_ != nullptr; }
 
   // bytes a history of this shape takes
   static std::int64_t bytes(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, bool spare_row);

@@ -27,6 +27,14 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output folder vipro will not write into (it holds files vipro did not write, is a symbolic
+// link, a file or the root): found before anything is written, so the command line treats it as
+// bad input (exit 2).
+class OutputRefused : public OutputError {
+ public:
+  using OutputError::OutputError;
+};
+
 // Creates dir and its parents; OutputError if that fails or dir is not a folder.
 void ensure_directory(const std::filesystem::path& dir);
 
@@ -94,16 +102,13 @@ class AtomicFile {
 class OutputFolder {
  public:
   // names: the entries a run may leave in the folder (files and sub-folders); a target that holds
-  // anything else was not written by vipro and is refused (OutputError), as is a target that is a
+  // anything else was not written by vipro and is refused (OutputRefused), as is a target that is a
   // file, a symbolic link or the root
   OutputFolder(std::filesystem::path target, std::span<const std::string_view> names);
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
   ~OutputFolder();  // not committed: removes the staging folder; releases the lock
 
-  // the first entry of `target` that is not one of `names` (and not a temporary file), if any
-  static std::optional<std::string> foreign_entry(const std::filesystem::path& target,
-                                                  std::span<const std::string_view> names);
   const std::filesystem::path& staging() const { return staging_; }  // where the run writes
   const std::filesystem::path& target() const { return target_; }
   void commit();  // the staging folder becomes the target; the earlier outputs are removed
@@ -112,6 +117,9 @@ class OutputFolder {
   std::filesystem::path keep_incomplete();
 
  private:
+  // the first entry of `target` that is not one of `names` (and not a temporary file), if any
+  static std::optional<std::string> foreign_entry(const std::filesystem::path& target,
+                                                  std::span<const std::string_view> names);
   std::filesystem::path target_, staging_;
   int lock_ = -1;
   bool committed_ = false;

@@ -79,7 +79,6 @@ class Font {
   bool has_truetype() const { return !atlas_.empty(); }
   const std::vector<std::uint8_t>& atlas() const { return atlas_; }  // R8       (atlas_size^2)
   static constexpr int atlas_size = 512;
-  static constexpr std::uintmax_t max_file_bytes = 64u << 20;
 
   // appends the glyph quads of `utf8` at (x, baseline y) of pixel height `size`
   float layout(std::string_view utf8, float x, float y, float size, Rgba c, std::vector<Vertex>* out) const;

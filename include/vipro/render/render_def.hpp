@@ -40,6 +40,9 @@ struct RenderDef {
   std::int64_t font_line = 0, font_column = 0;
 };
 
+// the largest font file vipro reads (the scene checks render.font against it, the renderer too)
+inline constexpr std::uintmax_t max_font_bytes = std::uintmax_t{64} << 20;
+
 // robot i's colour: the palette, cycled
 Rgb agent_colour(const RenderDef& def, std::int32_t i);
 

@@ -18,10 +18,14 @@ Models::Models(const std::string& scene, std::vector<std::string> base_overrides
   }
 }
 
+scene::Model Models::parse(const std::vector<std::string>& sets) const {
+  return default_scene_ ? scene::load_default(sets) : scene::load_string(text_, source_, sets);
+}
+
 scene::Model Models::load(const std::vector<std::string>& values) const {
   std::vector<std::string> sets = base_;
   for (std::size_t k = 0; k < plan_.keys.size(); ++k) sets.push_back(plan_.keys[k] + "=" + values[k]);
-  return default_scene_ ? scene::load_default(sets) : scene::load_string(text_, source_, sets);
+  return parse(sets);
 }
 
 scene::Model Models::model_for(const std::vector<std::string>& values) {
@@ -52,8 +56,7 @@ void Models::validate_each_value() const {
       std::vector<std::string> sets = base_;
       sets.push_back(plan_.keys[k] + "=" + v);
       try {
-        if (default_scene_) scene::load_default(sets);
-        else scene::load_string(text_, source_, sets);
+        parse(sets);
       } catch (const InputError& e) {
         if (e.file().rfind(label, 0) != 0) throw;
         throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0,

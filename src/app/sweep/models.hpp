@@ -26,6 +26,7 @@ class Models {
   const std::string& source() const { return source_; }
 
  private:
+  scene::Model parse(const std::vector<std::string>& sets) const;  // the scene with these overrides
   std::string text_, source_;
   bool default_scene_;
   std::vector<std::string> base_;
