@@ -33,7 +33,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
 else()
   target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
 endif()
-vipro_layer(metrics SOURCES metrics/metrics.cpp)
+vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp
   scene/read_sections.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)

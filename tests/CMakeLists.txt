@@ -16,7 +16,7 @@ endfunction()
 
 vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_consensus.cpp
   core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_exchange.cpp LIBS vipro::core)
-vipro_test(test_metrics SOURCES metrics/test_metrics.cpp LIBS vipro::metrics)
+vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp LIBS vipro::metrics)
 vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp LIBS vipro::analysis)

@@ -66,20 +66,24 @@ int check_command(const CheckOptions& o) {
     for (const auto& c : checks)
       if (!c.pass) r.failures.push_back(c);
     r.pass = judged.pass;
-    const std::string verdict = checks.empty() ? (r.pass ? "no expectations" : "FAIL (diverged)")
-                                               : (r.pass ? "pass" : "FAIL");
+    const std::string run_verdict(metrics::to_string(s.verdict));
+    const std::string result = checks.empty() ? (r.pass ? "no expectations" : "FAIL (" + run_verdict + ")")
+                                              : (r.pass ? "pass" : "FAIL");
+    if (judged.failed_unexpectedly)
+      r.failures.push_back({"verdict", "a run that is neither unstable nor diverged", "verdict " + run_verdict, false});
     r.cells = {m.name,
                describe_delay(m),
                describe_gain(m),
                s.diverged ? "diverged@" + metrics::format_step(s.divergence_step)
                           : metrics::format_step(s.convergence_step),
                metrics::format_step(s.settling_step),
+               run_verdict,
                m.expect.claim.empty() ? "-" : m.expect.claim,
-               verdict};
+               result};
     (r.pass ? passed : failed_count)++;
     rows.push_back(std::move(r));
   }
-  if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "claim", "verdict"}, rows);
+  if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "verdict", "claim", "result"}, rows);
   for (std::size_t i = 0; i < rows.size(); ++i)
     for (const metrics::Check& c : rows[i].failures)
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),

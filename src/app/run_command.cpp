@@ -2,6 +2,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -67,6 +68,49 @@ class ProgressBar final : public sim::StepObserver {
   clock::time_point start_, last_;
 };
 
+// why the verdict: the envelope's measured rate
+std::string verdict_detail(const metrics::Summary& s) {
+  if (!s.growth_rate) return "";
+  char buf[160];
+  if (!std::isfinite(*s.growth_rate))
+    std::snprintf(buf, sizeof buf, " (δ's envelope grew from 0 over the last %lld steps)",
+                  static_cast<long long>(s.growth_window));
+  else
+    std::snprintf(buf, sizeof buf, " (δ's envelope changes by a factor %.6g per step over the last %lld steps)",
+                  *s.growth_rate, static_cast<long long>(2 * s.growth_window));
+  return buf;
+}
+
+std::string robot_list(const std::vector<std::int32_t>& robots, const std::vector<double>& distance) {
+  std::string out;
+  char buf[64];
+  for (std::size_t q = 0; q < robots.size() && q < 12; ++q) {
+    const auto i = static_cast<std::size_t>(robots[q]);
+    std::snprintf(buf, sizeof buf, "%s%d (%.3g m)", q ? ", " : "", robots[q], distance[i]);
+    out += buf;
+  }
+  if (robots.size() > 12) out += ", … " + std::to_string(robots.size()) + " in all";
+  return out;
+}
+
+std::string physical_verdict_line(const metrics::PhysicalSummary& p) {
+  char buf[160];
+  switch (p.verdict) {
+    case metrics::PhysicalVerdict::settled:
+      std::snprintf(buf, sizeof buf, "physical verdict: settled (every robot within %.3g m of its target)", p.at_target);
+      return buf;
+    case metrics::PhysicalVerdict::not_at_target:
+      return "physical verdict: NOT AT TARGET: robots " + robot_list(p.not_at_target, p.final_distance);
+    case metrics::PhysicalVerdict::stuck:
+      std::snprintf(buf, sizeof buf, " (no closer to a fixed target for %.3g s)", p.stuck_time);
+      return "physical verdict: STUCK: robots " + robot_list(p.stuck, p.final_distance) + buf +
+             (p.not_at_target.size() > p.stuck.size()
+                  ? "; not at target: " + std::to_string(p.not_at_target.size()) + " robots"
+                  : std::string());
+  }
+  return "";
+}
+
 void print_summary(const scene::Model& m, const metrics::Summary& s,
                    const std::vector<metrics::Check>& checks) {
   std::printf("%s: %s, %s gain, %lld steps\n", m.name.c_str(), describe_network(m).c_str(),
@@ -81,6 +125,8 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
   std::printf("  settled     %s\n", s.settling_step
                                         ? ("step " + std::to_string(*s.settling_step)).c_str()
                                         : "no (δ is above the threshold at the last step)");
+  std::printf("  verdict     %s%s\n", std::string(metrics::to_string(s.verdict)).c_str(),
+              verdict_detail(s).c_str());
   if (s.diverged) {
     std::printf("  DIVERGED    the state stopped being finite at step %lld; states are recorded up "
                 "to step %lld\n",
@@ -97,6 +143,7 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback", p.robot_time,
                 metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
                 p.threshold);
+    std::printf("              %s\n", physical_verdict_line(p).c_str());
     std::printf("              tracking error rms %.4g m, max %.4g m; collisions %lld robot, %lld wall; "
                 "largest wheel force %.3g N\n",
                 p.tracking_rms, p.tracking_max, static_cast<long long>(p.robot_contacts),
@@ -192,7 +239,7 @@ int run_command(const RunOptions& o) {
     folder.commit();  // complete, or complete but for a video there was no ffmpeg to make
   }
 
-  const bool diverged_unexpectedly = judgement.diverged_unexpectedly;
+  const bool failed_unexpectedly = judgement.failed_unexpectedly;
   if (!o.quiet) {
     print_summary(model, summary, checks);
     std::string files;
@@ -203,9 +250,13 @@ int run_command(const RunOptions& o) {
     if (render) files += render->written();
     std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
   }
-  if (diverged_unexpectedly)
+  if (failed_unexpectedly && summary.diverged)
     std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
                  model.source.c_str(), static_cast<long long>(*summary.divergence_step));
+  else if (failed_unexpectedly)
+    std::fprintf(stderr,
+                 "%s: the run is unstable%s (expect it with [expect] verdict = \"unstable\")\n",
+                 model.source.c_str(), verdict_detail(summary).c_str());
   if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
   return judgement.pass && !render_failed ? ok : failed;
 }

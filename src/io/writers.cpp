@@ -1,5 +1,6 @@
 #include "vipro/io/writers.hpp"
 
+#include <cmath>
 #include <charconv>
 #include <nlohmann/json.hpp>
 
@@ -182,6 +183,9 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   j["settling_step"] = step_or_null(s.settling_step);
   j["diverged"] = s.diverged;
   j["divergence_step"] = step_or_null(s.divergence_step);
+  j["verdict"] = std::string(metrics::to_string(s.verdict));
+  j["growth_rate"] = s.growth_rate && std::isfinite(*s.growth_rate) ? json(*s.growth_rate) : json(nullptr);
+  j["growth_window"] = s.growth_window;
   if (s.physics) {
     const metrics::PhysicalSummary& p = *s.physics;
     j["physics"] = {{"coupling", m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback"},
@@ -197,7 +201,13 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"robot_collisions", p.robot_contacts},
                     {"wall_collisions", p.wall_contacts},
                     {"max_wheel_force", p.max_wheel_force},
-                    {"path_length", p.path_length}};
+                    {"path_length", p.path_length},
+                    {"verdict", std::string(metrics::to_string(p.verdict))},
+                    {"at_target", p.at_target},
+                    {"stuck_time", p.stuck_time},
+                    {"not_at_target", p.not_at_target},
+                    {"stuck", p.stuck},
+                    {"final_distance", p.final_distance}};
   } else {
     j["physics"] = nullptr;
   }

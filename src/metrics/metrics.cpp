@@ -61,6 +61,9 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
     out.push_back({"diverged", "diverged = " + yes_no(*e.diverged),
                    s.diverged ? "diverged at step " + format_step(s.divergence_step) : "finite",
                    s.diverged == *e.diverged});
+  if (e.verdict)
+    out.push_back({"verdict", "verdict = " + std::string(to_string(*e.verdict)),
+                   "verdict " + std::string(to_string(s.verdict)), s.verdict == *e.verdict});
   if (e.final_disagreement_below)
     out.push_back({"final_disagreement_below", "final δ < " + number(*e.final_disagreement_below),
                    "final δ " + number(s.final_disagreement),
@@ -103,6 +106,10 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
       out.push_back({"tracking_max_below", "tracking error < " + number(*e.tracking_max_below) + " m",
                      p ? "tracking error " + number(p->tracking_max) + " m" : none,
                      p && p->tracking_max < *e.tracking_max_below});
+    if (e.physical_verdict)
+      out.push_back({"physical_verdict", "robots " + std::string(to_string(*e.physical_verdict)),
+                     p ? "robots " + std::string(to_string(p->verdict)) : none,
+                     p && p->verdict == *e.physical_verdict});
   }
   return out;
 }
@@ -110,8 +117,10 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
 Judgement judge(const ExpectDef& expect, const Summary& summary) {
   Judgement j;
   j.checks = evaluate(expect, summary);
-  j.diverged_unexpectedly = summary.diverged && !expect.diverged.value_or(false);
-  j.pass = !j.diverged_unexpectedly;
+  const bool expected = expect.verdict == summary.verdict ||
+                        (summary.verdict == Verdict::diverged && expect.diverged.value_or(false));
+  j.failed_unexpectedly = is_failure(summary.verdict) && !expected;
+  j.pass = !j.failed_unexpectedly;
   for (const Check& c : j.checks) j.pass = j.pass && c.pass;
   return j;
 }

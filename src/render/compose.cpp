@@ -13,6 +13,7 @@ constexpr Rgba faint{0.55f, 0.55f, 0.55f, 1.0f};
 constexpr Rgba grid_ink{0.88f, 0.88f, 0.88f, 1.0f};
 constexpr Rgba good{0.10f, 0.55f, 0.20f, 1.0f};
 constexpr Rgba bad{0.80f, 0.20f, 0.15f, 1.0f};
+constexpr Rgba amber{0.72f, 0.42f, 0.02f, 1.0f};
 constexpr Rgba settle_ink{0.20f, 0.35f, 0.80f, 1.0f};
 
 std::string fmt(const char* f, double v) {
@@ -281,9 +282,20 @@ void draw_hud(const FrameSnapshot& s, std::int32_t width, float u, DrawList& d) 
   const float w = d.text(14 * u, 25 * u, hud, 17.0f * u, ink);
   const std::string flags = s.first_hit ? "    first-hit at " + std::to_string(*s.first_hit) : "    no first-hit yet";
   const float w2 = d.text(14 * u + w, 25 * u, flags, 17.0f * u, s.first_hit ? good : bad);
-  if (s.below_since)
-    d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u, settle_ink);
-  d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
+  float w3 = 0.0f;
+  if (!s.trend.empty())  // an envelope that grows outranks "settled so far"
+    w3 = d.text(14 * u + w + w2, 25 * u, "    UNSTABLE: " + s.trend, 17.0f * u, bad);
+  else if (s.below_since)
+    w3 = d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u,
+                settle_ink);
+  const float wd = d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
+  if (!s.robots_status.empty()) {  // right-aligned before "d = ", never over the left part
+    const Rgba tone = s.robots_tone == 0 ? good : s.robots_tone == 1 ? amber : bad;
+    const float right = static_cast<float>(width) - 14 * u - wd - 24 * u;
+    const float room = right - (14 * u + w + w2 + w3 + 16 * u);
+    if (d.text_width(s.robots_status, 17.0f * u) <= room) d.text(right, 25 * u, s.robots_status, 17.0f * u, tone, 1.0f);
+    else d.text(14 * u, 54 * u, s.robots_status, 15.0f * u, tone);  // no room: under the bar, over the arena's corner
+  }
 }
 
 // the side panel's inset: the states so far against the step, with the threshold band

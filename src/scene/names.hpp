@@ -4,6 +4,7 @@
 // name means.
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -33,6 +34,23 @@ E choose(Section& s, std::string_view key, E fallback, const std::array<Named<E>
   return table[s.choice(key, fallback_index, names)].value;
 }
 
+// the value named by `key`, or nullopt when the section does not have the key
+template <class E, std::size_t N>
+std::optional<E> choose_optional(Section& s, std::string_view key, const std::array<Named<E>, N>& table) {
+  if (!s.has(key)) return std::nullopt;
+  return choose(s, key, table[0].value, table);
+}
+
+inline constexpr std::array<Named<metrics::Verdict>, 6> verdicts{{{"settled", metrics::Verdict::settled},
+                                                                 {"oscillating", metrics::Verdict::oscillating},
+                                                                 {"contracting", metrics::Verdict::contracting},
+                                                                 {"stalled", metrics::Verdict::stalled},
+                                                                 {"unstable", metrics::Verdict::unstable},
+                                                                 {"diverged", metrics::Verdict::diverged}}};
+inline constexpr std::array<Named<metrics::PhysicalVerdict>, 3> physical_verdicts{
+    {{"settled", metrics::PhysicalVerdict::settled},
+     {"not at target", metrics::PhysicalVerdict::not_at_target},
+     {"stuck", metrics::PhysicalVerdict::stuck}}};
 inline constexpr std::array<Named<core::Topology>, 7> topologies{{{"ring", core::Topology::ring},
                                                                  {"path", core::Topology::path},
                                                                  {"star", core::Topology::star},

@@ -81,6 +81,7 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.settled = e.optional_boolean("settled");
   d.settled_within = e.optional_integer("settled_within", 0, steps);
   d.diverged = e.optional_boolean("diverged");
+  d.verdict = choose_optional(e, "verdict", verdicts);
   d.final_disagreement_below = e.optional_number("final_disagreement_below", 0.0, 1e300);
   d.max_drift = e.optional_number("max_drift", 0.0, 1e300);
   d.consensus_value = e.optional_number("consensus_value", -1e300, 1e300);
@@ -93,6 +94,7 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.physical_settled = e.optional_boolean("physical_settled");
   d.max_collisions = e.optional_integer("max_collisions", 0, std::numeric_limits<std::int64_t>::max());
   d.tracking_max_below = e.optional_number("tracking_max_below", 0.0, 1e300);
+  d.physical_verdict = choose_optional(e, "physical_verdict", physical_verdicts);
   if (d.within && d.later_than && *d.later_than >= *d.within)
     e.fail("later_than", "expect: later_than must be below within");
   return d;
@@ -160,6 +162,7 @@ physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agent
   d.k_distance = s.number("k_distance", d.k_distance, 0.0, 1e4, true);
   d.k_heading = s.number("k_heading", d.k_heading, 0.0, 1e4, true);
   d.position_tolerance = s.number("position_tolerance", d.position_tolerance, 0.0, 100.0, true);
+  d.stuck_time = s.number("stuck_time", d.stuck_time, 0.0, 1e9, true);
   return d;
 }
 

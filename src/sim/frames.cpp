@@ -2,13 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "vipro/physics/world.hpp"
 
 namespace vipro::sim {
 
 FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
-    : model_(m), map_(m.robots, m.consensus.agents()), sink_(std::move(sink)) {
+    : model_(m),
+      map_(m.robots, m.consensus.agents()),
+      sink_(std::move(sink)),
+      envelope_(m.consensus.def().network.history_depth(m.consensus.delay())),
+      arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
   const core::Consensus& c = m.consensus;
   const std::int32_t n = c.agents();
   const bool two_d = c.dimensions() == 2;
@@ -45,6 +51,12 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.plot_hi = *std::max_element(x0.begin(), x0.end());
   if (!(snap_.plot_hi > snap_.plot_lo)) snap_.plot_lo -= 1, snap_.plot_hi += 1;
   message_spacing_ = std::max<std::int64_t>(1, (c.delay() + 2) / 3);
+  scale_ = std::fmax(c.initial_disagreement(), snap_.threshold);
+  for (std::int32_t d = 0; d < c.dimensions(); ++d) {
+    double mean = 0.0;
+    for (double v : c.initial(d)) mean += v / n;
+    scale_ = std::fmax(scale_, std::fabs(mean));
+  }
   believed_.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(c.dimensions()));
 }
 
@@ -119,9 +131,29 @@ void FrameSource::append_trails(std::int32_t n) {
   }
 }
 
+namespace {
+
+std::string numbered(std::string_view what, const std::vector<std::int32_t>& robots) {
+  std::string out = std::to_string(robots.size()) + (robots.size() == 1 ? " robot " : " robots ") + std::string(what) + ":";
+  for (std::size_t q = 0; q < robots.size() && q < 6; ++q) out += (q ? ", " : " ") + std::to_string(robots[q]);
+  if (robots.size() > 6) out += ", …";
+  return out;
+}
+
+}  // namespace
+
+void FrameSource::watch_verdicts(const StepView& v) {
+  envelope_.observe(v.consensus.step(), v.consensus.disagreement());
+  for (std::size_t i = 0; i < v.robots.size(); ++i) {
+    const physics::RobotSample& r = v.robots[i];
+    arrival_.observe(static_cast<std::int32_t>(i), v.time, r.pose.x, r.pose.y, r.target.x, r.target.y);
+  }
+}
+
 void FrameSource::on_step(const StepView& v) {
   const core::ConsensusState& s = v.consensus;
   const std::int64_t k = s.step();
+  watch_verdicts(v);
   // the first hit is watched on every step, not only on frames
   const bool below = s.disagreement() <= snap_.threshold;
   if (!snap_.first_hit && k >= 1 && below) snap_.first_hit = k;
@@ -136,6 +168,20 @@ void FrameSource::on_step(const StepView& v) {
   snap_.gain = s.gain();
   snap_.disagreement = s.disagreement();
   snap_.below = s.disagreement() <= snap_.threshold;
+  snap_.trend.clear();
+  if (envelope_.grows(scale_)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "δ grows ×%.5g per step", *envelope_.rate());
+    snap_.trend = buf;
+  }
+  if (!v.robots.empty()) {
+    const auto stuck = arrival_.stuck();
+    const auto away = arrival_.not_at_target();
+    snap_.robots_tone = !stuck.empty() ? 2 : !away.empty() ? 1 : 0;
+    snap_.robots_status = !stuck.empty() ? numbered("stuck", stuck)
+                          : !away.empty() ? numbered("not at target", away)
+                                          : std::string("robots at their targets");
+  }
   auto x = s.x(0), y = two_d ? s.x(1) : s.x(0);
   // where the others believe each robot is: x(k - d) under the uniform delay; under a per-link
   // network the stalest value any neighbour really holds of it

@@ -32,7 +32,8 @@ class Robots {
       : model_(m),
         map_(m.robots, m.consensus.agents()),
         measured_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
-        tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale) {
+        tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale),
+        arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
     std::vector<physics::Vec2> targets(static_cast<std::size_t>(m.consensus.agents()));
     const bool two_d = m.consensus.dimensions() == 2;
     for (std::int32_t i = 0; i < m.consensus.agents(); ++i)
@@ -52,6 +53,11 @@ class Robots {
     measure();
     const std::int32_t n = model_.consensus.agents();
     tracker_.observe(k, core::disagreement(measured_, n, model_.consensus.dimensions()));
+    const double t = static_cast<double>(k) * model_.physics.period;
+    for (std::int32_t i = 0; i < n; ++i) {
+      const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
+      arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y);
+    }
     if (k == 0) return;
     for (const physics::RobotSample& r : world_->samples()) {
       const double e = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
@@ -90,6 +96,12 @@ class Robots {
     p.max_wheel_force = st.max_wheel_force;
     p.path_length = st.path_length;
     p.robot_time = world_->time();
+    p.verdict = metrics::physical_verdict(arrival_);
+    p.at_target = arrival_.at_target();
+    p.stuck_time = arrival_.stuck_time();
+    p.not_at_target = arrival_.not_at_target();
+    p.stuck = arrival_.stuck();
+    p.final_distance.assign(arrival_.distance().begin(), arrival_.distance().end());
     return p;
   }
 
@@ -112,6 +124,7 @@ class Robots {
   std::unique_ptr<physics::World> world_;
   std::vector<double> measured_;  // (D x N)
   metrics::Tracker tracker_;
+  metrics::ArrivalTracker arrival_;
   double sum_sq_ = 0.0, max_ = 0.0;
   std::int64_t samples_ = 0;
 };
@@ -139,6 +152,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   s.threshold = threshold(model);
 
   metrics::Tracker tracker(s.threshold);
+  metrics::Envelope envelope(model.steps, cons.def().network.history_depth(cons.delay()));
   core::ConsensusState::Options options;
   for (StepObserver* o : observers)  // the message trace: one observer at most (messages.csv)
     if (core::MessageObserver* m = o->messages()) options.trace = m;
@@ -147,6 +161,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   if (model.physics.enabled) robots.emplace(model, s.threshold);
   for (;;) {
     tracker.observe(state.step(), state.disagreement());
+    envelope.observe(state.step(), state.disagreement());
     if (robots) robots->observe(state.step());
     const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
                         robots ? static_cast<double>(state.step()) * model.physics.period : 0.0};
@@ -177,6 +192,18 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     for (std::size_t c = 0; c < s.consensus_value.size(); ++c)
       s.drift = std::fmax(s.drift, std::fabs(s.consensus_value[c] - s.initial_mean[c]));
   }
+  s.growth_window = envelope.window();
+  if (!s.diverged) s.growth_rate = envelope.growth_rate();
+  double scale = std::fmax(s.initial_disagreement, s.threshold);
+  for (double m : s.initial_mean) scale = std::fmax(scale, std::fabs(m));
+  s.verdict = metrics::classify({.diverged = s.diverged,
+                                 .first_hit = s.convergence_step.has_value(),
+                                 .settled = s.settling_step.has_value(),
+                                 .initial_disagreement = s.initial_disagreement,
+                                 .final_disagreement = s.final_disagreement,
+                                 .scale = scale,
+                                 .early = envelope.early(),
+                                 .late = envelope.late()});
   if (robots) s.physics = robots->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;

@@ -100,11 +100,12 @@ TEST_CASE("summary: one row per non-seed group, from the records, with quantiles
   std::vector<Record> records;
   for (std::int64_t r = 0; r < plan.runs; ++r)
     records.push_back(record(plan, r, r < 5 ? std::optional<std::int64_t>{10 * (r + 1)} : std::nullopt, r < 5 ? std::optional<std::int64_t>{100} : std::nullopt));
+  records[9].failed = true;  // one unstable run of delay 10
   const std::string s = summary_csv(plan, records);
   CHECK(s == "network.delay,runs,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,"
-             "settled_median,settled_p90,expected,expected_if_settled\n"
-             "0,5,1,1,14,30,46,100,100,100,1,1\n"
-             "10,5,0,0,,,,,,,0,0\n");
+             "settled_median,settled_p90,unstable,expected,expected_if_settled\n"
+             "0,5,1,1,14,30,46,100,100,100,0,1,1\n"
+             "10,5,0,0,,,,,,,0.2,0,0\n");
   CHECK(quantile({3, 1, 2}, 0.5) == 2);
   CHECK(quantile({1, 2}, 0.25) == 1.25);
   CHECK(std::isnan(quantile({}, 0.5)));
@@ -115,8 +116,11 @@ TEST_CASE("a record's expectations count an unexpected divergence as a failure",
   vipro::metrics::Summary s;
   s.diverged = true;
   s.divergence_step = 40;
+  s.verdict = vipro::metrics::Verdict::diverged;
   const Record r = from_run(0, plan.assignment(0), s, {}, false);
   CHECK_FALSE(r.expected);
+  CHECK(r.failed);
+  CHECK(r.row.find(",diverged,") != std::string::npos);
   vipro::metrics::ExpectDef expects_it;
   expects_it.diverged = true;
   CHECK(from_run(0, plan.assignment(0), s, expects_it, false).expected);

@@ -73,6 +73,13 @@ vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
+vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
+  --out ${cli_work}/grows EXIT 1 CLEAN ${cli_work}/grows STDOUT "verdict     unstable"
+  STDERR "the run is unstable \\(δ's envelope changes by a factor 1.1 per step")
+vipro_cli("an expected unstable verdict passes" ARGS run ${good}/grows-below-threshold.toml --quiet
+  --set "expect.verdict=\"unstable\"" --out ${cli_work}/grows-expected EXIT 0 CLEAN ${cli_work}/grows-expected)
+vipro_cli("check shows the verdict and fails an unexpected one" ARGS check ${good}/grows-below-threshold.toml
+  EXIT 1 STDOUT "grows-below-threshold .* unstable .*FAIL \\(unstable\\)" STDERR "found verdict unstable")
 vipro_cli("an unexpected divergence exits 1" ARGS run ${good}/diverges.toml --out ${cli_work}/diverges --quiet
   EXIT 1 CLEAN ${cli_work}/diverges STDERR "diverged at step [0-9]+")
 

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vipro/metrics/verdict.hpp"
+
 namespace vipro::metrics {
 
 enum class Reference {
@@ -72,6 +74,12 @@ struct PhysicalSummary {
   double max_wheel_force = 0.0;      // N
   std::vector<double> path_length;   // m per robot
   double robot_time = 0.0;           // s
+  // where the robots ended (verdict.hpp, ArrivalTracker)
+  PhysicalVerdict verdict = PhysicalVerdict::settled;
+  double at_target = 0.0;            // m: a robot this close to its target is at it
+  double stuck_time = 0.0;           // s without approaching its target that makes a robot stuck
+  std::vector<std::int32_t> not_at_target, stuck;  // robot numbers
+  std::vector<double> final_distance;               // m per robot, to its target at the end
 };
 
 // What a per-link network did (metrics.json "network"): the age of information the agents used
@@ -105,6 +113,9 @@ struct Summary {
   std::optional<std::int64_t> settling_step;     // settled
   bool diverged = false;
   std::optional<std::int64_t> divergence_step;   // first k whose state was not finite
+  Verdict verdict = Verdict::settled;            // verdict.hpp
+  std::optional<double> growth_rate;             // per step, of δ's envelope at the end (inf: from 0)
+  std::int64_t growth_window = 0;                // steps per window of that measurement
 
   std::optional<PhysicalSummary> physics;
   std::optional<NetworkSummary> network;
@@ -121,6 +132,7 @@ struct ExpectDef {
   std::optional<bool> settled;                 // a settling step exists
   std::optional<std::int64_t> settled_within;  // settling step <= settled_within
   std::optional<bool> diverged;                // the state stopped being finite
+  std::optional<Verdict> verdict;              // the run's verdict (an expected failure passes)
   std::optional<double> final_disagreement_below;  // δ(K) < this
   std::optional<double> max_drift;             // |mean x(K) - mean x(0)| <= this
   std::optional<double> consensus_value;       // |consensus value - this| <= consensus_tolerance
@@ -131,10 +143,12 @@ struct ExpectDef {
   std::optional<bool> physical_settled;
   std::optional<std::int64_t> max_collisions;  // robot-robot plus robot-wall contacts <= this
   std::optional<double> tracking_max_below;    // m: the largest |robot - target| below this
+  std::optional<PhysicalVerdict> physical_verdict;  // where the robots ended
   std::string claim;                           // the claim in words, shown by `vipro check`
 
   bool needs_physics() const {
-    return physical_converged || physical_within || physical_settled || max_collisions || tracking_max_below;
+    return physical_converged || physical_within || physical_settled || max_collisions || tracking_max_below ||
+           physical_verdict;
   }
 };
 
@@ -149,11 +163,12 @@ struct Check {
 std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);
 
 // A run judged against its scene's expectations: the one pass/fail that vipro run, check and sweep
-// all report. It passes when every check holds and the state stayed finite, unless the scene
-// expects the divergence (`[expect] diverged = true`).
+// all report. It passes when every check holds and its verdict is not a failure (unstable,
+// diverged), unless the scene expects that verdict (`[expect] verdict = "unstable"`; a divergence
+// also by `[expect] diverged = true`).
 struct Judgement {
   std::vector<Check> checks;
-  bool diverged_unexpectedly = false;
+  bool failed_unexpectedly = false;  // unstable or diverged, and not expected
   bool pass = true;
 };
 Judgement judge(const ExpectDef& expect, const Summary& summary);

@@ -63,6 +63,10 @@ struct RobotsDef {
   double k_distance = 1.5;      // 1/s: v = k_distance · ρ (saturated)
   double k_heading = 4.0;       // 1/s: ω = k_heading · α
   double position_tolerance = 0.005;  // m: a robot stops within this of its target
+  // the physical verdict: a robot within 2 position_tolerance of its target is at it; one that is
+  // not, and has not come closer to a target that stayed put for stuck_time, is stuck
+  double stuck_time = 5.0;      // s
+  double at_target() const { return 2.0 * position_tolerance; }
 };
 
 }  // namespace vipro::physics

@@ -38,6 +38,9 @@ struct FrameSnapshot {
   std::optional<std::int64_t> first_hit;  // so far
   bool below = false;                 // δ(k) <= τ now
   std::optional<std::int64_t> below_since;  // the step from which δ has stayed <= τ (settled so far)
+  std::string trend;                  // "δ grows ×1.0012 per step" when δ's envelope grows, else ""
+  std::string robots_status;          // "" without robots; "robots at their targets", "2 stuck: 3, 7", ...
+  std::int32_t robots_tone = 0;       // 0 every robot at its target, 1 some not at theirs, 2 some stuck
   std::int32_t delay = 0;
   std::string caption;                // "ring of 6 agents · delay 50 · adaptive gain [0.02, 0.12]"
   // the arena

@@ -37,6 +37,11 @@ class FrameSource final : public StepObserver {
   std::vector<double> believed_;
   std::vector<std::int64_t> oldest_sent_;
   std::vector<std::array<std::int64_t, 2>> edge_links_;  // per drawn edge (i, j): the links i -> j, j -> i (-1: none)
+  // the verdicts so far, as the heads-up line shows them
+  void watch_verdicts(const StepView& v);
+  metrics::TrailingEnvelope envelope_;
+  metrics::ArrivalTracker arrival_;
+  double scale_ = 0.0;  // the states' size, for the round-off floor of the envelope
 };
 
 class SeriesRecorder final : public StepObserver {

@@ -30,8 +30,9 @@ std::string header(const std::vector<std::string>& keys, bool physics) {
   std::string h = "run";
   for (const auto& k : keys) h += "," + k;
   h += ",converged,convergence_step,settled,settling_step,final_disagreement,consensus_value,drift,diverged,"
-       "divergence_step,threshold";
-  if (physics) h += ",physical_convergence_step,physical_settling_step,tracking_rms,tracking_max,collisions";
+       "divergence_step,threshold,verdict,growth_rate";
+  if (physics)
+    h += ",physical_convergence_step,physical_settling_step,tracking_rms,tracking_max,collisions,physical_verdict";
   return h + ",expected,expected_if_settled\n";
 }
 
@@ -41,6 +42,7 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   rec.run = run;
   rec.first_hit = s.convergence_step;
   rec.settled = s.settling_step;
+  rec.failed = metrics::is_failure(s.verdict);
   // as written (first-hit), and with every first-hit claim judged on the settling step instead
   rec.expected = metrics::judge(expect, s).pass;
   metrics::Summary on_settling = s;
@@ -59,12 +61,14 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   r += (s.diverged ? std::string() : number_field(s.drift)) + ",";
   r += s.diverged ? "true," : "false,";
   r += step_field(s.divergence_step) + ",";
-  r += number_field(s.threshold);
+  r += number_field(s.threshold) + "," + std::string(metrics::to_string(s.verdict)) + ",";
+  r += s.growth_rate ? number_field(*s.growth_rate) : std::string();
   if (physics) {
     const auto& p = s.physics;
     r += "," + (p ? step_field(p->convergence_step) : "") + "," + (p ? step_field(p->settling_step) : "") + "," +
          (p ? number_field(p->tracking_rms) : "") + "," + (p ? number_field(p->tracking_max) : "") + "," +
-         (p ? std::to_string(p->robot_contacts + p->wall_contacts) : "");
+         (p ? std::to_string(p->robot_contacts + p->wall_contacts) : "") + "," +
+         (p ? csv_field(std::string(metrics::to_string(p->verdict))) : "");
   }
   r += rec.expected ? ",true" : ",false";
   r += rec.expected_if_settled ? ",true\n" : ",false\n";

@@ -15,6 +15,7 @@ struct Record {
   std::int64_t run = 0;
   std::vector<std::string> values;              // the plan's values of this run
   std::optional<std::int64_t> first_hit, settled;
+  bool failed = false;             // verdict unstable or diverged
   bool expected = false;           // the scene's [expect] held (metrics::judge)
   bool expected_if_settled = false;  // ... with every first-hit claim judged on the settling step
   std::string row;                 // the CSV line, newline included

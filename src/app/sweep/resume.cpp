@@ -28,7 +28,7 @@ namespace {
 
 // a kept row back into a record, by the header's column names
 struct Columns {
-  std::size_t hit = 0, settled = 0, expected = 0, expected_settled = 0, count = 0;
+  std::size_t hit = 0, settled = 0, verdict = 0, expected = 0, expected_settled = 0, count = 0;
   explicit Columns(const std::string& header) {
     std::string h = header;
     if (!h.empty() && h.back() == '\n') h.pop_back();
@@ -36,7 +36,7 @@ struct Columns {
     auto at = [&](const char* name) {
       return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
     };
-    hit = at("convergence_step"), settled = at("settling_step");
+    hit = at("convergence_step"), settled = at("settling_step"), verdict = at("verdict");
     expected = at("expected"), expected_settled = at("expected_if_settled");
     count = names.size();
   }
@@ -64,6 +64,9 @@ std::optional<Record> parse_row(const std::string& line, const std::string& head
   } catch (const std::exception&) {
     return std::nullopt;
   }
+  const auto verdict = metrics::parse_verdict(f[cols.verdict]);
+  if (!verdict) return std::nullopt;
+  r.failed = metrics::is_failure(*verdict);
   r.expected = f[cols.expected] == "true";
   r.expected_if_settled = f[cols.expected_settled] == "true";
   r.row = line + "\n";

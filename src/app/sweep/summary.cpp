@@ -19,7 +19,7 @@ double quantile(std::vector<double> v, double q) {
 namespace {
 
 struct Group {
-  std::int64_t count = 0, converged = 0, settled = 0, expected = 0, expected_settled = 0;
+  std::int64_t count = 0, converged = 0, settled = 0, expected = 0, expected_settled = 0, failed = 0;  // failed: unstable or diverged
   std::vector<double> hit, set;
 };
 
@@ -49,13 +49,14 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     ++g.count;
     if (r.first_hit) ++g.converged, g.hit.push_back(static_cast<double>(*r.first_hit));
     if (r.settled) ++g.settled, g.set.push_back(static_cast<double>(*r.settled));
+    g.failed += r.failed;
     g.expected += r.expected;
     g.expected_settled += r.expected_if_settled;
   }
   std::string out;
   for (std::size_t k : group_keys) out += plan.keys[k] + ",";
   out += "runs,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,settled_median,"
-         "settled_p90,expected,expected_if_settled\n";
+         "settled_p90,unstable,expected,expected_if_settled\n";
   auto q = [](const std::vector<double>& v, double x) {
     const double value = quantile(v, x);
     return std::isnan(value) ? std::string() : short_number(value);
@@ -64,7 +65,8 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     const Group& g = groups[key];
     out += (key.empty() ? "" : key + ",") + std::to_string(g.count) + "," + fraction(g.converged, g.count) + "," +
            fraction(g.settled, g.count) + "," + q(g.hit, 0.1) + "," + q(g.hit, 0.5) + "," + q(g.hit, 0.9) + "," +
-           q(g.set, 0.1) + "," + q(g.set, 0.5) + "," + q(g.set, 0.9) + "," + fraction(g.expected, g.count) + "," +
+           q(g.set, 0.1) + "," + q(g.set, 0.5) + "," + q(g.set, 0.9) + "," + fraction(g.failed, g.count) + "," +
+           fraction(g.expected, g.count) + "," +
            fraction(g.expected_settled, g.count) + "\n";
   }
   return out;

@@ -1,0 +1,93 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "vipro/metrics/verdict.hpp"
+
+using namespace vipro::metrics;
+
+namespace {
+
+// the envelope of a δ sequence (k = 0 .. size - 1)
+Envelope envelope_of(const std::vector<double>& deltas, std::int32_t depth) {
+  Envelope e(static_cast<std::int64_t>(deltas.size()) - 1, depth);
+  for (std::size_t k = 0; k < deltas.size(); ++k) e.observe(static_cast<std::int64_t>(k), deltas[k]);
+  return e;
+}
+
+std::vector<double> geometric(double start, double rate, int n, double oscillation = 0.0) {
+  std::vector<double> out;
+  for (int k = 0; k < n; ++k)
+    out.push_back(start * std::pow(rate, k) * (1.0 + oscillation * std::cos(0.7 * k)));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the envelope's window spans the delay and a quarter of the run, within the run", "[metrics][verdict]") {
+  CHECK(Envelope(999, 10).window() == 250);   // a quarter of 1000 rows
+  CHECK(Envelope(999, 200).window() == 402);  // 2 (H + 1)
+  CHECK(Envelope(99, 200).window() == 50);    // at most half the run
+  CHECK_FALSE(Envelope(0, 0).growth_rate());  // one row: nothing measured
+}
+
+TEST_CASE("the growth rate is measured through an oscillation", "[metrics][verdict]") {
+  const auto grows = envelope_of(geometric(1.0, 1.001, 4000, 0.5), 5);
+  REQUIRE(grows.growth_rate());
+  CHECK(*grows.growth_rate() == Approx(1.001).epsilon(1e-4));
+  const auto decays = envelope_of(geometric(1.0, 0.995, 4000, 0.9), 5);
+  CHECK(*decays.growth_rate() == Approx(0.995).epsilon(1e-4));
+}
+
+TEST_CASE("verdicts: the precedence of failure over success", "[metrics][verdict]") {
+  VerdictInputs in{.initial_disagreement = 1.0, .final_disagreement = 1e-4, .scale = 1.0, .early = 1e-4, .late = 1e-4};
+  in.diverged = true;
+  CHECK(classify(in) == Verdict::diverged);
+  in.diverged = false;
+  in.settled = in.first_hit = true;
+  CHECK(classify(in) == Verdict::settled);
+  in.late = 2e-4;  // below τ, but growing: unstable, not settled
+  CHECK(classify(in) == Verdict::unstable);
+  in.early = in.late = 1e-14;  // round-off wobbling at the floor is not growth
+  in.late = 1.5e-14;
+  CHECK(classify(in) == Verdict::settled);
+  in = {.first_hit = true, .initial_disagreement = 1.0, .final_disagreement = 0.5, .scale = 1.0, .early = 0.6, .late = 0.5};
+  CHECK(classify(in) == Verdict::oscillating);
+  in.first_hit = false;
+  CHECK(classify(in) == Verdict::contracting);
+  in.early = in.late = 0.5;
+  CHECK(classify(in) == Verdict::stalled);
+  in.final_disagreement = 1.5;  // ends above δ(0)
+  CHECK(classify(in) == Verdict::unstable);
+}
+
+TEST_CASE("verdict names read back", "[metrics][verdict]") {
+  for (Verdict v : {Verdict::settled, Verdict::oscillating, Verdict::contracting, Verdict::stalled, Verdict::unstable,
+                    Verdict::diverged})
+    CHECK(parse_verdict(to_string(v)) == v);
+  CHECK_FALSE(parse_verdict("converged"));
+}
+
+TEST_CASE("a robot far from a target that stays put, and not coming closer, is stuck", "[metrics][verdict]") {
+  ArrivalTracker t(3, 0.01, 2.0);
+  for (int k = 0; k <= 100; ++k) {
+    const double time = 0.05 * k;
+    t.observe(0, time, 1.0 - std::min(1.0, 0.02 * k), 0.0, 0.0, 0.0);  // arrives at step 50
+    t.observe(1, time, 0.5, 0.0, 0.0, 0.0);                             // jammed 0.5 m away
+    t.observe(2, time, 0.0, 0.0, 0.3 + 0.01 * k, 0.0);                  // its target runs away from it
+  }
+  CHECK(t.not_at_target() == std::vector<std::int32_t>{1, 2});
+  CHECK(t.stuck() == std::vector<std::int32_t>{1});  // robot 2's target moves: it is not stuck
+  CHECK(physical_verdict(t) == PhysicalVerdict::stuck);
+  CHECK(t.distance()[1] == Approx(0.5));
+}
+
+TEST_CASE("a robot still approaching is not stuck, only not at its target", "[metrics][verdict]") {
+  ArrivalTracker t(1, 0.01, 2.0);
+  for (int k = 0; k <= 100; ++k) t.observe(0, 0.05 * k, 2.0 - 0.01 * k, 0.0, 0.0, 0.0);
+  CHECK(t.stuck().empty());
+  CHECK(physical_verdict(t) == PhysicalVerdict::not_at_target);
+  ArrivalTracker home(1, 0.01, 2.0);
+  home.observe(0, 0.0, 0.005, 0.0, 0.0, 0.0);
+  CHECK(physical_verdict(home) == PhysicalVerdict::settled);
+}
