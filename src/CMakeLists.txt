@@ -1,5 +1,6 @@
 # One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command); physics <- sim; render <- app
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, physics;
+#   physics <- sim; render <- app
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
@@ -36,10 +37,11 @@ endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp
   scene/read_sections.cpp
-  PUBLIC vipro::core vipro::metrics PRIVATE tomlplusplus::tomlplusplus)
+  PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout tomlplusplus::tomlplusplus)
+# where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
+vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp)
 # the only layer that sees Box2D (privately)
-vipro_layer(physics SOURCES physics/controller.cpp physics/mapping.cpp physics/world.cpp
-  PRIVATE box2d::box2d)
+vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE box2d::box2d)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render

@@ -17,6 +17,7 @@
 #include "budget.hpp"
 #include "names.hpp"
 #include "reader.hpp"
+#include "vipro/physics/layout.hpp"
 #include "sections.hpp"
 #include "vipro/core/rng.hpp"
 
@@ -125,6 +126,15 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   overrides.check_all_used(known);
   check_outputs(top, steps, network, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);
+  if (physics.enabled) {
+    std::vector<double> x0(def.initial.size());  // agent-major -> coordinate-major
+    const auto n = static_cast<std::size_t>(network.agents), dims = static_cast<std::size_t>(network.dimensions);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < dims; ++c) x0[c * n + i] = def.initial[i * dims + c];
+    physics::LayoutReport layout = physics::check_layout(physics, robots, network.agents, x0);
+    if (!layout.error.empty()) phys.fail(layout.error_key, layout.error);
+    warnings.insert(warnings.end(), layout.warnings.begin(), layout.warnings.end());
+  }
   try {
     return Model{.name = std::move(name),
                  .source = file,

@@ -51,6 +51,9 @@ vipro_cli("--set out of range" ARGS run --set steps=0 --out ${cli_work}/bad-set4
   EXIT 2 STDERR "--set\\[1\\] 'steps=0':1:7: steps: expected an integer in 1\\.\\." ABSENT ${cli_work}/bad-set4)
 vipro_cli("bad input leaves earlier outputs untouched" ARGS run --set network.delay=-1 --out ${cli_work}/kept
   EXIT 2 STDERR "network.delay" KEEP ${cli_work}/kept/metrics.json)
+vipro_cli("robots outside a fixed arena are refused at the key" ARGS run --set physics.arena_width=0.01
+  --out ${cli_work}/bad-arena EXIT 2 STDERR "--set\\[1\\] 'physics.arena_width=0.01':1:21: physics.arena_width: robot 0 starts"
+  ABSENT ${cli_work}/bad-arena)
 vipro_cli("unknown flag" ARGS run --bogus EXIT 2 STDERR "command line: .*--bogus")
 vipro_cli("no subcommand" ARGS EXIT 2 STDERR "command line: ")
 vipro_cli("--out names a file" ARGS run --out ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake EXIT 2

@@ -190,3 +190,28 @@ TEST_CASE("warnings for valid but questionable settings", "[scene]") {
   REQUIRE(m.warnings.size() == 1);
   CHECK_THAT(m.warnings[0], Catch::Contains("convex"));
 }
+
+TEST_CASE("robots that start outside a fixed arena are an error at the arena's key", "[scene][physics]") {
+  CHECK_THAT(error_of("[physics]\narena_width = 0.01\n"),
+             Catch::StartsWith("2:15: physics.arena_width: robot 0 starts at") && Catch::Contains("walls"));
+  CHECK_THAT(error_of("[physics]\narena_height = 0.5\n"), Catch::StartsWith("2:16: physics.arena_height: robot"));
+  CHECK(error_of("[physics]\narena_width = 0.01\nenabled = false\n") == "no error");  // no robots, no arena
+}
+
+TEST_CASE("warnings: overlapping formation slots or lanes, targets that may leave the arena, a servo that overshoots",
+          "[scene][physics]") {
+  auto warns = [](std::vector<std::string> sets, const char* text) {
+    const scene::Model m = scene::load_default(sets);
+    for (const std::string& w : m.warnings)
+      if (w.find(text) != std::string::npos) return true;
+    return false;
+  };
+  CHECK_FALSE(scene::load_default().warnings.size() > 0);
+  CHECK(warns({"robots.lane_spacing=0.1"}, "lane_spacing = 0.1 m is below the chassis' width 0.15 m"));
+  CHECK(warns({"robots.mass=1e-3"}, "wheel_gain · dt / mass = 250"));
+  CHECK(warns({"network.dimensions=2", "physics.arena_margin=0"}, "can lie outside the arena"));
+  CHECK_FALSE(warns({"network.dimensions=2"}, "outside the arena"));
+  CHECK(warns({"network.dimensions=2", "robots.formation_spacing=0.2"}, "formation slots 0.2 m apart"));
+  CHECK_FALSE(warns({"network.dimensions=2"}, "formation slots"));  // the default spacing keeps them apart
+  CHECK(warns({"network.dimensions=2", "robots.formation=\"none\""}, "formation slots 0 m apart"));
+}

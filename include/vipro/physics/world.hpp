@@ -13,14 +13,11 @@
 #include <span>
 #include <vector>
 
+#include "vipro/physics/arena.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/physics/robot.hpp"
 
 namespace vipro::physics {
-
-struct Arena {
-  double min_x = 0.0, min_y = 0.0, max_x = 0.0, max_y = 0.0;  // m
-};
 
 struct WorldStats {
   std::int64_t robot_contacts = 0;  // robot-robot contacts begun
@@ -50,8 +47,5 @@ class World {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// the arena: the scene's size, or the initial targets' bounding box plus the margin
-Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets);
 
 }  // namespace vipro::physics

@@ -1,0 +1,23 @@
+#pragma once
+// The arena the robots live in: fitted around their start positions or of a set size. Pure: no
+// Box2D, shared by the scene loader (which checks the layout) and the physics world.
+
+#include <span>
+
+#include "vipro/physics/physics_def.hpp"
+#include "vipro/physics/robot.hpp"
+
+namespace vipro::physics {
+
+struct Arena {
+  double min_x = 0.0, min_y = 0.0, max_x = 0.0, max_y = 0.0;  // m
+};
+
+// half the chassis' largest extent: the disc's radius, half the box's diagonal
+double body_reach(const RobotsDef& robots);
+
+// the walls: the box around the initial targets plus arena_margin and the body, or of
+// arena_width x arena_height (when set) centred on the initial targets' box
+Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets);
+
+}  // namespace vipro::physics

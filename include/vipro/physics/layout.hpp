@@ -1,0 +1,24 @@
+#pragma once
+// Checks of where a scene puts its robots, run when the scene loads: a start outside the walls is
+// an error, slots on top of each other, targets that may leave the arena and a wheel servo that
+// overshoots are warnings. Pure: no Box2D.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vipro/physics/physics_def.hpp"
+
+namespace vipro::physics {
+
+struct LayoutReport {
+  std::string error;      // "" when the robots fit
+  std::string error_key;  // the [physics] key the error belongs to: "arena_width" or "arena_height"
+  std::vector<std::string> warnings;
+};
+
+// x0: the initial state, coordinate-major (D x N); D = 1 (lanes) or 2 (plane)
+LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, std::int32_t agents,
+                          std::span<const double> x0);
+
+}  // namespace vipro::physics

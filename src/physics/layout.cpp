@@ -1,0 +1,132 @@
+#include "vipro/physics/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "vipro/physics/arena.hpp"
+#include "vipro/physics/mapping.hpp"
+
+namespace vipro::physics {
+
+namespace {
+
+// beyond this many robots the pairwise slot check is skipped (it is O(N²))
+constexpr std::int32_t max_pairwise = 4000;
+
+std::string format(const char* f, auto... args) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, f, args...);
+  return buf;
+}
+
+// the two robots whose slots (lanes or formation offsets) lie closest, and how far apart
+struct Closest {
+  std::int32_t i = -1, j = -1;
+  double distance = std::numeric_limits<double>::infinity();
+};
+
+Closest closest_slots(const TargetMap& map) {
+  Closest c;
+  const std::int32_t n = map.robots();
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t j = i + 1; j < n; ++j) {
+      const Vec2 a = map.offset(i), b = map.offset(j);
+      const double d = std::hypot(a.x - b.x, a.y - b.y);
+      if (d < c.distance) c = {i, j, d};
+    }
+  return c;
+}
+
+void check_slots(const RobotsDef& robots, const TargetMap& map, std::vector<std::string>& warnings) {
+  if (map.robots() < 2 || map.robots() > max_pairwise) return;
+  const Closest c = closest_slots(map);
+  if (robots.mapping == Mapping::lanes) {
+    const double across = robots.shape == Shape::disc ? 2.0 * robots.radius : robots.width;
+    if (robots.lane_spacing < across)
+      warnings.push_back(format("robots.lane_spacing = %.4g m is below the chassis' width %.4g m: robots on "
+                                "neighbouring lanes overlap and will collide",
+                                robots.lane_spacing, across));
+    return;
+  }
+  const double size = 2.0 * body_reach(robots);
+  if (c.distance < size)
+    warnings.push_back(format("robots %d and %d are sent to formation slots %.4g m apart, below the chassis' size "
+                              "%.4g m (%s): where the robots meet their footprints overlap, so they cannot all reach "
+                              "their targets; raise robots.formation_spacing or choose another formation",
+                              c.i, c.j, c.distance, size,
+                              robots.shape == Shape::disc ? "its diameter" : "its diagonal"));
+}
+
+// the state each coordinate can reach: a convex update keeps it in the initial states' range
+struct Range {
+  double lo = 0.0, hi = 0.0;
+};
+
+Range range_of(std::span<const double> v) {
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return {*lo, *hi};
+}
+
+}  // namespace
+
+LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, std::int32_t agents,
+                          std::span<const double> x0) {
+  LayoutReport r;
+  const TargetMap map(robots, agents);
+  const bool two_d = robots.mapping == Mapping::plane;
+  const auto n = static_cast<std::size_t>(agents);
+  const std::span<const double> xs = x0.subspan(0, n);
+  const std::span<const double> ys = two_d ? x0.subspan(n, n) : xs;
+  std::vector<Vec2> starts;
+  for (std::int32_t i = 0; i < agents; ++i)
+    starts.push_back(map.target(i, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(i)]));
+  const Arena arena = fit_arena(physics, robots, starts);
+  const double reach = body_reach(robots);
+
+  // a start inside or beyond a wall: Box2D would push the robot out through the wall
+  for (std::int32_t i = 0; i < agents; ++i) {
+    const Vec2 s = starts[static_cast<std::size_t>(i)];
+    const bool out_x = s.x - reach < arena.min_x || s.x + reach > arena.max_x;
+    const bool out_y = s.y - reach < arena.min_y || s.y + reach > arena.max_y;
+    if (out_x || out_y) {
+      r.error_key = out_x ? "arena_width" : "arena_height";
+      r.error = format("physics.%s: robot %d starts at (%.4g, %.4g) m, %s the walls of the %.4g x %.4g m arena "
+                       "(x %.4g .. %.4g, y %.4g .. %.4g; a robot reaches %.4g m from its centre); make the arena "
+                       "larger, or 0 to fit it around the robots",
+                       r.error_key.c_str(), i, s.x, s.y, "outside or across", arena.max_x - arena.min_x,
+                       arena.max_y - arena.min_y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach);
+      return r;
+    }
+  }
+
+  check_slots(robots, map, r.warnings);
+
+  // where the targets can go: each state stays in the initial range under a convex update
+  const Range rx = range_of(xs), ry = range_of(ys);
+  std::int32_t outside = 0, first = -1;
+  for (std::int32_t i = 0; i < agents; ++i) {
+    const Vec2 lo = map.target(i, rx.lo, ry.lo), hi = map.target(i, rx.hi, ry.hi);
+    const bool out = std::min(lo.x, hi.x) - reach < arena.min_x || std::max(lo.x, hi.x) + reach > arena.max_x ||
+                     (two_d && (std::min(lo.y, hi.y) - reach < arena.min_y || std::max(lo.y, hi.y) + reach > arena.max_y));
+    if (out && outside++ == 0) first = i;
+  }
+  if (outside > 0)
+    r.warnings.push_back(format("the targets of %d robots (robot %d first) can lie outside the arena: the consensus "
+                                "moves them within the initial states' range plus each robot's formation slot; "
+                                "raise physics.arena_margin or the arena's size",
+                                outside, first));
+
+  // the wheel servo: force = wheel_gain · (set - speed) on half the mass, one explicit step of dt
+  const double dt = physics.period / physics.substeps;
+  const double servo = robots.wheel_gain * dt / robots.mass;
+  if (servo >= 1.0)
+    r.warnings.push_back(format("the wheel servo overshoots every Box2D step: wheel_gain · dt / mass = %.4g >= 1 "
+                                "(dt = period / substeps = %.4g s, mass %.4g kg), so the robots shake and bounce; "
+                                "raise robots.mass or physics.substeps, or lower robots.wheel_gain",
+                                servo, dt, robots.mass));
+  return r;
+}
+
+}  // namespace vipro::physics
