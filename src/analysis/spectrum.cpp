@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "delay_system.hpp"
+#include "lifted_modes.hpp"
 #include "vipro/core/rng.hpp"
 
 namespace vipro::analysis {
@@ -159,11 +161,14 @@ namespace {
 
 // ρ from the recurrence itself: δ of a seeded random start, its growth per step over the last half
 // of a long run (δ ignores the consensus direction); accuracy from the spread of window rates
-Radius radius_power(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d) {
+Radius radius_power(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d,
+                    std::span<const std::int32_t> link_delay = {}) {
   core::ConsensusDef def;
   def.graph = g;
   def.delay = d;
   def.rule = rule;
+  def.network.link_delay.assign(link_delay.begin(), link_delay.end());
+  for (std::int32_t s : link_delay) d = std::max(d, s);
   def.gain = core::GainDef{core::GainMode::constant, a, a, a};
   def.initial.resize(static_cast<std::size_t>(g.agents()));
   core::NumpyRandom(1).uniform(-1.0, 1.0, def.initial);
@@ -198,9 +203,51 @@ Radius radius_power(const core::Graph& g, core::UpdateRule rule, double a, std::
 }  // namespace
 
 Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
-  if (s.regular && s.symmetric) return radius_from_modes(s, rule, a, d);
+  // the full law's blocks are I and L: any symmetric graph decouples by L's eigenvectors; the
+  // neighbor law's B₀ = I − aD does so only when D is a multiple of I
+  if (s.symmetric && (s.regular || rule == core::UpdateRule::full)) return radius_from_modes(s, rule, a, d);
   if (static_cast<std::int64_t>(g.agents()) * (d + 1) <= 2500) return radius_lifted(g, rule, a, d);
   return radius_power(g, rule, a, d);
+}
+
+Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
+  // long delays: the modes' polynomials by Aberth from a circle (O(d²) a sweep) rather than their
+  // (d+1)-square companion matrices (O(d³)), which take seconds each from d ~ 500
+  if (m.link_delay.empty() && m.delay > 200 && s.symmetric && (s.regular || m.rule == core::UpdateRule::full))
+    return RadiusTracker(m, s).at(a);
+  if (m.link_delay.empty()) return spectral_radius(*m.graph, s, m.rule, a, m.delay);
+  const auto sys = detail::DelaySystem::of(*m.graph, m.rule, a, m.delay, m.link_delay);
+  if (sys.lifted_size() > 2500) return radius_power(*m.graph, m.rule, a, m.delay, m.link_delay);
+  Radius r;
+  r.method = "lifted (dense, per-link delays)";
+  r.accuracy = 1e-9;
+  const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
+  for (const detail::Root& root : detail::lifted_roots(sys)) {  // slowest first
+    if (detail::consensus_only(detail::mode_of(sys, root.z, root.multiplicity, zeros, 1).v)) continue;
+    r.rho = std::abs(root.z);
+    r.root = root.z;
+    break;
+  }
+  r.period = period_of(r.root);
+  return r;
+}
+
+std::optional<double> critical_gain(const LinearModel& m, const Spectrum& s, double stable) {
+  RadiusTracker tracker(m, s);
+  auto rho = [&](double a) { return tracker.at(a).rho; };
+  if (!(rho(stable) < 1.0)) return std::nullopt;
+  double lo = stable, hi = stable;
+  for (;;) {  // bracket: ρ(lo) < 1 <= ρ(hi)
+    hi = lo * 1.25;
+    if (rho(hi) >= 1.0) break;
+    lo = hi;
+    if (lo > 1e3 * stable) return std::nullopt;
+  }
+  while (hi - lo > 1e-12 * hi) {
+    const double mid = (lo + hi) / 2.0;
+    (rho(mid) < 1.0 ? lo : hi) = mid;
+  }
+  return hi;
 }
 
 double critical_gain_full(double lambda_max, std::int32_t d) {
@@ -211,14 +258,18 @@ double convexity_bound(const core::Graph& g) { return 1.0 / g.max_degree(); }
 
 BestGain best_constant_gain(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, std::int32_t d,
                             double upper) {
-  auto rho = [&](double a) { return spectral_radius(g, s, rule, a, d).rho; };
+  return best_constant_gain(LinearModel{&g, rule, d, {}}, s, upper);
+}
+
+BestGain best_constant_gain(const LinearModel& m, const Spectrum& s, double upper) {
+  RadiusTracker tracker(m, s);
+  auto rho = [&](double a) { return tracker.at(a).rho; };
   const int grid = 80;
-  double best_a = upper, best = rho(upper);
-  for (int i = 1; i < grid; ++i) {
-    const double a = upper * i / grid;
-    const double r = rho(a);
-    if (r < best) best = r, best_a = a;
-  }
+  std::vector<double> on_grid;  // ascending, so that each gain starts from its neighbour's roots
+  for (int i = 1; i <= grid; ++i) on_grid.push_back(rho(i == grid ? upper : upper * i / grid));
+  double best_a = upper, best = on_grid.back();
+  for (int i = 1; i < grid; ++i)
+    if (on_grid[static_cast<std::size_t>(i - 1)] < best) best = on_grid[static_cast<std::size_t>(i - 1)], best_a = upper * i / grid;
   // golden section inside the best grid cell's neighbours
   double lo = std::max(upper / grid * 0.5, best_a - upper / grid), hi = std::min(upper, best_a + upper / grid);
   const double phi = 0.6180339887498949;
@@ -233,7 +284,7 @@ BestGain best_constant_gain(const core::Graph& g, const Spectrum& s, core::Updat
   const double a = f1 < f2 ? x1 : x2;
   BestGain b;
   b.gain = rho(a) < best ? a : best_a;
-  b.radius = spectral_radius(g, s, rule, b.gain, d);
+  b.radius = spectral_radius(m, s, b.gain);
   return b;
 }
 

@@ -1,4 +1,8 @@
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <unistd.h>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -61,20 +65,79 @@ json radius_json(const analysis::Radius& r) {
 
 json steps_json(double s) { return std::isfinite(s) ? json(std::ceil(s)) : json(nullptr); }
 
+// ρ on the map's cells: one row of gains per delay, each row a continuation along the gains
+// (analysis::RadiusTracker), rows shared out to the cores (largest delay first); the numbers do
+// not depend on the number of threads
+std::vector<double> map_cells(const scene::Model& m, const analysis::Spectrum& spec, const Range& gain,
+                              const Range& delay) {
+  std::vector<double> rho(static_cast<std::size_t>(gain.count) * static_cast<std::size_t>(delay.count));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int q; (q = next.fetch_add(1)) < delay.count;) {
+      const int j = delay.count - 1 - q;
+      const auto d = static_cast<std::int32_t>(std::lround(delay.at(j)));
+      analysis::RadiusTracker tracker({&m.consensus.graph(), m.consensus.def().rule, d, {}}, spec);
+      for (int i = 0; i < gain.count; ++i)
+        rho[static_cast<std::size_t>(j) * static_cast<std::size_t>(gain.count) + static_cast<std::size_t>(i)] =
+            tracker.at(gain.at(i)).rho;
+    }
+  };
+  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), static_cast<unsigned>(delay.count)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return rho;
+}
+
+// the heat map's colour of ρ: a log scale of |1 − ρ| from 1e-4 (pale) to 1 (deep), blue below 1,
+// red above, so that slow and fast decay both stay visible
+render::Rgba rho_colour(double r) {
+  const float t = static_cast<float>(std::clamp((std::log10(std::max(std::fabs(1.0 - r), 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
+  if (r < 1.0) return {1.0f - 0.85f * t, 1.0f - 0.55f * t, 1.0f, 1.0f};
+  return {1.0f, 0.85f - 0.6f * t, 0.8f - 0.6f * t, 1.0f};
+}
+
+// the colour bar: ρ from 0 (bottom, deep blue) through 1 (the black line) to 2 (deep red), on the
+// same log scale of |1 − ρ| as the cells, labelled at ρ = 1 ∓ 10^-k
+void draw_colour_bar(render::DrawList& d, float x, float top, float bottom) {
+  const render::Rgba ink{0.15f, 0.15f, 0.15f, 1};
+  const float mid = (top + bottom) / 2, half = (bottom - top) / 2, width = 22;
+  // s in [-4, 0] below the line is log10(1 − ρ) (ρ < 1), above it log10(ρ − 1)
+  auto y_of = [&](double log_gap, bool above) {
+    const float f = static_cast<float>((log_gap + 4.0) / 4.0);  // 0 at the line, 1 at the ends
+    return above ? mid - f * half : mid + f * half;
+  };
+  const int slices = 120;
+  for (int q = 0; q < slices; ++q) {
+    const double g = -4.0 + 4.0 * (q + 0.5) / slices;
+    const double gap = std::pow(10.0, g);
+    const float h = half / slices / 2 + 0.6f;
+    d.rect(x + width / 2, y_of(g, false), width / 2, h, 0, rho_colour(1.0 - gap));
+    d.rect(x + width / 2, y_of(g, true), width / 2, h, 0, rho_colour(1.0 + gap));
+  }
+  d.line(x - 3, mid, x + width + 3, mid, 2.5f, {0, 0, 0, 1});
+  const char* below[] = {"", "0.999", "0.99", "0.9", "0"};
+  const char* above[] = {"", "1.001", "1.01", "1.1", "2"};
+  for (int k = 1; k <= 4; ++k) {  // k = 0, |1 − ρ| <= 1e-4, is the line itself
+    const double g = -4.0 + k;
+    d.text(x + width + 6, y_of(g, false) + 4.5f, below[k], 12, ink);
+    d.text(x + width + 6, y_of(g, true) + 4.5f, above[k], 12, ink);
+  }
+  d.text(x + width + 6, mid + 4.5f, "1 ± 1e-4", 12, ink);
+  d.text(x + width / 2, top - 12, "ρ", 14, ink, 0.5f);
+}
+
 void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Range& gain, const Range& delay,
                const fs::path& dir) {
   const core::UpdateRule rule = m.consensus.def().rule;
-  std::vector<double> rho(static_cast<std::size_t>(gain.count) * static_cast<std::size_t>(delay.count));
+  const std::vector<double> rho = map_cells(m, spec, gain, delay);
   std::string csv = "gain,delay,rho\n";
   for (int j = 0; j < delay.count; ++j)
     for (int i = 0; i < gain.count; ++i) {
-      const double a = gain.at(i);
-      const auto d = static_cast<std::int32_t>(std::lround(delay.at(j)));
-      const double r = analysis::spectral_radius(m.consensus.graph(), spec, rule, a, d).rho;
-      rho[static_cast<std::size_t>(j) * static_cast<std::size_t>(gain.count) + static_cast<std::size_t>(i)] = r;
-      io::append_number(csv, a);
-      csv += ',' + std::to_string(d) + ',';
-      io::append_number(csv, r);
+      io::append_number(csv, gain.at(i));
+      csv += ',' + std::to_string(std::lround(delay.at(j))) + ',';
+      io::append_number(csv, rho[static_cast<std::size_t>(j) * static_cast<std::size_t>(gain.count) + static_cast<std::size_t>(i)]);
       csv += '\n';
     }
   io::write_file(dir / "stability.csv", csv);
@@ -86,7 +149,7 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   constexpr int w = 1000, h = 700;
   render::Series axes_only;
   render::Axes a;
-  a.left = 90, a.right = w - 40, a.top = 60, a.bottom = h - 70;
+  a.left = 90, a.right = w - 170, a.top = 60, a.bottom = h - 70;
   a.x_lo = gain.lo - (gain.count > 1 ? (gain.hi - gain.lo) / (gain.count - 1) / 2 : 0.5 * gain.lo);
   a.x_hi = gain.hi + (gain.count > 1 ? (gain.hi - gain.lo) / (gain.count - 1) / 2 : 0.5 * gain.lo);
   a.y_lo = delay.lo - (delay.count > 1 ? (delay.hi - delay.lo) / (delay.count - 1) / 2 : 0.5);
@@ -96,13 +159,7 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   for (int j = 0; j < delay.count; ++j)
     for (int i = 0; i < gain.count; ++i) {
       const double r = cell(i, j);
-      render::Rgba c;
-      // log scale of |1 - ρ| from 1e-4 (pale) to 1 (deep): slow and fast decay both stay visible
-      const float t = static_cast<float>(std::clamp((std::log10(std::max(std::fabs(1.0 - r), 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
-      if (r < 1.0)
-        c = {1.0f - 0.85f * t, 1.0f - 0.55f * t, 1.0f, 1.0f};
-      else
-        c = {1.0f, 0.85f - 0.6f * t, 0.8f - 0.6f * t, 1.0f};
+      const render::Rgba c = rho_colour(r);
       d.rect(a.left + (static_cast<float>(i) + 0.5f) * cw, a.bottom - (static_cast<float>(j) + 0.5f) * ch, cw / 2 + 0.5f,
              ch / 2 + 0.5f, 0, c);
     }
@@ -123,6 +180,7 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
     d.text(a.left - 8, a.py(t) + 4.5f, num(t), 13, {0.15f, 0.15f, 0.15f, 1}, 1.0f);
   }
   d.text((a.left + a.right) / 2, a.bottom + 45, "constant gain a", 14, {0.15f, 0.15f, 0.15f, 1}, 0.5f);
+  draw_colour_bar(d, static_cast<float>(w) - 120, a.top, a.bottom);
   d.text(a.left, a.top - 12, "delay d (steps)", 14, {0.15f, 0.15f, 0.15f, 1});
   d.text((a.left + a.right) / 2, 30,
          m.name + ": spectral radius ρ (" + std::string(rule == core::UpdateRule::neighbor ? "neighbor" : "full") +
@@ -133,6 +191,27 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   canvas.read_rgb(img.rgb);
   render::write_png(dir / "stability.png", img);
 }
+
+// about a minute of Aberth sweeps on the modes' polynomials at this delay
+constexpr std::int32_t max_analysed_delay = 20000;
+
+// what analyze is doing, on one line of the terminal (nothing when stderr is not one)
+class Stage {
+ public:
+  Stage() : on_(::isatty(STDERR_FILENO) != 0) {}
+  ~Stage() { clear(); }
+  void operator()(const std::string& what) {
+    if (!on_) return;
+    std::fprintf(stderr, "\r\033[Kanalyze: %s …", what.c_str());
+    std::fflush(stderr);
+  }
+  void clear() {
+    if (on_) std::fprintf(stderr, "\r\033[K"), std::fflush(stderr);
+  }
+
+ private:
+  bool on_;
+};
 
 // the scene (physics and render off) and the --map axes, validated before anything runs
 scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
@@ -145,7 +224,29 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
   if (m.consensus.agents() > 4000)
     throw InputError(m.source, 0, 0, "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)");
+  const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
+  if (depth > max_analysed_delay)
+    throw InputError(m.source, 0, 0,
+                     "analyze works on delays of up to " + std::to_string(max_analysed_delay) + " steps (this scene: " +
+                         std::to_string(depth) + "); each mode's polynomial has d + 1 roots, found in O(d²) a sweep");
   return m;
+}
+
+// what the linear analysis leaves out of the scene, in words
+std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
+  const core::ConsensusDef& def = m.consensus.def();
+  const core::NetworkDef& net = def.network;
+  std::vector<std::string> out;
+  if (def.gain.mode != core::GainMode::constant)
+    out.push_back("the " + std::string(core::to_string(def.gain.mode)) +
+                  " gain (not linear: analysed at the constant gains a = min and a = max)");
+  if (net.loss_model != core::LossModel::none)
+    out.push_back("message loss (" + describe_loss(m) + "): the analysis assumes every message arrives");
+  if (net.jitter != core::Jitter::none)
+    out.push_back("delay jitter (up to " + std::to_string(net.jitter_max) + " extra steps): analysed at the base delays");
+  if (!net.schedule.empty())
+    out.push_back("switching links (network.schedule): analysed on the union of every phase's links");
+  return out;
 }
 
 }  // namespace
@@ -162,9 +263,14 @@ int analyze_command(const AnalyzeOptions& o) {
   const std::int32_t d = m.consensus.delay();
   const core::GainDef& gain = m.consensus.def().gain;
   const analysis::Spectrum spec = analysis::laplacian_spectrum(g);
+  const analysis::LinearModel linear{&g, rule, d, m.consensus.def().network.link_delay};
+  const bool per_link = !linear.link_delay.empty();
   const double tau = sim::threshold(m);
   const double d0 = m.consensus.initial_disagreement();
+  Stage stage;
+  stage("the run itself (" + std::to_string(m.steps) + " steps)");
   const metrics::Summary measured = sim::run(m);
+  const std::vector<std::string> ignored = ignored_by_analysis(m);
 
   json j;
   j["scene"] = m.name;
@@ -172,61 +278,102 @@ int analyze_command(const AnalyzeOptions& o) {
   j["topology"] = m.topology_label;
   j["model"] = rule == core::UpdateRule::neighbor ? "neighbor" : "full";
   j["delay"] = d;
+  j["per_link_delays"] = per_link;
   j["laplacian"] = {{"lambda2", spec.lambda2}, {"lambda_max", spec.lambda_max}, {"symmetric", spec.symmetric},
                     {"eigenvalues", spec.laplacian.size() <= 64 ? json(spec.laplacian) : json(nullptr)}};
   j["degree"] = {{"min", spec.degree_min}, {"max", spec.degree_max}, {"regular", spec.regular}};
   j["threshold"] = tau;
   j["initial_disagreement"] = d0;
   j["measured"] = {{"convergence_step", measured.convergence_step ? json(*measured.convergence_step) : json(nullptr)},
-                   {"settling_step", measured.settling_step ? json(*measured.settling_step) : json(nullptr)}};
-  const double upper = rule == core::UpdateRule::neighbor ? analysis::convexity_bound(g)
-                                                         : analysis::critical_gain_full(spec.lambda_max, d);
-  if (rule == core::UpdateRule::neighbor)
-    j["convexity_bound"] = upper;
-  else
-    j["critical_gain"] = upper;
+                   {"settling_step", measured.settling_step ? json(*measured.settling_step) : json(nullptr)},
+                   {"verdict", std::string(metrics::to_string(measured.verdict))}};
+  j["ignored"] = ignored;
   std::ostringstream txt;
   txt << m.name << ": " << describe_network(m) << "\n";
   txt << "  Laplacian   λ₂ = " << num(spec.lambda2) << ", λ_max = " << num(spec.lambda_max) << "; degrees "
       << num(spec.degree_min) << ".." << num(spec.degree_max) << (spec.regular ? " (regular)" : "") << "\n";
-  if (rule == core::UpdateRule::neighbor)
-    txt << "  convexity   the update stays a convex combination for a <= 1/Δ_max = " << num(upper) << "\n";
+
+  // the limits: the neighbor law's convexity bound and stability limit, the full law's a*(d)
+  const bool closed_form = rule == core::UpdateRule::full && spec.symmetric && !per_link;
+  const double convexity = analysis::convexity_bound(g);
+  const double search_upper = rule == core::UpdateRule::neighbor
+                                  ? convexity
+                                  : (closed_form ? analysis::critical_gain_full(spec.lambda_max, d) : convexity);
+  stage("the best constant gain (80 gains, then a golden-section search)");
+  const analysis::BestGain best = analysis::best_constant_gain(linear, spec, search_upper);
+  stage("the stability limit (bisection on ρ = 1)");
+  const std::optional<double> critical =
+      closed_form ? std::optional<double>(analysis::critical_gain_full(spec.lambda_max, d))
+                  : analysis::critical_gain(linear, spec, best.gain);
+  j["critical_gain"] = critical ? json(*critical) : json(nullptr);
+  if (rule == core::UpdateRule::neighbor) j["convexity_bound"] = convexity;
+  const std::string model_name = rule == core::UpdateRule::neighbor ? "neighbor" : "full";
+  if (critical)
+    txt << "  stability   ρ < 1 for constant gains below a = " << num(*critical) << " (" << model_name
+        << " model, this graph and " << (per_link ? "these link delays" : "delay") << ")"
+        << (closed_form ? ": a*(d) = 2 sin(π/(2(2d+1)))/λ_max" : "") << "\n";
   else
-    txt << "  critical    the full model diverges above a*(d) = 2 sin(π/(2(2d+1)))/λ_max = " << num(upper) << "\n";
-  auto report = [&](const char* label, double a, const analysis::Radius& r, json& into) {
+    txt << "  stability   ρ < 1 for every constant gain up to 1000 times the best one\n";
+  if (rule == core::UpdateRule::neighbor)
+    txt << "  convexity   the update stays a convex combination for a <= 1/Δ_max = " << num(convexity) << "\n";
+
+  auto report = [&](const char* label, double a, json& into, bool predict) {
+    stage("ρ and the slowest mode at a = " + num(a));
+    const analysis::Radius r = analysis::spectral_radius(linear, spec, a);
     const double steps = analysis::predicted_steps(r.rho, d0, tau);
     into = radius_json(r);
     into["gain"] = a;
     into["predicted_steps"] = steps_json(steps);
-    txt << "  " << label << " a = " << num(a) << ": ρ = " << num(r.rho) << " (" << r.method;
-    if (r.period > 0) txt << "; slowest mode λ = " << num(r.mode_laplacian) << ", period " << num(r.period) << " steps";
-    txt << "), predicted steps to δ <= τ: " << (std::isfinite(steps) ? num(std::ceil(steps)) : "never") << "\n";
+    txt << "  " << label << " a = " << num(a) << ": ρ = " << num(r.rho) << " (" << r.method << ")\n";
+    const analysis::SlowestMode slow = analysis::slowest_mode(linear, a, spec);
+    into["slowest_mode"] = slow.description;
+    txt << "              slowest mode: " << slow.description << "\n";
+    if (!predict) return;
+    stage("the settling step from the initial state's modes");
+    const analysis::SettlingPrediction p =
+        analysis::predict_settling(linear, a, m.consensus.initial(), m.consensus.dimensions(), tau);
+    into["predicted_settling_step"] = p.step ? json(*p.step) : json(nullptr);
+    j["predicted_settling_step"] = into["predicted_settling_step"];
+    txt << "              predicted settling step: "
+        << (p.step ? std::to_string(*p.step) + " (the initial state in its " + std::to_string(p.modes) + " modes)"
+                   : "none (" + p.note + ")")
+        << "; from ρ alone " << (std::isfinite(steps) ? num(std::ceil(steps)) : "never") << "\n";
+    if (p.step && !p.note.empty()) txt << "              WARNING: " << p.note << "\n";
+    into["common_mode_growth"] = p.common_growth;
   };
   if (gain.mode == core::GainMode::constant) {
     json r;
-    report("constant   ", gain.value, analysis::spectral_radius(g, spec, rule, gain.value, d), r);
+    report("constant   ", gain.value, r, true);
     j["constant"] = r;
   } else {
     json lo, hi;
-    report("adaptive, at", gain.max, analysis::spectral_radius(g, spec, rule, gain.max, d), hi);
-    report("adaptive, at", gain.min, analysis::spectral_radius(g, spec, rule, gain.min, d), lo);
+    report("adaptive, at", gain.max, hi, false);
+    report("adaptive, at", gain.min, lo, false);
     j["adaptive"] = {{"at_max", hi}, {"at_min", lo}};
+    j["predicted_settling_step"] = nullptr;
   }
   txt << "  measured    first-hit " << metrics::format_step(measured.convergence_step) << ", settled "
-      << metrics::format_step(measured.settling_step) << " (τ = " << num(tau) << ", δ(0) = " << num(d0) << ")\n";
-  const analysis::BestGain best = analysis::best_constant_gain(g, spec, rule, d, upper);
-  json bj;
-  report("best const.", best.gain, best.radius, bj);
+      << metrics::format_step(measured.settling_step) << ", verdict " << metrics::to_string(measured.verdict)
+      << " (τ = " << num(tau) << ", δ(0) = " << num(d0) << ")\n";
+  json bj = radius_json(best.radius);
+  bj["gain"] = best.gain;
+  bj["predicted_steps"] = steps_json(analysis::predicted_steps(best.radius.rho, d0, tau));
+  txt << "  best const. a = " << num(best.gain) << ": ρ = " << num(best.radius.rho) << " (the smallest ρ for a <= "
+      << num(search_upper) << ")\n";
   j["best_constant"] = bj;
+  for (std::size_t i = 0; i < ignored.size(); ++i)
+    txt << (i == 0 ? "  ignored     " : "              ") << ignored[i] << "\n";
 
   if (!maps.empty()) {
     const Range& gr = maps[0].key == "gain" ? maps[0] : maps[1];
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];
+    stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
     io::ensure_directory(dir);
     write_map(m, spec, gr, dr, dir);
     txt << "  map         " << (dir / "stability.csv").string() << ", " << (dir / "stability.png").string() << "\n";
     j["map"] = {{"csv", (dir / "stability.csv").string()}, {"png", (dir / "stability.png").string()}};
   }
+  stage.clear();
   std::printf("%s", o.json ? (j.dump(2) + "\n").c_str() : txt.str().c_str());
   return ok;
 }

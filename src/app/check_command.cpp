@@ -72,7 +72,7 @@ int check_command(const CheckOptions& o) {
     if (judged.failed_unexpectedly)
       r.failures.push_back({"verdict", "a run that is neither unstable nor diverged", "verdict " + run_verdict, false});
     r.cells = {m.name,
-               describe_delay(m),
+               describe_delay(m) + (describe_loss(m).empty() ? "" : ", " + describe_loss(m)),
                describe_gain(m),
                s.diverged ? "diverged@" + metrics::format_step(s.divergence_step)
                           : metrics::format_step(s.convergence_step),

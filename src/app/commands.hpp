@@ -54,7 +54,8 @@ int check_command(const CheckOptions& options);
 // one-line descriptions shared by run and check
 std::string describe_gain(const scene::Model& model);
 std::string describe_network(const scene::Model& model);
-std::string describe_delay(const scene::Model& model);  // "50", "15..25+j5,loss"
+std::string describe_delay(const scene::Model& model);  // "50", "15..25+j5"
+std::string describe_loss(const scene::Model& model);   // "", "5 % loss", "bursty loss (4.8 % on average)"
 std::string describe_caption(const scene::Model& model);  // parts joined by " · " (the frame's caption)
 
 }  // namespace vipro::app

@@ -26,8 +26,23 @@ std::string describe_delay(const scene::Model& m) {
     s = *lo == *hi ? std::to_string(*lo) : std::to_string(*lo) + ".." + std::to_string(*hi);
   }
   if (net.jitter != core::Jitter::none) s += "+j" + std::to_string(net.jitter_max);
-  if (net.loss_model != core::LossModel::none) s += ",loss";
   return s;
+}
+
+std::string describe_loss(const scene::Model& m) {
+  const core::NetworkDef& net = m.consensus.def().network;
+  char buf[96];
+  switch (net.loss_model) {
+    case core::LossModel::none: return "";
+    case core::LossModel::bernoulli:
+      if (!net.link_loss.empty()) return "per-link loss";
+      std::snprintf(buf, sizeof buf, "%.3g %% loss", 100.0 * net.loss);
+      return buf;
+    case core::LossModel::gilbert_elliott:
+      std::snprintf(buf, sizeof buf, "bursty loss (%.3g %% on average)", 100.0 * net.ge_stationary_loss());
+      return buf;
+  }
+  return "";
 }
 
 std::string describe_network(const scene::Model& m) {
@@ -35,6 +50,7 @@ std::string describe_network(const scene::Model& m) {
   std::string s = m.topology_label + " of " + std::to_string(c.agents()) + " agents";
   if (c.dimensions() > 1) s += " (" + std::to_string(c.dimensions()) + "-D state)";
   s += ", delay " + describe_delay(m);
+  if (const std::string loss = describe_loss(m); !loss.empty()) s += ", " + loss;
   s += c.def().rule == core::UpdateRule::neighbor ? ", neighbor model" : ", full model";
   return s;
 }
@@ -42,8 +58,9 @@ std::string describe_network(const scene::Model& m) {
 std::string describe_caption(const scene::Model& m) {
   const core::Consensus& c = m.consensus;
   std::string s = m.topology_label + " of " + std::to_string(c.agents()) + " agents · delay " +
-                  describe_delay(m) + " steps, " +
-                  (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model · " +
+                  describe_delay(m) + " steps";
+  if (const std::string loss = describe_loss(m); !loss.empty()) s += ", " + loss;
+  s += std::string(", ") + (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model · " +
                   describe_gain(m) + " gain";
   if (m.physics.enabled)
     s += std::string(" · robots: ") + (m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback") +

@@ -16,3 +16,8 @@ add_executable(vipro_bench_run bench_whole_run.cpp)
 target_link_libraries(vipro_bench_run PRIVATE vipro::core vipro::options benchmark::benchmark)
 target_compile_definitions(vipro_bench_run PRIVATE VIPRO_BINARY="$<TARGET_FILE:vipro>")
 add_dependencies(vipro_bench_run vipro)
+
+# the analysis: ρ per gain, dense against the Aberth continuation (the stability map's cost)
+add_executable(vipro_bench_analysis bench_analysis.cpp)
+target_link_libraries(vipro_bench_analysis PRIVATE vipro::analysis vipro::scene vipro::options benchmark::benchmark)
+target_compile_definitions(vipro_bench_analysis PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

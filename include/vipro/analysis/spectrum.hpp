@@ -15,6 +15,8 @@
 
 #include <complex>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -70,5 +72,67 @@ BestGain best_constant_gain(const core::Graph& g, const Spectrum& s, core::Updat
 
 // steps for δ to fall by the factor δ(0) / τ at the rate ρ: ln(δ(0)/τ) / ln(1/ρ) (inf if ρ >= 1)
 double predicted_steps(double rho, double initial_disagreement, double threshold);
+
+// The linear model of a scene: its graph, law, uniform delay d, or fixed per-link delays
+// (per CSR link, receiver-major; empty for the uniform delay).
+struct LinearModel {
+  const core::Graph* graph = nullptr;
+  core::UpdateRule rule = core::UpdateRule::neighbor;
+  std::int32_t delay = 0;
+  std::span<const std::int32_t> link_delay;
+};
+
+// ρ of the lifted matrix over the modes that carry disagreement (a mode whose eigenvector moves
+// every agent alike never shows in δ), and a description of the slowest one
+struct SlowestMode {
+  double rho = 0.0;
+  std::complex<double> root;
+  double period = 0.0;       // steps per oscillation (0: it does not oscillate)
+  double pattern = 0.0;      // its Rayleigh quotient vᴴLv / vᴴv: near λ₂ smooth, near λ_max alternating
+  std::string description;   // in words
+};
+SlowestMode slowest_mode(const LinearModel& model, double a, const Spectrum& s);
+
+// The settling step the linear model predicts for the scene's own initial state: the state as the
+// sum of its modes, X(k) = Σ z^k V c (the amplitudes c from the left eigenvectors), evaluated with
+// every mode that matters near the end; the step after the last k whose predicted δ exceeds τ.
+struct SettlingPrediction {
+  std::optional<std::int64_t> step;  // none: ρ >= 1, or too large to predict
+  std::int32_t modes = 0;            // how many modes (conjugate pairs counted once) it used
+  double common_growth = 0.0;        // the largest |z| of the modes that move all agents alike, z = 1 aside
+  std::string note;                  // why there is no step, or that the states diverge together
+};
+// x0: coordinate-major (D x N); dense: the lifted matrix must have at most 2500 rows
+SettlingPrediction predict_settling(const LinearModel& model, double a, std::span<const double> x0, std::int32_t dims,
+                                    double threshold);
+
+// The neighbor model's stability limit: the smallest gain above which ρ >= 1, by bracketing up
+// from `stable` (a gain with ρ < 1) and bisection; nullopt if ρ stays below 1 up to 1e3 · stable
+std::optional<double> critical_gain(const LinearModel& model, const Spectrum& s, double stable);
+
+// ρ along a sequence of nearby gains (a map row, a search): each call refines the roots of the
+// last one with the Aberth iteration (src/analysis/aberth.hpp), a few sweeps instead of a dense
+// eigen-decomposition per gain; the first call, and any that does not converge, start afresh.
+// The same ρ as spectral_radius to ~1e-12.
+class RadiusTracker {
+ public:
+  RadiusTracker(const LinearModel& model, const Spectrum& s);
+  Radius at(double a);
+
+ private:
+  Radius modes_at(double a);
+  Radius lifted_at(double a);
+  LinearModel model_;
+  const Spectrum* spectrum_;
+  bool modes_ = false;               // the mode decomposition applies (one polynomial per distinct λ)
+  bool dense_ = false;               // the lifted matrix is small enough to start from
+  std::vector<double> lambdas_;      // the distinct λ > 0 (modes)
+  std::vector<std::vector<std::complex<double>>> mode_roots_;  // per distinct λ (modes)
+  std::vector<std::complex<double>> roots_;                    // every root of det P(z) (lifted)
+};
+
+// ρ for a possibly per-link model (the uniform case is spectral_radius)
+Radius spectral_radius(const LinearModel& model, const Spectrum& s, double a);
+BestGain best_constant_gain(const LinearModel& model, const Spectrum& s, double upper);
 
 }  // namespace vipro::analysis

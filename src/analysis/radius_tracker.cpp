@@ -1,0 +1,125 @@
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "aberth.hpp"
+#include "delay_system.hpp"
+#include "lifted_modes.hpp"
+#include "vipro/analysis/spectrum.hpp"
+
+namespace vipro::analysis {
+
+namespace {
+
+using detail::cd;
+
+constexpr int warm_sweeps = 80;   // from the last gain's roots
+constexpr int cold_sweeps = 600;  // from a circle
+constexpr std::size_t max_dense = 2500;
+
+// a mode's monic polynomial z^{d+1} + c_d z^d + c_0 (docs/analysis.md)
+struct Trinomial {
+  double c_d = 0.0, c_0 = 0.0;
+  std::int32_t d = 0;
+  cd ratio(cd z) const {  // p'/p; outside the unit circle divided through by z^d, so that z^d cannot overflow
+    if (std::abs(z) > 1.0) {
+      const cd inv = 1.0 / z;
+      return (static_cast<double>(d + 1) + static_cast<double>(d) * c_d * inv) / (z + c_d + c_0 * std::pow(inv, d));
+    }
+    const cd zd = std::pow(z, d);
+    const cd p = zd * (z + c_d) + c_0;
+    const cd dp = static_cast<double>(d + 1) * zd + (d > 0 ? static_cast<double>(d) * c_d * std::pow(z, d - 1) : cd(0.0));
+    return dp / p;
+  }
+};
+
+Trinomial trinomial(core::UpdateRule rule, double a, std::int32_t d, double degree, double lambda) {
+  if (rule == core::UpdateRule::neighbor) return {-(1.0 - a * degree), -a * (degree - lambda), d};
+  return {-1.0, a * lambda, d};
+}
+
+double period_of(cd z) {
+  const double arg = std::fabs(std::arg(z));
+  return arg > 1e-12 ? 2.0 * 3.141592653589793 / arg : 0.0;
+}
+
+}  // namespace
+
+RadiusTracker::RadiusTracker(const LinearModel& model, const Spectrum& s) : model_(model), spectrum_(&s) {
+  modes_ = model.link_delay.empty() && s.symmetric && (s.regular || model.rule == core::UpdateRule::full);
+  if (modes_) {
+    double last = -1.0;
+    for (std::size_t m = 1; m < s.laplacian.size(); ++m)
+      if (std::fabs(s.laplacian[m] - last) >= 1e-9) lambdas_.push_back(last = s.laplacian[m]);
+    mode_roots_.resize(lambdas_.size());
+  } else {
+    dense_ = detail::DelaySystem::of(*model.graph, model.rule, 1.0, model.delay, model.link_delay).lifted_size() <= max_dense;
+  }
+}
+
+Radius RadiusTracker::at(double a) {
+  if (modes_) return modes_at(a);
+  if (dense_) return lifted_at(a);
+  return spectral_radius(model_, *spectrum_, a);  // power iteration: nothing to carry over
+}
+
+Radius RadiusTracker::modes_at(double a) {
+  Radius r;
+  r.method = "modes (Aberth)";
+  r.accuracy = 1e-12;
+  const std::int32_t d = model_.delay;
+  for (std::size_t m = 0; m < lambdas_.size(); ++m) {
+    const Trinomial t = trinomial(model_.rule, a, d, spectrum_->degree_max, lambdas_[m]);
+    std::vector<cd>& roots = mode_roots_[m];
+    const bool warm = !roots.empty();
+    if (!warm) roots = detail::trinomial_start(t.c_d, t.c_0, d);
+    if (!detail::aberth(roots, [&](cd z) { return t.ratio(z); }, warm ? warm_sweeps : cold_sweeps, warm)) {
+      roots = mode_roots(model_.rule, a, d, spectrum_->degree_max, lambdas_[m]);  // the dense companion
+    }
+    for (const cd& z : roots)
+      if (std::abs(z) > r.rho) r.rho = std::abs(z), r.root = z, r.mode_laplacian = lambdas_[m];
+  }
+  r.period = period_of(r.root);
+  return r;
+}
+
+Radius RadiusTracker::lifted_at(double a) {
+  const auto sys = detail::DelaySystem::of(*model_.graph, model_.rule, a, model_.delay, model_.link_delay);
+  const auto n = static_cast<Eigen::Index>(sys.agents);
+  auto ratio = [&](cd z) {  // (det P)'/det P = trace(P⁻¹ P')
+    if (std::abs(z) > 1.0) {  // with P̃ = P / z^{H+1} = I − Σ z^{−(s+1)} B_s, so that nothing overflows
+      const cd inv = 1.0 / z;
+      Eigen::MatrixXcd pt = Eigen::MatrixXcd::Identity(n, n), dpt = Eigen::MatrixXcd::Zero(n, n);
+      for (const auto& [s, b] : sys.blocks) {
+        pt -= std::pow(inv, s + 1) * b.cast<cd>();
+        dpt += (static_cast<double>(s + 1) * std::pow(inv, s + 2)) * b.cast<cd>();
+      }
+      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(pt);
+      return lu.solve(dpt).trace() + static_cast<double>(n * (sys.depth + 1)) * inv;  // + trace((H+1)/z I)
+    }
+    Eigen::MatrixXcd dp = Eigen::MatrixXcd::Identity(n, n) * (static_cast<double>(sys.depth + 1) * std::pow(z, sys.depth));
+    for (const auto& [s, b] : sys.blocks)
+      if (s < sys.depth) dp -= (static_cast<double>(sys.depth - s) * std::pow(z, sys.depth - s - 1)) * b.cast<cd>();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(sys.polynomial(z));
+    return lu.solve(dp).trace();
+  };
+  const bool warm = !roots_.empty();
+  if (!warm || !detail::aberth(roots_, ratio, warm_sweeps, true)) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> eig(sys.lifted(), false);
+    roots_.assign(eig.eigenvalues().data(), eig.eigenvalues().data() + eig.eigenvalues().size());
+  }
+  Radius r;
+  r.method = "lifted (Aberth)";
+  r.accuracy = 1e-9;
+  const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
+  for (const detail::Root& root : detail::group_roots(roots_)) {  // slowest first
+    if (detail::consensus_only(detail::mode_of(sys, root.z, root.multiplicity, zeros, 1).v)) continue;
+    r.rho = std::abs(root.z);
+    r.root = root.z;
+    break;
+  }
+  r.period = period_of(r.root);
+  return r;
+}
+
+}  // namespace vipro::analysis

@@ -1,0 +1,174 @@
+// The settling step predicted from the scene's own initial state (docs/analysis.md, "Predicted
+// settling step"), and the slowest disagreement mode in words.
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "delay_system.hpp"
+#include "lifted_modes.hpp"
+#include "vipro/analysis/spectrum.hpp"
+
+namespace vipro::analysis {
+
+namespace {
+
+using detail::cd;
+
+// the dense path's limit: the lifted matrix's rows
+constexpr std::size_t max_lifted = 2500;
+// modes below this fraction of τ at a step are left out of the sum there
+constexpr double negligible = 1e-9;
+
+// one mode's part of the state, per coordinate: x(k) += weight · Re(z^k y)
+struct Term {
+  cd z;
+  double weight = 1.0;            // 2 for a conjugate pair
+  std::vector<Eigen::VectorXcd> y;  // per coordinate: V c, N entries
+  double bound = 0.0;             // its largest possible part of δ at k = 0: weight · 2 max |y_i|
+};
+
+double bound_at(const std::vector<Term>& terms, std::int64_t k) {
+  double b = 0.0;
+  for (const Term& t : terms) b += t.bound * std::pow(std::abs(t.z), static_cast<double>(k));
+  return b;
+}
+
+double predicted_delta(const std::vector<Term>& terms, std::int64_t k, std::int32_t dims, std::int32_t n,
+                       double floor) {
+  double delta = 0.0;
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (std::int32_t c = 0; c < dims; ++c) {
+    std::fill(x.begin(), x.end(), 0.0);
+    for (const Term& t : terms) {
+      const double size = t.bound * std::pow(std::abs(t.z), static_cast<double>(k));
+      if (size < floor) continue;
+      const cd zk = std::pow(t.z, static_cast<double>(k));
+      for (std::int32_t i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] += t.weight * (zk * t.y[static_cast<std::size_t>(c)](i)).real();
+    }
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    delta = std::max(delta, *hi - *lo);
+  }
+  return delta;
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<const double> x0, std::int32_t dims,
+                                    double threshold) {
+  SettlingPrediction out;
+  const auto sys = detail::DelaySystem::of(*lm.graph, lm.rule, a, lm.delay, lm.link_delay);
+  if (sys.lifted_size() > max_lifted) {
+    out.note = "the lifted matrix has " + std::to_string(sys.lifted_size()) + " rows, above the dense limit of " +
+               std::to_string(max_lifted);
+    return out;
+  }
+  const std::int32_t n = sys.agents;
+  std::vector<Term> terms;
+  for (const detail::Root& r : detail::lifted_roots(sys)) {
+    const detail::Mode m = detail::mode_of(sys, r.z, r.multiplicity, x0, dims);
+    if (detail::consensus_only(m.v)) {  // moves every agent alike: not in δ, but it moves their common value
+      if (std::abs(r.z - 1.0) > 1e-9) out.common_growth = std::max(out.common_growth, std::abs(r.z));
+      continue;
+    }
+    Term t;
+    t.z = r.z;
+    t.weight = r.pair ? 2.0 : 1.0;
+    for (std::int32_t c = 0; c < dims; ++c) {
+      t.y.push_back(m.v * m.coefficient[static_cast<std::size_t>(c)]);
+      t.bound = std::max(t.bound, t.weight * 2.0 * t.y.back().cwiseAbs().maxCoeff());
+    }
+    terms.push_back(std::move(t));
+  }
+  out.modes = static_cast<std::int32_t>(terms.size());
+  double rho = 0.0;
+  for (const Term& t : terms)
+    if (t.bound > 0.0) rho = std::max(rho, std::abs(t.z));
+  if (!(rho < 1.0)) {
+    out.note = "ρ = " + fmt("%.6g", rho) + " >= 1: δ does not settle";
+    return out;
+  }
+  if (!(threshold > 0.0)) {
+    out.note = "τ = 0: δ never falls to it";
+    return out;
+  }
+  // the first k at which no sum of the modes can exceed τ any more (the bound only falls) ...
+  std::int64_t hi = 1;
+  while (bound_at(terms, hi) > threshold) {
+    if (hi > (std::int64_t{1} << 40)) {
+      out.note = "beyond 10^12 steps";
+      return out;
+    }
+    hi *= 2;
+  }
+  std::int64_t lo = 0;
+  if (bound_at(terms, 0) <= threshold) hi = 0;
+  while (hi - lo > 1) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    (bound_at(terms, mid) > threshold ? lo : hi) = mid;
+  }
+  // ... then back from there to the last k whose predicted δ is above τ
+  const double floor = negligible * threshold;
+  std::int64_t k = hi - 1;
+  while (k >= 0 && predicted_delta(terms, k, dims, n, floor) <= threshold) --k;
+  out.step = k + 1;
+  if (out.common_growth > 1.0)
+    out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
+               " per step: the states diverge together";
+  return out;
+}
+
+SlowestMode slowest_mode(const LinearModel& lm, double a, const Spectrum& s) {
+  SlowestMode out;
+  const auto sys = detail::DelaySystem::of(*lm.graph, lm.rule, a, lm.delay, lm.link_delay);
+  if (sys.lifted_size() > max_lifted) {
+    out.description = "not described: the lifted matrix is above the dense limit";
+    return out;
+  }
+  std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
+  for (const detail::Root& r : detail::lifted_roots(sys)) {
+    const detail::Mode m = detail::mode_of(sys, r.z, r.multiplicity, zeros, 1);
+    if (detail::consensus_only(m.v)) continue;
+    out.rho = std::abs(r.z);
+    out.root = r.z;
+    out.period = r.pair ? 2.0 * 3.141592653589793 / std::arg(r.z) : 0.0;
+    // the pattern: how far along the Laplacian's spectrum its eigenvector lies
+    const core::Graph& g = *lm.graph;
+    Eigen::MatrixXcd l = Eigen::MatrixXcd::Zero(sys.agents, sys.agents);
+    for (std::int32_t i = 0; i < g.agents(); ++i) {
+      const auto nb = g.neighbours(i);
+      const auto w = g.weights(i);
+      for (std::size_t k = 0; k < nb.size(); ++k) l(i, nb[k]) -= w[k] / 2, l(nb[k], i) -= w[k] / 2, l(i, i) += w[k] / 2,
+                                                  l(nb[k], nb[k]) += w[k] / 2;
+    }
+    const Eigen::VectorXcd v = m.v.col(0);
+    out.pattern = (v.adjoint() * l * v)(0).real() / v.squaredNorm();
+    const double span = s.lambda_max - s.lambda2;
+    const double where = span > 1e-12 ? (out.pattern - s.lambda2) / span : 0.0;
+    std::string shape = span <= 1e-9 * s.lambda_max ? "any disagreement alike (every nonzero eigenvalue of L is equal)"
+                        : where < 0.25   ? "a smooth, large-scale disagreement (groups of agents far apart on the graph "
+                                         "against each other, like λ₂'s eigenvector)"
+                        : where > 0.75 ? "neighbours against each other (like λ_max's eigenvector)"
+                                       : "a disagreement of medium scale on the graph";
+    std::string motion = out.period > 0.0 ? "oscillating with a period of " + fmt("%.4g", out.period) + " steps"
+                         : r.z.real() < 0.0 ? "flipping sign every step"
+                                            : "without oscillating";
+    const double rate = out.rho < 1.0 ? std::log(2.0) / std::log(1.0 / out.rho) : 0.0;
+    std::string speed = out.rho < 1.0 ? "δ halves every " + fmt("%.4g", rate) + " steps"
+                                      : "it grows by " + fmt("%.6g", out.rho) + " per step";
+    out.description = shape + ", " + motion + "; " + speed + " (vᴴLv / vᴴv = " + fmt("%.4g", out.pattern) + ")";
+    return out;
+  }
+  out.description = "no mode carries disagreement";
+  return out;
+}
+
+}  // namespace vipro::analysis
