@@ -191,7 +191,7 @@ add_test(NAME "cli: a scene file named with a space gets a folder name from its 
   COMMAND sh -c "d='${cli_work}/spaced'; rm -rf \"$d\"; mkdir -p \"$d\"; cp '${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml' \"$d/my scene.toml\"; cd \"$d\" && '$<TARGET_FILE:vipro>' check \"my scene.toml\" | grep -q '1 scenes: 1 passed'")
 foreach(cmd analyze check)
   if(cmd STREQUAL "analyze")
-    set(args "analyze --set network.delay=500")
+    set(args "analyze --set network.delay=15000")  # tens of seconds of Aberth sweeps
   else()
     set(args "check ${PROJECT_SOURCE_DIR}/scenes/examples/swarm-1000.toml --set steps=20000")  # minutes of work
   endif()
