@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -16,6 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// the process' umask, read once before any thread starts: mkstemps and mkdtemp create private
+// (0600, 0700) entries, which the outputs should not stay, a folder shared on a cluster included
+const mode_t process_umask = [] {
+  const mode_t m = ::umask(0);
+  ::umask(m);
+  return m;
+}();
+
 // `.NAME.XXXXXX.tmp` beside `final`, created exclusively; returns its descriptor
 int make_temp(const fs::path& final_path, fs::path& temp) {
   std::string name(1, '.');  // appended: GCC 12 gives a false -Wrestrict for "." + string + ".tmp"
@@ -29,6 +38,7 @@ int make_temp(const fs::path& final_path, fs::path& temp) {
     throw OutputError(final_path.string() + ": cannot create: " + std::strerror(e));
   }
   temp = fs::path(buf.data());
+  ::fchmod(fd, 0666 & ~process_umask);  // what open(O_CREAT, 0666) would have given
   return fd;
 }
 
@@ -220,6 +230,7 @@ OutputFolder::OutputFolder(fs::path target, std::span<const std::string_view> na
     const int e = errno;
     throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
   }
+  ::chmod(made.data(), 0777 & ~process_umask);  // what mkdir would have given
   staging_ = fs::path(std::string(made.data()) + ".staging");
   fs::rename(made.data(), staging_, ec);
   if (ec) {

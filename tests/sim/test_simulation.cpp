@@ -1,3 +1,6 @@
+#include <sys/stat.h>
+
+#include <array>
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <cstring>
@@ -289,4 +292,25 @@ TEST_CASE("two robots sent to one spot: one is stuck, and the physics says so", 
   CHECK(s.physics->verdict == metrics::PhysicalVerdict::stuck);  // ... the robots cannot both get there
   CHECK_FALSE(s.physics->stuck.empty());
   for (std::int32_t i : s.physics->stuck) CHECK(s.physics->final_distance[static_cast<std::size_t>(i)] > m.robots.at_target());
+}
+
+TEST_CASE("outputs get the permissions the umask gives, not the private ones of their temporary names", "[io]") {
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_test_modes";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const mode_t mask = ::umask(0);  // the process' own (vipro reads it once, at start-up)
+  ::umask(mask);
+  {
+    io::OutputFolder folder(dir / "out", std::array<std::string_view, 1>{"a.txt"});
+    io::AtomicFile f(folder.staging() / "a.txt");
+    f.write("x");
+    f.commit();
+    folder.commit();
+  }
+  struct stat st {};
+  REQUIRE(::stat((dir / "out" / "a.txt").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == (0666 & ~mask));
+  REQUIRE(::stat((dir / "out").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == (0777 & ~mask));
+  std::filesystem::remove_all(dir);
 }
