@@ -190,75 +190,84 @@ int run_command(const RunOptions& o) {
   // run: every output goes into a staging folder, swapped into place whole when the run is done
   io::OutputFolder folder(dir, run_outputs);
   const fs::path& staging = folder.staging();
-  std::vector<sim::StepObserver*> observers;
-  std::unique_ptr<io::StatesWriter> states;
-  if (model.output.states) {
-    states = std::make_unique<io::StatesWriter>(staging / "states.csv", model);
-    observers.push_back(states.get());
-  }
-  std::unique_ptr<io::MessagesWriter> messages;
-  if (model.output.messages && model.consensus.def().network.active()) {
-    messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv");
-    observers.push_back(messages.get());
-  }
-  std::unique_ptr<io::RobotsWriter> robots;
-  if (model.physics.enabled && model.output.robots) {
-    robots = std::make_unique<io::RobotsWriter>(staging / "robots.csv", model);
-    observers.push_back(robots.get());
-  }
-  if (render) render->attach(staging, observers);
-  std::unique_ptr<ProgressBar> bar;
-  const double work = static_cast<double>(model.steps) * model.consensus.agents() *
-                      (model.physics.enabled ? 200.0 : 1.0);  // a robot costs ~200 agent-updates
-  if (!o.quiet && ::isatty(STDERR_FILENO) && work > 5e7) {
-    bar = std::make_unique<ProgressBar>(model.steps);
-    observers.push_back(bar.get());
-  }
-  InterruptWatch watch;
-  observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
-  metrics::Summary summary;
   try {
-    summary = sim::run(model, observers);
-  } catch (const Interrupted& i) {
-    std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
-                 static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
-    return interrupted_exit;
-  }
-  const metrics::Judgement judgement = metrics::judge(model.expect, summary);
-  const std::vector<metrics::Check>& checks = judgement.checks;
-  io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
-  std::string render_note;
-  const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
-  const bool render_failed = rendered != RenderOutput::Status::complete;
-  fs::path kept = dir;
-  if (rendered == RenderOutput::Status::incomplete) {  // the earlier outputs stay; this run's beside them
-    kept = folder.keep_incomplete();
-    render_note += "\nthis run's outputs are incomplete: they are in " + kept.string() + "; " + dir.string() +
-                   " is as it was";
-  } else {
-    folder.commit();  // complete, or complete but for a video there was no ffmpeg to make
-  }
+    std::vector<sim::StepObserver*> observers;
+    std::unique_ptr<io::StatesWriter> states;
+    if (model.output.states) {
+      states = std::make_unique<io::StatesWriter>(staging / "states.csv", model);
+      observers.push_back(states.get());
+    }
+    std::unique_ptr<io::MessagesWriter> messages;
+    if (model.output.messages && model.consensus.def().network.active()) {
+      messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv");
+      observers.push_back(messages.get());
+    }
+    std::unique_ptr<io::RobotsWriter> robots;
+    if (model.physics.enabled && model.output.robots) {
+      robots = std::make_unique<io::RobotsWriter>(staging / "robots.csv", model);
+      observers.push_back(robots.get());
+    }
+    if (render) render->attach(staging, observers);
+    std::unique_ptr<ProgressBar> bar;
+    const double work = static_cast<double>(model.steps) * model.consensus.agents() *
+                        (model.physics.enabled ? 200.0 : 1.0);  // a robot costs ~200 agent-updates
+    if (!o.quiet && ::isatty(STDERR_FILENO) && work > 5e7) {
+      bar = std::make_unique<ProgressBar>(model.steps);
+      observers.push_back(bar.get());
+    }
+    InterruptWatch watch;
+    observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
+    metrics::Summary summary;
+    try {
+      summary = sim::run(model, observers);
+    } catch (const Interrupted& i) {
+      std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
+                   static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
+      return interrupted_exit;
+    }
+    const metrics::Judgement judgement = metrics::judge(model.expect, summary);
+    const std::vector<metrics::Check>& checks = judgement.checks;
+    io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
+    std::string render_note;
+    const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
+    const bool render_failed = rendered != RenderOutput::Status::complete;
+    fs::path kept = dir;
+    if (rendered == RenderOutput::Status::incomplete) {  // the earlier outputs stay; this run's beside them
+      kept = folder.keep_incomplete();
+      render_note += "\nthis run's outputs are incomplete: they are in " + kept.string() + "; " + dir.string() +
+                     " is as it was";
+    } else {
+      folder.commit();  // complete, or complete but for a video there was no ffmpeg to make
+    }
 
-  const bool failed_unexpectedly = judgement.failed_unexpectedly;
-  if (!o.quiet) {
-    print_summary(model, summary, checks);
-    std::string files;
-    if (states) files += "states.csv, ";
-    if (robots) files += "robots.csv, ";
-    if (messages) files += "messages.csv, ";
-    files += "metrics.json";
-    if (render) files += render->written();
-    std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
+    const bool failed_unexpectedly = judgement.failed_unexpectedly;
+    if (!o.quiet) {
+      print_summary(model, summary, checks);
+      std::string files;
+      if (states) files += "states.csv, ";
+      if (robots) files += "robots.csv, ";
+      if (messages) files += "messages.csv, ";
+      files += "metrics.json";
+      if (render) files += render->written();
+      std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
+    }
+    if (failed_unexpectedly && summary.diverged)
+      std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
+                   model.source.c_str(), static_cast<long long>(*summary.divergence_step));
+    else if (failed_unexpectedly)
+      std::fprintf(stderr,
+                   "%s: the run is unstable%s (expect it with [expect] verdict = \"unstable\")\n",
+                   model.source.c_str(), verdict_detail(summary).c_str());
+    for (std::size_t at; (at = render_note.find(staging.string())) != std::string::npos;)
+      render_note.replace(at, staging.string().size(), dir.string());
+    if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
+    return judgement.pass && !render_failed ? ok : failed;
+  } catch (const io::OutputError& e) {  // a write failed: name the file where the user will look for it
+    std::string message = e.what();
+    const std::string hidden = staging.string(), shown = dir.string();
+    for (std::size_t at; (at = message.find(hidden)) != std::string::npos;) message.replace(at, hidden.size(), shown);
+    throw io::OutputError(message + " (" + shown + " is as it was)");
   }
-  if (failed_unexpectedly && summary.diverged)
-    std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
-                 model.source.c_str(), static_cast<long long>(*summary.divergence_step));
-  else if (failed_unexpectedly)
-    std::fprintf(stderr,
-                 "%s: the run is unstable%s (expect it with [expect] verdict = \"unstable\")\n",
-                 model.source.c_str(), verdict_detail(summary).c_str());
-  if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
-  return judgement.pass && !render_failed ? ok : failed;
 }
 
 }  // namespace vipro::app

@@ -30,7 +30,9 @@ std::optional<Verdict> parse_verdict(std::string_view text) {
 
 Envelope::Envelope(std::int64_t last_step, std::int32_t history_depth) {
   const std::int64_t rows = last_step + 1;
-  window_ = std::min(std::max<std::int64_t>(2 * (static_cast<std::int64_t>(history_depth) + 1), rows / 4), rows / 2);
+  const std::int64_t span = 2 * (static_cast<std::int64_t>(history_depth) + 1);
+  // a run shorter than two such windows is still in its delay's transient: no rate is measured
+  window_ = rows < 2 * span ? 0 : std::min(std::max(span, rows / 4), rows / 2);
   late_start_ = rows - window_;
   early_start_ = rows - 2 * window_;
 }
@@ -53,11 +55,14 @@ bool TrailingEnvelope::grows(double scale) const {
 Verdict classify(const VerdictInputs& in) {
   if (in.diverged) return Verdict::diverged;
   const bool above_round_off = in.late > round_off_floor * in.scale;
-  const bool grows = in.late > in.early * (1.0 + envelope_change) && above_round_off;
+  const bool grows = in.measured && in.late > in.early * (1.0 + envelope_change) && above_round_off;
   if (grows || in.final_disagreement > in.initial_disagreement) return Verdict::unstable;
   if (in.settled) return Verdict::settled;
   if (in.first_hit) return Verdict::oscillating;
-  if (in.late < in.early * (1.0 - envelope_change)) return Verdict::contracting;
+  // without a measured envelope (a run shorter than 4(H + 1) steps): δ(K) against δ(0)
+  const bool shrinks = in.measured ? in.late < in.early * (1.0 - envelope_change)
+                                   : in.final_disagreement < in.initial_disagreement * (1.0 - envelope_change);
+  if (shrinks) return Verdict::contracting;
   return Verdict::stalled;
 }
 

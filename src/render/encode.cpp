@@ -26,13 +26,35 @@ namespace vipro::render {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// libpng's errors, kept for our message instead of printed as a bare "libpng error: Write Error"
+struct PngErrors {
+  char message[200] = "PNG encoding failed";
+  int system_error = 0;  // errno when it happened (a full disk, a file size limit)
+};
+
+[[noreturn]] void on_png_error(png_structp png, png_const_charp message) {
+  auto* e = static_cast<PngErrors*>(png_get_error_ptr(png));
+  e->system_error = errno;
+  std::snprintf(e->message, sizeof e->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void on_png_warning(png_structp, png_const_charp) {}
+
+}  // namespace
+
 void write_png(const fs::path& file, const Image& img) {
   io::AtomicFile out(file);
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  PngErrors errors;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors, on_png_error, on_png_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw io::OutputError(file.string() + ": PNG encoding failed");  // out removes its temporary file
+    std::string why = errors.message;
+    if (errors.system_error != 0) why += std::string(" (") + std::strerror(errors.system_error) + ")";
+    throw io::OutputError(file.string() + ": cannot write the PNG: " + why);  // out removes its temporary file
   }
   png_init_io(png, out.stream());
   png_set_compression_level(png, 1);

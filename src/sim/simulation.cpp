@@ -203,7 +203,8 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
                                  .final_disagreement = s.final_disagreement,
                                  .scale = scale,
                                  .early = envelope.early(),
-                                 .late = envelope.late()});
+                                 .late = envelope.late(),
+                                 .measured = envelope.window() > 0});
   if (robots) s.physics = robots->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;

@@ -27,7 +27,8 @@ std::vector<double> geometric(double start, double rate, int n, double oscillati
 TEST_CASE("the envelope's window spans the delay and a quarter of the run, within the run", "[metrics][verdict]") {
   CHECK(Envelope(999, 10).window() == 250);   // a quarter of 1000 rows
   CHECK(Envelope(999, 200).window() == 402);  // 2 (H + 1)
-  CHECK(Envelope(99, 200).window() == 50);    // at most half the run
+  CHECK(Envelope(803, 200).window() == 402);  // two windows fill the run exactly
+  CHECK(Envelope(99, 200).window() == 0);     // shorter than 4(H + 1): still in the transient, no rate
   CHECK_FALSE(Envelope(0, 0).growth_rate());  // one row: nothing measured
 }
 
@@ -90,4 +91,14 @@ TEST_CASE("a robot still approaching is not stuck, only not at its target", "[me
   ArrivalTracker home(1, 0.01, 2.0);
   home.observe(0, 0.0, 0.005, 0.0, 0.0, 0.0);
   CHECK(physical_verdict(home) == PhysicalVerdict::settled);
+}
+
+TEST_CASE("a run too short to measure its envelope is judged by δ(K) against δ(0)", "[metrics][verdict]") {
+  VerdictInputs in{.initial_disagreement = 1.0, .final_disagreement = 0.5, .scale = 1.0, .early = 0.1, .late = 0.5,
+                   .measured = false};
+  CHECK(classify(in) == Verdict::contracting);  // the window maxima are not compared
+  in.final_disagreement = 1.0;
+  CHECK(classify(in) == Verdict::stalled);
+  in.final_disagreement = 1.5;
+  CHECK(classify(in) == Verdict::unstable);
 }

@@ -15,7 +15,9 @@
 // in this order of precedence: a run below τ whose envelope grows is unstable, not settled.
 // The envelope is measured as the maxima of δ over two back-to-back windows that end at the last
 // step, each at least 2(H + 1) steps long (H: the longest delay, so a window spans a delayed
-// oscillation) and at least a quarter of the run; growth_rate = (late / early)^(1 / window).
+// oscillation) and at least a quarter of the run; growth_rate = (late / early)^(1 / window). A run
+// shorter than 4(H + 1) steps is still in its delay's transient and gets no rate: then only
+// δ(K) against δ(0) decides between unstable, contracting and stalled.
 
 #include <cstdint>
 #include <optional>
@@ -36,7 +38,7 @@ inline bool is_failure(Verdict v) { return v == Verdict::unstable || v == Verdic
 class Envelope {
  public:
   // history_depth: H, the longest delay a value can have (uniform d, or the longest link delay
-  // plus jitter)
+  // plus jitter); window() is 0 for a run of fewer than 4(H + 1) rows
   Envelope(std::int64_t last_step, std::int32_t history_depth);
 
   void observe(std::int64_t k, double disagreement) {
@@ -84,6 +86,7 @@ struct VerdictInputs {
   double final_disagreement = 0.0;    // δ(K)
   double scale = 0.0;                 // the size of the states (δ(0), |mean x(0)|, τ: the largest)
   double early = 0.0, late = 0.0;     // the envelope's two window maxima
+  bool measured = true;               // false: the run was too short for the windows
 };
 
 Verdict classify(const VerdictInputs& in);
