@@ -190,6 +190,12 @@ int run_command(const RunOptions& o) {
   // run: every output goes into a staging folder, swapped into place whole when the run is done
   io::OutputFolder folder(dir, run_outputs);
   const fs::path& staging = folder.staging();
+  // the renderer's threads (frame writers, the encoder) stop before the folder goes: otherwise an
+  // interrupted run's last frames land in a staging folder already removed, and stay there
+  struct StopRender {
+    std::unique_ptr<RenderOutput>& render;
+    ~StopRender() { render.reset(); }
+  } stop_render{render};
   try {
     std::vector<sim::StepObserver*> observers;
     std::unique_ptr<io::StatesWriter> states;

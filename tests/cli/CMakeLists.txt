@@ -175,7 +175,7 @@ add_test(NAME "cli: a read-only output folder is named with the error"
 set_tests_properties("cli: a read-only output folder is named with the error" PROPERTIES SKIP_RETURN_CODE 77)
 
 # a run is a transaction on its output folder
-foreach(case interrupted stale foreign concurrent root)
+foreach(case interrupted stale foreign concurrent root killed file-limit planted)
   add_test(NAME "cli: output folder transaction: ${case}"
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
 endforeach()

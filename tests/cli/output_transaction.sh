@@ -24,7 +24,7 @@ interrupted)  # an interrupted run leaves every earlier output byte for byte
   [ $rc -eq 130 ] || fail "exit $rc, expected 130"
   sums "$out" > "$work/after"
   cmp -s "$work/before" "$work/after" || { diff "$work/before" "$work/after"; fail "the earlier outputs changed"; }
-  ls -A "$(dirname "$out")" | grep -q staging && fail "a staging folder was left"
+  ls -A "$(dirname "$out")" | grep staging && { ls -laR "$(dirname "$out")"/.*staging*; fail "a staging folder was left"; }
   echo "earlier outputs unchanged after SIGINT" ;;
 stale)  # a run leaves only its own outputs: nothing of an earlier, different run
   "$vipro" run --quiet $small --out "$out" || fail "the first run failed"
@@ -62,5 +62,44 @@ root)  # the root folder is never an output folder
   [ $rc -ne 0 ] || fail "a run into / succeeded"
   grep -q "cannot be the output folder\|which vipro did not write" "$work/err" || fail "no message"
   echo "refused" ;;
+killed)  # kill -9 at several points of a run: the earlier outputs stay byte for byte; the next run
+         # clears what the killed one left (its staging folder) and nothing else beside --out changed
+  "$vipro" run --quiet $small --out "$out" || fail "the first run failed"
+  sums "$out" > "$work.sums-before"
+  ls -A "$work" > "$work.beside-before"
+  for at in 0.2 0.7 1.5; do
+    "$vipro" run --quiet $small --set seed=5 --set steps=1000000 --set render.every=50 --out "$out" 2>/dev/null &
+    pid=$!
+    sleep $at
+    kill -9 $pid; wait $pid 2>/dev/null
+    sums "$out" > "$work.sums-after"
+    cmp -s "$work.sums-before" "$work.sums-after" || { diff "$work.sums-before" "$work.sums-after"; fail "kill -9 after ${at}s changed the earlier outputs"; }
+  done
+  "$vipro" run --quiet $small --set steps=10 --out "$out" || fail "the run after the kills failed"
+  ls -A "$work" | grep -q staging && fail "the killed runs' staging folders were not cleared"
+  ls -A "$work" > "$work.beside-after"
+  cmp -s "$work.beside-before" "$work.beside-after" || { diff "$work.beside-before" "$work.beside-after"; fail "beside --out changed"; }
+  echo "earlier outputs unchanged after kill -9 at 0.2, 0.7 and 1.5 s; the next run cleared the staging" ;;
+file-limit)  # a run that hits the file size limit (ulimit -f) leaves the earlier outputs as they were
+  "$vipro" run --quiet $small --out "$out" || fail "the first run failed"
+  sums "$out" > "$work/before"
+  ( ulimit -f 100; exec "$vipro" run --quiet --set render.width=640 --set render.height=360 --set steps=400 \
+      --set render.every=1 --out "$out" ) 2> "$work/err"
+  rc=$?
+  cat "$work/err"
+  [ $rc -ne 0 ] || fail "the run succeeded under ulimit -f 100"
+  grep -q "File too large" "$work/err" || fail "no message about the file size limit"
+  grep -q "staging" "$work/err" && fail "the message names the hidden staging folder"
+  sums "$out" > "$work/after"
+  cmp -s "$work/before" "$work/after" || { diff "$work/before" "$work/after"; fail "the earlier outputs changed"; }
+  echo "earlier outputs unchanged after a write failed" ;;
+planted)  # a symbolic link planted where a staging name or a temporary name could be is never followed
+  echo precious > "$work/victim"
+  for name in ".out.AAAAAA.staging" ".out.lock.tmp" "out.incomplete"; do ln -s "$work/victim" "$work/$name"; done
+  "$vipro" run --quiet --no-render --set steps=10 --out "$out" 2> "$work/err"
+  cat "$work/err"
+  [ "$(cat "$work/victim")" = precious ] || fail "the victim file was written through a planted link"
+  [ -L "$out" ] && fail "the output folder became a link"
+  echo "planted links not followed" ;;
 *) fail "unknown case $3" ;;
 esac
