@@ -134,9 +134,9 @@ void plot_states(DrawList& d, const Axes& a, const StatesPlot& p, const RenderDe
 // Where the parts of a frame go, from its size: the arena on the left, the side panel (inset
 // plot, caption, legend) on the right, all in units of u = height / 720.
 struct FrameLayout {
-  float u, panel_left, inset_top, inset_bottom, caption_top;
-  FrameLayout(std::int32_t width, std::int32_t height)
-      : u(static_cast<float>(height) / 720.0f), panel_left(0.655f * static_cast<float>(width)),
+  float width, u, panel_left, inset_top, inset_bottom, caption_top;
+  FrameLayout(std::int32_t w, std::int32_t height)
+      : width(static_cast<float>(w)), u(static_cast<float>(height) / 720.0f), panel_left(0.655f * static_cast<float>(w)),
         inset_top(86 * u), inset_bottom(0.62f * static_cast<float>(height)), caption_top(inset_bottom + 62 * u) {}
 };
 
@@ -332,9 +332,19 @@ void draw_caption(const FrameSnapshot& s, const FrameLayout& L, DrawList& d) {
     start = dot + std::string_view(" · ").size();
   }
   y += 6 * u;
-  d.text(cx, y, "ring: target   faint disc: the value the others hold (k - d)", 13.0f * u, faint);
-  y += 20 * u;
-  d.text(cx, y, "dots: values in flight along the links", 13.0f * u, faint);
+  // the legend, one entry a line when the panel is too narrow for two (small frames)
+  const float room = L.width - cx - 8 * u;
+  const float size = 13.0f * u, step = std::max(20 * u, DrawList::min_text_size + 3);
+  const char* ring = "ring: target", *disc = "faint disc: the value the others hold (k - d)";
+  if (d.text_width(std::string(ring) + "   " + disc, size) <= room) {
+    d.text(cx, y, std::string(ring) + "   " + disc, size, faint);
+  } else {
+    d.text(cx, y, ring, size, faint);
+    y += step;
+    d.text(cx, y, disc, size, faint);
+  }
+  y += step;
+  d.text(cx, y, "dots: values in flight along the links", size, faint);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "vipro/render/draw.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace vipro::render {
@@ -56,12 +58,13 @@ void DrawList::polyline(const float* xy, std::size_t n, float width, Rgba c) {
 
 float DrawList::text(float x, float y, std::string_view utf8, float size, Rgba c, float align) {
   if (!font_) return 0.0f;
+  size = std::max(size, min_text_size);
   const float w = align != 0.0f ? font_->layout(utf8, 0.0f, 0.0f, size, c, nullptr) : 0.0f;
   return font_->layout(utf8, x - align * w, y, size, c, &vertices_);
 }
 
 float DrawList::text_width(std::string_view utf8, float size) const {
-  return font_ ? font_->layout(utf8, 0.0f, 0.0f, size, {}, nullptr) : 0.0f;
+  return font_ ? font_->layout(utf8, 0.0f, 0.0f, std::max(size, min_text_size), {}, nullptr) : 0.0f;
 }
 
 }  // namespace vipro::render

@@ -25,7 +25,11 @@ constexpr int extra_codepoints[] = {0x03B4 /*δ*/, 0x03C4 /*τ*/, 0x03BB /*λ*/,
                                     0x2265 /*≥*/, 0x00B7 /*·*/, 0x00D7 /*×*/, 0x00B1 /*±*/, 0x2013 /*–*/,
                                     0x2192 /*→*/, 0x2713 /*✓*/, 0x00B0 /*°*/};
 constexpr int n_extra = static_cast<int>(sizeof extra_codepoints / sizeof extra_codepoints[0]);
-constexpr float sizes[2] = {14.0f, 22.0f};
+// the sizes the atlas holds; text is drawn from the nearest one above it, sampled down. A third,
+// small size keeps thin strokes (the minus sign of "-1") in 640x360 frames: from the 14 px glyphs
+// a 6 px label is sampled 4x down without mipmaps, and a one-pixel stroke can fall between samples
+constexpr int n_sizes = 3;
+constexpr float sizes[n_sizes] = {8.0f, 14.0f, 22.0f};
 
 // next code point of a UTF-8 string (invalid bytes come back as '?')
 std::uint32_t next_codepoint(std::string_view s, std::size_t& i) {
@@ -61,8 +65,8 @@ const char* ascii_for(std::uint32_t cp) {
 }  // namespace
 
 struct Font::Packed {
-  stbtt_packedchar ascii[2][95];  // stb_truetype's struct: the atlas box and offsets of a glyph
-  stbtt_packedchar extra[2][n_extra];
+  stbtt_packedchar ascii[n_sizes][95];  // stb_truetype's struct: the atlas box and offsets of a glyph
+  stbtt_packedchar extra[n_sizes][n_extra];
 };
 
 namespace {
@@ -161,7 +165,7 @@ void Font::rasterise(const std::vector<std::uint8_t>& bytes) {
   const double line_units = static_cast<double>(ft.face->ascender) - static_cast<double>(ft.face->descender);
   if (!(line_units > 0.0)) throw FontError("a font without ascender and descender");
   const double em_per_height = static_cast<double>(ft.face->units_per_EM) / line_units;
-  for (int s = 0; s < 2; ++s) {
+  for (int s = 0; s < n_sizes; ++s) {
     const double em_pixels = sizes[s] * oversample * em_per_height;
     if (!(em_pixels > 1.0 && em_pixels < 1000.0) ||
         FT_Set_Char_Size(ft.face, 0, static_cast<FT_F26Dot6>(em_pixels * 64.0 + 0.5), 72, 72) != 0)
@@ -205,7 +209,7 @@ float Font::layout(std::string_view s, float x, float y, float size, Rgba c, std
     }
     return width;
   }
-  const int s_index = size > 18.0f ? 1 : 0;
+  const int s_index = size > 18.0f ? 2 : size > 10.0f ? 1 : 0;
   const float scale = size / sizes[s_index];
   float pen = 0.0f, base = 0.0f;  // in packed-size pixels, relative to (x, y)
   for (std::size_t i = 0; i < s.size();) {

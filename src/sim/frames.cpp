@@ -136,7 +136,7 @@ namespace {
 std::string numbered(std::string_view what, const std::vector<std::int32_t>& robots) {
   std::string out = std::to_string(robots.size()) + (robots.size() == 1 ? " robot " : " robots ") + std::string(what) + ":";
   for (std::size_t q = 0; q < robots.size() && q < 6; ++q) out += (q ? ", " : " ") + std::to_string(robots[q]);
-  if (robots.size() > 6) out += ", …";
+  if (robots.size() > 6) out += ", ...";  // the frames' font atlas has no "…"
   return out;
 }
 
