@@ -265,7 +265,7 @@ int run_command(const RunOptions& o) {
                    "%s: the run is unstable%s (expect it with [expect] verdict = \"unstable\")\n",
                    model.source.c_str(), verdict_detail(summary).c_str());
     for (std::size_t at; (at = render_note.find(staging.string())) != std::string::npos;)
-      render_note.replace(at, staging.string().size(), dir.string());
+      render_note.replace(at, staging.string().size(), kept.string());  // where its files are now
     if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
     return judgement.pass && !render_failed ? ok : failed;
   } catch (const io::OutputError& e) {  // a write failed: name the file where the user will look for it
