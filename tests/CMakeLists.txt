@@ -20,7 +20,7 @@ vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cp
 vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp LIBS vipro::analysis vipro::sim)
-vipro_test(test_physics SOURCES physics/test_physics.cpp LIBS vipro::physics)
+vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp LIBS vipro::physics)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)

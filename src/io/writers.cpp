@@ -208,6 +208,11 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"not_at_target", p.not_at_target},
                     {"stuck", p.stuck},
                     {"final_distance", p.final_distance}};
+    if (!m.physics.obstacles.empty()) j["physics"]["obstacles"] = m.physics.obstacles.size();
+    if (m.physics.map)
+      j["physics"]["map"] = {{"image", m.physics.map->image}, {"width", m.physics.map->width},
+                             {"height", m.physics.map->height}, {"occupied_cells", m.physics.map->occupied_cells},
+                             {"boxes", m.physics.map->boxes}};
   } else {
     j["physics"] = nullptr;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vipro/physics/obstacles.hpp"
+
 namespace vipro::physics {
 
 double body_reach(const RobotsDef& robots) {
@@ -15,6 +17,11 @@ Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<co
   for (const Vec2& t : targets) {
     lo_x = std::min(lo_x, t.x), hi_x = std::max(hi_x, t.x);
     lo_y = std::min(lo_y, t.y), hi_y = std::max(hi_y, t.y);
+  }
+  for (const Obstacle& o : physics.obstacles) {  // a fitted arena holds the obstacles too
+    const Bounds b = bounds_of(o);
+    lo_x = std::min(lo_x, b.min_x), hi_x = std::max(hi_x, b.max_x);
+    lo_y = std::min(lo_y, b.min_y), hi_y = std::max(hi_y, b.max_y);
   }
   const double m = physics.arena_margin + body_reach(robots);
   Arena a{lo_x - m, lo_y - m, hi_x + m, hi_y + m};

@@ -7,6 +7,7 @@
 
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/mapping.hpp"
+#include "vipro/physics/obstacles.hpp"
 
 namespace vipro::physics {
 
@@ -98,6 +99,31 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
                        r.error_key.c_str(), i, s.x, s.y, "outside or across", arena.max_x - arena.min_x,
                        arena.max_y - arena.min_y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach);
       return r;
+    }
+  }
+
+  // obstacles: inside a fixed arena, and no robot starting on one
+  for (std::size_t q = 0; q < physics.obstacles.size(); ++q) {
+    const Obstacle& o = physics.obstacles[q];
+    const Bounds b = bounds_of(o);
+    if ((physics.arena_width > 0.0 && (b.min_x < arena.min_x || b.max_x > arena.max_x)) ||
+        (physics.arena_height > 0.0 && (b.min_y < arena.min_y || b.max_y > arena.max_y))) {
+      r.obstacle = static_cast<std::int32_t>(q);
+      r.error = format("obstacle %zu reaches x %.4g .. %.4g, y %.4g .. %.4g m, outside the arena (x %.4g .. %.4g, "
+                       "y %.4g .. %.4g)", q, b.min_x, b.max_x, b.min_y, b.max_y, arena.min_x, arena.max_x, arena.min_y,
+                       arena.max_y);
+      return r;
+    }
+    for (std::int32_t i = 0; i < agents; ++i) {
+      const Vec2 s = starts[static_cast<std::size_t>(i)];
+      const double gap = distance_to(o, s);
+      if (gap < reach) {
+        r.obstacle = static_cast<std::int32_t>(q);
+        r.error = format("robot %d starts at (%.4g, %.4g) m, %.4g m from obstacle %zu, less than its reach %.4g m: "
+                         "a robot cannot start inside an obstacle; move the obstacle or the robot's initial state",
+                         i, s.x, s.y, gap, q, reach);
+        return r;
+      }
     }
   }
 

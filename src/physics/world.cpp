@@ -114,6 +114,36 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
     walls->CreateFixture(&fd);
   }
 
+  // obstacles: static fixtures on one more body; contacts with them count as wall contacts
+  b2Body* fixed = w.world.CreateBody(&wall_def);
+  for (const Obstacle& o : physics.obstacles) {
+    b2FixtureDef fd;
+    fd.friction = f(def.friction);
+    fd.userData.pointer = 0;
+    if (o.shape == ObstacleShape::circle) {
+      b2CircleShape c;
+      c.m_p = b2Vec2(f(o.center.x), f(o.center.y));
+      c.m_radius = f(o.radius);
+      fd.shape = &c;
+      fixed->CreateFixture(&fd);
+    } else if (o.shape == ObstacleShape::polyline) {
+      for (std::size_t k = 0; k + 1 < o.points.size(); ++k) {
+        b2EdgeShape e;
+        e.SetTwoSided(b2Vec2(f(o.points[k].x), f(o.points[k].y)), b2Vec2(f(o.points[k + 1].x), f(o.points[k + 1].y)));
+        fd.shape = &e;
+        fixed->CreateFixture(&fd);
+      }
+    } else {
+      b2Vec2 v[b2_maxPolygonVertices];
+      const auto n = static_cast<std::int32_t>(std::min<std::size_t>(o.points.size(), b2_maxPolygonVertices));
+      for (std::int32_t k = 0; k < n; ++k) v[k] = b2Vec2(f(o.points[static_cast<std::size_t>(k)].x), f(o.points[static_cast<std::size_t>(k)].y));
+      b2PolygonShape p;
+      p.Set(v, n);
+      fd.shape = &p;
+      fixed->CreateFixture(&fd);
+    }
+  }
+
   b2PolygonShape box;
   box.SetAsBox(f(def.length / 2.0), f(def.width / 2.0));
   b2CircleShape disc;

@@ -213,6 +213,31 @@ void draw_arena(const FrameSnapshot& s, const Axes& a, float u, DrawList& d) {
   }
 }
 
+// the static obstacles: filled grey, outlined darker
+void draw_obstacles(const FrameSnapshot& s, const Axes& a, float u, DrawList& d) {
+  const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);
+  const Rgba fill{0.62f, 0.62f, 0.66f, 1}, edge{0.30f, 0.30f, 0.34f, 1};
+  for (const ObstacleGlyph& o : s.obstacles) {
+    if (o.kind == ObstacleGlyph::Kind::disc) {
+      const float r = static_cast<float>(o.radius * ppm);
+      d.disc(a.px(o.cx), a.py(o.cy), r, edge);
+      d.disc(a.px(o.cx), a.py(o.cy), std::max(0.0f, r - 1.5f * u), fill);
+      continue;
+    }
+    std::vector<float> px;
+    for (std::size_t k = 0; k + 1 < o.xy.size(); k += 2) px.push_back(a.px(o.xy[k])), px.push_back(a.py(o.xy[k + 1]));
+    const std::size_t n = px.size() / 2;
+    if (o.kind == ObstacleGlyph::Kind::polygon) {
+      for (std::size_t k = 1; k + 1 < n; ++k)
+        d.triangle(px[0], px[1], px[2 * k], px[2 * k + 1], px[2 * k + 2], px[2 * k + 3], fill);
+      px.push_back(px[0]), px.push_back(px[1]);  // closed outline
+      d.polyline(px.data(), n + 1, 1.5f * u, edge);
+    } else {
+      d.polyline(px.data(), n, std::max(3.0f * u, static_cast<float>(0.03 * ppm)), edge);
+    }
+  }
+}
+
 // the communication graph, with the values in flight along it
 void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, float u, DrawList& d) {
   auto X = [&](double x) { return a.px(x); };
@@ -354,6 +379,7 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
   const FrameLayout layout(width, height);
   const Axes a = frame_arena(s, width, height);
   draw_arena(s, a, layout.u, d);
+  draw_obstacles(s, a, layout.u, d);
   draw_links(s, def, a, layout.u, d);
   draw_robots(s, def, a, layout.u, d);
   draw_hud(s, width, layout.u, d);

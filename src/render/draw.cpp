@@ -1,6 +1,7 @@
 #include "vipro/render/draw.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include <cmath>
 
@@ -40,6 +41,13 @@ void DrawList::disc(float cx, float cy, float radius, Rgba c) {
 void DrawList::ring(float cx, float cy, float radius, float thickness, Rgba c) {
   const float outer = radius + thickness / 2.0f;
   quad(cx, cy, outer, outer, 1.0f, 0.0f, 1.0f, c, 3.0f, radius, thickness / 2.0f);
+}
+
+void DrawList::triangle(float x0, float y0, float x1, float y1, float x2, float y2, Rgba c) {
+  // a rect-kind vertex at local (0, 0) with huge half sizes: the shader's coverage is 1 everywhere
+  constexpr float inside = 1e6f;
+  for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{x1, y1}, std::pair{x2, y2}})
+    vertices_.push_back({x, y, c.r, c.g, c.b, c.a, 0.0f, 0.0f, inside, inside, 0.0f});
 }
 
 void DrawList::line(float x0, float y0, float x1, float y1, float width, Rgba c) {

@@ -148,6 +148,13 @@ std::string Section::key_name(std::string_view key) const {
   return name_.empty() ? std::string(key) : name_ + "." + std::string(key);
 }
 
+Section Section::subsection(std::string_view key) {
+  const toml::node* n = find(key);
+  if (n && !n->is_table())
+    fail(*n, "'" + key_name(key) + "' must be a table ([" + key_name(key) + "]), found " + describe(*n));
+  return Section(n ? n->as_table() : nullptr, key_name(key), overrides_, origin_, known_);
+}
+
 const toml::node* Section::find(std::string_view key) {
   const std::string full = key_name(key);
   known_.insert(full);

@@ -54,6 +54,9 @@ class Section {
 
   // the node for key, an override first; registers key as known
   const toml::node* find(std::string_view key);
+  // the sub-table at key ([physics.map]) as a section of its own (absent: a section without a
+  // table, whose keys can still come from --set); call its finish() too
+  Section subsection(std::string_view key);
   bool has(std::string_view key) { return find(key) != nullptr; }
 
   std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi);

@@ -115,7 +115,10 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
-  const physics::PhysicsDef physics = read_physics(phys);
+  physics::PhysicsDef physics = read_physics(phys);
+  std::vector<toml::source_region> obstacle_where;  // where each [[obstacle]] table is
+  physics.obstacles = read_obstacles(top, obstacle_where);
+  read_map(phys, physics);
   const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
   const render::RenderDef render = read_render(ren);
   const io::OutputDef output = read_output(outp);
@@ -132,6 +135,11 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t c = 0; c < dims; ++c) x0[c * n + i] = def.initial[i * dims + c];
     physics::LayoutReport layout = physics::check_layout(physics, robots, network.agents, x0);
+    if (!layout.error.empty() && layout.obstacle >= 0) {
+      if (static_cast<std::size_t>(layout.obstacle) < obstacle_where.size())
+        detail::fail_at(obstacle_where[static_cast<std::size_t>(layout.obstacle)], origin, layout.error);
+      phys.fail("map", "physics.map: a box of the map's occupied cells: " + layout.error);
+    }
     if (!layout.error.empty()) phys.fail(layout.error_key, layout.error);
     warnings.insert(warnings.end(), layout.warnings.begin(), layout.warnings.end());
   }

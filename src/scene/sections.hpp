@@ -33,6 +33,11 @@ struct NetworkParse {
 };
 NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib);
 
+// the world (read_world.cpp): [[obstacle]] tables (their positions in `where`) and [physics.map],
+// whose occupied cells become merged boxes appended to the physics' obstacles
+std::vector<physics::Obstacle> read_obstacles(Section& top, std::vector<toml::source_region>& where);
+void read_map(Section& phys, physics::PhysicsDef& d);
+
 // the other sections (read_sections.cpp)
 std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims, std::uint32_t seed);
 core::GainDef read_gain(Section& g);

@@ -30,6 +30,17 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.shape = {m.robots.shape == physics::Shape::disc, m.robots.length, m.robots.width, m.robots.radius,
                  m.robots.wheel_base};
   snap_.robots.resize(static_cast<std::size_t>(n));
+  for (const physics::Obstacle& o : m.physics.enabled ? m.physics.obstacles : std::vector<physics::Obstacle>{}) {
+    render::ObstacleGlyph g;
+    if (o.shape == physics::ObstacleShape::circle) {
+      g.kind = render::ObstacleGlyph::Kind::disc, g.cx = o.center.x, g.cy = o.center.y, g.radius = o.radius;
+    } else {
+      g.kind = o.shape == physics::ObstacleShape::polyline ? render::ObstacleGlyph::Kind::polyline
+                                                           : render::ObstacleGlyph::Kind::polygon;
+      for (const physics::Vec2& p : o.points) g.xy.push_back(p.x), g.xy.push_back(p.y);
+    }
+    snap_.obstacles.push_back(std::move(g));
+  }
   const core::Graph& g = c.graph();
   // the CSR link on which `to` hears `from`, -1 if none
   auto link = [&](std::int32_t to, std::int32_t from) -> std::int64_t {

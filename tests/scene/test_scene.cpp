@@ -215,3 +215,42 @@ TEST_CASE("warnings: overlapping formation slots or lanes, targets that may leav
   CHECK_FALSE(warns({"network.dimensions=2"}, "formation slots"));  // the default spacing keeps them apart
   CHECK(warns({"network.dimensions=2", "robots.formation=\"none\""}, "formation slots 0 m apart"));
 }
+
+TEST_CASE("[[obstacle]] tables: shapes read, mistakes refused at their position", "[scene][obstacles]") {
+  const scene::Model m = scene::load_string(
+      "[[obstacle]]\nshape = \"box\"\ncenter = [3.0, 0.0]\nsize = [0.4, 0.2]\nangle = 90\n"
+      "[[obstacle]]\nshape = \"circle\"\ncenter = [-3.0, 2.0]\nradius = 0.1\n"
+      "[[obstacle]]\nshape = \"polygon\"\npoints = [[3, 3], [3.5, 3], [3.2, 3.6]]\n"
+      "[[obstacle]]\nshape = \"polyline\"\npoints = [[-3, -3], [-2, -3.5]]\n",
+      "s.toml");
+  REQUIRE(m.physics.obstacles.size() == 4);
+  CHECK(m.physics.obstacles[0].points.size() == 4);
+  CHECK(m.physics.obstacles[1].radius == 0.1);
+  CHECK(error_of("[[obstacle]]\nshape = \"blob\"\n") ==
+        "2:9: obstacle[0].shape: expected one of box | circle | polygon | polyline, found a string ('blob') @s.toml");
+  CHECK_THAT(error_of("[[obstacle]]\nshape = \"polygon\"\npoints = [[0, 3], [1, 3], [1, 4], [0.9, 3.2]]\n"),
+             Catch::StartsWith("3:10: obstacle[0].points: the polygon must be convex"));
+  CHECK_THAT(error_of("[[obstacle]]\nshape = \"circle\"\ncenter = [0, 3]\n"),
+             Catch::StartsWith("1:1: obstacle[0]: needs 'radius'"));
+  CHECK_THAT(error_of("[[obstacle]]\nshape = \"box\"\ncenter = [0, 3]\nsize = [1, 1]\nradius = 2\n"),
+             Catch::StartsWith("5:10: obstacle[0].radius: only for shape = \"circle\""));
+  CHECK_THAT(error_of("[[obstacle]]\nshape = \"box\"\ncenter = [0, 3]\nsize = [1, 1]\nheight = 2\n"),
+             Catch::Contains("unknown key"));
+  // a robot may not start inside one: the error is at the obstacle's table
+  CHECK_THAT(error_of("[[obstacle]]\nshape = \"circle\"\ncenter = [0.0, 0.0]\nradius = 3\n"),
+             Catch::StartsWith("1:1: robot ") && Catch::Contains("cannot start inside an obstacle"));
+}
+
+TEST_CASE("a map image becomes a few merged boxes, read relative to the scene file", "[scene][obstacles]") {
+  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/map-room.toml");
+  REQUIRE(m.physics.map);
+  CHECK(m.physics.map->width == 60);
+  CHECK(m.physics.map->height == 40);
+  CHECK(m.physics.map->occupied_cells > 300);
+  CHECK(m.physics.map->boxes <= 10);  // walls, the divider's two halves, the pillar
+  CHECK(m.physics.obstacles.size() == static_cast<std::size_t>(m.physics.map->boxes));
+  CHECK_THAT(error_of("[physics.map]\nimage = \"no-such.pgm\"\n"), Catch::StartsWith("2:9: physics.map.image: no such file"));
+  CHECK_THAT(error_of("[physics.map]\nimage = \"" VIPRO_SOURCE_DIR "/README.md\"\n"),
+             Catch::Contains("is not an image stb_image reads"));
+  CHECK_THAT(error_of("[physics.map]\nimage = \"x.pgm\"\nresolution = 0\n"), Catch::StartsWith("3:14: physics.map.resolution"));
+}

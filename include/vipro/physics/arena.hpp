@@ -16,8 +16,8 @@ struct Arena {
 // half the chassis' largest extent: the disc's radius, half the box's diagonal
 double body_reach(const RobotsDef& robots);
 
-// the walls: the box around the initial targets plus arena_margin and the body, or of
-// arena_width x arena_height (when set) centred on the initial targets' box
+// the walls: the box around the initial targets and the obstacles plus arena_margin and the body,
+// or of arena_width x arena_height (when set) centred on that box
 Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets);
 
 }  // namespace vipro::physics

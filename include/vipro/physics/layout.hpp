@@ -14,6 +14,7 @@ namespace vipro::physics {
 struct LayoutReport {
   std::string error;      // "" when the robots fit
   std::string error_key;  // the [physics] key the error belongs to: "arena_width" or "arena_height"
+  std::int32_t obstacle = -1;  // or the obstacle it belongs to (its index in physics.obstacles)
   std::vector<std::string> warnings;
 };
 

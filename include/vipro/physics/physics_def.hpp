@@ -4,14 +4,38 @@
 // them. Units are SI: metres, seconds, kilograms, newtons.
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <utility>
 #include <vector>
+
+#include "vipro/physics/robot.hpp"
 
 namespace vipro::physics {
 
 enum class Coupling {
   reference,  // the consensus runs on its own states and the robots track them
   feedback,   // each update uses the robots' measured positions (their lag adds to the delay)
+};
+
+// A static obstacle in the arena's frame (metres): `[[obstacle]]` tables, and the merged boxes of
+// a map's occupied cells.
+enum class ObstacleShape { box, circle, polygon, polyline };
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::box;
+  std::vector<Vec2> points;  // box: its 4 corners; polygon: convex, counter-clockwise; polyline: its vertices
+  Vec2 center;               // circle (and the box's centre)
+  double radius = 0.0;       // circle
+};
+
+// An occupancy map read at load (`[physics.map]`, the ROS map_server convention)
+struct MapInfo {
+  std::string image;              // as the scene names it
+  double resolution = 0.05;       // m per pixel
+  double origin_x = 0.0, origin_y = 0.0;  // m: the world position of the image's lower-left corner
+  std::int32_t width = 0, height = 0;     // pixels
+  std::int64_t occupied_cells = 0;
+  std::int32_t boxes = 0;         // the static fixtures they became
 };
 
 struct PhysicsDef {
@@ -25,6 +49,8 @@ struct PhysicsDef {
   double arena_height = 0.0;             // m; 0: fit the initial targets plus arena_margin
   double arena_margin = 1.0;             // m around the initial targets when the arena is fitted
   double gravity = 9.81;                 // m/s², for the wheels' friction limits (the world is top-down)
+  std::vector<Obstacle> obstacles;       // [[obstacle]] tables, then the map's boxes
+  std::optional<MapInfo> map;
 };
 
 enum class Mapping {

@@ -41,10 +41,12 @@ class DrawList {
   void line(float x0, float y0, float x1, float y1, float width, Rgba c);
   // polyline through n points (x, y interleaved)
   void polyline(const float* xy, std::size_t n, float width, Rgba c);
-  // text with its baseline at y; align: 0 left, 0.5 centre, 1 right; returns the width in px
+  // a filled triangle, without anti-aliasing (outline it with lines for smooth edges)
+  void triangle(float x0, float y0, float x1, float y1, float x2, float y2, Rgba c);
   // text is never drawn below this many pixels: smaller, a 640x360 frame's labels are unreadable
   // and thin strokes (the minus of "-1") vanish
   static constexpr float min_text_size = 9.0f;
+  // text with its baseline at y; align: 0 left, 0.5 centre, 1 right; returns the width in px
   float text(float x, float y, std::string_view utf8, float size, Rgba c, float align = 0.0f);
   float text_width(std::string_view utf8, float size) const;
 

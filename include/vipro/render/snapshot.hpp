@@ -22,6 +22,13 @@ struct Message {
   double progress = 0.0;
 };
 
+// a static obstacle, in metres: a disc, a filled convex polygon, or a wall along a polyline
+struct ObstacleGlyph {
+  enum class Kind { disc, polygon, polyline } kind = Kind::polygon;
+  double cx = 0.0, cy = 0.0, radius = 0.0;  // disc
+  std::vector<double> xy;                   // polygon, polyline: x, y interleaved
+};
+
 struct RobotShape {
   bool disc = false;
   double length = 0.2, width = 0.15, radius = 0.1, wheel_base = 0.14;  // m
@@ -46,6 +53,7 @@ struct FrameSnapshot {
   // the arena
   double min_x = 0.0, min_y = 0.0, max_x = 1.0, max_y = 1.0;  // m
   RobotShape shape;
+  std::vector<ObstacleGlyph> obstacles;
   std::vector<RobotGlyph> robots;                 // (robots)
   std::vector<std::pair<std::int32_t, std::int32_t>> edges;  // undirected communication links
   std::vector<Message> messages;                  // in flight

@@ -1,0 +1,30 @@
+#pragma once
+// Geometry of the static obstacles (pure: no Box2D), shared by the scene loader's checks, the
+// tests and the planner: distances, and an occupancy grid merged into a few boxes.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "vipro/physics/physics_def.hpp"
+
+namespace vipro::physics {
+
+// the distance from p to the obstacle's region (0 inside a box, polygon or circle)
+double distance_to(const Obstacle& o, Vec2 p);
+// the axis-aligned box around it
+struct Bounds {
+  double min_x, min_y, max_x, max_y;
+};
+Bounds bounds_of(const Obstacle& o);
+
+// a box of size (w, h) centred at c, turned by `angle` radians counter-clockwise
+Obstacle make_box(Vec2 c, double w, double h, double angle);
+
+// Occupied cells of a grid (row 0 at the top, as images are stored) into boxes: runs of occupied
+// cells along each row, merged with the identical run of the rows below them. `origin` is the
+// world position of the grid's lower-left corner, `resolution` metres per cell.
+std::vector<Obstacle> merge_occupied(std::span<const std::uint8_t> occupied, std::int32_t width, std::int32_t height,
+                                     double resolution, Vec2 origin);
+
+}  // namespace vipro::physics

@@ -1,0 +1,101 @@
+#include "vipro/physics/obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace vipro::physics {
+
+namespace {
+
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+}
+
+// inside a convex, counter-clockwise polygon
+bool inside(std::span<const Vec2> poly, Vec2 p) {
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < 0.0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double distance_to(const Obstacle& o, Vec2 p) {
+  if (o.shape == ObstacleShape::circle) return std::max(0.0, std::hypot(p.x - o.center.x, p.y - o.center.y) - o.radius);
+  const bool closed = o.shape != ObstacleShape::polyline;
+  if (closed && inside(o.points, p)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t n = o.points.size(), edges = closed ? n : n - 1;
+  for (std::size_t i = 0; i < edges; ++i) best = std::min(best, segment_distance(p, o.points[i], o.points[(i + 1) % n]));
+  return best;
+}
+
+Bounds bounds_of(const Obstacle& o) {
+  if (o.shape == ObstacleShape::circle)
+    return {o.center.x - o.radius, o.center.y - o.radius, o.center.x + o.radius, o.center.y + o.radius};
+  Bounds b{o.points[0].x, o.points[0].y, o.points[0].x, o.points[0].y};
+  for (const Vec2& q : o.points)
+    b = {std::min(b.min_x, q.x), std::min(b.min_y, q.y), std::max(b.max_x, q.x), std::max(b.max_y, q.y)};
+  return b;
+}
+
+Obstacle make_box(Vec2 c, double w, double h, double angle) {
+  Obstacle o;
+  o.shape = ObstacleShape::box;
+  o.center = c;
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  for (const auto& [u, v] : {std::pair{-0.5, -0.5}, std::pair{0.5, -0.5}, std::pair{0.5, 0.5}, std::pair{-0.5, 0.5}})
+    o.points.push_back({c.x + ca * u * w - sa * v * h, c.y + sa * u * w + ca * v * h});
+  return o;
+}
+
+std::vector<Obstacle> merge_occupied(std::span<const std::uint8_t> occupied, std::int32_t width, std::int32_t height,
+                                     double resolution, Vec2 origin) {
+  // open rectangles by their run [x0, x1): the row (from the bottom) where they start
+  struct Open {
+    std::int32_t bottom = 0, top = 0;  // rows from the bottom, [bottom, top]
+  };
+  std::map<std::pair<std::int32_t, std::int32_t>, Open> open;
+  std::vector<Obstacle> out;
+  auto close = [&](std::pair<std::int32_t, std::int32_t> run, const Open& o) {
+    const double w = (run.second - run.first) * resolution, h = (o.top - o.bottom + 1) * resolution;
+    out.push_back(make_box({origin.x + run.first * resolution + w / 2.0, origin.y + o.bottom * resolution + h / 2.0},
+                           w, h, 0.0));
+  };
+  for (std::int32_t r = 0; r < height; ++r) {  // r: rows from the bottom
+    const std::int32_t image_row = height - 1 - r;
+    std::map<std::pair<std::int32_t, std::int32_t>, Open> next;
+    for (std::int32_t x = 0; x < width;) {
+      if (!occupied[static_cast<std::size_t>(image_row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]) {
+        ++x;
+        continue;
+      }
+      std::int32_t end = x;
+      while (end < width &&
+             occupied[static_cast<std::size_t>(image_row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(end)])
+        ++end;
+      const auto run = std::make_pair(x, end);
+      auto it = open.find(run);
+      if (it != open.end()) {
+        next[run] = {it->second.bottom, r};
+        open.erase(it);
+      } else {
+        next[run] = {r, r};
+      }
+      x = end;
+    }
+    for (const auto& [run, o] : open) close(run, o);  // runs that did not continue into this row
+    open = std::move(next);
+  }
+  for (const auto& [run, o] : open) close(run, o);
+  return out;
+}
+
+}  // namespace vipro::physics

@@ -1,0 +1,83 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "vipro/physics/obstacles.hpp"
+#include "vipro/physics/world.hpp"
+
+using namespace vipro::physics;
+
+TEST_CASE("distances to obstacles: inside is 0, outside the nearest edge", "[physics][obstacles]") {
+  const Obstacle box = make_box({0, 0}, 2.0, 1.0, 0.0);
+  CHECK(distance_to(box, {0.2, 0.1}) == 0.0);
+  CHECK(distance_to(box, {3.0, 0.0}) == Approx(2.0));
+  CHECK(distance_to(box, {2.0, 1.5}) == Approx(std::hypot(1.0, 1.0)));
+  const Obstacle turned = make_box({0, 0}, 2.0, 1.0, 3.141592653589793 / 2);  // now 1 wide, 2 high
+  CHECK(distance_to(turned, {0.0, 1.5}) == Approx(0.5).margin(1e-12));
+  Obstacle c;
+  c.shape = ObstacleShape::circle, c.center = {1, 1}, c.radius = 0.5;
+  CHECK(distance_to(c, {1, 3}) == Approx(1.5));
+  Obstacle wall;
+  wall.shape = ObstacleShape::polyline, wall.points = {{0, 0}, {1, 0}, {1, 1}};
+  CHECK(distance_to(wall, {0.5, 0.5}) == Approx(0.5));  // a polyline has no inside
+}
+
+TEST_CASE("an occupancy grid becomes disjoint boxes that cover exactly its occupied cells", "[physics][obstacles]") {
+  const std::int32_t w = 23, h = 17;
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(w * h));
+  std::uint32_t state = 12345;  // a fixed pattern: walls, blobs, single cells
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const auto x = static_cast<std::int32_t>(i % w), y = static_cast<std::int32_t>(i / w);
+    cells[i] = (x == 0 || y == h - 1 || (x > 5 && x < 9 && y > 3 && y < 12) || (state >> 28) == 0) ? 1 : 0;
+  }
+  const double res = 0.1;
+  const std::vector<Obstacle> boxes = merge_occupied(cells, w, h, res, {-1.0, 2.0});
+  std::set<std::pair<int, int>> covered;  // (column, row from the bottom)
+  for (const Obstacle& b : boxes) {
+    const Bounds bb = bounds_of(b);
+    for (int x = static_cast<int>(std::lround((bb.min_x + 1.0) / res)); x < std::lround((bb.max_x + 1.0) / res); ++x)
+      for (int y = static_cast<int>(std::lround((bb.min_y - 2.0) / res)); y < std::lround((bb.max_y - 2.0) / res); ++y)
+        CHECK(covered.insert({x, y}).second);  // no cell twice
+  }
+  std::size_t occupied = 0;
+  for (std::int32_t i = 0; i < w * h; ++i)
+    if (cells[static_cast<std::size_t>(i)]) {
+      ++occupied;
+      CHECK(covered.count({i % w, h - 1 - i / w}) == 1);
+    }
+  CHECK(covered.size() == occupied);
+  CHECK(boxes.size() < occupied / 3);  // merged, not one box per cell
+}
+
+TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's boxes in its way", "[physics][obstacles]") {
+  PhysicsDef phys;
+  RobotsDef def;
+  phys.obstacles.push_back(make_box({1.0, 0.0}, 0.3, 1.0, 0.3));
+  Obstacle disc;
+  disc.shape = ObstacleShape::circle, disc.center = {0.0, 1.0}, disc.radius = 0.2;
+  phys.obstacles.push_back(disc);
+  Obstacle wall;
+  wall.shape = ObstacleShape::polyline, wall.points = {{-1.2, -0.6}, {-0.8, -1.0}, {-0.2, -1.1}};
+  phys.obstacles.push_back(wall);
+  const std::vector<std::uint8_t> cells = {1, 1, 1, 0, 1, 1};  // a 3 x 2 map: an L of 0.1 m cells
+  for (const Obstacle& b : merge_occupied(cells, 3, 2, 0.1, {0.6, 0.9})) phys.obstacles.push_back(b);
+  // four robots at the origin's corners, each sent through an obstacle
+  const std::vector<Pose> starts = {{0.3, 0.0, 0.0}, {0.0, 0.4, 1.57}, {-0.5, -0.3, -2.3}, {0.4, 0.6, 0.8}};
+  const std::vector<Vec2> targets = {{1.8, 0.1}, {0.0, 1.8}, {-0.7, -1.6}, {0.9, 1.3}};
+  std::vector<Vec2> fit(targets);
+  for (const Pose& p : starts) fit.push_back({p.x, p.y});
+  World w(phys, def, starts, fit_arena(phys, def, fit));
+  for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
+  // the chassis' centre stays at least its half width (minus Box2D's slop) from every obstacle
+  const double half = def.width / 2.0 - 0.01;
+  double closest = 1e9;
+  for (int k = 0; k < 600; ++k) {
+    w.advance();
+    for (const RobotSample& r : w.samples())
+      for (const Obstacle& o : phys.obstacles) closest = std::min(closest, distance_to(o, {r.pose.x, r.pose.y}));
+  }
+  CHECK(closest >= half);
+  CHECK(w.stats().wall_contacts > 0);  // they did run into them
+}
