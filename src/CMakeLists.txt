@@ -41,7 +41,7 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
 # where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
 vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp)
 # the only layer that sees Box2D (privately)
-vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE box2d::box2d)
+vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render

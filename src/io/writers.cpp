@@ -80,7 +80,7 @@ void StatesWriter::on_finish(const metrics::Summary&) { file_.commit(); }
 RobotsWriter::RobotsWriter(const std::filesystem::path& file, const scene::Model& model)
     : file_(file), every_(model.output.every), steps_(model.steps) {
   line_.reserve(4096);
-  file_.write("time,step,robot,x,y,theta,v,omega,target_x,target_y\n");
+  file_.write("time,step,robot,x,y,theta,v,omega,target_x,target_y,measured_x,measured_y,measured_theta\n");
 }
 
 void RobotsWriter::on_step(const sim::StepView& v) {
@@ -94,7 +94,8 @@ void RobotsWriter::on_step(const sim::StepView& v) {
     append_integer(line_, k);
     line_ += ',';
     append_integer(line_, static_cast<std::int64_t>(i));
-    for (double x : {r.pose.x, r.pose.y, r.pose.theta, r.v, r.omega, r.target.x, r.target.y}) {
+    for (double x : {r.pose.x, r.pose.y, r.pose.theta, r.v, r.omega, r.target.x, r.target.y, r.measured.x, r.measured.y,
+                     r.measured.theta}) {
       line_ += ',';
       append_number(line_, x);
     }

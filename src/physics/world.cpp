@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vipro/core/counter_rng.hpp"
 #include "vipro/physics/controller.hpp"
 
 namespace vipro::physics {
@@ -30,6 +31,8 @@ struct World::Impl final : b2ContactListener {
   WorldStats stats;
   double dt = 0.0;
   std::int64_t substeps_done = 0;
+  std::int64_t periods_done = 0;
+  std::vector<Vec2> drift;  // odometry drift per robot, m
 
   // fixtures carry 1 + robot index; walls carry 0
   void BeginContact(b2Contact* contact) override {
@@ -54,12 +57,36 @@ struct World::Impl final : b2ContactListener {
     s.omega = body->GetAngularVelocity();
   }
 
+  // what robot i's sensors say after `periods_done` periods: the true pose, the drift's random walk
+  // (one step of σ √period per period), and white noise
+  void measure(std::size_t i) {
+    const SensingDef& n = physics.sensing;
+    RobotSample& s = samples[i];
+    s.measured = s.pose;
+    if (!n.any()) return;
+    const auto step = static_cast<std::uint64_t>(periods_done);
+    if (n.odometry_drift > 0.0 && periods_done > 0) {
+      const double walk = n.odometry_drift * std::sqrt(physics.period);
+      drift[i].x += walk * core::counter_normal(n.seed, 2 * i, step, core::Stream::odometry);
+      drift[i].y += walk * core::counter_normal(n.seed, 2 * i + 1, step, core::Stream::odometry);
+    }
+    s.measured.x += drift[i].x + n.position_noise * core::counter_normal(n.seed, 3 * i, step, core::Stream::sensing);
+    s.measured.y += drift[i].y + n.position_noise * core::counter_normal(n.seed, 3 * i + 1, step, core::Stream::sensing);
+    s.measured.theta =
+        wrap_angle(s.measured.theta + n.heading_noise * core::counter_normal(n.seed, 3 * i + 2, step, core::Stream::sensing));
+  }
+
   void substep() {
     const double accel_step = def.max_wheel_accel * dt;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       b2Body* body = bodies[i];
       const WheelCommand cmd = go_to(samples[i].pose, samples[i].target, def);
-      const double want[2] = {cmd.left, cmd.right};
+      double want[2] = {cmd.left, cmd.right};
+      if (physics.sensing.wheel_noise > 0.0)
+        for (int w = 0; w < 2; ++w)
+          want[w] += physics.sensing.wheel_noise *
+                     core::counter_normal(physics.sensing.seed, 2 * i + static_cast<std::size_t>(w),
+                                          static_cast<std::uint64_t>(substeps_done), core::Stream::wheel);
       const b2Vec2 fwd = body->GetWorldVector(b2Vec2(1.0f, 0.0f));
       const b2Vec2 side = body->GetWorldVector(b2Vec2(0.0f, 1.0f));
       for (int w = 0; w < 2; ++w) {
@@ -171,6 +198,8 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
     w.sample(i);
     w.samples[i].target = {start[i].x, start[i].y};
   }
+  w.drift.assign(n, Vec2{});
+  for (std::size_t i = 0; i < n; ++i) w.measure(i);
 }
 
 World::~World() = default;
@@ -181,6 +210,8 @@ void World::set_target(std::int32_t i, Vec2 target) { impl_->samples[static_cast
 
 void World::advance() {
   for (std::int32_t s = 0; s < impl_->physics.substeps; ++s) impl_->substep();
+  ++impl_->periods_done;
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) impl_->measure(i);
 }
 
 double World::time() const { return static_cast<double>(impl_->substeps_done) * impl_->dt; }

@@ -190,4 +190,18 @@ void read_map(Section& phys, physics::PhysicsDef& d) {
   d.map = info;
 }
 
+physics::SensingDef read_sensing(Section& s, std::uint32_t seed, bool physics_enabled) {
+  physics::SensingDef d;
+  d.position_noise = s.number("position_noise", 0.0, 0.0, 100.0);
+  d.heading_noise = s.number("heading_noise", 0.0, 0.0, pi);
+  d.odometry_drift = s.number("odometry_drift", 0.0, 0.0, 100.0);
+  d.wheel_noise = s.number("wheel_noise", 0.0, 0.0, 100.0);
+  d.seed = seed;
+  if (d.any() && !physics_enabled) {
+    for (const char* k : {"position_noise", "heading_noise", "odometry_drift", "wheel_noise"})
+      if (s.has(k)) s.fail(k, "sensing." + std::string(k) + ": sensing noise needs the robots (physics.enabled = true)");
+  }
+  return d;
+}
+
 }  // namespace vipro::scene::detail

@@ -101,8 +101,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   for (std::string_view s : detail::section_names) tables[s] = section_table(top, s);
   auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known); };
   Section net = section("network"), init = section("initial"), gain = section("gain"), conv = section("convergence"),
-          exp = section("expect"), phys = section("physics"), rob = section("robots"), ren = section("render"),
-          outp = section("output");
+          exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
+          ren = section("render"), outp = section("output");
 
   NetworkParse network = read_network(net, seed, memory_limit);
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
@@ -119,13 +119,14 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   std::vector<toml::source_region> obstacle_where;  // where each [[obstacle]] table is
   physics.obstacles = read_obstacles(top, obstacle_where);
   read_map(phys, physics);
+  physics.sensing = read_sensing(sens, seed, physics.enabled);
   const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
   const render::RenderDef render = read_render(ren);
   const io::OutputDef output = read_output(outp);
 
   // unknown keys last, once every known key has been registered (for the suggestions)
   top.finish();
-  for (Section* s : {&net, &init, &gain, &conv, &exp, &phys, &rob, &ren, &outp}) s->finish();
+  for (Section* s : {&net, &init, &gain, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
   check_outputs(top, steps, network, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);

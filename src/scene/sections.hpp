@@ -37,6 +37,8 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
 // whose occupied cells become merged boxes appended to the physics' obstacles
 std::vector<physics::Obstacle> read_obstacles(Section& top, std::vector<toml::source_region>& where);
 void read_map(Section& phys, physics::PhysicsDef& d);
+// [sensing]: measurement and actuation noise (needs the robots when any of it is on)
+physics::SensingDef read_sensing(Section& s, std::uint32_t seed, bool physics_enabled);
 
 // the other sections (read_sections.cpp)
 std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims, std::uint32_t seed);

@@ -50,7 +50,7 @@ class Robots {
 
   // row k: the robots' spread in state units and their tracking error
   void observe(std::int64_t k) {
-    measure();
+    measure(false);  // the metrics: where the robots really are
     const std::int32_t n = model_.consensus.agents();
     tracker_.observe(k, core::disagreement(measured_, n, model_.consensus.dimensions()));
     const double t = static_cast<double>(k) * model_.physics.period;
@@ -77,7 +77,7 @@ class Robots {
       world_->set_target(i, map_.target(i, x[static_cast<std::size_t>(i)], two_d ? y[static_cast<std::size_t>(i)] : 0.0));
     world_->advance();
     if (model_.physics.coupling == physics::Coupling::feedback) {
-      measure();
+      measure(true);  // the protocol: what the robots' sensors say
       core::overwrite_current(model_.consensus, state, measured_);
     }
   }
@@ -106,14 +106,15 @@ class Robots {
   }
 
  private:
-  // robot positions in state units, coordinate-major (D x N)
-  void measure() {
+  // robot positions in state units, coordinate-major (D x N): measured by their sensors, or true
+  void measure(bool sensed) {
     const std::int32_t n = model_.consensus.agents();
     const bool two_d = model_.consensus.dimensions() == 2;
     auto s = world_->samples();
     for (std::int32_t i = 0; i < n; ++i) {
       double x = 0.0, y = 0.0;
-      map_.to_state(i, s[static_cast<std::size_t>(i)].pose, x, y);
+      const physics::RobotSample& r = s[static_cast<std::size_t>(i)];
+      map_.to_state(i, sensed ? r.measured : r.pose, x, y);
       measured_[static_cast<std::size_t>(i)] = x;
       if (two_d) measured_[static_cast<std::size_t>(n + i)] = y;
     }

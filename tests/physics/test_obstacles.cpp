@@ -81,3 +81,63 @@ TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's b
   CHECK(closest >= half);
   CHECK(w.stats().wall_contacts > 0);  // they did run into them
 }
+
+namespace {
+
+// n robots at rest on their targets, 1 m apart on a line
+World resting(std::size_t n, const SensingDef& sensing, PhysicsDef& phys, RobotsDef& def) {
+  phys.sensing = sensing;
+  std::vector<Pose> starts;
+  std::vector<Vec2> fit;
+  for (std::size_t i = 0; i < n; ++i) starts.push_back({static_cast<double>(i), 0.0, 0.0}), fit.push_back({static_cast<double>(i), 0.0});
+  return World(phys, def, starts, fit_arena(phys, def, fit));
+}
+
+}  // namespace
+
+TEST_CASE("sensing: white noise of the configured σ, a drift growing as √t, none when off", "[physics][sensing]") {
+  PhysicsDef phys;
+  RobotsDef def;
+  {
+    World w = resting(50, {.position_noise = 0.01, .heading_noise = 0.02, .seed = 7}, phys, def);
+    double sx = 0.0, sxx = 0.0, st = 0.0;
+    std::size_t count = 0;
+    for (int k = 0; k < 2000; ++k) {
+      w.advance();
+      for (const RobotSample& r : w.samples()) {
+        const double e = r.measured.x - r.pose.x, t = wrap_angle(r.measured.theta - r.pose.theta);
+        sx += e, sxx += e * e, st += t * t, ++count;
+      }
+    }
+    const double n = static_cast<double>(count);  // 10⁵ samples: σ's sampling error is σ / √(2n) ≈ 0.2 %
+    CHECK(std::fabs(sx / n) < 4 * 0.01 / std::sqrt(n));
+    CHECK(std::sqrt(sxx / n) == Approx(0.01).epsilon(0.01));
+    CHECK(std::sqrt(st / n) == Approx(0.02).epsilon(0.01));
+  }
+  {
+    PhysicsDef p2;
+    World w = resting(400, {.odometry_drift = 0.02, .seed = 9}, p2, def);
+    auto spread = [&] {
+      double s = 0.0;
+      for (const RobotSample& r : w.samples()) s += (r.measured.x - r.pose.x) * (r.measured.x - r.pose.x);
+      return std::sqrt(s / static_cast<double>(w.samples().size()));
+    };
+    for (int k = 0; k < 200; ++k) w.advance();  // 10 s
+    const double at10 = spread();
+    for (int k = 0; k < 600; ++k) w.advance();  // 40 s
+    const double at40 = spread();
+    CHECK(at10 == Approx(0.02 * std::sqrt(10.0)).epsilon(0.1));  // 400 walks: ±7 % sampling error
+    CHECK(at40 / at10 == Approx(2.0).epsilon(0.12));
+  }
+  {
+    PhysicsDef p3;
+    World w = resting(3, {}, p3, def);
+    for (int k = 0; k < 20; ++k) {
+      w.advance();
+      for (const RobotSample& r : w.samples()) {
+        CHECK(r.measured.x == r.pose.x);
+        CHECK(r.measured.theta == r.pose.theta);
+      }
+    }
+  }
+}

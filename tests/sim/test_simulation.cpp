@@ -314,3 +314,18 @@ TEST_CASE("outputs get the permissions the umask gives, not the private ones of 
   CHECK((st.st_mode & 0777) == (0777 & ~mask));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("sensing noise under feedback coupling: the protocol uses the measured positions, reruns agree bit for bit",
+          "[sim][physics][sensing]") {
+  const std::vector<std::string> noisy = {"physics.coupling=\"feedback\"", "network.delay=0", "steps=300",
+                                          "sensing.position_noise=0.01", "sensing.odometry_drift=0.005",
+                                          "sensing.wheel_noise=0.01"};
+  const metrics::Summary a = sim::run(scene::load_default(noisy));
+  const metrics::Summary b = sim::run(scene::load_default(noisy));
+  CHECK(a.consensus_value == b.consensus_value);
+  CHECK(a.physics->path_length == b.physics->path_length);
+  const metrics::Summary quiet = sim::run(scene::load_default({"physics.coupling=\"feedback\"", "network.delay=0", "steps=300"}));
+  CHECK(a.consensus_value != quiet.consensus_value);  // the noise reached the protocol
+  CHECK_THROWS_WITH(scene::load_default({"physics.enabled=false", "sensing.position_noise=0.1"}),
+                    Catch::Contains("sensing noise needs the robots"));
+}

@@ -38,6 +38,18 @@ struct MapInfo {
   std::int32_t boxes = 0;         // the static fixtures they became
 };
 
+// Sensing and actuation noise ([sensing]), all counter-based draws of the scene's seed: the
+// measured pose is the true one plus odometry drift (a random walk, m/√s) plus white noise; the
+// wheels' set speeds get white noise every Box2D step. Zero everywhere: no noise at all.
+struct SensingDef {
+  double position_noise = 0.0;  // σ, m, per coordinate
+  double heading_noise = 0.0;   // σ, rad
+  double odometry_drift = 0.0;  // m/√s: the drift's σ after t seconds is odometry_drift · √t
+  double wheel_noise = 0.0;     // σ, m/s, on each wheel's set speed
+  std::uint64_t seed = 0;       // the scene's seed
+  bool any() const { return position_noise > 0.0 || heading_noise > 0.0 || odometry_drift > 0.0 || wheel_noise > 0.0; }
+};
+
 struct PhysicsDef {
   bool enabled = true;                   // false: the consensus alone, no robots
   Coupling coupling = Coupling::reference;
@@ -50,6 +62,7 @@ struct PhysicsDef {
   double arena_margin = 1.0;             // m around the initial targets when the arena is fitted
   double gravity = 9.81;                 // m/s², for the wheels' friction limits (the world is top-down)
   std::vector<Obstacle> obstacles;       // [[obstacle]] tables, then the map's boxes
+  SensingDef sensing;
   std::optional<MapInfo> map;
 };
 

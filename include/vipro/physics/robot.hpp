@@ -22,6 +22,7 @@ struct RobotSample {
   double omega = 0.0;  // rad/s
   double lateral = 0.0;  // m/s, sideways speed of the axle centre (the no-slip constraint keeps it ~0)
   Vec2 target;         // m
+  Pose measured;       // what the robot's sensors say (the true pose without [sensing] noise)
 };
 
 inline double wrap_angle(double a) {  // to (-π, π]
