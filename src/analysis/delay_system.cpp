@@ -54,12 +54,19 @@ Eigen::MatrixXcd DelaySystem::polynomial(cd z) const {
 
 namespace {
 
-// bases of the right and left null spaces of p, m vectors each: the singular vectors of its m
-// smallest singular values
+// bases of the right and left null spaces of p: the singular vectors of its smallest singular
+// values. A root of multiplicity m has at most min(m, N) independent eigenvectors (fewer when it is
+// defective, as the multiple root at 0 of a singular adjacency matrix is): the count is those
+// singular values below 1e-8 of the largest, at least one.
 void null_spaces(const Eigen::MatrixXcd& p, std::int32_t m, Eigen::MatrixXcd& right, Eigen::MatrixXcd& left) {
   const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(p, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  right = svd.matrixV().rightCols(m);
-  left = svd.matrixU().rightCols(m);
+  const Eigen::VectorXd& sv = svd.singularValues();  // descending
+  const Eigen::Index n = sv.size();
+  const Eigen::Index most = std::min<Eigen::Index>(m, n);
+  Eigen::Index k = 1;
+  while (k < most && sv(n - 1 - k) <= 1e-8 * sv(0)) ++k;
+  right = svd.matrixV().rightCols(k);
+  left = svd.matrixU().rightCols(k);
 }
 
 }  // namespace
