@@ -296,6 +296,14 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
       d.rect(cx, cy, hl, hw, th, with_alpha(c, 1.0f));
     d.line(cx, cy, cx + ct * hl * 0.95f, cy - st * hl * 0.95f, std::max(1.2f, 0.25f * hw), {1, 1, 1, 0.9f});
   }
+  // numbers beside the robots (up to 64 of them: beyond, they would only cover the arena), and a
+  // red ring around a stuck one
+  const float reach = static_cast<float>((s.shape.disc ? s.shape.radius : std::hypot(s.shape.length, s.shape.width) / 2) * ppm);
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotGlyph& r = s.robots[i];
+    if (r.stuck) d.ring(X(r.x), Y(r.y), reach + 4 * u, 2.5f * u, bad);
+    if (n <= 64) d.text(X(r.x) + reach + 2 * u, Y(r.y) - reach, std::to_string(i), 12.0f * u, r.stuck ? bad : ink);
+  }
 }
 
 // the heads-up line: step, time, gain, δ against τ, first-hit and settled-so-far

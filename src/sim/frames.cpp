@@ -188,6 +188,8 @@ void FrameSource::on_step(const StepView& v) {
   if (!v.robots.empty()) {
     const auto stuck = arrival_.stuck();
     const auto away = arrival_.not_at_target();
+    for (render::RobotGlyph& r : snap_.robots) r.stuck = false;
+    for (std::int32_t i : stuck) snap_.robots[static_cast<std::size_t>(i)].stuck = true;
     snap_.robots_tone = !stuck.empty() ? 2 : !away.empty() ? 1 : 0;
     snap_.robots_status = !stuck.empty() ? numbered("stuck", stuck)
                           : !away.empty() ? numbered("not at target", away)

@@ -14,6 +14,7 @@ struct RobotGlyph {
   double x = 0.0, y = 0.0, theta = 0.0;  // chassis pose
   double target_x = 0.0, target_y = 0.0; // its target, from x(k)
   double ghost_x = 0.0, ghost_y = 0.0;   // where the others believe it is: the target of x(k - d)
+  bool stuck = false;                    // far from its target and not coming closer (metrics/verdict.hpp)
 };
 
 // a value on its way from `from` to `to`, `progress` of the delay done (0: just sent, 1: arriving)
