@@ -167,6 +167,13 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   sweep::Models models(o.scene, base, plan);
   models.validate_each_value();  // first: a bad value is named as the --vary it came from
   const scene::Model first = models.load(plan.assignment(0));
+  // varying the seed of a random graph without its own graph_seed draws a new graph per run too:
+  // a study of the gain across seeds would compare graphs as well, without saying so
+  const bool varies_seed = std::find(plan.keys.begin(), plan.keys.end(), "seed") != plan.keys.end();
+  if (varies_seed && first.graph_uses_seed && !o.quiet && ranks.rank == 0)
+    std::fprintf(stderr,
+                 "warning: --vary seed also redraws the random graph of every run (network.graph_seed defaults to "
+                 "seed); --set network.graph_seed=N keeps one graph and varies only the initial states\n");
   const fs::path out = o.out.empty() ? fs::path("renders") / first.name / "sweep.csv" : fs::path(o.out);
   if (fs::is_directory(out)) throw InputError("--out", 0, 0, out.string() + " is a folder, expected a file name");
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

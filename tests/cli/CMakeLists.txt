@@ -54,6 +54,9 @@ vipro_cli("bad input leaves earlier outputs untouched" ARGS run --set network.de
 vipro_cli("robots outside a fixed arena are refused at the key" ARGS run --set physics.arena_width=0.01
   --out ${cli_work}/bad-arena EXIT 2 STDERR "--set\\[1\\] 'physics.arena_width=0.01':1:21: physics.arena_width: robot 0 starts"
   ABSENT ${cli_work}/bad-arena)
+vipro_cli("varying the seed of a random graph warns that the graph is redrawn" ARGS sweep --vary seed=0:1
+  --set steps=20 --set "network.topology=\"random\"" --set network.p=0.5 --out ${cli_work}/seed-graph.csv EXIT 0
+  STDERR "warning: --vary seed also redraws the random graph")
 vipro_cli("unknown flag" ARGS run --bogus EXIT 2 STDERR "command line: .*--bogus")
 vipro_cli("no subcommand" ARGS EXIT 2 STDERR "command line: ")
 vipro_cli("--out names a file" ARGS run --out ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake EXIT 2
