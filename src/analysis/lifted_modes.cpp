@@ -49,4 +49,11 @@ bool consensus_only(const Eigen::MatrixXcd& v) {
   return spread.norm() <= 1e-6 * v.norm();
 }
 
+std::optional<Root> slowest_disagreement(const DelaySystem& sys, const std::vector<Root>& roots) {
+  const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
+  for (const Root& root : roots)
+    if (!consensus_only(mode_of(sys, root.z, root.multiplicity, zeros, 1).v)) return root;
+  return std::nullopt;
+}
+
 }  // namespace vipro::analysis::detail

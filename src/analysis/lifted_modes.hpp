@@ -2,6 +2,7 @@
 // Internal: the eigenvalues of a delay system's lifted matrix, grouped by multiplicity, slowest
 // first, one of each complex-conjugate pair.
 
+#include <optional>
 #include <vector>
 
 #include "delay_system.hpp"
@@ -21,5 +22,8 @@ std::vector<Root> group_roots(std::vector<cd> all);
 
 // true when the mode's eigenvectors move every agent alike: it never shows in δ
 bool consensus_only(const Eigen::MatrixXcd& v);
+
+// the slowest root whose mode carries disagreement (roots grouped, slowest first); none if no mode does
+std::optional<Root> slowest_disagreement(const DelaySystem& sys, const std::vector<Root>& roots);
 
 }  // namespace vipro::analysis::detail

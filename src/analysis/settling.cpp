@@ -133,10 +133,10 @@ SlowestMode slowest_mode(const LinearModel& lm, double a, const Spectrum& s) {
     out.description = "not described: the lifted matrix is above the dense limit";
     return out;
   }
-  std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
-  for (const detail::Root& r : detail::lifted_roots(sys)) {
+  const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
+  if (const auto slowest = detail::slowest_disagreement(sys, detail::lifted_roots(sys))) {
+    const detail::Root& r = *slowest;
     const detail::Mode m = detail::mode_of(sys, r.z, r.multiplicity, zeros, 1);
-    if (detail::consensus_only(m.v)) continue;
     out.rho = std::abs(r.z);
     out.root = r.z;
     out.period = r.pair ? 2.0 * 3.141592653589793 / std::arg(r.z) : 0.0;

@@ -221,13 +221,8 @@ Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
   Radius r;
   r.method = "lifted (dense, per-link delays)";
   r.accuracy = 1e-9;
-  const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
-  for (const detail::Root& root : detail::lifted_roots(sys)) {  // slowest first
-    if (detail::consensus_only(detail::mode_of(sys, root.z, root.multiplicity, zeros, 1).v)) continue;
-    r.rho = std::abs(root.z);
-    r.root = root.z;
-    break;
-  }
+  if (const auto slow = detail::slowest_disagreement(sys, detail::lifted_roots(sys)))
+    r.rho = std::abs(slow->z), r.root = slow->z;
   r.period = period_of(r.root);
   return r;
 }
