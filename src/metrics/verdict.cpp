@@ -32,7 +32,7 @@ Envelope::Envelope(std::int64_t last_step, std::int32_t history_depth) {
   const std::int64_t rows = last_step + 1;
   const std::int64_t span = 2 * (static_cast<std::int64_t>(history_depth) + 1);
   // a run shorter than two such windows is still in its delay's transient: no rate is measured
-  window_ = rows < 2 * span ? 0 : std::min(std::max(span, rows / 4), rows / 2);
+  window_ = rows < 2 * span ? 0 : std::max(span, rows / 4);  // two windows always fit: span, rows / 4 <= rows / 2
   late_start_ = rows - window_;
   early_start_ = rows - 2 * window_;
 }

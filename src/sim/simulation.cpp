@@ -31,7 +31,7 @@ class Robots {
   Robots(const scene::Model& m, double consensus_threshold)
       : model_(m),
         map_(m.robots, m.consensus.agents()),
-        measured_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
+        positions_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
         tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale),
         arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
     std::vector<physics::Vec2> targets(static_cast<std::size_t>(m.consensus.agents()));
@@ -52,7 +52,7 @@ class Robots {
   void observe(std::int64_t k) {
     measure(false);  // the metrics: where the robots really are
     const std::int32_t n = model_.consensus.agents();
-    tracker_.observe(k, core::disagreement(measured_, n, model_.consensus.dimensions()));
+    tracker_.observe(k, core::disagreement(positions_, n, model_.consensus.dimensions()));
     const double t = static_cast<double>(k) * model_.physics.period;
     for (std::int32_t i = 0; i < n; ++i) {
       const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
@@ -78,7 +78,7 @@ class Robots {
     world_->advance();
     if (model_.physics.coupling == physics::Coupling::feedback) {
       measure(true);  // the protocol: what the robots' sensors say
-      core::overwrite_current(model_.consensus, state, measured_);
+      core::overwrite_current(model_.consensus, state, positions_);
     }
   }
 
@@ -88,7 +88,7 @@ class Robots {
     p.threshold = tracker_.threshold();
     p.convergence_step = tracker_.first_hit();
     p.settling_step = tracker_.settled();
-    p.final_disagreement = core::disagreement(measured_, model_.consensus.agents(), model_.consensus.dimensions());
+    p.final_disagreement = core::disagreement(positions_, model_.consensus.agents(), model_.consensus.dimensions());
     p.tracking_rms = samples_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(samples_)) : 0.0;
     p.tracking_max = max_;
     p.robot_contacts = st.robot_contacts;
@@ -115,15 +115,15 @@ class Robots {
       double x = 0.0, y = 0.0;
       const physics::RobotSample& r = s[static_cast<std::size_t>(i)];
       map_.to_state(i, sensed ? r.measured : r.pose, x, y);
-      measured_[static_cast<std::size_t>(i)] = x;
-      if (two_d) measured_[static_cast<std::size_t>(n + i)] = y;
+      positions_[static_cast<std::size_t>(i)] = x;
+      if (two_d) positions_[static_cast<std::size_t>(n + i)] = y;
     }
   }
 
   const scene::Model& model_;
   physics::TargetMap map_;
   std::unique_ptr<physics::World> world_;
-  std::vector<double> measured_;  // (D x N)
+  std::vector<double> positions_;  // the last measure(): true or sensed, in state units (D x N)
   metrics::Tracker tracker_;
   metrics::ArrivalTracker arrival_;
   double sum_sq_ = 0.0, max_ = 0.0;
