@@ -1,6 +1,6 @@
 # One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, physics;
-#   physics <- sim; render <- app
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, navigation;
+#   navigation <- physics <- sim; render <- app
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
@@ -39,9 +39,13 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
   scene/read_sections.cpp scene/read_world.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
-vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp)
+vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp
+  physics/controller.cpp)
+# the "navigate" controller: paths, ORCA, formation slots (pure, like layout)
+vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
+  navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)
 # the only layer that sees Box2D (privately)
-vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
+vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout vipro::navigation PRIVATE vipro::core box2d::box2d)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render

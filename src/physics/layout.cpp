@@ -82,7 +82,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   const std::span<const double> ys = two_d ? x0.subspan(n, n) : xs;
   std::vector<Vec2> starts;
   for (std::int32_t i = 0; i < agents; ++i)
-    starts.push_back(map.target(i, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(i)]));
+    starts.push_back(map.start(i, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(i)]));
   const Arena arena = fit_arena(physics, robots, starts);
   const double reach = body_reach(robots);
 

@@ -1,15 +1,18 @@
 #include "vipro/physics/mapping.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace vipro::physics {
 
 TargetMap::TargetMap(const RobotsDef& def, std::int32_t robots) : def_(def) {
   const auto n = static_cast<std::size_t>(robots);
-  offset_.resize(n);
+  slots_.resize(n);
+  slot_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) slot_[i] = static_cast<std::int32_t>(i);
   if (def.mapping == Mapping::lanes) {
     for (std::size_t i = 0; i < n; ++i)
-      offset_[i] = {0.0, (static_cast<double>(i) - (static_cast<double>(n) - 1.0) / 2.0) * def.lane_spacing};
+      slots_[i] = {0.0, (static_cast<double>(i) - (static_cast<double>(n) - 1.0) / 2.0) * def.lane_spacing};
     return;
   }
   switch (def.formation) {
@@ -19,32 +22,48 @@ TargetMap::TargetMap(const RobotsDef& def, std::int32_t robots) : def_(def) {
       const double step = 6.283185307179586 / static_cast<double>(n);
       const double r = n < 2 ? 0.0 : std::fmax(def.formation_spacing / (2.0 * std::sin(step / 2.0)), def.formation_spacing);
       for (std::size_t i = 0; i < n; ++i)
-        offset_[i] = {r * std::cos(step * static_cast<double>(i)), r * std::sin(step * static_cast<double>(i))};
+        slots_[i] = {r * std::cos(step * static_cast<double>(i)), r * std::sin(step * static_cast<double>(i))};
       break;
     }
     case Formation::grid: {
       const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
       const std::size_t rows = (n + cols - 1) / cols;
       for (std::size_t i = 0; i < n; ++i)
-        offset_[i] = {(static_cast<double>(i % cols) - (static_cast<double>(cols) - 1.0) / 2.0) * def.formation_spacing,
+        slots_[i] = {(static_cast<double>(i % cols) - (static_cast<double>(cols) - 1.0) / 2.0) * def.formation_spacing,
                       (static_cast<double>(i / cols) - (static_cast<double>(rows) - 1.0) / 2.0) * def.formation_spacing};
       break;
     }
     case Formation::custom:
       for (std::size_t i = 0; i < n && i < def.offsets.size(); ++i)
-        offset_[i] = {def.offsets[i].first, def.offsets[i].second};
+        slots_[i] = {def.offsets[i].first, def.offsets[i].second};
       break;
   }
 }
 
+void TargetMap::assign(std::vector<std::int32_t> slot_of) {
+  std::vector<bool> taken(slots_.size(), false);
+  bool permutation = slot_of.size() == slots_.size();
+  for (std::int32_t s : slot_of) {
+    permutation = permutation && s >= 0 && static_cast<std::size_t>(s) < slots_.size() && !taken[static_cast<std::size_t>(s)];
+    if (permutation) taken[static_cast<std::size_t>(s)] = true;
+  }
+  if (!permutation) throw std::invalid_argument("TargetMap::assign: not a permutation of the slots");
+  slot_ = std::move(slot_of);
+}
+
+Vec2 TargetMap::start(std::int32_t i, double x, double y) const {
+  if (def_.mapping == Mapping::plane && def_.assignment == Assignment::optimal) return point(x, y);
+  return target(i, x, y);
+}
+
 Vec2 TargetMap::target(std::int32_t i, double x, double y) const {
-  const Vec2 o = offset_[static_cast<std::size_t>(i)];
+  const Vec2 o = offset(i);
   if (def_.mapping == Mapping::lanes) return {def_.origin_x + def_.scale * x, def_.origin_y + o.y};
   return {def_.origin_x + def_.scale * x + o.x, def_.origin_y + def_.scale * y + o.y};
 }
 
 void TargetMap::to_state(std::int32_t i, const Pose& p, double& x, double& y) const {
-  const Vec2 o = offset_[static_cast<std::size_t>(i)];
+  const Vec2 o = offset(i);
   if (def_.mapping == Mapping::lanes) {
     x = (p.x - def_.origin_x) / def_.scale;
     y = 0.0;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "vipro/core/counter_rng.hpp"
+#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/controller.hpp"
 
 namespace vipro::physics {
@@ -33,6 +34,7 @@ struct World::Impl final : b2ContactListener {
   std::int64_t substeps_done = 0;
   std::int64_t periods_done = 0;
   std::vector<Vec2> drift;  // odometry drift per robot, m
+  std::unique_ptr<navigation::Navigator> navigator;  // controller = "navigate"
 
   // fixtures carry 1 + robot index; walls carry 0
   void BeginContact(b2Contact* contact) override {
@@ -80,7 +82,7 @@ struct World::Impl final : b2ContactListener {
     const double accel_step = def.max_wheel_accel * dt;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       b2Body* body = bodies[i];
-      const WheelCommand cmd = go_to(samples[i].pose, samples[i].target, def);
+      const WheelCommand cmd = navigator ? navigator->command(i, samples[i].pose) : go_to(samples[i].pose, samples[i].target, def);
       double want[2] = {cmd.left, cmd.right};
       if (physics.sensing.wheel_noise > 0.0)
         for (int w = 0; w < 2; ++w)
@@ -198,6 +200,7 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
     w.sample(i);
     w.samples[i].target = {start[i].x, start[i].y};
   }
+  if (def.controller == Controller::navigate) w.navigator = std::make_unique<navigation::Navigator>(physics, def, arena, n);
   w.drift.assign(n, Vec2{});
   for (std::size_t i = 0; i < n; ++i) w.measure(i);
 }
@@ -209,6 +212,7 @@ std::int32_t World::robots() const { return static_cast<std::int32_t>(impl_->bod
 void World::set_target(std::int32_t i, Vec2 target) { impl_->samples[static_cast<std::size_t>(i)].target = target; }
 
 void World::advance() {
+  if (impl_->navigator) impl_->navigator->update(impl_->samples);
   for (std::int32_t s = 0; s < impl_->physics.substeps; ++s) impl_->substep();
   ++impl_->periods_done;
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) impl_->measure(i);
@@ -221,5 +225,14 @@ std::span<const RobotSample> World::samples() const { return impl_->samples; }
 const WorldStats& World::stats() const { return impl_->stats; }
 
 const Arena& World::arena() const { return impl_->arena; }
+
+std::span<const Vec2> World::route(std::int32_t i) const {
+  if (!impl_->navigator) return {};
+  return impl_->navigator->route(static_cast<std::size_t>(i));
+}
+
+navigation::NavigationStats World::navigation() const {
+  return impl_->navigator ? impl_->navigator->stats() : navigation::NavigationStats{};
+}
 
 }  // namespace vipro::physics

@@ -275,6 +275,11 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
       d.polyline(pts.data(), pts.size() / 2, 1.6f * u, with_alpha(c, 0.35f));
     }
     const RobotGlyph& r = s.robots[i];
+    if (!r.route.empty()) {  // the planned path: from the robot through its waypoints
+      std::vector<float> pts{X(r.x), Y(r.y)};
+      for (std::size_t k = 0; k + 1 < r.route.size(); k += 2) pts.push_back(X(r.route[k])), pts.push_back(Y(r.route[k + 1]));
+      d.polyline(pts.data(), pts.size() / 2, 1.0f * u, with_alpha(c, 0.55f));
+    }
     d.disc(X(r.ghost_x), Y(r.ghost_y), std::max(3.0f * u, 0.45f * body_px), with_alpha(c, 0.22f));
     d.ring(X(r.target_x), Y(r.target_y), std::max(3.0f * u, 0.35f * body_px), 1.5f * u, with_alpha(c, 0.9f));
   }

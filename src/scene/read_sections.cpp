@@ -115,7 +115,35 @@ physics::PhysicsDef read_physics(Section& s) {
   return d;
 }
 
-physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, bool enabled) {
+namespace {
+
+// [robots] controller and assignment: "navigate" wherever robots share a plane, lanes stay direct
+void read_navigation(Section& s, physics::RobotsDef& d, const physics::PhysicsDef& physics) {
+  const bool plane = d.mapping == physics::Mapping::plane;
+  d.controller = choose(s, "controller", plane ? physics::Controller::navigate : physics::Controller::direct, controllers);
+  d.safety_margin = s.number("safety_margin", d.safety_margin, 0.0, 100.0);
+  d.time_horizon = s.number("time_horizon", d.time_horizon, 0.0, 1e4, true);
+  d.plan_resolution = s.number("plan_resolution", d.plan_resolution, 0.0, 100.0, true);
+  d.replan_distance = s.number("replan_distance", d.replan_distance, 0.0, 1e6);
+  d.max_neighbours = static_cast<std::int32_t>(s.integer("max_neighbours", d.max_neighbours, 1, 1000));
+  d.assignment = choose(s, "assignment", physics::Assignment::fixed, assignments);
+  d.assignment_interval = s.number("assignment_interval", d.assignment_interval, 0.0, 1e9);
+  if (d.assignment == physics::Assignment::optimal) {
+    if (!plane) s.fail("assignment", "robots.assignment = \"optimal\" needs robots.mapping = \"plane\" (lanes have no slots to choose)");
+    if (d.formation == physics::Formation::none)
+      s.fail("assignment", "robots.assignment = \"optimal\" needs a formation (robots.formation = \"none\" has one slot for all)");
+    if (physics.coupling == physics::Coupling::feedback)
+      s.fail("assignment", "robots.assignment = \"optimal\" needs physics.coupling = \"reference\": in feedback coupling a "
+                           "robot's position is its state plus its slot, so the slots are where the robots start");
+  } else if (s.has("assignment_interval")) {
+    s.fail("assignment_interval", "robots.assignment_interval needs robots.assignment = \"optimal\"");
+  }
+}
+
+}  // namespace
+
+physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, const physics::PhysicsDef& physics) {
+  const bool enabled = physics.enabled;
   physics::RobotsDef d;
   d.mapping = choose(s, "mapping", dims == 2 ? physics::Mapping::plane : physics::Mapping::lanes, mappings);
   if (enabled) {
@@ -163,6 +191,7 @@ physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agent
   d.k_heading = s.number("k_heading", d.k_heading, 0.0, 1e4, true);
   d.position_tolerance = s.number("position_tolerance", d.position_tolerance, 0.0, 100.0, true);
   d.stuck_time = s.number("stuck_time", d.stuck_time, 0.0, 1e9, true);
+  read_navigation(s, d, physics);
   return d;
 }
 

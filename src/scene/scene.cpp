@@ -120,7 +120,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   physics.obstacles = read_obstacles(top, obstacle_where);
   read_map(phys, physics);
   physics.sensing = read_sensing(sens, seed, physics.enabled);
-  const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics.enabled);
+  const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics);
   const render::RenderDef render = read_render(ren);
   const io::OutputDef output = read_output(outp);
 

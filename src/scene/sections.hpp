@@ -46,7 +46,7 @@ core::GainDef read_gain(Section& g);
 metrics::ConvergenceDef read_convergence(Section& c);
 metrics::ExpectDef read_expect(Section& e, std::int64_t steps);
 physics::PhysicsDef read_physics(Section& s);
-physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, bool enabled);
+physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agents, const physics::PhysicsDef& physics);
 render::RenderDef read_render(Section& s);
 io::OutputDef read_output(Section& s);
 

@@ -20,7 +20,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   const bool two_d = c.dimensions() == 2;
   std::vector<physics::Vec2> targets;
   for (std::int32_t i = 0; i < n; ++i)
-    targets.push_back(map_.target(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
+    targets.push_back(map_.start(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
   const physics::Arena arena = physics::fit_arena(m.physics, m.robots, targets);
   snap_.min_x = arena.min_x, snap_.min_y = arena.min_y, snap_.max_x = arena.max_x, snap_.max_y = arena.max_y;
   snap_.steps = m.steps;
@@ -203,11 +203,15 @@ void FrameSource::on_step(const StepView& v) {
   for (std::int32_t i = 0; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
     render::RobotGlyph& r = snap_.robots[u];
-    const physics::Vec2 t = map_.target(i, x[u], two_d ? y[u] : 0.0);
-    const physics::Vec2 ghost = map_.target(i, seen[u], two_d ? seen[u + static_cast<std::size_t>(n)] : 0.0);
+    const physics::TargetMap& map = v.targets ? *v.targets : map_;  // the run's slots as assigned now
+    const physics::Vec2 t = map.target(i, x[u], two_d ? y[u] : 0.0);
+    const physics::Vec2 ghost = map.target(i, seen[u], two_d ? seen[u + static_cast<std::size_t>(n)] : 0.0);
     r.target_x = t.x, r.target_y = t.y, r.ghost_x = ghost.x, r.ghost_y = ghost.y;
     if (!v.robots.empty()) {  // the robots' real poses; without physics they stand on their targets
       r.x = v.robots[u].pose.x, r.y = v.robots[u].pose.y, r.theta = v.robots[u].pose.theta;
+      r.route.clear();
+      for (const physics::Vec2& w : v.world ? v.world->route(i) : std::span<const physics::Vec2>{})
+        r.route.push_back(w.x), r.route.push_back(w.y);
     } else {
       r.x = t.x, r.y = t.y, r.theta = 0.0;
     }

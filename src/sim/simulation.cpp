@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "vipro/navigation/assignment.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
 
@@ -34,18 +35,20 @@ class Robots {
         positions_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
         tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale),
         arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
-    std::vector<physics::Vec2> targets(static_cast<std::size_t>(m.consensus.agents()));
+    const std::int32_t n = m.consensus.agents();
     const bool two_d = m.consensus.dimensions() == 2;
-    for (std::int32_t i = 0; i < m.consensus.agents(); ++i)
-      targets[static_cast<std::size_t>(i)] =
-          map_.target(i, m.consensus.initial(0)[static_cast<std::size_t>(i)],
-                      two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0);
-    std::vector<physics::Pose> start;  // on the targets of x(0), facing +x
-    for (const physics::Vec2& t : targets) start.push_back({t.x, t.y, 0.0});
-    world_ = std::make_unique<physics::World>(m.physics, m.robots, start,
-                                              physics::fit_arena(m.physics, m.robots, targets));
+    std::vector<physics::Vec2> starts;
+    for (std::int32_t i = 0; i < n; ++i)
+      starts.push_back(map_.start(i, m.consensus.initial(0)[static_cast<std::size_t>(i)],
+                                  two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0));
+    std::vector<physics::Pose> poses;  // facing +x
+    for (const physics::Vec2& p : starts) poses.push_back({p.x, p.y, 0.0});
+    world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, physics::fit_arena(m.physics, m.robots, starts));
+    if (m.robots.assignment == physics::Assignment::optimal) assign(means(m.consensus, nullptr));
   }
 
+  const physics::TargetMap& targets() const { return map_; }
+  const physics::World& world() const { return *world_; }
   std::span<const physics::RobotSample> samples() const { return world_->samples(); }
 
   // row k: the robots' spread in state units and their tracking error
@@ -71,6 +74,7 @@ class Robots {
   void advance(core::ConsensusState& state) {
     const std::int32_t n = model_.consensus.agents();
     const bool two_d = model_.consensus.dimensions() == 2;
+    reassign_if_due(state);
     auto x = state.x(0);
     auto y = two_d ? state.x(1) : state.x(0);
     for (std::int32_t i = 0; i < n; ++i)
@@ -106,6 +110,31 @@ class Robots {
   }
 
  private:
+  // Formation slots (assignment = "optimal"): the least total squared distance from where the robots
+  // are to the formation around the mean state, the consensus point when the protocol keeps the
+  // average
+  void assign(std::span<const double> mean) {
+    const std::int32_t n = model_.consensus.agents();
+    std::vector<physics::Vec2> from, to;
+    const physics::Vec2 centre = map_.point(mean[0], mean.size() > 1 ? mean[1] : 0.0);
+    for (std::int32_t i = 0; i < n; ++i) {
+      const physics::Pose& p = world_->samples()[static_cast<std::size_t>(i)].pose;
+      from.push_back({p.x, p.y});
+      const physics::Vec2 o = map_.slots()[static_cast<std::size_t>(i)];
+      to.push_back({centre.x + o.x, centre.y + o.y});
+    }
+    map_.assign(navigation::assign_nearest(from, to));
+  }
+
+  // every assignment_interval seconds of robot time (when set), from where the robots are then
+  void reassign_if_due(const core::ConsensusState& state) {
+    const double every = model_.robots.assignment_interval;
+    if (model_.robots.assignment != physics::Assignment::optimal || every <= 0.0) return;
+    const double t = world_->time(), next = world_->time() + model_.physics.period;
+    if (std::floor(next / every + 1e-9) == std::floor(t / every + 1e-9)) return;
+    assign(means(model_.consensus, &state));
+  }
+
   // robot positions in state units, coordinate-major (D x N): measured by their sensors, or true
   void measure(bool sensed) {
     const std::int32_t n = model_.consensus.agents();
@@ -165,7 +194,8 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     envelope.observe(state.step(), state.disagreement());
     if (robots) robots->observe(state.step());
     const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
-                        robots ? static_cast<double>(state.step()) * model.physics.period : 0.0};
+                        robots ? static_cast<double>(state.step()) * model.physics.period : 0.0,
+                        robots ? &robots->targets() : nullptr, robots ? &robots->world() : nullptr};
     for (StepObserver* o : observers) o->on_step(view);
     if (state.step() == model.steps) break;
     core::step(cons, state);

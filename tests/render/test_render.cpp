@@ -44,7 +44,7 @@ render::FrameSnapshot fixed_snapshot() {
   s.step = 120, s.steps = 400, s.time = 6.0, s.gain = 0.05, s.disagreement = 0.5, s.threshold = 0.001, s.delay = 10;
   s.caption = "ring of 3 agents · delay 10";
   s.min_x = -1.5, s.max_x = 1.5, s.min_y = -1.0, s.max_y = 1.0;
-  s.robots = {{-0.8, -0.5, 0.3, -0.6, -0.5, -0.9, -0.5}, {0.0, 0.0, 1.2, 0.1, 0.0, 0.2, 0.1}, {0.8, 0.5, -2.0, 0.7, 0.5, 0.5, 0.5}};
+  s.robots = {{-0.8, -0.5, 0.3, -0.6, -0.5, -0.9, -0.5, false, {}}, {0.0, 0.0, 1.2, 0.1, 0.0, 0.2, 0.1, false, {}}, {0.8, 0.5, -2.0, 0.7, 0.5, 0.5, 0.5, false, {}}};
   s.edges = {{0, 1}, {1, 2}, {0, 2}};
   s.messages = {{0, 1, 0.3}, {1, 0, 0.6}, {2, 1, 0.5}, {0, 2, 0.8}};
   s.trail_length = 3;

@@ -74,6 +74,16 @@ enum class Mapping {
 enum class Shape { box, disc };
 enum class Formation { none, circle, grid, custom };
 
+enum class Controller {
+  direct,    // drive straight at the target (the go-to law of controller.hpp)
+  navigate,  // follow a path planned around the obstacles, avoiding the other robots (ORCA)
+};
+
+enum class Assignment {
+  fixed,    // robot i takes formation slot i, and starts on it
+  optimal,  // robots start where their states put them; slots minimise the total squared travel
+};
+
 struct RobotsDef {
   Mapping mapping = Mapping::lanes;
   // mapping from state units to metres
@@ -102,6 +112,15 @@ struct RobotsDef {
   double k_distance = 1.5;      // 1/s: v = k_distance · ρ (saturated)
   double k_heading = 4.0;       // 1/s: ω = k_heading · α
   double position_tolerance = 0.005;  // m: a robot stops within this of its target
+  Controller controller = Controller::direct;  // the scene's default: navigate in the plane
+  // navigate: the footprint is a disc of body reach + safety_margin, for planning and avoidance
+  double safety_margin = 0.03;    // m
+  double time_horizon = 2.0;      // s: ORCA avoids contacts within this time
+  double plan_resolution = 0.05;  // m per cell of the planning grid
+  double replan_distance = 0.2;   // m the target may move before the path is planned again
+  std::int32_t max_neighbours = 10;  // the nearest robots ORCA avoids
+  Assignment assignment = Assignment::fixed;
+  double assignment_interval = 0.0;  // s between recomputed assignments (optimal); 0: once, at the start
   // the physical verdict: a robot within 2 position_tolerance of its target is at it; one that is
   // not, and has not come closer to a target that stayed put for stuck_time, is stuck
   double stuck_time = 5.0;      // s

@@ -6,13 +6,15 @@
 // Two wheels on an axle through the centre are force servos towards their set speeds, applied at
 // their contact points; a no-slip impulse cancels the axle's sideways velocity each Box2D step,
 // limited to μ m g dt so that robots skid in collisions instead of teleporting. Arena walls are
-// static edges. The controller runs every Box2D step with the fixed dt = period / substeps.
+// static edges. The controller runs every Box2D step with the fixed dt = period / substeps; the
+// "navigate" controller plans and avoids once per period, before the period's Box2D steps.
 
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
 
+#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/physics/robot.hpp"
@@ -42,6 +44,9 @@ class World {
   std::span<const RobotSample> samples() const;  // every robot after the last advance (robots)
   const WorldStats& stats() const;
   const Arena& arena() const;
+  // controller = "navigate": the waypoints still ahead of robot i, its target last (else empty)
+  std::span<const Vec2> route(std::int32_t i) const;
+  navigation::NavigationStats navigation() const;
 
  private:
   struct Impl;

@@ -15,6 +15,7 @@ struct RobotGlyph {
   double target_x = 0.0, target_y = 0.0; // its target, from x(k)
   double ghost_x = 0.0, ghost_y = 0.0;   // where the others believe it is: the target of x(k - d)
   bool stuck = false;                    // far from its target and not coming closer (metrics/verdict.hpp)
+  std::vector<double> route;             // "navigate": the waypoints ahead, target last (x, y interleaved)
 };
 
 // a value on its way from `from` to `to`, `progress` of the delay done (0: just sent, 1: arriving)

@@ -11,18 +11,23 @@
 
 #include "vipro/core/consensus.hpp"
 #include "vipro/metrics/metrics.hpp"
+#include "vipro/physics/mapping.hpp"
 #include "vipro/physics/robot.hpp"
+#include "vipro/physics/world.hpp"
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::sim {
 
 // Row k of a run, as observers see it. consensus.step() == k; consensus.gain() is a(k), the gain of
 // the update k -> k+1; consensus.disagreement() is δ(k). robots is empty without physics; with it,
-// robots[i] is robot i at time k · period, with the target of x(k).
+// robots[i] is robot i at time k · period, with the target of x(k); targets maps states to targets
+// with the formation slots as assigned now, and world has the navigator's routes.
 struct StepView {
   const core::ConsensusState& consensus;
   std::span<const physics::RobotSample> robots;
   double time = 0.0;  // s of robot time: k · period
+  const physics::TargetMap* targets = nullptr;  // with physics only
+  const physics::World* world = nullptr;        // with physics only
 };
 
 // Sees every row k = 0, 1, ..., K of a run, in order. A diverging run stops at the last finite row.

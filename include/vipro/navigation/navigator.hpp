@@ -1,0 +1,83 @@
+#pragma once
+// The "navigate" controller: each robot follows a path planned around the static obstacles and
+// avoids the other robots with ORCA, as a differential-drive robot can. Pure: no Box2D.
+//
+// Once per consensus period (update):
+//   1. path: planned on the PlanGrid (obstacles inflated by the footprint) when there are
+//      obstacles, again whenever the target has moved more than replan_distance from the goal the
+//      path was planned for (a smaller move only moves its last waypoint); waypoints are dropped as
+//      the robot reaches them or sees the next one. Without obstacles the path is the target.
+//   2. preferred velocity: towards the next waypoint at full speed, slowing as k_distance · ρ on
+//      the last leg.
+//   3. ORCA (orca.hpp) against the max_neighbours nearest robots within reach (NeighbourGrid),
+//      each a disc of the footprint's radius, horizon time_horizon: the holonomic velocity u.
+//   4. differential drive: a robot only moves along its heading. If the go-to law towards the
+//      waypoint (controller.hpp) already moves it inside every ORCA half-plane, it drives with that
+//      law, every Box2D step, exactly as "direct" would. Otherwise it turns towards u at
+//      ω = k_heading · β (β folded so the front or the rear leads, as in the go-to law) and moves
+//      along its heading at the speed s closest to u's component there with s · heading inside
+//      every half-plane and |s| + |ω| b/2 <= max_wheel_speed, so neither wheel exceeds its limit;
+//      if no such s exists it turns on the spot (s = 0), and the others, whose half-planes assume
+//      it takes half the avoidance, make way.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "vipro/navigation/neighbour_grid.hpp"
+#include "vipro/navigation/orca.hpp"
+#include "vipro/navigation/plan_grid.hpp"
+#include "vipro/physics/arena.hpp"
+#include "vipro/physics/controller.hpp"
+#include "vipro/physics/physics_def.hpp"
+
+namespace vipro::navigation {
+
+struct NavigationStats {
+  std::int64_t plans = 0;         // paths planned
+  std::int64_t failed_plans = 0;  // of them, with no free way (the robot then heads straight on)
+  std::int64_t avoiding = 0;      // robot-periods in which ORCA overrode the go-to law
+};
+
+class Navigator {
+ public:
+  Navigator(const physics::PhysicsDef& physics, const physics::RobotsDef& robots, const physics::Arena& arena,
+            std::size_t count);
+
+  // once per period, with every robot's state and target
+  void update(std::span<const physics::RobotSample> robots);
+  // every Box2D step: robot i's wheel set speeds at its present pose
+  physics::WheelCommand command(std::size_t i, const physics::Pose& pose) const;
+  // the waypoints still ahead of robot i, its target last
+  std::span<const Vec2> route(std::size_t i) const { return robots_[i].route; }
+  double footprint() const { return footprint_; }  // m: the disc's radius
+  const NavigationStats& stats() const { return stats_; }
+
+ private:
+  struct Robot {
+    std::vector<Vec2> route;
+    Vec2 planned_for;              // the target the route was planned for
+    bool planned = false;
+    bool follow = true;            // drive with the go-to law towards route.front()
+    physics::WheelCommand wheels;  // otherwise these set speeds for the period
+  };
+
+  void follow_path(std::size_t i, const physics::RobotSample& r);
+  Vec2 preferred(std::size_t i, const physics::RobotSample& r) const;
+  void avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes);
+
+  physics::RobotsDef def_;
+  double period_;
+  double footprint_;
+  std::unique_ptr<PlanGrid> grid_;  // none without obstacles
+  NeighbourGrid neighbours_;
+  std::vector<Robot> robots_;
+  std::vector<Vec2> positions_;
+  std::vector<Disc> discs_;
+  std::vector<std::size_t> near_;
+  std::vector<HalfPlane> planes_;
+  NavigationStats stats_;
+};
+
+}  // namespace vipro::navigation

@@ -1,0 +1,50 @@
+#pragma once
+// Where a robot's centre may go, and the way there: the arena in square cells, a cell blocked when
+// its centre lies closer than `clearance` to an obstacle or a wall (the obstacles inflated by the
+// robot's footprint), searched with A* and shortened along lines of sight. Pure: no Box2D.
+//
+// A* runs on the 8-connected cells (a diagonal step only between two free side cells, so a path
+// never squeezes between two blocked corners) with the octile distance as its heuristic, and
+// breaks ties by cell index so the same query always gives the same path. The cell path is then
+// pulled straight: from each waypoint the path jumps to the last cell still in sight.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "vipro/physics/arena.hpp"
+#include "vipro/physics/physics_def.hpp"
+
+namespace vipro::navigation {
+
+using physics::Vec2;
+
+class PlanGrid {
+ public:
+  // at most `max_cells` cells: a finer resolution than that allows is coarsened
+  PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
+           double resolution, std::int64_t max_cells = 4'000'000);
+
+  double resolution() const { return resolution_; }
+  std::int32_t columns() const { return cols_; }
+  std::int32_t rows() const { return rows_; }
+  bool blocked(Vec2 p) const;  // outside the arena counts as blocked
+  // the segment a-b keeps out of blocked cells (checked every half cell)
+  bool visible(Vec2 a, Vec2 b) const;
+  // Waypoints from `start` to `goal`, the last one `goal` itself. A start or goal inside a
+  // blocked cell is first moved to the nearest free cell (the goal is still the last waypoint: the
+  // robot drives as close as the obstacle lets it). Empty when no free way connects them.
+  std::vector<Vec2> plan(Vec2 start, Vec2 goal) const;
+
+ private:
+  std::int64_t index(Vec2 p) const;  // -1 outside
+  Vec2 centre(std::int64_t cell) const;
+  std::int64_t nearest_free(std::int64_t cell) const;  // -1 if none
+
+  physics::Arena arena_;
+  double resolution_;
+  std::int32_t cols_ = 0, rows_ = 0;
+  std::vector<std::uint8_t> blocked_;  // row-major from the arena's lower-left corner
+};
+
+}  // namespace vipro::navigation

@@ -1,0 +1,155 @@
+#include "vipro/navigation/plan_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+
+#include "vipro/physics/obstacles.hpp"
+
+namespace vipro::navigation {
+
+PlanGrid::PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
+                   double resolution, std::int64_t max_cells)
+    : arena_(arena), resolution_(resolution) {
+  const double w = arena.max_x - arena.min_x, h = arena.max_y - arena.min_y;
+  while ((w / resolution_ + 1.0) * (h / resolution_ + 1.0) > static_cast<double>(max_cells)) resolution_ *= 2.0;
+  cols_ = std::max(1, static_cast<std::int32_t>(std::ceil(w / resolution_)));
+  rows_ = std::max(1, static_cast<std::int32_t>(std::ceil(h / resolution_)));
+  blocked_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0);
+  for (std::int64_t c = 0; c < static_cast<std::int64_t>(blocked_.size()); ++c) {
+    const Vec2 p = centre(c);
+    const double wall = std::min({p.x - arena.min_x, arena.max_x - p.x, p.y - arena.min_y, arena.max_y - p.y});
+    if (wall < clearance) blocked_[static_cast<std::size_t>(c)] = 1;
+  }
+  for (const physics::Obstacle& o : obstacles) {
+    const physics::Bounds b = physics::bounds_of(o);
+    const auto x0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_x - clearance - arena.min_x) / resolution_)));
+    const auto y0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_y - clearance - arena.min_y) / resolution_)));
+    const auto x1 = std::min(cols_ - 1, static_cast<std::int32_t>(std::floor((b.max_x + clearance - arena.min_x) / resolution_)));
+    const auto y1 = std::min(rows_ - 1, static_cast<std::int32_t>(std::floor((b.max_y + clearance - arena.min_y) / resolution_)));
+    for (std::int32_t y = y0; y <= y1; ++y)
+      for (std::int32_t x = x0; x <= x1; ++x) {
+        const std::int64_t c = static_cast<std::int64_t>(y) * cols_ + x;
+        if (!blocked_[static_cast<std::size_t>(c)] && physics::distance_to(o, centre(c)) < clearance)
+          blocked_[static_cast<std::size_t>(c)] = 1;
+      }
+  }
+}
+
+std::int64_t PlanGrid::index(Vec2 p) const {
+  const double fx = (p.x - arena_.min_x) / resolution_, fy = (p.y - arena_.min_y) / resolution_;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < cols_ && fy < rows_)) return -1;
+  return static_cast<std::int64_t>(fy) * cols_ + static_cast<std::int64_t>(fx);
+}
+
+Vec2 PlanGrid::centre(std::int64_t cell) const {
+  return {arena_.min_x + (static_cast<double>(cell % cols_) + 0.5) * resolution_,
+          arena_.min_y + (static_cast<double>(cell / cols_) + 0.5) * resolution_};
+}
+
+bool PlanGrid::blocked(Vec2 p) const {
+  const std::int64_t c = index(p);
+  return c < 0 || blocked_[static_cast<std::size_t>(c)] != 0;
+}
+
+bool PlanGrid::visible(Vec2 a, Vec2 b) const {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const auto n = static_cast<std::int64_t>(std::ceil(len / (0.5 * resolution_)));
+  for (std::int64_t k = 0; k <= n; ++k) {
+    const double t = n == 0 ? 0.0 : static_cast<double>(k) / static_cast<double>(n);
+    if (blocked({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return false;
+  }
+  return true;
+}
+
+// breadth-first over the 4-neighbours: the first free cell found
+std::int64_t PlanGrid::nearest_free(std::int64_t cell) const {
+  if (cell < 0) return -1;
+  std::vector<std::uint8_t> seen(blocked_.size(), 0);
+  std::deque<std::int64_t> queue{cell};
+  seen[static_cast<std::size_t>(cell)] = 1;
+  while (!queue.empty()) {
+    const std::int64_t c = queue.front();
+    queue.pop_front();
+    if (!blocked_[static_cast<std::size_t>(c)]) return c;
+    const std::int64_t x = c % cols_, y = c / cols_;
+    const std::int64_t next[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+    for (const auto& q : next) {
+      if (q[0] < 0 || q[1] < 0 || q[0] >= cols_ || q[1] >= rows_) continue;
+      const std::int64_t n = q[1] * cols_ + q[0];
+      if (!seen[static_cast<std::size_t>(n)]) seen[static_cast<std::size_t>(n)] = 1, queue.push_back(n);
+    }
+  }
+  return -1;
+}
+
+std::vector<Vec2> PlanGrid::plan(Vec2 start, Vec2 goal) const {
+  if (visible(start, goal)) return {goal};
+  std::int64_t from = index(start), to = index(goal);
+  if (from < 0) from = index({std::clamp(start.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(start.y, arena_.min_y, arena_.max_y - 1e-9)});
+  if (to < 0) to = index({std::clamp(goal.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(goal.y, arena_.min_y, arena_.max_y - 1e-9)});
+  from = nearest_free(from);
+  to = nearest_free(to);
+  if (from < 0 || to < 0) return {};
+
+  const double diagonal = std::sqrt(2.0);
+  const std::int64_t tx = to % cols_, ty = to / cols_;
+  auto heuristic = [&](std::int64_t c) {
+    const double dx = std::fabs(static_cast<double>(c % cols_ - tx)), dy = std::fabs(static_cast<double>(c / cols_ - ty));
+    return std::max(dx, dy) + (diagonal - 1.0) * std::min(dx, dy);
+  };
+  std::vector<double> cost(blocked_.size(), std::numeric_limits<double>::infinity());
+  std::vector<std::int64_t> parent(blocked_.size(), -1);
+  using Entry = std::pair<double, std::int64_t>;  // (estimate, cell): ties go to the lower cell index
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  cost[static_cast<std::size_t>(from)] = 0.0;
+  open.emplace(heuristic(from), from);
+  auto free_at = [&](std::int64_t x, std::int64_t y) {
+    return x >= 0 && y >= 0 && x < cols_ && y < rows_ && !blocked_[static_cast<std::size_t>(y * cols_ + x)];
+  };
+  while (!open.empty()) {
+    const auto [estimate, c] = open.top();
+    open.pop();
+    if (c == to) break;
+    const double g = cost[static_cast<std::size_t>(c)];
+    if (estimate > g + heuristic(c) + 1e-9) continue;  // a stale entry
+    const std::int64_t x = c % cols_, y = c / cols_;
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !free_at(x + dx, y + dy)) continue;
+        if (dx != 0 && dy != 0 && (!free_at(x + dx, y) || !free_at(x, y + dy))) continue;  // no corner cutting
+        const std::int64_t n = (y + dy) * cols_ + (x + dx);
+        const double step = dx != 0 && dy != 0 ? diagonal : 1.0;
+        if (g + step < cost[static_cast<std::size_t>(n)]) {
+          cost[static_cast<std::size_t>(n)] = g + step;
+          parent[static_cast<std::size_t>(n)] = c;
+          open.emplace(g + step + heuristic(n), n);
+        }
+      }
+  }
+  if (from != to && parent[static_cast<std::size_t>(to)] < 0) return {};
+
+  std::vector<Vec2> cells;  // goal to start
+  for (std::int64_t c = to; c >= 0; c = parent[static_cast<std::size_t>(c)]) {
+    cells.push_back(centre(c));
+    if (c == from) break;
+  }
+  std::reverse(cells.begin(), cells.end());
+  cells.push_back(goal);
+  // string pulling: from each anchor, on to the last point still in sight
+  std::vector<Vec2> way;
+  Vec2 anchor = start;
+  std::size_t k = 0;
+  while (k < cells.size()) {
+    std::size_t reach = k;
+    while (reach + 1 < cells.size() && visible(anchor, cells[reach + 1])) ++reach;
+    anchor = cells[reach];
+    way.push_back(anchor);
+    k = reach + 1;
+  }
+  return way;
+}
+
+}  // namespace vipro::navigation
