@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vipro/physics/obstacles.hpp"
+
 namespace vipro::navigation {
 
 namespace {
 
 double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// 20 degrees
+constexpr double keep_right_cos = 0.9396926207859084, keep_right_sin = 0.3420201433256687;
 
 }  // namespace
 
@@ -21,11 +26,34 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       discs_(count) {
   if (!physics.obstacles.empty())
     grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);
+  walls_ = physics.obstacles;
+  const Vec2 corner[4] = {{arena.min_x, arena.min_y}, {arena.max_x, arena.min_y}, {arena.max_x, arena.max_y}, {arena.min_x, arena.max_y}};
+  for (int k = 0; k < 4; ++k) {
+    physics::Obstacle edge;
+    edge.shape = physics::ObstacleShape::polyline;
+    edge.points = {corner[k], corner[(k + 1) % 4]};
+    walls_.push_back(edge);
+  }
+  for (const physics::Obstacle& o : walls_) wall_bounds_.push_back(physics::bounds_of(o));
+}
+
+void Navigator::wall_planes(const Disc& robot) {
+  const double horizon = def_.time_horizon / 2.0;
+  const double reach = def_.max_wheel_speed * horizon + footprint_;
+  const Vec2 p = robot.position;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const physics::Bounds& b = wall_bounds_[k];
+    if (p.x < b.min_x - reach || p.x > b.max_x + reach || p.y < b.min_y - reach || p.y > b.max_y + reach) continue;
+    const Vec2 q = physics::closest_point(walls_[k], p);
+    const double d = distance(p, q);
+    if (d >= reach || d <= 1e-9) continue;  // out of reach, or inside (which the contacts prevent)
+    planes_.push_back(avoid_static(robot, q, horizon, period_, def_.max_wheel_speed / 2.0));
+  }
 }
 
 void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {
   Robot& robot = robots_[i];
-  const Vec2 p{r.pose.x, r.pose.y};
+  const Vec2 p{r.measured.x, r.measured.y};
   if (!grid_) {
     robot.route.assign(1, r.target);
     return;
@@ -51,7 +79,7 @@ void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {
 
 Vec2 Navigator::preferred(std::size_t i, const physics::RobotSample& r) const {
   const Vec2 w = robots_[i].route.front();
-  const double dx = w.x - r.pose.x, dy = w.y - r.pose.y, rho = std::hypot(dx, dy);
+  const double dx = w.x - r.measured.x, dy = w.y - r.measured.y, rho = std::hypot(dx, dy);
   if (rho <= 1e-12) return {};
   const bool last_leg = robots_[i].route.size() == 1;
   const double speed = last_leg ? std::min(def_.max_wheel_speed, def_.k_distance * rho) : def_.max_wheel_speed;
@@ -60,10 +88,10 @@ Vec2 Navigator::preferred(std::size_t i, const physics::RobotSample& r) const {
 
 void Navigator::avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes) {
   constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
-  const Vec2 heading{std::cos(r.pose.theta), std::sin(r.pose.theta)};
+  const Vec2 heading{std::cos(r.measured.theta), std::sin(r.measured.theta)};
   double beta = 0.0;
   if (std::hypot(u.x, u.y) > 1e-9) {
-    const double alpha = physics::wrap_angle(std::atan2(u.y, u.x) - r.pose.theta);
+    const double alpha = physics::wrap_angle(std::atan2(u.y, u.x) - r.measured.theta);
     beta = alpha > half_pi ? alpha - pi : alpha <= -half_pi ? alpha + pi : alpha;
   }
   const double half_base = def_.wheel_base / 2.0;
@@ -74,10 +102,11 @@ void Navigator::avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std:
   robots_[i].follow = false;
 }
 
+// Everything here uses what the robots measure (their `measured` poses): a robot cannot know better.
 void Navigator::update(std::span<const physics::RobotSample> robots) {
   const std::size_t n = robots.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const physics::Pose& q = robots[i].pose;
+    const physics::Pose& q = robots[i].measured;
     const double c = std::cos(q.theta), s = std::sin(q.theta);
     positions_[i] = {q.x, q.y};
     discs_[i] = {positions_[i], {robots[i].v * c - robots[i].lateral * s, robots[i].v * s + robots[i].lateral * c}, footprint_};
@@ -89,14 +118,19 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     Robot& robot = robots_[i];
     robot.follow = true;
     neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
-    if (near_.empty()) continue;
     planes_.clear();
+    wall_planes(discs_[i]);  // first: the program meets them before the robots' planes
+    if (near_.empty() && planes_.empty()) continue;
     for (std::size_t j : near_) planes_.push_back(orca_half_plane(discs_[i], discs_[j], def_.time_horizon, period_, def_.max_wheel_speed / 2.0));
     // the go-to law's own motion, if it is already safe
-    const physics::WheelCommand direct = physics::go_to(robots[i].pose, robot.route.front(), def_);
+    const physics::WheelCommand direct = physics::go_to(robots[i].measured, robot.route.front(), def_);
     const double s = (direct.left + direct.right) / 2.0;
-    if (satisfies(planes_, {s * std::cos(robots[i].pose.theta), s * std::sin(robots[i].pose.theta)}, 1e-9)) continue;
-    avoid(i, robots[i], best_velocity(planes_, preferred(i, robots[i]), def_.max_wheel_speed), planes_);
+    if (satisfies(planes_, {s * std::cos(robots[i].measured.theta), s * std::sin(robots[i].measured.theta)}, 1e-9)) continue;
+    // keep right: the preferred velocity turned clockwise, the same convention for all, so that a
+    // symmetric jam (robots swapping through one point) turns into a roundabout instead of a standstill
+    const Vec2 want = preferred(i, robots[i]);
+    const Vec2 right{keep_right_cos * want.x + keep_right_sin * want.y, -keep_right_sin * want.x + keep_right_cos * want.y};
+    avoid(i, robots[i], best_velocity(planes_, right, def_.max_wheel_speed), planes_);
     ++stats_.avoiding;
   }
 }

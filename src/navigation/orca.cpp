@@ -99,7 +99,15 @@ Vec2 least_violation(std::span<const HalfPlane> planes, std::size_t first, Vec2 
 
 }  // namespace
 
-HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed) {
+namespace {
+
+// u, the shortest change of the relative velocity that leaves VO^τ_{A|B}, and n, the outward
+// normal of the VO's boundary there
+struct Escape {
+  Vec2 u, n;
+};
+
+Escape escape(const Disc& a, const Disc& b, double horizon, double step, double parting_speed) {
   const Vec2 p = b.position - a.position;
   const Vec2 v = a.velocity - b.velocity;
   const double r = a.radius + b.radius;
@@ -138,7 +146,19 @@ HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double s
       n = pl > eps ? (-1.0 / pl) * p : Vec2{1.0, 0.0};
     u = (r / step - wl) * n;
   }
-  return {a.velocity + 0.5 * u, n};
+  return {u, n};
+}
+
+}  // namespace
+
+HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed) {
+  const Escape e = escape(a, b, horizon, step, parting_speed);
+  return {a.velocity + 0.5 * e.u, e.n};
+}
+
+HalfPlane avoid_static(const Disc& a, Vec2 point, double horizon, double step, double parting_speed) {
+  const Escape e = escape(a, Disc{point, {0.0, 0.0}, 0.0}, horizon, step, parting_speed);
+  return {a.velocity + e.u, e.n};
 }
 
 Vec2 best_velocity(std::span<const HalfPlane> planes, Vec2 preferred, double max_speed) {

@@ -9,11 +9,11 @@ namespace vipro::physics {
 
 namespace {
 
-double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+Vec2 segment_closest(Vec2 p, Vec2 a, Vec2 b) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double len2 = dx * dx + dy * dy;
   const double t = len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+  return {a.x + t * dx, a.y + t * dy};
 }
 
 // inside a convex, counter-clockwise polygon
@@ -27,14 +27,29 @@ bool inside(std::span<const Vec2> poly, Vec2 p) {
 
 }  // namespace
 
+Vec2 closest_point(const Obstacle& o, Vec2 p) {
+  if (o.shape == ObstacleShape::circle) {
+    const double dx = p.x - o.center.x, dy = p.y - o.center.y, d = std::hypot(dx, dy);
+    if (d <= o.radius) return p;
+    return {o.center.x + dx * o.radius / d, o.center.y + dy * o.radius / d};
+  }
+  const bool closed = o.shape != ObstacleShape::polyline;
+  if (closed && inside(o.points, p)) return p;
+  Vec2 best = o.points[0];
+  double best_d2 = std::numeric_limits<double>::infinity();
+  const std::size_t n = o.points.size(), edges = closed ? n : n - 1;
+  for (std::size_t i = 0; i < edges; ++i) {
+    const Vec2 q = segment_closest(p, o.points[i], o.points[(i + 1) % n]);
+    const double d2 = (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+    if (d2 < best_d2) best_d2 = d2, best = q;
+  }
+  return best;
+}
+
 double distance_to(const Obstacle& o, Vec2 p) {
   if (o.shape == ObstacleShape::circle) return std::max(0.0, std::hypot(p.x - o.center.x, p.y - o.center.y) - o.radius);
-  const bool closed = o.shape != ObstacleShape::polyline;
-  if (closed && inside(o.points, p)) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  const std::size_t n = o.points.size(), edges = closed ? n : n - 1;
-  for (std::size_t i = 0; i < edges; ++i) best = std::min(best, segment_distance(p, o.points[i], o.points[(i + 1) % n]));
-  return best;
+  const Vec2 q = closest_point(o, p);
+  return std::hypot(q.x - p.x, q.y - p.y);
 }
 
 Bounds bounds_of(const Obstacle& o) {

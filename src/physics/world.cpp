@@ -34,6 +34,7 @@ struct World::Impl final : b2ContactListener {
   std::int64_t substeps_done = 0;
   std::int64_t periods_done = 0;
   std::vector<Vec2> drift;  // odometry drift per robot, m
+  std::vector<Pose> sensor_error;  // measured minus true pose at the last measurement    (robots)
   std::unique_ptr<navigation::Navigator> navigator;  // controller = "navigate"
 
   // fixtures carry 1 + robot index; walls carry 0
@@ -76,13 +77,24 @@ struct World::Impl final : b2ContactListener {
     s.measured.y += drift[i].y + n.position_noise * core::counter_normal(n.seed, 3 * i + 1, step, core::Stream::sensing);
     s.measured.theta =
         wrap_angle(s.measured.theta + n.heading_noise * core::counter_normal(n.seed, 3 * i + 2, step, core::Stream::sensing));
+    sensor_error[i] = {s.measured.x - s.pose.x, s.measured.y - s.pose.y, wrap_angle(s.measured.theta - s.pose.theta)};
+  }
+
+  // where robot i's controller believes it is during a period: its true pose moved by the error of
+  // the period's measurement (the controller cannot see its true pose)
+  Pose believed(std::size_t i) const {
+    const Pose& p = samples[i].pose;
+    if (!physics.sensing.any()) return p;
+    const Pose& e = sensor_error[i];
+    return {p.x + e.x, p.y + e.y, wrap_angle(p.theta + e.theta)};
   }
 
   void substep() {
     const double accel_step = def.max_wheel_accel * dt;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       b2Body* body = bodies[i];
-      const WheelCommand cmd = navigator ? navigator->command(i, samples[i].pose) : go_to(samples[i].pose, samples[i].target, def);
+      const Pose seen = believed(i);
+      const WheelCommand cmd = navigator ? navigator->command(i, seen) : go_to(seen, samples[i].target, def);
       double want[2] = {cmd.left, cmd.right};
       if (physics.sensing.wheel_noise > 0.0)
         for (int w = 0; w < 2; ++w)
@@ -202,6 +214,7 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
   }
   if (def.controller == Controller::navigate) w.navigator = std::make_unique<navigation::Navigator>(physics, def, arena, n);
   w.drift.assign(n, Vec2{});
+  w.sensor_error.assign(n, Pose{});
   for (std::size_t i = 0; i < n; ++i) w.measure(i);
 }
 

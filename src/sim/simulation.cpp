@@ -161,6 +161,10 @@ class Robots {
 
 }  // namespace
 
+bool noisy(const scene::Model& model) {
+  return model.physics.enabled && model.physics.coupling == physics::Coupling::feedback && model.physics.sensing.any();
+}
+
 double threshold(const scene::Model& model) {
   double mean_abs = 0.0;
   for (double m : means(model.consensus, nullptr)) mean_abs = std::fmax(mean_abs, std::fabs(m));
@@ -235,7 +239,8 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
                                  .scale = scale,
                                  .early = envelope.early(),
                                  .late = envelope.late(),
-                                 .measured = envelope.window() > 0});
+                                 .measured = envelope.window() > 0,
+                                 .noisy = noisy(model)});
   if (robots) s.physics = robots->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;

@@ -329,3 +329,30 @@ TEST_CASE("sensing noise under feedback coupling: the protocol uses the measured
   CHECK_THROWS_WITH(scene::load_default({"physics.enabled=false", "sensing.position_noise=0.1"}),
                     Catch::Contains("sensing noise needs the robots"));
 }
+
+TEST_CASE("sensing noise in feedback coupling moves the consensus value by what the noise predicts", "[sim][sensing]") {
+  // noisy minus noise-free consensus value over seeds: σ = sqrt(drift² T + 2 noise²) / sqrt(N) per
+  // coordinate (scenes/navigation/noisy-feedback.toml explains why)
+  const std::string scene = VIPRO_SOURCE_DIR "/scenes/navigation/noisy-feedback.toml";
+  const int seeds = 24;
+  const std::vector<std::string> shorter = {"steps=1200", "output.robots=false", "output.states=false"};
+  double sum_sq = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    std::vector<std::string> noisy = shorter, clean = shorter;
+    noisy.push_back("seed=" + std::to_string(seed));
+    clean.push_back("seed=" + std::to_string(seed));
+    clean.push_back("sensing.position_noise=0");
+    clean.push_back("sensing.odometry_drift=0");
+    const scene::Model a = scene::load_file(scene, noisy), b = scene::load_file(scene, clean);
+    const double moved = (sim::run(a).consensus_value[0] - sim::run(b).consensus_value[0]) * a.robots.scale;
+    sum_sq += moved * moved;
+  }
+  const scene::Model m = scene::load_file(scene, shorter);
+  const double t = 1200 * m.physics.period, n = m.consensus.agents();
+  const physics::SensingDef& s = m.physics.sensing;
+  const double predicted = std::sqrt((s.odometry_drift * s.odometry_drift * t + 2.0 * s.position_noise * s.position_noise) / n);
+  const double measured = std::sqrt(sum_sq / seeds);
+  INFO("measured σ " << measured << " m, predicted " << predicted << " m");
+  CHECK(measured > 0.6 * predicted);  // 24 samples: σ's sampling error is ±14 %
+  CHECK(measured < 1.4 * predicted);
+}

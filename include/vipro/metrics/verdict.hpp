@@ -69,7 +69,7 @@ class TrailingEnvelope {
   }
   // the per-step rate between the last two complete blocks; nullopt before there are two
   std::optional<double> rate() const;
-  bool grows(double scale) const;
+  bool grows(double scale, bool noisy = false) const;
 
  private:
   std::int64_t block_;
@@ -87,7 +87,15 @@ struct VerdictInputs {
   double scale = 0.0;                 // the size of the states (δ(0), |mean x(0)|, τ: the largest)
   double early = 0.0, late = 0.0;     // the envelope's two window maxima
   bool measured = true;               // false: the run was too short for the windows
+  // Noise enters the states (feedback coupling with [sensing] noise): δ then has a floor whose
+  // windowed maxima wander, so growth counts only beyond noisy_growth times the earlier window
+  bool noisy = false;
 };
+
+// how much a noisy run's late window must exceed its early one to count as growth: a stationary
+// noise floor's maxima over two windows of at least 2(H + 1) steps differ by far less, while a
+// growing mode doubles
+inline constexpr double noisy_growth = 2.0;
 
 Verdict classify(const VerdictInputs& in);
 

@@ -30,6 +30,7 @@
 #include "vipro/navigation/plan_grid.hpp"
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/controller.hpp"
+#include "vipro/physics/obstacles.hpp"
 #include "vipro/physics/physics_def.hpp"
 
 namespace vipro::navigation {
@@ -66,11 +67,14 @@ class Navigator {
   void follow_path(std::size_t i, const physics::RobotSample& r);
   Vec2 preferred(std::size_t i, const physics::RobotSample& r) const;
   void avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes);
+  void wall_planes(const Disc& robot);  // the obstacles and arena walls within reach, into planes_
 
   physics::RobotsDef def_;
   double period_;
   double footprint_;
   std::unique_ptr<PlanGrid> grid_;  // none without obstacles
+  std::vector<physics::Obstacle> walls_;  // the obstacles and the arena's four walls
+  std::vector<physics::Bounds> wall_bounds_;
   NeighbourGrid neighbours_;
   std::vector<Robot> robots_;
   std::vector<Vec2> positions_;

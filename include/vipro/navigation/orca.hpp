@@ -41,6 +41,9 @@ struct Disc {
 // A's half of the avoidance of B within `horizon` seconds; overlapping discs part within `step`
 // seconds or at `parting_speed`, whichever is slower
 HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed);
+// A's avoidance of a fixed point (an obstacle's point nearest A): all of it A's, as the point
+// does not move: { v : (v - (v_A + u)) · n >= 0 }
+HalfPlane avoid_static(const Disc& a, Vec2 point, double horizon, double step, double parting_speed);
 
 // the velocity closest to `preferred` inside every half-plane with |v| <= max_speed; if there is
 // none, the one with the least worst violation

@@ -12,6 +12,8 @@ namespace vipro::physics {
 
 // the distance from p to the obstacle's region (0 inside a box, polygon or circle)
 double distance_to(const Obstacle& o, Vec2 p);
+// the point of the obstacle's region nearest p (p itself inside)
+Vec2 closest_point(const Obstacle& o, Vec2 p);
 // the axis-aligned box around it
 struct Bounds {
   double min_x, min_y, max_x, max_y;

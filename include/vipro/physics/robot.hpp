@@ -8,6 +8,7 @@ namespace vipro::physics {
 struct Vec2 {
   double x = 0.0;
   double y = 0.0;
+  bool operator==(const Vec2&) const = default;
 };
 
 struct Pose {

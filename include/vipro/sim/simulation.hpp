@@ -40,6 +40,9 @@ class StepObserver {
   virtual core::MessageObserver* messages() { return nullptr; }
 };
 
+// whether noise enters the states (feedback coupling with sensing noise): see metrics::VerdictInputs
+bool noisy(const scene::Model& model);
+
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)
 double threshold(const scene::Model& model);
 

@@ -1,0 +1,91 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "vipro/physics/obstacles.hpp"
+#include "vipro/physics/world.hpp"
+
+using namespace vipro::physics;
+
+namespace {
+
+constexpr double pi = 3.141592653589793;
+
+struct Outcome {
+  std::vector<RobotSample> last;
+  WorldStats stats;
+  double worst_miss = 0.0;  // m: the farthest any robot ends from its target
+};
+
+// robots start at `starts` facing their targets and drive there with "navigate" for `seconds`
+Outcome swap(const std::vector<Vec2>& starts, const std::vector<Vec2>& targets, double seconds,
+             const PhysicsDef& phys = {}) {
+  RobotsDef def;
+  def.controller = Controller::navigate;
+  std::vector<Pose> poses;
+  std::vector<Vec2> fit(starts);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    poses.push_back({starts[i].x, starts[i].y, std::atan2(targets[i].y - starts[i].y, targets[i].x - starts[i].x)});
+    fit.push_back(targets[i]);
+  }
+  World w(phys, def, poses, fit_arena(phys, def, fit));
+  for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
+  const auto periods = static_cast<int>(seconds / phys.period);
+  for (int k = 0; k < periods; ++k) w.advance();
+  Outcome o{{w.samples().begin(), w.samples().end()}, w.stats(), 0.0};
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    o.worst_miss = std::max(o.worst_miss, std::hypot(o.last[i].pose.x - targets[i].x, o.last[i].pose.y - targets[i].y));
+  return o;
+}
+
+bool same_bits(const Outcome& a, const Outcome& b) {
+  for (std::size_t i = 0; i < a.last.size(); ++i)
+    if (std::memcmp(&a.last[i].pose, &b.last[i].pose, sizeof(Pose)) != 0) return false;
+  return a.last.size() == b.last.size();
+}
+
+}  // namespace
+
+TEST_CASE("navigate: two robots head-on pass each other without contact", "[physics][navigate]") {
+  const Outcome o = swap({{-2.0, 0.0}, {2.0, 0.0}}, {{2.0, 0.0}, {-2.0, 0.0}}, 30.0);
+  CHECK(o.stats.robot_contacts == 0);
+  CHECK(o.worst_miss < RobotsDef{}.at_target());
+  CHECK(same_bits(o, swap({{-2.0, 0.0}, {2.0, 0.0}}, {{2.0, 0.0}, {-2.0, 0.0}}, 30.0)));
+}
+
+TEST_CASE("navigate: four robots swap corners without contact", "[physics][navigate]") {
+  const std::vector<Vec2> corners = {{1.5, 1.5}, {-1.5, 1.5}, {-1.5, -1.5}, {1.5, -1.5}};
+  const std::vector<Vec2> opposite = {corners[2], corners[3], corners[0], corners[1]};
+  const Outcome o = swap(corners, opposite, 40.0);
+  CHECK(o.stats.robot_contacts == 0);
+  CHECK(o.worst_miss < RobotsDef{}.at_target());
+  CHECK(same_bits(o, swap(corners, opposite, 40.0)));
+}
+
+TEST_CASE("navigate: a ring of robots swaps to the antipodes without contact", "[physics][navigate]") {
+  for (int n : {8, 16}) {
+    std::vector<Vec2> ring, antipodes;
+    const double radius = 0.25 * n;  // 8: 2 m, 16: 4 m (neighbours ≈ 1.6 m apart)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * pi * i / n;
+      ring.push_back({radius * std::cos(a), radius * std::sin(a)});
+      antipodes.push_back({-radius * std::cos(a), -radius * std::sin(a)});
+    }
+    const Outcome o = swap(ring, antipodes, 80.0);
+    INFO(n << " robots");
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.worst_miss < RobotsDef{}.at_target());
+    CHECK(same_bits(o, swap(ring, antipodes, 80.0)));
+  }
+}
+
+TEST_CASE("navigate: a robot inside a U-shaped obstacle comes out and round it, touching nothing", "[physics][navigate]") {
+  PhysicsDef phys;
+  phys.obstacles = {make_box({0.5, 0.0}, 0.1, 2.0, 0.0), make_box({-0.25, 0.95}, 1.6, 0.1, 0.0),
+                    make_box({-0.25, -0.95}, 1.6, 0.1, 0.0)};
+  const Outcome o = swap({{0.0, 0.0}}, {{1.5, 0.0}}, 40.0, phys);
+  CHECK(o.stats.wall_contacts == 0);
+  CHECK(o.worst_miss < RobotsDef{}.at_target());
+  CHECK(o.stats.path_length[0] > 4.0);  // it went round: the straight line is 1.5 m
+}
