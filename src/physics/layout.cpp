@@ -70,6 +70,23 @@ Range range_of(std::span<const double> v) {
   return {*lo, *hi};
 }
 
+// assignment = "optimal" starts the robots where their states put them, which may be on top of
+// each other (the formation's slots are checked apart from this)
+void check_starts(std::span<const Vec2> starts, double reach, std::vector<std::string>& warnings) {
+  double closest = std::numeric_limits<double>::infinity();
+  std::size_t a = 0, b = 0;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    for (std::size_t j = i + 1; j < starts.size(); ++j) {
+      const double d = std::hypot(starts[i].x - starts[j].x, starts[i].y - starts[j].y);
+      if (d < closest) closest = d, a = i, b = j;
+    }
+  if (closest < 2.0 * reach)
+    warnings.push_back(format("robots %zu and %zu start %.3g m apart, closer than their bodies' reach (%.3g m): "
+                              "Box2D pushes them apart at the start (a contact); spread the initial states or "
+                              "raise robots.scale",
+                              a, b, closest, 2.0 * reach));
+}
+
 }  // namespace
 
 LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, std::int32_t agents,
@@ -83,7 +100,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   std::vector<Vec2> starts;
   for (std::int32_t i = 0; i < agents; ++i)
     starts.push_back(map.start(i, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(i)]));
-  const Arena arena = fit_arena(physics, robots, starts);
+  const Arena arena = fit_arena(physics, robots, map.arena_points(starts));
   const double reach = body_reach(robots);
 
   // a start inside or beyond a wall: Box2D would push the robot out through the wall
@@ -128,6 +145,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   }
 
   check_slots(robots, map, r.warnings);
+  if (two_d && robots.assignment == Assignment::optimal) check_starts(starts, reach, r.warnings);
 
   // where the targets can go: each state stays in the initial range under a convex update
   const Range rx = range_of(xs), ry = range_of(ys);

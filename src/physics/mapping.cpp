@@ -51,6 +51,16 @@ void TargetMap::assign(std::vector<std::int32_t> slot_of) {
   slot_ = std::move(slot_of);
 }
 
+std::vector<Vec2> TargetMap::arena_points(std::span<const Vec2> starts) const {
+  std::vector<Vec2> points(starts.begin(), starts.end());
+  if (def_.mapping != Mapping::plane || def_.assignment != Assignment::optimal || starts.empty()) return points;
+  Vec2 mean;
+  for (const Vec2& s : starts) mean.x += s.x, mean.y += s.y;
+  mean.x /= static_cast<double>(starts.size()), mean.y /= static_cast<double>(starts.size());
+  for (const Vec2& o : slots_) points.push_back({mean.x + o.x, mean.y + o.y});
+  return points;
+}
+
 Vec2 TargetMap::start(std::int32_t i, double x, double y) const {
   if (def_.mapping == Mapping::plane && def_.assignment == Assignment::optimal) return point(x, y);
   return target(i, x, y);

@@ -89,6 +89,19 @@ struct World::Impl final : b2ContactListener {
     return {p.x + e.x, p.y + e.y, wrap_angle(p.theta + e.theta)};
   }
 
+  // the deepest any robot overlaps a wall or an obstacle after this Box2D step
+  void measure_penetration() {
+    for (b2Contact* c = world.GetContactList(); c != nullptr; c = c->GetNext()) {
+      const bool a_robot = c->GetFixtureA()->GetUserData().pointer != 0;
+      const bool b_robot = c->GetFixtureB()->GetUserData().pointer != 0;
+      if (!c->IsTouching() || a_robot == b_robot) continue;
+      b2WorldManifold m;
+      c->GetWorldManifold(&m);
+      for (std::int32_t k = 0; k < c->GetManifold()->pointCount; ++k)
+        stats.max_penetration = std::max(stats.max_penetration, -static_cast<double>(m.separations[k]));
+    }
+  }
+
   void substep() {
     const double accel_step = def.max_wheel_accel * dt;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -122,6 +135,7 @@ struct World::Impl final : b2ContactListener {
     }
     world.Step(f(dt), physics.velocity_iterations, physics.position_iterations);
     ++substeps_done;
+    measure_penetration();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const Pose before = samples[i].pose;
       sample(i);

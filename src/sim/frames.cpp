@@ -21,7 +21,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   std::vector<physics::Vec2> targets;
   for (std::int32_t i = 0; i < n; ++i)
     targets.push_back(map_.start(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
-  const physics::Arena arena = physics::fit_arena(m.physics, m.robots, targets);
+  const physics::Arena arena = physics::fit_arena(m.physics, m.robots, map_.arena_points(targets));
   snap_.min_x = arena.min_x, snap_.min_y = arena.min_y, snap_.max_x = arena.max_x, snap_.max_y = arena.max_y;
   snap_.steps = m.steps;
   snap_.threshold = threshold(m);

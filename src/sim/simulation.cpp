@@ -43,7 +43,7 @@ class Robots {
                                   two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0));
     std::vector<physics::Pose> poses;  // facing +x
     for (const physics::Vec2& p : starts) poses.push_back({p.x, p.y, 0.0});
-    world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, physics::fit_arena(m.physics, m.robots, starts));
+    world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, physics::fit_arena(m.physics, m.robots, map_.arena_points(starts)));
     if (m.robots.assignment == physics::Assignment::optimal) assign(means(m.consensus, nullptr));
   }
 

@@ -34,6 +34,9 @@ vipro_bad_scene(nan "nan.toml:2:7: initial.low: expected a finite number, found 
 vipro_bad_scene(inf "inf.toml:2:7: gain.max: expected a finite number, found inf")
 vipro_bad_scene(steps-limit "steps-limit.toml:1:9: steps: expected an integer in 1\\.\\.1000000000")
 vipro_bad_scene(syntax "syntax.toml:2:9: not valid TOML")
+vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
+vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
+vipro_bad_scene(controller-name "controller-name.toml:5:14: robots.controller: expected one of direct \\| navigate, found 'navigat' \\(did you mean 'navigate'\\?\\)")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing

@@ -53,7 +53,6 @@ TEST_CASE("an occupancy grid becomes disjoint boxes that cover exactly its occup
 
 TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's boxes in its way", "[physics][obstacles]") {
   PhysicsDef phys;
-  RobotsDef def;
   phys.obstacles.push_back(make_box({1.0, 0.0}, 0.3, 1.0, 0.3));
   Obstacle disc;
   disc.shape = ObstacleShape::circle, disc.center = {0.0, 1.0}, disc.radius = 0.2;
@@ -68,18 +67,33 @@ TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's b
   const std::vector<Vec2> targets = {{1.8, 0.1}, {0.0, 1.8}, {-0.7, -1.6}, {0.9, 1.3}};
   std::vector<Vec2> fit(targets);
   for (const Pose& p : starts) fit.push_back({p.x, p.y});
-  World w(phys, def, starts, fit_arena(phys, def, fit));
-  for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
-  // the chassis' centre stays at least its half width (minus Box2D's slop) from every obstacle
-  const double half = def.width / 2.0 - 0.01;
-  double closest = 1e9;
-  for (int k = 0; k < 600; ++k) {
-    w.advance();
-    for (const RobotSample& r : w.samples())
-      for (const Obstacle& o : phys.obstacles) closest = std::min(closest, distance_to(o, {r.pose.x, r.pose.y}));
+  for (Controller controller : {Controller::direct, Controller::navigate}) {
+    RobotsDef def;
+    def.controller = controller;
+    World w(phys, def, starts, fit_arena(phys, def, fit));
+    for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
+    // the chassis' centre stays at least its half width (minus Box2D's slop) from every obstacle
+    const double half = def.width / 2.0 - 0.01;
+    double closest = 1e9;
+    for (int k = 0; k < 600; ++k) {
+      w.advance();
+      for (const RobotSample& r : w.samples())
+        for (const Obstacle& o : phys.obstacles) closest = std::min(closest, distance_to(o, {r.pose.x, r.pose.y}));
+    }
+    INFO((controller == Controller::direct ? "direct" : "navigate"));
+    CHECK(closest >= half);
+    // and, after every Box2D step, no footprint overlaps a fixture by more than Box2D's skin
+    // (b2_polygonRadius, 1 cm: the solver lets contacts settle within 2 linear slops)
+    CHECK(w.stats().max_penetration <= 0.01);
+    if (controller == Controller::direct) {
+      CHECK(w.stats().wall_contacts > 0);  // they did run into them
+      CHECK(w.stats().max_penetration > 0.0);
+    } else {
+      CHECK(w.stats().wall_contacts == 0);  // they drove round
+      for (std::size_t i = 0; i < targets.size(); ++i)
+        CHECK(std::hypot(w.samples()[i].pose.x - targets[i].x, w.samples()[i].pose.y - targets[i].y) < def.at_target());
+    }
   }
-  CHECK(closest >= half);
-  CHECK(w.stats().wall_contacts > 0);  // they did run into them
 }
 
 namespace {

@@ -87,13 +87,25 @@ void BM_PaperRunWithRobots(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(sim::run(m).physics->convergence_step);
 }
 
-// the 1000-robot example's world: robot time per wall time is the real-time factor
+// the 1000-robot example's world: robot time per wall time is the real-time factor. Arg 0: the
+// "direct" go-to law, arg 1: "navigate" (the plane's default: paths, ORCA through the neighbour grid)
 void BM_Swarm1000Period(benchmark::State& st) {
-  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/swarm-1000.toml");
-  const scene::Model shortened = scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/swarm-1000.toml", {"steps=100"});
+  const char* controller = st.range(0) == 0 ? "robots.controller=direct" : "robots.controller=navigate";
+  const scene::Model shortened =
+      scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/swarm-1000.toml", {"steps=100", controller});
   for (auto _ : st) benchmark::DoNotOptimize(sim::run(shortened).physics->tracking_max);
+  st.SetLabel(st.range(0) == 0 ? "direct" : "navigate");
   st.counters["real_time_factor"] = benchmark::Counter(
-      100.0 * m.physics.period * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+      100.0 * shortened.physics.period * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+
+// the doorway example: eight robots planning round a wall and queueing at its door
+void BM_DoorwayRun(benchmark::State& st) {
+  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/doorway.toml",
+                                          {"output.states=false", "output.robots=false"});
+  for (auto _ : st) benchmark::DoNotOptimize(sim::run(m).physics->tracking_max);
+  st.counters["real_time_factor"] = benchmark::Counter(
+      static_cast<double>(m.steps) * m.physics.period * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -101,5 +113,6 @@ void BM_Swarm1000Period(benchmark::State& st) {
 BENCHMARK(BM_BareBox2D)->Arg(6)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_World)->Arg(6)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperRunWithRobots)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Swarm1000Period)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Swarm1000Period)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DoorwayRun)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

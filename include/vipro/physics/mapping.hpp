@@ -35,6 +35,9 @@ class TargetMap {
   std::span<const Vec2> slots() const { return slots_; }
   // the point of the plane the state (x, y) stands for, without a slot
   Vec2 point(double x, double y) const { return {def_.origin_x + def_.scale * x, def_.origin_y + def_.scale * y}; }
+  // the points the arena is fitted round (fit_arena): the starts, and with assignment = "optimal"
+  // the formation round the starts' mean as well, since the robots start off their slots
+  std::vector<Vec2> arena_points(std::span<const Vec2> starts) const;
   // slot_of[i]: robot i's slot, a permutation of 0 .. robots - 1
   void assign(std::vector<std::int32_t> slot_of);
 

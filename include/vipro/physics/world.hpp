@@ -25,6 +25,7 @@ struct WorldStats {
   std::int64_t robot_contacts = 0;  // robot-robot contacts begun
   std::int64_t wall_contacts = 0;   // robot-wall contacts begun
   double max_wheel_force = 0.0;     // N, the largest servo force any wheel applied
+  double max_penetration = 0.0;     // m, the deepest a robot overlapped a wall or obstacle after any Box2D step
   std::vector<double> path_length;  // m per robot                                 (robots)
 };
 
