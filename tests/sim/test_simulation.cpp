@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "vipro/io/writers.hpp"
+#include "vipro/navigation/assignment.hpp"
 #include "vipro/sim/simulation.hpp"
 
 using namespace vipro;
@@ -355,4 +356,57 @@ TEST_CASE("sensing noise in feedback coupling moves the consensus value by what 
   INFO("measured σ " << measured << " m, predicted " << predicted << " m");
   CHECK(measured > 0.6 * predicted);  // 24 samples: σ's sampling error is ±14 %
   CHECK(measured < 1.4 * predicted);
+}
+
+namespace {
+
+// the robots' positions at the first and the last row
+struct FirstAndLast final : sim::StepObserver {
+  std::vector<physics::Vec2> first, last;
+  void on_step(const sim::StepView& v) override {
+    std::vector<physics::Vec2>& into = first.empty() ? first : last;
+    into.clear();
+    for (const physics::RobotSample& r : v.robots) into.push_back({r.pose.x, r.pose.y});
+  }
+};
+
+}  // namespace
+
+TEST_CASE("optimal slots: the robots end in the slots of least total squared travel from their starts, none crossing",
+          "[sim][assignment]") {
+  for (const char* interval : {"robots.assignment_interval=0", "robots.assignment_interval=5"}) {
+    const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/rendezvous-10.toml",
+                                            {interval, "output.states=false", "output.robots=false"});
+    FirstAndLast seen;
+    sim::StepObserver* observers[] = {&seen};
+    const metrics::Summary s = sim::run(m, observers);
+    INFO(interval);
+    REQUIRE(s.physics);
+    CHECK(s.physics->verdict == metrics::PhysicalVerdict::settled);
+    CHECK(s.physics->robot_contacts == 0);
+    if (std::string(interval).back() != '0') continue;  // reassigned on the way: optimal from elsewhere
+    // where they ended is a formation; the assignment that best fits it is "each where it is"
+    const auto slot = navigation::assign_nearest(seen.first, seen.last);
+    for (std::size_t i = 0; i < slot.size(); ++i) CHECK(slot[i] == static_cast<std::int32_t>(i));
+  }
+  // fixed slots from the same starts travel more
+  const scene::Model optimal = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/rendezvous-10.toml");
+  const scene::Model fixed = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/rendezvous-10.toml",
+                                              {"robots.assignment=\"fixed\""});
+  auto travel = [](const scene::Model& m) {
+    FirstAndLast seen;
+    sim::StepObserver* observers[] = {&seen};
+    sim::run(m, observers);
+    double total = 0.0;
+    for (std::size_t i = 0; i < seen.first.size(); ++i)
+      total += std::pow(seen.last[i].x - seen.first[i].x, 2) + std::pow(seen.last[i].y - seen.first[i].y, 2);
+    return total;
+  };
+  CHECK(travel(optimal) < travel(fixed));
+}
+
+TEST_CASE("the plane's robots navigate by default, the lanes' drive direct", "[scene][navigate]") {
+  CHECK(scene::load_default().robots.controller == physics::Controller::direct);
+  CHECK(scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/plane-rendezvous.toml").robots.controller ==
+        physics::Controller::navigate);
 }

@@ -10,15 +10,20 @@
 //   2. preferred velocity: towards the next waypoint at full speed, slowing as k_distance · ρ on
 //      the last leg.
 //   3. ORCA (orca.hpp) against the max_neighbours nearest robots within reach (NeighbourGrid),
-//      each a disc of the footprint's radius, horizon time_horizon: the holonomic velocity u.
+//      each a disc of the footprint's radius, horizon time_horizon, and against the nearest
+//      points of the obstacles and arena walls within reach (horizon time_horizon / 2, the whole
+//      avoidance the robot's); the walls' half-planes come first. When ORCA has to override the
+//      go-to law the preferred velocity is turned 20° clockwise first, one convention for all
+//      robots, so that a symmetric jam becomes a roundabout: the holonomic velocity u.
 //   4. differential drive: a robot only moves along its heading. If the go-to law towards the
 //      waypoint (controller.hpp) already moves it inside every ORCA half-plane, it drives with that
 //      law, every Box2D step, exactly as "direct" would. Otherwise it turns towards u at
 //      ω = k_heading · β (β folded so the front or the rear leads, as in the go-to law) and moves
 //      along its heading at the speed s closest to u's component there with s · heading inside
 //      every half-plane and |s| + |ω| b/2 <= max_wheel_speed, so neither wheel exceeds its limit;
-//      if no such s exists it turns on the spot (s = 0), and the others, whose half-planes assume
-//      it takes half the avoidance, make way.
+//      if no such s exists, the s that violates the worst half-plane least.
+//
+// Everything is computed from the robots' measured poses.
 
 #include <cstdint>
 #include <memory>
