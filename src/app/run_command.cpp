@@ -205,7 +205,7 @@ int run_command(const RunOptions& o) {
     }
     std::unique_ptr<io::MessagesWriter> messages;
     if (model.output.messages && model.consensus.def().network.active()) {
-      messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv");
+      messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv", model.consensus.def().network.radio.on);
       observers.push_back(messages.get());
     }
     std::unique_ptr<io::RobotsWriter> robots;

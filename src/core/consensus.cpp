@@ -99,6 +99,7 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
     exchange_ = make_exchange(options.exchange.value_or(core::exchange_kind(model.def().network, model.delay())),
                               model.link_model());
     trace_ = options.trace;
+    gate_ = options.gate;
   }
   if (model.def().gain.per_agent()) gains_ = std::make_unique<detail::AgentGains>(model.agents());
   prepare(model);
@@ -131,6 +132,7 @@ std::span<const double> ConsensusState::agent_gains() const {
 ExchangeKind ConsensusState::exchange_kind() const { return exchange_ ? exchange_->kind() : ExchangeKind::general; }
 
 void ConsensusState::prepare(const Consensus& model) {
+  if (gate_) gate_->carry(step_, history_, links_->carried);
   if (exchange_) exchange_->exchange(model.link_model(), history_, step_, *links_, trace_);
   if (gains_) update_gains(model);
 }

@@ -115,9 +115,12 @@ class GeneralStep {
   // the message of step k on link e: lost, or put in the calendar at its arrival step
   void send(std::size_t e) {
     const std::uint64_t bits = mix_bits(message_key_, e);  // one draw decides loss and jitter (counter.hpp)
-    if (lost(e, loss_uniform(bits))) {
+    const bool dropped = lost(e, loss_uniform(bits));     // the chain moves whatever the radio does
+    const bool blocked = l_.carried[e] == 0;
+    if (dropped || blocked) {
       ++l_.lost[e];
       ++lost_here_;
+      if (blocked) ++l_.messages_blocked;
       tell(k_, -1, e, h_.row(k_)[from_[e]], false);
       return;
     }

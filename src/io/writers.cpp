@@ -106,9 +106,10 @@ void RobotsWriter::on_step(const sim::StepView& v) {
 
 void RobotsWriter::on_finish(const metrics::Summary&) { file_.commit(); }
 
-MessagesWriter::MessagesWriter(const std::filesystem::path& file) : file_(file) {
+MessagesWriter::MessagesWriter(const std::filesystem::path& file, bool placed) : file_(file), placed_(placed) {
   line_.reserve(256);
-  file_.write("send_step,receive_step,from,to,value,age,dropped,used\n");
+  file_.write(placed ? "send_step,receive_step,from,to,value,age,dropped,used,from_x,from_y,to_x,to_y\n"
+                     : "send_step,receive_step,from,to,value,age,dropped,used\n");
 }
 
 void MessagesWriter::on_message(const core::MessageEvent& m) {
@@ -126,7 +127,13 @@ void MessagesWriter::on_message(const core::MessageEvent& m) {
     line_ += ',';
     if (m.arrival >= 0) append_integer(line_, m.arrival - m.sent);
     line_ += m.arrival < 0 ? ",true," : ",false,";
-    line_ += m.used ? "true\n" : "false\n";
+    line_ += m.used ? "true" : "false";
+    if (placed_)
+      for (double v : {m.from_x, m.from_y, m.to_x, m.to_y}) {
+        line_ += ',';
+        append_number(line_, v);
+      }
+    line_ += '\n';
     file_.write(line_);
   }
 }
@@ -224,6 +231,7 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"link_mean_age", n.link_mean_age.empty() ? json(nullptr) : json(n.link_mean_age)},
                     {"link_max_age", n.link_max_age.empty() ? json(nullptr) : json(n.link_max_age)},
                     {"link_loss_rate", n.link_loss_rate.empty() ? json(nullptr) : json(n.link_loss_rate)}};
+    if (n.radio_blocked) j["network"]["radio_blocked"] = *n.radio_blocked;
   }
   json expect = json::array();
   bool pass = true;

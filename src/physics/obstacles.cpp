@@ -25,7 +25,33 @@ bool inside(std::span<const Vec2> poly, Vec2 p) {
   return true;
 }
 
+double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+// segments p-q and r-s meet (touching counts)
+bool segments_meet(Vec2 p, Vec2 q, Vec2 r, Vec2 s) {
+  const double d1 = cross(r, s, p), d2 = cross(r, s, q), d3 = cross(p, q, r), d4 = cross(p, q, s);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  auto on = [](Vec2 a, Vec2 b, Vec2 c, double d) {  // c on segment a-b, given it is on the line
+    return d == 0.0 && std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+           c.y <= std::max(a.y, b.y);
+  };
+  return on(r, s, p, d1) || on(r, s, q, d2) || on(p, q, r, d3) || on(p, q, s, d4);
+}
+
 }  // namespace
+
+bool crosses(const Obstacle& o, Vec2 a, Vec2 b) {
+  if (o.shape == ObstacleShape::circle) {
+    const Vec2 q = segment_closest(o.center, a, b);
+    return std::hypot(q.x - o.center.x, q.y - o.center.y) <= o.radius;
+  }
+  const bool closed = o.shape != ObstacleShape::polyline;
+  if (closed && inside(o.points, a)) return true;
+  const std::size_t n = o.points.size(), edges = closed ? n : n - 1;
+  for (std::size_t i = 0; i < edges; ++i)
+    if (segments_meet(a, b, o.points[i], o.points[(i + 1) % n])) return true;
+  return false;
+}
 
 Vec2 closest_point(const Obstacle& o, Vec2 p) {
   if (o.shape == ObstacleShape::circle) {

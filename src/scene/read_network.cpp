@@ -362,6 +362,32 @@ void schedule_masks(NetworkParse& out) {
   }
 }
 
+// [network.radio]: present means on; the path loss applies once sensitivity_dbm is given
+core::RadioDef read_radio(Section& net) {
+  Section r = net.subsection("radio");
+  core::RadioDef d;
+  d.on = r.present();
+  for (std::string_view k : {"range", "line_of_sight", "sensitivity_dbm", "tx_power_dbm", "path_loss_db_at_1m",
+                             "path_loss_exponent", "shadowing_db", "wall_attenuation_db"})
+    d.on = d.on || r.has(k);  // --set network.radio.range=... turns it on too
+  d.range = r.number("range", d.range, 0.0, 1e300, true);
+  d.line_of_sight = r.boolean("line_of_sight", d.line_of_sight);
+  d.path_loss = r.has("sensitivity_dbm");
+  d.sensitivity_dbm = r.number("sensitivity_dbm", d.sensitivity_dbm, -400.0, 400.0);
+  d.tx_power_dbm = r.number("tx_power_dbm", d.tx_power_dbm, -400.0, 400.0);
+  d.path_loss_db_at_1m = r.number("path_loss_db_at_1m", d.path_loss_db_at_1m, -400.0, 400.0);
+  d.path_loss_exponent = r.number("path_loss_exponent", d.path_loss_exponent, 0.0, 20.0);
+  d.shadowing_db = r.number("shadowing_db", d.shadowing_db, 0.0, 100.0);
+  d.wall_attenuation_db = r.number("wall_attenuation_db", d.wall_attenuation_db, 0.0, 400.0);
+  if (!d.path_loss)
+    for (std::string_view k : {"tx_power_dbm", "path_loss_db_at_1m", "path_loss_exponent", "shadowing_db", "wall_attenuation_db"})
+      if (r.has(k))
+        r.fail(k, "network.radio." + std::string(k) + ": the path loss needs network.radio.sensitivity_dbm (the "
+                      "weakest power the receiver hears)");
+  r.finish();
+  return d;
+}
+
 }  // namespace
 
 NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib) {
@@ -380,6 +406,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
   out.links = read_links(net, out.graph, out.delay, seed);
+  out.links.radio = read_radio(net);
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
     const std::int32_t depth = out.links.history_depth(out.delay);

@@ -58,6 +58,7 @@ class Section {
   // table, whose keys can still come from --set); call its finish() too
   Section subsection(std::string_view key);
   bool has(std::string_view key) { return find(key) != nullptr; }
+  bool present() const { return table_ != nullptr; }  // the table is in the file
 
   std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi);
   double number(std::string_view key, double fallback, double lo, double hi, bool lo_open = false);

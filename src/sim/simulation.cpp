@@ -10,6 +10,7 @@
 #include "vipro/navigation/assignment.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
+#include "radio.hpp"
 
 namespace vipro::sim {
 
@@ -190,9 +191,16 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   core::ConsensusState::Options options;
   for (StepObserver* o : observers)  // the message trace: one observer at most (messages.csv)
     if (core::MessageObserver* m = o->messages()) options.trace = m;
-  core::ConsensusState state(cons, options);
-  std::optional<Robots> robots;
+  std::optional<Robots> robots;  // before the state: the radio places the step-0 messages by them
   if (model.physics.enabled) robots.emplace(model, s.threshold);
+  std::optional<Radio> radio;
+  if (cons.def().network.radio.on) {
+    radio.emplace(model, options.trace);
+    if (robots) radio->watch(robots->samples());
+    options.gate = &*radio;
+    if (options.trace) options.trace = &*radio;  // it adds the positions, then passes each message on
+  }
+  core::ConsensusState state(cons, options);
   for (;;) {
     tracker.observe(state.step(), state.disagreement());
     envelope.observe(state.step(), state.disagreement());
@@ -255,6 +263,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
       n.max_age = std::max(n.max_age, l.age_max[e]);
     }
     n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
+    if (cons.def().network.radio.on) n.radio_blocked = l.messages_blocked;
     if (l.links() <= 1000)
       for (std::size_t e = 0; e < l.links(); ++e) {
         n.link_mean_age.push_back(static_cast<double>(l.age_sum[e]) / steps);

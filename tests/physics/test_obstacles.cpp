@@ -155,3 +155,20 @@ TEST_CASE("sensing: white noise of the configured σ, a drift growing as √t, n
     }
   }
 }
+
+TEST_CASE("a segment crosses an obstacle when it meets its edges or starts inside it", "[physics][obstacles]") {
+  const Obstacle box = make_box({0, 0}, 2.0, 1.0, 0.0);
+  CHECK(crosses(box, {-3, 0}, {3, 0}));         // through
+  CHECK(crosses(box, {0, 0}, {0.1, 0.1}));      // inside
+  CHECK(crosses(box, {-3, 0.5}, {3, 0.5}));     // along an edge
+  CHECK_FALSE(crosses(box, {-3, 0.6}, {3, 0.6}));
+  CHECK_FALSE(crosses(box, {-3, 0}, {-1.1, 0}));  // stops short
+  Obstacle c;
+  c.shape = ObstacleShape::circle, c.center = {0, 0}, c.radius = 1.0;
+  CHECK(crosses(c, {-2, 0.9}, {2, 0.9}));
+  CHECK_FALSE(crosses(c, {-2, 1.1}, {2, 1.1}));
+  Obstacle wall;
+  wall.shape = ObstacleShape::polyline, wall.points = {{0, -1}, {0, 1}, {1, 1}};
+  CHECK(crosses(wall, {-1, 0}, {1, 0}));
+  CHECK_FALSE(crosses(wall, {0.5, 0}, {0.5, 0.9}));  // inside the bend: a polyline has no inside
+}

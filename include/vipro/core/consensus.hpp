@@ -85,6 +85,7 @@ class ConsensusState {
   struct Options {
     std::optional<ExchangeKind> exchange = std::nullopt;
     MessageObserver* trace = nullptr;
+    LinkGate* gate = nullptr;  // the radio: asked before every step's sends (null: every link carries)
   };
   // allocates the whole delay history once
   explicit ConsensusState(const Consensus& model) : ConsensusState(model, Options{}) {}
@@ -129,6 +130,7 @@ class ConsensusState {
   std::unique_ptr<LinkExchange> exchange_;
   std::unique_ptr<detail::AgentGains> gains_;  // local and age gains; null otherwise
   MessageObserver* trace_ = nullptr;
+  LinkGate* gate_ = nullptr;
 };
 
 // Replaces x(k) by measured values (feedback coupling: what the agents broadcast and use is where

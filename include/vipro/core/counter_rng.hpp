@@ -16,6 +16,7 @@ enum class Stream : std::uint64_t {
   sensing = 11,    // a robot's position and heading measurement noise ([sensing])
   odometry = 13,   // a robot's odometry drift, a random walk
   wheel = 17,      // a wheel's actuation noise, per Box2D step
+  radio = 19,      // a message's shadowing on a radio link ([network.radio])
 };
 
 // 64 random bits, or a double in [0, 1) with 53 of them

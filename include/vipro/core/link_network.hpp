@@ -30,6 +30,9 @@ struct MessageEvent {
   std::int32_t from = 0, to = 0;
   double value = 0.0;  // coordinate 0
   bool used = true;    // false: arrived after a fresher one (latest) and was discarded
+  // with a radio: where sender and receiver were at the send step (m)
+  bool placed = false;
+  double from_x = 0.0, from_y = 0.0, to_x = 0.0, to_y = 0.0;
 };
 
 // Receives every message's fate during the exchange (messages.csv is one).
@@ -37,6 +40,16 @@ class MessageObserver {
  public:
   virtual ~MessageObserver() = default;
   virtual void on_message(const MessageEvent& event) = 0;
+};
+
+// Decides, before the sends of each step, which links carry that step's message (the radio of
+// network.hpp's RadioDef). Not owned by the state; must outlive it.
+class LinkGate {
+ public:
+  virtual ~LinkGate() = default;
+  // carried[e] = 1 where the message of step k on link e reaches its receiver, 0 where it does not;
+  // history holds row k (the values being sent)
+  virtual void carry(std::int64_t k, const History& history, std::span<std::uint8_t> carried) = 0;
 };
 
 struct LinkState {
@@ -51,7 +64,9 @@ struct LinkState {
   std::vector<std::int64_t> down;         // steps the link did not exist (switching topologies)  (E)
   std::int64_t exchanges = 0;             // steps exchanged
   std::int64_t messages_sent = 0, messages_lost = 0;
+  std::int64_t messages_blocked = 0;      // of the lost, those the radio did not carry
   const std::uint8_t* up = nullptr;       // the schedule's links at this step; null: all
+  std::vector<std::uint8_t> carried;      // the radio's verdict for this step's messages (all 1 without) (E)
 
   // every link starts out holding x_j(0)
   LinkState(const Graph& graph, const History& history);

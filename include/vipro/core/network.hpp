@@ -27,6 +27,31 @@ enum class Jitter { none, uniform, geometric };
 enum class Delivery { latest, fifo };
 enum class LossModel { none, bernoulli, gilbert_elliott };
 
+// A radio on the links ([network.radio]): whether a message reaches its receiver depends on where
+// the two are when it is sent. core only carries the definition and asks a LinkGate
+// (link_network.hpp) which messages get through; the simulation, which knows the positions,
+// answers. Every condition below must hold:
+//   distance <= range;
+//   line_of_sight: the straight path crosses no obstacle;
+//   path loss (when `path_loss`): received power
+//     Pr = tx_power_dbm - (path_loss_db_at_1m + 10 path_loss_exponent log10(d / 1 m) + X
+//          + wall_attenuation_db · walls crossed),  X ~ N(0, shadowing_db²) per message,
+//     at least sensitivity_dbm.
+// These combine with the network's delays, jitter and losses: a message the radio carries may
+// still be lost by them.
+struct RadioDef {
+  bool on = false;
+  double range = 1e300;                // m
+  bool line_of_sight = false;
+  bool path_loss = false;
+  double tx_power_dbm = 0.0;
+  double path_loss_db_at_1m = 40.0;
+  double path_loss_exponent = 2.5;
+  double shadowing_db = 0.0;
+  double sensitivity_dbm = -90.0;
+  double wall_attenuation_db = 0.0;    // per obstacle the path crosses
+};
+
 struct NetworkDef {
   std::vector<std::int32_t> link_delay;  // base delay per CSR link (receiver-major); empty: uniform
   Jitter jitter = Jitter::none;
@@ -48,10 +73,12 @@ struct NetworkDef {
     std::vector<std::uint8_t> links;     // per CSR link of the union graph                  (E)
   };
   std::vector<Phase> schedule;
+  RadioDef radio;
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
   bool active() const {
-    return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty();
+    return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty() ||
+           radio.on;
   }
   // the longest base delay of any link (base_delay for links without one of their own)
   std::int32_t longest_delay(std::int32_t base_delay) const {

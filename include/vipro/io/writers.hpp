@@ -48,10 +48,12 @@ class RobotsWriter final : public sim::StepObserver {
 
 // messages.csv (output.messages with a per-link network): one row per message,
 // `send_step,receive_step,from,to,value,age,dropped,used` (receive_step and age empty when dropped;
-// used = false for a message that arrived after a fresher one and was discarded)
+// used = false for a message that arrived after a fresher one and was discarded), then with a radio
+// `from_x,from_y,to_x,to_y`: where sender and receiver were at the send step (m)
 class MessagesWriter final : public sim::StepObserver, public core::MessageObserver {
  public:
-  explicit MessagesWriter(const std::filesystem::path& file);
+  // placed: a radio is on, and each row ends with the sender's and receiver's positions
+  MessagesWriter(const std::filesystem::path& file, bool placed);
   void on_step(const sim::StepView&) override {}
   void on_finish(const metrics::Summary& summary) override;
   core::MessageObserver* messages() override { return this; }
@@ -59,6 +61,7 @@ class MessagesWriter final : public sim::StepObserver, public core::MessageObser
 
  private:
   AtomicFile file_;
+  bool placed_;
   std::string line_;
 };
 

@@ -91,6 +91,7 @@ struct NetworkSummary {
   std::int64_t max_age = 0;
   std::vector<double> link_mean_age, link_loss_rate;  // (links)
   std::vector<std::int64_t> link_max_age;             // (links)
+  std::optional<std::int64_t> radio_blocked;          // with a radio: of the lost, those it did not carry
 };
 
 // Everything metrics.json reports about the consensus of one run.

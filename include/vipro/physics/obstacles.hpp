@@ -14,6 +14,8 @@ namespace vipro::physics {
 double distance_to(const Obstacle& o, Vec2 p);
 // the point of the obstacle's region nearest p (p itself inside)
 Vec2 closest_point(const Obstacle& o, Vec2 p);
+// whether the segment a-b meets the obstacle's region (its edges, or its inside)
+bool crosses(const Obstacle& o, Vec2 a, Vec2 b);
 // the axis-aligned box around it
 struct Bounds {
   double min_x, min_y, max_x, max_y;

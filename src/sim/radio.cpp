@@ -1,0 +1,85 @@
+#include "radio.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vipro/core/counter_rng.hpp"
+
+namespace vipro::sim {
+
+Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
+    : def_(model.consensus.def().network.radio),
+      graph_(model.consensus.graph()),
+      seed_(model.consensus.def().network.seed),
+      map_(model.robots, model.consensus.agents()),
+      obstacles_(model.physics.obstacles),
+      trace_(trace) {
+  for (const physics::Obstacle& o : obstacles_) bounds_.push_back(physics::bounds_of(o));
+  const auto n = static_cast<std::size_t>(graph_.agents());
+  for (std::int32_t i = 0; i < graph_.agents(); ++i)
+    for (auto e = graph_.offsets()[static_cast<std::size_t>(i)]; e < graph_.offsets()[static_cast<std::size_t>(i) + 1]; ++e)
+      receiver_.push_back(i);
+  now_.resize(n);
+  if (trace_) {
+    window_ = model.consensus.def().network.history_depth(model.consensus.delay()) + 1;
+    kept_.resize(static_cast<std::size_t>(window_) * n);
+  }
+}
+
+void Radio::place(std::int64_t k, const core::History& history) {
+  const std::int32_t n = graph_.agents();
+  if (!robots_.empty()) {
+    for (std::int32_t i = 0; i < n; ++i) now_[static_cast<std::size_t>(i)] = {robots_[static_cast<std::size_t>(i)].pose.x,
+                                                                             robots_[static_cast<std::size_t>(i)].pose.y};
+  } else {
+    const double* row = history.row(k);
+    const bool two_d = history.dimensions() > 1;
+    for (std::int32_t i = 0; i < n; ++i)
+      now_[static_cast<std::size_t>(i)] = map_.target(i, row[i], two_d ? row[history.stride() + i] : 0.0);
+  }
+  if (trace_)
+    std::copy(now_.begin(), now_.end(), kept_.begin() + static_cast<std::ptrdiff_t>((k % window_) * n));
+}
+
+bool Radio::carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const {
+  const double d = std::hypot(b.x - a.x, b.y - a.y);
+  if (d > def_.range) return false;
+  std::int32_t walls = 0;
+  if (def_.line_of_sight || (def_.path_loss && def_.wall_attenuation_db > 0.0)) {
+    const double lo_x = std::min(a.x, b.x), hi_x = std::max(a.x, b.x), lo_y = std::min(a.y, b.y), hi_y = std::max(a.y, b.y);
+    for (std::size_t q = 0; q < obstacles_.size(); ++q) {
+      const physics::Bounds& bb = bounds_[q];
+      if (bb.max_x < lo_x || bb.min_x > hi_x || bb.max_y < lo_y || bb.min_y > hi_y) continue;
+      if (!physics::crosses(obstacles_[q], a, b)) continue;
+      if (def_.line_of_sight) return false;
+      ++walls;
+    }
+  }
+  if (!def_.path_loss) return true;
+  const double shadow =
+      def_.shadowing_db > 0.0
+          ? def_.shadowing_db * core::counter_normal(seed_, link, static_cast<std::uint64_t>(k), core::Stream::radio)
+          : 0.0;
+  const double loss = def_.path_loss_db_at_1m + 10.0 * def_.path_loss_exponent * std::log10(std::max(d, 1e-3)) + shadow +
+                      def_.wall_attenuation_db * walls;
+  return def_.tx_power_dbm - loss >= def_.sensitivity_dbm;
+}
+
+void Radio::carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) {
+  place(k, history);
+  const auto from = graph_.neighbours();
+  for (std::size_t e = 0; e < carried.size(); ++e)
+    carried[e] = carries(now_[static_cast<std::size_t>(from[e])], now_[static_cast<std::size_t>(receiver_[e])], e, k) ? 1 : 0;
+}
+
+void Radio::on_message(const core::MessageEvent& event) {
+  if (!trace_) return;
+  core::MessageEvent placed = event;
+  const std::size_t base = static_cast<std::size_t>(event.sent % window_) * static_cast<std::size_t>(graph_.agents());
+  const physics::Vec2 a = kept_[base + static_cast<std::size_t>(event.from)], b = kept_[base + static_cast<std::size_t>(event.to)];
+  placed.placed = true;
+  placed.from_x = a.x, placed.from_y = a.y, placed.to_x = b.x, placed.to_y = b.y;
+  trace_->on_message(placed);
+}
+
+}  // namespace vipro::sim

@@ -1,0 +1,52 @@
+#pragma once
+// The radio of [network.radio] (core::RadioDef): before each step's sends it decides from where the
+// agents are which links carry the message, and it adds those positions to the message trace.
+//
+// Where the agents are: the robots' true poses when the physics runs (as they stand when the
+// message goes out, before the period's motion), otherwise the points their states stand for
+// (physics::TargetMap: the lanes, or origin + scale · x plus the formation slot in the plane).
+// Shadowing is a counter-based normal draw of (seed, link, step): the same run whatever the order.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "vipro/core/link_network.hpp"
+#include "vipro/physics/mapping.hpp"
+#include "vipro/physics/obstacles.hpp"
+#include "vipro/scene/scene.hpp"
+
+namespace vipro::sim {
+
+class Radio final : public core::LinkGate, public core::MessageObserver {
+ public:
+  // trace: where the placed messages go (null: no trace, and no positions are kept for it)
+  Radio(const scene::Model& model, core::MessageObserver* trace);
+
+  // with the physics: the robots' samples (their storage must stay put while the run lasts)
+  void watch(std::span<const physics::RobotSample> robots) { robots_ = robots; }
+
+  void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override;
+  void on_message(const core::MessageEvent& event) override;
+
+  // whether a message from a to b gets through, and the draw it used (for the tests)
+  bool carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const;
+
+ private:
+  void place(std::int64_t k, const core::History& history);
+
+  const core::RadioDef& def_;
+  const core::Graph& graph_;
+  std::uint64_t seed_;
+  physics::TargetMap map_;
+  std::vector<physics::Obstacle> obstacles_;
+  std::vector<physics::Bounds> bounds_;
+  std::span<const physics::RobotSample> robots_;
+  core::MessageObserver* trace_;
+  std::vector<std::int32_t> receiver_;      // of each link                                      (E)
+  std::vector<physics::Vec2> now_;          // every agent's position at this send step          (N)
+  std::int64_t window_ = 1;                 // H + 1 send steps of positions kept for the trace
+  std::vector<physics::Vec2> kept_;         // ring of now_ by send step                  ((H+1) x N)
+};
+
+}  // namespace vipro::sim

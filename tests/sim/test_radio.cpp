@@ -1,0 +1,180 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "vipro/physics/obstacles.hpp"
+#include "vipro/sim/simulation.hpp"
+
+using namespace vipro;
+
+namespace {
+
+// every message of a run, with the positions the radio placed it at
+struct Trace final : sim::StepObserver, core::MessageObserver {
+  std::vector<core::MessageEvent> events;
+  void on_step(const sim::StepView&) override {}
+  core::MessageObserver* messages() override { return this; }
+  void on_message(const core::MessageEvent& e) override { events.push_back(e); }
+};
+
+// the bits of every state of every row
+struct Bits final : sim::StepObserver {
+  std::vector<std::uint64_t> bits;
+  void on_step(const sim::StepView& v) override {
+    for (std::int32_t c = 0; c < v.consensus.history().dimensions(); ++c)
+      for (double x : v.consensus.x(c)) {
+        std::uint64_t b;
+        std::memcpy(&b, &x, sizeof b);
+        bits.push_back(b);
+      }
+  }
+};
+
+double distance(const core::MessageEvent& e) { return std::hypot(e.to_x - e.from_x, e.to_y - e.from_y); }
+
+// twelve agents in the plane, no robots: they stand where their states put them
+const std::string plane = R"(
+name = "radio"
+seed = 4
+steps = 600
+[network]
+agents = 12
+topology = "complete"
+dimensions = 2
+delay = 3
+[initial]
+low = -20.0
+high = 20.0
+[gain]
+mode = "constant"
+value = 0.0002   # slow: the agents stay spread, so every distance is tried
+[physics]
+enabled = false
+[robots]
+mapping = "plane"
+scale = 0.25
+formation = "none"
+[render]
+enabled = false
+)";
+
+Trace traced(const scene::Model& m) {
+  Trace t;
+  sim::StepObserver* observers[] = {&t};
+  sim::run(m, observers);
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("radio range: no message arrives from beyond it, and some from within do", "[sim][radio]") {
+  const scene::Model m = scene::load_string(plane + "[network.radio]\nrange = 4.0\n", "radio.toml");
+  const Trace t = traced(m);
+  std::int64_t inside = 0, beyond = 0;
+  for (const core::MessageEvent& e : t.events) {
+    REQUIRE(e.placed);
+    if (distance(e) > 4.0) {
+      ++beyond;
+      CHECK(e.arrival < 0);
+    } else if (e.arrival >= 0) {
+      ++inside;
+    }
+  }
+  CHECK(beyond > 1000);  // the case was tried
+  CHECK(inside > 1000);
+}
+
+TEST_CASE("radio line of sight: no message arrives through a wall", "[sim][radio]") {
+  const std::string walled = plane + R"(
+[network.radio]
+line_of_sight = true
+[[obstacle]]
+shape = "polyline"
+points = [[0.0, -8.0], [0.0, 8.0]]
+[[obstacle]]
+shape = "circle"
+center = [2.0, 2.0]
+radius = 1.0
+)";
+  const scene::Model m = scene::load_string(walled, "radio.toml");
+  const Trace t = traced(m);
+  std::int64_t blocked = 0, clear = 0;
+  for (const core::MessageEvent& e : t.events) {
+    bool hidden = false;
+    for (const physics::Obstacle& o : m.physics.obstacles) hidden = hidden || physics::crosses(o, {e.from_x, e.from_y}, {e.to_x, e.to_y});
+    if (hidden) {
+      ++blocked;
+      CHECK(e.arrival < 0);
+    } else {
+      clear += e.arrival >= 0;
+    }
+  }
+  CHECK(blocked > 1000);
+  CHECK(clear > 1000);
+}
+
+TEST_CASE("radio path loss with shadowing: the delivery rate by distance is Φ of the link margin over σ", "[sim][radio]") {
+  const double tx = 0.0, pl0 = 40.0, n = 3.0, sigma = 6.0, sensitivity = -60.0;
+  const scene::Model m = scene::load_string(plane + "[network.radio]\ntx_power_dbm = 0.0\npath_loss_db_at_1m = 40.0\n"
+                                                    "path_loss_exponent = 3.0\nshadowing_db = 6.0\nsensitivity_dbm = -60.0\n",
+                                            "radio.toml");
+  const Trace t = traced(m);
+  // bins of 0.5 m; in each, the mean predicted rate against the delivered fraction
+  const int bins = 20;
+  std::vector<double> sent(bins, 0.0), got(bins, 0.0), predicted(bins, 0.0);
+  for (const core::MessageEvent& e : t.events) {
+    const double d = distance(e);
+    const int b = static_cast<int>(d / 0.5);
+    if (b >= bins) continue;
+    const double margin = tx - (pl0 + 10.0 * n * std::log10(std::max(d, 1e-3))) - sensitivity;
+    sent[b] += 1.0;
+    got[b] += e.arrival >= 0 ? 1.0 : 0.0;
+    predicted[b] += 0.5 * std::erfc(-margin / (sigma * std::sqrt(2.0)));
+  }
+  int tried = 0;
+  for (int b = 0; b < bins; ++b) {
+    if (sent[b] < 400) continue;
+    ++tried;
+    const double p = predicted[b] / sent[b], rate = got[b] / sent[b];
+    const double se = std::sqrt(std::max(p * (1.0 - p), 1e-4) / sent[b]);
+    INFO("bin " << b * 0.5 << " m: " << sent[b] << " sent, rate " << rate << ", predicted " << p);
+    CHECK(std::fabs(rate - p) < 4.0 * se + 1e-3);
+  }
+  CHECK(tried >= 8);
+}
+
+TEST_CASE("a radio that reaches everyone, without fading, leaves the run bit for bit as it was", "[sim][radio]") {
+  const scene::Model without = scene::load_string(plane, "radio.toml");
+  const scene::Model with = scene::load_string(plane + "[network.radio]\nrange = 1e6\n", "radio.toml");
+  Bits a, b;
+  sim::StepObserver* oa[] = {&a};
+  sim::StepObserver* ob[] = {&b};
+  sim::run(without, oa);
+  const metrics::Summary s = sim::run(with, ob);
+  CHECK(a.bits == b.bits);
+  REQUIRE(s.network);
+  CHECK(s.network->lost == 0);
+  CHECK(s.network->radio_blocked == 0);
+}
+
+TEST_CASE("a radio on robots: their positions, walls between them, the run still deterministic", "[sim][radio]") {
+  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/doorway.toml",
+                                          {"network.radio.line_of_sight=true", "steps=400", "output.robots=false"});
+  const Trace t1 = traced(m), t2 = traced(m);
+  REQUIRE(t1.events.size() == t2.events.size());
+  std::int64_t blocked = 0;
+  for (std::size_t i = 0; i < t1.events.size(); ++i) {
+    CHECK(std::memcmp(&t1.events[i].from_x, &t2.events[i].from_x, 4 * sizeof(double)) == 0);
+    bool hidden = false;
+    for (const physics::Obstacle& o : m.physics.obstacles)
+      hidden = hidden || physics::crosses(o, {t1.events[i].from_x, t1.events[i].from_y}, {t1.events[i].to_x, t1.events[i].to_y});
+    if (hidden) {
+      ++blocked;
+      CHECK(t1.events[i].arrival < 0);
+    }
+  }
+  CHECK(blocked > 0);
+}
