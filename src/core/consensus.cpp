@@ -36,7 +36,7 @@ void validate_network(const ConsensusDef& def) {
 }
 
 ProtocolInputs protocol_inputs(const ConsensusDef& def) {
-  return {.per_link = def.network.active(), .per_agent_gain = def.gain.per_agent(), .switching = !def.network.schedule.empty()};
+  return {.per_link = def.network.active(), .per_agent_gain = def.gain.per_agent(), .switching = !def.network.schedule.empty() || def.network.link_timeout >= 0};
 }
 
 }  // namespace

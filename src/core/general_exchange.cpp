@@ -58,9 +58,17 @@ class GeneralStep {
     ++l_.exchanges;
     l_.messages_sent += static_cast<std::int64_t>(links_) - down_here_;
     l_.messages_lost += lost_here_;
+    if (net_.link_timeout >= 0) drop_silent();
   }
 
  private:
+  // link_timeout: a link silent for longer than the timeout drops out of the receiver's sum (on
+  // top of the schedule's links)
+  void drop_silent() {
+    for (std::size_t e = 0; e < links_; ++e)
+      l_.alive[e] = (l_.up == nullptr || l_.up[e]) && k_ - l_.last_heard[e] <= net_.link_timeout ? 1 : 0;
+    l_.up = l_.alive.data();
+  }
   // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
   const double* row_of(std::int64_t sent) const {
     if (sent < 0) return h_.initial();
@@ -86,6 +94,7 @@ class GeneralStep {
   // a broken link carries nothing; what was in flight still lands
   void down(std::size_t e) {
     std::int32_t& here = calendar(e, k_slot_);
+    if (here >= 0) l_.last_heard[e] = k_;
     if (here >= 0 && here >= l_.held_sent[e]) hold(e, here);
     here = -1;
     ++l_.down[e];
@@ -139,6 +148,7 @@ class GeneralStep {
     if (here < 0) return;
     const std::int64_t sent = here;
     here = -1;
+    l_.last_heard[e] = k_;
     const bool fresher = sent >= l_.held_sent[e];
     if (fresher) hold(e, sent);
     tell(sent, k_, e, row_of(sent)[from_[e]], fresher);

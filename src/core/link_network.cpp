@@ -16,6 +16,8 @@ LinkState::LinkState(const Graph& g, const History& h) : dimensions(h.dimensions
     for (auto k = g.offsets()[static_cast<std::size_t>(i)]; k < g.offsets()[static_cast<std::size_t>(i) + 1]; ++k)
       receiver[static_cast<std::size_t>(k)] = i;
   carried.assign(e, 1);
+  last_heard.assign(e, 0);
+  alive.assign(e, 1);
   held.resize(e * static_cast<std::size_t>(dimensions));
   held_own.resize(held.size());
   const double* x0 = h.initial();
@@ -47,7 +49,7 @@ ExchangeKind exchange_kind(const NetworkDef& net, std::int32_t base_delay) {
   std::int32_t longest = base_delay;
   for (std::int32_t d : net.link_delay) longest = std::max(longest, d);
   const bool gilbert = net.loss_model == LossModel::gilbert_elliott;
-  const bool fits = net.schedule.empty() && !net.radio.on &&
+  const bool fits = net.schedule.empty() && !net.radio.on && net.link_timeout < 0 &&
                     (net.jitter == Jitter::none || net.jitter_max <= detail::window_jitter_max) &&
                     (!gilbert || longest <= detail::window_chain_delay_max);
   return fits ? ExchangeKind::windowed : ExchangeKind::general;

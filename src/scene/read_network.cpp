@@ -407,6 +407,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   read_schedule(net, out);
   out.links = read_links(net, out.graph, out.delay, seed);
   out.links.radio = read_radio(net);
+  out.links.link_timeout = static_cast<std::int32_t>(net.integer("link_timeout", -1, 0, max_delay));
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
     const std::int32_t depth = out.links.history_depth(out.delay);

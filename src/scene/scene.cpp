@@ -82,6 +82,15 @@ std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
                   def.gain.largest(), def.graph.max_degree(), bound);
     warnings.emplace_back(buf);
   }
+  const core::NetworkDef& net = def.network;
+  if (net.link_timeout >= 0 && net.link_timeout < net.history_depth(def.delay)) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "network.link_timeout = %d is below the oldest a message can be (%d steps): links whose messages "
+                  "are merely slow drop out of the sums until they arrive",
+                  net.link_timeout, net.history_depth(def.delay));
+    warnings.emplace_back(buf);
+  }
   return warnings;
 }
 

@@ -178,3 +178,48 @@ TEST_CASE("a radio on robots: their positions, walls between them, the run still
   }
   CHECK(blocked > 0);
 }
+
+TEST_CASE("silent neighbours: kept at their last value by default, dropped after network.link_timeout", "[sim][radio]") {
+  // two groups of three, 10 m apart, a radio range of 3 m: each group hears only itself
+  const std::string two_groups = R"(
+steps = 3000
+[network]
+agents = 6
+topology = "complete"
+dimensions = 2
+delay = 2
+[initial]
+values = [[-20.0, 0.0], [-21.0, 1.0], [-19.0, -2.0], [20.0, 0.0], [21.0, 2.0], [19.5, -1.0]]
+[gain]
+mode = "constant"
+value = 0.005
+[physics]
+enabled = false
+[robots]
+mapping = "plane"
+formation = "none"
+[render]
+enabled = false
+[network.radio]
+range = 3.0
+)";
+  struct Final final : sim::StepObserver {
+    std::vector<double> x;
+    void on_step(const sim::StepView& v) override { x.assign(v.consensus.x(0).begin(), v.consensus.x(0).end()); }
+  };
+  auto run = [](const scene::Model& m) {
+    Final f;
+    sim::StepObserver* o[] = {&f};
+    sim::run(m, o);
+    return f.x;
+  };
+  // dropped after 3 silent steps (the first messages arrive at step 2): each group agrees within
+  // itself, and the groups stay apart (the x(0) every link starts with pulls for 3 steps only)
+  const std::vector<double> dropped = run(scene::load_string(two_groups, "g.toml", {"network.link_timeout=3"}));
+  for (int i = 1; i < 3; ++i) CHECK(dropped[static_cast<std::size_t>(i)] == Approx(dropped[0]).margin(1e-9));
+  for (int i = 4; i < 6; ++i) CHECK(dropped[static_cast<std::size_t>(i)] == Approx(dropped[3]).margin(1e-9));
+  CHECK(dropped[3] - dropped[0] > 30.0);
+  // kept: every agent goes on averaging the far group's x(0), and all six end on one value
+  const std::vector<double> kept = run(scene::load_string(two_groups, "g.toml"));
+  CHECK(kept[3] - kept[0] == Approx(0.0).margin(1e-6));
+}

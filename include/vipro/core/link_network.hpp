@@ -67,6 +67,8 @@ struct LinkState {
   std::int64_t messages_blocked = 0;      // of the lost, those the radio did not carry
   const std::uint8_t* up = nullptr;       // the schedule's links at this step; null: all
   std::vector<std::uint8_t> carried;      // the radio's verdict for this step's messages (all 1 without) (E)
+  std::vector<std::int64_t> last_heard;   // the step a message last arrived on the link (0 at first)   (E)
+  std::vector<std::uint8_t> alive;        // link_timeout: the links the receiver still counts         (E)
 
   // every link starts out holding x_j(0)
   LinkState(const Graph& graph, const History& history);

@@ -74,11 +74,15 @@ struct NetworkDef {
   };
   std::vector<Phase> schedule;
   RadioDef radio;
+  // What a receiver does with a neighbour it has not heard from: keep using the last value received
+  // (-1, the default), or, after link_timeout steps without any message arriving on the link, drop
+  // the neighbour from its sum until one arrives again (the law over the neighbours it hears)
+  std::int32_t link_timeout = -1;
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
   bool active() const {
     return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty() ||
-           radio.on;
+           radio.on || link_timeout >= 0;
   }
   // the longest base delay of any link (base_delay for links without one of their own)
   std::int32_t longest_delay(std::int32_t base_delay) const {
