@@ -81,6 +81,7 @@ vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/
   --quiet EXIT 0 CLEAN ${cli_work}/figs EXPECT_FILES ${cli_work}/figs/check.png)
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("the navigation examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/navigation EXIT 0 STDOUT " 0 failed")
+vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
