@@ -153,14 +153,23 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
     std::printf("  network     %lld messages, %lld lost (%.4g); age of the values used: mean %.3g, max %lld steps\n",
                 static_cast<long long>(s.network->messages), static_cast<long long>(s.network->lost),
                 s.network->loss_rate, s.network->mean_age, static_cast<long long>(s.network->max_age));
+  if (s.network && s.network->radio_blocked)
+    std::printf("              the radio stopped %lld of them\n", static_cast<long long>(*s.network->radio_blocked));
+  if (s.network && s.network->connectivity) {
+    const auto& c = *s.network->connectivity;
+    std::printf("              connected at %.4g %% of the steps%s; min λ₂ %.4g; at most %d component%s\n",
+                100.0 * c.connected_fraction,
+                c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
+                c.min_lambda2, c.max_components, c.max_components == 1 ? "" : "s");
+  }
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
                 c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
 }
 
 // everything a run may leave in its output folder; a folder that holds anything else is refused
-constexpr std::array<std::string_view, 10> run_outputs = {
-    "states.csv", "robots.csv", "messages.csv", "metrics.json", "frames", "video.mp4",
+constexpr std::array<std::string_view, 11> run_outputs = {
+    "states.csv", "robots.csv", "messages.csv", "network.csv", "metrics.json", "frames", "video.mp4",
     "states.png", "disagreement.png", "gain.png", ".ffmpeg.log"};
 
 }  // namespace
@@ -208,6 +217,12 @@ int run_command(const RunOptions& o) {
       messages = std::make_unique<io::MessagesWriter>(staging / "messages.csv", model.consensus.def().network.radio.on);
       observers.push_back(messages.get());
     }
+    std::unique_ptr<io::NetworkWriter> network;
+    const core::NetworkDef& links = model.consensus.def().network;
+    if (model.output.network && (links.radio.on || links.link_timeout >= 0)) {
+      network = std::make_unique<io::NetworkWriter>(staging / "network.csv", model);
+      observers.push_back(network.get());
+    }
     std::unique_ptr<io::RobotsWriter> robots;
     if (model.physics.enabled && model.output.robots) {
       robots = std::make_unique<io::RobotsWriter>(staging / "robots.csv", model);
@@ -253,6 +268,7 @@ int run_command(const RunOptions& o) {
       if (states) files += "states.csv, ";
       if (robots) files += "robots.csv, ";
       if (messages) files += "messages.csv, ";
+      if (network) files += "network.csv, ";
       files += "metrics.json";
       if (render) files += render->written();
       std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());

@@ -1,7 +1,7 @@
 #include "vipro/io/writers.hpp"
 
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace vipro::io {
@@ -105,6 +105,28 @@ void RobotsWriter::on_step(const sim::StepView& v) {
 }
 
 void RobotsWriter::on_finish(const metrics::Summary&) { file_.commit(); }
+
+NetworkWriter::NetworkWriter(const std::filesystem::path& file, const scene::Model& model)
+    : file_(file), every_(model.output.every), steps_(model.steps) {
+  file_.write("step,links,components,lambda2\n");
+}
+
+void NetworkWriter::on_step(const sim::StepView& v) {
+  const std::int64_t k = v.consensus.step();
+  if (!v.connectivity || (k % every_ != 0 && k != steps_)) return;
+  line_.clear();
+  append_integer(line_, k);
+  line_ += ',';
+  append_integer(line_, v.connectivity->links);
+  line_ += ',';
+  append_integer(line_, v.connectivity->components);
+  line_ += ',';
+  if (!std::isnan(v.connectivity->lambda2)) append_number(line_, v.connectivity->lambda2);
+  line_ += '\n';
+  file_.write(line_);
+}
+
+void NetworkWriter::on_finish(const metrics::Summary&) { file_.commit(); }
 
 MessagesWriter::MessagesWriter(const std::filesystem::path& file, bool placed) : file_(file), placed_(placed) {
   line_.reserve(256);
@@ -232,6 +254,13 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"link_max_age", n.link_max_age.empty() ? json(nullptr) : json(n.link_max_age)},
                     {"link_loss_rate", n.link_loss_rate.empty() ? json(nullptr) : json(n.link_loss_rate)}};
     if (n.radio_blocked) j["network"]["radio_blocked"] = *n.radio_blocked;
+    if (n.connectivity) {
+      const auto& c = *n.connectivity;
+      j["network"]["connectivity"] = {
+          {"min_lambda2", c.min_lambda2}, {"connected_fraction", c.connected_fraction},
+          {"first_disconnection", c.first_disconnection ? json(*c.first_disconnection) : json(nullptr)},
+          {"max_components", c.max_components}};
+    }
   }
   json expect = json::array();
   bool pass = true;

@@ -111,6 +111,19 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                      p ? "robots " + std::string(to_string(p->verdict)) : none,
                      p && p->verdict == *e.physical_verdict});
   }
+  if (e.stays_connected || e.min_lambda2_above) {
+    const NetworkSummary::Connectivity* c = s.network && s.network->connectivity ? &*s.network->connectivity : nullptr;
+    const std::string none = "no connectivity measured";
+    if (e.stays_connected)
+      out.push_back({"stays_connected", "stays_connected = " + yes_no(*e.stays_connected),
+                     c ? (c->first_disconnection ? "disconnected at step " + std::to_string(*c->first_disconnection)
+                                                 : std::string("connected throughout"))
+                       : none,
+                     c && (c->connected_fraction == 1.0) == *e.stays_connected});
+    if (e.min_lambda2_above)
+      out.push_back({"min_lambda2_above", "min λ₂ > " + number(*e.min_lambda2_above),
+                     c ? "min λ₂ " + number(c->min_lambda2) : none, c && c->min_lambda2 > *e.min_lambda2_above});
+  }
   return out;
 }
 

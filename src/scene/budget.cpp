@@ -28,6 +28,7 @@ OutputEstimate output_bytes(const OutputNeed& n) {
   const double rows = static_cast<double>(n.steps / n.every + 2);
   if (n.states) add("states.csv", rows * (3.0 + n.agents * n.dimensions) * 22.0);
   if (n.robots) add("robots.csv", rows * n.agents * 200.0);
+  if (n.network) add("network.csv", rows * 60.0);
   if (n.frames) add("frames/", static_cast<double>(n.steps / n.frame_every + 2) * n.width * n.height * 0.25);
   if (e.largest.empty()) e.largest = "states.csv";
   return e;

@@ -24,6 +24,7 @@ struct OutputNeed {
   double agents = 0.0;
   std::int32_t dimensions = 1;
   bool states = false, robots = false;    // states.csv; robots.csv (physics on)
+  bool network = false;                   // network.csv (a radio or link_timeout)
   bool frames = false;                    // render.frames (render on)
   std::int64_t frame_every = 1;
   std::int32_t width = 0, height = 0;

@@ -95,6 +95,8 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.max_collisions = e.optional_integer("max_collisions", 0, std::numeric_limits<std::int64_t>::max());
   d.tracking_max_below = e.optional_number("tracking_max_below", 0.0, 1e300);
   d.physical_verdict = choose_optional(e, "physical_verdict", physical_verdicts);
+  d.stays_connected = e.optional_boolean("stays_connected");
+  d.min_lambda2_above = e.optional_number("min_lambda2_above", -1e300, 1e300);
   if (d.within && d.later_than && *d.later_than >= *d.within)
     e.fail("later_than", "expect: later_than must be below within");
   return d;
@@ -271,6 +273,7 @@ io::OutputDef read_output(Section& s) {
   d.every = s.integer("every", d.every, 1, max_steps);
   d.robots = s.boolean("robots", d.robots);
   d.messages = s.boolean("messages", d.messages);
+  d.network = s.boolean("network", d.network);
   return d;
 }
 

@@ -58,6 +58,7 @@ void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network
   const detail::OutputEstimate writes = detail::output_bytes(
       {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
        .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
+       .network = output.network && (network.links.radio.on || network.links.link_timeout >= 0),
        .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
        .height = render.height});
   if (detail::gib(writes.bytes) <= output_limit) return;
@@ -124,6 +125,11 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
+  if (!def.network.radio.on && def.network.link_timeout < 0)
+    for (std::string_view k : {"stays_connected", "min_lambda2_above"})
+      if (exp.has(k))
+        exp.fail(k, "expect." + std::string(k) + ": the connectivity is measured with network.radio or "
+                    "network.link_timeout (the links are fixed otherwise)");
   physics::PhysicsDef physics = read_physics(phys);
   std::vector<toml::source_region> obstacle_where;  // where each [[obstacle]] table is
   physics.obstacles = read_obstacles(top, obstacle_where);

@@ -160,6 +160,43 @@ class Robots {
   std::int64_t samples_ = 0;
 };
 
+// The communication graph each step really used (a radio or link_timeout makes it change): its
+// working links, components and, every `lambda2_every` steps, λ₂
+class LinkWatch {
+ public:
+  explicit LinkWatch(const scene::Model& m)
+      : graph_(m.consensus.graph()),
+        lambda2_every_(std::max<std::int64_t>(m.output.every, (m.steps + 499) / 500)),
+        last_step_(m.steps),
+        works_(static_cast<std::size_t>(m.consensus.graph().edge_count())) {}
+
+  const core::Connectivity& observe(std::int64_t k, const core::LinkState& l) {
+    for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = l.carried[e] && (l.up == nullptr || l.up[e]) ? 1 : 0;
+    now_ = core::connectivity(graph_, works_, k % lambda2_every_ == 0 || k == last_step_);
+    ++steps_;
+    if (now_.components == 1) ++connected_;
+    else if (!summary_.first_disconnection) summary_.first_disconnection = k;
+    summary_.max_components = std::max(summary_.max_components, now_.components);
+    if (!std::isnan(now_.lambda2)) summary_.min_lambda2 = seen_lambda2_ ? std::min(summary_.min_lambda2, now_.lambda2) : now_.lambda2;
+    seen_lambda2_ = seen_lambda2_ || !std::isnan(now_.lambda2);
+    return now_;
+  }
+  metrics::NetworkSummary::Connectivity summary() const {
+    metrics::NetworkSummary::Connectivity c = summary_;
+    c.connected_fraction = steps_ > 0 ? static_cast<double>(connected_) / static_cast<double>(steps_) : 0.0;
+    return c;
+  }
+
+ private:
+  const core::Graph& graph_;
+  std::int64_t lambda2_every_, last_step_;
+  std::vector<std::uint8_t> works_;
+  core::Connectivity now_;
+  metrics::NetworkSummary::Connectivity summary_;
+  std::int64_t steps_ = 0, connected_ = 0;
+  bool seen_lambda2_ = false;
+};
+
 }  // namespace
 
 bool noisy(const scene::Model& model) {
@@ -201,13 +238,16 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     if (options.trace) options.trace = &*radio;  // it adds the positions, then passes each message on
   }
   core::ConsensusState state(cons, options);
+  std::optional<LinkWatch> watch;
+  if (cons.def().network.radio.on || cons.def().network.link_timeout >= 0) watch.emplace(model);
   for (;;) {
     tracker.observe(state.step(), state.disagreement());
     envelope.observe(state.step(), state.disagreement());
     if (robots) robots->observe(state.step());
+    const core::Connectivity* links = watch ? &watch->observe(state.step(), *state.links()) : nullptr;
     const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
                         robots ? static_cast<double>(state.step()) * model.physics.period : 0.0,
-                        robots ? &robots->targets() : nullptr, robots ? &robots->world() : nullptr};
+                        robots ? &robots->targets() : nullptr, robots ? &robots->world() : nullptr, links};
     for (StepObserver* o : observers) o->on_step(view);
     if (state.step() == model.steps) break;
     core::step(cons, state);
@@ -264,6 +304,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     }
     n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
     if (cons.def().network.radio.on) n.radio_blocked = l.messages_blocked;
+    if (watch) n.connectivity = watch->summary();
     if (l.links() <= 1000)
       for (std::size_t e = 0; e < l.links(); ++e) {
         n.link_mean_age.push_back(static_cast<double>(l.age_sum[e]) / steps);

@@ -37,6 +37,7 @@ vipro_bad_scene(syntax "syntax.toml:2:9: not valid TOML")
 vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
 vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
 vipro_bad_scene(controller-name "controller-name.toml:5:14: robots.controller: expected one of direct \\| navigate, found 'navigat' \\(did you mean 'navigate'\\?\\)")
+vipro_bad_scene(connected-without-radio "connected-without-radio.toml:2:19: expect.stays_connected: the connectivity is measured with network.radio or network.link_timeout")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
@@ -82,6 +83,9 @@ vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("the navigation examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/navigation EXIT 0 STDOUT " 0 failed")
 vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
+vipro_cli("a radio run writes network.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml --no-render
+  --out ${cli_work}/radio-split EXIT 0 CLEAN ${cli_work}/radio-split
+  STDOUT "connected at 0 % of the steps, first split at step 0" EXPECT_FILES ${cli_work}/radio-split/network.csv)
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml

@@ -46,6 +46,22 @@ class RobotsWriter final : public sim::StepObserver {
   std::string line_;
 };
 
+// network.csv (with a radio or link_timeout, unless output.network = false): the communication
+// graph per kept step, `step,links,components,lambda2` (core/connectivity.hpp; lambda2 empty on the
+// steps it is not computed)
+class NetworkWriter final : public sim::StepObserver {
+ public:
+  NetworkWriter(const std::filesystem::path& file, const scene::Model& model);
+  void on_step(const sim::StepView& view) override;
+  void on_finish(const metrics::Summary& summary) override;
+
+ private:
+  AtomicFile file_;
+  std::int64_t every_;
+  std::int64_t steps_;
+  std::string line_;
+};
+
 // messages.csv (output.messages with a per-link network): one row per message,
 // `send_step,receive_step,from,to,value,age,dropped,used` (receive_step and age empty when dropped;
 // used = false for a message that arrived after a fresher one and was discarded), then with a radio

@@ -92,6 +92,15 @@ struct NetworkSummary {
   std::vector<double> link_mean_age, link_loss_rate;  // (links)
   std::vector<std::int64_t> link_max_age;             // (links)
   std::optional<std::int64_t> radio_blocked;          // with a radio: of the lost, those it did not carry
+  // with a radio or link_timeout: the graph of mutual working links over the run
+  // (core/connectivity.hpp), every step; λ₂ every output.every steps
+  struct Connectivity {
+    double min_lambda2 = 0.0;
+    double connected_fraction = 0.0;                  // of the steps, those with one component
+    std::optional<std::int64_t> first_disconnection;  // the first step with more than one
+    std::int32_t max_components = 1;
+  };
+  std::optional<Connectivity> connectivity;
 };
 
 // Everything metrics.json reports about the consensus of one run.
@@ -145,6 +154,9 @@ struct ExpectDef {
   std::optional<std::int64_t> max_collisions;  // robot-robot plus robot-wall contacts <= this
   std::optional<double> tracking_max_below;    // m: the largest |robot - target| below this
   std::optional<PhysicalVerdict> physical_verdict;  // where the robots ended
+  // the communication graph (needs network.radio or network.link_timeout)
+  std::optional<bool> stays_connected;         // one component at every step
+  std::optional<double> min_lambda2_above;     // λ₂ above this at every step it was computed
   std::string claim;                           // the claim in words, shown by `vipro check`
 
   bool needs_physics() const {

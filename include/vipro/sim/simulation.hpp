@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <span>
 
+#include "vipro/core/connectivity.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/physics/mapping.hpp"
@@ -28,6 +29,9 @@ struct StepView {
   double time = 0.0;  // s of robot time: k · period
   const physics::TargetMap* targets = nullptr;  // with physics only
   const physics::World* world = nullptr;        // with physics only
+  // with a radio or link_timeout: the graph of mutual working links at k (its lambda2 NaN on the
+  // steps it is not computed)
+  const core::Connectivity* connectivity = nullptr;
 };
 
 // Sees every row k = 0, 1, ..., K of a run, in order. A diverging run stops at the last finite row.

@@ -1,0 +1,29 @@
+#pragma once
+// How connected the communication graph a step really used is: the working links, the connected
+// components and the algebraic connectivity λ₂ (the second smallest eigenvalue of the Laplacian,
+// 0 exactly when the graph is disconnected; it bounds how fast consensus can mix).
+//
+// The graph: agents i and j are joined when both directed links between them work (a neighbour
+// law can count on them); unit weights. λ₂ is computed by Lanczos on the Laplacian restricted to
+// the vectors orthogonal to the all-ones one, with full reorthogonalisation: exact (to round-off)
+// for up to lanczos_steps + 1 agents, an estimate from above for more.
+
+#include <cstdint>
+#include <span>
+
+#include "vipro/core/graph.hpp"
+
+namespace vipro::core {
+
+struct Connectivity {
+  std::int64_t links = 0;       // working directed links
+  std::int32_t components = 0;  // of the undirected graph of mutual working links
+  double lambda2 = 0.0;         // 0 when disconnected; not computed (NaN) when not asked for
+};
+
+inline constexpr std::int32_t lanczos_steps = 64;
+
+// works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
+Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2);
+
+}  // namespace vipro::core

@@ -1,0 +1,66 @@
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "vipro/core/connectivity.hpp"
+
+using namespace vipro::core;
+
+namespace {
+
+// λ₂ of the mutual-link graph by a dense symmetric eigensolver
+double dense_lambda2(const Graph& g, const std::vector<std::uint8_t>& works) {
+  const std::int32_t n = g.agents();
+  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(n, n);
+  for (std::int32_t i = 0; i < n; ++i)
+    for (auto e = g.offsets()[static_cast<std::size_t>(i)]; e < g.offsets()[static_cast<std::size_t>(i) + 1]; ++e) {
+      const std::int32_t j = g.neighbours()[static_cast<std::size_t>(e)];
+      if (j <= i || !works[static_cast<std::size_t>(e)]) continue;
+      bool back = false;
+      for (auto f = g.offsets()[static_cast<std::size_t>(j)]; f < g.offsets()[static_cast<std::size_t>(j) + 1]; ++f)
+        back = back || (g.neighbours()[static_cast<std::size_t>(f)] == i && works[static_cast<std::size_t>(f)]);
+      if (!back) continue;
+      l(i, j) -= 1.0, l(j, i) -= 1.0, l(i, i) += 1.0, l(j, j) += 1.0;
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(l);
+  return solver.eigenvalues()(1);
+}
+
+}  // namespace
+
+TEST_CASE("λ₂ and components of the working graph against a dense eigensolver", "[core][connectivity]") {
+  std::uint64_t state = 5;
+  auto draw = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  int connected = 0, split = 0;
+  for (std::int32_t n : {2, 3, 6, 10, 30, 65}) {
+    const Graph g = Graph::complete(n);
+    for (int trial = 0; trial < 12; ++trial) {
+      const double keep = 0.2 + 0.6 * draw();
+      std::vector<std::uint8_t> works(static_cast<std::size_t>(g.edge_count()));
+      for (auto& w : works) w = draw() < keep ? 1 : 0;
+      const Connectivity c = connectivity(g, works, true);
+      const double expected = dense_lambda2(g, works);
+      INFO(n << " agents, trial " << trial);
+      if (c.components > 1) {
+        ++split;
+        CHECK(c.lambda2 == 0.0);
+        CHECK(expected == Approx(0.0).margin(1e-9));
+      } else {
+        ++connected;
+        CHECK(c.lambda2 == Approx(expected).epsilon(1e-9).margin(1e-9));
+      }
+    }
+  }
+  CHECK(connected > 20);
+  CHECK(split > 5);
+  // the ring: λ₂ = 2 − 2 cos(2π/n)
+  const Graph ring = Graph::ring(12);
+  const std::vector<std::uint8_t> all(static_cast<std::size_t>(ring.edge_count()), 1);
+  CHECK(connectivity(ring, all, true).lambda2 == Approx(2.0 - 2.0 * std::cos(6.283185307179586 / 12)).epsilon(1e-12));
+  CHECK(connectivity(ring, all, true).components == 1);
+  CHECK(connectivity(ring, all, true).links == 24);
+}
