@@ -157,10 +157,12 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
     std::printf("              the radio stopped %lld of them\n", static_cast<long long>(*s.network->radio_blocked));
   if (s.network && s.network->connectivity) {
     const auto& c = *s.network->connectivity;
-    std::printf("              connected at %.4g %% of the steps%s; min λ₂ %.4g; at most %d component%s\n",
+    char lambda2[48] = "λ₂ not computed (too many agents)";
+    if (c.min_lambda2) std::snprintf(lambda2, sizeof lambda2, "min λ₂ %.4g", *c.min_lambda2);
+    std::printf("              connected at %.4g %% of the steps%s; %s; at most %d component%s\n",
                 100.0 * c.connected_fraction,
                 c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
-                c.min_lambda2, c.max_components, c.max_components == 1 ? "" : "s");
+                lambda2, c.max_components, c.max_components == 1 ? "" : "s");
   }
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),

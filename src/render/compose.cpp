@@ -242,10 +242,21 @@ void draw_obstacles(const FrameSnapshot& s, const Axes& a, float u, DrawList& d)
 void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, float u, DrawList& d) {
   auto X = [&](double x) { return a.px(x); };
   auto Y = [&](double y) { return a.py(y); };
-  for (const auto& [i, j] : s.edges) {
+  for (std::size_t e = 0; e < s.edges.size(); ++e) {
+    const auto [i, j] = s.edges[e];
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(i)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(j)];
-    d.line(X(p.x), Y(p.y), X(q.x), Y(q.y), 1.3f * u, {0.40f, 0.40f, 0.46f, 0.5f});
+    if (s.edge_working.empty() || s.edge_working[e]) {
+      d.line(X(p.x), Y(p.y), X(q.x), Y(q.y), 1.3f * u, {0.40f, 0.40f, 0.46f, 0.5f});
+      continue;
+    }
+    // out of the radio's reach: faint and dashed, 6 px on, 6 off
+    const float x0 = X(p.x), y0 = Y(p.y), dx = X(q.x) - x0, dy = Y(q.y) - y0;
+    const float len = std::sqrt(dx * dx + dy * dy), dash = 6.0f * u;
+    for (float t = 0.0f; t < len; t += 2.0f * dash) {
+      const float from = t / len, to = std::min(t + dash, len) / len;
+      d.line(x0 + from * dx, y0 + from * dy, x0 + to * dx, y0 + to * dy, 1.0f * u, {0.40f, 0.40f, 0.46f, 0.22f});
+    }
   }
   for (const Message& m : s.messages) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];

@@ -111,6 +111,7 @@ void FrameSource::place_messages(std::int64_t k) {
   };
   for (std::size_t q = 0; q < snap_.edges.size(); ++q) {
     const auto [i, j] = snap_.edges[q];
+    if (!snap_.edge_working.empty() && !snap_.edge_working[q]) continue;  // the radio carries nothing there
     const std::int64_t d_ij = delay_of(edge_links_[q][0]), d_ji = delay_of(edge_links_[q][1]);
     for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - std::max(d_ij, d_ji) && sent >= 0;
          sent -= message_spacing_) {
@@ -118,6 +119,18 @@ void FrameSource::place_messages(std::int64_t k) {
       if (sent > k - d_ji) snap_.messages.push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
     }
   }
+}
+
+// with a radio: which drawn edges carry this step's messages both ways
+void FrameSource::mark_working_edges(const core::ConsensusState& s) {
+  const core::LinkState* l = s.links();
+  if (!model_.consensus.def().network.radio.on || l == nullptr) return;
+  snap_.edge_working.resize(snap_.edges.size());
+  auto works = [&](std::int64_t e) {
+    return e < 0 || (l->carried[static_cast<std::size_t>(e)] && (l->up == nullptr || l->up[static_cast<std::size_t>(e)]));
+  };
+  for (std::size_t q = 0; q < snap_.edges.size(); ++q)
+    snap_.edge_working[q] = works(edge_links_[q][0]) && works(edge_links_[q][1]) ? 1 : 0;
 }
 
 // trails: the last `trail` frames' positions, oldest first
@@ -218,6 +231,7 @@ void FrameSource::on_step(const StepView& v) {
     mean += x[u];
   }
   snap_.consensus_estimate = mean / n;
+  mark_working_edges(s);
   place_messages(k);
   append_trails(n);
   // inset plot: append this frame's states (agent-major: rebuild the layout with one more column)

@@ -172,13 +172,13 @@ class LinkWatch {
 
   const core::Connectivity& observe(std::int64_t k, const core::LinkState& l) {
     for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = l.carried[e] && (l.up == nullptr || l.up[e]) ? 1 : 0;
-    now_ = core::connectivity(graph_, works_, k % lambda2_every_ == 0 || k == last_step_);
+    now_ = core::connectivity(graph_, works_,
+                              graph_.agents() <= core::lambda2_max_agents && (k % lambda2_every_ == 0 || k == last_step_));
     ++steps_;
     if (now_.components == 1) ++connected_;
     else if (!summary_.first_disconnection) summary_.first_disconnection = k;
     summary_.max_components = std::max(summary_.max_components, now_.components);
-    if (!std::isnan(now_.lambda2)) summary_.min_lambda2 = seen_lambda2_ ? std::min(summary_.min_lambda2, now_.lambda2) : now_.lambda2;
-    seen_lambda2_ = seen_lambda2_ || !std::isnan(now_.lambda2);
+    if (!std::isnan(now_.lambda2)) summary_.min_lambda2 = std::min(summary_.min_lambda2.value_or(now_.lambda2), now_.lambda2);
     return now_;
   }
   metrics::NetworkSummary::Connectivity summary() const {
@@ -194,7 +194,6 @@ class LinkWatch {
   core::Connectivity now_;
   metrics::NetworkSummary::Connectivity summary_;
   std::int64_t steps_ = 0, connected_ = 0;
-  bool seen_lambda2_ = false;
 };
 
 }  // namespace

@@ -225,6 +225,24 @@ void BM_WindowExchange(benchmark::State& st) {
 
 }  // namespace
 
+// The radio's cost per step: a 2-D lattice of agents standing where their states put them (no
+// robots), 1 % Bernoulli loss on every link; arg 1 adds a radio of 3 m range (the lattice's
+// neighbours are 1.5 m apart: all carried) that decides every link's message from the positions.
+// The ratio of the two is what the radio adds; the three sizes show how it grows with N.
+void BM_RadioStep(benchmark::State& st) {
+  const auto side = st.range(0);
+  std::string text = "steps = 20\n[network]\ntopology = \"grid\"\ndimensions = 2\ndelay = 3\nloss = 0.01\nrows = " +
+                     std::to_string(side) + "\ncols = " + std::to_string(side) +
+                     "\n[physics]\nenabled = false\n[robots]\nmapping = \"plane\"\nformation = \"grid\"\n"
+                     "formation_spacing = 1.5\nscale = 0.01\n[render]\nenabled = false\n";
+  if (st.range(1) == 1) text += "[network.radio]\nrange = 3.0\n";
+  const scene::Model m = scene::load_string(text, "radio-bench.toml");
+  for (auto _ : st) benchmark::DoNotOptimize(sim::run(m).final_disagreement);
+  st.SetItemsProcessed(st.iterations() * 20 * side * side);  // agent-steps
+  st.SetLabel(st.range(1) == 1 ? "radio" : "no radio");
+}
+
+BENCHMARK(BM_RadioStep)->ArgsProduct({{158, 316, 632}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->Args({0, 100000, 2})->UseRealTime();
 BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);

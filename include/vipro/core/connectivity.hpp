@@ -22,6 +22,10 @@ struct Connectivity {
 };
 
 inline constexpr std::int32_t lanczos_steps = 64;
+// beyond this many agents the run reports no λ₂: 64 Lanczos steps no longer resolve it (a large
+// sparse graph's λ₂ is small and crowded by λ₃, λ₄, ...), and their cost, 64² N per evaluation,
+// would outweigh the step itself
+inline constexpr std::int32_t lambda2_max_agents = 5000;
 
 // works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
 Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2);

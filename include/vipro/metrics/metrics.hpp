@@ -95,7 +95,7 @@ struct NetworkSummary {
   // with a radio or link_timeout: the graph of mutual working links over the run
   // (core/connectivity.hpp), every step; λ₂ every output.every steps
   struct Connectivity {
-    double min_lambda2 = 0.0;
+    std::optional<double> min_lambda2;              // none computed: more than core::lambda2_max_agents
     double connected_fraction = 0.0;                  // of the steps, those with one component
     std::optional<std::int64_t> first_disconnection;  // the first step with more than one
     std::int32_t max_components = 1;

@@ -58,6 +58,9 @@ struct FrameSnapshot {
   std::vector<ObstacleGlyph> obstacles;
   std::vector<RobotGlyph> robots;                 // (robots)
   std::vector<std::pair<std::int32_t, std::int32_t>> edges;  // undirected communication links
+  // with a radio: per edge, 1 when it carries this step's messages both ways, 0 when it does not
+  // (drawn faint and dashed); empty: every edge drawn alike
+  std::vector<std::uint8_t> edge_working;
   std::vector<Message> messages;                  // in flight
   std::int32_t trail_length = 0;                  // positions per robot in `trail`
   std::vector<float> trail;                       // robot-major (x, y), oldest first  (robots x trail_length x 2)
