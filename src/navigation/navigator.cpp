@@ -59,8 +59,10 @@ void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {
     return;
   }
   const bool moved = !robot.planned || distance(r.target, robot.planned_for) > def_.replan_distance;
-  // pushed out of sight of its next waypoint (by other robots), from a free cell
-  const bool lost = robot.planned && !grid_->blocked(p) && !grid_->visible(p, robot.route.front());
+  // pushed out of sight of its next waypoint (by other robots), both in free cells (a target by a
+  // wall lies in a blocked cell and is never "in sight": that is no reason to plan every period)
+  const bool lost = robot.planned && !grid_->blocked(p) && !grid_->blocked(robot.route.front()) &&
+                    !grid_->visible(p, robot.route.front());
   if (moved || lost) {
     robot.route = grid_->plan(p, r.target);
     ++stats_.plans;

@@ -10,6 +10,7 @@
 #include "vipro/navigation/assignment.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
+#include "link_watch.hpp"
 #include "radio.hpp"
 
 namespace vipro::sim {
@@ -158,42 +159,6 @@ class Robots {
   metrics::ArrivalTracker arrival_;
   double sum_sq_ = 0.0, max_ = 0.0;
   std::int64_t samples_ = 0;
-};
-
-// The communication graph each step really used (a radio or link_timeout makes it change): its
-// working links, components and, every `lambda2_every` steps, λ₂
-class LinkWatch {
- public:
-  explicit LinkWatch(const scene::Model& m)
-      : graph_(m.consensus.graph()),
-        lambda2_every_(std::max<std::int64_t>(m.output.every, (m.steps + 499) / 500)),
-        last_step_(m.steps),
-        works_(static_cast<std::size_t>(m.consensus.graph().edge_count())) {}
-
-  const core::Connectivity& observe(std::int64_t k, const core::LinkState& l) {
-    for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = l.carried[e] && (l.up == nullptr || l.up[e]) ? 1 : 0;
-    now_ = core::connectivity(graph_, works_,
-                              graph_.agents() <= core::lambda2_max_agents && (k % lambda2_every_ == 0 || k == last_step_));
-    ++steps_;
-    if (now_.components == 1) ++connected_;
-    else if (!summary_.first_disconnection) summary_.first_disconnection = k;
-    summary_.max_components = std::max(summary_.max_components, now_.components);
-    if (!std::isnan(now_.lambda2)) summary_.min_lambda2 = std::min(summary_.min_lambda2.value_or(now_.lambda2), now_.lambda2);
-    return now_;
-  }
-  metrics::NetworkSummary::Connectivity summary() const {
-    metrics::NetworkSummary::Connectivity c = summary_;
-    c.connected_fraction = steps_ > 0 ? static_cast<double>(connected_) / static_cast<double>(steps_) : 0.0;
-    return c;
-  }
-
- private:
-  const core::Graph& graph_;
-  std::int64_t lambda2_every_, last_step_;
-  std::vector<std::uint8_t> works_;
-  core::Connectivity now_;
-  metrics::NetworkSummary::Connectivity summary_;
-  std::int64_t steps_ = 0, connected_ = 0;
 };
 
 }  // namespace

@@ -1,0 +1,32 @@
+#include "link_watch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vipro::sim {
+
+LinkWatch::LinkWatch(const scene::Model& m)
+    : graph_(m.consensus.graph()),
+      lambda2_every_(std::max<std::int64_t>(m.output.every, (m.steps + 499) / 500)),
+      last_step_(m.steps),
+      works_(static_cast<std::size_t>(m.consensus.graph().edge_count())) {}
+
+const core::Connectivity& LinkWatch::observe(std::int64_t k, const core::LinkState& links) {
+  for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = links.carried[e] && (links.up == nullptr || links.up[e]) ? 1 : 0;
+  now_ = core::connectivity(graph_, works_,
+                            graph_.agents() <= core::lambda2_max_agents && (k % lambda2_every_ == 0 || k == last_step_));
+  ++steps_;
+  if (now_.components == 1) ++connected_;
+  else if (!summary_.first_disconnection) summary_.first_disconnection = k;
+  summary_.max_components = std::max(summary_.max_components, now_.components);
+  if (!std::isnan(now_.lambda2)) summary_.min_lambda2 = std::min(summary_.min_lambda2.value_or(now_.lambda2), now_.lambda2);
+  return now_;
+}
+
+metrics::NetworkSummary::Connectivity LinkWatch::summary() const {
+  metrics::NetworkSummary::Connectivity c = summary_;
+  c.connected_fraction = steps_ > 0 ? static_cast<double>(connected_) / static_cast<double>(steps_) : 0.0;
+  return c;
+}
+
+}  // namespace vipro::sim
