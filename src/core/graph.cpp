@@ -14,6 +14,7 @@ std::string_view to_string(Topology t) {
     case Topology::path: return "path";
     case Topology::star: return "star";
     case Topology::complete: return "complete";
+    case Topology::disk: return "disk";
     case Topology::grid: return "grid";
     case Topology::random: return "random";
     case Topology::custom: return "custom";
@@ -97,6 +98,12 @@ Graph Graph::complete(std::int32_t n) {
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t j = i + 1; j < n; ++j) half.push_back({i, j, 1.0});
   return Graph(n, mirrored(half), false, Topology::complete);
+}
+
+Graph Graph::disk(std::int32_t n) {
+  Graph g = complete(n);
+  g.topology_ = Topology::disk;
+  return g;
 }
 
 Graph Graph::grid(std::int32_t rows, std::int32_t cols) {

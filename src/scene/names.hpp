@@ -51,13 +51,14 @@ inline constexpr std::array<Named<metrics::PhysicalVerdict>, 3> physical_verdict
     {{"settled", metrics::PhysicalVerdict::settled},
      {"not at target", metrics::PhysicalVerdict::not_at_target},
      {"stuck", metrics::PhysicalVerdict::stuck}}};
-inline constexpr std::array<Named<core::Topology>, 7> topologies{{{"ring", core::Topology::ring},
+inline constexpr std::array<Named<core::Topology>, 8> topologies{{{"ring", core::Topology::ring},
                                                                  {"path", core::Topology::path},
                                                                  {"star", core::Topology::star},
                                                                  {"complete", core::Topology::complete},
                                                                  {"grid", core::Topology::grid},
                                                                  {"random", core::Topology::random},
-                                                                 {"custom", core::Topology::custom}}};
+                                                                 {"custom", core::Topology::custom},
+                                                                 {"disk", core::Topology::disk}}};
 inline constexpr std::array<Named<core::UpdateRule>, 2> update_rules{
     {{"neighbor", core::UpdateRule::neighbor}, {"full", core::UpdateRule::full}}};
 inline constexpr std::array<Named<core::GainMode>, 4> gain_modes{{{"constant", core::GainMode::constant},

@@ -17,6 +17,9 @@ namespace vipro::scene::detail {
 
 namespace {
 
+// topology = "disk": every pair is a link the exchange visits each step
+constexpr std::int32_t max_disk_agents = 2000;
+
 // per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
 core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
   core::NetworkDef d;
@@ -329,7 +332,7 @@ void read_graph(Section& net, NetworkParse& out, std::optional<std::int64_t> age
   using core::Topology;
   const double n_agents = out.agents;
   if (out.topology != Topology::grid && out.topology != Topology::custom)
-    guard(n_agents, out.topology == Topology::complete ? n_agents * n_agents : 2.0 * n_agents);
+    guard(n_agents, out.topology == Topology::complete || out.topology == Topology::disk ? n_agents * n_agents : 2.0 * n_agents);
   switch (out.topology) {
     case Topology::ring:
       if (out.agents < 3)
@@ -339,6 +342,12 @@ void read_graph(Section& net, NetworkParse& out, std::optional<std::int64_t> age
     case Topology::path: out.graph = core::Graph::path(out.agents); break;
     case Topology::star: out.graph = core::Graph::star(out.agents); break;
     case Topology::complete: out.graph = built(net, [&] { return core::Graph::complete(out.agents); }); break;
+    case Topology::disk:
+      if (out.agents > max_disk_agents)
+        net.fail("agents", "network.agents: topology = \"disk\" takes at most " + std::to_string(max_disk_agents) +
+                               " agents (every pair is a candidate link the exchange visits every step)");
+      out.graph = core::Graph::disk(out.agents);
+      break;
     case Topology::grid: read_grid(net, out, agents, guard); break;
     case Topology::random: read_random(net, out, seed, guard); break;
     case Topology::custom: read_custom(net, out, agents, guard); break;
@@ -408,6 +417,14 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   out.links = read_links(net, out.graph, out.delay, seed);
   out.links.radio = read_radio(net);
   out.links.link_timeout = static_cast<std::int32_t>(net.integer("link_timeout", -1, 0, max_delay));
+  if (out.topology == core::Topology::disk) {
+    if (!out.links.radio.on || out.links.radio.range >= 1e300)
+      net.fail("topology", "network.topology = \"disk\" needs a radio with a range ([network.radio] range): it "
+                           "decides which pairs hear each other");
+    // who is out of range is out of the sum: keeping their last values forever would make the
+    // disk a complete graph of stale values
+    if (!net.has("link_timeout")) out.links.link_timeout = out.links.history_depth(out.delay) + 1;
+  }
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
     const std::int32_t depth = out.links.history_depth(out.delay);

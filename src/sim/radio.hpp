@@ -6,12 +6,15 @@
 // message goes out, before the period's motion), otherwise the points their states stand for
 // (physics::TargetMap: the lanes, or origin + scale · x plus the formation slot in the plane).
 // Shadowing is a counter-based normal draw of (seed, link, step): the same run whatever the order.
+// With topology = "disk" every pair is a link, and only the pairs a uniform grid of range-sized
+// cells finds within range are tested; every other link carries nothing that step.
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "vipro/core/link_network.hpp"
+#include "vipro/navigation/neighbour_grid.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/scene/scene.hpp"
@@ -47,6 +50,8 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<physics::Vec2> now_;          // every agent's position at this send step          (N)
   std::int64_t window_ = 1;                 // H + 1 send steps of positions kept for the trace
   std::vector<physics::Vec2> kept_;         // ring of now_ by send step                  ((H+1) x N)
+  navigation::NeighbourGrid grid_;          // topology "disk": the candidate pairs within range
+  std::vector<std::size_t> near_;
 };
 
 }  // namespace vipro::sim

@@ -223,3 +223,32 @@ range = 3.0
   const std::vector<double> kept = run(scene::load_string(two_groups, "g.toml"));
   CHECK(kept[3] - kept[0] == Approx(0.0).margin(1e-6));
 }
+
+TEST_CASE("topology disk: the grid's candidate pairs give the bits of a complete graph under the same radio", "[sim][radio]") {
+  // the same scene: complete graph with the radio deciding every link, against disk, where only the
+  // pairs the grid finds within range are tried
+  const std::string base = plane + "[network.radio]\nrange = 3.0\nline_of_sight = true\n"
+                                   "[[obstacle]]\nshape = \"circle\"\ncenter = [0.5, 0.0]\nradius = 0.8\n";
+  const scene::Model disk = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
+  REQUIRE(disk.consensus.def().network.link_timeout == disk.consensus.def().network.history_depth(disk.consensus.delay()) + 1);
+  const scene::Model complete =
+      scene::load_string(base, "complete.toml",
+                         {"network.link_timeout=" + std::to_string(disk.consensus.def().network.link_timeout)});
+  Bits a, b;
+  sim::StepObserver* oa[] = {&a};
+  sim::StepObserver* ob[] = {&b};
+  const metrics::Summary sa = sim::run(disk, oa), sb = sim::run(complete, ob);
+  CHECK(a.bits == b.bits);
+  REQUIRE(sa.network);
+  REQUIRE(sb.network);
+  CHECK(sa.network->radio_blocked == sb.network->radio_blocked);
+  CHECK(*sa.network->radio_blocked > 0);
+}
+
+TEST_CASE("topology disk needs a radio range, and at most 2000 agents", "[scene][radio]") {
+  CHECK_THROWS_WITH(scene::load_string(plane, "d.toml", {"network.topology=\"disk\""}),
+                    Catch::Contains("needs a radio with a range"));
+  CHECK_THROWS_WITH(scene::load_string(plane + "[network.radio]\nrange = 1.0\n", "d.toml",
+                                       {"network.topology=\"disk\"", "network.agents=2001"}),
+                    Catch::Contains("at most 2000 agents"));
+}

@@ -20,7 +20,7 @@ class GraphError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-enum class Topology { ring, path, star, complete, grid, random, custom };
+enum class Topology { ring, path, star, complete, grid, random, custom, disk };
 
 std::string_view to_string(Topology t);
 
@@ -40,6 +40,8 @@ class Graph {
   static Graph path(std::int32_t n);                  // n >= 2: i-1 and i+1 where they exist
   static Graph star(std::int32_t n);                  // n >= 2: agent 0 is the hub
   static Graph complete(std::int32_t n);              // n >= 2: everyone hears everyone
+  // every pair a candidate link, as complete, for a radio to decide per message (topology "disk")
+  static Graph disk(std::int32_t n);
   static Graph grid(std::int32_t rows, std::int32_t cols);  // 4-neighbour lattice, no wrap
   // Erdős–Rényi G(n, p): each pair i < j is linked when a numpy-compatible draw from `seed` is
   // below p; redrawn (continuing the same stream) until connected, at most max_tries draws.
