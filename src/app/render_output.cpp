@@ -41,8 +41,10 @@ void write_figures(render::GlCanvas& canvas, render::DrawList& list, const rende
   constexpr std::int32_t w = 1200, h = 700;
   const std::pair<render::Figure, const char*> figures[] = {{render::Figure::states, "states.png"},
                                                             {render::Figure::disagreement, "disagreement.png"},
-                                                            {render::Figure::gain, "gain.png"}};
+                                                            {render::Figure::gain, "gain.png"},
+                                                            {render::Figure::connectivity, "connectivity.png"}};
   for (const auto& [which, name] : figures) {
+    if (which == render::Figure::connectivity && !series.has_connectivity) continue;
     render::compose_figure(which, series, def, w, h, list);
     canvas.draw(list, w, h, {1, 1, 1});
     render::Image img{w, h, {}};
@@ -81,6 +83,7 @@ std::string RenderOutput::written() const {
   if (model_.render.frames && frames_) s += ", frames/ (" + std::to_string(frames_->frames()) + " PNG)";
   if (result_.video) s += ", video.mp4";
   if (figures_written_) s += ", states.png, disagreement.png, gain.png";
+  if (figures_written_ && series_ && series_->series().has_connectivity) s += ", connectivity.png";
   return s;
 }
 

@@ -170,9 +170,9 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
 }
 
 // everything a run may leave in its output folder; a folder that holds anything else is refused
-constexpr std::array<std::string_view, 11> run_outputs = {
+constexpr std::array<std::string_view, 12> run_outputs = {
     "states.csv", "robots.csv", "messages.csv", "network.csv", "metrics.json", "frames", "video.mp4",
-    "states.png", "disagreement.png", "gain.png", ".ffmpeg.log"};
+    "states.png", "disagreement.png", "gain.png", "connectivity.png", ".ffmpeg.log"};
 
 }  // namespace
 

@@ -434,6 +434,12 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
     a.y_lo = std::pow(10.0, std::floor(std::log10(lo))), a.y_hi = std::pow(10.0, std::ceil(std::log10(hi)));
     title += ": disagreement δ(k), log scale";
     ylabel = "δ(k)";
+  } else if (which == Figure::connectivity) {
+    double hi = 0.0;
+    for (double v : s.lambda2) hi = std::max(hi, v);
+    a.y_lo = 0.0, a.y_hi = hi > 0.0 ? 1.1 * hi : 1.0;
+    title += ": algebraic connectivity λ2 of the working links (red: split)";
+    ylabel = "λ2(k)";
   } else {
     double lo = 1e300, hi = -1e300;
     for (double v : s.gain) lo = std::min(lo, v), hi = std::max(hi, v);
@@ -454,6 +460,14 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
       d.text(a.right - 6 * u, a.py(s.threshold) - 6 * u, "τ = " + fmt("%.3g", s.threshold), 13.0f * u, bad, 1.0f);
     }
     draw_series(d, a, s.steps, s.disagreement, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
+  } else if (which == Figure::connectivity) {
+    // the steps the graph was split: a red tick each along the bottom, under the λ₂ line
+    const float tick = 14.0f * u;
+    for (std::int64_t k : s.split_steps) {
+      const float x = a.px(static_cast<double>(k));
+      d.line(x, a.bottom - tick, x, a.bottom, std::max(1.0f, 1.2f * u), Rgba{bad.r, bad.g, bad.b, 0.7f});
+    }
+    draw_series(d, a, s.lambda2_steps, s.lambda2, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
   } else {
     draw_series(d, a, s.steps, s.gain, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
   }

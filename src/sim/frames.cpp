@@ -259,6 +259,12 @@ SeriesRecorder::SeriesRecorder(const scene::Model& m, std::string title)
 
 void SeriesRecorder::on_step(const StepView& v) {
   const std::int64_t k = v.consensus.step();
+  if (v.connectivity) {  // every step: the λ₂ samples are sparse, the splits may be brief
+    series_.has_connectivity = true;
+    if (!std::isnan(v.connectivity->lambda2)) series_.lambda2_steps.push_back(k), series_.lambda2.push_back(v.connectivity->lambda2);
+    if (v.connectivity->components > 1 && series_.split_steps.size() < static_cast<std::size_t>(max_points))
+      series_.split_steps.push_back(k);
+  }
   if (k % stride_ != 0 && k != series_.total_steps) return;
   series_.steps.push_back(k);
   series_.gain.push_back(v.consensus.gain());

@@ -86,6 +86,9 @@ vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXI
 vipro_cli("a radio run writes network.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml --no-render
   --out ${cli_work}/radio-split EXIT 0 CLEAN ${cli_work}/radio-split
   STDOUT "connected at 0 % of the steps, first split at step 0" EXPECT_FILES ${cli_work}/radio-split/network.csv)
+vipro_cli("a radio run draws connectivity.png" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/connected.toml
+  --set render.frames=false --set render.video=false --out ${cli_work}/radio-figure EXIT 0 CLEAN ${cli_work}/radio-figure
+  EXPECT_FILES ${cli_work}/radio-figure/connectivity.png)
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml

@@ -31,7 +31,7 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
 // where the frame draws the arena: metres -> pixels (for tests)
 Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height);
 
-enum class Figure { states, disagreement, gain };
+enum class Figure { states, disagreement, gain, connectivity };
 // the end-of-run figures (the paper's Figs 2-7 for `states`); `axes` receives the plot's box
 void compose_figure(Figure which, const Series& s, const RenderDef& def, std::int32_t width,
                     std::int32_t height, DrawList& out, Axes* axes = nullptr);

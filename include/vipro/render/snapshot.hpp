@@ -72,7 +72,8 @@ struct FrameSnapshot {
   double consensus_estimate = 0.0;                // centre of the threshold band: the current mean
 };
 
-// The whole run for the end-of-run figures (states.png, disagreement.png, gain.png).
+// The whole run for the end-of-run figures (states.png, disagreement.png, gain.png, and with a
+// radio connectivity.png).
 struct Series {
   std::vector<std::int64_t> steps;     // (points)
   std::vector<double> gain;            // a(k)                    (points)
@@ -84,6 +85,12 @@ struct Series {
   std::optional<std::int64_t> first_hit, settled;
   std::int64_t total_steps = 0;
   std::string title;
+  // with a radio or link_timeout (connectivity.png): λ₂ where it was computed, and the steps at
+  // which the graph of working links was split
+  bool has_connectivity = false;
+  std::vector<std::int64_t> lambda2_steps;
+  std::vector<double> lambda2;
+  std::vector<std::int64_t> split_steps;
 };
 
 }  // namespace vipro::render
