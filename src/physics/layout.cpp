@@ -70,21 +70,26 @@ Range range_of(std::span<const double> v) {
   return {*lo, *hi};
 }
 
-// assignment = "optimal" starts the robots where their states put them, which may be on top of
-// each other (the formation's slots are checked apart from this)
-void check_starts(std::span<const Vec2> starts, double reach, std::vector<std::string>& warnings) {
-  double closest = std::numeric_limits<double>::infinity();
+// robots in the plane start where their states put them (plus the slot, with assignment "fixed"):
+// random initial states can put two on top of each other, whose first contact is then Box2D
+// pushing them apart (the formation's slots are checked apart from this)
+void check_starts(std::span<const Vec2> starts, const RobotsDef& robots, std::vector<std::string>& warnings) {
+  // every robot starts facing +x: two boxes overlap when both their x and y gaps are below the
+  // chassis' length and width, two discs when they are closer than a diameter
+  auto overlap = [&](Vec2 p, Vec2 q) {
+    if (robots.shape == Shape::disc) return std::hypot(p.x - q.x, p.y - q.y) < 2.0 * robots.radius;
+    return std::fabs(p.x - q.x) < robots.length && std::fabs(p.y - q.y) < robots.width;
+  };
+  std::int32_t pairs = 0;
   std::size_t a = 0, b = 0;
   for (std::size_t i = 0; i < starts.size(); ++i)
-    for (std::size_t j = i + 1; j < starts.size(); ++j) {
-      const double d = std::hypot(starts[i].x - starts[j].x, starts[i].y - starts[j].y);
-      if (d < closest) closest = d, a = i, b = j;
-    }
-  if (closest < 2.0 * reach)
-    warnings.push_back(format("robots %zu and %zu start %.3g m apart, closer than their bodies' reach (%.3g m): "
-                              "Box2D pushes them apart at the start (a contact); spread the initial states or "
-                              "raise robots.scale",
-                              a, b, closest, 2.0 * reach));
+    for (std::size_t j = i + 1; j < starts.size(); ++j)
+      if (overlap(starts[i], starts[j]) && pairs++ == 0) a = i, b = j;
+  if (pairs > 0)
+    warnings.push_back(format("%d pairs of robots start on top of each other (robots %zu and %zu first, %.3g m "
+                              "apart): Box2D pushes them apart at the start, a contact each; spread the initial "
+                              "states or raise robots.scale",
+                              pairs, a, b, std::hypot(starts[a].x - starts[b].x, starts[a].y - starts[b].y)));
 }
 
 }  // namespace
@@ -145,7 +150,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   }
 
   check_slots(robots, map, r.warnings);
-  if (two_d && robots.assignment == Assignment::optimal) check_starts(starts, reach, r.warnings);
+  if (two_d) check_starts(starts, robots, r.warnings);
 
   // where the targets can go: each state stays in the initial range under a convex update
   const Range rx = range_of(xs), ry = range_of(ys);

@@ -258,6 +258,12 @@ void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, flo
       d.line(x0 + from * dx, y0 + from * dy, x0 + to * dx, y0 + to * dy, 1.0f * u, {0.40f, 0.40f, 0.46f, 0.22f});
     }
   }
+  if (s.range_robot >= 0 && static_cast<std::size_t>(s.range_robot) < s.robots.size()) {  // who it can hear
+    const RobotGlyph& r = s.robots[static_cast<std::size_t>(s.range_robot)];
+    const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);
+    d.ring(X(r.x), Y(r.y), static_cast<float>(s.radio_range * ppm), 1.2f * u,
+           with_alpha(agent_colour(def, s.range_robot), 0.6f));
+  }
   for (const Message& m : s.messages) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];

@@ -241,6 +241,7 @@ render::RenderDef read_render(Section& s) {
   d.antialiasing = choose(s, "antialiasing", render::Antialiasing::shader, antialiasing_modes);
   d.samples = static_cast<std::int32_t>(s.integer("samples", d.samples, 1, 64));
   d.trail = static_cast<std::int32_t>(s.integer("trail", d.trail, 0, 10000));
+  d.range_circle = static_cast<std::int32_t>(s.integer("range_circle", d.range_circle, -1, 100000000));
   d.video_preset = std::string(choose(s, "video_preset", std::string_view("veryfast"), video_presets));
   d.video_crf = static_cast<std::int32_t>(s.integer("video_crf", d.video_crf, 0, 51));
   if (const toml::node* bg = s.find("background")) d.background = read_colour(s, *bg, "render.background");

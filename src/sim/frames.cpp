@@ -55,6 +55,9 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
         edge_links_.push_back({link(j, i), link(i, j)});  // i -> j, j -> i
       }
   snap_.trail_length = 0;
+  const core::RadioDef& radio = c.def().network.radio;
+  if (radio.on && radio.range < 1e300 && m.render.range_circle >= 0 && m.render.range_circle < n)
+    snap_.range_robot = m.render.range_circle, snap_.radio_range = radio.range;
   trail_ring_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(std::max(1, m.render.trail)) * 2, 0.0f);
   snap_.plot_agents = std::min(n, SeriesRecorder::max_agents);
   auto x0 = c.initial(0);

@@ -30,6 +30,7 @@ struct RenderDef {
   Antialiasing antialiasing = Antialiasing::shader;
   std::int32_t samples = 4;   // msaa samples, clamped to GL_MAX_SAMPLES
   std::int32_t trail = 30;    // frames of trail behind each robot; 0: none
+  std::int32_t range_circle = -1;  // with a radio range: the robot drawn with its range around it; -1: none
   std::string video_preset = "veryfast";  // libx264 preset
   std::int32_t video_crf = 20;            // libx264 quality, 0..51 (lower: better)
   Rgb background{1.0f, 1.0f, 1.0f};

@@ -61,6 +61,8 @@ struct FrameSnapshot {
   // with a radio: per edge, 1 when it carries this step's messages both ways, 0 when it does not
   // (drawn faint and dashed); empty: every edge drawn alike
   std::vector<std::uint8_t> edge_working;
+  std::int32_t range_robot = -1;  // render.range_circle: this robot gets a circle of radio_range m
+  double radio_range = 0.0;
   std::vector<Message> messages;                  // in flight
   std::int32_t trail_length = 0;                  // positions per robot in `trail`
   std::vector<float> trail;                       // robot-major (x, y), oldest first  (robots x trail_length x 2)
