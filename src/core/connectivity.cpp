@@ -4,51 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <vector>
 
 namespace vipro::core {
 
 namespace {
-
-struct Pair {
-  std::int32_t a, b;
-};
-
-// the undirected edges i < j whose two directed links both work
-std::vector<Pair> mutual_edges(const Graph& g, std::span<const std::uint8_t> works) {
-  std::vector<Pair> out;
-  for (std::int32_t i = 0; i < g.agents(); ++i) {
-    const auto nb = g.neighbours(i);
-    const std::int64_t base = g.offsets()[static_cast<std::size_t>(i)];
-    for (std::size_t k = 0; k < nb.size(); ++k) {
-      const std::int32_t j = nb[k];
-      if (j <= i || !works[static_cast<std::size_t>(base) + k]) continue;
-      // the link j hears i on: in j's row
-      const auto back = g.neighbours(j);
-      const auto it = std::find(back.begin(), back.end(), i);
-      if (it == back.end()) continue;
-      const auto e = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(j)] + (it - back.begin()));
-      if (works[e]) out.push_back({i, j});
-    }
-  }
-  return out;
-}
-
-std::int32_t count_components(std::int32_t n, const std::vector<Pair>& edges) {
-  std::vector<std::int32_t> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](std::int32_t x) {
-    while (parent[static_cast<std::size_t>(x)] != x)
-      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  std::int32_t components = n;
-  for (const Pair& e : edges) {
-    const std::int32_t ra = find(e.a), rb = find(e.b);
-    if (ra != rb) parent[static_cast<std::size_t>(ra)] = rb, --components;
-  }
-  return components;
-}
 
 // the smallest eigenvalue of the symmetric tridiagonal (alpha, beta) by bisection on Sturm counts
 double smallest_eigenvalue(const std::vector<double>& alpha, const std::vector<double>& beta) {
@@ -75,61 +34,111 @@ double smallest_eigenvalue(const std::vector<double>& alpha, const std::vector<d
   return 0.5 * (lo + hi);
 }
 
-double lambda2_of(std::int32_t n, const std::vector<Pair>& edges) {
-  const auto size = static_cast<std::size_t>(n);
-  std::vector<double> degree(size, 0.0);
-  for (const Pair& e : edges) degree[static_cast<std::size_t>(e.a)] += 1.0, degree[static_cast<std::size_t>(e.b)] += 1.0;
-  auto laplacian = [&](const std::vector<double>& v, std::vector<double>& out) {
-    for (std::size_t i = 0; i < size; ++i) out[i] = degree[i] * v[i];
-    for (const Pair& e : edges) {
+double dot(const double* a, const double* b, std::size_t n) { return std::inner_product(a, a + n, b, 0.0); }
+
+}  // namespace
+
+ConnectivityMeter::ConnectivityMeter(const Graph& graph)
+    : graph_(graph), back_(static_cast<std::size_t>(graph.edge_count()), -1) {
+  // the reverse of every link, once: the mutual test per step is then a lookup
+  for (std::int32_t i = 0; i < graph.agents(); ++i) {
+    const auto nb = graph.neighbours(i);
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      const auto back = graph.neighbours(nb[k]);
+      const auto it = std::find(back.begin(), back.end(), i);
+      if (it != back.end())
+        back_[static_cast<std::size_t>(graph.offsets()[static_cast<std::size_t>(i)]) + k] =
+            graph.offsets()[static_cast<std::size_t>(nb[k])] + (it - back.begin());
+    }
+  }
+  parent_.resize(static_cast<std::size_t>(graph.agents()));
+}
+
+// the undirected edges i < j whose two directed links both work
+void ConnectivityMeter::mutual_edges(std::span<const std::uint8_t> works) {
+  edges_.clear();
+  for (std::int32_t i = 0; i < graph_.agents(); ++i) {
+    const auto nb = graph_.neighbours(i);
+    const auto base = static_cast<std::size_t>(graph_.offsets()[static_cast<std::size_t>(i)]);
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      const std::int64_t back = back_[base + k];
+      if (nb[k] > i && works[base + k] && back >= 0 && works[static_cast<std::size_t>(back)]) edges_.push_back({i, nb[k]});
+    }
+  }
+}
+
+std::int32_t ConnectivityMeter::components() {
+  std::iota(parent_.begin(), parent_.end(), 0);
+  auto find = [&](std::int32_t x) {
+    while (parent_[static_cast<std::size_t>(x)] != x)
+      x = parent_[static_cast<std::size_t>(x)] = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  std::int32_t count = graph_.agents();
+  for (const Pair& e : edges_) {
+    const std::int32_t ra = find(e.a), rb = find(e.b);
+    if (ra != rb) parent_[static_cast<std::size_t>(ra)] = rb, --count;
+  }
+  return count;
+}
+
+double ConnectivityMeter::lambda2() {
+  const auto n = static_cast<std::size_t>(graph_.agents());
+  const std::size_t steps = std::min<std::size_t>(n - 1, lanczos_steps);
+  degree_.assign(n, 0.0);
+  for (const Pair& e : edges_) degree_[static_cast<std::size_t>(e.a)] += 1.0, degree_[static_cast<std::size_t>(e.b)] += 1.0;
+  v_.resize(n), w_.resize(n), basis_.resize(steps * n);
+  alpha_.clear(), beta_.clear();
+  auto laplacian = [&](const double* v, double* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = degree_[i] * v[i];
+    for (const Pair& e : edges_) {
       out[static_cast<std::size_t>(e.a)] -= v[static_cast<std::size_t>(e.b)];
       out[static_cast<std::size_t>(e.b)] -= v[static_cast<std::size_t>(e.a)];
     }
   };
-  auto deflate = [&](std::vector<double>& v) {  // orthogonal to the all-ones vector
-    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(size);
-    for (double& x : v) x -= mean;
+  auto deflate = [&](double* v) {  // orthogonal to the all-ones vector
+    const double mean = std::accumulate(v, v + n, 0.0) / static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] -= mean;
   };
-  auto norm = [](const std::vector<double>& v) { return std::sqrt(std::inner_product(v.begin(), v.end(), v.begin(), 0.0)); };
-  const std::size_t steps = std::min<std::size_t>(size - 1, lanczos_steps);
-  std::vector<std::vector<double>> q;
-  std::vector<double> v(size), w(size), alpha, beta;
-  for (std::size_t i = 0; i < size; ++i) v[i] = std::sin(1.0 + 1.618033988749895 * static_cast<double>(i));  // fixed, generic
-  deflate(v);
-  double len = norm(v);
-  for (double& x : v) x /= len;
+  for (std::size_t i = 0; i < n; ++i) v_[i] = std::sin(1.0 + 1.618033988749895 * static_cast<double>(i));  // fixed, generic
+  deflate(v_.data());
+  double len = std::sqrt(dot(v_.data(), v_.data(), n));
+  for (double& x : v_) x /= len;
   for (std::size_t j = 0; j < steps; ++j) {
-    q.push_back(v);
-    laplacian(v, w);
-    alpha.push_back(std::inner_product(w.begin(), w.end(), v.begin(), 0.0));
+    double* q = basis_.data() + j * n;
+    std::copy(v_.begin(), v_.end(), q);
+    laplacian(q, w_.data());
+    alpha_.push_back(dot(w_.data(), q, n));
     for (int pass = 0; pass < 2; ++pass) {  // full reorthogonalisation, twice is enough
-      deflate(w);
-      for (const std::vector<double>& b : q) {
-        const double c = std::inner_product(w.begin(), w.end(), b.begin(), 0.0);
-        for (std::size_t i = 0; i < size; ++i) w[i] -= c * b[i];
+      deflate(w_.data());
+      for (std::size_t b = 0; b <= j; ++b) {
+        const double* qb = basis_.data() + b * n;
+        const double c = dot(w_.data(), qb, n);
+        for (std::size_t i = 0; i < n; ++i) w_[i] -= c * qb[i];
       }
     }
-    len = norm(w);
-    if (j + 1 == steps || len <= 1e-12 * std::max(1.0, std::fabs(alpha.back()))) break;  // an invariant subspace
-    beta.push_back(len);
-    for (std::size_t i = 0; i < size; ++i) v[i] = w[i] / len;
+    len = std::sqrt(dot(w_.data(), w_.data(), n));
+    if (j + 1 == steps || len <= 1e-12 * std::max(1.0, std::fabs(alpha_.back()))) break;  // an invariant subspace
+    beta_.push_back(len);
+    for (std::size_t i = 0; i < n; ++i) v_[i] = w_[i] / len;
   }
-  beta.resize(alpha.size() > 0 ? alpha.size() - 1 : 0);
-  return std::max(0.0, smallest_eigenvalue(alpha, beta));
+  return std::max(0.0, smallest_eigenvalue(alpha_, beta_));
 }
 
-}  // namespace
-
-Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2) {
+Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, bool with_lambda2) {
   Connectivity c;
   for (std::uint8_t w : works) c.links += w != 0;
-  const std::vector<Pair> edges = mutual_edges(graph, works);
-  c.components = count_components(graph.agents(), edges);
+  mutual_edges(works);
+  c.components = components();
   if (!with_lambda2)
     c.lambda2 = std::numeric_limits<double>::quiet_NaN();
   else
-    c.lambda2 = c.components > 1 || graph.agents() < 2 ? 0.0 : lambda2_of(graph.agents(), edges);
+    c.lambda2 = c.components > 1 || graph_.agents() < 2 ? 0.0 : lambda2();
   return c;
+}
+
+Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2) {
+  return ConnectivityMeter(graph).measure(works, with_lambda2);
 }
 
 }  // namespace vipro::core

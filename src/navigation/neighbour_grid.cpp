@@ -30,9 +30,9 @@ void NeighbourGrid::rebuild(std::span<const physics::Vec2> positions, double rad
   for (const physics::Vec2& p : positions) ++first_[static_cast<std::size_t>(cell_of(p.x, p.y, cx, cy)) + 1];
   for (std::size_t c = 1; c < first_.size(); ++c) first_[c] += first_[c - 1];
   order_.resize(positions.size());
-  std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
+  fill_.assign(first_.begin(), first_.end() - 1);
   for (std::size_t i = 0; i < positions.size(); ++i)
-    order_[fill[static_cast<std::size_t>(cell_of(positions[i].x, positions[i].y, cx, cy))]++] = static_cast<std::uint32_t>(i);
+    order_[fill_[static_cast<std::size_t>(cell_of(positions[i].x, positions[i].y, cx, cy))]++] = static_cast<std::uint32_t>(i);
 }
 
 std::int64_t NeighbourGrid::cell_of(double x, double y, std::int64_t& cx, std::int64_t& cy) const {

@@ -7,13 +7,14 @@ namespace vipro::sim {
 
 LinkWatch::LinkWatch(const scene::Model& m)
     : graph_(m.consensus.graph()),
+      meter_(m.consensus.graph()),
       lambda2_every_(std::max<std::int64_t>(m.output.every, (m.steps + 499) / 500)),
       last_step_(m.steps),
       works_(static_cast<std::size_t>(m.consensus.graph().edge_count())) {}
 
 const core::Connectivity& LinkWatch::observe(std::int64_t k, const core::LinkState& links) {
   for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = links.carried[e] && (links.up == nullptr || links.up[e]) ? 1 : 0;
-  now_ = core::connectivity(graph_, works_,
+  now_ = meter_.measure(works_,
                             graph_.agents() <= core::lambda2_max_agents && (k % lambda2_every_ == 0 || k == last_step_));
   ++steps_;
   if (now_.components == 1) ++connected_;

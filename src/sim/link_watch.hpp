@@ -23,6 +23,7 @@ class LinkWatch {
 
  private:
   const core::Graph& graph_;
+  core::ConnectivityMeter meter_;
   std::int64_t lambda2_every_, last_step_;
   std::vector<std::uint8_t> works_;
   core::Connectivity now_;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "vipro/core/graph.hpp"
 
@@ -27,7 +28,30 @@ inline constexpr std::int32_t lanczos_steps = 64;
 // would outweigh the step itself
 inline constexpr std::int32_t lambda2_max_agents = 5000;
 
-// works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
+// Measures one graph's working subgraphs again and again, reusing its buffers: after the first
+// measurement (and the first λ₂) it allocates nothing, so a run can measure every step.
+class ConnectivityMeter {
+ public:
+  explicit ConnectivityMeter(const Graph& graph);
+  // works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
+  Connectivity measure(std::span<const std::uint8_t> works, bool with_lambda2);
+
+ private:
+  struct Pair {
+    std::int32_t a, b;
+  };
+  void mutual_edges(std::span<const std::uint8_t> works);
+  std::int32_t components();
+  double lambda2();
+
+  const Graph& graph_;
+  std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i                          (E)
+  std::vector<Pair> edges_;
+  std::vector<std::int32_t> parent_;
+  std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat
+};
+
+// one measurement, for callers that measure once
 Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2);
 
 }  // namespace vipro::core

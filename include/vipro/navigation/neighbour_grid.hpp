@@ -26,6 +26,7 @@ class NeighbourGrid {
   std::int64_t cols_ = 1, rows_ = 1;
   std::vector<std::uint32_t> first_;  // robots of cell c: order_[first_[c] .. first_[c + 1])
   std::vector<std::uint32_t> order_;
+  std::vector<std::uint32_t> fill_;  // the counting sort's cursors, kept so a rebuild allocates nothing
   mutable std::vector<std::pair<double, std::size_t>> found_;
 };
 
