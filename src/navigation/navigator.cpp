@@ -89,12 +89,11 @@ Vec2 Navigator::preferred(std::size_t i, const physics::RobotSample& r) const {
 }
 
 void Navigator::avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes) {
-  constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
   const Vec2 heading{std::cos(r.measured.theta), std::sin(r.measured.theta)};
   double beta = 0.0;
   if (std::hypot(u.x, u.y) > 1e-9) {
     const double alpha = physics::wrap_angle(std::atan2(u.y, u.x) - r.measured.theta);
-    beta = alpha > half_pi ? alpha - pi : alpha <= -half_pi ? alpha + pi : alpha;
+    beta = physics::fold_bearing(alpha);
   }
   const double half_base = def_.wheel_base / 2.0;
   const double omega = std::clamp(def_.k_heading * beta, -def_.max_wheel_speed / half_base, def_.max_wheel_speed / half_base);

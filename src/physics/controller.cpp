@@ -6,13 +6,12 @@
 namespace vipro::physics {
 
 WheelCommand go_to(const Pose& pose, Vec2 target, const RobotsDef& def) {
-  constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
   const double dx = target.x - pose.x, dy = target.y - pose.y;
   const double rho = std::hypot(dx, dy);
   if (rho == 0.0) return {};
   const double alpha = wrap_angle(std::atan2(dy, dx) - pose.theta);
   const double v = def.k_distance * rho * std::cos(alpha);
-  const double beta = alpha > half_pi ? alpha - pi : alpha <= -half_pi ? alpha + pi : alpha;
+  const double beta = fold_bearing(alpha);
   const double omega = def.k_heading * beta * std::min(1.0, rho / def.position_tolerance);
   double left = v - omega * def.wheel_base / 2.0;
   double right = v + omega * def.wheel_base / 2.0;

@@ -32,10 +32,9 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override;
   void on_message(const core::MessageEvent& event) override;
 
-  // whether a message from a to b gets through, and the draw it used (for the tests)
-  bool carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const;
-
  private:
+  // whether the message of step k on `link` gets from a to b
+  bool carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const;
   void place(std::int64_t k, const core::History& history);
 
   const core::RadioDef& def_;

@@ -26,4 +26,11 @@ struct WheelCommand {
 
 WheelCommand go_to(const Pose& pose, Vec2 target, const RobotsDef& def);
 
+// a bearing α in (-π, π] folded onto the nearer axis, in (-π/2, π/2]: the turn that points the
+// front or the rear, whichever is closer, at the target
+inline double fold_bearing(double alpha) {
+  constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
+  return alpha > half_pi ? alpha - pi : alpha <= -half_pi ? alpha + pi : alpha;
+}
+
 }  // namespace vipro::physics
