@@ -222,6 +222,10 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   for (std::size_t i = 0; i < o.maps.size(); ++i) maps.push_back(parse_map(o.maps[i], static_cast<int>(i) + 1));
   if (!maps.empty() && (maps.size() != 2 || maps[0].key == maps[1].key))
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
+  if (m.consensus.graph().topology() == core::Topology::disk)
+    throw InputError(m.source, 0, 0,
+                     "analyze models a fixed graph, and topology = \"disk\" has none (the radio decides who hears "
+                     "whom at every step); run the scene, or analyse the graph the robots end on as a custom topology");
   if (m.consensus.agents() > 4000)
     throw InputError(m.source, 0, 0, "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)");
   const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
@@ -246,6 +250,10 @@ std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
     out.push_back("delay jitter (up to " + std::to_string(net.jitter_max) + " extra steps): analysed at the base delays");
   if (!net.schedule.empty())
     out.push_back("switching links (network.schedule): analysed on the union of every phase's links");
+  if (net.radio.on)
+    out.push_back("the radio ([network.radio]): analysed as if every message were in reach");
+  if (net.link_timeout >= 0)
+    out.push_back("silent neighbours dropping out (network.link_timeout): analysed as if every neighbour always counted");
   return out;
 }
 

@@ -39,7 +39,7 @@ double dot(const double* a, const double* b, std::size_t n) { return std::inner_
 }  // namespace
 
 ConnectivityMeter::ConnectivityMeter(const Graph& graph)
-    : graph_(graph), back_(static_cast<std::size_t>(graph.edge_count()), -1) {
+    : graph_(&graph), back_(static_cast<std::size_t>(graph.edge_count()), -1) {
   // the reverse of every link, once: the mutual test per step is then a lookup
   for (std::int32_t i = 0; i < graph.agents(); ++i) {
     const auto nb = graph.neighbours(i);
@@ -54,12 +54,27 @@ ConnectivityMeter::ConnectivityMeter(const Graph& graph)
   parent_.resize(static_cast<std::size_t>(graph.agents()));
 }
 
+// the reverse of every link of rows whose senders ascend: a binary search per link
+void ConnectivityMeter::sorted_reverse_links() {
+  const Graph& g = *graph_;
+  back_.assign(static_cast<std::size_t>(g.edge_count()), -1);
+  for (std::int32_t i = 0; i < g.agents(); ++i) {
+    const auto nb = g.neighbours(i);
+    const auto base = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]);
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      const auto back = g.neighbours(nb[k]);
+      const auto it = std::lower_bound(back.begin(), back.end(), i);
+      if (it != back.end() && *it == i) back_[base + k] = g.offsets()[static_cast<std::size_t>(nb[k])] + (it - back.begin());
+    }
+  }
+}
+
 // the undirected edges i < j whose two directed links both work
 void ConnectivityMeter::mutual_edges(std::span<const std::uint8_t> works) {
   edges_.clear();
-  for (std::int32_t i = 0; i < graph_.agents(); ++i) {
-    const auto nb = graph_.neighbours(i);
-    const auto base = static_cast<std::size_t>(graph_.offsets()[static_cast<std::size_t>(i)]);
+  for (std::int32_t i = 0; i < graph_->agents(); ++i) {
+    const auto nb = graph_->neighbours(i);
+    const auto base = static_cast<std::size_t>(graph_->offsets()[static_cast<std::size_t>(i)]);
     for (std::size_t k = 0; k < nb.size(); ++k) {
       const std::int64_t back = back_[base + k];
       if (nb[k] > i && works[base + k] && back >= 0 && works[static_cast<std::size_t>(back)]) edges_.push_back({i, nb[k]});
@@ -74,7 +89,7 @@ std::int32_t ConnectivityMeter::components() {
       x = parent_[static_cast<std::size_t>(x)] = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(x)])];
     return x;
   };
-  std::int32_t count = graph_.agents();
+  std::int32_t count = graph_->agents();
   for (const Pair& e : edges_) {
     const std::int32_t ra = find(e.a), rb = find(e.b);
     if (ra != rb) parent_[static_cast<std::size_t>(ra)] = rb, --count;
@@ -83,7 +98,7 @@ std::int32_t ConnectivityMeter::components() {
 }
 
 double ConnectivityMeter::lambda2() {
-  const auto n = static_cast<std::size_t>(graph_.agents());
+  const auto n = static_cast<std::size_t>(graph_->agents());
   const std::size_t steps = std::min<std::size_t>(n - 1, lanczos_steps);
   degree_.assign(n, 0.0);
   for (const Pair& e : edges_) degree_[static_cast<std::size_t>(e.a)] += 1.0, degree_[static_cast<std::size_t>(e.b)] += 1.0;
@@ -133,8 +148,14 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   if (!with_lambda2)
     c.lambda2 = std::numeric_limits<double>::quiet_NaN();
   else
-    c.lambda2 = c.components > 1 || graph_.agents() < 2 ? 0.0 : lambda2();
+    c.lambda2 = c.components > 1 || graph_->agents() < 2 ? 0.0 : lambda2();
   return c;
+}
+
+Connectivity ConnectivityMeter::measure(const Graph& rows, std::span<const std::uint8_t> works, bool with_lambda2) {
+  graph_ = &rows;
+  sorted_reverse_links();
+  return measure(works, with_lambda2);
 }
 
 Connectivity connectivity(const Graph& graph, std::span<const std::uint8_t> works, bool with_lambda2) {

@@ -33,6 +33,13 @@ void validate_network(const ConsensusDef& def) {
     if (!probability(p)) throw std::invalid_argument("network: probabilities must be in [0, 1]");
   for (const NetworkDef::Phase& p : net.schedule)
     if (p.links.size() != links) throw std::invalid_argument("network.schedule: one entry per link expected");
+  if (def.graph.topology() == Topology::disk) {  // its links come and go: nothing per link is fixed
+    if (!net.link_delay.empty() || !net.link_loss.empty() || !net.schedule.empty() ||
+        net.loss_model == LossModel::gilbert_elliott)
+      throw std::invalid_argument("topology disk: no per-link delays, losses, schedule or Gilbert-Elliott chains");
+    if (!net.radio.on || net.link_timeout < 0)
+      throw std::invalid_argument("topology disk needs a radio and a link_timeout");
+  }
 }
 
 ProtocolInputs protocol_inputs(const ConsensusDef& def) {
@@ -100,6 +107,8 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
                               model.link_model());
     trace_ = options.trace;
     gate_ = options.gate;
+    if (links_->dynamic && gate_ == nullptr)
+      throw std::invalid_argument("topology disk: who hears whom comes from a radio (ConsensusState::Options::gate)");
   }
   if (model.def().gain.per_agent()) gains_ = std::make_unique<detail::AgentGains>(model.agents());
   prepare(model);
@@ -132,13 +141,14 @@ std::span<const double> ConsensusState::agent_gains() const {
 ExchangeKind ConsensusState::exchange_kind() const { return exchange_ ? exchange_->kind() : ExchangeKind::general; }
 
 void ConsensusState::prepare(const Consensus& model) {
-  if (gate_) gate_->carry(step_, history_, links_->carried);
+  if (gate_ && links_->dynamic) gate_->reach(step_, history_, links_->reach);
+  else if (gate_) gate_->carry(step_, history_, links_->carried);
   if (exchange_) exchange_->exchange(model.link_model(), history_, step_, *links_, trace_);
   if (gains_) update_gains(model);
 }
 
 void ConsensusState::update_gains(const Consensus& model) {
-  gain_ = gains_->update(model.def().gain, model.graph(), history_, step_, model.delay(), links_.get());
+  gain_ = gains_->update(model.def().gain, links_ ? links_->graph() : model.graph(), history_, step_, model.delay(), links_.get());
 }
 
 void step(const Consensus& model, ConsensusState& s) {
@@ -152,6 +162,7 @@ void step(const Consensus& model, ConsensusState& s) {
   if (s.gains_) in.gains = s.gains_->gains().data();
   const std::size_t links = s.links_ ? s.links_->links() : 0;
   if (s.links_) in.up = s.links_->up;
+  const Graph& graph = s.links_ ? s.links_->graph() : model.graph();  // a disk's links change each step
   double worst = 0.0;
   bool finite = true;
   for (std::int32_t c = 0; c < h.dimensions(); ++c) {
@@ -163,7 +174,7 @@ void step(const Consensus& model, ConsensusState& s) {
     } else {
       in.delayed = delayed + o;
     }
-    const RowRange r = model.protocol().advance(model.graph(), in, out + o);
+    const RowRange r = model.protocol().advance(graph, in, out + o);
     const double spread = r.hi - r.lo;
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
@@ -192,7 +203,7 @@ void overwrite_current(const Consensus& model, ConsensusState& s, std::span<cons
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
   s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
-  if (s.links_) s.links_->refresh_current(model.graph(), h, s.step_);  // values delivered at once (delay 0)
+  if (s.links_) s.links_->refresh_current(h, s.step_);  // values delivered at once (delay 0)
   if (s.gains_ && finite) s.update_gains(model);  // from the measured state
 }
 

@@ -1,6 +1,7 @@
 // The general exchange: every network (schedules, any jitter, any delay), a calendar of arrivals
 // per link. The windowed exchange must give its bits (tests/core/test_network.cpp).
 #include <algorithm>
+#include <limits>
 
 #include "counter.hpp"
 #include "link_exchanges.hpp"
@@ -41,6 +42,7 @@ class GeneralStep {
         state_key_(step_key(m.network.seed, static_cast<std::uint64_t>(k), stream_state)) {}
 
   void run() {
+    if (k_ == 0) start_unheard();
     l_.up = nullptr;  // the phase of the schedule in force at step k
     for (const NetworkDef::Phase& p : net_.schedule)
       if (p.step <= k_) l_.up = p.links.data();
@@ -68,6 +70,12 @@ class GeneralStep {
     for (std::size_t e = 0; e < links_; ++e)
       l_.alive[e] = (l_.up == nullptr || l_.up[e]) && k_ - l_.last_heard[e] <= net_.link_timeout ? 1 : 0;
     l_.up = l_.alive.data();
+  }
+  // at step 0 a receiver counts x_j(0) from the neighbours its radio reaches; the others count
+  // once heard (without a radio every link carries, and all count from the start)
+  void start_unheard() {
+    for (std::size_t e = 0; e < links_; ++e)
+      if (!l_.carried[e]) l_.last_heard[e] = std::numeric_limits<std::int64_t>::min() / 4;
   }
   // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
   const double* row_of(std::int64_t sent) const {

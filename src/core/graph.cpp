@@ -101,9 +101,19 @@ Graph Graph::complete(std::int32_t n) {
 }
 
 Graph Graph::disk(std::int32_t n) {
-  Graph g = complete(n);
+  require_agents("a disk", n, 2);
+  Graph g;
+  g.offsets_.assign(static_cast<std::size_t>(n) + 1, 0);
   g.topology_ = Topology::disk;
   return g;
+}
+
+void Graph::assign_rows(std::span<const std::int64_t> offsets, std::span<const std::int32_t> neighbours) {
+  offsets_.assign(offsets.begin(), offsets.end());
+  neighbours_.assign(neighbours.begin(), neighbours.end());
+  weights_.resize(neighbours_.size(), 1.0);  // all ones: growing fills ones, shrinking keeps them
+  directed_ = true;
+  unit_weights_ = true;
 }
 
 Graph Graph::grid(std::int32_t rows, std::int32_t cols) {

@@ -9,7 +9,9 @@
 
 namespace vipro::core {
 
-LinkState::LinkState(const Graph& g, const History& h) : dimensions(h.dimensions()) {
+LinkState::LinkState(const Graph& g, const History& h)
+    : dimensions(h.dimensions()), dynamic(g.topology() == Topology::disk), graph_(&g) {
+  if (dynamic) rows_.assign_rows(g.offsets(), g.neighbours());  // no links until the radio reaches some
   const auto e = static_cast<std::size_t>(g.edge_count());
   receiver.resize(e);
   for (std::int32_t i = 0; i < g.agents(); ++i)
@@ -33,9 +35,9 @@ LinkState::LinkState(const Graph& g, const History& h) : dimensions(h.dimensions
   down.assign(e, 0);
 }
 
-void LinkState::refresh_current(const Graph& g, const History& h, std::int64_t k) {
+void LinkState::refresh_current(const History& h, std::int64_t k) {
   const std::size_t e_count = links();
-  const std::int32_t* from = g.neighbours().data();
+  const std::int32_t* from = graph().neighbours().data();
   const double* row = h.row(k);
   for (std::size_t e = 0; e < e_count; ++e)
     if (held_sent[e] == k)
@@ -56,6 +58,7 @@ ExchangeKind exchange_kind(const NetworkDef& net, std::int32_t base_delay) {
 }
 
 std::unique_ptr<LinkExchange> make_exchange(ExchangeKind kind, const LinkModel& model) {
+  if (model.graph.topology() == Topology::disk) return detail::make_disk_exchange(model);
   if (kind == ExchangeKind::general) return detail::make_general_exchange(model);
   if (exchange_kind(model.network, model.base_delay) != ExchangeKind::windowed)
     throw std::invalid_argument("network: the windowed exchange does not apply to this network");

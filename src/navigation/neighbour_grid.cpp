@@ -41,8 +41,7 @@ std::int64_t NeighbourGrid::cell_of(double x, double y, std::int64_t& cx, std::i
   return cy * cols_ + cx;
 }
 
-void NeighbourGrid::near(std::size_t i, std::size_t limit, std::vector<std::size_t>& out) const {
-  out.clear();
+void NeighbourGrid::collect(std::size_t i) const {
   found_.clear();
   const physics::Vec2 p = positions_[i];
   std::int64_t cx = 0, cy = 0;
@@ -58,6 +57,18 @@ void NeighbourGrid::near(std::size_t i, std::size_t limit, std::vector<std::size
         if (d2 <= r2) found_.emplace_back(d2, j);
       }
     }
+}
+
+void NeighbourGrid::within(std::size_t i, std::vector<std::size_t>& out) const {
+  collect(i);
+  out.clear();
+  for (const auto& f : found_) out.push_back(f.second);
+  std::sort(out.begin(), out.end());
+}
+
+void NeighbourGrid::near(std::size_t i, std::size_t limit, std::vector<std::size_t>& out) const {
+  out.clear();
+  collect(i);
   const std::size_t keep = std::min(limit, found_.size());
   std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(keep), found_.end());
   for (std::size_t k = 0; k < keep; ++k) out.push_back(found_[k].second);

@@ -17,9 +17,6 @@ namespace vipro::scene::detail {
 
 namespace {
 
-// topology = "disk": every pair is a link the exchange visits each step
-constexpr std::int32_t max_disk_agents = 2000;
-
 // per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
 core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
   core::NetworkDef d;
@@ -332,7 +329,7 @@ void read_graph(Section& net, NetworkParse& out, std::optional<std::int64_t> age
   using core::Topology;
   const double n_agents = out.agents;
   if (out.topology != Topology::grid && out.topology != Topology::custom)
-    guard(n_agents, out.topology == Topology::complete || out.topology == Topology::disk ? n_agents * n_agents : 2.0 * n_agents);
+    guard(n_agents, out.topology == Topology::complete ? n_agents * n_agents : 2.0 * n_agents);
   switch (out.topology) {
     case Topology::ring:
       if (out.agents < 3)
@@ -342,12 +339,7 @@ void read_graph(Section& net, NetworkParse& out, std::optional<std::int64_t> age
     case Topology::path: out.graph = core::Graph::path(out.agents); break;
     case Topology::star: out.graph = core::Graph::star(out.agents); break;
     case Topology::complete: out.graph = built(net, [&] { return core::Graph::complete(out.agents); }); break;
-    case Topology::disk:
-      if (out.agents > max_disk_agents)
-        net.fail("agents", "network.agents: topology = \"disk\" takes at most " + std::to_string(max_disk_agents) +
-                               " agents (every pair is a candidate link the exchange visits every step)");
-      out.graph = core::Graph::disk(out.agents);
-      break;
+    case Topology::disk: out.graph = core::Graph::disk(out.agents); break;
     case Topology::grid: read_grid(net, out, agents, guard); break;
     case Topology::random: read_random(net, out, seed, guard); break;
     case Topology::custom: read_custom(net, out, agents, guard); break;
@@ -411,6 +403,13 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   for (std::string_view k : {"p", "graph_seed", "max_tries"}) only_for(net, k, out.topology, "random");
   for (std::string_view k : {"adjacency", "edges", "directed"}) only_for(net, k, out.topology, "custom");
 
+  if (out.topology == core::Topology::disk) {  // its links come and go with the radio: nothing is fixed per link
+    for (std::string_view k : {"delay_min", "delay_max", "link", "schedule"})
+      if (net.has(k))
+        net.fail(k, "network." + std::string(k) + ": topology = \"disk\" has no fixed links to give delays, losses "
+                    "or a schedule of their own; the radio decides who hears whom, and delay, jitter and loss "
+                    "apply to every message");
+  }
   const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay};
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
@@ -424,6 +423,9 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
     // who is out of range is out of the sum: keeping their last values forever would make the
     // disk a complete graph of stale values
     if (!net.has("link_timeout")) out.links.link_timeout = out.links.history_depth(out.delay) + 1;
+    if (out.links.loss_model == core::LossModel::gilbert_elliott)
+      net.fail("loss_model", "network.loss_model: topology = \"disk\" takes Bernoulli loss (network.loss); a "
+                             "Gilbert-Elliott chain per pair would have to run for all N² pairs");
   }
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state

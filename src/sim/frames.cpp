@@ -41,19 +41,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
     }
     snap_.obstacles.push_back(std::move(g));
   }
-  const core::Graph& g = c.graph();
-  // the CSR link on which `to` hears `from`, -1 if none
-  auto link = [&](std::int32_t to, std::int32_t from) -> std::int64_t {
-    const auto nb = g.neighbours(to);
-    const auto it = std::find(nb.begin(), nb.end(), from);
-    return it == nb.end() ? -1 : g.offsets()[static_cast<std::size_t>(to)] + (it - nb.begin());
-  };
-  for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t j : g.neighbours(i))
-      if (j > i || (g.directed() && link(j, i) < 0)) {
-        snap_.edges.emplace_back(i, j);
-        edge_links_.push_back({link(j, i), link(i, j)});  // i -> j, j -> i
-      }
+  collect_edges(c.graph());
   snap_.trail_length = 0;
   const core::RadioDef& radio = c.def().network.radio;
   if (radio.on && radio.range < 1e300 && m.render.range_circle >= 0 && m.render.range_circle < n)
@@ -74,6 +62,24 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   believed_.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(c.dimensions()));
 }
 
+// the edges drawn: each pair of agents joined by a link either way, with its two links
+void FrameSource::collect_edges(const core::Graph& g) {
+  snap_.edges.clear();
+  edge_links_.clear();
+  // the CSR link on which `to` hears `from`, -1 if none
+  auto link = [&](std::int32_t to, std::int32_t from) -> std::int64_t {
+    const auto nb = g.neighbours(to);
+    const auto it = std::find(nb.begin(), nb.end(), from);
+    return it == nb.end() ? -1 : g.offsets()[static_cast<std::size_t>(to)] + (it - nb.begin());
+  };
+  for (std::int32_t i = 0; i < g.agents(); ++i)
+    for (std::int32_t j : g.neighbours(i))
+      if (j > i || (g.directed() && link(j, i) < 0)) {
+        snap_.edges.emplace_back(i, j);
+        edge_links_.push_back({link(j, i), link(i, j)});  // i -> j, j -> i
+      }
+}
+
 const std::vector<double>& FrameSource::believed(const core::ConsensusState& s) {
   const core::Consensus& c = model_.consensus;
   const auto n = static_cast<std::size_t>(c.agents());
@@ -92,7 +98,7 @@ const std::vector<double>& FrameSource::believed(const core::ConsensusState& s) 
     auto row = s.x(d);
     std::copy(row.begin(), row.end(), believed_.begin() + static_cast<std::ptrdiff_t>(d * n));
   }
-  const auto senders = c.graph().neighbours();
+  const auto senders = links->graph().neighbours();
   for (std::size_t e = 0; e < links->links(); ++e) {
     const auto j = static_cast<std::size_t>(senders[e]);
     if (links->held_sent[e] >= oldest[j]) continue;
@@ -234,6 +240,7 @@ void FrameSource::on_step(const StepView& v) {
     mean += x[u];
   }
   snap_.consensus_estimate = mean / n;
+  if (s.links() && s.links()->dynamic) collect_edges(s.links()->graph());  // a disk: the links held now
   mark_working_edges(s);
   place_messages(k);
   append_trails(n);

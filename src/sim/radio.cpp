@@ -68,22 +68,26 @@ bool Radio::carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int
 void Radio::carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) {
   place(k, history);
   const auto from = graph_.neighbours();
-  if (graph_.topology() != core::Topology::disk) {
-    for (std::size_t e = 0; e < carried.size(); ++e)
-      carried[e] = carries(now_[static_cast<std::size_t>(from[e])], now_[static_cast<std::size_t>(receiver_[e])], e, k) ? 1 : 0;
-    return;
-  }
-  // the disk: only the pairs a grid of range-sized cells puts within range are tried
-  std::fill(carried.begin(), carried.end(), std::uint8_t{0});
-  grid_.rebuild(now_, def_.range);
-  const auto n = static_cast<std::size_t>(graph_.agents());
-  for (std::size_t i = 0; i < n; ++i) {
-    grid_.near(i, n, near_);
-    const auto row = graph_.neighbours(static_cast<std::int32_t>(i));  // every other agent, ascending
-    const std::int64_t base = graph_.offsets()[i];
+  for (std::size_t e = 0; e < carried.size(); ++e)
+    carried[e] = carries(now_[static_cast<std::size_t>(from[e])], now_[static_cast<std::size_t>(receiver_[e])], e, k) ? 1 : 0;
+}
+
+// the disk: the pairs a grid of range-sized cells puts within range, then the radio's own test.
+// (The grid's cells are a hair wider than the range, so that no pair the test accepts is missed
+// by the grid's squared-distance test rounding the other way.)
+void Radio::reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) {
+  place(k, history);
+  pairs.clear();
+  grid_.rebuild(now_, def_.range * (1.0 + 1e-9));
+  const std::int32_t n = graph_.agents();
+  for (std::int32_t i = 0; i < n; ++i) {
+    grid_.within(static_cast<std::size_t>(i), near_);
+    const physics::Vec2 b = now_[static_cast<std::size_t>(i)];
     for (std::size_t j : near_) {
-      const auto e = static_cast<std::size_t>(base + (std::lower_bound(row.begin(), row.end(), static_cast<std::int32_t>(j)) - row.begin()));
-      carried[e] = carries(now_[j], now_[i], e, k) ? 1 : 0;
+      const physics::Vec2 a = now_[j];
+      if (std::hypot(b.x - a.x, b.y - a.y) > def_.range) continue;
+      const auto from = static_cast<std::int32_t>(j);
+      pairs.push_back({i, from, carries(a, b, core::pair_link(i, from, n), k)});
     }
   }
 }

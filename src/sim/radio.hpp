@@ -6,8 +6,8 @@
 // message goes out, before the period's motion), otherwise the points their states stand for
 // (physics::TargetMap: the lanes, or origin + scale · x plus the formation slot in the plane).
 // Shadowing is a counter-based normal draw of (seed, link, step): the same run whatever the order.
-// With topology = "disk" every pair is a link, and only the pairs a uniform grid of range-sized
-// cells finds within range are tested; every other link carries nothing that step.
+// With topology = "disk" there are no fixed links: each step the radio lists the pairs within range,
+// found by a uniform grid of range-sized cells (never all pairs), and decides each of them.
 
 #include <cstdint>
 #include <span>
@@ -30,6 +30,7 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   void watch(std::span<const physics::RobotSample> robots) { robots_ = robots; }
 
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override;
+  void reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) override;
   void on_message(const core::MessageEvent& event) override;
 
  private:

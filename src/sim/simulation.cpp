@@ -261,15 +261,20 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     n.lost = l.messages_lost;
     n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
     const double steps = static_cast<double>(std::max<std::int64_t>(1, s.steps_run));
-    double total = 0.0;
-    for (std::size_t e = 0; e < l.links(); ++e) {
-      total += static_cast<double>(l.age_sum[e]);
-      n.max_age = std::max(n.max_age, l.age_max[e]);
+    if (l.dynamic) {  // a disk: the age of what the counted links held, over every step
+      n.max_age = l.age_peak;
+      n.mean_age = l.link_steps == 0 ? 0.0 : static_cast<double>(l.age_total) / static_cast<double>(l.link_steps);
+    } else {
+      double total = 0.0;
+      for (std::size_t e = 0; e < l.links(); ++e) {
+        total += static_cast<double>(l.age_sum[e]);
+        n.max_age = std::max(n.max_age, l.age_max[e]);
+      }
+      n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
     }
-    n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
     if (cons.def().network.radio.on) n.radio_blocked = l.messages_blocked;
     if (watch) n.connectivity = watch->summary();
-    if (l.links() <= 1000)
+    if (!l.dynamic && l.links() <= 1000)  // a disk's links come and go: no figures per link
       for (std::size_t e = 0; e < l.links(); ++e) {
         n.link_mean_age.push_back(static_cast<double>(l.age_sum[e]) / steps);
         n.link_max_age.push_back(l.age_max[e]);

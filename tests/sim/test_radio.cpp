@@ -214,7 +214,7 @@ range = 3.0
     return f.x;
   };
   // dropped after 3 silent steps (the first messages arrive at step 2): each group agrees within
-  // itself, and the groups stay apart (the x(0) every link starts with pulls for 3 steps only)
+  // itself, and the groups stay apart (out of reach at step 0, the far group never counts)
   const std::vector<double> dropped = run(scene::load_string(two_groups, "g.toml", {"network.link_timeout=3"}));
   for (int i = 1; i < 3; ++i) CHECK(dropped[static_cast<std::size_t>(i)] == Approx(dropped[0]).margin(1e-9));
   for (int i = 4; i < 6; ++i) CHECK(dropped[static_cast<std::size_t>(i)] == Approx(dropped[3]).margin(1e-9));
@@ -224,31 +224,91 @@ range = 3.0
   CHECK(kept[3] - kept[0] == Approx(0.0).margin(1e-6));
 }
 
-TEST_CASE("topology disk: the grid's candidate pairs give the bits of a complete graph under the same radio", "[sim][radio]") {
-  // the same scene: complete graph with the radio deciding every link, against disk, where only the
-  // pairs the grid finds within range are tried
-  const std::string base = plane + "[network.radio]\nrange = 3.0\nline_of_sight = true\n"
+TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete graph under the same radio", "[sim][radio]") {
+  // the same scene: a complete graph with the radio deciding every link, against the disk, whose
+  // links are only the pairs the grid finds within range; a wall cuts some pairs in range
+  const std::string base = plane + "[network.radio]\nrange = 6.0\nline_of_sight = true\n"
                                    "[[obstacle]]\nshape = \"circle\"\ncenter = [0.5, 0.0]\nradius = 0.8\n";
   const scene::Model disk = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
   REQUIRE(disk.consensus.def().network.link_timeout == disk.consensus.def().network.history_depth(disk.consensus.delay()) + 1);
-  const scene::Model complete =
-      scene::load_string(base, "complete.toml",
-                         {"network.link_timeout=" + std::to_string(disk.consensus.def().network.link_timeout)});
-  Bits a, b;
-  sim::StepObserver* oa[] = {&a};
-  sim::StepObserver* ob[] = {&b};
-  const metrics::Summary sa = sim::run(disk, oa), sb = sim::run(complete, ob);
-  CHECK(a.bits == b.bits);
-  REQUIRE(sa.network);
-  REQUIRE(sb.network);
-  CHECK(sa.network->radio_blocked == sb.network->radio_blocked);
-  CHECK(*sa.network->radio_blocked > 0);
+  for (const std::string& network : {std::string("network.loss=0.0"), std::string("network.loss=0.3"),
+                                     std::string("network.jitter=\"uniform\"")}) {
+    INFO(network);
+    const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\"", network});
+    const scene::Model complete = scene::load_string(
+        base, "complete.toml", {network, "network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
+    Bits a, b;
+    sim::StepObserver* oa[] = {&a};
+    sim::StepObserver* ob[] = {&b};
+    const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
+    CHECK(a.bits == b.bits);
+    REQUIRE(sa.network);
+    REQUIRE(sb.network);
+    // the disk counts a message per pair in range; the complete graph one per pair, out of range too
+    CHECK(*sa.network->radio_blocked > 0);
+    CHECK(*sa.network->radio_blocked < *sb.network->radio_blocked);
+    CHECK(sa.network->messages < sb.network->messages);
+    CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);  // the same arrive
+  }
 }
 
-TEST_CASE("topology disk needs a radio range, and at most 2000 agents", "[scene][radio]") {
+TEST_CASE("topology disk: a receiver counts whom it has heard, from step 0 those in reach, and forgets the silent", "[sim][radio]") {
+  // two agents 1 m apart in reach of each other, a third 10 m away: the far one is never in anyone's
+  // sum, so the near two agree and it keeps its state
+  const std::string three = R"(
+name = "three"
+seed = 1
+steps = 400
+[network]
+agents = 3
+topology = "disk"
+dimensions = 2
+delay = 4
+[initial]
+values = [[0.0, 0.0], [4.0, 0.0], [40.0, 0.0]]
+[gain]
+mode = "constant"
+value = 0.1
+[physics]
+enabled = false
+[robots]
+mapping = "plane"
+scale = 0.25
+formation = "none"
+[network.radio]
+range = 2.0
+[render]
+enabled = false
+)";
+  const scene::Model m = scene::load_string(three, "three.toml");
+  Bits bits;
+  sim::StepObserver* o[] = {&bits};
+  const metrics::Summary s = sim::run(m, o);
+  const std::size_t last = bits.bits.size() - 6;  // the final row: x0, x1, x2, then the y's
+  auto value = [&](std::size_t q) {
+    double v;
+    std::memcpy(&v, &bits.bits[last + q], sizeof v);
+    return v;
+  };
+  CHECK(value(0) == Approx(2.0).margin(1e-6));
+  CHECK(value(1) == Approx(2.0).margin(1e-6));
+  CHECK(value(2) == 40.0);  // never heard anyone: its sum is empty, it stays
+  REQUIRE(s.network);
+  REQUIRE(s.network->connectivity);
+  CHECK(s.network->connectivity->max_components == 2);
+  CHECK(s.network->connectivity->connected_fraction == 0.0);
+}
+
+TEST_CASE("topology disk needs a radio range and nothing fixed per link; it takes any number of agents", "[scene][radio]") {
   CHECK_THROWS_WITH(scene::load_string(plane, "d.toml", {"network.topology=\"disk\""}),
                     Catch::Contains("needs a radio with a range"));
-  CHECK_THROWS_WITH(scene::load_string(plane + "[network.radio]\nrange = 1.0\n", "d.toml",
-                                       {"network.topology=\"disk\"", "network.agents=2001"}),
-                    Catch::Contains("at most 2000 agents"));
+  const std::string radio = plane + "[network.radio]\nrange = 1.0\n";
+  for (const std::string& fixed : {std::string("network.loss_model=\"gilbert-elliott\""), std::string("network.delay_min=1"),
+                                   std::string("network.link=[{from = 0, to = 1, delay = 3}]")}) {
+    INFO(fixed);
+    CHECK_THROWS_WITH(scene::load_string(radio, "d.toml", {"network.topology=\"disk\"", fixed}),
+                      Catch::Contains("topology = \"disk\""));
+  }
+  const scene::Model big = scene::load_string(radio, "d.toml", {"network.topology=\"disk\"", "network.agents=100000"});
+  CHECK(big.consensus.graph().edge_count() == 0);  // no fixed links: the radio finds them
 }

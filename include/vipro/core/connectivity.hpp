@@ -35,16 +35,20 @@ class ConnectivityMeter {
   explicit ConnectivityMeter(const Graph& graph);
   // works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
   Connectivity measure(std::span<const std::uint8_t> works, bool with_lambda2);
+  // the same over rows that changed since the last measurement (topology "disk": the links held
+  // now, senders ascending in every row); the graph given at construction is not used
+  Connectivity measure(const Graph& rows, std::span<const std::uint8_t> works, bool with_lambda2);
 
  private:
   struct Pair {
     std::int32_t a, b;
   };
+  void sorted_reverse_links();
   void mutual_edges(std::span<const std::uint8_t> works);
   std::int32_t components();
   double lambda2();
 
-  const Graph& graph_;
+  const Graph* graph_;
   std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i                          (E)
   std::vector<Pair> edges_;
   std::vector<std::int32_t> parent_;

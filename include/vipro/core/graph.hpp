@@ -40,7 +40,8 @@ class Graph {
   static Graph path(std::int32_t n);                  // n >= 2: i-1 and i+1 where they exist
   static Graph star(std::int32_t n);                  // n >= 2: agent 0 is the hub
   static Graph complete(std::int32_t n);              // n >= 2: everyone hears everyone
-  // every pair a candidate link, as complete, for a radio to decide per message (topology "disk")
+  // topology "disk": n agents and no fixed links; who hears whom comes from the radio each step
+  // (the links a receiver holds then are rows the per-link network rewrites with assign_rows)
   static Graph disk(std::int32_t n);
   static Graph grid(std::int32_t rows, std::int32_t cols);  // 4-neighbour lattice, no wrap
   // Erdős–Rényi G(n, p): each pair i < j is linked when a numpy-compatible draw from `seed` is
@@ -61,6 +62,11 @@ class Graph {
   std::span<const std::int64_t> offsets() const { return offsets_; }
   std::span<const std::int32_t> neighbours() const { return neighbours_; }
   std::span<const double> weights() const { return weights_; }
+
+  // Rewrites the rows in place, keeping the allocation (topology "disk": the links a receiver holds
+  // change every step). offsets: N + 1; neighbours: each row's senders in ascending order; unit
+  // weights; directed (a link may work one way only).
+  void assign_rows(std::span<const std::int64_t> offsets, std::span<const std::int32_t> neighbours);
 
   std::span<const std::int32_t> neighbours(std::int32_t i) const;
   std::span<const double> weights(std::int32_t i) const;

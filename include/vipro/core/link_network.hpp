@@ -10,7 +10,9 @@
 //   windowed: reads each message's fate when it can first arrive and keeps a link's next
 //             jitter_max + 1 arrivals in one 64-bit word (src/core/exchange.hpp), 3.6-7x faster.
 // exchange_kind() is the rule between them; it depends on the network alone, never on which
-// outputs are asked for. A message trace is an observer that either implementation feeds.
+// outputs are asked for. A third, disk, serves topology "disk", whose links are not fixed: each
+// step the radio says which pairs are in reach (LinkGate::reach), and the links a receiver holds
+// are rewritten (LinkState::dynamic). A message trace is an observer every implementation feeds.
 
 #include <cstdint>
 #include <memory>
@@ -42,6 +44,13 @@ class MessageObserver {
   virtual void on_message(const MessageEvent& event) = 0;
 };
 
+// topology "disk": a pair within the radio's range at a send step; carried: whether that step's
+// message from `from` reaches `to` (line of sight, fading)
+struct Reach {
+  std::int32_t to = 0, from = 0;
+  bool carried = false;
+};
+
 // Decides, before the sends of each step, which links carry that step's message (the radio of
 // network.hpp's RadioDef). Not owned by the state; must outlive it.
 class LinkGate {
@@ -50,7 +59,16 @@ class LinkGate {
   // carried[e] = 1 where the message of step k on link e reaches its receiver, 0 where it does not;
   // history holds row k (the values being sent)
   virtual void carry(std::int64_t k, const History& history, std::span<std::uint8_t> carried) = 0;
+  // topology "disk": every pair within range at step k, sorted by receiver then sender
+  virtual void reach(std::int64_t k, const History& history, std::vector<Reach>& pairs) = 0;
 };
+
+// topology "disk": the counter-based draws of the pair `from` -> `to` are keyed by this number, the
+// pair's index in the receiver-major list of every ordered pair
+inline std::uint64_t pair_link(std::int32_t to, std::int32_t from, std::int32_t agents) {
+  return static_cast<std::uint64_t>(to) * static_cast<std::uint64_t>(agents - 1) + static_cast<std::uint64_t>(from) -
+         (from > to ? 1u : 0u);
+}
 
 struct LinkState {
   std::int32_t dimensions = 1;
@@ -70,19 +88,38 @@ struct LinkState {
   std::vector<std::int64_t> last_heard;   // the step a message last arrived on the link (0 at first)   (E)
   std::vector<std::uint8_t> alive;        // link_timeout: the links the receiver still counts         (E)
 
-  // every link starts out holding x_j(0)
+  // Topology "disk": the links come and go. They are the pairs the radio reaches at this step, or
+  // with a message in flight, or heard within link_timeout + H steps; the exchange rewrites `rows`
+  // and every per-link array above each step (E changes), keeps no per-link counters (age_sum,
+  // age_max, lost, down stay empty) and sums them instead. A link counts (alive) once a message
+  // has arrived on it, and until link_timeout steps without one; at step 0 the pairs in reach
+  // count with x_j(0), as every link of a fixed graph does.
+  bool dynamic = false;
+  std::vector<Reach> reach;               // this step's pairs in reach, from the gate
+  std::int64_t age_total = 0;             // Σ over steps and counted links of k - held_sent
+  std::int64_t link_steps = 0;            // Σ over steps of the links counted
+  std::int64_t age_peak = 0;              // the largest of those ages
+
+  // every link starts out holding x_j(0); graph: the model's (kept by reference)
   LinkState(const Graph& graph, const History& history);
   std::size_t links() const { return receiver.size(); }
+  // the links as CSR rows: the model's graph, or (dynamic) the links held now
+  const Graph& graph() const { return dynamic ? rows_ : *graph_; }
+  Graph& dynamic_rows() { return rows_; }
   std::span<const double> held_values(std::int32_t c) const {
     return std::span<const double>(held).subspan(static_cast<std::size_t>(c) * links(), links());
   }
   std::int64_t link_sent(std::size_t e) const { return exchanges - down[e]; }
   // x(k) was replaced by measured values: links whose message of step k was delivered at once
   // (delay 0) hold the measured values
-  void refresh_current(const Graph& graph, const History& history, std::int64_t k);
+  void refresh_current(const History& history, std::int64_t k);
+
+ private:
+  const Graph* graph_;
+  Graph rows_;
 };
 
-enum class ExchangeKind { general, windowed };
+enum class ExchangeKind { general, windowed, disk };
 
 // the windowed exchange applies without a schedule, with jitter_max <= 7, and with Gilbert–Elliott
 // loss only while every link delay is at most 63
@@ -107,7 +144,8 @@ class LinkExchange {
                         MessageObserver* trace) = 0;
 };
 
-// kind must be general, or what exchange_kind() gives (std::invalid_argument otherwise)
+// kind must be general, or what exchange_kind() gives (std::invalid_argument otherwise); a disk
+// graph always gets the disk exchange
 std::unique_ptr<LinkExchange> make_exchange(ExchangeKind kind, const LinkModel& model);
 
 }  // namespace vipro::core

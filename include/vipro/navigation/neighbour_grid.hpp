@@ -17,9 +17,12 @@ class NeighbourGrid {
   // the robots within the rebuild's radius of robot i, i excluded, nearest first (ties by index), at
   // most `limit` of them
   void near(std::size_t i, std::size_t limit, std::vector<std::size_t>& out) const;
+  // every robot within the rebuild's radius of robot i, i excluded, by ascending index
+  void within(std::size_t i, std::vector<std::size_t>& out) const;
 
  private:
   std::int64_t cell_of(double x, double y, std::int64_t& cx, std::int64_t& cy) const;
+  void collect(std::size_t i) const;  // found_: (squared distance, index) of those within the radius
 
   std::vector<physics::Vec2> positions_;
   double radius_ = 0.0, cell_ = 1.0, min_x_ = 0.0, min_y_ = 0.0;

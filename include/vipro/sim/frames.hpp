@@ -36,6 +36,7 @@ class FrameSource final : public StepObserver {
   void append_trails(std::int32_t n);
   std::vector<double> believed_;
   std::vector<std::int64_t> oldest_sent_;
+  void collect_edges(const core::Graph& g);
   void mark_working_edges(const core::ConsensusState& s);
   std::vector<std::array<std::int64_t, 2>> edge_links_;  // per drawn edge (i, j): the links i -> j, j -> i (-1: none)
   // the verdicts so far, as the heads-up line shows them
