@@ -152,9 +152,13 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   return c;
 }
 
-Connectivity ConnectivityMeter::measure(const Graph& rows, std::span<const std::uint8_t> works, bool with_lambda2) {
-  graph_ = &rows;
-  sorted_reverse_links();
+Connectivity ConnectivityMeter::measure(const Graph& rows, std::int64_t version, std::span<const std::uint8_t> works,
+                                        bool with_lambda2) {
+  if (graph_ != &rows || version != rows_version_) {
+    graph_ = &rows;
+    rows_version_ = version;
+    sorted_reverse_links();
+  }
   return measure(works, with_lambda2);
 }
 

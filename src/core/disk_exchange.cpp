@@ -72,6 +72,7 @@ void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, L
   const Graph& rows = l.graph();
   const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
   next_.clear();
+  bool changed = false;  // a link dropped or a pair new to the rows
   std::size_t r = 0;
   const std::vector<Reach>& reach = l.reach;
   for (std::int32_t i = 0; i < agents_; ++i) {
@@ -87,14 +88,23 @@ void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, L
         const bool carried = in_reach && reach[r].carried;
         if (in_reach) ++r;
         if (in_reach || k - l.last_heard[u] <= keep_for || last_arrival_[u] >= k) next_.push_back({i, j, e, in_reach, carried});
+        else changed = true;
         ++e;
       } else {
         next_.push_back({i, reach[r].from, -1, true, reach[r].carried});
+        changed = true;
         ++r;
       }
     }
   }
-  rewrite(h, k, l);
+  if (changed || k == 0) {
+    rewrite(h, k, l);
+    return;
+  }
+  // the same links as last step (robots that move little): only this step's flags change, and
+  // nothing per link need move
+  in_reach_.resize(next_.size());
+  for (std::size_t e = 0; e < next_.size(); ++e) l.carried[e] = next_[e].carried ? 1 : 0, in_reach_[e] = next_[e].in_reach ? 1 : 0;
 }
 
 // every per-link array laid out by the merged rows
@@ -130,6 +140,7 @@ void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
   }
   for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
   l.dynamic_rows().assign_rows(offsets_, senders_);
+  ++l.rows_version;
   l.receiver.swap(receiver_), l.held.swap(held_), l.held_own.swap(held_own_), l.held_sent.swap(held_sent_);
   l.last_heard.swap(last_heard_), l.carried.swap(carried_), l.alive.swap(alive_);
   last_arrival_.swap(last_arrival_next_);

@@ -180,11 +180,6 @@ Graph Graph::from_edges(std::int32_t n, std::span<const Edge> edges, bool direct
   return g;
 }
 
-std::span<const std::int32_t> Graph::neighbours(std::int32_t i) const {
-  const auto b = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i)]);
-  const auto e = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i) + 1]);
-  return std::span<const std::int32_t>(neighbours_).subspan(b, e - b);
-}
 
 std::span<const double> Graph::weights(std::int32_t i) const {
   const auto b = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i)]);

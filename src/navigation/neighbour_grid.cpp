@@ -33,6 +33,8 @@ void NeighbourGrid::rebuild(std::span<const physics::Vec2> positions, double rad
   fill_.assign(first_.begin(), first_.end() - 1);
   for (std::size_t i = 0; i < positions.size(); ++i)
     order_[fill_[static_cast<std::size_t>(cell_of(positions[i].x, positions[i].y, cx, cy))]++] = static_cast<std::uint32_t>(i);
+  placed_.resize(positions.size());
+  for (std::size_t k = 0; k < order_.size(); ++k) placed_[k] = positions[order_[k]];
 }
 
 std::int64_t NeighbourGrid::cell_of(double x, double y, std::int64_t& cx, std::int64_t& cy) const {
@@ -53,17 +55,17 @@ void NeighbourGrid::collect(std::size_t i) const {
       for (std::uint32_t k = first_[c]; k < first_[c + 1]; ++k) {
         const std::size_t j = order_[k];
         if (j == i) continue;
-        const double dx = positions_[j].x - p.x, dy = positions_[j].y - p.y, d2 = dx * dx + dy * dy;
+        const double dx = placed_[k].x - p.x, dy = placed_[k].y - p.y, d2 = dx * dx + dy * dy;
         if (d2 <= r2) found_.emplace_back(d2, j);
       }
     }
 }
 
-void NeighbourGrid::within(std::size_t i, std::vector<std::size_t>& out) const {
+void NeighbourGrid::within(std::size_t i, std::vector<Near>& out) const {
   collect(i);
   out.clear();
-  for (const auto& f : found_) out.push_back(f.second);
-  std::sort(out.begin(), out.end());
+  for (const auto& f : found_) out.push_back({f.second, f.first});
+  std::sort(out.begin(), out.end(), [](const Near& a, const Near& b) { return a.index < b.index; });
 }
 
 void NeighbourGrid::near(std::size_t i, std::size_t limit, std::vector<std::size_t>& out) const {

@@ -16,7 +16,7 @@ const core::Connectivity& LinkWatch::observe(std::int64_t k, const core::LinkSta
   works_.resize(links.links());  // a disk's links change every step
   for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = links.carried[e] && (links.up == nullptr || links.up[e]) ? 1 : 0;
   const bool with_lambda2 = graph_.agents() <= core::lambda2_max_agents && (k % lambda2_every_ == 0 || k == last_step_);
-  now_ = links.dynamic ? meter_.measure(links.graph(), works_, with_lambda2) : meter_.measure(works_, with_lambda2);
+  now_ = links.dynamic ? meter_.measure(links.graph(), links.rows_version, works_, with_lambda2) : meter_.measure(works_, with_lambda2);
   ++steps_;
   if (now_.components == 1) ++connected_;
   else if (!summary_.first_disconnection) summary_.first_disconnection = k;

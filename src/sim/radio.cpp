@@ -41,8 +41,12 @@ void Radio::place(std::int64_t k, const core::History& history) {
     std::copy(now_.begin(), now_.end(), kept_.begin() + static_cast<std::ptrdiff_t>((k % window_) * n));
 }
 
-bool Radio::carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const {
-  const double d = std::hypot(b.x - a.x, b.y - a.y);
+double Radio::distance(physics::Vec2 a, physics::Vec2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return std::sqrt(dx * dx + dy * dy);  // not hypot: 5x slower, and no overflow to guard against here
+}
+
+bool Radio::carries(physics::Vec2 a, physics::Vec2 b, double d, std::size_t link, std::int64_t k) const {
   if (d > def_.range) return false;
   std::int32_t walls = 0;
   if (def_.line_of_sight || (def_.path_loss && def_.wall_attenuation_db > 0.0)) {
@@ -68,8 +72,10 @@ bool Radio::carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int
 void Radio::carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) {
   place(k, history);
   const auto from = graph_.neighbours();
-  for (std::size_t e = 0; e < carried.size(); ++e)
-    carried[e] = carries(now_[static_cast<std::size_t>(from[e])], now_[static_cast<std::size_t>(receiver_[e])], e, k) ? 1 : 0;
+  for (std::size_t e = 0; e < carried.size(); ++e) {
+    const physics::Vec2 a = now_[static_cast<std::size_t>(from[e])], b = now_[static_cast<std::size_t>(receiver_[e])];
+    carried[e] = carries(a, b, distance(a, b), e, k) ? 1 : 0;
+  }
 }
 
 // the disk: the pairs a grid of range-sized cells puts within range, then the radio's own test.
@@ -83,11 +89,11 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   for (std::int32_t i = 0; i < n; ++i) {
     grid_.within(static_cast<std::size_t>(i), near_);
     const physics::Vec2 b = now_[static_cast<std::size_t>(i)];
-    for (std::size_t j : near_) {
-      const physics::Vec2 a = now_[j];
-      if (std::hypot(b.x - a.x, b.y - a.y) > def_.range) continue;
-      const auto from = static_cast<std::int32_t>(j);
-      pairs.push_back({i, from, carries(a, b, core::pair_link(i, from, n), k)});
+    for (const navigation::NeighbourGrid::Near& j : near_) {
+      const double d = std::sqrt(j.distance_squared);  // what distance() gives: the same bits
+      if (d > def_.range) continue;
+      const auto from = static_cast<std::int32_t>(j.index);
+      pairs.push_back({i, from, carries(now_[j.index], b, d, core::pair_link(i, from, n), k)});
     }
   }
 }

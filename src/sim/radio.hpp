@@ -34,8 +34,9 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   void on_message(const core::MessageEvent& event) override;
 
  private:
-  // whether the message of step k on `link` gets from a to b
-  bool carries(physics::Vec2 a, physics::Vec2 b, std::size_t link, std::int64_t k) const;
+  static double distance(physics::Vec2 a, physics::Vec2 b);
+  // whether the message of step k on `link` gets from a to b, d apart
+  bool carries(physics::Vec2 a, physics::Vec2 b, double d, std::size_t link, std::int64_t k) const;
   void place(std::int64_t k, const core::History& history);
 
   const core::RadioDef& def_;
@@ -51,7 +52,7 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::int64_t window_ = 1;                 // H + 1 send steps of positions kept for the trace
   std::vector<physics::Vec2> kept_;         // ring of now_ by send step                  ((H+1) x N)
   navigation::NeighbourGrid grid_;          // topology "disk": the candidate pairs within range
-  std::vector<std::size_t> near_;
+  std::vector<navigation::NeighbourGrid::Near> near_;
 };
 
 }  // namespace vipro::sim

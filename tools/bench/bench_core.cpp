@@ -226,23 +226,33 @@ void BM_WindowExchange(benchmark::State& st) {
 }  // namespace
 
 // The radio's cost per step: a 2-D lattice of agents standing where their states put them (no
-// robots), 1 % Bernoulli loss on every link; arg 1 adds a radio of 3 m range (the lattice's
-// neighbours are 1.5 m apart: all carried) that decides every link's message from the positions.
-// The ratio of the two is what the radio adds; the three sizes show how it grows with N.
+// robots), 1 % Bernoulli loss on every link. Arg 1 says what decides the links:
+//   0  the grid's links, no radio (the windowed exchange);
+//   1  the grid's links, and a radio of 3 m range (neighbours 1.5 m apart: all carried) that
+//      decides every link's message from the positions;
+//   2  no fixed links (topology "disk"): a radio of 2 m range finds the pairs in reach each step,
+//      which on this lattice are the grid's links (diagonals are 2.12 m apart);
+//   3  the grid's links with silent neighbours dropped (link_timeout, as a disk has; the general
+//      exchange and the masked kernel), no radio.
+// The ratios to 0 and 3 are what the radio adds on the same links; the sizes show how it grows.
 void BM_RadioStep(benchmark::State& st) {
-  const auto side = st.range(0);
-  std::string text = "steps = 20\n[network]\ntopology = \"grid\"\ndimensions = 2\ndelay = 3\nloss = 0.01\nrows = " +
-                     std::to_string(side) + "\ncols = " + std::to_string(side) +
-                     "\n[physics]\nenabled = false\n[robots]\nmapping = \"plane\"\nformation = \"grid\"\n"
+  const auto side = st.range(0), what = st.range(1);
+  const std::string agents = what == 2 ? "topology = \"disk\"\nagents = " + std::to_string(side * side)
+                                       : "topology = \"grid\"\nrows = " + std::to_string(side) + "\ncols = " + std::to_string(side);
+  std::string text = "steps = 100\n[network]\n" + agents + "\ndimensions = 2\ndelay = 3\nloss = 0.01\n" +
+                     (what == 3 ? "link_timeout = 4\n" : "") +
+                     "[physics]\nenabled = false\n[robots]\nmapping = \"plane\"\nformation = \"grid\"\n"
                      "formation_spacing = 1.5\nscale = 0.01\n[render]\nenabled = false\n";
-  if (st.range(1) == 1) text += "[network.radio]\nrange = 3.0\n";
+  if (what == 1) text += "[network.radio]\nrange = 3.0\n";
+  if (what == 2) text += "[network.radio]\nrange = 2.0\n";
   const scene::Model m = scene::load_string(text, "radio-bench.toml");
   for (auto _ : st) benchmark::DoNotOptimize(sim::run(m).final_disagreement);
-  st.SetItemsProcessed(st.iterations() * 20 * side * side);  // agent-steps
-  st.SetLabel(st.range(1) == 1 ? "radio" : "no radio");
+  st.SetItemsProcessed(st.iterations() * 100 * side * side);  // agent-steps
+  static const char* const labels[] = {"grid, no radio", "grid, radio", "disk, radio", "grid, link_timeout"};
+  st.SetLabel(labels[what]);
 }
 
-BENCHMARK(BM_RadioStep)->ArgsProduct({{158, 316, 632}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RadioStep)->ArgsProduct({{158, 316, 632}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->Args({0, 100000, 2})->UseRealTime();
 BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 BENCHMARK(BM_AnalyzeRadius)->Unit(benchmark::kMillisecond);

@@ -35,9 +35,10 @@ class ConnectivityMeter {
   explicit ConnectivityMeter(const Graph& graph);
   // works[e]: whether CSR link e (receiver-major, as in LinkState) works; with_lambda2: also λ₂
   Connectivity measure(std::span<const std::uint8_t> works, bool with_lambda2);
-  // the same over rows that changed since the last measurement (topology "disk": the links held
-  // now, senders ascending in every row); the graph given at construction is not used
-  Connectivity measure(const Graph& rows, std::span<const std::uint8_t> works, bool with_lambda2);
+  // the same over rows that change (topology "disk": the links held now, senders ascending in every
+  // row; version: LinkState::rows_version, the same while the rows are); the graph given at
+  // construction is not used
+  Connectivity measure(const Graph& rows, std::int64_t version, std::span<const std::uint8_t> works, bool with_lambda2);
 
  private:
   struct Pair {
@@ -50,6 +51,7 @@ class ConnectivityMeter {
 
   const Graph* graph_;
   std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i                          (E)
+  std::int64_t rows_version_ = -1;  // of the rows back_ was found for (changing rows)
   std::vector<Pair> edges_;
   std::vector<std::int32_t> parent_;
   std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat

@@ -68,7 +68,11 @@ class Graph {
   // weights; directed (a link may work one way only).
   void assign_rows(std::span<const std::int64_t> offsets, std::span<const std::int32_t> neighbours);
 
-  std::span<const std::int32_t> neighbours(std::int32_t i) const;
+  std::span<const std::int32_t> neighbours(std::int32_t i) const {  // inline: the disk looks links up per message
+    const auto b = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i)]);
+    const auto e = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i) + 1]);
+    return std::span<const std::int32_t>(neighbours_).subspan(b, e - b);
+  }
   std::span<const double> weights(std::int32_t i) const;
   double degree(std::int32_t i) const;  // weighted in-degree Σ_j a_ij
   double max_degree() const;

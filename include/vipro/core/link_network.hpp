@@ -99,6 +99,7 @@ struct LinkState {
   std::int64_t age_total = 0;             // Σ over steps and counted links of k - held_sent
   std::int64_t link_steps = 0;            // Σ over steps of the links counted
   std::int64_t age_peak = 0;              // the largest of those ages
+  std::int64_t rows_version = 0;          // counts the rewrites of the rows (a reader may cache by it)
 
   // every link starts out holding x_j(0); graph: the model's (kept by reference)
   LinkState(const Graph& graph, const History& history);
