@@ -40,6 +40,22 @@ bool segments_meet(Vec2 p, Vec2 q, Vec2 r, Vec2 s) {
 
 }  // namespace
 
+void place_chassis(const RobotsDef& robots, Pose pose, Obstacle& into) {
+  into.center = {pose.x, pose.y};
+  if (robots.shape == Shape::disc) {
+    into.shape = ObstacleShape::circle;
+    into.radius = robots.radius;
+    into.points.clear();
+    return;
+  }
+  into.shape = ObstacleShape::polygon;  // convex: crosses() tests its inside too
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta), hl = robots.length / 2.0, hw = robots.width / 2.0;
+  const double corner[4][2] = {{-hl, -hw}, {hl, -hw}, {hl, hw}, {-hl, hw}};
+  into.points.resize(4);
+  for (int k = 0; k < 4; ++k)
+    into.points[static_cast<std::size_t>(k)] = {pose.x + c * corner[k][0] - s * corner[k][1], pose.y + s * corner[k][0] + c * corner[k][1]};
+}
+
 bool crosses(const Obstacle& o, Vec2 a, Vec2 b) {
   if (o.shape == ObstacleShape::circle) {
     const Vec2 q = segment_closest(o.center, a, b);

@@ -368,11 +368,14 @@ core::RadioDef read_radio(Section& net) {
   Section r = net.subsection("radio");
   core::RadioDef d;
   d.on = r.present();
-  for (std::string_view k : {"range", "line_of_sight", "sensitivity_dbm", "tx_power_dbm", "path_loss_db_at_1m",
-                             "path_loss_exponent", "shadowing_db", "wall_attenuation_db"})
+  for (std::string_view k : {"range", "line_of_sight", "robots_block", "sensitivity_dbm", "tx_power_dbm",
+                             "path_loss_db_at_1m", "path_loss_exponent", "shadowing_db", "wall_attenuation_db"})
     d.on = d.on || r.has(k);  // --set network.radio.range=... turns it on too
   d.range = r.number("range", d.range, 0.0, 1e300, true);
   d.line_of_sight = r.boolean("line_of_sight", d.line_of_sight);
+  d.robots_block = r.boolean("robots_block", d.robots_block);
+  if (d.robots_block && !d.line_of_sight)
+    r.fail("robots_block", "network.radio.robots_block: robots block the line of sight; it needs line_of_sight = true");
   d.path_loss = r.has("sensitivity_dbm");
   d.sensitivity_dbm = r.number("sensitivity_dbm", d.sensitivity_dbm, -400.0, 400.0);
   d.tx_power_dbm = r.number("tx_power_dbm", d.tx_power_dbm, -400.0, 400.0);

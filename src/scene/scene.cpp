@@ -131,6 +131,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
         exp.fail(k, "expect." + std::string(k) + ": the connectivity is measured with network.radio or "
                     "network.link_timeout (the links are fixed otherwise)");
   physics::PhysicsDef physics = read_physics(phys);
+  if (def.network.radio.robots_block && !physics.enabled)
+    net.subsection("radio").fail("robots_block", "network.radio.robots_block: without the physics there are no robots "
+                                                 "to stand in the way (physics.enabled = true)");
   std::vector<toml::source_region> obstacle_where;  // where each [[obstacle]] table is
   physics.obstacles = read_obstacles(top, obstacle_where);
   read_map(phys, physics);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vipro/core/counter_rng.hpp"
+#include "vipro/physics/arena.hpp"
 
 namespace vipro::sim {
 
@@ -13,6 +14,8 @@ Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
       seed_(model.consensus.def().network.seed),
       map_(model.robots, model.consensus.agents()),
       obstacles_(model.physics.obstacles),
+      robots_def_(model.robots),
+      reach_(physics::body_reach(model.robots)),
       trace_(trace) {
   for (const physics::Obstacle& o : obstacles_) bounds_.push_back(physics::bounds_of(o));
   const auto n = static_cast<std::size_t>(graph_.agents());
@@ -37,6 +40,7 @@ void Radio::place(std::int64_t k, const core::History& history) {
     for (std::int32_t i = 0; i < n; ++i)
       now_[static_cast<std::size_t>(i)] = map_.target(i, row[i], two_d ? row[history.stride() + i] : 0.0);
   }
+  if (def_.robots_block && !robots_.empty()) place_bodies();
   if (trace_)
     std::copy(now_.begin(), now_.end(), kept_.begin() + static_cast<std::ptrdiff_t>((k % window_) * n));
 }
@@ -46,8 +50,37 @@ double Radio::distance(physics::Vec2 a, physics::Vec2 b) {
   return std::sqrt(dx * dx + dy * dy);  // not hypot: 5x slower, and no overflow to guard against here
 }
 
-bool Radio::carries(physics::Vec2 a, physics::Vec2 b, double d, std::size_t link, std::int64_t k) const {
+void Radio::place_bodies() {
+  const std::size_t n = robots_.size();
+  bodies_.resize(n);
+  by_x_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    physics::place_chassis(robots_def_, robots_[i].pose, bodies_[i]);
+    by_x_[i] = {robots_[i].pose.x, static_cast<std::int32_t>(i)};
+  }
+  std::sort(by_x_.begin(), by_x_.end(), [](const ByX& p, const ByX& q) { return p.x != q.x ? p.x < q.x : p.robot < q.robot; });
+}
+
+// whether a robot other than the two stands on the straight path between them: only the robots
+// whose centres lie within body reach of the path's box are tested (a binary search by x)
+bool Radio::robot_between(std::int32_t from, std::int32_t to) const {
+  const physics::Vec2 a = now_[static_cast<std::size_t>(from)], b = now_[static_cast<std::size_t>(to)];
+  const double lo_x = std::min(a.x, b.x) - reach_, hi_x = std::max(a.x, b.x) + reach_;
+  const double lo_y = std::min(a.y, b.y) - reach_, hi_y = std::max(a.y, b.y) + reach_;
+  auto it = std::lower_bound(by_x_.begin(), by_x_.end(), lo_x, [](const ByX& p, double x) { return p.x < x; });
+  for (; it != by_x_.end() && it->x <= hi_x; ++it) {
+    if (it->robot == from || it->robot == to) continue;
+    const physics::Obstacle& body = bodies_[static_cast<std::size_t>(it->robot)];
+    if (body.center.y < lo_y || body.center.y > hi_y) continue;
+    if (physics::crosses(body, a, b)) return true;
+  }
+  return false;
+}
+
+bool Radio::carries(std::int32_t from, std::int32_t to, double d, std::uint64_t link, std::int64_t k) const {
   if (d > def_.range) return false;
+  const physics::Vec2 a = now_[static_cast<std::size_t>(from)], b = now_[static_cast<std::size_t>(to)];
+  if (!bodies_.empty() && robot_between(from, to)) return false;
   std::int32_t walls = 0;
   if (def_.line_of_sight || (def_.path_loss && def_.wall_attenuation_db > 0.0)) {
     const double lo_x = std::min(a.x, b.x), hi_x = std::max(a.x, b.x), lo_y = std::min(a.y, b.y), hi_y = std::max(a.y, b.y);
@@ -74,7 +107,7 @@ void Radio::carry(std::int64_t k, const core::History& history, std::span<std::u
   const auto from = graph_.neighbours();
   for (std::size_t e = 0; e < carried.size(); ++e) {
     const physics::Vec2 a = now_[static_cast<std::size_t>(from[e])], b = now_[static_cast<std::size_t>(receiver_[e])];
-    carried[e] = carries(a, b, distance(a, b), e, k) ? 1 : 0;
+    carried[e] = carries(from[e], receiver_[e], distance(a, b), e, k) ? 1 : 0;
   }
 }
 
@@ -88,12 +121,11 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   const std::int32_t n = graph_.agents();
   for (std::int32_t i = 0; i < n; ++i) {
     grid_.within(static_cast<std::size_t>(i), near_);
-    const physics::Vec2 b = now_[static_cast<std::size_t>(i)];
     for (const navigation::NeighbourGrid::Near& j : near_) {
       const double d = std::sqrt(j.distance_squared);  // what distance() gives: the same bits
       if (d > def_.range) continue;
       const auto from = static_cast<std::int32_t>(j.index);
-      pairs.push_back({i, from, carries(now_[j.index], b, d, core::pair_link(i, from, n), k)});
+      pairs.push_back({i, from, carries(from, i, d, core::pair_link(i, from, n), k)});
     }
   }
 }

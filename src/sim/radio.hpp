@@ -6,6 +6,8 @@
 // message goes out, before the period's motion), otherwise the points their states stand for
 // (physics::TargetMap: the lanes, or origin + scale · x plus the formation slot in the plane).
 // Shadowing is a counter-based normal draw of (seed, link, step): the same run whatever the order.
+// With robots_block the other robots' chassis, where they stand at the send step, block the line
+// of sight as obstacles do.
 // With topology = "disk" there are no fixed links: each step the radio lists the pairs within range,
 // found by a uniform grid of range-sized cells (never all pairs), and decides each of them.
 
@@ -35,8 +37,10 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
 
  private:
   static double distance(physics::Vec2 a, physics::Vec2 b);
-  // whether the message of step k on `link` gets from a to b, d apart
-  bool carries(physics::Vec2 a, physics::Vec2 b, double d, std::size_t link, std::int64_t k) const;
+  // whether the message of step k on `link` gets from agent `from` to agent `to`, d apart
+  bool carries(std::int32_t from, std::int32_t to, double d, std::uint64_t link, std::int64_t k) const;
+  void place_bodies();
+  bool robot_between(std::int32_t from, std::int32_t to) const;
   void place(std::int64_t k, const core::History& history);
 
   const core::RadioDef& def_;
@@ -45,7 +49,16 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   physics::TargetMap map_;
   std::vector<physics::Obstacle> obstacles_;
   std::vector<physics::Bounds> bounds_;
+  physics::RobotsDef robots_def_;
+  double reach_;                            // a chassis' half extent
   std::span<const physics::RobotSample> robots_;
+  // robots_block: every chassis where it stands at this send step, and the robots by x
+  struct ByX {
+    double x;
+    std::int32_t robot;
+  };
+  std::vector<physics::Obstacle> bodies_;
+  std::vector<ByX> by_x_;
   core::MessageObserver* trace_;
   std::vector<std::int32_t> receiver_;      // of each link                                      (E)
   std::vector<physics::Vec2> now_;          // every agent's position at this send step          (N)

@@ -179,6 +179,49 @@ TEST_CASE("a radio on robots: their positions, walls between them, the run still
   CHECK(blocked > 0);
 }
 
+TEST_CASE("radio robots_block: a robot standing between two others cuts their line of sight", "[sim][radio]") {
+  // three robots in a row, 1 m apart, barely moving: 0 and 2 see each other only past robot 1
+  const std::string row = R"(
+name = "row"
+seed = 1
+steps = 200
+[network]
+agents = 3
+topology = "complete"
+dimensions = 2
+delay = 2
+[initial]
+values = [[0.0, 0.0], [4.0, 0.0], [8.0, 0.0]]
+[gain]
+mode = "constant"
+value = 1e-9
+[robots]
+mapping = "plane"
+scale = 0.25
+formation = "none"
+[render]
+enabled = false
+[network.radio]
+line_of_sight = true
+)";
+  auto delivered = [](const Trace& t, std::int32_t a, std::int32_t b) {
+    std::int64_t n = 0;
+    for (const core::MessageEvent& e : t.events)
+      n += e.arrival >= 0 && ((e.from == a && e.to == b) || (e.from == b && e.to == a));
+    return n;
+  };
+  const Trace open = traced(scene::load_string(row, "row.toml"));
+  const Trace cut = traced(scene::load_string(row, "row.toml", {"network.radio.robots_block=true"}));
+  CHECK(delivered(open, 0, 2) > 300);
+  CHECK(delivered(cut, 0, 2) == 0);
+  CHECK(delivered(cut, 0, 1) == delivered(open, 0, 1));
+  CHECK(delivered(cut, 1, 2) == delivered(open, 1, 2));
+  CHECK_THROWS_WITH(scene::load_string(row, "row.toml", {"network.radio.robots_block=true", "network.radio.line_of_sight=false"}),
+                    Catch::Contains("needs line_of_sight = true"));
+  CHECK_THROWS_WITH(scene::load_string(row, "row.toml", {"network.radio.robots_block=true", "physics.enabled=false"}),
+                    Catch::Contains("no robots"));
+}
+
 TEST_CASE("silent neighbours: kept at their last value by default, dropped after network.link_timeout", "[sim][radio]") {
   // two groups of three, 10 m apart, a radio range of 3 m: each group hears only itself
   const std::string two_groups = R"(

@@ -32,7 +32,8 @@ enum class LossModel { none, bernoulli, gilbert_elliott };
 // (link_network.hpp) which messages get through; the simulation, which knows the positions,
 // answers. Every condition below must hold:
 //   distance <= range;
-//   line_of_sight: the straight path crosses no obstacle;
+//   line_of_sight: the straight path crosses no obstacle (robots_block: nor another robot's
+//     chassis, where the robots stand at the send step);
 //   path loss (when `path_loss`): received power
 //     Pr = tx_power_dbm - (path_loss_db_at_1m + 10 path_loss_exponent log10(d / 1 m) + X
 //          + wall_attenuation_db · walls crossed),  X ~ N(0, shadowing_db²) per message,
@@ -43,6 +44,7 @@ struct RadioDef {
   bool on = false;
   double range = 1e300;                // m
   bool line_of_sight = false;
+  bool robots_block = false;           // line_of_sight: the other robots' chassis block too
   bool path_loss = false;
   double tx_power_dbm = 0.0;
   double path_loss_db_at_1m = 40.0;

@@ -7,11 +7,15 @@
 #include <vector>
 
 #include "vipro/physics/physics_def.hpp"
+#include "vipro/physics/robot.hpp"
 
 namespace vipro::physics {
 
 // the distance from p to the obstacle's region (0 inside a box, polygon or circle)
 double distance_to(const Obstacle& o, Vec2 p);
+// a robot's chassis where it stands, as an obstacle: a circle for a disc, the box's 4 corners
+// (counter-clockwise) for a box; `into` keeps its storage, so a caller can reuse it every step
+void place_chassis(const RobotsDef& robots, Pose pose, Obstacle& into);
 // the point of the obstacle's region nearest p (p itself inside)
 Vec2 closest_point(const Obstacle& o, Vec2 p);
 // whether the segment a-b meets the obstacle's region (its edges, or its inside)
