@@ -36,6 +36,32 @@ double smallest_eigenvalue(const std::vector<double>& alpha, const std::vector<d
 
 double dot(const double* a, const double* b, std::size_t n) { return std::inner_product(a, a + n, b, 0.0); }
 
+// the last component of the unit eigenvector of the tridiagonal (alpha, beta) for its eigenvalue
+// theta, by two steps of inverse iteration (the tridiagonal solve of Thomas' algorithm)
+double last_component(const std::vector<double>& alpha, const std::vector<double>& beta, double theta,
+                      std::vector<double>& x, std::vector<double>& c) {
+  const std::size_t m = alpha.size();
+  x.assign(m, 1.0);
+  c.resize(m);
+  const double shift = theta - 1e-10 * std::max(1.0, std::fabs(theta));  // keeps the solve away from singular
+  for (int pass = 0; pass < 2; ++pass) {
+    double d = alpha[0] - shift;  // forward sweep
+    if (d == 0.0) d = 1e-300;
+    c[0] = m > 1 ? beta[0] / d : 0.0;
+    x[0] /= d;
+    for (std::size_t i = 1; i < m; ++i) {
+      d = alpha[i] - shift - beta[i - 1] * c[i - 1];
+      if (d == 0.0) d = 1e-300;
+      c[i] = i + 1 < m ? beta[i] / d : 0.0;
+      x[i] = (x[i] - beta[i - 1] * x[i - 1]) / d;
+    }
+    for (std::size_t i = m - 1; i-- > 0;) x[i] -= c[i] * x[i + 1];
+    const double len = std::sqrt(dot(x.data(), x.data(), m));
+    for (double& v : x) v /= len;
+  }
+  return x[m - 1];
+}
+
 }  // namespace
 
 ConnectivityMeter::ConnectivityMeter(const Graph& graph)
@@ -97,9 +123,10 @@ std::int32_t ConnectivityMeter::components() {
   return count;
 }
 
-double ConnectivityMeter::lambda2() {
+double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
   const auto n = static_cast<std::size_t>(graph_->agents());
-  const std::size_t steps = std::min<std::size_t>(n - 1, lanczos_steps);
+  const auto budget = static_cast<std::size_t>(std::sqrt(lanczos_work / static_cast<double>(n)));
+  const std::size_t steps = std::min<std::size_t>(n - 1, std::max<std::size_t>(64, std::min<std::size_t>(lanczos_max_steps, budget)));
   degree_.assign(n, 0.0);
   for (const Pair& e : edges_) degree_[static_cast<std::size_t>(e.a)] += 1.0, degree_[static_cast<std::size_t>(e.b)] += 1.0;
   v_.resize(n), w_.resize(n), basis_.resize(steps * n);
@@ -119,6 +146,8 @@ double ConnectivityMeter::lambda2() {
   deflate(v_.data());
   double len = std::sqrt(dot(v_.data(), v_.data(), n));
   for (double& x : v_) x /= len;
+  converged = false;
+  double theta = 0.0;
   for (std::size_t j = 0; j < steps; ++j) {
     double* q = basis_.data() + j * n;
     std::copy(v_.begin(), v_.end(), q);
@@ -133,11 +162,25 @@ double ConnectivityMeter::lambda2() {
       }
     }
     len = std::sqrt(dot(w_.data(), w_.data(), n));
-    if (j + 1 == steps || len <= 1e-12 * std::max(1.0, std::fabs(alpha_.back()))) break;  // an invariant subspace
+    steps_taken = static_cast<std::int32_t>(j + 1);
+    if (len <= 1e-12 * std::max(1.0, std::fabs(alpha_.back()))) {  // an invariant subspace: exact
+      converged = true;
+      return std::max(0.0, smallest_eigenvalue(alpha_, beta_));
+    }
+    // every 8 steps (and at the last): has the smallest Ritz value converged?
+    if ((j + 1) % 8 == 0 || j + 1 == steps) {
+      theta = smallest_eigenvalue(alpha_, beta_);
+      const double residual = len * std::fabs(last_component(alpha_, beta_, theta, ritz_, sweep_));
+      if (residual <= lambda2_tolerance * std::fabs(theta) || j + 1 == n - 1) {
+        converged = true;
+        return std::max(0.0, theta);
+      }
+    }
+    if (j + 1 == steps) break;
     beta_.push_back(len);
     for (std::size_t i = 0; i < n; ++i) v_[i] = w_[i] / len;
   }
-  return std::max(0.0, smallest_eigenvalue(alpha_, beta_));
+  return std::max(0.0, theta);
 }
 
 Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, bool with_lambda2) {
@@ -147,8 +190,14 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   c.components = components();
   if (!with_lambda2)
     c.lambda2 = std::numeric_limits<double>::quiet_NaN();
-  else
-    c.lambda2 = c.components > 1 || graph_->agents() < 2 ? 0.0 : lambda2();
+  else if (c.components > 1 || graph_->agents() < 2)
+    c.lambda2 = 0.0;
+  else {
+    bool converged = false;
+    const double l2 = lambda2(c.lanczos_steps, converged);
+    c.lambda2 = converged ? l2 : std::numeric_limits<double>::quiet_NaN();
+    c.lambda2_unresolved = !converged;
+  }
   return c;
 }
 

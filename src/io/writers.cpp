@@ -257,7 +257,9 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
     if (n.connectivity) {
       const auto& c = *n.connectivity;
       j["network"]["connectivity"] = {
-          {"min_lambda2", c.min_lambda2 ? json(*c.min_lambda2) : json(nullptr)}, {"connected_fraction", c.connected_fraction},
+          {"min_lambda2", c.min_lambda2 ? json(*c.min_lambda2) : json(nullptr)},
+          {"lambda2_unresolved", c.lambda2_unresolved},
+          {"connected_fraction", c.connected_fraction},
           {"first_disconnection", c.first_disconnection ? json(*c.first_disconnection) : json(nullptr)},
           {"max_components", c.max_components}};
     }

@@ -122,8 +122,10 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                      c && (c->connected_fraction == 1.0) == *e.stays_connected});
     if (e.min_lambda2_above)
       out.push_back({"min_lambda2_above", "min λ₂ > " + number(*e.min_lambda2_above),
-                     c && c->min_lambda2 ? "min λ₂ " + number(*c->min_lambda2) : "λ₂ not computed",
-                     c && c->min_lambda2 && *c->min_lambda2 > *e.min_lambda2_above});
+                     c && c->lambda2_unresolved > 0 ? "λ₂ not resolved " + std::to_string(c->lambda2_unresolved) + " times"
+                     : c && c->min_lambda2          ? "min λ₂ " + number(*c->min_lambda2)
+                                                    : "λ₂ not computed",
+                     c && c->lambda2_unresolved == 0 && c->min_lambda2 && *c->min_lambda2 > *e.min_lambda2_above});
   }
   return out;
 }

@@ -29,6 +29,7 @@ class LinkWatch {
   core::Connectivity now_;
   metrics::NetworkSummary::Connectivity summary_;
   std::int64_t steps_ = 0, connected_ = 0;
+  std::int32_t unresolved_in_a_row_ = 0;
 };
 
 }  // namespace vipro::sim

@@ -64,3 +64,21 @@ TEST_CASE("λ₂ and components of the working graph against a dense eigensolver
   CHECK(connectivity(ring, all, true).components == 1);
   CHECK(connectivity(ring, all, true).links == 24);
 }
+
+TEST_CASE("λ₂ of a large lattice: resolved to the tolerance, or reported as not resolved, never an upper bound", "[core][connectivity]") {
+  // a side x side lattice: λ₂ = 2 − 2 cos(π/side), crowded by its neighbours as side grows
+  for (const std::int32_t side : {10, 30, 70}) {
+    INFO("side " << side);
+    const Graph g = Graph::grid(side, side);
+    const std::vector<std::uint8_t> all(static_cast<std::size_t>(g.edge_count()), 1);
+    const Connectivity c = connectivity(g, all, true);
+    const double exact = 2.0 - 2.0 * std::cos(3.141592653589793 / side);
+    if (c.lambda2_unresolved) {
+      CHECK(std::isnan(c.lambda2));
+    } else {
+      CHECK(c.lambda2 == Approx(exact).epsilon(1e-5));
+    }
+    if (side == 10) CHECK_FALSE(c.lambda2_unresolved);
+    if (side == 70) CHECK(c.lambda2_unresolved);  // 64 steps gave 1.84 λ₂ here; 285 still do not converge
+  }
+}

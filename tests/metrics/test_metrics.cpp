@@ -75,3 +75,21 @@ TEST_CASE("expectations report what they expected and what they found", "[metric
   e.converged = false;
   CHECK(evaluate(e, s)[0].pass);
 }
+
+TEST_CASE("min_lambda2_above never passes on a λ₂ that was not resolved", "[metrics]") {
+  Summary s;
+  s.network = NetworkSummary{};
+  s.network->connectivity = NetworkSummary::Connectivity{};
+  s.network->connectivity->min_lambda2 = 0.5;
+  ExpectDef e;
+  e.min_lambda2_above = 0.1;
+  REQUIRE(evaluate(e, s).size() == 1);
+  CHECK(evaluate(e, s)[0].pass);
+  s.network->connectivity->lambda2_unresolved = 2;  // two measurements gave no certain value
+  CHECK_FALSE(evaluate(e, s)[0].pass);
+  CHECK(evaluate(e, s)[0].actual == "λ₂ not resolved 2 times");
+  s.network->connectivity->lambda2_unresolved = 0;
+  s.network->connectivity->min_lambda2.reset();
+  CHECK_FALSE(evaluate(e, s)[0].pass);
+  CHECK(evaluate(e, s)[0].actual == "λ₂ not computed");
+}

@@ -10,6 +10,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <string>
 #include <thread>
@@ -18,6 +19,7 @@
 
 #include "vipro/analysis/spectrum.hpp"
 #include "../../src/core/exchange.hpp"
+#include "vipro/core/connectivity.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/io/writers.hpp"
@@ -252,6 +254,23 @@ void BM_RadioStep(benchmark::State& st) {
   st.SetLabel(labels[what]);
 }
 
+// What λ₂ costs and how well it is resolved: one measurement of a side x side lattice (every link
+// working; its λ₂ = 2 - 2 cos(π / side) is crowded by λ₃ = 4 sin²(π / side)... the hard case for
+// Lanczos), against the exact value. nan: not resolved within the budget, so a run reports none.
+void BM_Lambda2(benchmark::State& st) {
+  const auto side = static_cast<std::int32_t>(st.range(0));
+  const core::Graph g = core::Graph::grid(side, side);
+  const std::vector<std::uint8_t> works(static_cast<std::size_t>(g.edge_count()), 1);
+  core::ConnectivityMeter meter(g);
+  core::Connectivity c;
+  for (auto _ : st) c = meter.measure(works, true);
+  const double exact = 2.0 - 2.0 * std::cos(3.141592653589793 / side);
+  st.counters["lambda2_relative_error"] = (c.lambda2 - exact) / exact;  // nan: not resolved, so not reported
+  st.counters["lanczos_steps"] = c.lanczos_steps;
+  st.SetLabel(std::to_string(side * side) + " agents");
+}
+
+BENCHMARK(BM_Lambda2)->Arg(20)->Arg(70)->Arg(316)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RadioStep)->ArgsProduct({{158, 316, 632}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->Args({0, 100000, 2})->UseRealTime();
 BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();

@@ -5,8 +5,12 @@
 //
 // The graph: agents i and j are joined when both directed links between them work (a neighbour
 // law can count on them); unit weights. λ₂ is computed by Lanczos on the Laplacian restricted to
-// the vectors orthogonal to the all-ones one, with full reorthogonalisation: exact (to round-off)
-// for up to lanczos_steps + 1 agents, an estimate from above for more.
+// the vectors orthogonal to the all-ones one, with full reorthogonalisation, for as many steps as
+// it takes the smallest Ritz value θ to converge: until its residual bound β |s_m| (an eigenvalue
+// lies that close to θ) is below lambda2_tolerance θ. Exact (to round-off) once the steps reach
+// N - 1. When it has not converged within the step budget (lanczos_max_steps, and m² N below
+// lanczos_work), λ₂ is reported as not resolved (NaN) rather than as the upper bound θ: 64 steps on
+// a 70 x 70 lattice gave 1.84 λ₂ (BM_Lambda2), which an expectation "λ₂ above" would have passed.
 
 #include <cstdint>
 #include <span>
@@ -19,13 +23,17 @@ namespace vipro::core {
 struct Connectivity {
   std::int64_t links = 0;       // working directed links
   std::int32_t components = 0;  // of the undirected graph of mutual working links
-  double lambda2 = 0.0;         // 0 when disconnected; not computed (NaN) when not asked for
+  double lambda2 = 0.0;         // 0 when disconnected; NaN when not asked for or not resolved
+  bool lambda2_unresolved = false;  // asked for, but Lanczos did not converge within its budget
+  std::int32_t lanczos_steps = 0;   // the steps it took
 };
 
-inline constexpr std::int32_t lanczos_steps = 64;
-// beyond this many agents the run reports no λ₂: 64 Lanczos steps no longer resolve it (a large
-// sparse graph's λ₂ is small and crowded by λ₃, λ₄, ...), and their cost, 64² N per evaluation,
-// would outweigh the step itself
+inline constexpr double lambda2_tolerance = 1e-6;
+inline constexpr std::int32_t lanczos_max_steps = 400;
+inline constexpr double lanczos_work = 4e8;  // m² N: the reorthogonalisation's cost, about 0.2 s
+// beyond this many agents the run asks for no λ₂: a large sparse graph's λ₂ is small and crowded
+// by λ₃, λ₄, ..., and the steps that would resolve it cost more than the run (BM_Lambda2: 64
+// steps on 10⁵ agents take 0.5 s and give 30 λ₂)
 inline constexpr std::int32_t lambda2_max_agents = 5000;
 
 // Measures one graph's working subgraphs again and again, reusing its buffers: after the first
@@ -47,7 +55,7 @@ class ConnectivityMeter {
   void sorted_reverse_links();
   void mutual_edges(std::span<const std::uint8_t> works);
   std::int32_t components();
-  double lambda2();
+  double lambda2(std::int32_t& steps, bool& converged);
 
   const Graph* graph_;
   std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i                          (E)
@@ -55,6 +63,7 @@ class ConnectivityMeter {
   std::vector<Pair> edges_;
   std::vector<std::int32_t> parent_;
   std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat
+  std::vector<double> ritz_, sweep_;                            // the tridiagonal eigenvector and its solve
 };
 
 // one measurement, for callers that measure once

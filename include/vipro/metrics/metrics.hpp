@@ -96,6 +96,7 @@ struct NetworkSummary {
   // (core/connectivity.hpp), every step; λ₂ every output.every steps
   struct Connectivity {
     std::optional<double> min_lambda2;              // none computed: more than core::lambda2_max_agents
+    std::int64_t lambda2_unresolved = 0;            // measurements whose Lanczos did not converge
     double connected_fraction = 0.0;                  // of the steps, those with one component
     std::optional<std::int64_t> first_disconnection;  // the first step with more than one
     std::int32_t max_components = 1;
