@@ -48,14 +48,14 @@ std::optional<double> TrailingEnvelope::rate() const {
   return std::pow(last_ / before_, 1.0 / static_cast<double>(block_));
 }
 
-bool TrailingEnvelope::grows(double scale, bool noisy) const {
-  return complete_ >= 2 && last_ > before_ * (noisy ? noisy_growth : 1.0 + envelope_change) && last_ > round_off_floor * scale;
+bool TrailingEnvelope::grows(double scale, bool irregular) const {
+  return complete_ >= 2 && last_ > before_ * (irregular ? irregular_growth : 1.0 + envelope_change) && last_ > round_off_floor * scale;
 }
 
 Verdict classify(const VerdictInputs& in) {
   if (in.diverged) return Verdict::diverged;
   const bool above_round_off = in.late > round_off_floor * in.scale;
-  const bool grows = in.measured && in.late > in.early * (in.noisy ? noisy_growth : 1.0 + envelope_change) && above_round_off;
+  const bool grows = in.measured && in.late > in.early * (in.irregular ? irregular_growth : 1.0 + envelope_change) && above_round_off;
   if (grows || in.final_disagreement > in.initial_disagreement) return Verdict::unstable;
   if (in.settled) return Verdict::settled;
   if (in.first_hit) return Verdict::oscillating;

@@ -202,7 +202,7 @@ void FrameSource::on_step(const StepView& v) {
   snap_.disagreement = s.disagreement();
   snap_.below = s.disagreement() <= snap_.threshold;
   snap_.trend.clear();
-  if (envelope_.grows(scale_, noisy(model_))) {
+  if (envelope_.grows(scale_, irregular(model_))) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "δ grows ×%.5g per step", *envelope_.rate());
     snap_.trend = buf;

@@ -163,8 +163,10 @@ class Robots {
 
 }  // namespace
 
-bool noisy(const scene::Model& model) {
-  return model.physics.enabled && model.physics.coupling == physics::Coupling::feedback && model.physics.sensing.any();
+bool irregular(const scene::Model& model) {
+  const core::NetworkDef& net = model.consensus.def().network;
+  const bool noisy = model.physics.enabled && model.physics.coupling == physics::Coupling::feedback && model.physics.sensing.any();
+  return noisy || net.radio.on || net.link_timeout >= 0 || !net.schedule.empty();
 }
 
 double threshold(const scene::Model& model) {
@@ -252,7 +254,7 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
                                  .early = envelope.early(),
                                  .late = envelope.late(),
                                  .measured = envelope.window() > 0,
-                                 .noisy = noisy(model)});
+                                 .irregular = irregular(model)});
   if (robots) s.physics = robots->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;

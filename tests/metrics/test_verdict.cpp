@@ -102,3 +102,13 @@ TEST_CASE("a run too short to measure its envelope is judged by δ(K) against δ
   in.final_disagreement = 1.5;
   CHECK(classify(in) == Verdict::unstable);
 }
+
+TEST_CASE("verdicts on an irregular run: a wandering envelope is not growth, a doubling one is", "[metrics][verdict]") {
+  // a radio ring split in two: δ held at the groups' distance, nudged as links come and go
+  VerdictInputs in{.initial_disagreement = 1.0, .final_disagreement = 0.5, .scale = 1.0, .early = 0.5, .late = 0.500025};
+  CHECK(classify(in) == Verdict::unstable);  // a fixed network: any growth beyond round-off is a mode
+  in.irregular = true;
+  CHECK(classify(in) == Verdict::stalled);
+  in.late = 1.2, in.final_disagreement = 0.9;  // more than twice: a growing mode, links or not
+  CHECK(classify(in) == Verdict::unstable);
+}

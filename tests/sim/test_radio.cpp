@@ -355,3 +355,13 @@ TEST_CASE("topology disk needs a radio range and nothing fixed per link; it take
   const scene::Model big = scene::load_string(radio, "d.toml", {"network.topology=\"disk\"", "network.agents=100000"});
   CHECK(big.consensus.graph().edge_count() == 0);  // no fixed links: the radio finds them
 }
+
+TEST_CASE("a split radio network whose δ holds is stalled, not unstable", "[sim][radio]") {
+  // the connected example with a range too short for the ring: the groups never meet, and δ is
+  // nudged (1.00000003 per step over 750 steps) by the links that come and go
+  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/radio/connected.toml",
+                                          {"network.radio.range=1.0", "render.enabled=false"});
+  CHECK(sim::irregular(m));
+  const metrics::Summary s = sim::run(m);
+  CHECK(s.verdict == metrics::Verdict::stalled);
+}

@@ -69,7 +69,7 @@ class TrailingEnvelope {
   }
   // the per-step rate between the last two complete blocks; nullopt before there are two
   std::optional<double> rate() const;
-  bool grows(double scale, bool noisy = false) const;
+  bool grows(double scale, bool irregular = false) const;
 
  private:
   std::int64_t block_;
@@ -87,15 +87,17 @@ struct VerdictInputs {
   double scale = 0.0;                 // the size of the states (δ(0), |mean x(0)|, τ: the largest)
   double early = 0.0, late = 0.0;     // the envelope's two window maxima
   bool measured = true;               // false: the run was too short for the windows
-  // Noise enters the states (feedback coupling with [sensing] noise): δ then has a floor whose
-  // windowed maxima wander, so growth counts only beyond noisy_growth times the earlier window
-  bool noisy = false;
+  // δ wanders without growing: noise enters the states (feedback coupling with [sensing] noise),
+  // or the links come and go (a radio, link_timeout, a schedule), which moves δ by steps as a
+  // neighbour drops out or comes back (a split radio ring measured 1.00000003 per step). Growth
+  // then counts only beyond irregular_growth times the earlier window
+  bool irregular = false;
 };
 
-// how much a noisy run's late window must exceed its early one to count as growth: a stationary
-// noise floor's maxima over two windows of at least 2(H + 1) steps differ by far less, while a
-// growing mode doubles
-inline constexpr double noisy_growth = 2.0;
+// how much an irregular run's late window must exceed its early one to count as growth: a
+// stationary noise floor's maxima, or a switching network's, over two windows of at least 2(H + 1)
+// steps differ by far less, while a growing mode doubles
+inline constexpr double irregular_growth = 2.0;
 
 Verdict classify(const VerdictInputs& in);
 

@@ -44,8 +44,9 @@ class StepObserver {
   virtual core::MessageObserver* messages() { return nullptr; }
 };
 
-// whether noise enters the states (feedback coupling with sensing noise): see metrics::VerdictInputs
-bool noisy(const scene::Model& model);
+// whether δ may wander without growing (sensing noise in feedback coupling, links that come and
+// go): see metrics::VerdictInputs::irregular
+bool irregular(const scene::Model& model);
 
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)
 double threshold(const scene::Model& model);
