@@ -22,7 +22,7 @@ include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp
-  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp
+  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp core/reference.cpp
   core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
 # -m flags and picked at run time (src/core/exchange.cpp); its results are bit-identical (tested).
@@ -35,7 +35,7 @@ else()
   target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
 endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
-vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
@@ -46,7 +46,7 @@ vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)
 # the only layer that sees Box2D (privately)
 vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout vipro::navigation PRIVATE vipro::core box2d::box2d)
-vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp PUBLIC vipro::scene vipro::physics)
+vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render
 vipro_layer(files SOURCES io/files.cpp)

@@ -250,6 +250,10 @@ std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
     out.push_back("delay jitter (up to " + std::to_string(net.jitter_max) + " extra steps): analysed at the base delays");
   if (!net.schedule.empty())
     out.push_back("switching links (network.schedule): analysed on the union of every phase's links");
+  if (def.protocol.saturated())
+    out.push_back("the saturation (protocol.max_step, not linear): analysed without it");
+  if (def.protocol.led())
+    out.push_back("the leader (protocol.leader): analysed as if it ran the law with the others");
   if (net.radio.on)
     out.push_back("the radio ([network.radio]): analysed as if every message were in reach");
   if (net.link_timeout >= 0)

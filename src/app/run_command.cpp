@@ -71,12 +71,13 @@ class ProgressBar final : public sim::StepObserver {
 // why the verdict: the envelope's measured rate
 std::string verdict_detail(const metrics::Summary& s) {
   if (!s.growth_rate) return "";
-  char buf[160];
+  char buf[200];
+  const char* judged = s.leader ? "the tracking error's" : "δ's";  // what the verdict judged
   if (!std::isfinite(*s.growth_rate))
-    std::snprintf(buf, sizeof buf, " (δ's envelope grew from 0 over the last %lld steps)",
+    std::snprintf(buf, sizeof buf, " (%s envelope grew from 0 over the last %lld steps)", judged,
                   static_cast<long long>(s.growth_window));
   else
-    std::snprintf(buf, sizeof buf, " (δ's envelope changes by a factor %.6g per step over the last %lld steps)",
+    std::snprintf(buf, sizeof buf, " (%s envelope changes by a factor %.6g per step over the last %lld steps)", judged,
                   *s.growth_rate, static_cast<long long>(2 * s.growth_window));
   return buf;
 }
@@ -157,13 +158,21 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
     std::printf("              the radio stopped %lld of them\n", static_cast<long long>(*s.network->radio_blocked));
   if (s.network && s.network->connectivity) {
     const auto& c = *s.network->connectivity;
-    char lambda2[48] = "λ₂ not computed (too many agents)";
+    char lambda2[64] = "λ₂ not computed (too many agents)";
     if (c.min_lambda2) std::snprintf(lambda2, sizeof lambda2, "min λ₂ %.4g", *c.min_lambda2);
+    if (c.lambda2_unresolved > 0)
+      std::snprintf(lambda2, sizeof lambda2, "λ₂ not resolved %lld times", static_cast<long long>(c.lambda2_unresolved));
     std::printf("              connected at %.4g %% of the steps%s; %s; at most %d component%s\n",
                 100.0 * c.connected_fraction,
                 c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
                 lambda2, c.max_components, c.max_components == 1 ? "" : "s");
   }
+  if (s.leader)
+    std::printf("  leader      agent %d on its reference; tracking error within τ %s, mean over the last 10 %% "
+                "%.4g, largest %.4g\n",
+                s.leader->agent,
+                s.leader->first_within ? ("at step " + std::to_string(*s.leader->first_within)).c_str() : "never",
+                s.leader->final_mean_error, s.leader->max_error);
   for (const metrics::Check& c : checks)
     std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
                 c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");

@@ -42,6 +42,37 @@ void validate_network(const ConsensusDef& def) {
   }
 }
 
+void validate_protocol(const ConsensusDef& def) {
+  const ProtocolDef& p = def.protocol;
+  if (!(p.max_step >= 0.0) || !std::isfinite(p.max_step)) throw std::invalid_argument("protocol.max_step must be >= 0");
+  if (!p.led()) return;
+  if (p.leader >= def.graph.agents()) throw std::invalid_argument("protocol.leader: no such agent");
+  if (const std::string_view why = p.reference.problem(def.dimensions); !why.empty())
+    throw std::invalid_argument("protocol.reference: " + std::string(why));
+}
+
+// What [protocol] does to the row the law wrote (coordinate c of x(k+1)): saturation, then the
+// leader on its reference. Returns the row's range again when anything changed.
+RowRange finish_row(const ProtocolDef& p, std::int64_t next_step, std::int32_t c, const double* current, double* next,
+                    std::int32_t n, RowRange range) {
+  bool changed = false;
+  if (p.saturated())
+    for (std::int32_t i = 0; i < n; ++i) {
+      const double change = next[i] - current[i];
+      if (change > p.max_step) next[i] = current[i] + p.max_step, changed = true;
+      else if (change < -p.max_step) next[i] = current[i] - p.max_step, changed = true;
+    }
+  if (p.led()) next[p.leader] = p.reference.at(next_step, c), changed = true;
+  if (!changed) return range;
+  RowRange r{next[0], next[0], true};
+  for (std::int32_t i = 0; i < n; ++i) {
+    r.finite = r.finite && std::isfinite(next[i]);
+    r.lo = next[i] < r.lo ? next[i] : r.lo;
+    r.hi = next[i] > r.hi ? next[i] : r.hi;
+  }
+  return r;
+}
+
 ProtocolInputs protocol_inputs(const ConsensusDef& def) {
   return {.per_link = def.network.active(), .per_agent_gain = def.gain.per_agent(), .switching = !def.network.schedule.empty() || def.network.link_timeout >= 0};
 }
@@ -62,6 +93,10 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
                                 std::to_string(static_cast<std::size_t>(n) * dims));
   for (double v : def_.initial)
     if (!std::isfinite(v)) throw std::invalid_argument("initial states must be finite");
+  validate_protocol(def_);
+  if (def_.protocol.led())  // the leader's state is r(k) from k = 0 on
+    for (std::size_t c = 0; c < dims; ++c)
+      def_.initial[static_cast<std::size_t>(def_.protocol.leader) * dims + c] = def_.protocol.reference.at(0, static_cast<std::int32_t>(c));
   initial_by_coordinate_.resize(def_.initial.size());
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
     for (std::size_t c = 0; c < dims; ++c)
@@ -80,7 +115,7 @@ std::span<const double> Consensus::initial(std::int32_t c) const {
 }
 
 std::int64_t Consensus::history_bytes() const {
-  return History::bytes(agents(), dimensions(), history_depth(), !protocol_->writes_in_place());
+  return History::bytes(agents(), dimensions(), history_depth(), spare_row());
 }
 
 double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t dimensions) {
@@ -98,7 +133,7 @@ double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t
 
 ConsensusState::ConsensusState(const Consensus& model, Options options)
     : disagreement_(model.initial_disagreement()),
-      history_(model.agents(), model.dimensions(), model.history_depth(), !model.protocol().writes_in_place(),
+      history_(model.agents(), model.dimensions(), model.history_depth(), model.spare_row(),
                model.initial(), /*huge_pages=*/!model.def().network.active()) {
   gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
   if (model.def().network.active()) {
@@ -174,7 +209,9 @@ void step(const Consensus& model, ConsensusState& s) {
     } else {
       in.delayed = delayed + o;
     }
-    const RowRange r = model.protocol().advance(graph, in, out + o);
+    RowRange r = model.protocol().advance(graph, in, out + o);
+    if (model.def().protocol.active())
+      r = finish_row(model.def().protocol, s.step_ + 1, c, current + o, out + o, h.agents(), r);
     const double spread = r.hi - r.lo;
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;

@@ -246,6 +246,13 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   } else {
     j["physics"] = nullptr;
   }
+  if (s.leader) {
+    const metrics::LeaderSummary& l = *s.leader;
+    j["leader"] = {{"agent", l.agent},
+                   {"first_within", l.first_within ? json(*l.first_within) : json(nullptr)},
+                   {"final_mean_error", std::isfinite(l.final_mean_error) ? json(l.final_mean_error) : json(nullptr)},
+                   {"max_error", std::isfinite(l.max_error) ? json(l.max_error) : json(nullptr)}};
+  }
   if (s.network) {
     const metrics::NetworkSummary& n = *s.network;
     j["network"] = {{"messages", n.messages}, {"lost", n.lost}, {"loss_rate", n.loss_rate},

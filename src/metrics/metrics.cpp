@@ -111,6 +111,19 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                      p ? "robots " + std::string(to_string(p->verdict)) : none,
                      p && p->verdict == *e.physical_verdict});
   }
+  if (e.reference_within || e.reference_error_below) {
+    const LeaderSummary* l = s.leader ? &*s.leader : nullptr;
+    const std::string none = "no leader";
+    if (e.reference_within)
+      out.push_back({"reference_within", "tracking error <= τ by step " + std::to_string(*e.reference_within),
+                     l ? (l->first_within ? "within at step " + std::to_string(*l->first_within) : std::string("never within"))
+                       : none,
+                     l && l->first_within && *l->first_within <= *e.reference_within});
+    if (e.reference_error_below)
+      out.push_back({"reference_error_below", "final tracking error < " + number(*e.reference_error_below),
+                     l ? "final tracking error " + number(l->final_mean_error) : none,
+                     l && l->final_mean_error < *e.reference_error_below});
+  }
   if (e.stays_connected || e.min_lambda2_above) {
     const NetworkSummary::Connectivity* c = s.network && s.network->connectivity ? &*s.network->connectivity : nullptr;
     const std::string none = "no connectivity measured";

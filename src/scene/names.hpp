@@ -95,7 +95,7 @@ inline constexpr std::array<Named<std::string_view>, 9> video_presets{
     {{"ultrafast", "ultrafast"}, {"superfast", "superfast"}, {"veryfast", "veryfast"}, {"faster", "faster"}, {"fast", "fast"},
      {"medium", "medium"}, {"slow", "slow"}, {"slower", "slower"}, {"veryslow", "veryslow"}}};
 // the top-level sections of a scene file
-inline constexpr std::array<std::string_view, 10> section_names{
-    "network", "initial", "gain", "convergence", "expect", "physics", "robots", "sensing", "render", "output"};
+inline constexpr std::array<std::string_view, 11> section_names{
+    "network", "initial", "gain", "protocol", "convergence", "expect", "physics", "robots", "sensing", "render", "output"};
 
 }  // namespace vipro::scene::detail

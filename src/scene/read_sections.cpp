@@ -97,6 +97,8 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.physical_verdict = choose_optional(e, "physical_verdict", physical_verdicts);
   d.stays_connected = e.optional_boolean("stays_connected");
   d.min_lambda2_above = e.optional_number("min_lambda2_above", -1e300, 1e300);
+  d.reference_within = e.optional_integer("reference_within", 0, steps);
+  d.reference_error_below = e.optional_number("reference_error_below", 0.0, 1e300);
   if (d.within && d.later_than && *d.later_than >= *d.within)
     e.fail("later_than", "expect: later_than must be below within");
   return d;

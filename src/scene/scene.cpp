@@ -110,7 +110,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   std::map<std::string_view, const toml::table*> tables;
   for (std::string_view s : detail::section_names) tables[s] = section_table(top, s);
   auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known); };
-  Section net = section("network"), init = section("initial"), gain = section("gain"), conv = section("convergence"),
+  Section net = section("network"), init = section("initial"), gain = section("gain"), proto = section("protocol"),
+          conv = section("convergence"),
           exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
           ren = section("render"), outp = section("output");
 
@@ -118,11 +119,12 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
                          .gain = {}, .dimensions = network.dimensions,
                          .initial = read_initial(init, network.agents, network.dimensions, seed),
-                         .network = std::move(network.links)};
+                         .network = std::move(network.links), .protocol = {}};
   const bool drawn = !init.has("values");
   const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
+  def.protocol = read_protocol(proto, network.agents, network.dimensions, steps);
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
   if (!def.network.radio.on && def.network.link_timeout < 0)
@@ -130,6 +132,11 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
       if (exp.has(k))
         exp.fail(k, "expect." + std::string(k) + ": the connectivity is measured with network.radio or "
                     "network.link_timeout (the links are fixed otherwise)");
+  if (!def.protocol.led())
+    for (std::string_view k : {"reference_within", "reference_error_below"})
+      if (exp.has(k))
+        exp.fail(k, "expect." + std::string(k) + ": needs a leader (protocol.leader): the tracking error is the "
+                    "others' distance from its reference");
   physics::PhysicsDef physics = read_physics(phys);
   if (def.network.radio.robots_block && !physics.enabled)
     net.subsection("radio").fail("robots_block", "network.radio.robots_block: without the physics there are no robots "
@@ -144,7 +151,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
 
   // unknown keys last, once every known key has been registered (for the suggestions)
   top.finish();
-  for (Section* s : {&net, &init, &gain, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
+  for (Section* s : {&net, &init, &gain, &proto, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
   check_outputs(top, steps, network, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);

@@ -11,6 +11,7 @@
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
 #include "link_watch.hpp"
+#include "reference_watch.hpp"
 #include "radio.hpp"
 
 namespace vipro::sim {
@@ -166,7 +167,9 @@ class Robots {
 bool irregular(const scene::Model& model) {
   const core::NetworkDef& net = model.consensus.def().network;
   const bool noisy = model.physics.enabled && model.physics.coupling == physics::Coupling::feedback && model.physics.sensing.any();
-  return noisy || net.radio.on || net.link_timeout >= 0 || !net.schedule.empty();
+  // a leader's reference is an input: its tracking error may rise to the lag a moving reference
+  // keeps (from below, 0.24 % across the windows of the ramp example), which is not a growing mode
+  return noisy || net.radio.on || net.link_timeout >= 0 || !net.schedule.empty() || model.consensus.def().protocol.led();
 }
 
 double threshold(const scene::Model& model) {
@@ -206,9 +209,14 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   core::ConsensusState state(cons, options);
   std::optional<LinkWatch> watch;
   if (cons.def().network.radio.on || cons.def().network.link_timeout >= 0) watch.emplace(model);
+  std::optional<ReferenceWatch> leader;
+  if (cons.def().protocol.led()) leader.emplace(cons, model.steps, s.threshold);
   for (;;) {
-    tracker.observe(state.step(), state.disagreement());
-    envelope.observe(state.step(), state.disagreement());
+    // what the verdict judges: δ(k), or with a leader the tracking error e(k) (agreement is then
+    // agreement with the reference; a moving one keeps δ at the lag, which is not instability)
+    const double judged = leader ? leader->observe(state) : state.disagreement();
+    tracker.observe(state.step(), judged);
+    envelope.observe(state.step(), judged);
     if (robots) robots->observe(state.step());
     const core::Connectivity* links = watch ? &watch->observe(state.step(), *state.links()) : nullptr;
     const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
@@ -248,14 +256,15 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
   s.verdict = metrics::classify({.diverged = s.diverged,
                                  .first_hit = s.convergence_step.has_value(),
                                  .settled = s.settling_step.has_value(),
-                                 .initial_disagreement = s.initial_disagreement,
-                                 .final_disagreement = s.final_disagreement,
+                                 .initial_disagreement = leader ? leader->initial_error() : s.initial_disagreement,
+                                 .final_disagreement = leader ? leader->last_error() : s.final_disagreement,
                                  .scale = scale,
                                  .early = envelope.early(),
                                  .late = envelope.late(),
                                  .measured = envelope.window() > 0,
                                  .irregular = irregular(model)});
   if (robots) s.physics = robots->summary();
+  if (leader) s.leader = leader->summary();
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;
     const core::LinkState& l = *state.links();

@@ -37,6 +37,12 @@ vipro_bad_scene(syntax "syntax.toml:2:9: not valid TOML")
 vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
 vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
 vipro_bad_scene(controller-name "controller-name.toml:5:14: robots.controller: expected one of direct \\| navigate, found 'navigat' \\(did you mean 'navigate'\\?\\)")
+vipro_bad_scene(protocol-law "protocol-law.toml:2:7: protocol.law: expected one of first-order, found 'second-order'")
+vipro_bad_scene(protocol-leader "protocol-leader.toml:2:10: protocol.leader: expected an integer in 0\\.\\.5, found 6")
+vipro_bad_scene(protocol-noleader "protocol-noleader.toml:1:1: protocol.reference: the reference is the leader's; set protocol.leader")
+vipro_bad_scene(protocol-dims "protocol-dims.toml:5:9: protocol.reference.value: expected a number \\(the state is 1-D\\)")
+vipro_bad_scene(protocol-wp "protocol-wp.toml:5:12: protocol.reference.points: steps start at 0 and increase")
+vipro_bad_scene(protocol-exp "protocol-exp.toml:2:20: expect.reference_within: needs a leader")
 vipro_bad_scene(connected-without-radio "connected-without-radio.toml:2:19: expect.stays_connected: the connectivity is measured with network.radio or network.link_timeout")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
 
@@ -83,6 +89,7 @@ vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("the navigation examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/navigation EXIT 0 STDOUT " 0 failed")
 vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
+vipro_cli("the protocol examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/protocols EXIT 0 STDOUT " 0 failed")
 vipro_cli("a radio run writes network.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml --no-render
   --out ${cli_work}/radio-split EXIT 0 CLEAN ${cli_work}/radio-split
   STDOUT "connected at 0 % of the steps, first split at step 0" EXPECT_FILES ${cli_work}/radio-split/network.csv)

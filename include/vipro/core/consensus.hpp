@@ -23,6 +23,7 @@
 #include "vipro/core/link_network.hpp"
 #include "vipro/core/network.hpp"
 #include "vipro/core/protocol.hpp"
+#include "vipro/core/protocol_def.hpp"
 
 namespace vipro::core {
 
@@ -38,6 +39,7 @@ struct ConsensusDef {
   std::int32_t dimensions = 1;          // D, state coordinates per agent: 1 or 2
   std::vector<double> initial;          // x(0), agent-major: initial[i * D + c]   (N*D)
   NetworkDef network;                   // per-link delays, jitter, loss; inactive: the uniform delay
+  ProtocolDef protocol;                 // saturation, a leader (none: the law alone)
 };
 
 // The immutable model. Construction validates the definition once (std::invalid_argument).
@@ -63,6 +65,9 @@ class Consensus {
   LinkModel link_model() const { return {def_.graph, def_.network, def_.delay, def_.rule == UpdateRule::full}; }
   // bytes the state's delay history takes (History::bytes for this model)
   std::int64_t history_bytes() const;
+  // whether x(k+1) needs a row of its own: the law cannot write over the row it reads, or the
+  // saturation compares x(k+1) with x(k), which an in-place law overwrites when H = 0
+  bool spare_row() const { return !protocol_->writes_in_place() || def_.protocol.saturated(); }
 
  private:
   ConsensusDef def_;

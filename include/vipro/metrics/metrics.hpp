@@ -104,6 +104,15 @@ struct NetworkSummary {
   std::optional<Connectivity> connectivity;
 };
 
+// [protocol] leader: how the others follow the reference. The tracking error e(k) is
+// max_i |x_i(k) - r(k)|, the largest coordinate difference in 2-D.
+struct LeaderSummary {
+  std::int32_t agent = 0;
+  std::optional<std::int64_t> first_within;  // the first step with e(k) <= τ
+  double final_mean_error = 0.0;             // the mean of e(k) over the last 10 % of the steps run
+  double max_error = 0.0;                    // after step 0
+};
+
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
   std::string scene;
@@ -130,6 +139,7 @@ struct Summary {
 
   std::optional<PhysicalSummary> physics;
   std::optional<NetworkSummary> network;
+  std::optional<LeaderSummary> leader;
 
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }
@@ -158,6 +168,9 @@ struct ExpectDef {
   // the communication graph (needs network.radio or network.link_timeout)
   std::optional<bool> stays_connected;         // one component at every step
   std::optional<double> min_lambda2_above;     // λ₂ above this at every step it was computed
+  // a leader ([protocol] leader): the others' tracking error
+  std::optional<std::int64_t> reference_within;     // e(k) <= τ first by this step
+  std::optional<double> reference_error_below;      // its mean over the last 10 % below this
   std::string claim;                           // the claim in words, shown by `vipro check`
 
   bool needs_physics() const {

@@ -89,8 +89,9 @@ struct VerdictInputs {
   bool measured = true;               // false: the run was too short for the windows
   // δ wanders without growing: noise enters the states (feedback coupling with [sensing] noise),
   // or the links come and go (a radio, link_timeout, a schedule), which moves δ by steps as a
-  // neighbour drops out or comes back (a split radio ring measured 1.00000003 per step). Growth
-  // then counts only beyond irregular_growth times the earlier window
+  // neighbour drops out or comes back (a split radio ring measured 1.00000003 per step), or a
+  // leader's reference drives the run (its tracking error rises to a moving reference's lag).
+  // Growth then counts only beyond irregular_growth times the earlier window
   bool irregular = false;
 };
 

@@ -45,7 +45,7 @@ class StepObserver {
 };
 
 // whether δ may wander without growing (sensing noise in feedback coupling, links that come and
-// go): see metrics::VerdictInputs::irregular
+// go, a leader's reference): see metrics::VerdictInputs::irregular
 bool irregular(const scene::Model& model);
 
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)

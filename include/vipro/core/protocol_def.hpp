@@ -1,0 +1,48 @@
+#pragma once
+// [protocol]: what a run's update law does beyond the paper's (docs/model.md, "Protocols"):
+//
+//   saturation (max_step > 0): each agent's change per step, x_i(k+1) - x_i(k), clamped to
+//     ±max_step per coordinate (the robots' speed limit in the protocol's terms). An agent whose
+//     change is within the limit keeps the law's bits exactly;
+//   leader-following (leader = i): agent i's state is the reference r(k) at every step, k = 0
+//     included, and it never updates from its neighbours; the others run the law.
+//
+// Both act on the row the law has just written, so every law, graph, gain and network keeps them.
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace vipro::core {
+
+enum class ReferenceKind { constant, ramp, sine, waypoints };
+
+// the leader's reference r(k), one value per state coordinate (D)
+struct Reference {
+  ReferenceKind kind = ReferenceKind::constant;
+  std::vector<double> value;                 // constant                                   (D)
+  std::vector<double> start, slope;          // ramp: start + slope · k                    (D)
+  std::vector<double> offset, amplitude;     // sine: offset + amplitude · sin(2π k / period) (D)
+  double period = 100.0;                     // sine, steps
+  struct Waypoint {
+    std::int64_t step = 0;
+    std::vector<double> value;               // (D)
+  };
+  std::vector<Waypoint> waypoints;           // piecewise constant from each step on; the first at 0
+
+  double at(std::int64_t k, std::int32_t c) const;
+  // a message for a definition that does not fit D coordinates, empty when it does
+  std::string_view problem(std::int32_t dimensions) const;
+};
+
+struct ProtocolDef {
+  double max_step = 0.0;  // > 0: saturation
+  std::int32_t leader = -1;  // >= 0: that agent follows `reference`
+  Reference reference;
+
+  bool saturated() const { return max_step > 0.0; }
+  bool led() const { return leader >= 0; }
+  bool active() const { return saturated() || led(); }
+};
+
+}  // namespace vipro::core

@@ -1,0 +1,131 @@
+// [protocol]: saturation and a leader, each against a plain loop written here (the same summation
+// order as the ring's kernel: (x_{i-1} - x_i) + (x_{i+1} - x_i)), so the bits must agree.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+
+using namespace vipro::core;
+
+namespace {
+
+ConsensusDef ring6(std::int32_t d, double gain, ProtocolDef protocol) {
+  ConsensusDef def;
+  def.graph = Graph::ring(6);
+  def.delay = d;
+  def.gain.mode = GainMode::constant;
+  def.gain.value = gain;
+  def.initial = {-5.0, 3.0, 1.5, 4.0, -2.0, 0.5};
+  def.protocol = std::move(protocol);
+  return def;
+}
+
+// the neighbor law on the ring of 6 with saturation and a leader, as a plain loop: rows[k][i]
+std::vector<std::vector<double>> plain(const ConsensusDef& def, std::int64_t steps) {
+  const ProtocolDef& p = def.protocol;
+  std::vector<std::vector<double>> rows{def.initial};
+  if (p.led()) rows[0][static_cast<std::size_t>(p.leader)] = p.reference.at(0, 0);
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const std::vector<double>& x = rows.back();
+    const std::vector<double>& old = rows[static_cast<std::size_t>(std::max<std::int64_t>(0, k - def.delay))];
+    std::vector<double> next(6);
+    for (int i = 0; i < 6; ++i) {
+      const double c = x[static_cast<std::size_t>(i)];
+      double v = c + def.gain.value * ((old[static_cast<std::size_t>((i + 5) % 6)] - c) + (old[static_cast<std::size_t>((i + 1) % 6)] - c));
+      if (p.saturated() && v - c > p.max_step) v = c + p.max_step;
+      if (p.saturated() && v - c < -p.max_step) v = c - p.max_step;
+      next[static_cast<std::size_t>(i)] = v;
+    }
+    if (p.led()) next[static_cast<std::size_t>(p.leader)] = p.reference.at(k + 1, 0);
+    rows.push_back(next);
+  }
+  return rows;
+}
+
+void same_bits(const ConsensusDef& def, std::int64_t steps) {
+  const auto expected = plain(def, steps);
+  const Consensus model(def);
+  ConsensusState s(model);
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    INFO("step " << k);
+    const auto x = s.x(0);
+    REQUIRE(std::memcmp(x.data(), expected[static_cast<std::size_t>(k)].data(), 6 * sizeof(double)) == 0);
+    if (k < steps) step(model, s);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("saturation: each change per step clamped to ±max_step, the law's bits elsewhere", "[core][protocol]") {
+  ProtocolDef p;
+  p.max_step = 0.05;
+  same_bits(ring6(5, 0.12, p), 400);
+  // a clamp that binds: early steps move by exactly max_step
+  const Consensus model(ring6(0, 0.12, p));
+  ConsensusState s(model);
+  step(model, s);
+  CHECK(s.x(0)[0] == -5.0 + 0.05);  // pulled up from -5 by far more than 0.05
+  // a limit the law never reaches leaves every bit as without it
+  p.max_step = 1e9;
+  ProtocolDef none;
+  const Consensus a(ring6(20, 0.1, p)), b(ring6(20, 0.1, none));
+  ConsensusState sa(a), sb(b);
+  for (int k = 0; k < 300; ++k) step(a, sa), step(b, sb);
+  CHECK(std::memcmp(sa.x(0).data(), sb.x(0).data(), 6 * sizeof(double)) == 0);
+}
+
+TEST_CASE("a leader holds its reference at every step; the others follow it", "[core][protocol]") {
+  ProtocolDef p;
+  p.leader = 2;
+  SECTION("constant") {
+    p.reference.kind = ReferenceKind::constant;
+    p.reference.value = {1.25};
+    same_bits(ring6(5, 0.1, p), 500);
+    const Consensus model(ring6(5, 0.1, p));
+    ConsensusState s(model);
+    for (int k = 0; k < 3000; ++k) step(model, s);
+    for (double x : s.x(0)) CHECK(x == Approx(1.25).margin(1e-9));  // everyone on the leader's value
+  }
+  SECTION("ramp") {
+    p.reference.kind = ReferenceKind::ramp;
+    p.reference.start = {-1.0};
+    p.reference.slope = {0.01};
+    same_bits(ring6(5, 0.1, p), 500);
+  }
+  SECTION("sine") {
+    p.reference.kind = ReferenceKind::sine;
+    p.reference.offset = {0.5};
+    p.reference.amplitude = {2.0};
+    p.reference.period = 200.0;
+    same_bits(ring6(5, 0.1, p), 500);
+    CHECK(p.reference.at(50, 0) == 0.5 + 2.0 * std::sin(6.283185307179586 * 50.0 / 200.0));
+  }
+  SECTION("waypoints, with saturation too") {
+    p.reference.kind = ReferenceKind::waypoints;
+    p.reference.waypoints = {{0, {0.0}}, {100, {3.0}}, {250, {-1.0}}};
+    p.max_step = 0.02;
+    same_bits(ring6(3, 0.1, p), 400);
+    CHECK(p.reference.at(99, 0) == 0.0);
+    CHECK(p.reference.at(100, 0) == 3.0);
+    CHECK(p.reference.at(1000, 0) == -1.0);
+  }
+}
+
+TEST_CASE("a protocol that does not fit the model is refused", "[core][protocol]") {
+  ProtocolDef p;
+  p.leader = 6;  // the ring has agents 0..5
+  p.reference.value = {0.0};
+  CHECK_THROWS_WITH(Consensus(ring6(1, 0.1, p)), Catch::Contains("no such agent"));
+  p.leader = 0;
+  p.reference.value = {0.0, 1.0};  // two values for a 1-D state
+  CHECK_THROWS_WITH(Consensus(ring6(1, 0.1, p)), Catch::Contains("one value per state coordinate"));
+  p.reference.kind = ReferenceKind::waypoints;
+  p.reference.waypoints = {{5, {1.0}}};
+  CHECK_THROWS_WITH(Consensus(ring6(1, 0.1, p)), Catch::Contains("start at step 0"));
+  p = ProtocolDef{};
+  p.max_step = -1.0;
+  CHECK_THROWS_WITH(Consensus(ring6(1, 0.1, p)), Catch::Contains("max_step"));
+}
