@@ -78,12 +78,13 @@ int check_command(const CheckOptions& o) {
                           : metrics::format_step(s.convergence_step),
                metrics::format_step(s.settling_step),
                run_verdict,
+               s.physics ? std::string(metrics::to_string(s.physics->verdict)) : "-",  // where the robots ended
                m.expect.claim.empty() ? "-" : m.expect.claim,
                result};
     (r.pass ? passed : failed_count)++;
     rows.push_back(std::move(r));
   }
-  if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "verdict", "claim", "result"}, rows);
+  if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "verdict", "robots", "claim", "result"}, rows);
   for (std::size_t i = 0; i < rows.size(); ++i)
     for (const metrics::Check& c : rows[i].failures)
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),

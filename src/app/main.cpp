@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "signals.hpp"
+#include "vipro/core/link_network.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/version.hpp"
 
@@ -120,6 +121,9 @@ int main(int argc, char** argv) {
     return bad_input;
   } catch (const vipro::io::OutputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return failed;
+  } catch (const vipro::core::LinkLimit& e) {  // a disk's agents gathered beyond the memory limit
+    std::fprintf(stderr, "vipro: %s\n", e.what());
     return failed;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "vipro: out of memory (lower the scene's size, or memory_limit_gib if it let this through)\n");

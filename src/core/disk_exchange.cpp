@@ -9,6 +9,7 @@
 // up in the receiver's row (senders ascending).
 #include <algorithm>
 #include <limits>
+#include <string>
 
 #include "counter.hpp"
 #include "link_exchanges.hpp"
@@ -97,6 +98,11 @@ void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, L
       }
     }
   }
+  if (static_cast<std::int64_t>(next_.size()) > m.network.max_links)
+    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " +
+                    std::to_string(next_.size()) + " links, more than memory_limit_gib allows (" +
+                    std::to_string(m.network.max_links) + "): the agents gathered within range of one another. "
+                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
   if (changed || k == 0) {
     rewrite(h, k, l);
     return;

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "vipro/core/graph.hpp"
@@ -24,6 +25,13 @@
 #include "vipro/core/network.hpp"
 
 namespace vipro::core {
+
+// topology "disk": the receivers would hold more links than NetworkDef::max_links allows (the
+// agents gathered within range of one another); the message says what to change
+class LinkLimit : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // one message, for the trace: arrival is -1 when it was lost
 struct MessageEvent {

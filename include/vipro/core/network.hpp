@@ -16,6 +16,7 @@
 // The exchange that implements it is in link_network.hpp.
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -80,6 +81,9 @@ struct NetworkDef {
   // (-1, the default), or, after link_timeout steps without any message arriving on the link, drop
   // the neighbour from its sum until one arrives again (the law over the neighbours it hears)
   std::int32_t link_timeout = -1;
+  // topology "disk": the most links the receivers may hold at once (the scene's memory_limit_gib
+  // sets it); a run whose agents gather until they hold more stops with core::LinkLimit
+  std::int64_t max_links = std::numeric_limits<std::int64_t>::max();
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
   bool active() const {
