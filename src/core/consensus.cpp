@@ -106,7 +106,8 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
   initial_disagreement_ = disagreement(initial_by_coordinate_, n, def_.dimensions);
   if (!std::isfinite(initial_disagreement_))
     throw std::invalid_argument("the initial spread overflows a double");
-  protocol_ = make_protocol(def_.rule, def_.graph, protocol_inputs(def_));
+  protocol_ = def_.law ? def_.law(def_.graph, protocol_inputs(def_)) : make_protocol(def_.rule, def_.graph, protocol_inputs(def_));
+  if (!protocol_) throw std::invalid_argument("the law's factory made no protocol");
 }
 
 std::span<const double> Consensus::initial(std::int32_t c) const {

@@ -119,7 +119,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
                          .gain = {}, .dimensions = network.dimensions,
                          .initial = read_initial(init, network.agents, network.dimensions, seed),
-                         .network = std::move(network.links), .protocol = {}};
+                         .network = std::move(network.links), .protocol = {}, .law = {}};
   const bool drawn = !init.has("values");
   const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");

@@ -40,6 +40,7 @@ struct ConsensusDef {
   std::vector<double> initial;          // x(0), agent-major: initial[i * D + c]   (N*D)
   NetworkDef network;                   // per-link delays, jitter, loss; inactive: the uniform delay
   ProtocolDef protocol;                 // saturation, a leader (none: the law alone)
+  LawFactory law;                       // a law of one's own (docs/extending.md); null: `rule`'s
 };
 
 // The immutable model. Construction validates the definition once (std::invalid_argument).

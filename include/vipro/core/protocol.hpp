@@ -11,6 +11,7 @@
 // agent), so a step never branches on the law. docs/design.md says how to add one.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string_view>
 
@@ -68,5 +69,9 @@ class Protocol {
 };
 
 std::unique_ptr<const Protocol> make_protocol(UpdateRule rule, const Graph& graph, const ProtocolInputs& inputs);
+
+// A law of one's own, outside the built-in ones (docs/extending.md): called once, when the model is
+// built, with what make_protocol gets. Null: make_protocol with the scene's rule.
+using LawFactory = std::function<std::unique_ptr<const Protocol>(const Graph& graph, const ProtocolInputs& inputs)>;
 
 }  // namespace vipro::core
