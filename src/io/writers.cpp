@@ -238,6 +238,10 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"not_at_target", p.not_at_target},
                     {"stuck", p.stuck},
                     {"final_distance", p.final_distance}};
+    if (p.navigation)
+      j["physics"]["navigation"] = {{"plans", p.navigation->plans},
+                                    {"failed_plans", p.navigation->failed_plans},
+                                    {"avoiding_periods", p.navigation->avoiding}};
     if (!m.physics.obstacles.empty()) j["physics"]["obstacles"] = m.physics.obstacles.size();
     if (m.physics.map)
       j["physics"]["map"] = {{"image", m.physics.map->image}, {"width", m.physics.map->width},

@@ -109,6 +109,10 @@ class Robots {
     p.not_at_target = arrival_.not_at_target();
     p.stuck = arrival_.stuck();
     p.final_distance.assign(arrival_.distance().begin(), arrival_.distance().end());
+    if (model_.robots.controller == physics::Controller::navigate) {
+      const navigation::NavigationStats n = world_->navigation();
+      p.navigation = metrics::PhysicalSummary::Navigation{n.plans, n.failed_plans, n.avoiding};
+    }
     return p;
   }
 

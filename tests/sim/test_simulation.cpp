@@ -410,3 +410,17 @@ TEST_CASE("the plane's robots navigate by default, the lanes' drive direct", "[s
   CHECK(scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/plane-rendezvous.toml").robots.controller ==
         physics::Controller::navigate);
 }
+
+TEST_CASE("metrics report what the navigator did, and nothing of it for the direct controller", "[sim]") {
+  const scene::Model nav = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/doorway.toml", {"steps=600", "render.enabled=false"});
+  const metrics::Summary s = sim::run(nav);
+  REQUIRE(s.physics);
+  REQUIRE(s.physics->navigation);
+  CHECK(s.physics->navigation->plans >= 8);  // every robot plans at least once
+  CHECK(s.physics->navigation->avoiding > 0);  // eight robots through one door
+  const scene::Model direct = scene::load_file(VIPRO_SOURCE_DIR "/scenes/navigation/doorway.toml",
+                                               {"steps=600", "render.enabled=false", "robots.controller=\"direct\""});
+  const metrics::Summary d = sim::run(direct);
+  REQUIRE(d.physics);
+  CHECK_FALSE(d.physics->navigation);
+}

@@ -80,6 +80,13 @@ struct PhysicalSummary {
   double stuck_time = 0.0;           // s without approaching its target that makes a robot stuck
   std::vector<std::int32_t> not_at_target, stuck;  // robot numbers
   std::vector<double> final_distance;               // m per robot, to its target at the end
+  // robots.controller = "navigate": what the navigator did (navigation/navigator.hpp)
+  struct Navigation {
+    std::int64_t plans = 0;         // paths planned
+    std::int64_t failed_plans = 0;  // of them, with no free way (the robot then heads straight on)
+    std::int64_t avoiding = 0;      // robot-periods in which ORCA overrode the go-to law
+  };
+  std::optional<Navigation> navigation;
 };
 
 // What a per-link network did (metrics.json "network"): the age of information the agents used
