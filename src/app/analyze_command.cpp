@@ -252,6 +252,8 @@ std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
     out.push_back("switching links (network.schedule): analysed on the union of every phase's links");
   if (def.protocol.saturated())
     out.push_back("the saturation (protocol.max_step, not linear): analysed without it");
+  if (def.protocol.event_triggered())
+    out.push_back("event-triggered sending (protocol.trigger): analysed as if every agent sent every step");
   if (def.protocol.led())
     out.push_back("the leader (protocol.leader): analysed as if it ran the law with the others");
   if (net.radio.on)

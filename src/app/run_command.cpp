@@ -167,6 +167,12 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
                 lambda2, c.max_components, c.max_components == 1 ? "" : "s");
   }
+  if (s.trigger)
+    std::printf("  trigger     %lld broadcasts, %lld messages of %lld periodic ones (%.1f %% saved); an agent every "
+                "%.3g steps on average, at most %lld\n",
+                static_cast<long long>(s.trigger->broadcasts), static_cast<long long>(s.trigger->messages),
+                static_cast<long long>(s.trigger->periodic_messages), 100.0 * s.trigger->saved_fraction,
+                s.trigger->mean_interval, static_cast<long long>(s.trigger->max_interval));
   if (s.leader)
     std::printf("  leader      agent %d on its reference; tracking error within τ %s, mean over the last 10 %% "
                 "%.4g, largest %.4g\n",

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "agent_gains.hpp"
+#include "broadcasts.hpp"
 #include "row_range.hpp"
 
 namespace vipro::core {
@@ -45,6 +46,12 @@ void validate_network(const ConsensusDef& def) {
 void validate_protocol(const ConsensusDef& def) {
   const ProtocolDef& p = def.protocol;
   if (!(p.max_step >= 0.0) || !std::isfinite(p.max_step)) throw std::invalid_argument("protocol.max_step must be >= 0");
+  if (p.event_triggered()) {
+    if (!(p.threshold >= 0.0 && p.threshold_decay_start >= 0.0 && p.threshold_decay_rate >= 0.0))
+      throw std::invalid_argument("protocol: the event threshold's terms must be >= 0");
+    if (def.network.active() || def.gain.per_agent())
+      throw std::invalid_argument("protocol.trigger = \"event\": under the uniform delay and one gain for now");
+  }
   if (!p.led()) return;
   if (p.leader >= def.graph.agents()) throw std::invalid_argument("protocol.leader: no such agent");
   if (const std::string_view why = p.reference.problem(def.dimensions); !why.empty())
@@ -147,6 +154,12 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
       throw std::invalid_argument("topology disk: who hears whom comes from a radio (ConsensusState::Options::gate)");
   }
   if (model.def().gain.per_agent()) gains_ = std::make_unique<detail::AgentGains>(model.agents());
+  if (model.def().protocol.event_triggered()) {
+    std::vector<std::int64_t> out_links(static_cast<std::size_t>(model.agents()), 0);
+    for (std::int32_t j : model.graph().neighbours()) ++out_links[static_cast<std::size_t>(j)];
+    broadcasts_ = std::make_unique<detail::Broadcasts>(model.agents(), model.dimensions(), model.history_depth(),
+                                                       model.initial(), std::move(out_links));
+  }
   prepare(model);
   if (gains_) {
     gains_->keep_initial_spread();  // s_i(0)
@@ -167,7 +180,18 @@ std::span<const double> ConsensusState::x(std::int32_t c) const {
 std::span<const double> ConsensusState::delayed(std::int32_t c) const {
   if (links_) throw std::logic_error("delayed(): the network is per link; read what each link holds in links()");
   // the uniform delay: H = d
-  return {history_.oldest() + c * history_.stride(), static_cast<std::size_t>(history_.agents())};
+  const History& heard = broadcasts_ ? broadcasts_->sent() : history_;
+  return {heard.oldest() + c * heard.stride(), static_cast<std::size_t>(history_.agents())};
+}
+
+std::optional<TriggerCounts> ConsensusState::trigger_counts() const {
+  if (!broadcasts_) return std::nullopt;
+  return TriggerCounts{broadcasts_->broadcasts(), broadcasts_->messages(), broadcasts_->intervals(),
+                       broadcasts_->interval_sum(), broadcasts_->interval_max()};
+}
+
+std::span<const std::uint8_t> ConsensusState::broadcast_now() const {
+  return broadcasts_ ? std::span<const std::uint8_t>(broadcasts_->now()) : std::span<const std::uint8_t>{};
 }
 
 std::span<const double> ConsensusState::agent_gains() const {
@@ -177,6 +201,7 @@ std::span<const double> ConsensusState::agent_gains() const {
 ExchangeKind ConsensusState::exchange_kind() const { return exchange_ ? exchange_->kind() : ExchangeKind::general; }
 
 void ConsensusState::prepare(const Consensus& model) {
+  if (broadcasts_) broadcasts_->decide(model.def().protocol, history_, step_);
   if (gate_ && links_->dynamic) gate_->reach(step_, history_, links_->reach);
   else if (gate_) gate_->carry(step_, history_, links_->carried);
   if (exchange_) exchange_->exchange(model.link_model(), history_, step_, *links_, trace_);
@@ -192,7 +217,8 @@ void step(const Consensus& model, ConsensusState& s) {
   History& h = s.history_;
   double* out = h.next();  // the slot of x(k - H), or the spare row
   const double* current = h.newest();
-  const double* delayed = h.oldest();  // x(k - d): under the uniform delay H = d
+  // x(k - d): under the uniform delay H = d; with event-triggered sending, x̂(k - d)
+  const double* delayed = s.broadcasts_ ? s.broadcasts_->sent().oldest() : h.oldest();
   Delivered in;
   in.gain = s.gain_;
   if (s.gains_) in.gains = s.gains_->gains().data();

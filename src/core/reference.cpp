@@ -22,6 +22,10 @@ double Reference::at(std::int64_t k, std::int32_t c) const {
   return 0.0;
 }
 
+double ProtocolDef::event_threshold(std::int64_t k) const {
+  return threshold + threshold_decay_start * std::exp(-threshold_decay_rate * static_cast<double>(k));
+}
+
 std::string_view Reference::problem(std::int32_t dimensions) const {
   const auto d = static_cast<std::size_t>(dimensions);
   switch (kind) {

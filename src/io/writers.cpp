@@ -257,6 +257,12 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                    {"final_mean_error", std::isfinite(l.final_mean_error) ? json(l.final_mean_error) : json(nullptr)},
                    {"max_error", std::isfinite(l.max_error) ? json(l.max_error) : json(nullptr)}};
   }
+  if (s.trigger) {
+    const metrics::TriggerSummary& t = *s.trigger;
+    j["trigger"] = {{"broadcasts", t.broadcasts},           {"messages", t.messages},
+                    {"periodic_messages", t.periodic_messages}, {"saved_fraction", t.saved_fraction},
+                    {"mean_interval", t.mean_interval},       {"max_interval", t.max_interval}};
+  }
   if (s.network) {
     const metrics::NetworkSummary& n = *s.network;
     j["network"] = {{"messages", n.messages}, {"lost", n.lost}, {"loss_rate", n.loss_rate},

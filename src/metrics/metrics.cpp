@@ -124,6 +124,10 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                      l ? "final tracking error " + number(l->final_mean_error) : none,
                      l && l->final_mean_error < *e.reference_error_below});
   }
+  if (e.saved_above)
+    out.push_back({"saved_above", "saved > " + number(*e.saved_above),
+                   s.trigger ? "saved " + number(s.trigger->saved_fraction) : "sent every step",
+                   s.trigger && s.trigger->saved_fraction > *e.saved_above});
   if (e.stays_connected || e.min_lambda2_above) {
     const NetworkSummary::Connectivity* c = s.network && s.network->connectivity ? &*s.network->connectivity : nullptr;
     const std::string none = "no connectivity measured";

@@ -11,6 +11,7 @@ namespace vipro::scene::detail {
 namespace {
 
 constexpr std::array<Named<int>, 1> laws{{{"first-order", 0}}};
+constexpr std::array<Named<core::Trigger>, 2> triggers{{{"periodic", core::Trigger::periodic}, {"event", core::Trigger::event}}};
 constexpr std::array<Named<core::ReferenceKind>, 4> reference_kinds{{{"constant", core::ReferenceKind::constant},
                                                                       {"ramp", core::ReferenceKind::ramp},
                                                                       {"sine", core::ReferenceKind::sine},
@@ -89,6 +90,12 @@ core::ProtocolDef read_protocol(Section& p, std::int32_t agents, std::int32_t di
   choose(p, "law", 0, laws);  // the paper's laws (network.model); more to come behind the same key
   d.max_step = p.number("max_step", 0.0, 0.0, 1e300, true);
   if (const auto leader = p.optional_integer("leader", 0, agents - 1)) d.leader = static_cast<std::int32_t>(*leader);
+  d.trigger = choose(p, "trigger", core::Trigger::periodic, triggers);
+  for (std::string_view k : {"threshold", "threshold_decay_start", "threshold_decay_rate"})
+    if (!d.event_triggered() && p.has(k)) p.fail(k, p.key_name(k) + ": only for trigger = \"event\"");
+  d.threshold = p.number("threshold", 0.0, 0.0, 1e300);
+  d.threshold_decay_start = p.number("threshold_decay_start", 0.0, 0.0, 1e300);
+  d.threshold_decay_rate = p.number("threshold_decay_rate", 0.0, 0.0, 1e6);
   Section r = p.subsection("reference");
   if (r.present() && !d.led()) p.fail("reference", "protocol.reference: the reference is the leader's; set protocol.leader");
   if (d.led()) d.reference = read_reference(r, dims, steps);

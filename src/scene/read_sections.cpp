@@ -99,6 +99,7 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.min_lambda2_above = e.optional_number("min_lambda2_above", -1e300, 1e300);
   d.reference_within = e.optional_integer("reference_within", 0, steps);
   d.reference_error_below = e.optional_number("reference_error_below", 0.0, 1e300);
+  d.saved_above = e.optional_number("saved_above", 0.0, 1.0);
   if (d.within && d.later_than && *d.later_than >= *d.within)
     e.fail("later_than", "expect: later_than must be below within");
   return d;

@@ -125,6 +125,11 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   def.protocol = read_protocol(proto, network.agents, network.dimensions, steps);
+  if (!def.protocol.event_triggered() && exp.has("saved_above"))
+    exp.fail("saved_above", "expect.saved_above: messages are saved only with protocol.trigger = \"event\"");
+  if (def.protocol.event_triggered() && (def.network.active() || def.gain.per_agent()))
+    proto.fail("trigger", "protocol.trigger = \"event\": works under the uniform delay with one gain for now (no "
+                          "per-link network, radio or link_timeout; no local or age gain)");
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
   if (!def.network.radio.on && def.network.link_timeout < 0)

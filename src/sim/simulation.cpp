@@ -269,6 +269,16 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
                                  .irregular = irregular(model)});
   if (robots) s.physics = robots->summary();
   if (leader) s.leader = leader->summary();
+  if (const auto t = state.trigger_counts()) {
+    metrics::TriggerSummary ts;
+    ts.broadcasts = t->broadcasts;
+    ts.messages = t->messages;
+    ts.periodic_messages = (state.step() + 1) * cons.graph().edge_count();
+    ts.saved_fraction = ts.periodic_messages > 0 ? 1.0 - static_cast<double>(ts.messages) / static_cast<double>(ts.periodic_messages) : 0.0;
+    ts.mean_interval = t->intervals > 0 ? static_cast<double>(t->interval_sum) / static_cast<double>(t->intervals) : 0.0;
+    ts.max_interval = t->interval_max;
+    s.trigger = ts;
+  }
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;
     const core::LinkState& l = *state.links();

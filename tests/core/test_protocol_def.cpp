@@ -129,3 +129,60 @@ TEST_CASE("a protocol that does not fit the model is refused", "[core][protocol]
   p.max_step = -1.0;
   CHECK_THROWS_WITH(Consensus(ring6(1, 0.1, p)), Catch::Contains("max_step"));
 }
+
+TEST_CASE("event-triggered sending: the neighbours hear x̂(k - d), the last broadcast, and it is counted", "[core][protocol]") {
+  ProtocolDef p;
+  p.trigger = Trigger::event;
+  p.threshold = 0.01;
+  p.threshold_decay_start = 0.5;
+  p.threshold_decay_rate = 0.01;
+  const ConsensusDef def = ring6(7, 0.1, p);
+  // the plain loop: hat[k] is what each agent last broadcast as of step k
+  std::vector<std::vector<double>> x{def.initial}, hat{def.initial};
+  std::int64_t broadcasts = 6;  // all at step 0
+  std::vector<double> last = def.initial;
+  const int steps = 600;
+  for (int k = 0; k < steps; ++k) {
+    const std::vector<double>& heard = hat[static_cast<std::size_t>(std::max(0, k - def.delay))];
+    std::vector<double> next(6);
+    for (int i = 0; i < 6; ++i) {
+      const double c = x.back()[static_cast<std::size_t>(i)];
+      next[static_cast<std::size_t>(i)] =
+          c + def.gain.value * ((heard[static_cast<std::size_t>((i + 5) % 6)] - c) + (heard[static_cast<std::size_t>((i + 1) % 6)] - c));
+    }
+    const double limit = p.threshold + p.threshold_decay_start * std::exp(-p.threshold_decay_rate * (k + 1));
+    for (int i = 0; i < 6; ++i)
+      if (std::fabs(next[static_cast<std::size_t>(i)] - last[static_cast<std::size_t>(i)]) > limit)
+        last[static_cast<std::size_t>(i)] = next[static_cast<std::size_t>(i)], ++broadcasts;
+    x.push_back(next);
+    hat.push_back(last);
+  }
+  const Consensus model(def);
+  ConsensusState s(model);
+  for (int k = 0; k <= steps; ++k) {
+    INFO("step " << k);
+    REQUIRE(std::memcmp(s.x(0).data(), x[static_cast<std::size_t>(k)].data(), 6 * sizeof(double)) == 0);
+    REQUIRE(std::memcmp(s.delayed(0).data(), hat[static_cast<std::size_t>(std::max(0, k - def.delay))].data(), 6 * sizeof(double)) == 0);
+    if (k < steps) step(model, s);
+  }
+  REQUIRE(s.trigger_counts());
+  CHECK(s.trigger_counts()->broadcasts == broadcasts);
+  CHECK(s.trigger_counts()->messages == 2 * broadcasts);  // a ring: each broadcast goes on two links
+  CHECK(broadcasts < 6 * (steps + 1) / 2);                 // it saved more than half
+  // a threshold of 0 and no decay: every agent that moves broadcasts, the paper's law exactly
+  ProtocolDef always;
+  always.trigger = Trigger::event;
+  const Consensus a(ring6(7, 0.1, always)), b(ring6(7, 0.1, ProtocolDef{}));
+  ConsensusState sa(a), sb(b);
+  for (int k = 0; k < 300; ++k) step(a, sa), step(b, sb);
+  CHECK(std::memcmp(sa.x(0).data(), sb.x(0).data(), 6 * sizeof(double)) == 0);
+}
+
+TEST_CASE("event-triggered sending is refused on a per-link network, for now", "[core][protocol]") {
+  ProtocolDef p;
+  p.trigger = Trigger::event;
+  ConsensusDef def = ring6(3, 0.1, p);
+  def.network.loss_model = LossModel::bernoulli;
+  def.network.loss = 0.1;
+  CHECK_THROWS_WITH(Consensus(def), Catch::Contains("uniform delay"));
+}

@@ -29,7 +29,16 @@ namespace vipro::core {
 
 namespace detail {
 class AgentGains;
+class Broadcasts;
 }
+
+// event-triggered sending: what the agents broadcast (protocol.trigger = "event")
+struct TriggerCounts {
+  std::int64_t broadcasts = 0;     // steps 0..k, every agent's broadcasts (all N at step 0)
+  std::int64_t messages = 0;       // a broadcast is a message on each of the sender's links
+  std::int64_t intervals = 0;      // gaps between an agent's consecutive broadcasts
+  std::int64_t interval_sum = 0, interval_max = 0;  // steps
+};
 
 struct ConsensusDef {
   Graph graph;                          // who hears whom, with weights a_ij
@@ -103,8 +112,9 @@ class ConsensusState {
 
   std::int64_t step() const { return step_; }                 // k
   std::span<const double> x(std::int32_t c) const;            // x_c(k)              (N)
-  // x_c(k - d), x_c(0) while k < d: what every neighbour holds under the uniform delay. Under a
-  // per-link network each link holds its own value: read links() (std::logic_error here)
+  // x_c(k - d), x_c(0) while k < d: what every neighbour holds under the uniform delay (with
+  // event-triggered sending, x̂_c(k - d), the values last broadcast). Under a per-link network each
+  // link holds its own value: read links() (std::logic_error here)
   std::span<const double> delayed(std::int32_t c) const;
   double disagreement() const { return disagreement_; }       // δ(k)
   double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
@@ -116,6 +126,9 @@ class ConsensusState {
   // the per-link network (when the model's network is active; null otherwise)
   const LinkState* links() const { return links_.get(); }
   ExchangeKind exchange_kind() const;                         // which implementation runs
+  // event-triggered sending: the counts so far, and who broadcast at step k (empty without)
+  std::optional<TriggerCounts> trigger_counts() const;
+  std::span<const std::uint8_t> broadcast_now() const;
   std::int64_t messages_sent() const { return links_ ? links_->messages_sent : 0; }
   std::int64_t messages_lost() const { return links_ ? links_->messages_lost : 0; }
 
@@ -135,6 +148,7 @@ class ConsensusState {
   std::unique_ptr<LinkState> links_;         // per-link network; null under the uniform delay
   std::unique_ptr<LinkExchange> exchange_;
   std::unique_ptr<detail::AgentGains> gains_;  // local and age gains; null otherwise
+  std::unique_ptr<detail::Broadcasts> broadcasts_;  // event-triggered sending; null otherwise
   MessageObserver* trace_ = nullptr;
   LinkGate* gate_ = nullptr;
 };

@@ -7,7 +7,12 @@
 //   leader-following (leader = i): agent i's state is the reference r(k) at every step, k = 0
 //     included, and it never updates from its neighbours; the others run the law.
 //
-// Both act on the row the law has just written, so every law, graph, gain and network keeps them.
+//   event-triggered sending (trigger = event): agent i broadcasts x_i(k) at k = 0 and whenever
+//     max_c |x_ic(k) - x̂_ic| > threshold(k), x̂_i its last broadcast; between broadcasts it sends
+//     nothing, and a neighbour uses x̂_j as of step k - d. Its own term stays its true state.
+//
+// Saturation and the leader act on the row the law has just written, so every law, graph, gain and
+// network keeps them; the trigger changes what the neighbours hear (the uniform delay for now).
 
 #include <cstdint>
 #include <string_view>
@@ -35,10 +40,21 @@ struct Reference {
   std::string_view problem(std::int32_t dimensions) const;
 };
 
+// when an agent sends: every step (periodic, the paper's), or when its state has moved from what
+// it last broadcast by more than threshold(k) = c0 + c1 exp(-α k) (event)
+enum class Trigger { periodic, event };
+
 struct ProtocolDef {
   double max_step = 0.0;  // > 0: saturation
   std::int32_t leader = -1;  // >= 0: that agent follows `reference`
   Reference reference;
+  Trigger trigger = Trigger::periodic;
+  double threshold = 0.0;              // c0 >= 0
+  double threshold_decay_start = 0.0;  // c1 >= 0
+  double threshold_decay_rate = 0.0;   // α >= 0, per step
+
+  bool event_triggered() const { return trigger == Trigger::event; }
+  double event_threshold(std::int64_t k) const;
 
   bool saturated() const { return max_step > 0.0; }
   bool led() const { return leader >= 0; }

@@ -120,6 +120,16 @@ struct LeaderSummary {
   double max_error = 0.0;                    // after step 0
 };
 
+// [protocol] trigger = "event": what sending only on events saved
+struct TriggerSummary {
+  std::int64_t broadcasts = 0;        // over steps 0..K, all N at step 0
+  std::int64_t messages = 0;          // broadcasts times the sender's links
+  std::int64_t periodic_messages = 0; // what sending every step would have sent: (K + 1) E
+  double saved_fraction = 0.0;        // 1 - messages / periodic_messages
+  double mean_interval = 0.0;         // steps between an agent's broadcasts (after step 0)
+  std::int64_t max_interval = 0;
+};
+
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
   std::string scene;
@@ -147,6 +157,7 @@ struct Summary {
   std::optional<PhysicalSummary> physics;
   std::optional<NetworkSummary> network;
   std::optional<LeaderSummary> leader;
+  std::optional<TriggerSummary> trigger;
 
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }
@@ -178,6 +189,8 @@ struct ExpectDef {
   // a leader ([protocol] leader): the others' tracking error
   std::optional<std::int64_t> reference_within;     // e(k) <= τ first by this step
   std::optional<double> reference_error_below;      // its mean over the last 10 % below this
+  // event-triggered sending ([protocol] trigger = "event")
+  std::optional<double> saved_above;                // the fraction of messages saved above this
   std::string claim;                           // the claim in words, shown by `vipro check`
 
   bool needs_physics() const {
