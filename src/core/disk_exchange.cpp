@@ -9,6 +9,7 @@
 // up in the receiver's row (senders ascending).
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "counter.hpp"
@@ -215,7 +216,9 @@ void DiskExchange::send(const LinkModel& m, const History& h, std::int64_t k, Li
 void DiskExchange::deliver(const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   std::vector<InFlight>& due = arrivals_[static_cast<std::size_t>(k % window_)];
   for (const InFlight& f : due) {
-    const auto e = static_cast<std::size_t>(find(l, f.to, f.from));  // kept while in flight
+    const std::int64_t found = find(l, f.to, f.from);
+    if (found < 0) throw std::logic_error("disk exchange: a message arrived on a link it had dropped");  // merge() keeps them
+    const auto e = static_cast<std::size_t>(found);
     l.last_heard[e] = k;
     if (f.sent >= l.held_sent[e]) hold(h, l, e, f.sent);
   }

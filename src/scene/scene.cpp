@@ -143,6 +143,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
         exp.fail(k, "expect." + std::string(k) + ": needs a leader (protocol.leader): the tracking error is the "
                     "others' distance from its reference");
   physics::PhysicsDef physics = read_physics(phys);
+  if (def.protocol.event_triggered() && physics.enabled && physics.coupling == physics::Coupling::feedback)
+    phys.fail("coupling", "physics.coupling = \"feedback\": with protocol.trigger = \"event\" the broadcasts are decided on "
+                          "the law's states, before the measured ones replace them; use reference coupling");
   if (def.network.radio.robots_block && !physics.enabled)
     net.subsection("radio").fail("robots_block", "network.radio.robots_block: without the physics there are no robots "
                                                  "to stand in the way (physics.enabled = true)");
