@@ -35,6 +35,16 @@ struct Bits final : sim::StepObserver {
 
 double distance(const core::MessageEvent& e) { return std::hypot(e.to_x - e.from_x, e.to_y - e.from_y); }
 
+// three agents in the plane on a line at x = 0, 1 m and `far` m (scale 0.25), no formation slots;
+// `extra`: the scene's last tables ([physics], [network.radio], ...)
+std::string three_on_a_line(const std::string& topology, double far, int delay, const std::string& gain, int steps,
+                            const std::string& extra) {
+  return "name = \"three\"\nseed = 1\nsteps = " + std::to_string(steps) + "\n[network]\nagents = 3\ntopology = \"" + topology +
+         "\"\ndimensions = 2\ndelay = " + std::to_string(delay) + "\n[initial]\nvalues = [[0.0, 0.0], [4.0, 0.0], [" +
+         std::to_string(4.0 * far) + ", 0.0]]\n[gain]\nmode = \"constant\"\nvalue = " + gain +
+         "\n[robots]\nmapping = \"plane\"\nscale = 0.25\nformation = \"none\"\n[render]\nenabled = false\n" + extra;
+}
+
 // twelve agents in the plane, no robots: they stand where their states put them
 const std::string plane = R"(
 name = "radio"
@@ -181,29 +191,7 @@ TEST_CASE("a radio on robots: their positions, walls between them, the run still
 
 TEST_CASE("radio robots_block: a robot standing between two others cuts their line of sight", "[sim][radio]") {
   // three robots in a row, 1 m apart, barely moving: 0 and 2 see each other only past robot 1
-  const std::string row = R"(
-name = "row"
-seed = 1
-steps = 200
-[network]
-agents = 3
-topology = "complete"
-dimensions = 2
-delay = 2
-[initial]
-values = [[0.0, 0.0], [4.0, 0.0], [8.0, 0.0]]
-[gain]
-mode = "constant"
-value = 1e-9
-[robots]
-mapping = "plane"
-scale = 0.25
-formation = "none"
-[render]
-enabled = false
-[network.radio]
-line_of_sight = true
-)";
+  const std::string row = three_on_a_line("complete", 2.0, 2, "1e-9", 200, "[network.radio]\nline_of_sight = true\n");
   auto delivered = [](const Trace& t, std::int32_t a, std::int32_t b) {
     std::int64_t n = 0;
     for (const core::MessageEvent& e : t.events)
@@ -298,31 +286,7 @@ TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete 
 TEST_CASE("topology disk: a receiver counts whom it has heard, from step 0 those in reach, and forgets the silent", "[sim][radio]") {
   // two agents 1 m apart in reach of each other, a third 10 m away: the far one is never in anyone's
   // sum, so the near two agree and it keeps its state
-  const std::string three = R"(
-name = "three"
-seed = 1
-steps = 400
-[network]
-agents = 3
-topology = "disk"
-dimensions = 2
-delay = 4
-[initial]
-values = [[0.0, 0.0], [4.0, 0.0], [40.0, 0.0]]
-[gain]
-mode = "constant"
-value = 0.1
-[physics]
-enabled = false
-[robots]
-mapping = "plane"
-scale = 0.25
-formation = "none"
-[network.radio]
-range = 2.0
-[render]
-enabled = false
-)";
+  const std::string three = three_on_a_line("disk", 10.0, 4, "0.1", 400, "[physics]\nenabled = false\n[network.radio]\nrange = 2.0\n");
   const scene::Model m = scene::load_string(three, "three.toml");
   Bits bits;
   sim::StepObserver* o[] = {&bits};
