@@ -324,6 +324,7 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
   for (std::size_t i = 0; i < n; ++i) {
     const RobotGlyph& r = s.robots[i];
     if (r.stuck) d.ring(X(r.x), Y(r.y), reach + 4 * u, 2.5f * u, bad);
+    if (r.broadcast) d.ring(X(r.x), Y(r.y), reach + 8 * u, 2.0f * u, with_alpha(agent_colour(def, static_cast<std::int32_t>(i)), 0.85f));
     if (n <= 64) d.text(X(r.x) + reach + 2 * u, Y(r.y) - reach, std::to_string(i), 12.0f * u, r.stuck ? bad : ink);
   }
 }
@@ -399,7 +400,8 @@ void draw_caption(const FrameSnapshot& s, const FrameLayout& L, DrawList& d) {
     d.text(cx, y, disc, size, faint);
   }
   y += step;
-  d.text(cx, y, "dots: values in flight along the links", size, faint);
+  d.text(cx, y, s.event_triggered ? "outer ring: broadcast at this step" : "dots: values in flight along the links", size,
+         faint);
 }
 
 }  // namespace

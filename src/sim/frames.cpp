@@ -242,7 +242,11 @@ void FrameSource::on_step(const StepView& v) {
   snap_.consensus_estimate = mean / n;
   if (s.links() && s.links()->dynamic) collect_edges(s.links()->graph());  // a disk: the links held now
   mark_working_edges(s);
-  place_messages(k);
+  const auto sent = s.broadcast_now();  // event-triggered sending: who broadcast now
+  snap_.event_triggered = !sent.empty();
+  for (std::int32_t i = 0; i < n; ++i) snap_.robots[static_cast<std::size_t>(i)].broadcast = !sent.empty() && sent[static_cast<std::size_t>(i)];
+  if (sent.empty()) place_messages(k);  // the dots assume a message every step on every link
+  else snap_.messages.clear();
   append_trails(n);
   // inset plot: append this frame's states (agent-major: rebuild the layout with one more column)
   const std::size_t before = snap_.plot_steps.size();

@@ -16,6 +16,7 @@ struct RobotGlyph {
   double ghost_x = 0.0, ghost_y = 0.0;   // where the others believe it is: the target of x(k - d)
   bool stuck = false;                    // far from its target and not coming closer (metrics/verdict.hpp)
   std::vector<double> route;             // "navigate": the waypoints ahead, target last (x, y interleaved)
+  bool broadcast = false;                // event-triggered sending: it broadcast at this step
 };
 
 // a value on its way from `from` to `to`, `progress` of the delay done (0: just sent, 1: arriving)
@@ -64,6 +65,7 @@ struct FrameSnapshot {
   std::int32_t range_robot = -1;  // render.range_circle: this robot gets a circle of radio_range m
   double radio_range = 0.0;
   std::vector<Message> messages;                  // in flight
+  bool event_triggered = false;                   // agents send on events: broadcasts ringed, no dots in flight
   std::int32_t trail_length = 0;                  // positions per robot in `trail`
   std::vector<float> trail;                       // robot-major (x, y), oldest first  (robots x trail_length x 2)
   // inset plot: agent states against the step, so far
