@@ -11,6 +11,7 @@
 
 #include "vipro/io/writers.hpp"
 #include "vipro/navigation/assignment.hpp"
+#include "vipro/sim/frames.hpp"
 #include "vipro/sim/simulation.hpp"
 
 using namespace vipro;
@@ -423,4 +424,25 @@ TEST_CASE("metrics report what the navigator did, and nothing of it for the dire
   const metrics::Summary d = sim::run(direct);
   REQUIRE(d.physics);
   CHECK_FALSE(d.physics->navigation);
+}
+
+TEST_CASE("frames of an event-triggered run mark who broadcast, and draw no values in flight", "[sim][frames]") {
+  const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/protocols/event-d20.toml", {"steps=800"});
+  std::int64_t frames = 0, rings = 0, quiet_frames = 0;
+  sim::FrameSource source(m, "event", [&](const render::FrameSnapshot& s) {
+    ++frames;
+    CHECK(s.event_triggered);
+    CHECK(s.messages.empty());
+    std::int64_t here = 0;
+    for (const render::RobotGlyph& r : s.robots) here += r.broadcast;
+    if (s.step == 0) CHECK(here == 6);  // everyone broadcasts x(0)
+    rings += here;
+    quiet_frames += here == 0;
+  });
+  sim::StepObserver* o[] = {&source};
+  const metrics::Summary s = sim::run(m, o);
+  REQUIRE(s.trigger);
+  CHECK(frames > 100);
+  CHECK(rings < 6 * frames);  // not every robot at every frame ...
+  CHECK(quiet_frames > 0);    // ... and frames where nobody did
 }
