@@ -192,16 +192,7 @@ void DiskExchange::send(const LinkModel& m, const History& h, std::int64_t k, Li
       if (trace) trace->on_message({k, -1, from, to, row[from], false});
       continue;
     }
-    std::int64_t d = m.base_delay;
-    const double u = jitter_uniform(bits);
-    if (net.jitter == Jitter::uniform) {
-      d += static_cast<std::int64_t>(u * static_cast<double>(net.jitter_max + 1));
-    } else if (net.jitter == Jitter::geometric) {
-      double tail = net.jitter_p;
-      std::int64_t extra = 0;
-      while (extra < net.jitter_max && u < tail) ++extra, tail *= net.jitter_p;
-      d += extra;
-    }
+    const std::int64_t d = m.base_delay + jitter_steps(net, jitter_uniform(bits));
     std::int64_t arrival = k + d;
     if (net.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
     last_arrival_[e] = arrival;

@@ -118,16 +118,8 @@ class GeneralStep {
   }
   // the message's delay: the link's base delay plus its jitter
   std::int64_t delay(std::size_t e, double u_jitter) const {
-    std::int64_t d = net_.link_delay.empty() ? base_delay_ : net_.link_delay[e];
-    if (net_.jitter == Jitter::uniform) {
-      d += static_cast<std::int64_t>(u_jitter * static_cast<double>(net_.jitter_max + 1));
-    } else if (net_.jitter == Jitter::geometric) {  // P(extra = m) ∝ (1-p) p^m, truncated at jitter_max
-      double tail = net_.jitter_p;
-      std::int64_t extra = 0;
-      while (extra < net_.jitter_max && u_jitter < tail) ++extra, tail *= net_.jitter_p;
-      d += extra;
-    }
-    return d;
+    const std::int64_t d = net_.link_delay.empty() ? base_delay_ : net_.link_delay[e];
+    return d + jitter_steps(net_, u_jitter);
   }
   // the message of step k on link e: lost, or put in the calendar at its arrival step
   void send(std::size_t e) {

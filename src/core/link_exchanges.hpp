@@ -8,6 +8,18 @@
 
 namespace vipro::core::detail {
 
+// the extra steps a message's jitter adds, from its uniform draw u: uniform on 0..jitter_max, or
+// geometric (P(extra = m) ∝ (1-p) p^m, truncated at jitter_max); the general and disk exchanges'
+inline std::int64_t jitter_steps(const NetworkDef& net, double u) {
+  if (net.jitter == Jitter::uniform) return static_cast<std::int64_t>(u * static_cast<double>(net.jitter_max + 1));
+  std::int64_t extra = 0;
+  if (net.jitter == Jitter::geometric) {
+    double tail = net.jitter_p;
+    while (extra < net.jitter_max && u < tail) ++extra, tail *= net.jitter_p;
+  }
+  return extra;
+}
+
 std::unique_ptr<LinkExchange> make_general_exchange(const LinkModel& model);
 std::unique_ptr<LinkExchange> make_windowed_exchange(const LinkModel& model);
 std::unique_ptr<LinkExchange> make_disk_exchange(const LinkModel& model);
