@@ -21,7 +21,7 @@ endfunction()
 include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
-vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp
+vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
   core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp core/reference.cpp core/broadcasts.cpp
   core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own

@@ -226,6 +226,10 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
     throw InputError(m.source, 0, 0,
                      "analyze models a fixed graph, and topology = \"disk\" has none (the radio decides who hears "
                      "whom at every step); run the scene, or analyse the graph the robots end on as a custom topology");
+  if (m.consensus.order() == 2)
+    throw InputError(m.source, 0, 0,
+                     "analyze models the first-order laws, and protocol.law = \"second-order\" is outside it (a double "
+                     "integrator's modes have a characteristic equation of their own); run the scene, or sweep it");
   if (m.consensus.agents() > 4000)
     throw InputError(m.source, 0, 0, "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)");
   const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());

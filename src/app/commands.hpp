@@ -56,6 +56,7 @@ std::string describe_gain(const scene::Model& model);
 std::string describe_network(const scene::Model& model);
 std::string describe_delay(const scene::Model& model);  // "50", "15..25+j5"
 std::string describe_loss(const scene::Model& model);   // "", "5 % loss", "bursty loss (4.8 % on average)"
+std::string describe_law(const scene::Model& model);   // "", ", second order (T 0.5, damping 4)"
 std::string describe_caption(const scene::Model& model);  // parts joined by " · " (the frame's caption)
 
 }  // namespace vipro::app

@@ -52,7 +52,16 @@ std::string describe_network(const scene::Model& m) {
   s += ", delay " + describe_delay(m);
   if (const std::string loss = describe_loss(m); !loss.empty()) s += ", " + loss;
   s += c.def().rule == core::UpdateRule::neighbor ? ", neighbor model" : ", full model";
+  s += describe_law(m);
   return s;
+}
+
+std::string describe_law(const scene::Model& m) {
+  const core::ProtocolDef& p = m.consensus.def().protocol;
+  if (p.law != core::Law::second_order) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ", second order (T %.3g, damping %.3g)", p.dt, p.damping);
+  return buf;
 }
 
 std::string describe_caption(const scene::Model& m) {
@@ -60,8 +69,8 @@ std::string describe_caption(const scene::Model& m) {
   std::string s = m.topology_label + " of " + std::to_string(c.agents()) + " agents · delay " +
                   describe_delay(m) + " steps";
   if (const std::string loss = describe_loss(m); !loss.empty()) s += ", " + loss;
-  s += std::string(", ") + (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model · " +
-                  describe_gain(m) + " gain";
+  s += std::string(", ") + (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model" +
+       describe_law(m) + " · " + describe_gain(m) + " gain";
   if (m.physics.enabled)
     s += std::string(" · robots: ") + (m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback") +
          " coupling";

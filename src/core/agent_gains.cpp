@@ -8,8 +8,8 @@ AgentGains::AgentGains(std::int32_t agents)
     : gains_(static_cast<std::size_t>(agents), 0.0), initial_spread_(static_cast<std::size_t>(agents), 0.0),
       seen_spread_(static_cast<std::size_t>(agents), 0.0) {}
 
-double AgentGains::update(const GainDef& gd, const Graph& g, const History& h, std::int64_t k, std::int32_t delay,
-                          const LinkState* links) {
+double AgentGains::update(const GainDef& gd, const Graph& g, const History& h, std::int32_t positions,
+                          std::int64_t k, std::int32_t delay, const LinkState* links) {
   const std::int64_t* off = g.offsets().data();
   const std::int32_t* nb = g.neighbours().data();
   const std::uint8_t* up = links ? links->up : nullptr;
@@ -22,7 +22,7 @@ double AgentGains::update(const GainDef& gd, const Graph& g, const History& h, s
   for (std::int32_t i = 0; i < agents; ++i) {
     // what agent i sees: its own state and the neighbour values it holds, and their age
     double spread = 0.0, age = 0.0;
-    for (std::int32_t c = 0; c < h.dimensions(); ++c) {
+    for (std::int32_t c = 0; c < positions; ++c) {
       double lo = cur[c * stride + i], hi = lo;
       for (std::int64_t e = off[i]; e < off[i + 1]; ++e) {
         if (up && !up[e]) continue;

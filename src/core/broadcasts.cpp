@@ -6,9 +6,10 @@
 
 namespace vipro::core::detail {
 
-Broadcasts::Broadcasts(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, std::span<const double> x0,
-                       std::vector<std::int64_t> out_links)
-    : sent_(agents, dimensions, depth, false, x0),
+Broadcasts::Broadcasts(std::int32_t agents, std::int32_t positions, std::int32_t rows, std::int32_t depth,
+                       std::span<const double> x0, std::vector<std::int64_t> out_links)
+    : sent_(agents, rows, depth, false, x0),
+      positions_(positions),
       last_(x0.begin(), x0.end()),
       last_step_(static_cast<std::size_t>(agents), 0),
       now_(static_cast<std::size_t>(agents), 1),
@@ -27,7 +28,7 @@ void Broadcasts::decide(const ProtocolDef& p, const History& states, std::int64_
   const double limit = p.event_threshold(k);
   for (std::int32_t i = 0; i < n; ++i) {
     double moved = 0.0;
-    for (std::int32_t c = 0; c < dims; ++c)
+    for (std::int32_t c = 0; c < positions_; ++c)
       moved = std::max(moved, std::fabs(x[c * states.stride() + i] - last_[static_cast<std::size_t>(c) * n + i]));
     const auto u = static_cast<std::size_t>(i);
     now_[u] = moved > limit ? 1 : 0;

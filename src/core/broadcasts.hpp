@@ -13,10 +13,11 @@ namespace vipro::core::detail {
 
 class Broadcasts {
  public:
-  // x0: coordinate-major (D x N); every agent broadcasts it at step 0. out_links: the links each
-  // agent sends on (its broadcast is a message on each)
-  Broadcasts(std::int32_t agents, std::int32_t dimensions, std::int32_t depth, std::span<const double> x0,
-             std::vector<std::int64_t> out_links);
+  // x0: coordinate-major (rows x N), every agent broadcasts it at step 0; the first `positions`
+  // rows decide when to broadcast again (a second-order law's velocity rows go along with them).
+  // out_links: the links each agent sends on (its broadcast is a message on each)
+  Broadcasts(std::int32_t agents, std::int32_t positions, std::int32_t rows, std::int32_t depth,
+             std::span<const double> x0, std::vector<std::int64_t> out_links);
   // step k's row of the states is complete: who broadcasts, and x̂(k) into the history
   void decide(const ProtocolDef& p, const History& states, std::int64_t k);
   const History& sent() const { return sent_; }
@@ -29,7 +30,8 @@ class Broadcasts {
 
  private:
   History sent_;
-  std::vector<double> last_;              // x̂, coordinate-major                        (D x N)
+  std::int32_t positions_ = 1;            // D
+  std::vector<double> last_;              // x̂, coordinate-major                        (rows x N)
   std::vector<std::int64_t> last_step_;   // each agent's latest broadcast step          (N)
   std::vector<std::uint8_t> now_;         // (N)
   std::vector<std::int64_t> out_links_;   // (N)

@@ -45,6 +45,13 @@ void validate_network(const ConsensusDef& def) {
 
 void validate_protocol(const ConsensusDef& def) {
   const ProtocolDef& p = def.protocol;
+  if (!def.initial_velocity.empty()) {
+    if (p.order() != 2) throw std::invalid_argument("initial velocities are for a second-order law");
+    if (def.initial_velocity.size() != def.initial.size())
+      throw std::invalid_argument("initial velocities: one per agent and coordinate expected");
+    for (double v : def.initial_velocity)
+      if (!std::isfinite(v)) throw std::invalid_argument("initial velocities must be finite");
+  }
   if (!(p.max_step >= 0.0) || !std::isfinite(p.max_step)) throw std::invalid_argument("protocol.max_step must be >= 0");
   if (p.event_triggered()) {
     if (!(p.threshold >= 0.0 && p.threshold_decay_start >= 0.0 && p.threshold_decay_rate >= 0.0))
@@ -58,18 +65,41 @@ void validate_protocol(const ConsensusDef& def) {
     throw std::invalid_argument("protocol.reference: " + std::string(why));
 }
 
-// What [protocol] does to the row the law wrote (coordinate c of x(k+1)): saturation, then the
-// leader on its reference. Returns the row's range again when anything changed.
-RowRange finish_row(const ProtocolDef& p, std::int64_t next_step, std::int32_t c, const double* current, double* next,
-                    std::int32_t n, RowRange range) {
+// clamps next - current to ±limit; true when any value changed
+bool saturate(double limit, const double* current, double* next, std::int32_t n) {
   bool changed = false;
-  if (p.saturated())
-    for (std::int32_t i = 0; i < n; ++i) {
-      const double change = next[i] - current[i];
-      if (change > p.max_step) next[i] = current[i] + p.max_step, changed = true;
-      else if (change < -p.max_step) next[i] = current[i] - p.max_step, changed = true;
-    }
-  if (p.led()) next[p.leader] = p.reference.at(next_step, c), changed = true;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const double change = next[i] - current[i];
+    if (change > limit) next[i] = current[i] + limit, changed = true;
+    else if (change < -limit) next[i] = current[i] - limit, changed = true;
+  }
+  return changed;
+}
+
+// The rows of coordinate c the law wrote, x(k+1) and (second order) v(k+1).
+struct Rows {
+  const double* current;  // x_c(k)
+  double* next;           // x_c(k+1)
+  const double* current_v = nullptr;  // v_c(k)
+  double* next_v = nullptr;           // v_c(k+1)
+};
+
+// What [protocol] does to the rows the law wrote: saturation (of x's change, or second order of
+// v's: x(k+1) = x(k) + T v(k) is already within T times the previous limit), then the leader on
+// its reference. Returns x's range again when x changed.
+RowRange finish_row(const ProtocolDef& p, std::int64_t next_step, std::int32_t c, const Rows& rows, std::int32_t n,
+                    RowRange range) {
+  const bool second = rows.next_v != nullptr;
+  double* next = rows.next;
+  bool changed = false;
+  if (p.saturated()) {
+    if (second) saturate(p.max_step, rows.current_v, rows.next_v, n);
+    else changed = saturate(p.max_step, rows.current, next, n);
+  }
+  if (p.led()) {
+    next[p.leader] = p.reference.at(next_step, c), changed = true;
+    if (second) rows.next_v[p.leader] = p.reference_velocity(next_step, c);
+  }
   if (!changed) return range;
   RowRange r{next[0], next[0], true};
   for (std::int32_t i = 0; i < n; ++i) {
@@ -78,6 +108,15 @@ RowRange finish_row(const ProtocolDef& p, std::int64_t next_step, std::int32_t c
     r.hi = next[i] > r.hi ? next[i] : r.hi;
   }
   return r;
+}
+
+// Where x(k+1) goes when the law cannot write over x(k - H): a spare row that then takes that slot,
+// or, under a per-link network, one slot more in the ring. The windowed exchange reads rows by
+// slot from one block (History::base), so there they must never move; x(k+1) then overwrites
+// x(k - H - 1), which no message can come from.
+bool spare_row_apart(const Consensus& m) { return m.spare_row() && !m.def().network.active(); }
+std::int32_t history_slots_depth(const Consensus& m) {
+  return m.history_depth() + (m.spare_row() && m.def().network.active() ? 1 : 0);
 }
 
 ProtocolInputs protocol_inputs(const ConsensusDef& def) {
@@ -101,20 +140,34 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
   for (double v : def_.initial)
     if (!std::isfinite(v)) throw std::invalid_argument("initial states must be finite");
   validate_protocol(def_);
+  const bool second = def_.protocol.order() == 2;
+  if (second && def_.initial_velocity.empty()) def_.initial_velocity.assign(def_.initial.size(), 0.0);
   if (def_.protocol.led())  // the leader's state is r(k) from k = 0 on
-    for (std::size_t c = 0; c < dims; ++c)
-      def_.initial[static_cast<std::size_t>(def_.protocol.leader) * dims + c] = def_.protocol.reference.at(0, static_cast<std::int32_t>(c));
-  initial_by_coordinate_.resize(def_.initial.size());
+    for (std::size_t c = 0; c < dims; ++c) {
+      const std::size_t at = static_cast<std::size_t>(def_.protocol.leader) * dims + c;
+      def_.initial[at] = def_.protocol.reference.at(0, static_cast<std::int32_t>(c));
+      if (second) def_.initial_velocity[at] = def_.protocol.reference_velocity(0, static_cast<std::int32_t>(c));
+    }
+  initial_by_coordinate_.resize(def_.initial.size() * static_cast<std::size_t>(def_.protocol.order()));
+  const std::size_t block = def_.initial.size();  // v(0) follows x(0)
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)
-    for (std::size_t c = 0; c < dims; ++c)
+    for (std::size_t c = 0; c < dims; ++c) {
       initial_by_coordinate_[c * static_cast<std::size_t>(n) + i] = def_.initial[i * dims + c];
+      if (second) initial_by_coordinate_[block + c * static_cast<std::size_t>(n) + i] = def_.initial_velocity[i * dims + c];
+    }
   if (def_.network.active()) validate_network(def_);
   history_depth_ = def_.network.history_depth(def_.delay);
-  initial_disagreement_ = disagreement(initial_by_coordinate_, n, def_.dimensions);
+  initial_disagreement_ = disagreement(initial(), n, def_.dimensions);
   if (!std::isfinite(initial_disagreement_))
     throw std::invalid_argument("the initial spread overflows a double");
-  protocol_ = def_.law ? def_.law(def_.graph, protocol_inputs(def_)) : make_protocol(def_.rule, def_.graph, protocol_inputs(def_));
+  if (def_.law) protocol_ = def_.law(def_.graph, protocol_inputs(def_));
+  else if (second)
+    protocol_ = make_second_order(def_.rule, def_.graph, protocol_inputs(def_), {def_.protocol.dt, def_.protocol.damping});
+  else protocol_ = make_protocol(def_.rule, def_.graph, protocol_inputs(def_));
   if (!protocol_) throw std::invalid_argument("the law's factory made no protocol");
+  if (protocol_->order() != def_.protocol.order())
+    throw std::invalid_argument("the law's order (" + std::to_string(protocol_->order()) + ") is not protocol.law's (" +
+                                std::to_string(def_.protocol.order()) + ")");
 }
 
 std::span<const double> Consensus::initial(std::int32_t c) const {
@@ -123,7 +176,7 @@ std::span<const double> Consensus::initial(std::int32_t c) const {
 }
 
 std::int64_t Consensus::history_bytes() const {
-  return History::bytes(agents(), dimensions(), history_depth(), spare_row());
+  return History::bytes(agents(), state_rows(), history_depth(), spare_row());
 }
 
 double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t dimensions) {
@@ -140,9 +193,10 @@ double disagreement(std::span<const double> x, std::int32_t agents, std::int32_t
 }
 
 ConsensusState::ConsensusState(const Consensus& model, Options options)
-    : disagreement_(model.initial_disagreement()),
-      history_(model.agents(), model.dimensions(), model.history_depth(), model.spare_row(),
-               model.initial(), /*huge_pages=*/!model.def().network.active()) {
+    : positions_(model.dimensions()),
+      disagreement_(model.initial_disagreement()),
+      history_(model.agents(), model.state_rows(), history_slots_depth(model), spare_row_apart(model),
+               model.initial_rows(), /*huge_pages=*/!model.def().network.active()) {
   gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
   if (model.def().network.active()) {
     links_ = std::make_unique<LinkState>(model.graph(), history_);
@@ -157,8 +211,8 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
   if (model.def().protocol.event_triggered()) {
     std::vector<std::int64_t> out_links(static_cast<std::size_t>(model.agents()), 0);
     for (std::int32_t j : model.graph().neighbours()) ++out_links[static_cast<std::size_t>(j)];
-    broadcasts_ = std::make_unique<detail::Broadcasts>(model.agents(), model.dimensions(), model.history_depth(),
-                                                       model.initial(), std::move(out_links));
+    broadcasts_ = std::make_unique<detail::Broadcasts>(model.agents(), model.dimensions(), model.state_rows(),
+                                                       model.history_depth(), model.initial_rows(), std::move(out_links));
   }
   prepare(model);
   if (gains_) {
@@ -182,6 +236,26 @@ std::span<const double> ConsensusState::delayed(std::int32_t c) const {
   // the uniform delay: H = d
   const History& heard = broadcasts_ ? broadcasts_->sent() : history_;
   return {heard.oldest() + c * heard.stride(), static_cast<std::size_t>(history_.agents())};
+}
+
+std::span<const double> ConsensusState::velocity(std::int32_t c) const {
+  if (history_.dimensions() == positions_) throw std::logic_error("velocity(): the law is first order");
+  return x(positions_ + c);
+}
+
+std::span<const double> ConsensusState::delayed_velocity(std::int32_t c) const {
+  if (history_.dimensions() == positions_) throw std::logic_error("delayed_velocity(): the law is first order");
+  return delayed(positions_ + c);
+}
+
+double ConsensusState::velocity_disagreement() const {
+  if (history_.dimensions() == positions_) return 0.0;
+  double worst = 0.0;
+  for (std::int32_t c = 0; c < positions_; ++c) {
+    const double spread = core::disagreement(velocity(c), history_.agents(), 1);
+    if (!(spread <= worst)) worst = spread;
+  }
+  return worst;
 }
 
 std::optional<TriggerCounts> ConsensusState::trigger_counts() const {
@@ -209,7 +283,8 @@ void ConsensusState::prepare(const Consensus& model) {
 }
 
 void ConsensusState::update_gains(const Consensus& model) {
-  gain_ = gains_->update(model.def().gain, links_ ? links_->graph() : model.graph(), history_, step_, model.delay(), links_.get());
+  gain_ = gains_->update(model.def().gain, links_ ? links_->graph() : model.graph(), history_, model.dimensions(), step_,
+                         model.delay(), links_.get());
 }
 
 void step(const Consensus& model, ConsensusState& s) {
@@ -225,20 +300,35 @@ void step(const Consensus& model, ConsensusState& s) {
   const std::size_t links = s.links_ ? s.links_->links() : 0;
   if (s.links_) in.up = s.links_->up;
   const Graph& graph = s.links_ ? s.links_->graph() : model.graph();  // a disk's links change each step
+  // what coordinate row c delivers: x_c for c < D, v_c at c = D + c (second order)
+  auto deliver = [&](Delivered& d, std::int32_t c) {
+    const std::ptrdiff_t o = c * h.stride();
+    d.current = current + o;
+    if (s.links_) {
+      d.held = s.links_->held.data() + static_cast<std::size_t>(c) * links;
+      d.held_own = s.links_->held_own.data() + static_cast<std::size_t>(c) * links;
+    } else {
+      d.delayed = delayed + o;
+    }
+  };
+  const std::int32_t positions = model.dimensions();
+  const bool second = model.order() == 2;
+  Delivered velocity;
   double worst = 0.0;
   bool finite = true;
-  for (std::int32_t c = 0; c < h.dimensions(); ++c) {
-    const std::ptrdiff_t o = c * h.stride();
-    in.current = current + o;
-    if (s.links_) {
-      in.held = s.links_->held.data() + c * links;
-      in.held_own = s.links_->held_own.data() + c * links;
-    } else {
-      in.delayed = delayed + o;
+  for (std::int32_t c = 0; c < positions; ++c) {
+    const std::ptrdiff_t o = c * h.stride(), ov = (positions + c) * h.stride();
+    deliver(in, c);
+    if (second) {
+      deliver(velocity, positions + c);
+      in.velocity = &velocity;
+      in.next_velocity = out + ov;
     }
     RowRange r = model.protocol().advance(graph, in, out + o);
-    if (model.def().protocol.active())
-      r = finish_row(model.def().protocol, s.step_ + 1, c, current + o, out + o, h.agents(), r);
+    if (model.def().protocol.active()) {
+      const Rows rows = second ? Rows{current + o, out + o, current + ov, out + ov} : Rows{current + o, out + o};
+      r = finish_row(model.def().protocol, s.step_ + 1, c, rows, h.agents(), r);
+    }
     const double spread = r.hi - r.lo;
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
@@ -257,7 +347,7 @@ void overwrite_current(const Consensus& model, ConsensusState& s, std::span<cons
   double* row = h.row(s.step_);
   double worst = 0.0;
   bool finite = true;
-  for (std::int32_t c = 0; c < h.dimensions(); ++c) {
+  for (std::int32_t c = 0; c < model.dimensions(); ++c) {  // positions only: a second-order law keeps v
     const auto block = values.subspan(static_cast<std::size_t>(c) * static_cast<std::size_t>(n), static_cast<std::size_t>(n));
     std::copy(block.begin(), block.end(), row + c * h.stride());
     const double spread = disagreement(block, n, 1);

@@ -36,7 +36,7 @@ class GeneralStep {
   GeneralStep(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace,
               std::int64_t window, std::int32_t* calendar, std::int64_t* last_arrival, std::uint8_t* bad)
       : net_(m.network), base_delay_(m.base_delay), h_(h), k_(k), l_(l), trace_(trace), window_(window),
-        k_slot_(k % window), from_(m.graph.neighbours().data()), to_(l.receiver.data()), links_(l.links()),
+        k_slot_(k % window), row_slot_(k % h.slots()), from_(m.graph.neighbours().data()), to_(l.receiver.data()), links_(l.links()),
         calendar_(calendar), last_arrival_(last_arrival), bad_(bad),
         message_key_(step_key(m.network.seed, static_cast<std::uint64_t>(k), stream_message)),
         state_key_(step_key(m.network.seed, static_cast<std::uint64_t>(k), stream_state)) {}
@@ -77,11 +77,12 @@ class GeneralStep {
     for (std::size_t e = 0; e < links_; ++e)
       if (!l_.carried[e]) l_.last_heard[e] = std::numeric_limits<std::int64_t>::min() / 4;
   }
-  // row of step `sent` (sent >= k - H): ring slot by subtraction, no division
+  // row of step `sent` (sent >= k - H): ring slot by subtraction, no division. The history's ring
+  // may hold one slot more than the calendar's H + 1 (consensus.cpp: when x(k+1) needs its own)
   const double* row_of(std::int64_t sent) const {
     if (sent < 0) return h_.initial();
-    std::int64_t slot = k_slot_ - (k_ - sent);
-    if (slot < 0) slot += window_;
+    std::int64_t slot = row_slot_ - (k_ - sent);
+    if (slot < 0) slot += h_.slots();
     return h_.slot_row(slot);
   }
   std::int32_t& calendar(std::size_t e, std::int64_t slot) const {
@@ -160,7 +161,7 @@ class GeneralStep {
   std::int64_t k_;
   LinkState& l_;
   MessageObserver* trace_;
-  std::int64_t window_, k_slot_;
+  std::int64_t window_, k_slot_, row_slot_;
   const std::int32_t *from_, *to_;
   std::size_t links_;
   std::int32_t* calendar_;

@@ -1,6 +1,7 @@
 // The paper's two update laws behind the protocol seam, and the CSR kernels for any graph.
 #include "vipro/core/protocol.hpp"
 
+#include "deliveries.hpp"
 #include "kernels.hpp"
 #include "row_range.hpp"
 
@@ -12,39 +13,12 @@ std::string_view to_string(UpdateRule r) { return r == UpdateRule::neighbor ? "n
 
 namespace {
 
+using detail::AgentGain;
 using detail::LaneRange;
+using detail::LinkDelivery;
+using detail::ScalarGain;
+using detail::UniformDelivery;
 using detail::lanes;
-
-// What agent i holds of its neighbours: under a uniform delay, the row x(k - d).
-struct UniformDelivery {
-  const double* delayed;  // x_c(k - d)   (N)
-  static constexpr bool masked = false;
-  double neighbour(std::int64_t /*edge*/, std::int32_t j) const { return delayed[j]; }
-  double own(std::int64_t /*edge*/, std::int32_t i) const { return delayed[i]; }
-  bool link_up(std::int64_t) const { return true; }
-};
-
-// What agent i holds when links differ: the values the network delivered, per link.
-template <bool Masked>
-struct LinkDelivery {
-  const double* held;  // per link, this coordinate   (E)
-  const double* own_then;  // the receiver's value at the held message's send step   (E)
-  const std::uint8_t* up;  // switching topologies: which links exist now
-  static constexpr bool masked = Masked;
-  double neighbour(std::int64_t edge, std::int32_t /*j*/) const { return held[edge]; }
-  double own(std::int64_t edge, std::int32_t /*i*/) const { return own_then[edge]; }
-  bool link_up(std::int64_t edge) const { return up[edge] != 0; }
-};
-
-// the gain of agent i's update: one for all, or one each (local and age gains)
-struct ScalarGain {
-  double a;
-  double operator()(std::int32_t) const { return a; }
-};
-struct AgentGain {
-  const double* a;  // (N)
-  double operator()(std::int32_t i) const { return a[i]; }
-};
 
 // Any graph: CSR rows, weights a_ij. The full law subtracts the receiver's own value as of the held
 // message (x_i(k - d)); the neighbor law its current one.

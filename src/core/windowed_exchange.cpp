@@ -10,8 +10,7 @@ namespace {
 
 class WindowedExchange final : public LinkExchange {
  public:
-  explicit WindowedExchange(const LinkModel& m)
-      : window_(static_cast<std::int64_t>(m.network.history_depth(m.base_delay)) + 1) {
+  explicit WindowedExchange(const LinkModel& m) {
     const auto e = static_cast<std::size_t>(m.graph.edge_count());
     queue_.assign(e, 0);
     if (m.network.loss_model == LossModel::gilbert_elliott) chain_.assign(e, 0);  // every link starts good
@@ -25,7 +24,6 @@ class WindowedExchange final : public LinkExchange {
   void exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& links, MessageObserver* trace) override;
 
  private:
-  std::int64_t window_;                  // H + 1
   std::vector<std::uint64_t> queue_;     // the next jitter_max + 1 steps' arrivals, a byte each   (E)
   std::vector<std::uint64_t> chain_;     // Gilbert–Elliott: the last 64 states per link            (E)
   std::vector<double> loss_threshold_;   // per-link loss rate * 2^26                               (E)
@@ -52,7 +50,7 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   p.fifo = net.delivery == Delivery::fifo;
   p.history = h.base();  // no spare row under a network: the rows never move
   p.row_size = h.row_size();
-  p.window = window_;
+  p.window = h.slots();  // H + 1, or H + 2 when x(k+1) needs a slot of its own (consensus.cpp)
   p.dimensions = l.dimensions;
   p.stride = h.stride();
   p.links = l.links();

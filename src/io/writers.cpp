@@ -26,23 +26,37 @@ StatesWriter::StatesWriter(const std::filesystem::path& file, const scene::Model
     : file_(file),
       every_(model.output.every),
       steps_(model.steps),
-      dimensions_(model.consensus.dimensions()) {
+      dimensions_(model.consensus.dimensions()),
+      velocities_(model.consensus.order() == 2) {
   const std::int32_t n = model.consensus.agents();
-  line_.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(dimensions_) * 25 + 64);
+  line_.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(model.consensus.state_rows()) * 25 + 64);
   line_ = "step,gain,disagreement";
-  for (std::int32_t i = 0; i < n; ++i) {
-    if (dimensions_ == 1) {
-      line_ += ",x";
+  // x0,... or x0,y0,...; a second-order law's velocities after them: v0,... or vx0,vy0,...
+  auto columns = [&](std::string_view one_d, std::string_view x, std::string_view y) {
+    for (std::int32_t i = 0; i < n; ++i) {
+      line_ += ',';
+      line_ += dimensions_ == 1 ? one_d : x;
       append_integer(line_, i);
-    } else {
-      line_ += ",x";
-      append_integer(line_, i);
-      line_ += ",y";
+      if (dimensions_ == 1) continue;
+      line_ += ',';
+      line_ += y;
       append_integer(line_, i);
     }
-  }
+  };
+  columns("x", "x", "y");
+  if (velocities_) columns("v", "vx", "vy");
   line_ += '\n';
   file_.write(line_);
+}
+
+void StatesWriter::write_values(std::span<const double> first, std::span<const double> second) {
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    line_ += ',';
+    append_number(line_, first[i]);
+    if (second.empty()) continue;
+    line_ += ',';
+    append_number(line_, second[i]);
+  }
 }
 
 void StatesWriter::write_row(const core::ConsensusState& s) {
@@ -52,20 +66,9 @@ void StatesWriter::write_row(const core::ConsensusState& s) {
   append_number(line_, s.gain());
   line_ += ',';
   append_number(line_, s.disagreement());
-  if (dimensions_ == 1) {
-    for (double v : s.x(0)) {
-      line_ += ',';
-      append_number(line_, v);
-    }
-  } else {
-    auto xs = s.x(0), ys = s.x(1);
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      line_ += ',';
-      append_number(line_, xs[i]);
-      line_ += ',';
-      append_number(line_, ys[i]);
-    }
-  }
+  const bool two_d = dimensions_ == 2;
+  write_values(s.x(0), two_d ? s.x(1) : std::span<const double>{});
+  if (velocities_) write_values(s.velocity(0), two_d ? s.velocity(1) : std::span<const double>{});
   line_ += '\n';
   file_.write(line_);
 }
@@ -262,6 +265,12 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
     j["trigger"] = {{"broadcasts", t.broadcasts},           {"messages", t.messages},
                     {"periodic_messages", t.periodic_messages}, {"saved_fraction", t.saved_fraction},
                     {"mean_interval", t.mean_interval},       {"max_interval", t.max_interval}};
+  }
+  if (s.velocities) {
+    const metrics::VelocitySummary& v = *s.velocities;
+    const bool finite = std::isfinite(v.final_spread);
+    j["velocities"] = {{"final_spread", finite ? json(v.final_spread) : json(nullptr)},
+                       {"final_mean", finite ? json(v.final_mean) : json(nullptr)}};
   }
   if (s.network) {
     const metrics::NetworkSummary& n = *s.network;

@@ -1,5 +1,5 @@
-// [protocol] and [protocol.reference]: the law's saturation and a leader on a reference
-// (core/protocol_def.hpp).
+// [protocol] and [protocol.reference]: the law, its saturation, a leader on a reference and the
+// trigger (core/protocol_def.hpp).
 #include <cmath>
 #include <limits>
 
@@ -10,7 +10,7 @@ namespace vipro::scene::detail {
 
 namespace {
 
-constexpr std::array<Named<int>, 1> laws{{{"first-order", 0}}};
+constexpr std::array<Named<core::Law>, 2> laws{{{"first-order", core::Law::first_order}, {"second-order", core::Law::second_order}}};
 constexpr std::array<Named<core::Trigger>, 2> triggers{{{"periodic", core::Trigger::periodic}, {"event", core::Trigger::event}}};
 constexpr std::array<Named<core::ReferenceKind>, 4> reference_kinds{{{"constant", core::ReferenceKind::constant},
                                                                       {"ramp", core::ReferenceKind::ramp},
@@ -87,7 +87,11 @@ core::Reference read_reference(Section& r, std::int32_t dims, std::int64_t steps
 
 core::ProtocolDef read_protocol(Section& p, std::int32_t agents, std::int32_t dims, std::int64_t steps) {
   core::ProtocolDef d;
-  choose(p, "law", 0, laws);  // the paper's laws (network.model); more to come behind the same key
+  d.law = choose(p, "law", core::Law::first_order, laws);  // first order: the paper's laws (network.model)
+  for (std::string_view k : {"dt", "damping"})
+    if (d.law != core::Law::second_order && p.has(k)) p.fail(k, p.key_name(k) + ": only for law = \"second-order\"");
+  d.dt = p.number("dt", 1.0, 0.0, 1e6, true);
+  d.damping = p.number("damping", 1.0, 0.0, 1e6);
   d.max_step = p.number("max_step", 0.0, 0.0, 1e300, true);
   if (const auto leader = p.optional_integer("leader", 0, agents - 1)) d.leader = static_cast<std::int32_t>(*leader);
   d.trigger = choose(p, "trigger", core::Trigger::periodic, triggers);

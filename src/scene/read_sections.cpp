@@ -61,6 +61,29 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
   return out;
 }
 
+std::vector<double> read_initial_velocities(Section& init, std::int32_t agents, std::int32_t dims, bool second_order) {
+  const toml::node* node = init.find("velocities");
+  if (!node) return {};
+  if (!second_order)
+    init.fail(*node, "initial.velocities: only a second-order law has velocities (protocol.law = \"second-order\")");
+  const toml::array& arr = expect_array(init, *node, "initial.velocities");
+  if (arr.size() != static_cast<std::size_t>(agents))
+    init.fail(*node, "initial.velocities: expected " + std::to_string(agents) + " entries (network.agents), found " +
+                         std::to_string(arr.size()));
+  std::vector<double> out;
+  if (dims == 1) out = read_numbers(init, arr, "initial.velocities");
+  else
+    for (const toml::node& e : arr) {
+      const std::string what = "initial.velocities entry";
+      auto v = read_numbers(init, expect_array(init, e, what), what);
+      if (v.size() != static_cast<std::size_t>(dims)) init.fail(e, what + ": expected [vx, vy] (network.dimensions = 2)");
+      out.insert(out.end(), v.begin(), v.end());
+    }
+  for (double v : out)
+    if (std::fabs(v) > 1e300) init.fail(*node, "initial.velocities: velocities must lie within ±1e300");
+  return out;
+}
+
 core::GainDef read_gain(Section& g) {
   core::GainDef def;
   def.mode = choose(g, "mode", core::GainMode::adaptive, gain_modes);

@@ -119,12 +119,15 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
                          .gain = {}, .dimensions = network.dimensions,
                          .initial = read_initial(init, network.agents, network.dimensions, seed),
+                         .initial_velocity = {},
                          .network = std::move(network.links), .protocol = {}, .law = {}};
   const bool drawn = !init.has("values");
   const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   def.protocol = read_protocol(proto, network.agents, network.dimensions, steps);
+  def.initial_velocity = read_initial_velocities(init, network.agents, network.dimensions,
+                                                 def.protocol.law == core::Law::second_order);
   if (!def.protocol.event_triggered() && exp.has("saved_above"))
     exp.fail("saved_above", "expect.saved_above: messages are saved only with protocol.trigger = \"event\"");
   if (def.protocol.event_triggered() && (def.network.active() || def.gain.per_agent()))

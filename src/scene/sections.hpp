@@ -40,11 +40,13 @@ void read_map(Section& phys, physics::PhysicsDef& d);
 // [sensing]: measurement and actuation noise (needs the robots when any of it is on)
 physics::SensingDef read_sensing(Section& s, std::uint32_t seed, bool physics_enabled);
 
-// [protocol]: saturation and a leader on a reference (read_protocol.cpp)
+// [protocol]: the law, saturation, a leader on a reference, the trigger (read_protocol.cpp)
 core::ProtocolDef read_protocol(Section& p, std::int32_t agents, std::int32_t dims, std::int64_t steps);
 
 // the other sections (read_sections.cpp)
 std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims, std::uint32_t seed);
+// [initial] velocities (a second-order law's v(0), agent-major; empty when not given)
+std::vector<double> read_initial_velocities(Section& init, std::int32_t agents, std::int32_t dims, bool second_order);
 core::GainDef read_gain(Section& g);
 metrics::ConvergenceDef read_convergence(Section& c);
 metrics::ExpectDef read_expect(Section& e, std::int64_t steps);

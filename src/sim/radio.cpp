@@ -13,6 +13,7 @@ Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
       graph_(model.consensus.graph()),
       seed_(model.consensus.def().network.seed),
       map_(model.robots, model.consensus.agents()),
+      two_d_(model.consensus.dimensions() == 2),
       obstacles_(model.physics.obstacles),
       robots_def_(model.robots),
       reach_(physics::body_reach(model.robots)),
@@ -36,9 +37,8 @@ void Radio::place(std::int64_t k, const core::History& history) {
                                                                              robots_[static_cast<std::size_t>(i)].pose.y};
   } else {
     const double* row = history.row(k);
-    const bool two_d = history.dimensions() > 1;
     for (std::int32_t i = 0; i < n; ++i)
-      now_[static_cast<std::size_t>(i)] = map_.target(i, row[i], two_d ? row[history.stride() + i] : 0.0);
+      now_[static_cast<std::size_t>(i)] = map_.target(i, row[i], two_d_ ? row[history.stride() + i] : 0.0);
   }
   if (def_.robots_block && !robots_.empty()) place_bodies();
   if (trace_)

@@ -47,6 +47,7 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   const core::Graph& graph_;
   std::uint64_t seed_;
   physics::TargetMap map_;
+  bool two_d_ = false;  // the state is 2-D (a second-order law's velocity rows follow the positions)
   std::vector<physics::Obstacle> obstacles_;
   std::vector<physics::Bounds> bounds_;
   physics::RobotsDef robots_def_;

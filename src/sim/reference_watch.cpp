@@ -9,12 +9,13 @@ namespace vipro::sim {
 ReferenceWatch::ReferenceWatch(const core::Consensus& model, std::int64_t steps, double threshold)
     : protocol_(model.def().protocol), threshold_(threshold), tail_from_(steps - std::max<std::int64_t>(1, steps / 10) + 1) {
   summary_.agent = protocol_.leader;
+  dimensions_ = model.dimensions();
 }
 
 double ReferenceWatch::observe(const core::ConsensusState& s) {
   const std::int64_t k = s.step();
   double e = 0.0;
-  for (std::int32_t c = 0; c < s.history().dimensions(); ++c) {
+  for (std::int32_t c = 0; c < dimensions_; ++c) {  // positions (a second-order law's velocity rows follow)
     const double r = protocol_.reference.at(k, c);
     for (double x : s.x(c)) {
       const double d = std::fabs(x - r);

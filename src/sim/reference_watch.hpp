@@ -20,6 +20,7 @@ class ReferenceWatch {
   metrics::LeaderSummary summary() const;
 
  private:
+  std::int32_t dimensions_ = 1;  // D
   const core::ProtocolDef& protocol_;
   double threshold_;
   std::int64_t tail_from_;  // the last 10 % of the steps

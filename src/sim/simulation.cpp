@@ -279,6 +279,17 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
     ts.max_interval = t->interval_max;
     s.trigger = ts;
   }
+  if (cons.order() == 2) {
+    metrics::VelocitySummary v;
+    v.final_spread = state.velocity_disagreement();
+    for (std::int32_t c = 0; c < cons.dimensions(); ++c) {
+      const auto row = state.velocity(c);
+      double sum = 0.0;
+      for (double x : row) sum += x;
+      v.final_mean.push_back(sum / static_cast<double>(row.size()));
+    }
+    s.velocities = std::move(v);
+  }
   if (cons.def().network.active()) {
     metrics::NetworkSummary n;
     const core::LinkState& l = *state.links();

@@ -37,7 +37,10 @@ vipro_bad_scene(syntax "syntax.toml:2:9: not valid TOML")
 vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
 vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
 vipro_bad_scene(controller-name "controller-name.toml:5:14: robots.controller: expected one of direct \\| navigate, found 'navigat' \\(did you mean 'navigate'\\?\\)")
-vipro_bad_scene(protocol-law "protocol-law.toml:2:7: protocol.law: expected one of first-order, found 'second-order'")
+vipro_bad_scene(protocol-law "protocol-law.toml:2:7: protocol.law: expected one of first-order . second-order, found 'third-order'")
+vipro_bad_scene(protocol-damping-first-order "protocol-damping-first-order.toml:2:11: protocol.damping: only for law = .second-order.")
+vipro_bad_scene(initial-velocities-first-order "initial-velocities-first-order.toml:6:14: initial.velocities: only a second-order law has velocities")
+vipro_bad_scene(initial-velocities-count "initial-velocities-count.toml:9:14: initial.velocities: expected 3 entries .network.agents., found 2")
 vipro_bad_scene(protocol-leader "protocol-leader.toml:2:10: protocol.leader: expected an integer in 0\\.\\.5, found 6")
 vipro_bad_scene(protocol-noleader "protocol-noleader.toml:1:1: protocol.reference: the reference is the leader's; set protocol.leader")
 vipro_bad_scene(protocol-dims "protocol-dims.toml:5:9: protocol.reference.value: expected a number \\(the state is 1-D\\)")
@@ -138,6 +141,8 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
+vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/protocols/second-order-robots.toml
+  --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME "cli: a sweep over 2 MPI ranks writes the single-process CSV"
     COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE}

@@ -186,3 +186,26 @@ TEST_CASE("event-triggered sending is refused on a per-link network, for now", "
   def.network.loss = 0.1;
   CHECK_THROWS_WITH(Consensus(def), Catch::Contains("uniform delay"));
 }
+
+// Saturation reads x(k) after the law wrote x(k+1); when the law writes in place with H = 0 that
+// takes a row of its own. Under a per-link network the windowed exchange reads the rows by slot
+// from one block, so that row must not move: the history keeps one slot more instead.
+TEST_CASE("saturation over a lossy network: the windowed exchange equals the general one", "[core][protocol]") {
+  for (std::int32_t d : {0, 6}) {
+    INFO("d " << d);
+    ProtocolDef p;
+    p.max_step = 0.01;
+    ConsensusDef def = ring6(d, 0.3, p);
+    def.network.loss_model = LossModel::bernoulli;
+    def.network.loss = 0.2;
+    const Consensus model(def);
+    ConsensusState windowed(model);
+    REQUIRE(windowed.exchange_kind() == ExchangeKind::windowed);
+    ConsensusState general(model, {.exchange = ExchangeKind::general});
+    for (int k = 0; k < 300; ++k) {
+      step(model, windowed);
+      step(model, general);
+      REQUIRE(std::memcmp(windowed.x(0).data(), general.x(0).data(), 6 * sizeof(double)) == 0);
+    }
+  }
+}

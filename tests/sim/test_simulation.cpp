@@ -446,3 +446,46 @@ TEST_CASE("frames of an event-triggered run mark who broadcast, and draw no valu
   CHECK(rings < 6 * frames);  // not every robot at every frame ...
   CHECK(quiet_frames > 0);    // ... and frames where nobody did
 }
+
+TEST_CASE("a second-order run writes its velocities after the positions and reports their spread", "[sim][io]") {
+  const scene::Model m = scene::load_string(R"(
+steps = 40
+[network]
+agents = 3
+topology = "path"
+dimensions = 2
+delay = 2
+[initial]
+values = [[0.0, 1.0], [2.0, -1.0], [4.0, 0.5]]
+velocities = [[0.5, 0.0], [0.0, 0.0], [-0.25, 0.125]]
+[gain]
+mode = "constant"
+value = 0.1
+[protocol]
+law = "second-order"
+dt = 0.5
+damping = 2.0
+[physics]
+enabled = false
+)", "second.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_test_second_order";
+  std::filesystem::create_directories(dir);
+  metrics::Summary summary;
+  {
+    io::StatesWriter w(dir / "states.csv", m);
+    sim::StepObserver* obs[] = {&w};
+    summary = sim::run(m, obs);
+  }
+  std::istringstream csv(slurp(dir / "states.csv"));
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  CHECK(header == "step,gain,disagreement,x0,y0,x1,y1,x2,y2,vx0,vy0,vx1,vy1,vx2,vy2");
+  CHECK(first == "0,0.10000000000000001,4,0,1,2,-1,4,0.5,0.5,0,0,0,-0.25,0.125");
+  REQUIRE(summary.velocities);
+  CHECK(summary.velocities->final_mean.size() == 2);
+  CHECK(summary.velocities->final_spread > 0.0);
+  const std::string json = io::metrics_json(m, summary, {});
+  CHECK(json.find("\"velocities\"") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}

@@ -53,6 +53,29 @@ void BM_Step(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * n);
 }
 
+// The second-order law on the same ring (protocol.law = "second-order", T = 0.5, γ = 10, a constant
+// 0.0005): the target is at least half BM_Step's agent-updates per second at 10^6 agents
+// and d = 70. At that delay the ring is unstable for every gain tried, growing by 1.0027 a step
+// at this one: it stays finite for the few thousand steps measured (checked at the end).
+void BM_SecondOrderStep(benchmark::State& st) {
+  const auto n = static_cast<std::int32_t>(st.range(0));
+  core::ConsensusDef def = ring_def(n);
+  def.gain.mode = core::GainMode::constant;
+  def.gain.value = 0.0005;
+  def.protocol.law = core::Law::second_order;
+  def.protocol.dt = 0.5;
+  def.protocol.damping = 10.0;
+  const core::Consensus model(std::move(def));
+  core::ConsensusState s(model);
+  for (int k = 0; k < delay + 2; ++k) core::step(model, s);
+  for (auto _ : st) {
+    core::step(model, s);
+    benchmark::DoNotOptimize(s.disagreement());
+  }
+  if (!s.finite()) st.SkipWithError("the state diverged: the steps measured did nothing");
+  st.SetItemsProcessed(st.iterations() * n);
+}
+
 // The yardstick: x_new = x + a((l - x) + (r - x)) over a history of d + 2 rows, then the spread of
 // the new row in a second pass, then the adaptive gain. Compiled twice: for the portable x86-64
 // baseline and for AVX2 (what `-O3 -march=native` gives a plain C loop on these machines).
@@ -279,6 +302,7 @@ BENCHMARK(BM_AnalyzeLifted)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeBestGain)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperSweep8000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Step)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
+BENCHMARK(BM_SecondOrderStep)->Arg(1000000)->UseRealTime();
 BENCHMARK(BM_PlainKernel)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
 BENCHMARK(BM_PlainKernelAvx2)->Arg(6)->Arg(1000)->Arg(1000000)->UseRealTime();
 BENCHMARK(BM_PaperRun)->Unit(benchmark::kMillisecond);

@@ -8,7 +8,9 @@
 // not all alike (link_network.hpp), and the per-agent gains.
 //
 // While k - d < 0 every agent uses the initial state x(0) ("the robot agent assumes the initial
-// state of its neighbour"). Each of the D state coordinates runs the same protocol.
+// state of its neighbour"). Each of the D state coordinates runs the same protocol. A second-order
+// law keeps a velocity per coordinate as well: the history then holds 2D coordinate rows, x's D
+// first and v's D after them, and whatever carries x (delays, exchanges, losses) carries v.
 
 #include <cstdint>
 #include <memory>
@@ -47,6 +49,7 @@ struct ConsensusDef {
   GainDef gain;                         // a(k)
   std::int32_t dimensions = 1;          // D, state coordinates per agent: 1 or 2
   std::vector<double> initial;          // x(0), agent-major: initial[i * D + c]   (N*D)
+  std::vector<double> initial_velocity; // second order: v(0), agent-major; empty: 0    (N*D)
   NetworkDef network;                   // per-link delays, jitter, loss; inactive: the uniform delay
   ProtocolDef protocol;                 // saturation, a leader (none: the law alone)
   LawFactory law;                       // a law of one's own (docs/extending.md); null: `rule`'s
@@ -63,12 +66,17 @@ class Consensus {
   const Graph& graph() const { return def_.graph; }
   std::int32_t agents() const { return def_.graph.agents(); }
   std::int32_t dimensions() const { return def_.dimensions; }
+  std::int32_t order() const { return def_.protocol.order(); }       // 1: x; 2: x and v
+  std::int32_t state_rows() const { return dimensions() * order(); }  // coordinate rows per step
   std::int32_t delay() const { return def_.delay; }
   // H: the oldest step a message can come from, k - H (network.hpp's history_depth)
   std::int32_t history_depth() const { return history_depth_; }
   // x_c(0) for coordinate c, coordinate-major                                    (N)
   std::span<const double> initial(std::int32_t c) const;
-  std::span<const double> initial() const { return initial_by_coordinate_; }  // (D x N)
+  std::span<const double> initial() const {                                   // (D x N)
+    return std::span<const double>(initial_by_coordinate_).first(def_.initial.size());
+  }
+  std::span<const double> initial_rows() const { return initial_by_coordinate_; }  // x(0), v(0)  (rows x N)
   double initial_disagreement() const { return initial_disagreement_; }  // δ(0)
   const Protocol& protocol() const { return *protocol_; }
   // the link network's view of the model (when the network is active)
@@ -81,7 +89,7 @@ class Consensus {
 
  private:
   ConsensusDef def_;
-  std::vector<double> initial_by_coordinate_;  // (D x N)
+  std::vector<double> initial_by_coordinate_;  // x(0) then, second order, v(0)   (rows x N)
   double initial_disagreement_ = 0.0;
   std::int32_t history_depth_ = 0;
   std::shared_ptr<const Protocol> protocol_;  // shared: the model is copied, the law never changes
@@ -117,6 +125,11 @@ class ConsensusState {
   // link holds its own value: read links() (std::logic_error here)
   std::span<const double> delayed(std::int32_t c) const;
   double disagreement() const { return disagreement_; }       // δ(k)
+  // second order: v_c(k) and, as delayed(), v_c(k - d)                               (N)
+  std::span<const double> velocity(std::int32_t c) const;
+  std::span<const double> delayed_velocity(std::int32_t c) const;
+  // second order: the largest per-coordinate spread of the velocities (0 for first order)
+  double velocity_disagreement() const;
   double gain() const { return gain_; }                       // a(k), used by the update k -> k+1
                                                               // (local, age: the mean over agents)
   std::span<const double> agent_gains() const;                // a_i(k) (local, age)    (N)
@@ -141,6 +154,7 @@ class ConsensusState {
   void update_gains(const Consensus& model);
 
   std::int64_t step_ = 0;
+  std::int32_t positions_ = 1;  // D: the history's first D coordinate rows are x, any after them v
   double disagreement_ = 0.0;
   double gain_ = 0.0;
   bool finite_ = true;
@@ -154,7 +168,8 @@ class ConsensusState {
 };
 
 // Replaces x(k) by measured values (feedback coupling: what the agents broadcast and use is where
-// the robots really are), then recomputes δ(k) and a(k). `values` is coordinate-major (D x N).
+// the robots really are), then recomputes δ(k) and a(k). `values` is coordinate-major (D x N); a
+// second-order law keeps its velocities.
 // Later steps hear these values after the delay, like any other row.
 void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
 

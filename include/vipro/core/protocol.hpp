@@ -6,6 +6,11 @@
 //   neighbor (the paper's):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k))
 //   full (classic variant):  x_i(k+1) = x_i(k) + a(k) Σ_j a_ij (x_j(k-d) - x_i(k-d))
 //
+// and the second-order law (second_order.cpp), a double integrator per coordinate:
+//
+//   u_i(k) = Σ_j a_ij [(x_j(k-d) - x_i(k)) + γ (v_j(k-d) - v_i(k))]   (full: x_i(k-d), v_i(k-d))
+//   x_i(k+1) = x_i(k) + T v_i(k),   v_i(k+1) = v_i(k) + (T a(k)) u_i(k)
+//
 // A protocol is chosen once, when the model is built (make_protocol); it picks its kernel then too
 // (the ring's vector kernel, the held-value ring kernel or the CSR kernel, with one gain or one per
 // agent), so a step never branches on the law. docs/design.md says how to add one.
@@ -39,6 +44,11 @@ struct Delivered {
   const std::uint8_t* up = nullptr;  // switching topologies: 1 for the links that exist now; null: all (E)
   double gain = 0.0;                 // a(k), when gains is null
   const double* gains = nullptr;     // a_i(k), one per agent (local and age gains)              (N)
+  // second-order laws: what is delivered of the velocity coordinate that goes with this position
+  // coordinate (current, delayed, held, held_own as above; up, gain and gains unused), and where
+  // v(k+1) goes. Null for first-order laws.
+  const Delivered* velocity = nullptr;
+  double* next_velocity = nullptr;                                                            // (N)
 };
 
 // How the model feeds a protocol, known when it is built.
@@ -52,6 +62,8 @@ class Protocol {
  public:
   virtual ~Protocol() = default;
   virtual UpdateRule rule() const = 0;
+  // 1: the state is x; 2: x and v, and advance() writes v(k+1) to Delivered::next_velocity too
+  virtual std::int32_t order() const { return 1; }
   // whether x(k+1) may be written over the row x(k - d) it reads (then the history needs no spare row)
   virtual bool writes_in_place() const = 0;
   // x(k+1) of one coordinate into `next` (N); returns its range. graph: the model's, the one the
@@ -69,6 +81,14 @@ class Protocol {
 };
 
 std::unique_ptr<const Protocol> make_protocol(UpdateRule rule, const Graph& graph, const ProtocolInputs& inputs);
+
+// the second-order law with integration step T = dt and damping γ (both finite, dt > 0)
+struct SecondOrderDef {
+  double dt = 1.0;
+  double damping = 1.0;
+};
+std::unique_ptr<const Protocol> make_second_order(UpdateRule rule, const Graph& graph, const ProtocolInputs& inputs,
+                                                  SecondOrderDef def);
 
 // A law of one's own, outside the built-in ones (docs/extending.md): called once, when the model is
 // built, with what make_protocol gets. Null: make_protocol with the scene's rule.

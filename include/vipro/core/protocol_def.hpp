@@ -1,11 +1,15 @@
 #pragma once
 // [protocol]: what a run's update law does beyond the paper's (docs/model.md, "Protocols"):
 //
-//   saturation (max_step > 0): each agent's change per step, x_i(k+1) - x_i(k), clamped to
-//     ±max_step per coordinate (the robots' speed limit in the protocol's terms). An agent whose
-//     change is within the limit keeps the law's bits exactly;
+//   the law: first order (the paper's, x(k+1) = x(k) + a(k) u(k)), or second order (a double
+//     integrator per coordinate: x(k+1) = x(k) + T v(k), v(k+1) = v(k) + T a(k) u(k), with u the
+//     neighbours' position and, weighted by the damping γ, velocity differences);
+//   saturation (max_step > 0): each agent's change per step, x_i(k+1) - x_i(k) (second order: the
+//     velocity's, v_i(k+1) - v_i(k)), clamped to ±max_step per coordinate (the robots' speed limit
+//     in the protocol's terms). An agent whose change is within the limit keeps the law's bits;
 //   leader-following (leader = i): agent i's state is the reference r(k) at every step, k = 0
-//     included, and it never updates from its neighbours; the others run the law.
+//     included, and it never updates from its neighbours; the others run the law. Second order:
+//     its velocity is the reference's forward difference (r(k+1) - r(k)) / T.
 //
 //   event-triggered sending (trigger = event): agent i broadcasts x_i(k) at k = 0 and whenever
 //     max_c |x_ic(k) - x̂_ic| > threshold(k), x̂_i its last broadcast; between broadcasts it sends
@@ -44,7 +48,12 @@ struct Reference {
 // it last broadcast by more than threshold(k) = c0 + c1 exp(-α k) (event)
 enum class Trigger { periodic, event };
 
+enum class Law { first_order, second_order };
+
 struct ProtocolDef {
+  Law law = Law::first_order;
+  double dt = 1.0;       // second order: T, the integration step (per protocol step)
+  double damping = 1.0;  // second order: γ, the weight of the velocity differences
   double max_step = 0.0;  // > 0: saturation
   std::int32_t leader = -1;  // >= 0: that agent follows `reference`
   Reference reference;
@@ -52,6 +61,13 @@ struct ProtocolDef {
   double threshold = 0.0;              // c0 >= 0
   double threshold_decay_start = 0.0;  // c1 >= 0
   double threshold_decay_rate = 0.0;   // α >= 0, per step
+
+  // state rows per coordinate: x only (1), or x and v (2)
+  std::int32_t order() const { return law == Law::second_order ? 2 : 1; }
+  // the leader's velocity at step k (second order)
+  double reference_velocity(std::int64_t k, std::int32_t c) const {
+    return (reference.at(k + 1, c) - reference.at(k, c)) / dt;
+  }
 
   bool event_triggered() const { return trigger == Trigger::event; }
   double event_threshold(std::int64_t k) const;

@@ -2,6 +2,7 @@
 // states.csv and metrics.json (README, "Output files").
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,8 +13,8 @@
 
 namespace vipro::io {
 
-// states.csv: header `step,gain,disagreement,x0,...,x{N-1}` (2-D states: x0,y0,x1,y1,...), one row
-// per kept step k, numbers with 17 significant digits so that they read back exactly.
+// states.csv: header `step,gain,disagreement,x0,...,x{N-1}` (2-D states: x0,y0,x1,y1,...), then
+// for a second-order law the velocities v0,...,v{N-1} (vx0,vy0,...), one row per kept step k, numbers with 17 significant digits so that they read back exactly.
 // Every `every`-th row is kept, and the last row always.
 class StatesWriter final : public sim::StepObserver {
  public:
@@ -23,11 +24,14 @@ class StatesWriter final : public sim::StepObserver {
 
  private:
   void write_row(const core::ConsensusState& state);
+  // ",a0" or ",a0,b0" per agent (second empty for 1-D states)
+  void write_values(std::span<const double> first, std::span<const double> second);
 
   AtomicFile file_;
   std::int64_t every_;
   std::int64_t steps_;
   std::int32_t dimensions_;
+  bool velocities_;  // a second-order law: v columns after the x columns
   std::string line_;  // reused for every row: no allocation per step once it has grown
 };
 

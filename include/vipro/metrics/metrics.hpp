@@ -130,6 +130,12 @@ struct TriggerSummary {
   std::int64_t max_interval = 0;
 };
 
+// protocol.law = "second-order": the velocities at the end (δ and the verdict judge the positions)
+struct VelocitySummary {
+  double final_spread = 0.0;            // largest per-coordinate max_i v_i - min_i v_i at K
+  std::vector<double> final_mean;       // mean v(K) per coordinate                        (D)
+};
+
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
   std::string scene;
@@ -158,6 +164,7 @@ struct Summary {
   std::optional<NetworkSummary> network;
   std::optional<LeaderSummary> leader;
   std::optional<TriggerSummary> trigger;
+  std::optional<VelocitySummary> velocities;
 
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }
