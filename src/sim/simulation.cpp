@@ -182,40 +182,36 @@ double threshold(const scene::Model& model) {
   return metrics::threshold(model.convergence, mean_abs, model.consensus.initial_disagreement());
 }
 
-metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> observers) {
-  const core::Consensus& cons = model.consensus;
-  metrics::Summary s;
-  s.scene = model.name;
-  s.agents = cons.agents();
-  s.dimensions = cons.dimensions();
-  s.delay = cons.delay();
-  s.steps = model.steps;
-  s.tolerance = model.convergence.tolerance;
-  s.reference = model.convergence.reference;
-  s.initial_disagreement = cons.initial_disagreement();
-  s.initial_mean = means(cons, nullptr);
-  s.threshold = threshold(model);
-
-  metrics::Tracker tracker(s.threshold);
-  metrics::Envelope envelope(model.steps, cons.def().network.history_depth(cons.delay()));
-  core::ConsensusState::Options options;
-  for (StepObserver* o : observers)  // the message trace: one observer at most (messages.csv)
-    if (core::MessageObserver* m = o->messages()) options.trace = m;
-  std::optional<Robots> robots;  // before the state: the radio places the step-0 messages by them
-  if (model.physics.enabled) robots.emplace(model, s.threshold);
-  std::optional<Radio> radio;
-  if (cons.def().network.radio.on) {
-    radio.emplace(model, options.trace);
-    if (robots) radio->watch(robots->samples());
-    options.gate = &*radio;
-    if (options.trace) options.trace = &*radio;  // it adds the positions, then passes each message on
+// Everything one run holds between its steps, in the order it is built: the robots before the
+// state (the radio places the step-0 messages by them), the radio, the state, the watches.
+struct Stepper::Impl {
+  Impl(const scene::Model& m, std::span<StepObserver* const> obs)
+      : model(m), observers(obs.begin(), obs.end()), threshold(sim::threshold(m)), tracker(threshold),
+        envelope(m.steps, m.consensus.def().network.history_depth(m.consensus.delay())),
+        state(make_state()) {
+    const core::Consensus& cons = model.consensus;
+    if (cons.def().network.radio.on || cons.def().network.link_timeout >= 0) watch.emplace(model);
+    if (cons.def().protocol.led()) leader.emplace(cons, model.steps, threshold);
+    observe();
   }
-  core::ConsensusState state(cons, options);
-  std::optional<LinkWatch> watch;
-  if (cons.def().network.radio.on || cons.def().network.link_timeout >= 0) watch.emplace(model);
-  std::optional<ReferenceWatch> leader;
-  if (cons.def().protocol.led()) leader.emplace(cons, model.steps, s.threshold);
-  for (;;) {
+
+  core::ConsensusState make_state() {
+    const core::Consensus& cons = model.consensus;
+    core::ConsensusState::Options options;
+    for (StepObserver* o : observers)  // the message trace: one observer at most (messages.csv)
+      if (core::MessageObserver* m = o->messages()) options.trace = m;
+    if (model.physics.enabled) robots.emplace(model, threshold);
+    if (cons.def().network.radio.on) {
+      radio.emplace(model, options.trace);
+      if (robots) radio->watch(robots->samples());
+      options.gate = &*radio;
+      if (options.trace) options.trace = &*radio;  // it adds the positions, then passes each message on
+    }
+    return core::ConsensusState(cons, options);
+  }
+
+  // row k to the metrics and the observers
+  void observe() {
     // what the verdict judges: δ(k), or with a leader the tracking error e(k) (agreement is then
     // agreement with the reference; a moving one keeps δ at the lag, which is not instability)
     const double judged = leader ? leader->observe(state) : state.disagreement();
@@ -227,21 +223,53 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
                         robots ? static_cast<double>(state.step()) * model.physics.period : 0.0,
                         robots ? &robots->targets() : nullptr, robots ? &robots->world() : nullptr, links};
     for (StepObserver* o : observers) o->on_step(view);
-    if (state.step() == model.steps) break;
-    core::step(cons, state);
-    if (!state.finite()) {
-      s.diverged = true;
-      s.divergence_step = state.step();
-      break;
-    }
-    if (robots) robots->advance(state);
-    if (!state.finite()) {  // feedback coupling can bring a non-finite measurement
-      s.diverged = true;
-      s.divergence_step = state.step();
-      break;
-    }
   }
 
+  bool advance() {
+    if (finished()) return false;
+    core::step(model.consensus, state);
+    if (state.finite() && robots) robots->advance(state);
+    if (!state.finite()) {  // the law, or in feedback coupling a non-finite measurement
+      divergence_step = state.step();
+      return false;
+    }
+    observe();
+    return true;
+  }
+
+  bool finished() const { return divergence_step.has_value() || state.step() >= model.steps; }
+
+  metrics::Summary summary() const;
+
+  const scene::Model& model;
+  std::vector<StepObserver*> observers;
+  double threshold;
+  metrics::Tracker tracker;
+  metrics::Envelope envelope;
+  std::optional<Robots> robots;
+  std::optional<Radio> radio;
+  core::ConsensusState state;
+  std::optional<LinkWatch> watch;
+  std::optional<ReferenceWatch> leader;
+  std::optional<std::int64_t> divergence_step;
+  bool told = false;  // the observers have had on_finish
+};
+
+metrics::Summary Stepper::Impl::summary() const {
+  const core::Consensus& cons = model.consensus;
+  metrics::Summary s;
+  s.scene = model.name;
+  s.agents = cons.agents();
+  s.dimensions = cons.dimensions();
+  s.delay = cons.delay();
+  s.steps = model.steps;
+  s.tolerance = model.convergence.tolerance;
+  s.reference = model.convergence.reference;
+  s.initial_disagreement = cons.initial_disagreement();
+  s.initial_mean = means(cons, nullptr);
+  s.threshold = threshold;
+  s.diverged = divergence_step.has_value();
+  s.divergence_step = divergence_step;
   s.steps_run = s.diverged ? *s.divergence_step - 1 : state.step();
   s.convergence_step = tracker.first_hit();
   s.settling_step = s.diverged ? std::nullopt : tracker.settled();
@@ -319,8 +347,50 @@ metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> o
       }
     s.network = n;
   }
-  for (StepObserver* o : observers) o->on_finish(s);
   return s;
 }
+
+Stepper::Stepper(const scene::Model& model, std::span<StepObserver* const> observers)
+    : impl_(std::make_unique<Impl>(model, observers)) {}
+Stepper::Stepper(Stepper&&) noexcept = default;
+Stepper& Stepper::operator=(Stepper&&) noexcept = default;
+Stepper::~Stepper() = default;
+
+std::int64_t Stepper::step() const { return impl_->state.step(); }
+bool Stepper::finished() const { return impl_->finished(); }
+bool Stepper::advance() { return impl_->advance(); }
+const core::ConsensusState& Stepper::state() const { return impl_->state; }
+std::span<const physics::RobotSample> Stepper::robots() const {
+  return impl_->robots ? impl_->robots->samples() : std::span<const physics::RobotSample>{};
+}
+const scene::Model& Stepper::model() const { return impl_->model; }
+
+void Stepper::set_state(std::span<const double> values) {
+  const core::Consensus& cons = impl_->model.consensus;
+  const auto expected = static_cast<std::size_t>(cons.agents()) * static_cast<std::size_t>(cons.dimensions());
+  if (values.size() != expected)
+    throw std::invalid_argument("set_state: " + std::to_string(expected) + " values expected (agents x dimensions, "
+                                "coordinate-major), got " + std::to_string(values.size()));
+  if (impl_->finished() && impl_->divergence_step) throw std::logic_error("set_state: the run has diverged");
+  core::overwrite_current(cons, impl_->state, values);
+}
+
+metrics::Summary Stepper::summary() const { return impl_->summary(); }
+
+metrics::Summary Stepper::finish() {
+  metrics::Summary s = impl_->summary();
+  if (!impl_->told)
+    for (StepObserver* o : impl_->observers) o->on_finish(s);
+  impl_->told = true;
+  return s;
+}
+
+metrics::Summary run(const scene::Model& model, std::span<StepObserver* const> observers) {
+  Stepper run(model, observers);
+  while (run.advance()) {
+  }
+  return run.finish();
+}
+
 
 }  // namespace vipro::sim

@@ -7,6 +7,7 @@
 //                         coupling: x(k+1) replaced by the robots' measured positions
 
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "vipro/core/connectivity.hpp"
@@ -50,6 +51,37 @@ bool irregular(const scene::Model& model);
 
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)
 double threshold(const scene::Model& model);
+
+// One run, a step at a time (what `run` loops over, and what the Python package's Simulation
+// drives): built, it has shown row 0 to the observers; each advance() computes x(k+1), moves the
+// robots a period, and shows row k+1. The model and the observers must outlive it.
+class Stepper {
+ public:
+  explicit Stepper(const scene::Model& model, std::span<StepObserver* const> observers = {});
+  Stepper(Stepper&&) noexcept;
+  Stepper& operator=(Stepper&&) noexcept;
+  ~Stepper();
+
+  std::int64_t step() const;  // k, the row the observers saw last
+  // true once k = model.steps or the state stopped being finite
+  bool finished() const;
+  // one step; false (and nothing done) once finished, or when this step made the state non-finite
+  bool advance();
+  const core::ConsensusState& state() const;
+  std::span<const physics::RobotSample> robots() const;  // empty without physics
+  const scene::Model& model() const;
+  // replaces x(k) (coordinate-major, D x N), as feedback coupling does with the measured poses:
+  // the agents use it now and their neighbours hear it after the delay
+  void set_state(std::span<const double> values);
+  // the summary of rows 0..k (the run so far)
+  metrics::Summary summary() const;
+  // the summary, and each observer's on_finish (once)
+  metrics::Summary finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Runs model.steps consensus steps (fewer if the state diverges), with the robots when
 // model.physics.enabled. Allocates everything up front, then nothing inside the loop.
