@@ -64,11 +64,16 @@ target_include_directories(vipro_sweep PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Threads::Threads)
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
-add_executable(vipro app/main.cpp app/signals.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp
+# the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
+add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp
   app/check_command.cpp app/describe.cpp app/render_output.cpp)
-target_link_libraries(vipro PRIVATE vipro_sweep vipro::io vipro::render vipro::analysis vipro::options CLI11::CLI11
-  nlohmann_json::nlohmann_json Threads::Threads)
-foreach(target vipro vipro_sweep)
+set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
+target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro::analysis PRIVATE vipro::options
+  CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+add_executable(vipro app/main.cpp)
+target_link_libraries(vipro PRIVATE vipro_app vipro::options CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+foreach(target vipro vipro_app vipro_sweep)
   if(MPI_CXX_FOUND)
     target_link_libraries(${target} PRIVATE MPI::MPI_CXX)
     target_compile_definitions(${target} PRIVATE VIPRO_HAVE_MPI=1)

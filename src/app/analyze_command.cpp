@@ -270,7 +270,8 @@ std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
 }  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
-  exit_on_stop_signals();  // it writes nothing until the end: SIGINT/SIGTERM end it at once, exit 130
+  if (!o.json_out) exit_on_stop_signals();  // it writes nothing until the end: SIGINT/SIGTERM end it at once,
+                                            // exit 130 (not inside Python, whose Ctrl-C is its own)
   std::vector<Range> maps;
   const scene::Model m = analysis_model(o, maps);
   const fs::path dir = o.out.empty() ? fs::path("renders") / m.name : fs::path(o.out);
@@ -392,7 +393,8 @@ int analyze_command(const AnalyzeOptions& o) {
     j["map"] = {{"csv", (dir / "stability.csv").string()}, {"png", (dir / "stability.png").string()}};
   }
   stage.clear();
-  std::printf("%s", o.json ? (j.dump(2) + "\n").c_str() : txt.str().c_str());
+  if (o.json_out) *o.json_out = j.dump(2);
+  else std::printf("%s", o.json ? (j.dump(2) + "\n").c_str() : txt.str().c_str());
   return ok;
 }
 

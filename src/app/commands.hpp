@@ -2,11 +2,14 @@
 // The `vipro` subcommands. Each one validates all of its input first (setup) and only then
 // creates files (run), so bad input (exit 2) never leaves anything behind.
 
+#include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/scene/scene.hpp"
+#include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
 
@@ -33,6 +36,7 @@ struct AnalyzeOptions {
   std::vector<std::string> maps;       // gain=LO:HI:N, delay=LO:HI:N
   std::string out;                     // folder of the stability map (default renders/<name>)
   bool json = false;
+  std::string* json_out = nullptr;     // set: the JSON report goes here, not to stdout (Python)
 };
 
 struct SweepOptions {
@@ -47,6 +51,23 @@ struct SweepOptions {
 };
 
 int run_command(const RunOptions& options);
+
+// What `vipro run` does with a loaded model: its outputs written into `dir` as one transaction
+// (a staging folder swapped in whole; an error or an exception from an observer leaves `dir` as it
+// was), with the caller's observers seeing every step after the writers' interrupt check.
+struct RunTarget {
+  std::filesystem::path dir;
+  bool render = true;   // frames and video, when the scene renders
+  bool quiet = false;   // no summary or warnings on stdout/stderr
+};
+struct RunOutcome {
+  int exit_code = 0;           // ok, failed (an expectation or the render), interrupted_exit
+  metrics::Summary summary;
+  std::filesystem::path kept;  // where the outputs are (dir, or beside it when incomplete)
+  std::string render_note;     // what the renderer had to say, if anything
+};
+RunOutcome write_run(const scene::Model& model, const RunTarget& target,
+                     std::span<sim::StepObserver* const> extra = {});
 int sweep_command(const SweepOptions& options);
 int analyze_command(const AnalyzeOptions& options);
 int check_command(const CheckOptions& options);

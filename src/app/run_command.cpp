@@ -197,6 +197,15 @@ int run_command(const RunOptions& o) {
   if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
   const scene::Model model = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
   const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
+  return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet}).exit_code;
+}
+
+RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::span<sim::StepObserver* const> extra) {
+  const fs::path& dir = target.dir;
+  RunOptions o;
+  o.no_render = !target.render;
+  o.quiet = target.quiet;
+  RunOutcome outcome;
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
@@ -255,13 +264,15 @@ int run_command(const RunOptions& o) {
     }
     InterruptWatch watch;
     observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
-    metrics::Summary summary;
+    observers.insert(observers.begin() + 1, extra.begin(), extra.end());  // the caller's: may stop it too
+    metrics::Summary& summary = outcome.summary;
     try {
       summary = sim::run(model, observers);
     } catch (const Interrupted& i) {
       std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
                    static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
-      return interrupted_exit;
+      outcome.exit_code = interrupted_exit;
+      return outcome;
     }
     const metrics::Judgement judgement = metrics::judge(model.expect, summary);
     const std::vector<metrics::Check>& checks = judgement.checks;
@@ -299,8 +310,11 @@ int run_command(const RunOptions& o) {
                    model.source.c_str(), verdict_detail(summary).c_str());
     for (std::size_t at; (at = render_note.find(staging.string())) != std::string::npos;)
       render_note.replace(at, staging.string().size(), kept.string());  // where its files are now
-    if (!render_note.empty()) std::fprintf(stderr, "%s\n", render_note.c_str());
-    return judgement.pass && !render_failed ? ok : failed;
+    if (!render_note.empty() && !o.quiet) std::fprintf(stderr, "%s\n", render_note.c_str());
+    outcome.render_note = render_note;
+    outcome.kept = kept;
+    outcome.exit_code = judgement.pass && !render_failed ? ok : failed;
+    return outcome;
   } catch (const io::OutputError& e) {  // a write failed: name the file where the user will look for it
     std::string message = e.what();
     const std::string hidden = staging.string(), shown = dir.string();
