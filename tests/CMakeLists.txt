@@ -29,6 +29,9 @@ vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
 
 add_subdirectory(cli)
 add_subdirectory(regression)
+if(VIPRO_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # the per-ISA translation units keep everything but their entry points internal
 add_test(NAME "core: the AVX2 and AVX-512 units export only their entry points"

@@ -18,6 +18,9 @@ packages=(
   libbenchmark-dev                     # tools/bench (Google Benchmark)
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
   clang                                # libFuzzer for the scene loader (tools/fuzz.sh)
+  python3-dev pybind11-dev             # the Python package (import vipro)
+  python3-numpy python3-pytest         # its arrays and its tests
+  python3-matplotlib                   # the Python examples' figures (examples/python)
 )
 
 missing=()

@@ -1,0 +1,79 @@
+# Type hints for the vipro package (docs/python.md is the guide).
+from os import PathLike
+from typing import Any, Callable, Iterable, Mapping
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Law = Callable[[int, npt.NDArray[np.float64], npt.NDArray[np.float64], float], npt.ArrayLike]
+
+class SceneError(ValueError):
+    file: str
+    line: int      # 1-based; 0 when the error has no position
+    column: int
+    message: str
+
+class Scene:
+    name: str
+    source: str    # the file, "<text>", "<dict>" or "<default>"
+    seed: int
+    steps: int
+    agents: int
+    dimensions: int
+    order: int     # 1: x; 2: x and v (protocol.law = "second-order")
+    delay: int
+    every: int     # output.every: the rows kept
+    physics: bool
+    per_link: bool
+    warnings: list[str]
+    description: str
+    @staticmethod
+    def from_dict(d: Mapping[str, Any], **overrides: Any) -> Scene: ...
+
+class Result:
+    scene: Scene
+    steps: npt.NDArray[np.int64]                  # (R,)
+    states: npt.NDArray[np.float64]               # (R, N) or (R, N, 2)
+    velocities: npt.NDArray[np.float64] | None    # second-order laws: like states
+    gain: npt.NDArray[np.float64]                 # (R,)
+    disagreement: npt.NDArray[np.float64]         # (R,)
+    robots: dict[str, npt.NDArray[np.float64]] | None  # x, y, theta, v, omega, target_x, target_y: (R, N)
+    messages: np.ndarray | None                   # sent, arrival, from, to, value, used
+    graph: np.ndarray                             # from, to, weight, delay
+    metrics: dict[str, Any]                       # metrics.json
+    passed: bool
+    exit_code: int
+    @property
+    def verdict(self) -> str: ...
+
+class Simulation:
+    scene: Scene
+    def __init__(self, scene: Scene, law: Law | None = ...) -> None: ...
+    def step(self, n: int = ...) -> int: ...
+    @property
+    def k(self) -> int: ...
+    @property
+    def finished(self) -> bool: ...
+    @property
+    def state(self) -> npt.NDArray[np.float64]: ...             # (N,) or (N, 2), read-only view
+    @property
+    def velocity(self) -> npt.NDArray[np.float64] | None: ...
+    @property
+    def delayed(self) -> npt.NDArray[np.float64] | None: ...    # x(k - d); None per link
+    @property
+    def gain(self) -> float: ...
+    @property
+    def disagreement(self) -> float: ...
+    @property
+    def robots(self) -> dict[str, npt.NDArray[np.float64]] | None: ...
+    def set_state(self, values: npt.ArrayLike) -> None: ...
+    def metrics(self) -> dict[str, Any]: ...
+
+def load(path_or_text: str | PathLike[str] | None = ..., **overrides: Any) -> Scene: ...
+def run(scene: Scene, out: str | PathLike[str] | None = ..., render: bool = ..., law: Law | None = ...,
+        trace: bool = ..., progress: Callable[[int, int], None] | None = ..., record: bool = ...) -> Result: ...
+def sweep(scene: Scene | str | PathLike[str], vary: Mapping[str, Iterable[Any]], jobs: int | None = ...,
+          **overrides: Any) -> np.ndarray: ...
+def analyze(scene: Scene | str | PathLike[str], **overrides: Any) -> dict[str, Any]: ...

@@ -1,0 +1,25 @@
+# The Python package: the extension vipro._vipro and the pure-Python part from python/vipro,
+# together in <build>/python/vipro, so that PYTHONPATH=<build>/python imports it from the build
+# tree; `cmake --install` puts the same folder into VIPRO_PYTHON_INSTALL_DIR.
+pybind11_add_module(vipro_python MODULE module.cpp scene_binding.cpp run_binding.cpp simulation_binding.cpp
+  recorder.cpp python_law.cpp)
+set_target_properties(vipro_python PROPERTIES OUTPUT_NAME _vipro
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/vipro)
+target_link_libraries(vipro_python PRIVATE vipro_app vipro::io vipro::options)
+target_include_directories(vipro_python PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
+
+file(GLOB vipro_python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/vipro/*.py
+  ${PROJECT_SOURCE_DIR}/python/vipro/*.pyi ${PROJECT_SOURCE_DIR}/python/vipro/py.typed)
+add_custom_target(vipro_python_files ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/python/vipro
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${vipro_python_sources} ${PROJECT_BINARY_DIR}/python/vipro
+  COMMENT "the vipro Python package into ${PROJECT_BINARY_DIR}/python")
+add_dependencies(vipro_python vipro_python_files)
+
+# Debian's python3 reads /usr/local/lib/python3.X/dist-packages: `cmake --install build/release`
+# (prefix /usr/local) makes `import vipro` work without PYTHONPATH
+set(VIPRO_PYTHON_INSTALL_DIR
+  "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+  CACHE STRING "where cmake --install puts the vipro package (relative to the prefix)")
+install(TARGETS vipro_python LIBRARY DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro)
+install(FILES ${vipro_python_sources} DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro)

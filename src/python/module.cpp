@@ -1,0 +1,12 @@
+// vipro._vipro: the engine's Python extension. Users import `vipro` (python/vipro/__init__.py).
+#include "bindings.hpp"
+
+#include "vipro/version.hpp"
+
+PYBIND11_MODULE(_vipro, m) {
+  m.doc() = "vipro's C++ engine: scenes, runs and step-by-step simulations (import vipro, not this module)";
+  m.attr("__version__") = vipro::version;
+  vipro::python::bind_scene(m);
+  vipro::python::bind_run(m);
+  vipro::python::bind_simulation(m);
+}

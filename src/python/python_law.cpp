@@ -1,0 +1,76 @@
+#include "python_law.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vipro::python {
+
+namespace {
+
+class PythonLaw final : public core::Protocol {
+ public:
+  PythonLaw(py::object f, core::UpdateRule rule, std::int32_t dimensions)
+      : Protocol(&kernel), f_(std::move(f)), rule_(rule), dimensions_(dimensions) {}
+  ~PythonLaw() override {
+    py::gil_scoped_acquire gil;  // the function is a Python object: released with the GIL held
+    f_ = py::object();
+  }
+  core::UpdateRule rule() const override { return rule_; }
+  bool writes_in_place() const override { return false; }  // f may read any x(k - d) after we write
+
+ private:
+  static core::RowRange kernel(const Protocol& self, const core::Graph& g, const core::Delivered& in, double* next) {
+    const auto& law = static_cast<const PythonLaw&>(self);
+    const std::int64_t k = law.calls_ / law.dimensions_;  // one call per coordinate and step
+    ++law.calls_;
+    const auto n = static_cast<py::ssize_t>(g.agents());
+    py::gil_scoped_acquire gil;
+    py::array x(py::dtype::of<double>(), {n}, {}, in.current, py::none());
+    py::array held(py::dtype::of<double>(), {n}, {}, in.delayed, py::none());
+    make_read_only(x);
+    make_read_only(held);
+    // the views point into the delay history, which the next steps overwrite: f must not keep them
+    py::object out = law.f_(k, x, held, in.gain);
+    const auto result = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(out);
+    if (!result || result.ndim() != 1 || result.shape(0) != n)
+      throw std::invalid_argument("the Python law returned " +
+                                  (result ? "an array of shape " + std::string(py::str(py::tuple(out.attr("shape")))) : std::string("no array")) +
+                                  " at step " + std::to_string(k) + "; expected one value per agent, shape (" +
+                                  std::to_string(n) + ",)");
+    const double* r = result.data();
+    core::RowRange range{r[0], r[0], true};
+    for (py::ssize_t i = 0; i < n; ++i) {
+      next[i] = r[i];
+      range.lo = r[i] < range.lo ? r[i] : range.lo;
+      range.hi = r[i] > range.hi ? r[i] : range.hi;
+      range.finite = range.finite && std::isfinite(r[i]);
+    }
+    return range;
+  }
+
+  py::object f_;
+  core::UpdateRule rule_;
+  std::int32_t dimensions_;
+  mutable std::int64_t calls_ = 0;  // a model's law serves one run (vipro.run builds a model per call)
+};
+
+}  // namespace
+
+core::LawFactory python_law(py::object f, core::UpdateRule rule, std::int32_t dimensions) {
+  // the factory lives in the model, which may be copied and freed where the GIL is not held
+  std::shared_ptr<py::object> shared(new py::object(std::move(f)), [](py::object* o) {
+    py::gil_scoped_acquire gil;
+    delete o;
+  });
+  return [shared, rule, dimensions](const core::Graph&, const core::ProtocolInputs& in) -> std::unique_ptr<const core::Protocol> {
+    if (in.per_link)
+      throw std::invalid_argument("a Python law reads the uniform delay's x(k - d): not a per-link network (loss, "
+                                  "jitter, per-link delays, radio, link_timeout)");
+    if (in.per_agent_gain) throw std::invalid_argument("a Python law gets one gain a(k): not a local or age gain");
+    py::gil_scoped_acquire gil;
+    return std::make_unique<PythonLaw>(*shared, rule, dimensions);
+  };
+}
+
+}  // namespace vipro::python

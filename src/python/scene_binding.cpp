@@ -1,0 +1,77 @@
+// Scenes from Python: the same loader, the same checks and the same errors as the command line.
+// A bad scene raises vipro.SceneError with the file, line and column the command line prints.
+#include <string>
+
+#include "bindings.hpp"
+#include "commands.hpp"
+#include "vipro/io/files.hpp"
+#include "vipro/scene/error.hpp"
+
+namespace vipro::python {
+
+void make_read_only(py::array& a) { a.attr("setflags")(py::arg("write") = false); }
+
+namespace {
+
+std::string describe(const scene::Model& m) {
+  return app::describe_network(m) + ", " + app::describe_gain(m) + " gain, " + std::to_string(m.steps) + " steps" +
+         (m.physics.enabled ? ", robots" : "");
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+  // a handle, never released: a static py::object would be freed after the interpreter is gone
+  static const py::handle scene_error = py::exception<InputError>(m, "SceneError", PyExc_ValueError).release();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      py::object err = scene_error(e.what());
+      err.attr("file") = e.file();
+      err.attr("line") = e.line();
+      err.attr("column") = e.column();
+      err.attr("message") = e.message();
+      PyErr_SetObject(scene_error.ptr(), err.ptr());
+    } catch (const io::OutputError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  py::class_<Scene>(m, "Scene", "A validated scene (vipro.load, vipro.Scene.from_dict)")
+      .def_property_readonly("name", [](const Scene& s) { return s.model->name; })
+      .def_property_readonly("source", [](const Scene& s) { return s.model->source; })
+      .def_property_readonly("seed", [](const Scene& s) { return s.model->seed; })
+      .def_property_readonly("steps", [](const Scene& s) { return s.model->steps; })
+      .def_property_readonly("agents", [](const Scene& s) { return s.model->consensus.agents(); })
+      .def_property_readonly("dimensions", [](const Scene& s) { return s.model->consensus.dimensions(); })
+      .def_property_readonly("order", [](const Scene& s) { return s.model->consensus.order(); },
+                             "1: the state is x; 2 (protocol.law = \"second-order\"): x and v")
+      .def_property_readonly("delay", [](const Scene& s) { return s.model->consensus.delay(); })
+      .def_property_readonly("every", [](const Scene& s) { return s.model->output.every; },
+                             "output.every: the steps kept in states.csv and in Result's arrays")
+      .def_property_readonly("physics", [](const Scene& s) { return s.model->physics.enabled; })
+      .def_property_readonly("per_link", [](const Scene& s) { return s.model->consensus.def().network.active(); },
+                             "whether the network is per link (loss, jitter, radio, ...) rather than one delay")
+      .def_property_readonly("warnings", [](const Scene& s) { return s.model->warnings; })
+      .def_property_readonly("description", [](const Scene& s) { return describe(*s.model); })
+      .def("__repr__", [](const Scene& s) { return "<vipro.Scene '" + s.model->name + "': " + describe(*s.model) + ">"; });
+
+  m.def("load_file",
+        [](const std::string& path, const std::vector<std::string>& overrides) {
+          return Scene{std::make_shared<const scene::Model>(scene::load_file(path, overrides))};
+        },
+        py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
+  m.def("load_string",
+        [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+          return Scene{std::make_shared<const scene::Model>(scene::load_string(text, name, overrides))};
+        },
+        py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
+  m.def("load_default",
+        [](const std::vector<std::string>& overrides) {
+          return Scene{std::make_shared<const scene::Model>(scene::load_default(overrides))};
+        },
+        py::arg("overrides") = std::vector<std::string>{});
+}
+
+}  // namespace vipro::python

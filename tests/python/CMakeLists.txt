@@ -1,0 +1,10 @@
+# The Python package's tests (pytest, Debian's python3-pytest), one CTest test per file so that
+# `ctest -j` runs them side by side; they import the package from the build tree.
+file(GLOB vipro_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(test_file ${vipro_python_tests})
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME "python: ${name}" COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+  set_tests_properties("python: ${name}" PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()

@@ -1,0 +1,60 @@
+"""vipro.Simulation: step by step, the same bits as a run; views that never dangle."""
+import gc
+
+import numpy as np
+import pytest
+
+import vipro
+from conftest import lossy, ring, second_order
+
+
+def test_stepping_gives_the_runs_rows(scenes):
+    scene = ring(network={"delay": 20}, gain={"mode": "adaptive"}, steps=120)
+    r = vipro.run(scene)
+    sim = vipro.Simulation(scene)
+    assert sim.k == 0 and sim.state.tobytes() == r.states[0].tobytes()
+    for k in range(1, 121):
+        assert sim.step() == 1
+        assert sim.k == k
+        assert sim.state.tobytes() == r.states[k].tobytes()
+        assert sim.gain == r.gain[k] and sim.disagreement == r.disagreement[k]
+    assert sim.finished and sim.step(5) == 0
+    assert sim.metrics()["convergence_step"] == r.metrics["convergence_step"]
+    assert sim.robots["x"].shape == (6,)
+    assert "step 120 of 120" in repr(sim)
+
+
+def test_views_are_read_only_and_keep_the_simulation_alive(scenes):
+    sim = vipro.Simulation(ring(steps=50))
+    sim.step(3)
+    view, delayed = sim.state, sim.delayed
+    copy = view.copy()
+    assert not view.flags.writeable and not view.flags.owndata
+    with pytest.raises(ValueError):
+        view[0] = 0.0
+    del sim
+    gc.collect()
+    assert view.tobytes() == copy.tobytes()  # the simulation lives as long as a view of it
+    assert np.isfinite(delayed).all()
+
+
+def test_two_dimensional_views_and_set_state(scenes):
+    scene = second_order(steps=30)
+    sim = vipro.Simulation(scene)
+    assert sim.state.shape == (8, 2) and sim.velocity.shape == (8, 2)
+    assert sim.state[1, 1] == 3.0  # agent 1's y, from [initial] values
+    sim.step(2)
+    moved = np.zeros((8, 2))
+    sim.set_state(moved)
+    assert (sim.state == 0.0).all() and sim.disagreement == 0.0
+    with pytest.raises(ValueError, match="expected 8 x 2 values"):
+        sim.set_state(np.zeros(3))
+
+
+def test_the_delayed_row_is_the_state_d_steps_ago(scenes):
+    scene = ring(steps=40, physics={"enabled": False})
+    r = vipro.run(scene)
+    sim = vipro.Simulation(scene)
+    sim.step(25)
+    assert sim.delayed.tobytes() == r.states[15].tobytes()
+    assert vipro.Simulation(lossy(steps=5)).delayed is None
