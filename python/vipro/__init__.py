@@ -190,7 +190,9 @@ class Simulation(_EngineSimulation):
     state: x(k) as (N,) or (N, 2); velocity (second-order laws); delayed: x(k - d) under the
     uniform delay (None on a per-link network); gain, disagreement, k, finished; robots: a dict
     of the robots' poses and targets now; set_state(values): replace x(k), as a measurement would;
-    metrics(): metrics.json of the run so far. A view shows the row it was taken at until that
+    place_robot(i, x, y, theta=0): move robot i there, at rest; hold_target(i, (x, y) or None):
+    drive robot i there instead of where its state maps, until released; metrics(): metrics.json
+    of the run so far. A view shows the row it was taken at until that
     row's slot in the delay history is reused (d + 1 steps later): copy it to keep it.
     """
 

@@ -238,6 +238,17 @@ std::int32_t World::robots() const { return static_cast<std::int32_t>(impl_->bod
 
 void World::set_target(std::int32_t i, Vec2 target) { impl_->samples[static_cast<std::size_t>(i)].target = target; }
 
+void World::place(std::int32_t i, const Pose& pose) {
+  const auto u = static_cast<std::size_t>(i);
+  b2Body* body = impl_->bodies.at(u);
+  body->SetTransform(b2Vec2(static_cast<float>(pose.x), static_cast<float>(pose.y)), static_cast<float>(pose.theta));
+  body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  body->SetAngularVelocity(0.0f);
+  impl_->set_speed[2 * u] = impl_->set_speed[2 * u + 1] = 0.0;
+  impl_->sample(u);
+  impl_->measure(u);  // the same draws as this period's measurement: they are keyed by the period
+}
+
 void World::advance() {
   if (impl_->navigator) impl_->navigator->update(impl_->samples);
   for (std::int32_t s = 0; s < impl_->physics.substeps; ++s) impl_->substep();

@@ -117,6 +117,17 @@ void bind_simulation(py::module_& m) {
              s.stepper().set_state(by_coordinate);
            },
            py::arg("values"))
+      .def("place_robot",
+           [](Simulation& s, std::int32_t i, double x, double y, double theta) {
+             s.stepper().place_robot(i, physics::Pose{x, y, theta});
+           },
+           py::arg("i"), py::arg("x"), py::arg("y"), py::arg("theta") = 0.0)
+      .def("hold_target",
+           [](Simulation& s, std::int32_t i, std::optional<std::pair<double, double>> target) {
+             s.stepper().hold_target(i, target ? std::optional<physics::Vec2>(physics::Vec2{target->first, target->second})
+                                               : std::nullopt);
+           },
+           py::arg("i"), py::arg("target"))
       .def("metrics_json", [](const Simulation& s) {
         const metrics::Summary summary = s.stepper().summary();
         return io::metrics_json(s.model(), summary, metrics::judge(s.model().expect, summary).checks);

@@ -52,6 +52,12 @@ class Robots {
 
   const physics::TargetMap& targets() const { return map_; }
   const physics::World& world() const { return *world_; }
+  physics::World& world() { return *world_; }
+  // robot i driven to `target` instead of its state's target until released (nullopt)
+  void hold_target(std::int32_t i, std::optional<physics::Vec2> target) {
+    held_targets_.resize(static_cast<std::size_t>(model_.consensus.agents()));
+    held_targets_.at(static_cast<std::size_t>(i)) = target;
+  }
   std::span<const physics::RobotSample> samples() const { return world_->samples(); }
 
   // row k: the robots' spread in state units and their tracking error
@@ -80,8 +86,11 @@ class Robots {
     reassign_if_due(state);
     auto x = state.x(0);
     auto y = two_d ? state.x(1) : state.x(0);
-    for (std::int32_t i = 0; i < n; ++i)
-      world_->set_target(i, map_.target(i, x[static_cast<std::size_t>(i)], two_d ? y[static_cast<std::size_t>(i)] : 0.0));
+    for (std::int32_t i = 0; i < n; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      world_->set_target(i, held_targets_.empty() || !held_targets_[u] ? map_.target(i, x[u], two_d ? y[u] : 0.0)
+                                                                       : *held_targets_[u]);
+    }
     world_->advance();
     if (model_.physics.coupling == physics::Coupling::feedback) {
       measure(true);  // the protocol: what the robots' sensors say
@@ -158,6 +167,7 @@ class Robots {
 
   const scene::Model& model_;
   physics::TargetMap map_;
+  std::vector<std::optional<physics::Vec2>> held_targets_;  // Stepper::hold_target; empty: none
   std::unique_ptr<physics::World> world_;
   std::vector<double> positions_;  // the last measure(): true or sensed, in state units (D x N)
   metrics::Tracker tracker_;
@@ -373,6 +383,18 @@ void Stepper::set_state(std::span<const double> values) {
                                 "coordinate-major), got " + std::to_string(values.size()));
   if (impl_->finished() && impl_->divergence_step) throw std::logic_error("set_state: the run has diverged");
   core::overwrite_current(cons, impl_->state, values);
+}
+
+void Stepper::place_robot(std::int32_t i, const physics::Pose& pose) {
+  if (!impl_->robots) throw std::logic_error("place_robot: the scene has no robots (physics.enabled = false)");
+  if (i < 0 || i >= impl_->model.consensus.agents()) throw std::invalid_argument("place_robot: no robot " + std::to_string(i));
+  impl_->robots->world().place(i, pose);
+}
+
+void Stepper::hold_target(std::int32_t i, std::optional<physics::Vec2> target) {
+  if (!impl_->robots) throw std::logic_error("hold_target: the scene has no robots (physics.enabled = false)");
+  if (i < 0 || i >= impl_->model.consensus.agents()) throw std::invalid_argument("hold_target: no robot " + std::to_string(i));
+  impl_->robots->hold_target(i, target);
 }
 
 metrics::Summary Stepper::summary() const { return impl_->summary(); }

@@ -58,3 +58,23 @@ def test_the_delayed_row_is_the_state_d_steps_ago(scenes):
     sim.step(25)
     assert sim.delayed.tobytes() == r.states[15].tobytes()
     assert vipro.Simulation(lossy(steps=5)).delayed is None
+
+
+def test_a_robot_placed_and_a_target_held_between_steps():
+    sim = vipro.Simulation(ring(steps=400))
+    sim.step(5)
+    sim.place_robot(2, 0.25, -0.5, theta=1.0)
+    assert (sim.robots["x"][2], sim.robots["y"][2]) == pytest.approx((0.25, -0.5), abs=1e-6)
+    assert sim.robots["theta"][2] == pytest.approx(1.0, abs=1e-6)
+    sim.hold_target(3, (0.4, 0.3))
+    sim.step(300)
+    assert (sim.robots["target_x"][3], sim.robots["target_y"][3]) == (0.4, 0.3)
+    assert np.hypot(sim.robots["x"][3] - 0.4, sim.robots["y"][3] - 0.3) < 0.05  # it drove there
+    sim.hold_target(3, None)
+    sim.step(1)
+    assert (sim.robots["target_x"][3], sim.robots["target_y"][3]) != (0.4, 0.3)
+    with pytest.raises(ValueError, match="no robot 9"):
+        sim.place_robot(9, 0.0, 0.0)
+    plain = vipro.Simulation(ring(physics={"enabled": False}))
+    with pytest.raises(RuntimeError, match="no robots"):
+        plain.hold_target(0, (0.0, 0.0))

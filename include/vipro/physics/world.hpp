@@ -39,6 +39,8 @@ class World {
 
   std::int32_t robots() const;
   void set_target(std::int32_t i, Vec2 target);
+  // moves robot i to `pose` at rest, its wheels stopped (a study's intervention between periods)
+  void place(std::int32_t i, const Pose& pose);
   // one consensus period: `substeps` times (controller, wheel forces, no-slip, Box2D step)
   void advance();
   double time() const;  // s of robot time

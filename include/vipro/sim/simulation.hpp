@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "vipro/core/connectivity.hpp"
@@ -73,6 +74,10 @@ class Stepper {
   // replaces x(k) (coordinate-major, D x N), as feedback coupling does with the measured poses:
   // the agents use it now and their neighbours hear it after the delay
   void set_state(std::span<const double> values);
+  // robot i moved to `pose`, at rest (what the robots' metrics and the next period start from)
+  void place_robot(std::int32_t i, const physics::Pose& pose);
+  // robot i driven to `target` (m) instead of where its state maps, until released with nullopt
+  void hold_target(std::int32_t i, std::optional<physics::Vec2> target);
   // the summary of rows 0..k (the run so far)
   metrics::Summary summary() const;
   // the summary, and each observer's on_finish (once)
