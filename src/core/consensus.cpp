@@ -56,8 +56,13 @@ void validate_protocol(const ConsensusDef& def) {
   if (p.event_triggered()) {
     if (!(p.threshold >= 0.0 && p.threshold_decay_start >= 0.0 && p.threshold_decay_rate >= 0.0))
       throw std::invalid_argument("protocol: the event threshold's terms must be >= 0");
-    if (def.network.active() || def.gain.per_agent())
-      throw std::invalid_argument("protocol.trigger = \"event\": under the uniform delay and one gain for now");
+    // under the uniform delay the neighbours read x̂ from a history of their own, which local and
+    // age gains (computed from x(k - d)) do not see; on a per-link network the links hold what was
+    // broadcast, and every gain reads that
+    if (!def.network.active() && def.gain.per_agent())
+      throw std::invalid_argument("protocol.trigger = \"event\": a local or age gain needs a per-link network");
+    if (def.graph.topology() == Topology::disk)
+      throw std::invalid_argument("protocol.trigger = \"event\": not on topology disk, for now");
   }
   if (!p.led()) return;
   if (p.leader >= def.graph.agents()) throw std::invalid_argument("protocol.leader: no such agent");
@@ -155,6 +160,8 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
       initial_by_coordinate_[c * static_cast<std::size_t>(n) + i] = def_.initial[i * dims + c];
       if (second) initial_by_coordinate_[block + c * static_cast<std::size_t>(n) + i] = def_.initial_velocity[i * dims + c];
     }
+  // events on a per-link network: the links carry only what is broadcast (the general exchange)
+  if (def_.network.active()) def_.network.event_triggered = def_.protocol.event_triggered();
   if (def_.network.active()) validate_network(def_);
   history_depth_ = def_.network.history_depth(def_.delay);
   initial_disagreement_ = disagreement(initial(), n, def_.dimensions);
@@ -276,6 +283,7 @@ ExchangeKind ConsensusState::exchange_kind() const { return exchange_ ? exchange
 
 void ConsensusState::prepare(const Consensus& model) {
   if (broadcasts_) broadcasts_->decide(model.def().protocol, history_, step_);
+  if (broadcasts_ && links_) links_->broadcasting = broadcasts_->now().data();
   if (gate_ && links_->dynamic) gate_->reach(step_, history_, links_->reach);
   else if (gate_) gate_->carry(step_, history_, links_->carried);
   if (exchange_) exchange_->exchange(model.link_model(), history_, step_, *links_, trace_);

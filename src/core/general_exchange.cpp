@@ -58,7 +58,7 @@ class GeneralStep {
       l_.age_max[e] = std::max(l_.age_max[e], age);
     }
     ++l_.exchanges;
-    l_.messages_sent += static_cast<std::int64_t>(links_) - down_here_;
+    l_.messages_sent += static_cast<std::int64_t>(links_) - down_here_ - unsent_here_;
     l_.messages_lost += lost_here_;
     if (net_.link_timeout >= 0) drop_silent();
   }
@@ -126,6 +126,11 @@ class GeneralStep {
   void send(std::size_t e) {
     const std::uint64_t bits = mix_bits(message_key_, e);  // one draw decides loss and jitter (counter.hpp)
     const bool dropped = lost(e, loss_uniform(bits));     // the chain moves whatever the radio does
+    if (l_.broadcasting && !l_.broadcasting[from_[e]]) {   // the sender is silent: no message at all
+      ++l_.unsent[e];
+      ++unsent_here_;
+      return;
+    }
     const bool blocked = l_.carried[e] == 0;
     if (dropped || blocked) {
       ++l_.lost[e];
@@ -168,7 +173,7 @@ class GeneralStep {
   std::int64_t* last_arrival_;
   std::uint8_t* bad_;
   std::uint64_t message_key_, state_key_;
-  std::int64_t lost_here_ = 0, down_here_ = 0;
+  std::int64_t lost_here_ = 0, down_here_ = 0, unsent_here_ = 0;
 };
 
 void GeneralExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {

@@ -33,6 +33,7 @@ LinkState::LinkState(const Graph& g, const History& h)
   age_max.assign(e, 0);
   lost.assign(e, 0);
   down.assign(e, 0);
+  unsent.assign(e, 0);
 }
 
 void LinkState::refresh_current(const History& h, std::int64_t k) {
@@ -51,7 +52,7 @@ ExchangeKind exchange_kind(const NetworkDef& net, std::int32_t base_delay) {
   std::int32_t longest = base_delay;
   for (std::int32_t d : net.link_delay) longest = std::max(longest, d);
   const bool gilbert = net.loss_model == LossModel::gilbert_elliott;
-  const bool fits = net.schedule.empty() && !net.radio.on && net.link_timeout < 0 &&
+  const bool fits = net.schedule.empty() && !net.radio.on && net.link_timeout < 0 && !net.event_triggered &&
                     (net.jitter == Jitter::none || net.jitter_max <= detail::window_jitter_max) &&
                     (!gilbert || longest <= detail::window_chain_delay_max);
   return fits ? ExchangeKind::windowed : ExchangeKind::general;

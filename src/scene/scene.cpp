@@ -130,9 +130,12 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                                                  def.protocol.law == core::Law::second_order);
   if (!def.protocol.event_triggered() && exp.has("saved_above"))
     exp.fail("saved_above", "expect.saved_above: messages are saved only with protocol.trigger = \"event\"");
-  if (def.protocol.event_triggered() && (def.network.active() || def.gain.per_agent()))
-    proto.fail("trigger", "protocol.trigger = \"event\": works under the uniform delay with one gain for now (no "
-                          "per-link network, radio or link_timeout; no local or age gain)");
+  if (def.protocol.event_triggered() && network.topology == core::Topology::disk)
+    proto.fail("trigger", "protocol.trigger = \"event\": not on topology = \"disk\" for now (a fixed topology with "
+                          "a radio works)");
+  if (def.protocol.event_triggered() && !def.network.active() && def.gain.per_agent())
+    proto.fail("trigger", "protocol.trigger = \"event\": a local or age gain reads what each link holds, so it needs a "
+                          "per-link network (loss, jitter, per-link delays, a radio or link_timeout)");
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
   if (!def.network.radio.on && def.network.link_timeout < 0)

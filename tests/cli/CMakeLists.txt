@@ -46,7 +46,7 @@ vipro_bad_scene(protocol-noleader "protocol-noleader.toml:1:1: protocol.referenc
 vipro_bad_scene(protocol-dims "protocol-dims.toml:5:9: protocol.reference.value: expected a number \\(the state is 1-D\\)")
 vipro_bad_scene(protocol-wp "protocol-wp.toml:5:12: protocol.reference.points: steps start at 0 and increase")
 vipro_bad_scene(protocol-threshold "protocol-threshold.toml:2:13: protocol.threshold: only for trigger = \"event\"")
-vipro_bad_scene(protocol-event-loss "protocol-event-loss.toml:4:11: protocol.trigger = \"event\": works under the uniform delay")
+vipro_bad_scene(protocol-event-local "protocol-event-local.toml:4:11: protocol.trigger = \"event\": a local or age gain reads what each link holds")
 vipro_bad_scene(protocol-exp "protocol-exp.toml:2:20: expect.reference_within: needs a leader")
 vipro_bad_scene(connected-without-radio "connected-without-radio.toml:2:19: expect.stays_connected: the connectivity is measured with network.radio or network.link_timeout")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")

@@ -178,13 +178,69 @@ TEST_CASE("event-triggered sending: the neighbours hear x̂(k - d), the last bro
   CHECK(std::memcmp(sa.x(0).data(), sb.x(0).data(), 6 * sizeof(double)) == 0);
 }
 
-TEST_CASE("event-triggered sending is refused on a per-link network, for now", "[core][protocol]") {
+TEST_CASE("events over a per-link network with every link at the uniform delay are the uniform delay's run",
+          "[core][protocol]") {
+  ProtocolDef p;
+  p.trigger = Trigger::event;
+  p.threshold = 0.02;
+  const ConsensusDef uniform = ring6(7, 0.1, p);
+  ConsensusDef links = uniform;
+  links.network.link_delay.assign(12, 7);
+  const Consensus a(uniform), b(links);
+  ConsensusState sa(a), sb(b);
+  REQUIRE(sb.exchange_kind() == ExchangeKind::general);
+  for (int k = 0; k < 500; ++k) {
+    step(a, sa), step(b, sb);
+    REQUIRE(std::memcmp(sa.x(0).data(), sb.x(0).data(), 6 * sizeof(double)) == 0);
+  }
+  CHECK(sa.trigger_counts()->broadcasts == sb.trigger_counts()->broadcasts);
+  CHECK(sb.messages_sent() == sb.trigger_counts()->messages);  // a silent sender sends nothing
+  CHECK(sb.messages_lost() == 0);
+  CHECK(sb.messages_sent() < 12 * 501 / 2);
+}
+
+TEST_CASE("events over a lossy, jittery network: a link holds only what its sender broadcast", "[core][protocol]") {
+  ProtocolDef p;
+  p.trigger = Trigger::event;
+  p.threshold = 0.05;
+  ConsensusDef def = ring6(4, 0.1, p);
+  def.network.loss_model = LossModel::bernoulli;
+  def.network.loss = 0.3;
+  def.network.jitter = Jitter::uniform;
+  def.network.jitter_max = 3;
+  const Consensus model(def);
+  ConsensusState s(model);
+  std::vector<std::vector<double>> broadcast(6);  // every value each agent broadcast
+  auto note = [&] {
+    for (int i = 0; i < 6; ++i)
+      if (s.broadcast_now()[static_cast<std::size_t>(i)]) broadcast[static_cast<std::size_t>(i)].push_back(s.x(0)[static_cast<std::size_t>(i)]);
+  };
+  note();
+  const Graph& g = model.graph();
+  for (int k = 0; k < 400; ++k) {
+    step(model, s);
+    note();
+    const auto held = s.links()->held_values(0);
+    for (std::size_t e = 0; e < held.size(); ++e) {
+      const auto& sent = broadcast[static_cast<std::size_t>(g.neighbours()[e])];
+      REQUIRE(std::find(sent.begin(), sent.end(), held[e]) != sent.end());
+    }
+  }
+  const std::int64_t sent = s.messages_sent(), lost = s.messages_lost();
+  CHECK(sent == s.trigger_counts()->messages);
+  CHECK(lost > sent / 5);
+  CHECK(lost < sent * 2 / 5);  // 0.3 of what was sent, not of every link and step
+}
+
+TEST_CASE("events with a local gain need a per-link network", "[core][protocol]") {
   ProtocolDef p;
   p.trigger = Trigger::event;
   ConsensusDef def = ring6(3, 0.1, p);
+  def.gain.mode = GainMode::local;
+  CHECK_THROWS_WITH(Consensus(def), Catch::Contains("needs a per-link network"));
   def.network.loss_model = LossModel::bernoulli;
   def.network.loss = 0.1;
-  CHECK_THROWS_WITH(Consensus(def), Catch::Contains("uniform delay"));
+  CHECK_NOTHROW(Consensus(def));
 }
 
 // Saturation reads x(k) after the law wrote x(k+1); when the law writes in place with H = 0 that

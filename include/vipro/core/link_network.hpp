@@ -88,11 +88,15 @@ struct LinkState {
   std::vector<std::int64_t> age_max;      //                                                     (E)
   std::vector<std::int64_t> lost;         // messages lost                                        (E)
   std::vector<std::int64_t> down;         // steps the link did not exist (switching topologies)  (E)
+  std::vector<std::int64_t> unsent;       // steps its sender did not broadcast (event-triggered) (E)
   std::int64_t exchanges = 0;             // steps exchanged
   std::int64_t messages_sent = 0, messages_lost = 0;
   std::int64_t messages_blocked = 0;      // of the lost, those the radio did not carry
   const std::uint8_t* up = nullptr;       // the schedule's links at this step; null: all
   std::vector<std::uint8_t> carried;      // the radio's verdict for this step's messages (all 1 without) (E)
+  // event-triggered sending: who broadcasts at this step (a link carries a message only from a
+  // sender that does; the others send nothing, which is neither sent nor lost); null: everyone (N)
+  const std::uint8_t* broadcasting = nullptr;
   std::vector<std::int64_t> last_heard;   // the step a message last arrived on the link (0 at first)   (E)
   std::vector<std::uint8_t> alive;        // link_timeout: the links the receiver still counts         (E)
 
@@ -118,7 +122,7 @@ struct LinkState {
   std::span<const double> held_values(std::int32_t c) const {
     return std::span<const double>(held).subspan(static_cast<std::size_t>(c) * links(), links());
   }
-  std::int64_t link_sent(std::size_t e) const { return exchanges - down[e]; }
+  std::int64_t link_sent(std::size_t e) const { return exchanges - down[e] - unsent[e]; }
   // x(k) was replaced by measured values: links whose message of step k was delivered at once
   // (delay 0) hold the measured values
   void refresh_current(const History& history, std::int64_t k);

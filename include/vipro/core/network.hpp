@@ -84,6 +84,8 @@ struct NetworkDef {
   // topology "disk": the most links the receivers may hold at once (the scene's memory_limit_gib
   // sets it); a run whose agents gather until they hold more stops with core::LinkLimit
   std::int64_t max_links = std::numeric_limits<std::int64_t>::max();
+  // set by the model from protocol.trigger: the sends follow the broadcasts (the general exchange)
+  bool event_triggered = false;
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
   bool active() const {

@@ -16,7 +16,8 @@
 //     nothing, and a neighbour uses x̂_j as of step k - d. Its own term stays its true state.
 //
 // Saturation and the leader act on the row the law has just written, so every law, graph, gain and
-// network keeps them; the trigger changes what the neighbours hear (the uniform delay for now).
+// network keeps them; the trigger changes what the neighbours hear (under the uniform delay a
+// history of x̂; on a per-link network, messages only from the agents that broadcast).
 
 #include <cstdint>
 #include <string_view>
