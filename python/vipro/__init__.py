@@ -210,28 +210,32 @@ class Simulation(_EngineSimulation):
 
 # --- sweeps and analysis ----------------------------------------------------------------------
 
-def _sweep_row(metrics: dict) -> tuple:
+def _sweep_row(metrics: dict, dimensions: int) -> tuple:
     value = metrics.get("consensus_value")
-    first = value[0] if isinstance(value, list) and value else (value if isinstance(value, (int, float)) else math.nan)
+    values = value if isinstance(value, list) else [value]
+    per_coordinate = tuple(math.nan if c >= len(values) or values[c] is None else values[c] for c in range(dimensions))
     nan_if_none = lambda v: math.nan if v is None else v  # noqa: E731
     minus_if_none = lambda v: -1 if v is None else v  # noqa: E731
-    return (metrics.get("convergence_step") is not None, minus_if_none(metrics.get("convergence_step")),
-            metrics.get("settling_step") is not None, minus_if_none(metrics.get("settling_step")),
-            nan_if_none(metrics.get("final_disagreement")), nan_if_none(first), bool(metrics.get("diverged")),
-            metrics.get("verdict", ""), metrics.get("expectations_met") if metrics.get("expectations") else None)
+    return ((metrics.get("convergence_step") is not None, minus_if_none(metrics.get("convergence_step")),
+             metrics.get("settling_step") is not None, minus_if_none(metrics.get("settling_step")),
+             nan_if_none(metrics.get("final_disagreement"))) + per_coordinate +
+            (bool(metrics.get("diverged")), metrics.get("verdict", ""),
+             metrics.get("expectations_met") if metrics.get("expectations") else None))
 
 
-_SWEEP_FIELDS = [("converged", "?"), ("convergence_step", "<i8"), ("settled", "?"), ("settling_step", "<i8"),
-                 ("final_disagreement", "<f8"), ("consensus_value", "<f8"), ("diverged", "?"),
-                 ("verdict", "U16"), ("expected", "O")]  # expected: None when the scene expects nothing
+def _sweep_fields(dimensions: int) -> list:
+    values = [("consensus_value", "<f8")] if dimensions == 1 else [("consensus_value_x", "<f8"), ("consensus_value_y", "<f8")]
+    return ([("converged", "?"), ("convergence_step", "<i8"), ("settled", "?"), ("settling_step", "<i8"),
+             ("final_disagreement", "<f8")] + values +
+            [("diverged", "?"), ("verdict", "U16"), ("expected", "O")])  # expected: None when nothing is expected
 
 
 def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], jobs: int | None = None,
           **overrides: Any) -> np.ndarray:
     """Runs every combination of the values in `vary` (dotted keys, as overrides) and returns one
     row per run as a structured array: the varied keys, then converged, convergence_step (-1:
-    none), settled, settling_step, final_disagreement, consensus_value, diverged, verdict and
-    expected (None for a scene with no [expect]). jobs: threads (default: the cores); the engine runs them in parallel.
+    none), settled, settling_step, final_disagreement, consensus_value (2-D: consensus_value_x and
+    consensus_value_y), diverged, verdict and expected (None for a scene with no [expect]). jobs: threads (default: the cores); the engine runs them in parallel.
 
     `scene` is a path or TOML text (each run loads it with its overrides) or a Scene loaded from a
     file. Varying `seed` redraws x(0) and, for a random graph without network.graph_seed, the
@@ -252,7 +256,7 @@ def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], j
         sets = dict(base)
         sets.update(zip(keys, values))
         s = load(source, **sets)
-        return _sweep_row(json.loads(_vipro.run_summary(s)))
+        return _sweep_row(json.loads(_vipro.run_summary(s)), s.dimensions)
 
     workers = jobs or os.cpu_count() or 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
@@ -261,7 +265,8 @@ def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], j
     for i, k in enumerate(keys):
         column = np.asarray([c[i] for c in combos])
         key_fields.append((k, column.dtype if column.dtype.kind != "U" else f"U{max(1, column.dtype.itemsize // 4)}"))
-    out = np.empty(len(combos), dtype=key_fields + _SWEEP_FIELDS)
+    dimensions = load(source, **base).dimensions
+    out = np.empty(len(combos), dtype=key_fields + _sweep_fields(dimensions))
     for r, (values, row) in enumerate(zip(combos, rows)):
         out[r] = tuple(values) + row
     return out

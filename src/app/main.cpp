@@ -59,7 +59,7 @@ CLI::App* add_analyze(CLI::App& cli, AnalyzeOptions& analyze) {
 CLI::App* add_sweep(CLI::App& cli, SweepOptions& sweep) {
   CLI::App* sweep_cmd = cli.add_subcommand("sweep", "Run the Cartesian product of --vary values on all cores, one CSV row per run");
   sweep_cmd->add_option("scene", sweep.scene, "Scene file (TOML); default: the built-in scene");
-  sweep_cmd->add_option("--vary", sweep.vary, "KEY=LIST: LO:HI (whole numbers), LO:HI:N (N values) or a,b,c")
+  sweep_cmd->add_option("--vary", sweep.vary, "KEY=LIST: LO:HI (whole numbers), LO:HI:step=S, LO:HI:N (N values) or a,b,c")
       ->type_name("KEY=LIST")
       ->required()
       ->allow_extra_args(false);

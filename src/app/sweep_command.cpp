@@ -174,11 +174,15 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
     std::fprintf(stderr,
                  "warning: --vary seed also redraws the random graph of every run (network.graph_seed defaults to "
                  "seed); --set network.graph_seed=N keeps one graph and varies only the initial states\n");
+  if (varies_seed && first.links_use_seed && !o.quiet && ranks.rank == 0)
+    std::fprintf(stderr,
+                 "note: --vary seed also redraws every link's losses, jitter and drawn delays (network.link_seed "
+                 "defaults to seed); --set network.link_seed=N keeps one network and varies only the initial states\n");
   const fs::path out = o.out.empty() ? fs::path("renders") / first.name / "sweep.csv" : fs::path(o.out);
   if (fs::is_directory(out)) throw InputError("--out", 0, 0, out.string() + " is a folder, expected a file name");
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool physics = o.with_physics;
-  const std::string header = sweep::header(plan.keys, physics);
+  const std::string header = sweep::header(plan.keys, physics, first.consensus.dimensions());
 
   const bool writer = ranks.rank == 0;
   const SweepFiles files(out);

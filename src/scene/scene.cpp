@@ -124,6 +124,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   const bool drawn = !init.has("values");
   const double low = init.number("low", -5.0, -1e300, 1e300), high = init.number("high", 5.0, -1e300, 1e300);
   const bool graph_uses_seed = network.topology == core::Topology::random && !net.has("graph_seed");
+  const bool links_use_seed = def.network.active() && !net.has("link_seed");
   def.gain = read_gain(gain);  // sections in a fixed order: which error is reported first never changes
   def.protocol = read_protocol(proto, network.agents, network.dimensions, steps);
   def.initial_velocity = read_initial_velocities(init, network.agents, network.dimensions,
@@ -201,6 +202,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .initial_low = low,
                  .initial_high = high,
                  .graph_uses_seed = graph_uses_seed,
+                 .links_use_seed = links_use_seed,
                  .warnings = std::move(warnings)};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position

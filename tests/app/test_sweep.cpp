@@ -44,6 +44,14 @@ TEST_CASE("plan: lists, ranges and counts; the last key varies fastest", "[sweep
   CHECK(p.key_index("seed") == 1);
   CHECK(p.key_index("gain.value") == -1);
   CHECK(expand_values("0.1:0.2:3", "w", 0) == std::vector<std::string>{"0.10000000000000001", "0.15000000000000002", "0.20000000000000001"});
+  CHECK(expand_values("0.1:0.2:n=3", "w", 0) == expand_values("0.1:0.2:3", "w", 0));
+  // a step: whole numbers stay whole, HI is included when on the grid, each value is LO + i S
+  CHECK(expand_values("0:80:step=10", "w", 0) == std::vector<std::string>{"0", "10", "20", "30", "40", "50", "60", "70", "80"});
+  CHECK(expand_values("0:25:step=10", "w", 0) == std::vector<std::string>{"0", "10", "20"});
+  CHECK(expand_values("0:0.3:step=0.1", "w", 0) ==
+        std::vector<std::string>{"0", "0.10000000000000001", "0.20000000000000001", "0.30000000000000004"});
+  CHECK_THROWS_WITH(expand_values("0:8:step=0", "w", 0), Catch::Contains("a step S > 0"));
+  CHECK_THROWS_WITH(expand_values("0:8:step=x", "w", 0), Catch::Contains("LO:HI:step=S"));
 }
 
 TEST_CASE("plan: bad lists are refused at their position", "[sweep]") {
@@ -145,4 +153,20 @@ TEST_CASE("fingerprint: the same sweep matches; another scene text, --set, --var
   REQUIRE(back);
   CHECK(back->difference(a).empty());
   CHECK_FALSE(Fingerprint::read(file.string() + ".none"));
+}
+
+TEST_CASE("a run of a scene that expects nothing has no expected value; a 2-D run one value per coordinate", "[sweep]") {
+  const Plan plan = make_plan({"seed=1:2"});
+  vipro::metrics::Summary s;
+  s.dimensions = 2;
+  s.convergence_step = s.settling_step = 10;
+  s.consensus_value = {0.5, -0.25};
+  const Record r = from_run(0, plan.assignment(0), s, {}, false);
+  CHECK_FALSE(r.judged);
+  CHECK(r.row.find(",0.5,-0.25,") != std::string::npos);
+  CHECK(r.row.substr(r.row.size() - 3) == ",,\n");
+  CHECK(header(plan.keys, false, 2).find(",consensus_value_x,consensus_value_y,") != std::string::npos);
+  CHECK(header(plan.keys, false, 1).find(",consensus_value,drift,") != std::string::npos);
+  const std::string table = summary_csv(plan, {r, from_run(1, plan.assignment(1), s, {}, false)});
+  CHECK(table.substr(table.size() - 3) == ",,\n");  // the group's expected fractions: empty, not 0
 }

@@ -241,5 +241,8 @@ vipro_cli("/dev/zero is not a font" ARGS run --set "render.font=\"/dev/zero\"" -
   EXIT 2 STDERR "render.font: '/dev/zero' is not a regular file" ABSENT ${cli_work}/font-zero)
 vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml
   --vary seed=1:2 --vary network.delay=0:80:10 --out ${cli_work}/vary-label.csv
-  EXIT 2 STDERR "--vary\\[2\\] network.delay, value '8.8888888888888893': network.delay: expected an integer"
+  EXIT 2 STDERR "--vary\\[2\\] network.delay, value '8.8888888888888893': network.delay: expected an integer.*write LO:HI:step=S, as in network.delay=0:80:step=10"
   ABSENT ${cli_work}/vary-label.csv)
+vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --set physics.enabled=false
+  --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
+  EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")

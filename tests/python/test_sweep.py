@@ -30,3 +30,10 @@ def test_analyze_gives_the_report(scenes):
     report = vipro.analyze(scenes / "paper" / "02-constant-d10.toml")
     assert report["laplacian"]["lambda2"] == pytest.approx(1.0)
     assert report["delay"] == 10 and report["measured"]["verdict"] == "settled"
+
+
+def test_a_two_dimensional_sweep_has_a_consensus_value_per_coordinate(scenes):
+    rows = vipro.sweep(scenes / "examples" / "plane-rendezvous.toml", vary={"seed": [1, 2]}, physics={"enabled": False})
+    assert "consensus_value_x" in rows.dtype.names and "consensus_value_y" in rows.dtype.names
+    one = vipro.run(vipro.load(scenes / "examples" / "plane-rendezvous.toml", seed=2, physics={"enabled": False}))
+    assert [rows[1]["consensus_value_x"], rows[1]["consensus_value_y"]] == one.metrics["consensus_value"]

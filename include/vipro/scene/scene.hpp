@@ -47,6 +47,7 @@ struct Model {
   bool initial_drawn = true;      // false: initial.values
   double initial_low = -5.0, initial_high = 5.0;
   bool graph_uses_seed = false;   // a random graph drawn from `seed` (no network.graph_seed)
+  bool links_use_seed = false;    // per-link draws (loss, jitter, drawn delays, fading) from `seed` (no network.link_seed)
   // valid but questionable settings (a gain past the convexity bound, τ = 0); printed unless --quiet
   std::vector<std::string> warnings;
 };

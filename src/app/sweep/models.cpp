@@ -1,5 +1,7 @@
 #include "models.hpp"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -59,8 +61,13 @@ void Models::validate_each_value() const {
         parse(sets);
       } catch (const InputError& e) {
         if (e.file().rfind(label, 0) != 0) throw;
-        throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0,
-                         e.message());
+        std::string why = e.message();
+        // the trap: LO:HI:N reads N as a count, and a whole-number key then gets fractions
+        if (why.find("expected an integer") != std::string::npos && plan_.spellings[k].find("step=") == std::string::npos &&
+            std::count(plan_.spellings[k].begin(), plan_.spellings[k].end(), ':') == 2)
+          why += " (LO:HI:N gives N evenly spaced values; for values a step apart write LO:HI:step=S, as in " +
+                 plan_.keys[k] + "=0:80:step=10)";
+        throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0, why);
       }
     }
 }

@@ -9,13 +9,47 @@
 
 namespace vipro::app::sweep {
 
+namespace {
+
+// LO, LO + S, LO + 2S, ... up to HI (within a millionth of a step, so 0:1:step=0.1 ends at 1);
+// each value LO + i S, not a running sum; whole numbers print as such
+std::vector<std::string> stepped(double lo, double hi, double step) {
+  std::vector<std::string> out;
+  const double count = std::floor((hi - lo) / step * (1.0 + 1e-12) + 1e-6);
+  const bool whole = lo == std::floor(lo) && step == std::floor(step);
+  for (long long i = 0; i <= static_cast<long long>(count); ++i) {
+    const double v = lo + static_cast<double>(i) * step;
+    if (whole) {
+      out.push_back(std::to_string(static_cast<long long>(v)));
+    } else {
+      std::string s;
+      io::append_number(s, v);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::string> expand_values(const std::string& list, const std::string& where, std::size_t offset) {
   std::vector<std::string> out;
   if (list.find(':') != std::string::npos && list.find(',') == std::string::npos && list.find('[') == std::string::npos) {
-    double lo = 0, hi = 0;
+    double lo = 0, hi = 0, step = 0;
     long long n = 0;
     char tail = 0;
-    const int got = std::sscanf(list.c_str(), "%lf:%lf:%lld%c", &lo, &hi, &n, &tail);
+    int used = 0;
+    // LO:HI:step=S, the values a step S apart
+    if (std::sscanf(list.c_str(), "%lf:%lf:step=%lf%n", &lo, &hi, &step, &used) == 3 &&
+        used == static_cast<int>(list.size())) {
+      if (!(step > 0.0) || !std::isfinite(lo) || !std::isfinite(hi) || hi < lo || (hi - lo) / step > 1e7)
+        throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
+                         "LO:HI:step=S needs LO <= HI and a step S > 0 that gives at most 10^7 values");
+      return stepped(lo, hi, step);
+    }
+    const bool named = std::sscanf(list.c_str(), "%lf:%lf:n=%lld%n", &lo, &hi, &n, &used) == 3 &&
+                       used == static_cast<int>(list.size());
+    const int got = named ? 3 : std::sscanf(list.c_str(), "%lf:%lf:%lld%c", &lo, &hi, &n, &tail);
     if (got == 2 && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7) {
       for (long long v = static_cast<long long>(lo); v <= static_cast<long long>(hi); ++v) out.push_back(std::to_string(v));
       return out;
@@ -29,7 +63,8 @@ std::vector<std::string> expand_values(const std::string& list, const std::strin
       return out;
     }
     throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
-                     "expected LO:HI (whole numbers, inclusive), LO:HI:N (N values), or a comma-separated list");
+                     "expected LO:HI (whole numbers, inclusive), LO:HI:step=S (a step S apart), LO:HI:N or "
+                     "LO:HI:n=N (N values, evenly spaced), or a comma-separated list");
   }
   std::size_t start = 0;
   while (start <= list.size()) {
@@ -54,6 +89,7 @@ Plan make_plan(const std::vector<std::string>& vary) {
     if (std::find(p.keys.begin(), p.keys.end(), key) != p.keys.end())
       throw InputError(where, 1, 1, "the key '" + key + "' is varied twice");
     p.keys.push_back(key);
+    p.spellings.push_back(v.substr(eq + 1));
     p.values.push_back(expand_values(v.substr(eq + 1), where, eq + 1));
   }
   p.runs = 1;

@@ -26,11 +26,12 @@ std::string number_field(double v) {
 
 }  // namespace
 
-std::string header(const std::vector<std::string>& keys, bool physics) {
+std::string header(const std::vector<std::string>& keys, bool physics, std::int32_t dimensions) {
   std::string h = "run";
   for (const auto& k : keys) h += "," + k;
-  h += ",converged,convergence_step,settled,settling_step,final_disagreement,consensus_value,drift,diverged,"
-       "divergence_step,threshold,verdict,growth_rate";
+  h += ",converged,convergence_step,settled,settling_step,final_disagreement,";
+  h += dimensions == 2 ? "consensus_value_x,consensus_value_y" : "consensus_value";
+  h += ",drift,diverged,divergence_step,threshold,verdict,growth_rate";
   if (physics)
     h += ",physical_convergence_step,physical_settling_step,tracking_rms,tracking_max,collisions,physical_verdict";
   return h + ",expected,expected_if_settled\n";
@@ -44,7 +45,9 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   rec.settled = s.settling_step;
   rec.failed = metrics::is_failure(s.verdict);
   // as written (first-hit), and with every first-hit claim judged on the settling step instead
-  rec.expected = metrics::judge(expect, s).pass;
+  const metrics::Judgement judged = metrics::judge(expect, s);
+  rec.judged = !judged.checks.empty();
+  rec.expected = judged.pass;
   metrics::Summary on_settling = s;
   on_settling.convergence_step = s.settling_step;
   rec.expected_if_settled = metrics::judge(expect, on_settling).pass;
@@ -57,7 +60,9 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   r += s.settled() ? ",true," : ",false,";
   r += step_field(s.settling_step) + ",";
   r += number_field(s.final_disagreement) + ",";
-  r += (s.consensus_value.empty() ? std::string() : number_field(s.consensus_value[0])) + ",";
+  for (std::int32_t c = 0; c < s.dimensions; ++c)  // one column per coordinate, empty when it diverged
+    r += (static_cast<std::size_t>(c) < s.consensus_value.size() ? number_field(s.consensus_value[static_cast<std::size_t>(c)])
+                                                               : std::string()) + ",";
   r += (s.diverged ? std::string() : number_field(s.drift)) + ",";
   r += s.diverged ? "true," : "false,";
   r += step_field(s.divergence_step) + ",";
@@ -70,8 +75,8 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
          (p ? std::to_string(p->robot_contacts + p->wall_contacts) : "") + "," +
          (p ? csv_field(std::string(metrics::to_string(p->verdict))) : "");
   }
-  r += rec.expected ? ",true" : ",false";
-  r += rec.expected_if_settled ? ",true\n" : ",false\n";
+  if (!rec.judged) r += ",,\n";  // nothing to expect: neither true nor false
+  else r += std::string(rec.expected ? ",true" : ",false") + (rec.expected_if_settled ? ",true\n" : ",false\n");
   rec.values = std::move(values);
   return rec;
 }

@@ -16,13 +16,14 @@ struct Record {
   std::vector<std::string> values;              // the plan's values of this run
   std::optional<std::int64_t> first_hit, settled;
   bool failed = false;             // verdict unstable or diverged
-  bool expected = false;           // the scene's [expect] held (metrics::judge)
+  bool judged = true;              // the scene expects something ([expect] has checks)
+  bool expected = false;           // the scene's [expect] held (metrics::judge); CSV: empty unless judged
   bool expected_if_settled = false;  // ... with every first-hit claim judged on the settling step
   std::string row;                 // the CSV line, newline included
 };
 
 // the columns after run and the varied keys
-std::string header(const std::vector<std::string>& keys, bool physics);
+std::string header(const std::vector<std::string>& keys, bool physics, std::int32_t dimensions = 1);  // 2-D: x and y values
 Record from_run(std::int64_t run, std::vector<std::string> values, const metrics::Summary& s,
                 const metrics::ExpectDef& expect, bool physics);
 

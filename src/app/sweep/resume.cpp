@@ -67,6 +67,7 @@ std::optional<Record> parse_row(const std::string& line, const std::string& head
   const auto verdict = metrics::parse_verdict(f[cols.verdict]);
   if (!verdict) return std::nullopt;
   r.failed = metrics::is_failure(*verdict);
+  r.judged = !f[cols.expected].empty();
   r.expected = f[cols.expected] == "true";
   r.expected_if_settled = f[cols.expected_settled] == "true";
   r.row = line + "\n";

@@ -20,6 +20,7 @@ namespace {
 
 struct Group {
   std::int64_t count = 0, converged = 0, settled = 0, expected = 0, expected_settled = 0, failed = 0;  // failed: unstable or diverged
+  std::int64_t judged = 0;  // runs whose scene expects something
   std::vector<double> hit, set;
 };
 
@@ -50,8 +51,9 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     if (r.first_hit) ++g.converged, g.hit.push_back(static_cast<double>(*r.first_hit));
     if (r.settled) ++g.settled, g.set.push_back(static_cast<double>(*r.settled));
     g.failed += r.failed;
-    g.expected += r.expected;
-    g.expected_settled += r.expected_if_settled;
+    g.judged += r.judged;
+    g.expected += r.judged && r.expected;
+    g.expected_settled += r.judged && r.expected_if_settled;
   }
   std::string out;
   for (std::size_t k : group_keys) out += plan.keys[k] + ",";
@@ -66,8 +68,8 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     out += (key.empty() ? "" : key + ",") + std::to_string(g.count) + "," + fraction(g.converged, g.count) + "," +
            fraction(g.settled, g.count) + "," + q(g.hit, 0.1) + "," + q(g.hit, 0.5) + "," + q(g.hit, 0.9) + "," +
            q(g.set, 0.1) + "," + q(g.set, 0.5) + "," + q(g.set, 0.9) + "," + fraction(g.failed, g.count) + "," +
-           fraction(g.expected, g.count) + "," +
-           fraction(g.expected_settled, g.count) + "\n";
+           (g.judged ? fraction(g.expected, g.judged) + "," + fraction(g.expected_settled, g.judged) : std::string(",")) +
+           "\n";
   }
   return out;
 }
