@@ -17,16 +17,7 @@ std::string describe_gain(const scene::Model& m) {
 }
 
 std::string describe_delay(const scene::Model& m) {
-  const core::NetworkDef& net = m.consensus.def().network;
-  std::string s;
-  if (net.link_delay.empty()) {
-    s = std::to_string(m.consensus.delay());
-  } else {
-    const auto [lo, hi] = std::minmax_element(net.link_delay.begin(), net.link_delay.end());
-    s = *lo == *hi ? std::to_string(*lo) : std::to_string(*lo) + ".." + std::to_string(*hi);
-  }
-  if (net.jitter != core::Jitter::none) s += "+j" + std::to_string(net.jitter_max);
-  return s;
+  return m.consensus.def().network.delay_label(m.consensus.delay());
 }
 
 std::string describe_loss(const scene::Model& m) {

@@ -185,8 +185,8 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
 }
 
 // everything a run may leave in its output folder; a folder that holds anything else is refused
-constexpr std::array<std::string_view, 12> run_outputs = {
-    "states.csv", "robots.csv", "messages.csv", "network.csv", "metrics.json", "frames", "video.mp4",
+constexpr std::array<std::string_view, 13> run_outputs = {
+    "states.csv", "robots.csv", "messages.csv", "network.csv", "graph.csv", "metrics.json", "frames", "video.mp4",
     "states.png", "disagreement.png", "gain.png", "connectivity.png", ".ffmpeg.log"};
 
 }  // namespace
@@ -277,6 +277,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     const metrics::Judgement judgement = metrics::judge(model.expect, summary);
     const std::vector<metrics::Check>& checks = judgement.checks;
     io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
+    io::write_file(staging / "graph.csv", io::graph_csv(model));
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
@@ -297,7 +298,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
       if (robots) files += "robots.csv, ";
       if (messages) files += "messages.csv, ";
       if (network) files += "network.csv, ";
-      files += "metrics.json";
+      files += "graph.csv, metrics.json";
       if (render) files += render->written();
       std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
     }

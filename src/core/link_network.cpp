@@ -48,6 +48,18 @@ void LinkState::refresh_current(const History& h, std::int64_t k) {
       }
 }
 
+std::string NetworkDef::delay_label(std::int32_t base_delay) const {
+  std::string s;
+  if (link_delay.empty()) {
+    s = std::to_string(base_delay);
+  } else {
+    const auto [lo, hi] = std::minmax_element(link_delay.begin(), link_delay.end());
+    s = *lo == *hi ? std::to_string(*lo) : std::to_string(*lo) + ".." + std::to_string(*hi);
+  }
+  if (jitter != Jitter::none) s += "+j" + std::to_string(jitter_max);
+  return s;
+}
+
 ExchangeKind exchange_kind(const NetworkDef& net, std::int32_t base_delay) {
   std::int32_t longest = base_delay;
   for (std::int32_t d : net.link_delay) longest = std::max(longest, d);

@@ -73,6 +73,28 @@ void StatesWriter::write_row(const core::ConsensusState& s) {
   file_.write(line_);
 }
 
+std::string graph_csv(const scene::Model& model) {
+  const core::Graph& g = model.consensus.graph();
+  const core::NetworkDef& net = model.consensus.def().network;
+  std::string out = "from,to,weight,delay\n";
+  for (std::int32_t i = 0; i < g.agents(); ++i) {
+    const auto from = g.neighbours(i);
+    const auto weight = g.weights(i);
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      const auto e = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]) + k;
+      append_integer(out, from[k]);
+      out += ',';
+      append_integer(out, i);
+      out += ',';
+      append_number(out, weight[k]);
+      out += ',';
+      append_integer(out, net.link_delay.empty() ? model.consensus.delay() : net.link_delay[e]);
+      out += '\n';
+    }
+  }
+  return out;
+}
+
 void StatesWriter::on_step(const sim::StepView& v) {
   const std::int64_t k = v.consensus.step();
   if (k % every_ == 0 || k == steps_) write_row(v.consensus);
@@ -275,10 +297,12 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   if (s.network) {
     const metrics::NetworkSummary& n = *s.network;
     j["network"] = {{"messages", n.messages}, {"lost", n.lost}, {"loss_rate", n.loss_rate},
-                    {"mean_age", n.mean_age}, {"max_age", n.max_age},
-                    {"link_mean_age", n.link_mean_age.empty() ? json(nullptr) : json(n.link_mean_age)},
-                    {"link_max_age", n.link_max_age.empty() ? json(nullptr) : json(n.link_max_age)},
-                    {"link_loss_rate", n.link_loss_rate.empty() ? json(nullptr) : json(n.link_loss_rate)}};
+                    {"mean_age", n.mean_age}, {"max_age", n.max_age}};
+    json links = json::array();
+    for (const metrics::NetworkSummary::Link& l : n.links)
+      links.push_back({{"from", l.from}, {"to", l.to}, {"mean_age", l.mean_age}, {"max_age", l.max_age},
+                       {"loss_rate", l.loss_rate}});
+    j["network"]["links"] = n.links.empty() ? json(nullptr) : links;
     if (n.radio_blocked) j["network"]["radio_blocked"] = *n.radio_blocked;
     if (n.connectivity) {
       const auto& c = *n.connectivity;

@@ -344,7 +344,7 @@ void draw_hud(const FrameSnapshot& s, std::int32_t width, float u, DrawList& d) 
   else if (s.below_since)
     w3 = d.text(14 * u + w + w2, 25 * u, "    settled since " + std::to_string(*s.below_since) + " (so far)", 17.0f * u,
                 settle_ink);
-  const float wd = d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + std::to_string(s.delay), 17.0f * u, ink, 1.0f);
+  const float wd = d.text(static_cast<float>(width) - 14 * u, 25 * u, "d = " + s.delay, 17.0f * u, ink, 1.0f);
   if (!s.robots_status.empty()) {  // right-aligned before "d = ", never over the left part
     const Rgba tone = s.robots_tone == 0 ? good : s.robots_tone == 1 ? amber : bad;
     const float right = static_cast<float>(width) - 14 * u - wd - 24 * u;

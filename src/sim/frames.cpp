@@ -25,7 +25,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.min_x = arena.min_x, snap_.min_y = arena.min_y, snap_.max_x = arena.max_x, snap_.max_y = arena.max_y;
   snap_.steps = m.steps;
   snap_.threshold = threshold(m);
-  snap_.delay = c.delay();
+  snap_.delay = c.def().network.delay_label(c.delay());
   snap_.caption = std::move(caption);
   snap_.shape = {m.robots.shape == physics::Shape::disc, m.robots.length, m.robots.width, m.robots.radius,
                  m.robots.wheel_base};

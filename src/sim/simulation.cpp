@@ -350,10 +350,12 @@ metrics::Summary Stepper::Impl::summary() const {
     if (watch) n.connectivity = watch->summary();
     if (!l.dynamic && l.links() <= 1000)  // a disk's links come and go: no figures per link
       for (std::size_t e = 0; e < l.links(); ++e) {
-        n.link_mean_age.push_back(static_cast<double>(l.age_sum[e]) / steps);
-        n.link_max_age.push_back(l.age_max[e]);
         const auto sent = l.link_sent(e);
-        n.link_loss_rate.push_back(sent > 0 ? static_cast<double>(l.lost[e]) / static_cast<double>(sent) : 0.0);
+        n.links.push_back({.from = cons.graph().neighbours()[e],
+                           .to = l.receiver[e],
+                           .mean_age = static_cast<double>(l.age_sum[e]) / steps,
+                           .max_age = l.age_max[e],
+                           .loss_rate = sent > 0 ? static_cast<double>(l.lost[e]) / static_cast<double>(sent) : 0.0});
       }
     s.network = n;
   }

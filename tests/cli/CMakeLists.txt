@@ -141,6 +141,9 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
+vipro_cli("every run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
+  --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
+  EXPECT_FILES ${cli_work}/graph-csv/graph.csv)
 vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/protocols/second-order-robots.toml
   --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)

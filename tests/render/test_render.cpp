@@ -41,7 +41,7 @@ double psnr(const render::Image& a, const render::Image& b) {
 // a fixed scene: three robots in a row, their links, values in flight, ghosts and trails
 render::FrameSnapshot fixed_snapshot() {
   render::FrameSnapshot s;
-  s.step = 120, s.steps = 400, s.time = 6.0, s.gain = 0.05, s.disagreement = 0.5, s.threshold = 0.001, s.delay = 10;
+  s.step = 120, s.steps = 400, s.time = 6.0, s.gain = 0.05, s.disagreement = 0.5, s.threshold = 0.001, s.delay = "10";
   s.caption = "ring of 3 agents · delay 10";
   s.min_x = -1.5, s.max_x = 1.5, s.min_y = -1.0, s.max_y = 1.0;
   s.robots = {{-0.8, -0.5, 0.3, -0.6, -0.5, -0.9, -0.5, false, {}}, {0.0, 0.0, 1.2, 0.1, 0.0, 0.2, 0.1, false, {}}, {0.8, 0.5, -2.0, 0.7, 0.5, 0.5, 0.5, false, {}}};

@@ -489,3 +489,28 @@ enabled = false
   CHECK(json.find("\"velocities\"") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("graph.csv lists every link with its weight and delay; metrics.json's links say who to whom", "[sim][io]") {
+  const scene::Model m = scene::load_string(R"(
+steps = 30
+[network]
+agents = 3
+topology = "path"
+delay = 4
+loss = 0.5
+[physics]
+enabled = false
+)", "links.toml");
+  CHECK(io::graph_csv(m) == "from,to,weight,delay\n1,0,1,4\n0,1,1,4\n2,1,1,4\n1,2,1,4\n");
+  const metrics::Summary s = sim::run(m);
+  REQUIRE(s.network);
+  REQUIRE(s.network->links.size() == 4);
+  CHECK((s.network->links[2].from == 2 && s.network->links[2].to == 1));
+  const std::string json = io::metrics_json(m, s, {});
+  const auto links = json.find("\"links\"");
+  REQUIRE(links != std::string::npos);
+  const std::string list = json.substr(links, json.find(']', links) - links);
+  for (const char* key : {"\"from\"", "\"to\"", "\"mean_age\"", "\"max_age\"", "\"loss_rate\""})
+    CHECK(list.find(key) != std::string::npos);
+  CHECK(json.find("link_mean_age") == std::string::npos);
+}

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "vipro/core/counter_rng.hpp"
@@ -104,6 +105,8 @@ struct NetworkDef {
     if (!active()) return base_delay;
     return longest_delay(base_delay) + (jitter == Jitter::none ? 0 : jitter_max);
   }
+  // the delays in words for summaries and frames: "50", "15..24" (per-link), "+j5" with jitter
+  std::string delay_label(std::int32_t base_delay) const;
   // stationary loss rate of the Gilbert–Elliott chain
   double ge_stationary_loss() const {
     const double bad = ge_good_to_bad / (ge_good_to_bad + ge_bad_to_good);

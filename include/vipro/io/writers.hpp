@@ -85,6 +85,11 @@ class MessagesWriter final : public sim::StepObserver, public core::MessageObser
   std::string line_;
 };
 
+// graph.csv: `from,to,weight,delay`, one row per link of the model's graph in the engine's order
+// (receiver by receiver), the base delay of each (jitter comes on top); a disk's header only, as
+// its links come from the radio step by step
+std::string graph_csv(const scene::Model& model);
+
 // the JSON text of metrics.json for one run and its checked expectations
 std::string metrics_json(const scene::Model& model, const metrics::Summary& summary,
                          const std::vector<metrics::Check>& checks);

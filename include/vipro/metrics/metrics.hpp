@@ -96,8 +96,14 @@ struct NetworkSummary {
   double loss_rate = 0.0;
   double mean_age = 0.0;       // steps, over links and steps
   std::int64_t max_age = 0;
-  std::vector<double> link_mean_age, link_loss_rate;  // (links)
-  std::vector<std::int64_t> link_max_age;             // (links)
+  // per link, for up to 1000 fixed links (none on a disk): who to whom, and its figures
+  struct Link {
+    std::int32_t from = 0, to = 0;
+    double mean_age = 0.0;     // steps, of the value the receiver used, over the run
+    std::int64_t max_age = 0;
+    double loss_rate = 0.0;    // of the messages sent on it
+  };
+  std::vector<Link> links;
   std::optional<std::int64_t> radio_blocked;          // with a radio: of the lost, those it did not carry
   // with a radio or link_timeout: the graph of mutual working links over the run
   // (core/connectivity.hpp), every step; λ₂ every output.every steps

@@ -51,7 +51,7 @@ struct FrameSnapshot {
   std::string trend;                  // "δ grows ×1.0012 per step" when δ's envelope grows, else ""
   std::string robots_status;          // "" without robots; "robots at their targets", "2 stuck: 3, 7", ...
   std::int32_t robots_tone = 0;       // 0 every robot at its target, 1 some not at theirs, 2 some stuck
-  std::int32_t delay = 0;
+  std::string delay;                  // "50", or per link "15..24+j5" (core::NetworkDef::delay_label)
   std::string caption;                // "ring of 6 agents · delay 50 · adaptive gain [0.02, 0.12]"
   // the arena
   double min_x = 0.0, min_y = 0.0, max_x = 1.0, max_y = 1.0;  // m
