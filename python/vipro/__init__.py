@@ -64,6 +64,17 @@ def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
     return out
 
 
+def _flatten_dict(overrides: Mapping[str, Any]) -> dict:
+    """{"network": {"delay": 20}} -> {"network.delay": 20}"""
+    out = {}
+    for key, value in overrides.items():
+        if isinstance(value, Mapping):
+            out.update({f"{key}.{k}": v for k, v in _flatten_dict(value).items()})
+        else:
+            out[key] = value
+    return out
+
+
 def load(path_or_text: str | os.PathLike | None = None, **overrides: Any) -> Scene:
     """A validated scene from a file, from TOML text, or (no argument) the built-in default.
 
@@ -235,7 +246,9 @@ def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], j
     """Runs every combination of the values in `vary` (dotted keys, as overrides) and returns one
     row per run as a structured array: the varied keys, then converged, convergence_step (-1:
     none), settled, settling_step, final_disagreement, consensus_value (2-D: consensus_value_x and
-    consensus_value_y), diverged, verdict and expected (None for a scene with no [expect]). jobs: threads (default: the cores); the engine runs them in parallel.
+    consensus_value_y), diverged, verdict and expected (None for a scene with no [expect]).
+    jobs: threads (default: the cores), which the engine runs side by side. Ctrl-C stops the runs
+    in progress within a step, starts no more, and raises KeyboardInterrupt.
 
     `scene` is a path or TOML text (each run loads it with its overrides) or a Scene loaded from a
     file. Varying `seed` redraws x(0) and, for a random graph without network.graph_seed, the
@@ -250,17 +263,28 @@ def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], j
         source = os.fspath(scene)
     keys = list(vary)
     combos = list(itertools.product(*(list(vary[k]) for k in keys)))
-    base = dict(overrides)
+    # nothing is rendered or written (as `vipro sweep`): the scene's output estimates do not apply
+    base = {"render.enabled": False, "output.states": False, "output.robots": False}
+    base.update(_flatten_dict(overrides))
+
+    stop = _vipro.StopToken()
 
     def one(values: tuple) -> tuple:
         sets = dict(base)
         sets.update(zip(keys, values))
         s = load(source, **sets)
-        return _sweep_row(json.loads(_vipro.run_summary(s)), s.dimensions)
+        return _sweep_row(json.loads(_vipro.run_summary(s, stop)), s.dimensions)
 
     workers = jobs or os.cpu_count() or 1
-    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        rows = list(pool.map(one, combos))
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers)
+    try:
+        futures = [pool.submit(one, c) for c in combos]
+        rows = [f.result() for f in futures]  # the main thread waits here, where Ctrl-C lands
+    except BaseException:
+        stop.stop()  # the runs in progress stop within a step; the others never start
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
     key_fields = []
     for i, k in enumerate(keys):
         column = np.asarray([c[i] for c in combos])

@@ -3,10 +3,39 @@
 // Ctrl-C (a pending KeyboardInterrupt stops the run by the exception the engine unwinds with, so
 // outputs are left as `vipro run` leaves them), and the caller's progress callback.
 
+#include <atomic>
+#include <stdexcept>
+
 #include "bindings.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::python {
+
+// A flag another thread raises to stop runs (vipro.sweep on Ctrl-C): the runs check it every step
+// without the GIL and stop by an exception, as an interrupted `vipro run` does.
+class StopToken {
+ public:
+  void stop() { stopped_.store(true, std::memory_order_relaxed); }
+  bool stopped() const { return stopped_.load(std::memory_order_relaxed); }
+
+ private:
+  std::atomic<bool> stopped_{false};
+};
+
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("the run was stopped") {}
+};
+
+class StopCheck final : public sim::StepObserver {
+ public:
+  explicit StopCheck(const StopToken& token) : token_(token) {}
+  void on_step(const sim::StepView&) override {
+    if (token_.stopped()) throw Stopped();
+  }
+
+ private:
+  const StopToken& token_;
+};
 
 class PythonChecks final : public sim::StepObserver {
  public:

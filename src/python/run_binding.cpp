@@ -135,16 +135,25 @@ void bind_run(py::module_& m) {
         py::arg("source"), py::arg("overrides") = std::vector<std::string>{},
         "`vipro analyze --json`'s report of the scene file at `source`");
   m.def("graph", [](const Scene& scene) { return graph_columns(*scene.model); }, py::arg("scene"));
+  py::class_<StopToken>(m, "StopToken", "stops the runs given it (vipro.sweep on Ctrl-C)")
+      .def(py::init<>())
+      .def("stop", &StopToken::stop)
+      .def_property_readonly("stopped", &StopToken::stopped);
+  py::register_exception<Stopped>(m, "Stopped", PyExc_RuntimeError);
   m.def("run_summary",
-        [](const Scene& scene) {
+        [](const Scene& scene, const StopToken* token) {
           metrics::Summary summary;
           {
             py::gil_scoped_release unlocked;
-            summary = sim::run(*scene.model);
+            std::optional<StopCheck> check;
+            std::vector<sim::StepObserver*> observers;
+            if (token) observers.push_back(&check.emplace(*token));
+            summary = sim::run(*scene.model, observers);
           }
           return io::metrics_json(*scene.model, summary, metrics::judge(scene.model->expect, summary).checks);
         },
-        py::arg("scene"), "metrics.json's text of one run, nothing recorded (what vipro.sweep runs)");
+        py::arg("scene"), py::arg("stop") = nullptr,
+        "metrics.json's text of one run, nothing recorded (what vipro.sweep runs); raises Stopped once stop is");
 }
 
 }  // namespace vipro::python
