@@ -211,6 +211,16 @@ void draw_arena(const FrameSnapshot& s, const Axes& a, float u, DrawList& d) {
     d.rect(x0 + len / 2, y0, len / 2, 2.5f * u, 0, ink);
     d.text(x0 + len / 2, y0 - 7 * u, tick_label(grid_step, grid_step) + " m", 13.0f * u, ink, 0.5f);
   }
+  // coordinates (m) at the grid lines, inside the top and left edges: x along the top, y down the
+  // left side, clear of the corner they share and of the scale bar in the bottom-left corner
+  const Rgba coordinate_ink{0.55f, 0.55f, 0.58f, 1};
+  const float label = 11.0f * u;
+  for (double x : gx)
+    if (X(x) > a.left + 30 * u && X(x) < a.right - 12 * u)
+      d.text(X(x), a.top + 14 * u, tick_label(x, grid_step), label, coordinate_ink, 0.5f);
+  for (double y = std::ceil(s.min_y / grid_step) * grid_step; y <= s.max_y; y += grid_step)
+    if (Y(y) > a.top + 26 * u && Y(y) < a.bottom - 40 * u)
+      d.text(a.left + 5 * u, Y(y) + 4 * u, tick_label(y, grid_step), label, coordinate_ink, 0.0f);
 }
 
 // the static obstacles: filled grey, outlined darker
@@ -269,6 +279,14 @@ void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, flo
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];
     const double x = p.x + (q.x - p.x) * m.progress, y = p.y + (q.y - p.y) * m.progress;
     d.disc(X(x), Y(y), 2.6f * u, with_alpha(agent_colour(def, m.from), 0.85f));
+  }
+  for (const Message& m : s.lost) {  // a cross in the sender's colour where the lost value would be
+    const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
+    const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];
+    const float x = X(p.x + (q.x - p.x) * m.progress), y = Y(p.y + (q.y - p.y) * m.progress), r = 3.2f * u;
+    const Rgba c = with_alpha(agent_colour(def, m.from), 0.9f);
+    d.line(x - r, y - r, x + r, y + r, 1.4f * u, c);
+    d.line(x - r, y + r, x + r, y - r, 1.4f * u, c);
   }
 }
 
@@ -402,6 +420,10 @@ void draw_caption(const FrameSnapshot& s, const FrameLayout& L, DrawList& d) {
   y += step;
   d.text(cx, y, s.event_triggered ? "outer ring: broadcast at this step" : "dots: values in flight along the links", size,
          faint);
+  if (s.lossy && !s.event_triggered) {
+    y += step;
+    d.text(cx, y, "crosses: values lost on their link", size, faint);
+  }
 }
 
 }  // namespace

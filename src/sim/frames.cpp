@@ -53,6 +53,17 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.plot_hi = *std::max_element(x0.begin(), x0.end());
   if (!(snap_.plot_hi > snap_.plot_lo)) snap_.plot_lo -= 1, snap_.plot_hi += 1;
   message_spacing_ = std::max<std::int64_t>(1, (c.delay() + 2) / 3);
+  // lost messages: watched where the frames draw values in flight and links lose some (the ring of
+  // H + 1 steps is E bytes a step, so not for graphs too large to draw their links anyway)
+  const core::NetworkDef& net = c.def().network;
+  const auto e_count = static_cast<std::size_t>(c.graph().edge_count());
+  const std::int64_t window = net.history_depth(c.delay()) + 1;
+  snap_.lossy = (net.loss_model != core::LossModel::none || net.radio.on) && c.graph().topology() != core::Topology::disk;
+  if (snap_.lossy && !c.def().protocol.event_triggered() && static_cast<double>(e_count) * static_cast<double>(window) <= 5e7) {
+    loss_window_ = window;
+    lost_ring_.assign(e_count * static_cast<std::size_t>(window), 0);
+    lost_seen_.assign(e_count, 0);
+  }
   scale_ = std::fmax(c.initial_disagreement(), snap_.threshold);
   for (std::int32_t d = 0; d < c.dimensions(); ++d) {
     double mean = 0.0;
@@ -113,6 +124,7 @@ const std::vector<double>& FrameSource::believed(const core::ConsensusState& s) 
 void FrameSource::place_messages(std::int64_t k) {
   const core::Consensus& c = model_.consensus;
   snap_.messages.clear();
+  snap_.lost.clear();
   const core::NetworkDef& net = c.def().network;
   auto delay_of = [&](std::int64_t e) -> std::int64_t {
     if (e < 0) return 0;  // no such link: nothing in flight
@@ -124,8 +136,13 @@ void FrameSource::place_messages(std::int64_t k) {
     const std::int64_t d_ij = delay_of(edge_links_[q][0]), d_ji = delay_of(edge_links_[q][1]);
     for (std::int64_t sent = k / message_spacing_ * message_spacing_; sent > k - std::max(d_ij, d_ji) && sent >= 0;
          sent -= message_spacing_) {
-      if (sent > k - d_ij) snap_.messages.push_back({i, j, static_cast<double>(k - sent) / static_cast<double>(d_ij)});
-      if (sent > k - d_ji) snap_.messages.push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
+      // a value lost at its send step is drawn as a cross where it would be, not as a dot
+      if (sent > k - d_ij)
+        (lost_at(sent, edge_links_[q][0]) ? snap_.lost : snap_.messages)
+            .push_back({i, j, static_cast<double>(k - sent) / static_cast<double>(d_ij)});
+      if (sent > k - d_ji)
+        (lost_at(sent, edge_links_[q][1]) ? snap_.lost : snap_.messages)
+            .push_back({j, i, static_cast<double>(k - sent) / static_cast<double>(d_ji)});
     }
   }
 }
@@ -183,10 +200,27 @@ void FrameSource::watch_verdicts(const StepView& v) {
   }
 }
 
+void FrameSource::watch_losses(const core::ConsensusState& s) {
+  const core::LinkState* l = s.links();
+  if (loss_window_ == 0 || l == nullptr || l->dynamic) return;
+  const std::size_t e_count = l->links(), slot = static_cast<std::size_t>(s.step() % loss_window_) * e_count;
+  for (std::size_t e = 0; e < e_count; ++e) {
+    lost_ring_[slot + e] = l->lost[e] != lost_seen_[e] ? 1 : 0;
+    lost_seen_[e] = l->lost[e];
+  }
+}
+
+bool FrameSource::lost_at(std::int64_t sent, std::int64_t link) const {
+  if (loss_window_ == 0 || link < 0 || sent < 0) return false;
+  const auto e_count = lost_seen_.size();
+  return lost_ring_[static_cast<std::size_t>(sent % loss_window_) * e_count + static_cast<std::size_t>(link)] != 0;
+}
+
 void FrameSource::on_step(const StepView& v) {
   const core::ConsensusState& s = v.consensus;
   const std::int64_t k = s.step();
   watch_verdicts(v);
+  watch_losses(s);
   // the first hit is watched on every step, not only on frames
   const bool below = s.disagreement() <= snap_.threshold;
   if (!snap_.first_hit && k >= 1 && below) snap_.first_hit = k;

@@ -52,6 +52,10 @@ struct FrameSnapshot {
   std::string robots_status;          // "" without robots; "robots at their targets", "2 stuck: 3, 7", ...
   std::int32_t robots_tone = 0;       // 0 every robot at its target, 1 some not at theirs, 2 some stuck
   std::string delay;                  // "50", or per link "15..24+j5" (core::NetworkDef::delay_label)
+  // values that were lost on their link (loss, or the radio): where they would be now, drawn as a
+  // cross instead of a dot; `lossy` says the legend should explain them
+  std::vector<Message> lost;
+  bool lossy = false;
   std::string caption;                // "ring of 6 agents · delay 50 · adaptive gain [0.02, 0.12]"
   // the arena
   double min_x = 0.0, min_y = 0.0, max_x = 1.0, max_y = 1.0;  // m

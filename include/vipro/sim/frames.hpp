@@ -39,6 +39,13 @@ class FrameSource final : public StepObserver {
   void collect_edges(const core::Graph& g);
   void mark_working_edges(const core::ConsensusState& s);
   std::vector<std::array<std::int64_t, 2>> edge_links_;  // per drawn edge (i, j): the links i -> j, j -> i (-1: none)
+  // which messages were lost at their send step, for the last H + 1 steps: slot (step mod (H + 1))
+  // x link; kept on every step (a link's lost count grows at the step its message is dropped)
+  void watch_losses(const core::ConsensusState& s);
+  bool lost_at(std::int64_t sent, std::int64_t link) const;
+  std::vector<std::uint8_t> lost_ring_;
+  std::vector<std::int64_t> lost_seen_;  // each link's lost count at the last step seen   (E)
+  std::int64_t loss_window_ = 0;         // H + 1; 0: losses not watched
   // the verdicts so far, as the heads-up line shows them
   void watch_verdicts(const StepView& v);
   metrics::TrailingEnvelope envelope_;
