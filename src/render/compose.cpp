@@ -383,7 +383,7 @@ void draw_inset(const FrameSnapshot& s, const RenderDef& def, const FrameLayout&
   p.x_lo = 0, p.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.steps));
   const double pad = 0.05 * (s.plot_hi - s.plot_lo);
   p.y_lo = s.plot_lo - pad, p.y_hi = s.plot_hi + pad;
-  draw_axes(d, p, "agent states", "step", "", u);
+  draw_axes(d, p, s.plot_x_of_2d ? "agent states, x coordinate" : "agent states", "step", "", u);
   const std::size_t pts = s.plot_steps.size();
   plot_states(d, p, {.steps = s.plot_steps.data(), .states = s.plot_states.data(), .points = pts, .agents = s.plot_agents,
                      .band_centre = s.consensus_estimate, .band_width = s.threshold, .band_alpha = 0.25f, .line_width = 1.6f},
@@ -479,11 +479,31 @@ void compose_figure(Figure which, const Series& s, const RenderDef& def, std::in
     title += ": gain a(k)";
     ylabel = "a(k)";
   }
-  draw_axes(d, a, title, "discrete-time step k", ylabel, u);
-  if (which == Figure::states) {
-    plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
-                       .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
+  const bool two_d = which == Figure::states && !s.states_y.empty();
+  if (two_d) {  // one panel per coordinate: x above, y below, one step axis
+    Axes top = a, low = a;
+    const float middle = (a.top + a.bottom) / 2;
+    top.bottom = middle - 30 * u;
+    low.top = middle + 30 * u;
+    states_range(s.states_y, 0.05, low.y_lo, low.y_hi);
+    draw_axes(d, top, s.title + ": agent states, x coordinate (above) and y (below)", "", "x_i(k)", u);
+    draw_axes(d, low, "", "discrete-time step k", "", u);
+    d.text(low.left, low.top - 10 * u, "y_i(k)", 13.0f * u, faint, 0.0f);
+    plot_states(d, top, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
+                         .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
                 def, u);
+    plot_states(d, low, {.steps = s.steps.data(), .states = s.states_y.data(), .points = n, .agents = s.agents,
+                         .band_centre = s.consensus_value_y, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
+                def, u);
+    a = top;  // the marks below go on the x panel, and out_axes is it
+  } else {
+    draw_axes(d, a, title, "discrete-time step k", ylabel, u);
+  }
+  if (which == Figure::states) {
+    if (!two_d)
+      plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
+                         .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
+                  def, u);
   } else if (which == Figure::disagreement) {
     if (s.threshold > 0) {
       d.line(a.left, a.py(s.threshold), a.right, a.py(s.threshold), 1.5f * u, bad);

@@ -48,6 +48,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
     snap_.range_robot = m.render.range_circle, snap_.radio_range = radio.range;
   trail_ring_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(std::max(1, m.render.trail)) * 2, 0.0f);
   snap_.plot_agents = std::min(n, SeriesRecorder::max_agents);
+  snap_.plot_x_of_2d = c.dimensions() == 2;
   auto x0 = c.initial(0);
   snap_.plot_lo = *std::min_element(x0.begin(), x0.end());
   snap_.plot_hi = *std::max_element(x0.begin(), x0.end());
@@ -303,6 +304,7 @@ SeriesRecorder::SeriesRecorder(const scene::Model& m, std::string title)
   series_.total_steps = m.steps;
   series_.title = std::move(title);
   by_agent_.resize(static_cast<std::size_t>(series_.agents));
+  if (m.consensus.dimensions() == 2) by_agent_y_.resize(static_cast<std::size_t>(series_.agents));
 }
 
 void SeriesRecorder::on_step(const StepView& v) {
@@ -319,6 +321,10 @@ void SeriesRecorder::on_step(const StepView& v) {
   series_.disagreement.push_back(v.consensus.disagreement());
   auto x = v.consensus.x(0);
   for (std::size_t i = 0; i < by_agent_.size(); ++i) by_agent_[i].push_back(static_cast<float>(x[i]));
+  if (!by_agent_y_.empty()) {
+    auto y = v.consensus.x(1);
+    for (std::size_t i = 0; i < by_agent_y_.size(); ++i) by_agent_y_[i].push_back(static_cast<float>(y[i]));
+  }
 }
 
 void SeriesRecorder::on_finish(const metrics::Summary& s) {
@@ -328,6 +334,10 @@ void SeriesRecorder::on_finish(const metrics::Summary& s) {
   series_.settled = s.settling_step;
   series_.states.clear();
   for (const auto& a : by_agent_) series_.states.insert(series_.states.end(), a.begin(), a.end());
+  series_.states_y.clear();
+  for (const auto& a : by_agent_y_) series_.states_y.insert(series_.states_y.end(), a.begin(), a.end());
+  if (!by_agent_y_.empty())
+    series_.consensus_value_y = s.consensus_value.size() > 1 ? s.consensus_value[1] : s.initial_mean.at(1);
 }
 
 }  // namespace vipro::sim

@@ -227,6 +227,23 @@ TEST_CASE("figures: the plotted curves lie where the data says", "[render]") {
   render::compose_figure(render::Figure::gain, s, def, w, h, list, &a);
   img = draw(canvas, list, w, h);
   CHECK(std::abs(row_of(img, x, a.py(0.093), {0.122f, 0.467f, 0.706f}) - a.py(0.093)) <= 2.0f);
+
+  // 2-D states: x in the upper panel (the axes returned), y in the lower one
+  for (std::int64_t k = 0; k <= 1000; k += 10) s.states_y.push_back(-1.0f);  // agent 0's y: flat at -1
+  for (std::int64_t k = 0; k <= 1000; k += 10) s.states_y.push_back(3.0f);   // agent 1's y: flat at 3
+  s.consensus_value_y = 1.0;
+  render::compose_figure(render::Figure::states, s, def, w, h, list, &a);
+  img = draw(canvas, list, w, h);
+  CHECK(a.bottom < h / 2.0f);
+  CHECK(std::abs(row_of(img, x, a.py(1.0), c0) - a.py(1.0)) <= 2.0f);
+  int rows0 = 0, rows1 = 0, first0 = h, first1 = h;  // each y line: one band of rows in the lower half
+  for (int yy = h / 2; yy < h - 60; ++yy) {
+    if (near(colour_at(img, x, yy), c0)) ++rows0, first0 = std::min(first0, yy);
+    if (near(colour_at(img, x, yy), c1)) ++rows1, first1 = std::min(first1, yy);
+  }
+  CHECK(rows0 > 0);
+  CHECK(rows1 > 0);
+  CHECK(first1 < first0);  // agent 1's y (3) is drawn above agent 0's (-1)
 }
 
 TEST_CASE("text: the built-in strokes stand in for a missing default font, and a font the user names must load", "[render]") {

@@ -76,6 +76,7 @@ struct FrameSnapshot {
   std::vector<std::int64_t> plot_steps;           // (points)
   std::vector<float> plot_states;                 // agent-major                      (plot_agents x points)
   std::int32_t plot_agents = 0;
+  bool plot_x_of_2d = false;                      // the states are 2-D: the inset plots their x
   double plot_lo = 0.0, plot_hi = 1.0;            // y range (the initial states')
   double consensus_estimate = 0.0;                // centre of the threshold band: the current mean
 };
@@ -87,9 +88,11 @@ struct Series {
   std::vector<double> gain;            // a(k)                    (points)
   std::vector<double> disagreement;    // δ(k)                    (points)
   std::vector<float> states;           // agent-major             (agents x points), coordinate 0
+  std::vector<float> states_y;         // 2-D states: coordinate 1, like `states`; empty for 1-D
   std::int32_t agents = 0;
   double threshold = 0.0;
   double consensus_value = 0.0;
+  double consensus_value_y = 0.0;      // 2-D
   std::optional<std::int64_t> first_hit, settled;
   std::int64_t total_steps = 0;
   std::string title;

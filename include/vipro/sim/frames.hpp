@@ -65,7 +65,7 @@ class SeriesRecorder final : public StepObserver {
  private:
   render::Series series_;
   std::int64_t stride_;
-  std::vector<std::vector<float>> by_agent_;
+  std::vector<std::vector<float>> by_agent_, by_agent_y_;  // coordinate 0, and 1 for 2-D states
 };
 
 }  // namespace vipro::sim
