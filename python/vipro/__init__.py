@@ -202,13 +202,15 @@ class Simulation(_EngineSimulation):
     uniform delay (None on a per-link network); gain, disagreement, k, finished; robots: a dict
     of the robots' poses and targets now; set_state(values): replace x(k), as a measurement would;
     place_robot(i, x, y, theta=0): move robot i there, at rest; hold_target(i, (x, y) or None):
-    drive robot i there instead of where its state maps, until released; metrics(): metrics.json
-    of the run so far. A view shows the row it was taken at until that
+    drive robot i there instead of where its state maps, until released; set_link_loss(j, i, p):
+    messages on link j -> i are lost with probability p from the next step on (needs
+    adjustable_loss=True, which runs the per-link machinery: the same bits, at its speed);
+    metrics(): metrics.json of the run so far. A view shows the row it was taken at until that
     row's slot in the delay history is reused (d + 1 steps later): copy it to keep it.
     """
 
-    def __init__(self, scene: Scene, law: Callable | None = None):
-        super().__init__(scene, law)
+    def __init__(self, scene: Scene, law: Callable | None = None, adjustable_loss: bool = False):
+        super().__init__(scene, law, adjustable_loss)
         self.scene = scene
 
     def metrics(self) -> dict:

@@ -3,6 +3,7 @@
 // protocol.cpp, the exchanges in general_exchange.cpp and windowed_exchange.cpp.
 #include "vipro/core/consensus.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -263,6 +264,20 @@ double ConsensusState::velocity_disagreement() const {
     if (!(spread <= worst)) worst = spread;
   }
   return worst;
+}
+
+void ConsensusState::set_link_loss(std::int32_t from, std::int32_t to, double rate) {
+  if (!links_ || links_->dynamic || exchange_kind() != ExchangeKind::general)
+    throw std::logic_error("set_link_loss: build the model with network.loss_adjustable (a fixed topology)");
+  if (!(rate >= 0.0 && rate <= 1.0)) throw std::invalid_argument("set_link_loss: a rate in [0, 1]");
+  const Graph& g = links_->graph();
+  if (to < 0 || to >= g.agents()) throw std::invalid_argument("set_link_loss: no agent " + std::to_string(to));
+  const auto row = g.neighbours(to);
+  const auto at = std::find(row.begin(), row.end(), from);
+  if (at == row.end())
+    throw std::invalid_argument("set_link_loss: no link " + std::to_string(from) + " -> " + std::to_string(to));
+  if (links_->loss_now.empty()) links_->loss_now.assign(links_->links(), std::numeric_limits<double>::quiet_NaN());
+  links_->loss_now[static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(to)] + (at - row.begin()))] = rate;
 }
 
 std::optional<TriggerCounts> ConsensusState::trigger_counts() const {

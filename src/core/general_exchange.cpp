@@ -1,6 +1,7 @@
 // The general exchange: every network (schedules, any jitter, any delay), a calendar of arrivals
 // per link. The windowed exchange must give its bits (tests/core/test_network.cpp).
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "counter.hpp"
@@ -111,6 +112,7 @@ class GeneralStep {
   }
   // whether the message sent now on link e is lost (the Gilbert–Elliott chain moves first)
   bool lost(std::size_t e, double u_loss) {
+    if (!l_.loss_now.empty() && !std::isnan(l_.loss_now[e])) return u_loss < l_.loss_now[e];  // set during the run
     if (net_.loss_model == LossModel::bernoulli) return u_loss < (net_.link_loss.empty() ? net_.loss : net_.link_loss[e]);
     if (net_.loss_model != LossModel::gilbert_elliott) return false;
     const double flip = jitter_uniform(mix_bits(state_key_, e));

@@ -16,13 +16,20 @@ namespace {
 
 class Simulation {
  public:
-  Simulation(const Scene& scene, py::object law) : checks_(py::none(), scene.model->steps) {
+  Simulation(const Scene& scene, py::object law, bool adjustable_loss) : checks_(py::none(), scene.model->steps) {
     model_ = scene.model;
-    if (!law.is_none()) {
+    if (!law.is_none() || adjustable_loss) {
       auto m = std::make_shared<scene::Model>(*scene.model);
       core::ConsensusDef def = m->consensus.def();
-      if (def.protocol.order() != 1) throw std::invalid_argument("a Python law is first order: not protocol.law = \"second-order\"");
-      def.law = python_law(law, def.rule, def.dimensions);
+      if (!law.is_none()) {
+        if (def.protocol.order() != 1) throw std::invalid_argument("a Python law is first order: not protocol.law = \"second-order\"");
+        def.law = python_law(law, def.rule, def.dimensions);
+      }
+      if (adjustable_loss) {
+        if (def.graph.topology() == core::Topology::disk)
+          throw std::invalid_argument("adjustable_loss: a disk's links come and go; use a fixed topology");
+        def.network.loss_adjustable = true;  // the per-link machinery, with the same bits as the uniform delay
+      }
       m->consensus = core::Consensus(std::move(def));
       model_ = m;
     }
@@ -67,7 +74,8 @@ class Simulation {
 
 void bind_simulation(py::module_& m) {
   py::class_<Simulation>(m, "Simulation")
-      .def(py::init<const Scene&, py::object>(), py::arg("scene"), py::arg("law") = py::none())
+      .def(py::init<const Scene&, py::object, bool>(), py::arg("scene"), py::arg("law") = py::none(),
+           py::arg("adjustable_loss") = false)
       .def("step", &Simulation::step, py::arg("n") = 1)
       .def_property_readonly("k", [](const Simulation& s) { return s.stepper().step(); })
       .def_property_readonly("finished", [](const Simulation& s) { return s.stepper().finished(); })
@@ -128,6 +136,13 @@ void bind_simulation(py::module_& m) {
                                                : std::nullopt);
            },
            py::arg("i"), py::arg("target"))
+      .def("set_link_loss",
+           [](Simulation& s, std::int32_t from, std::int32_t to, double rate) {
+             if (!s.model().consensus.def().network.loss_adjustable)
+               throw std::logic_error("set_link_loss: make the Simulation with adjustable_loss=True");
+             s.stepper().set_link_loss(from, to, rate);
+           },
+           py::arg("from_"), py::arg("to"), py::arg("rate"))
       .def("metrics_json", [](const Simulation& s) {
         const metrics::Summary summary = s.stepper().summary();
         return io::metrics_json(s.model(), summary, metrics::judge(s.model().expect, summary).checks);

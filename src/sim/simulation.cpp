@@ -399,6 +399,10 @@ void Stepper::hold_target(std::int32_t i, std::optional<physics::Vec2> target) {
   impl_->robots->hold_target(i, target);
 }
 
+void Stepper::set_link_loss(std::int32_t from, std::int32_t to, double rate) {
+  impl_->state.set_link_loss(from, to, rate);
+}
+
 metrics::Summary Stepper::summary() const { return impl_->summary(); }
 
 metrics::Summary Stepper::finish() {

@@ -78,7 +78,7 @@ TEST_CASE("expectations report what they expected and what they found", "[metric
 
 TEST_CASE("min_lambda2_above never passes on a λ₂ that was not resolved", "[metrics]") {
   Summary s;
-  s.network = NetworkSummary{};
+  s.network.emplace();
   s.network->connectivity = NetworkSummary::Connectivity{};
   s.network->connectivity->min_lambda2 = 0.5;
   ExpectDef e;

@@ -78,3 +78,25 @@ def test_a_robot_placed_and_a_target_held_between_steps():
     plain = vipro.Simulation(ring(physics={"enabled": False}))
     with pytest.raises(RuntimeError, match="no robots"):
         plain.hold_target(0, (0.0, 0.0))
+
+
+def test_a_links_loss_set_between_steps():
+    scene = ring(steps=300, physics={"enabled": False})
+    plain = vipro.run(scene)
+    sim = vipro.Simulation(scene, adjustable_loss=True)
+    sim.step(100)
+    assert sim.state.tobytes() == plain.states[100].tobytes()  # the per-link machinery: the same bits
+    assert sim.delayed is None
+    sim.set_link_loss(0, 1, 1.0)  # agent 1 hears nothing more from agent 0
+    sim.step(200)
+    m = sim.metrics()["network"]
+    assert m["lost"] == 200 and m["links"][2] == {"from": 0, "to": 1, "loss_rate": 200 / 301,
+                                                   "max_age": m["links"][2]["max_age"],
+                                                   "mean_age": m["links"][2]["mean_age"]}
+    assert sim.state.tobytes() != plain.states[300].tobytes()
+    with pytest.raises(ValueError, match="no link 0 -> 3"):
+        sim.set_link_loss(0, 3, 0.5)
+    with pytest.raises(ValueError, match="in \\[0, 1\\]"):
+        sim.set_link_loss(0, 1, 1.5)
+    with pytest.raises(RuntimeError, match="adjustable_loss=True"):
+        vipro.Simulation(scene).set_link_loss(0, 1, 0.5)

@@ -143,6 +143,10 @@ class ConsensusState {
   std::optional<TriggerCounts> trigger_counts() const;
   std::span<const std::uint8_t> broadcast_now() const;
   std::int64_t messages_sent() const { return links_ ? links_->messages_sent : 0; }
+  // the loss rate of link from -> to from the next step's message on (a model built with
+  // network.loss_adjustable; std::invalid_argument for no such link or a rate outside [0, 1],
+  // std::logic_error otherwise). Bernoulli: one draw per message, the same draw as before.
+  void set_link_loss(std::int32_t from, std::int32_t to, double rate);
   std::int64_t messages_lost() const { return links_ ? links_->messages_lost : 0; }
 
  private:

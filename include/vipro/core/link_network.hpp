@@ -97,6 +97,9 @@ struct LinkState {
   // event-triggered sending: who broadcasts at this step (a link carries a message only from a
   // sender that does; the others send nothing, which is neither sent nor lost); null: everyone (N)
   const std::uint8_t* broadcasting = nullptr;
+  // NetworkDef::loss_adjustable: each link's loss rate now, in place of the model's; NaN: the
+  // model's (empty otherwise)                                                             (E)
+  std::vector<double> loss_now;
   std::vector<std::int64_t> last_heard;   // the step a message last arrived on the link (0 at first)   (E)
   std::vector<std::uint8_t> alive;        // link_timeout: the links the receiver still counts         (E)
 

@@ -89,9 +89,13 @@ struct NetworkDef {
   bool event_triggered = false;
 
   // true when a run needs the per-link machinery (otherwise: the uniform delay)
+  // a link's loss may be changed during the run (ConsensusState::set_link_loss, the Python
+  // Simulation's adjustable_loss): the per-link machinery runs even when every link is alike
+  bool loss_adjustable = false;
+
   bool active() const {
     return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty() ||
-           radio.on || link_timeout >= 0;
+           radio.on || link_timeout >= 0 || loss_adjustable;
   }
   // the longest base delay of any link (base_delay for links without one of their own)
   std::int32_t longest_delay(std::int32_t base_delay) const {

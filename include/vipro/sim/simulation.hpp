@@ -78,6 +78,9 @@ class Stepper {
   void place_robot(std::int32_t i, const physics::Pose& pose);
   // robot i driven to `target` (m) instead of where its state maps, until released with nullopt
   void hold_target(std::int32_t i, std::optional<physics::Vec2> target);
+  // the loss rate of link from -> to from the next step on (a model with network.loss_adjustable:
+  // core::ConsensusState::set_link_loss)
+  void set_link_loss(std::int32_t from, std::int32_t to, double rate);
   // the summary of rows 0..k (the run so far)
   metrics::Summary summary() const;
   // the summary, and each observer's on_finish (once)
