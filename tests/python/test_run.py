@@ -103,3 +103,10 @@ def test_record_false_keeps_only_the_last_row():
     diverged = vipro.run(ring(steps=3000, gain={"value": 0.6}, network={"delay": 0}, physics={"enabled": False}),
                          record=False)
     assert diverged.metrics["diverged"] and diverged.states.shape == (0, 6)
+
+
+def test_arrays_too_large_for_the_memory_limit_are_refused_before_the_run():
+    scene = ring(steps=2000, physics={"enabled": False}, memory_limit_gib=0.00001)
+    with pytest.raises(ValueError, match="record=False"):
+        vipro.run(scene)
+    assert vipro.run(scene, record=False).states.shape == (1, 6)
