@@ -9,7 +9,7 @@ import numpy as np
 
 import vipro
 
-rows = vipro.sweep("scenes/paper/04-constant-d50.toml",
+rows, summary = vipro.sweep("scenes/paper/04-constant-d50.toml",
                    vary={"gain.mode": ["constant", "adaptive"], "network.delay": range(0, 71, 10)},
                    physics={"enabled": False})
 for mode in ("constant", "adaptive"):

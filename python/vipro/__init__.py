@@ -10,21 +10,19 @@ docs/python.md is the guide; every function here has a docstring.
 """
 from __future__ import annotations
 
-import concurrent.futures
-import itertools
 import json
 import math
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 import numpy as np
 
 from . import _vipro
 from ._vipro import SceneError, Simulation as _EngineSimulation
 
-__all__ = ["SceneError", "Scene", "Result", "Simulation", "load", "run", "sweep", "analyze", "__version__"]
+__all__ = ["SceneError", "Scene", "Result", "Simulation", "SweepResult", "load", "run", "sweep", "analyze", "__version__"]
 __version__ = _vipro.__version__
 
 Scene = _vipro.Scene
@@ -61,17 +59,6 @@ def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
             out += _flatten(value, name + ".")
         else:
             out.append(f"{name}={_toml_value(value)}")
-    return out
-
-
-def _flatten_dict(overrides: Mapping[str, Any]) -> dict:
-    """{"network": {"delay": 20}} -> {"network.delay": 20}"""
-    out = {}
-    for key, value in overrides.items():
-        if isinstance(value, Mapping):
-            out.update({f"{key}.{k}": v for k, v in _flatten_dict(value).items()})
-        else:
-            out[key] = value
     return out
 
 
@@ -223,79 +210,115 @@ class Simulation(_EngineSimulation):
 
 # --- sweeps and analysis ----------------------------------------------------------------------
 
-def _sweep_row(metrics: dict, dimensions: int) -> tuple:
-    value = metrics.get("consensus_value")
-    values = value if isinstance(value, list) else [value]
-    per_coordinate = tuple(math.nan if c >= len(values) or values[c] is None else values[c] for c in range(dimensions))
-    nan_if_none = lambda v: math.nan if v is None else v  # noqa: E731
-    minus_if_none = lambda v: -1 if v is None else v  # noqa: E731
-    return ((metrics.get("convergence_step") is not None, minus_if_none(metrics.get("convergence_step")),
-             metrics.get("settling_step") is not None, minus_if_none(metrics.get("settling_step")),
-             nan_if_none(metrics.get("final_disagreement"))) + per_coordinate +
-            (bool(metrics.get("diverged")), metrics.get("verdict", ""),
-             metrics.get("expectations_met") if metrics.get("expectations") else None))
+_BOOL_COLUMNS = {"converged", "settled", "diverged"}
+_MAYBE_BOOL_COLUMNS = {"expected", "expected_if_settled"}  # empty when the scene expects nothing
+_STEP_COLUMNS = {"convergence_step", "settling_step", "divergence_step", "physical_convergence_step",
+                 "physical_settling_step", "collisions", "runs"}
+_TEXT_COLUMNS = {"verdict", "physical_verdict"}
 
 
-def _sweep_fields(dimensions: int) -> list:
-    values = [("consensus_value", "<f8")] if dimensions == 1 else [("consensus_value_x", "<f8"), ("consensus_value_y", "<f8")]
-    return ([("converged", "?"), ("convergence_step", "<i8"), ("settled", "?"), ("settling_step", "<i8"),
-             ("final_disagreement", "<f8")] + values +
-            [("diverged", "?"), ("verdict", "U16"), ("expected", "O")])  # expected: None when nothing is expected
+def _column(name: str, texts: list[str], varied: bool, summary: bool) -> tuple[np.dtype, list]:
+    """One CSV column as numpy values: steps -1 and numbers NaN where empty, expected None. In the
+    summary every column but the keys and runs is a number (fractions, quantiles)."""
+    if summary and not varied and name != "runs":
+        return np.dtype("<f8"), [math.nan if t == "" else float(t) for t in texts]
+    if name in _BOOL_COLUMNS:
+        return np.dtype("?"), [t == "true" for t in texts]
+    if name in _MAYBE_BOOL_COLUMNS:
+        return np.dtype("O"), [None if t == "" else t == "true" for t in texts]
+    if name in _TEXT_COLUMNS:
+        return np.dtype(f"U{max([1] + [len(t) for t in texts])}"), texts
+    if name == "run" or name in _STEP_COLUMNS:
+        return np.dtype("<i8"), [-1 if t == "" else int(t) for t in texts]
+    try:
+        if varied and all(t.lstrip("-").isdigit() for t in texts):
+            return np.dtype("<i8"), [int(t) for t in texts]
+        return np.dtype("<f8"), [math.nan if t == "" else float(t) for t in texts]
+    except ValueError:  # a varied key with words (gain.mode = constant, adaptive)
+        return np.dtype(f"U{max([1] + [len(t) for t in texts])}"), texts
 
 
-def sweep(scene: Scene | str | os.PathLike, vary: Mapping[str, Iterable[Any]], jobs: int | None = None,
-          **overrides: Any) -> np.ndarray:
-    """Runs every combination of the values in `vary` (dotted keys, as overrides) and returns one
-    row per run as a structured array: the varied keys, then converged, convergence_step (-1:
-    none), settled, settling_step, final_disagreement, consensus_value (2-D: consensus_value_x and
-    consensus_value_y), diverged, verdict and expected (None for a scene with no [expect]).
-    jobs: threads (default: the cores), which the engine runs side by side. Ctrl-C stops the runs
-    in progress within a step, starts no more, and raises KeyboardInterrupt.
+def _csv_records(text: str, varied: set[str], summary: bool = False) -> np.ndarray:
+    import csv
+    import io
+    rows = list(csv.reader(io.StringIO(text)))
+    header, body = rows[0], rows[1:]
+    columns = [_column(name, [r[i] for r in body], name in varied, summary) for i, name in enumerate(header)]
+    out = np.empty(len(body), dtype=[(name, dt) for name, (dt, _) in zip(header, columns)])
+    for name, (_, values) in zip(header, columns):
+        out[name] = values
+    return out
 
-    `scene` is a path or TOML text (each run loads it with its overrides) or a Scene loaded from a
-    file. Varying `seed` redraws x(0) and, for a random graph without network.graph_seed, the
-    graph too.
+
+class SweepResult(NamedTuple):
+    """vipro.sweep's result: `rows`, one per run (the sweep CSV's columns), and `summary`, one per
+    group of the non-seed keys (the summary CSV's columns)."""
+    rows: np.ndarray
+    summary: np.ndarray
+
+
+def _vary_list(key: str, values: Iterable[Any]) -> str:
+    """KEY=a,b,c for the sweep's plan; words go bare (a bare word is a string, as on the command line)."""
+    items = []
+    for v in values:
+        text = v if isinstance(v, str) else _toml_value(v)
+        if "," in text:
+            raise ValueError(f"sweep: the value {v!r} of {key} has a comma, which a sweep's list cannot hold")
+        items.append(text)
+    if not items:
+        raise ValueError(f"sweep: {key} has no values")
+    return f"{key}={','.join(items)}"
+
+
+def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[Any]], jobs: int | None = None,
+          **overrides: Any) -> SweepResult:
+    """Runs every combination of the values in `vary` (dotted keys, as overrides; the last varies
+    fastest) with `vipro sweep`'s engine and returns SweepResult(rows, summary): structured arrays
+    with the columns of the sweep CSV and of its summary, the values as the command line writes
+    them (steps -1 and numbers NaN where the CSV is empty; expected None when the scene expects
+    nothing). jobs: threads (default: the cores); the GIL is released while they run. Ctrl-C stops
+    the runs in progress within a step, starts no more, and raises KeyboardInterrupt.
+
+    `scene` is a file, a Scene loaded from one, or None for the built-in default. The scene's
+    physics is kept (vipro sweep turns it off unless --with-physics: pass physics={"enabled":
+    False} for the same). Varying `seed` redraws x(0) and, without network.graph_seed and
+    network.link_seed, the random graph and the links' draws too.
     """
+    import threading
+
     if isinstance(scene, _vipro.Scene):
         source = scene.source
-        if source in ("<default>",) or source.startswith("<"):
-            raise ValueError("sweep: give the scene as a path or TOML text (a Scene from a dict or text "
-                             "cannot be loaded again with other values)")
+        if source.startswith("<") and source != "<default>":
+            raise ValueError("sweep: give the scene as a file (a Scene from a dict or text cannot be loaded again "
+                             "with other values)")
     else:
-        source = os.fspath(scene)
-    keys = list(vary)
-    combos = list(itertools.product(*(list(vary[k]) for k in keys)))
-    # nothing is rendered or written (as `vipro sweep`): the scene's output estimates do not apply
-    base = {"render.enabled": False, "output.states": False, "output.robots": False}
-    base.update(_flatten_dict(overrides))
-
+        source = "<default>" if scene is None else os.fspath(scene)
+    # nothing is rendered or written, as in vipro sweep: the scene's output estimates do not apply
+    sets = ["render.enabled=false", "output.states=false", "output.robots=false"] + _flatten(overrides)
+    plan = [_vary_list(k, vals) for k, vals in vary.items()]
     stop = _vipro.StopToken()
+    done: dict = {}
 
-    def one(values: tuple) -> tuple:
-        sets = dict(base)
-        sets.update(zip(keys, values))
-        s = load(source, **sets)
-        return _sweep_row(json.loads(_vipro.run_summary(s, stop)), s.dimensions)
+    def work() -> None:
+        try:
+            done["text"] = _vipro.sweep_csv(source, sets, plan, jobs or os.cpu_count() or 1, stop)
+        except BaseException as e:  # noqa: BLE001 - handed to the caller's thread
+            done["error"] = e
 
-    workers = jobs or os.cpu_count() or 1
-    pool = concurrent.futures.ThreadPoolExecutor(max_workers=workers)
+    worker = threading.Thread(target=work, name="vipro.sweep")
+    worker.start()
     try:
-        futures = [pool.submit(one, c) for c in combos]
-        rows = [f.result() for f in futures]  # the main thread waits here, where Ctrl-C lands
+        while worker.is_alive():
+            worker.join(0.05)  # the main thread waits here, where Ctrl-C lands
     except BaseException:
         stop.stop()  # the runs in progress stop within a step; the others never start
-        pool.shutdown(wait=True, cancel_futures=True)
+        worker.join()
         raise
-    pool.shutdown(wait=True)
-    key_fields = []
-    for i, k in enumerate(keys):
-        column = np.asarray([c[i] for c in combos])
-        key_fields.append((k, column.dtype if column.dtype.kind != "U" else f"U{max(1, column.dtype.itemsize // 4)}"))
-    dimensions = load(source, **base).dimensions
-    out = np.empty(len(combos), dtype=key_fields + _sweep_fields(dimensions))
-    for r, (values, row) in enumerate(zip(combos, rows)):
-        out[r] = tuple(values) + row
-    return out
+    if "error" in done:
+        raise done["error"]
+    csv_text, summary_text = done["text"]
+    varied = set(vary)
+    return SweepResult(_csv_records(csv_text, varied), _csv_records(summary_text, varied, summary=True))
 
 
 def analyze(scene: Scene | str | os.PathLike, **overrides: Any) -> dict:

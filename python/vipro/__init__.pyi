@@ -1,6 +1,6 @@
 # Type hints for the vipro package (docs/python.md is the guide).
 from os import PathLike
-from typing import Any, Callable, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -77,6 +77,10 @@ class Simulation:
 def load(path_or_text: str | PathLike[str] | None = ..., **overrides: Any) -> Scene: ...
 def run(scene: Scene, out: str | PathLike[str] | None = ..., render: bool = ..., law: Law | None = ...,
         trace: bool = ..., progress: Callable[[int, int], None] | None = ..., record: bool = ...) -> Result: ...
-def sweep(scene: Scene | str | PathLike[str], vary: Mapping[str, Iterable[Any]], jobs: int | None = ...,
-          **overrides: Any) -> np.ndarray: ...
+class SweepResult(NamedTuple):
+    rows: np.ndarray       # one per run: the sweep CSV's columns
+    summary: np.ndarray    # one per group of the non-seed keys: the summary CSV's columns
+
+def sweep(scene: Scene | str | PathLike[str] | None, vary: Mapping[str, Iterable[Any]], jobs: int | None = ...,
+          **overrides: Any) -> SweepResult: ...
 def analyze(scene: Scene | str | PathLike[str], **overrides: Any) -> dict[str, Any]: ...

@@ -34,5 +34,6 @@ void make_read_only(py::array& a);
 void bind_scene(py::module_& m);       // scene_binding.cpp: SceneError, Scene, load_file/load_string
 void bind_run(py::module_& m);         // run_binding.cpp: run
 void bind_simulation(py::module_& m);  // simulation_binding.cpp: Simulation
+void bind_sweep(py::module_& m);       // sweep_binding.cpp: sweep_csv
 
 }  // namespace vipro::python

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_vipro, m) {
   vipro::python::bind_scene(m);
   vipro::python::bind_run(m);
   vipro::python::bind_simulation(m);
+  vipro::python::bind_sweep(m);
 }

@@ -153,7 +153,7 @@ void bind_run(py::module_& m) {
           return io::metrics_json(*scene.model, summary, metrics::judge(scene.model->expect, summary).checks);
         },
         py::arg("scene"), py::arg("stop") = nullptr,
-        "metrics.json's text of one run, nothing recorded (what vipro.sweep runs); raises Stopped once stop is");
+        "metrics.json's text of one run, nothing recorded (tools/bench/bench_python.py's C++ yardstick); raises Stopped once stop is");
 }
 
 }  // namespace vipro::python

@@ -1,4 +1,6 @@
 """vipro.sweep and vipro.analyze."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -7,8 +9,8 @@ import vipro
 
 def test_a_delay_sweep_is_one_row_per_run_in_order(scenes):
     path = scenes / "paper" / "02-constant-d10.toml"
-    rows = vipro.sweep(path, vary={"network.delay": range(0, 31, 10), "gain.value": [0.05, 0.12]}, jobs=2,
-                       physics={"enabled": False})
+    rows, summary = vipro.sweep(path, vary={"network.delay": range(0, 31, 10), "gain.value": [0.05, 0.12]}, jobs=2,
+                                physics={"enabled": False})
     assert len(rows) == 8
     assert list(rows["network.delay"]) == [0, 0, 10, 10, 20, 20, 30, 30]
     assert list(rows["gain.value"][:2]) == [0.05, 0.12]
@@ -16,14 +18,16 @@ def test_a_delay_sweep_is_one_row_per_run_in_order(scenes):
     assert rows[5]["convergence_step"] == one.metrics["convergence_step"]
     assert rows[5]["verdict"] == one.verdict
     assert rows[5]["expected"] is None or isinstance(rows[5]["expected"], bool)
-    assert rows.dtype.names[-1] == "expected"
+    assert rows.dtype.names[-2:] == ("expected", "expected_if_settled")
+    assert list(summary["runs"]) == [1] * 8 and "first_hit_median" in summary.dtype.names
 
 
 def test_expected_is_none_without_expectations(scenes, tmp_path):
     scene = tmp_path / "plain.toml"
     scene.write_text("steps = 50\n[physics]\nenabled = false\n")
-    rows = vipro.sweep(scene, vary={"network.delay": [0, 5]})
+    rows, summary = vipro.sweep(scene, vary={"network.delay": [0, 5]})
     assert list(rows["expected"]) == [None, None]
+    assert np.isnan(summary["expected"]).all()
 
 
 def test_analyze_gives_the_report(scenes):
@@ -33,7 +37,34 @@ def test_analyze_gives_the_report(scenes):
 
 
 def test_a_two_dimensional_sweep_has_a_consensus_value_per_coordinate(scenes):
-    rows = vipro.sweep(scenes / "examples" / "plane-rendezvous.toml", vary={"seed": [1, 2]}, physics={"enabled": False})
+    rows, _ = vipro.sweep(scenes / "examples" / "plane-rendezvous.toml", vary={"seed": [1, 2]}, physics={"enabled": False})
     assert "consensus_value_x" in rows.dtype.names and "consensus_value_y" in rows.dtype.names
     one = vipro.run(vipro.load(scenes / "examples" / "plane-rendezvous.toml", seed=2, physics={"enabled": False}))
     assert [rows[1]["consensus_value_x"], rows[1]["consensus_value_y"]] == one.metrics["consensus_value"]
+
+
+def test_the_rows_are_vipro_sweeps_csv(scenes, tmp_path):
+    """the same engine: the command line's CSV, field by field"""
+    import csv
+    import subprocess
+    path = scenes / "paper" / "02-constant-d10.toml"
+    rows, summary = vipro.sweep(path, vary={"seed": [1, 2, 3], "gain.mode": ["constant", "adaptive"]},
+                                physics={"enabled": False})
+    vipro_cli = Path(vipro.__file__).resolve().parents[2] / "vipro"
+    out = tmp_path / "sweep.csv"
+    subprocess.run([str(vipro_cli), "sweep", str(path), "--vary", "seed=1,2,3", "--vary", "gain.mode=constant,adaptive",
+                    "--out", str(out), "--quiet"], check=True)
+    with open(out) as f:
+        cli = list(csv.DictReader(f))
+    assert len(cli) == len(rows) == 6
+    for got, want in zip(rows, cli):
+        assert str(got["gain.mode"]) == want["gain.mode"] and int(got["seed"]) == int(want["seed"])
+        assert got["verdict"] == want["verdict"]
+        assert got["convergence_step"] == (int(want["convergence_step"]) if want["convergence_step"] else -1)
+        assert repr(float(got["final_disagreement"])) == repr(float(want["final_disagreement"]))
+    assert len(summary) == 2 and list(summary["runs"]) == [3, 3]
+
+
+def test_a_bad_value_is_named_by_its_key(scenes):
+    with pytest.raises(vipro.SceneError, match="network.delay"):
+        vipro.sweep(scenes / "paper" / "02-constant-d10.toml", vary={"network.delay": [0, 1.5]})

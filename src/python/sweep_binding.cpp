@@ -1,0 +1,74 @@
+// vipro.sweep's engine side: the `vipro sweep` machinery (plan, models parsed once and reseeded,
+// the ordered pool, records, the summary), so Python gets the sweep CSV's rows and summary, byte
+// for byte as the command line writes them, with the GIL released while the pool runs.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "interrupt.hpp"
+#include "sweep/models.hpp"
+#include "sweep/plan.hpp"
+#include "sweep/pool.hpp"
+#include "sweep/record.hpp"
+#include "sweep/summary.hpp"
+
+namespace vipro::python {
+
+namespace {
+
+struct SweepText {
+  std::string csv;      // header and rows, as vipro sweep's FILE
+  std::string summary;  // as FILE.summary.csv
+};
+
+SweepText sweep_text(const std::string& source, const std::vector<std::string>& overrides,
+                     const std::vector<std::string>& vary, int jobs, const StopToken& stop) {
+  namespace sw = app::sweep;
+  const sw::Plan plan = sw::make_plan(vary);
+  sw::Models models(source == "<default>" ? std::string() : source, overrides, plan);
+  models.validate_each_value();  // a bad value is named by the vary entry it came from
+  const scene::Model first = models.load(plan.assignment(0));
+  const bool physics = first.physics.enabled;
+  SweepText out;
+  out.csv = sw::header(plan.keys, physics, first.consensus.dimensions());
+  sw::OrderedPool pool(jobs, sw::Dealing{}, plan.runs, [&](std::int64_t run) {
+    auto values = plan.assignment(run);
+    const scene::Model model = models.model_for(values);
+    StopCheck check(stop);
+    sim::StepObserver* observers[] = {&check};
+    return sw::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
+  }, [&] { return stop.stopped(); });
+  std::vector<sw::Record> records;
+  for (std::int64_t run = 0; run < plan.runs; ++run) {
+    auto rec = pool.take(run);
+    if (!rec) {
+      if (stop.stopped()) throw Stopped();
+      throw std::runtime_error("sweep: " + pool.failure());
+    }
+    out.csv += rec->row;
+    records.push_back(std::move(*rec));
+  }
+  out.summary = sw::summary_csv(plan, records);
+  return out;
+}
+
+}  // namespace
+
+void bind_sweep(py::module_& m) {
+  m.def(
+      "sweep_csv",
+      [](const std::string& source, const std::vector<std::string>& overrides, const std::vector<std::string>& vary,
+         int jobs, const StopToken& stop) {
+        SweepText t;
+        {
+          py::gil_scoped_release unlocked;
+          t = sweep_text(source, overrides, vary, jobs, stop);
+        }
+        return py::make_tuple(t.csv, t.summary);
+      },
+      py::arg("source"), py::arg("overrides"), py::arg("vary"), py::arg("jobs"), py::arg("stop"),
+      "vipro sweep's CSV and summary CSV, as text (vipro.sweep parses them)");
+}
+
+}  // namespace vipro::python
