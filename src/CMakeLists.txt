@@ -51,7 +51,7 @@ vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp sim/radio.cpp sim/link
 # atomic output files, the base of io, shared with render
 vipro_layer(files SOURCES io/files.cpp)
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
-  render/compose.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
+  render/compose.cpp render/plot.cpp render/figures.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp

@@ -4,6 +4,9 @@
 // combination compiles to its own loop and a step never branches on them.
 
 #include <cstdint>
+#include <type_traits>
+
+#include "vipro/core/protocol.hpp"
 
 namespace vipro::core::detail {
 
@@ -37,5 +40,12 @@ struct AgentGain {
   const double* a;  // (N)
   double operator()(std::int32_t i) const { return a[i]; }
 };
+
+// the gain a kernel reads from what it was delivered
+template <class Gain>
+Gain gain_of(const Delivered& in) {
+  if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
+  else return ScalarGain{in.gain};
+}
 
 }  // namespace vipro::core::detail

@@ -97,17 +97,12 @@ class LinearConsensus final : public Protocol {
 
  private:
   template <class Gain>
-  static Gain gain_of(const Delivered& in) {
-    if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
-    else return ScalarGain{in.gain};
-  }
-  template <class Gain>
   static RowRange csr_uniform(const Protocol&, const Graph& g, const Delivered& in, double* next) {
-    return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, gain_of<Gain>(in)).row_range();
+    return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, detail::gain_of<Gain>(in)).row_range();
   }
   template <class Gain, bool Masked>
   static RowRange csr_links(const Protocol&, const Graph& g, const Delivered& in, double* next) {
-    return csr_kernel<R>(g, in.current, LinkDelivery<Masked>{in.held, in.held_own, in.up}, next, gain_of<Gain>(in))
+    return csr_kernel<R>(g, in.current, LinkDelivery<Masked>{in.held, in.held_own, in.up}, next, detail::gain_of<Gain>(in))
         .row_range();
   }
   static RowRange ring_uniform(const Protocol& self, const Graph& g, const Delivered& in, double* next) {

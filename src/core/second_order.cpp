@@ -89,18 +89,13 @@ class SecondOrder final : public Protocol {
   }
 
  private:
-  template <class Gain>
-  static Gain gain_of(const Delivered& in) {
-    if constexpr (std::is_same_v<Gain, AgentGain>) return AgentGain{in.gains};
-    else return ScalarGain{in.gain};
-  }
   static const SecondOrderDef& def_of(const Protocol& self) { return static_cast<const SecondOrder&>(self).def_; }
 
   template <class Gain>
   static RowRange csr_uniform(const Protocol& self, const Graph& g, const Delivered& in, double* next) {
     const Delivered& v = *in.velocity;
     return csr_second_order<R>(g, in.current, v.current, UniformDelivery{in.delayed}, UniformDelivery{v.delayed}, next,
-                               in.next_velocity, gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
+                               in.next_velocity, detail::gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
         .row_range();
   }
   template <class Gain, bool Masked>
@@ -108,7 +103,7 @@ class SecondOrder final : public Protocol {
     const Delivered& v = *in.velocity;
     return csr_second_order<R>(g, in.current, v.current, LinkDelivery<Masked>{in.held, in.held_own, in.up},
                                LinkDelivery<Masked>{v.held, v.held_own, in.up}, next, in.next_velocity,
-                               gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
+                               detail::gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
         .row_range();
   }
   static RowRange ring_uniform(const Protocol& self, const Graph& g, const Delivered& in, double* next) {

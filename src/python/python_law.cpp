@@ -73,4 +73,21 @@ core::LawFactory python_law(py::object f, core::UpdateRule rule, std::int32_t di
   };
 }
 
+std::shared_ptr<const scene::Model> model_for(const Scene& scene, const py::object& law, bool adjustable_loss) {
+  if (law.is_none() && !adjustable_loss) return scene.model;
+  auto m = std::make_shared<scene::Model>(*scene.model);
+  core::ConsensusDef def = m->consensus.def();
+  if (!law.is_none()) {
+    if (def.protocol.order() != 1) throw std::invalid_argument("a Python law is first order: not protocol.law = \"second-order\"");
+    def.law = python_law(law, def.rule, def.dimensions);
+  }
+  if (adjustable_loss) {
+    if (def.graph.topology() == core::Topology::disk)
+      throw std::invalid_argument("adjustable_loss: a disk's links come and go; use a fixed topology");
+    def.network.loss_adjustable = true;  // the per-link machinery, with the same bits as the uniform delay
+  }
+  m->consensus = core::Consensus(std::move(def));
+  return m;
+}
+
 }  // namespace vipro::python

@@ -13,4 +13,8 @@ namespace vipro::python {
 // per-agent gains, second-order laws)
 core::LawFactory python_law(py::object f, core::UpdateRule rule, std::int32_t dimensions);
 
+// the scene as given, or a copy with a Python law in place of its own (law not None) and with
+// network.loss_adjustable (a link's loss set between steps)
+std::shared_ptr<const scene::Model> model_for(const Scene& scene, const py::object& law, bool adjustable_loss = false);
+
 }  // namespace vipro::python

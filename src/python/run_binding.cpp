@@ -15,17 +15,6 @@ namespace vipro::python {
 
 namespace {
 
-// the scene, with a Python law in place of its own when one is given
-std::shared_ptr<const scene::Model> with_law(const Scene& s, const py::object& law) {
-  if (law.is_none()) return s.model;
-  auto m = std::make_shared<scene::Model>(*s.model);
-  core::ConsensusDef def = m->consensus.def();
-  if (def.protocol.order() != 1) throw std::invalid_argument("a Python law is first order: not protocol.law = \"second-order\"");
-  def.law = python_law(law, def.rule, def.dimensions);
-  m->consensus = core::Consensus(std::move(def));
-  return m;
-}
-
 // the links as columns, receiver-major (the CSR order the engine uses); the Python side makes
 // them one structured array
 py::dict graph_columns(const scene::Model& m) {
@@ -85,7 +74,7 @@ void bind_run(py::module_& m) {
       "run",
       [](const Scene& scene, std::optional<std::string> out, bool render, py::object law, bool trace,
          py::object progress, bool record) {
-        const std::shared_ptr<const scene::Model> model = with_law(scene, law);
+        const std::shared_ptr<const scene::Model> model = model_for(scene, law);
         if (trace && !model->consensus.def().network.active())
           throw std::invalid_argument("trace=True: messages are traced on a per-link network only (loss, jitter, "
                                       "per-link delays, a radio or link_timeout); under one delay every link carries "

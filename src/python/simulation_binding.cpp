@@ -17,22 +17,7 @@ namespace {
 class Simulation {
  public:
   Simulation(const Scene& scene, py::object law, bool adjustable_loss) : checks_(py::none(), scene.model->steps) {
-    model_ = scene.model;
-    if (!law.is_none() || adjustable_loss) {
-      auto m = std::make_shared<scene::Model>(*scene.model);
-      core::ConsensusDef def = m->consensus.def();
-      if (!law.is_none()) {
-        if (def.protocol.order() != 1) throw std::invalid_argument("a Python law is first order: not protocol.law = \"second-order\"");
-        def.law = python_law(law, def.rule, def.dimensions);
-      }
-      if (adjustable_loss) {
-        if (def.graph.topology() == core::Topology::disk)
-          throw std::invalid_argument("adjustable_loss: a disk's links come and go; use a fixed topology");
-        def.network.loss_adjustable = true;  // the per-link machinery, with the same bits as the uniform delay
-      }
-      m->consensus = core::Consensus(std::move(def));
-      model_ = m;
-    }
+    model_ = model_for(scene, law, adjustable_loss);
     sim::StepObserver* observers[] = {&checks_};
     stepper_.emplace(*model_, observers);
   }

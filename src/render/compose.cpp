@@ -1,135 +1,16 @@
 #include "vipro/render/compose.hpp"
 
+#include "plot.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 namespace vipro::render {
 
+using namespace detail;
+
 namespace {
-
-constexpr Rgba ink{0.15f, 0.15f, 0.15f, 1.0f};
-constexpr Rgba faint{0.55f, 0.55f, 0.55f, 1.0f};
-constexpr Rgba grid_ink{0.88f, 0.88f, 0.88f, 1.0f};
-constexpr Rgba good{0.10f, 0.55f, 0.20f, 1.0f};
-constexpr Rgba bad{0.80f, 0.20f, 0.15f, 1.0f};
-constexpr Rgba amber{0.72f, 0.42f, 0.02f, 1.0f};
-constexpr Rgba settle_ink{0.20f, 0.35f, 0.80f, 1.0f};
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-std::string tick_label(double v, double step) {
-  if (v == 0.0) return "0";
-  const double a = std::fabs(v);
-  if (a >= 1e5 || a < 1e-3) return fmt("%.0e", v);
-  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
-// frame, ticks, labels and title of a plot
-void draw_axes(DrawList& d, const Axes& a, const std::string& title, const std::string& xlabel,
-               const std::string& ylabel, float u) {
-  const float fs = 13.0f * u;
-  // y ticks
-  if (a.log_y) {
-    for (int e = static_cast<int>(std::floor(std::log10(a.y_lo))); e <= static_cast<int>(std::ceil(std::log10(a.y_hi))); ++e) {
-      const double v = std::pow(10.0, e);
-      if (v < a.y_lo * 0.999 || v > a.y_hi * 1.001) continue;
-      const float y = a.py(v);
-      d.line(a.left, y, a.right, y, 1.0f * u, grid_ink);
-      d.text(a.left - 6 * u, y + 4.5f * u, "1e" + std::to_string(e), fs, ink, 1.0f);
-    }
-  } else {
-    const auto ticks = nice_ticks(a.y_lo, a.y_hi, 6);
-    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-    for (double v : ticks) {
-      const float y = a.py(v);
-      d.line(a.left, y, a.right, y, 1.0f * u, grid_ink);
-      d.text(a.left - 6 * u, y + 4.5f * u, tick_label(v, step), fs, ink, 1.0f);
-    }
-  }
-  const auto xt = nice_ticks(a.x_lo, a.x_hi, 7);
-  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
-  for (double v : xt) {
-    const float x = a.px(v);
-    d.line(x, a.top, x, a.bottom, 1.0f * u, grid_ink);
-    d.line(x, a.bottom, x, a.bottom + 4 * u, 1.2f * u, ink);
-    d.text(x, a.bottom + 18 * u, tick_label(v, xstep), fs, ink, 0.5f);
-  }
-  // the box
-  d.line(a.left, a.top, a.right, a.top, 1.2f * u, ink);
-  d.line(a.left, a.bottom, a.right, a.bottom, 1.2f * u, ink);
-  d.line(a.left, a.top, a.left, a.bottom, 1.2f * u, ink);
-  d.line(a.right, a.top, a.right, a.bottom, 1.2f * u, ink);
-  if (!title.empty()) d.text((a.left + a.right) / 2, a.top - 10 * u, title, 16.0f * u, ink, 0.5f);
-  if (!xlabel.empty()) d.text((a.left + a.right) / 2, a.bottom + 38 * u, xlabel, fs, ink, 0.5f);
-  if (!ylabel.empty()) d.text(a.left, a.top - 10 * u + (title.empty() ? 0 : -18 * u), ylabel, fs, faint, 0.0f);
-}
-
-// a data series clipped to the plot box
-void draw_series(DrawList& d, const Axes& a, const std::int64_t* xs, const float* ys, std::size_t n,
-                 std::size_t stride, float width, Rgba c) {
-  std::vector<float> pts;
-  pts.reserve(2 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double y = ys[i * stride];
-    if (!std::isfinite(y)) continue;
-    pts.push_back(a.px(static_cast<double>(xs[i])));
-    pts.push_back(std::clamp(a.py(y), a.top, a.bottom));
-  }
-  d.polyline(pts.data(), pts.size() / 2, width, c);
-}
-
-void draw_series(DrawList& d, const Axes& a, const std::vector<std::int64_t>& xs, const std::vector<double>& ys,
-                 float width, Rgba c) {
-  std::vector<float> f(ys.begin(), ys.end());
-  draw_series(d, a, xs.data(), f.data(), xs.size(), 1, width, c);
-}
-
-void vertical_mark(DrawList& d, const Axes& a, std::int64_t step, const std::string& label, Rgba c, float u, float row) {
-  const float x = a.px(static_cast<double>(step));
-  for (float y = a.top; y < a.bottom; y += 10 * u) d.line(x, y, x, std::min(y + 6 * u, a.bottom), 1.5f * u, c);
-  d.text(x + 4 * u, a.top + (16 + 16 * row) * u, label, 13.0f * u, c, 0.0f);
-}
-
-// the y range of agent states (finite values only), padded by `pad` of the span
-void states_range(const std::vector<float>& states, double pad, double& lo_out, double& hi_out) {
-  double lo = 1e300, hi = -1e300;
-  for (float v : states)
-    if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
-  if (!(hi > lo)) lo -= 1, hi += 1;
-  lo_out = lo - pad * (hi - lo), hi_out = hi + pad * (hi - lo);
-}
-
-// What a plot of the agent states shows: one line per agent over the steps, and the threshold
-// band around the consensus value. The frame's inset, the states figure and the check panel all
-// draw it here.
-struct StatesPlot {
-  const std::int64_t* steps;   // (points)
-  const float* states;         // agent-major: states[i * points + p]    (agents x points)
-  std::size_t points;
-  std::int32_t agents;
-  double band_centre = 0.0, band_width = 0.0;  // width 0: no band
-  float band_alpha = 0.25f;
-  float line_width = 1.6f;     // in units of u
-};
-
-void plot_states(DrawList& d, const Axes& a, const StatesPlot& p, const RenderDef& def, float u) {
-  if (p.band_width > 0.0) {
-    const float b0 = a.py(p.band_centre - p.band_width / 2), b1 = a.py(p.band_centre + p.band_width / 2);
-    d.rect((a.left + a.right) / 2, (b0 + b1) / 2, (a.right - a.left) / 2, std::max(0.75f, (b0 - b1) / 2), 0,
-           {0.10f, 0.55f, 0.20f, p.band_alpha});
-  }
-  for (std::int32_t i = 0; i < p.agents; ++i)
-    draw_series(d, a, p.steps, p.states + static_cast<std::size_t>(i) * p.points, p.points, 1, p.line_width * u,
-                with_alpha(agent_colour(def, i), 1.0f));
-}
 
 // Where the parts of a frame go, from its size: the arena on the left, the side panel (inset
 // plot, caption, legend) on the right, all in units of u = height / 720.
@@ -141,37 +22,6 @@ struct FrameLayout {
 };
 
 }  // namespace
-
-float Axes::px(double x) const {
-  return left + static_cast<float>((x - x_lo) / (x_hi - x_lo)) * (right - left);
-}
-
-float Axes::py(double y) const {
-  double t;
-  if (log_y) {
-    const double ly = std::log10(std::max(y, y_lo * 1e-3));
-    t = (ly - std::log10(y_lo)) / (std::log10(y_hi) - std::log10(y_lo));
-  } else {
-    t = (y - y_lo) / (y_hi - y_lo);
-  }
-  return bottom - static_cast<float>(t) * (bottom - top);
-}
-
-std::vector<double> nice_ticks(double lo, double hi, int count) {
-  std::vector<double> out;
-  if (!(hi > lo) || !std::isfinite(hi - lo)) return out;
-  const double raw = (hi - lo) / std::max(1, count);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step)
-    out.push_back(std::fabs(v) < step * 1e-9 ? 0.0 : v);
-  return out;
-}
 
 Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height) {
   const FrameLayout layout(width, height);
@@ -439,115 +289,6 @@ void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t wi
   draw_hud(s, width, layout.u, d);
   draw_inset(s, def, layout, width, d);
   draw_caption(s, layout, d);
-}
-
-void compose_figure(Figure which, const Series& s, const RenderDef& def, std::int32_t width, std::int32_t height,
-                    DrawList& d, Axes* out_axes) {
-  d.clear();
-  const float u = static_cast<float>(height) / 700.0f;
-  Axes a;
-  a.left = 90 * u, a.right = static_cast<float>(width) - 30 * u, a.top = 70 * u, a.bottom = static_cast<float>(height) - 70 * u;
-  a.x_lo = 0, a.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
-  const std::size_t n = s.steps.size();
-  std::string title = s.title, ylabel;
-  if (which == Figure::states) {
-    states_range(s.states, 0.05, a.y_lo, a.y_hi);
-    title += ": agent states";
-    ylabel = "x_i(k)";
-  } else if (which == Figure::disagreement) {
-    double lo = s.threshold > 0 ? s.threshold : 1e300, hi = 0;
-    for (double v : s.disagreement)
-      if (std::isfinite(v) && v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (!(hi > 0)) hi = 1;
-    if (!(lo < hi)) lo = hi / 10;
-    a.log_y = true;
-    a.y_lo = std::pow(10.0, std::floor(std::log10(lo))), a.y_hi = std::pow(10.0, std::ceil(std::log10(hi)));
-    title += ": disagreement δ(k), log scale";
-    ylabel = "δ(k)";
-  } else if (which == Figure::connectivity) {
-    double hi = 0.0;
-    for (double v : s.lambda2) hi = std::max(hi, v);
-    a.y_lo = 0.0, a.y_hi = hi > 0.0 ? 1.1 * hi : 1.0;
-    title += ": algebraic connectivity λ2 of the working links (red: split)";
-    ylabel = "λ2(k)";
-  } else {
-    double lo = 1e300, hi = -1e300;
-    for (double v : s.gain) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (!(hi > lo)) lo = lo * 0.9, hi = hi * 1.1 + 1e-12;
-    const double pad = 0.08 * (hi - lo);
-    a.y_lo = std::max(0.0, lo - pad), a.y_hi = hi + pad;
-    title += ": gain a(k)";
-    ylabel = "a(k)";
-  }
-  const bool two_d = which == Figure::states && !s.states_y.empty();
-  if (two_d) {  // one panel per coordinate: x above, y below, one step axis
-    Axes top = a, low = a;
-    const float middle = (a.top + a.bottom) / 2;
-    top.bottom = middle - 30 * u;
-    low.top = middle + 30 * u;
-    states_range(s.states_y, 0.05, low.y_lo, low.y_hi);
-    draw_axes(d, top, s.title + ": agent states, x coordinate (above) and y (below)", "", "x_i(k)", u);
-    draw_axes(d, low, "", "discrete-time step k", "", u);
-    d.text(low.left, low.top - 10 * u, "y_i(k)", 13.0f * u, faint, 0.0f);
-    plot_states(d, top, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
-                         .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
-                def, u);
-    plot_states(d, low, {.steps = s.steps.data(), .states = s.states_y.data(), .points = n, .agents = s.agents,
-                         .band_centre = s.consensus_value_y, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
-                def, u);
-    a = top;  // the marks below go on the x panel, and out_axes is it
-  } else {
-    draw_axes(d, a, title, "discrete-time step k", ylabel, u);
-  }
-  if (which == Figure::states) {
-    if (!two_d)
-      plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = n, .agents = s.agents,
-                         .band_centre = s.consensus_value, .band_width = s.threshold, .band_alpha = 0.30f, .line_width = 1.8f},
-                  def, u);
-  } else if (which == Figure::disagreement) {
-    if (s.threshold > 0) {
-      d.line(a.left, a.py(s.threshold), a.right, a.py(s.threshold), 1.5f * u, bad);
-      d.text(a.right - 6 * u, a.py(s.threshold) - 6 * u, "τ = " + fmt("%.3g", s.threshold), 13.0f * u, bad, 1.0f);
-    }
-    draw_series(d, a, s.steps, s.disagreement, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
-  } else if (which == Figure::connectivity) {
-    // the steps the graph was split: a red tick each along the bottom, under the λ₂ line
-    const float tick = 14.0f * u;
-    for (std::int64_t k : s.split_steps) {
-      const float x = a.px(static_cast<double>(k));
-      d.line(x, a.bottom - tick, x, a.bottom, std::max(1.0f, 1.2f * u), Rgba{bad.r, bad.g, bad.b, 0.7f});
-    }
-    draw_series(d, a, s.lambda2_steps, s.lambda2, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
-  } else {
-    draw_series(d, a, s.steps, s.gain, 1.8f * u, {0.122f, 0.467f, 0.706f, 1});
-  }
-  if (s.first_hit) vertical_mark(d, a, *s.first_hit, "first-hit " + std::to_string(*s.first_hit), good, u, 0);
-  if (s.settled) vertical_mark(d, a, *s.settled, "settled " + std::to_string(*s.settled), settle_ink, u, 1);
-  if (out_axes) *out_axes = a;
-}
-
-void compose_panel(std::span<const Series> runs, const RenderDef& def, std::int32_t width, std::int32_t height, DrawList& d) {
-  d.clear();
-  const std::size_t n = runs.size();
-  const std::size_t cols = std::min<std::size_t>(4, n), rows = (n + 3) / 4;
-  const float u = static_cast<float>(height) / (360.0f * static_cast<float>(rows));
-  const float cw = static_cast<float>(width) / static_cast<float>(cols), ch = static_cast<float>(height) / static_cast<float>(rows);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Series& s = runs[k];
-    Axes a;
-    a.left = static_cast<float>(k % cols) * cw + 58 * u;
-    a.right = static_cast<float>(k % cols + 1) * cw - 14 * u;
-    a.top = static_cast<float>(k / cols) * ch + 40 * u;
-    a.bottom = static_cast<float>(k / cols + 1) * ch - 46 * u;
-    a.x_lo = 0, a.x_hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
-    states_range(s.states, 0.05, a.y_lo, a.y_hi);
-    draw_axes(d, a, s.title, "step", "", u);
-    plot_states(d, a, {.steps = s.steps.data(), .states = s.states.data(), .points = s.steps.size(), .agents = s.agents,
-                       .line_width = 1.4f},
-                def, u);
-    if (s.first_hit) vertical_mark(d, a, *s.first_hit, "hit " + std::to_string(*s.first_hit), good, u, 0);
-    if (s.settled) vertical_mark(d, a, *s.settled, "settled " + std::to_string(*s.settled), settle_ink, u, 1);
-  }
 }
 
 }  // namespace vipro::render
