@@ -13,8 +13,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
-from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 import numpy as np
