@@ -110,3 +110,18 @@ def test_arrays_too_large_for_the_memory_limit_are_refused_before_the_run():
     with pytest.raises(ValueError, match="record=False"):
         vipro.run(scene)
     assert vipro.run(scene, record=False).states.shape == (1, 6)
+
+
+def test_the_gil_is_released_while_the_engine_runs():
+    import threading
+    import time
+
+    scene = ring(steps=5000, network={"agents": 20000}, physics={"enabled": False}, render={"enabled": False})
+    worker = threading.Thread(target=lambda: vipro.run(scene, record=False))
+    ticks = 0
+    worker.start()
+    while worker.is_alive():  # Python keeps running beside the engine: the GIL is free
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks > 10
