@@ -73,24 +73,33 @@ void StatesWriter::write_row(const core::ConsensusState& s) {
   file_.write(line_);
 }
 
-std::string graph_csv(const scene::Model& model) {
+std::vector<GraphLink> graph_links(const scene::Model& model) {
   const core::Graph& g = model.consensus.graph();
   const core::NetworkDef& net = model.consensus.def().network;
-  std::string out = "from,to,weight,delay\n";
+  std::vector<GraphLink> links;
+  links.reserve(static_cast<std::size_t>(g.edge_count()));
   for (std::int32_t i = 0; i < g.agents(); ++i) {
     const auto from = g.neighbours(i);
     const auto weight = g.weights(i);
     for (std::size_t k = 0; k < from.size(); ++k) {
       const auto e = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]) + k;
-      append_integer(out, from[k]);
-      out += ',';
-      append_integer(out, i);
-      out += ',';
-      append_number(out, weight[k]);
-      out += ',';
-      append_integer(out, net.link_delay.empty() ? model.consensus.delay() : net.link_delay[e]);
-      out += '\n';
+      links.push_back({from[k], i, weight[k], net.link_delay.empty() ? model.consensus.delay() : net.link_delay[e]});
     }
+  }
+  return links;
+}
+
+std::string graph_csv(const scene::Model& model) {
+  std::string out = "from,to,weight,delay\n";
+  for (const GraphLink& l : graph_links(model)) {
+    append_integer(out, l.from);
+    out += ',';
+    append_integer(out, l.to);
+    out += ',';
+    append_number(out, l.weight);
+    out += ',';
+    append_integer(out, l.delay);
+    out += '\n';
   }
   return out;
 }

@@ -18,19 +18,10 @@ namespace {
 // the links as columns, receiver-major (the CSR order the engine uses); the Python side makes
 // them one structured array
 py::dict graph_columns(const scene::Model& m) {
-  const core::Graph& g = m.consensus.graph();
-  const core::NetworkDef& net = m.consensus.def().network;
   std::vector<std::int32_t> from, to, delay;
   std::vector<double> weight;
-  for (std::int32_t i = 0; i < g.agents(); ++i) {
-    const auto nb = g.neighbours(i);
-    const auto w = g.weights(i);
-    for (std::size_t k = 0; k < nb.size(); ++k) {
-      const auto e = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]) + k;
-      from.push_back(nb[k]), to.push_back(i), weight.push_back(w[k]);
-      delay.push_back(net.link_delay.empty() ? m.consensus.delay() : net.link_delay[e]);
-    }
-  }
+  for (const io::GraphLink& l : io::graph_links(m))
+    from.push_back(l.from), to.push_back(l.to), weight.push_back(l.weight), delay.push_back(l.delay);
   const auto e = static_cast<py::ssize_t>(weight.size());
   py::dict out;
   out["from"] = adopt(std::move(from), {e});
@@ -123,7 +114,6 @@ void bind_run(py::module_& m) {
         },
         py::arg("source"), py::arg("overrides") = std::vector<std::string>{},
         "`vipro analyze --json`'s report of the scene file at `source`");
-  m.def("graph", [](const Scene& scene) { return graph_columns(*scene.model); }, py::arg("scene"));
   py::class_<StopToken>(m, "StopToken", "stops the runs given it (vipro.sweep on Ctrl-C)")
       .def(py::init<>())
       .def("stop", &StopToken::stop)

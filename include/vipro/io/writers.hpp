@@ -89,6 +89,13 @@ class MessagesWriter final : public sim::StepObserver, public core::MessageObser
 // (receiver by receiver), the base delay of each (jitter comes on top); a disk's header only, as
 // its links come from the radio step by step
 std::string graph_csv(const scene::Model& model);
+// the same links as values (the Python package's Result.graph)
+struct GraphLink {
+  std::int32_t from = 0, to = 0;
+  double weight = 1.0;
+  std::int32_t delay = 0;
+};
+std::vector<GraphLink> graph_links(const scene::Model& model);
 
 // the JSON text of metrics.json for one run and its checked expectations
 std::string metrics_json(const scene::Model& model, const metrics::Summary& summary,
