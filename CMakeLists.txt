@@ -42,6 +42,7 @@ find_package(Freetype REQUIRED)  # fonts: a parser made for untrusted files
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(osmesa REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)  # the figures: PNG, SVG and PDF from one path
 
 add_subdirectory(src)
 if(VIPRO_PYTHON)

@@ -2,7 +2,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS vipro_options vipro_core vipro_metrics vipro_scene vipro_layout vipro_navigation vipro_physics vipro_files vipro_io vipro_sim vipro_render vipro_analysis
+install(TARGETS vipro_options vipro_core vipro_metrics vipro_scene vipro_layout vipro_navigation vipro_physics vipro_files vipro_figure vipro_io vipro_sim vipro_render vipro_analysis
   EXPORT viproTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,6 +1,6 @@
 # One library target per layer; links point one way:
 #   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, navigation;
-#   navigation <- physics <- sim; render <- app
+#   navigation <- physics <- sim; figure <- render <- app
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
@@ -50,8 +50,11 @@ vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp sim/radio.cpp sim/link
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render
 vipro_layer(files SOURCES io/files.cpp)
+# the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
+vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp
+  PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
-  render/compose.cpp render/plot.cpp render/figures.cpp PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
+  render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp

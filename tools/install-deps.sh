@@ -11,6 +11,7 @@ packages=(
   libbox2d-dev                         # robots (Box2D 2.4.1)
   libosmesa6-dev libpng-dev libstb-dev # off-screen rendering, PNG, stb (glyph quads, stroke font)
   libfreetype-dev                      # fonts: FreeType reads font files safely
+  libcairo2-dev                        # the figures: PNG, SVG and PDF drawn by one code path
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis

@@ -13,8 +13,8 @@
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
 #include "vipro/io/writers.hpp"
-#include "vipro/render/compose.hpp"
-#include "vipro/render/encode.hpp"
+#include "vipro/figure/draw.hpp"
+#include "vipro/figure/stability_map.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
@@ -90,44 +90,6 @@ std::vector<double> map_cells(const scene::Model& m, const analysis::Spectrum& s
   return rho;
 }
 
-// the heat map's colour of ρ: a log scale of |1 − ρ| from 1e-4 (pale) to 1 (deep), blue below 1,
-// red above, so that slow and fast decay both stay visible
-render::Rgba rho_colour(double r) {
-  const float t = static_cast<float>(std::clamp((std::log10(std::max(std::fabs(1.0 - r), 1e-12)) + 4.0) / 4.0, 0.0, 1.0));
-  if (r < 1.0) return {1.0f - 0.85f * t, 1.0f - 0.55f * t, 1.0f, 1.0f};
-  return {1.0f, 0.85f - 0.6f * t, 0.8f - 0.6f * t, 1.0f};
-}
-
-// the colour bar: ρ from 0 (bottom, deep blue) through 1 (the black line) to 2 (deep red), on the
-// same log scale of |1 − ρ| as the cells, labelled at ρ = 1 ∓ 10^-k
-void draw_colour_bar(render::DrawList& d, float x, float top, float bottom) {
-  const render::Rgba ink{0.15f, 0.15f, 0.15f, 1};
-  const float mid = (top + bottom) / 2, half = (bottom - top) / 2, width = 22;
-  // s in [-4, 0] below the line is log10(1 − ρ) (ρ < 1), above it log10(ρ − 1)
-  auto y_of = [&](double log_gap, bool above) {
-    const float f = static_cast<float>((log_gap + 4.0) / 4.0);  // 0 at the line, 1 at the ends
-    return above ? mid - f * half : mid + f * half;
-  };
-  const int slices = 120;
-  for (int q = 0; q < slices; ++q) {
-    const double g = -4.0 + 4.0 * (q + 0.5) / slices;
-    const double gap = std::pow(10.0, g);
-    const float h = half / slices / 2 + 0.6f;
-    d.rect(x + width / 2, y_of(g, false), width / 2, h, 0, rho_colour(1.0 - gap));
-    d.rect(x + width / 2, y_of(g, true), width / 2, h, 0, rho_colour(1.0 + gap));
-  }
-  d.line(x - 3, mid, x + width + 3, mid, 2.5f, {0, 0, 0, 1});
-  const char* below[] = {"", "0.999", "0.99", "0.9", "0"};
-  const char* above[] = {"", "1.001", "1.01", "1.1", "2"};
-  for (int k = 1; k <= 4; ++k) {  // k = 0, |1 − ρ| <= 1e-4, is the line itself
-    const double g = -4.0 + k;
-    d.text(x + width + 6, y_of(g, false) + 4.5f, below[k], 12, ink);
-    d.text(x + width + 6, y_of(g, true) + 4.5f, above[k], 12, ink);
-  }
-  d.text(x + width + 6, mid + 4.5f, "1 ± 1e-4", 12, ink);
-  d.text(x + width / 2, top - 12, "ρ", 14, ink, 0.5f);
-}
-
 void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Range& gain, const Range& delay,
                const fs::path& dir) {
   const core::UpdateRule rule = m.consensus.def().rule;
@@ -142,54 +104,9 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
     }
   io::write_file(dir / "stability.csv", csv);
 
-  // heat map: ρ < 1 blue (darker: faster), ρ >= 1 red; the ρ = 1 contour in black
-  render::Font font("");
-  render::GlCanvas canvas(render::Antialiasing::shader, 4, font);
-  render::DrawList d(&font);
-  constexpr int w = 1000, h = 700;
-  render::Series axes_only;
-  render::Axes a;
-  a.left = 90, a.right = w - 170, a.top = 60, a.bottom = h - 70;
-  a.x_lo = gain.lo - (gain.count > 1 ? (gain.hi - gain.lo) / (gain.count - 1) / 2 : 0.5 * gain.lo);
-  a.x_hi = gain.hi + (gain.count > 1 ? (gain.hi - gain.lo) / (gain.count - 1) / 2 : 0.5 * gain.lo);
-  a.y_lo = delay.lo - (delay.count > 1 ? (delay.hi - delay.lo) / (delay.count - 1) / 2 : 0.5);
-  a.y_hi = delay.hi + (delay.count > 1 ? (delay.hi - delay.lo) / (delay.count - 1) / 2 : 0.5);
-  const float cw = (a.right - a.left) / static_cast<float>(gain.count), ch = (a.bottom - a.top) / static_cast<float>(delay.count);
-  auto cell = [&](int i, int j) { return rho[static_cast<std::size_t>(j) * static_cast<std::size_t>(gain.count) + static_cast<std::size_t>(i)]; };
-  for (int j = 0; j < delay.count; ++j)
-    for (int i = 0; i < gain.count; ++i) {
-      const double r = cell(i, j);
-      const render::Rgba c = rho_colour(r);
-      d.rect(a.left + (static_cast<float>(i) + 0.5f) * cw, a.bottom - (static_cast<float>(j) + 0.5f) * ch, cw / 2 + 0.5f,
-             ch / 2 + 0.5f, 0, c);
-    }
-  for (int j = 0; j < delay.count; ++j)
-    for (int i = 0; i < gain.count; ++i) {
-      const bool s = cell(i, j) < 1.0;
-      const float x = a.left + static_cast<float>(i) * cw, y = a.bottom - static_cast<float>(j) * ch;
-      if (i + 1 < gain.count && (cell(i + 1, j) < 1.0) != s) d.line(x + cw, y, x + cw, y - ch, 2.5f, {0, 0, 0, 1});
-      if (j + 1 < delay.count && (cell(i, j + 1) < 1.0) != s) d.line(x, y - ch, x + cw, y - ch, 2.5f, {0, 0, 0, 1});
-    }
-  // axes over the cells
-  for (double t : render::nice_ticks(a.x_lo, a.x_hi, 8)) {
-    d.line(a.px(t), a.bottom, a.px(t), a.bottom + 5, 1.2f, {0.15f, 0.15f, 0.15f, 1});
-    d.text(a.px(t), a.bottom + 20, num(t), 13, {0.15f, 0.15f, 0.15f, 1}, 0.5f);
-  }
-  for (double t : render::nice_ticks(a.y_lo, a.y_hi, 8)) {
-    d.line(a.left - 5, a.py(t), a.left, a.py(t), 1.2f, {0.15f, 0.15f, 0.15f, 1});
-    d.text(a.left - 8, a.py(t) + 4.5f, num(t), 13, {0.15f, 0.15f, 0.15f, 1}, 1.0f);
-  }
-  d.text((a.left + a.right) / 2, a.bottom + 45, "constant gain a", 14, {0.15f, 0.15f, 0.15f, 1}, 0.5f);
-  draw_colour_bar(d, static_cast<float>(w) - 120, a.top, a.bottom);
-  d.text(a.left, a.top - 12, "delay d (steps)", 14, {0.15f, 0.15f, 0.15f, 1});
-  d.text((a.left + a.right) / 2, 30,
-         m.name + ": spectral radius ρ (" + std::string(rule == core::UpdateRule::neighbor ? "neighbor" : "full") +
-             " model): blue converges, red diverges, deeper = faster (log |1 - ρ|), black: ρ = 1",
-         16, {0.15f, 0.15f, 0.15f, 1}, 0.5f);
-  canvas.draw(d, w, h, {1, 1, 1});
-  render::Image img{w, h, {}};
-  canvas.read_rgb(img.rgb);
-  render::write_png(dir / "stability.png", img);
+  const figure::Figure map = figure::stability_map(m.name, rule == core::UpdateRule::neighbor ? "neighbor model" : "full model",
+                                                   {gain.lo, gain.hi, gain.count}, {delay.lo, delay.hi, delay.count}, rho);
+  figure::write(map, dir / "stability", {figure::Format::png, figure::Format::svg}, figure::Page{});
 }
 
 // about a minute of Aberth sweeps on the modes' polynomials at this delay
@@ -389,8 +306,8 @@ int analyze_command(const AnalyzeOptions& o) {
     stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
     io::ensure_directory(dir);
     write_map(m, spec, gr, dr, dir);
-    txt << "  map         " << (dir / "stability.csv").string() << ", " << (dir / "stability.png").string() << "\n";
-    j["map"] = {{"csv", (dir / "stability.csv").string()}, {"png", (dir / "stability.png").string()}};
+    txt << "  map         " << (dir / "stability.csv").string() << ", " << (dir / "stability.png").string() << ", .svg\n";
+    j["map"] = {{"csv", (dir / "stability.csv").string()}, {"png", (dir / "stability.png").string()}, {"svg", (dir / "stability.svg").string()}};
   }
   stage.clear();
   if (o.json_out) *o.json_out = j.dump(2);

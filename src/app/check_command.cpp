@@ -52,7 +52,7 @@ int check_command(const CheckOptions& o) {
   for (const auto& f : files) models.push_back(scene::load_file(f, o.overrides));
 
   std::vector<Row> rows;
-  std::vector<render::Series> series;
+  std::vector<figure::Series> series;
   int passed = 0, failed_count = 0;
   for (const scene::Model& m : models) {
     sim::SeriesRecorder recorder(m, m.name);
@@ -90,22 +90,13 @@ int check_command(const CheckOptions& o) {
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
                    c.actual.c_str());
   if (!o.figures.empty()) {
-    // all runs side by side, four to a row
+    // all runs side by side, laid out for their number
     io::ensure_directory(o.figures);
-    render::Font font("");
-    render::GlCanvas canvas(render::Antialiasing::shader, 4, font);
-    render::DrawList list(&font);
-    const render::RenderDef def;
-    const auto cols = static_cast<std::int32_t>(std::min<std::size_t>(4, series.size()));
-    const auto rows_n = static_cast<std::int32_t>((series.size() + 3) / 4);
-    const std::int32_t w = 420 * cols, h = 360 * rows_n;
-    render::compose_panel(series, def, w, h, list);
-    canvas.draw(list, w, h, {1, 1, 1});
-    render::Image img{w, h, {}};
-    canvas.read_rgb(img.rgb);
-    const std::filesystem::path out = std::filesystem::path(o.figures) / "check.png";
-    render::write_png(out, img);
-    if (!o.quiet) std::printf("wrote %s\n", out.c_str());
+    figure::Page page;
+    const figure::Figure fig = figure::check_figure(series, figure::Style{}, page);
+    const std::filesystem::path out = std::filesystem::path(o.figures) / "check";
+    figure::write(fig, out, {figure::Format::png, figure::Format::svg}, page);
+    if (!o.quiet) std::printf("wrote %s.png, %s.svg\n", out.c_str(), out.c_str());
   }
   std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);
   return failed_count == 0 ? ok : failed;

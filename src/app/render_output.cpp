@@ -36,21 +36,28 @@ void RenderOutput::render_frame(const render::FrameSnapshot& s) {
   encoder_->push(std::move(img));
 }
 
-void write_figures(render::GlCanvas& canvas, render::DrawList& list, const render::Series& series,
-                   const render::RenderDef& def, const fs::path& dir) {
-  constexpr std::int32_t w = 1200, h = 700;
-  const std::pair<render::Figure, const char*> figures[] = {{render::Figure::states, "states.png"},
-                                                            {render::Figure::disagreement, "disagreement.png"},
-                                                            {render::Figure::gain, "gain.png"},
-                                                            {render::Figure::connectivity, "connectivity.png"}};
-  for (const auto& [which, name] : figures) {
-    if (which == render::Figure::connectivity && !series.has_connectivity) continue;
-    render::compose_figure(which, series, def, w, h, list);
-    canvas.draw(list, w, h, {1, 1, 1});
-    render::Image img{w, h, {}};
-    canvas.read_rgb(img.rgb);
-    render::write_png(dir / name, img);
+figure::Style figure_style(const render::RenderDef& def) {
+  figure::Style style;
+  for (const render::Rgb& c : def.palette) style.palette.push_back({c.r, c.g, c.b, 1.0f});
+  return style;
+}
+
+figure::Page figure_page(const render::RenderDef& def) {
+  figure::Page page;
+  page.width_in = def.figure_width_in, page.height_in = def.figure_height_in, page.dpi = def.figure_dpi;
+  page.font_file = def.font;
+  return page;
+}
+
+std::vector<std::string> write_figures(const figure::Series& series, const render::RenderDef& def, const fs::path& dir) {
+  std::vector<std::string> written;
+  const figure::Style style = figure_style(def);
+  const figure::Page page = figure_page(def);
+  for (figure::Kind k : figure::kinds_of(series)) {
+    figure::write(figure::run_figure(k, series, style), dir / figure::name(k), def.figure_formats, page);
+    for (figure::Format f : def.figure_formats) written.push_back(std::string(figure::name(k)) + "." + figure::extension(f));
   }
+  return written;
 }
 
 RenderOutput::Status RenderOutput::finish(const fs::path& dir, std::string& note) {
@@ -68,8 +75,7 @@ RenderOutput::Status RenderOutput::finish(const fs::path& dir, std::string& note
     add("note: DejaVu Sans not found (fonts-dejavu-core): text uses a built-in stroke font");
   if (series_) {
     try {
-      write_figures(canvas_, list_, series_->series(), model_.render, dir);
-      figures_written_ = true;
+      figures_written_ = write_figures(series_->series(), model_.render, dir);
     } catch (const std::exception& e) {
       add(e.what());
       status = Status::incomplete;
@@ -82,8 +88,15 @@ std::string RenderOutput::written() const {
   std::string s;
   if (model_.render.frames && frames_) s += ", frames/ (" + std::to_string(frames_->frames()) + " PNG)";
   if (result_.video) s += ", video.mp4";
-  if (figures_written_) s += ", states.png, disagreement.png, gain.png";
-  if (figures_written_ && series_ && series_->series().has_connectivity) s += ", connectivity.png";
+  if (!figures_written_.empty()) {  // ", figures states, disagreement, gain (png, svg)"
+    std::string stems, formats;
+    for (const std::string& f : figures_written_) {
+      const std::string stem = f.substr(0, f.find('.')), ext = f.substr(f.find('.') + 1);
+      if (stems.find(stem) == std::string::npos) stems += (stems.empty() ? "" : ", ") + stem;
+      if (formats.find(ext) == std::string::npos) formats += (formats.empty() ? "" : ", ") + ext;
+    }
+    s += ", figures " + stems + " (" + formats + ")";
+  }
   return s;
 }
 

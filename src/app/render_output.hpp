@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vipro/figure/run_figures.hpp"
 #include "vipro/render/compose.hpp"
 #include "vipro/render/encode.hpp"
 #include "vipro/sim/frames.hpp"
@@ -38,11 +39,14 @@ class RenderOutput {
   std::unique_ptr<sim::FrameSource> frames_;
   std::unique_ptr<sim::SeriesRecorder> series_;
   render::EncodeResult result_;
-  bool figures_written_ = false;
+  std::vector<std::string> figures_written_;  // "states.png", "states.svg", ...
 };
 
-// a Series' three figures into dir (states.png, disagreement.png, gain.png)
-void write_figures(render::GlCanvas& canvas, render::DrawList& list, const render::Series& series,
-                   const render::RenderDef& def, const std::filesystem::path& dir);
+// the scene's look and size for its figures: palette, font, figure_size, figure_dpi
+figure::Style figure_style(const render::RenderDef& def);
+figure::Page figure_page(const render::RenderDef& def);
+// a run's figures into dir, in the scene's formats (render.figure_formats); returns the files' names
+std::vector<std::string> write_figures(const figure::Series& series, const render::RenderDef& def,
+                                       const std::filesystem::path& dir);
 
 }  // namespace vipro::app

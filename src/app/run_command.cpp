@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "render_output.hpp"
+#include "vipro/figure/run_figures.hpp"
 #include "signals.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -184,10 +185,20 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
 }
 
-// everything a run may leave in its output folder; a folder that holds anything else is refused
-constexpr std::array<std::string_view, 13> run_outputs = {
-    "states.csv", "robots.csv", "messages.csv", "network.csv", "graph.csv", "metrics.json", "frames", "video.mp4",
-    "states.png", "disagreement.png", "gain.png", "connectivity.png", ".ffmpeg.log"};
+// everything a run may leave in its output folder (each figure in each format); a folder that
+// holds anything else is refused
+const std::vector<std::string_view>& run_outputs() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"states.csv", "robots.csv", "messages.csv", "network.csv", "graph.csv",
+                                  "metrics.json", "frames", "video.mp4", ".ffmpeg.log"};
+    for (figure::Kind k : figure::all_kinds)
+      for (figure::Format f : {figure::Format::png, figure::Format::svg, figure::Format::pdf})
+        n.push_back(std::string(figure::name(k)) + "." + figure::extension(f));
+    return n;
+  }();
+  static const std::vector<std::string_view> views(names.begin(), names.end());
+  return views;
+}
 
 }  // namespace
 
@@ -223,7 +234,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     }
 
   // run: every output goes into a staging folder, swapped into place whole when the run is done
-  io::OutputFolder folder(dir, run_outputs);
+  io::OutputFolder folder(dir, run_outputs());
   const fs::path& staging = folder.staging();
   // the renderer's threads (frame writers, the encoder) stop before the folder goes: otherwise an
   // interrupted run's last frames land in a staging folder already removed, and stay there

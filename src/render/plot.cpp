@@ -1,5 +1,4 @@
-// The plotting pieces the frames' inset and the end-of-run figures share: axes, ticks, series,
-// marks and the states' plot with its threshold band (plot.hpp).
+// The frames' inset plot: axes, ticks, series and the states with their threshold band (plot.hpp).
 #include "plot.hpp"
 
 #include <algorithm>
@@ -23,37 +22,11 @@ float Axes::py(double y) const {
   return bottom - static_cast<float>(t) * (bottom - top);
 }
 
-std::vector<double> nice_ticks(double lo, double hi, int count) {
-  std::vector<double> out;
-  if (!(hi > lo) || !std::isfinite(hi - lo)) return out;
-  const double raw = (hi - lo) / std::max(1, count);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step)
-    out.push_back(std::fabs(v) < step * 1e-9 ? 0.0 : v);
-  return out;
-}
-
 namespace detail {
 
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-std::string tick_label(double v, double step) {
-  if (v == 0.0) return "0";
-  const double a = std::fabs(v);
-  if (a >= 1e5 || a < 1e-3) return fmt("%.0e", v);
-  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
 }
 
@@ -110,31 +83,6 @@ void draw_series(DrawList& d, const Axes& a, const std::int64_t* xs, const float
   }
   d.polyline(pts.data(), pts.size() / 2, width, c);
 }
-
-void draw_series(DrawList& d, const Axes& a, const std::vector<std::int64_t>& xs, const std::vector<double>& ys,
-                 float width, Rgba c) {
-  std::vector<float> f(ys.begin(), ys.end());
-  draw_series(d, a, xs.data(), f.data(), xs.size(), 1, width, c);
-}
-
-void vertical_mark(DrawList& d, const Axes& a, std::int64_t step, const std::string& label, Rgba c, float u, float row) {
-  const float x = a.px(static_cast<double>(step));
-  for (float y = a.top; y < a.bottom; y += 10 * u) d.line(x, y, x, std::min(y + 6 * u, a.bottom), 1.5f * u, c);
-  d.text(x + 4 * u, a.top + (16 + 16 * row) * u, label, 13.0f * u, c, 0.0f);
-}
-
-// the y range of agent states (finite values only), padded by `pad` of the span
-void states_range(const std::vector<float>& states, double pad, double& lo_out, double& hi_out) {
-  double lo = 1e300, hi = -1e300;
-  for (float v : states)
-    if (std::isfinite(v)) lo = std::min(lo, static_cast<double>(v)), hi = std::max(hi, static_cast<double>(v));
-  if (!(hi > lo)) lo -= 1, hi += 1;
-  lo_out = lo - pad * (hi - lo), hi_out = hi + pad * (hi - lo);
-}
-
-// What a plot of the agent states shows: one line per agent over the steps, and the threshold
-// band around the consensus value. The frame's inset, the states figure and the check panel all
-// draw it here.
 
 void plot_states(DrawList& d, const Axes& a, const StatesPlot& p, const RenderDef& def, float u) {
   if (p.band_width > 0.0) {

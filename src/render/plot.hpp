@@ -1,13 +1,13 @@
 #pragma once
-// Internal: the plotting pieces the frames' inset (compose.cpp) and the end-of-run figures
-// (figures.cpp) share: the palette of the plots, tick labels, axes with ticks and labels, data
-// series clipped to their box, dashed step marks, and the agents' states with their threshold
-// band.
+// Internal: the pieces of the frames' inset plot (compose.cpp): the palette of the plots, axes
+// with ticks and labels, data series clipped to their box, and the agents' states with their
+// threshold band. The end-of-run figures are the figure module's (cairo), not these.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "vipro/figure/draw.hpp"
 #include "vipro/render/compose.hpp"
 #include "vipro/render/draw.hpp"
 
@@ -22,21 +22,14 @@ inline constexpr Rgba amber{0.72f, 0.42f, 0.02f, 1.0f};
 inline constexpr Rgba settle_ink{0.20f, 0.35f, 0.80f, 1.0f};
 
 std::string fmt(const char* f, double v);  // printf of one number
-// a tick's label with as many decimals as the step between ticks needs
-std::string tick_label(double v, double step);
+using figure::nice_ticks;  // the figures' ticks, on the frames' inset and arena too
+using figure::tick_label;
 // ticks, grid lines, the box, the title above it and the axis labels
 void draw_axes(DrawList& d, const Axes& a, const std::string& title, const std::string& xlabel,
                const std::string& ylabel, float u);
 // ys[i * stride] against xs[i], clipped to the box; non-finite points are skipped
 void draw_series(DrawList& d, const Axes& a, const std::int64_t* xs, const float* ys, std::size_t n,
                  std::size_t stride, float width, Rgba c);
-void draw_series(DrawList& d, const Axes& a, const std::vector<std::int64_t>& xs, const std::vector<double>& ys,
-                 float width, Rgba c);
-// a dashed vertical line at `step` with its label (row: which line of labels)
-void vertical_mark(DrawList& d, const Axes& a, std::int64_t step, const std::string& label, Rgba c, float u, float row);
-// the y range of the states, padded by `pad` of their span
-void states_range(const std::vector<float>& states, double pad, double& lo_out, double& hi_out);
-
 struct StatesPlot {
   const std::int64_t* steps;   // (points)
   const float* states;         // agent-major: states[i * points + p]    (agents x points)

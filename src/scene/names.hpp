@@ -90,6 +90,8 @@ inline constexpr std::array<Named<core::LossModel>, 2> loss_models{
     {{"bernoulli", core::LossModel::bernoulli}, {"gilbert-elliott", core::LossModel::gilbert_elliott}}};
 inline constexpr std::array<Named<render::Antialiasing>, 3> antialiasing_modes{
     {{"shader", render::Antialiasing::shader}, {"msaa", render::Antialiasing::msaa}, {"none", render::Antialiasing::none}}};
+inline constexpr std::array<Named<figure::Format>, 3> figure_formats{
+    {{"png", figure::Format::png}, {"svg", figure::Format::svg}, {"pdf", figure::Format::pdf}}};
 // x264's presets, passed to ffmpeg as written
 inline constexpr std::array<Named<std::string_view>, 9> video_presets{
     {{"ultrafast", "ultrafast"}, {"superfast", "superfast"}, {"veryfast", "veryfast"}, {"faster", "faster"}, {"fast", "fast"},

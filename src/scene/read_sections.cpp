@@ -252,6 +252,41 @@ void check_font_file(Section& s, const std::string& file) {
     s.fail("font", "render.font: '" + file + "' is not a TrueType or OpenType font");
 }
 
+// figure_formats = ["png", "svg", "pdf"] (distinct, at least one), figure_size = [w, h] inches,
+// figure_dpi: the PNG's resolution
+void read_figure_keys(Section& s, render::RenderDef& d) {
+  if (const toml::node* f = s.find("figure_formats")) {
+    const toml::array& arr = expect_array(s, *f, "render.figure_formats");
+    if (arr.empty()) s.fail(*f, "render.figure_formats: expected at least one of \"png\", \"svg\", \"pdf\"");
+    d.figure_formats.clear();
+    for (const toml::node& n : arr) {
+      const auto text = n.value<std::string_view>();
+      const auto* hit = text ? std::find_if(figure_formats.begin(), figure_formats.end(), [&](const auto& e) { return e.name == *text; })
+                             : figure_formats.end();
+      if (hit == figure_formats.end())
+        s.fail(n, "render.figure_formats: expected \"png\", \"svg\" or \"pdf\", found " + describe(n));
+      if (std::find(d.figure_formats.begin(), d.figure_formats.end(), hit->value) != d.figure_formats.end())
+        s.fail(n, "render.figure_formats: \"" + std::string(*text) + "\" is listed twice");
+      d.figure_formats.push_back(hit->value);
+    }
+  }
+  if (const toml::node* f = s.find("figure_size")) {
+    const toml::array& arr = expect_array(s, *f, "render.figure_size");
+    if (arr.size() != 2) s.fail(*f, "render.figure_size: expected [width, height] in inches");
+    double wh[2];
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto v = arr[k].value<double>();
+      if (!v || !(*v >= 1.0 && *v <= 40.0))
+        s.fail(arr[k], "render.figure_size: expected inches from 1 to 40, found " + describe(arr[k]));
+      wh[k] = *v;
+    }
+    d.figure_width_in = wh[0], d.figure_height_in = wh[1];
+  }
+  d.figure_dpi = s.number("figure_dpi", d.figure_dpi, 30.0, 1200.0);
+  if (d.figure_width_in * d.figure_dpi > 20000 || d.figure_height_in * d.figure_dpi > 20000)
+    s.fail("figure_dpi", "render.figure_dpi: a PNG of more than 20000 pixels across (figure_size x figure_dpi)");
+}
+
 }  // namespace
 
 render::RenderDef read_render(Section& s) {
@@ -276,6 +311,7 @@ render::RenderDef read_render(Section& s) {
     if (arr.empty()) s.fail(*pal, "render.palette: expected at least one colour");
     for (const toml::node& c : arr) d.palette.push_back(read_colour(s, c, "render.palette entry"));
   }
+  read_figure_keys(s, d);
   d.font = s.text("font", d.font);
   if (const toml::node* f = s.find("font")) {
     check_font_file(s, d.font);

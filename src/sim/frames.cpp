@@ -30,17 +30,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
   snap_.shape = {m.robots.shape == physics::Shape::disc, m.robots.length, m.robots.width, m.robots.radius,
                  m.robots.wheel_base};
   snap_.robots.resize(static_cast<std::size_t>(n));
-  for (const physics::Obstacle& o : m.physics.enabled ? m.physics.obstacles : std::vector<physics::Obstacle>{}) {
-    render::ObstacleGlyph g;
-    if (o.shape == physics::ObstacleShape::circle) {
-      g.kind = render::ObstacleGlyph::Kind::disc, g.cx = o.center.x, g.cy = o.center.y, g.radius = o.radius;
-    } else {
-      g.kind = o.shape == physics::ObstacleShape::polyline ? render::ObstacleGlyph::Kind::polyline
-                                                           : render::ObstacleGlyph::Kind::polygon;
-      for (const physics::Vec2& p : o.points) g.xy.push_back(p.x), g.xy.push_back(p.y);
-    }
-    snap_.obstacles.push_back(std::move(g));
-  }
+  snap_.obstacles = obstacle_glyphs(m);
   collect_edges(c.graph());
   snap_.trail_length = 0;
   const core::RadioDef& radio = c.def().network.radio;
@@ -298,15 +288,70 @@ void FrameSource::on_step(const StepView& v) {
   sink_(snap_);
 }
 
+std::vector<render::ObstacleGlyph> obstacle_glyphs(const scene::Model& m) {
+  std::vector<render::ObstacleGlyph> out;
+  if (!m.physics.enabled) return out;
+  for (const physics::Obstacle& o : m.physics.obstacles) {
+    render::ObstacleGlyph g;
+    if (o.shape == physics::ObstacleShape::circle) {
+      g.kind = render::ObstacleGlyph::Kind::disc, g.cx = o.center.x, g.cy = o.center.y, g.radius = o.radius;
+    } else {
+      g.kind = o.shape == physics::ObstacleShape::polyline ? render::ObstacleGlyph::Kind::polyline
+                                                           : render::ObstacleGlyph::Kind::polygon;
+      for (const physics::Vec2& p : o.points) g.xy.push_back(p.x), g.xy.push_back(p.y);
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 SeriesRecorder::SeriesRecorder(const scene::Model& m, std::string title)
-    : stride_(std::max<std::int64_t>(1, (m.steps + max_points - 1) / max_points)) {
+    : model_(m), stride_(std::max<std::int64_t>(1, (m.steps + max_points - 1) / max_points)) {
   series_.agents = std::min(m.consensus.agents(), max_agents);
+  series_.total_agents = m.consensus.agents();
   series_.total_steps = m.steps;
   series_.title = std::move(title);
   by_agent_.resize(static_cast<std::size_t>(series_.agents));
   if (m.consensus.dimensions() == 2) by_agent_y_.resize(static_cast<std::size_t>(series_.agents));
+  if (m.physics.enabled) {
+    series_.robots = series_.agents;
+    series_.period = m.physics.period;
+    series_.obstacles = obstacle_glyphs(m);
+    robot_x_.resize(static_cast<std::size_t>(series_.robots));
+    robot_y_.resize(robot_x_.size());
+    tracking_.resize(robot_x_.size());
+    positions_.resize(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions()));
+  }
 }
 
+// the robots' positions and tracking errors, and their disagreement in state units (as the
+// physical verdict measures it)
+void SeriesRecorder::record_robots(const StepView& v) {
+  const std::int32_t n = model_.consensus.agents();
+  const bool two_d = model_.consensus.dimensions() == 2;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const physics::RobotSample& r = v.robots[static_cast<std::size_t>(i)];
+    double x = 0.0, y = 0.0;
+    v.targets->to_state(i, r.pose, x, y);
+    positions_[static_cast<std::size_t>(i)] = x;
+    if (two_d) positions_[static_cast<std::size_t>(n + i)] = y;
+    if (i >= series_.robots) continue;
+    const auto u = static_cast<std::size_t>(i);
+    robot_x_[u].push_back(static_cast<float>(r.pose.x));
+    robot_y_[u].push_back(static_cast<float>(r.pose.y));
+    tracking_[u].push_back(static_cast<float>(std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y)));
+  }
+  series_.physical_disagreement.push_back(core::disagreement(positions_, n, model_.consensus.dimensions()));
+  if (v.world) {
+    const physics::Arena& a = v.world->arena();
+    series_.min_x = a.min_x, series_.min_y = a.min_y, series_.max_x = a.max_x, series_.max_y = a.max_y;
+  }
+  series_.slot_x.resize(static_cast<std::size_t>(series_.robots));
+  series_.slot_y.resize(static_cast<std::size_t>(series_.robots));
+  for (std::int32_t i = 0; i < series_.robots; ++i)
+    series_.slot_x[static_cast<std::size_t>(i)] = v.robots[static_cast<std::size_t>(i)].target.x,
+    series_.slot_y[static_cast<std::size_t>(i)] = v.robots[static_cast<std::size_t>(i)].target.y;
+}
 void SeriesRecorder::on_step(const StepView& v) {
   const std::int64_t k = v.consensus.step();
   if (v.connectivity) {  // every step: the λ₂ samples are sparse, the splits may be brief
@@ -325,6 +370,7 @@ void SeriesRecorder::on_step(const StepView& v) {
     auto y = v.consensus.x(1);
     for (std::size_t i = 0; i < by_agent_y_.size(); ++i) by_agent_y_[i].push_back(static_cast<float>(y[i]));
   }
+  if (series_.robots > 0 && !v.robots.empty() && v.targets) record_robots(v);
 }
 
 void SeriesRecorder::on_finish(const metrics::Summary& s) {
@@ -338,6 +384,18 @@ void SeriesRecorder::on_finish(const metrics::Summary& s) {
   for (const auto& a : by_agent_y_) series_.states_y.insert(series_.states_y.end(), a.begin(), a.end());
   if (!by_agent_y_.empty())
     series_.consensus_value_y = s.consensus_value.size() > 1 ? s.consensus_value[1] : s.initial_mean.at(1);
+  auto join = [](const std::vector<std::vector<float>>& per, std::vector<float>& out) {
+    out.clear();
+    for (const auto& a : per) out.insert(out.end(), a.begin(), a.end());
+  };
+  join(robot_x_, series_.robot_x);
+  join(robot_y_, series_.robot_y);
+  join(tracking_, series_.tracking);
+  if (s.physics) {
+    series_.physical_threshold = s.physics->threshold;
+    series_.physical_first_hit = s.physics->convergence_step;
+    series_.physical_settled = s.physics->settling_step;
+  }
 }
 
 }  // namespace vipro::sim

@@ -171,81 +171,6 @@ TEST_CASE("frames and video of a short run: count, size, content, and change", "
   fs::remove_all(dir);
 }
 
-TEST_CASE("figures: the plotted curves lie where the data says", "[render]") {
-  render::Series s;
-  s.agents = 2;
-  s.total_steps = 1000;
-  s.title = "test";
-  for (std::int64_t k = 0; k <= 1000; k += 10) {
-    s.steps.push_back(k);
-    s.gain.push_back(0.02 + 0.0001 * static_cast<double>(k));
-    s.disagreement.push_back(std::pow(10.0, -static_cast<double>(k) / 250.0));
-  }
-  for (std::int64_t k = 0; k <= 1000; k += 10) s.states.push_back(1.0f);                         // agent 0: flat at 1
-  for (std::int64_t k = 0; k <= 1000; k += 10) s.states.push_back(static_cast<float>(k) / 500.f); // agent 1: 0 -> 2
-  s.threshold = 1e-3;
-  s.consensus_value = 1.0;
-  render::Font font("");
-  render::GlCanvas canvas(render::Antialiasing::shader, 4, font);
-  render::DrawList list(&font);
-  const render::RenderDef def;
-  constexpr int w = 1200, h = 700;  // the size vipro writes
-  auto colour_at = [](const render::Image& img, int x, int y) {
-    const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)) * 3;
-    return std::array<int, 3>{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
-  };
-  auto near = [](std::array<int, 3> c, render::Rgb want) {
-    return std::abs(c[0] - static_cast<int>(want.r * 255)) < 40 && std::abs(c[1] - static_cast<int>(want.g * 255)) < 40 &&
-           std::abs(c[2] - static_cast<int>(want.b * 255)) < 40;
-  };
-  // the darkest (most covered) row of a pixel column within ±4 px of y
-  auto row_of = [&](const render::Image& img, int x, float y, render::Rgb want) {
-    for (int dy = 0; dy <= 4; ++dy)
-      for (int sgn : {1, -1}) {
-        const int yy = static_cast<int>(std::lround(y)) + sgn * dy;
-        if (near(colour_at(img, x, yy), want)) return yy;
-      }
-    return -1000;
-  };
-
-  render::Axes a;
-  render::compose_figure(render::Figure::states, s, def, w, h, list, &a);
-  render::Image img = draw(canvas, list, w, h);
-  const int x = static_cast<int>(std::lround(a.px(730.0)));  // a column away from tick lines and marks
-  const render::Rgb c0 = render::agent_colour(def, 0), c1 = render::agent_colour(def, 1);
-  CHECK(std::abs(row_of(img, x, a.py(1.0), c0) - a.py(1.0)) <= 2.0f);
-  CHECK(std::abs(row_of(img, x, a.py(730.0 / 500.0), c1) - a.py(730.0 / 500.0)) <= 2.0f);
-  // and not elsewhere: agent 1's colour is absent where agent 0 is
-  CHECK_FALSE(near(colour_at(img, x, static_cast<int>(a.py(0.4))), c1));
-
-  render::compose_figure(render::Figure::disagreement, s, def, w, h, list, &a);
-  img = draw(canvas, list, w, h);
-  CHECK(a.log_y);
-  const double want = std::pow(10.0, -730.0 / 250.0);
-  CHECK(std::abs(row_of(img, x, a.py(want), {0.122f, 0.467f, 0.706f}) - a.py(want)) <= 2.0f);
-
-  render::compose_figure(render::Figure::gain, s, def, w, h, list, &a);
-  img = draw(canvas, list, w, h);
-  CHECK(std::abs(row_of(img, x, a.py(0.093), {0.122f, 0.467f, 0.706f}) - a.py(0.093)) <= 2.0f);
-
-  // 2-D states: x in the upper panel (the axes returned), y in the lower one
-  for (std::int64_t k = 0; k <= 1000; k += 10) s.states_y.push_back(-1.0f);  // agent 0's y: flat at -1
-  for (std::int64_t k = 0; k <= 1000; k += 10) s.states_y.push_back(3.0f);   // agent 1's y: flat at 3
-  s.consensus_value_y = 1.0;
-  render::compose_figure(render::Figure::states, s, def, w, h, list, &a);
-  img = draw(canvas, list, w, h);
-  CHECK(a.bottom < h / 2.0f);
-  CHECK(std::abs(row_of(img, x, a.py(1.0), c0) - a.py(1.0)) <= 2.0f);
-  int rows0 = 0, rows1 = 0, first0 = h, first1 = h;  // each y line: one band of rows in the lower half
-  for (int yy = h / 2; yy < h - 60; ++yy) {
-    if (near(colour_at(img, x, yy), c0)) ++rows0, first0 = std::min(first0, yy);
-    if (near(colour_at(img, x, yy), c1)) ++rows1, first1 = std::min(first1, yy);
-  }
-  CHECK(rows0 > 0);
-  CHECK(rows1 > 0);
-  CHECK(first1 < first0);  // agent 1's y (3) is drawn above agent 0's (-1)
-}
-
 TEST_CASE("text: the built-in strokes stand in for a missing default font, and a font the user names must load", "[render]") {
   CHECK_THROWS_AS(render::Font("/no/such/font.ttf"), render::FontError);
   CHECK_THROWS_AS(render::Font("/dev/zero"), render::FontError);
@@ -257,12 +182,6 @@ TEST_CASE("text: the built-in strokes stand in for a missing default font, and a
   CHECK(a.text(0, 20, "step 800 δ ≤ τ", 14.0f, {0, 0, 0, 1}) > 50.0f);
   CHECK(a.vertices().size() > 60);
   if (dejavu.has_truetype()) CHECK(b.text(0, 20, "step 800 δ ≤ τ", 14.0f, {0, 0, 0, 1}) > 50.0f);
-}
-
-TEST_CASE("nice ticks step by 1, 2 or 5 times a power of ten", "[render]") {
-  CHECK(render::nice_ticks(0, 2000, 7) == std::vector<double>{0, 500, 1000, 1500, 2000});
-  CHECK(render::nice_ticks(-1.6, 3.3, 6) == std::vector<double>{-1, 0, 1, 2, 3});
-  CHECK(render::nice_ticks(0.02, 0.12, 5).size() == 6);
 }
 
 // The font loader on broken fonts: DejaVu Sans cut short and with bytes flipped, deterministically.

@@ -21,22 +21,11 @@ struct Axes {
   float py(double y) const;
 };
 
-// 1-2-5 steps between lo and hi, about `count` of them
-std::vector<double> nice_ticks(double lo, double hi, int count);
-
 // the frame: heads-up line, arena with grid, scale bar, graph, messages, ghosts, trails, robots and
 // targets, and the inset plot of the states so far
 void compose_frame(const FrameSnapshot& s, const RenderDef& def, std::int32_t width, std::int32_t height,
                    DrawList& out);
 // where the frame draws the arena: metres -> pixels (for tests)
 Axes frame_arena(const FrameSnapshot& s, std::int32_t width, std::int32_t height);
-
-enum class Figure { states, disagreement, gain, connectivity };
-// the end-of-run figures (the paper's Figs 2-7 for `states`); `axes` receives the plot's box
-void compose_figure(Figure which, const Series& s, const RenderDef& def, std::int32_t width,
-                    std::int32_t height, DrawList& out, Axes* axes = nullptr);
-// several runs' state plots side by side (vipro check --figures)
-void compose_panel(std::span<const Series> runs, const RenderDef& def, std::int32_t width,
-                   std::int32_t height, DrawList& out);
 
 }  // namespace vipro::render

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "vipro/figure/draw.hpp"
+
 namespace vipro::render {
 
 enum class Antialiasing {
@@ -26,7 +28,10 @@ struct RenderDef {
   std::int32_t every = 4;     // consensus steps per frame; >= 1
   bool frames = true;         // PNG sequence in DIR/frames/
   bool video = true;          // DIR/video.mp4 when ffmpeg is available
-  bool figures = true;        // states.png, disagreement.png, gain.png at the end of a run
+  bool figures = true;        // states, disagreement, gain, ... at the end of a run (docs/figures.md)
+  std::vector<figure::Format> figure_formats{figure::Format::png, figure::Format::svg};
+  double figure_width_in = 6.0, figure_height_in = 3.5;  // inches
+  double figure_dpi = 200.0;                              // the PNG figures' pixels per inch
   Antialiasing antialiasing = Antialiasing::shader;
   std::int32_t samples = 4;   // msaa samples, clamped to GL_MAX_SAMPLES
   std::int32_t trail = 30;    // frames of trail behind each robot; 0: none

@@ -81,27 +81,4 @@ struct FrameSnapshot {
   double consensus_estimate = 0.0;                // centre of the threshold band: the current mean
 };
 
-// The whole run for the end-of-run figures (states.png, disagreement.png, gain.png, and with a
-// radio connectivity.png).
-struct Series {
-  std::vector<std::int64_t> steps;     // (points)
-  std::vector<double> gain;            // a(k)                    (points)
-  std::vector<double> disagreement;    // δ(k)                    (points)
-  std::vector<float> states;           // agent-major             (agents x points), coordinate 0
-  std::vector<float> states_y;         // 2-D states: coordinate 1, like `states`; empty for 1-D
-  std::int32_t agents = 0;
-  double threshold = 0.0;
-  double consensus_value = 0.0;
-  double consensus_value_y = 0.0;      // 2-D
-  std::optional<std::int64_t> first_hit, settled;
-  std::int64_t total_steps = 0;
-  std::string title;
-  // with a radio or link_timeout (connectivity.png): λ₂ where it was computed, and the steps at
-  // which the graph of working links was split
-  bool has_connectivity = false;
-  std::vector<std::int64_t> lambda2_steps;
-  std::vector<double> lambda2;
-  std::vector<std::int64_t> split_steps;
-};
-
 }  // namespace vipro::render

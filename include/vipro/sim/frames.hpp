@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vipro/figure/series.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/render/render_def.hpp"
 #include "vipro/render/snapshot.hpp"
@@ -60,12 +61,19 @@ class SeriesRecorder final : public StepObserver {
   SeriesRecorder(const scene::Model& model, std::string title);
   void on_step(const StepView& view) override;
   void on_finish(const metrics::Summary& summary) override;
-  const render::Series& series() const { return series_; }
+  const figure::Series& series() const { return series_; }
 
  private:
-  render::Series series_;
+  void record_robots(const StepView& v);
+  const scene::Model& model_;
+  figure::Series series_;
   std::int64_t stride_;
   std::vector<std::vector<float>> by_agent_, by_agent_y_;  // coordinate 0, and 1 for 2-D states
+  std::vector<std::vector<float>> robot_x_, robot_y_, tracking_;  // per robot
+  std::vector<double> positions_;  // the robots' positions in state units, coordinate-major
 };
+
+// the scene's obstacles as the frames and figures draw them (none without physics)
+std::vector<render::ObstacleGlyph> obstacle_glyphs(const scene::Model& model);
 
 }  // namespace vipro::sim
