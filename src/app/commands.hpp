@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <span>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,21 @@ struct SweepOptions {
   bool quiet = false;
 };
 
+struct PlotOptions {
+  std::string source;                // a sweep's CSV (or its summary), or a run's folder
+  std::string x, y, group;           // a sweep: the varied key, the column, the grouping key
+  bool log_x = false, log_y = false;
+  std::vector<std::string> formats;  // png, svg, pdf (default: png and svg, or the run's scene's)
+  std::vector<double> size;          // WIDTH HEIGHT in inches
+  std::optional<double> dpi;         // the PNG's pixels per inch
+  std::string out;                   // a sweep: the figure's path without extension; a run: a folder
+  std::string scene;                 // a run: the scene file for what its files lack
+  std::vector<std::string> figures;  // a run: which figures (default: all it has)
+  bool quiet = false;
+};
+
 int run_command(const RunOptions& options);
+int plot_command(const PlotOptions& options);
 
 // What `vipro run` does with a loaded model: its outputs written into `dir` as one transaction
 // (a staging folder swapped in whole; an error or an exception from an observer leaves `dir` as it

@@ -72,6 +72,26 @@ CLI::App* add_sweep(CLI::App& cli, SweepOptions& sweep) {
   return sweep_cmd;
 }
 
+// `vipro plot`: its options into `plot`
+CLI::App* add_plot(CLI::App& cli, PlotOptions& plot) {
+  CLI::App* cmd = cli.add_subcommand("plot", "Draw a sweep's CSV, or redraw a run's figures from its files");
+  cmd->add_option("source", plot.source, "A sweep's CSV (or its .summary.csv), or a run's output folder")->required();
+  cmd->add_option("--x", plot.x, "Sweep: the varied key along x (a column of the CSV)");
+  cmd->add_option("--y", plot.y, "Sweep: the column to plot (first_hit, settled, converged, final_disagreement, ...)");
+  cmd->add_option("--group", plot.group, "Sweep: one line per value of this column");
+  cmd->add_flag("--log-x", plot.log_x, "Sweep: a log scale along x");
+  cmd->add_flag("--log-y", plot.log_y, "Sweep: a log scale along y");
+  cmd->add_option("--format", plot.formats, "png, svg or pdf (repeat for several; default png and svg)")->allow_extra_args(false);
+  cmd->add_option("--size", plot.size, "WIDTH HEIGHT in inches (default 6 3.5)")->expected(2);
+  cmd->add_option("--dpi", plot.dpi, "The PNG's pixels per inch (default 200)");
+  cmd->add_option("--out", plot.out, "Sweep: the figure's path without extension (default beside the CSV); run: a folder");
+  cmd->add_option("--scene", plot.scene, "Run: the scene file for what the files lack (default: the one metrics.json names)");
+  cmd->add_option("--figure", plot.figures, "Run: only these figures (states, xy, disagreement, gain, connectivity, paths, tracking)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--quiet,-q", plot.quiet, "Print nothing but errors");
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,10 +110,12 @@ int main(int argc, char** argv) {
   CheckOptions check;
   AnalyzeOptions analyze;
   SweepOptions sweep;
+  PlotOptions plot;
   CLI::App* run_cmd = add_run(cli, run);
   CLI::App* check_cmd = add_check(cli, check);
   CLI::App* analyze_cmd = add_analyze(cli, analyze);
   CLI::App* sweep_cmd = add_sweep(cli, sweep);
+  CLI::App* plot_cmd = add_plot(cli, plot);
 
   try {
     cli.parse(argc, argv);
@@ -113,6 +135,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check_command(check);
     if (*analyze_cmd) return analyze_command(analyze);
     if (*sweep_cmd) return sweep_command(sweep);
+    if (*plot_cmd) return plot_command(plot);
   } catch (const vipro::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return bad_input;

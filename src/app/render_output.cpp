@@ -53,10 +53,12 @@ std::vector<std::string> write_figures(const figure::Series& series, const rende
   std::vector<std::string> written;
   const figure::Style style = figure_style(def);
   const figure::Page page = figure_page(def);
+  std::vector<figure::Output> figures;
   for (figure::Kind k : figure::kinds_of(series)) {
-    figure::write(figure::run_figure(k, series, style), dir / figure::name(k), def.figure_formats, page);
+    figures.push_back({figure::run_figure(k, series, style), dir / figure::name(k)});
     for (figure::Format f : def.figure_formats) written.push_back(std::string(figure::name(k)) + "." + figure::extension(f));
   }
+  figure::write(figures, def.figure_formats, page);
   return written;
 }
 

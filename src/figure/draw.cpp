@@ -160,8 +160,8 @@ std::vector<PanelLayout> lay_out(const Text& t, const Figure& fig, double width,
       f.top = head + static_cast<double>(k / cols) * ch + top[k / cols];
       f.bottom = std::max(f.top + 10.0, head + static_cast<double>(k / cols + 1) * ch - bottom[k / cols]);
       if (fig.panels[k].equal_aspect) equalise(f);
-      out[k].xt = axis_ticks(t, f.x_lo, f.x_hi, f.log_x, f.width(), true, t.base());
-      out[k].yt = axis_ticks(t, f.y_lo, f.y_hi, f.log_y, f.height(), false, t.base());
+      out[k].xt = axis_ticks(t, fig.panels[k].x, f.x_lo, f.x_hi, f.width(), true);
+      out[k].yt = axis_ticks(t, fig.panels[k].y, f.y_lo, f.y_hi, f.height(), false);
     }
   }
   return out;
@@ -277,15 +277,23 @@ std::string draw(const Figure& f, Format format, const Page& page, Layout* layou
   return format == Format::svg ? renumber_surfaces(bytes) : bytes;
 }
 
-void write(const Figure& f, const std::filesystem::path& stem, const std::vector<Format>& formats, const Page& page) {
-  for (Format format : formats) {
-    std::filesystem::path file = stem;
-    file += std::string(".") + extension(format);
-    const std::string bytes = draw(f, format, page);
+void write(const std::vector<Output>& outputs, const std::vector<Format>& formats, const Page& page) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  for (const Output& o : outputs)
+    for (Format format : formats) {
+      std::filesystem::path file = o.stem;
+      file += std::string(".") + extension(format);
+      files.emplace_back(std::move(file), draw(o.figure, format, page));
+    }
+  for (const auto& [file, bytes] : files) {
     io::AtomicFile out(file);
     out.write(bytes);
     out.commit();
   }
+}
+
+void write(const Figure& f, const std::filesystem::path& stem, const std::vector<Format>& formats, const Page& page) {
+  write(std::vector<Output>{{f, stem}}, formats, page);
 }
 
 }  // namespace vipro::figure

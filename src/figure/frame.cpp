@@ -145,8 +145,9 @@ std::string decade_label(int e) {
   return s;
 }
 
-std::vector<Tick> axis_ticks(const Text& t, double lo, double hi, bool log, double length, bool horizontal,
-                             double size) {
+std::vector<Tick> axis_ticks(const Text& t, const Axis& axis, double lo, double hi, double length, bool horizontal) {
+  const bool log = axis.log;
+  const double size = t.base();
   std::vector<Tick> out;
   const double gap = horizontal ? 0.8 * size : 0.3 * size;
   auto fits = [&] {
@@ -159,6 +160,14 @@ std::vector<Tick> axis_ticks(const Text& t, double lo, double hi, bool log, doub
     }
     return true;
   };
+  if (!axis.ticks.empty()) {  // the axis's own, every other one, ... until they fit
+    for (std::size_t every = 1; every <= axis.ticks.size(); ++every) {
+      out.clear();
+      for (std::size_t i = 0; i < axis.ticks.size(); i += every) out.push_back({axis.ticks[i].first, axis.ticks[i].second});
+      if (fits()) break;
+    }
+    return out;
+  }
   if (log) {
     const int e0 = static_cast<int>(std::ceil(std::log10(lo) - 1e-9)), e1 = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
     for (int every = 1; every <= std::max(1, e1 - e0 + 1); ++every) {

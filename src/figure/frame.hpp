@@ -30,9 +30,9 @@ struct Tick {
   double value = 0.0;
   std::string label;
 };
-// ticks over [lo, hi] for an axis `length` pt long whose labels must not touch: 1-2-5 steps
-// (linear) or decades (log), fewer until the labels fit
-std::vector<Tick> axis_ticks(const Text& t, double lo, double hi, bool log, double length, bool horizontal, double size);
+// ticks over [lo, hi] for an axis `length` pt long whose labels must not touch: the axis's own,
+// or 1-2-5 steps (linear) or decades (log), fewer until the labels fit
+std::vector<Tick> axis_ticks(const Text& t, const Axis& axis, double lo, double hi, double length, bool horizontal);
 
 // a log axis's label: "10⁻³", "1", "10", "10²"
 std::string decade_label(int exponent);

@@ -17,11 +17,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
       arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
   const core::Consensus& c = m.consensus;
   const std::int32_t n = c.agents();
-  const bool two_d = c.dimensions() == 2;
-  std::vector<physics::Vec2> targets;
-  for (std::int32_t i = 0; i < n; ++i)
-    targets.push_back(map_.start(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
-  const physics::Arena arena = physics::fit_arena(m.physics, m.robots, map_.arena_points(targets));
+  const physics::Arena arena = arena_of(m);
   snap_.min_x = arena.min_x, snap_.min_y = arena.min_y, snap_.max_x = arena.max_x, snap_.max_y = arena.max_y;
   snap_.steps = m.steps;
   snap_.threshold = threshold(m);
@@ -286,6 +282,16 @@ void FrameSource::on_step(const StepView& v) {
   snap_.plot_states.swap(grown);
   ++frames_;
   sink_(snap_);
+}
+
+physics::Arena arena_of(const scene::Model& m) {
+  const core::Consensus& c = m.consensus;
+  const physics::TargetMap map(m.robots, c.agents());
+  const bool two_d = c.dimensions() == 2;
+  std::vector<physics::Vec2> starts;
+  for (std::int32_t i = 0; i < c.agents(); ++i)
+    starts.push_back(map.start(i, c.initial(0)[static_cast<std::size_t>(i)], two_d ? c.initial(1)[static_cast<std::size_t>(i)] : 0.0));
+  return physics::fit_arena(m.physics, m.robots, map.arena_points(starts));
 }
 
 std::vector<render::ObstacleGlyph> obstacle_glyphs(const scene::Model& m) {

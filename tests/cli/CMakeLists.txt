@@ -49,6 +49,10 @@ vipro_bad_scene(protocol-threshold "protocol-threshold.toml:2:13: protocol.thres
 vipro_bad_scene(protocol-event-local "protocol-event-local.toml:4:11: protocol.trigger = \"event\": a local or age gain reads what each link holds")
 vipro_bad_scene(protocol-exp "protocol-exp.toml:2:20: expect.reference_within: needs a leader")
 vipro_bad_scene(connected-without-radio "connected-without-radio.toml:2:19: expect.stays_connected: the connectivity is measured with network.radio or network.link_timeout")
+vipro_bad_scene(figure-format "figure-format.toml:2:26: render.figure_formats: expected \"png\", \"svg\" or \"pdf\", found a string \\('eps'\\)")
+vipro_bad_scene(figure-format-twice "figure-format-twice.toml:2:26: render.figure_formats: \"svg\" is listed twice")
+vipro_bad_scene(figure-size "figure-size.toml:2:21: render.figure_size: expected inches from 1 to 40")
+vipro_bad_scene(figure-dpi "figure-dpi.toml:3:14: render.figure_dpi: a PNG of more than 20000 pixels across")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
@@ -90,7 +94,7 @@ vipro_cli("metrics only when output.states = false" ARGS run --no-render --set o
 vipro_cli("the paper's table" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper EXIT 0
   STDOUT "paper-constant-d00 +0 +constant 0.12 +58 +58 .*paper-constant-d50 +50 +constant 0.12 +none +none .*paper-adaptive-d50 +50 +adaptive \\[0.02, 0.12\\] +800 +1419 .*8 scenes: 8 passed, 0 failed")
 vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper --figures ${cli_work}/figs
-  --quiet EXIT 0 CLEAN ${cli_work}/figs EXPECT_FILES ${cli_work}/figs/check.png)
+  --quiet EXIT 0 CLEAN ${cli_work}/figs EXPECT_FILES "${cli_work}/figs/check.png|${cli_work}/figs/check.svg")
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("the navigation examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/navigation EXIT 0 STDOUT " 0 failed")
 vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
@@ -101,6 +105,11 @@ vipro_cli("a radio run writes network.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes
 vipro_cli("a radio run draws connectivity.png" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/connected.toml
   --set render.frames=false --set render.video=false --out ${cli_work}/radio-figure EXIT 0 CLEAN ${cli_work}/radio-figure
   EXPECT_FILES ${cli_work}/radio-figure/connectivity.png)
+vipro_cli("render.figure_formats chooses the figures' formats" ARGS run ${PROJECT_SOURCE_DIR}/scenes/navigation/doorway.toml
+  --set render.frames=false --set render.video=false "--set=render.figure_formats=[\"pdf\"]" --set render.figure_size=[3.5,2.5]
+  --out ${cli_work}/pdf-figures EXIT 0 CLEAN ${cli_work}/pdf-figures ABSENT ${cli_work}/pdf-figures/states.png
+  STDOUT "figures states, xy, disagreement, gain, paths, tracking \\(pdf\\)"
+  EXPECT_FILES "${cli_work}/pdf-figures/states.pdf|${cli_work}/pdf-figures/xy.pdf|${cli_work}/pdf-figures/paths.pdf|${cli_work}/pdf-figures/tracking.pdf")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
@@ -117,6 +126,13 @@ add_test(NAME "cli: two runs give byte-identical outputs"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--set|network.delay=70|--set|steps=400|--set|render.width=320|--set|render.height=180"
     "-DFILES=states.csv|robots.csv|metrics.json|frames/frame_000050.png|states.png|disagreement.png|video.mp4" -DWORK=${cli_work}/determinism
     -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
+add_test(NAME "cli: vipro plot RUN_DIR redraws a run's figures byte for byte"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/examples/obstacles.toml
+    "-DFILES=states.png|states.svg|states.pdf|xy.svg|disagreement.png|gain.pdf|paths.png|paths.svg|tracking.svg"
+    -DWORK=${cli_work}/replot -P ${CMAKE_CURRENT_SOURCE_DIR}/replot.cmake)
+add_test(NAME "cli: vipro plot RUN_DIR redraws a radio run's connectivity byte for byte"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/radio/split.toml
+    "-DFILES=connectivity.png|connectivity.svg|states.png|xy.png" -DWORK=${cli_work}/replot-radio -P ${CMAKE_CURRENT_SOURCE_DIR}/replot.cmake)
 add_test(NAME "cli: reference coupling leaves states.csv as the run without physics"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--no-render|--set|network.delay=20"
     "-DARGS_B=run|--no-render|--set|network.delay=20|--set|physics.enabled=false"
@@ -124,6 +140,22 @@ add_test(NAME "cli: reference coupling leaves states.csv as the run without phys
     -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
 
 # --- sweeps ---------------------------------------------------------------------------------------
+vipro_cli("plot draws a sweep's column against a key, by group" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.csv
+  --x network.delay --y convergence_step --group gain.mode --format pdf --format png --out ${cli_work}/sweep-plot/delay
+  EXIT 0 CLEAN ${cli_work}/sweep-plot STDOUT "wrote .*delay.pdf, .*delay.png"
+  EXPECT_FILES "${cli_work}/sweep-plot/delay.pdf|${cli_work}/sweep-plot/delay.png")
+vipro_cli("plot reads a sweep's summary" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.summary.csv
+  --x network.delay --y first_hit --group gain.mode --log-y --out ${cli_work}/sweep-summary-plot/first_hit
+  EXIT 0 CLEAN ${cli_work}/sweep-summary-plot EXPECT_FILES "${cli_work}/sweep-summary-plot/first_hit.svg")
+vipro_cli("plot names the columns a sweep has" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.csv
+  --x network.dealy --y convergence_step --out ${cli_work}/sweep-plot-bad/x EXIT 2
+  STDERR "--x: 'network.dealy' is not a column of .*sweep.csv \\(its columns: run, network.delay, gain.mode, seed, "
+  ABSENT ${cli_work}/sweep-plot-bad)
+vipro_cli("plot of a sweep needs --y" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.csv --x network.delay
+  --out ${cli_work}/sweep-plot-noy/x EXIT 2 STDERR "--y: plotting a sweep needs --y COLUMN" ABSENT ${cli_work}/sweep-plot-noy)
+vipro_cli("plot refuses a folder that is no run" ARGS plot ${PROJECT_SOURCE_DIR}/scenes --out ${cli_work}/plot-no-run
+  EXIT 2 STDERR "metrics.json: no metrics.json: not a folder vipro run wrote" ABSENT ${cli_work}/plot-no-run)
+vipro_cli("plot refuses a missing source" ARGS plot ${cli_work}/no-such-sweep.csv EXIT 2 STDERR "no-such-sweep.csv: no such file or folder")
 set(sweep_args "${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50|--vary|seed=0:149")
 add_test(NAME "cli: a sweep gives byte-identical CSVs with 1 and 2 threads"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=sweep|${sweep_args}|--jobs|1"

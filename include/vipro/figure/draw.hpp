@@ -46,6 +46,13 @@ std::string draw(const Figure& f, Format format, const Page& page, Layout* layou
 
 // `stem` + ".png" / ".svg" / ".pdf" for each format, each written atomically
 void write(const Figure& f, const std::filesystem::path& stem, const std::vector<Format>& formats, const Page& page);
+// several figures: all drawn before any file is touched (a drawing that fails writes nothing), then
+// each written atomically
+struct Output {
+  Figure figure;
+  std::filesystem::path stem;
+};
+void write(const std::vector<Output>& outputs, const std::vector<Format>& formats, const Page& page);
 
 // 1-2-5 steps between lo and hi, about `count` of them; and a tick's label with as many decimals
 // as the step between ticks needs (the frames' inset uses them too)

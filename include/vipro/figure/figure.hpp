@@ -28,6 +28,9 @@ struct Axis {
   bool log = false;
   // the range; lo >= hi: from the data (padded for a linear axis, to decades for a log one)
   double lo = 0.0, hi = 0.0;
+  // ticks at these values with these labels (categories: 0, 1, 2 named "neighbor", "full", ...);
+  // empty: 1-2-5 steps or decades
+  std::vector<std::pair<double, std::string>> ticks;
 };
 
 // y against x; a label makes it a legend entry

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vipro/figure/series.hpp"
+#include "vipro/physics/arena.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/render/render_def.hpp"
 #include "vipro/render/snapshot.hpp"
@@ -73,6 +74,8 @@ class SeriesRecorder final : public StepObserver {
   std::vector<double> positions_;  // the robots' positions in state units, coordinate-major
 };
 
+// the arena's walls, as the run fits them round the robots' starts and the obstacles
+physics::Arena arena_of(const scene::Model& model);
 // the scene's obstacles as the frames and figures draw them (none without physics)
 std::vector<render::ObstacleGlyph> obstacle_glyphs(const scene::Model& model);
 

@@ -1,0 +1,240 @@
+// vipro plot: figures from files already written. A sweep's CSV (or its summary): a column
+// against a varied key, grouped by another, as median lines with p10-p90 bands. A run's folder:
+// its figures redrawn from states.csv, robots.csv, network.csv and metrics.json (run_files.hpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "commands.hpp"
+#include "render_output.hpp"
+#include "run_files.hpp"
+#include "signals.hpp"
+#include "sweep/resume.hpp"
+#include "sweep/summary.hpp"
+#include "vipro/figure/sweep_figure.hpp"
+#include "vipro/io/files.hpp"
+
+namespace vipro::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Table {
+  std::string file;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name, const char* option) const {
+    const auto at = std::find(header.begin(), header.end(), name);
+    if (at != header.end()) return static_cast<std::size_t>(at - header.begin());
+    std::string names;
+    for (const std::string& h : header) names += (names.empty() ? "" : ", ") + h;
+    throw InputError(option, 0, 0, "'" + name + "' is not a column of " + file + " (its columns: " + names + ")");
+  }
+};
+
+Table read_table(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), 0, 0, "cannot read the file");
+  Table t;
+  t.file = file.string();
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(t.file, 1, 1, "empty: expected a CSV header");
+  t.header = sweep::split_csv(line);
+  for (std::int64_t n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    t.rows.push_back(sweep::split_csv(line));
+    if (t.rows.back().size() != t.header.size())
+      throw InputError(t.file, n, 1, std::to_string(t.rows.back().size()) + " fields where the header has " +
+                                         std::to_string(t.header.size()));
+  }
+  if (t.rows.empty()) throw InputError(t.file, 2, 1, "no rows under the header");
+  return t;
+}
+
+// a field as a number: true/false as 1/0 (a fraction once averaged), "" as missing (NaN)
+double value_of(const std::string& field) {
+  if (field == "true") return 1.0;
+  if (field == "false") return 0.0;
+  if (field.empty()) return NAN;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  return end && *end == '\0' ? v : NAN;
+}
+
+bool numeric(const Table& t, std::size_t column) {
+  for (const auto& r : t.rows)
+    if (!r[column].empty() && std::isnan(value_of(r[column]))) return false;
+  return true;
+}
+
+// a summary CSV names its percentiles: first_hit_median, first_hit_p10, first_hit_p90
+bool summary_column(const Table& t, const std::string& y) {
+  return std::find(t.header.begin(), t.header.end(), y + "_median") != t.header.end() &&
+         std::find(t.header.begin(), t.header.end(), y + "_p10") != t.header.end();
+}
+
+figure::SweepPlot sweep_plot(const Table& t, const PlotOptions& o) {
+  if (o.x.empty()) throw InputError("--x", 0, 0, "plotting a sweep needs --x KEY (a varied key, a column of " + t.file + ")");
+  if (o.y.empty()) throw InputError("--y", 0, 0, "plotting a sweep needs --y COLUMN (first_hit, settled, converged, ...)");
+  const std::size_t xc = t.column(o.x, "--x");
+  const bool from_summary = summary_column(t, o.y);
+  const std::size_t yc = from_summary ? t.column(o.y + "_median", "--y") : t.column(o.y, "--y");
+  const std::size_t lo_c = from_summary ? t.column(o.y + "_p10", "--y") : yc, hi_c = from_summary ? t.column(o.y + "_p90", "--y") : yc;
+  const bool grouped = !o.group.empty();
+  const std::size_t gc = grouped ? t.column(o.group, "--group") : 0;
+  if (!numeric(t, yc)) throw InputError("--y", 0, 0, "'" + o.y + "' holds words, not numbers: plot a numeric column");
+  figure::SweepPlot plot;
+  plot.x.label = o.x, plot.y.label = o.y + (from_summary ? " (median of the runs)" : "");
+  plot.x.log = o.log_x, plot.y.log = o.log_y;
+  // x: numbers, or names placed 0, 1, 2, ... in order of appearance
+  const bool x_numeric = numeric(t, xc);
+  if (!x_numeric && o.log_x) throw InputError("--log-x", 0, 0, "'" + o.x + "' holds words: it has no log scale");
+  std::vector<std::string> categories;
+  auto x_of = [&](const std::string& f) {
+    if (x_numeric) return value_of(f);
+    auto at = std::find(categories.begin(), categories.end(), f);
+    if (at == categories.end()) at = categories.insert(categories.end(), f);
+    return static_cast<double>(at - categories.begin());
+  };
+  // rows by group, then by x: the values behind each point
+  std::vector<std::string> group_order;
+  std::size_t missing = 0;
+  std::map<std::string, std::map<double, std::vector<std::array<double, 3>>>> cells;
+  for (const auto& r : t.rows) {
+    const std::string g = grouped ? r[gc] : "";
+    if (std::find(group_order.begin(), group_order.end(), g) == group_order.end()) group_order.push_back(g);
+    const double x = x_of(r[xc]);
+    if (std::isnan(x)) continue;
+    cells[g][x].push_back({value_of(r[yc]), value_of(r[lo_c]), value_of(r[hi_c])});
+  }
+  for (const std::string& g : group_order) {
+    figure::SweepGroup sg;
+    sg.label = grouped ? o.group + " = " + g : "";
+    for (const auto& [x, values] : cells[g]) {
+      std::vector<double> v, lo, hi;
+      for (const auto& c : values) {
+        if (!std::isnan(c[0])) v.push_back(c[0]), lo.push_back(c[1]), hi.push_back(c[2]);
+        else ++missing;
+      }
+      if (v.empty()) continue;  // no run of this point reached it (first_hit of runs that never agreed)
+      sg.x.push_back(x);
+      if (from_summary) {  // one row a point, its percentiles already taken
+        sg.median.push_back(v.front()), sg.p10.push_back(lo.front()), sg.p90.push_back(hi.front());
+      } else {
+        sg.median.push_back(sweep::quantile(v, 0.5)), sg.p10.push_back(sweep::quantile(v, 0.1)), sg.p90.push_back(sweep::quantile(v, 0.9));
+      }
+    }
+    plot.groups.push_back(std::move(sg));
+  }
+  // a median over the runs that have a value: say how many had none (never agreed, say)
+  if (missing > 0)
+    plot.note = std::to_string(missing) + " of " + std::to_string(t.rows.size()) + (from_summary ? " rows" : " runs") +
+                " have no " + o.y + " and are left out";
+  for (std::size_t i = 0; i < categories.size(); ++i) plot.x.ticks.emplace_back(static_cast<double>(i), categories[i]);
+  plot.title = fs::path(t.file).filename().string() + ": " + o.y + " against " + o.x + (grouped ? ", by " + o.group : "");
+  return plot;
+}
+
+figure::Page page_of(const PlotOptions& o, figure::Page page = {}) {
+  if (!o.size.empty()) {
+    if (o.size.size() != 2 || !(o.size[0] >= 1 && o.size[0] <= 40 && o.size[1] >= 1 && o.size[1] <= 40))
+      throw InputError("--size", 0, 0, "expected WIDTH HEIGHT in inches, each from 1 to 40");
+    page.width_in = o.size[0], page.height_in = o.size[1];
+  }
+  if (o.dpi) {
+    if (!(*o.dpi >= 30 && *o.dpi <= 1200)) throw InputError("--dpi", 0, 0, "expected 30 to 1200 pixels per inch");
+    page.dpi = *o.dpi;
+  }
+  return page;
+}
+
+std::vector<figure::Format> formats_of(const PlotOptions& o) {
+  if (o.formats.empty()) return {figure::Format::png, figure::Format::svg};
+  std::vector<figure::Format> out;
+  for (const std::string& f : o.formats) {
+    const figure::Format all[] = {figure::Format::png, figure::Format::svg, figure::Format::pdf};
+    const auto* hit = std::find_if(std::begin(all), std::end(all), [&](figure::Format x) { return f == figure::extension(x); });
+    if (hit == std::end(all)) throw InputError("--format", 0, 0, "'" + f + "': expected png, svg or pdf");
+    if (std::find(out.begin(), out.end(), *hit) == out.end()) out.push_back(*hit);
+  }
+  return out;
+}
+
+std::string listed(const fs::path& stem, const std::vector<figure::Format>& formats) {
+  std::string s;
+  for (figure::Format f : formats) s += (s.empty() ? "" : ", ") + stem.string() + "." + figure::extension(f);
+  return s;
+}
+
+int plot_sweep(const PlotOptions& o) {
+  const Table t = read_table(o.source);
+  const figure::SweepPlot plot = sweep_plot(t, o);
+  const figure::Page page = page_of(o);
+  const std::vector<figure::Format> formats = formats_of(o);
+  // default: beside the CSV, named for what it plots (sweep.first_hit.png)
+  const fs::path stem = !o.out.empty() ? fs::path(o.out) : fs::path(fs::path(o.source).replace_extension("").string() + "." + o.y);
+  if (!stem.parent_path().empty()) io::ensure_directory(stem.parent_path());
+  figure::write(figure::sweep_figure(plot, figure::Style{}), stem, formats, page);
+  if (!o.quiet) std::printf("wrote %s\n", listed(stem, formats).c_str());
+  return ok;
+}
+
+int plot_run(const PlotOptions& o) {
+  const fs::path dir(o.source);
+  const std::pair<const char*, const std::string*> sweep_only[] = {{"--x", &o.x}, {"--y", &o.y}, {"--group", &o.group}};
+  for (const auto& [option, value] : sweep_only)
+    if (!value->empty()) throw InputError(option, 0, 0, std::string(option) + " is for a sweep's CSV; " + dir.string() + " is a run's folder");
+  const RunFiles files = read_run_files(dir, o.scene);
+  const figure::Series& series = files.series;
+  // the scene's look and figure keys, then the options over them
+  const render::RenderDef def = files.render.value_or(render::RenderDef{});
+  figure::Page base = page_of(o, figure_page(def));
+  const std::vector<figure::Format> formats = o.formats.empty() ? def.figure_formats : formats_of(o);
+  const figure::Style style = figure_style(def);
+  const fs::path out = o.out.empty() ? dir : fs::path(o.out);
+  io::ensure_directory(out);
+  std::vector<figure::Kind> kinds = figure::kinds_of(series);
+  if (!o.figures.empty()) {
+    std::vector<figure::Kind> chosen;
+    for (const std::string& name : o.figures) {
+      const auto at = std::find_if(kinds.begin(), kinds.end(), [&](figure::Kind k) { return name == figure::name(k); });
+      if (at == kinds.end()) {
+        std::string names;
+        for (figure::Kind k : kinds) names += (names.empty() ? "" : ", ") + std::string(figure::name(k));
+        throw InputError("--figure", 0, 0, "'" + name + "': this run has the figures " + names);
+      }
+      chosen.push_back(*at);
+    }
+    kinds = chosen;
+  }
+  std::string written;
+  std::vector<figure::Output> figures;
+  for (figure::Kind k : kinds) {
+    figures.push_back({figure::run_figure(k, series, style), out / figure::name(k)});
+    written += (written.empty() ? "" : ", ") + std::string(figure::name(k));
+  }
+  figure::write(figures, formats, base);
+  if (!o.quiet) {
+    if (!files.note.empty()) std::fprintf(stderr, "%s\n", files.note.c_str());
+    std::string exts;
+    for (figure::Format f : formats) exts += (exts.empty() ? "" : ", ") + std::string(figure::extension(f));
+    std::printf("wrote %s (%s) in %s\n", written.c_str(), exts.c_str(), out.string().c_str());
+  }
+  return ok;
+}
+
+}  // namespace
+
+int plot_command(const PlotOptions& o) {
+  exit_on_stop_signals();  // the figures are drawn in memory and written at the end: Ctrl-C leaves the files as they were
+  std::error_code ec;
+  if (fs::is_directory(o.source, ec)) return plot_run(o);
+  if (!fs::exists(o.source, ec)) throw InputError(o.source, 0, 0, "no such file or folder");
+  return plot_sweep(o);
+}
+
+}  // namespace vipro::app
