@@ -247,14 +247,42 @@ namespace {
 struct LegendGrid {
   std::size_t rows = 0;
   std::vector<double> column_x;  // each column's left edge, from the legend's
+  std::vector<std::string> note;  // the note's lines
   double width = 0.0, height = 0.0;
 };
+
+// words of `text` in lines no wider than `width` (a word wider than that gets a line of its own)
+std::vector<std::string> wrap(const Text& t, const std::string& text, double size, double width) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  auto flush_word = [&] {
+    if (word.empty()) return;
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && t.measure(longer, size).width > width) lines.push_back(line), line = word;
+    else line = longer;
+    word.clear();
+  };
+  for (char c : text) {
+    if (c == ' ') flush_word();
+    else word += c;
+  }
+  flush_word();
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+constexpr double note_scale = 0.9;  // the note's text, of the base size
 
 LegendGrid legend_grid(const Text& t, const Panel& p, const std::vector<Entry>& e, double box_height) {
   LegendGrid g;
   if (e.empty() && p.legend_note.empty()) return g;
   const double h = row_height(t);
-  g.rows = e.empty() ? 0 : rows_per_column(t, e.size(), box_height - (p.legend_note.empty() ? 0 : h));
+  // the note wraps to the entries' width (at least 110 pt), and the entries fill what is left
+  double entries_width = 0.0;
+  for (const Entry& en : e) entries_width = std::max(entries_width, swatch + legend_gap + t.measure(en.label, t.base()).width);
+  if (!p.legend_note.empty()) g.note = wrap(t, p.legend_note, note_scale * t.base(), std::max(110.0, entries_width));
+  const double note_height = static_cast<double>(g.note.size()) * h;
+  g.rows = e.empty() ? 0 : rows_per_column(t, e.size(), box_height - note_height);
   double x = 0.0;
   for (std::size_t first = 0; first < e.size(); first += g.rows) {
     double widest = 0.0;
@@ -263,8 +291,9 @@ LegendGrid legend_grid(const Text& t, const Panel& p, const std::vector<Entry>& 
     g.column_x.push_back(x);
     x += swatch + legend_gap + widest + column_gap;
   }
-  g.width = std::max(x - column_gap, p.legend_note.empty() ? 0.0 : t.measure(p.legend_note, 0.9 * t.base()).width);
-  g.height = static_cast<double>(g.rows) * h + (p.legend_note.empty() ? 0 : h);
+  g.width = std::max(0.0, x - column_gap);
+  for (const std::string& line : g.note) g.width = std::max(g.width, t.measure(line, note_scale * t.base()).width);
+  g.height = static_cast<double>(g.rows) * h + note_height;
   return g;
 }
 
@@ -307,8 +336,8 @@ void draw_legend(cairo_t* cr, Text& t, const Panel& p, double x, double top, dou
     }
     t.show(en.label, cx + swatch + legend_gap, cy, t.base(), ink, 0.0, 0.5);
   }
-  if (!p.legend_note.empty())
-    t.show(p.legend_note, x, top + (static_cast<double>(g.rows) + 0.5) * h, 0.9 * t.base(), faint, 0.0, 0.5);
+  for (std::size_t k = 0; k < g.note.size(); ++k)
+    t.show(g.note[k], x, top + (static_cast<double>(g.rows + k) + 0.5) * h, note_scale * t.base(), faint, 0.0, 0.5);
 }
 
 namespace {

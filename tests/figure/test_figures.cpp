@@ -10,6 +10,7 @@
 #include "vipro/figure/draw.hpp"
 #include "vipro/figure/run_figures.hpp"
 #include "vipro/figure/stability_map.hpp"
+#include "vipro/figure/sweep_figure.hpp"
 #include "vipro/render/encode.hpp"
 
 using namespace vipro;
@@ -314,9 +315,29 @@ TEST_CASE("figures: each kind matches its golden image, and the comparison catch
       for (int i = 0; i < 12; ++i) rho.push_back(0.9 + 0.02 * i + 0.01 * j);
     return rho;
   }()));
+  figure::SweepPlot sweep;
+  sweep.title = "synthetic sweep";
+  sweep.x.label = "network.delay", sweep.y.label = "first_hit";
+  for (const char* mode : {"constant", "adaptive"}) {
+    figure::SweepGroup g;
+    g.label = std::string("gain.mode = ") + mode;
+    for (int d = 0; d <= 70; d += 10) {
+      const double m = mode[0] == 'c' ? 60.0 + 0.4 * d * d : 300.0 + 12.0 * d;
+      g.x.push_back(d), g.median.push_back(m), g.p10.push_back(0.9 * m), g.p90.push_back(1.15 * m);
+    }
+    sweep.groups.push_back(std::move(g));
+  }
+  sweep.note = "3 of 48 runs have no first_hit and are left out";
+  figures.emplace_back("sweep", figure::sweep_figure(sweep, figure::Style{}));
+  std::vector<figure::Series> eight(8, synthetic(4, false, false));
+  for (std::size_t i = 0; i < eight.size(); ++i) eight[i].title = "scene " + std::to_string(i);
+  figure::Page check_page;
+  figures.emplace_back("check", figure::check_figure(eight, figure::Style{}, check_page));
   for (const auto& [name, f] : figures) {
     INFO(name);
-    const std::string png = figure::draw(f, figure::Format::png, page);
+    figure::Page at = name == "check" ? check_page : page;
+    at.dpi = 72.0;
+    const std::string png = figure::draw(f, figure::Format::png, at);
     const fs::path golden = golden_dir / ("figure_" + name + ".png");
     if (std::getenv("VIPRO_UPDATE_GOLDEN")) {
       std::ofstream(golden, std::ios::binary) << png;
