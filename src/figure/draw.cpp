@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <regex>
+#include <string_view>
 #include <stdexcept>
 
 #include "content.hpp"
@@ -208,19 +208,25 @@ cairo_status_t append(void* closure, const unsigned char* data, unsigned int len
 // cairo numbers an SVG's surfaces with a counter global to the process ("surface17"): renumbered
 // in order of appearance, the same figure gives the same file in any process
 std::string renumber_surfaces(const std::string& svg) {
-  static const std::regex id("surface([0-9]+)");
+  static constexpr std::string_view word = "surface";
   std::string out;
+  out.reserve(svg.size());
   std::vector<std::string> seen;
-  auto last = svg.cbegin();
-  for (std::sregex_iterator it(svg.begin(), svg.end(), id), end; it != end; ++it) {
-    const std::string n = (*it)[1].str();
-    auto at = std::find(seen.begin(), seen.end(), n);
-    if (at == seen.end()) at = seen.insert(seen.end(), n);
-    out.append(last, svg.cbegin() + it->position());
-    out += "surface" + std::to_string(at - seen.begin() + 1);
-    last = svg.cbegin() + it->position() + it->length();
+  std::size_t at = 0;
+  for (std::size_t hit = svg.find(word); hit != std::string::npos; hit = svg.find(word, at)) {
+    std::size_t end = hit + word.size();
+    while (end < svg.size() && svg[end] >= '0' && svg[end] <= '9') ++end;
+    out.append(svg, at, end - at);  // the word, its number replaced below when it has one
+    if (end > hit + word.size()) {
+      const std::string n = svg.substr(hit + word.size(), end - hit - word.size());
+      auto known = std::find(seen.begin(), seen.end(), n);
+      if (known == seen.end()) known = seen.insert(seen.end(), n);
+      out.resize(out.size() - n.size());
+      out += std::to_string(known - seen.begin() + 1);
+    }
+    at = end;
   }
-  out.append(last, svg.cend());
+  out.append(svg, at, std::string::npos);
   return out;
 }
 
