@@ -184,6 +184,13 @@ double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
 }
 
 Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, bool with_lambda2) {
+  // the same links as last time: the same answer (a pure function of the rows and `works`)
+  if (last_valid_ && (last_has_lambda2_ || !with_lambda2) && works.size() == last_works_.size() &&
+      std::equal(works.begin(), works.end(), last_works_.begin())) {
+    Connectivity c = last_;
+    if (!with_lambda2) c.lambda2 = std::numeric_limits<double>::quiet_NaN(), c.lanczos_steps = 0, c.lambda2_unresolved = false;
+    return c;
+  }
   Connectivity c;
   for (std::uint8_t w : works) c.links += w != 0;
   mutual_edges(works);
@@ -198,6 +205,10 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
     c.lambda2 = converged ? l2 : std::numeric_limits<double>::quiet_NaN();
     c.lambda2_unresolved = !converged;
   }
+  last_works_.assign(works.begin(), works.end());
+  last_ = c;
+  last_valid_ = true;
+  last_has_lambda2_ = with_lambda2;
   return c;
 }
 
@@ -207,6 +218,7 @@ Connectivity ConnectivityMeter::measure(const Graph& rows, std::int64_t version,
     graph_ = &rows;
     rows_version_ = version;
     sorted_reverse_links();
+    last_valid_ = false;
   }
   return measure(works, with_lambda2);
 }

@@ -24,6 +24,8 @@ constexpr std::int64_t never = std::numeric_limits<std::int64_t>::min() / 4;  //
 struct InFlight {
   std::int32_t to, from;
   std::int64_t sent;
+  std::int64_t link;     // its index in the rows of ...
+  std::int64_t version;  // ... this rows_version: while the rows stay, no search
 };
 
 // one link's fields, for the merge: where they come from (an old link, or none)
@@ -196,7 +198,7 @@ void DiskExchange::send(const LinkModel& m, const History& h, std::int64_t k, Li
     std::int64_t arrival = k + d;
     if (net.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
     last_arrival_[e] = arrival;
-    arrivals_[static_cast<std::size_t>(arrival % window_)].push_back({to, from, k});
+    arrivals_[static_cast<std::size_t>(arrival % window_)].push_back({to, from, k, static_cast<std::int64_t>(e), l.rows_version});
   }
   l.messages_sent += sent;
   l.messages_lost += lost;
@@ -207,7 +209,7 @@ void DiskExchange::send(const LinkModel& m, const History& h, std::int64_t k, Li
 void DiskExchange::deliver(const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   std::vector<InFlight>& due = arrivals_[static_cast<std::size_t>(k % window_)];
   for (const InFlight& f : due) {
-    const std::int64_t found = find(l, f.to, f.from);
+    const std::int64_t found = f.version == l.rows_version ? f.link : find(l, f.to, f.from);
     if (found < 0) throw std::logic_error("disk exchange: a message arrived on a link it had dropped");  // merge() keeps them
     const auto e = static_cast<std::size_t>(found);
     l.last_heard[e] = k;
@@ -215,7 +217,7 @@ void DiskExchange::deliver(const History& h, std::int64_t k, LinkState& l, Messa
   }
   if (trace)
     for (const InFlight& f : due) {
-      const auto e = static_cast<std::size_t>(find(l, f.to, f.from));
+      const auto e = static_cast<std::size_t>(f.version == l.rows_version ? f.link : find(l, f.to, f.from));
       trace->on_message({f.sent, k, f.from, f.to, h.row(f.sent)[f.from], l.held_sent[e] == f.sent});
     }
   due.clear();

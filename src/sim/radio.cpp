@@ -111,20 +111,53 @@ void Radio::carry(std::int64_t k, const core::History& history, std::span<std::u
   }
 }
 
-// the disk: the pairs a grid of range-sized cells puts within range, then the radio's own test.
-// (The grid's cells are a hair wider than the range, so that no pair the test accepts is missed
-// by the grid's squared-distance test rounding the other way.)
+// the disk's candidates: the pairs a grid of cells a hair wider than range + skin puts within
+// range + skin (the hair: no pair the exact test accepts is missed by the grid's squared-distance
+// test rounding the other way)
+void Radio::rebuild_candidates() {
+  const std::int32_t n = graph_.agents();
+  grid_.rebuild(now_, (def_.range + skin_) * (1.0 + 1e-9));
+  candidate_first_.assign(static_cast<std::size_t>(n) + 1, 0);
+  candidate_from_.clear();
+  for (std::int32_t i = 0; i < n; ++i) {
+    grid_.within(static_cast<std::size_t>(i), near_);
+    for (const navigation::NeighbourGrid::Near& j : near_) candidate_from_.push_back(static_cast<std::int32_t>(j.index));
+    candidate_first_[static_cast<std::size_t>(i) + 1] = static_cast<std::int64_t>(candidate_from_.size());
+  }
+  anchor_ = now_;
+  have_candidates_ = true;
+  ++rebuilds_;
+}
+
+// whether every agent is still within skin / 2 of where it stood at the rebuild: then two agents
+// within range now were within range + skin then, so among the candidates
+bool Radio::candidates_hold() const {
+  if (!have_candidates_) return false;
+  const double limit = 0.25 * skin_ * skin_ * (1.0 - 1e-9);  // (skin / 2)², a hair inside
+  for (std::size_t i = 0; i < now_.size(); ++i) {
+    const double dx = now_[i].x - anchor_[i].x, dy = now_[i].y - anchor_[i].y;
+    if (dx * dx + dy * dy >= limit) return false;
+  }
+  return true;
+}
+
+// the disk: each receiver's candidates within range, then the radio's own test. The distance is
+// the grid's formula (sender minus receiver, squared, summed), so the pairs and their bits are
+// those of a grid built every step.
 void Radio::reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) {
   place(k, history);
   pairs.clear();
-  grid_.rebuild(now_, def_.range * (1.0 + 1e-9));
+  if (skin_ == 0.0) skin_ = 0.2 * def_.range;
+  if (!candidates_hold()) rebuild_candidates();
   const std::int32_t n = graph_.agents();
   for (std::int32_t i = 0; i < n; ++i) {
-    grid_.within(static_cast<std::size_t>(i), near_);
-    for (const navigation::NeighbourGrid::Near& j : near_) {
-      const double d = std::sqrt(j.distance_squared);  // what distance() gives: the same bits
+    const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
+    for (auto c = candidate_first_[static_cast<std::size_t>(i)]; c < candidate_first_[static_cast<std::size_t>(i) + 1]; ++c) {
+      const std::int32_t from = candidate_from_[static_cast<std::size_t>(c)];
+      const physics::Vec2 q = now_[static_cast<std::size_t>(from)];
+      const double dx = q.x - p.x, dy = q.y - p.y;
+      const double d = std::sqrt(dx * dx + dy * dy);  // what distance() gives: the same bits
       if (d > def_.range) continue;
-      const auto from = static_cast<std::int32_t>(j.index);
       pairs.push_back({i, from, carries(from, i, d, core::pair_link(i, from, n), k)});
     }
   }

@@ -65,8 +65,19 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<physics::Vec2> now_;          // every agent's position at this send step          (N)
   std::int64_t window_ = 1;                 // H + 1 send steps of positions kept for the trace
   std::vector<physics::Vec2> kept_;         // ring of now_ by send step                  ((H+1) x N)
-  navigation::NeighbourGrid grid_;          // topology "disk": the candidate pairs within range
+  // topology "disk": the candidate pairs, every pair within range + skin_ of each other where the
+  // agents stood at the last rebuild (anchor_). While no agent has moved skin_ / 2 since, every
+  // pair within range is among them, and a step tests the candidates alone (a Verlet list).
+  void rebuild_candidates();
+  bool candidates_hold() const;
+  navigation::NeighbourGrid grid_;
   std::vector<navigation::NeighbourGrid::Near> near_;
+  double skin_ = 0.0;                        // m
+  std::vector<physics::Vec2> anchor_;        // positions at the last rebuild                     (N)
+  std::vector<std::int64_t> candidate_first_;  // receiver i's candidates: candidate_from_[first_[i] .. first_[i + 1])
+  std::vector<std::int32_t> candidate_from_;   // senders ascending
+  bool have_candidates_ = false;
+  std::int64_t rebuilds_ = 0;
 };
 
 }  // namespace vipro::sim

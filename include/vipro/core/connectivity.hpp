@@ -64,6 +64,11 @@ class ConnectivityMeter {
   std::vector<std::int32_t> parent_;
   std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat
   std::vector<double> ritz_, sweep_;                            // the tridiagonal eigenvector and its solve
+  // the last measurement and the links it was of: a step whose working links are the same as the
+  // last one's (the usual case once the robots settle) costs one comparison of E bytes
+  std::vector<std::uint8_t> last_works_;
+  Connectivity last_;
+  bool last_valid_ = false, last_has_lambda2_ = false;
 };
 
 // one measurement, for callers that measure once
