@@ -51,6 +51,31 @@ std::string with_alpha_note(const Series& s) {
 
 std::vector<double> as_doubles(const std::vector<std::int64_t>& v) { return {v.begin(), v.end()}; }
 
+// each of `count` paths through the plane (agent-major xs, ys of n points), with a start circle and
+// an end square in its colour; `name` + i labels it, "" leaves it out of the legend
+void plane_paths(Panel& p, const std::vector<float>& xs, const std::vector<float>& ys, std::int32_t count, std::size_t n,
+                 const Style& style, const std::string& name) {
+  for (std::int32_t i = 0; i < count && n > 0; ++i) {
+    Line l;
+    const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * n);
+    l.x.assign(xs.begin() + at, xs.begin() + at + static_cast<std::ptrdiff_t>(n));
+    l.y.assign(ys.begin() + at, ys.begin() + at + static_cast<std::ptrdiff_t>(n));
+    l.colour = style.agent(i);
+    l.width = 1.0;
+    if (!name.empty()) l.label = name + std::to_string(i);
+    p.points.push_back({Point::Shape::circle, l.x.front(), l.y.front(), l.colour, true, 5.0});
+    p.points.push_back({Point::Shape::square, l.x.back(), l.y.back(), l.colour, true, 5.0});
+    p.lines.push_back(std::move(l));
+  }
+}
+
+Figure one_panel(std::string title, Panel p) {
+  Figure f;
+  f.title = std::move(title);
+  f.panels.push_back(std::move(p));
+  return f;
+}
+
 // one line per agent of an agent-major array; labelled "agent i" while the palette tells them apart
 void agent_lines(Panel& p, const Series& s, const std::vector<float>& per_agent, std::int32_t count,
                  const std::vector<double>& xs, const Style& style, bool label) {
@@ -116,34 +141,18 @@ Figure states(const Series& s, const Style& style) {
 }
 
 Figure xy(const Series& s, const Style& style) {
-  Figure f;
-  f.title = s.title + ": agent states in the plane";
   Panel p;
   p.x.label = "x_i(k)", p.y.label = "y_i(k)";
   p.equal_aspect = true;
-  const std::size_t n = s.steps.size();
-  for (std::int32_t i = 0; i < s.agents && n > 0; ++i) {
-    Line l;
-    const auto at = static_cast<std::size_t>(i) * n;
-    l.x.assign(s.states.begin() + static_cast<std::ptrdiff_t>(at), s.states.begin() + static_cast<std::ptrdiff_t>(at + n));
-    l.y.assign(s.states_y.begin() + static_cast<std::ptrdiff_t>(at), s.states_y.begin() + static_cast<std::ptrdiff_t>(at + n));
-    l.colour = style.agent(i);
-    l.width = 1.0;
-    p.points.push_back({Point::Shape::circle, l.x.front(), l.y.front(), style.agent(i), true, 5.0});
-    p.points.push_back({Point::Shape::square, l.x.back(), l.y.back(), style.agent(i), true, 5.0});
-    p.lines.push_back(std::move(l));
-  }
+  plane_paths(p, s.states, s.states_y, s.agents, s.steps.size(), style, "");
   p.points.push_back({Point::Shape::diamond, s.consensus_value, s.consensus_value_y, ink, false, 8.0});
   p.keys = {{"start", Point::Shape::circle, faint}, {"end", Point::Shape::square, faint},
             {"consensus value", Point::Shape::diamond, ink, false}};
   p.legend_note = std::to_string(s.agents) + " agents" + with_alpha_note(s);
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": agent states in the plane", std::move(p));
 }
 
 Figure disagreement(const Series& s) {
-  Figure f;
-  f.title = s.title + ": disagreement δ(k)";
   Panel p;
   step_axis(p, s);
   p.y.label = "δ(k), log scale";
@@ -160,25 +169,19 @@ Figure disagreement(const Series& s) {
   verdict_marks(p, s);
   if (s.physical_first_hit)
     p.marks.push_back({static_cast<double>(*s.physical_first_hit), "robots " + std::to_string(*s.physical_first_hit), physical_ink});
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": disagreement δ(k)", std::move(p));
 }
 
 Figure gain(const Series& s) {
-  Figure f;
-  f.title = s.title + ": gain a(k)";
   Panel p;
   step_axis(p, s);
   p.y.label = "a(k)";
   p.lines.push_back({as_doubles(s.steps), s.gain, blue, 1.2, false, ""});
   verdict_marks(p, s);
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": gain a(k)", std::move(p));
 }
 
 Figure connectivity(const Series& s) {
-  Figure f;
-  f.title = s.title + ": algebraic connectivity of the working links";
   Panel p;
   step_axis(p, s);
   p.y.label = "λ₂(k)";
@@ -188,8 +191,7 @@ Figure connectivity(const Series& s) {
   p.y.hi = hi > 0 ? 1.1 * hi : 1.0;
   p.lines.push_back({as_doubles(s.lambda2_steps), s.lambda2, blue, 1.2, false, "λ₂ of the working links"});
   if (!s.split_steps.empty()) p.rugs.push_back({as_doubles(s.split_steps), bad, "graph split"});
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": algebraic connectivity of the working links", std::move(p));
 }
 
 Shape arena_outline(const Series& s) {
@@ -201,8 +203,6 @@ Shape arena_outline(const Series& s) {
 }
 
 Figure paths(const Series& s, const Style& style) {
-  Figure f;
-  f.title = s.title + ": the robots' paths";
   Panel p;
   p.x.label = "x (m)", p.y.label = "y (m)";
   p.equal_aspect = true;
@@ -215,32 +215,17 @@ Figure paths(const Series& s, const Style& style) {
     sh.xy = o.xy, sh.cx = o.cx, sh.cy = o.cy, sh.radius = o.radius;
     p.shapes.push_back(std::move(sh));
   }
-  const std::size_t n = s.steps.size();
-  for (std::int32_t i = 0; i < s.robots && n > 0; ++i) {
-    Line l;
-    const auto at = static_cast<std::size_t>(i) * n;
-    l.x.assign(s.robot_x.begin() + static_cast<std::ptrdiff_t>(at), s.robot_x.begin() + static_cast<std::ptrdiff_t>(at + n));
-    l.y.assign(s.robot_y.begin() + static_cast<std::ptrdiff_t>(at), s.robot_y.begin() + static_cast<std::ptrdiff_t>(at + n));
-    l.colour = style.agent(i);
-    l.width = 1.0;
-    if (s.robots <= 10) l.label = "robot " + std::to_string(i);
-    p.points.push_back({Point::Shape::circle, l.x.front(), l.y.front(), style.agent(i), true, 5.0});
-    p.points.push_back({Point::Shape::square, l.x.back(), l.y.back(), style.agent(i), true, 5.0});
-    p.lines.push_back(std::move(l));
-  }
+  plane_paths(p, s.robot_x, s.robot_y, s.robots, s.steps.size(), style, s.robots <= 10 ? "robot " : "");
   for (std::size_t i = 0; i < s.slot_x.size(); ++i)
     p.points.push_back({Point::Shape::diamond, s.slot_x[i], s.slot_y[i], ink, false, 7.0});
   p.keys = {{"start", Point::Shape::circle, faint}, {"end", Point::Shape::square, faint},
             {"last target (slot)", Point::Shape::diamond, ink, false}};
   if (!s.obstacles.empty()) p.keys.push_back({"obstacle", Point::Shape::square, {0.55f, 0.55f, 0.58f}, true, true});
   if (s.robots > 10) p.legend_note = std::to_string(s.robots) + " robots" + with_alpha_note(s) + ", colours cycle";
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": the robots' paths", std::move(p));
 }
 
 Figure tracking(const Series& s, const Style& style) {
-  Figure f;
-  f.title = s.title + ": tracking error of each robot";
   Panel p;
   p.x.label = "robot time t (s)";
   p.x.lo = 0.0, p.x.hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps)) * s.period;
@@ -250,8 +235,7 @@ Figure tracking(const Series& s, const Style& style) {
   agent_lines(p, s, s.tracking, s.robots, ts, style, true);
   for (Line& l : p.lines)
     if (!l.label.empty()) l.label.replace(0, 5, "robot");
-  f.panels.push_back(std::move(p));
-  return f;
+  return one_panel(s.title + ": tracking error of each robot", std::move(p));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../golden_images.hpp"
 #include "vipro/figure/draw.hpp"
 #include "vipro/figure/run_figures.hpp"
 #include "vipro/figure/stability_map.hpp"
@@ -18,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path golden_dir = fs::path(VIPRO_SOURCE_DIR) / "renders" / "golden";
+using testing::golden_dir;
+using testing::differing;
 
 // a run of `agents` agents over 1000 steps: agent i starts at i and decays to 1; in 2-D its y
 // starts at -i; with robots, they drive from (i, 0) to (3, i / 2) round a disc
@@ -125,17 +127,6 @@ void no_overlaps(const figure::Layout& l, const figure::Page& page) {
   }
 }
 
-// pixels where some channel differs by more than 32 of 255
-int differing(const render::Image& a, const render::Image& b) {
-  int n = 0;
-  for (std::size_t i = 0; i < a.rgb.size(); i += 3)
-    for (std::size_t c = 0; c < 3; ++c)
-      if (std::abs(static_cast<int>(a.rgb[i + c]) - static_cast<int>(b.rgb[i + c])) > 32) {
-        ++n;
-        break;
-      }
-  return n;
-}
 
 }  // namespace
 

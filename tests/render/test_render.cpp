@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "../golden_images.hpp"
 #include "vipro/render/compose.hpp"
 #include "vipro/render/encode.hpp"
 #include "vipro/sim/frames.hpp"
@@ -17,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path golden_dir = fs::path(VIPRO_SOURCE_DIR) / "renders" / "golden";
+using testing::golden_dir;
+using testing::differing;
 
 render::Image draw(render::GlCanvas& canvas, const render::DrawList& list, int w, int h) {
   canvas.draw(list, w, h, {1, 1, 1});
@@ -56,17 +58,6 @@ render::FrameSnapshot fixed_snapshot() {
   return s;
 }
 
-// pixels where some channel differs by more than 32 of 255
-int differing(const render::Image& a, const render::Image& b) {
-  int n = 0;
-  for (std::size_t i = 0; i < a.rgb.size(); i += 3)
-    for (std::size_t c = 0; c < 3; ++c)
-      if (std::abs(static_cast<int>(a.rgb[i + c]) - static_cast<int>(b.rgb[i + c])) > 32) {
-        ++n;
-        break;
-      }
-  return n;
-}
 
 }  // namespace
 
