@@ -126,7 +126,6 @@ void Radio::rebuild_candidates() {
   }
   anchor_ = now_;
   have_candidates_ = true;
-  ++rebuilds_;
 }
 
 // whether every agent is still within skin / 2 of where it stood at the rebuild: then two agents

@@ -77,7 +77,6 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<std::int64_t> candidate_first_;  // receiver i's candidates: candidate_from_[first_[i] .. first_[i + 1])
   std::vector<std::int32_t> candidate_from_;   // senders ascending
   bool have_candidates_ = false;
-  std::int64_t rebuilds_ = 0;
 };
 
 }  // namespace vipro::sim

@@ -262,8 +262,10 @@ TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete 
                                    "[[obstacle]]\nshape = \"circle\"\ncenter = [0.5, 0.0]\nradius = 0.8\n";
   const scene::Model disk = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
   REQUIRE(disk.consensus.def().network.link_timeout == disk.consensus.def().network.history_depth(disk.consensus.delay()) + 1);
+  // gain 0.003: the agents cross the arena, so the disk's Verlet list is rebuilt many times over
+  // the run (every range / 10 an agent moves), each time without missing a pair in range
   for (const std::string& network : {std::string("network.loss=0.0"), std::string("network.loss=0.3"),
-                                     std::string("network.jitter=\"uniform\"")}) {
+                                     std::string("network.jitter=\"uniform\""), std::string("gain.value=0.003")}) {
     INFO(network);
     const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\"", network});
     const scene::Model complete = scene::load_string(
