@@ -56,7 +56,7 @@ std::vector<std::string> write_figures(const figure::Series& series, const rende
   std::vector<figure::Output> figures;
   for (figure::Kind k : figure::kinds_of(series)) {
     figures.push_back({figure::run_figure(k, series, style), dir / figure::name(k)});
-    for (figure::Format f : def.figure_formats) written.push_back(std::string(figure::name(k)) + "." + figure::extension(f));
+    written.emplace_back(figure::name(k));
   }
   figure::write(figures, def.figure_formats, page);
   return written;
@@ -92,11 +92,8 @@ std::string RenderOutput::written() const {
   if (result_.video) s += ", video.mp4";
   if (!figures_written_.empty()) {  // ", figures states, disagreement, gain (png, svg)"
     std::string stems, formats;
-    for (const std::string& f : figures_written_) {
-      const std::string stem = f.substr(0, f.find('.')), ext = f.substr(f.find('.') + 1);
-      if (stems.find(stem) == std::string::npos) stems += (stems.empty() ? "" : ", ") + stem;
-      if (formats.find(ext) == std::string::npos) formats += (formats.empty() ? "" : ", ") + ext;
-    }
+    for (const std::string& stem : figures_written_) stems += (stems.empty() ? "" : ", ") + stem;
+    for (figure::Format f : model_.render.figure_formats) formats += (formats.empty() ? "" : ", ") + std::string(figure::extension(f));
     s += ", figures " + stems + " (" + formats + ")";
   }
   return s;

@@ -1,6 +1,7 @@
 #pragma once
 // What `vipro run` renders: frames (PNG and MP4, encoded beside the run) and, at the end, the
-// figures. Owns the GL canvas; the simulation reaches it only through FrameSource's snapshots.
+// figures (cairo, src/figure). Owns the GL canvas; the simulation reaches it only through
+// FrameSource's snapshots and SeriesRecorder's series.
 
 #include <filesystem>
 #include <memory>
@@ -25,7 +26,7 @@ class RenderOutput {
     incomplete,     // a frame, the video or a figure failed part-way
   };
   Status finish(const std::filesystem::path& dir, std::string& note);
-  std::string written() const;  // ", frames/ (501), video.mp4, states.png, ..."
+  std::string written() const;  // ", frames/ (501 PNG), video.mp4, figures states, gain (png, svg)"
 
  private:
   void render_frame(const render::FrameSnapshot& s);
@@ -39,13 +40,14 @@ class RenderOutput {
   std::unique_ptr<sim::FrameSource> frames_;
   std::unique_ptr<sim::SeriesRecorder> series_;
   render::EncodeResult result_;
-  std::vector<std::string> figures_written_;  // "states.png", "states.svg", ...
+  std::vector<std::string> figures_written_;  // "states", "disagreement", ... (in each of the scene's formats)
 };
 
 // the scene's look and size for its figures: palette, font, figure_size, figure_dpi
 figure::Style figure_style(const render::RenderDef& def);
 figure::Page figure_page(const render::RenderDef& def);
-// a run's figures into dir, in the scene's formats (render.figure_formats); returns the files' names
+// a run's figures into dir, in the scene's formats (render.figure_formats); returns their names
+// ("states", "paths", ...)
 std::vector<std::string> write_figures(const figure::Series& series, const render::RenderDef& def,
                                        const std::filesystem::path& dir);
 

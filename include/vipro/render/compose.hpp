@@ -1,6 +1,6 @@
 #pragma once
-// Layouts: a FrameSnapshot or a run's Series -> a DrawList. Pure CPU work, no GL: the layouts can be
-// tested on their numbers, and the pixels through GlCanvas.
+// The frame's layout: a FrameSnapshot -> a DrawList. Pure CPU work, no GL: the layout can be
+// tested on its numbers, and the pixels through GlCanvas.
 
 #include <cstdint>
 #include <span>
