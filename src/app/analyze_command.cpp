@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "render_output.hpp"
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
 #include "vipro/io/writers.hpp"
@@ -106,7 +107,7 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
 
   const figure::Figure map = figure::stability_map(m.name, rule == core::UpdateRule::neighbor ? "neighbor model" : "full model",
                                                    {gain.lo, gain.hi, gain.count}, {delay.lo, delay.hi, delay.count}, rho);
-  figure::write(map, dir / "stability", {figure::Format::png, figure::Format::svg}, figure::Page{});
+  figure::write(map, dir / "stability", m.render.figure_formats, figure_page(m.render));
 }
 
 // about a minute of Aberth sweeps on the modes' polynomials at this delay
@@ -306,8 +307,10 @@ int analyze_command(const AnalyzeOptions& o) {
     stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
     io::ensure_directory(dir);
     write_map(m, spec, gr, dr, dir);
-    txt << "  map         " << (dir / "stability.csv").string() << ", " << (dir / "stability.png").string() << ", .svg\n";
-    j["map"] = {{"csv", (dir / "stability.csv").string()}, {"png", (dir / "stability.png").string()}, {"svg", (dir / "stability.svg").string()}};
+    txt << "  map         " << (dir / "stability.csv").string() << ", " << figure_files(dir / "stability", m.render.figure_formats) << "\n";
+    j["map"] = {{"csv", (dir / "stability.csv").string()}};
+    for (figure::Format f : m.render.figure_formats)
+      j["map"][figure::extension(f)] = (dir / (std::string("stability.") + figure::extension(f))).string();
   }
   stage.clear();
   if (o.json_out) *o.json_out = j.dump(2);

@@ -47,6 +47,7 @@ int check_command(const CheckOptions& o) {
   exit_on_stop_signals();  // it writes nothing until its figures: SIGINT/SIGTERM end it at once, exit 130
   // setup: load and validate every scene before running any
   const auto files = scene::collect_scene_files(o.paths);
+  const std::vector<figure::Format> formats = figure_formats(o.formats, {figure::Format::png, figure::Format::svg});
   std::vector<scene::Model> models;
   models.reserve(files.size());
   for (const auto& f : files) models.push_back(scene::load_file(f, o.overrides));
@@ -95,8 +96,8 @@ int check_command(const CheckOptions& o) {
     figure::Page page;
     const figure::Figure fig = figure::check_figure(series, figure::Style{}, page);
     const std::filesystem::path out = std::filesystem::path(o.figures) / "check";
-    figure::write(fig, out, {figure::Format::png, figure::Format::svg}, page);
-    if (!o.quiet) std::printf("wrote %s.png, %s.svg\n", out.c_str(), out.c_str());
+    figure::write(fig, out, formats, page);
+    if (!o.quiet) std::printf("wrote %s\n", figure_files(out, formats).c_str());
   }
   std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);
   return failed_count == 0 ? ok : failed;

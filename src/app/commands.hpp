@@ -26,7 +26,8 @@ struct RunOptions {
 
 struct CheckOptions {
   std::vector<std::string> paths;
-  std::string figures;  // non-empty: write DIR/check.png with every run's states side by side
+  std::string figures;  // non-empty: write DIR/check.png (and .svg) with every run's states side by side
+  std::vector<std::string> formats;  // --format: the check figure's (default png and svg)
   std::vector<std::string> overrides;
   bool quiet = false;
 };

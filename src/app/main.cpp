@@ -36,7 +36,9 @@ CLI::App* add_check(CLI::App& cli, CheckOptions& check) {
   check_cmd->add_option("--set", check.overrides, "Override a key in every scene")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  check_cmd->add_option("--figures", check.figures, "Write DIR/check.png: every run's states, side by side")
+  check_cmd->add_option("--format", check.formats, "With --figures: png, svg or pdf (repeat for several; default png and svg)")
+      ->allow_extra_args(false);
+  check_cmd->add_option("--figures", check.figures, "Write DIR/check.png and .svg: every run's states, side by side")
       ->type_name("DIR");
   check_cmd->add_flag("--quiet,-q", check.quiet, "Print only the closing line and failures");
   return check_cmd;

@@ -152,34 +152,16 @@ figure::Page page_of(const PlotOptions& o, figure::Page page = {}) {
   return page;
 }
 
-std::vector<figure::Format> formats_of(const PlotOptions& o) {
-  if (o.formats.empty()) return {figure::Format::png, figure::Format::svg};
-  std::vector<figure::Format> out;
-  for (const std::string& f : o.formats) {
-    const figure::Format all[] = {figure::Format::png, figure::Format::svg, figure::Format::pdf};
-    const auto* hit = std::find_if(std::begin(all), std::end(all), [&](figure::Format x) { return f == figure::extension(x); });
-    if (hit == std::end(all)) throw InputError("--format", 0, 0, "'" + f + "': expected png, svg or pdf");
-    if (std::find(out.begin(), out.end(), *hit) == out.end()) out.push_back(*hit);
-  }
-  return out;
-}
-
-std::string listed(const fs::path& stem, const std::vector<figure::Format>& formats) {
-  std::string s;
-  for (figure::Format f : formats) s += (s.empty() ? "" : ", ") + stem.string() + "." + figure::extension(f);
-  return s;
-}
-
 int plot_sweep(const PlotOptions& o) {
   const Table t = read_table(o.source);
   const figure::SweepPlot plot = sweep_plot(t, o);
   const figure::Page page = page_of(o);
-  const std::vector<figure::Format> formats = formats_of(o);
+  const std::vector<figure::Format> formats = figure_formats(o.formats, {figure::Format::png, figure::Format::svg});
   // default: beside the CSV, named for what it plots (sweep.first_hit.png)
   const fs::path stem = !o.out.empty() ? fs::path(o.out) : fs::path(fs::path(o.source).replace_extension("").string() + "." + o.y);
   if (!stem.parent_path().empty()) io::ensure_directory(stem.parent_path());
   figure::write(figure::sweep_figure(plot, figure::Style{}), stem, formats, page);
-  if (!o.quiet) std::printf("wrote %s\n", listed(stem, formats).c_str());
+  if (!o.quiet) std::printf("wrote %s\n", figure_files(stem, formats).c_str());
   return ok;
 }
 
@@ -193,7 +175,7 @@ int plot_run(const PlotOptions& o) {
   // the scene's look and figure keys, then the options over them
   const render::RenderDef def = files.render.value_or(render::RenderDef{});
   figure::Page base = page_of(o, figure_page(def));
-  const std::vector<figure::Format> formats = o.formats.empty() ? def.figure_formats : formats_of(o);
+  const std::vector<figure::Format> formats = figure_formats(o.formats, def.figure_formats);
   const figure::Style style = figure_style(def);
   const fs::path out = o.out.empty() ? dir : fs::path(o.out);
   io::ensure_directory(out);

@@ -1,5 +1,9 @@
 #include "render_output.hpp"
 
+#include <algorithm>
+
+#include "vipro/scene/error.hpp"
+
 namespace vipro::app {
 
 namespace fs = std::filesystem;
@@ -47,6 +51,24 @@ figure::Page figure_page(const render::RenderDef& def) {
   page.width_in = def.figure_width_in, page.height_in = def.figure_height_in, page.dpi = def.figure_dpi;
   page.font_file = def.font;
   return page;
+}
+
+std::vector<figure::Format> figure_formats(const std::vector<std::string>& names, std::vector<figure::Format> fallback) {
+  if (names.empty()) return fallback;
+  std::vector<figure::Format> out;
+  for (const std::string& name : names) {
+    const figure::Format all[] = {figure::Format::png, figure::Format::svg, figure::Format::pdf};
+    const auto* hit = std::find_if(std::begin(all), std::end(all), [&](figure::Format x) { return name == figure::extension(x); });
+    if (hit == std::end(all)) throw InputError("--format", 0, 0, "'" + name + "': expected png, svg or pdf");
+    if (std::find(out.begin(), out.end(), *hit) == out.end()) out.push_back(*hit);
+  }
+  return out;
+}
+
+std::string figure_files(const fs::path& stem, const std::vector<figure::Format>& formats) {
+  std::string s;
+  for (figure::Format f : formats) s += (s.empty() ? "" : ", ") + stem.string() + "." + figure::extension(f);
+  return s;
 }
 
 std::vector<std::string> write_figures(const figure::Series& series, const render::RenderDef& def, const fs::path& dir) {

@@ -46,6 +46,10 @@ class RenderOutput {
 // the scene's look and size for its figures: palette, font, figure_size, figure_dpi
 figure::Style figure_style(const render::RenderDef& def);
 figure::Page figure_page(const render::RenderDef& def);
+// --format NAME...: png, svg or pdf (InputError at --format otherwise), each once; none: `fallback`
+std::vector<figure::Format> figure_formats(const std::vector<std::string>& names, std::vector<figure::Format> fallback);
+// "DIR/stem.png, DIR/stem.svg": the files a figure written in these formats is
+std::string figure_files(const std::filesystem::path& stem, const std::vector<figure::Format>& formats);
 // a run's figures into dir, in the scene's formats (render.figure_formats); returns their names
 // ("states", "paths", ...)
 std::vector<std::string> write_figures(const figure::Series& series, const render::RenderDef& def,

@@ -95,6 +95,11 @@ vipro_cli("the paper's table" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper EXIT
   STDOUT "paper-constant-d00 +0 +constant 0.12 +58 +58 .*paper-constant-d50 +50 +constant 0.12 +none +none .*paper-adaptive-d50 +50 +adaptive \\[0.02, 0.12\\] +800 +1419 .*8 scenes: 8 passed, 0 failed")
 vipro_cli("check writes the runs side by side" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper --figures ${cli_work}/figs
   --quiet EXIT 0 CLEAN ${cli_work}/figs EXPECT_FILES "${cli_work}/figs/check.png|${cli_work}/figs/check.svg")
+vipro_cli("check --format chooses the check figure's formats" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml
+  --figures ${cli_work}/figs-pdf --format pdf --quiet EXIT 0 CLEAN ${cli_work}/figs-pdf
+  EXPECT_FILES ${cli_work}/figs-pdf/check.pdf ABSENT ${cli_work}/figs-pdf/check.png)
+vipro_cli("check refuses an unknown figure format" ARGS check ${PROJECT_SOURCE_DIR}/scenes/paper --figures ${cli_work}/figs-eps
+  --format eps EXIT 2 STDERR "--format: 'eps': expected png, svg or pdf" ABSENT ${cli_work}/figs-eps)
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 vipro_cli("the navigation examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/navigation EXIT 0 STDOUT " 0 failed")
 vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
