@@ -1,6 +1,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "aberth.hpp"
 #include "delay_system.hpp"
@@ -30,6 +31,18 @@ struct Trinomial {
     const cd p = zd * (z + c_d) + c_0;
     const cd dp = static_cast<double>(d + 1) * zd + (d > 0 ? static_cast<double>(d) * c_d * std::pow(z, d - 1) : cd(0.0));
     return dp / p;
+  }
+  // whether `roots` are all d + 1 roots, by Vieta: they sum to -c_d and their moduli multiply to
+  // |c_0|. Aberth can converge with two approximations on one root and another root missed (a
+  // warm start after a long step in the gain did, on the ring of 6 at d = 20: ρ 1.0101 for 0.9889);
+  // each approximation then looks converged, but the set's sum is off by the difference.
+  bool are_its_roots(const std::vector<cd>& roots) const {
+    cd sum = 0.0;
+    double log_product = 0.0;
+    for (const cd& z : roots) sum += z, log_product += std::log(std::abs(z));
+    const double tolerance = 1e-9 * static_cast<double>(d + 1);
+    if (std::abs(sum + c_d) > tolerance * std::max(1.0, std::fabs(c_d))) return false;
+    return c_0 == 0.0 || std::fabs(log_product - std::log(std::fabs(c_0))) <= tolerance;
   }
 };
 
@@ -73,9 +86,9 @@ Radius RadiusTracker::modes_at(double a) {
     std::vector<cd>& roots = mode_roots_[m];
     const bool warm = !roots.empty();
     if (!warm) roots = detail::trinomial_start(t.c_d, t.c_0, d);
-    if (!detail::aberth(roots, [&](cd z) { return t.ratio(z); }, warm ? warm_sweeps : cold_sweeps, warm)) {
+    const bool converged = detail::aberth(roots, [&](cd z) { return t.ratio(z); }, warm ? warm_sweeps : cold_sweeps, warm);
+    if (!converged || !t.are_its_roots(roots))
       roots = mode_roots(model_.rule, a, d, spectrum_->degree_max, lambdas_[m]);  // the dense companion
-    }
     for (const cd& z : roots)
       if (std::abs(z) > r.rho) r.rho = std::abs(z), r.root = z, r.mode_laplacian = lambdas_[m];
   }

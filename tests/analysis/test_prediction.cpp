@@ -130,3 +130,21 @@ TEST_CASE("the radius tracker's continuation gives the dense ρ along a row of g
     }
   }
 }
+
+TEST_CASE("the radius tracker gives the dense ρ along every row of a stability map, from its first gains on", "[analysis][tracker]") {
+  // the map of `vipro analyze scenes/paper/04-constant-d50.toml --map gain=0.01:0.2:40 --map
+  // delay=0:70:36`: its row d = 20 once went from a = 0.01 to 0.0149 onto a root that was none
+  // (ρ = 1.0101 where the dense ρ is 0.9889)
+  const scene::Model m = scene::load_default({"physics.enabled=false", "gain.mode=\"constant\""});
+  const analysis::Spectrum s = analysis::laplacian_spectrum(m.consensus.graph());
+  for (std::int32_t d = 0; d <= 70; d += 2) {
+    analysis::LinearModel lm = linear_of(m);
+    lm.delay = d;
+    analysis::RadiusTracker tracker(lm, s);
+    for (int i = 0; i < 40; ++i) {
+      const double a = 0.01 + (0.2 - 0.01) * i / 39;
+      INFO("d = " << d << ", a = " << a);
+      CHECK(tracker.at(a).rho == Approx(analysis::spectral_radius(lm, s, a).rho).epsilon(1e-9));
+    }
+  }
+}
