@@ -5,14 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include "commands.hpp"
+#include "csv_file.hpp"
 #include "render_output.hpp"
 #include "run_files.hpp"
 #include "signals.hpp"
-#include "sweep/resume.hpp"
 #include "sweep/summary.hpp"
 #include "vipro/figure/sweep_figure.hpp"
 #include "vipro/io/files.hpp"
@@ -37,20 +36,9 @@ struct Table {
 };
 
 Table read_table(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), 0, 0, "cannot read the file");
-  Table t;
-  t.file = file.string();
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(t.file, 1, 1, "empty: expected a CSV header");
-  t.header = sweep::split_csv(line);
-  for (std::int64_t n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    t.rows.push_back(sweep::split_csv(line));
-    if (t.rows.back().size() != t.header.size())
-      throw InputError(t.file, n, 1, std::to_string(t.rows.back().size()) + " fields where the header has " +
-                                         std::to_string(t.header.size()));
-  }
+  CsvFile csv(file);
+  Table t{csv.file(), csv.header(), {}};
+  while (csv.next()) t.rows.push_back(csv.fields());
   if (t.rows.empty()) throw InputError(t.file, 2, 1, "no rows under the header");
   return t;
 }

@@ -7,7 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "sweep/resume.hpp"
+#include "csv_file.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/scene/error.hpp"
@@ -24,54 +24,6 @@ namespace {
 constexpr std::int64_t max_points = sim::SeriesRecorder::max_points;
 constexpr std::int32_t max_agents = sim::SeriesRecorder::max_agents;
 
-// a CSV read a row at a time, its fields found by the header's names
-class Csv {
- public:
-  explicit Csv(const fs::path& file) : file_(file), in_(file) {
-    std::string line;
-    if (!in_ || !std::getline(in_, line)) throw InputError(file.string(), 1, 1, "cannot read a CSV header");
-    header_ = sweep::split_csv(line);
-  }
-  std::optional<std::size_t> find(const std::string& name) const {
-    const auto at = std::find(header_.begin(), header_.end(), name);
-    if (at == header_.end()) return std::nullopt;
-    return static_cast<std::size_t>(at - header_.begin());
-  }
-  std::size_t column(const std::string& name) const {
-    if (auto c = find(name)) return *c;
-    throw InputError(file_.string(), 1, 1, "no column '" + name + "'");
-  }
-  const std::vector<std::string>& header() const { return header_; }
-  bool next() {
-    std::string line;
-    while (std::getline(in_, line)) {
-      ++line_;
-      if (line.empty()) continue;
-      fields_ = sweep::split_csv(line);
-      if (fields_.size() != header_.size())
-        throw InputError(file_.string(), line_, 1, std::to_string(fields_.size()) + " fields where the header has " +
-                                                       std::to_string(header_.size()));
-      return true;
-    }
-    return false;
-  }
-  // field c as a number; NaN for an empty field
-  double number(std::size_t c) const {
-    const std::string& f = fields_[c];
-    if (f.empty()) return NAN;
-    char* end = nullptr;
-    const double v = std::strtod(f.c_str(), &end);
-    if (!end || *end != '\0')
-      throw InputError(file_.string(), line_, static_cast<std::int64_t>(c) + 1, "expected a number, found '" + f + "'");
-    return v;
-  }
-
- private:
-  fs::path file_;
-  std::ifstream in_;
-  std::vector<std::string> header_, fields_;
-  std::int64_t line_ = 1;
-};
 
 json read_metrics(const fs::path& file) {
   std::ifstream in(file);
@@ -113,7 +65,7 @@ void read_verdicts(const json& m, figure::Series& s) {
 // states.csv: step, gain, disagreement, then x0, x1, ... or x0, y0, x1, y1, ... (and velocities)
 void read_states(const fs::path& file, figure::Series& s) {
   if (!fs::exists(file)) throw InputError(file.string(), 0, 0, "no states.csv (output.states = false?): nothing to redraw");
-  Csv csv(file);
+  CsvFile csv(file);
   const std::size_t step = csv.column("step"), gain = csv.column("gain"), delta = csv.column("disagreement");
   std::vector<std::size_t> xs, ys;
   for (std::int32_t i = 0; i < s.agents; ++i) {
@@ -138,7 +90,7 @@ void read_states(const fs::path& file, figure::Series& s) {
 // network.csv: step, links, components, lambda2 (empty where it was not computed)
 void read_network(const fs::path& file, figure::Series& s) {
   if (!fs::exists(file)) return;
-  Csv csv(file);
+  CsvFile csv(file);
   const auto step = csv.find("step"), components = csv.find("components"), lambda2 = csv.find("lambda2");
   if (!step || !components || !lambda2) return;  // a network.csv of per-link figures only
   s.has_connectivity = true;
@@ -154,7 +106,7 @@ void read_network(const fs::path& file, figure::Series& s) {
 // (fixed slots), also the robots' disagreement in state units, as the run measured it.
 void read_robots(const fs::path& file, const scene::Model* model, figure::Series& s, std::string& note) {
   if (!fs::exists(file)) return;
-  Csv csv(file);
+  CsvFile csv(file);
   const std::size_t step = csv.column("step"), robot = csv.column("robot"), x = csv.column("x"), y = csv.column("y"),
                     theta = csv.column("theta"), tx = csv.column("target_x"), ty = csv.column("target_y");
   std::map<std::int64_t, std::size_t> point_of;

@@ -80,6 +80,17 @@ void settle(const Axis& a, Span s, double& lo, double& hi) {
 
 const char* const superscript[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
 
+// a log axis's label: "10⁻³", "1", "10", "10²"
+std::string decade_label(int e) {
+  if (e == 0) return "1";
+  if (e == 1) return "10";
+  std::string s = "10";
+  if (e < 0) s += "⁻";
+  const std::string digits = std::to_string(std::abs(e));
+  for (char c : digits) s += superscript[c - '0'];
+  return s;
+}
+
 // a tick label as a paper prints it: a minus sign for the hyphen, "2×10⁵" for "2e+05"
 std::string typeset(const std::string& label) {
   std::string s = label;
@@ -135,15 +146,6 @@ void equalise(Frame& f) {
   }
 }
 
-std::string decade_label(int e) {
-  if (e == 0) return "1";
-  if (e == 1) return "10";
-  std::string s = "10";
-  if (e < 0) s += "⁻";
-  const std::string digits = std::to_string(std::abs(e));
-  for (char c : digits) s += superscript[c - '0'];
-  return s;
-}
 
 std::vector<Tick> axis_ticks(const Text& t, const Axis& axis, double lo, double hi, double length, bool horizontal) {
   const bool log = axis.log;

@@ -34,7 +34,4 @@ struct Tick {
 // or 1-2-5 steps (linear) or decades (log), fewer until the labels fit
 std::vector<Tick> axis_ticks(const Text& t, const Axis& axis, double lo, double hi, double length, bool horizontal);
 
-// a log axis's label: "10⁻³", "1", "10", "10²"
-std::string decade_label(int exponent);
-
 }  // namespace vipro::figure::detail
