@@ -329,7 +329,8 @@ void step(const Consensus& model, ConsensusState& s) {
     d.current = current + o;
     if (s.links_) {
       d.held = s.links_->held.data() + static_cast<std::size_t>(c) * links;
-      d.held_own = s.links_->held_own.data() + static_cast<std::size_t>(c) * links;
+      if (!s.links_->held_own.empty())  // a disk keeps it only for the law that reads it
+        d.held_own = s.links_->held_own.data() + static_cast<std::size_t>(c) * links;
     } else {
       d.delayed = delayed + o;
     }

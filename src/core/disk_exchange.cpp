@@ -1,12 +1,16 @@
 // The disk exchange (topology "disk"): no fixed links. Each step the radio lists the pairs within
 // its range (LinkGate::reach); the links a receiver holds are those pairs, the ones with a message
-// in flight and the ones heard lately, rewritten each step by one merge of the old rows with the
-// new pairs, so a step costs the links near each agent, never all N² pairs.
+// in flight and the ones heard lately. While they stay the same (robots that move little), a step
+// only rewrites each link's flags; otherwise one merge of the old rows with the new pairs lays every
+// per-link array out again. A step costs the links near each agent, never all N² pairs.
 //
 // Every draw is keyed by pair_link(to, from, N), the pair's index among all ordered pairs, so a
 // disk gives the bits of a complete graph whose every link the same radio decides (tested).
-// Messages in flight wait in one list per arrival step (H + 1 lists); deliveries look their link
-// up in the receiver's row (senders ascending).
+//
+// Messages in flight: without jitter every message lands H steps after it went out, so a link's
+// messages in flight are the bits of one word (bit m: the one sent m steps ago), and a step is one
+// pass over the links: send, deliver, count. With jitter they wait in one list per arrival step
+// (H + 1 lists), each naming its link; a rewrite renumbers them.
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -22,10 +26,8 @@ namespace {
 constexpr std::int64_t never = std::numeric_limits<std::int64_t>::min() / 4;  // not heard yet
 
 struct InFlight {
-  std::int32_t to, from;
+  std::int64_t link;  // its index in the rows of now (rewrite renumbers)
   std::int64_t sent;
-  std::int64_t link;     // its index in the rows of ...
-  std::int64_t version;  // ... this rows_version: while the rows stay, no search
 };
 
 // one link's fields, for the merge: where they come from (an old link, or none)
@@ -40,43 +42,74 @@ class DiskExchange final : public LinkExchange {
   explicit DiskExchange(const LinkModel& m)
       : window_(static_cast<std::int64_t>(m.network.history_depth(m.base_delay)) + 1),
         agents_(m.graph.agents()),
-        arrivals_(static_cast<std::size_t>(window_)) {}
+        words_(m.network.jitter == Jitter::none && window_ <= 64),
+        keep_own_(m.keep_own) {
+    if (!words_) arrivals_.resize(static_cast<std::size_t>(window_));
+  }
   ExchangeKind kind() const override { return ExchangeKind::disk; }
   void exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) override;
 
  private:
-  void merge(const LinkModel& m, const History& h, std::int64_t k, LinkState& l);
+  bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
+  bool same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l);
+  void merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
   void rewrite(const History& h, std::int64_t k, LinkState& l);
-  void send(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
-  void deliver(const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
-  void count(const NetworkDef& net, std::int64_t k, LinkState& l);
-  std::int64_t find(const LinkState& l, std::int32_t to, std::int32_t from) const;
+  void renumber_arrivals(std::size_t old_count);
   void hold(const History& h, LinkState& l, std::size_t e, std::int64_t sent) const;
+  void step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
+  void step_lists(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
+  void count(const NetworkDef& net, std::int64_t k, LinkState& l, std::size_t e) const;
 
   std::int64_t window_;  // H + 1
   std::int32_t agents_;
-  std::vector<std::vector<InFlight>> arrivals_;  // by arrival step mod (H + 1)
-  std::vector<std::int64_t> last_arrival_;       // per link: the latest arrival scheduled (fifo)   (E)
+  bool words_;           // messages in flight as one word per link (no jitter, H < 64)
+  bool keep_own_;        // the law reads held_own (kept empty otherwise)
+  std::vector<std::uint64_t> flight_;            // words_: bit m, the message sent m steps ago   (E)
+  std::vector<std::vector<InFlight>> arrivals_;  // lists: by arrival step mod (H + 1)
+  std::vector<std::int64_t> last_arrival_;       // lists: the latest arrival scheduled (fifo)   (E)
   std::vector<LinkFields> next_;                 // the merge's result
-  std::vector<std::int64_t> offsets_;
+  std::vector<std::int64_t> offsets_, renumber_;
   std::vector<std::int32_t> senders_;
   // the new per-link arrays, swapped with LinkState's
   std::vector<std::int32_t> receiver_;
   std::vector<double> held_, held_own_;
   std::vector<std::int64_t> held_sent_, last_heard_, last_arrival_next_;
+  std::vector<std::uint64_t> flight_next_;
   std::vector<std::uint8_t> carried_, alive_;
   std::vector<std::uint8_t> in_reach_;           // per link: within range this step       (E)
 };
+
+// Whether this step's rows are last step's: every pair in reach is a link already, and every link
+// out of reach is still kept (below). Writes the links' flags as it goes; false at the first
+// difference, and then merge() writes them all again.
+bool DiskExchange::same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l) {
+  const Graph& rows = l.graph();
+  const std::vector<Reach>& reach = l.reach;
+  const std::int32_t* senders = rows.neighbours().data();
+  const std::int64_t* offsets = rows.offsets().data();
+  std::size_t r = 0;
+  for (std::int32_t i = 0; i < agents_; ++i)
+    for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const auto u = static_cast<std::size_t>(e);
+      if (r < reach.size() && reach[r].to == i && reach[r].from == senders[u]) {
+        in_reach_[u] = 1, l.carried[u] = reach[r].carried ? 1 : 0;
+        ++r;
+        continue;
+      }
+      if (r < reach.size() && reach[r].to == i && reach[r].from < senders[u]) return false;  // a pair new to the rows
+      if (k - l.last_heard[u] > keep_for && !in_flight(u, k)) return false;                  // a link to drop
+      in_reach_[u] = 0, l.carried[u] = 0;
+    }
+  return r == reach.size();
+}
 
 // The rows of step k: the old links still worth keeping, merged with this step's pairs in reach,
 // both in (receiver, sender) order. A link is kept while it is in reach, has a message in flight,
 // or was heard within link_timeout + H steps: after that, whatever is still to arrive on it is
 // fresher than what it held, so dropping it changes nothing.
-void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, LinkState& l) {
+void DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
   const Graph& rows = l.graph();
-  const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
   next_.clear();
-  bool changed = false;  // a link dropped or a pair new to the rows
   std::size_t r = 0;
   const std::vector<Reach>& reach = l.reach;
   for (std::int32_t i = 0; i < agents_; ++i) {
@@ -91,12 +124,10 @@ void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, L
         const bool in_reach = r < reach.size() && reach[r].to == i && reach[r].from == j;
         const bool carried = in_reach && reach[r].carried;
         if (in_reach) ++r;
-        if (in_reach || k - l.last_heard[u] <= keep_for || last_arrival_[u] >= k) next_.push_back({i, j, e, in_reach, carried});
-        else changed = true;
+        if (in_reach || k - l.last_heard[u] <= keep_for || in_flight(u, k)) next_.push_back({i, j, e, in_reach, carried});
         ++e;
       } else {
         next_.push_back({i, reach[r].from, -1, true, reach[r].carried});
-        changed = true;
         ++r;
       }
     }
@@ -106,24 +137,19 @@ void DiskExchange::merge(const LinkModel& m, const History& h, std::int64_t k, L
                     std::to_string(next_.size()) + " links, more than memory_limit_gib allows (" +
                     std::to_string(m.network.max_links) + "): the agents gathered within range of one another. "
                     "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
-  if (changed || k == 0) {
-    rewrite(h, k, l);
-    return;
-  }
-  // the same links as last step (robots that move little): only this step's flags change, and
-  // nothing per link need move
-  in_reach_.resize(next_.size());
-  for (std::size_t e = 0; e < next_.size(); ++e) l.carried[e] = next_[e].carried ? 1 : 0, in_reach_[e] = next_[e].in_reach ? 1 : 0;
 }
 
 // every per-link array laid out by the merged rows
 void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
   const std::size_t e_count = next_.size(), old_count = l.links();
-  const auto dims = static_cast<std::size_t>(l.dimensions);
+  const std::size_t dims = static_cast<std::size_t>(l.dimensions), own_dims = keep_own_ ? dims : 0;
   offsets_.assign(static_cast<std::size_t>(agents_) + 1, 0);
+  renumber_.assign(old_count, -1);
   senders_.resize(e_count), receiver_.resize(e_count);
-  held_.resize(dims * e_count), held_own_.resize(dims * e_count);
-  held_sent_.resize(e_count), last_heard_.resize(e_count), last_arrival_next_.resize(e_count);
+  held_.resize(dims * e_count), held_own_.resize(own_dims * e_count);
+  held_sent_.resize(e_count), last_heard_.resize(e_count);
+  if (words_) flight_next_.resize(e_count);
+  else last_arrival_next_.resize(e_count);
   carried_.resize(e_count), alive_.resize(e_count), in_reach_.resize(e_count);
   for (std::size_t e = 0; e < e_count; ++e) {
     const LinkFields& f = next_[e];
@@ -131,20 +157,21 @@ void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
     senders_[e] = f.from, receiver_[e] = f.to, carried_[e] = f.carried ? 1 : 0, in_reach_[e] = f.in_reach ? 1 : 0;
     if (f.old >= 0) {
       const auto o = static_cast<std::size_t>(f.old);
-      for (std::size_t c = 0; c < dims; ++c) {
-        held_[c * e_count + e] = l.held[c * old_count + o];
-        held_own_[c * e_count + e] = l.held_own[c * old_count + o];
-      }
-      held_sent_[e] = l.held_sent[o], last_heard_[e] = l.last_heard[o], last_arrival_next_[e] = last_arrival_[o];
+      renumber_[o] = static_cast<std::int64_t>(e);
+      for (std::size_t c = 0; c < dims; ++c) held_[c * e_count + e] = l.held[c * old_count + o];
+      for (std::size_t c = 0; c < own_dims; ++c) held_own_[c * e_count + e] = l.held_own[c * old_count + o];
+      held_sent_[e] = l.held_sent[o], last_heard_[e] = l.last_heard[o];
+      if (words_) flight_next_[e] = flight_[o];
+      else last_arrival_next_[e] = last_arrival_[o];
     } else {  // new to the rows: nothing heard yet, except at step 0, where x_j(0) stands for the past
               // of the pairs the radio carries (as the general exchange starts its links)
-      for (std::size_t c = 0; c < dims; ++c) {
-        held_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
+      for (std::size_t c = 0; c < dims; ++c) held_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
+      for (std::size_t c = 0; c < own_dims; ++c)
         held_own_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.to];
-      }
       held_sent_[e] = k == 0 ? 0 : -1;
       last_heard_[e] = k == 0 && f.carried ? 0 : never;
-      last_arrival_next_[e] = -1;
+      if (words_) flight_next_[e] = 0;
+      else last_arrival_next_[e] = -1;
     }
   }
   for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
@@ -152,14 +179,22 @@ void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
   ++l.rows_version;
   l.receiver.swap(receiver_), l.held.swap(held_), l.held_own.swap(held_own_), l.held_sent.swap(held_sent_);
   l.last_heard.swap(last_heard_), l.carried.swap(carried_), l.alive.swap(alive_);
-  last_arrival_.swap(last_arrival_next_);
+  if (words_) {
+    flight_.swap(flight_next_);
+  } else {
+    last_arrival_.swap(last_arrival_next_);
+    renumber_arrivals(old_count);
+  }
 }
 
-std::int64_t DiskExchange::find(const LinkState& l, std::int32_t to, std::int32_t from) const {
-  const Graph& rows = l.graph();
-  const auto row = rows.neighbours(to);
-  const auto it = std::lower_bound(row.begin(), row.end(), from);
-  return it != row.end() && *it == from ? rows.offsets()[static_cast<std::size_t>(to)] + (it - row.begin()) : -1;
+// the messages in flight name their links by the new rows (merge() kept every link with one)
+void DiskExchange::renumber_arrivals(std::size_t old_count) {
+  for (std::vector<InFlight>& list : arrivals_)
+    for (InFlight& f : list) {
+      const std::int64_t e = static_cast<std::size_t>(f.link) < old_count ? renumber_[static_cast<std::size_t>(f.link)] : -1;
+      if (e < 0) throw std::logic_error("disk exchange: a message in flight on a link the merge dropped");
+      f.link = e;
+    }
 }
 
 void DiskExchange::hold(const History& h, LinkState& l, std::size_t e, std::int64_t sent) const {
@@ -169,80 +204,141 @@ void DiskExchange::hold(const History& h, LinkState& l, std::size_t e, std::int6
   const std::int32_t from = l.graph().neighbours()[e], to = l.receiver[e];
   for (std::int32_t c = 0; c < l.dimensions; ++c) {
     l.held[static_cast<std::size_t>(c) * e_count + e] = r[c * h.stride() + from];
-    l.held_own[static_cast<std::size_t>(c) * e_count + e] = r[c * h.stride() + to];
+    if (keep_own_) l.held_own[static_cast<std::size_t>(c) * e_count + e] = r[c * h.stride() + to];
   }
 }
 
-// this step's message on every pair in reach: blocked by the radio, lost, or put on its arrival
-// step's list (the same draws, loss then jitter, as the general exchange)
-void DiskExchange::send(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
+// which links count (heard within link_timeout), and the age of what they hold (step_words counts
+// in its own pass)
+void DiskExchange::count(const NetworkDef& net, std::int64_t k, LinkState& l, std::size_t e) const {
+  const bool alive = k - l.last_heard[e] <= net.link_timeout;
+  l.alive[e] = alive ? 1 : 0;
+  if (!alive) return;
+  const std::int64_t age = k - l.held_sent[e];
+  l.age_total += age;
+  l.age_peak = std::max(l.age_peak, age);
+  ++l.link_steps;
+}
+
+// No jitter: this step's message on every pair in reach is blocked by the radio, lost, or becomes
+// bit 0 of its link's word; the bit of H steps ago lands now. The trace (the lost at their send,
+// then what lands) is told in the order the lists give, by a pass for each. (Raw pointers and
+// local sums: a store through a byte pointer would make the compiler reload every vector's.)
+void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
+  const std::uint64_t key = step_key(net.seed, static_cast<std::uint64_t>(k), stream_message);
+  const bool lossy = net.loss_model == LossModel::bernoulli;
+  const double loss = net.loss;
+  const std::uint64_t landing = std::uint64_t{1} << (window_ - 1);
+  const std::int64_t timeout = net.link_timeout, then = k - window_ + 1;  // the send step landing now
+  const double* sent_row = h.row(k);
+  const double* then_row = then >= 0 ? h.row(then) : nullptr;
+  const std::int64_t stride = h.stride();
+  const std::int32_t dims = l.dimensions, agents = agents_;
+  const std::size_t links = l.links();
+  const std::int32_t* senders = l.graph().neighbours().data();
+  const std::int32_t* receivers = l.receiver.data();
+  const std::uint8_t* in_reach = in_reach_.data();
+  const std::uint8_t* carried = l.carried.data();
+  std::uint64_t* flight = flight_.data();
+  std::int64_t* last_heard = l.last_heard.data();
+  std::int64_t* held_sent = l.held_sent.data();
+  std::uint8_t* alive = l.alive.data();
+  double* held = l.held.data();
+  double* held_own = keep_own_ ? l.held_own.data() : nullptr;
+  std::int64_t sent = 0, lost = 0, blocked = 0, age_total = 0, age_peak = l.age_peak, link_steps = 0;
+  auto send = [&](std::size_t e) {
+    std::uint64_t word = flight[e] << 1;
+    if (in_reach[e]) {
+      ++sent;
+      const bool dropped = lossy && loss_uniform(mix_bits(key, pair_link(receivers[e], senders[e], agents))) < loss;
+      if (dropped || !carried[e]) {
+        ++lost, blocked += carried[e] ? 0 : 1;
+        if (trace) trace->on_message({k, -1, senders[e], receivers[e], sent_row[senders[e]], false});
+      } else {
+        word |= 1;
+      }
+    }
+    flight[e] = word;
+  };
+  auto land = [&](std::size_t e) {
+    if (!(flight[e] & landing)) return;
+    flight[e] &= ~landing;
+    last_heard[e] = k;
+    held_sent[e] = then;
+    for (std::int32_t c = 0; c < dims; ++c) {
+      held[static_cast<std::size_t>(c) * links + e] = then_row[c * stride + senders[e]];
+      if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = then_row[c * stride + receivers[e]];
+    }
+    if (trace) trace->on_message({then, k, senders[e], receivers[e], then_row[senders[e]], true});
+  };
+  auto count = [&](std::size_t e) {  // which links count (heard within link_timeout), and the age of what they hold
+    const bool counts = k - last_heard[e] <= timeout;
+    alive[e] = counts ? 1 : 0;
+    if (!counts) return;
+    const std::int64_t age = k - held_sent[e];
+    age_total += age, age_peak = std::max(age_peak, age), ++link_steps;
+  };
+  if (trace) {
+    for (std::size_t e = 0; e < links; ++e) send(e);
+    for (std::size_t e = 0; e < links; ++e) land(e), count(e);
+  } else {
+    for (std::size_t e = 0; e < links; ++e) send(e), land(e), count(e);
+  }
+  l.messages_sent += sent, l.messages_lost += lost, l.messages_blocked += blocked;
+  l.age_total += age_total, l.age_peak = age_peak, l.link_steps += link_steps;
+}
+
+// With jitter: the same draws, loss then jitter, as the general exchange; a message waits on its
+// arrival step's list, and the receiver keeps the freshest. Two that land together: the older is
+// traced as not used, as the general exchange does.
+void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const NetworkDef& net = m.network;
   const std::uint64_t key = step_key(net.seed, static_cast<std::uint64_t>(k), stream_message);
   const double* row = h.row(k);
-  const std::span<const std::int32_t> senders = l.graph().neighbours();
-  std::int64_t sent = 0, lost = 0;
+  const std::int32_t* senders = l.graph().neighbours().data();
   for (std::size_t e = 0; e < l.links(); ++e) {
-    const std::int32_t to = l.receiver[e], from = senders[e];
     if (!in_reach_[e]) continue;  // out of range: no message at all
+    const std::int32_t to = l.receiver[e], from = senders[e];
     const bool carried = l.carried[e] != 0;
-    ++sent;
+    ++l.messages_sent;
     const std::uint64_t bits = mix_bits(key, pair_link(to, from, agents_));
     const bool dropped = net.loss_model == LossModel::bernoulli && loss_uniform(bits) < net.loss;
     if (dropped || !carried) {
-      ++lost;
+      ++l.messages_lost;
       if (!carried) ++l.messages_blocked;
       if (trace) trace->on_message({k, -1, from, to, row[from], false});
       continue;
     }
-    const std::int64_t d = m.base_delay + jitter_steps(net, jitter_uniform(bits));
-    std::int64_t arrival = k + d;
+    std::int64_t arrival = k + m.base_delay + jitter_steps(net, jitter_uniform(bits));
     if (net.delivery == Delivery::fifo) arrival = std::max(arrival, last_arrival_[e]);
     last_arrival_[e] = arrival;
-    arrivals_[static_cast<std::size_t>(arrival % window_)].push_back({to, from, k, static_cast<std::int64_t>(e), l.rows_version});
+    arrivals_[static_cast<std::size_t>(arrival % window_)].push_back({static_cast<std::int64_t>(e), k});
   }
-  l.messages_sent += sent;
-  l.messages_lost += lost;
-}
-
-// what arrives at k; the receiver keeps the freshest. Two that land together: the older is traced
-// as not used, as the general exchange does
-void DiskExchange::deliver(const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   std::vector<InFlight>& due = arrivals_[static_cast<std::size_t>(k % window_)];
   for (const InFlight& f : due) {
-    const std::int64_t found = f.version == l.rows_version ? f.link : find(l, f.to, f.from);
-    if (found < 0) throw std::logic_error("disk exchange: a message arrived on a link it had dropped");  // merge() keeps them
-    const auto e = static_cast<std::size_t>(found);
+    const auto e = static_cast<std::size_t>(f.link);
     l.last_heard[e] = k;
     if (f.sent >= l.held_sent[e]) hold(h, l, e, f.sent);
   }
   if (trace)
     for (const InFlight& f : due) {
-      const auto e = static_cast<std::size_t>(f.version == l.rows_version ? f.link : find(l, f.to, f.from));
-      trace->on_message({f.sent, k, f.from, f.to, h.row(f.sent)[f.from], l.held_sent[e] == f.sent});
+      const auto e = static_cast<std::size_t>(f.link);
+      trace->on_message({f.sent, k, senders[e], l.receiver[e], h.row(f.sent)[senders[e]], l.held_sent[e] == f.sent});
     }
   due.clear();
-}
-
-// which links count (heard within link_timeout), and the age of what they hold
-void DiskExchange::count(const NetworkDef& net, std::int64_t k, LinkState& l) {
-  for (std::size_t e = 0; e < l.links(); ++e) {
-    const bool alive = k - l.last_heard[e] <= net.link_timeout;
-    l.alive[e] = alive ? 1 : 0;
-    if (!alive) continue;
-    const std::int64_t age = k - l.held_sent[e];
-    l.age_total += age;
-    l.age_peak = std::max(l.age_peak, age);
-    ++l.link_steps;
-  }
-  l.up = l.alive.data();
-  ++l.exchanges;
+  for (std::size_t e = 0; e < l.links(); ++e) count(net, k, l, e);
 }
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
-  merge(m, h, k, l);
-  send(m, h, k, l, trace);
-  deliver(h, k, l, trace);
-  count(m.network, k, l);
+  const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
+  if (k == 0 || !same_rows(keep_for, k, l)) {
+    merge(m, keep_for, k, l);
+    rewrite(h, k, l);
+  }
+  if (words_) step_words(m.network, h, k, l, trace);
+  else step_lists(m, h, k, l, trace);
+  l.up = l.alive.data();
+  ++l.exchanges;
 }
 
 }  // namespace

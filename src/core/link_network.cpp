@@ -44,7 +44,7 @@ void LinkState::refresh_current(const History& h, std::int64_t k) {
     if (held_sent[e] == k)
       for (std::int32_t c = 0; c < dimensions; ++c) {
         held[static_cast<std::size_t>(c) * e_count + e] = row[c * h.stride() + from[e]];
-        held_own[static_cast<std::size_t>(c) * e_count + e] = row[c * h.stride() + receiver[e]];
+        if (!held_own.empty()) held_own[static_cast<std::size_t>(c) * e_count + e] = row[c * h.stride() + receiver[e]];
       }
 }
 

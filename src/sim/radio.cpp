@@ -77,6 +77,10 @@ bool Radio::robot_between(std::int32_t from, std::int32_t to) const {
   return false;
 }
 
+// whether carries() decides by range alone: then carry() and reach() need no call per link, nor a
+// square root away from range (a condition added to carries() must clear this)
+bool Radio::range_alone() const { return !def_.line_of_sight && !def_.path_loss && bodies_.empty(); }
+
 bool Radio::carries(std::int32_t from, std::int32_t to, double d, std::uint64_t link, std::int64_t k) const {
   if (d > def_.range) return false;
   const physics::Vec2 a = now_[static_cast<std::size_t>(from)], b = now_[static_cast<std::size_t>(to)];
@@ -102,11 +106,22 @@ bool Radio::carries(std::int32_t from, std::int32_t to, double d, std::uint64_t 
   return def_.tx_power_dbm - loss >= def_.sensitivity_dbm;
 }
 
+// A radio of range alone decides by the squared distance, taking the root only within a hair of
+// range² (the same verdicts as carries()).
 void Radio::carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) {
   place(k, history);
   const auto from = graph_.neighbours();
+  const bool range_only = range_alone();
+  const double squared = def_.range * def_.range, inside = squared * (1.0 - 1e-12), outside = squared * (1.0 + 1e-12);
   for (std::size_t e = 0; e < carried.size(); ++e) {
     const physics::Vec2 a = now_[static_cast<std::size_t>(from[e])], b = now_[static_cast<std::size_t>(receiver_[e])];
+    if (range_only) {
+      const double dx = b.x - a.x, dy = b.y - a.y, s = dx * dx + dy * dy;
+      if (s < inside || s > outside) {
+        carried[e] = s < inside ? 1 : 0;
+        continue;
+      }
+    }
     carried[e] = carries(from[e], receiver_[e], distance(a, b), e, k) ? 1 : 0;
   }
 }
@@ -142,20 +157,29 @@ bool Radio::candidates_hold() const {
 
 // the disk: each receiver's candidates within range, then the radio's own test. The distance is
 // the grid's formula (sender minus receiver, squared, summed), so the pairs and their bits are
-// those of a grid built every step.
+// those of a grid built every step. Its square root is taken only where it decides (a squared
+// distance within a hair of range²) or where the radio needs it: a radio of range alone carries
+// every pair in reach.
 void Radio::reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) {
   place(k, history);
   pairs.clear();
   if (skin_ == 0.0) skin_ = 0.2 * def_.range;
   if (!candidates_hold()) rebuild_candidates();
   const std::int32_t n = graph_.agents();
+  const bool range_only = range_alone();
+  const double squared = def_.range * def_.range, inside = squared * (1.0 - 1e-12), outside = squared * (1.0 + 1e-12);
   for (std::int32_t i = 0; i < n; ++i) {
     const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
     for (auto c = candidate_first_[static_cast<std::size_t>(i)]; c < candidate_first_[static_cast<std::size_t>(i) + 1]; ++c) {
       const std::int32_t from = candidate_from_[static_cast<std::size_t>(c)];
       const physics::Vec2 q = now_[static_cast<std::size_t>(from)];
-      const double dx = q.x - p.x, dy = q.y - p.y;
-      const double d = std::sqrt(dx * dx + dy * dy);  // what distance() gives: the same bits
+      const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
+      if (s > outside) continue;
+      if (range_only && s < inside) {
+        pairs.push_back({i, from, true});
+        continue;
+      }
+      const double d = std::sqrt(s);  // what distance() gives: the same bits
       if (d > def_.range) continue;
       pairs.push_back({i, from, carries(from, i, d, core::pair_link(i, from, n), k)});
     }

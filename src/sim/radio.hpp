@@ -39,6 +39,7 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   static double distance(physics::Vec2 a, physics::Vec2 b);
   // whether the message of step k on `link` gets from agent `from` to agent `to`, d apart
   bool carries(std::int32_t from, std::int32_t to, double d, std::uint64_t link, std::int64_t k) const;
+  bool range_alone() const;
   void place_bodies();
   bool robot_between(std::int32_t from, std::int32_t to) const;
   void place(std::int64_t k, const core::History& history);

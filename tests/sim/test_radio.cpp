@@ -264,8 +264,10 @@ TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete 
   REQUIRE(disk.consensus.def().network.link_timeout == disk.consensus.def().network.history_depth(disk.consensus.delay()) + 1);
   // gain 0.003: the agents cross the arena, so the disk's Verlet list is rebuilt many times over
   // the run (every range / 10 an agent moves), each time without missing a pair in range
-  for (const std::string& network : {std::string("network.loss=0.0"), std::string("network.loss=0.3"),
-                                     std::string("network.jitter=\"uniform\""), std::string("gain.value=0.003")}) {
+  // (no jitter and H < 64: a link's messages in flight are one word; otherwise lists by arrival)
+  for (const std::string& network :
+       {std::string("network.loss=0.0"), std::string("network.loss=0.3"), std::string("network.jitter=\"uniform\""),
+        std::string("gain.value=0.003"), std::string("network.delay=70"), std::string("network.model=\"full\"")}) {
     INFO(network);
     const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\"", network});
     const scene::Model complete = scene::load_string(
@@ -282,6 +284,34 @@ TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete 
     CHECK(*sa.network->radio_blocked < *sb.network->radio_blocked);
     CHECK(sa.network->messages < sb.network->messages);
     CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);  // the same arrive
+  }
+}
+
+TEST_CASE("topology disk: a message trace changes nothing in the run", "[sim][radio]") {
+  // the trace is told in two passes where the run without one makes a single pass over the links
+  const std::string base = plane + "[network.radio]\nrange = 6.0\n";
+  for (const std::string& network : {std::string("network.loss=0.3"), std::string("network.jitter=\"uniform\"")}) {
+    INFO(network);
+    const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\"", network});
+    struct TracedBits final : sim::StepObserver, core::MessageObserver {
+      Bits bits;
+      std::int64_t told = 0;
+      void on_step(const sim::StepView& v) override { bits.on_step(v); }
+      core::MessageObserver* messages() override { return this; }
+      void on_message(const core::MessageEvent&) override { ++told; }
+    } traced;
+    Bits plain;
+    sim::StepObserver* ot[] = {&traced};
+    sim::StepObserver* op[] = {&plain};
+    const metrics::Summary st = sim::run(d, ot), sp = sim::run(d, op);
+    CHECK(traced.bits.bits == plain.bits);
+    REQUIRE(st.network);
+    REQUIRE(sp.network);
+    // told: every message lost at its send and every one landed; the last H steps' are in flight
+    CHECK(traced.told <= st.network->messages);
+    CHECK(traced.told > st.network->lost);
+    CHECK(st.network->messages == sp.network->messages);
+    CHECK(st.network->lost == sp.network->lost);
   }
 }
 

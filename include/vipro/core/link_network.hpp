@@ -12,7 +12,8 @@
 // exchange_kind() is the rule between them; it depends on the network alone, never on which
 // outputs are asked for. A third, disk, serves topology "disk", whose links are not fixed: each
 // step the radio says which pairs are in reach (LinkGate::reach), and the links a receiver holds
-// are rewritten (LinkState::dynamic). A message trace is an observer every implementation feeds.
+// are rewritten when those change (LinkState::dynamic). A message trace is an observer every
+// implementation feeds.
 
 #include <cstdint>
 #include <memory>
@@ -83,6 +84,7 @@ struct LinkState {
   std::vector<std::int32_t> receiver;     // of each link; the sender is graph.neighbours()[e]   (E)
   std::vector<double> held;               // the value used, coordinate-major                (D x E)
   std::vector<double> held_own;           // the receiver's own value at that send step       (D x E)
+                                          // (a disk keeps it only under LinkModel::keep_own: else empty)
   std::vector<std::int64_t> held_sent;    // the held value's send step                           (E)
   std::vector<std::int64_t> age_sum;      // Σ over steps of k - held_sent                        (E)
   std::vector<std::int64_t> age_max;      //                                                     (E)
@@ -105,10 +107,11 @@ struct LinkState {
 
   // Topology "disk": the links come and go. They are the pairs the radio reaches at this step, or
   // with a message in flight, or heard within link_timeout + H steps; the exchange rewrites `rows`
-  // and every per-link array above each step (E changes), keeps no per-link counters (age_sum,
-  // age_max, lost, down stay empty) and sums them instead. A link counts (alive) once a message
-  // has arrived on it, and until link_timeout steps without one; at step 0 the pairs in reach
-  // count with x_j(0), as every link of a fixed graph does.
+  // and every per-link array above in a step where they change (E changes; rows_version counts
+  // the rewrites), keeps no per-link counters (age_sum, age_max, lost, down stay empty) and sums
+  // them instead. A link counts (alive) once a message has arrived on it, and until link_timeout
+  // steps without one; at step 0 the pairs in reach count with x_j(0), as every link of a fixed
+  // graph does.
   bool dynamic = false;
   std::vector<Reach> reach;               // this step's pairs in reach, from the gate
   std::int64_t age_total = 0;             // Σ over steps and counted links of k - held_sent
