@@ -12,11 +12,12 @@
 //
 // Gilbert–Elliott loss depends on the link's chain state at the send step, which the draws alone do
 // not give: the chain advances at each send as in the general loop, and a 64-bit word per link
-// keeps its last 64 states, so the state at send step k - d_e is bit d_e.
+// keeps its last 64 states, so the state at send step k - d_e is bit d_e. A radio's verdicts
+// (LinkGate::carry, decided from positions at the send step) are kept the same way.
 //
-// Applies without a schedule, with jitter_max <= 7 (any jitter, any loss), and with Gilbert–Elliott
-// loss only while every link delay is at most 63 (exchange_kind() in link_network.hpp); other
-// networks go through the general loop.
+// Applies without a schedule or link_timeout, with jitter_max <= 7 (any jitter, any loss), and
+// with Gilbert–Elliott loss or a radio only while every link delay is at most 63
+// (exchange_kind() in link_network.hpp); other networks go through the general loop.
 
 #include <cstddef>
 #include <cstdint>

@@ -6,8 +6,9 @@
 //
 // exchange.hpp says what a step does. Per link e with base delay d_e:
 //   - the Gilbert–Elliott chain moves (its states now and at k - d_e set two loss rates);
-//   - the message sent now is counted if it is lost;
-//   - the message sent at s = k - d_e is queued at its jitter's offset unless it was lost (fifo:
+//   - the message sent now is counted if it is lost, or the radio did not carry it;
+//   - the message sent at s = k - d_e is queued at its jitter's offset unless it was lost or not
+//     carried (fifo:
 //     not before the last one queued), one byte per step in the link's word;
 //   - what lands now is kept if it is fresher than what the receiver holds;
 //   - the age of what it holds is added up.
@@ -115,10 +116,12 @@ struct WindowLoop {
       threshold_now = L::selectf(now_bad, c.bad, c.good);
       threshold_then = L::selectf(L::bit0(L::shrv(moved, d)), c.bad, c.good);  // at step k - d
     }
-    // the message sent now: counted now if it is lost
+    // the message sent now: counted now if it is lost or the radio does not carry it
     M gone = L::none();
-    if (p.lossy) {
-      gone = lost_at(mix(c.key_sent, link_golden), threshold_now);
+    const I blocked = l.blocked ? L::load(l.blocked + e) : c.zero;
+    if (p.lossy) gone = lost_at(mix(c.key_sent, link_golden), threshold_now);
+    if (l.blocked) gone = L::m_or(gone, L::bit0(blocked));
+    if (p.lossy || l.blocked) {
       L::store(l.lost + e, L::inc(L::load(l.lost + e), gone));
       if constexpr (Trace::enabled)
         if (L::any(gone)) trace.lost(e, p.k, p.history[c.k_slot * p.row_size + p.from[e]]);
@@ -131,6 +134,7 @@ struct WindowLoop {
       const I bits = mix(key, link_golden);
       M queued = L::ge(s, c.zero);
       if (p.lossy) queued = L::m_andnot(lost_at(bits, threshold_then), queued);
+      if (l.blocked) queued = L::m_andnot(L::bit0(L::shrv(blocked, d)), queued);  // the radio's verdict at s
       I o = c.zero;
       if (p.geometric_tail) {  // P(extra = m) ∝ (1-p) p^m: the tails it passes (they only decrease)
         const F u = uniform(bits);

@@ -10,7 +10,7 @@
 namespace vipro::core::detail {
 
 inline constexpr std::int32_t window_jitter_max = 7;     // a link's window fits one 64-bit word
-inline constexpr std::int32_t window_chain_delay_max = 63;  // a link's chain states: one word
+inline constexpr std::int32_t window_chain_delay_max = 63;  // a link's last 64 chain states, or radio verdicts: one word
 
 // per-link arrays (E each; held and held_own: D x E, coordinate-major)
 struct WindowLinks {
@@ -22,6 +22,9 @@ struct WindowLinks {
   std::int64_t* age_max;
   std::int64_t* lost;
   std::uint64_t* chain;  // Gilbert–Elliott: bit j, the state (1 bad) at step k - j; null without
+  // a radio: bit j, 1 where the message of step k - j was not carried (the caller shifts this
+  // step's verdict in before the loop); null without
+  const std::uint64_t* blocked = nullptr;
 };
 
 struct WindowStep {

@@ -14,6 +14,7 @@ class WindowedExchange final : public LinkExchange {
     const auto e = static_cast<std::size_t>(m.graph.edge_count());
     queue_.assign(e, 0);
     if (m.network.loss_model == LossModel::gilbert_elliott) chain_.assign(e, 0);  // every link starts good
+    if (m.network.radio.on) blocked_.assign(e, 0);
     for (double p : m.network.link_loss) loss_threshold_.push_back(loss_threshold(p));
     if (m.network.jitter == Jitter::geometric)  // the general loop's tails: p, p*p, ... by products
       for (double tail = m.network.jitter_p; geometric_tail_.size() < static_cast<std::size_t>(m.network.jitter_max);
@@ -24,8 +25,11 @@ class WindowedExchange final : public LinkExchange {
   void exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& links, MessageObserver* trace) override;
 
  private:
+  std::int64_t shift_verdicts(const std::vector<std::uint8_t>& carried);
+
   std::vector<std::uint64_t> queue_;     // the next jitter_max + 1 steps' arrivals, a byte each   (E)
   std::vector<std::uint64_t> chain_;     // Gilbert–Elliott: the last 64 states per link            (E)
+  std::vector<std::uint64_t> blocked_;   // a radio: the last 64 verdicts per link, 1 not carried   (E)
   std::vector<double> loss_threshold_;   // per-link loss rate * 2^26                               (E)
   std::vector<double> geometric_tail_;   // geometric jitter: p^(m+1), m < jitter_max
 };
@@ -56,11 +60,25 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   p.links = l.links();
   p.from = m.graph.neighbours().data();
   p.to = l.receiver.data();
-  const WindowLinks w{queue_.data(), l.held_sent.data(), l.held.data(), m.keep_own ? l.held_own.data() : nullptr,
-                      l.age_sum.data(), l.age_max.data(), l.lost.data(), chain_.empty() ? nullptr : chain_.data()};
+  if (!blocked_.empty()) l.messages_blocked += shift_verdicts(l.carried);
+  const WindowLinks w{queue_.data(),   l.held_sent.data(), l.held.data(), m.keep_own ? l.held_own.data() : nullptr,
+                      l.age_sum.data(), l.age_max.data(),   l.lost.data(), chain_.empty() ? nullptr : chain_.data(),
+                      blocked_.empty() ? nullptr : blocked_.data()};
   l.messages_lost += trace ? window_exchange_traced(p, w, *trace) : window_exchange(window_best_isa(), p, w);
   l.messages_sent += static_cast<std::int64_t>(p.links);
   ++l.exchanges;
+}
+
+// the radio's verdicts of this step become bit 0 of each link's word; returns the messages it
+// blocks (counted among the lost by the loop, as the general exchange does)
+std::int64_t WindowedExchange::shift_verdicts(const std::vector<std::uint8_t>& carried) {
+  std::int64_t blocked = 0;
+  for (std::size_t e = 0; e < blocked_.size(); ++e) {
+    const std::uint64_t not_carried = carried[e] ? 0 : 1;
+    blocked_[e] = blocked_[e] << 1 | not_carried;
+    blocked += static_cast<std::int64_t>(not_carried);
+  }
+  return blocked;
 }
 
 }  // namespace

@@ -14,15 +14,16 @@ namespace {
 
 // everything the exchange reads and writes, for n links over a history of `window` rows
 struct Links {
-  std::vector<std::uint64_t> queue, chain;
+  std::vector<std::uint64_t> queue, chain, blocked;
   std::vector<std::int64_t> held_sent, age_sum, age_max, lost;
   std::vector<double> held, held_own;
-  Links(std::size_t n, std::int32_t dims, bool own, bool gilbert)
-      : queue(n, 0), chain(gilbert ? n : 0, 0), held_sent(n, 0), age_sum(n, 0), age_max(n, 0), lost(n, 0),
+  Links(std::size_t n, std::int32_t dims, bool own, bool gilbert, bool radio)
+      : queue(n, 0), chain(gilbert ? n : 0, 0), blocked(radio ? n : 0, 0), held_sent(n, 0), age_sum(n, 0), age_max(n, 0), lost(n, 0),
         held(n * static_cast<std::size_t>(dims), -1.0), held_own(own ? held.size() : 0, -1.0) {}
   detail::WindowLinks view() {
     return {queue.data(),   held_sent.data(), held.data(), held_own.empty() ? nullptr : held_own.data(),
-            age_sum.data(), age_max.data(),   lost.data(), chain.empty() ? nullptr : chain.data()};
+            age_sum.data(), age_max.data(),   lost.data(), chain.empty() ? nullptr : chain.data(),
+            blocked.empty() ? nullptr : blocked.data()};
   }
   bool operator==(const Links& o) const {
     return queue == o.queue && chain == o.chain && held_sent == o.held_sent && age_sum == o.age_sum &&
@@ -46,11 +47,11 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
   for (std::size_t n : {1, 7, 8, 9, 16, 61})
     for (bool fifo : {false, true})
       for (std::int32_t jitter_max : {0, 3, 7})
-        for (int variant = 0; variant < 6; ++variant) {
+        for (int variant = 0; variant < 8; ++variant) {
           // plain; per-link delays; per-link loss; D = 2 with own; geometric jitter; Gilbert–Elliott
-          // loss with per-link delays
+          // loss with per-link delays; a radio's verdicts with per-link delays; the same without loss
           const std::int32_t dims = variant == 3 ? 2 : 1;
-          const bool gilbert = variant == 5;
+          const bool gilbert = variant == 5, radio = variant >= 6;
           const std::int32_t base = 5;
           std::vector<std::int32_t> delay, from, to;
           std::vector<double> threshold;
@@ -65,8 +66,8 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           detail::WindowStep p;
           p.seed = 99 + static_cast<std::uint64_t>(configurations);
           p.base = base;
-          p.link_delay = variant == 1 || gilbert ? delay.data() : nullptr;
-          p.lossy = true;
+          p.link_delay = variant == 1 || gilbert || radio ? delay.data() : nullptr;
+          p.lossy = variant != 7;
           p.loss_threshold = 0.2 * 67108864.0;
           p.link_threshold = variant == 2 ? threshold.data() : nullptr;
           p.jitter_span = jitter_max + 1;
@@ -93,13 +94,15 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           p.history = storage.data();
           p.row_size = p.stride * dims;
           for (int isa : isas) {
-            Links portable(n, dims, variant == 3, gilbert), vector(n, dims, variant == 3, gilbert);
+            Links portable(n, dims, variant == 3, gilbert, radio), vector(n, dims, variant == 3, gilbert, radio);
             INFO("isa " << isa << ", links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max
                         << ", variant " << variant);
             bool same = true;
             std::int64_t lost = 0;
             for (std::int64_t k = 0; k < 200 && same; ++k) {
               p.k = k;
+              for (std::size_t e = 0; e < portable.blocked.size(); ++e)  // the radio blocks about 30%
+                portable.blocked[e] = vector.blocked[e] = portable.blocked[e] << 1 | (rng.uniform(0.0, 1.0) < 0.3 ? 1 : 0);
               const std::int64_t a = detail::window_exchange(0, p, portable.view());
               const std::int64_t b = detail::window_exchange(isa, p, vector.view());
               same = a == b && portable == vector;
@@ -110,7 +113,7 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           }
           ++configurations;
         }
-  CHECK(configurations == 216);
+  CHECK(configurations == 288);
 }
 
 TEST_CASE("windowed exchange: every instruction set draws the same jitter at the step boundaries", "[network][kernel]") {

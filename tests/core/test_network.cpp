@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
 #include "vipro/core/consensus.hpp"
+#include "vipro/core/counter_rng.hpp"
 #include "vipro/core/rng.hpp"
 
 using namespace vipro::core;
@@ -45,18 +47,31 @@ bool same_bits(const std::vector<std::vector<double>>& a, const std::vector<std:
 // What a run leaves in the state: the trajectory and every network counter.
 struct NetworkRun {
   std::vector<std::vector<double>> x;
-  std::int64_t sent = 0, lost = 0;
+  std::int64_t sent = 0, lost = 0, blocked = 0;
   std::vector<std::int64_t> age_sum, age_max, link_sent, link_lost;
   bool windowed = false;
   bool operator==(const NetworkRun& o) const {
-    return same_bits(x, o.x) && sent == o.sent && lost == o.lost && age_sum == o.age_sum && age_max == o.age_max &&
+    return same_bits(x, o.x) && sent == o.sent && lost == o.lost && blocked == o.blocked && age_sum == o.age_sum &&
+           age_max == o.age_max &&
            link_sent == o.link_sent && link_lost == o.link_lost;
   }
 };
 
-NetworkRun network_run(const ConsensusDef& def, int steps, std::optional<ExchangeKind> exchange = std::nullopt) {
+// a radio for the core's tests: it carries a message unless a draw of (step, link) falls below
+// `blocks`, the same verdicts whichever exchange asks
+struct DrawnGate final : LinkGate {
+  double blocks = 0.3;
+  void carry(std::int64_t k, const History&, std::span<std::uint8_t> carried) override {
+    for (std::size_t e = 0; e < carried.size(); ++e)
+      carried[e] = counter_uniform(77, e, static_cast<std::uint64_t>(k), Stream::radio) < blocks ? 0 : 1;
+  }
+  void reach(std::int64_t, const History&, std::vector<Reach>&) override { throw std::logic_error("no disk here"); }
+};
+
+NetworkRun network_run(const ConsensusDef& def, int steps, std::optional<ExchangeKind> exchange = std::nullopt,
+                       LinkGate* gate = nullptr) {
   const Consensus m(def);
-  ConsensusState s(m, {.exchange = exchange});
+  ConsensusState s(m, {.exchange = exchange, .gate = gate});
   NetworkRun r;
   auto record = [&] {
     for (std::int32_t c = 0; c < m.dimensions(); ++c) r.x.emplace_back(s.x(c).begin(), s.x(c).end());
@@ -70,6 +85,7 @@ NetworkRun network_run(const ConsensusDef& def, int steps, std::optional<Exchang
   r.windowed = s.exchange_kind() == ExchangeKind::windowed;
   r.sent = s.messages_sent();
   r.lost = s.messages_lost();
+  r.blocked = s.links()->messages_blocked;
   r.age_sum = l.age_sum;
   r.age_max = l.age_max;
   r.link_lost = l.lost;
@@ -200,10 +216,10 @@ ConsensusDef traced_ring() {
   return def;
 }
 
-Collect trace(const ConsensusDef& def, ExchangeKind kind, int steps) {
+Collect trace(const ConsensusDef& def, ExchangeKind kind, int steps, LinkGate* gate = nullptr) {
   const Consensus m(def);
   Collect c;
-  ConsensusState s(m, {.exchange = kind, .trace = &c});
+  ConsensusState s(m, {.exchange = kind, .trace = &c, .gate = gate});
   for (int k = 0; k < steps; ++k) {
     c.now = k + 1;
     step(m, s);
@@ -238,24 +254,28 @@ TEST_CASE("the trace's ages match its send and receive steps, within the delay b
 }
 
 TEST_CASE("both exchanges tell the trace the same messages", "[network]") {
-  for (Delivery delivery : {Delivery::latest, Delivery::fifo}) {
-    ConsensusDef def = traced_ring();
-    def.network.delivery = delivery;
-    // messages sent before the last H = 10 steps: the two tell a superseded message at different
-    // steps (general: when the newer one is sent; windowed: when it is queued), so only these are
-    // told by both within the run
-    auto sorted = [](Collect c) {
-      std::vector<std::tuple<std::int64_t, std::int64_t, std::int32_t, std::int32_t, double, bool>> v;
-      for (const auto& [now, e] : c.events)
-        if (e.sent < 300 - 10) v.emplace_back(e.sent, e.arrival, e.from, e.to, e.value, e.used);
-      std::sort(v.begin(), v.end());
-      return v;
-    };
-    const auto general = sorted(trace(def, ExchangeKind::general, 300));
-    const auto windowed = sorted(trace(def, ExchangeKind::windowed, 300));
-    CHECK(general.size() > 2000);
-    CHECK(general == windowed);
-  }
+  for (Delivery delivery : {Delivery::latest, Delivery::fifo})
+    for (bool radio : {false, true}) {  // a radio: the blocked are told as lost, at their send
+      ConsensusDef def = traced_ring();
+      def.network.delivery = delivery;
+      def.network.radio.on = radio;
+      DrawnGate gate;
+      INFO("delivery " << int(delivery) << ", radio " << radio);
+      // messages sent before the last H = 10 steps: the two tell a superseded message at different
+      // steps (general: when the newer one is sent; windowed: when it is queued), so only these are
+      // told by both within the run
+      auto sorted = [](Collect c) {
+        std::vector<std::tuple<std::int64_t, std::int64_t, std::int32_t, std::int32_t, double, bool>> v;
+        for (const auto& [now, e] : c.events)
+          if (e.sent < 300 - 10) v.emplace_back(e.sent, e.arrival, e.from, e.to, e.value, e.used);
+        std::sort(v.begin(), v.end());
+        return v;
+      };
+      const auto general = sorted(trace(def, ExchangeKind::general, 300, radio ? &gate : nullptr));
+      const auto windowed = sorted(trace(def, ExchangeKind::windowed, 300, radio ? &gate : nullptr));
+      CHECK(general.size() > 2000);
+      CHECK(general == windowed);
+    }
 }
 
 TEST_CASE("a trace does not change which exchange runs", "[network]") {
@@ -367,9 +387,11 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
     for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
       for (std::int32_t dims : {1, 2})
         for (std::int32_t jitter_max : {0, 1, 4, 7, 9})  // 9: beyond the window, the general loop
-          for (int variant = 0; variant < 6; ++variant) {
+          for (int variant = 0; variant < 9; ++variant) {
             // uniform; per-link delays; per-link loss; geometric jitter; Gilbert–Elliott loss;
-            // Gilbert–Elliott with a delay above 63 (the general loop both times)
+            // Gilbert–Elliott with a delay above 63 (the general loop both times); a radio that
+            // blocks 30% of the messages, with per-link delays up to 63, above 63 (the general loop
+            // both times), and with Gilbert–Elliott loss
             ConsensusDef fast = base(Graph::ring(50), 6, rule);
             if (rule == UpdateRule::full) fast.gain = GainDef{GainMode::constant, 0.01, 0.01, 0.01};
             fast.dimensions = dims;
@@ -395,22 +417,32 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
               fast.network.jitter = Jitter::geometric;
               fast.network.jitter_p = 0.7;
             }
-            if (variant >= 4) {
+            const bool radio = variant >= 6;
+            if (radio) {
+              fast.network.radio.on = true;
+              fast.network.link_delay.assign(100, 6);
+              fast.network.link_delay[5] = variant == 7 ? 64 : 63;
+              fast.network.link_delay[6] = 0;
+            }
+            if (variant == 4 || variant == 5 || variant == 8) {
               fast.network.loss_model = LossModel::gilbert_elliott;
               fast.network.loss = 0.0;
               fast.network.ge_good_to_bad = 0.1;
               fast.network.ge_bad_to_good = 0.2;
               fast.network.ge_loss_good = 0.02;
               fast.network.ge_loss_bad = 0.7;
-              fast.network.link_delay.assign(100, 6);
+              if (!radio) fast.network.link_delay.assign(100, 6);
               fast.network.link_delay[3] = variant == 5 ? 70 : 63;
             }
             INFO("delivery " << int(delivery) << ", rule " << int(rule) << ", D " << dims << ", jitter_max "
                               << jitter_max << ", variant " << variant);
-            const NetworkRun a = network_run(fast, 300), b = network_run(fast, 300, ExchangeKind::general);
-            CHECK(a.windowed == (variant != 5 && jitter_max <= 7));
+            DrawnGate gate;
+            const NetworkRun a = network_run(fast, 300, std::nullopt, radio ? &gate : nullptr),
+                             b = network_run(fast, 300, ExchangeKind::general, radio ? &gate : nullptr);
+            CHECK(a.windowed == (variant != 5 && variant != 7 && jitter_max <= 7));
             CHECK_FALSE(b.windowed);
             CHECK(a == b);
             CHECK(a.lost > 0);
+            CHECK((a.blocked > 0) == radio);
           }
 }

@@ -254,9 +254,11 @@ void BM_WindowExchange(benchmark::State& st) {
 // robots), 1 % Bernoulli loss on every link. Arg 1 says what decides the links:
 //   0  the grid's links, no radio (the windowed exchange);
 //   1  the grid's links, and a radio of 3 m range (neighbours 1.5 m apart: all carried) that
-//      decides every link's message from the positions;
+//      decides every link's message from the positions (the windowed exchange, which keeps each
+//      link's last 64 verdicts);
 //   2  no fixed links (topology "disk"): a radio of 2 m range finds the pairs in reach each step,
-//      which on this lattice are the grid's links (diagonals are 2.12 m apart);
+//      which on this lattice are the grid's links (diagonals are 2.12 m apart), and drops a pair
+//      silent for H + 1 steps (the disk's default link_timeout);
 //   3  the grid's links with silent neighbours dropped (link_timeout, as a disk has; the general
 //      exchange and the masked kernel), no radio.
 // The ratios to 0 and 3 are what the radio adds on the same links; the sizes show how it grows.

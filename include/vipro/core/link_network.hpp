@@ -140,8 +140,8 @@ struct LinkState {
 
 enum class ExchangeKind { general, windowed, disk };
 
-// the windowed exchange applies without a schedule, with jitter_max <= 7, and with Gilbert–Elliott
-// loss only while every link delay is at most 63
+// the windowed exchange applies without a schedule or link_timeout, with jitter_max <= 7, and with
+// Gilbert–Elliott loss or a radio only while every link delay is at most 63
 ExchangeKind exchange_kind(const NetworkDef& network, std::int32_t base_delay);
 
 // what an exchange needs of the model
