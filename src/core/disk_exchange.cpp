@@ -37,6 +37,48 @@ struct LinkFields {
   bool in_reach, carried;
 };
 
+// One step's view of the per-link arrays, as raw pointers (a store through a byte pointer would
+// make the compiler reload every vector's), and what the step counts, summed locally.
+struct StepLinks {
+  std::int64_t k, timeout;
+  const History& h;
+  std::size_t links;
+  std::int32_t dims;
+  const std::int32_t *senders, *receivers;
+  const std::uint8_t *in_reach, *carried;
+  std::int64_t *last_heard, *held_sent;
+  std::uint8_t* alive;
+  double *held, *held_own;  // held_own: null unless the law reads it
+  std::int64_t sent = 0, lost = 0, blocked = 0, age_total = 0, age_peak = 0, link_steps = 0;
+
+  StepLinks(const NetworkDef& net, const History& history, std::int64_t step, LinkState& l, const std::uint8_t* reach,
+            bool keep_own)
+      : k(step), timeout(net.link_timeout), h(history), links(l.links()), dims(l.dimensions),
+        senders(l.graph().neighbours().data()), receivers(l.receiver.data()), in_reach(reach), carried(l.carried.data()),
+        last_heard(l.last_heard.data()), held_sent(l.held_sent.data()), alive(l.alive.data()), held(l.held.data()),
+        held_own(keep_own ? l.held_own.data() : nullptr), age_peak(l.age_peak) {}
+  // link e now holds the message sent at step `at`, from that step's row
+  void hold(std::size_t e, std::int64_t at, const double* row) {
+    held_sent[e] = at;
+    for (std::int32_t c = 0; c < dims; ++c) {
+      held[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + senders[e]];
+      if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + receivers[e]];
+    }
+  }
+  // whether link e counts (heard within link_timeout), and the age of what it holds
+  void count(std::size_t e) {
+    const bool counts = k - last_heard[e] <= timeout;
+    alive[e] = counts ? 1 : 0;
+    if (!counts) return;
+    const std::int64_t age = k - held_sent[e];
+    age_total += age, age_peak = std::max(age_peak, age), ++link_steps;
+  }
+  void add_to(LinkState& l) const {
+    l.messages_sent += sent, l.messages_lost += lost, l.messages_blocked += blocked;
+    l.age_total += age_total, l.age_peak = age_peak, l.link_steps += link_steps;
+  }
+};
+
 class DiskExchange final : public LinkExchange {
  public:
   explicit DiskExchange(const LinkModel& m)
@@ -55,10 +97,8 @@ class DiskExchange final : public LinkExchange {
   void merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
   void rewrite(const History& h, std::int64_t k, LinkState& l);
   void renumber_arrivals(std::size_t old_count);
-  void hold(const History& h, LinkState& l, std::size_t e, std::int64_t sent) const;
   void step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
   void step_lists(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
-  void count(const NetworkDef& net, std::int64_t k, LinkState& l, std::size_t e) const;
 
   std::int64_t window_;  // H + 1
   std::int32_t agents_;
@@ -197,63 +237,28 @@ void DiskExchange::renumber_arrivals(std::size_t old_count) {
     }
 }
 
-void DiskExchange::hold(const History& h, LinkState& l, std::size_t e, std::int64_t sent) const {
-  const std::size_t e_count = l.links();
-  l.held_sent[e] = sent;
-  const double* r = h.row(sent);
-  const std::int32_t from = l.graph().neighbours()[e], to = l.receiver[e];
-  for (std::int32_t c = 0; c < l.dimensions; ++c) {
-    l.held[static_cast<std::size_t>(c) * e_count + e] = r[c * h.stride() + from];
-    if (keep_own_) l.held_own[static_cast<std::size_t>(c) * e_count + e] = r[c * h.stride() + to];
-  }
-}
-
-// which links count (heard within link_timeout), and the age of what they hold (step_words counts
-// in its own pass)
-void DiskExchange::count(const NetworkDef& net, std::int64_t k, LinkState& l, std::size_t e) const {
-  const bool alive = k - l.last_heard[e] <= net.link_timeout;
-  l.alive[e] = alive ? 1 : 0;
-  if (!alive) return;
-  const std::int64_t age = k - l.held_sent[e];
-  l.age_total += age;
-  l.age_peak = std::max(l.age_peak, age);
-  ++l.link_steps;
-}
-
 // No jitter: this step's message on every pair in reach is blocked by the radio, lost, or becomes
 // bit 0 of its link's word; the bit of H steps ago lands now. The trace (the lost at their send,
-// then what lands) is told in the order the lists give, by a pass for each. (Raw pointers and
-// local sums: a store through a byte pointer would make the compiler reload every vector's.)
+// then what lands) is told in the order the lists give, by a pass for each.
 void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const std::uint64_t key = step_key(net.seed, static_cast<std::uint64_t>(k), stream_message);
   const bool lossy = net.loss_model == LossModel::bernoulli;
   const double loss = net.loss;
   const std::uint64_t landing = std::uint64_t{1} << (window_ - 1);
-  const std::int64_t timeout = net.link_timeout, then = k - window_ + 1;  // the send step landing now
+  const std::int64_t then = k - window_ + 1;  // the send step landing now
   const double* sent_row = h.row(k);
   const double* then_row = then >= 0 ? h.row(then) : nullptr;
-  const std::int64_t stride = h.stride();
-  const std::int32_t dims = l.dimensions, agents = agents_;
-  const std::size_t links = l.links();
-  const std::int32_t* senders = l.graph().neighbours().data();
-  const std::int32_t* receivers = l.receiver.data();
-  const std::uint8_t* in_reach = in_reach_.data();
-  const std::uint8_t* carried = l.carried.data();
+  const std::int32_t agents = agents_;
   std::uint64_t* flight = flight_.data();
-  std::int64_t* last_heard = l.last_heard.data();
-  std::int64_t* held_sent = l.held_sent.data();
-  std::uint8_t* alive = l.alive.data();
-  double* held = l.held.data();
-  double* held_own = keep_own_ ? l.held_own.data() : nullptr;
-  std::int64_t sent = 0, lost = 0, blocked = 0, age_total = 0, age_peak = l.age_peak, link_steps = 0;
+  StepLinks s(net, h, k, l, in_reach_.data(), keep_own_);
   auto send = [&](std::size_t e) {
     std::uint64_t word = flight[e] << 1;
-    if (in_reach[e]) {
-      ++sent;
-      const bool dropped = lossy && loss_uniform(mix_bits(key, pair_link(receivers[e], senders[e], agents))) < loss;
-      if (dropped || !carried[e]) {
-        ++lost, blocked += carried[e] ? 0 : 1;
-        if (trace) trace->on_message({k, -1, senders[e], receivers[e], sent_row[senders[e]], false});
+    if (s.in_reach[e]) {
+      ++s.sent;
+      const bool dropped = lossy && loss_uniform(mix_bits(key, pair_link(s.receivers[e], s.senders[e], agents))) < loss;
+      if (dropped || !s.carried[e]) {
+        ++s.lost, s.blocked += s.carried[e] ? 0 : 1;
+        if (trace) trace->on_message({k, -1, s.senders[e], s.receivers[e], sent_row[s.senders[e]], false});
       } else {
         word |= 1;
       }
@@ -263,29 +268,17 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
   auto land = [&](std::size_t e) {
     if (!(flight[e] & landing)) return;
     flight[e] &= ~landing;
-    last_heard[e] = k;
-    held_sent[e] = then;
-    for (std::int32_t c = 0; c < dims; ++c) {
-      held[static_cast<std::size_t>(c) * links + e] = then_row[c * stride + senders[e]];
-      if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = then_row[c * stride + receivers[e]];
-    }
-    if (trace) trace->on_message({then, k, senders[e], receivers[e], then_row[senders[e]], true});
-  };
-  auto count = [&](std::size_t e) {  // which links count (heard within link_timeout), and the age of what they hold
-    const bool counts = k - last_heard[e] <= timeout;
-    alive[e] = counts ? 1 : 0;
-    if (!counts) return;
-    const std::int64_t age = k - held_sent[e];
-    age_total += age, age_peak = std::max(age_peak, age), ++link_steps;
+    s.last_heard[e] = k;
+    s.hold(e, then, then_row);
+    if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
   if (trace) {
-    for (std::size_t e = 0; e < links; ++e) send(e);
-    for (std::size_t e = 0; e < links; ++e) land(e), count(e);
+    for (std::size_t e = 0; e < s.links; ++e) send(e);
+    for (std::size_t e = 0; e < s.links; ++e) land(e), s.count(e);
   } else {
-    for (std::size_t e = 0; e < links; ++e) send(e), land(e), count(e);
+    for (std::size_t e = 0; e < s.links; ++e) send(e), land(e), s.count(e);
   }
-  l.messages_sent += sent, l.messages_lost += lost, l.messages_blocked += blocked;
-  l.age_total += age_total, l.age_peak = age_peak, l.link_steps += link_steps;
+  s.add_to(l);
 }
 
 // With jitter: the same draws, loss then jitter, as the general exchange; a message waits on its
@@ -295,17 +288,15 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
   const NetworkDef& net = m.network;
   const std::uint64_t key = step_key(net.seed, static_cast<std::uint64_t>(k), stream_message);
   const double* row = h.row(k);
-  const std::int32_t* senders = l.graph().neighbours().data();
-  for (std::size_t e = 0; e < l.links(); ++e) {
-    if (!in_reach_[e]) continue;  // out of range: no message at all
-    const std::int32_t to = l.receiver[e], from = senders[e];
-    const bool carried = l.carried[e] != 0;
-    ++l.messages_sent;
+  StepLinks s(net, h, k, l, in_reach_.data(), keep_own_);
+  for (std::size_t e = 0; e < s.links; ++e) {
+    if (!s.in_reach[e]) continue;  // out of range: no message at all
+    const std::int32_t to = s.receivers[e], from = s.senders[e];
+    ++s.sent;
     const std::uint64_t bits = mix_bits(key, pair_link(to, from, agents_));
     const bool dropped = net.loss_model == LossModel::bernoulli && loss_uniform(bits) < net.loss;
-    if (dropped || !carried) {
-      ++l.messages_lost;
-      if (!carried) ++l.messages_blocked;
+    if (dropped || !s.carried[e]) {
+      ++s.lost, s.blocked += s.carried[e] ? 0 : 1;
       if (trace) trace->on_message({k, -1, from, to, row[from], false});
       continue;
     }
@@ -317,16 +308,17 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
   std::vector<InFlight>& due = arrivals_[static_cast<std::size_t>(k % window_)];
   for (const InFlight& f : due) {
     const auto e = static_cast<std::size_t>(f.link);
-    l.last_heard[e] = k;
-    if (f.sent >= l.held_sent[e]) hold(h, l, e, f.sent);
+    s.last_heard[e] = k;
+    if (f.sent >= s.held_sent[e]) s.hold(e, f.sent, h.row(f.sent));
   }
   if (trace)
     for (const InFlight& f : due) {
       const auto e = static_cast<std::size_t>(f.link);
-      trace->on_message({f.sent, k, senders[e], l.receiver[e], h.row(f.sent)[senders[e]], l.held_sent[e] == f.sent});
+      trace->on_message({f.sent, k, s.senders[e], s.receivers[e], h.row(f.sent)[s.senders[e]], s.held_sent[e] == f.sent});
     }
   due.clear();
-  for (std::size_t e = 0; e < l.links(); ++e) count(net, k, l, e);
+  for (std::size_t e = 0; e < s.links; ++e) s.count(e);
+  s.add_to(l);
 }
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
