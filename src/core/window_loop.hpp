@@ -8,8 +8,7 @@
 //   - the Gilbert–Elliott chain moves (its states now and at k - d_e set two loss rates);
 //   - the message sent now is counted if it is lost, or the radio did not carry it;
 //   - the message sent at s = k - d_e is queued at its jitter's offset unless it was lost or not
-//     carried (fifo:
-//     not before the last one queued), one byte per step in the link's word;
+//     carried (fifo: not before the last one queued), one byte per step in the link's word;
 //   - what lands now is kept if it is fresher than what the receiver holds;
 //   - the age of what it holds is added up.
 

@@ -17,6 +17,8 @@ Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
       obstacles_(model.physics.obstacles),
       robots_def_(model.robots),
       reach_(physics::body_reach(model.robots)),
+      range_inside_(def_.range * def_.range * (1.0 - 1e-12)),
+      range_outside_(def_.range * def_.range * (1.0 + 1e-12)),
       trace_(trace) {
   for (const physics::Obstacle& o : obstacles_) bounds_.push_back(physics::bounds_of(o));
   const auto n = static_cast<std::size_t>(graph_.agents());
@@ -112,13 +114,12 @@ void Radio::carry(std::int64_t k, const core::History& history, std::span<std::u
   place(k, history);
   const auto from = graph_.neighbours();
   const bool range_only = range_alone();
-  const double squared = def_.range * def_.range, inside = squared * (1.0 - 1e-12), outside = squared * (1.0 + 1e-12);
   for (std::size_t e = 0; e < carried.size(); ++e) {
     const physics::Vec2 a = now_[static_cast<std::size_t>(from[e])], b = now_[static_cast<std::size_t>(receiver_[e])];
     if (range_only) {
       const double dx = b.x - a.x, dy = b.y - a.y, s = dx * dx + dy * dy;
-      if (s < inside || s > outside) {
-        carried[e] = s < inside ? 1 : 0;
+      if (s < range_inside_ || s > range_outside_) {
+        carried[e] = s < range_inside_ ? 1 : 0;
         continue;
       }
     }
@@ -167,15 +168,14 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   if (!candidates_hold()) rebuild_candidates();
   const std::int32_t n = graph_.agents();
   const bool range_only = range_alone();
-  const double squared = def_.range * def_.range, inside = squared * (1.0 - 1e-12), outside = squared * (1.0 + 1e-12);
   for (std::int32_t i = 0; i < n; ++i) {
     const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
     for (auto c = candidate_first_[static_cast<std::size_t>(i)]; c < candidate_first_[static_cast<std::size_t>(i) + 1]; ++c) {
       const std::int32_t from = candidate_from_[static_cast<std::size_t>(c)];
       const physics::Vec2 q = now_[static_cast<std::size_t>(from)];
       const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
-      if (s > outside) continue;
-      if (range_only && s < inside) {
+      if (s > range_outside_) continue;
+      if (range_only && s < range_inside_) {
         pairs.push_back({i, from, true});
         continue;
       }

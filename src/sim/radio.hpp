@@ -53,6 +53,9 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<physics::Bounds> bounds_;
   physics::RobotsDef robots_def_;
   double reach_;                            // a chassis' half extent
+  // squared distances surely within range / beyond it (range² less / more a hair far above the
+  // rounding of both sides); only between them does the square root decide
+  double range_inside_, range_outside_;
   std::span<const physics::RobotSample> robots_;
   // robots_block: every chassis where it stands at this send step, and the robots by x
   struct ByX {
