@@ -32,6 +32,7 @@ add_subdirectory(cli)
 add_subdirectory(regression)
 if(VIPRO_PYTHON)
   add_subdirectory(python)
+  add_subdirectory(validation)
 endif()
 
 # the per-ISA translation units keep everything but their entry points internal

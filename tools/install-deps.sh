@@ -21,6 +21,7 @@ packages=(
   clang                                # libFuzzer for the scene loader (tools/fuzz.sh)
   python3-dev pybind11-dev             # the Python package (import vipro)
   python3-numpy python3-pytest         # its arrays and its tests
+  python3-scipy python3-networkx       # tests/validation: references computed outside vipro
   python3-matplotlib                   # the Python examples' figures (examples/python)
 )
 
