@@ -11,7 +11,7 @@ function(vipro_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE vipro_test_main ${T_LIBS} vipro::options)
   target_compile_definitions(${name} PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS unit)
 endfunction()
 
 vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_consensus.cpp
@@ -39,3 +39,9 @@ endif()
 add_test(NAME "core: the AVX2 and AVX-512 units export only their entry points"
   COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:vipro_core>,|>" -DNM=${CMAKE_NM}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/core/isa_symbols.cmake)
+set_tests_properties("core: the AVX2 and AVX-512 units export only their entry points" PROPERTIES LABELS unit)
+
+# Every test carries the label of its kind, so that `ctest -L cli` (or -LE slow) picks a part of
+# the suite: unit (Catch2), cli, regression, python, validation (each folder sets its own with
+# the LABELS directory property); slow marks the tests that take more than about ten seconds on a
+# 2-core machine, which the `fast` test preset leaves out.

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs what vipro needs to build and test, from Debian 12 packages. Safe to run again: when
 # every package is already installed it does nothing (no apt-get update, no network).
+#   tools/install-deps.sh          everything: the program, its tests, benchmarks, fuzzing, Python
+#   tools/install-deps.sh --app    only what the vipro program needs (cmake --preset app)
 set -euo pipefail
 
-packages=(
+app_packages=(
   g++ cmake ninja-build pkg-config     # toolchain
   libtomlplusplus-dev                  # scene files (TOML)
   libcli11-dev                         # command line
@@ -15,6 +17,8 @@ packages=(
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis
+)
+test_packages=(
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
@@ -24,6 +28,13 @@ packages=(
   python3-scipy python3-networkx       # tests/validation: references computed outside vipro
   python3-matplotlib                   # the Python examples' figures (examples/python)
 )
+
+packages=("${app_packages[@]}")
+case "${1:-}" in
+  "") packages+=("${test_packages[@]}") ;;
+  --app) ;;
+  *) echo "usage: tools/install-deps.sh [--app]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

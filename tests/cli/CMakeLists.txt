@@ -1,4 +1,5 @@
 # Command-line tests: exit codes, messages with positions, nothing written on bad input.
+set_property(DIRECTORY PROPERTY LABELS cli)  # ctest -L cli
 set(cli_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(bad ${CMAKE_CURRENT_SOURCE_DIR}/bad)
 set(good ${CMAKE_CURRENT_SOURCE_DIR}/good)
@@ -286,3 +287,23 @@ vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOU
 vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --set physics.enabled=false
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")
+
+# the tests that take more than about ten seconds on a loaded 2-core machine: `ctest -LE slow`
+# (the `fast` test preset) leaves them out of the edit-build-test loop
+foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
+    "a killed sweep resumes with no duplicate and no missing row" "output folder transaction: killed"
+    "output folder transaction: file-limit" "output folder transaction: interrupted"
+    "a sweep over 2 MPI ranks writes the single-process CSV" "10^5 agents with d = 500 run"
+    "two runs give byte-identical outputs" "vipro plot RUN_DIR redraws a run's figures byte for byte"
+    "vipro plot RUN_DIR redraws a radio run's connectivity byte for byte" "output folder transaction: stale")
+  if(TEST "cli: ${slow_test}")
+    set_property(TEST "cli: ${slow_test}" APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
+
+# the README's set-up commands: .ci/run calls the test command verbatim, and the first command
+# builds the program with the app presets
+add_test(NAME "cli: .ci/run calls the README's test command verbatim"
+  COMMAND sh -c "cmd=$(grep -E '^    bash tools/install-deps.sh && ' '${PROJECT_SOURCE_DIR}/README.md' | sed 's/^    //'); test -n \"$cmd\" && grep -qxF \"$cmd\" '${PROJECT_SOURCE_DIR}/.ci/run'")
+add_test(NAME "cli: the README's first command builds the app preset"
+  COMMAND sh -c "grep -qxF '    bash tools/install-deps.sh --app && cmake --preset app && cmake --build --preset app && build/app/vipro run' '${PROJECT_SOURCE_DIR}/README.md'")

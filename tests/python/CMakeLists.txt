@@ -1,5 +1,6 @@
 # The Python package's tests (pytest, Debian's python3-pytest), one CTest test per file so that
 # `ctest -j` runs them side by side; they import the package from the build tree.
+set_property(DIRECTORY PROPERTY LABELS python)  # ctest -L python
 file(GLOB vipro_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test_file ${vipro_python_tests})
   get_filename_component(name ${test_file} NAME_WE)
@@ -8,3 +9,6 @@ foreach(test_file ${vipro_python_tests})
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+if(TEST "python: test_examples")
+  set_property(TEST "python: test_examples" APPEND PROPERTY LABELS slow)  # runs every example script
+endif()

@@ -1,5 +1,6 @@
 # Regression hashes: every scene in scenes/ gives the states.csv and metrics.json that hashes.txt
 # records (check_hashes.cmake). One test per scene, so a failure names it.
+set_property(DIRECTORY PROPERTY LABELS regression)  # ctest -L regression
 file(GLOB_RECURSE scene_files RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.toml)
 list(SORT scene_files)
 set(hashes ${CMAKE_CURRENT_SOURCE_DIR}/hashes.txt)
@@ -10,3 +11,6 @@ foreach(scene IN LISTS scene_files)
       -DHASHES=${hashes} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${tag}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_hashes.cmake)
 endforeach()
+if(TEST "regression: scenes/examples/swarm-1000.toml")
+  set_property(TEST "regression: scenes/examples/swarm-1000.toml" APPEND PROPERTY LABELS slow)
+endif()

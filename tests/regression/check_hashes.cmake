@@ -1,6 +1,6 @@
 # Runs one scene of scenes/ (render off) and compares the SHA-256 of states.csv and metrics.json
 # with the line of hashes.txt that names it. A refactor must keep every line (docs/design.md,
-# "Regression hashes"); an issue that changes outputs on purpose regenerates the file with
+# "Regenerating what tests compare against"); an issue that changes outputs on purpose regenerates the file with
 # tools/regression-hashes.sh and says so.
 # Inputs: VIPRO (the binary), SOURCE (the repository, the working directory), SCENE (relative to
 # it), HASHES (the file), WORK (a scratch folder).
