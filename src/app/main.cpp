@@ -1,4 +1,4 @@
-// vipro: the command line (README, "Command line"). Parses arguments, loads and validates everything, and
+// vipro: the command line (README.md, "Command line"). Parses arguments, loads and validates everything, and
 // only then opens output files. Exit codes: 0 success; 1 an expectation failed or the run failed;
 // 2 bad input (arguments or scene), in which case nothing is written.
 
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", std::string("vipro ") + vipro::version);
   cli.require_subcommand(1);
   cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input.\n"
-             "Scene keys and outputs: see README.md.");
+             "Scene keys: docs/scenes.md; outputs: docs/outputs.md.");
 
   RunOptions run;
   CheckOptions check;

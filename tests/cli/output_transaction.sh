@@ -1,5 +1,5 @@
 #!/bin/sh
-# A run is a transaction on its output folder (README, "Output files"): each case below prints what
+# A run is a transaction on its output folder (docs/outputs.md): each case below prints what
 # it checks and exits non-zero when vipro does otherwise.
 #   output_transaction.sh VIPRO WORKDIR CASE
 set -u

@@ -1,5 +1,5 @@
 #pragma once
-// states.csv and metrics.json (README, "Output files").
+// states.csv and metrics.json (docs/outputs.md).
 
 #include <filesystem>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Scene files (TOML; the keys: README, "Scene reference") -> an immutable Model. Nothing else in vipro reads TOML.
+// Scene files (TOML; the keys: docs/scenes.md) -> an immutable Model. Nothing else in vipro reads TOML.
 //
 // Every section is parsed and validated here, including those of modules that come later, so a
 // scene written today keeps working. An unknown key, a wrong type or a value out of range throws
@@ -23,7 +23,7 @@
 
 namespace vipro::scene {
 
-// Documented limits of a scene (README, "Scene reference").
+// Documented limits of a scene (docs/scenes.md).
 inline constexpr std::int64_t max_steps = 1'000'000'000;
 inline constexpr std::int64_t max_agents = 100'000'000;
 inline constexpr std::int64_t max_delay = 1'000'000;
