@@ -203,7 +203,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .initial_high = high,
                  .graph_uses_seed = graph_uses_seed,
                  .links_use_seed = links_use_seed,
-                 .warnings = std::move(warnings)};
+                 .warnings = std::move(warnings),
+                 .keys_read = {known.begin(), known.end()}};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position
   }

@@ -50,6 +50,9 @@ struct Model {
   bool links_use_seed = false;    // per-link draws (loss, jitter, drawn delays, fading) from `seed` (no network.link_seed)
   // valid but questionable settings (a gain past the convexity bound, τ = 0); printed unless --quiet
   std::vector<std::string> warnings;
+  // every key the loader asked for while reading this scene ("network.delay", "obstacle.center"),
+  // sorted: what the documentation of the keys is checked against (tests/scene/test_keys.cpp)
+  std::vector<std::string> keys_read;
 };
 
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
