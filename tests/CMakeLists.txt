@@ -30,6 +30,7 @@ vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
 
 add_subdirectory(cli)
 add_subdirectory(regression)
+add_subdirectory(package)
 if(VIPRO_PYTHON)
   add_subdirectory(python)
   add_subdirectory(validation)

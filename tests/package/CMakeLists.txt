@@ -1,0 +1,6 @@
+# The installed CMake package, used by a project outside the tree (find_package(vipro)).
+set_property(DIRECTORY PROPERTY LABELS package)  # ctest -L package
+add_test(NAME "package: find_package(vipro) from a project outside the tree"
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work -P ${CMAKE_CURRENT_SOURCE_DIR}/consume.cmake)
+set_property(TEST "package: find_package(vipro) from a project outside the tree" APPEND PROPERTY LABELS slow)
