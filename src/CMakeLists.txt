@@ -36,11 +36,12 @@ else()
 endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
-  scene/read_sections.cpp scene/read_world.cpp
+  scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout tomlplusplus::tomlplusplus PkgConfig::stb)
-# where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
+# where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D
+# code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert on)
 vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp
-  physics/controller.cpp)
+  physics/controller.cpp physics/shape_limits.cpp)
 # the "navigate" controller: paths, ORCA, formation slots (pure, like layout)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
+#include <tuple>
 
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/obstacles.hpp"
+#include "vipro/physics/shape_limits.hpp"
 
 namespace vipro::physics {
 
@@ -107,6 +110,27 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
     starts.push_back(map.start(i, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(i)]));
   const Arena arena = fit_arena(physics, robots, map.arena_points(starts));
   const double reach = body_reach(robots);
+
+  // Box2D computes in single precision: beyond ±1e6 m (the scene's bound on coordinates) its
+  // positions lose centimetres, and past 3.4e38 they are infinite, which it asserts on
+  for (std::int32_t i = 0; i < agents; ++i) {
+    const Vec2 s = starts[static_cast<std::size_t>(i)];
+    if (!(std::fabs(s.x) <= 1e6 && std::fabs(s.y) <= 1e6)) {
+      r.error_key = "enabled";
+      r.error = format("physics: robot %d would start at (%.4g, %.4g) m, beyond ±1e6 m, where Box2D's single "
+                       "precision cannot place it; keep the initial states and robots.scale smaller",
+                       i, s.x, s.y);
+      return r;
+    }
+  }
+  // the walls as Box2D gets them (four segments between the arena's corners, in float)
+  for (const auto& [key, a, b] : {std::tuple{"arena_width", Vec2{arena.min_x, arena.min_y}, Vec2{arena.max_x, arena.min_y}},
+                                  std::tuple{"arena_height", Vec2{arena.min_x, arena.min_y}, Vec2{arena.min_x, arena.max_y}}})
+    if (const std::string p = edge_problem(a, b); !p.empty()) {
+      r.error_key = key;
+      r.error = "physics." + std::string(key) + ": a wall of the arena: " + p;
+      return r;
+    }
 
   // a start inside or beyond a wall: Box2D would push the robot out through the wall
   for (std::int32_t i = 0; i < agents; ++i) {

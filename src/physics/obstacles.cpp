@@ -114,7 +114,7 @@ Obstacle make_box(Vec2 c, double w, double h, double angle) {
 }
 
 std::vector<Obstacle> merge_occupied(std::span<const std::uint8_t> occupied, std::int32_t width, std::int32_t height,
-                                     double resolution, Vec2 origin) {
+                                     double resolution, Vec2 origin, std::size_t limit) {
   // open rectangles by their run [x0, x1): the row (from the bottom) where they start
   struct Open {
     std::int32_t bottom = 0, top = 0;  // rows from the bottom, [bottom, top]
@@ -150,8 +150,10 @@ std::vector<Obstacle> merge_occupied(std::span<const std::uint8_t> occupied, std
     }
     for (const auto& [run, o] : open) close(run, o);  // runs that did not continue into this row
     open = std::move(next);
+    if (out.size() + open.size() >= limit) break;  // each open run is one more box
   }
   for (const auto& [run, o] : open) close(run, o);
+  if (out.size() > limit) out.resize(limit);
   return out;
 }
 

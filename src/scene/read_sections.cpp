@@ -11,6 +11,7 @@
 #include "sections.hpp"
 #include "values.hpp"
 #include "vipro/core/rng.hpp"
+#include "vipro/physics/shape_limits.hpp"
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::scene::detail {
@@ -220,6 +221,9 @@ physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agent
   d.position_tolerance = s.number("position_tolerance", d.position_tolerance, 0.0, 100.0, true);
   d.stuck_time = s.number("stuck_time", d.stuck_time, 0.0, 1e9, true);
   read_navigation(s, d, physics);
+  if (enabled)
+    if (const physics::ChassisProblem p = physics::chassis_problem(d); p.key)
+      s.fail(p.key, "robots." + std::string(p.key) + ": " + p.message);
   return d;
 }
 

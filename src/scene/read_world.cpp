@@ -1,15 +1,17 @@
 // The world the robots live in: [[obstacle]] tables and the occupancy map of [physics.map].
 
-#include <stb_image.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <memory>
+#include <fstream>
+#include <span>
 
 #include "sections.hpp"
 #include "values.hpp"
 #include "vipro/physics/obstacles.hpp"
+#include "vipro/physics/shape_limits.hpp"
+#include "vipro/scene/map_image.hpp"
 
 namespace vipro::scene::detail {
 
@@ -17,7 +19,6 @@ namespace {
 
 constexpr double pi = 3.141592653589793;
 constexpr double big = 1e6;              // m: no coordinate or size beyond a thousand kilometres
-constexpr std::int32_t max_map_side = 20000;  // pixels
 constexpr std::uintmax_t max_map_bytes = 256u << 20;
 constexpr std::size_t box2d_polygon_vertices = 8;  // b2_maxPolygonVertices
 
@@ -74,10 +75,13 @@ physics::Obstacle read_obstacle(Section& s, const toml::node& entry, std::size_t
       angle = *a->value<double>() * pi / 180.0;
     }
     o = physics::make_box(c, wh[0], wh[1], angle);
+    if (const std::string p = physics::polygon_problem(o.points); !p.empty()) s.fail(size, what + ".size: the box: " + p);
   } else if (shape == "circle") {
     o.shape = physics::ObstacleShape::circle;
     o.center = read_point(s, required(s, *t, entry, "center", what), what + ".center");
-    o.radius = positive(s, required(s, *t, entry, "radius", what), what + ".radius");
+    const toml::node& radius = required(s, *t, entry, "radius", what);
+    o.radius = positive(s, radius, what + ".radius");
+    if (const std::string p = physics::circle_problem(o.center, o.radius); !p.empty()) s.fail(radius, what + ".radius: " + p);
   } else if (shape == "polygon") {
     o.shape = physics::ObstacleShape::polygon;
     const toml::node& pts = required(s, *t, entry, "points", what);
@@ -91,13 +95,15 @@ physics::Obstacle read_obstacle(Section& s, const toml::node& entry, std::size_t
     for (std::size_t i = 0; i < n; ++i)
       if (!(cross(o.points[i], o.points[(i + 1) % n], o.points[(i + 2) % n]) > 1e-12))
         s.fail(pts, what + ".points: the polygon must be convex, with no three points on a line");
+    if (const std::string p = physics::polygon_problem(o.points); !p.empty()) s.fail(pts, what + ".points: " + p);
   } else if (shape == "polyline") {
     o.shape = physics::ObstacleShape::polyline;
     const toml::node& pts = required(s, *t, entry, "points", what);
+    if (pts.is_array() && pts.as_array()->size() > physics::max_polyline_points)
+      s.fail(pts, what + ".points: " + std::to_string(pts.as_array()->size()) + " points, above the " +
+                      std::to_string(physics::max_polyline_points) + " a polyline may have; simplify it");
     o.points = read_points(s, pts, what + ".points", 2);
-    for (std::size_t i = 0; i + 1 < o.points.size(); ++i)
-      if (std::hypot(o.points[i + 1].x - o.points[i].x, o.points[i + 1].y - o.points[i].y) < 1e-3)
-        s.fail(pts, what + ".points: consecutive points closer than 1 mm");
+    if (const std::string p = physics::obstacle_problem(o); !p.empty()) s.fail(pts, what + ".points: " + p);
   } else {
     s.fail(shape_node, what + ".shape: expected one of box | circle | polygon | polyline, found " + describe(shape_node));
   }
@@ -109,31 +115,36 @@ physics::Obstacle read_obstacle(Section& s, const toml::node& entry, std::size_t
   return o;
 }
 
-// the map image as grey levels 0..255 (stb_image: PNG, PGM, ...), row 0 at the top
-struct Grey {
-  std::int32_t width = 0, height = 0;
-  std::vector<std::uint8_t> pixels;
-};
+// the Box2D fixtures the obstacles make: one per polyline segment, one per other shape
+std::size_t obstacle_parts(std::span<const physics::Obstacle> obstacles) {
+  std::size_t parts = 0;
+  for (const physics::Obstacle& o : obstacles)
+    parts += o.shape == physics::ObstacleShape::polyline ? o.points.size() - 1 : 1;
+  return parts;
+}
 
-Grey read_image(Section& m, const std::string& file) {
+std::string too_many_parts(std::size_t parts) {
+  return std::to_string(parts) + " obstacle parts (polyline segments, shapes, the map's merged boxes), above the " +
+         std::to_string(physics::max_obstacle_parts) + " a scene may have";
+}
+
+scene::MapImage read_image(Section& m, const std::string& file) {
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
   if (!std::filesystem::exists(status)) m.fail("image", "physics.map.image: no such file '" + file + "'");
   if (!std::filesystem::is_regular_file(status)) m.fail("image", "physics.map.image: '" + file + "' is not a regular file");
   if (std::filesystem::file_size(file, ec) > max_map_bytes)
     m.fail("image", "physics.map.image: '" + file + "' is larger than 256 MiB");
-  int w = 0, h = 0, channels = 0;
-  if (!stbi_info(file.c_str(), &w, &h, &channels))
-    m.fail("image", "physics.map.image: '" + file + "' is not an image stb_image reads (PNG, PGM, ...): " +
-                        (stbi_failure_reason() ? stbi_failure_reason() : "unknown format"));
-  if (w < 1 || h < 1 || w > max_map_side || h > max_map_side)
-    m.fail("image", "physics.map.image: " + std::to_string(w) + " x " + std::to_string(h) +
-                        " pixels; a map has at most 20000 pixels a side");
-  std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(file.c_str(), &w, &h, &channels, 1), stbi_image_free);
-  if (!data) m.fail("image", "physics.map.image: '" + file + "' cannot be decoded: " + stbi_failure_reason());
-  Grey g{w, h, {}};
-  g.pixels.assign(data.get(), data.get() + static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  return g;
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(std::filesystem::file_size(file, ec)));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (ec || !in || in.peek() != std::char_traits<char>::eof())  // a file that changes as it is read
+    m.fail("image", "physics.map.image: '" + file + "' cannot be read");
+  try {
+    return scene::decode_map_image(bytes);
+  } catch (const scene::MapImageError& e) {
+    m.fail("image", "physics.map.image: '" + file + "' " + e.what());
+  }
 }
 
 }  // namespace
@@ -144,9 +155,12 @@ std::vector<physics::Obstacle> read_obstacles(Section& top, std::vector<toml::so
   if (!n) return out;
   const toml::array* arr = n->as_array();
   if (!arr) top.fail(*n, "obstacle: expected [[obstacle]] tables, found " + describe(*n));
+  std::size_t parts = 0;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     out.push_back(read_obstacle(top, (*arr)[i], i));
     where.push_back((*arr)[i].source());
+    parts += obstacle_parts(std::span<const physics::Obstacle>(&out.back(), 1));
+    if (parts > physics::max_obstacle_parts) top.fail((*arr)[i], "obstacle[" + std::to_string(i) + "]: " + too_many_parts(parts));
   }
   return out;
 }
@@ -171,18 +185,29 @@ void read_map(Section& phys, physics::PhysicsDef& d) {
   std::filesystem::path file(image);
   if (file.is_relative() && m.origin_file() != "<default>")
     file = std::filesystem::path(m.origin_file()).parent_path() / file;
-  const Grey g = read_image(m, file.string());
+  const scene::MapImage g = read_image(m, file.string());
   // map_server: p = (255 − v) / 255 is the occupancy (v / 255 with negate); above occupied_threshold
   // a cell is occupied, below free_threshold free, between them unknown (not a wall here)
-  std::vector<std::uint8_t> cells(g.pixels.size(), 0);
+  std::vector<std::uint8_t> cells(g.grey.size(), 0);
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const double v = g.pixels[i] / 255.0;
+    const double v = g.grey[i] / 255.0;
     const double p = negate ? v : 1.0 - v;
     cells[i] = p > occupied ? 1 : 0;
     info.occupied_cells += cells[i];
   }
+  const std::size_t room = physics::max_obstacle_parts - std::min(physics::max_obstacle_parts, obstacle_parts(d.obstacles));
   std::vector<physics::Obstacle> boxes =
-      physics::merge_occupied(cells, g.width, g.height, info.resolution, {info.origin_x, info.origin_y});
+      physics::merge_occupied(cells, g.width, g.height, info.resolution, {info.origin_x, info.origin_y}, room + 1);
+  if (boxes.size() > room)
+    m.fail("image", "physics.map.image: its occupied cells make more than " + std::to_string(room) + " merged boxes, which " +
+                        "with the scene's other obstacles is more than the " + std::to_string(physics::max_obstacle_parts) +
+                        " obstacle parts a scene may have");
+  for (const physics::Obstacle& box : boxes)
+    if (const std::string p = physics::polygon_problem(box.points); !p.empty()) {
+      char at[120];
+      std::snprintf(at, sizeof at, "physics.map: a box of the map's occupied cells (%.4g m a pixel): ", info.resolution);
+      m.fail("resolution", at + p);
+    }
   info.image = image;
   info.width = g.width, info.height = g.height;
   info.boxes = static_cast<std::int32_t>(boxes.size());

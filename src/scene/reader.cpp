@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "text_limits.hpp"
 #include "vipro/scene/error.hpp"
 
 namespace vipro::scene::detail {
@@ -50,7 +51,7 @@ void fail_at(const toml::node& node, const Origin& origin, const std::string& me
 
 std::string describe(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string ('" + std::string(*n.value<std::string_view>()) + "')";
+    case toml::node_type::string: return "a string ('" + shorten(*n.value<std::string_view>()) + "')";
     case toml::node_type::integer: return "an integer (" + std::to_string(*n.value<std::int64_t>()) + ")";
     case toml::node_type::floating_point: return "a float (" + fmt_number(*n.value<double>()) + ")";
     case toml::node_type::boolean: return *n.value<bool>() ? "a boolean (true)" : "a boolean (false)";
@@ -72,6 +73,9 @@ std::string did_you_mean(std::string_view word, const std::set<std::string>& can
     // compare against the last component too ("dealy" ~ "network.delay")
     if (word.find('.') == std::string_view::npos)
       if (auto dot = tail.rfind('.'); dot != std::string_view::npos) tail = tail.substr(dot + 1);
+    // the edit distance is at least the difference in length: a long word is no near miss, and
+    // is not compared character by character with every key
+    if ((word.size() > tail.size() ? word.size() - tail.size() : tail.size() - word.size()) >= best_d) continue;
     const std::size_t d = edit_distance(word, tail);
     if (d < best_d) best_d = d, best = c;
   }
@@ -84,10 +88,12 @@ Overrides::Overrides(std::span<const std::string> args) {
     ++index;
     std::string shown;  // the argument as the message shows it: a line break as \n
     for (char c : arg) shown += c == '\n' ? std::string("\\n") : c == '\r' ? std::string("\\r") : std::string(1, c);
-    const std::string source = "--set[" + std::to_string(index) + "] '" + shown + "'";
+    const std::string source = "--set[" + std::to_string(index) + "] '" + shorten(shown) + "'";
     const auto eq = arg.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError(source, 1, 1, "expected KEY=VALUE, for example network.delay=70");
+    if (const auto problem = check_text_limits(arg))
+      throw InputError(source, problem->line, problem->column, problem->message);
     const std::string key = arg.substr(0, eq);
     const std::string value = arg.substr(eq + 1);
     // one --set is one key: a line break would let it set several keys and whole tables
@@ -243,7 +249,7 @@ std::size_t Section::choice(std::string_view key, std::size_t fallback,
   for (std::size_t i = 0; i < choices.size(); ++i)
     if (choices[i] == v) return i;
   std::string hint = did_you_mean(v, names);
-  fail(*n, key_name(key) + ": expected one of " + list + ", found '" + v + "'" + hint);
+  fail(*n, key_name(key) + ": expected one of " + list + ", found '" + shorten(v) + "'" + hint);
 }
 
 void Section::finish() const {

@@ -19,6 +19,7 @@
 #include "reader.hpp"
 #include "vipro/physics/layout.hpp"
 #include "sections.hpp"
+#include "text_limits.hpp"
 #include "vipro/core/rng.hpp"
 
 namespace vipro::scene {
@@ -40,6 +41,10 @@ const toml::table* section_table(Section& top, std::string_view key) {
   return n->as_table();
 }
 
+// a name is a folder's name (renders/NAME): NAME_MAX is 255 bytes, and the output folder keeps its
+// staging folder and lock beside it as ".NAME.XXXXXX.staging" and ".NAME.lock", 16 bytes more
+constexpr std::size_t max_name_length = 200;
+
 std::string valid_name(Section& top, std::string name) {
   const bool ok = !name.empty() && name != "." && name != ".." &&
                   std::all_of(name.begin(), name.end(), [](char c) {
@@ -47,7 +52,11 @@ std::string valid_name(Section& top, std::string name) {
                   });
   if (!ok)
     top.fail("name", "name: expected letters, digits, '-', '_' or '.' (it names the output folder), found '" +
-                         name + "'");
+                         detail::shorten(name) + "'");
+  if (name.size() > max_name_length)
+    top.fail("name", "name: " + std::to_string(name.size()) + " characters, above " + std::to_string(max_name_length) +
+                         " (it names the output folder, and a file name has at most 255 bytes with the staging "
+                         "folder's 16 more)");
   return name;
 }
 
@@ -234,6 +243,7 @@ std::string default_name(const std::string& source_name) {
   for (char& c : stem)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '-';
   if (stem.empty() || stem == "." || stem == "..") return "scene";
+  if (stem.size() > max_name_length) stem.resize(max_name_length);  // only ASCII is left: no character cut
   return stem;
 }
 
@@ -241,6 +251,8 @@ std::string default_name(const std::string& source_name) {
 
 Model load_string(std::string_view text, const std::string& source_name,
                   const std::vector<std::string>& overrides) {
+  if (const auto problem = detail::check_text_limits(text))
+    throw InputError(source_name, problem->line, problem->column, problem->message);
   toml::table root;
   try {
     root = toml::parse(text, source_name);

@@ -377,12 +377,23 @@ std::span<const physics::RobotSample> Stepper::robots() const {
 }
 const scene::Model& Stepper::model() const { return impl_->model; }
 
+namespace {
+
+// a point Box2D can hold: finite, and within the scene's bound on coordinates (past it single
+// precision loses centimetres; past 3.4e38 it is infinite, which Box2D asserts on)
+bool within_plane(physics::Vec2 p) { return std::fabs(p.x) <= 1e6 && std::fabs(p.y) <= 1e6; }
+
+}  // namespace
+
 void Stepper::set_state(std::span<const double> values) {
   const core::Consensus& cons = impl_->model.consensus;
   const auto expected = static_cast<std::size_t>(cons.agents()) * static_cast<std::size_t>(cons.dimensions());
   if (values.size() != expected)
     throw std::invalid_argument("set_state: " + std::to_string(expected) + " values expected (agents x dimensions, "
                                 "coordinate-major), got " + std::to_string(values.size()));
+  for (std::size_t k = 0; k < values.size(); ++k)  // a NaN would pass every comparison of the metrics
+    if (!std::isfinite(values[k]))
+      throw std::invalid_argument("set_state: value " + std::to_string(k) + " (coordinate-major) is not a finite number");
   if (impl_->finished() && impl_->divergence_step) throw std::logic_error("set_state: the run has diverged");
   core::overwrite_current(cons, impl_->state, values);
 }
@@ -390,12 +401,16 @@ void Stepper::set_state(std::span<const double> values) {
 void Stepper::place_robot(std::int32_t i, const physics::Pose& pose) {
   if (!impl_->robots) throw std::logic_error("place_robot: the scene has no robots (physics.enabled = false)");
   if (i < 0 || i >= impl_->model.consensus.agents()) throw std::invalid_argument("place_robot: no robot " + std::to_string(i));
+  if (!within_plane({pose.x, pose.y}) || !std::isfinite(pose.theta))
+    throw std::invalid_argument("place_robot: x and y must be finite and within ±1e6 m, theta finite");
   impl_->robots->world().place(i, pose);
 }
 
 void Stepper::hold_target(std::int32_t i, std::optional<physics::Vec2> target) {
   if (!impl_->robots) throw std::logic_error("hold_target: the scene has no robots (physics.enabled = false)");
   if (i < 0 || i >= impl_->model.consensus.agents()) throw std::invalid_argument("hold_target: no robot " + std::to_string(i));
+  if (target && !within_plane(*target))
+    throw std::invalid_argument("hold_target: the target's x and y must be finite and within ±1e6 m");
   impl_->robots->hold_target(i, target);
 }
 

@@ -31,8 +31,10 @@ Obstacle make_box(Vec2 c, double w, double h, double angle);
 
 // Occupied cells of a grid (row 0 at the top, as images are stored) into boxes: runs of occupied
 // cells along each row, merged with the identical run of the rows below them. `origin` is the
-// world position of the grid's lower-left corner, `resolution` metres per cell.
+// world position of the grid's lower-left corner, `resolution` metres per cell. It stops once it
+// has made `limit` boxes (a checkerboard of 20000² pixels would make 2·10⁸): the caller, seeing
+// `limit` of them, refuses the map.
 std::vector<Obstacle> merge_occupied(std::span<const std::uint8_t> occupied, std::int32_t width, std::int32_t height,
-                                     double resolution, Vec2 origin);
+                                     double resolution, Vec2 origin, std::size_t limit = SIZE_MAX);
 
 }  // namespace vipro::physics
