@@ -55,8 +55,8 @@ std::string valid_name(Section& top, std::string name) {
                          detail::shorten(name) + "'");
   if (name.size() > max_name_length)
     top.fail("name", "name: " + std::to_string(name.size()) + " characters, above " + std::to_string(max_name_length) +
-                         " (it names the output folder, and a file name has at most 255 bytes with the staging "
-                         "folder's 16 more)");
+                         " (it names the output folder: a file name has at most 255 bytes, and the staging "
+                         "folder beside it adds 16)");
   return name;
 }
 

@@ -54,6 +54,19 @@ vipro_bad_scene(figure-format-twice "figure-format-twice.toml:2:26: render.figur
 vipro_bad_scene(figure-size "figure-size.toml:2:21: render.figure_size: expected inches from 1 to 40")
 vipro_bad_scene(figure-dpi "figure-dpi.toml:3:14: render.figure_dpi: a PNG of more than 20000 pixels across")
 vipro_bad_scene(non-utf8 "non-utf8.toml:1:[0-9]+: not valid TOML: .*[uU][tT][fF]-8")
+# issue 27, never crash on input: what toml++, stb_image or Box2D would crash on, refused at its key
+vipro_bad_scene(box-tiny "box-tiny.toml:10:8: obstacle\\[0\\].size: the box: two of its corners \\(0 and 1\\) are 2 mm apart.*b2_linearSlop = 5 mm")
+vipro_bad_scene(polygon-tiny "polygon-tiny.toml:9:10: obstacle\\[0\\].points: two of its corners .* b2_linearSlop")
+vipro_bad_scene(chassis-tiny "chassis-tiny.toml:8:10: robots.length: the chassis' side is 1e-06 mm.*b2_linearSlop")
+vipro_bad_scene(map-fine "map-fine.toml:9:14: physics.map: a box of the map's occupied cells \\(0.002 m a pixel\\).*b2_linearSlop")
+vipro_bad_scene(map-too-many-boxes "map-too-many-boxes.toml:8:9: physics.map.image: .*more than the 20000 obstacle parts a scene may have")
+vipro_bad_scene(map-truncated "map-truncated.toml:8:9: physics.map.image: '.*map-truncated.pgm' is truncated: 50 bytes of pixels, where 10 x 10 pixels need 100")
+vipro_bad_scene(map-maxval0 "map-maxval0.toml:8:9: physics.map.image: '.*map-maxval0.pgm' has maxval 0 in its header; it must be 1 to 65535")
+vipro_bad_scene(map-negative "map-negative.toml:8:9: physics.map.image: '.*map-negative.pgm' has a negative width in its header")
+vipro_bad_scene(dotted-key "dotted-key.toml:2:1: a dotted key or table name of more than 32 parts")
+vipro_bad_scene(nesting "nesting.toml:2:37: arrays or inline tables nested more than 32 deep")
+vipro_bad_scene(long-key "long-key.toml:3:1: a key longer than 128 characters: 'k+\\.\\.\\. \\(129 characters\\)'")
+vipro_bad_scene(name-long "name-long.toml:2:8: name: 300 characters, above 200 \\(it names the output folder")
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
   EXIT 2 STDERR "no-such.toml: cannot read the scene file: No such file or directory" ABSENT ${cli_work}/bad-missing)
@@ -64,6 +77,10 @@ vipro_cli("--set without a value" ARGS run --set network.delay --out ${cli_work}
 vipro_cli("--set with a wrong type" ARGS run --set network.delay=abc --out ${cli_work}/bad-set2
   EXIT 2 STDERR "--set\\[1\\] 'network.delay=abc':1:15: network.delay: expected an integer, found a string \\('abc'\\)"
   ABSENT ${cli_work}/bad-set2)
+string(REPEAT ".a" 32 set_parts)
+vipro_cli("--set with a dotted key of 33 parts" ARGS run --set a${set_parts}=1 --out ${cli_work}/bad-set-parts
+  EXIT 2 STDERR "--set\\[1\\] 'a(\\.a)+=1':1:1: a dotted key or table name of more than 32 parts"
+  ABSENT ${cli_work}/bad-set-parts)
 vipro_cli("--set of an unknown key" ARGS run --set gain.vlaue=0.1 --out ${cli_work}/bad-set3
   EXIT 2 STDERR "unknown key 'gain.vlaue' \\(did you mean 'gain.value'\\?\\)" ABSENT ${cli_work}/bad-set3)
 vipro_cli("--set out of range" ARGS run --set steps=0 --out ${cli_work}/bad-set4
