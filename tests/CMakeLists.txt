@@ -19,7 +19,8 @@ vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_con
   LIBS vipro::core Eigen3::Eigen)
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp LIBS vipro::metrics)
 vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_limits.cpp LIBS vipro::scene vipro::layout)
-vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
+vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp fuzz/fuzz_map.cpp LIBS vipro::scene vipro::layout)
+target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)  # fuzz_map.cpp: no second LLVMFuzzerTestOneInput
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp LIBS vipro::analysis vipro::sim)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp LIBS vipro::navigation)
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics)
