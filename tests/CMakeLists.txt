@@ -18,9 +18,8 @@ vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_con
   core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_exchange.cpp core/test_connectivity.cpp core/test_protocol_def.cpp core/test_second_order.cpp
   LIBS vipro::core Eigen3::Eigen)
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp LIBS vipro::metrics)
-vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_limits.cpp LIBS vipro::scene vipro::layout)
-vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp fuzz/fuzz_map.cpp LIBS vipro::scene vipro::layout)
-target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)  # fuzz_map.cpp: no second LLVMFuzzerTestOneInput
+vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
+vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp LIBS vipro::analysis vipro::sim)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp LIBS vipro::navigation)
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics)
@@ -28,6 +27,12 @@ vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
+# the loader's bounds on hostile input (docs/limits.md)
+vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)
+# the map fuzz target's seeds, replayed beside the scene's (its own LLVMFuzzerTestOneInput left out)
+target_sources(test_fuzz_replay PRIVATE fuzz/fuzz_map.cpp)
+target_link_libraries(test_fuzz_replay PRIVATE vipro::layout)
+target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)
 
 add_subdirectory(cli)
 add_subdirectory(regression)

@@ -58,7 +58,7 @@ def hostile_text(rng: random.Random) -> str:
     if kind == 3:
         return "[" + ".".join(["t"] * n) + "]\n"
     if kind == 4:
-        return RING + "[network]\n" + "k" * (n + 129) + " = 1\n"
+        return RING + "[convergence]\n" + "k" * (n + 129) + " = 1\n"
     return f'name = "{"n" * (n + 201)}"\n'
 
 
@@ -99,9 +99,9 @@ def test_non_finite_and_tiny_geometry_raise_scene_error():
 
 
 def test_a_long_unknown_key_is_refused_quickly_and_shown_short():
-    with pytest.raises(vipro.SceneError) as e:
-        vipro.load(RING + "[gain]\n" + "z" * 100 + " = 1\n")
+    with pytest.raises(vipro.SceneError, match="unknown key 'convergence.z+'") as e:
+        vipro.load(RING + "[convergence]\n" + "z" * 128 + " = 1\n")
     assert len(str(e.value)) < 400
     with pytest.raises(vipro.SceneError) as e:
-        vipro.load(RING + "[gain]\n" + "z" * 10_000_000 + " = 1\n")
+        vipro.load(RING + "[convergence]\n" + "z" * 10_000_000 + " = 1\n")
     assert "longer than 128 characters" in str(e.value) and len(str(e.value)) < 400
