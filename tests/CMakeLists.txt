@@ -27,6 +27,12 @@ vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
+# the loader's bounds on hostile input (docs/limits.md)
+vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)
+# the map fuzz target's seeds, replayed beside the scene's (its own LLVMFuzzerTestOneInput left out)
+target_sources(test_fuzz_replay PRIVATE fuzz/fuzz_map.cpp)
+target_link_libraries(test_fuzz_replay PRIVATE vipro::layout)
+target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)
 
 add_subdirectory(cli)
 add_subdirectory(regression)
