@@ -49,7 +49,7 @@ vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout vipro::naviga
 vipro_layer(sim SOURCES sim/simulation.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render
-vipro_layer(files SOURCES io/files.cpp)
+vipro_layer(files SOURCES io/files.cpp io/output_folder.cpp io/manifest.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
 vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)

@@ -331,6 +331,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     std::string message = e.what();
     const std::string hidden = staging.string(), shown = dir.string();
     for (std::size_t at; (at = message.find(hidden)) != std::string::npos;) message.replace(at, hidden.size(), shown);
+    if (dynamic_cast<const io::OutputRefused*>(&e)) throw io::OutputRefused(message);  // still bad input: exit 2
     throw io::OutputError(message + " (" + shown + " is as it was)");
   }
 }

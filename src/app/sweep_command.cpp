@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -179,7 +181,9 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
                  "note: --vary seed also redraws every link's losses, jitter and drawn delays (network.link_seed "
                  "defaults to seed); --set network.link_seed=N keeps one network and varies only the initial states\n");
   const fs::path out = o.out.empty() ? fs::path("renders") / first.name / "sweep.csv" : fs::path(o.out);
-  if (fs::is_directory(out)) throw InputError("--out", 0, 0, out.string() + " is a folder, expected a file name");
+  if (fs::is_directory(out) || out.filename().empty() || out.filename() == "." || out.filename() == "..")
+    throw InputError("--out", 0, 0, out.string() + " is a folder, expected a file name (as in " +
+                                        (out / "sweep.csv").lexically_normal().string() + ")");
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool physics = o.with_physics;
   const std::string header = sweep::header(plan.keys, physics, first.consensus.dimensions());
@@ -189,7 +193,16 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   const fs::path& partial = files.partial;
   const sweep::Fingerprint fingerprint =
       sweep::Fingerprint::of(models.source(), models.text(), o.overrides, o.vary, o.with_physics);
-  if (writer && !out.parent_path().empty()) io::ensure_directory(out.parent_path());
+  fs::path summary_path = out;
+  summary_path.replace_extension(".summary.csv");
+  // every file the sweep renames onto is a regular file or absent, before anything is written
+  std::optional<io::OutputLock> lock;
+  if (writer) {
+    for (const fs::path& f : {out, files.partial, files.partial_fingerprint, files.fingerprint, summary_path})
+      io::refuse_unless_regular(f);
+    if (!out.parent_path().empty()) io::ensure_directory(out.parent_path());
+    lock.emplace(out, "this sweep's files", "the sweep's files");  // as a run's folder: one sweep at a time per --out
+  }
   sweep::Kept kept = resume_point(o, files, fingerprint, header, plan, ranks);
   const sweep::Dealing dealing{.start = static_cast<std::int64_t>(kept.records.size()), .ranks = ranks};
 
@@ -237,14 +250,14 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   }
   if (csv) {
     csv->commit();
-    std::error_code ec;
-    fs::rename(files.partial_fingerprint, files.fingerprint, ec);
-    if (ec) throw io::OutputError(files.fingerprint.string() + ": cannot rename into place: " + ec.message());
+    io::refuse_unless_regular(files.fingerprint);
+    if (::rename(files.partial_fingerprint.c_str(), files.fingerprint.c_str()) != 0) {
+      const int e = errno;
+      throw io::OutputError(files.fingerprint.string() + ": cannot rename into place: " + std::strerror(e));
+    }
   }
 
   const std::string summary = sweep::summary_csv(plan, records);
-  fs::path summary_path = out;
-  summary_path.replace_extension(".summary.csv");
   io::write_file(summary_path, summary);
   if (!o.quiet) {
     std::printf("%lld runs (%lld run now) x %d threads x %d processes -> %s\n", static_cast<long long>(plan.runs),

@@ -42,12 +42,20 @@ int make_temp(const fs::path& final_path, fs::path& temp) {
   return fd;
 }
 
+// checked again here, just before the rename: what appeared under the final name since the
+// command's own check is not replaced either
 void rename_into_place(const fs::path& temp, const fs::path& final_path) {
   std::error_code ec;
-  fs::rename(temp, final_path, ec);
-  if (ec) {
+  try {
+    refuse_unless_regular(final_path);
+  } catch (const OutputRefused&) {
     fs::remove(temp, ec);
-    throw OutputError(final_path.string() + ": cannot rename into place: " + ec.message());
+    throw;
+  }
+  if (::rename(temp.c_str(), final_path.c_str()) != 0) {
+    const int e = errno;
+    fs::remove(temp, ec);
+    throw OutputError(final_path.string() + ": cannot rename into place: " + std::strerror(e));
   }
 }
 
@@ -57,9 +65,22 @@ constexpr std::size_t buffer = 1 << 20;
 
 void ensure_directory(const fs::path& dir) {
   std::error_code ec;
+  const auto status = fs::status(dir, ec);  // a link to a folder is a folder to write into
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw OutputRefused(dir.string() + ": exists and is not a folder");
   fs::create_directories(dir, ec);
   if (ec) throw OutputError(dir.string() + ": cannot create the output folder: " + ec.message());
   if (!fs::is_directory(dir, ec)) throw OutputError(dir.string() + ": exists and is not a folder");
+}
+
+void refuse_unless_regular(const fs::path& file) {
+  struct stat st;
+  if (::lstat(file.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return;
+  const char* what = S_ISDIR(st.st_mode) ? "a folder" : S_ISLNK(st.st_mode) ? "a symbolic link"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                     : "not a regular file";
+  throw OutputRefused(file.string() + ": exists and is " + what + "; vipro replaces only regular files it wrote "
+                      "(give another --out)");
 }
 
 TempPath::TempPath(fs::path final_path) : final_(std::move(final_path)) { fd_ = make_temp(final_, temp_); }
@@ -160,124 +181,27 @@ void AtomicFile::commit() {
   rename_into_place(temp_, final_);
 }
 
-namespace {
-
-std::string hidden_beside(const fs::path& target, const char* suffix) {
+OutputLock::OutputLock(const fs::path& target, const std::string& what, const std::string& making) {
   std::string name(1, '.');
-  name.append(target.filename().string()).append(suffix);
-  return (target.parent_path() / name).string();
-}
-
-// staging folders of earlier runs into this target that were killed before they could clean up
-void remove_stale_staging(const fs::path& target) {
-  const std::string prefix = "." + target.filename().string() + ".";
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(target.parent_path(), ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(prefix, 0) == 0 && n.size() == prefix.size() + 6 + 8 && n.ends_with(".staging") &&
-        e.is_directory(ec) && !e.is_symlink(ec))
-      fs::remove_all(e.path(), ec);
-  }
-}
-
-}  // namespace
-
-std::optional<std::string> OutputFolder::foreign_entry(const fs::path& target,
-                                                       std::span<const std::string_view> names) {
-  std::error_code ec;
-  if (!fs::is_directory(fs::symlink_status(target, ec))) return std::nullopt;
-  for (const auto& e : fs::directory_iterator(target, ec)) {
-    const std::string n = e.path().filename().string();
-    if (std::find(names.begin(), names.end(), n) == names.end() && !(n.starts_with(".") && n.ends_with(".tmp")))
-      return n;
-  }
-  return std::nullopt;
-}
-
-OutputFolder::OutputFolder(fs::path target, std::span<const std::string_view> names) {
-  target_ = fs::absolute(std::move(target)).lexically_normal();
-  if (target_.filename().empty()) target_ = target_.parent_path();  // a trailing slash
-  const std::string shown = target_.string();
-  if (target_ == target_.root_path() || target_.filename().empty())
-    throw OutputRefused(shown + ": cannot be the output folder (give a folder of its own)");
-  std::error_code ec;
-  const auto status = fs::symlink_status(target_, ec);
-  if (fs::is_symlink(status)) throw OutputRefused(shown + ": is a symbolic link; give the folder itself as --out");
-  if (fs::exists(status) && !fs::is_directory(status)) throw OutputRefused(shown + ": exists and is not a folder");
-  if (const auto n = foreign_entry(target_, names))
-    throw OutputRefused(shown + ": holds '" + *n + "', which vipro did not write; give another --out or move it away "
-                      "(a run replaces the whole folder)");
-  const fs::path parent = target_.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw OutputError(shown + ": cannot create the output folder: " + ec.message());
-  // one run at a time into a target: the lock file stays (removing it would race with a waiter)
-  lock_ = ::open(hidden_beside(target_, ".lock").c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (lock_ < 0) {
+  name.append(target.filename().string()).append(".lock");
+  const fs::path file = target.parent_path() / name;
+  // O_NOFOLLOW | O_NONBLOCK: a planted link is not followed, a planted FIFO does not hang the open
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
     const int e = errno;
-    throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
+    throw OutputError(target.string() + ": cannot create " + making + ": " + std::strerror(e));
   }
-  if (::flock(lock_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_);
-    lock_ = -1;
-    throw OutputError(shown + ": another vipro run is writing into this folder; wait for it or give another --out");
+  struct stat st;
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    throw OutputRefused(file.string() + ": is not a regular file; vipro keeps its lock there (move it away)");
   }
-  remove_stale_staging(target_);
-  // mkdtemp needs the X's last: make the folder exclusively, then give it the suffix
-  std::string base = hidden_beside(target_, ".XXXXXX");
-  std::vector<char> made(base.begin(), base.end());
-  made.push_back('\0');
-  if (!::mkdtemp(made.data())) {
-    const int e = errno;
-    throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
-  }
-  ::chmod(made.data(), 0777 & ~process_umask);  // what mkdir would have given
-  staging_ = fs::path(std::string(made.data()) + ".staging");
-  fs::rename(made.data(), staging_, ec);
-  if (ec) {
-    fs::remove(made.data(), ec);
-    throw OutputError(shown + ": cannot create the output folder: " + ec.message());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw OutputError(target.string() + ": another vipro run is writing " + what + "; wait for it or give another --out");
   }
 }
 
-OutputFolder::~OutputFolder() {
-  std::error_code ec;
-  if (!committed_ && !staging_.empty()) fs::remove_all(staging_, ec);
-  if (lock_ >= 0) ::close(lock_);
-}
-
-void OutputFolder::commit() {
-  std::error_code ec;
-  const bool earlier = fs::exists(fs::symlink_status(target_, ec));
-  if (!earlier) {
-    fs::rename(staging_, target_, ec);
-    if (ec) throw OutputError(target_.string() + ": cannot move the outputs into place: " + ec.message());
-  } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
-    // no atomic exchange on this file system: the earlier folder aside, then the new one in
-    const std::string aside = staging_.string() + ".old";
-    fs::rename(target_, aside, ec);
-    if (ec) throw OutputError(target_.string() + ": cannot move the earlier outputs aside: " + ec.message());
-    fs::rename(staging_, target_, ec);
-    if (ec) {
-      fs::rename(aside, target_, ec);
-      throw OutputError(target_.string() + ": cannot move the outputs into place: " + ec.message());
-    }
-    fs::remove_all(aside, ec);
-    committed_ = true;
-    return;
-  }
-  committed_ = true;
-  if (earlier) fs::remove_all(staging_, ec);  // after the exchange it holds the earlier outputs
-}
-
-fs::path OutputFolder::keep_incomplete() {
-  fs::path kept = target_;
-  kept += ".incomplete";
-  std::error_code ec;
-  if (fs::is_directory(fs::symlink_status(kept, ec))) fs::remove_all(kept, ec);
-  fs::rename(staging_, kept, ec);
-  if (ec) throw OutputError(kept.string() + ": cannot keep this run's outputs there: " + ec.message());
-  committed_ = true;
-  return kept;
-}
+OutputLock::~OutputLock() { ::close(fd_); }
 
 }  // namespace vipro::io

@@ -38,6 +38,25 @@ class OutputRefused : public OutputError {
 // Creates dir and its parents; OutputError if that fails or dir is not a folder.
 void ensure_directory(const std::filesystem::path& dir);
 
+// OutputRefused unless `file` is absent or a regular file: vipro renames its outputs onto their
+// names, and a device, a FIFO, a folder or a symbolic link there (`--out /dev/null`) is not its own
+void refuse_unless_regular(const std::filesystem::path& file);
+
+// One vipro command at a time writing `target`: an flock on `.NAME.lock` beside it, held until
+// destroyed. The lock file stays (removing it would race with a waiter). OutputError when another
+// process holds it; `what` says what it is writing, as in "another vipro run is writing WHAT";
+// `making` what cannot be created when the lock file cannot ("the output folder").
+class OutputLock {
+ public:
+  OutputLock(const std::filesystem::path& target, const std::string& what, const std::string& making);
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  ~OutputLock();
+
+ private:
+  int fd_ = -1;
+};
+
 // A fresh temporary file beside `final_path`, for a writer that is another program (ffmpeg writes
 // the video to temp()). commit() renames it into place; otherwise the destructor removes it.
 class TempPath {
@@ -93,17 +112,19 @@ class AtomicFile {
 };
 
 // A run's output folder as one transaction. The run writes into a fresh staging folder beside the
-// target (`.NAME.XXXXXX.staging`, made by mkdtemp: never a name someone prepared); commit() swaps
-// it into place whole (renameat2 RENAME_EXCHANGE where the file system has it) and removes what an
-// earlier run left. Until then the target is exactly as it was: a run that is interrupted, fails
-// or is killed leaves it untouched, and its staging folder is removed (a kill -9 leaves the
-// staging folder; the next run into the same target removes it). Two runs into one target: the
-// second fails at once (an flock on `.NAME.lock` beside it), never a mixed folder.
+// target (`.NAME.XXXXXX.staging`, made by mkdtemp: never a name someone prepared); commit() lists
+// what it holds in its manifest (manifest.hpp) and swaps it into place whole (renameat2
+// RENAME_EXCHANGE where the file system has it), then removes what the earlier run's manifest
+// lists, and nothing else. Until then the target is exactly as it was: a run that is interrupted,
+// fails or is killed leaves it untouched, and its staging folder is removed (a kill -9 leaves the
+// staging folder; the next run into the same target removes it when it holds only outputs). Two
+// runs into one target: the second fails at once (OutputLock), never a mixed folder.
 class OutputFolder {
  public:
-  // names: the entries a run may leave in the folder (files and sub-folders); a target that holds
-  // anything else was not written by vipro and is refused (OutputRefused), as is a target that is a
-  // file, a symbolic link or the root
+  // names: the entries a run may leave in the folder (files and sub-folders), by which a killed
+  // run's staging folder is recognised. A target that holds anything its manifest does not list,
+  // is read-only, a file, a symbolic link or the root is refused (OutputRefused), before anything
+  // is written and again at commit()
   OutputFolder(std::filesystem::path target, std::span<const std::string_view> names);
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -112,17 +133,20 @@ class OutputFolder {
   const std::filesystem::path& staging() const { return staging_; }  // where the run writes
   const std::filesystem::path& target() const { return target_; }
   void commit();  // the staging folder becomes the target; the earlier outputs are removed
-  // a run that finished but whose outputs are incomplete: the staging folder becomes TARGET.incomplete
-  // (replacing an older one), the target stays as it was; returns that folder
+  // a run that finished but whose outputs are incomplete: the staging folder becomes
+  // TARGET.incomplete (replacing an older one vipro wrote; TARGET.incomplete-2, -3, ... when that
+  // holds anything else), the target stays as it was; returns that folder
   std::filesystem::path keep_incomplete();
 
  private:
-  // the first entry of `target` that is not one of `names` (and not a temporary file), if any
-  static std::optional<std::string> foreign_entry(const std::filesystem::path& target,
-                                                  std::span<const std::string_view> names);
+  void swap_into(const std::filesystem::path& place);  // the staging folder onto place, whole
   std::filesystem::path target_, staging_;
-  int lock_ = -1;
+  std::optional<OutputLock> lock_;
   bool committed_ = false;
 };
+
+// why vipro will not replace the folder `dir` with a run's outputs (it is a link, a file,
+// read-only, or holds an entry its manifest does not list), or nullopt
+std::optional<std::string> folder_in_the_way(const std::filesystem::path& dir);
 
 }  // namespace vipro::io
