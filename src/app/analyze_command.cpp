@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "render_output.hpp"
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
+#include "vipro/io/manifest.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/figure/draw.hpp"
 #include "vipro/figure/stability_map.hpp"
@@ -193,6 +195,13 @@ int analyze_command(const AnalyzeOptions& o) {
   std::vector<Range> maps;
   const scene::Model m = analysis_model(o, maps);
   const fs::path dir = o.out.empty() ? fs::path("renders") / m.name : fs::path(o.out);
+  // the map's files: refused before the work when something other than a regular file holds a name
+  std::optional<io::FolderAdditions> additions;
+  if (!maps.empty()) {
+    std::vector<std::string> names = {"stability.csv"};
+    for (figure::Format f : m.render.figure_formats) names.push_back(std::string("stability.") + figure::extension(f));
+    additions.emplace(dir, std::move(names));
+  }
 
   // the graph
   const core::Graph& g = m.consensus.graph();
@@ -305,8 +314,8 @@ int analyze_command(const AnalyzeOptions& o) {
     const Range& gr = maps[0].key == "gain" ? maps[0] : maps[1];
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];
     stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
-    io::ensure_directory(dir);
     write_map(m, spec, gr, dr, dir);
+    additions->done();
     txt << "  map         " << (dir / "stability.csv").string() << ", " << figure_files(dir / "stability", m.render.figure_formats) << "\n";
     j["map"] = {{"csv", (dir / "stability.csv").string()}};
     for (figure::Format f : m.render.figure_formats)

@@ -6,6 +6,7 @@
 #include "render_output.hpp"
 #include "signals.hpp"
 #include "vipro/io/files.hpp"
+#include "vipro/io/manifest.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
@@ -92,11 +93,14 @@ int check_command(const CheckOptions& o) {
                    c.actual.c_str());
   if (!o.figures.empty()) {
     // all runs side by side, laid out for their number
-    io::ensure_directory(o.figures);
+    std::vector<std::string> names;
+    for (figure::Format f : formats) names.push_back(std::string("check.") + figure::extension(f));
+    io::FolderAdditions additions(o.figures, std::move(names));
     figure::Page page;
     const figure::Figure fig = figure::check_figure(series, figure::Style{}, page);
     const std::filesystem::path out = std::filesystem::path(o.figures) / "check";
     figure::write(fig, out, formats, page);
+    additions.done();
     if (!o.quiet) std::printf("wrote %s\n", figure_files(out, formats).c_str());
   }
   std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);

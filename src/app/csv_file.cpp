@@ -9,7 +9,20 @@
 
 namespace vipro::app {
 
-CsvFile::CsvFile(const std::filesystem::path& file) : file_(file.string()), in_(file) {
+namespace {
+
+// opened only when it is a regular file: a FIFO would block the open, a device never end
+const std::filesystem::path& regular(const std::filesystem::path& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError(file.string(), 0, 0, "is not a regular file, expected a CSV file vipro wrote");
+  return file;
+}
+
+}  // namespace
+
+CsvFile::CsvFile(const std::filesystem::path& file) : file_(file.string()), in_(regular(file)) {
   std::string line;
   if (!in_ || !std::getline(in_, line)) throw InputError(file_, 1, 1, "cannot read a CSV header");
   header_ = sweep::split_csv(line);

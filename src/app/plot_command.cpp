@@ -15,6 +15,7 @@
 #include "sweep/summary.hpp"
 #include "vipro/figure/sweep_figure.hpp"
 #include "vipro/io/files.hpp"
+#include "vipro/io/manifest.hpp"
 
 namespace vipro::app {
 
@@ -140,6 +141,13 @@ figure::Page page_of(const PlotOptions& o, figure::Page page = {}) {
   return page;
 }
 
+// the files of one figure in each format: STEM.png, STEM.svg, ...
+std::vector<std::string> figure_names(const std::string& stem, const std::vector<figure::Format>& formats) {
+  std::vector<std::string> names;
+  for (figure::Format f : formats) names.push_back(stem + "." + figure::extension(f));
+  return names;
+}
+
 int plot_sweep(const PlotOptions& o) {
   const Table t = read_table(o.source);
   const figure::SweepPlot plot = sweep_plot(t, o);
@@ -147,8 +155,14 @@ int plot_sweep(const PlotOptions& o) {
   const std::vector<figure::Format> formats = figure_formats(o.formats, {figure::Format::png, figure::Format::svg});
   // default: beside the CSV, named for what it plots (sweep.first_hit.png)
   const fs::path stem = !o.out.empty() ? fs::path(o.out) : fs::path(fs::path(o.source).replace_extension("").string() + "." + o.y);
-  if (!stem.parent_path().empty()) io::ensure_directory(stem.parent_path());
+  if (stem.filename().empty() || fs::is_directory(stem))
+    throw InputError("--out", 0, 0, stem.string() + " is a folder; --out names the figures' stem (as in " +
+                                        (stem / o.y).lexically_normal().string() + ", for " + o.y + ".png)");
+  io::refuse_unless_regular(stem);  // --out /dev/null: not a name to write beside
+  io::FolderAdditions additions(stem.parent_path().empty() ? fs::path(".") : stem.parent_path(),
+                                figure_names(stem.filename().string(), formats));
   figure::write(figure::sweep_figure(plot, figure::Style{}), stem, formats, page);
+  additions.done();
   if (!o.quiet) std::printf("wrote %s\n", figure_files(stem, formats).c_str());
   return ok;
 }
@@ -166,7 +180,6 @@ int plot_run(const PlotOptions& o) {
   const std::vector<figure::Format> formats = figure_formats(o.formats, def.figure_formats);
   const figure::Style style = figure_style(def);
   const fs::path out = o.out.empty() ? dir : fs::path(o.out);
-  io::ensure_directory(out);
   std::vector<figure::Kind> kinds = figure::kinds_of(series);
   if (!o.figures.empty()) {
     std::vector<figure::Kind> chosen;
@@ -182,12 +195,17 @@ int plot_run(const PlotOptions& o) {
     kinds = chosen;
   }
   std::string written;
+  std::vector<std::string> names;
+  for (figure::Kind k : kinds)
+    for (std::string& n : figure_names(std::string(figure::name(k)), formats)) names.push_back(std::move(n));
+  io::FolderAdditions additions(out, std::move(names));  // a run's folder: listed in its manifest
   std::vector<figure::Output> figures;
   for (figure::Kind k : kinds) {
     figures.push_back({figure::run_figure(k, series, style), out / figure::name(k)});
     written += (written.empty() ? "" : ", ") + std::string(figure::name(k));
   }
   figure::write(figures, formats, base);
+  additions.done();
   if (!o.quiet) {
     if (!files.note.empty()) std::fprintf(stderr, "%s\n", files.note.c_str());
     std::string exts;
@@ -202,8 +220,10 @@ int plot_run(const PlotOptions& o) {
 int plot_command(const PlotOptions& o) {
   exit_on_stop_signals();  // the figures are drawn in memory and written at the end: Ctrl-C leaves the files as they were
   std::error_code ec;
-  if (fs::is_directory(o.source, ec)) return plot_run(o);
-  if (!fs::exists(o.source, ec)) throw InputError(o.source, 0, 0, "no such file or folder");
+  const auto status = fs::status(o.source, ec);
+  if (fs::is_directory(status)) return plot_run(o);
+  if (!fs::exists(status)) throw InputError(o.source, 0, 0, "no such file or folder");
+  if (!fs::is_regular_file(status)) throw InputError(o.source, 0, 0, "is not a regular file, expected a sweep's CSV or a run's folder");
   return plot_sweep(o);
 }
 

@@ -25,9 +25,20 @@ constexpr std::int64_t max_points = sim::SeriesRecorder::max_points;
 constexpr std::int32_t max_agents = sim::SeriesRecorder::max_agents;
 
 
+// a file of the run's folder is read only when it is a regular file: a FIFO named states.csv
+// would hang the read, a device would never end
+bool present(const fs::path& file) {
+  std::error_code ec;
+  const auto status = fs::status(file, ec);
+  if (!fs::exists(status)) return false;
+  if (!fs::is_regular_file(status)) throw InputError(file.string(), 0, 0, "is not a regular file: not a file vipro wrote");
+  return true;
+}
+
 json read_metrics(const fs::path& file) {
+  if (!present(file)) throw InputError(file.string(), 0, 0, "no metrics.json: not a folder vipro run wrote");
   std::ifstream in(file);
-  if (!in) throw InputError(file.string(), 0, 0, "no metrics.json: not a folder vipro run wrote");
+  if (!in) throw InputError(file.string(), 0, 0, "cannot be read");
   try {
     return json::parse(in);
   } catch (const json::parse_error& e) {
@@ -64,7 +75,7 @@ void read_verdicts(const json& m, figure::Series& s) {
 
 // states.csv: step, gain, disagreement, then x0, x1, ... or x0, y0, x1, y1, ... (and velocities)
 void read_states(const fs::path& file, figure::Series& s) {
-  if (!fs::exists(file)) throw InputError(file.string(), 0, 0, "no states.csv (output.states = false?): nothing to redraw");
+  if (!present(file)) throw InputError(file.string(), 0, 0, "no states.csv (output.states = false?): nothing to redraw");
   CsvFile csv(file);
   const std::size_t step = csv.column("step"), gain = csv.column("gain"), delta = csv.column("disagreement");
   std::vector<std::size_t> xs, ys;
@@ -89,7 +100,7 @@ void read_states(const fs::path& file, figure::Series& s) {
 
 // network.csv: step, links, components, lambda2 (empty where it was not computed)
 void read_network(const fs::path& file, figure::Series& s) {
-  if (!fs::exists(file)) return;
+  if (!present(file)) return;
   CsvFile csv(file);
   const auto step = csv.find("step"), components = csv.find("components"), lambda2 = csv.find("lambda2");
   if (!step || !components || !lambda2) return;  // a network.csv of per-link figures only
@@ -105,7 +116,7 @@ void read_network(const fs::path& file, figure::Series& s) {
 // robots.csv: a row per robot per written step; kept at the states' steps. With the scene's map
 // (fixed slots), also the robots' disagreement in state units, as the run measured it.
 void read_robots(const fs::path& file, const scene::Model* model, figure::Series& s, std::string& note) {
-  if (!fs::exists(file)) return;
+  if (!present(file)) return;
   CsvFile csv(file);
   const std::size_t step = csv.column("step"), robot = csv.column("robot"), x = csv.column("x"), y = csv.column("y"),
                     theta = csv.column("theta"), tx = csv.column("target_x"), ty = csv.column("target_y");
@@ -164,17 +175,29 @@ RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
   RunFiles out;
   const json metrics = read_metrics(dir / "metrics.json");
   figure::Series& s = out.series;
-  read_verdicts(metrics, s);
+  try {
+    read_verdicts(metrics, s);
+  } catch (const json::exception&) {  // a key of another type: not what a run wrote (what it holds is not quoted)
+    throw InputError((dir / "metrics.json").string(), 0, 0, "is not a metrics.json vipro wrote (a key holds a value of the wrong type)");
+  }
   // the scene: for the obstacles, the arena, the map back to states, and its [render]
   std::optional<scene::Model> model;
-  const std::string source = !scene_file.empty() ? scene_file : metrics.value("source", std::string());
+  const json::const_iterator named = metrics.find("source");
+  const std::string source = !scene_file.empty()                      ? scene_file
+                             : named != metrics.end() && named->is_string() ? named->get<std::string>()
+                                                                            : std::string();
   if (!source.empty() && source != "<default>") {
+    std::error_code ec;
     try {
+      // a file metrics.json names is read only if it is a regular file, and what it holds is never
+      // quoted: the user did not name it, and it may be anything
+      if (scene_file.empty() && !fs::is_regular_file(fs::status(source, ec)))
+        throw InputError(source, 0, 0, "not a regular file");
       model = scene::load_file(source);
-    } catch (const InputError& e) {
+    } catch (const InputError&) {
       if (!scene_file.empty()) throw;  // the user named it: its error is theirs to see
-      out.note += "note: the scene " + source + " did not load (" + e.message() +
-                  "): the figures leave out its obstacles (pass --scene FILE)\n";
+      out.note += "note: the scene " + source + " (named in metrics.json) did not load: the figures leave out its "
+                  "obstacles (pass --scene FILE)\n";
     }
   } else if (source == "<default>") {
     model = scene::load_default({});
