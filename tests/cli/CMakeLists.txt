@@ -79,7 +79,7 @@ vipro_cli("varying the seed of a random graph warns that the graph is redrawn" A
 vipro_cli("unknown flag" ARGS run --bogus EXIT 2 STDERR "command line: .*--bogus")
 vipro_cli("no subcommand" ARGS EXIT 2 STDERR "command line: ")
 vipro_cli("--out names a file" ARGS run --out ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake EXIT 2
-  STDERR "--out: .*run_case.cmake exists and is not a folder")
+  STDERR "run_case.cmake: exists and is not a folder")
 vipro_cli("check refuses a folder with a bad scene before running any" ARGS check ${good} ${bad}/nan.toml
   EXIT 2 STDERR "nan.toml:2:7:" STDOUT "^$")
 
@@ -247,6 +247,14 @@ set_tests_properties("cli: a read-only output folder is named with the error" PR
 foreach(case interrupted stale foreign concurrent root killed file-limit planted)
   add_test(NAME "cli: output folder transaction: ${case}"
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
+endforeach()
+
+# vipro never damages what it did not write (issue 27, docs/outputs.md)
+foreach(case frames kind tmp no-manifest manifest-escape rerun during read-only incomplete staging not-regular
+             sweep-folder sweep-lock plot-reads)
+  add_test(NAME "cli: never damages what vipro did not write: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_refusals.sh $<TARGET_FILE:vipro> ${cli_work} ${case}
+      ${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg)
 endforeach()
 
 # small inputs that used to hang, crash or surprise (issue 13, item 7)
