@@ -218,8 +218,8 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
   o.quiet = target.quiet;
   RunOutcome outcome;
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))  // before the GL context (a link: OutputFolder says so)
+    throw io::OutputRefused(dir.string() + ": exists and is not a folder; vipro replaces only a folder it wrote");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }

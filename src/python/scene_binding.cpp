@@ -33,6 +33,8 @@ void bind_scene(py::module_& m) {
       err.attr("column") = e.column();
       err.attr("message") = e.message();
       PyErr_SetObject(scene_error.ptr(), err.ptr());
+    } catch (const io::OutputRefused& e) {  // out= holds what vipro did not write: an OSError, named for it
+      PyErr_SetString(PyExc_FileExistsError, e.what());
     } catch (const io::OutputError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
     }
