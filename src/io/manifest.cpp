@@ -136,9 +136,16 @@ bool remove_listed(const fs::path& dir) {
       if (at->second == Kind::file && S_ISREG(st.st_mode)) ::unlink(p.c_str());
       if (at->second == Kind::folder && S_ISDIR(st.st_mode)) ::rmdir(p.c_str());  // only once empty
     }
+    // the manifest goes last, and only when nothing else is left: a folder that keeps something
+    // else keeps its manifest too, so that no later cleanup takes that something for vipro's
+    std::error_code ec;
+    std::size_t left = 0;
+    bool manifest_left = false;
+    for (const auto& e : fs::directory_iterator(dir, ec)) ++left, manifest_left |= e.path().filename() == manifest_name;
+    const bool only_manifest = !ec && left == 1 && manifest_left;
     struct stat st;
     const fs::path file = dir / manifest_name;
-    if (m.present && ::lstat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::unlink(file.c_str());
+    if (only_manifest && ::lstat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::unlink(file.c_str());
   }
   return ::rmdir(dir.c_str()) == 0;
 }

@@ -93,6 +93,7 @@ TEST_CASE("removal takes only the listed entries of the listed kind, and leaves 
   CHECK(fs::is_directory(copy / "metrics.json"));
   CHECK(fs::exists(copy / "frames" / "notes.txt"));
   CHECK_FALSE(fs::exists(copy / "frames" / "frame_000001.png"));
+  CHECK(fs::exists(copy / io::manifest_name));  // kept with what is left: no later cleanup takes it for vipro's
   fs::remove_all(copy);
 }
 
