@@ -116,6 +116,9 @@ std::optional<std::string> unproven_entry(const fs::path& dir) {
                     (m.present ? std::string() : " (the folder has no " + std::string(manifest_name) + ")"));
     } else if (listed->second != k) {
       note(rel, "holds '" + rel + "' as " + kind_name(k) + ", where vipro wrote " + kind_name(listed->second));
+    } else if (k == Kind::folder && (it->symlink_status(ec).permissions() & fs::perms::owner_write) == fs::perms::none) {
+      // its entries could not be removed (or, as root, would be despite it): the bit is the user's word
+      note(rel, "holds '" + rel + "' read-only, so vipro does not replace it (make it writable)");
     } else {
       continue;
     }

@@ -60,8 +60,9 @@ void remove_stale_staging(const fs::path& target, std::span<const std::string_vi
   std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(target.parent_path(), ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind(prefix, 0) == 0 && n.size() == prefix.size() + 6 + 8 && n.ends_with(".staging") &&
-        fs::is_directory(e.symlink_status(ec)))
+    const bool staging = n.size() == prefix.size() + 6 + 8 && n.ends_with(".staging");
+    const bool aside = n.size() == prefix.size() + 6 + 12 && n.ends_with(".staging.old");  // no RENAME_EXCHANGE
+    if (n.rfind(prefix, 0) == 0 && (staging || aside) && fs::is_directory(e.symlink_status(ec)))
       stale.push_back(e.path());
   }
   for (const fs::path& p : stale) {

@@ -122,9 +122,11 @@ staging)  # a killed run's staging folder is cleared only when it holds outputs 
   mkdir "$work/.out.AAAAAA.staging" "$work/.out.BBBBBB.staging"
   echo mine > "$work/.out.AAAAAA.staging/notes.txt"
   echo "step" > "$work/.out.BBBBBB.staging/states.csv"
+  mkdir "$work/.out.CCCCCC.staging.old" && echo "step" > "$work/.out.CCCCCC.staging.old/states.csv"
   "$vipro" run $quick --out "$out" || fail "the run failed"
   [ "$(cat "$work/.out.AAAAAA.staging/notes.txt")" = mine ] || fail "a user's file in a staging folder went"
   [ -e "$work/.out.BBBBBB.staging" ] && fail "a killed run's staging folder stayed"
+  [ -e "$work/.out.CCCCCC.staging.old" ] && fail "a killed run's earlier outputs set aside stayed"
   # refusals and failures leave no staging folder
   echo mine > "$out/notes.txt"
   "$vipro" run $quick --out "$out" 2>/dev/null

@@ -54,6 +54,10 @@ TEST_CASE("a manifest lists what is in the folder, in byte order, and proves exa
   CHECK(*io::unproven_entry(dir) == "holds 'states.csv' as neither a file nor a folder, where vipro wrote a file");
   fs::remove(dir / "states.csv");
   CHECK_FALSE(io::unproven_entry(dir));  // a listed entry that is gone proves nothing against the folder
+  fs::permissions(dir / "frames", fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                  fs::perm_options::remove);
+  CHECK(*io::unproven_entry(dir) == "holds 'frames' read-only, so vipro does not replace it (make it writable)");
+  fs::permissions(dir / "frames", fs::perms::owner_write, fs::perm_options::add);
   fs::remove_all(dir);
 }
 
