@@ -180,6 +180,8 @@ RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
   } catch (const json::exception&) {  // a key of another type: not what a run wrote (what it holds is not quoted)
     throw InputError((dir / "metrics.json").string(), 0, 0, "is not a metrics.json vipro wrote (a key holds a value of the wrong type)");
   }
+  if (s.total_agents < 2 || s.total_steps < 0)  // what a run writes: at least two agents, no negative step count
+    throw InputError((dir / "metrics.json").string(), 0, 0, "is not a metrics.json vipro wrote (agents or steps out of range)");
   // the scene: for the obstacles, the arena, the map back to states, and its [render]
   std::optional<scene::Model> model;
   const json::const_iterator named = metrics.find("source");
