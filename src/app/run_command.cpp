@@ -218,8 +218,8 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
   o.quiet = target.quiet;
   RunOutcome outcome;
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError("--out", 0, 0, dir.string() + " exists and is not a folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))  // before the GL context (a link: OutputFolder says so)
+    throw io::OutputRefused(dir.string() + ": exists and is not a folder; vipro replaces only a folder it wrote");
   if (!o.quiet) {
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
@@ -331,6 +331,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     std::string message = e.what();
     const std::string hidden = staging.string(), shown = dir.string();
     for (std::size_t at; (at = message.find(hidden)) != std::string::npos;) message.replace(at, hidden.size(), shown);
+    if (dynamic_cast<const io::OutputRefused*>(&e)) throw io::OutputRefused(message);  // still bad input: exit 2
     throw io::OutputError(message + " (" + shown + " is as it was)");
   }
 }

@@ -97,7 +97,7 @@ vipro_cli("varying the seed of a random graph warns that the graph is redrawn" A
 vipro_cli("unknown flag" ARGS run --bogus EXIT 2 STDERR "command line: .*--bogus")
 vipro_cli("no subcommand" ARGS EXIT 2 STDERR "command line: ")
 vipro_cli("--out names a file" ARGS run --out ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake EXIT 2
-  STDERR "--out: .*run_case.cmake exists and is not a folder")
+  STDERR "run_case.cmake: exists and is not a folder")
 vipro_cli("check refuses a folder with a bad scene before running any" ARGS check ${good} ${bad}/nan.toml
   EXIT 2 STDERR "nan.toml:2:7:" STDOUT "^$")
 
@@ -241,7 +241,7 @@ add_test(NAME "cli: an ffmpeg that exits at once: a clear message, the run's out
 add_test(NAME "cli: a full disk (ulimit -f) names the file and leaves nothing under its final name"
   COMMAND sh -c "rm -rf '${cli_work}/full'; ( ulimit -f 64; exec '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out '${cli_work}/full' ) 2>'${cli_work}/full.err'; rc=$?; cat '${cli_work}/full.err'; test $rc -eq 1 && grep -q 'states.csv: write failed: File too large' '${cli_work}/full.err' && test ! -e '${cli_work}/full/states.csv' && ! ls -A '${cli_work}/full' | grep -q tmp")
 add_test(NAME "cli: SIGINT during a run exits 130 and leaves no partial file"
-  COMMAND sh -c "rm -rf '${cli_work}/int-run'; mkdir -p '${cli_work}/int-run'; echo old > '${cli_work}/int-run/metrics.json'; timeout --preserve-status -s INT 2 '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --set network.agents=100000 --set steps=1000000 --set output.every=1000 --out '${cli_work}/int-run' 2>'${cli_work}/int-run.err'; rc=$?; cat '${cli_work}/int-run.err'; test $rc -eq 130 && grep -q 'interrupted at step' '${cli_work}/int-run.err' && test ! -e '${cli_work}/int-run/states.csv' && test \"$(cat '${cli_work}/int-run/metrics.json')\" = old && ! ls -A '${cli_work}/int-run' | grep -q tmp")
+  COMMAND sh -c "rm -rf '${cli_work}/int-run'; '$<TARGET_FILE:vipro>' run --quiet --no-render --set steps=10 --set physics.enabled=false --set output.states=false --out '${cli_work}/int-run' && cp '${cli_work}/int-run/metrics.json' '${cli_work}/int-run.old'; timeout --preserve-status -s INT 2 '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --set network.agents=100000 --set steps=1000000 --set output.every=1000 --out '${cli_work}/int-run' 2>'${cli_work}/int-run.err'; rc=$?; cat '${cli_work}/int-run.err'; test $rc -eq 130 && grep -q 'interrupted at step' '${cli_work}/int-run.err' && test ! -e '${cli_work}/int-run/states.csv' && cmp '${cli_work}/int-run/metrics.json' '${cli_work}/int-run.old' && ! ls -A '${cli_work}/int-run' | grep -q tmp")
 vipro_cli("an output folder that cannot be created is named with the error" ARGS run --no-render --out /dev/null/sub
   EXIT 1 STDERR "/dev/null/sub: cannot create the output folder: Not a directory")
 vipro_cli("a run that would write too much is refused before it starts" ARGS run --set network.agents=100000 --set steps=1000000
@@ -265,6 +265,14 @@ set_tests_properties("cli: a read-only output folder is named with the error" PR
 foreach(case interrupted stale foreign concurrent root killed file-limit planted)
   add_test(NAME "cli: output folder transaction: ${case}"
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
+endforeach()
+
+# vipro never damages what it did not write (issue 27, docs/outputs.md)
+foreach(case frames kind tmp no-manifest manifest-escape rerun during read-only incomplete staging not-regular
+             sweep-folder sweep-lock plot-reads)
+  add_test(NAME "cli: never damages what vipro did not write: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_refusals.sh $<TARGET_FILE:vipro> ${cli_work} ${case}
+      ${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg)
 endforeach()
 
 # small inputs that used to hang, crash or surprise (issue 13, item 7)
