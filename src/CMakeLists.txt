@@ -34,10 +34,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
 else()
   target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
 endif()
+# the spectral analysis (pure, like core): before scene, whose load warnings use it
+vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
+  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
-  scene/read_sections.cpp scene/read_world.cpp
-  PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout tomlplusplus::tomlplusplus PkgConfig::stb)
+  scene/read_sections.cpp scene/read_world.cpp scene/trigger_warnings.cpp
+  PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D)
 vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp
   physics/controller.cpp)
@@ -57,8 +60,6 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp 
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
-vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
-  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp

@@ -15,17 +15,17 @@ function(vipro_test name)
 endfunction()
 
 vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_consensus.cpp
-  core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_exchange.cpp core/test_connectivity.cpp core/test_protocol_def.cpp core/test_second_order.cpp
+  core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_exchange.cpp core/test_connectivity.cpp core/test_protocol_def.cpp core/test_own_term.cpp core/test_second_order.cpp
   LIBS vipro::core Eigen3::Eigen)
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp LIBS vipro::metrics)
-vipro_test(test_scene SOURCES scene/test_scene.cpp LIBS vipro::scene)
+vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_trigger_scene.cpp LIBS vipro::scene)
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp LIBS vipro::analysis vipro::sim)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp LIBS vipro::navigation)
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
-vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp LIBS vipro::io)
+vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp LIBS vipro_sweep)
 
 add_subdirectory(cli)

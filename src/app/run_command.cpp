@@ -95,20 +95,32 @@ std::string robot_list(const std::vector<std::int32_t>& robots, const std::vecto
   return out;
 }
 
-std::string physical_verdict_line(const metrics::PhysicalSummary& p) {
+// how many times robots got stuck over the run, when that differs from how many are stuck at its end
+std::string stuck_episodes_note(const metrics::PhysicalSummary& p) {
+  if (p.stuck_episodes == 0 || p.stuck_episodes == static_cast<std::int64_t>(p.stuck.size())) return "";
+  return "; " + std::to_string(p.stuck_episodes) + " stuck episode" + (p.stuck_episodes == 1 ? "" : "s") +
+         " over the run";
+}
+
+std::string physical_verdict_line(const metrics::PhysicalSummary& p, metrics::RunEnd end) {
   char buf[160];
+  if (end != metrics::RunEnd::completed && p.verdict == metrics::PhysicalVerdict::not_at_target)
+    return "physical verdict: NOT AT TARGET: the run ended early; the robots stand where it left them" +
+           stuck_episodes_note(p);
   switch (p.verdict) {
     case metrics::PhysicalVerdict::settled:
       std::snprintf(buf, sizeof buf, "physical verdict: settled (every robot within %.3g m of its target)", p.at_target);
-      return buf;
+      return buf + stuck_episodes_note(p);
     case metrics::PhysicalVerdict::not_at_target:
-      return "physical verdict: NOT AT TARGET: robots " + robot_list(p.not_at_target, p.final_distance);
+      return "physical verdict: NOT AT TARGET: robots " + robot_list(p.not_at_target, p.final_distance) +
+             stuck_episodes_note(p);
     case metrics::PhysicalVerdict::stuck:
-      std::snprintf(buf, sizeof buf, " (no closer to a fixed target for %.3g s)", p.stuck_time);
-      return "physical verdict: STUCK: robots " + robot_list(p.stuck, p.final_distance) + buf +
+      std::snprintf(buf, sizeof buf, " (no closer to a fixed target for the last %.3g s)", p.stuck_time);
+      return "physical verdict: STUCK AT THE END: robots " + robot_list(p.stuck, p.final_distance) + buf +
              (p.not_at_target.size() > p.stuck.size()
                   ? "; not at target: " + std::to_string(p.not_at_target.size()) + " robots"
-                  : std::string());
+                  : std::string()) +
+             stuck_episodes_note(p);
   }
   return "";
 }
@@ -134,9 +146,17 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 "to step %lld\n",
                 static_cast<long long>(*s.divergence_step), static_cast<long long>(s.steps_run));
   } else {
+    if (s.end == metrics::RunEnd::stopped)
+      std::printf("  STOPPED     at step %lld of %lld\n", static_cast<long long>(s.steps_run),
+                  static_cast<long long>(s.steps));
     std::printf("  final δ     %.6g\n", s.final_disagreement);
-    std::printf("  consensus   %.17g (initial mean %.17g, drift %.3g)\n", s.consensus_value[0],
-                s.initial_mean[0], s.drift);
+    if (s.dimensions == 1)
+      std::printf("  consensus   %.17g (initial mean %.17g, drift %.3g)\n", s.consensus_value[0],
+                  s.initial_mean[0], s.drift);
+    else  // each coordinate's value beside its own mean and drift
+      for (std::size_t c = 0; c < s.consensus_value.size(); ++c)
+        std::printf("  consensus %c %.17g (initial mean %.17g, drift %.3g)\n", c == 0 ? 'x' : 'y', s.consensus_value[c],
+                    s.initial_mean[c], s.coordinate_drift[c]);
   }
   if (s.physics) {
     const metrics::PhysicalSummary& p = *s.physics;
@@ -145,7 +165,7 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback", p.robot_time,
                 metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
                 p.threshold);
-    std::printf("              %s\n", physical_verdict_line(p).c_str());
+    std::printf("              %s\n", physical_verdict_line(p, s.end).c_str());
     std::printf("              tracking error rms %.4g m, max %.4g m; collisions %lld robot, %lld wall; "
                 "largest wheel force %.3g N\n",
                 p.tracking_rms, p.tracking_max, static_cast<long long>(p.robot_contacts),
@@ -168,12 +188,21 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
                 lambda2, c.max_components, c.max_components == 1 ? "" : "s");
   }
-  if (s.trigger)
-    std::printf("  trigger     %lld broadcasts, %lld messages of %lld periodic ones (%.1f %% saved); an agent every "
-                "%.3g steps on average, at most %lld\n",
-                static_cast<long long>(s.trigger->broadcasts), static_cast<long long>(s.trigger->messages),
-                static_cast<long long>(s.trigger->periodic_messages), 100.0 * s.trigger->saved_fraction,
-                s.trigger->mean_interval, static_cast<long long>(s.trigger->max_interval));
+  if (s.trigger) {
+    const metrics::TriggerSummary& t = *s.trigger;
+    if (t.saved_until_settled)  // first: what events saved while there was something to agree on
+      std::printf("  trigger     %.1f %% of the messages saved up to settling (%lld sent by step %lld, against "
+                  "sending every step)\n",
+                  100.0 * *t.saved_until_settled, static_cast<long long>(*t.messages_until_settled),
+                  static_cast<long long>(*s.settling_step));
+    else
+      std::printf("  trigger     not settled: no saving up to settling\n");
+    std::printf("              over the whole run %lld broadcasts, %lld messages of %lld periodic ones (%.1f %% "
+                "saved); an agent every %.3g steps on average, at most %lld\n",
+                static_cast<long long>(t.broadcasts), static_cast<long long>(t.messages),
+                static_cast<long long>(t.periodic_messages), 100.0 * t.saved_fraction, t.mean_interval,
+                static_cast<long long>(t.max_interval));
+  }
   if (s.leader)
     std::printf("  leader      agent %d on its reference; tracking error within τ %s, mean over the last 10 %% "
                 "%.4g, largest %.4g\n",

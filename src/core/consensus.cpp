@@ -64,6 +64,8 @@ void validate_protocol(const ConsensusDef& def) {
       throw std::invalid_argument("protocol.trigger = \"event\": a local or age gain needs a per-link network");
     if (def.graph.topology() == Topology::disk)
       throw std::invalid_argument("protocol.trigger = \"event\": not on topology disk, for now");
+    if (p.own_broadcast() && def.network.active())
+      throw std::invalid_argument("protocol.own_term = \"broadcast\": under the uniform delay only, for now");
   }
   if (!p.led()) return;
   if (p.leader >= def.graph.agents()) throw std::invalid_argument("protocol.leader: no such agent");
@@ -126,7 +128,10 @@ std::int32_t history_slots_depth(const Consensus& m) {
 }
 
 ProtocolInputs protocol_inputs(const ConsensusDef& def) {
-  return {.per_link = def.network.active(), .per_agent_gain = def.gain.per_agent(), .switching = !def.network.schedule.empty() || def.network.link_timeout >= 0};
+  return {.per_link = def.network.active(),
+          .per_agent_gain = def.gain.per_agent(),
+          .switching = !def.network.schedule.empty() || def.network.link_timeout >= 0,
+          .own_broadcast = def.protocol.own_broadcast() && def.rule == UpdateRule::neighbor};
 }
 
 }  // namespace
@@ -317,6 +322,10 @@ void step(const Consensus& model, ConsensusState& s) {
   const double* current = h.newest();
   // x(k - d): under the uniform delay H = d; with event-triggered sending, x̂(k - d)
   const double* delayed = s.broadcasts_ ? s.broadcasts_->sent().oldest() : h.oldest();
+  // the own term's row: the full law's x(k - d) (x̂(k - d)); the neighbor law reads it only with
+  // own_term = "broadcast", and then it is x̂(k)
+  const bool own_now = s.broadcasts_ && model.def().protocol.own_broadcast() && model.def().rule == UpdateRule::neighbor;
+  const double* own = own_now ? s.broadcasts_->sent().newest() : delayed;
   Delivered in;
   in.gain = s.gain_;
   if (s.gains_) in.gains = s.gains_->gains().data();
@@ -333,6 +342,7 @@ void step(const Consensus& model, ConsensusState& s) {
         d.held_own = s.links_->held_own.data() + static_cast<std::size_t>(c) * links;
     } else {
       d.delayed = delayed + o;
+      d.own = own + o;
     }
   };
   const std::int32_t positions = model.dimensions();

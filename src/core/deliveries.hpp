@@ -10,12 +10,14 @@
 
 namespace vipro::core::detail {
 
-// What agent i holds of its neighbours: under a uniform delay, the row x(k - d).
+// What agent i holds of its neighbours: under a uniform delay, the row x(k - d); and the row its
+// own term is read from when the law reads one (Delivered::own).
 struct UniformDelivery {
   const double* delayed;  // x_c(k - d)   (N)
+  const double* own_row;  // x_c(k - d), or x̂_c(k) (own_term = "broadcast", neighbor law)   (N)
   static constexpr bool masked = false;
   double neighbour(std::int64_t /*edge*/, std::int32_t j) const { return delayed[j]; }
-  double own(std::int64_t /*edge*/, std::int32_t i) const { return delayed[i]; }
+  double own(std::int64_t /*edge*/, std::int32_t i) const { return own_row[i]; }
   bool link_up(std::int64_t) const { return true; }
 };
 
@@ -30,6 +32,9 @@ struct LinkDelivery {
   double own(std::int64_t edge, std::int32_t /*i*/) const { return own_then[edge]; }
   bool link_up(std::int64_t edge) const { return up[edge] != 0; }
 };
+
+// a uniform delivery of what `in` delivers: the own row is the delayed one unless the model gave another
+inline UniformDelivery uniform_delivery(const Delivered& in) { return {in.delayed, in.own ? in.own : in.delayed}; }
 
 // the gain of agent i's update: one for all, or one each (local and age gains)
 struct ScalarGain {

@@ -21,7 +21,8 @@ using detail::UniformDelivery;
 using detail::lanes;
 
 // Any graph: CSR rows, weights a_ij. The full law subtracts the receiver's own value as of the held
-// message (x_i(k - d)); the neighbor law its current one.
+// message (x_i(k - d)); the neighbor law its current one. (The neighbor law with own_term =
+// "broadcast" runs as R = full over a delivery whose own row is x̂(k): the same arithmetic.)
 template <UpdateRule R, class Delivery, class Gain>
 detail::Range csr_kernel(const Graph& g, const double* cur, const Delivery& held, double* out, Gain a) {
   const std::int64_t* off = g.offsets().data();
@@ -92,13 +93,22 @@ class LinearConsensus final : public Protocol {
   // values only, so x(k+1) may take the slot of the row the exchange read last. The CSR kernel on
   // the uniform delay may not (it reads x_j(k - d) after writing x_i(k+1)).
   bool writes_in_place() const override {
-    return kernel() != &csr_uniform<ScalarGain> && kernel() != &csr_uniform<AgentGain>;
+    return kernel() != &csr_uniform<ScalarGain> && kernel() != &csr_uniform<AgentGain> &&
+           kernel() != &csr_uniform_own<ScalarGain> && kernel() != &csr_uniform_own<AgentGain>;
   }
 
  private:
   template <class Gain>
   static RowRange csr_uniform(const Protocol&, const Graph& g, const Delivered& in, double* next) {
-    return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed}, next, detail::gain_of<Gain>(in)).row_range();
+    return csr_kernel<R>(g, in.current, UniformDelivery{in.delayed, in.delayed}, next, detail::gain_of<Gain>(in))
+        .row_range();
+  }
+  // the own term from Delivered::own: the full law's (x(k - d), the same as csr_uniform), or the
+  // neighbor law's with own_term = "broadcast" (x̂(k))
+  template <class Gain>
+  static RowRange csr_uniform_own(const Protocol&, const Graph& g, const Delivered& in, double* next) {
+    return csr_kernel<UpdateRule::full>(g, in.current, detail::uniform_delivery(in), next, detail::gain_of<Gain>(in))
+        .row_range();
   }
   template <class Gain, bool Masked>
   static RowRange csr_links(const Protocol&, const Graph& g, const Delivered& in, double* next) {
@@ -118,6 +128,8 @@ class LinearConsensus final : public Protocol {
       if (R == UpdateRule::neighbor && ring && !in.switching) return &ring_links;
       return in.switching ? &csr_links<ScalarGain, true> : &csr_links<ScalarGain, false>;
     }
+    if (R == UpdateRule::neighbor && in.own_broadcast)
+      return in.per_agent_gain ? &csr_uniform_own<AgentGain> : &csr_uniform_own<ScalarGain>;
     if (in.per_agent_gain) return &csr_uniform<AgentGain>;
     if (ring) return &ring_uniform;
     return &csr_uniform<ScalarGain>;

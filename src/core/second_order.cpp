@@ -85,7 +85,8 @@ class SecondOrder final : public Protocol {
   UpdateRule rule() const override { return R; }
   std::int32_t order() const override { return 2; }
   bool writes_in_place() const override {
-    return kernel() != &csr_uniform<ScalarGain> && kernel() != &csr_uniform<AgentGain>;
+    return kernel() != &csr_uniform<ScalarGain> && kernel() != &csr_uniform<AgentGain> &&
+           kernel() != &csr_uniform_own<ScalarGain> && kernel() != &csr_uniform_own<AgentGain>;
   }
 
  private:
@@ -94,8 +95,19 @@ class SecondOrder final : public Protocol {
   template <class Gain>
   static RowRange csr_uniform(const Protocol& self, const Graph& g, const Delivered& in, double* next) {
     const Delivered& v = *in.velocity;
-    return csr_second_order<R>(g, in.current, v.current, UniformDelivery{in.delayed}, UniformDelivery{v.delayed}, next,
-                               in.next_velocity, detail::gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
+    return csr_second_order<R>(g, in.current, v.current, UniformDelivery{in.delayed, in.delayed},
+                               UniformDelivery{v.delayed, v.delayed}, next, in.next_velocity, detail::gain_of<Gain>(in),
+                               def_of(self).dt, def_of(self).damping)
+        .row_range();
+  }
+  // the neighbor law with own_term = "broadcast": the full law's arithmetic with x̂_i(k), v̂_i(k) as
+  // the own terms (Delivered::own)
+  template <class Gain>
+  static RowRange csr_uniform_own(const Protocol& self, const Graph& g, const Delivered& in, double* next) {
+    const Delivered& v = *in.velocity;
+    return csr_second_order<UpdateRule::full>(g, in.current, v.current, detail::uniform_delivery(in),
+                                              detail::uniform_delivery(v), next, in.next_velocity,
+                                              detail::gain_of<Gain>(in), def_of(self).dt, def_of(self).damping)
         .row_range();
   }
   template <class Gain, bool Masked>
@@ -118,6 +130,8 @@ class SecondOrder final : public Protocol {
       if (in.per_agent_gain) return in.switching ? &csr_links<AgentGain, true> : &csr_links<AgentGain, false>;
       return in.switching ? &csr_links<ScalarGain, true> : &csr_links<ScalarGain, false>;
     }
+    if (R == UpdateRule::neighbor && in.own_broadcast)
+      return in.per_agent_gain ? &csr_uniform_own<AgentGain> : &csr_uniform_own<ScalarGain>;
     if (in.per_agent_gain) return &csr_uniform<AgentGain>;
     if (ring && R == UpdateRule::neighbor) return &ring_uniform;
     return &csr_uniform<ScalarGain>;

@@ -239,7 +239,7 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   j["initial_disagreement"] = s.initial_disagreement;
   j["initial_mean"] = per_coordinate(s.initial_mean);
   j["consensus_value"] = per_coordinate(s.consensus_value);
-  j["drift"] = s.diverged ? json(nullptr) : json(s.drift);
+  j["drift"] = s.diverged ? json(nullptr) : per_coordinate(s.coordinate_drift);
   j["final_disagreement"] = s.diverged ? json(nullptr) : json(s.final_disagreement);
   j["converged"] = s.converged();
   j["convergence_step"] = step_or_null(s.convergence_step);
@@ -247,6 +247,8 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   j["settling_step"] = step_or_null(s.settling_step);
   j["diverged"] = s.diverged;
   j["divergence_step"] = step_or_null(s.divergence_step);
+  // only for a run that did not run every step: why it ended ("diverged", "stopped")
+  if (s.end != metrics::RunEnd::completed) j["ended"] = std::string(metrics::to_string(s.end));
   j["verdict"] = std::string(metrics::to_string(s.verdict));
   j["growth_rate"] = s.growth_rate && std::isfinite(*s.growth_rate) ? json(*s.growth_rate) : json(nullptr);
   j["growth_window"] = s.growth_window;
@@ -271,6 +273,7 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
                     {"stuck_time", p.stuck_time},
                     {"not_at_target", p.not_at_target},
                     {"stuck", p.stuck},
+                    {"stuck_episodes", p.stuck_episodes},
                     {"final_distance", p.final_distance}};
     if (p.navigation)
       j["physics"]["navigation"] = {{"plans", p.navigation->plans},
@@ -293,7 +296,9 @@ std::string metrics_json(const scene::Model& m, const metrics::Summary& s,
   }
   if (s.trigger) {
     const metrics::TriggerSummary& t = *s.trigger;
-    j["trigger"] = {{"broadcasts", t.broadcasts},           {"messages", t.messages},
+    j["trigger"] = {{"saved_until_settled", t.saved_until_settled ? json(*t.saved_until_settled) : json(nullptr)},
+                    {"messages_until_settled", t.messages_until_settled ? json(*t.messages_until_settled) : json(nullptr)},
+                    {"broadcasts", t.broadcasts},           {"messages", t.messages},
                     {"periodic_messages", t.periodic_messages}, {"saved_fraction", t.saved_fraction},
                     {"mean_interval", t.mean_interval},       {"max_interval", t.max_interval}};
   }

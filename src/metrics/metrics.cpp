@@ -23,6 +23,15 @@ double threshold(const ConvergenceDef& def, double initial_mean_abs, double init
   return def.tolerance;
 }
 
+std::string_view to_string(RunEnd e) {
+  switch (e) {
+    case RunEnd::completed: return "completed";
+    case RunEnd::diverged: return "diverged";
+    case RunEnd::stopped: return "stopped";
+  }
+  return "?";
+}
+
 std::string format_step(const std::optional<std::int64_t>& step) {
   return step ? std::to_string(*step) : std::string("none");
 }

@@ -70,7 +70,8 @@ ArrivalTracker::ArrivalTracker(std::int32_t robots, double at_target, double stu
     : at_target_(at_target),
       stuck_time_(stuck_time),
       distance_(static_cast<std::size_t>(robots), 0.0),
-      mark_(static_cast<std::size_t>(robots)) {}
+      mark_(static_cast<std::size_t>(robots)),
+      was_stuck_(static_cast<std::size_t>(robots), 0) {}
 
 void ArrivalTracker::observe(std::int32_t i, double t, double x, double y, double tx, double ty) {
   const auto u = static_cast<std::size_t>(i);
@@ -80,6 +81,9 @@ void ArrivalTracker::observe(std::int32_t i, double t, double x, double y, doubl
   Mark& m = mark_[u];
   const bool target_moved = std::hypot(tx - m.tx, ty - m.ty) > at_target_ / 2.0;
   if (!m.set || target_moved || dist < m.distance - at_target_ / 2.0) m = {t, dist, tx, ty, true};
+  const bool stuck_now = !(dist <= at_target_) && t - m.time >= stuck_time_;  // as stuck() reads it
+  if (stuck_now && !was_stuck_[u]) ++episodes_;
+  was_stuck_[u] = stuck_now ? 1 : 0;
 }
 
 std::vector<std::int32_t> ArrivalTracker::not_at_target() const {
@@ -100,7 +104,7 @@ std::string_view to_string(PhysicalVerdict v) {
   switch (v) {
     case PhysicalVerdict::settled: return "settled";
     case PhysicalVerdict::not_at_target: return "not at target";
-    case PhysicalVerdict::stuck: return "stuck";
+    case PhysicalVerdict::stuck: return "stuck at the end";
   }
   return "?";
 }

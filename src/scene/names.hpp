@@ -47,9 +47,11 @@ inline constexpr std::array<Named<metrics::Verdict>, 6> verdicts{{{"settled", me
                                                                  {"stalled", metrics::Verdict::stalled},
                                                                  {"unstable", metrics::Verdict::unstable},
                                                                  {"diverged", metrics::Verdict::diverged}}};
-inline constexpr std::array<Named<metrics::PhysicalVerdict>, 3> physical_verdicts{
+// "stuck at the end" is what metrics.json says; "stuck", its name before, still reads
+inline constexpr std::array<Named<metrics::PhysicalVerdict>, 4> physical_verdicts{
     {{"settled", metrics::PhysicalVerdict::settled},
      {"not at target", metrics::PhysicalVerdict::not_at_target},
+     {"stuck at the end", metrics::PhysicalVerdict::stuck},
      {"stuck", metrics::PhysicalVerdict::stuck}}};
 inline constexpr std::array<Named<core::Topology>, 8> topologies{{{"ring", core::Topology::ring},
                                                                  {"path", core::Topology::path},

@@ -12,6 +12,7 @@ namespace {
 
 constexpr std::array<Named<core::Law>, 2> laws{{{"first-order", core::Law::first_order}, {"second-order", core::Law::second_order}}};
 constexpr std::array<Named<core::Trigger>, 2> triggers{{{"periodic", core::Trigger::periodic}, {"event", core::Trigger::event}}};
+constexpr std::array<Named<core::OwnTerm>, 2> own_terms{{{"state", core::OwnTerm::state}, {"broadcast", core::OwnTerm::broadcast}}};
 constexpr std::array<Named<core::ReferenceKind>, 4> reference_kinds{{{"constant", core::ReferenceKind::constant},
                                                                       {"ramp", core::ReferenceKind::ramp},
                                                                       {"sine", core::ReferenceKind::sine},
@@ -95,11 +96,12 @@ core::ProtocolDef read_protocol(Section& p, std::int32_t agents, std::int32_t di
   d.max_step = p.number("max_step", 0.0, 0.0, 1e300, true);
   if (const auto leader = p.optional_integer("leader", 0, agents - 1)) d.leader = static_cast<std::int32_t>(*leader);
   d.trigger = choose(p, "trigger", core::Trigger::periodic, triggers);
-  for (std::string_view k : {"threshold", "threshold_decay_start", "threshold_decay_rate"})
+  for (std::string_view k : {"threshold", "threshold_decay_start", "threshold_decay_rate", "own_term"})
     if (!d.event_triggered() && p.has(k)) p.fail(k, p.key_name(k) + ": only for trigger = \"event\"");
   d.threshold = p.number("threshold", 0.0, 0.0, 1e300);
   d.threshold_decay_start = p.number("threshold_decay_start", 0.0, 0.0, 1e300);
   d.threshold_decay_rate = p.number("threshold_decay_rate", 0.0, 0.0, 1e6);
+  d.own_term = choose(p, "own_term", core::OwnTerm::state, own_terms);
   Section r = p.subsection("reference");
   if (r.present() && !d.led()) p.fail("reference", "protocol.reference: the reference is the leader's; set protocol.leader");
   if (d.led()) d.reference = read_reference(r, dims, steps);

@@ -137,6 +137,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   if (def.protocol.event_triggered() && !def.network.active() && def.gain.per_agent())
     proto.fail("trigger", "protocol.trigger = \"event\": a local or age gain reads what each link holds, so it needs a "
                           "per-link network (loss, jitter, per-link delays, a radio or link_timeout)");
+  if (def.protocol.own_broadcast() && def.network.active())
+    proto.fail("own_term", "protocol.own_term = \"broadcast\": under the uniform delay only, for now (this network "
+                           "is per link: loss, jitter, per-link delays, a radio or link_timeout)");
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
   if (!def.network.radio.on && def.network.link_timeout < 0)
@@ -170,6 +173,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   overrides.check_all_used(known);
   check_outputs(top, steps, network, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);
+  for (std::string& w : trigger_warnings(def)) warnings.push_back(std::move(w));
   if (physics.enabled) {
     std::vector<double> x0(def.initial.size());  // agent-major -> coordinate-major
     const auto n = static_cast<std::size_t>(network.agents), dims = static_cast<std::size_t>(network.dimensions);

@@ -43,6 +43,9 @@ physics::SensingDef read_sensing(Section& s, std::uint32_t seed, bool physics_en
 // [protocol]: the law, saturation, a leader on a reference, the trigger (read_protocol.cpp)
 core::ProtocolDef read_protocol(Section& p, std::int32_t agents, std::int32_t dims, std::int64_t steps);
 
+// event-triggered sending that cannot save messages (trigger_warnings.cpp): the warnings, none if it can
+std::vector<std::string> trigger_warnings(const core::ConsensusDef& def);
+
 // the other sections (read_sections.cpp)
 std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims, std::uint32_t seed);
 // [initial] velocities (a second-order law's v(0), agent-major; empty when not given)

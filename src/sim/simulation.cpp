@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "vipro/navigation/assignment.hpp"
@@ -98,7 +99,9 @@ class Robots {
     }
   }
 
-  metrics::PhysicalSummary summary() const {
+  // ended_early: the run stopped before its last step (diverged, or stopped from Python): its
+  // robots never reached the consensus' targets, wherever they stand, so none counts as arrived
+  metrics::PhysicalSummary summary(bool ended_early) const {
     metrics::PhysicalSummary p;
     const physics::WorldStats& st = world_->stats();
     p.threshold = tracker_.threshold();
@@ -117,6 +120,12 @@ class Robots {
     p.stuck_time = arrival_.stuck_time();
     p.not_at_target = arrival_.not_at_target();
     p.stuck = arrival_.stuck();
+    p.stuck_episodes = arrival_.stuck_episodes();
+    if (ended_early) {
+      p.not_at_target.clear();
+      for (std::int32_t i = 0; i < model_.consensus.agents(); ++i) p.not_at_target.push_back(i);
+      if (p.verdict == metrics::PhysicalVerdict::settled) p.verdict = metrics::PhysicalVerdict::not_at_target;
+    }
     p.final_distance.assign(arrival_.distance().begin(), arrival_.distance().end());
     if (model_.robots.controller == physics::Controller::navigate) {
       const navigation::NavigationStats n = world_->navigation();
@@ -226,6 +235,7 @@ struct Stepper::Impl {
     // agreement with the reference; a moving one keeps δ at the lag, which is not instability)
     const double judged = leader ? leader->observe(state) : state.disagreement();
     tracker.observe(state.step(), judged);
+    note_settling_candidate(judged);
     envelope.observe(state.step(), judged);
     if (robots) robots->observe(state.step());
     const core::Connectivity* links = watch ? &watch->observe(state.step(), *state.links()) : nullptr;
@@ -249,6 +259,18 @@ struct Stepper::Impl {
 
   bool finished() const { return divergence_step.has_value() || state.step() >= model.steps; }
 
+  // event-triggered sending: the messages sent up to each step that may turn out to be the settling
+  // step (the first at or below τ after one above it; the tracker's settled() is the last of them)
+  void note_settling_candidate(double judged) {
+    if (!(judged <= threshold)) {
+      above_threshold = true;
+      return;
+    }
+    if (!above_threshold) return;
+    above_threshold = false;
+    if (const auto t = state.trigger_counts()) messages_at_candidate = {state.step(), t->messages};
+  }
+
   metrics::Summary summary() const;
 
   const scene::Model& model;
@@ -262,6 +284,8 @@ struct Stepper::Impl {
   std::optional<LinkWatch> watch;
   std::optional<ReferenceWatch> leader;
   std::optional<std::int64_t> divergence_step;
+  bool above_threshold = true;  // the last row judged was above τ (true before row 0: it may settle at 0)
+  std::optional<std::pair<std::int64_t, std::int64_t>> messages_at_candidate;  // step, messages 0..step
   bool told = false;  // the observers have had on_finish
 };
 
@@ -288,9 +312,14 @@ metrics::Summary Stepper::Impl::summary() const {
   } else {
     s.final_disagreement = state.disagreement();
     s.consensus_value = means(cons, &state);
-    for (std::size_t c = 0; c < s.consensus_value.size(); ++c)
-      s.drift = std::fmax(s.drift, std::fabs(s.consensus_value[c] - s.initial_mean[c]));
+    for (std::size_t c = 0; c < s.consensus_value.size(); ++c) {
+      s.coordinate_drift.push_back(std::fabs(s.consensus_value[c] - s.initial_mean[c]));
+      s.drift = std::fmax(s.drift, s.coordinate_drift.back());
+    }
   }
+  s.end = s.diverged ? metrics::RunEnd::diverged
+          : state.step() < model.steps ? metrics::RunEnd::stopped
+                                       : metrics::RunEnd::completed;
   s.growth_window = envelope.window();
   if (!s.diverged) s.growth_rate = envelope.growth_rate();
   double scale = std::fmax(s.initial_disagreement, s.threshold);
@@ -305,7 +334,7 @@ metrics::Summary Stepper::Impl::summary() const {
                                  .late = envelope.late(),
                                  .measured = envelope.window() > 0,
                                  .irregular = irregular(model)});
-  if (robots) s.physics = robots->summary();
+  if (robots) s.physics = robots->summary(s.end != metrics::RunEnd::completed);
   if (leader) s.leader = leader->summary();
   if (const auto t = state.trigger_counts()) {
     metrics::TriggerSummary ts;
@@ -315,6 +344,12 @@ metrics::Summary Stepper::Impl::summary() const {
     ts.saved_fraction = ts.periodic_messages > 0 ? 1.0 - static_cast<double>(ts.messages) / static_cast<double>(ts.periodic_messages) : 0.0;
     ts.mean_interval = t->intervals > 0 ? static_cast<double>(t->interval_sum) / static_cast<double>(t->intervals) : 0.0;
     ts.max_interval = t->interval_max;
+    if (s.settling_step && messages_at_candidate && messages_at_candidate->first == *s.settling_step) {
+      const std::int64_t periodic = (*s.settling_step + 1) * cons.graph().edge_count();
+      ts.messages_until_settled = messages_at_candidate->second;
+      ts.saved_until_settled =
+          periodic > 0 ? 1.0 - static_cast<double>(messages_at_candidate->second) / static_cast<double>(periodic) : 0.0;
+    }
     s.trigger = ts;
   }
   if (cons.order() == 2) {

@@ -83,6 +83,22 @@ TEST_CASE("a robot far from a target that stays put, and not coming closer, is s
   CHECK(t.distance()[1] == Approx(0.5));
 }
 
+TEST_CASE("a robot stuck for a while that then arrives is one stuck episode, not stuck at the end",
+          "[metrics][verdict]") {
+  ArrivalTracker t(2, 0.01, 2.0);
+  for (int k = 0; k <= 300; ++k) {
+    const double time = 0.05 * k;
+    // jammed 0.5 m away for 5 s (stuck from 2 s on), then it drives in by 10 s and stays
+    const double x = k < 100 ? 0.5 : std::max(0.0, 0.5 - 0.005 * (k - 100));
+    t.observe(0, time, x, 0.0, 0.0, 0.0);
+    t.observe(1, time, 0.0, 0.0, 0.0, 0.0);  // at its target throughout
+  }
+  CHECK(t.stuck().empty());
+  CHECK(t.stuck_episodes() == 1);
+  CHECK(physical_verdict(t) == PhysicalVerdict::settled);
+  CHECK(to_string(PhysicalVerdict::stuck) == "stuck at the end");
+}
+
 TEST_CASE("a robot still approaching is not stuck, only not at its target", "[metrics][verdict]") {
   ArrivalTracker t(1, 0.01, 2.0);
   for (int k = 0; k <= 100; ++k) t.observe(0, 0.05 * k, 2.0 - 0.01 * k, 0.0, 0.0, 0.0);

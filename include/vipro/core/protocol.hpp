@@ -39,6 +39,10 @@ struct RowRange {
 struct Delivered {
   const double* current = nullptr;   // x(k)                                                     (N)
   const double* delayed = nullptr;   // uniform delay: x(k - d); null under a per-link network   (N)
+  // uniform delay: the row the own term is read from, when the law reads one: x(k - d) (x̂(k - d)
+  // with event-triggered sending) for the full law, x̂(k) for the neighbor law with
+  // [protocol] own_term = "broadcast". Null: `delayed`                                         (N)
+  const double* own = nullptr;
   const double* held = nullptr;      // per-link network: the value link e holds                  (E)
   const double* held_own = nullptr;  // per-link network: the receiver's own value at that send   (E)
   const std::uint8_t* up = nullptr;  // switching topologies: 1 for the links that exist now; null: all (E)
@@ -56,6 +60,9 @@ struct ProtocolInputs {
   bool per_link = false;     // a per-link network delivers the values (held), not the row x(k - d)
   bool per_agent_gain = false;
   bool switching = false;    // links go up and down ([[network.schedule]])
+  // the neighbor law's own term is the agent's last broadcast x̂_i(k) (Delivered::own), not x_i(k):
+  // event-triggered sending with [protocol] own_term = "broadcast", under the uniform delay
+  bool own_broadcast = false;
 };
 
 class Protocol {

@@ -13,7 +13,12 @@
 //
 //   event-triggered sending (trigger = event): agent i broadcasts x_i(k) at k = 0 and whenever
 //     max_c |x_ic(k) - x̂_ic| > threshold(k), x̂_i its last broadcast; between broadcasts it sends
-//     nothing, and a neighbour uses x̂_j as of step k - d. Its own term stays its true state.
+//     nothing, and a neighbour uses x̂_j as of step k - d. The own term (own_term): "state", the
+//     default, is the neighbor law's x_i(k), its true state, so on an undirected graph the mean
+//     drifts by what the neighbours have not heard (docs/model.md); "broadcast" is x̂_i(k), what
+//     the neighbours last heard, so the updates sum to zero at d = 0. Under the uniform delay the
+//     full law's own term is x̂_i(k - d) either way (its updates sum to zero for every d); on a
+//     per-link network it is x_i at the held message's send step, and "broadcast" is refused.
 //
 // Saturation and the leader act on the row the law has just written, so every law, graph, gain and
 // network keeps them; the trigger changes what the neighbours hear (under the uniform delay a
@@ -51,6 +56,9 @@ enum class Trigger { periodic, event };
 
 enum class Law { first_order, second_order };
 
+// event-triggered sending: the own term of the neighbor law, x_i(k) (state) or x̂_i(k) (broadcast)
+enum class OwnTerm { state, broadcast };
+
 struct ProtocolDef {
   Law law = Law::first_order;
   double dt = 1.0;       // second order: T, the integration step (per protocol step)
@@ -62,6 +70,7 @@ struct ProtocolDef {
   double threshold = 0.0;              // c0 >= 0
   double threshold_decay_start = 0.0;  // c1 >= 0
   double threshold_decay_rate = 0.0;   // α >= 0, per step
+  OwnTerm own_term = OwnTerm::state;
 
   // state rows per coordinate: x only (1), or x and v (2)
   std::int32_t order() const { return law == Law::second_order ? 2 : 1; }
@@ -71,6 +80,7 @@ struct ProtocolDef {
   }
 
   bool event_triggered() const { return trigger == Trigger::event; }
+  bool own_broadcast() const { return event_triggered() && own_term == OwnTerm::broadcast; }
   double event_threshold(std::int64_t k) const;
 
   bool saturated() const { return max_step > 0.0; }

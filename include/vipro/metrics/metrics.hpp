@@ -78,7 +78,8 @@ struct PhysicalSummary {
   PhysicalVerdict verdict = PhysicalVerdict::settled;
   double at_target = 0.0;            // m: a robot this close to its target is at it
   double stuck_time = 0.0;           // s without approaching its target that makes a robot stuck
-  std::vector<std::int32_t> not_at_target, stuck;  // robot numbers
+  std::vector<std::int32_t> not_at_target, stuck;  // robot numbers; stuck: at the end of the run
+  std::int64_t stuck_episodes = 0;                  // times a robot became stuck over the run (may recover)
   std::vector<double> final_distance;               // m per robot, to its target at the end
   // robots.controller = "navigate": what the navigator did (navigation/navigator.hpp)
   struct Navigation {
@@ -131,7 +132,12 @@ struct TriggerSummary {
   std::int64_t broadcasts = 0;        // over steps 0..K, all N at step 0
   std::int64_t messages = 0;          // broadcasts times the sender's links
   std::int64_t periodic_messages = 0; // what sending every step would have sent: (K + 1) E
-  double saved_fraction = 0.0;        // 1 - messages / periodic_messages
+  double saved_fraction = 0.0;        // 1 - messages / periodic_messages, over the whole run
+  // up to the settling step S (none: the run did not settle): 1 - messages(0..S) / ((S + 1) E).
+  // After settling the agents barely move and stop broadcasting, which sending every step does
+  // not, so saved_fraction grows with the run's length; this one does not
+  std::optional<std::int64_t> messages_until_settled;
+  std::optional<double> saved_until_settled;
   double mean_interval = 0.0;         // steps between an agent's broadcasts (after step 0)
   std::int64_t max_interval = 0;
 };
@@ -141,6 +147,11 @@ struct VelocitySummary {
   double final_spread = 0.0;            // largest per-coordinate max_i v_i - min_i v_i at K
   std::vector<double> final_mean;       // mean v(K) per coordinate                        (D)
 };
+
+// Why a run ended: it ran every step, its state stopped being finite, or it was stopped before its
+// last step (a Python Simulation summarised, or finished, part-way)
+enum class RunEnd { completed, diverged, stopped };
+std::string_view to_string(RunEnd e);
 
 // Everything metrics.json reports about the consensus of one run.
 struct Summary {
@@ -157,11 +168,13 @@ struct Summary {
   std::vector<double> initial_mean;     // mean x(0) per coordinate           (D)
   std::vector<double> consensus_value;  // mean of the final state per coordinate (D)
   double drift = 0.0;              // largest |mean x(K) - mean x(0)| over coordinates
+  std::vector<double> coordinate_drift;  // |mean x_c(K) - mean x_c(0)| per coordinate (D)
   double final_disagreement = 0.0;
   std::optional<std::int64_t> convergence_step;  // first-hit
   std::optional<std::int64_t> settling_step;     // settled
   bool diverged = false;
   std::optional<std::int64_t> divergence_step;   // first k whose state was not finite
+  RunEnd end = RunEnd::completed;
   Verdict verdict = Verdict::settled;            // verdict.hpp
   std::optional<double> growth_rate;             // per step, of δ's envelope at the end (inf: from 0)
   std::int64_t growth_window = 0;                // steps per window of that measurement

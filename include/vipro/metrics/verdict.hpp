@@ -119,6 +119,9 @@ class ArrivalTracker {
   std::vector<std::int32_t> not_at_target() const;
   std::vector<std::int32_t> stuck() const;  // a subset of not_at_target
   std::span<const double> distance() const { return distance_; }
+  // times a robot went from not stuck to stuck, over every observation: a robot stuck for a while
+  // that then arrives counts here and not in stuck()
+  std::int64_t stuck_episodes() const { return episodes_; }
 
  private:
   struct Mark {  // the last approach: when, how far, where the target was
@@ -129,8 +132,11 @@ class ArrivalTracker {
   double now_ = 0.0;
   std::vector<double> distance_;  // (robots)
   std::vector<Mark> mark_;        // (robots)
+  std::vector<std::uint8_t> was_stuck_;  // at its previous observation   (robots)
+  std::int64_t episodes_ = 0;
 };
 
+// stuck: stuck at the end of the run ("stuck at the end"; a robot may get going again in a longer run)
 enum class PhysicalVerdict { settled, not_at_target, stuck };
 std::string_view to_string(PhysicalVerdict v);
 PhysicalVerdict physical_verdict(const ArrivalTracker& t);
