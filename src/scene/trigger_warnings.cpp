@@ -13,8 +13,9 @@ namespace vipro::scene::detail {
 
 namespace {
 
-// the lifted matrices the warning may build: larger models get no rate (a load must stay quick)
-constexpr double largest_lifted_rows = 2500.0;
+// the lifted matrices the warning may build: larger models get no rate (a load must stay quick: a
+// sweep loads its scene once per run)
+constexpr double largest_lifted_rows = 500.0;
 constexpr std::int32_t largest_spectrum = 500;
 
 // −ln ρ of the periodic law at the gain it has near agreement (constant: a; adaptive: a_min),
