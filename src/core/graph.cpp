@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "vipro/core/assert.hpp"
 #include "vipro/core/rng.hpp"
 
 namespace vipro::core {
@@ -28,6 +29,22 @@ void require_agents(std::string_view what, std::int32_t n, std::int32_t least) {
   if (n < least)
     throw GraphError(std::string(what) + " needs at least " + std::to_string(least) +
                      " agents, got " + std::to_string(n));
+}
+
+// The CSR of a generated topology, row by row: row(i, push) pushes receiver i's senders in the order
+// the sum takes them (ascending, but for the ring's [i-1, i+1]). Linear in the links, with no edge
+// list and no sort, so that a ring of 10^6 agents costs its two arrays and nothing more.
+template <class Row>
+std::pair<std::vector<std::int64_t>, std::vector<std::int32_t>> rows_of(std::int32_t n, std::int64_t links, Row row) {
+  std::vector<std::int64_t> offsets(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<std::int32_t> neighbours;
+  neighbours.reserve(static_cast<std::size_t>(links));
+  auto push = [&](std::int32_t j) { neighbours.push_back(j); };
+  for (std::int32_t i = 0; i < n; ++i) {
+    row(i, push);
+    offsets[static_cast<std::size_t>(i) + 1] = static_cast<std::int64_t>(neighbours.size());
+  }
+  return {std::move(offsets), std::move(neighbours)};
 }
 
 // undirected edge list -> both directions
@@ -59,34 +76,49 @@ Graph::Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology ki
     if (e.weight != 1.0) unit_weights_ = false;
   }
   for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
+  check_rows();
+}
+
+Graph::Graph(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours, Topology kind)
+    : offsets_(std::move(offsets)), neighbours_(std::move(neighbours)), weights_(neighbours_.size(), 1.0),
+      topology_(kind) {
+  check_rows();
+}
+
+void Graph::check_rows() const {
+  VIPRO_ASSERT(!offsets_.empty() && offsets_.front() == 0, "a graph's offsets start at 0");
+  VIPRO_ASSERT(offsets_.back() == static_cast<std::int64_t>(neighbours_.size()), "the last offset is the link count");
+  VIPRO_ASSERT(weights_.size() == neighbours_.size(), "one weight per link");
+  for (std::size_t i = 1; i < offsets_.size(); ++i) VIPRO_ASSERT(offsets_[i - 1] <= offsets_[i], "offsets rise");
+  for (std::int32_t j : neighbours_) VIPRO_ASSERT(j >= 0 && j < agents(), "a sender is an agent");
 }
 
 Graph Graph::ring(std::int32_t n) {
   require_agents("a ring", n, 3);
-  std::vector<Edge> half;
-  for (std::int32_t i = 0; i < n; ++i) half.push_back({i, (i + 1) % n, 1.0});
-  Graph g(n, mirrored(half), false, Topology::ring);
-  // the consensus kernel relies on row i being exactly [i-1, i+1] (mod n) in that order;
-  // ascending order gives [1, n-1] for agent 0 and [0, n-2] for agent n-1, so lay rows out by hand
-  for (std::int32_t i = 0; i < n; ++i) {
-    g.neighbours_[static_cast<std::size_t>(2 * i)] = (i + n - 1) % n;
-    g.neighbours_[static_cast<std::size_t>(2 * i + 1)] = (i + 1) % n;
-  }
-  return g;
+  // the consensus kernel relies on row i being exactly [i-1, i+1] (mod n) in that order
+  auto [offsets, neighbours] = rows_of(n, 2 * static_cast<std::int64_t>(n), [n](std::int32_t i, auto push) {
+    push((i + n - 1) % n);
+    push((i + 1) % n);
+  });
+  return Graph(std::move(offsets), std::move(neighbours), Topology::ring);
 }
 
 Graph Graph::path(std::int32_t n) {
   require_agents("a path", n, 2);
-  std::vector<Edge> half;
-  for (std::int32_t i = 0; i + 1 < n; ++i) half.push_back({i, i + 1, 1.0});
-  return Graph(n, mirrored(half), false, Topology::path);
+  auto [offsets, neighbours] = rows_of(n, 2 * (static_cast<std::int64_t>(n) - 1), [n](std::int32_t i, auto push) {
+    if (i > 0) push(i - 1);
+    if (i + 1 < n) push(i + 1);
+  });
+  return Graph(std::move(offsets), std::move(neighbours), Topology::path);
 }
 
 Graph Graph::star(std::int32_t n) {
   require_agents("a star", n, 2);
-  std::vector<Edge> half;
-  for (std::int32_t i = 1; i < n; ++i) half.push_back({0, i, 1.0});
-  return Graph(n, mirrored(half), false, Topology::star);
+  auto [offsets, neighbours] = rows_of(n, 2 * (static_cast<std::int64_t>(n) - 1), [n](std::int32_t i, auto push) {
+    if (i > 0) return push(0);
+    for (std::int32_t j = 1; j < n; ++j) push(j);
+  });
+  return Graph(std::move(offsets), std::move(neighbours), Topology::star);
 }
 
 Graph Graph::complete(std::int32_t n) {
@@ -94,10 +126,11 @@ Graph Graph::complete(std::int32_t n) {
   if (static_cast<std::int64_t>(n) * (n - 1) > (std::int64_t{1} << 31))
     throw GraphError("a complete graph of " + std::to_string(n) +
                      " agents has more than 2^31 links; use a sparser topology");
-  std::vector<Edge> half;
-  for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t j = i + 1; j < n; ++j) half.push_back({i, j, 1.0});
-  return Graph(n, mirrored(half), false, Topology::complete);
+  auto [offsets, neighbours] = rows_of(n, static_cast<std::int64_t>(n) * (n - 1), [n](std::int32_t i, auto push) {
+    for (std::int32_t j = 0; j < n; ++j)
+      if (j != i) push(j);
+  });
+  return Graph(std::move(offsets), std::move(neighbours), Topology::complete);
 }
 
 Graph Graph::disk(std::int32_t n) {
@@ -114,20 +147,22 @@ void Graph::assign_rows(std::span<const std::int64_t> offsets, std::span<const s
   weights_.resize(neighbours_.size(), 1.0);  // all ones: growing fills ones, shrinking keeps them
   directed_ = true;
   unit_weights_ = true;
+  check_rows();
 }
 
 Graph Graph::grid(std::int32_t rows, std::int32_t cols) {
   if (rows < 1 || cols < 1 || static_cast<std::int64_t>(rows) * cols < 2)
     throw GraphError("a grid needs rows >= 1, cols >= 1 and at least 2 agents, got " +
                      std::to_string(rows) + " x " + std::to_string(cols));
-  std::vector<Edge> half;
-  for (std::int32_t r = 0; r < rows; ++r)
-    for (std::int32_t c = 0; c < cols; ++c) {
-      const std::int32_t i = r * cols + c;
-      if (c + 1 < cols) half.push_back({i, i + 1, 1.0});
-      if (r + 1 < rows) half.push_back({i, i + cols, 1.0});
-    }
-  return Graph(rows * cols, mirrored(half), false, Topology::grid);
+  const std::int64_t links = 2 * (static_cast<std::int64_t>(rows) * (cols - 1) + static_cast<std::int64_t>(cols) * (rows - 1));
+  auto [offsets, neighbours] = rows_of(rows * cols, links, [rows, cols](std::int32_t i, auto push) {
+    const std::int32_t r = i / cols, c = i % cols;  // senders in ascending order: up, left, right, down
+    if (r > 0) push(i - cols);
+    if (c > 0) push(i - 1);
+    if (c + 1 < cols) push(i + 1);
+    if (r + 1 < rows) push(i + cols);
+  });
+  return Graph(std::move(offsets), std::move(neighbours), Topology::grid);
 }
 
 Graph Graph::erdos_renyi(std::int32_t n, double p, std::uint32_t seed, int max_tries) {

@@ -82,6 +82,9 @@ class Graph {
 
  private:
   Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind);
+  // a generated topology's rows, laid out directly (no edge list, no sort): unit weights, undirected
+  Graph(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours, Topology kind);
+  void check_rows() const;  // VIPRO_ASSERT the CSR invariants (debug builds)
 
   std::vector<std::int64_t> offsets_{0};
   std::vector<std::int32_t> neighbours_;

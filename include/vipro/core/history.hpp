@@ -18,6 +18,8 @@
 #include <span>
 #include <vector>
 
+#include "vipro/core/assert.hpp"
+
 namespace vipro::core {
 
 class History {
@@ -41,12 +43,16 @@ class History {
   // row k (k - H <= k <= the newest step); x(0) for k < 0
   const double* row(std::int64_t k) const {
     if (k < 0) return initial_;
+    VIPRO_ASSERT(k <= newest_ + 1 && k >= newest_ - depth_, "a history row is one of the last H + 1 (or the next)");
     return ring_[static_cast<std::size_t>(k % slots())];
   }
   double* row(std::int64_t k) { return const_cast<double*>(static_cast<const History&>(*this).row(k)); }
   const double* initial() const { return initial_; }
   // the row in slot s (0 <= s <= H), for loops that track slots by subtraction instead of k mod (H + 1)
-  const double* slot_row(std::int64_t s) const { return ring_[static_cast<std::size_t>(s)]; }
+  const double* slot_row(std::int64_t s) const {
+    VIPRO_ASSERT(s >= 0 && s < slots(), "a history slot is in 0..H");
+    return ring_[static_cast<std::size_t>(s)];
+  }
   // The step loop's accessors, which follow the newest row's slot instead of dividing by H + 1:
   // x(k), x(k - H) (x(0) while k < H), and where x(k+1) is written (the slot of x(k - H), or the
   // spare row); advance() then makes x(k+1) the newest row.
