@@ -53,7 +53,7 @@ vipro_layer(files SOURCES io/files.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
 vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
-vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp
+vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 

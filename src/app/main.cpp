@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "signals.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/core/link_network.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/version.hpp"
@@ -150,6 +151,9 @@ int main(int argc, char** argv) {
   } catch (const vipro::core::LinkLimit& e) {  // a disk's agents gathered beyond the memory limit
     std::fprintf(stderr, "vipro: %s\n", e.what());
     return failed;
+  } catch (const vipro::Stopped&) {  // SIGINT or SIGTERM before any output (a scene loading, a sweep planned)
+    std::fprintf(stderr, "interrupted: nothing was written\n");
+    return interrupted_exit;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "vipro: out of memory (lower the scene's size, or memory_limit_gib if it let this through)\n");
     return failed;

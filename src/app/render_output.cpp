@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "vipro/core/stop.hpp"
 #include "vipro/scene/error.hpp"
 
 namespace vipro::app {
@@ -89,6 +90,7 @@ RenderOutput::Status RenderOutput::finish(const fs::path& dir, std::string& note
   auto add = [&](const std::string& line) { note += (note.empty() ? "" : "\n") + line; };
   if (encoder_) {
     result_ = encoder_->finish();
+    if (result_.interrupted) throw Stopped();  // ffmpeg was killed: the run unwinds, exit 130
     if (!result_.notice.empty()) add("note: " + result_.notice);
     if (!result_.error.empty()) {
       add(result_.error);
@@ -98,8 +100,11 @@ RenderOutput::Status RenderOutput::finish(const fs::path& dir, std::string& note
   if (!font_.has_truetype())
     add("note: DejaVu Sans not found (fonts-dejavu-core): text uses a built-in stroke font");
   if (series_) {
+    stop::throw_if_requested();  // and between the figures (figure::write)
     try {
       figures_written_ = write_figures(series_->series(), model_.render, dir);
+    } catch (const Stopped&) {
+      throw;
     } catch (const std::exception& e) {
       add(e.what());
       status = Status::incomplete;

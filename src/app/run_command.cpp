@@ -11,6 +11,7 @@
 #include "render_output.hpp"
 #include "vipro/figure/run_figures.hpp"
 #include "signals.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -292,6 +293,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
+    stop::throw_if_requested();  // the last moment a signal can leave dir as it was: then one rename
     fs::path kept = dir;
     if (rendered == RenderOutput::Status::incomplete) {  // the earlier outputs stay; this run's beside them
       kept = folder.keep_incomplete();
@@ -326,6 +328,11 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     outcome.render_note = render_note;
     outcome.kept = kept;
     outcome.exit_code = judgement.pass && !render_failed ? ok : failed;
+    return outcome;
+  } catch (const Stopped&) {  // after the last step: while the video, the figures or the files were written
+    std::fprintf(stderr, "interrupted after the last step, while the outputs were written: this run's outputs were "
+                 "removed, %s is as it was\n", dir.c_str());
+    outcome.exit_code = interrupted_exit;
     return outcome;
   } catch (const io::OutputError& e) {  // a write failed: name the file where the user will look for it
     std::string message = e.what();

@@ -4,6 +4,8 @@
 
 #include <csignal>
 
+#include "vipro/core/stop.hpp"
+
 namespace vipro::app {
 
 namespace {
@@ -23,6 +25,7 @@ void catch_stop_signals() {
   stop_requested = 0;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  stop::install(&interrupted);  // the libraries' long work (a random graph, the ffmpeg pipe) asks it too
 }
 
 bool interrupted() { return stop_requested != 0; }

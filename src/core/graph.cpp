@@ -5,6 +5,7 @@
 #include <string>
 
 #include "vipro/core/rng.hpp"
+#include "vipro/core/stop.hpp"
 
 namespace vipro::core {
 
@@ -137,11 +138,14 @@ Graph Graph::erdos_renyi(std::int32_t n, double p, std::uint32_t seed, int max_t
     throw GraphError("a random graph of " + std::to_string(n) +
                      " agents needs more than 2^31 draws; use a grid or a custom edge list");
   NumpyRandom rng(seed);
+  // a tiny p with a huge max_tries redraws for hours: the stop check between rows ends it
   for (int attempt = 0; attempt < max_tries; ++attempt) {
     std::vector<Edge> half;
-    for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t i = 0; i < n; ++i) {
+      stop::throw_if_requested();
       for (std::int32_t j = i + 1; j < n; ++j)
         if (rng.sample() < p) half.push_back({i, j, 1.0});
+    }
     Graph g(n, mirrored(half), false, Topology::random);
     if (g.connected()) return g;
   }

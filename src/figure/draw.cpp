@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "content.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/io/files.hpp"
 
 namespace vipro::figure {
@@ -289,6 +290,7 @@ void write(const std::vector<Output>& outputs, const std::vector<Format>& format
     for (Format format : formats) {
       std::filesystem::path file = o.stem;
       file += std::string(".") + extension(format);
+      stop::throw_if_requested();  // between figures: a signal while they are drawn writes none of them
       files.emplace_back(std::move(file), draw(o.figure, format, page));
     }
   for (const auto& [file, bytes] : files) {

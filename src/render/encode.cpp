@@ -1,26 +1,22 @@
 #include "vipro/render/encode.hpp"
 
 #include <png.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <pthread.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <cerrno>
 #include <condition_variable>
-#include <pthread.h>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <deque>
-
-#include "vipro/io/files.hpp"
 #include <functional>
 #include <mutex>
 #include <thread>
 
-extern char** environ;
+#include "ffmpeg_pipe.hpp"
+#include "vipro/core/stop.hpp"
+#include "vipro/io/files.hpp"
 
 namespace vipro::render {
 
@@ -108,6 +104,7 @@ struct Encoder::Sink {
   static constexpr std::size_t capacity = 4;
   bool closing = false;
   std::string error;
+  bool stopped = false;  // asked to stop (vipro/core/stop.hpp): error is "interrupted"
   std::int64_t count = 0;
   std::function<void(const Image&, std::int64_t)> consume;
   std::function<void()> close;  // after the last frame (and on error)
@@ -134,6 +131,9 @@ struct Encoder::Sink {
         if (error.empty()) {
           try {
             consume(*img, count++);
+          } catch (const Stopped& e) {
+            std::lock_guard lock(m);
+            error = e.what(), stopped = true;
           } catch (const std::exception& e) {
             std::lock_guard lock(m);
             error = e.what();
@@ -142,6 +142,9 @@ struct Encoder::Sink {
       }
       try {
         if (close) close();
+      } catch (const Stopped& e) {
+        if (error.empty()) error = e.what();
+        stopped = true;
       } catch (const std::exception& e) {
         if (error.empty()) error = e.what();
       }
@@ -162,85 +165,6 @@ struct Encoder::Sink {
     if (thread.joinable()) thread.join();
   }
 };
-
-namespace {
-
-// ffmpeg fed raw RGB frames through a pipe, writing the video under a fresh temporary name that is
-// renamed onto video.mp4 only when ffmpeg exits 0 (its stderr goes to DIR/.ffmpeg.log)
-class FfmpegPipe {
- public:
-  FfmpegPipe(const fs::path& dir, const RenderDef& def, fs::path ffmpeg)
-      : def_(def), ffmpeg_(std::move(ffmpeg)), temp_(dir / "video.mp4"), log_(dir / ".ffmpeg.log") {
-    ::close(temp_.take_descriptor());  // ffmpeg opens the name itself
-  }
-  void write(const Image& img) {
-    if (pid_ < 0) start(img.width, img.height);  // the first frame gives the size
-    const std::uint8_t* data = img.rgb.data();
-    std::size_t left = img.rgb.size();
-    while (left > 0) {
-      const ssize_t w = ::write(fd_, data, left);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) throw std::runtime_error("video: ffmpeg stopped taking frames (see " + log_.string() + ")");
-      data += w;
-      left -= static_cast<std::size_t>(w);
-    }
-  }
-  void close() {
-    if (pid_ < 0) return;
-    ::close(fd_);
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      temp_.discard();
-      throw std::runtime_error("video: ffmpeg failed (exit " + std::to_string(WEXITSTATUS(status)) + "; see " +
-                               log_.string() + ")");
-    }
-    temp_.commit();
-    std::error_code ec;
-    fs::remove(log_, ec);
-  }
-
- private:
-  void start(std::int32_t width, std::int32_t height) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("video: cannot create a pipe to ffmpeg");
-    const std::string size = std::to_string(width) + "x" + std::to_string(height);
-    const std::string fps = std::to_string(def_.fps), crf = std::to_string(def_.video_crf);
-    std::vector<std::string> args = {ffmpeg_.string(), "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
-                                     "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps,
-                                     "-i", "pipe:0", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                     "-c:v", "libx264", "-preset", def_.video_preset, "-crf", crf,
-                                     "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
-                                     temp_.temp().string()};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);
-    posix_spawn_file_actions_addclose(&fa, fds[1]);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, args[0].c_str(), &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    ::close(fds[0]);
-    if (rc != 0) {
-      ::close(fds[1]);
-      pid_ = -1;
-      throw std::runtime_error("video: cannot start ffmpeg: " + std::string(std::strerror(rc)));
-    }
-    fd_ = fds[1];
-  }
-
-  RenderDef def_;
-  fs::path ffmpeg_;
-  io::TempPath temp_;
-  fs::path log_;
-  int fd_ = -1;
-  pid_t pid_ = -1;
-};
-
-}  // namespace
 
 Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool video) {
   if (frames) {
@@ -282,6 +206,7 @@ EncodeResult Encoder::finish() {
   const std::string earlier = result_.error;  // found before any frame (no ffmpeg)
   for (auto& s : sinks_) {
     s->join();
+    if (s->stopped) result_.interrupted = true;
     if (!s->error.empty()) result_.failed = true;
     if (result_.error.empty() && !s->error.empty()) result_.error = s->error;
   }

@@ -20,6 +20,7 @@
 #include "vipro/physics/layout.hpp"
 #include "sections.hpp"
 #include "vipro/core/rng.hpp"
+#include "vipro/core/stop.hpp"
 
 namespace vipro::scene {
 
@@ -249,7 +250,9 @@ Model load_string(std::string_view text, const std::string& source_name,
                      static_cast<std::int64_t>(e.source().begin.column),
                      "not valid TOML: " + std::string(e.description()));
   }
-  return build(root, source_name, default_name(source_name), overrides);
+  Model model = build(root, source_name, default_name(source_name), overrides);
+  stop::throw_if_requested();  // a signal while loading ends the command before it writes anything
+  return model;
 }
 
 Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
@@ -257,7 +260,9 @@ Model load_file(const fs::path& path, const std::vector<std::string>& overrides)
 }
 
 Model load_default(const std::vector<std::string>& overrides) {
-  return build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+  Model model = build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+  stop::throw_if_requested();
+  return model;
 }
 
 std::optional<Model> reseed(const Model& m, std::uint32_t seed) {

@@ -54,6 +54,18 @@ TEST_CASE("plan: lists, ranges and counts; the last key varies fastest", "[sweep
   CHECK_THROWS_WITH(expand_values("0:8:step=x", "w", 0), Catch::Contains("LO:HI:step=S"));
 }
 
+TEST_CASE("plan: lists are made on demand, and the run count is checked from their lengths", "[sweep]") {
+  const Plan p = make_plan({"seed=0:9999999", "gain.value=0.5:1.5:step=0.25"});
+  CHECK(p.runs == 50'000'000);
+  CHECK(p.values[0].is_range());
+  CHECK(p.values[0].size() == 10'000'000);
+  CHECK(p.assignment(p.runs - 1) == std::vector<std::string>{"9999999", "1.5"});
+  CHECK(p.assignment(7) == std::vector<std::string>{"1", "1"});
+  CHECK_FALSE(make_plan({"seed=3,1,3"}).values[0].is_range());
+  // 10^14 runs: refused from the lengths, before 2 x 10^7 values would be made (a 2 GB plan before)
+  CHECK_THROWS_WITH(make_plan({"seed=0:9999999", "network.delay=0:9999999"}), Catch::Contains("more than 10^8 runs"));
+}
+
 TEST_CASE("plan: bad lists are refused at their position", "[sweep]") {
   CHECK_THROWS_AS(make_plan({"seed"}), vipro::InputError);
   CHECK_THROWS_AS(make_plan({"seed=1,,2"}), vipro::InputError);

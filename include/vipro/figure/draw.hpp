@@ -47,7 +47,8 @@ std::string draw(const Figure& f, Format format, const Page& page, Layout* layou
 // `stem` + ".png" / ".svg" / ".pdf" for each format, each written atomically
 void write(const Figure& f, const std::filesystem::path& stem, const std::vector<Format>& formats, const Page& page);
 // several figures: all drawn before any file is touched (a drawing that fails writes nothing), then
-// each written atomically
+// each written atomically; the stop check (vipro/core/stop.hpp) is asked before each drawing
+// and throws Stopped
 struct Output {
   Figure figure;
   std::filesystem::path stem;

@@ -32,6 +32,7 @@ struct EncodeResult {
   bool video = false;             // video.mp4 was written
   std::string error;              // the first error of any sink ("" if none)
   bool failed = false;            // a sink failed part-way (not: no ffmpeg to start with)
+  bool interrupted = false;       // a sink was asked to stop (vipro/core/stop.hpp); ffmpeg was killed
   std::string notice;             // e.g. "ffmpeg not found: PNG frames only"
 };
 

@@ -4,7 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <set>
 #include <sstream>
+
+#include "vipro/core/stop.hpp"
 
 namespace vipro::app::sweep {
 
@@ -50,15 +54,32 @@ scene::Model Models::model_for(const std::vector<std::string>& values) {
   return again ? std::move(*again) : load(values);
 }
 
+// the values of key k that validation parses: each distinct value once; of a range of seeds, when
+// the scene's graph does not depend on the seed, only its two ends (a seed then only redraws x(0)
+// and the links' draws, so every whole number between two valid seeds is one too)
+std::vector<std::string> Models::values_to_check(std::size_t k, const scene::Model* first_seed_model) const {
+  const ValueList& list = plan_.values[k];
+  if (list.is_range() && first_seed_model && !first_seed_model->graph_uses_seed)
+    return {list[list.size() - 1]};  // the first end is first_seed_model's
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    stop::throw_if_requested();  // 10^7 seeds of a random graph are 10^7 graphs to draw
+    std::string v = list[i];
+    if (seen.insert(v).second) out.push_back(std::move(v));
+  }
+  return out;
+}
+
 void Models::validate_each_value() const {
   // the value goes in as the last override; an error there is the --vary's, and says so
   const std::string label = "--set[" + std::to_string(base_.size() + 1) + "]";
-  for (std::size_t k = 0; k < plan_.keys.size(); ++k)
-    for (const std::string& v : plan_.values[k]) {
+  for (std::size_t k = 0; k < plan_.keys.size(); ++k) {
+    auto check = [&](const std::string& v) {
       std::vector<std::string> sets = base_;
       sets.push_back(plan_.keys[k] + "=" + v);
       try {
-        parse(sets);
+        return parse(sets);  // asks the stop check when done (scene::load_string)
       } catch (const InputError& e) {
         if (e.file().rfind(label, 0) != 0) throw;
         std::string why = e.message();
@@ -69,7 +90,11 @@ void Models::validate_each_value() const {
                  plan_.keys[k] + "=0:80:step=10)";
         throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0, why);
       }
-    }
+    };
+    std::optional<scene::Model> first_seed;
+    if (static_cast<std::int64_t>(k) == seed_index_) first_seed = check(plan_.values[k][0]);
+    for (const std::string& v : values_to_check(k, first_seed ? &*first_seed : nullptr)) check(v);
+  }
 }
 
 }  // namespace vipro::app::sweep

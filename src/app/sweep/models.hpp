@@ -20,13 +20,15 @@ class Models {
   Models(const std::string& scene, std::vector<std::string> base_overrides, const Plan& plan);
   scene::Model load(const std::vector<std::string>& values) const;  // parsed from scratch
   scene::Model model_for(const std::vector<std::string>& values);  // cached parse, reseeded
-  // every listed value parsed once, alone, so a bad value is reported before any run
+  // every distinct listed value parsed once, alone, so a bad value is reported before any run (a
+  // range of seeds that only redraw x(0): its ends); Stopped when asked to stop
   void validate_each_value() const;
   const std::string& text() const { return text_; }      // the scene file's text ("" for the default)
   const std::string& source() const { return source_; }
 
  private:
   scene::Model parse(const std::vector<std::string>& sets) const;  // the scene with these overrides
+  std::vector<std::string> values_to_check(std::size_t k, const scene::Model* first_seed_model) const;
   std::string text_, source_;
   bool default_scene_;
   std::vector<std::string> base_;

@@ -9,63 +9,85 @@
 
 namespace vipro::app::sweep {
 
-namespace {
-
-// LO, LO + S, LO + 2S, ... up to HI (within a millionth of a step, so 0:1:step=0.1 ends at 1);
-// each value LO + i S, not a running sum; whole numbers print as such
-std::vector<std::string> stepped(double lo, double hi, double step) {
-  std::vector<std::string> out;
-  const double count = std::floor((hi - lo) / step * (1.0 + 1e-12) + 1e-6);
-  const bool whole = lo == std::floor(lo) && step == std::floor(step);
-  for (long long i = 0; i <= static_cast<long long>(count); ++i) {
-    const double v = lo + static_cast<double>(i) * step;
-    if (whole) {
-      out.push_back(std::to_string(static_cast<long long>(v)));
-    } else {
-      std::string s;
-      io::append_number(s, v);
-      out.push_back(s);
-    }
-  }
-  return out;
+ValueList ValueList::listed(std::vector<std::string> items) {
+  ValueList v;
+  v.items_ = std::move(items);
+  return v;
 }
 
-}  // namespace
+ValueList ValueList::counted(long long lo, long long hi) {
+  ValueList v;
+  v.kind_ = Kind::counted;
+  v.lo_ = static_cast<double>(lo), v.count_ = hi - lo + 1;
+  return v;
+}
 
-std::vector<std::string> expand_values(const std::string& list, const std::string& where, std::size_t offset) {
-  std::vector<std::string> out;
+ValueList ValueList::stepped(double lo, double step, std::int64_t count) {
+  ValueList v;
+  v.kind_ = Kind::stepped;
+  v.lo_ = lo, v.step_ = step, v.count_ = count;
+  return v;
+}
+
+ValueList ValueList::spaced(double lo, double hi, std::int64_t count) {
+  ValueList v;
+  v.kind_ = Kind::spaced;
+  v.lo_ = lo, v.hi_ = hi, v.count_ = count;
+  return v;
+}
+
+std::size_t ValueList::size() const {
+  return kind_ == Kind::listed ? items_.size() : static_cast<std::size_t>(count_);
+}
+
+// each value from its index (LO + i S, not a running sum); whole numbers print as such
+std::string ValueList::operator[](std::size_t i) const {
+  const auto at = static_cast<double>(i);
+  std::string s;
+  switch (kind_) {
+    case Kind::listed: return items_[i];
+    case Kind::counted: return std::to_string(static_cast<long long>(lo_) + static_cast<long long>(i));
+    case Kind::stepped: {
+      const double v = lo_ + at * step_;
+      if (lo_ == std::floor(lo_) && step_ == std::floor(step_)) return std::to_string(static_cast<long long>(v));
+      io::append_number(s, v);
+      return s;
+    }
+    case Kind::spaced:
+      io::append_number(s, count_ == 1 ? lo_ : lo_ + (hi_ - lo_) * at / static_cast<double>(count_ - 1));
+      return s;
+  }
+  return s;
+}
+
+ValueList value_list(const std::string& list, const std::string& where, std::size_t offset) {
   if (list.find(':') != std::string::npos && list.find(',') == std::string::npos && list.find('[') == std::string::npos) {
     double lo = 0, hi = 0, step = 0;
     long long n = 0;
     char tail = 0;
     int used = 0;
-    // LO:HI:step=S, the values a step S apart
+    // LO:HI:step=S, the values a step S apart up to HI (within a millionth of a step, so
+    // 0:1:step=0.1 ends at 1)
     if (std::sscanf(list.c_str(), "%lf:%lf:step=%lf%n", &lo, &hi, &step, &used) == 3 &&
         used == static_cast<int>(list.size())) {
       if (!(step > 0.0) || !std::isfinite(lo) || !std::isfinite(hi) || hi < lo || (hi - lo) / step > 1e7)
         throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
                          "LO:HI:step=S needs LO <= HI and a step S > 0 that gives at most 10^7 values");
-      return stepped(lo, hi, step);
+      const double last = std::floor((hi - lo) / step * (1.0 + 1e-12) + 1e-6);
+      return ValueList::stepped(lo, step, static_cast<std::int64_t>(last) + 1);
     }
     const bool named = std::sscanf(list.c_str(), "%lf:%lf:n=%lld%n", &lo, &hi, &n, &used) == 3 &&
                        used == static_cast<int>(list.size());
     const int got = named ? 3 : std::sscanf(list.c_str(), "%lf:%lf:%lld%c", &lo, &hi, &n, &tail);
-    if (got == 2 && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7) {
-      for (long long v = static_cast<long long>(lo); v <= static_cast<long long>(hi); ++v) out.push_back(std::to_string(v));
-      return out;
-    }
-    if (got == 3 && n >= 1 && n <= 10'000'000 && hi >= lo && std::isfinite(lo) && std::isfinite(hi)) {
-      for (long long i = 0; i < n; ++i) {
-        std::string s;
-        io::append_number(s, n == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
-        out.push_back(s);
-      }
-      return out;
-    }
+    if (got == 2 && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7)
+      return ValueList::counted(static_cast<long long>(lo), static_cast<long long>(hi));
+    if (got == 3 && n >= 1 && n <= 10'000'000 && hi >= lo && std::isfinite(lo) && std::isfinite(hi))
+      return ValueList::spaced(lo, hi, n);
     throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
                      "expected LO:HI (whole numbers, inclusive), LO:HI:step=S (a step S apart), LO:HI:N or "
                      "LO:HI:n=N (N values, evenly spaced), or a comma-separated list");
   }
+  std::vector<std::string> out;
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
@@ -75,6 +97,13 @@ std::vector<std::string> expand_values(const std::string& list, const std::strin
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
+  return ValueList::listed(std::move(out));
+}
+
+std::vector<std::string> expand_values(const std::string& list, const std::string& where, std::size_t offset) {
+  const ValueList values = value_list(list, where, offset);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < values.size(); ++i) out.push_back(values[i]);
   return out;
 }
 
@@ -90,7 +119,7 @@ Plan make_plan(const std::vector<std::string>& vary) {
       throw InputError(where, 1, 1, "the key '" + key + "' is varied twice");
     p.keys.push_back(key);
     p.spellings.push_back(v.substr(eq + 1));
-    p.values.push_back(expand_values(v.substr(eq + 1), where, eq + 1));
+    p.values.push_back(value_list(v.substr(eq + 1), where, eq + 1));
   }
   p.runs = 1;
   for (const auto& vals : p.values) {

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "vipro/core/stop.hpp"
+
 namespace vipro::app::sweep {
 
 OrderedPool::OrderedPool(int threads, const Dealing& dealing, std::int64_t runs, Job job, std::function<bool()> stop)
@@ -22,6 +24,9 @@ void OrderedPool::work() {
       Record r = job_(run);
       std::lock_guard lock(m_);
       done_.emplace(run, std::move(r));
+    } catch (const Stopped&) {  // a run's scene stopped loading: the sweep is interrupted, not failed
+      halt_ = true;
+      return;
     } catch (const std::exception& e) {
       std::lock_guard lock(m_);
       if (failure_.empty()) failure_ = "run " + std::to_string(run) + ": " + e.what();
