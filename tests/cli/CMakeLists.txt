@@ -286,3 +286,12 @@ vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOU
 vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --set physics.enabled=false
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")
+
+# SIGINT and SIGTERM at each phase (docs/outputs.md, "Interrupts"); the fake ffmpeg of
+# slow-ffmpeg/ holds a phase open and says when it is in it
+foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-validate)
+  add_test(NAME "cli: interrupt: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupts.sh $<TARGET_FILE:vipro> ${cli_work}
+      ${CMAKE_CURRENT_SOURCE_DIR}/slow-ffmpeg ${case})
+  set_tests_properties("cli: interrupt: ${case}" PROPERTIES SKIP_RETURN_CODE 77 LABELS interrupt)
+endforeach()
