@@ -91,8 +91,9 @@ std::vector<double> map_cells(const scene::Model& m, const analysis::Spectrum& s
   return rho;
 }
 
+// own_signals: SIGINT/SIGTERM are the command's (not Python's), and exit at once until the writing
 void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Range& gain, const Range& delay,
-               const fs::path& dir) {
+               const fs::path& dir, bool own_signals) {
   const core::UpdateRule rule = m.consensus.def().rule;
   const std::vector<double> rho = map_cells(m, spec, gain, delay);
   std::string csv = "gain,delay,rho\n";
@@ -103,11 +104,14 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
       io::append_number(csv, rho[static_cast<std::size_t>(j) * static_cast<std::size_t>(gain.count) + static_cast<std::size_t>(i)]);
       csv += '\n';
     }
-  io::write_file(dir / "stability.csv", csv);
-
   const figure::Figure map = figure::stability_map(m.name, rule == core::UpdateRule::neighbor ? "neighbor model" : "full model",
                                                    {gain.lo, gain.hi, gain.count}, {delay.lo, delay.hi, delay.count}, rho);
+  // from here a signal is a flag again (an exit at once would leave a temporary file), and the figure
+  // goes first: it is drawn before any file is written, so a signal while it is drawn ends the
+  // command with Stopped before stability.csv is replaced
+  if (own_signals) catch_stop_signals();
   figure::write(map, dir / "stability", m.render.figure_formats, figure_page(m.render));
+  io::write_file(dir / "stability.csv", csv);
 }
 
 // about a minute of Aberth sweeps on the modes' polynomials at this delay
@@ -306,7 +310,7 @@ int analyze_command(const AnalyzeOptions& o) {
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];
     stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
     io::ensure_directory(dir);
-    write_map(m, spec, gr, dr, dir);
+    write_map(m, spec, gr, dr, dir, !o.json_out);
     txt << "  map         " << (dir / "stability.csv").string() << ", " << figure_files(dir / "stability", m.render.figure_formats) << "\n";
     j["map"] = {{"csv", (dir / "stability.csv").string()}};
     for (figure::Format f : m.render.figure_formats)

@@ -91,7 +91,9 @@ int check_command(const CheckOptions& o) {
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
                    c.actual.c_str());
   if (!o.figures.empty()) {
-    // all runs side by side, laid out for their number
+    // all runs side by side, laid out for their number; from here a signal is a flag again (an exit
+    // at once would leave a temporary file), asked before each drawing (figure::write)
+    catch_stop_signals();
     io::ensure_directory(o.figures);
     figure::Page page;
     const figure::Figure fig = figure::check_figure(series, figure::Style{}, page);

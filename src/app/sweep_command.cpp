@@ -22,6 +22,7 @@
 #include "sweep/record.hpp"
 #include "sweep/resume.hpp"
 #include "sweep/summary.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -37,6 +38,13 @@ namespace fs = std::filesystem;
 namespace {
 
 using sweep::Record;
+
+// SIGINT / SIGTERM inside a run: a long run ends at its next step (the pool takes Stopped as the
+// sweep's interrupt), instead of holding the sweep until it is done
+class StopWatch final : public sim::StepObserver {
+ public:
+  void on_step(const sim::StepView&) override { stop::throw_if_requested(); }
+};
 
 #if VIPRO_HAVE_MPI
 constexpr int tag_row = 1, tag_failure = 2;
@@ -197,7 +205,9 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   sweep::OrderedPool pool(jobs, dealing, plan.runs, [&](std::int64_t run) {
     auto values = plan.assignment(run);
     const scene::Model model = models.model_for(values);
-    return sweep::from_run(run, std::move(values), sim::run(model), model.expect, physics);
+    StopWatch watch;
+    sim::StepObserver* observers[] = {&watch};
+    return sweep::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
   }, [] { return interrupted(); });
 #if VIPRO_HAVE_MPI
   if (ranks.mpi && !writer) return send_rows(pool, dealing, plan.runs);

@@ -289,7 +289,7 @@ vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01
 
 # SIGINT and SIGTERM at each phase (docs/outputs.md, "Interrupts"); the fake ffmpeg of
 # slow-ffmpeg/ holds a phase open and says when it is in it
-foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-validate)
+foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-long-run sweep-validate)
   add_test(NAME "cli: interrupt: ${case}"
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupts.sh $<TARGET_FILE:vipro> ${cli_work}
       ${CMAKE_CURRENT_SOURCE_DIR}/slow-ffmpeg ${case})

@@ -153,6 +153,14 @@ sweep-seeds)  # --vary seed=0:9999999: the runs start at once, and SIGTERM keeps
   signal_and_wait TERM "$pid"
   grep -q "interrupted: [0-9]* of 10000000 runs are in .*--resume continues" "$work.err" || fail "no message about the kept rows"
   echo "10^7 seeds validated by their ends: the runs started; SIGTERM: exit 130, rows kept" ;;
+sweep-long-run)  # SIGTERM while a sweep's run of 10^8 steps is in progress: it ends at its next step
+  "$vipro" sweep "$(dirname "$0")/../../scenes/paper/01-constant-d00.toml" --set physics.enabled=false \
+    --set steps=100000000 --vary seed=1:2 --jobs 1 --out "$work/s.csv" > /dev/null 2> "$work.err" &
+  pid=$!
+  wait_file "$work/s.csv.partial"
+  signal_and_wait TERM "$pid"
+  grep -q "interrupted: 0 of 2 runs are in .*--resume continues" "$work.err" || fail "no message about the kept rows"
+  echo "SIGTERM inside a run of 10^8 steps: exit 130, the sweep resumable" ;;
 sweep-validate)  # SIGTERM while 10^7 seeds of a random graph are validated (a graph each)
   "$vipro" sweep --set physics.enabled=false --set network.topology=random --vary seed=0:9999999 --jobs 1 \
     --out "$work/s.csv" > /dev/null 2> "$work.err" &
