@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
                "vipro"};
   cli.set_version_flag("--version", std::string("vipro ") + vipro::version);
   cli.require_subcommand(1);
-  cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input, 130 interrupted.\n"
+  cli.footer("Exit codes: 0 success, 1 an expectation or the run failed, 2 bad input.\n"
              "Scene keys and outputs: see README.md.");
 
   RunOptions run;

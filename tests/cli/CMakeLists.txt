@@ -249,6 +249,16 @@ foreach(case interrupted stale foreign concurrent root killed file-limit planted
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/output_transaction.sh $<TARGET_FILE:vipro> ${cli_work} ${case})
 endforeach()
 
+# SIGINT and SIGTERM at each phase (docs/outputs.md, "Interrupts"); the fake ffmpeg of
+# slow-ffmpeg/ holds a phase open and says when it is in it
+foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-long-run sweep-validate)
+  add_test(NAME "cli: interrupt: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupts.sh $<TARGET_FILE:vipro> ${cli_work}
+      ${CMAKE_CURRENT_SOURCE_DIR}/slow-ffmpeg ${case})
+  set_tests_properties("cli: interrupt: ${case}" PROPERTIES SKIP_RETURN_CODE 77)
+  set_property(TEST "cli: interrupt: ${case}" APPEND PROPERTY LABELS interrupt)
+endforeach()
+
 # small inputs that used to hang, crash or surprise (issue 13, item 7)
 vipro_cli("a device is not a scene file" ARGS run /dev/zero --out ${cli_work}/dev-zero
   EXIT 2 STDERR "/dev/zero: is not a regular file, expected a scene file" ABSENT ${cli_work}/dev-zero)
@@ -287,11 +297,3 @@ vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")
 
-# SIGINT and SIGTERM at each phase (docs/outputs.md, "Interrupts"); the fake ffmpeg of
-# slow-ffmpeg/ holds a phase open and says when it is in it
-foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-long-run sweep-validate)
-  add_test(NAME "cli: interrupt: ${case}"
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupts.sh $<TARGET_FILE:vipro> ${cli_work}
-      ${CMAKE_CURRENT_SOURCE_DIR}/slow-ffmpeg ${case})
-  set_tests_properties("cli: interrupt: ${case}" PROPERTIES SKIP_RETURN_CODE 77 LABELS interrupt)
-endforeach()
