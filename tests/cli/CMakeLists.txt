@@ -296,4 +296,3 @@ vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOU
 vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --set physics.enabled=false
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")
-
