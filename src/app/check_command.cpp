@@ -92,7 +92,9 @@ int check_command(const CheckOptions& o) {
       std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
                    c.actual.c_str());
   if (!o.figures.empty()) {
-    // all runs side by side, laid out for their number
+    // all runs side by side, laid out for their number; from here a signal is a flag again (an exit
+    // at once would leave a temporary file), asked before each drawing (figure::write)
+    catch_stop_signals();
     std::vector<std::string> names;
     for (figure::Format f : formats) names.push_back(std::string("check.") + figure::extension(f));
     io::FolderAdditions additions(o.figures, std::move(names));

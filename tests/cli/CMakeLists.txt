@@ -275,6 +275,16 @@ foreach(case frames kind tmp no-manifest manifest-escape rerun during read-only 
       ${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg)
 endforeach()
 
+# SIGINT and SIGTERM at each phase (docs/outputs.md, "Interrupts"); the fake ffmpeg of
+# slow-ffmpeg/ holds a phase open and says when it is in it
+foreach(case encoding ctrl-c stuck figures load sweep-count sweep-seeds sweep-long-run sweep-validate)
+  add_test(NAME "cli: interrupt: ${case}"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupts.sh $<TARGET_FILE:vipro> ${cli_work}
+      ${CMAKE_CURRENT_SOURCE_DIR}/slow-ffmpeg ${case})
+  set_tests_properties("cli: interrupt: ${case}" PROPERTIES SKIP_RETURN_CODE 77)
+  set_property(TEST "cli: interrupt: ${case}" APPEND PROPERTY LABELS interrupt)
+endforeach()
+
 # small inputs that used to hang, crash or surprise (issue 13, item 7)
 vipro_cli("a device is not a scene file" ARGS run /dev/zero --out ${cli_work}/dev-zero
   EXIT 2 STDERR "/dev/zero: is not a regular file, expected a scene file" ABSENT ${cli_work}/dev-zero)
