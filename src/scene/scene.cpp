@@ -283,11 +283,14 @@ Model load_default(const std::vector<std::string>& overrides) {
 }
 
 std::optional<Model> reseed(const Model& m, std::uint32_t seed) {
-  if (m.graph_uses_seed) return std::nullopt;
+  // the links' draws (per-link delays drawn at load, loss, jitter, fading) follow the seed when
+  // network.link_seed is not given: the scene is loaded again, as for a graph drawn from the seed
+  if (m.graph_uses_seed || m.links_use_seed) return std::nullopt;
   core::ConsensusDef def = m.consensus.def();
   if (m.initial_drawn) core::NumpyRandom(seed).uniform(m.initial_low, m.initial_high, def.initial);
   Model out = m;  // everything but the seed and what it draws is the same scene
   out.seed = seed;
+  out.physics.sensing.seed = seed;  // the sensing and wheel noise are draws of the scene's seed
   out.consensus = core::Consensus(std::move(def));
   return out;
 }

@@ -342,3 +342,8 @@ add_test(NAME "cli: .ci/run calls the README's test command verbatim"
   COMMAND sh -c "cmd=$(grep -E '^    bash tools/install-deps.sh && ' '${PROJECT_SOURCE_DIR}/README.md' | sed 's/^    //'); test -n \"$cmd\" && grep -qxF \"$cmd\" '${PROJECT_SOURCE_DIR}/.ci/run'")
 add_test(NAME "cli: the README's first command builds the app preset"
   COMMAND sh -c "grep -qxF '    bash tools/install-deps.sh --app && cmake --preset app && cmake --build --preset app && build/app/vipro run' '${PROJECT_SOURCE_DIR}/README.md'")
+
+# a sweep's row for a seed does not depend on the seeds before it in the list: each seed draws
+# its own links (lossy-links.toml has no link_seed) as a run of that seed alone does
+add_test(NAME "cli: a sweep's row for a seed is the run of that seed alone"
+  COMMAND sh -c "d='${cli_work}/seed-order'; rm -rf \"$d\"; mkdir -p \"$d\" && cd '${PROJECT_SOURCE_DIR}' && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=1,2 --jobs 1 --out \"$d/both.csv\" >/dev/null 2>&1 && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=2 --jobs 1 --out \"$d/two.csv\" >/dev/null 2>&1 && test \"$(sed -n 3p \"$d/both.csv\" | cut -d, -f2-)\" = \"$(sed -n 2p \"$d/two.csv\" | cut -d, -f2-)\"")

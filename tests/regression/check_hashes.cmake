@@ -1,9 +1,13 @@
-# Runs one scene of scenes/ (render off) and compares the SHA-256 of states.csv and metrics.json
-# with the line of hashes.txt that names it. A refactor must keep every line (docs/design.md,
-# "Regenerating what tests compare against"); an issue that changes outputs on purpose regenerates the file with
-# tools/regression-hashes.sh and says so.
+# Runs one scene of scenes/ (render off) and compares its states.csv with the SHA-256 that
+# hashes.txt records for it, and its metrics.json with the golden file metrics/<scene>.json field
+# by field (a changed or missing field fails and is named; a field the golden lacks is only
+# reported, so adding a key to metrics.json does not touch every golden). A refactor must keep
+# both (docs/design.md, "Regenerating what tests compare against"); an issue that changes outputs
+# on purpose regenerates them with tools/regression-hashes.sh and says so.
 # Inputs: VIPRO (the binary), SOURCE (the repository, the working directory), SCENE (relative to
-# it), HASHES (the file), WORK (a scratch folder).
+# it), HASHES (the file), GOLDEN (the scene's golden metrics.json), WORK (a scratch folder).
+cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/json_diff.cmake)
 file(REMOVE_RECURSE "${WORK}")
 execute_process(COMMAND "${VIPRO}" run "${SCENE}" --no-render --quiet --out "${WORK}"
   WORKING_DIRECTORY "${SOURCE}" RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -17,17 +21,28 @@ if(NOT found EQUAL 1)
 endif()
 string(REPLACE " " ";" fields "${lines}")
 list(GET fields 1 want_states)
-list(GET fields 2 want_metrics)
 set(have_states "-")  # a scene with output.states = false writes none
 if(EXISTS "${WORK}/states.csv")
   file(SHA256 "${WORK}/states.csv" have_states)
 endif()
-file(SHA256 "${WORK}/metrics.json" have_metrics)
 if(NOT have_states STREQUAL want_states)
   message(FATAL_ERROR "${SCENE}: states.csv changed (sha256 ${have_states}, expected ${want_states})")
 endif()
-if(NOT have_metrics STREQUAL want_metrics)
-  message(FATAL_ERROR "${SCENE}: metrics.json changed (sha256 ${have_metrics}, expected ${want_metrics})")
+if(NOT EXISTS "${GOLDEN}")
+  message(FATAL_ERROR "${SCENE}: no golden metrics.json at ${GOLDEN}; regenerate with tools/regression-hashes.sh")
+endif()
+file(READ "${WORK}/metrics.json" have_metrics)
+file(READ "${GOLDEN}" want_metrics)
+set(changed "")
+set(added "")
+json_diff("${have_metrics}" "${want_metrics}" "" changed added)
+if(added)
+  list(JOIN added ", " added_text)
+  message(STATUS "${SCENE}: metrics.json has fields its golden lacks (regenerate to hold them): ${added_text}")
+endif()
+if(changed)
+  list(JOIN changed "\n  " changed_text)
+  message(FATAL_ERROR "${SCENE}: metrics.json differs from ${GOLDEN}:\n  ${changed_text}")
 endif()
 # the manifest (docs/outputs.md) lists exactly the files the run wrote; it is not hashed, being a
 # list of names, not an output of the simulation

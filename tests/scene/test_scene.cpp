@@ -254,3 +254,25 @@ TEST_CASE("a map image becomes a few merged boxes, read relative to the scene fi
              Catch::Contains("is not an image stb_image reads"));
   CHECK_THAT(error_of("[physics.map]\nimage = \"x.pgm\"\nresolution = 0\n"), Catch::StartsWith("3:14: physics.map.resolution"));
 }
+
+TEST_CASE("a reseeded scene is the scene loaded with that seed: x(0), the links' draws, the sensing noise", "[scene][seed]") {
+  const std::string text = "steps = 50\n[network]\nagents = 6\ndelay = 3\n";
+  const scene::Model plain = scene::load_string(text, "s.toml");
+  const auto again = scene::reseed(plain, 7);
+  REQUIRE(again);
+  const scene::Model loaded = scene::load_string(text + "", "s.toml", {"seed=7"});
+  CHECK(again->consensus.def().initial == loaded.consensus.def().initial);
+  CHECK(again->seed == 7);
+
+  // a per-link network draws its losses from link_seed, which defaults to the seed: load again
+  const scene::Model lossy = scene::load_string(text + "loss = 0.2\n", "s.toml");
+  CHECK_FALSE(scene::reseed(lossy, 7));
+  const scene::Model pinned = scene::load_string(text + "loss = 0.2\nlink_seed = 3\n", "s.toml");
+  CHECK(scene::reseed(pinned, 7));
+
+  // the sensing noise is a draw of the scene's seed
+  const std::string noisy = "steps = 50\n[network]\nagents = 4\ndelay = 3\n[sensing]\nposition_noise = 0.01\n";
+  const auto moved = scene::reseed(scene::load_string(noisy, "s.toml"), 9);
+  REQUIRE(moved);
+  CHECK(moved->physics.sensing.seed == scene::load_string(noisy, "s.toml", {"seed=9"}).physics.sensing.seed);
+}

@@ -62,8 +62,9 @@ Model load_string(std::string_view toml_text, const std::string& source_name,
 // The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
 Model load_default(const std::vector<std::string>& overrides = {});
 
-// The same scene with another seed: x(0) redrawn, everything else shared. nullopt when the seed
-// also draws the graph (topology = "random" without graph_seed): load the scene again then.
+// The same scene with another seed: x(0) and the sensing noise redrawn, everything else shared.
+// nullopt when the seed also draws the graph (topology = "random" without graph_seed) or the
+// links (a per-link network without link_seed): load the scene again then.
 std::optional<Model> reseed(const Model& model, std::uint32_t seed);
 
 // Every *.toml under each path (a file or a folder, searched recursively), sorted.
