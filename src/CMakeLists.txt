@@ -58,7 +58,8 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp 
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
-  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
+  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
+  analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp

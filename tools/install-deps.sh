@@ -15,6 +15,7 @@ packages=(
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis
+  libspectra-dev                       # Arnoldi (GenEigsSolver) for lifted matrices beyond the dense limit
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)

@@ -32,7 +32,7 @@ double third_largest(const std::vector<cd>& roots) {
 }  // namespace
 
 bool aberth(std::vector<cd>& roots, const std::function<cd(cd)>& derivative_ratio, int max_sweeps,
-            bool accept_stalled) {
+            bool accept_stalled, std::vector<bool>* converged) {
   const std::size_t n = roots.size();
   std::vector<bool> done(n, false);
   std::vector<double> last_step(n, std::numeric_limits<double>::infinity());
@@ -73,8 +73,12 @@ bool aberth(std::vector<cd>& roots, const std::function<cd(cd)>& derivative_rati
       if (moved <= 1e-14 * std::max(size, 1e-300) || (accept_stalled && stalls[i] >= stall_sweeps)) done[i] = true;
       else if (size >= cutoff) all = false;
     }
-    if (all) return true;
+    if (all) {
+      if (converged) *converged = done;
+      return true;
+    }
   }
+  if (converged) *converged = done;
   return false;
 }
 

@@ -26,8 +26,10 @@ using cd = std::complex<double>;
 // accept_stalled: also count as converged a root whose steps stopped shrinking (a multiple root);
 // only for a warm start, where every root is already near its place: from a rough start the early
 // sweeps also move slowly
+// converged (if given): which roots converged; those that did not lie below the cutoff, and are
+// only as good as the sweeps made them
 bool aberth(std::vector<cd>& roots, const std::function<cd(cd)>& derivative_ratio, int max_sweeps,
-            bool accept_stalled);
+            bool accept_stalled, std::vector<bool>* converged = nullptr);
 
 // d + 1 starting points for z^{d+1} + c_d z^d + c_0: on a circle through the roots' mean modulus
 std::vector<cd> trinomial_start(double c_d, double c_0, std::int32_t d);

@@ -1,10 +1,13 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "aberth.hpp"
+#include "arnoldi.hpp"
 #include "delay_system.hpp"
+#include "lifted_aberth.hpp"
 #include "lifted_modes.hpp"
 #include "vipro/analysis/spectrum.hpp"
 
@@ -17,6 +20,9 @@ using detail::cd;
 constexpr int warm_sweeps = 80;   // from the last gain's roots
 constexpr int cold_sweeps = 600;  // from a circle
 constexpr std::size_t max_dense = 2500;
+// det P(z) by LU costs N³ per root and sweep: beyond this many agents the lifted matrix is too
+// large for the dense solver and det P too costly for Aberth, and Arnoldi takes over
+constexpr std::int32_t max_aberth_agents = 64;
 
 // a mode's monic polynomial z^{d+1} + c_d z^d + c_0 (docs/analysis.md)
 struct Trinomial {
@@ -66,14 +72,17 @@ RadiusTracker::RadiusTracker(const LinearModel& model, const Spectrum& s) : mode
       if (std::fabs(s.laplacian[m] - last) >= 1e-9) lambdas_.push_back(last = s.laplacian[m]);
     mode_roots_.resize(lambdas_.size());
   } else {
-    dense_ = detail::DelaySystem::of(*model.graph, model.rule, 1.0, model.delay, model.link_delay).lifted_size() <= max_dense;
+    const auto sys = detail::DelaySystem::of(*model.graph, model.rule, 1.0, model.delay, model.link_delay);
+    dense_ = sys.lifted_size() <= max_dense;
+    zeros_ = detail::exact_zero_roots(sys);
+    aberth_ = dense_ || (sys.blocks.size() == 2 && sys.agents <= max_aberth_agents);
   }
 }
 
 Radius RadiusTracker::at(double a) {
   if (modes_) return modes_at(a);
-  if (dense_) return lifted_at(a);
-  return spectral_radius(model_, *spectrum_, a);  // power iteration: nothing to carry over
+  if (aberth_) return lifted_at(a);
+  return detail::radius_arnoldi(model_, a);  // many agents: the largest eigenvalues only
 }
 
 Radius RadiusTracker::modes_at(double a) {
@@ -98,31 +107,32 @@ Radius RadiusTracker::modes_at(double a) {
 
 Radius RadiusTracker::lifted_at(double a) {
   const auto sys = detail::DelaySystem::of(*model_.graph, model_.rule, a, model_.delay, model_.link_delay);
-  const auto n = static_cast<Eigen::Index>(sys.agents);
-  auto ratio = [&](cd z) {  // (det P)'/det P = trace(P⁻¹ P')
-    if (std::abs(z) > 1.0) {  // with P̃ = P / z^{H+1} = I − Σ z^{−(s+1)} B_s, so that nothing overflows
-      const cd inv = 1.0 / z;
-      Eigen::MatrixXcd pt = Eigen::MatrixXcd::Identity(n, n), dpt = Eigen::MatrixXcd::Zero(n, n);
-      for (const auto& [s, b] : sys.blocks) {
-        pt -= std::pow(inv, s + 1) * b.cast<cd>();
-        dpt += (static_cast<double>(s + 1) * std::pow(inv, s + 2)) * b.cast<cd>();
-      }
-      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(pt);
-      return lu.solve(dpt).trace() + static_cast<double>(n * (sys.depth + 1)) * inv;  // + trace((H+1)/z I)
-    }
-    Eigen::MatrixXcd dp = Eigen::MatrixXcd::Identity(n, n) * (static_cast<double>(sys.depth + 1) * std::pow(z, sys.depth));
-    for (const auto& [s, b] : sys.blocks)
-      if (s < sys.depth) dp -= (static_cast<double>(sys.depth - s) * std::pow(z, sys.depth - s - 1)) * b.cast<cd>();
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(sys.polynomial(z));
-    return lu.solve(dp).trace();
-  };
-  const bool warm = !roots_.empty();
-  if (!warm || !detail::aberth(roots_, ratio, warm_sweeps, true)) {
+  // from the last gain's roots; else the dense eigenvalues (small enough), else from the scalar
+  // equations' roots (a uniform delay on a few agents); a set that fails the check is never used
+  bool found = !roots_.empty() && detail::refine_roots(sys, roots_, zeros_, warm_sweeps, true);
+  const char* method = "lifted (Aberth, checked)";
+  if (!found && dense_) {
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(sys.lifted(), false);
     roots_.assign(eig.eigenvalues().data(), eig.eigenvalues().data() + eig.eigenvalues().size());
+    std::sort(roots_.begin(), roots_.end(), [](cd x, cd y) { return std::abs(x) > std::abs(y); });
+    roots_.resize(roots_.size() - static_cast<std::size_t>(zeros_));  // the exact zeros, as round-off spread them
+    found = true;
+    method = "lifted (dense)";
+  }
+  if (!found && sys.blocks.size() == 2) {
+    roots_ = detail::uniform_delay_start(sys, zeros_);
+    found = detail::refine_roots(sys, roots_, zeros_, cold_sweeps, false);
   }
   Radius r;
-  r.method = "lifted (Aberth)";
+  if (!found) {  // clustered roots (a zero on B₀'s diagonal near this gain); Arnoldi, tried here on the
+    // 12-agent random graph at d = 220, converged to the wrong eigenvalues, so no answer is given
+    roots_.clear();
+    r.rho = std::numeric_limits<double>::quiet_NaN();
+    r.method = "lifted (Aberth): not resolved";
+    r.accuracy = std::numeric_limits<double>::infinity();
+    return r;
+  }
+  r.method = method;
   r.accuracy = 1e-9;
   if (const auto slow = detail::slowest_disagreement(sys, detail::group_roots(roots_)))
     r.rho = std::abs(slow->z), r.root = slow->z;

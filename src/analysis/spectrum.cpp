@@ -16,6 +16,10 @@ namespace {
 
 using cd = std::complex<double>;
 constexpr double pi = 3.141592653589793;
+// the stability limit's search: the gain grows by this factor until ρ >= 1, and the crossing found
+// is checked at this relative distance either side
+constexpr double bracket_step = 1.05;
+constexpr double verify_margin = 1e-6;
 
 Eigen::MatrixXd adjacency(const core::Graph& g) {
   const std::int32_t n = g.agents();
@@ -157,57 +161,12 @@ Radius radius_lifted(const core::Graph& g, core::UpdateRule rule, double a, std:
   return r;
 }
 
-namespace {
-
-// ρ from the recurrence itself: δ of a seeded random start, its growth per step over the last half
-// of a long run (δ ignores the consensus direction); accuracy from the spread of window rates
-Radius radius_power(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d,
-                    std::span<const std::int32_t> link_delay = {}) {
-  core::ConsensusDef def;
-  def.graph = g;
-  def.delay = d;
-  def.rule = rule;
-  def.network.link_delay.assign(link_delay.begin(), link_delay.end());
-  for (std::int32_t s : link_delay) d = std::max(d, s);
-  def.gain = core::GainDef{core::GainMode::constant, a, a, a};
-  def.initial.resize(static_cast<std::size_t>(g.agents()));
-  core::NumpyRandom(1).uniform(-1.0, 1.0, def.initial);
-  const core::Consensus model(def);
-  core::ConsensusState s(model);
-  const int windows = 20, window = std::max(50, 4 * (d + 1));
-  std::vector<double> logs;  // ln δ at the end of each window of the second half
-  for (int w = 0; w < 2 * windows; ++w) {
-    for (int k = 0; k < window; ++k) {
-      core::step(model, s);
-      if (!s.finite()) break;
-    }
-    if (!s.finite() || s.disagreement() == 0.0) break;
-    if (w >= windows) logs.push_back(std::log(s.disagreement()));
-  }
-  Radius r;
-  r.method = "power iteration";
-  if (logs.size() < 2) {
-    r.rho = s.finite() ? 0.0 : std::numeric_limits<double>::infinity();
-    r.accuracy = 1.0;
-    return r;
-  }
-  const double rate = (logs.back() - logs.front()) / (static_cast<double>(logs.size() - 1) * window);
-  r.rho = std::exp(rate);
-  double worst = 0.0;
-  for (std::size_t i = 1; i < logs.size(); ++i)
-    worst = std::max(worst, std::fabs(std::exp((logs[i] - logs[i - 1]) / window) - r.rho));
-  r.accuracy = worst;
-  return r;
-}
-
-}  // namespace
-
 Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
   // the full law's blocks are I and L: any symmetric graph decouples by L's eigenvectors; the
   // neighbor law's B₀ = I − aD does so only when D is a multiple of I
   if (s.symmetric && (s.regular || rule == core::UpdateRule::full)) return radius_from_modes(s, rule, a, d);
   if (static_cast<std::int64_t>(g.agents()) * (d + 1) <= 2500) return radius_lifted(g, rule, a, d);
-  return radius_power(g, rule, a, d);
+  return RadiusTracker(LinearModel{&g, rule, d, {}}, s).at(a);  // Aberth on det P, or Arnoldi
 }
 
 Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
@@ -217,7 +176,7 @@ Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
     return RadiusTracker(m, s).at(a);
   if (m.link_delay.empty()) return spectral_radius(*m.graph, s, m.rule, a, m.delay);
   const auto sys = detail::DelaySystem::of(*m.graph, m.rule, a, m.delay, m.link_delay);
-  if (sys.lifted_size() > 2500) return radius_power(*m.graph, m.rule, a, m.delay, m.link_delay);
+  if (sys.lifted_size() > 2500) return RadiusTracker(m, s).at(a);  // Aberth on det P, or Arnoldi
   Radius r;
   r.method = "lifted (dense, per-link delays)";
   r.accuracy = 1e-9;
@@ -227,22 +186,35 @@ Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
   return r;
 }
 
-std::optional<double> critical_gain(const LinearModel& m, const Spectrum& s, double stable) {
+CriticalGain critical_gain(const LinearModel& m, const Spectrum& s, double stable) {
   RadiusTracker tracker(m, s);
-  auto rho = [&](double a) { return tracker.at(a).rho; };
-  if (!(rho(stable) < 1.0)) return std::nullopt;
+  CriticalGain c;
+  auto unstable = [&](double a) {  // ρ >= 1; a ρ that is not resolved ends the search
+    const Radius r = tracker.at(a);
+    if (std::isnan(r.rho)) c.resolved = false;
+    c.method = r.method;
+    return !(r.rho < 1.0);
+  };
+  if (unstable(stable) || !c.resolved) return c.resolved = false, c;
   double lo = stable, hi = stable;
-  for (;;) {  // bracket: ρ(lo) < 1 <= ρ(hi)
-    hi = lo * 1.25;
-    if (rho(hi) >= 1.0) break;
+  for (;;) {  // bracket: ρ(lo) < 1 <= ρ(hi), in steps small enough not to step over a narrow window
+    hi = lo * bracket_step;
+    if (unstable(hi)) break;
     lo = hi;
-    if (lo > 1e3 * stable) return std::nullopt;
+    if (lo > 1e3 * stable) return c;
   }
-  while (hi - lo > 1e-12 * hi) {
+  while (c.resolved && hi - lo > 1e-12 * hi) {
     const double mid = (lo + hi) / 2.0;
-    (rho(mid) < 1.0 ? lo : hi) = mid;
+    (unstable(mid) ? hi : lo) = mid;
   }
-  return hi;
+  if (!c.resolved) return c;
+  // the crossing, checked afresh: ρ just below and just above it from a cold start each (the dense
+  // eigenvalues, or a new root set), not from the continuation that found it
+  c.below = RadiusTracker(m, s).at(hi * (1.0 - verify_margin)).rho;
+  c.above = RadiusTracker(m, s).at(hi * (1.0 + verify_margin)).rho;
+  c.resolved = c.below < 1.0 && c.above >= 1.0;
+  if (c.resolved) c.gain = hi;
+  return c;
 }
 
 double critical_gain_full(double lambda_max, std::int32_t d) {

@@ -239,16 +239,25 @@ int analyze_command(const AnalyzeOptions& o) {
   stage("the best constant gain (80 gains, then a golden-section search)");
   const analysis::BestGain best = analysis::best_constant_gain(linear, spec, search_upper);
   stage("the stability limit (bisection on ρ = 1)");
-  const std::optional<double> critical =
-      closed_form ? std::optional<double>(analysis::critical_gain_full(spec.lambda_max, d))
-                  : analysis::critical_gain(linear, spec, best.gain);
+  analysis::CriticalGain limit;
+  if (closed_form) limit.gain = analysis::critical_gain_full(spec.lambda_max, d), limit.method = "closed form";
+  else if (best.radius.rho < 1.0) limit = analysis::critical_gain(linear, spec, best.gain);
+  else limit.resolved = !std::isnan(best.radius.rho);  // no stable gain to start from
+  const std::optional<double>& critical = limit.gain;
   j["critical_gain"] = critical ? json(*critical) : json(nullptr);
+  j["critical_gain_check"] = {{"resolved", limit.resolved}, {"method", limit.method},
+                              {"rho_below", limit.below}, {"rho_above", limit.above}};
   if (rule == core::UpdateRule::neighbor) j["convexity_bound"] = convexity;
   const std::string model_name = rule == core::UpdateRule::neighbor ? "neighbor" : "full";
   if (critical)
     txt << "  stability   ρ < 1 for constant gains below a = " << num(*critical) << " (" << model_name
         << " model, this graph and " << (per_link ? "these link delays" : "delay") << ")"
         << (closed_form ? ": a*(d) = 2 sin(π/(2(2d+1)))/λ_max" : "") << "\n";
+  else if (!limit.resolved)
+    txt << "  stability   the limit is not resolved (" << limit.method << "; ρ just below and above the crossing: "
+        << num(limit.below) << ", " << num(limit.above) << ")\n";
+  else if (best.radius.rho >= 1.0)
+    txt << "  stability   no constant gain up to " << num(search_upper) << " gives ρ < 1\n";
   else
     txt << "  stability   ρ < 1 for every constant gain up to 1000 times the best one\n";
   if (rule == core::UpdateRule::neighbor)

@@ -97,7 +97,7 @@ TEST_CASE("the neighbor model's stability limit: ρ = 1 there, below it stable, 
                                               "network.agents=10", "network.p=0.4", "network.delay=15"});
   const analysis::LinearModel lm = linear_of(m);
   const analysis::Spectrum s = analysis::laplacian_spectrum(m.consensus.graph());
-  const auto critical = analysis::critical_gain(lm, s, 0.05);
+  const auto critical = analysis::critical_gain(lm, s, 0.05).gain;
   REQUIRE(critical);
   CHECK(analysis::spectral_radius(lm, s, *critical * 0.999).rho < 1.0);
   CHECK(analysis::spectral_radius(lm, s, *critical * 1.001).rho > 1.0);
@@ -105,7 +105,7 @@ TEST_CASE("the neighbor model's stability limit: ρ = 1 there, below it stable, 
   // at d = 0 on a ring it is 2 / λ_max
   const scene::Model ring = scene::load_default({"physics.enabled=false", "network.delay=0"});
   const analysis::Spectrum rs = analysis::laplacian_spectrum(ring.consensus.graph());
-  CHECK(*analysis::critical_gain(linear_of(ring), rs, 0.1) == Approx(2.0 / rs.lambda_max).epsilon(1e-9));
+  CHECK(*analysis::critical_gain(linear_of(ring), rs, 0.1).gain == Approx(2.0 / rs.lambda_max).epsilon(1e-9));
 }
 
 TEST_CASE("the radius tracker's continuation gives the dense ρ along a row of gains", "[analysis][tracker]") {

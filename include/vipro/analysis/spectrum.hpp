@@ -42,8 +42,9 @@ struct Radius {
   std::complex<double> root;           // the eigenvalue that attains it
   double mode_laplacian = 0.0;         // λ of the slowest mode (mode decomposition only)
   double period = 0.0;                 // steps per oscillation of the slowest mode (0: none)
-  std::string method;                  // "modes", "lifted (dense)", "power iteration"
+  std::string method;                  // "modes", "lifted (dense)", "lifted (Aberth, checked)", "lifted (Arnoldi)"
   double accuracy = 0.0;               // bound on |ρ - true ρ| the method guarantees (estimated)
+                                       // ρ NaN, accuracy inf, method "...: not resolved": no answer
 };
 
 // roots of one mode's characteristic polynomial, refined; degree d + 1
@@ -53,7 +54,7 @@ std::vector<std::complex<double>> mode_roots(core::UpdateRule rule, double a, st
 Radius radius_from_modes(const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d);
 Radius radius_lifted(const core::Graph& g, core::UpdateRule rule, double a, std::int32_t d);
 // the best method for the graph: modes when regular and symmetric, else the dense lifted matrix
-// when N(d+1) <= 2500, else power iteration on the recurrence itself
+// when N(d+1) <= 2500, else Aberth on det P (N <= 64, uniform delay) or Arnoldi
 Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d);
 
 // full rule: the largest stable constant gain, 2 sin(π / (2(2d + 1))) / λ_max
@@ -107,8 +108,15 @@ SettlingPrediction predict_settling(const LinearModel& model, double a, std::spa
                                     double threshold);
 
 // The neighbor model's stability limit: the smallest gain above which ρ >= 1, by bracketing up
-// from `stable` (a gain with ρ < 1) and bisection; nullopt if ρ stays below 1 up to 1e3 · stable
-std::optional<double> critical_gain(const LinearModel& model, const Spectrum& s, double stable);
+// from `stable` (a gain with ρ < 1) in steps of 5 % and bisection to 1e-12, then checked: ρ at
+// 1e-6 below and above it, each computed afresh, must lie below and above 1.
+struct CriticalGain {
+  std::optional<double> gain;  // none: ρ < 1 up to 1e3 · stable, or not resolved
+  bool resolved = true;        // false: some ρ was not resolved, or the check failed
+  double below = 0.0, above = 0.0;  // the check's ρ (0 when not reached)
+  std::string method;          // of the last ρ of the search
+};
+CriticalGain critical_gain(const LinearModel& model, const Spectrum& s, double stable);
 
 // ρ along a sequence of nearby gains (a map row, a search): each call refines the roots of the
 // last one with the Aberth iteration (src/analysis/aberth.hpp), a few sweeps instead of a dense
@@ -126,6 +134,8 @@ class RadiusTracker {
   const Spectrum* spectrum_;
   bool modes_ = false;               // the mode decomposition applies (one polynomial per distinct λ)
   bool dense_ = false;               // the lifted matrix is small enough to start from
+  bool aberth_ = false;              // det P's roots by Aberth (dense start, or a few agents)
+  std::int32_t zeros_ = 0;           // det P's exact zero roots, divided out (lifted_aberth.hpp)
   std::vector<double> lambdas_;      // the distinct λ > 0 (modes)
   std::vector<std::vector<std::complex<double>>> mode_roots_;  // per distinct λ (modes)
   std::vector<std::complex<double>> roots_;                    // every root of det P(z) (lifted)
