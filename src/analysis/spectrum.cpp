@@ -76,12 +76,15 @@ std::vector<cd> mode_roots(core::UpdateRule rule, double a, std::int32_t d, doub
   Eigen::EigenSolver<Eigen::MatrixXd> eig(comp, false);
   for (int i = 0; i < n; ++i) {
     cd z = eig.eigenvalues()[i];
+    auto poly = [&](cd x) { const cd xn1 = std::pow(x, n - 1); return xn1 * x + c_d * xn1 + c_0; };
     for (int it = 0; it < 4; ++it) {  // Newton: p(z) = z^n + c_d z^{n-1} + c_0
-      const cd zn1 = std::pow(z, n - 1);
-      const cd p = zn1 * z + c_d * zn1 + c_0;
-      const cd dp = static_cast<double>(n) * zn1 + c_d * static_cast<double>(n - 1) * (n > 1 ? std::pow(z, n - 2) : cd(0));
+      const cd p = poly(z);
+      const cd dp = static_cast<double>(n) * std::pow(z, n - 1) + c_d * static_cast<double>(n - 1) * (n > 1 ? std::pow(z, n - 2) : cd(0));
       if (std::abs(dp) < 1e-300) break;
       const cd step = p / dp;
+      // a step that does not lower |p| is not taken: at a multiple root (c_0 = 0 makes 0 one of
+      // order d) p' vanishes with p, and the step blew a root near 0 up to 1e31 (the 4-ring, d = 4)
+      if (!(std::abs(poly(z - step)) < std::abs(p))) break;
       z -= step;
       if (std::abs(step) < 1e-15 * std::max(1.0, std::abs(z))) break;
     }

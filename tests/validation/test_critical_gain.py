@@ -1,0 +1,62 @@
+"""ρ, the best constant gain's ρ and the stability limit against numpy's dense eigenvalues of the
+lifted matrix (lifted.py), on graph families from fixed seeds (cases.py), both models."""
+import os
+
+import numpy as np
+import pytest
+
+from cases import FAMILIES, draw
+from lifted import analyze, critical, rho, scene
+
+PER_FAMILY = 29  # 7 families: 203 cases
+CASES = [(f, s) for f in FAMILIES for s in range(PER_FAMILY)]
+
+
+@pytest.mark.parametrize("family,seed", CASES)
+def test_rho_and_critical_gain(tmp_path, family, seed):
+    adj, d, model = draw(family, seed)
+    n = adj.shape[0]
+    gain = 0.5 / adj.sum(axis=1).max()
+    x0 = np.random.default_rng(seed).uniform(-1, 1, n)
+    j = analyze(tmp_path, scene(adj, d, model, gain, x0, 50, directed=family == "directed"))
+    # ρ at the scene's gain and at the best gain vipro reports
+    assert j["constant"]["rho"] == pytest.approx(rho(adj, gain, d, model), abs=1e-8)
+    best = j["best_constant"]
+    assert best["rho"] == pytest.approx(rho(adj, best["gain"], d, model), abs=1e-8)
+    # the stability limit: bisection on numpy's ρ from vipro's best gain
+    ref = critical(adj, d, model, best["gain"])
+    if ref is None:
+        assert j["critical_gain"] is None
+    else:
+        assert j["critical_gain"] == pytest.approx(ref, rel=1e-6), j["critical_gain_check"]
+
+
+def test_arnoldi_above_the_dense_limit(tmp_path):
+    """d = 0 on a random geometric graph of 2600 agents: the lifted matrix (2600 rows) is above the
+    dense limit and N above Aberth's; M = I − aL, whose eigenvalues numpy gets exactly (eigvalsh)."""
+    import networkx as nx
+    g = nx.random_geometric_graph(2600, 0.045, seed=3)
+    g = g.subgraph(max(nx.connected_components(g), key=len)).copy()
+    adj = nx.to_numpy_array(g, nodelist=sorted(g.nodes()))
+    if adj.shape[0] <= 2500:
+        pytest.skip("component too small")
+    lap = np.diag(adj.sum(axis=1)) - adj
+    lam = np.linalg.eigvalsh(lap)
+    gain = 0.5 / adj.sum(axis=1).max()
+    ref = max(abs(1 - gain * lam[1]), abs(1 - gain * lam[-1]))
+    x0 = np.random.default_rng(1).uniform(-1, 1, adj.shape[0])
+    j = analyze(tmp_path, scene(adj, 0, "neighbor", gain, x0, 5))
+    assert j["constant"]["method"].startswith("lifted (Arnoldi)")
+    assert j["constant"]["rho"] == pytest.approx(ref, abs=1e-8)
+
+
+@pytest.mark.skipif(not os.environ.get("VIPRO_VALIDATION_EXTENDED"), reason="extended set: VIPRO_VALIDATION_EXTENDED=1")
+def test_aberth_above_the_dense_limit(tmp_path):
+    """The issue's case: 12 agents, d = 220 (2652 rows; numpy takes minutes per gain)."""
+    import networkx as nx
+    g = next(nx.gnp_random_graph(12, 0.4, seed=k) for k in range(100) if nx.is_connected(nx.gnp_random_graph(12, 0.4, seed=k)))
+    adj = nx.to_numpy_array(g)
+    x0 = np.random.default_rng(2).uniform(-1, 1, 12)
+    for gain in (0.01, 0.05, 0.1):
+        j = analyze(tmp_path, scene(adj, 220, "neighbor", gain, x0, 5))
+        assert j["constant"]["rho"] == pytest.approx(rho(adj, gain, 220, "neighbor"), abs=1e-9)
