@@ -1,5 +1,6 @@
 """ρ, the best constant gain's ρ and the stability limit against numpy's dense eigenvalues of the
 lifted matrix (lifted.py), on graph families from fixed seeds (cases.py), both models."""
+import json
 import os
 
 import numpy as np
@@ -12,6 +13,13 @@ PER_FAMILY = 29  # 7 families: 203 cases
 CASES = [(f, s) for f in FAMILIES for s in range(PER_FAMILY)]
 
 
+def record(**row):
+    """VIPRO_VALIDATION_REPORT=FILE: one JSON line per case (the accuracy table of docs/analysis.md)."""
+    if os.environ.get("VIPRO_VALIDATION_REPORT"):
+        with open(os.environ["VIPRO_VALIDATION_REPORT"], "a") as f:
+            f.write(json.dumps(row) + "\n")
+
+
 @pytest.mark.parametrize("family,seed", CASES)
 def test_rho_and_critical_gain(tmp_path, family, seed):
     adj, d, model = draw(family, seed)
@@ -19,12 +27,17 @@ def test_rho_and_critical_gain(tmp_path, family, seed):
     gain = 0.5 / adj.sum(axis=1).max()
     x0 = np.random.default_rng(seed).uniform(-1, 1, n)
     j = analyze(tmp_path, scene(adj, d, model, gain, x0, 50, directed=family == "directed"))
-    # ρ at the scene's gain and at the best gain vipro reports
-    assert j["constant"]["rho"] == pytest.approx(rho(adj, gain, d, model), abs=1e-8)
     best = j["best_constant"]
-    assert best["rho"] == pytest.approx(rho(adj, best["gain"], d, model), abs=1e-8)
+    ref_rho, ref_best = rho(adj, gain, d, model), rho(adj, best["gain"], d, model)
+    ref = critical(adj, d, model, best["gain"]) if ref_best < 1.0 else None
+    record(family=family, seed=seed, model=model, d=d, method=j["constant"]["method"],
+           rho_error=abs(j["constant"]["rho"] - ref_rho), best_method=best["method"],
+           best_rho_error=abs(best["rho"] - ref_best), critical=j["critical_gain"], critical_ref=ref,
+           critical_method=j["critical_gain_check"]["method"])
+    # ρ at the scene's gain and at the best gain vipro reports
+    assert j["constant"]["rho"] == pytest.approx(ref_rho, abs=1e-8)
+    assert best["rho"] == pytest.approx(ref_best, abs=1e-8)
     # the stability limit: bisection on numpy's ρ from vipro's best gain
-    ref = critical(adj, d, model, best["gain"])
     if ref is None:
         assert j["critical_gain"] is None
     else:
@@ -46,6 +59,8 @@ def test_arnoldi_above_the_dense_limit(tmp_path):
     ref = max(abs(1 - gain * lam[1]), abs(1 - gain * lam[-1]))
     x0 = np.random.default_rng(1).uniform(-1, 1, adj.shape[0])
     j = analyze(tmp_path, scene(adj, 0, "neighbor", gain, x0, 5))
+    record(family="geometric-2600", seed=3, model="neighbor", d=0, method=j["constant"]["method"],
+           rho_error=abs(j["constant"]["rho"] - ref))
     assert j["constant"]["method"].startswith("lifted (Arnoldi)")
     assert j["constant"]["rho"] == pytest.approx(ref, abs=1e-8)
 
