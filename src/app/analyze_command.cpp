@@ -53,6 +53,7 @@ Range parse_map(const std::string& arg, int index) {
 }
 
 std::string num(double v) {
+  if (std::isnan(v)) return "not resolved";  // a ρ the method could not vouch for
   if (!std::isfinite(v)) return "inf";
   char b[40];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -254,8 +255,9 @@ int analyze_command(const AnalyzeOptions& o) {
         << " model, this graph and " << (per_link ? "these link delays" : "delay") << ")"
         << (closed_form ? ": a*(d) = 2 sin(π/(2(2d+1)))/λ_max" : "") << "\n";
   else if (!limit.resolved)
-    txt << "  stability   the limit is not resolved (" << limit.method << "; ρ just below and above the crossing: "
-        << num(limit.below) << ", " << num(limit.above) << ")\n";
+    txt << "  stability   the limit is not resolved (" << limit.method
+        << (limit.below > 0.0 ? "; ρ just below and above the crossing: " + num(limit.below) + ", " + num(limit.above) : "")
+        << ")\n";
   else if (best.radius.rho >= 1.0)
     txt << "  stability   no constant gain up to " << num(search_upper) << " gives ρ < 1\n";
   else

@@ -44,9 +44,11 @@ def test_rho_and_critical_gain(tmp_path, family, seed):
         assert j["critical_gain"] == pytest.approx(ref, rel=1e-6), j["critical_gain_check"]
 
 
+@pytest.mark.skipif(not os.environ.get("VIPRO_VALIDATION_EXTENDED"), reason="extended set: VIPRO_VALIDATION_EXTENDED=1")
 def test_arnoldi_above_the_dense_limit(tmp_path):
     """d = 0 on a random geometric graph of 2600 agents: the lifted matrix (2600 rows) is above the
-    dense limit and N above Aberth's; M = I − aL, whose eigenvalues numpy gets exactly (eigvalsh)."""
+    dense limit and N above Aberth's; M = I − aL, whose eigenvalues numpy gets exactly (eigvalsh).
+    Extended: vipro's analyze takes 2.5 minutes here (a dense Laplacian and ~200 Arnoldi solves)."""
     import networkx as nx
     g = nx.random_geometric_graph(2600, 0.045, seed=3)
     g = g.subgraph(max(nx.connected_components(g), key=len)).copy()
