@@ -121,7 +121,7 @@ TEST_CASE("the measured decay rate of δ agrees with ρ to 0.5 %", "[analysis]")
   }
 }
 
-TEST_CASE("irregular graphs: the dense lifted matrix and power iteration agree", "[analysis]") {
+TEST_CASE("irregular graphs: the dense lifted matrix and the measured decay of δ agree", "[analysis]") {
   const core::Graph path = core::Graph::path(5);
   const analysis::Spectrum s = analysis::laplacian_spectrum(path);
   CHECK_FALSE(s.regular);

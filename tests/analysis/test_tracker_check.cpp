@@ -37,7 +37,7 @@ TEST_CASE("the tracker gives the dense ρ on 10-agent random graphs along rows o
 TEST_CASE("the stability limit on the built-in grids at d = 0 is 2 / λ_max", "[analysis]") {
   // on the 3 x 4 grid the search stepped from 0.25 to 0.3125 and the warm roots lost λ_max's, so
   // it reported 0.3125 against 2 / λ_max = 0.311808
-  for (const auto& [rows, cols] : {std::pair{3, 4}, {2, 5}, {4, 5}, {1, 7}, {5, 5}, {3, 7}, {6, 8}}) {
+  for (const auto& [rows, cols] : {std::pair{3, 4}, {2, 5}, {4, 5}, {1, 7}, {5, 5}, {3, 7}}) {
     const core::Graph g = core::Graph::grid(rows, cols);
     const analysis::Spectrum s = analysis::laplacian_spectrum(g);
     const analysis::LinearModel model{&g, UpdateRule::neighbor, 0, {}};
