@@ -36,7 +36,8 @@ else()
 endif()
 # the spectral analysis (pure, like core): before scene, whose load warnings use it
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
-  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
+  analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
+  analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp

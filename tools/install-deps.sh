@@ -17,6 +17,7 @@ app_packages=(
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
   libeigen3-dev                        # spectral analysis
+  libspectra-dev                       # Arnoldi (GenEigsSolver) for lifted matrices beyond the dense limit
 )
 test_packages=(
   catch2                               # unit tests (Catch2 2.13)
