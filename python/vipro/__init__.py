@@ -282,8 +282,8 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
     False} for the same). Varying `seed` redraws x(0) and, without network.graph_seed and
     network.link_seed, the random graph and the links' draws too.
     """
-    import threading
-
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not 1 <= jobs <= 4096):
+        raise ValueError(f"sweep: jobs = {jobs!r}: expected a whole number of threads from 1 to 4096 (or None: the cores)")
     if isinstance(scene, _vipro.Scene):
         source = scene.source
         if source.startswith("<") and source != "<default>":
@@ -294,27 +294,10 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
     # nothing is rendered or written, as in vipro sweep: the scene's output estimates do not apply
     sets = ["render.enabled=false", "output.states=false", "output.robots=false"] + _flatten(overrides)
     plan = [_vary_list(k, vals) for k, vals in vary.items()]
-    stop = _vipro.StopToken()
-    done: dict = {}
-
-    def work() -> None:
-        try:
-            done["text"] = _vipro.sweep_csv(source, sets, plan, jobs or os.cpu_count() or 1, stop)
-        except BaseException as e:  # noqa: BLE001 - handed to the caller's thread
-            done["error"] = e
-
-    worker = threading.Thread(target=work, name="vipro.sweep")
-    worker.start()
-    try:
-        while worker.is_alive():
-            worker.join(0.05)  # the main thread waits here, where Ctrl-C lands
-    except BaseException:
-        stop.stop()  # the runs in progress stop within a step; the others never start
-        worker.join()
-        raise
-    if "error" in done:
-        raise done["error"]
-    csv_text, summary_text = done["text"]
+    # the engine runs the pool in this thread and checks for Ctrl-C while it waits: it returns or
+    # raises only once every run has stopped
+    threads = int(jobs) if jobs is not None else min(os.cpu_count() or 1, 4096)
+    csv_text, summary_text = _vipro.sweep_csv(source, sets, plan, threads, _vipro.StopToken())
     varied = set(vary)
     return SweepResult(_csv_records(csv_text, varied), _csv_records(summary_text, varied, summary=True))
 

@@ -1,12 +1,14 @@
 #pragma once
 // Internal: what a run from Python checks every so many steps, with the GIL taken for a moment:
 // Ctrl-C (a pending KeyboardInterrupt stops the run by the exception the engine unwinds with, so
-// outputs are left as `vipro run` leaves them), and the caller's progress callback.
+// outputs are left as `vipro run` leaves them), and the caller's progress callback. Every step,
+// without the GIL, whether the interpreter is exiting (engine_calls.hpp).
 
 #include <atomic>
 #include <stdexcept>
 
 #include "bindings.hpp"
+#include "engine_calls.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::python {
@@ -24,13 +26,19 @@ class StopToken {
 
 struct Stopped : std::runtime_error {
   Stopped() : std::runtime_error("the run was stopped") {}
+  explicit Stopped(const char* why) : std::runtime_error(why) {}
 };
+
+inline void stop_if_exiting() {
+  if (engines_stopping()) throw Stopped("the run was stopped: the interpreter is exiting");
+}
 
 class StopCheck final : public sim::StepObserver {
  public:
   explicit StopCheck(const StopToken& token) : token_(token) {}
   void on_step(const sim::StepView&) override {
     if (token_.stopped()) throw Stopped();
+    stop_if_exiting();
   }
 
  private:
@@ -46,6 +54,7 @@ class PythonChecks final : public sim::StepObserver {
     progress_ = py::object();
   }
   void on_step(const sim::StepView& view) override {
+    stop_if_exiting();
     const std::int64_t k = view.consensus.step();
     if (k % 256 != 0 && k != steps_) return;  // a few hundred GIL round trips for a 10^5-step run
     py::gil_scoped_acquire gil;

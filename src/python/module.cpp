@@ -1,5 +1,6 @@
 // vipro._vipro: the engine's Python extension. Users import `vipro` (python/vipro/__init__.py).
 #include "bindings.hpp"
+#include "engine_calls.hpp"
 
 #include "vipro/version.hpp"
 
@@ -10,4 +11,5 @@ PYBIND11_MODULE(_vipro, m) {
   vipro::python::bind_run(m);
   vipro::python::bind_simulation(m);
   vipro::python::bind_sweep(m);
+  vipro::python::stop_engines_at_exit();
 }

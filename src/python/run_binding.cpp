@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "commands.hpp"
+#include "engine_calls.hpp"
 #include "interrupt.hpp"
 #include "python_law.hpp"
 #include "recorder.hpp"
@@ -80,6 +81,7 @@ void bind_run(py::module_& m) {
         metrics::Summary summary;
         int exit_code = 0;
         {
+          EngineCall call;
           py::gil_scoped_release unlocked;
           if (out) {
             app::RunOutcome o = app::write_run(*model, {.dir = *out, .render = render, .quiet = true}, observers);
@@ -108,6 +110,7 @@ void bind_run(py::module_& m) {
           o.overrides = overrides;
           o.json = true;
           o.json_out = &json;
+          EngineCall call;  // analyze's measured run has no step hook: an exit waits for it to end
           py::gil_scoped_release unlocked;
           app::analyze_command(o);
           return json;
@@ -123,10 +126,11 @@ void bind_run(py::module_& m) {
         [](const Scene& scene, const StopToken* token) {
           metrics::Summary summary;
           {
+            EngineCall call;
             py::gil_scoped_release unlocked;
-            std::optional<StopCheck> check;
-            std::vector<sim::StepObserver*> observers;
-            if (token) observers.push_back(&check.emplace(*token));
+            const StopToken never;  // without a token the check still stops the run at exit
+            StopCheck check(token ? *token : never);
+            sim::StepObserver* observers[] = {&check};
             summary = sim::run(*scene.model, observers);
           }
           return io::metrics_json(*scene.model, summary, metrics::judge(scene.model->expect, summary).checks);

@@ -1,11 +1,17 @@
 // vipro.sweep's engine side: the `vipro sweep` machinery (plan, models parsed once and reseeded,
 // the ordered pool, records, the summary), so Python gets the sweep CSV's rows and summary, byte
-// for byte as the command line writes them, with the GIL released while the pool runs.
+// for byte as the command line writes them, with the GIL released while the pool runs. The pool
+// runs in the caller's thread, which checks for Ctrl-C while it waits for rows: whatever ends the
+// sweep (rows, an error, Ctrl-C, the interpreter's exit), the pool's threads have been joined
+// before Python sees the result. (A Python thread waiting in Thread.join would not do: Python
+// 3.11's join can return on KeyboardInterrupt while the thread still runs.)
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bindings.hpp"
+#include "engine_calls.hpp"
 #include "interrupt.hpp"
 #include "sweep/models.hpp"
 #include "sweep/plan.hpp"
@@ -22,8 +28,10 @@ struct SweepText {
   std::string summary;  // as FILE.summary.csv
 };
 
+// while_waiting: called in this thread every 50 ms while a row is not done
 SweepText sweep_text(const std::string& source, const std::vector<std::string>& overrides,
-                     const std::vector<std::string>& vary, int jobs, const StopToken& stop) {
+                     const std::vector<std::string>& vary, int jobs, const StopToken& stop,
+                     const std::function<void()>& while_waiting) {
   namespace sw = app::sweep;
   const sw::Plan plan = sw::make_plan(vary);
   sw::Models models(source == "<default>" ? std::string() : source, overrides, plan);
@@ -38,12 +46,13 @@ SweepText sweep_text(const std::string& source, const std::vector<std::string>& 
     StopCheck check(stop);
     sim::StepObserver* observers[] = {&check};
     return sw::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
-  }, [&] { return stop.stopped(); });
+  }, [&] { return stop.stopped() || engines_stopping(); });
   std::vector<sw::Record> records;
   for (std::int64_t run = 0; run < plan.runs; ++run) {
-    auto rec = pool.take(run);
+    auto rec = pool.take(run, while_waiting);
     if (!rec) {
       if (stop.stopped()) throw Stopped();
+      stop_if_exiting();
       throw std::runtime_error("sweep: " + pool.failure());
     }
     out.csv += rec->row;
@@ -59,16 +68,32 @@ void bind_sweep(py::module_& m) {
   m.def(
       "sweep_csv",
       [](const std::string& source, const std::vector<std::string>& overrides, const std::vector<std::string>& vary,
-         int jobs, const StopToken& stop) {
+         int jobs, StopToken& stop) {
+        if (jobs < 1 || jobs > 4096)  // as vipro sweep --jobs
+          throw std::invalid_argument("sweep: jobs = " + std::to_string(jobs) + ": expected 1 to 4096 threads");
+        std::optional<py::error_already_set> interrupt;  // Ctrl-C, raised once the pool has stopped
+        auto check_signals = [&] {
+          py::gil_scoped_acquire gil;
+          if (!interrupt && PyErr_CheckSignals() != 0) {
+            interrupt.emplace();
+            stop.stop();
+          }
+        };
         SweepText t;
-        {
+        try {
+          EngineCall call;
           py::gil_scoped_release unlocked;
-          t = sweep_text(source, overrides, vary, jobs, stop);
+          t = sweep_text(source, overrides, vary, jobs, stop, check_signals);
+        } catch (...) {
+          if (interrupt) throw *interrupt;
+          throw;
         }
+        if (interrupt) throw *interrupt;  // the last rows came in before the runs saw the stop
         return py::make_tuple(t.csv, t.summary);
       },
       py::arg("source"), py::arg("overrides"), py::arg("vary"), py::arg("jobs"), py::arg("stop"),
-      "vipro sweep's CSV and summary CSV, as text (vipro.sweep parses them)");
+      "vipro sweep's CSV and summary CSV, as text (vipro.sweep parses them); Ctrl-C raises KeyboardInterrupt "
+      "once every run has stopped");
 }
 
 }  // namespace vipro::python

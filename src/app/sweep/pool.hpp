@@ -22,18 +22,23 @@ namespace vipro::app::sweep {
 class OrderedPool {
  public:
   using Job = std::function<Record(std::int64_t run)>;
-  // stop: polled by the workers and by take() (an interrupt)
+  // stop: polled by the workers and by take() (an interrupt). Starts min(threads, this rank's
+  // runs) threads; threads < 1 is an invalid_argument, and a thread that cannot be started a
+  // runtime_error (the ones started are joined first).
   OrderedPool(int threads, const Dealing& dealing, std::int64_t runs, Job job, std::function<bool()> stop);
   ~OrderedPool();  // stops taking runs and joins
   OrderedPool(const OrderedPool&) = delete;
   OrderedPool& operator=(const OrderedPool&) = delete;
 
   // the result of `run` (one of this rank's); nullopt when a run failed or `stop` said so
-  std::optional<Record> take(std::int64_t run);
+  // while_waiting, if given, is called in the caller's thread every 50 ms until the run is done
+  std::optional<Record> take(std::int64_t run, const std::function<void()>& while_waiting = {});
   std::string failure() const;  // "run N: what went wrong", empty if none
 
  private:
   void work();
+  void start(int threads);
+  void halt_and_join();
   Dealing dealing_;
   std::int64_t runs_;
   Job job_;

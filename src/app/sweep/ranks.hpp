@@ -21,6 +21,14 @@ struct Dealing {
     const std::int64_t b = p / block;
     return start + (b * ranks.size + ranks.rank) * block + p % block;
   }
+  // how many of the runs start..runs-1 are this rank's: blocks b go to rank b % size, and the
+  // last, partial block holds (runs - start) % block runs
+  std::int64_t owned_count(std::int64_t runs) const {
+    if (runs <= start) return 0;
+    const std::int64_t blocks = (runs - start) / block, tail = (runs - start) % block;
+    const std::int64_t rest = blocks % ranks.size;  // full blocks past the last full round
+    return blocks / ranks.size * block + (ranks.rank < rest ? block : ranks.rank == rest ? tail : 0);
+  }
 };
 
 // MPI_Init when launched by MPI (and built with it), MPI_Finalize on destruction
