@@ -1,5 +1,6 @@
 #include "python_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,6 +8,28 @@
 namespace vipro::python {
 
 namespace {
+
+// n doubles in an array numpy owns, read-only
+py::array read_only_copy(const double* values, py::ssize_t n) {
+  py::array_t<double> a(n);
+  std::copy(values, values + n, a.mutable_data());
+  make_read_only(a);
+  return a;
+}
+
+// numpy's spelling of a shape: (), (3,), (3, 2)
+std::string shape_text(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// what a law gave back, for the error: "None", "float of shape ()", "list of shape (3,)", "str"
+std::string describe(const py::object& out, const py::array& as_array) {
+  if (out.is_none()) return "None";
+  const std::string type = py::str(py::type::handle_of(out).attr("__name__"));
+  return as_array ? type + " of shape " + shape_text(as_array) : type + ", which is not an array of numbers";
+}
 
 class PythonLaw final : public core::Protocol {
  public:
@@ -26,18 +49,13 @@ class PythonLaw final : public core::Protocol {
     ++law.calls_;
     const auto n = static_cast<py::ssize_t>(g.agents());
     py::gil_scoped_acquire gil;
-    py::array x(py::dtype::of<double>(), {n}, {}, in.current, py::none());
-    py::array held(py::dtype::of<double>(), {n}, {}, in.delayed, py::none());
-    make_read_only(x);
-    make_read_only(held);
-    // the views point into the delay history, which the next steps overwrite: f must not keep them
+    // copies, not views of the delay history: f may keep them past the step and past the run
+    const py::array x = read_only_copy(in.current, n), held = read_only_copy(in.delayed, n);
     py::object out = law.f_(k, x, held, in.gain);
     const auto result = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(out);
     if (!result || result.ndim() != 1 || result.shape(0) != n)
-      throw std::invalid_argument("the Python law returned " +
-                                  (result ? "an array of shape " + std::string(py::str(py::tuple(out.attr("shape")))) : std::string("no array")) +
-                                  " at step " + std::to_string(k) + "; expected one value per agent, shape (" +
-                                  std::to_string(n) + ",)");
+      throw std::invalid_argument("the Python law returned " + describe(out, result) + " at step " + std::to_string(k) +
+                                  "; expected one value per agent, an array of shape (" + std::to_string(n) + ",)");
     const double* r = result.data();
     core::RowRange range{r[0], r[0], true};
     for (py::ssize_t i = 0; i < n; ++i) {

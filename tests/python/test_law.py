@@ -43,3 +43,36 @@ def test_a_wrong_law_is_an_error_not_a_crash(scenes):
         vipro.run(scene, law=lambda k, x, held, gain: x / 0 if k < 0 else 1 / 0)
     with pytest.raises(ValueError, match="per-link network"):
         vipro.run(lossy(steps=5), law=neighbor_ring)
+
+
+def test_a_law_may_keep_its_arguments_past_the_step_and_the_run():
+    """x and held are the law's own arrays: kept, they still show the step they were given at"""
+    kept = []
+
+    def law(k, x, held, gain):
+        kept.append((x, held, x.copy(), held.copy()))
+        return neighbor_ring(k, x, held, gain)
+
+    vipro.run(ring(steps=200, physics={"enabled": False}), law=law)
+    import gc
+    gc.collect()  # the run, its history and its model are gone
+    for x, held, x_then, held_then in kept:
+        assert x.tobytes() == x_then.tobytes() and held.tobytes() == held_then.tobytes()
+        assert not x.flags.writeable and not held.flags.writeable
+
+
+@pytest.mark.parametrize("returned, said", [
+    (None, "returned None"),
+    (1.5, "returned float of shape \\(\\)"),
+    ([1.0, 2.0], "returned list of shape \\(2,\\)"),
+    ("six", "returned str"),
+    ({"a": 1}, "returned dict"),
+])
+def test_a_law_returning_something_else_is_told_what_it_returned(returned, said):
+    with pytest.raises(ValueError, match=said + ".*at step 0; expected one value per agent, an array of shape \\(6,\\)"):
+        vipro.run(ring(steps=5), law=lambda k, x, held, gain: returned)
+
+
+def test_a_list_of_one_value_per_agent_is_an_array(scenes):
+    as_list = vipro.run(ring(steps=50), law=lambda k, x, held, gain: list(neighbor_ring(k, x, held, gain)))
+    assert as_list.states.tobytes() == vipro.run(ring(steps=50)).states.tobytes()
