@@ -1,10 +1,17 @@
 // vipro.Simulation: a run driven a step at a time (sim::Stepper), with zero-copy read-only views
 // of the state. A view points into the delay history: it shows the row it was taken at until that
 // row's slot is reused (d + 1 steps later), and it keeps the simulation alive, so it never dangles.
+// One Simulation used from several threads is serialised: step() runs with the GIL released, so
+// every method takes the simulation's mutex first (releasing the GIL while it waits for it, since
+// a step in progress may need the GIL for the law or for Ctrl-C).
 #include <functional>
+#include <atomic>
+#include <mutex>
+#include <thread>
 #include <optional>
 
 #include "bindings.hpp"
+#include "engine_calls.hpp"
 #include "interrupt.hpp"
 #include "python_law.hpp"
 #include "vipro/io/writers.hpp"
@@ -26,9 +33,28 @@ class Simulation {
   std::int64_t step(std::int64_t n) {
     if (n < 0) throw std::invalid_argument("step(n): n must be >= 0");
     std::int64_t done = 0;
+    refuse_from_own_step();
+    EngineCall call;
     py::gil_scoped_release unlocked;
+    const std::lock_guard lock(busy_);
+    stepping_ = std::this_thread::get_id();
+    struct Done {
+      std::atomic<std::thread::id>& who;
+      ~Done() { who = std::thread::id(); }
+    } done_stepping{stepping_};
     while (done < n && stepper_->advance()) ++done;
     return done;
+  }
+
+  // the simulation to oneself, with the GIL held (taken again if it had to wait for a step)
+  std::unique_lock<std::mutex> hold() const {
+    refuse_from_own_step();
+    std::unique_lock lock(busy_, std::try_to_lock);
+    if (!lock) {
+      py::gil_scoped_release unlocked;
+      lock.lock();
+    }
+    return lock;
   }
 
   // a coordinate-major block of rows as (N,) or (N, D): strided over the history's blocks
@@ -53,6 +79,14 @@ class Simulation {
   std::shared_ptr<const scene::Model> model_;
   PythonChecks checks_;
   std::optional<sim::Stepper> stepper_;
+  // a law or progress callback of this simulation's own step would wait for itself forever
+  void refuse_from_own_step() const {
+    if (stepping_ == std::this_thread::get_id())
+      throw std::runtime_error("Simulation: used from inside its own step (its law); read the law's arguments instead");
+  }
+
+  mutable std::mutex busy_;  // held by step() and by every method that reads or changes the stepper
+  std::atomic<std::thread::id> stepping_{};  // the thread inside step(), if any
 };
 
 }  // namespace
@@ -62,25 +96,29 @@ void bind_simulation(py::module_& m) {
       .def(py::init<const Scene&, py::object, bool>(), py::arg("scene"), py::arg("law") = py::none(),
            py::arg("adjustable_loss") = false)
       .def("step", &Simulation::step, py::arg("n") = 1)
-      .def_property_readonly("k", [](const Simulation& s) { return s.stepper().step(); })
-      .def_property_readonly("finished", [](const Simulation& s) { return s.stepper().finished(); })
+      .def_property_readonly("k", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().step(); })
+      .def_property_readonly("finished", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().finished(); })
       .def_property_readonly("state", [](py::object self) {
         const auto& s = self.cast<const Simulation&>();
+        const auto lock = s.hold();
         return s.view([&](std::int32_t c) { return s.stepper().state().x(c); }, self);
       })
       .def_property_readonly("velocity", [](py::object self) -> py::object {
         const auto& s = self.cast<const Simulation&>();
+        const auto lock = s.hold();
         if (s.model().consensus.order() != 2) return py::none();
         return s.view([&](std::int32_t c) { return s.stepper().state().velocity(c); }, self);
       })
       .def_property_readonly("delayed", [](py::object self) -> py::object {
         const auto& s = self.cast<const Simulation&>();
+        const auto lock = s.hold();
         if (s.model().consensus.def().network.active()) return py::none();  // each link holds its own
         return s.view([&](std::int32_t c) { return s.stepper().state().delayed(c); }, self);
       })
-      .def_property_readonly("gain", [](const Simulation& s) { return s.stepper().state().gain(); })
-      .def_property_readonly("disagreement", [](const Simulation& s) { return s.stepper().state().disagreement(); })
+      .def_property_readonly("gain", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().state().gain(); })
+      .def_property_readonly("disagreement", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().state().disagreement(); })
       .def_property_readonly("robots", [](const Simulation& s) -> py::object {
+        const auto lock = s.hold();
         const auto robots = s.stepper().robots();
         if (robots.empty()) return py::none();
         std::vector<double> x, y, theta, tx, ty;
@@ -98,6 +136,7 @@ void bind_simulation(py::module_& m) {
       })
       .def("set_state",
            [](Simulation& s, py::array_t<double, py::array::c_style | py::array::forcecast> values) {
+             const auto lock = s.hold();
              const std::int32_t n = s.model().consensus.agents(), d = s.model().consensus.dimensions();
              if (values.size() != static_cast<py::ssize_t>(n) * d)
                throw std::invalid_argument("set_state: expected " + std::to_string(n) + (d == 1 ? "" : " x 2") +
@@ -112,23 +151,27 @@ void bind_simulation(py::module_& m) {
            py::arg("values"))
       .def("place_robot",
            [](Simulation& s, std::int32_t i, double x, double y, double theta) {
+             const auto lock = s.hold();
              s.stepper().place_robot(i, physics::Pose{x, y, theta});
            },
            py::arg("i"), py::arg("x"), py::arg("y"), py::arg("theta") = 0.0)
       .def("hold_target",
            [](Simulation& s, std::int32_t i, std::optional<std::pair<double, double>> target) {
+             const auto lock = s.hold();
              s.stepper().hold_target(i, target ? std::optional<physics::Vec2>(physics::Vec2{target->first, target->second})
                                                : std::nullopt);
            },
            py::arg("i"), py::arg("target"))
       .def("set_link_loss",
            [](Simulation& s, std::int32_t from, std::int32_t to, double rate) {
+             const auto lock = s.hold();
              if (!s.model().consensus.def().network.loss_adjustable)
                throw std::logic_error("set_link_loss: make the Simulation with adjustable_loss=True");
              s.stepper().set_link_loss(from, to, rate);
            },
            py::arg("from_"), py::arg("to"), py::arg("rate"))
       .def("metrics_json", [](const Simulation& s) {
+        const auto lock = s.hold();
         const metrics::Summary summary = s.stepper().summary();
         return io::metrics_json(s.model(), summary, metrics::judge(s.model().expect, summary).checks);
       });
