@@ -36,11 +36,16 @@ Recorder::Recorder(const scene::Model& model, bool trace, bool record)
   const std::int64_t kept = record ? model.steps / every_ + 2 : 1;  // 0, every, 2 every, ..., and the last
   const auto n = static_cast<std::size_t>(agents_), d = static_cast<std::size_t>(dims_);
   const double per_row = static_cast<double>(n) * static_cast<double>(d) * (second_ ? 2 : 1) + (physics_ ? 7.0 * n : 0.0);
-  const double gib = static_cast<double>(kept) * per_row * sizeof(double) / static_cast<double>(1ull << 30);
-  if (gib > model.memory_limit_gib)
-    throw std::invalid_argument("the arrays of this run would take " + std::to_string(gib) + " GiB, above memory_limit_gib = " +
-                                std::to_string(model.memory_limit_gib) + ": keep fewer rows (output.every), or only the last "
-                                "(record=False)");
+  const double gib_rows = static_cast<double>(kept) * per_row * sizeof(double) / static_cast<double>(1ull << 30);
+  // the trace: at most one message per link and step (fewer when lost before sending or event-triggered)
+  const double gib_trace = trace ? static_cast<double>(model.steps) * static_cast<double>(model.consensus.graph().edge_count()) *
+                                       sizeof(MessageRow) / static_cast<double>(1ull << 30)
+                                 : 0.0;
+  if (gib_rows + gib_trace > model.memory_limit_gib)
+    throw std::invalid_argument("the arrays of this run would take " + std::to_string(gib_rows + gib_trace) + " GiB (" +
+                                std::to_string(gib_trace) + " of it the trace), above memory_limit_gib = " +
+                                std::to_string(model.memory_limit_gib) + ": raise memory_limit_gib, keep fewer rows "
+                                "(output.every) or only the last (record=False), or trace fewer steps");
   const auto rows = static_cast<std::size_t>(kept);
   steps.reserve(rows);
   gain.reserve(rows);

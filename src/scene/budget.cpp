@@ -29,6 +29,9 @@ OutputEstimate output_bytes(const OutputNeed& n) {
   if (n.states) add("states.csv", rows * (3.0 + n.agents * n.dimensions) * 22.0);
   if (n.robots) add("robots.csv", rows * n.agents * 200.0);
   if (n.network) add("network.csv", rows * 60.0);
+  // every link's message of every step (fewer when event-triggered), about 60 characters a row,
+  // four more numbers with the radio's positions
+  if (n.messages) add("messages.csv", static_cast<double>(n.steps) * n.links * (n.placed ? 150.0 : 60.0));
   if (n.frames) add("frames/", static_cast<double>(n.steps / n.frame_every + 2) * n.width * n.height * 0.25);
   if (e.largest.empty()) e.largest = "states.csv";
   return e;

@@ -25,6 +25,9 @@ struct OutputNeed {
   std::int32_t dimensions = 1;
   bool states = false, robots = false;    // states.csv; robots.csv (physics on)
   bool network = false;                   // network.csv (a radio or link_timeout)
+  bool messages = false;                  // messages.csv (output.messages on a per-link network)
+  bool placed = false;                    // its rows carry the radio's positions
+  double links = 0.0;                     // directed links: one message each per step, at most
   bool frames = false;                    // render.frames (render on)
   std::int64_t frame_every = 1;
   std::int32_t width = 0, height = 0;

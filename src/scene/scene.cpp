@@ -53,20 +53,22 @@ std::string valid_name(Section& top, std::string name) {
 
 // refuses a run that would write more than output_limit_gib, at its `steps` key (the run itself may
 // be fine: 10^9 steps without files are only time)
-void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network, const io::OutputDef& output,
-                   const physics::PhysicsDef& physics, const render::RenderDef& render, double output_limit) {
+void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network, const core::ConsensusDef& def,
+                   const io::OutputDef& output, const physics::PhysicsDef& physics, const render::RenderDef& render,
+                   double output_limit) {
   const detail::OutputEstimate writes = detail::output_bytes(
       {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
        .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
-       .network = output.network && (network.links.radio.on || network.links.link_timeout >= 0),
-       .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
+       .network = output.network && (def.network.radio.on || def.network.link_timeout >= 0),
+       .messages = output.messages && def.network.active(), .placed = def.network.radio.on,
+       .links = static_cast<double>(def.graph.edge_count()), .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
        .height = render.height});
   if (detail::gib(writes.bytes) <= output_limit) return;
-  char buf[320];
+  char buf[400];
   std::snprintf(buf, sizeof buf,
                 "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
                 "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
-                "(output.states, output.robots, render.frames)",
+                "(output.states, output.robots, output.messages, render.frames)",
                 detail::gib(writes.bytes), writes.largest.c_str(), output_limit);
   top.fail("steps", buf);
 }
@@ -168,7 +170,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   top.finish();
   for (Section* s : {&net, &init, &gain, &proto, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
-  check_outputs(top, steps, network, output, physics, render, output_limit);
+  check_outputs(top, steps, network, def, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);
   if (physics.enabled) {
     std::vector<double> x0(def.initial.size());  // agent-major -> coordinate-major

@@ -229,6 +229,11 @@ vipro_cli("an output folder that cannot be created is named with the error" ARGS
 vipro_cli("a run that would write too much is refused before it starts" ARGS run --set network.agents=100000 --set steps=1000000
   --out ${cli_work}/too-big EXIT 2 STDERR "steps=1000000':1:7: this run would write about [0-9.e+]+ GiB \\(most of it robots.csv\\), above output_limit_gib = 20"
   ABSENT ${cli_work}/too-big)
+vipro_cli("a message trace that would write too much is refused before it starts, naming output.messages" ARGS run
+  --no-render --set physics.enabled=false --set output.states=false --set network.loss=0.1 --set output.messages=true
+  --set steps=10000000 --set output_limit_gib=1 --out ${cli_work}/too-many-messages EXIT 2
+  STDERR "steps=10000000':1:7: this run would write about [0-9.e+]+ GiB \\(most of it messages.csv\\), above output_limit_gib = 1. raise output_limit_gib.*output.messages"
+  ABSENT ${cli_work}/too-many-messages)
 vipro_cli("10^5 agents with d = 500 run" ARGS run --no-render --set physics.enabled=false --set output.states=false
   --set network.agents=100000 --set network.delay=500 --set steps=300 --quiet --out ${cli_work}/big-d EXIT 0
   CLEAN ${cli_work}/big-d EXPECT_FILES ${cli_work}/big-d/metrics.json)
