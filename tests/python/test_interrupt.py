@@ -8,6 +8,15 @@ import vipro
 from conftest import lossy, ring, second_order
 
 
+@pytest.fixture(autouse=True)
+def ctrl_c_raises():
+    """Python's own SIGINT handler, even when the tests were started with SIGINT ignored (a
+    background job of a shell script inherits that, and Python then keeps it ignored)"""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
 def test_ctrl_c_stops_a_run_and_leaves_earlier_outputs(scenes, tmp_path):
     scene = ring(steps=5000)
     out = tmp_path / "run"
@@ -70,6 +79,7 @@ def test_ctrl_c_in_a_sweep_then_exit_is_a_clean_exit():
     exits at once, and nothing of the engine is left to re-take the GIL while it finalises"""
     code = f"""
 import os, signal, threading, vipro
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as the fixture, in this interpreter
 for attempt in range(5):
     threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
     try:
