@@ -14,6 +14,7 @@ packages=(
   libcairo2-dev                        # the figures: PNG, SVG and PDF drawn by one code path
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
+  stress                               # tools/stress-ctest.sh: the suite beside a CPU load
   libeigen3-dev                        # spectral analysis
   catch2                               # unit tests (Catch2 2.13)
   libbenchmark-dev                     # tools/bench (Google Benchmark)
