@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <stdexcept>
-#include <system_error>
 
 namespace vipro::app::sweep {
 
@@ -21,7 +21,7 @@ void OrderedPool::start(int threads) {
   for (int t = 0; t < threads; ++t) {
     try {
       threads_.emplace_back([this] { work(); });
-    } catch (const std::system_error& e) {
+    } catch (const std::exception& e) {  // system_error (EAGAIN), or bad_alloc for its state
       halt_and_join();
       throw std::runtime_error("sweep: could not start thread " + std::to_string(t + 1) + " of " +
                                std::to_string(threads) + " (" + e.what() + "); use fewer jobs");
