@@ -171,7 +171,7 @@ def run(scene: Scene, out: str | os.PathLike | None = None, render: bool = False
     out: a folder to write `vipro run`'s files into (one transaction: an error or Ctrl-C leaves it
     as it was); none are written without it. render: frames and video too (with out).
     law: f(k, x, held, gain) -> x_next, a first-order law in Python, called once per step and
-    coordinate with read-only views of x_c(k) and of x_c(k - d); views must not be kept.
+    coordinate with read-only copies of x_c(k) and of x_c(k - d) (it may keep them).
     trace: record every message's fate (per-link networks). progress: called as progress(k, K)
     every 256 steps. Ctrl-C raises KeyboardInterrupt and stops the run within 256 steps.
     record: False keeps only the last step's row (none when the run diverged), not the history.
@@ -274,8 +274,9 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
     fastest) with `vipro sweep`'s engine and returns SweepResult(rows, summary): structured arrays
     with the columns of the sweep CSV and of its summary, the values as the command line writes
     them (steps -1 and numbers NaN where the CSV is empty; expected None when the scene expects
-    nothing). jobs: threads (default: the cores); the GIL is released while they run. Ctrl-C stops
-    the runs in progress within a step, starts no more, and raises KeyboardInterrupt.
+    nothing). jobs: threads, 1 to 4096 (default: the cores); the GIL is released while they run.
+    Ctrl-C stops the runs in progress within a step, starts no more, and raises KeyboardInterrupt
+    once they have stopped.
 
     `scene` is a file, a Scene loaded from one, or None for the built-in default. The scene's
     physics is kept (vipro sweep turns it off unless --with-physics: pass physics={"enabled":
