@@ -270,7 +270,7 @@ foreach(cmd analyze check)
     set(args "check ${PROJECT_SOURCE_DIR}/scenes/examples/swarm-1000.toml --set steps=20000")  # minutes of work
   endif()
   add_test(NAME "cli: SIGINT ends ${cmd} with exit 130"
-    COMMAND sh -c "timeout --preserve-status -s INT 1 '$<TARGET_FILE:vipro>' ${args} 2>'${cli_work}/int-${cmd}.err'; rc=$?; test $rc -eq 130 && grep -q interrupted '${cli_work}/int-${cmd}.err'")
+    COMMAND sh -c "timeout --preserve-status -s INT 3 '$<TARGET_FILE:vipro>' ${args} 2>'${cli_work}/int-${cmd}.err'; rc=$?; test $rc -eq 130 && grep -q interrupted '${cli_work}/int-${cmd}.err'")
 endforeach()
 
 # a font the user names is checked at its key, and read by FreeType, never by stb_truetype
