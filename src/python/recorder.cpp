@@ -38,9 +38,9 @@ Recorder::Recorder(const scene::Model& model, bool trace, bool record)
   const double per_row = static_cast<double>(n) * static_cast<double>(d) * (second_ ? 2 : 1) + (physics_ ? 7.0 * n : 0.0);
   const double gib_rows = static_cast<double>(kept) * per_row * sizeof(double) / static_cast<double>(1ull << 30);
   // the trace: at most one message per link and step (fewer when lost before sending or event-triggered)
-  const double gib_trace = trace ? static_cast<double>(model.steps) * static_cast<double>(model.consensus.graph().edge_count()) *
-                                       sizeof(MessageRow) / static_cast<double>(1ull << 30)
-                                 : 0.0;
+  const double links = static_cast<double>(model.consensus.graph().edge_count());
+  const double gib_trace =
+      trace ? static_cast<double>(model.steps) * links * sizeof(MessageRow) / static_cast<double>(1ull << 30) : 0.0;
   if (gib_rows + gib_trace > model.memory_limit_gib)
     throw std::invalid_argument("the arrays of this run would take " + std::to_string(gib_rows + gib_trace) + " GiB (" +
                                 std::to_string(gib_trace) + " of it the trace), above memory_limit_gib = " +

@@ -4,11 +4,11 @@
 // One Simulation used from several threads is serialised: step() runs with the GIL released, so
 // every method takes the simulation's mutex first (releasing the GIL while it waits for it, since
 // a step in progress may need the GIL for the law or for Ctrl-C).
-#include <functional>
 #include <atomic>
+#include <functional>
 #include <mutex>
-#include <thread>
 #include <optional>
+#include <thread>
 
 #include "bindings.hpp"
 #include "engine_calls.hpp"
@@ -96,8 +96,14 @@ void bind_simulation(py::module_& m) {
       .def(py::init<const Scene&, py::object, bool>(), py::arg("scene"), py::arg("law") = py::none(),
            py::arg("adjustable_loss") = false)
       .def("step", &Simulation::step, py::arg("n") = 1)
-      .def_property_readonly("k", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().step(); })
-      .def_property_readonly("finished", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().finished(); })
+      .def_property_readonly("k", [](const Simulation& s) {
+        const auto lock = s.hold();
+        return s.stepper().step();
+      })
+      .def_property_readonly("finished", [](const Simulation& s) {
+        const auto lock = s.hold();
+        return s.stepper().finished();
+      })
       .def_property_readonly("state", [](py::object self) {
         const auto& s = self.cast<const Simulation&>();
         const auto lock = s.hold();
@@ -115,8 +121,14 @@ void bind_simulation(py::module_& m) {
         if (s.model().consensus.def().network.active()) return py::none();  // each link holds its own
         return s.view([&](std::int32_t c) { return s.stepper().state().delayed(c); }, self);
       })
-      .def_property_readonly("gain", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().state().gain(); })
-      .def_property_readonly("disagreement", [](const Simulation& s) { const auto lock = s.hold(); return s.stepper().state().disagreement(); })
+      .def_property_readonly("gain", [](const Simulation& s) {
+        const auto lock = s.hold();
+        return s.stepper().state().gain();
+      })
+      .def_property_readonly("disagreement", [](const Simulation& s) {
+        const auto lock = s.hold();
+        return s.stepper().state().disagreement();
+      })
       .def_property_readonly("robots", [](const Simulation& s) -> py::object {
         const auto lock = s.hold();
         const auto robots = s.stepper().robots();
