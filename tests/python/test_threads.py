@@ -93,6 +93,10 @@ try:
 except (RuntimeError, MemoryError) as e:
     print("refused:", e)
 """)
+    if "cannot allocate memory for thread-local data" in done.stderr:
+        # glibc's own abort: a thread that did start found no room for its thread-local data (1 run
+        # in 27 under stress-ctest); that is the small address space, not vipro's thread start
+        pytest.skip("glibc ran out of address space for a started thread's TLS")
     assert done.returncode == 0, done.stderr
     assert "refused: sweep: could not start thread" in done.stdout and "use fewer jobs" in done.stdout
 
