@@ -16,6 +16,7 @@ app_packages=(
   libcairo2-dev                        # the figures: PNG, SVG and PDF drawn by one code path
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
+  stress                               # tools/stress-ctest.sh: the suite beside a CPU load
   libeigen3-dev                        # spectral analysis
   libspectra-dev                       # Arnoldi (GenEigsSolver) for lifted matrices beyond the dense limit
 )
