@@ -45,20 +45,19 @@ def test_progress_reports_the_steps(scenes):
 
 def test_ctrl_c_stops_a_sweep_and_its_runs_in_progress(tmp_path):
     import threading
-    import time
 
+    # runs of 10^9 steps never end on their own: the sweep returns only if Ctrl-C stops the runs in
+    # progress (no clock is read; a sweep that kept running would hang until CTest's timeout)
     scene = tmp_path / "long.toml"
-    scene.write_text("steps = 1000000\n[network]\nagents = 2000\n[physics]\nenabled = false\n")
+    scene.write_text("steps = 1000000000\n[network]\nagents = 2000\n[physics]\nenabled = false\n"
+                     "[output]\nstates = false\n")
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
-    started = time.monotonic()
     try:
         with pytest.raises(KeyboardInterrupt):
             vipro.sweep(scene, vary={"network.delay": range(8)}, jobs=2)
     finally:
         timer.cancel()
-    # 8 runs of 10^6 steps on 2000 agents take minutes; stopped, the sweep ends within a second
-    assert time.monotonic() - started < 5.0
 
 
 def _python(code: str, timeout: float = 120.0):
