@@ -328,18 +328,6 @@ vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")
 
-# the tests that take more than about ten seconds on a loaded 2-core machine: `ctest -LE slow`
-# (the `fast` test preset) leaves them out of the edit-build-test loop
-foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
-    "a killed sweep resumes with no duplicate and no missing row" "output folder transaction: killed"
-    "output folder transaction: file-limit" "output folder transaction: interrupted"
-    "a sweep over 2 MPI ranks writes the single-process CSV" "10^5 agents with d = 500 run"
-    "two runs give byte-identical outputs" "vipro plot RUN_DIR redraws a run's figures byte for byte"
-    "vipro plot RUN_DIR redraws a radio run's connectivity byte for byte" "output folder transaction: stale")
-  if(TEST "cli: ${slow_test}")
-    set_property(TEST "cli: ${slow_test}" APPEND PROPERTY LABELS slow)
-  endif()
-endforeach()
 
 # the README's set-up commands: .ci/run calls the test command verbatim, and the first command
 # builds the program with the app presets
@@ -352,3 +340,18 @@ add_test(NAME "cli: the README's first command builds the app preset"
 # its own links (lossy-links.toml has no link_seed) as a run of that seed alone does
 add_test(NAME "cli: a sweep's row for a seed is the run of that seed alone"
   COMMAND sh -c "d='${cli_work}/seed-order'; rm -rf \"$d\"; mkdir -p \"$d\" && cd '${PROJECT_SOURCE_DIR}' && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=1,2 --jobs 1 --out \"$d/both.csv\" >/dev/null 2>&1 && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=2 --jobs 1 --out \"$d/two.csv\" >/dev/null 2>&1 && test \"$(sed -n 3p \"$d/both.csv\" | cut -d, -f2-)\" = \"$(sed -n 2p \"$d/two.csv\" | cut -d, -f2-)\"")
+
+# the tests that take more than about ten seconds on a loaded 2-core machine: `ctest -LE slow`
+# (the `fast` test preset) leaves them out of the edit-build-test loop
+foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
+    "a killed sweep resumes with no duplicate and no missing row" "output folder transaction: killed"
+    "output folder transaction: file-limit" "output folder transaction: interrupted"
+    "a sweep over 2 MPI ranks writes the single-process CSV" "10^5 agents with d = 500 run"
+    "two runs give byte-identical outputs" "vipro plot RUN_DIR redraws a run's figures byte for byte"
+    "vipro plot RUN_DIR redraws a radio run's connectivity byte for byte" "output folder transaction: stale"
+    "never damages what vipro did not write: during" "never damages what vipro did not write: not-regular"
+    "interrupt: stuck")
+  if(TEST "cli: ${slow_test}")
+    set_property(TEST "cli: ${slow_test}" APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()

@@ -9,6 +9,8 @@ foreach(test_file ${vipro_python_tests})
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
-if(TEST "python: test_examples")
-  set_property(TEST "python: test_examples" APPEND PROPERTY LABELS slow)  # runs every example script
-endif()
+foreach(slow_test test_examples test_interrupt)  # every example script; interrupts that wait for a signal
+  if(TEST "python: ${slow_test}")
+    set_property(TEST "python: ${slow_test}" APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()

@@ -10,3 +10,8 @@ foreach(test_file ${vipro_validation_tests})
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;VIPRO_EXE=$<TARGET_FILE:vipro>"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+foreach(slow_test test_critical_gain test_settling)  # hundreds of cases with dense numpy references
+  if(TEST "validation: ${slow_test}")
+    set_property(TEST "validation: ${slow_test}" APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
