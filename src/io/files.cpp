@@ -1,5 +1,7 @@
 #include "vipro/io/files.hpp"
 
+#include "process_umask.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -15,15 +17,13 @@ namespace vipro::io {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// the process' umask, read once before any thread starts: mkstemps and mkdtemp create private
-// (0600, 0700) entries, which the outputs should not stay, a folder shared on a cluster included
-const mode_t process_umask = [] {
+const mode_t detail::process_umask = [] {
   const mode_t m = ::umask(0);
   ::umask(m);
   return m;
 }();
+
+namespace {
 
 // `.NAME.XXXXXX.tmp` beside `final`, created exclusively; returns its descriptor
 int make_temp(const fs::path& final_path, fs::path& temp) {
@@ -38,7 +38,7 @@ int make_temp(const fs::path& final_path, fs::path& temp) {
     throw OutputError(final_path.string() + ": cannot create: " + std::strerror(e));
   }
   temp = fs::path(buf.data());
-  ::fchmod(fd, 0666 & ~process_umask);  // what open(O_CREAT, 0666) would have given
+  ::fchmod(fd, 0666 & ~detail::process_umask);  // what open(O_CREAT, 0666) would have given
   return fd;
 }
 

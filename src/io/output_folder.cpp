@@ -11,19 +11,13 @@
 
 #include "vipro/io/files.hpp"
 #include "vipro/io/manifest.hpp"
+#include "process_umask.hpp"
 
 namespace vipro::io {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// the process' umask, read once before any thread starts (as in files.cpp): mkdtemp makes 0700
-const mode_t process_umask = [] {
-  const mode_t m = ::umask(0);
-  ::umask(m);
-  return m;
-}();
 
 std::string hidden_beside(const fs::path& target, const char* suffix) {
   std::string name(1, '.');
@@ -113,7 +107,7 @@ OutputFolder::OutputFolder(fs::path target, std::span<const std::string_view> na
     const int e = errno;
     throw OutputError(shown + ": cannot create the output folder: " + std::strerror(e));
   }
-  ::chmod(made.data(), 0777 & ~process_umask);  // what mkdir would have given
+  ::chmod(made.data(), 0777 & ~detail::process_umask);  // what mkdir would have given
   staging_ = fs::path(std::string(made.data()) + ".staging");
   if (::rename(made.data(), staging_.c_str()) != 0) {
     const int e = errno;
