@@ -1,8 +1,11 @@
 #include "arnoldi.hpp"
 
 // GCC 12 sees a use after free inside Eigen's aligned realloc as Spectra instantiates it (a false
-// positive of -Wuse-after-free on Eigen/src/Core/util/Memory.h; Eigen is a system header otherwise)
+// positive of -Wuse-after-free on Eigen/src/Core/util/Memory.h; Eigen is a system header otherwise).
+// clang has no such warning and rejects the pragma under -Werror, so only GCC 12 and later see it.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
 #pragma GCC diagnostic ignored "-Wuse-after-free"
+#endif
 #include <Eigen/Sparse>
 #include <Spectra/GenEigsSolver.h>
 #include <algorithm>
