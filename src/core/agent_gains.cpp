@@ -15,7 +15,9 @@ double AgentGains::update(const GainDef& gd, const Graph& g, const History& h, s
   const std::uint8_t* up = links ? links->up : nullptr;
   const std::size_t e_count = links ? links->links() : 0;
   const double* cur = h.row(k);
-  const double* del = h.row(k - delay);
+  // x(k - d) under the uniform delay; a per-link network's values are what each link holds (its
+  // history is only as deep as its links' delays, so row k - d may not be kept)
+  const double* del = links ? nullptr : h.row(k - delay);
   const std::int64_t stride = h.stride();
   const std::int32_t agents = g.agents();
   double sum = 0.0;
