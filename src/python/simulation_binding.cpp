@@ -133,15 +133,18 @@ void bind_simulation(py::module_& m) {
         const auto lock = s.hold();
         const auto robots = s.stepper().robots();
         if (robots.empty()) return py::none();
-        std::vector<double> x, y, theta, tx, ty;
-        for (const physics::RobotSample& r : robots)
-          x.push_back(r.pose.x), y.push_back(r.pose.y), theta.push_back(r.pose.theta), tx.push_back(r.target.x),
-              ty.push_back(r.target.y);
+        std::vector<double> x, y, theta, v, omega, tx, ty;
+        for (const physics::RobotSample& r : robots) {
+          x.push_back(r.pose.x), y.push_back(r.pose.y), theta.push_back(r.pose.theta);
+          v.push_back(r.v), omega.push_back(r.omega), tx.push_back(r.target.x), ty.push_back(r.target.y);
+        }
         const auto n = static_cast<py::ssize_t>(robots.size());
-        py::dict d;
+        py::dict d;  // the fields and order of Result.robots, one value per robot
         d["x"] = adopt(std::move(x), {n});
         d["y"] = adopt(std::move(y), {n});
         d["theta"] = adopt(std::move(theta), {n});
+        d["v"] = adopt(std::move(v), {n});
+        d["omega"] = adopt(std::move(omega), {n});
         d["target_x"] = adopt(std::move(tx), {n});
         d["target_y"] = adopt(std::move(ty), {n});
         return d;

@@ -18,6 +18,9 @@ def test_stepping_gives_the_runs_rows(scenes):
         assert sim.k == k
         assert sim.state.tobytes() == r.states[k].tobytes()
         assert sim.gain == r.gain[k] and sim.disagreement == r.disagreement[k]
+        assert list(sim.robots) == list(r.robots)
+        for name, values in sim.robots.items():  # the same fields as Result.robots, the same bits
+            assert values.tobytes() == r.robots[name][k].tobytes(), (name, k)
     assert sim.finished and sim.step(5) == 0
     assert sim.metrics()["convergence_step"] == r.metrics["convergence_step"]
     assert sim.robots["x"].shape == (6,)
