@@ -22,14 +22,17 @@ include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
-  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp core/reference.cpp core/broadcasts.cpp
-  core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
+  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
+  # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
+  core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
+  core/exchange/window_dispatch.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
-# -m flags and picked at run time (src/core/exchange.cpp); its results are bit-identical (tested).
+# -m flags and picked at run time (src/core/exchange/window_dispatch.cpp); its results are
+# bit-identical (tested).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_sources(vipro_core PRIVATE core/exchange_avx2.cpp core/exchange_avx512.cpp)
-  set_source_files_properties(core/exchange_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(core/exchange_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
+  target_sources(vipro_core PRIVATE core/exchange/window_avx2.cpp core/exchange/window_avx512.cpp)
+  set_source_files_properties(core/exchange/window_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(core/exchange/window_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
   target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=1)
 else()
   target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)

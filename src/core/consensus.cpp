@@ -1,6 +1,6 @@
 // The model's validation and the step: the history, the link network, the gains and the protocol
 // put together. The update laws are in protocol.cpp, the kernels in ring_kernel.cpp and
-// protocol.cpp, the exchanges in general_exchange.cpp and windowed_exchange.cpp.
+// protocol.cpp, the exchanges in exchange/.
 #include "vipro/core/consensus.hpp"
 
 #include <algorithm>

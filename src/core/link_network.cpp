@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "exchange.hpp"
-#include "link_exchanges.hpp"
+#include "exchange/window_dispatch.hpp"
+#include "exchange/link_exchanges.hpp"
 
 namespace vipro::core {
 

@@ -1,11 +1,11 @@
-# The translation units built with AVX2 / AVX-512 flags (src/core/exchange_avx*.cpp) must define no
+# The translation units built with AVX2 / AVX-512 flags (src/core/exchange/window_avx*.cpp) must define no
 # global or weak function but their entry points: a shared inline function compiled with those flags
 # could be picked by the linker for a caller on a processor without them.
 # Inputs: OBJECTS (the core library's object files, ;-separated as '|'), NM.
 string(REPLACE "|" ";" objects "${OBJECTS}")
 set(checked 0)
 foreach(obj IN LISTS objects)
-  if(NOT obj MATCHES "exchange_avx(2|512)\\.cpp\\.o$")
+  if(NOT obj MATCHES "window_avx(2|512)\\.cpp\\.o$")
     continue()
   endif()
   math(EXPR checked "${checked} + 1")

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <vector>
 
-#include "../../src/core/exchange.hpp"
+#include "../../src/core/exchange/window_dispatch.hpp"
 #include "vipro/core/rng.hpp"
 
 using namespace vipro::core;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "vipro/analysis/spectrum.hpp"
-#include "../../src/core/exchange.hpp"
+#include "../../src/core/exchange/window_dispatch.hpp"
 #include "vipro/core/connectivity.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/core/rng.hpp"

@@ -8,7 +8,7 @@
 // implementations give the same bits (tested, counters included):
 //   general:  a calendar of arrivals per link (H + 1 send steps); handles every network;
 //   windowed: reads each message's fate when it can first arrive and keeps a link's next
-//             jitter_max + 1 arrivals in one 64-bit word (src/core/exchange.hpp), 3.6-7x faster.
+//             jitter_max + 1 arrivals in one 64-bit word (src/core/exchange/window_dispatch.hpp), 3.6-7x faster.
 // exchange_kind() is the rule between them; it depends on the network alone, never on which
 // outputs are asked for. A third, disk, serves topology "disk", whose links are not fixed: each
 // step the radio says which pairs are in reach (LinkGate::reach), and the links a receiver holds

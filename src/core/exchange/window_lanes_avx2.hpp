@@ -1,6 +1,6 @@
 // (no include guard: included inside an anonymous namespace, once per translation unit)
 // Internal: the windowed exchange's primitives on four links at a time with AVX2, included inside
-// an anonymous namespace by exchange_avx2.cpp (compiled with -mavx2). AVX2 lacks 64-bit
+// an anonymous namespace by window_avx2.cpp (compiled with -mavx2). AVX2 lacks 64-bit
 // multiplies, conversions between doubles and 64-bit integers, and 64-bit max: each is built from
 // exact pieces, so the bits match the portable loop. Masks are lanes of all ones.
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "counter.hpp"
+#include "../counter.hpp"
 #include "link_exchanges.hpp"
 
 namespace vipro::core::detail {

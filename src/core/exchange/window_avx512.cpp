@@ -4,4 +4,4 @@
 #define VIPRO_LANES Avx512Lanes
 #define VIPRO_EXCHANGE window_exchange_avx512
 #define VIPRO_JITTER window_jitter_avx512
-#include "exchange_isa.inc"
+#include "window_isa.inc"

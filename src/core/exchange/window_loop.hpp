@@ -2,9 +2,9 @@
 // Internal: the windowed exchange's link step, written once over a lane type L (window_lanes_*.hpp:
 // one link, four with AVX2, eight with AVX-512), in the manner of Box2D v3's b2FloatW. Included
 // inside an anonymous namespace, after the lane types, by each translation unit that runs it
-// (exchange.cpp; exchange_avx2.cpp and exchange_avx512.cpp with their own -m flags).
+// (window_dispatch.cpp; window_avx2.cpp and window_avx512.cpp with their own -m flags).
 //
-// exchange.hpp says what a step does. Per link e with base delay d_e:
+// window_dispatch.hpp says what a step does. Per link e with base delay d_e:
 //   - the Gilbert–Elliott chain moves (its states now and at k - d_e set two loss rates);
 //   - the message sent now is counted if it is lost, or the radio did not carry it;
 //   - the message sent at s = k - d_e is queued at its jitter's offset unless it was lost or not

@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "counter.hpp"
+#include "../counter.hpp"
 #include "link_exchanges.hpp"
 
 namespace vipro::core::detail {

@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the windowed exchange's loop per instruction set (exchange_avx2.cpp, exchange_avx512.cpp,
+// Internal: the windowed exchange's loop per instruction set (window_avx2.cpp, window_avx512.cpp,
 // each compiled with its own -m flags; call only where window_isa_supported says so).
 
 #include <cstdint>

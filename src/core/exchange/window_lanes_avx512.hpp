@@ -1,6 +1,6 @@
 // (no include guard: included inside an anonymous namespace, once per translation unit)
 // Internal: the windowed exchange's primitives on eight links at a time with AVX-512 F+DQ+CD,
-// included inside an anonymous namespace by exchange_avx512.cpp (compiled with those flags). Every
+// included inside an anonymous namespace by window_avx512.cpp (compiled with those flags). Every
 // operation is an integer one or an exact conversion, apart from the jitter's product, which is the
 // same IEEE multiply: the bits match the portable loop.
 

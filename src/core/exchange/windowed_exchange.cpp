@@ -1,7 +1,7 @@
 // The windowed exchange behind the LinkExchange seam: keeps the per-link words the kernels of
-// exchange.cpp need and fills their parameters each step.
-#include "counter.hpp"
-#include "exchange.hpp"
+// window_dispatch.cpp need and fills their parameters each step.
+#include "../counter.hpp"
+#include "window_dispatch.hpp"
 #include "link_exchanges.hpp"
 
 namespace vipro::core::detail {

@@ -1,10 +1,10 @@
 // The windowed exchange's dispatcher and its portable loop. The link step itself is written once,
-// in window_loop.hpp, over the lane types of window_lanes_*.hpp; exchange_avx2.cpp and
-// exchange_avx512.cpp instantiate it with their own instruction sets, picked here at run time.
-#include "exchange.hpp"
+// in window_loop.hpp, over the lane types of window_lanes_*.hpp; window_avx2.cpp and
+// window_avx512.cpp instantiate it with their own instruction sets, picked here at run time.
+#include "window_dispatch.hpp"
 
-#include "counter.hpp"
-#include "isa_exchanges.hpp"
+#include "../counter.hpp"
+#include "window_isa.hpp"
 
 namespace vipro::core::detail {
 

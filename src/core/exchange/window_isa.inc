@@ -1,5 +1,5 @@
 // Internal: the body of one instruction set's translation unit of the windowed exchange
-// (exchange_avx2.cpp, exchange_avx512.cpp), which define VIPRO_LANES_HEADER, VIPRO_LANES,
+// (window_avx2.cpp, window_avx512.cpp), which define VIPRO_LANES_HEADER, VIPRO_LANES,
 // VIPRO_EXCHANGE and VIPRO_JITTER and are compiled with that set's -m flags (src/CMakeLists.txt).
 // It includes only plain structs, constants and intrinsics, and everything it defines but the two
 // entry points has internal linkage, so no code built for that set can be shared with a caller on
@@ -18,8 +18,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "draw_constants.hpp"
-#include "isa_exchanges.hpp"
+#include "../draw_constants.hpp"
+#include "window_isa.hpp"
 #include "window_step.hpp"
 
 // the lane types are always inlined; GCC's note that passing wide vectors by value changed ABI

@@ -4,4 +4,4 @@
 #define VIPRO_LANES Avx2Lanes
 #define VIPRO_EXCHANGE window_exchange_avx2
 #define VIPRO_JITTER window_jitter_avx2
-#include "exchange_isa.inc"
+#include "window_isa.inc"

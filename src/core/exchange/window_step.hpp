@@ -1,7 +1,7 @@
 #pragma once
-// Internal: what one step of the windowed exchange reads and writes (exchange.hpp explains the
+// Internal: what one step of the windowed exchange reads and writes (window_dispatch.hpp explains the
 // exchange). Plain structs only: this header is included by the per-instruction-set translation
-// units (exchange_avx2.cpp, exchange_avx512.cpp), which are compiled with their own -m flags and
+// units (window_avx2.cpp, window_avx512.cpp), which are compiled with their own -m flags and
 // so must not see inline functions that other translation units share.
 
 #include <cstddef>
