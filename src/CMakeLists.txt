@@ -22,20 +22,21 @@ include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
-  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
+  core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
   # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
   core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
   core/exchange/window_dispatch.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
 # -m flags and picked at run time (src/core/exchange/window_dispatch.cpp); its results are
-# bit-identical (tested).
+# bit-identical (tested). VIPRO_X86_ISAS also compiles in the ring kernels' AVX2/AVX-512 code and
+# the processor check (src/core/isa.hpp: which flags each set needs, and why).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(vipro_core PRIVATE core/exchange/window_avx2.cpp core/exchange/window_avx512.cpp)
   set_source_files_properties(core/exchange/window_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(core/exchange/window_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
-  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=1)
+  target_compile_definitions(vipro_core PRIVATE VIPRO_X86_ISAS=1)
 else()
-  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
+  target_compile_definitions(vipro_core PRIVATE VIPRO_X86_ISAS=0)
 endif()
 # the spectral analysis (pure, like core): before scene, whose load warnings use it
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp

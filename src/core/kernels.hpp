@@ -1,10 +1,11 @@
 #pragma once
 // Internal: the update kernels behind the protocol seam (protocol.cpp). The ring kernel is exposed
-// at a chosen vector width for the tests that check every width (the dispatcher picks one per
-// machine, so the others would otherwise go untested here).
+// at a chosen instruction set for the tests that check every set (the dispatcher picks one per
+// machine, best_isa() of isa.hpp, so the others would otherwise go untested here).
 
 #include <cstdint>
 
+#include "isa.hpp"
 #include "vipro/core/protocol.hpp"
 
 namespace vipro::core::detail {
@@ -13,9 +14,7 @@ namespace vipro::core::detail {
 // when d = 0): the kernel reads every value before its slot is overwritten
 using RingKernel = RowRange (*)(const double* cur, const double* del, double* out, std::int64_t n, double a);
 
-// widths compiled in and supported by this processor: 2 always, 4 with AVX2, 8 with AVX-512F
-bool ring_width_supported(int width);
-int ring_best_width();  // the widest supported, found once
-RingKernel ring_kernel(int width, UpdateRule rule);
+// 2 doubles a vector portably, 4 with AVX2, 8 with AVX-512; run only where isa_supported(isa)
+RingKernel ring_kernel(Isa isa, UpdateRule rule);
 
 }  // namespace vipro::core::detail

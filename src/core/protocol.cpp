@@ -87,7 +87,7 @@ template <UpdateRule R>
 class LinearConsensus final : public Protocol {
  public:
   LinearConsensus(const Graph& g, const ProtocolInputs& in)
-      : Protocol(choose(g, in)), ring_(detail::ring_kernel(detail::ring_best_width(), R)) {}
+      : Protocol(choose(g, in)), ring_(detail::ring_kernel(detail::best_isa(), R)) {}
   UpdateRule rule() const override { return R; }
   // the ring's vector kernel writes over x(k - d); the per-link kernels read x(k) and the held
   // values only, so x(k+1) may take the slot of the row the exchange read last. The CSR kernel on

@@ -1,6 +1,7 @@
 // The ring kernel: neighbours i-1 and i+1 with unit weights, the paper's graph, at the widest
 // vectors this processor has. Bit-identical to the CSR kernel of protocol.cpp (tested).
 #include "kernels.hpp"
+#include "isa.hpp"
 #include "row_range.hpp"
 #include "wide.hpp"
 
@@ -110,8 +111,8 @@ RowRange ring_generic(const double* cur, const double* del, double* out, std::in
   return ring_body<R, 2>(cur, del, out, n, a).row_range();
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define VIPRO_RING_X86 1
+// the AVX-512 kernel needs F only, a subset of Isa::avx512 (isa.hpp)
+#if VIPRO_X86_ISAS
 template <UpdateRule R>
 [[gnu::target("avx2")]] RowRange ring_avx2(const double* cur, const double* del, double* out,
                                            std::int64_t n, double a) {
@@ -125,33 +126,19 @@ template <UpdateRule R>
 #endif
 
 template <UpdateRule R>
-RingKernel ring_at(int width) {
-#ifdef VIPRO_RING_X86
-  if (width == 8) return &ring_avx512<R>;
-  if (width == 4) return &ring_avx2<R>;
+RingKernel ring_at(Isa isa) {
+#if VIPRO_X86_ISAS
+  if (isa == Isa::avx512) return &ring_avx512<R>;
+  if (isa == Isa::avx2) return &ring_avx2<R>;
 #endif
-  (void)width;
+  (void)isa;
   return &ring_generic<R>;
 }
 
 }  // namespace
 
-bool ring_width_supported(int width) {
-#ifdef VIPRO_RING_X86
-  __builtin_cpu_init();
-  if (width == 8) return __builtin_cpu_supports("avx512f");
-  if (width == 4) return __builtin_cpu_supports("avx2");
-#endif
-  return width == 2;
-}
-
-RingKernel ring_kernel(int width, UpdateRule rule) {
-  return rule == UpdateRule::neighbor ? ring_at<UpdateRule::neighbor>(width) : ring_at<UpdateRule::full>(width);
-}
-
-int ring_best_width() {
-  static const int width = ring_width_supported(8) ? 8 : ring_width_supported(4) ? 4 : 2;
-  return width;
+RingKernel ring_kernel(Isa isa, UpdateRule rule) {
+  return rule == UpdateRule::neighbor ? ring_at<UpdateRule::neighbor>(isa) : ring_at<UpdateRule::full>(isa);
 }
 
 }  // namespace vipro::core::detail

@@ -81,7 +81,7 @@ template <UpdateRule R>
 class SecondOrder final : public Protocol {
  public:
   SecondOrder(const Graph& g, const ProtocolInputs& in, SecondOrderDef def)
-      : Protocol(choose(g, in)), def_(def), ring_(detail::second_order_ring_kernel(detail::ring_best_width())) {}
+      : Protocol(choose(g, in)), def_(def), ring_(detail::second_order_ring_kernel(detail::best_isa())) {}
   UpdateRule rule() const override { return R; }
   std::int32_t order() const override { return 2; }
   bool writes_in_place() const override {

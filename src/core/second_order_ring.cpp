@@ -108,20 +108,20 @@ template <int W>
 
 RowRange ring_generic(const SecondOrderRing& r) { return ring_body<2>(r).row_range(); }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define VIPRO_SECOND_RING_X86 1
+// the AVX-512 kernel needs F only, a subset of Isa::avx512 (isa.hpp)
+#if VIPRO_X86_ISAS
 [[gnu::target("avx2")]] RowRange ring_avx2(const SecondOrderRing& r) { return ring_body<4>(r).row_range(); }
 [[gnu::target("avx512f")]] RowRange ring_avx512(const SecondOrderRing& r) { return ring_body<8>(r).row_range(); }
 #endif
 
 }  // namespace
 
-SecondOrderRingKernel second_order_ring_kernel(int width) {
-#ifdef VIPRO_SECOND_RING_X86
-  if (width == 8) return &ring_avx512;
-  if (width == 4) return &ring_avx2;
+SecondOrderRingKernel second_order_ring_kernel(Isa isa) {
+#if VIPRO_X86_ISAS
+  if (isa == Isa::avx512) return &ring_avx512;
+  if (isa == Isa::avx2) return &ring_avx2;
 #endif
-  (void)width;
+  (void)isa;
   return &ring_generic;
 }
 

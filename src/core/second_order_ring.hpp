@@ -1,9 +1,10 @@
 #pragma once
-// Internal: the second-order law's ring kernel, at a chosen vector width (the tests check every
-// width this processor supports; kernels.hpp's ring_width_supported says which).
+// Internal: the second-order law's ring kernel, at a chosen instruction set (the tests check every
+// set this processor supports; isa.hpp's isa_supported says which).
 
 #include <cstdint>
 
+#include "isa.hpp"
 #include "row_range.hpp"
 
 namespace vipro::core::detail {
@@ -18,6 +19,6 @@ struct SecondOrderRing {
 };
 
 using SecondOrderRingKernel = RowRange (*)(const SecondOrderRing& ring);
-SecondOrderRingKernel second_order_ring_kernel(int width);
+SecondOrderRingKernel second_order_ring_kernel(Isa isa);
 
 }  // namespace vipro::core::detail

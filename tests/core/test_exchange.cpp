@@ -37,10 +37,10 @@ struct Links {
 }  // namespace
 
 TEST_CASE("windowed exchange: every instruction set gives the portable loop's bits", "[network][kernel]") {
-  std::vector<int> isas;
-  for (int isa : {1, 2})
-    if (detail::window_isa_supported(isa)) isas.push_back(isa);
-    else WARN("instruction set " << isa << " (1 AVX2, 2 AVX-512 F+DQ+CD) is not supported here; not tested");
+  std::vector<detail::Isa> isas;
+  for (detail::Isa isa : {detail::Isa::avx2, detail::Isa::avx512})
+    if (detail::isa_supported(isa)) isas.push_back(isa);
+    else WARN("instruction set " << detail::isa_name(isa) << " is not supported here; not tested");
   if (isas.empty()) return;
   NumpyRandom rng(2024);
   int configurations = 0;
@@ -93,9 +93,9 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
           for (std::size_t i = 0; i < storage.size(); ++i) storage[i] = static_cast<double>(i) + 0.5;
           p.history = storage.data();
           p.row_size = p.stride * dims;
-          for (int isa : isas) {
+          for (detail::Isa isa : isas) {
             Links portable(n, dims, variant == 3, gilbert, radio), vector(n, dims, variant == 3, gilbert, radio);
-            INFO("isa " << isa << ", links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max
+            INFO(detail::isa_name(isa) << ", links " << n << ", fifo " << fifo << ", jitter_max " << jitter_max
                         << ", variant " << variant);
             bool same = true;
             std::int64_t lost = 0;
@@ -103,7 +103,7 @@ TEST_CASE("windowed exchange: every instruction set gives the portable loop's bi
               p.k = k;
               for (std::size_t e = 0; e < portable.blocked.size(); ++e)  // the radio blocks about 30%
                 portable.blocked[e] = vector.blocked[e] = portable.blocked[e] << 1 | (rng.uniform(0.0, 1.0) < 0.3 ? 1 : 0);
-              const std::int64_t a = detail::window_exchange(0, p, portable.view());
+              const std::int64_t a = detail::window_exchange(detail::Isa::portable, p, portable.view());
               const std::int64_t b = detail::window_exchange(isa, p, vector.view());
               same = a == b && portable == vector;
               lost += a;
@@ -130,16 +130,16 @@ TEST_CASE("windowed exchange: every instruction set draws the same jitter at the
   NumpyRandom rng(5);
   for (int i = 0; i < 2000; ++i)
     draws.push_back(static_cast<std::uint64_t>(rng.uniform(0.0, 1.0) * 0x1.0p53) << 11 | static_cast<std::uint64_t>(i));
-  for (int isa : {1, 2}) {
-    if (!detail::window_isa_supported(isa)) continue;
+  for (detail::Isa isa : {detail::Isa::avx2, detail::Isa::avx512}) {
+    if (!detail::isa_supported(isa)) continue;
     int wrong = 0;
     for (std::int32_t span = 1; span <= 8; ++span)
       for (std::uint64_t bits : draws) {
-        const std::int64_t want = detail::window_jitter(0, bits, span), got = detail::window_jitter(isa, bits, span);
+        const std::int64_t want = detail::window_jitter(detail::Isa::portable, bits, span), got = detail::window_jitter(isa, bits, span);
         wrong += got != want;
         if (got < 0 || got >= span) ++wrong;
       }
-    INFO("isa " << isa);
+    INFO(detail::isa_name(isa));
     CHECK(wrong == 0);
   }
 }

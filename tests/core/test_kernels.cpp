@@ -1,4 +1,4 @@
-// The ring kernel at every vector width this machine supports, against a plain scalar loop, for
+// The ring kernel at every instruction set this machine supports, against a plain scalar loop, for
 // ring sizes that exercise the scalar head, the vector loop and the tail, in place and not.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -49,20 +49,20 @@ bool same(const std::vector<double>& want, const double* got) {
 
 }  // namespace
 
-TEST_CASE("ring kernel: every width, every size, separate and aliased rows", "[kernel]") {
-  for (int width : {2, 4, 8}) {
-    if (!detail::ring_width_supported(width)) {
-      WARN("vector width " << width << " is not supported here; not tested");
+TEST_CASE("ring kernel: every instruction set, every size, separate and aliased rows", "[kernel]") {
+  for (detail::Isa isa : detail::all_isas) {
+    if (!detail::isa_supported(isa)) {
+      WARN("instruction set " << detail::isa_name(isa) << " is not supported here; not tested");
       continue;
     }
     for (UpdateRule rule : {UpdateRule::neighbor, UpdateRule::full})
       for (std::int64_t n : {3, 4, 5, 7, 8, 9, 10, 15, 16, 17, 18, 23, 24, 25, 31, 64, 65, 100, 1000, 1027}) {
-        INFO("width " << width << ", n " << n << ", rule " << (rule == UpdateRule::neighbor ? "neighbor" : "full"));
+        INFO(detail::isa_name(isa) << ", n " << n << ", rule " << (rule == UpdateRule::neighbor ? "neighbor" : "full"));
         Rows r(n, static_cast<std::uint32_t>(n));
         const double a = 0.11;
         // separate rows
         auto want = reference(rule, r.cur, r.del, n, a);
-        auto got = detail::ring_kernel(width, rule)(r.cur, r.del, r.out, n, a);
+        auto got = detail::ring_kernel(isa, rule)(r.cur, r.del, r.out, n, a);
         CHECK(same(want, r.out));
         double lo = want[0], hi = want[0];
         for (double v : want) lo = std::fmin(lo, v), hi = std::fmax(hi, v);
@@ -71,24 +71,24 @@ TEST_CASE("ring kernel: every width, every size, separate and aliased rows", "[k
         CHECK(got.finite);
         // in place over x(k - d), as the history does once k >= d
         want = reference(rule, r.cur, r.del, n, a);
-        detail::ring_kernel(width, rule)(r.cur, r.del, r.del, n, a);
+        detail::ring_kernel(isa, rule)(r.cur, r.del, r.del, n, a);
         CHECK(same(want, r.del));
         // d = 0: cur, del and out are one row
         want = reference(rule, r.cur, r.cur, n, a);
-        detail::ring_kernel(width, rule)(r.cur, r.cur, r.cur, n, a);
+        detail::ring_kernel(isa, rule)(r.cur, r.cur, r.cur, n, a);
         CHECK(same(want, r.cur));
       }
   }
 }
 
 TEST_CASE("ring kernel: an infinite or NaN value anywhere in the row is reported", "[kernel]") {
-  for (int width : {2, 4, 8}) {
-    if (!detail::ring_width_supported(width)) continue;
+  for (detail::Isa isa : detail::all_isas) {
+    if (!detail::isa_supported(isa)) continue;
     for (std::int64_t where : {0, 3, 9, 20, 40}) {
       Rows r(41, 5);
       r.del[where] = std::numeric_limits<double>::quiet_NaN();
-      INFO("width " << width << ", NaN at " << where);
-      CHECK_FALSE(detail::ring_kernel(width, UpdateRule::neighbor)(r.cur, r.del, r.out, 41, 0.1).finite);
+      INFO(detail::isa_name(isa) << ", NaN at " << where);
+      CHECK_FALSE(detail::ring_kernel(isa, UpdateRule::neighbor)(r.cur, r.del, r.out, 41, 0.1).finite);
     }
   }
 }

@@ -222,13 +222,13 @@ TEST_CASE("the second-order ring kernel gives the same bits at every vector widt
   rng.uniform(-1.0, 1.0, vd);
   // the rows' padding, as the history has it: the kernel loads one block ahead, past the last agent
   for (auto* row : {&x, &v, &xd, &vd}) row->resize(n + 8, 0.0);
-  auto run = [&](int width, std::vector<double>& xn, std::vector<double>& vn) {
+  auto run = [&](detail::Isa isa, std::vector<double>& xn, std::vector<double>& vn) {
     xn.assign(n + 8, 0.0), vn.assign(n + 8, 0.0);
-    return detail::second_order_ring_kernel(width)({x.data(), v.data(), xd.data(), vd.data(), xn.data(), vn.data(), n,
+    return detail::second_order_ring_kernel(isa)({x.data(), v.data(), xd.data(), vd.data(), xn.data(), vn.data(), n,
                                                     0.5 * 0.1, 0.5, 1.5});
   };
   std::vector<double> x2, v2;
-  const RowRange r2 = run(2, x2, v2);
+  const RowRange r2 = run(detail::Isa::portable, x2, v2);
   // the scalar formula, agent by agent
   for (std::int64_t i = 0; i < n; ++i) {
     const std::int64_t l = (i + n - 1) % n, u = (i + 1) % n;
@@ -238,30 +238,30 @@ TEST_CASE("the second-order ring kernel gives the same bits at every vector widt
   }
   CHECK(r2.lo == *std::min_element(x2.begin(), x2.end()));
   CHECK(r2.hi == *std::max_element(x2.begin(), x2.end()));
-  for (int width : {4, 8}) {
-    if (!detail::ring_width_supported(width)) continue;
-    INFO("width " << width);
+  for (detail::Isa isa : {detail::Isa::avx2, detail::Isa::avx512}) {
+    if (!detail::isa_supported(isa)) continue;
+    INFO(detail::isa_name(isa));
     std::vector<double> xw, vw;
-    const RowRange rw = run(width, xw, vw);
+    const RowRange rw = run(isa, xw, vw);
     CHECK(std::memcmp(xw.data(), x2.data(), n * sizeof(double)) == 0);
     CHECK(std::memcmp(vw.data(), v2.data(), n * sizeof(double)) == 0);
     CHECK((rw.lo == r2.lo && rw.hi == r2.hi && rw.finite == r2.finite));
   }
   // in place: x(k+1), v(k+1) over x(k - d), v(k - d); and for d = 0 over x(k), v(k) too
-  for (int width : {2, 4, 8}) {
-    if (!detail::ring_width_supported(width)) continue;
-    INFO("in place, width " << width);
+  for (detail::Isa isa : detail::all_isas) {
+    if (!detail::isa_supported(isa)) continue;
+    INFO("in place, " << detail::isa_name(isa));
     std::vector<double> xa = xd, va = vd;
-    detail::second_order_ring_kernel(width)({x.data(), v.data(), xa.data(), va.data(), xa.data(), va.data(), n, 0.05, 0.5, 1.5});
+    detail::second_order_ring_kernel(isa)({x.data(), v.data(), xa.data(), va.data(), xa.data(), va.data(), n, 0.05, 0.5, 1.5});
     CHECK(std::memcmp(xa.data(), x2.data(), n * sizeof(double)) == 0);
     CHECK(std::memcmp(va.data(), v2.data(), n * sizeof(double)) == 0);
     std::vector<double> xs(n + 8), vs(n + 8), xb = x, vb = v;
-    detail::second_order_ring_kernel(2)({x.data(), v.data(), x.data(), v.data(), xs.data(), vs.data(), n, 0.05, 0.5, 1.5});
-    detail::second_order_ring_kernel(width)({xb.data(), vb.data(), xb.data(), vb.data(), xb.data(), vb.data(), n, 0.05, 0.5, 1.5});
+    detail::second_order_ring_kernel(detail::Isa::portable)({x.data(), v.data(), x.data(), v.data(), xs.data(), vs.data(), n, 0.05, 0.5, 1.5});
+    detail::second_order_ring_kernel(isa)({xb.data(), vb.data(), xb.data(), vb.data(), xb.data(), vb.data(), n, 0.05, 0.5, 1.5});
     CHECK(std::memcmp(xb.data(), xs.data(), n * sizeof(double)) == 0);
     CHECK(std::memcmp(vb.data(), vs.data(), n * sizeof(double)) == 0);
   }
   v[500] = std::numeric_limits<double>::infinity();  // a velocity gone bad is caught in the step that made it
   std::vector<double> xb, vb;
-  CHECK_FALSE(run(detail::ring_best_width(), xb, vb).finite);
+  CHECK_FALSE(run(detail::best_isa(), xb, vb).finite);
 }

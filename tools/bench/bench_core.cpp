@@ -213,8 +213,8 @@ void BM_NetworkLossJitter(benchmark::State& st) {
 // The exchange alone (no consensus update) at each instruction set, on the ring of 10^5 above:
 // Arg 0 is the portable loop, 1 AVX2 (what a processor without AVX-512 runs), 2 AVX-512.
 void BM_WindowExchange(benchmark::State& st) {
-  const int isa = static_cast<int>(st.range(0));
-  if (!core::detail::window_isa_supported(isa)) return st.SkipWithError("not supported on this processor");
+  const auto isa = static_cast<core::detail::Isa>(st.range(0));
+  if (!core::detail::isa_supported(isa)) return st.SkipWithError("not supported on this processor");
   constexpr std::int32_t n = 100000, base = 20, jitter_max = 5;
   const core::Graph ring = core::Graph::ring(n);
   const auto links = static_cast<std::size_t>(ring.edge_count());

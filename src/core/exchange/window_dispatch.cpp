@@ -37,36 +37,20 @@ WindowKeys keys_of(const WindowStep& p) {
 
 }  // namespace
 
-bool window_isa_supported(int isa) {
-  if (isa == 0) return true;
-#if VIPRO_WINDOW_X86
-  __builtin_cpu_init();
-  if (isa == 1) return __builtin_cpu_supports("avx2");
-  if (isa == 2)
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd");
-#endif
-  return false;
-}
-
-int window_best_isa() {
-  static const int best = window_isa_supported(2) ? 2 : window_isa_supported(1) ? 1 : 0;
-  return best;
-}
-
-std::int64_t window_jitter(int isa, std::uint64_t bits, std::int32_t span) {
-#if VIPRO_WINDOW_X86
-  if (isa == 2) return window_jitter_avx512(bits, span);
-  if (isa == 1) return window_jitter_avx2(bits, span);
+std::int64_t window_jitter(Isa isa, std::uint64_t bits, std::int32_t span) {
+#if VIPRO_X86_ISAS
+  if (isa == Isa::avx512) return window_jitter_avx512(bits, span);
+  if (isa == Isa::avx2) return window_jitter_avx2(bits, span);
 #endif
   (void)isa;
   return static_cast<std::int64_t>(jitter_uniform(bits) * static_cast<double>(span));
 }
 
-std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l) {
+std::int64_t window_exchange(Isa isa, const WindowStep& p, const WindowLinks& l) {
   const WindowKeys keys = keys_of(p);
-#if VIPRO_WINDOW_X86
-  if (isa == 2) return window_exchange_avx512(p, l, keys);
-  if (isa == 1 && p.row_size < (std::int64_t{1} << 32)) return window_exchange_avx2(p, l, keys);  // 32-bit row offsets
+#if VIPRO_X86_ISAS
+  if (isa == Isa::avx512) return window_exchange_avx512(p, l, keys);
+  if (isa == Isa::avx2 && p.row_size < (std::int64_t{1} << 32)) return window_exchange_avx2(p, l, keys);  // 32-bit row offsets
 #endif
   (void)isa;
   return window_links<ScalarLanes>(p, l, keys);

@@ -22,19 +22,19 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "../isa.hpp"
 #include "vipro/core/link_network.hpp"
 #include "window_step.hpp"
 
 namespace vipro::core::detail {
 
-// instruction sets: 0 portable C++ (always), 1 AVX2, 2 AVX-512 F+DQ+CD (where the processor has them)
-bool window_isa_supported(int isa);
-int window_best_isa();
+// at Isa::portable (always), Isa::avx2 or Isa::avx512 where isa_supported(isa) (isa.hpp); a set
+// not compiled in (not x86-64 GCC/Clang) runs the portable loop
 // a message's extra steps of jitter from its draw, 0 .. span - 1, as that instruction set computes
 // them (for the tests: a wrong conversion shows only where bits sit next to a step boundary)
-std::int64_t window_jitter(int isa, std::uint64_t bits, std::int32_t span);
+std::int64_t window_jitter(Isa isa, std::uint64_t bits, std::int32_t span);
 // one step over every link; returns the messages lost this step
-std::int64_t window_exchange(int isa, const WindowStep& p, const WindowLinks& l);
+std::int64_t window_exchange(Isa isa, const WindowStep& p, const WindowLinks& l);
 // the same in portable C++, telling the observer of every message's fate
 std::int64_t window_exchange_traced(const WindowStep& p, const WindowLinks& l, MessageObserver& observer);
 

@@ -64,7 +64,7 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   const WindowLinks w{queue_.data(),   l.held_sent.data(), l.held.data(), m.keep_own ? l.held_own.data() : nullptr,
                       l.age_sum.data(), l.age_max.data(),   l.lost.data(), chain_.empty() ? nullptr : chain_.data(),
                       blocked_.empty() ? nullptr : blocked_.data()};
-  l.messages_lost += trace ? window_exchange_traced(p, w, *trace) : window_exchange(window_best_isa(), p, w);
+  l.messages_lost += trace ? window_exchange_traced(p, w, *trace) : window_exchange(best_isa(), p, w);
   l.messages_sent += static_cast<std::int64_t>(p.links);
   ++l.exchanges;
 }
