@@ -24,4 +24,9 @@ WheelCommand go_to(const Pose& pose, Vec2 target, const RobotsDef& def) {
   return {left, right};
 }
 
+void DirectController::update(std::span<const RobotSample> robots) {
+  targets_.resize(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) targets_[i] = robots[i].target;
+}
+
 }  // namespace vipro::physics

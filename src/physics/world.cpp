@@ -7,8 +7,6 @@
 #include <cmath>
 
 #include "vipro/core/counter_rng.hpp"
-#include "vipro/navigation/navigator.hpp"
-#include "vipro/physics/controller.hpp"
 
 namespace vipro::physics {
 
@@ -35,7 +33,7 @@ struct World::Impl final : b2ContactListener {
   std::int64_t periods_done = 0;
   std::vector<Vec2> drift;  // odometry drift per robot, m
   std::vector<Pose> sensor_error;  // measured minus true pose at the last measurement    (robots)
-  std::unique_ptr<navigation::Navigator> navigator;  // controller = "navigate"
+  std::unique_ptr<Controller> controller;
 
   // fixtures carry 1 + robot index; walls carry 0
   void BeginContact(b2Contact* contact) override {
@@ -107,7 +105,7 @@ struct World::Impl final : b2ContactListener {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       b2Body* body = bodies[i];
       const Pose seen = believed(i);
-      const WheelCommand cmd = navigator ? navigator->command(i, seen) : go_to(seen, samples[i].target, def);
+      const WheelCommand cmd = controller->command(i, seen);
       double want[2] = {cmd.left, cmd.right};
       if (physics.sensing.wheel_noise > 0.0)
         for (int w = 0; w < 2; ++w)
@@ -144,9 +142,11 @@ struct World::Impl final : b2ContactListener {
   }
 };
 
-World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Pose> start, const Arena& arena)
+World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Pose> start, const Arena& arena,
+             std::unique_ptr<Controller> controller)
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
+  w.controller = std::move(controller);
   w.physics = physics;
   w.def = def;
   w.arena = arena;
@@ -226,7 +226,6 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
     w.sample(i);
     w.samples[i].target = {start[i].x, start[i].y};
   }
-  if (def.controller == Controller::navigate) w.navigator = std::make_unique<navigation::Navigator>(physics, def, arena, n);
   w.drift.assign(n, Vec2{});
   w.sensor_error.assign(n, Pose{});
   for (std::size_t i = 0; i < n; ++i) w.measure(i);
@@ -250,7 +249,7 @@ void World::place(std::int32_t i, const Pose& pose) {
 }
 
 void World::advance() {
-  if (impl_->navigator) impl_->navigator->update(impl_->samples);
+  impl_->controller->update(impl_->samples);
   for (std::int32_t s = 0; s < impl_->physics.substeps; ++s) impl_->substep();
   ++impl_->periods_done;
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) impl_->measure(i);
@@ -264,13 +263,6 @@ const WorldStats& World::stats() const { return impl_->stats; }
 
 const Arena& World::arena() const { return impl_->arena; }
 
-std::span<const Vec2> World::route(std::int32_t i) const {
-  if (!impl_->navigator) return {};
-  return impl_->navigator->route(static_cast<std::size_t>(i));
-}
-
-navigation::NavigationStats World::navigation() const {
-  return impl_->navigator ? impl_->navigator->stats() : navigation::NavigationStats{};
-}
+const Controller& World::controller() const { return *impl_->controller; }
 
 }  // namespace vipro::physics

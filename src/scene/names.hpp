@@ -79,8 +79,8 @@ inline constexpr std::array<Named<physics::Formation>, 4> formations{{{"none", p
                                                                      {"circle", physics::Formation::circle},
                                                                      {"grid", physics::Formation::grid},
                                                                      {"custom", physics::Formation::custom}}};
-inline constexpr std::array<Named<physics::Controller>, 2> controllers{
-    {{"direct", physics::Controller::direct}, {"navigate", physics::Controller::navigate}}};
+inline constexpr std::array<Named<physics::ControllerKind>, 2> controllers{
+    {{"direct", physics::ControllerKind::direct}, {"navigate", physics::ControllerKind::navigate}}};
 inline constexpr std::array<Named<physics::Assignment>, 2> assignments{
     {{"fixed", physics::Assignment::fixed}, {"optimal", physics::Assignment::optimal}}};
 inline constexpr std::array<Named<core::Jitter>, 3> jitters{

@@ -149,7 +149,7 @@ namespace {
 // [robots] controller and assignment: "navigate" wherever robots share a plane, lanes stay direct
 void read_navigation(Section& s, physics::RobotsDef& d, const physics::PhysicsDef& physics) {
   const bool plane = d.mapping == physics::Mapping::plane;
-  d.controller = choose(s, "controller", plane ? physics::Controller::navigate : physics::Controller::direct, controllers);
+  d.controller = choose(s, "controller", plane ? physics::ControllerKind::navigate : physics::ControllerKind::direct, controllers);
   d.safety_margin = s.number("safety_margin", d.safety_margin, 0.0, 100.0);
   d.time_horizon = s.number("time_horizon", d.time_horizon, 0.0, 1e4, true);
   d.plan_resolution = s.number("plan_resolution", d.plan_resolution, 0.0, 100.0, true);

@@ -253,7 +253,7 @@ void FrameSource::on_step(const StepView& v) {
     if (!v.robots.empty()) {  // the robots' real poses; without physics they stand on their targets
       r.x = v.robots[u].pose.x, r.y = v.robots[u].pose.y, r.theta = v.robots[u].pose.theta;
       r.route.clear();
-      for (const physics::Vec2& w : v.world ? v.world->route(i) : std::span<const physics::Vec2>{})
+      for (const physics::Vec2& w : v.world ? v.world->controller().route(static_cast<std::size_t>(i)) : std::span<const physics::Vec2>{})
         r.route.push_back(w.x), r.route.push_back(w.y);
     } else {
       r.x = t.x, r.y = t.y, r.theta = 0.0;

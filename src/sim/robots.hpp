@@ -11,6 +11,7 @@
 
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/navigation/assignment.hpp"
+#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
 #include "vipro/scene/scene.hpp"
@@ -37,7 +38,8 @@ class Robots {
                                   two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0));
     std::vector<physics::Pose> poses;  // facing +x
     for (const physics::Vec2& p : starts) poses.push_back({p.x, p.y, 0.0});
-    world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, physics::fit_arena(m.physics, m.robots, map_.arena_points(starts)));
+    const physics::Arena arena = physics::fit_arena(m.physics, m.robots, map_.arena_points(starts));
+    world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, arena, pick_controller(arena));
     if (m.robots.assignment == physics::Assignment::optimal) assign(means(m.consensus, nullptr));
   }
 
@@ -117,14 +119,23 @@ class Robots {
       if (p.verdict == metrics::PhysicalVerdict::settled) p.verdict = metrics::PhysicalVerdict::not_at_target;
     }
     p.final_distance.assign(arrival_.distance().begin(), arrival_.distance().end());
-    if (model_.robots.controller == physics::Controller::navigate) {
-      const navigation::NavigationStats n = world_->navigation();
+    if (model_.robots.controller == physics::ControllerKind::navigate) {
+      const navigation::NavigationStats n = navigator_->stats();
       p.navigation = metrics::PhysicalSummary::Navigation{n.plans, n.failed_plans, n.avoiding};
     }
     return p;
   }
 
  private:
+  // the scene's controller: the go-to law alone, or the navigator (kept in navigator_ for its stats)
+  std::unique_ptr<physics::Controller> pick_controller(const physics::Arena& arena) {
+    if (model_.robots.controller == physics::ControllerKind::direct) return std::make_unique<physics::DirectController>(model_.robots);
+    auto navigator = std::make_unique<navigation::Navigator>(model_.physics, model_.robots, arena,
+                                                             static_cast<std::size_t>(model_.consensus.agents()));
+    navigator_ = navigator.get();
+    return navigator;
+  }
+
   // Formation slots (assignment = "optimal"): the least total squared distance from where the robots
   // are to the formation around the mean state, the consensus point when the protocol keeps the
   // average
@@ -167,6 +178,7 @@ class Robots {
   const scene::Model& model_;
   physics::TargetMap map_;
   std::vector<std::optional<physics::Vec2>> held_targets_;  // Stepper::hold_target; empty: none
+  const navigation::Navigator* navigator_ = nullptr;  // controller = "navigate": owned by world_
   std::unique_ptr<physics::World> world_;
   std::vector<double> positions_;  // the last measure(): true or sensed, in state units (D x N)
   metrics::Tracker tracker_;

@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
+#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/physics/world.hpp"
 
@@ -22,14 +24,15 @@ struct Outcome {
 Outcome swap(const std::vector<Vec2>& starts, const std::vector<Vec2>& targets, double seconds,
              const PhysicsDef& phys = {}) {
   RobotsDef def;
-  def.controller = Controller::navigate;
+  def.controller = ControllerKind::navigate;
   std::vector<Pose> poses;
   std::vector<Vec2> fit(starts);
   for (std::size_t i = 0; i < starts.size(); ++i) {
     poses.push_back({starts[i].x, starts[i].y, std::atan2(targets[i].y - starts[i].y, targets[i].x - starts[i].x)});
     fit.push_back(targets[i]);
   }
-  World w(phys, def, poses, fit_arena(phys, def, fit));
+  const Arena arena = fit_arena(phys, def, fit);
+  World w(phys, def, poses, arena, std::make_unique<vipro::navigation::Navigator>(phys, def, arena, starts.size()));
   for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
   const auto periods = static_cast<int>(seconds / phys.period);
   for (int k = 0; k < periods; ++k) w.advance();

@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <set>
 #include <vector>
 
+#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/physics/world.hpp"
 
@@ -67,10 +69,14 @@ TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's b
   const std::vector<Vec2> targets = {{1.8, 0.1}, {0.0, 1.8}, {-0.7, -1.6}, {0.9, 1.3}};
   std::vector<Vec2> fit(targets);
   for (const Pose& p : starts) fit.push_back({p.x, p.y});
-  for (Controller controller : {Controller::direct, Controller::navigate}) {
+  for (ControllerKind controller : {ControllerKind::direct, ControllerKind::navigate}) {
     RobotsDef def;
     def.controller = controller;
-    World w(phys, def, starts, fit_arena(phys, def, fit));
+    const Arena arena = fit_arena(phys, def, fit);
+    std::unique_ptr<Controller> steer;
+    if (controller == ControllerKind::direct) steer = std::make_unique<DirectController>(def);
+    else steer = std::make_unique<vipro::navigation::Navigator>(phys, def, arena, starts.size());
+    World w(phys, def, starts, arena, std::move(steer));
     for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
     // the chassis' centre stays at least its half width (minus Box2D's slop) from every obstacle
     const double half = def.width / 2.0 - 0.01;
@@ -80,12 +86,12 @@ TEST_CASE("a robot never enters an obstacle: boxes, a disc, a wall and a map's b
       for (const RobotSample& r : w.samples())
         for (const Obstacle& o : phys.obstacles) closest = std::min(closest, distance_to(o, {r.pose.x, r.pose.y}));
     }
-    INFO((controller == Controller::direct ? "direct" : "navigate"));
+    INFO((controller == ControllerKind::direct ? "direct" : "navigate"));
     CHECK(closest >= half);
     // and, after every Box2D step, no footprint overlaps a fixture by more than Box2D's skin
     // (b2_polygonRadius, 1 cm: the solver lets contacts settle within 2 linear slops)
     CHECK(w.stats().max_penetration <= 0.01);
-    if (controller == Controller::direct) {
+    if (controller == ControllerKind::direct) {
       CHECK(w.stats().wall_contacts > 0);  // they did run into them
       CHECK(w.stats().max_penetration > 0.0);
     } else {
@@ -104,7 +110,7 @@ World resting(std::size_t n, const SensingDef& sensing, PhysicsDef& phys, Robots
   std::vector<Pose> starts;
   std::vector<Vec2> fit;
   for (std::size_t i = 0; i < n; ++i) starts.push_back({static_cast<double>(i), 0.0, 0.0}), fit.push_back({static_cast<double>(i), 0.0});
-  return World(phys, def, starts, fit_arena(phys, def, fit));
+  return World(phys, def, starts, fit_arena(phys, def, fit), std::make_unique<DirectController>(def));
 }
 
 }  // namespace

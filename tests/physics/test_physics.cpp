@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "vipro/physics/controller.hpp"
@@ -23,7 +24,7 @@ Drive drive_one(Pose start, Vec2 target, int periods = 400) {
   RobotsDef def;
   const Pose starts[] = {start};
   const Vec2 pts[] = {{start.x, start.y}, target};
-  World w(phys, def, starts, fit_arena(phys, def, pts));
+  World w(phys, def, starts, fit_arena(phys, def, pts), std::make_unique<DirectController>(def));
   w.set_target(0, target);
   Drive d{0.0, 0.0, 0.0, 0.0, -1};
   double heading = start.theta;
@@ -130,7 +131,7 @@ TEST_CASE("robots that are driven into each other collide and are counted", "[ph
   RobotsDef def;
   const Pose start[] = {{-0.5, 0.0, 0.0}, {0.5, 0.0, 3.141592653589793}};
   const Vec2 pts[] = {{-1.0, 0.0}, {1.0, 0.0}};
-  World w(phys, def, start, fit_arena(phys, def, pts));
+  World w(phys, def, start, fit_arena(phys, def, pts), std::make_unique<DirectController>(def));
   w.set_target(0, {0.5, 0.0});
   w.set_target(1, {-0.5, 0.0});
   for (int k = 0; k < 100; ++k) w.advance();
@@ -140,4 +141,56 @@ TEST_CASE("robots that are driven into each other collide and are counted", "[ph
   // pushed apart, not through each other
   const double gap = w.samples()[1].pose.x - w.samples()[0].pose.x;
   CHECK(std::fabs(gap) >= def.length * 0.9);
+}
+
+namespace {
+
+// a controller that holds every robot still and records how World calls it
+struct Recorder final : Controller {
+  std::vector<std::vector<Vec2>>* updates;  // the targets each update saw
+  std::int64_t* commands;
+  Recorder(std::vector<std::vector<Vec2>>* u, std::int64_t* c) : updates(u), commands(c) {}
+  void update(std::span<const RobotSample> robots) override {
+    updates->emplace_back();
+    for (const RobotSample& r : robots) updates->back().push_back(r.target);
+  }
+  WheelCommand command(std::size_t, const Pose&) const override { return ++*commands, WheelCommand{}; }
+};
+
+}  // namespace
+
+TEST_CASE("the controller seam: World updates its controller once a period and asks it every Box2D step", "[physics]") {
+  PhysicsDef phys;
+  RobotsDef def;
+  const Pose start[] = {{-0.5, 0.0, 0.0}, {0.5, 0.0, 0.0}};
+  const Vec2 pts[] = {{-1.0, 0.0}, {1.0, 0.0}};
+  std::vector<std::vector<Vec2>> updates;
+  std::int64_t commands = 0;
+  World w(phys, def, start, fit_arena(phys, def, pts), std::make_unique<Recorder>(&updates, &commands));
+  CHECK(updates.empty());  // nothing before the first period
+  w.set_target(0, {0.8, 0.3});
+  for (int k = 0; k < 3; ++k) w.advance();
+  REQUIRE(updates.size() == 3);
+  CHECK(commands == 3 * phys.substeps * 2);
+  CHECK(updates[0] == std::vector<Vec2>{{0.8, 0.3}, {0.5, 0.0}});  // the targets set before the period
+  // told to stand still, the robots stand still wherever their targets are
+  CHECK(std::hypot(w.samples()[0].pose.x + 0.5, w.samples()[0].pose.y) < 1e-6);
+  CHECK(w.controller().route(0).empty());
+}
+
+TEST_CASE("the direct controller is the go-to law at the period's targets", "[physics]") {
+  RobotsDef def;
+  DirectController direct(def);
+  RobotSample a, b;
+  a.target = {1.0, 0.5}, b.target = {-2.0, 0.25};
+  const RobotSample robots[] = {a, b};
+  direct.update(robots);
+  for (const Pose& p : {Pose{0.0, 0.0, 0.0}, Pose{0.3, -0.2, 2.0}}) {
+    const WheelCommand got0 = direct.command(0, p), want0 = go_to(p, a.target, def);
+    const WheelCommand got1 = direct.command(1, p), want1 = go_to(p, b.target, def);
+    CHECK((got0.left == want0.left && got0.right == want0.right));
+    CHECK((got1.left == want1.left && got1.right == want1.right));
+    CHECK(want0.left != want1.left);  // the two targets give two commands: the index is used
+  }
+  CHECK(direct.route(0).empty());
 }

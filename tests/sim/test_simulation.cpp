@@ -407,9 +407,9 @@ TEST_CASE("optimal slots: the robots end in the slots of least total squared tra
 }
 
 TEST_CASE("the plane's robots navigate by default, the lanes' drive direct", "[scene][navigate]") {
-  CHECK(scene::load_default().robots.controller == physics::Controller::direct);
+  CHECK(scene::load_default().robots.controller == physics::ControllerKind::direct);
   CHECK(scene::load_file(VIPRO_SOURCE_DIR "/scenes/examples/plane-rendezvous.toml").robots.controller ==
-        physics::Controller::navigate);
+        physics::ControllerKind::navigate);
 }
 
 TEST_CASE("metrics report what the navigator did, and nothing of it for the direct controller", "[sim]") {

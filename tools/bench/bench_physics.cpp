@@ -70,7 +70,7 @@ void BM_World(benchmark::State& st) {
   const auto start = lanes(n);
   std::vector<physics::Vec2> pts;
   for (const auto& p : start) pts.push_back({p.x - 49.0, p.y}), pts.push_back({p.x + 49.0, p.y});
-  physics::World world(phys, def, start, physics::fit_arena(phys, def, pts));
+  physics::World world(phys, def, start, physics::fit_arena(phys, def, pts), std::make_unique<physics::DirectController>(def));
   std::int64_t period = 0;
   for (auto _ : st) {
     if (period++ % 200 == 0) {  // shuttle between x = +2 and x = -2

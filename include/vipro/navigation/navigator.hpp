@@ -46,17 +46,17 @@ struct NavigationStats {
   std::int64_t avoiding = 0;      // robot-periods in which ORCA overrode the go-to law
 };
 
-class Navigator {
+class Navigator final : public physics::Controller {
  public:
   Navigator(const physics::PhysicsDef& physics, const physics::RobotsDef& robots, const physics::Arena& arena,
             std::size_t count);
 
   // once per period, with every robot's state and target
-  void update(std::span<const physics::RobotSample> robots);
+  void update(std::span<const physics::RobotSample> robots) override;
   // every Box2D step: robot i's wheel set speeds at its present pose
-  physics::WheelCommand command(std::size_t i, const physics::Pose& pose) const;
+  physics::WheelCommand command(std::size_t i, const physics::Pose& pose) const override;
   // the waypoints still ahead of robot i, its target last
-  std::span<const Vec2> route(std::size_t i) const { return robots_[i].route; }
+  std::span<const Vec2> route(std::size_t i) const override { return robots_[i].route; }
   double footprint() const { return footprint_; }  // m: the disc's radius
   const NavigationStats& stats() const { return stats_; }
 

@@ -74,7 +74,7 @@ enum class Mapping {
 enum class Shape { box, disc };
 enum class Formation { none, circle, grid, custom };
 
-enum class Controller {
+enum class ControllerKind {
   direct,    // drive straight at the target (the go-to law of controller.hpp)
   navigate,  // follow a path planned around the obstacles, avoiding the other robots (ORCA)
 };
@@ -112,7 +112,7 @@ struct RobotsDef {
   double k_distance = 1.5;      // 1/s: v = k_distance · ρ (saturated)
   double k_heading = 4.0;       // 1/s: ω = k_heading · α
   double position_tolerance = 0.005;  // m: a robot stops within this of its target
-  Controller controller = Controller::direct;  // the scene's default: navigate in the plane
+  ControllerKind controller = ControllerKind::direct;  // the scene's default: navigate in the plane
   // navigate: the footprint is a disc of body reach + safety_margin, for planning and avoidance
   double safety_margin = 0.03;    // m
   double time_horizon = 2.0;      // s: ORCA avoids contacts within this time

@@ -6,16 +6,17 @@
 // Two wheels on an axle through the centre are force servos towards their set speeds, applied at
 // their contact points; a no-slip impulse cancels the axle's sideways velocity each Box2D step,
 // limited to μ m g dt so that robots skid in collisions instead of teleporting. Arena walls are
-// static edges. The controller runs every Box2D step with the fixed dt = period / substeps; the
-// "navigate" controller plans and avoids once per period, before the period's Box2D steps.
+// static edges. The controller (controller.hpp, given by the caller) is updated once per period,
+// before the period's Box2D steps, and commands the wheels every Box2D step with the fixed
+// dt = period / substeps.
 
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
 
-#include "vipro/navigation/navigator.hpp"
 #include "vipro/physics/arena.hpp"
+#include "vipro/physics/controller.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/physics/robot.hpp"
 
@@ -31,8 +32,9 @@ struct WorldStats {
 
 class World {
  public:
-  // robots start at rest at `start`, each with its target where it stands
-  World(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Pose> start, const Arena& arena);
+  // robots start at rest at `start`, each with its target where it stands, steered by `controller`
+  World(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Pose> start, const Arena& arena,
+        std::unique_ptr<Controller> controller);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -47,9 +49,7 @@ class World {
   std::span<const RobotSample> samples() const;  // every robot after the last advance (robots)
   const WorldStats& stats() const;
   const Arena& arena() const;
-  // controller = "navigate": the waypoints still ahead of robot i, its target last (else empty)
-  std::span<const Vec2> route(std::int32_t i) const;
-  navigation::NavigationStats navigation() const;
+  const Controller& controller() const;  // its routes, for the frames
 
  private:
   struct Impl;
