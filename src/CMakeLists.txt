@@ -1,6 +1,8 @@
-# One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, navigation;
-#   navigation <- physics <- sim; figure <- render <- app
+# One library target per layer, each built from the folder of its name (src/<target>/); links
+# point one way, "a <- b" meaning b links a:
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, physics;
+#   physics <- navigation <- sim (navigation implements physics' Controller seam; physics knows no
+#   controller but the direct one); files <- figure <- render <- app; files <- io
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
@@ -46,22 +48,25 @@ vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
-# where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D
-# code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert on)
-vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp
-  physics/controller.cpp physics/shape_limits.cpp)
-# the "navigate" controller: paths, ORCA, formation slots (pure, like layout)
+# where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks
+# (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
+# on). Its headers are include/vipro/physics/ (namespace physics): the robots' model the scene reads.
+vipro_layer(layout SOURCES layout/mapping.cpp layout/arena.cpp layout/layout.cpp layout/obstacles.cpp
+  layout/shape_limits.cpp)
+# the only layer that sees Box2D (privately: its headers show no Box2D type), and the Controller
+# seam World calls, with the direct controller (controller.cpp)
+vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
+# the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
-  navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)
-# the only layer that sees Box2D (privately)
-vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
+  navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::physics)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/robots.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
-# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
-# atomic output files, the base of io, shared with render
-vipro_layer(files SOURCES io/files.cpp io/output_folder.cpp io/manifest.cpp)
+# atomic output files, the output folder's transaction and its manifest: the base of io, shared
+# with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)
+vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
 vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
+# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
