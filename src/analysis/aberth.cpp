@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace vipro::analysis::detail {
 
@@ -88,8 +89,7 @@ std::vector<cd> trinomial_start(double c_d, double c_0, std::int32_t d) {
   const double r0 = std::pow(std::max(std::fabs(c_0), 1e-300), 1.0 / (d + 1));
   const double radius = std::max({r0, std::fabs(c_d), 1e-3});
   std::vector<cd> z;
-  const double pi = 3.141592653589793;
-  for (std::int32_t k = 0; k <= d; ++k) z.push_back(std::polar(radius, 2.0 * pi * (k + 0.25) / (d + 1) + 0.4));
+  for (std::int32_t k = 0; k <= d; ++k) z.push_back(std::polar(radius, 2.0 * std::numbers::pi * (k + 0.25) / (d + 1) + 0.4));
   return z;
 }
 

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "lifted_modes.hpp"
+#include "period.hpp"
 
 namespace vipro::analysis::detail {
 
@@ -69,11 +70,6 @@ class LiftedOperator {
   std::int32_t n_ = 0, depth_ = 0;
   std::vector<std::pair<std::int32_t, Eigen::SparseMatrix<double, Eigen::RowMajor>>> blocks_;
 };
-
-double period_of(cd z) {
-  const double arg = std::fabs(std::arg(z));
-  return arg > 1e-12 ? 2.0 * 3.141592653589793 / arg : 0.0;
-}
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "aberth.hpp"
 
@@ -33,7 +34,7 @@ std::int32_t zero_count(const Eigen::VectorXcd& beta) {
 std::vector<cd> scalar_roots(cd b, cd beta, std::int32_t d, double turn) {
   const double radius = std::max({std::pow(std::abs(beta), 1.0 / (d + 1)), std::abs(b), 1e-3});
   std::vector<cd> z;
-  for (std::int32_t k = 0; k <= d; ++k) z.push_back(std::polar(radius, 2.0 * 3.141592653589793 * (k + 0.25) / (d + 1) + turn));
+  for (std::int32_t k = 0; k <= d; ++k) z.push_back(std::polar(radius, 2.0 * std::numbers::pi * (k + 0.25) / (d + 1) + turn));
   auto ratio = [&](cd x) {
     if (std::abs(x) > 1.0) {  // divided through by z^d
       const cd inv = 1.0 / x;

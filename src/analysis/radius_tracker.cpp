@@ -9,6 +9,7 @@
 #include "delay_system.hpp"
 #include "lifted_aberth.hpp"
 #include "lifted_modes.hpp"
+#include "period.hpp"
 #include "vipro/analysis/spectrum.hpp"
 
 namespace vipro::analysis {
@@ -16,6 +17,7 @@ namespace vipro::analysis {
 namespace {
 
 using detail::cd;
+using detail::period_of;
 
 constexpr int warm_sweeps = 80;   // from the last gain's roots
 constexpr int cold_sweeps = 600;  // from a circle
@@ -55,11 +57,6 @@ struct Trinomial {
 Trinomial trinomial(core::UpdateRule rule, double a, std::int32_t d, double degree, double lambda) {
   if (rule == core::UpdateRule::neighbor) return {-(1.0 - a * degree), -a * (degree - lambda), d};
   return {-1.0, a * lambda, d};
-}
-
-double period_of(cd z) {
-  const double arg = std::fabs(std::arg(z));
-  return arg > 1e-12 ? 2.0 * 3.141592653589793 / arg : 0.0;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "delay_system.hpp"
 #include "lifted_modes.hpp"
+#include "period.hpp"
 #include "vipro/analysis/spectrum.hpp"
 
 namespace vipro::analysis {
@@ -139,7 +140,7 @@ SlowestMode slowest_mode(const LinearModel& lm, double a, const Spectrum& s) {
     const detail::Mode m = detail::mode_of(sys, r.z, r.multiplicity, zeros, 1);
     out.rho = std::abs(r.z);
     out.root = r.z;
-    out.period = r.pair ? 2.0 * 3.141592653589793 / std::arg(r.z) : 0.0;
+    out.period = r.pair ? detail::period_of(r.z) : 0.0;
     // the pattern: how far along the Laplacian's spectrum its eigenvector lies
     const core::Graph& g = *lm.graph;
     Eigen::MatrixXcd l = Eigen::MatrixXcd::Zero(sys.agents, sys.agents);

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "delay_system.hpp"
 #include "lifted_modes.hpp"
+#include "period.hpp"
 #include "vipro/core/rng.hpp"
 
 namespace vipro::analysis {
@@ -15,7 +17,8 @@ namespace vipro::analysis {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double pi = 3.141592653589793;
+using detail::period_of;
+using std::numbers::pi;
 // the stability limit's search: the gain grows by this factor until ρ >= 1, and the crossing found
 // is checked at this relative distance either side
 constexpr double bracket_step = 1.05;
@@ -30,11 +33,6 @@ Eigen::MatrixXd adjacency(const core::Graph& g) {
     for (std::size_t k = 0; k < nb.size(); ++k) a(i, nb[k]) = w[k];
   }
   return a;
-}
-
-double period_of(cd z) {
-  const double arg = std::fabs(std::arg(z));
-  return arg > 1e-12 ? 2.0 * pi / arg : 0.0;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <numbers>
 
 #include "vipro/core/counter_rng.hpp"
 
@@ -21,7 +22,7 @@ namespace vipro::core {
 double counter_normal(std::uint64_t seed, std::uint64_t index, std::uint64_t step, Stream stream) {
   const double u1 = counter_uniform(seed, 2 * index, step, stream);
   const double u2 = counter_uniform(seed, 2 * index + 1, step, stream);
-  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(6.283185307179586 * u2);  // 1 − u1 in (0, 1]
+  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);  // 1 − u1 in (0, 1]
 }
 
 }  // namespace vipro::core

@@ -1,5 +1,6 @@
 // The leader's reference r(k) (protocol_def.hpp).
 #include <cmath>
+#include <numbers>
 #include <string_view>
 
 #include "vipro/core/protocol_def.hpp"
@@ -12,7 +13,7 @@ double Reference::at(std::int64_t k, std::int32_t c) const {
   switch (kind) {
     case ReferenceKind::constant: return value[u];
     case ReferenceKind::ramp: return start[u] + slope[u] * t;
-    case ReferenceKind::sine: return offset[u] + amplitude[u] * std::sin(6.283185307179586 * t / period);
+    case ReferenceKind::sine: return offset[u] + amplitude[u] * std::sin(2.0 * std::numbers::pi * t / period);
     case ReferenceKind::waypoints: {
       std::size_t w = 0;  // the last waypoint at or before k (a handful: a scan is enough)
       while (w + 1 < waypoints.size() && waypoints[w + 1].step <= k) ++w;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace vipro::figure::detail {
 
@@ -90,7 +91,7 @@ void draw_shape(cairo_t* cr, const Shape& s, const Frame& f) {
   set_colour(cr, s.fill);
   if (s.kind == Shape::Kind::disc) {
     cairo_new_sub_path(cr);
-    cairo_arc(cr, f.px(s.cx), f.py(s.cy), std::fabs(f.px(s.cx + s.radius) - f.px(s.cx)), 0, 6.283185307179586);
+    cairo_arc(cr, f.px(s.cx), f.py(s.cy), std::fabs(f.px(s.cx + s.radius) - f.px(s.cx)), 0, 2.0 * std::numbers::pi);
     cairo_fill(cr);
     return;
   }
@@ -180,7 +181,7 @@ void draw_marker(cairo_t* cr, Point::Shape shape, double x, double y, double siz
   const double r = size / 2;
   cairo_new_path(cr);
   switch (shape) {
-    case Point::Shape::circle: cairo_arc(cr, x, y, r, 0, 6.283185307179586); break;
+    case Point::Shape::circle: cairo_arc(cr, x, y, r, 0, 2.0 * std::numbers::pi); break;
     case Point::Shape::square: cairo_rectangle(cr, x - r * 0.9, y - r * 0.9, 1.8 * r, 1.8 * r); break;
     case Point::Shape::diamond:
       cairo_move_to(cr, x, y - r * 1.2), cairo_line_to(cr, x + r, y), cairo_line_to(cr, x, y + r * 1.2),

@@ -3,6 +3,7 @@
 
 #include <cairo-ft.h>
 #include <ft2build.h>
+#include <numbers>
 #include FT_FREETYPE_H
 
 #include <stdexcept>
@@ -112,7 +113,7 @@ TextBox Text::show(const std::string& s, double x, double y, double size, Colour
     cairo_move_to(cr_, b.x0, baseline);
   } else {
     cairo_translate(cr_, baseline, b.y1);
-    cairo_rotate(cr_, -1.5707963267948966);
+    cairo_rotate(cr_, -std::numbers::pi / 2.0);
     cairo_move_to(cr_, 0, 0);
   }
   cairo_show_text(cr_, s.c_str());

@@ -1,6 +1,7 @@
 #include "vipro/physics/mapping.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace vipro::physics {
@@ -19,7 +20,7 @@ TargetMap::TargetMap(const RobotsDef& def, std::int32_t robots) : def_(def) {
     case Formation::none: break;
     case Formation::circle: {
       // neighbours on the circle formation_spacing apart (chord), at least one spacing from the centre
-      const double step = 6.283185307179586 / static_cast<double>(n);
+      const double step = 2.0 * std::numbers::pi / static_cast<double>(n);
       const double r = n < 2 ? 0.0 : std::fmax(def.formation_spacing / (2.0 * std::sin(step / 2.0)), def.formation_spacing);
       for (std::size_t i = 0; i < n; ++i)
         slots_[i] = {r * std::cos(step * static_cast<double>(i)), r * std::sin(step * static_cast<double>(i))};

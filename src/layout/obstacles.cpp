@@ -10,22 +10,21 @@ namespace vipro::physics {
 namespace {
 
 Vec2 segment_closest(Vec2 p, Vec2 a, Vec2 b) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  const double len2 = dx * dx + dy * dy;
-  const double t = len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
-  return {a.x + t * dx, a.y + t * dy};
+  const Vec2 d = b - a;
+  const double len2 = dot(d, d);
+  const double t = len2 > 0.0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+  return a + t * d;
 }
+
+// > 0 when o, a, b turn counter-clockwise
+double cross(Vec2 o, Vec2 a, Vec2 b) { return physics::cross(a - o, b - o); }
 
 // inside a convex, counter-clockwise polygon
 bool inside(std::span<const Vec2> poly, Vec2 p) {
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
-    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < 0.0) return false;
-  }
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    if (cross(poly[i], poly[(i + 1) % poly.size()], p) < 0.0) return false;
   return true;
 }
-
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
 // segments p-q and r-s meet (touching counts)
 bool segments_meet(Vec2 p, Vec2 q, Vec2 r, Vec2 s) {

@@ -1,6 +1,7 @@
 #include "vipro/physics/shape_limits.hpp"
 
 #include <box2d/b2_common.h>
+#include <numbers>
 
 #include <array>
 #include <cfloat>
@@ -130,7 +131,7 @@ ChassisProblem chassis_problem(const RobotsDef& robots) {
   double area = 0.0;
   if (robots.shape == Shape::disc) {
     if (std::string p = circle_problem({}, robots.radius); !p.empty()) return {"radius", p};
-    area = 3.141592653589793 * robots.radius * robots.radius;
+    area = std::numbers::pi * robots.radius * robots.radius;
   } else {
     for (const auto& [key, side] : {std::pair{"length", robots.length}, std::pair{"width", robots.width}})
       if (!(static_cast<float>(side) >= b2_linearSlop)) return {key, too_short("the chassis' side is", side)};

@@ -2,6 +2,7 @@
 #include "vipro/physics/world.hpp"
 
 #include <box2d/box2d.h>
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -203,7 +204,7 @@ World::World(const PhysicsDef& physics, const RobotsDef& def, std::span<const Po
   box.SetAsBox(f(def.length / 2.0), f(def.width / 2.0));
   b2CircleShape disc;
   disc.m_radius = f(def.radius);
-  const double area = def.shape == Shape::box ? def.length * def.width : 3.141592653589793 * def.radius * def.radius;
+  const double area = def.shape == Shape::box ? def.length * def.width : std::numbers::pi * def.radius * def.radius;
   const std::size_t n = start.size();
   w.samples.resize(n);
   w.set_speed.assign(2 * n, 0.0);

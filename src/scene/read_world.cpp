@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <span>
 
 #include "sections.hpp"
@@ -17,7 +18,7 @@ namespace vipro::scene::detail {
 
 namespace {
 
-constexpr double pi = 3.141592653589793;
+using std::numbers::pi;
 constexpr double big = 1e6;              // m: no coordinate or size beyond a thousand kilometres
 constexpr std::uintmax_t max_map_bytes = 256u << 20;
 constexpr std::size_t box2d_polygon_vertices = 8;  // b2_maxPolygonVertices
@@ -51,9 +52,8 @@ std::vector<physics::Vec2> read_points(Section& s, const toml::node& n, const st
   return out;
 }
 
-double cross(physics::Vec2 o, physics::Vec2 a, physics::Vec2 b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
+// > 0 when o, a, b turn counter-clockwise
+double cross(physics::Vec2 o, physics::Vec2 a, physics::Vec2 b) { return physics::cross(a - o, b - o); }
 
 physics::Obstacle read_obstacle(Section& s, const toml::node& entry, std::size_t index) {
   const std::string what = "obstacle[" + std::to_string(index) + "]";

@@ -20,8 +20,6 @@ struct Draws {
   }
 };
 
-double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-
 // the closest two discs come within [0, horizon] at constant velocities
 double closest_approach(Vec2 pa, Vec2 va, Vec2 pb, Vec2 vb, double horizon) {
   const Vec2 p{pb.x - pa.x, pb.y - pa.y}, v{vb.x - va.x, vb.y - va.y};

@@ -18,6 +18,7 @@
 // exponentially with rate k_distance once the robot is aligned.
 
 #include <cstddef>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -63,7 +64,7 @@ class DirectController final : public Controller {
 // a bearing α in (-π, π] folded onto the nearer axis, in (-π/2, π/2]: the turn that points the
 // front or the rear, whichever is closer, at the target
 inline double fold_bearing(double alpha) {
-  constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
+  constexpr double half_pi = std::numbers::pi / 2.0, pi = std::numbers::pi;
   return alpha > half_pi ? alpha - pi : alpha <= -half_pi ? alpha + pi : alpha;
 }
 

@@ -2,14 +2,11 @@
 // What the rest of vipro sees of a robot: plain numbers, no Box2D types.
 
 #include <cmath>
+#include <numbers>
+
+#include "vipro/physics/geometry.hpp"
 
 namespace vipro::physics {
-
-struct Vec2 {
-  double x = 0.0;
-  double y = 0.0;
-  bool operator==(const Vec2&) const = default;
-};
 
 struct Pose {
   double x = 0.0;      // m
@@ -27,10 +24,10 @@ struct RobotSample {
 };
 
 inline double wrap_angle(double a) {  // to (-π, π]
-  const double two_pi = 6.283185307179586;
+  constexpr double pi = std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
   a = std::fmod(a, two_pi);
-  if (a <= -3.141592653589793) a += two_pi;
-  if (a > 3.141592653589793) a -= two_pi;
+  if (a <= -pi) a += two_pi;
+  if (a > pi) a -= two_pi;
   return a;
 }
 
