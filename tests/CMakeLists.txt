@@ -46,6 +46,7 @@ endif()
 # the per-ISA translation units keep everything but their entry points internal
 add_test(NAME "core: the AVX2 and AVX-512 units export only their entry points"
   COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:vipro_core>,|>" -DNM=${CMAKE_NM}
+    "-DX86_ISAS=$<IN_LIST:VIPRO_X86_ISAS=1,$<TARGET_PROPERTY:vipro_core,COMPILE_DEFINITIONS>>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/core/isa_symbols.cmake)
 set_tests_properties("core: the AVX2 and AVX-512 units export only their entry points" PROPERTIES LABELS unit)
 
