@@ -1,6 +1,8 @@
-# One library target per layer; links point one way:
-#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, navigation;
-#   navigation <- physics <- sim; figure <- render <- app
+# One library target per layer, each built from the folder of its name (src/<target>/); links
+# point one way, "a <- b" meaning b links a:
+#   core <- metrics <- scene <- sim <- io <- app (the vipro command); layout <- scene, physics;
+#   physics <- navigation <- sim (navigation implements physics' Controller seam; physics knows no
+#   controller but the direct one); files <- figure <- render <- app; files <- io
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
@@ -22,17 +24,21 @@ include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
-  core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp core/reference.cpp core/broadcasts.cpp
-  core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
+  core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
+  # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
+  core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
+  core/exchange/window_dispatch.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
-# -m flags and picked at run time (src/core/exchange.cpp); its results are bit-identical (tested).
+# -m flags and picked at run time (src/core/exchange/window_dispatch.cpp); its results are
+# bit-identical (tested). VIPRO_X86_ISAS also compiles in the ring kernels' AVX2/AVX-512 code and
+# the processor check (src/core/isa.hpp: which flags each set needs, and why).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_sources(vipro_core PRIVATE core/exchange_avx2.cpp core/exchange_avx512.cpp)
-  set_source_files_properties(core/exchange_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(core/exchange_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
-  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=1)
+  target_sources(vipro_core PRIVATE core/exchange/window_avx2.cpp core/exchange/window_avx512.cpp)
+  set_source_files_properties(core/exchange/window_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(core/exchange/window_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512cd")
+  target_compile_definitions(vipro_core PRIVATE VIPRO_X86_ISAS=1)
 else()
-  target_compile_definitions(vipro_core PRIVATE VIPRO_WINDOW_X86=0)
+  target_compile_definitions(vipro_core PRIVATE VIPRO_X86_ISAS=0)
 endif()
 # the spectral analysis (pure, like core): before scene, whose load warnings use it
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
@@ -42,22 +48,25 @@ vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
-# where the robots are: the state-to-target mapping, the arena, the layout checks (pure: no Box2D
-# code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert on)
-vipro_layer(layout SOURCES physics/mapping.cpp physics/arena.cpp physics/layout.cpp physics/obstacles.cpp
-  physics/controller.cpp physics/shape_limits.cpp)
-# the "navigate" controller: paths, ORCA, formation slots (pure, like layout)
+# where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks
+# (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
+# on). Its headers are include/vipro/physics/ (namespace physics): the robots' model the scene reads.
+vipro_layer(layout SOURCES layout/mapping.cpp layout/arena.cpp layout/layout.cpp layout/obstacles.cpp
+  layout/shape_limits.cpp)
+# the only layer that sees Box2D (privately: its headers show no Box2D type), and the Controller
+# seam World calls, with the direct controller (controller.cpp)
+vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
+# the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
-  navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)
-# the only layer that sees Box2D (privately)
-vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout vipro::navigation PRIVATE vipro::core box2d::box2d)
-vipro_layer(sim SOURCES sim/simulation.cpp sim/robots.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics)
-# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
-# atomic output files, the base of io, shared with render
-vipro_layer(files SOURCES io/files.cpp io/output_folder.cpp io/manifest.cpp)
+  navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::physics)
+vipro_layer(sim SOURCES sim/simulation.cpp sim/robots.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
+# atomic output files, the output folder's transaction and its manifest: the base of io, shared
+# with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)
+vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
 vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
+# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)

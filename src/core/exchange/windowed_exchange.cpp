@@ -1,7 +1,7 @@
 // The windowed exchange behind the LinkExchange seam: keeps the per-link words the kernels of
-// exchange.cpp need and fills their parameters each step.
-#include "counter.hpp"
-#include "exchange.hpp"
+// window_dispatch.cpp need and fills their parameters each step.
+#include "../counter.hpp"
+#include "window_dispatch.hpp"
 #include "link_exchanges.hpp"
 
 namespace vipro::core::detail {
@@ -64,7 +64,7 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   const WindowLinks w{queue_.data(),   l.held_sent.data(), l.held.data(), m.keep_own ? l.held_own.data() : nullptr,
                       l.age_sum.data(), l.age_max.data(),   l.lost.data(), chain_.empty() ? nullptr : chain_.data(),
                       blocked_.empty() ? nullptr : blocked_.data()};
-  l.messages_lost += trace ? window_exchange_traced(p, w, *trace) : window_exchange(window_best_isa(), p, w);
+  l.messages_lost += trace ? window_exchange_traced(p, w, *trace) : window_exchange(best_isa(), p, w);
   l.messages_sent += static_cast<std::int64_t>(p.links);
   ++l.exchanges;
 }
