@@ -51,7 +51,7 @@ vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::layout)
 # the only layer that sees Box2D (privately)
 vipro_layer(physics SOURCES physics/world.cpp PUBLIC vipro::layout vipro::navigation PRIVATE vipro::core box2d::box2d)
-vipro_layer(sim SOURCES sim/simulation.cpp sim/robots.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics)
+vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 # atomic output files, the base of io, shared with render
 vipro_layer(files SOURCES io/files.cpp io/output_folder.cpp io/manifest.cpp)

@@ -25,7 +25,7 @@ vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_plan
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
-vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
+vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp LIBS vipro_sweep)
 # the loader's bounds on hostile input (docs/limits.md)
 vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)

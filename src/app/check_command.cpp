@@ -7,6 +7,7 @@
 #include "signals.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/io/manifest.hpp"
+#include "vipro/sim/series_recorder.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {

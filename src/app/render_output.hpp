@@ -12,6 +12,7 @@
 #include "vipro/render/compose.hpp"
 #include "vipro/render/encode.hpp"
 #include "vipro/sim/frames.hpp"
+#include "vipro/sim/series_recorder.hpp"
 
 namespace vipro::app {
 

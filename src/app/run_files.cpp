@@ -13,6 +13,7 @@
 #include "vipro/scene/error.hpp"
 #include "vipro/scene/scene.hpp"
 #include "vipro/sim/frames.hpp"
+#include "vipro/sim/series_recorder.hpp"
 
 namespace vipro::app {
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vipro/physics/world.hpp"
+#include "vipro/sim/series_recorder.hpp"
 
 namespace vipro::sim {
 
@@ -13,8 +14,7 @@ FrameSource::FrameSource(const scene::Model& m, std::string caption, Sink sink)
     : model_(m),
       map_(m.robots, m.consensus.agents()),
       sink_(std::move(sink)),
-      envelope_(m.consensus.def().network.history_depth(m.consensus.delay())),
-      arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
+      envelope_(m.consensus.def().network.history_depth(m.consensus.delay())) {
   const core::Consensus& c = m.consensus;
   const std::int32_t n = c.agents();
   const physics::Arena arena = arena_of(m);
@@ -179,12 +179,16 @@ std::string numbered(std::string_view what, const std::vector<std::int32_t>& rob
 
 }  // namespace
 
-void FrameSource::watch_verdicts(const StepView& v) {
-  envelope_.observe(v.consensus.step(), v.consensus.disagreement());
-  for (std::size_t i = 0; i < v.robots.size(); ++i) {
-    const physics::RobotSample& r = v.robots[i];
-    arrival_.observe(static_cast<std::int32_t>(i), v.time, r.pose.x, r.pose.y, r.target.x, r.target.y);
-  }
+// the robots' line of the heads-up display, from the run's arrival tracker
+void FrameSource::show_robot_status(const metrics::ArrivalTracker& arrival) {
+  const auto stuck = arrival.stuck();
+  const auto away = arrival.not_at_target();
+  for (render::RobotGlyph& r : snap_.robots) r.stuck = false;
+  for (std::int32_t i : stuck) snap_.robots[static_cast<std::size_t>(i)].stuck = true;
+  snap_.robots_tone = !stuck.empty() ? 2 : !away.empty() ? 1 : 0;
+  snap_.robots_status = !stuck.empty() ? numbered("stuck", stuck)
+                        : !away.empty() ? numbered("not at target", away)
+                                        : std::string("robots at their targets");
 }
 
 void FrameSource::watch_losses(const core::ConsensusState& s) {
@@ -206,13 +210,8 @@ bool FrameSource::lost_at(std::int64_t sent, std::int64_t link) const {
 void FrameSource::on_step(const StepView& v) {
   const core::ConsensusState& s = v.consensus;
   const std::int64_t k = s.step();
-  watch_verdicts(v);
+  envelope_.observe(k, s.disagreement());  // the trend is watched on every step, not only on frames
   watch_losses(s);
-  // the first hit is watched on every step, not only on frames
-  const bool below = s.disagreement() <= snap_.threshold;
-  if (!snap_.first_hit && k >= 1 && below) snap_.first_hit = k;
-  if (!below) snap_.below_since.reset();
-  else if (!snap_.below_since) snap_.below_since = k;
   if (k % model_.render.every != 0 && k != model_.steps) return;
   const core::Consensus& c = model_.consensus;
   const std::int32_t n = c.agents();
@@ -222,22 +221,15 @@ void FrameSource::on_step(const StepView& v) {
   snap_.gain = s.gain();
   snap_.disagreement = s.disagreement();
   snap_.below = s.disagreement() <= snap_.threshold;
+  snap_.first_hit = v.live.agreement->first_hit();
+  snap_.below_since = v.live.agreement->settled();
   snap_.trend.clear();
   if (envelope_.grows(scale_, irregular(model_))) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "δ grows ×%.5g per step", *envelope_.rate());
     snap_.trend = buf;
   }
-  if (!v.robots.empty()) {
-    const auto stuck = arrival_.stuck();
-    const auto away = arrival_.not_at_target();
-    for (render::RobotGlyph& r : snap_.robots) r.stuck = false;
-    for (std::int32_t i : stuck) snap_.robots[static_cast<std::size_t>(i)].stuck = true;
-    snap_.robots_tone = !stuck.empty() ? 2 : !away.empty() ? 1 : 0;
-    snap_.robots_status = !stuck.empty() ? numbered("stuck", stuck)
-                          : !away.empty() ? numbered("not at target", away)
-                                          : std::string("robots at their targets");
-  }
+  if (v.live.arrival) show_robot_status(*v.live.arrival);
   auto x = s.x(0), y = two_d ? s.x(1) : s.x(0);
   // where the others believe each robot is: x(k - d) under the uniform delay; under a per-link
   // network the stalest value any neighbour really holds of it
@@ -309,99 +301,6 @@ std::vector<render::ObstacleGlyph> obstacle_glyphs(const scene::Model& m) {
     out.push_back(std::move(g));
   }
   return out;
-}
-
-SeriesRecorder::SeriesRecorder(const scene::Model& m, std::string title)
-    : model_(m), stride_(std::max<std::int64_t>(1, (m.steps + max_points - 1) / max_points)) {
-  series_.agents = std::min(m.consensus.agents(), max_agents);
-  series_.total_agents = m.consensus.agents();
-  series_.total_steps = m.steps;
-  series_.title = std::move(title);
-  by_agent_.resize(static_cast<std::size_t>(series_.agents));
-  if (m.consensus.dimensions() == 2) by_agent_y_.resize(static_cast<std::size_t>(series_.agents));
-  if (m.physics.enabled) {
-    series_.robots = series_.agents;
-    series_.period = m.physics.period;
-    series_.obstacles = obstacle_glyphs(m);
-    robot_x_.resize(static_cast<std::size_t>(series_.robots));
-    robot_y_.resize(robot_x_.size());
-    tracking_.resize(robot_x_.size());
-    positions_.resize(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions()));
-  }
-}
-
-// the robots' positions and tracking errors, and their disagreement in state units (as the
-// physical verdict measures it)
-void SeriesRecorder::record_robots(const StepView& v) {
-  const std::int32_t n = model_.consensus.agents();
-  const bool two_d = model_.consensus.dimensions() == 2;
-  for (std::int32_t i = 0; i < n; ++i) {
-    const physics::RobotSample& r = v.robots[static_cast<std::size_t>(i)];
-    double x = 0.0, y = 0.0;
-    v.targets->to_state(i, r.pose, x, y);
-    positions_[static_cast<std::size_t>(i)] = x;
-    if (two_d) positions_[static_cast<std::size_t>(n + i)] = y;
-    if (i >= series_.robots) continue;
-    const auto u = static_cast<std::size_t>(i);
-    robot_x_[u].push_back(static_cast<float>(r.pose.x));
-    robot_y_[u].push_back(static_cast<float>(r.pose.y));
-    tracking_[u].push_back(static_cast<float>(std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y)));
-  }
-  series_.physical_disagreement.push_back(core::disagreement(positions_, n, model_.consensus.dimensions()));
-  if (v.world) {
-    const physics::Arena& a = v.world->arena();
-    series_.min_x = a.min_x, series_.min_y = a.min_y, series_.max_x = a.max_x, series_.max_y = a.max_y;
-  }
-  series_.slot_x.resize(static_cast<std::size_t>(series_.robots));
-  series_.slot_y.resize(static_cast<std::size_t>(series_.robots));
-  for (std::int32_t i = 0; i < series_.robots; ++i)
-    series_.slot_x[static_cast<std::size_t>(i)] = v.robots[static_cast<std::size_t>(i)].target.x,
-    series_.slot_y[static_cast<std::size_t>(i)] = v.robots[static_cast<std::size_t>(i)].target.y;
-}
-void SeriesRecorder::on_step(const StepView& v) {
-  const std::int64_t k = v.consensus.step();
-  if (v.connectivity) {  // every step: the λ₂ samples are sparse, the splits may be brief
-    series_.has_connectivity = true;
-    if (!std::isnan(v.connectivity->lambda2)) series_.lambda2_steps.push_back(k), series_.lambda2.push_back(v.connectivity->lambda2);
-    if (v.connectivity->components > 1 && series_.split_steps.size() < static_cast<std::size_t>(max_points))
-      series_.split_steps.push_back(k);
-  }
-  if (k % stride_ != 0 && k != series_.total_steps) return;
-  series_.steps.push_back(k);
-  series_.gain.push_back(v.consensus.gain());
-  series_.disagreement.push_back(v.consensus.disagreement());
-  auto x = v.consensus.x(0);
-  for (std::size_t i = 0; i < by_agent_.size(); ++i) by_agent_[i].push_back(static_cast<float>(x[i]));
-  if (!by_agent_y_.empty()) {
-    auto y = v.consensus.x(1);
-    for (std::size_t i = 0; i < by_agent_y_.size(); ++i) by_agent_y_[i].push_back(static_cast<float>(y[i]));
-  }
-  if (series_.robots > 0 && !v.robots.empty() && v.targets) record_robots(v);
-}
-
-void SeriesRecorder::on_finish(const metrics::Summary& s) {
-  series_.threshold = s.threshold;
-  series_.consensus_value = s.consensus_value.empty() ? s.initial_mean[0] : s.consensus_value[0];
-  series_.first_hit = s.convergence_step;
-  series_.settled = s.settling_step;
-  series_.states.clear();
-  for (const auto& a : by_agent_) series_.states.insert(series_.states.end(), a.begin(), a.end());
-  series_.states_y.clear();
-  for (const auto& a : by_agent_y_) series_.states_y.insert(series_.states_y.end(), a.begin(), a.end());
-  if (!by_agent_y_.empty())
-    series_.consensus_value_y = s.consensus_value.size() > 1 ? s.consensus_value[1] : s.initial_mean.at(1);
-  auto join = [](const std::vector<std::vector<float>>& per, std::vector<float>& out) {
-    out.clear();
-    for (const auto& a : per) out.insert(out.end(), a.begin(), a.end());
-  };
-  join(robot_x_, series_.robot_x);
-  join(robot_y_, series_.robot_y);
-  join(tracking_, series_.tracking);
-  if (s.physics) {
-    series_.physical_threshold = s.physics->threshold;
-    series_.physical_first_hit = s.physics->convergence_step;
-    series_.physical_settled = s.physics->settling_step;
-  }
 }
 
 }  // namespace vipro::sim

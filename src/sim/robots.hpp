@@ -14,6 +14,7 @@
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/world.hpp"
 #include "vipro/scene/scene.hpp"
+#include "vipro/sim/simulation.hpp"
 
 namespace vipro::sim::detail {
 
@@ -28,7 +29,8 @@ class Robots {
         map_(m.robots, m.consensus.agents()),
         positions_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
         tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale),
-        arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time) {
+        arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time),
+        tracking_(static_cast<std::size_t>(m.consensus.agents())) {
     const std::int32_t n = m.consensus.agents();
     const bool two_d = m.consensus.dimensions() == 2;
     std::vector<physics::Vec2> starts;
@@ -55,19 +57,26 @@ class Robots {
   void observe(std::int64_t k) {
     measure(false);  // the metrics: where the robots really are
     const std::int32_t n = model_.consensus.agents();
-    tracker_.observe(k, core::disagreement(positions_, n, model_.consensus.dimensions()));
+    spread_ = core::disagreement(positions_, n, model_.consensus.dimensions());
+    tracker_.observe(k, spread_);
     const double t = static_cast<double>(k) * model_.physics.period;
     for (std::int32_t i = 0; i < n; ++i) {
       const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
       arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y);
+      tracking_[static_cast<std::size_t>(i)] = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
     }
-    if (k == 0) return;
-    for (const physics::RobotSample& r : world_->samples()) {
-      const double e = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
+    if (k == 0) return;  // the run's tracking error is over k >= 1: at 0 the robots have not moved
+    for (double e : tracking_) {
       sum_sq_ += e * e;
       max_ = std::fmax(max_, e);
       ++samples_;
     }
+  }
+
+  // what the last observe() measured (sim::LiveMetrics, but for the agreement, which is the run's)
+  LiveMetrics live() const {
+    return {.agreement = nullptr, .arrival = &arrival_, .positions = positions_,
+            .physical_disagreement = spread_, .tracking = tracking_};
   }
 
   // drive towards x(k+1) for one period; in feedback coupling, x(k+1) becomes where they got to
@@ -173,6 +182,8 @@ class Robots {
   metrics::ArrivalTracker arrival_;
   double sum_sq_ = 0.0, max_ = 0.0;
   std::int64_t samples_ = 0;
+  double spread_ = 0.0;            // the last observe(): the disagreement of the true positions
+  std::vector<double> tracking_;   // the last observe(): |pose - target| of each robot, m (N)
 };
 
 }  // namespace vipro::sim::detail

@@ -1,14 +1,13 @@
 #pragma once
-// Observers that turn a run into what the renderer reads: a FrameSnapshot every `render.every`
-// steps, and the whole run's Series for the end-of-run figures. They read the simulation; the
-// renderer only ever sees their plain output.
+// The observer that turns a run into what the renderer reads: a FrameSnapshot every `render.every`
+// steps (the whole run's Series for the end-of-run figures is series_recorder.hpp's). It reads the
+// simulation; the renderer only ever sees its plain output.
 
 #include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "vipro/figure/series.hpp"
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/render/render_def.hpp"
@@ -48,30 +47,11 @@ class FrameSource final : public StepObserver {
   std::vector<std::uint8_t> lost_ring_;
   std::vector<std::int64_t> lost_seen_;  // each link's lost count at the last step seen   (E)
   std::int64_t loss_window_ = 0;         // H + 1; 0: losses not watched
-  // the verdicts so far, as the heads-up line shows them
-  void watch_verdicts(const StepView& v);
+  // the verdicts so far, as the heads-up line shows them: the trend of δ is the frames' own (a
+  // trailing window), the rest is the run's (StepView::live)
+  void show_robot_status(const metrics::ArrivalTracker& arrival);
   metrics::TrailingEnvelope envelope_;
-  metrics::ArrivalTracker arrival_;
   double scale_ = 0.0;  // the states' size, for the round-off floor of the envelope
-};
-
-class SeriesRecorder final : public StepObserver {
- public:
-  static constexpr std::int64_t max_points = 20000;
-  static constexpr std::int32_t max_agents = 64;
-  SeriesRecorder(const scene::Model& model, std::string title);
-  void on_step(const StepView& view) override;
-  void on_finish(const metrics::Summary& summary) override;
-  const figure::Series& series() const { return series_; }
-
- private:
-  void record_robots(const StepView& v);
-  const scene::Model& model_;
-  figure::Series series_;
-  std::int64_t stride_;
-  std::vector<std::vector<float>> by_agent_, by_agent_y_;  // coordinate 0, and 1 for 2-D states
-  std::vector<std::vector<float>> robot_x_, robot_y_, tracking_;  // per robot
-  std::vector<double> positions_;  // the robots' positions in state units, coordinate-major
 };
 
 // the arena's walls, as the run fits them round the robots' starts and the obstacles

@@ -21,6 +21,21 @@
 
 namespace vipro::sim {
 
+// What the run has measured over rows 0..k, computed once a step by the Stepper: observers read it
+// here instead of measuring it again. Valid during on_step only.
+struct LiveMetrics {
+  // δ(j) against τ for j = 0..k (never null): first_hit() and settled() so far. With a leader the
+  // verdict judges the tracking error instead; this stays the agents' agreement, which frames show.
+  const metrics::Tracker* agreement = nullptr;
+  // with physics only: who is at its target or stuck so far
+  const metrics::ArrivalTracker* arrival = nullptr;
+  // with physics only: the robots' true positions in state units, coordinate-major (D x N), their
+  // spread (what the physical verdict observes) and each robot's |pose - target| in m (N)
+  std::span<const double> positions;
+  double physical_disagreement = 0.0;
+  std::span<const double> tracking;
+};
+
 // Row k of a run, as observers see it. consensus.step() == k; consensus.gain() is a(k), the gain of
 // the update k -> k+1; consensus.disagreement() is δ(k). robots is empty without physics; with it,
 // robots[i] is robot i at time k · period, with the target of x(k); targets maps states to targets
@@ -34,6 +49,7 @@ struct StepView {
   // with a radio or link_timeout: the graph of mutual working links at k (its lambda2 NaN on the
   // steps it is not computed)
   const core::Connectivity* connectivity = nullptr;
+  LiveMetrics live;
 };
 
 // Sees every row k = 0, 1, ..., K of a run, in order. A diverging run stops at the last finite row.
