@@ -24,6 +24,7 @@ include(GNUInstallDirs)
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
   core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/general_exchange.cpp core/disk_exchange.cpp core/reference.cpp core/broadcasts.cpp
   core/windowed_exchange.cpp core/exchange.cpp core/consensus.cpp)
+target_sources(vipro_core PRIVATE core/trigger_rules.cpp)  # the rules of event-triggered sending
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
 # -m flags and picked at run time (src/core/exchange.cpp); its results are bit-identical (tested).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

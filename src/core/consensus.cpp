@@ -13,6 +13,7 @@
 #include "agent_gains.hpp"
 #include "broadcasts.hpp"
 #include "row_range.hpp"
+#include "vipro/core/trigger_rules.hpp"
 
 namespace vipro::core {
 
@@ -54,19 +55,7 @@ void validate_protocol(const ConsensusDef& def) {
       if (!std::isfinite(v)) throw std::invalid_argument("initial velocities must be finite");
   }
   if (!(p.max_step >= 0.0) || !std::isfinite(p.max_step)) throw std::invalid_argument("protocol.max_step must be >= 0");
-  if (p.event_triggered()) {
-    if (!(p.threshold >= 0.0 && p.threshold_decay_start >= 0.0 && p.threshold_decay_rate >= 0.0))
-      throw std::invalid_argument("protocol: the event threshold's terms must be >= 0");
-    // under the uniform delay the neighbours read x̂ from a history of their own, which local and
-    // age gains (computed from x(k - d)) do not see; on a per-link network the links hold what was
-    // broadcast, and every gain reads that
-    if (!def.network.active() && def.gain.per_agent())
-      throw std::invalid_argument("protocol.trigger = \"event\": a local or age gain needs a per-link network");
-    if (def.graph.topology() == Topology::disk)
-      throw std::invalid_argument("protocol.trigger = \"event\": not on topology disk, for now");
-    if (p.own_broadcast() && def.network.active())
-      throw std::invalid_argument("protocol.own_term = \"broadcast\": under the uniform delay only, for now");
-  }
+  if (const auto broken = broken_trigger_rule(def)) throw std::invalid_argument(broken->message);
   if (!p.led()) return;
   if (p.leader >= def.graph.agents()) throw std::invalid_argument("protocol.leader: no such agent");
   if (const std::string_view why = p.reference.problem(def.dimensions); !why.empty())

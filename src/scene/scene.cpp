@@ -22,6 +22,7 @@
 #include "text_limits.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/core/stop.hpp"
+#include "vipro/core/trigger_rules.hpp"
 
 namespace vipro::scene {
 
@@ -143,15 +144,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                                                  def.protocol.law == core::Law::second_order);
   if (!def.protocol.event_triggered() && exp.has("saved_above"))
     exp.fail("saved_above", "expect.saved_above: messages are saved only with protocol.trigger = \"event\"");
-  if (def.protocol.event_triggered() && network.topology == core::Topology::disk)
-    proto.fail("trigger", "protocol.trigger = \"event\": not on topology = \"disk\" for now (a fixed topology with "
-                          "a radio works)");
-  if (def.protocol.event_triggered() && !def.network.active() && def.gain.per_agent())
-    proto.fail("trigger", "protocol.trigger = \"event\": a local or age gain reads what each link holds, so it needs a "
-                          "per-link network (loss, jitter, per-link delays, a radio or link_timeout)");
-  if (def.protocol.own_broadcast() && def.network.active())
-    proto.fail("own_term", "protocol.own_term = \"broadcast\": under the uniform delay only, for now (this network "
-                           "is per link: loss, jitter, per-link delays, a radio or link_timeout)");
+  if (const auto broken = core::broken_trigger_rule(def))  // at its key in [protocol]
+    proto.fail(std::string_view(broken->key).substr(std::string_view("protocol.").size()), broken->message);
   const metrics::ConvergenceDef convergence = read_convergence(conv);
   metrics::ExpectDef expect = read_expect(exp, steps);
   if (!def.network.radio.on && def.network.link_timeout < 0)

@@ -48,6 +48,16 @@ vipro_bad_scene(protocol-dims "protocol-dims.toml:5:9: protocol.reference.value:
 vipro_bad_scene(protocol-wp "protocol-wp.toml:5:12: protocol.reference.points: steps start at 0 and increase")
 vipro_bad_scene(protocol-threshold "protocol-threshold.toml:2:13: protocol.threshold: only for trigger = \"event\"")
 vipro_bad_scene(protocol-event-local "protocol-event-local.toml:4:11: protocol.trigger = \"event\": a local or age gain reads what each link holds")
+# every rule of event-triggered sending, at its key (core/trigger_rules.cpp and the scene's own)
+vipro_bad_scene(protocol-event-disk "protocol-event-disk.toml:8:11: protocol.trigger = \"event\": not on topology = \"disk\" for now")
+vipro_bad_scene(protocol-own-term-links "protocol-own-term-links.toml:5:12: protocol.own_term = \"broadcast\": under the uniform delay only")
+vipro_bad_scene(protocol-event-threshold "protocol-event-threshold.toml:3:24: protocol.threshold_decay_rate: expected a number in .0, 1000000., found -0.5")
+vipro_bad_scene(protocol-event-feedback "protocol-event-feedback.toml:5:12: physics.coupling = \"feedback\": with protocol.trigger = \"event\"")
+vipro_bad_scene(protocol-saved-above "protocol-saved-above.toml:2:15: expect.saved_above: messages are saved only with protocol.trigger = \"event\"")
+vipro_cli("bad scene: an event rule broken from --set" ARGS run --set "protocol.trigger=\"event\"" --set "gain.mode=\"local\""
+  --out ${cli_work}/bad-event-set EXIT 2
+  STDERR "--set\\[1\\] 'protocol.trigger=\"event\"':1:18: protocol.trigger = \"event\": a local or age gain"
+  ABSENT ${cli_work}/bad-event-set)
 vipro_bad_scene(protocol-exp "protocol-exp.toml:2:20: expect.reference_within: needs a leader")
 vipro_bad_scene(connected-without-radio "connected-without-radio.toml:2:19: expect.stays_connected: the connectivity is measured with network.radio or network.link_timeout")
 vipro_bad_scene(figure-format "figure-format.toml:2:26: render.figure_formats: expected \"png\", \"svg\" or \"pdf\", found a string \\('eps'\\)")

@@ -54,3 +54,38 @@ TEST_CASE("warnings: an event threshold that decays faster than the states conve
   CHECK(warns(zero, "not above the states' rounding"));
   CHECK_FALSE(warns(zero, "faster"));  // no decay
 }
+
+// core/trigger_rules.cpp: the reader and core::Consensus refuse a broken rule in the same words, the
+// reader with the file, line and column of the key
+TEST_CASE("a rule of event-triggered sending is refused in the same words by the reader and by core", "[scene]") {
+  const core::ConsensusDef fine = scene::load_string(ring("threshold = 0.01\n"), "s.toml", {}).consensus.def();
+  auto core_error = [](const core::ConsensusDef& def) -> std::string {
+    try {
+      core::Consensus c(def);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  core::ConsensusDef local = fine;
+  local.gain.mode = core::GainMode::local;
+  const std::string local_words = core_error(local);
+  CHECK_THAT(local_words, Catch::StartsWith("protocol.trigger = \"event\": a local or age gain reads what each link holds"));
+  std::string text = ring("threshold = 0.01\n");
+  text.replace(text.find("mode = \"constant\""), std::string("mode = \"constant\"").size(), "mode = \"local\"");
+  CHECK(error_of(text) == "8:11: " + local_words);
+
+  core::ConsensusDef lossy = fine;
+  lossy.protocol.own_term = core::OwnTerm::broadcast;
+  lossy.network.loss_model = core::LossModel::bernoulli;
+  lossy.network.loss = 0.1;
+  const std::string own_words = core_error(lossy);
+  CHECK_THAT(own_words, Catch::StartsWith("protocol.own_term = \"broadcast\": under the uniform delay only"));
+  CHECK(error_of("[network]\nloss = 0.1\n" + ring("threshold = 0.01\nown_term = \"broadcast\"\n").substr(10)) ==
+        "11:12: " + own_words);
+
+  core::ConsensusDef negative = fine;  // the reader's range stops it first; core names the same key
+  negative.protocol.threshold_decay_start = -1.0;
+  CHECK(core_error(negative) == "protocol.threshold_decay_start: the event threshold's terms must be >= 0");
+  CHECK(core_error(fine) == "no error");
+}
