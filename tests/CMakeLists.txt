@@ -25,7 +25,7 @@ vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_plan
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
-vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
+vipro_test(test_sim SOURCES sim/test_determinism.cpp sim/test_run_outputs.cpp sim/test_robots.cpp sim/test_verdicts.cpp sim/test_frames.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp LIBS vipro_sweep)
 # the loader's bounds on hostile input (docs/limits.md)
 vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)
@@ -33,7 +33,7 @@ vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::la
 target_sources(test_fuzz_replay PRIVATE fuzz/fuzz_map.cpp)
 target_link_libraries(test_fuzz_replay PRIVATE vipro::layout)
 target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)
-vipro_test(test_io SOURCES io/test_manifest.cpp LIBS vipro::files)
+vipro_test(test_io SOURCES io/test_manifest.cpp io/test_atomic_file.cpp LIBS vipro::files)
 
 add_subdirectory(cli)
 add_subdirectory(regression)
