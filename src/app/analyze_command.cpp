@@ -5,11 +5,9 @@
 #include <thread>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <optional>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "analyze_report.hpp"
 #include "commands.hpp"
 #include "render_output.hpp"
 #include "signals.hpp"
@@ -18,12 +16,10 @@
 #include "vipro/io/writers.hpp"
 #include "vipro/figure/draw.hpp"
 #include "vipro/figure/stability_map.hpp"
-#include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
 
 namespace {
 
@@ -53,21 +49,6 @@ Range parse_map(const std::string& arg, int index) {
   r.lo = lo, r.hi = hi, r.count = n;
   return r;
 }
-
-std::string num(double v) {
-  if (std::isnan(v)) return "not resolved";  // a ρ the method could not vouch for
-  if (!std::isfinite(v)) return "inf";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-json radius_json(const analysis::Radius& r) {
-  return {{"rho", r.rho}, {"root", {r.root.real(), r.root.imag()}}, {"slowest_mode_laplacian", r.mode_laplacian},
-          {"period", r.period}, {"method", r.method}, {"accuracy", r.accuracy}};
-}
-
-json steps_json(double s) { return std::isfinite(s) ? json(std::ceil(s)) : json(nullptr); }
 
 // ρ on the map's cells: one row of gains per delay, each row a continuation along the gains
 // (analysis::RadiusTracker), rows shared out to the cores (largest delay first); the numbers do
@@ -165,33 +146,6 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   return m;
 }
 
-// what the linear analysis leaves out of the scene, in words
-std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
-  const core::ConsensusDef& def = m.consensus.def();
-  const core::NetworkDef& net = def.network;
-  std::vector<std::string> out;
-  if (def.gain.mode != core::GainMode::constant)
-    out.push_back("the " + std::string(core::to_string(def.gain.mode)) +
-                  " gain (not linear: analysed at the constant gains a = min and a = max)");
-  if (net.loss_model != core::LossModel::none)
-    out.push_back("message loss (" + describe_loss(m) + "): the analysis assumes every message arrives");
-  if (net.jitter != core::Jitter::none)
-    out.push_back("delay jitter (up to " + std::to_string(net.jitter_max) + " extra steps): analysed at the base delays");
-  if (!net.schedule.empty())
-    out.push_back("switching links (network.schedule): analysed on the union of every phase's links");
-  if (def.protocol.saturated())
-    out.push_back("the saturation (protocol.max_step, not linear): analysed without it");
-  if (def.protocol.event_triggered())
-    out.push_back("event-triggered sending (protocol.trigger): analysed as if every agent sent every step");
-  if (def.protocol.led())
-    out.push_back("the leader (protocol.leader): analysed as if it ran the law with the others");
-  if (net.radio.on)
-    out.push_back("the radio ([network.radio]): analysed as if every message were in reach");
-  if (net.link_timeout >= 0)
-    out.push_back("silent neighbours dropping out (network.link_timeout): analysed as if every neighbour always counted");
-  return out;
-}
-
 }  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
@@ -208,137 +162,23 @@ int analyze_command(const AnalyzeOptions& o) {
     additions.emplace(dir, std::move(names));
   }
 
-  // the graph
-  const core::Graph& g = m.consensus.graph();
-  const core::UpdateRule rule = m.consensus.def().rule;
-  const std::int32_t d = m.consensus.delay();
-  const core::GainDef& gain = m.consensus.def().gain;
-  const analysis::Spectrum spec = analysis::laplacian_spectrum(g);
-  const analysis::LinearModel linear{&g, rule, d, m.consensus.def().network.link_delay};
-  const bool per_link = !linear.link_delay.empty();
-  const double tau = sim::threshold(m);
-  const double d0 = m.consensus.initial_disagreement();
   Stage stage;
-  stage("the run itself (" + std::to_string(m.steps) + " steps)");
-  const metrics::Summary measured = sim::run(m);
-  const std::vector<std::string> ignored = ignored_by_analysis(m);
-
-  json j;
-  j["scene"] = m.name;
-  j["agents"] = m.consensus.agents();
-  j["topology"] = m.topology_label;
-  j["model"] = rule == core::UpdateRule::neighbor ? "neighbor" : "full";
-  j["delay"] = d;
-  j["per_link_delays"] = per_link;
-  j["laplacian"] = {{"lambda2", spec.lambda2}, {"lambda_max", spec.lambda_max}, {"symmetric", spec.symmetric},
-                    {"eigenvalues", spec.laplacian.size() <= 64 ? json(spec.laplacian) : json(nullptr)}};
-  j["degree"] = {{"min", spec.degree_min}, {"max", spec.degree_max}, {"regular", spec.regular}};
-  j["threshold"] = tau;
-  j["initial_disagreement"] = d0;
-  j["measured"] = {{"convergence_step", measured.convergence_step ? json(*measured.convergence_step) : json(nullptr)},
-                   {"settling_step", measured.settling_step ? json(*measured.settling_step) : json(nullptr)},
-                   {"verdict", std::string(metrics::to_string(measured.verdict))}};
-  j["ignored"] = ignored;
-  std::ostringstream txt;
-  txt << m.name << ": " << describe_network(m) << "\n";
-  txt << "  Laplacian   λ₂ = " << num(spec.lambda2) << ", λ_max = " << num(spec.lambda_max) << "; degrees "
-      << num(spec.degree_min) << ".." << num(spec.degree_max) << (spec.regular ? " (regular)" : "") << "\n";
-
-  // the limits: the neighbor law's convexity bound and stability limit, the full law's a*(d)
-  const bool closed_form = rule == core::UpdateRule::full && spec.symmetric && !per_link;
-  const double convexity = analysis::convexity_bound(g);
-  const double search_upper = rule == core::UpdateRule::neighbor
-                                  ? convexity
-                                  : (closed_form ? analysis::critical_gain_full(spec.lambda_max, d) : convexity);
-  stage("the best constant gain (80 gains, then a golden-section search)");
-  const analysis::BestGain best = analysis::best_constant_gain(linear, spec, search_upper);
-  stage("the stability limit (bisection on ρ = 1)");
-  analysis::CriticalGain limit;
-  if (closed_form) limit.gain = analysis::critical_gain_full(spec.lambda_max, d), limit.method = "closed form";
-  else if (best.radius.rho < 1.0) limit = analysis::critical_gain(linear, spec, best.gain);
-  else limit.resolved = !std::isnan(best.radius.rho);  // no stable gain to start from
-  const std::optional<double>& critical = limit.gain;
-  j["critical_gain"] = critical ? json(*critical) : json(nullptr);
-  j["critical_gain_check"] = {{"resolved", limit.resolved}, {"method", limit.method},
-                              {"rho_below", limit.below}, {"rho_above", limit.above}};
-  if (rule == core::UpdateRule::neighbor) j["convexity_bound"] = convexity;
-  const std::string model_name = rule == core::UpdateRule::neighbor ? "neighbor" : "full";
-  if (critical)
-    txt << "  stability   ρ < 1 for constant gains below a = " << num(*critical) << " (" << model_name
-        << " model, this graph and " << (per_link ? "these link delays" : "delay") << ")"
-        << (closed_form ? ": a*(d) = 2 sin(π/(2(2d+1)))/λ_max" : "") << "\n";
-  else if (!limit.resolved)
-    txt << "  stability   the limit is not resolved (" << limit.method
-        << (limit.below > 0.0 ? "; ρ just below and above the crossing: " + num(limit.below) + ", " + num(limit.above) : "")
-        << ")\n";
-  else if (best.radius.rho >= 1.0)
-    txt << "  stability   no constant gain up to " << num(search_upper) << " gives ρ < 1\n";
-  else
-    txt << "  stability   ρ < 1 for every constant gain up to 1000 times the best one\n";
-  if (rule == core::UpdateRule::neighbor)
-    txt << "  convexity   the update stays a convex combination for a <= 1/Δ_max = " << num(convexity) << "\n";
-
-  auto report = [&](const char* label, double a, json& into, bool predict) {
-    stage("ρ and the slowest mode at a = " + num(a));
-    const analysis::Radius r = analysis::spectral_radius(linear, spec, a);
-    const double steps = analysis::predicted_steps(r.rho, d0, tau);
-    into = radius_json(r);
-    into["gain"] = a;
-    into["predicted_steps"] = steps_json(steps);
-    txt << "  " << label << " a = " << num(a) << ": ρ = " << num(r.rho) << " (" << r.method << ")\n";
-    const analysis::SlowestMode slow = analysis::slowest_mode(linear, a, spec);
-    into["slowest_mode"] = slow.description;
-    txt << "              slowest mode: " << slow.description << "\n";
-    if (!predict) return;
-    stage("the settling step from the initial state's modes");
-    const analysis::SettlingPrediction p =
-        analysis::predict_settling(linear, a, m.consensus.initial(), m.consensus.dimensions(), tau);
-    into["predicted_settling_step"] = p.step ? json(*p.step) : json(nullptr);
-    j["predicted_settling_step"] = into["predicted_settling_step"];
-    txt << "              predicted settling step: "
-        << (p.step ? std::to_string(*p.step) + " (the initial state in its " + std::to_string(p.modes) + " modes)"
-                   : "none (" + p.note + ")")
-        << "; from ρ alone " << (std::isfinite(steps) ? num(std::ceil(steps)) : "never") << "\n";
-    if (p.step && !p.note.empty()) txt << "              WARNING: " << p.note << "\n";
-    into["common_mode_growth"] = p.common_growth;
-  };
-  if (gain.mode == core::GainMode::constant) {
-    json r;
-    report("constant   ", gain.value, r, true);
-    j["constant"] = r;
-  } else {
-    json lo, hi;
-    report("adaptive, at", gain.max, hi, false);
-    report("adaptive, at", gain.min, lo, false);
-    j["adaptive"] = {{"at_max", hi}, {"at_min", lo}};
-    j["predicted_settling_step"] = nullptr;
-  }
-  txt << "  measured    first-hit " << metrics::format_step(measured.convergence_step) << ", settled "
-      << metrics::format_step(measured.settling_step) << ", verdict " << metrics::to_string(measured.verdict)
-      << " (τ = " << num(tau) << ", δ(0) = " << num(d0) << ")\n";
-  json bj = radius_json(best.radius);
-  bj["gain"] = best.gain;
-  bj["predicted_steps"] = steps_json(analysis::predicted_steps(best.radius.rho, d0, tau));
-  txt << "  best const. a = " << num(best.gain) << ": ρ = " << num(best.radius.rho) << " (the smallest ρ for a <= "
-      << num(search_upper) << ")\n";
-  j["best_constant"] = bj;
-  for (std::size_t i = 0; i < ignored.size(); ++i)
-    txt << (i == 0 ? "  ignored     " : "              ") << ignored[i] << "\n";
-
+  AnalyzeReport report = analyse(m, [&](const std::string& what) { stage(what); });
   if (!maps.empty()) {
     const Range& gr = maps[0].key == "gain" ? maps[0] : maps[1];
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];
     stage("the stability map (" + std::to_string(dr.count) + " delays x " + std::to_string(gr.count) + " gains)");
-    write_map(m, spec, gr, dr, dir, !o.json_out);
+    write_map(m, report.spectrum, gr, dr, dir, !o.json_out);
     additions->done();
-    txt << "  map         " << (dir / "stability.csv").string() << ", " << figure_files(dir / "stability", m.render.figure_formats) << "\n";
-    j["map"] = {{"csv", (dir / "stability.csv").string()}};
+    AnalyzeReport::MapFiles files{.csv = (dir / "stability.csv").string(), .figures = {},
+                                  .listed = figure_files(dir / "stability", m.render.figure_formats)};
     for (figure::Format f : m.render.figure_formats)
-      j["map"][figure::extension(f)] = (dir / (std::string("stability.") + figure::extension(f))).string();
+      files.figures.emplace_back(figure::extension(f), (dir / (std::string("stability.") + figure::extension(f))).string());
+    report.map = std::move(files);
   }
   stage.clear();
-  if (o.json_out) *o.json_out = j.dump(2);
-  else std::printf("%s", o.json ? (j.dump(2) + "\n").c_str() : txt.str().c_str());
+  if (o.json_out) *o.json_out = report_json(report).dump(2);
+  else std::printf("%s", o.json ? (report_json(report).dump(2) + "\n").c_str() : report_text(report).c_str());
   return ok;
 }
 

@@ -1,0 +1,70 @@
+#pragma once
+// What `vipro analyze` finds about a scene, computed once (analyze_report.cpp) and then written
+// as text or as JSON (analyze_format.cpp): the graph's spectrum, the stability limit, ρ and the
+// slowest mode at the scene's gains, the best constant gain, and the measured run beside them.
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vipro/analysis/spectrum.hpp"
+#include "vipro/metrics/verdict.hpp"
+#include "vipro/scene/scene.hpp"
+
+namespace vipro::app {
+
+// ρ and the slowest mode at one constant gain
+struct GainReport {
+  double gain = 0.0;
+  analysis::Radius radius;
+  double predicted_steps = 0.0;  // for δ(0) to fall to τ at the rate ρ alone (inf: never)
+  std::string slowest_mode;      // in words
+  // the scene's own constant gain only: the settling step from the initial state's modes
+  std::optional<analysis::SettlingPrediction> settling;
+};
+
+struct AnalyzeReport {
+  std::string scene;
+  std::string network;  // describe_network's words
+  std::int32_t agents = 0;
+  std::string topology;
+  bool neighbor = true;  // the neighbor law (else the full law)
+  std::int32_t delay = 0;
+  bool per_link_delays = false;
+  analysis::Spectrum spectrum;
+  double threshold = 0.0, initial_disagreement = 0.0;  // τ and δ(0)
+  // the run itself
+  std::optional<std::int64_t> convergence_step, settling_step;
+  metrics::Verdict verdict = metrics::Verdict::settled;
+  std::vector<std::string> ignored;  // what the linear analysis leaves out, in words
+  // the limits: the neighbor law's convexity bound and stability limit, the full law's a*(d)
+  bool closed_form = false;  // the limit is a*(d) = 2 sin(π/(2(2d+1)))/λ_max
+  double convexity = 0.0;    // 1/Δ_max
+  double search_upper = 0.0;  // the largest gain the best constant gain was searched up to
+  analysis::CriticalGain limit;
+  // at the scene's constant gain, or an adaptive gain's max and min
+  std::optional<GainReport> constant, at_max, at_min;
+  analysis::BestGain best;
+  double best_predicted_steps = 0.0;
+  // the stability map's files (--map), once written
+  struct MapFiles {
+    std::string csv;
+    std::vector<std::pair<std::string, std::string>> figures;  // extension, path
+    std::string listed;  // the figures as the text lists them
+  };
+  std::optional<MapFiles> map;
+};
+
+// the report of model (physics and render off); stage tells what it is doing, for the terminal
+AnalyzeReport analyse(const scene::Model& model, const std::function<void(const std::string&)>& stage);
+
+std::string report_text(const AnalyzeReport& r);
+// "%.6g"; "not resolved" for a NaN ρ (one the method could not vouch for), "inf"
+std::string report_number(double v);
+nlohmann::ordered_json report_json(const AnalyzeReport& r);
+
+}  // namespace vipro::app
