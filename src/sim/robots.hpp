@@ -65,7 +65,7 @@ class Robots {
       arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y);
       tracking_[static_cast<std::size_t>(i)] = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
     }
-    if (k == 0) return;  // the run's tracking error is over k >= 1: at 0 the robots have not moved
+    if (k == 0) return;  // tracking_rms and tracking_max are over rows k >= 1
     for (double e : tracking_) {
       sum_sq_ += e * e;
       max_ = std::fmax(max_, e);

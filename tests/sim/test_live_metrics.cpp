@@ -1,5 +1,6 @@
 // StepView::live: what the run measured, passed to the observers once a step. Checked against the
 // same numbers computed here from the view's own rows, and against the run's summary at the end.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
