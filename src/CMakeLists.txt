@@ -25,6 +25,7 @@ include(GNUInstallDirs)
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
   core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
+  core/trigger_rules.cpp
   # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
   core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
   core/exchange/window_dispatch.cpp)
@@ -59,7 +60,8 @@ vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipr
 # the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::physics)
-vipro_layer(sim SOURCES sim/simulation.cpp sim/robots.cpp sim/frames.cpp sim/radio.cpp sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
+vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp
+  sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
 # atomic output files, the output folder's transaction and its manifest: the base of io, shared
 # with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)
 vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest.cpp)
@@ -80,7 +82,7 @@ target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Thread
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
 # the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
-add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/sweep_command.cpp app/run_command.cpp
+add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_report.cpp app/analyze_format.cpp app/sweep_command.cpp app/run_command.cpp
   app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
