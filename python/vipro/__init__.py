@@ -268,6 +268,18 @@ def _vary_list(key: str, values: Iterable[Any]) -> str:
     return f"{key}={','.join(items)}"
 
 
+def _reloadable(scene: Scene | str | os.PathLike | None, command: str) -> tuple[str, list[str]]:
+    """The source that loads `scene` again and the overrides it was loaded with: without them a
+    Scene from vipro.load(name=..., network=...) would be swept or analysed as its bare file (or
+    as the built-in default, named ring6-d50-adaptive)."""
+    if not isinstance(scene, _vipro.Scene):
+        return ("<default>" if scene is None else os.fspath(scene)), []
+    if scene.source.startswith("<") and scene.source != "<default>":
+        raise ValueError(f"{command}: give the scene as a file (a Scene from a dict or text cannot be loaded again "
+                         "with other values)")
+    return scene.source, list(scene.overrides)
+
+
 def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[Any]], jobs: int | None = None,
           **overrides: Any) -> SweepResult:
     """Runs every combination of the values in `vary` (dotted keys, as overrides; the last varies
@@ -285,15 +297,9 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
     """
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not 1 <= jobs <= 4096):
         raise ValueError(f"sweep: jobs = {jobs!r}: expected a whole number of threads from 1 to 4096 (or None: the cores)")
-    if isinstance(scene, _vipro.Scene):
-        source = scene.source
-        if source.startswith("<") and source != "<default>":
-            raise ValueError("sweep: give the scene as a file (a Scene from a dict or text cannot be loaded again "
-                             "with other values)")
-    else:
-        source = "<default>" if scene is None else os.fspath(scene)
+    source, loaded_with = _reloadable(scene, "sweep")
     # nothing is rendered or written, as in vipro sweep: the scene's output estimates do not apply
-    sets = ["render.enabled=false", "output.states=false", "output.robots=false"] + _flatten(overrides)
+    sets = loaded_with + ["render.enabled=false", "output.states=false", "output.robots=false"] + _flatten(overrides)
     plan = [_vary_list(k, vals) for k, vals in vary.items()]
     # the engine runs the pool in this thread and checks for Ctrl-C while it waits: it returns or
     # raises only once every run has stopped
@@ -306,5 +312,5 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
 def analyze(scene: Scene | str | os.PathLike, **overrides: Any) -> dict:
     """`vipro analyze --json`'s report as a dict: the Laplacian, the stability limit, the predicted
     and the measured convergence, and what the linear analysis ignores."""
-    source = scene.source if isinstance(scene, _vipro.Scene) else os.fspath(scene)
-    return json.loads(_vipro.analyze_json(source, _flatten(overrides)))
+    source, loaded_with = _reloadable(scene, "analyze")
+    return json.loads(_vipro.analyze_json(source, loaded_with + _flatten(overrides)))

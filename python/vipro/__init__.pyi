@@ -18,6 +18,7 @@ class SceneError(ValueError):
 class Scene:
     name: str
     source: str    # the file, "<text>", "<dict>" or "<default>"
+    overrides: list[str]  # the KEY=VALUE overrides it was loaded with (vipro.sweep and vipro.analyze apply them)
     seed: int
     steps: int
     agents: int

@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "vipro/scene/scene.hpp"
@@ -16,8 +17,11 @@ namespace vipro::python {
 namespace py = pybind11;
 
 // A validated scene, shared: a Result, a Simulation and the arrays they hand out keep it alive.
+// It keeps the overrides it was loaded with: vipro.sweep and vipro.analyze load its source again
+// and must apply them too (a name, an agent count given to vipro.load), or they run another scene.
 struct Scene {
   std::shared_ptr<const scene::Model> model;
+  std::vector<std::string> overrides;
 };
 
 // A buffer handed to numpy without a copy: the array owns the vector through a capsule.

@@ -43,6 +43,8 @@ void bind_scene(py::module_& m) {
   py::class_<Scene>(m, "Scene", "A validated scene (vipro.load, vipro.Scene.from_dict)")
       .def_property_readonly("name", [](const Scene& s) { return s.model->name; })
       .def_property_readonly("source", [](const Scene& s) { return s.model->source; })
+      .def_property_readonly("overrides", [](const Scene& s) { return s.overrides; },
+                             "the dotted KEY=VALUE overrides it was loaded with, applied over its source")
       .def_property_readonly("seed", [](const Scene& s) { return s.model->seed; })
       .def_property_readonly("steps", [](const Scene& s) { return s.model->steps; })
       .def_property_readonly("agents", [](const Scene& s) { return s.model->consensus.agents(); })
@@ -61,17 +63,17 @@ void bind_scene(py::module_& m) {
 
   m.def("load_file",
         [](const std::string& path, const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_file(path, overrides))};
+          return Scene{std::make_shared<const scene::Model>(scene::load_file(path, overrides)), overrides};
         },
         py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_string",
         [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_string(text, name, overrides))};
+          return Scene{std::make_shared<const scene::Model>(scene::load_string(text, name, overrides)), overrides};
         },
         py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_default",
         [](const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_default(overrides))};
+          return Scene{std::make_shared<const scene::Model>(scene::load_default(overrides)), overrides};
         },
         py::arg("overrides") = std::vector<std::string>{});
 }

@@ -68,3 +68,26 @@ def test_the_rows_are_vipro_sweeps_csv(scenes, tmp_path):
 def test_a_bad_value_is_named_by_its_key(scenes):
     with pytest.raises(vipro.SceneError, match="network.delay"):
         vipro.sweep(scenes / "paper" / "02-constant-d10.toml", vary={"network.delay": [0, 1.5]})
+
+
+def test_a_scene_swept_or_analysed_keeps_what_it_was_loaded_with(scenes):
+    # the overrides given to vipro.load (a name, an agent count, a delay) apply to the runs of a
+    # sweep and to analyze, which load the scene's source again: each row is the run of that scene
+    study = vipro.load(name="study", network={"agents": 8, "delay": 20}, steps=3000, physics={"enabled": False})
+    report = vipro.analyze(study)
+    assert (report["scene"], report["agents"], report["delay"]) == ("study", 8, 20)
+    rows, _ = vipro.sweep(study, vary={"seed": [3, 4]}, jobs=1)
+    for row, seed in zip(rows, [3, 4]):
+        one = vipro.run(vipro.load(name="study", network={"agents": 8, "delay": 20}, steps=3000,
+                                   physics={"enabled": False}, seed=seed))
+        assert row["convergence_step"] == one.metrics["convergence_step"]
+        assert row["final_disagreement"] == pytest.approx(one.metrics["final_disagreement"], rel=1e-6)
+    path = scenes / "paper" / "02-constant-d10.toml"
+    slower = vipro.load(path, gain={"value": 0.05})
+    assert vipro.analyze(slower)["measured"] == vipro.analyze(path, gain={"value": 0.05})["measured"]
+    assert vipro.analyze(slower)["measured"] != vipro.analyze(path)["measured"]
+
+
+def test_a_scene_from_text_cannot_be_analysed_again():
+    with pytest.raises(ValueError, match="analyze: give the scene as a file"):
+        vipro.analyze(vipro.load("[network]\nagents = 5\n"))
