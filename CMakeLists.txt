@@ -46,14 +46,7 @@ pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)  # the figures: PNG, SVG
 
 add_subdirectory(src)
 if(VIPRO_PYTHON)
-  # Debian's interpreter, whose numpy and pytest tools/install-deps.sh installs: a pyenv or venv
-  # python earlier on PATH has neither (pass -DPython_EXECUTABLE=... to build for another)
-  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python_EXECUTABLE /usr/bin/python3)
-  endif()
-  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
-  set(PYBIND11_FINDPYTHON ON)
-  find_package(pybind11 2.6 CONFIG QUIET)
+  include(cmake/vipro_python.cmake)  # the interpreter (-DPython_EXECUTABLE=... for another), pybind11
   if(Python_FOUND AND pybind11_FOUND)
     add_subdirectory(src/python)
   else()

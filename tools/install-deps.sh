@@ -26,6 +26,7 @@ test_packages=(
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
   clang                                # libFuzzer for the scene loader (tools/fuzz.sh)
   python3-dev pybind11-dev             # the Python package (import vipro)
+  python3-pip python3-venv             # pip install . (pyproject.toml, offline) and its test's venv
   python3-numpy python3-pytest         # its arrays and its tests
   python3-scipy python3-networkx       # tests/validation: references computed outside vipro
   python3-matplotlib                   # the Python examples' figures (examples/python)

@@ -1,6 +1,7 @@
 # The Python package: the extension vipro._vipro and the pure-Python part from python/vipro,
 # together in <build>/python/vipro, so that PYTHONPATH=<build>/python imports it from the build
-# tree; `cmake --install` puts the same folder into VIPRO_PYTHON_INSTALL_DIR.
+# tree; pip's backend packs that folder into a wheel, and `cmake --install --component python`
+# copies it into VIPRO_PYTHON_INSTALL_DIR.
 pybind11_add_module(vipro_python MODULE module.cpp scene_binding.cpp run_binding.cpp simulation_binding.cpp
   recorder.cpp python_law.cpp sweep_binding.cpp engine_calls.cpp)
 set_target_properties(vipro_python PROPERTIES OUTPUT_NAME _vipro
@@ -16,10 +17,14 @@ add_custom_target(vipro_python_files ALL
   COMMENT "the vipro Python package into ${PROJECT_BINARY_DIR}/python")
 add_dependencies(vipro_python vipro_python_files)
 
-# Debian's python3 reads /usr/local/lib/python3.X/dist-packages: `cmake --install build/release`
-# (prefix /usr/local) makes `import vipro` work without PYTHONPATH
-set(VIPRO_PYTHON_INSTALL_DIR
-  "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
-  CACHE STRING "where cmake --install puts the vipro package (relative to the prefix)")
-install(TARGETS vipro_python LIBRARY DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro)
-install(FILES ${vipro_python_sources} DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro)
+# `cmake --install build/release --component python` puts the package where the interpreter it was
+# built for imports packages from (Python_SITEARCH: a venv's site-packages; Debian's python3:
+# /usr/lib/python3/dist-packages). That place is outside the install prefix, so a plain `cmake
+# --install` (the C++ program and libraries, into a prefix) leaves it alone: EXCLUDE_FROM_ALL.
+# `pip install .` (pyproject.toml) is the usual way; it does not use these rules.
+set(VIPRO_PYTHON_INSTALL_DIR "${Python_SITEARCH}"
+  CACHE PATH "where cmake --install --component python puts the vipro package")
+install(TARGETS vipro_python LIBRARY DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro
+  COMPONENT python EXCLUDE_FROM_ALL)
+install(FILES ${vipro_python_sources} DESTINATION ${VIPRO_PYTHON_INSTALL_DIR}/vipro
+  COMPONENT python EXCLUDE_FROM_ALL)
