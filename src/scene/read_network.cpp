@@ -8,6 +8,7 @@
 #include <set>
 
 #include "budget.hpp"
+#include "edges_file.hpp"
 #include "names.hpp"
 #include "sections.hpp"
 #include "values.hpp"
@@ -18,7 +19,9 @@ namespace vipro::scene::detail {
 namespace {
 
 // per-link delays, jitter and loss ([network] keys and [[network.link]] tables)
-core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t delay, std::uint32_t seed) {
+core::NetworkDef read_links(Section& net, const NetworkParse& p, std::uint32_t seed) {
+  const core::Graph& g = p.graph;
+  const std::int32_t delay = p.delay;
   core::NetworkDef d;
   const auto e = static_cast<std::size_t>(g.edge_count());
   d.seed = static_cast<std::uint64_t>(net.integer("link_seed", seed, 0, 4294967295LL));
@@ -29,11 +32,13 @@ core::NetworkDef read_links(Section& net, const core::Graph& g, std::int32_t del
   if (dmin) {
     if (*dmin > *dmax) net.fail("delay_min", "network: delay_min must not exceed delay_max");
     if (net.has("delay")) net.fail("delay", "network.delay and delay_min/delay_max exclude each other");
+    if (net.has("edges_file")) net.fail("delay_min", "network.delay_min/delay_max and network.edges_file exclude each other");
     d.link_delay.resize(e);
     for (std::size_t k = 0; k < e; ++k)  // one draw per directed link, from link_seed
       d.link_delay[k] = static_cast<std::int32_t>(*dmin + static_cast<std::int64_t>(
                             core::counter_uniform(d.seed, k, 0, core::Stream::link_delay) * static_cast<double>(*dmax - *dmin + 1)));
   }
+  if (!p.file_link_delays.empty()) d.link_delay = p.file_link_delays;  // network.edges_file's, per link
   if (const toml::node* links = net.find("link")) {
     const toml::array* arr = links->as_array();
     if (!arr) net.fail(*links, "network.link: expected [[network.link]] tables with from, to and delay");
@@ -309,10 +314,18 @@ void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> ag
   const bool directed = net.boolean("directed", false);
   const toml::node* adj = net.find("adjacency");
   const toml::node* edges = net.find("edges");
-  if (!adj == !edges)
-    net.fail(adj ? "edges" : "topology",
-             "network: topology = \"custom\" needs exactly one of network.adjacency (an N x N "
-             "matrix) or network.edges (a list of [from, to] or [from, to, weight])");
+  const bool file = net.has("edges_file");
+  if ((adj != nullptr) + (edges != nullptr) + file != 1)
+    net.fail(adj && (edges || file) ? (edges ? "edges" : "edges_file") : (edges && file ? "edges_file" : "topology"),
+             "network: topology = \"custom\" needs exactly one of network.adjacency (an N x N matrix), "
+             "network.edges (a list of [from, to] or [from, to, weight]) or network.edges_file (a CSV)");
+  if (file) {
+    read_custom_file(net, out, agents, directed, [&](double n, double links, std::int32_t delay) {
+      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay}(n, links);
+    });
+    out.label = directed ? "custom (directed)" : "custom";
+    return;
+  }
   const std::vector<core::Edge> list =
       adj ? read_adjacency(net, out, adj, agents, directed) : read_edge_list(net, out, edges, agents);
   guard(out.agents, static_cast<double>(list.size()) * 2.0);
@@ -404,7 +417,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   out.agents = static_cast<std::int32_t>(agents.value_or(6));
   for (std::string_view k : {"rows", "cols"}) only_for(net, k, out.topology, "grid");
   for (std::string_view k : {"p", "graph_seed", "max_tries"}) only_for(net, k, out.topology, "random");
-  for (std::string_view k : {"adjacency", "edges", "directed"}) only_for(net, k, out.topology, "custom");
+  for (std::string_view k : {"adjacency", "edges", "edges_file", "directed"}) only_for(net, k, out.topology, "custom");
 
   if (out.topology == core::Topology::disk) {  // its links come and go with the radio: nothing is fixed per link
     for (std::string_view k : {"delay_min", "delay_max", "link", "schedule"})
@@ -416,7 +429,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay};
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
-  out.links = read_links(net, out.graph, out.delay, seed);
+  out.links = read_links(net, out, seed);
   out.links.radio = read_radio(net);
   out.links.link_timeout = static_cast<std::int32_t>(net.integer("link_timeout", -1, 0, max_delay));
   if (out.topology == core::Topology::disk) {

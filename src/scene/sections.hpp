@@ -28,6 +28,7 @@ struct NetworkParse {
   core::Graph graph;
   std::string label;
   core::NetworkDef links;
+  std::vector<std::int32_t> file_link_delays;  // network.edges_file's delays when they differ, CSR order
   // switching topologies: from each step on, the set of directed links (receiver, sender)
   std::vector<std::pair<std::int64_t, std::set<std::pair<std::int32_t, std::int32_t>>>> schedule;
 };

@@ -1,0 +1,31 @@
+#pragma once
+// Internal: network.edges_file's CSV (edges_file.cpp), read before the graph is built from it.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "sections.hpp"
+#include "vipro/core/graph.hpp"
+
+namespace vipro::scene::detail {
+
+struct EdgesFile {
+  std::vector<core::Edge> edges;      // one per line: information flows from -> to
+  std::vector<std::int64_t> lines;    // the line each edge is on, for later errors
+  std::vector<std::int32_t> delays;   // one per edge when the file has a delay column, else empty
+  std::int32_t top_index = 0;         // the largest agent index named
+};
+
+// the file's links; an InputError at its line and column (file, header, values) when it is bad
+EdgesFile read_edges_file(const std::filesystem::path& file);
+
+// topology = "custom" with network.edges_file (relative to the scene file): the graph into out, and
+// the file's delays: one that every link shares becomes out.delay, different ones
+// out.file_link_delays (CSR order, for read_links). guard(agents, links, delay) checks the memory.
+void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, bool directed,
+                      const std::function<void(double, double, std::int32_t)>& guard);
+
+}  // namespace vipro::scene::detail
