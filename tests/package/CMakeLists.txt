@@ -11,4 +11,6 @@ if(TARGET vipro_python)
   add_test(NAME "package: pip install into a venv, import vipro from outside the tree"
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pip_install.py ${PROJECT_SOURCE_DIR}
       ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-work ${PROJECT_VERSION})
+  # ~2 s of CPU, but pip's start-up and the venv take 27 s on a loaded machine (load 21 on 2 cores)
+  set_property(TEST "package: pip install into a venv, import vipro from outside the tree" APPEND PROPERTY LABELS slow)
 endif()
