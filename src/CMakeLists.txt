@@ -60,7 +60,7 @@ vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figu
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
-vipro_layer(io SOURCES io/writers.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
+vipro_layer(io SOURCES io/writers.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own

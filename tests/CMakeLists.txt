@@ -33,7 +33,7 @@ vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::la
 target_sources(test_fuzz_replay PRIVATE fuzz/fuzz_map.cpp)
 target_link_libraries(test_fuzz_replay PRIVATE vipro::layout)
 target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)
-vipro_test(test_io SOURCES io/test_manifest.cpp LIBS vipro::files)
+vipro_test(test_io SOURCES io/test_manifest.cpp io/test_output_reference.cpp LIBS vipro::files vipro_sweep nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
 add_subdirectory(regression)

@@ -208,26 +208,25 @@ class Simulation(_EngineSimulation):
 
 # --- sweeps and analysis ----------------------------------------------------------------------
 
-_BOOL_COLUMNS = {"converged", "settled", "diverged"}
-_MAYBE_BOOL_COLUMNS = {"expected", "expected_if_settled"}  # empty when the scene expects nothing
-_STEP_COLUMNS = {"convergence_step", "settling_step", "divergence_step", "physical_convergence_step",
-                 "physical_settling_step", "collisions", "runs"}
-_TEXT_COLUMNS = {"verdict", "physical_verdict"}
+# the sweep CSV's and its summary's column types, {name: type}, from the engine's own tables (the
+# ones its writers and docs/outputs-reference.md come from); the varied keys' types are guessed
+_ROW_TYPES, _SUMMARY_TYPES = (dict(columns) for columns in _vipro.sweep_columns())
 
 
-def _column(name: str, texts: list[str], varied: bool, summary: bool) -> tuple[np.dtype, list]:
-    """One CSV column as numpy values: steps -1 and numbers NaN where empty, expected None. In the
-    summary every column but the keys and runs is a number (fractions, quantiles)."""
-    if summary and not varied and name != "runs":
-        return np.dtype("<f8"), [math.nan if t == "" else float(t) for t in texts]
-    if name in _BOOL_COLUMNS:
+def _column(name: str, texts: list[str], varied: bool, types: Mapping[str, str]) -> tuple[np.dtype, list]:
+    """One CSV column as numpy values: steps and counts -1 and numbers NaN where empty, a boolean
+    that may be empty None there (expected, when the scene expects nothing)."""
+    kind = None if varied else types.get(name)
+    if kind == "boolean":
         return np.dtype("?"), [t == "true" for t in texts]
-    if name in _MAYBE_BOOL_COLUMNS:
+    if kind == "boolean or empty":
         return np.dtype("O"), [None if t == "" else t == "true" for t in texts]
-    if name in _TEXT_COLUMNS:
+    if kind == "text":
         return np.dtype(f"U{max([1] + [len(t) for t in texts])}"), texts
-    if name == "run" or name in _STEP_COLUMNS:
+    if kind in ("step", "integer"):
         return np.dtype("<i8"), [-1 if t == "" else int(t) for t in texts]
+    if kind == "number":
+        return np.dtype("<f8"), [math.nan if t == "" else float(t) for t in texts]
     try:
         if varied and all(t.lstrip("-").isdigit() for t in texts):
             return np.dtype("<i8"), [int(t) for t in texts]
@@ -236,12 +235,12 @@ def _column(name: str, texts: list[str], varied: bool, summary: bool) -> tuple[n
         return np.dtype(f"U{max([1] + [len(t) for t in texts])}"), texts
 
 
-def _csv_records(text: str, varied: set[str], summary: bool = False) -> np.ndarray:
+def _csv_records(text: str, varied: set[str], types: Mapping[str, str]) -> np.ndarray:
     import csv
     import io
     rows = list(csv.reader(io.StringIO(text)))
     header, body = rows[0], rows[1:]
-    columns = [_column(name, [r[i] for r in body], name in varied, summary) for i, name in enumerate(header)]
+    columns = [_column(name, [r[i] for r in body], name in varied, types) for i, name in enumerate(header)]
     out = np.empty(len(body), dtype=[(name, dt) for name, (dt, _) in zip(header, columns)])
     for name, (_, values) in zip(header, columns):
         out[name] = values
@@ -300,7 +299,7 @@ def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[A
     threads = int(jobs) if jobs is not None else min(os.cpu_count() or 1, 4096)
     csv_text, summary_text = _vipro.sweep_csv(source, sets, plan, threads, _vipro.StopToken())
     varied = set(vary)
-    return SweepResult(_csv_records(csv_text, varied), _csv_records(summary_text, varied, summary=True))
+    return SweepResult(_csv_records(csv_text, varied, _ROW_TYPES), _csv_records(summary_text, varied, _SUMMARY_TYPES))
 
 
 def analyze(scene: Scene | str | os.PathLike, **overrides: Any) -> dict:

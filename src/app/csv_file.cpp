@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "sweep/resume.hpp"
 #include "vipro/scene/error.hpp"
@@ -28,7 +29,17 @@ CsvFile::CsvFile(const std::filesystem::path& file) : file_(file.string()), in_(
   header_ = sweep::split_csv(line);
 }
 
+CsvFile::CsvFile(const std::filesystem::path& file, const io::OutputDoc& table) : CsvFile(file) { table_ = &table; }
+
+const io::FieldDoc* CsvFile::field(std::string_view name) const {
+  if (!table_) return nullptr;
+  if (const io::FieldDoc* f = io::find_field(*table_, name)) return f;
+  throw std::logic_error(std::string(table_->file) + " has no column '" + std::string(name) +
+                         "' in its table (src/io/schema.cpp)");
+}
+
 std::optional<std::size_t> CsvFile::find(const std::string& name) const {
+  field(name);
   const auto at = std::find(header_.begin(), header_.end(), name);
   if (at == header_.end()) return std::nullopt;
   return static_cast<std::size_t>(at - header_.begin());
@@ -36,7 +47,25 @@ std::optional<std::size_t> CsvFile::find(const std::string& name) const {
 
 std::size_t CsvFile::column(const std::string& name) const {
   if (auto c = find(name)) return *c;
-  throw InputError(file_, 1, 1, "no column '" + name + "'");
+  const io::FieldDoc* f = field(name);
+  throw InputError(file_, 1, 1,
+                   "no column '" + name + "'" + (f ? " (" + std::string(f->meaning) + ")" : std::string()));
+}
+
+std::optional<std::size_t> CsvFile::find(std::string_view pattern, int agent) const {
+  field(pattern);
+  const std::string name = io::agent_column(pattern, agent);
+  const auto at = std::find(header_.begin(), header_.end(), name);
+  if (at == header_.end()) return std::nullopt;
+  return static_cast<std::size_t>(at - header_.begin());
+}
+
+std::size_t CsvFile::column(std::string_view pattern, int agent) const {
+  if (auto c = find(pattern, agent)) return *c;
+  const io::FieldDoc* f = field(pattern);
+  throw InputError(file_, 1, 1,
+                   "no column '" + io::agent_column(pattern, agent) + "'" +
+                       (f ? " (" + std::string(f->meaning) + ")" : std::string()));
 }
 
 bool CsvFile::next() {

@@ -1,6 +1,9 @@
 #pragma once
 // A CSV file vipro wrote (a run's states.csv, robots.csv, network.csv, a sweep's CSV), read back a
 // row at a time, its fields found by the header's names. Errors name the file, line and column.
+// Given the file's table (vipro/io/schema.hpp), it asks only for columns the table has (a name
+// it lacks is a bug in the reader, std::logic_error), and a missing column's error says what the
+// column holds.
 
 #include <filesystem>
 #include <fstream>
@@ -8,15 +11,21 @@
 #include <string>
 #include <vector>
 
+#include "vipro/io/schema.hpp"
+
 namespace vipro::app {
 
 class CsvFile {
  public:
   explicit CsvFile(const std::filesystem::path& file);  // InputError without a header
+  CsvFile(const std::filesystem::path& file, const io::OutputDoc& table);
   const std::string& file() const { return file_; }
   const std::vector<std::string>& header() const { return header_; }
   std::optional<std::size_t> find(const std::string& name) const;
   std::size_t column(const std::string& name) const;  // InputError when there is no such column
+  // agent i's column of a per-agent pattern of the table ("x{i}")
+  std::optional<std::size_t> find(std::string_view pattern, int agent) const;
+  std::size_t column(std::string_view pattern, int agent) const;
   // the next non-empty row (false at the end); InputError for a row of another width
   bool next();
   const std::vector<std::string>& fields() const { return fields_; }
@@ -24,7 +33,10 @@ class CsvFile {
   double number(std::size_t c) const;
 
  private:
+  const io::FieldDoc* field(std::string_view name) const;  // the table's row; nullptr without a table
+
   std::string file_;
+  const io::OutputDoc* table_ = nullptr;
   std::ifstream in_;
   std::vector<std::string> header_, fields_;
   std::int64_t line_ = 1;

@@ -9,6 +9,7 @@
 
 #include "csv_file.hpp"
 #include "vipro/core/consensus.hpp"
+#include "vipro/io/schema.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/scene/error.hpp"
 #include "vipro/scene/scene.hpp"
@@ -76,12 +77,12 @@ void read_verdicts(const json& m, figure::Series& s) {
 // states.csv: step, gain, disagreement, then x0, x1, ... or x0, y0, x1, y1, ... (and velocities)
 void read_states(const fs::path& file, figure::Series& s) {
   if (!present(file)) throw InputError(file.string(), 0, 0, "no states.csv (output.states = false?): nothing to redraw");
-  CsvFile csv(file);
+  CsvFile csv(file, io::run_output("states.csv"));
   const std::size_t step = csv.column("step"), gain = csv.column("gain"), delta = csv.column("disagreement");
   std::vector<std::size_t> xs, ys;
   for (std::int32_t i = 0; i < s.agents; ++i) {
-    xs.push_back(csv.column("x" + std::to_string(i)));
-    if (auto y = csv.find("y" + std::to_string(i))) ys.push_back(*y);
+    xs.push_back(csv.column("x{i}", i));
+    if (auto y = csv.find("y{i}", i)) ys.push_back(*y);
   }
   const std::int64_t stride = std::max<std::int64_t>(1, (s.total_steps + max_points - 1) / max_points);
   std::vector<std::vector<float>> by_agent(xs.size()), by_agent_y(ys.size());
@@ -101,7 +102,7 @@ void read_states(const fs::path& file, figure::Series& s) {
 // network.csv: step, links, components, lambda2 (empty where it was not computed)
 void read_network(const fs::path& file, figure::Series& s) {
   if (!present(file)) return;
-  CsvFile csv(file);
+  CsvFile csv(file, io::run_output("network.csv"));
   const auto step = csv.find("step"), components = csv.find("components"), lambda2 = csv.find("lambda2");
   if (!step || !components || !lambda2) return;  // a network.csv of per-link figures only
   s.has_connectivity = true;
@@ -117,7 +118,7 @@ void read_network(const fs::path& file, figure::Series& s) {
 // (fixed slots), also the robots' disagreement in state units, as the run measured it.
 void read_robots(const fs::path& file, const scene::Model* model, figure::Series& s, std::string& note) {
   if (!present(file)) return;
-  CsvFile csv(file);
+  CsvFile csv(file, io::run_output("robots.csv"));
   const std::size_t step = csv.column("step"), robot = csv.column("robot"), x = csv.column("x"), y = csv.column("y"),
                     theta = csv.column("theta"), tx = csv.column("target_x"), ty = csv.column("target_y");
   std::map<std::int64_t, std::size_t> point_of;

@@ -62,9 +62,22 @@ SweepText sweep_text(const std::string& source, const std::vector<std::string>& 
   return out;
 }
 
+// a table's columns as [(name, type)], the type as the reference names it ("step", "number", ...)
+py::list column_types(const io::OutputDoc& doc) {
+  py::list out;
+  for (const io::FieldDoc& f : doc.fields)
+    out.append(py::make_tuple(std::string(f.name), std::string(io::to_string(f.type))));
+  return out;
+}
+
 }  // namespace
 
 void bind_sweep(py::module_& m) {
+  m.def(
+      "sweep_columns",
+      [] { return py::make_tuple(column_types(app::sweep::csv_doc()), column_types(app::sweep::summary_doc())); },
+      "the sweep CSV's and its summary's columns as [(name, type)] (src/app/sweep/record.cpp, summary.cpp; `KEY`: "
+      "the varied keys), from which vipro.sweep types its arrays");
   m.def(
       "sweep_csv",
       [](const std::string& source, const std::vector<std::string>& overrides, const std::vector<std::string>& vary,

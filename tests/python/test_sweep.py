@@ -68,3 +68,23 @@ def test_the_rows_are_vipro_sweeps_csv(scenes, tmp_path):
 def test_a_bad_value_is_named_by_its_key(scenes):
     with pytest.raises(vipro.SceneError, match="network.delay"):
         vipro.sweep(scenes / "paper" / "02-constant-d10.toml", vary={"network.delay": [0, 1.5]})
+
+
+def test_the_columns_are_typed_by_the_engines_table(tmp_path):
+    # a short run with robots: every kind of column (steps, counts, floats, booleans, words)
+    scene = tmp_path / "robots.toml"
+    scene.write_text("steps = 40\n[network]\nagents = 3\n[physics]\nenabled = true\n")
+    rows, summary = vipro.sweep(scene, vary={"network.delay": [0, 2], "gain.mode": ["constant", "adaptive"]})
+    kinds = {"b": "boolean", "O": "boolean or empty", "U": "text", "i": "integer", "f": "number"}
+    table, summary_table = (dict(c) for c in vipro._vipro.sweep_columns())
+    assert table["drift"] == "number" and table["collisions"] == "integer" and table["physical_verdict"] == "text"
+    for name in rows.dtype.names:
+        if name in ("network.delay", "gain.mode"):
+            continue
+        expected = "integer" if table[name] == "step" else table[name]  # a step is a whole number, -1 if none
+        assert kinds[rows.dtype[name].kind] == expected, name
+    assert rows.dtype["network.delay"].kind == "i" and rows.dtype["gain.mode"].kind == "U"  # guessed from the values
+    assert {"tracking_rms", "collisions", "physical_verdict"} <= set(rows.dtype.names)
+    for name in summary.dtype.names:
+        if name not in ("network.delay", "gain.mode"):
+            assert kinds[summary.dtype[name].kind] == summary_table[name], name

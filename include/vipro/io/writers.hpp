@@ -13,8 +13,10 @@
 
 namespace vipro::io {
 
-// states.csv: header `step,gain,disagreement,x0,...,x{N-1}` (2-D states: x0,y0,x1,y1,...), then
-// for a second-order law the velocities v0,...,v{N-1} (vx0,vy0,...), one row per kept step k, numbers with 17 significant digits so that they read back exactly.
+// states.csv: its columns are the table io::run_output("states.csv") (src/io/schema.cpp): step,
+// gain, disagreement, x0,... (2-D states: x0,y0,x1,y1,...), then for a second-order law the
+// velocities v0,... (vx0,vy0,...); one row per kept step k, numbers with 17 significant digits so
+// that they read back exactly.
 // Every `every`-th row is kept, and the last row always.
 class StatesWriter final : public sim::StepObserver {
  public:
@@ -35,8 +37,8 @@ class StatesWriter final : public sim::StepObserver {
   std::string line_;  // reused for every row: no allocation per step once it has grown
 };
 
-// robots.csv: `time,step,robot,x,y,theta,v,omega,target_x,target_y`, one row per robot per kept
-// consensus step (the same rows as states.csv keeps).
+// robots.csv (columns: its table in src/io/schema.cpp), one row per robot per kept consensus step
+// (the same rows as states.csv keeps).
 class RobotsWriter final : public sim::StepObserver {
  public:
   RobotsWriter(const std::filesystem::path& file, const scene::Model& model);
@@ -51,8 +53,7 @@ class RobotsWriter final : public sim::StepObserver {
 };
 
 // network.csv (with a radio or link_timeout, unless output.network = false): the communication
-// graph per kept step, `step,links,components,lambda2` (core/connectivity.hpp; lambda2 empty on the
-// steps it is not computed)
+// graph per kept step (columns: its table in src/io/schema.cpp; core/connectivity.hpp)
 class NetworkWriter final : public sim::StepObserver {
  public:
   NetworkWriter(const std::filesystem::path& file, const scene::Model& model);
@@ -66,10 +67,8 @@ class NetworkWriter final : public sim::StepObserver {
   std::string line_;
 };
 
-// messages.csv (output.messages with a per-link network): one row per message,
-// `send_step,receive_step,from,to,value,age,dropped,used` (receive_step and age empty when dropped;
-// used = false for a message that arrived after a fresher one and was discarded), then with a radio
-// `from_x,from_y,to_x,to_y`: where sender and receiver were at the send step (m)
+// messages.csv (output.messages with a per-link network): one row per message (columns: its table
+// in src/io/schema.cpp, the last four with a radio only)
 class MessagesWriter final : public sim::StepObserver, public core::MessageObserver {
  public:
   // placed: a radio is on, and each row ends with the sender's and receiver's positions
@@ -85,7 +84,7 @@ class MessagesWriter final : public sim::StepObserver, public core::MessageObser
   std::string line_;
 };
 
-// graph.csv: `from,to,weight,delay`, one row per link of the model's graph in the engine's order
+// graph.csv (columns: its table in src/io/schema.cpp), one row per link of the model's graph in the engine's order
 // (receiver by receiver), the base delay of each (jitter comes on top); a disk's header only, as
 // its links come from the radio step by step
 std::string graph_csv(const scene::Model& model);
@@ -97,7 +96,8 @@ struct GraphLink {
 };
 std::vector<GraphLink> graph_links(const scene::Model& model);
 
-// the JSON text of metrics.json for one run and its checked expectations
+// the JSON text of metrics.json for one run and its checked expectations, field by field from the
+// table in src/io/metrics_json.cpp
 std::string metrics_json(const scene::Model& model, const metrics::Summary& summary,
                          const std::vector<metrics::Check>& checks);
 

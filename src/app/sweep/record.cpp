@@ -1,3 +1,5 @@
+// The sweep CSV, one table: each row is a column's documentation and its field in a run. The
+// header and the row are both read off it, so a new column is one row here (docs/extending.md).
 #include "record.hpp"
 
 #include <cmath>
@@ -24,17 +26,103 @@ std::string number_field(double v) {
   return s;
 }
 
+std::string boolean_field(bool b) { return b ? "true" : "false"; }
+
+// what a column's field is read from
+struct Run {
+  const Record& rec;
+  const metrics::Summary& s;
+};
+
+using Field = std::string (*)(const Run&);
+
+struct Column {
+  io::FieldDoc doc;
+  Field field;  // nullptr for the varied keys (one column each, their values as the plan gives them)
+};
+
+using T = io::FieldType;
+constexpr std::string_view sd = "state units", st = "step", m = "m", phys = "--with-physics";
+
+// the coordinate c's value; empty when the run diverged (the summary has none then)
+std::string coordinate(const metrics::Summary& s, std::size_t c) {
+  return c < s.consensus_value.size() ? number_field(s.consensus_value[c]) : std::string();
+}
+
+std::string physical(const Run& r, std::string (*of)(const metrics::PhysicalSummary&)) {
+  return r.s.physics ? of(*r.s.physics) : std::string();
+}
+
+// clang-format off
+const std::vector<Column>& columns() {
+  static const std::vector<Column> table = {
+    {{"run", T::integer, "", "the run's number, 0 to runs − 1, the last --vary fastest", ""}, [](const Run& r) { return std::to_string(r.rec.run); }},
+    {{"KEY", T::varied, "", "one column per --vary key, in their order: this run's value", ""}, nullptr},
+    {{"converged", T::boolean, "", "first-hit: δ(k) ≤ τ at some k ≥ 1 (metrics.json's converged)", ""}, [](const Run& r) { return boolean_field(r.s.converged()); }},
+    {{"convergence_step", T::step, st, "the first-hit step", ""}, [](const Run& r) { return step_field(r.s.convergence_step); }},
+    {{"settled", T::boolean, "", "δ stayed within τ from some step to the end", ""}, [](const Run& r) { return boolean_field(r.s.settled()); }},
+    {{"settling_step", T::step, st, "the first step from which δ stays within τ", ""}, [](const Run& r) { return step_field(r.s.settling_step); }},
+    {{"final_disagreement", T::number, sd, "δ(K)", ""}, [](const Run& r) { return number_field(r.s.final_disagreement); }},
+    {{"consensus_value", T::number, sd, "the mean of the final state; empty when it diverged", io::when::one_d}, [](const Run& r) { return coordinate(r.s, 0); }},
+    {{"consensus_value_x", T::number, sd, "the mean of the final state's first coordinate; empty when it diverged", io::when::two_d},
+     [](const Run& r) { return coordinate(r.s, 0); }},
+    {{"consensus_value_y", T::number, sd, "the mean of the final state's second coordinate; empty when it diverged", io::when::two_d},
+     [](const Run& r) { return coordinate(r.s, 1); }},
+    {{"drift", T::number, sd, "the largest |mean x_c(K) − mean x_c(0)| over the coordinates c (metrics.json has one per coordinate); empty when it diverged", ""},
+     [](const Run& r) { return r.s.diverged ? std::string() : number_field(r.s.drift); }},
+    {{"diverged", T::boolean, "", "the state stopped being finite", ""}, [](const Run& r) { return boolean_field(r.s.diverged); }},
+    {{"divergence_step", T::step, st, "the first step whose state was not finite", ""}, [](const Run& r) { return step_field(r.s.divergence_step); }},
+    {{"threshold", T::number, sd, "τ", ""}, [](const Run& r) { return number_field(r.s.threshold); }},
+    {{"verdict", T::text, "", "what became of the run (docs/model.md, \"Verdicts\")", ""}, [](const Run& r) { return std::string(metrics::to_string(r.s.verdict)); }},
+    {{"growth_rate", T::number, "factor per step", "of δ's envelope at the end; empty when not measured", ""},
+     [](const Run& r) { return r.s.growth_rate ? number_field(*r.s.growth_rate) : std::string(); }},
+    {{"physical_convergence_step", T::step, st, "the robots' first-hit step", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return step_field(p.convergence_step); }); }},
+    {{"physical_settling_step", T::step, st, "the robots' settling step", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return step_field(p.settling_step); }); }},
+    {{"tracking_rms", T::number, m, "|robot − target|, root mean square over robots and steps k ≥ 1", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(p.tracking_rms); }); }},
+    {{"tracking_max", T::number, m, "the largest |robot − target|", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(p.tracking_max); }); }},
+    {{"collisions", T::integer, "", "collisions begun between robots and with the walls", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return std::to_string(p.robot_contacts + p.wall_contacts); }); }},
+    {{"physical_verdict", T::text, "", "where the robots ended: settled, not_at_target or stuck", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return csv_field(std::string(metrics::to_string(p.verdict))); }); }},
+    {{"expected", T::maybe_boolean, "", "the scene's [expect] held, judged on the first-hit; empty when it expects nothing", ""},
+     [](const Run& r) { return r.rec.judged ? boolean_field(r.rec.expected) : std::string(); }},
+    {{"expected_if_settled", T::maybe_boolean, "", "the same, with every first-hit claim judged on the settling step", ""},
+     [](const Run& r) { return r.rec.judged ? boolean_field(r.rec.expected_if_settled) : std::string(); }},
+  };
+  return table;
+}
+// clang-format on
+
+// the conditions of a sweep that pick its columns
+std::vector<std::string_view> holding(bool physics, std::int32_t dimensions) {
+  std::vector<std::string_view> h = {dimensions == 2 ? io::when::two_d : io::when::one_d};
+  if (physics) h.push_back(phys);
+  return h;
+}
+
 }  // namespace
 
+io::OutputDoc csv_doc() {
+  io::OutputDoc doc{"sweep CSV", "vipro sweep's FILE (and vipro.sweep's rows): one row per run, in run order", {}};
+  for (const Column& c : columns()) doc.fields.push_back(c.doc);
+  return doc;
+}
+
 std::string header(const std::vector<std::string>& keys, bool physics, std::int32_t dimensions) {
-  std::string h = "run";
-  for (const auto& k : keys) h += "," + k;
-  h += ",converged,convergence_step,settled,settling_step,final_disagreement,";
-  h += dimensions == 2 ? "consensus_value_x,consensus_value_y" : "consensus_value";
-  h += ",drift,diverged,divergence_step,threshold,verdict,growth_rate";
-  if (physics)
-    h += ",physical_convergence_step,physical_settling_step,tracking_rms,tracking_max,collisions,physical_verdict";
-  return h + ",expected,expected_if_settled\n";
+  const auto h = holding(physics, dimensions);
+  std::string out;
+  for (const Column& c : columns()) {
+    if (!io::present(c.doc, h)) continue;
+    if (c.field)
+      out += (out.empty() ? "" : ",") + std::string(c.doc.name);
+    else
+      for (const auto& k : keys) out += (out.empty() ? "" : ",") + k;
+  }
+  return out + "\n";
 }
 
 Record from_run(std::int64_t run, std::vector<std::string> values, const metrics::Summary& s,
@@ -51,33 +139,19 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   metrics::Summary on_settling = s;
   on_settling.convergence_step = s.settling_step;
   rec.expected_if_settled = metrics::judge(expect, on_settling).pass;
-
-  std::string& r = rec.row;
-  r = std::to_string(run);
-  for (const auto& v : values) r += "," + csv_field(v);
-  r += s.converged() ? ",true," : ",false,";
-  r += step_field(s.convergence_step);
-  r += s.settled() ? ",true," : ",false,";
-  r += step_field(s.settling_step) + ",";
-  r += number_field(s.final_disagreement) + ",";
-  for (std::int32_t c = 0; c < s.dimensions; ++c)  // one column per coordinate, empty when it diverged
-    r += (static_cast<std::size_t>(c) < s.consensus_value.size() ? number_field(s.consensus_value[static_cast<std::size_t>(c)])
-                                                               : std::string()) + ",";
-  r += (s.diverged ? std::string() : number_field(s.drift)) + ",";
-  r += s.diverged ? "true," : "false,";
-  r += step_field(s.divergence_step) + ",";
-  r += number_field(s.threshold) + "," + std::string(metrics::to_string(s.verdict)) + ",";
-  r += s.growth_rate ? number_field(*s.growth_rate) : std::string();
-  if (physics) {
-    const auto& p = s.physics;
-    r += "," + (p ? step_field(p->convergence_step) : "") + "," + (p ? step_field(p->settling_step) : "") + "," +
-         (p ? number_field(p->tracking_rms) : "") + "," + (p ? number_field(p->tracking_max) : "") + "," +
-         (p ? std::to_string(p->robot_contacts + p->wall_contacts) : "") + "," +
-         (p ? csv_field(std::string(metrics::to_string(p->verdict))) : "");
-  }
-  if (!rec.judged) r += ",,\n";  // nothing to expect: neither true nor false
-  else r += std::string(rec.expected ? ",true" : ",false") + (rec.expected_if_settled ? ",true\n" : ",false\n");
   rec.values = std::move(values);
+
+  const auto h = holding(physics, s.dimensions);
+  const Run r{rec, s};
+  std::string& row = rec.row;
+  for (const Column& c : columns()) {
+    if (!io::present(c.doc, h)) continue;
+    if (c.field)
+      row += (row.empty() ? "" : ",") + c.field(r);
+    else
+      for (const auto& v : rec.values) row += (row.empty() ? "" : ",") + csv_field(v);
+  }
+  row += '\n';
   return rec;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vipro/io/schema.hpp"
 #include "vipro/metrics/metrics.hpp"
 
 namespace vipro::app::sweep {
@@ -22,7 +23,10 @@ struct Record {
   std::string row;                 // the CSV line, newline included
 };
 
-// the columns after run and the varied keys
+// the sweep CSV's columns (name, type, unit, meaning; `KEY`: the varied keys), which header and
+// from_run read
+io::OutputDoc csv_doc();
+// the header line
 std::string header(const std::vector<std::string>& keys, bool physics, std::int32_t dimensions = 1);  // 2-D: x and y values
 Record from_run(std::int64_t run, std::vector<std::string> values, const metrics::Summary& s,
                 const metrics::ExpectDef& expect, bool physics);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <stdexcept>
 
 namespace vipro::app::sweep {
 
@@ -33,7 +34,10 @@ struct Columns {
     std::string h = header;
     if (!h.empty() && h.back() == '\n') h.pop_back();
     const auto names = split_csv(h);
+    static const io::OutputDoc table = csv_doc();
     auto at = [&](const char* name) {
+      if (!io::find_field(table, name))
+        throw std::logic_error(std::string("the sweep CSV's table has no column ") + name);
       return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
     };
     hit = at("convergence_step"), settled = at("settling_step"), verdict = at("verdict");

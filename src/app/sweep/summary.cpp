@@ -34,6 +34,44 @@ std::string fraction(std::int64_t part, std::int64_t whole) {
   return short_number(static_cast<double>(part) / static_cast<double>(whole));
 }
 
+// the numbers of a group's steps at q; empty when no run reached it
+std::string at_quantile(const std::vector<double>& v, double q) {
+  const double value = quantile(v, q);
+  return std::isnan(value) ? std::string() : short_number(value);
+}
+
+// the summary's columns after the keys; each row a column's documentation and its field
+struct Column {
+  io::FieldDoc doc;
+  std::string (*field)(const Group&);
+};
+
+using T = io::FieldType;
+constexpr std::string_view st = "step";
+
+// clang-format off
+const std::vector<Column>& columns() {
+  static const std::vector<Column> table = {
+    {{"KEY", T::varied, "", "one column per --vary key but seed, in their order: the group's value", ""}, nullptr},
+    {{"runs", T::integer, "", "the runs of the group (its seeds)", ""}, [](const Group& g) { return std::to_string(g.count); }},
+    {{"converged", T::number, "", "the fraction that first-hit", ""}, [](const Group& g) { return fraction(g.converged, g.count); }},
+    {{"settled", T::number, "", "the fraction that settled", ""}, [](const Group& g) { return fraction(g.settled, g.count); }},
+    {{"first_hit_p10", T::number, st, "the 10 % quantile of the first-hit steps (of the runs that first-hit)", ""}, [](const Group& g) { return at_quantile(g.hit, 0.1); }},
+    {{"first_hit_median", T::number, st, "their median", ""}, [](const Group& g) { return at_quantile(g.hit, 0.5); }},
+    {{"first_hit_p90", T::number, st, "their 90 % quantile", ""}, [](const Group& g) { return at_quantile(g.hit, 0.9); }},
+    {{"settled_p10", T::number, st, "the 10 % quantile of the settling steps (of the runs that settled)", ""}, [](const Group& g) { return at_quantile(g.set, 0.1); }},
+    {{"settled_median", T::number, st, "their median", ""}, [](const Group& g) { return at_quantile(g.set, 0.5); }},
+    {{"settled_p90", T::number, st, "their 90 % quantile", ""}, [](const Group& g) { return at_quantile(g.set, 0.9); }},
+    {{"unstable", T::number, "", "the fraction whose verdict is unstable or diverged", ""}, [](const Group& g) { return fraction(g.failed, g.count); }},
+    {{"expected", T::number, "", "the fraction whose [expect] held; empty when the scene expects nothing", ""},
+     [](const Group& g) { return g.judged ? fraction(g.expected, g.judged) : std::string(); }},
+    {{"expected_if_settled", T::number, "", "the same, judged on the settling step", ""},
+     [](const Group& g) { return g.judged ? fraction(g.expected_settled, g.judged) : std::string(); }},
+  };
+  return table;
+}
+// clang-format on
+
 }  // namespace
 
 std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
@@ -55,23 +93,36 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     g.expected += r.judged && r.expected;
     g.expected_settled += r.judged && r.expected_if_settled;
   }
-  std::string out;
-  for (std::size_t k : group_keys) out += plan.keys[k] + ",";
-  out += "runs,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,settled_median,"
-         "settled_p90,unstable,expected,expected_if_settled\n";
-  auto q = [](const std::vector<double>& v, double x) {
-    const double value = quantile(v, x);
-    return std::isnan(value) ? std::string() : short_number(value);
-  };
+  std::string out, line;
+  auto add = [&](const std::string& field) { line += (line.empty() ? "" : ",") + field; };
+  for (const Column& c : columns()) {
+    if (c.field)
+      add(std::string(c.doc.name));
+    else
+      for (std::size_t k : group_keys) add(plan.keys[k]);
+  }
+  out = line + "\n";
   for (const auto& key : order) {
     const Group& g = groups[key];
-    out += (key.empty() ? "" : key + ",") + std::to_string(g.count) + "," + fraction(g.converged, g.count) + "," +
-           fraction(g.settled, g.count) + "," + q(g.hit, 0.1) + "," + q(g.hit, 0.5) + "," + q(g.hit, 0.9) + "," +
-           q(g.set, 0.1) + "," + q(g.set, 0.5) + "," + q(g.set, 0.9) + "," + fraction(g.failed, g.count) + "," +
-           (g.judged ? fraction(g.expected, g.judged) + "," + fraction(g.expected_settled, g.judged) : std::string(",")) +
-           "\n";
+    line.clear();
+    for (const Column& c : columns()) {
+      if (c.field)
+        add(c.field(g));
+      else if (!key.empty())
+        add(key);  // the group's values, already joined by commas
+    }
+    out += line + "\n";
   }
   return out;
+}
+
+io::OutputDoc summary_doc() {
+  io::OutputDoc doc{"sweep summary CSV",
+                    "FILE with `.summary.csv` for its extension (and vipro.sweep's summary): one row per group of the "
+                    "non-seed keys, in order of appearance",
+                    {}};
+  for (const Column& c : columns()) doc.fields.push_back(c.doc);
+  return doc;
 }
 
 }  // namespace vipro::app::sweep

@@ -8,9 +8,12 @@
 
 #include "plan.hpp"
 #include "record.hpp"
+#include "vipro/io/schema.hpp"
 
 namespace vipro::app::sweep {
 
+// the summary's columns (`KEY`: the non-seed varied keys), which summary_csv reads
+io::OutputDoc summary_doc();
 std::string summary_csv(const Plan& plan, const std::vector<Record>& records);
 double quantile(std::vector<double> values, double q);  // linear between order statistics; NaN if empty
 

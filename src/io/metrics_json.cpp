@@ -1,0 +1,280 @@
+// metrics.json, one table: each row is a field's documentation and the value it takes in a run.
+// The writer walks the rows in order (ordered keys: the file's order is the table's), so a new
+// field is one row here; docs/outputs-reference.md is generated from the same rows.
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "metrics_json.hpp"
+#include "vipro/io/writers.hpp"
+
+namespace vipro::io {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+using T = FieldType;
+
+struct Run {
+  const scene::Model& m;
+  const metrics::Summary& s;
+  const std::vector<metrics::Check>& checks;
+};
+
+// the value of a field in a run (`item`: the element of the array it is in); absent() leaves it out
+using Value = json (*)(const Run&, std::size_t item);
+
+struct Row {
+  FieldDoc doc;
+  Value value;
+};
+
+json absent() { return json(json::value_t::discarded); }
+json step_or_null(const std::optional<std::int64_t>& s) { return s ? json(*s) : json(nullptr); }
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+template <class V>
+json value_or_null(const std::optional<V>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+json per_coordinate(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  if (v.size() == 1) return v[0];
+  return v;
+}
+// `size` empty objects, each filled by the rows under the array's name
+json objects(std::size_t size) {
+  json a = json::array();
+  for (std::size_t i = 0; i < size; ++i) a.push_back(json::object());
+  return a;
+}
+
+const metrics::PhysicalSummary& phys(const Run& r) { return *r.s.physics; }
+const metrics::NetworkSummary& net(const Run& r) { return *r.s.network; }
+
+constexpr std::string_view with_robots = "with robots", sd = "state units", st = "step", m = "m";
+
+// clang-format off
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = {
+    {{"scene", T::text, "", "the scene's name", ""}, [](const Run& r, std::size_t) -> json { return r.s.scene; }},
+    {{"source", T::text, "", "the scene file, or `<default>`", ""}, [](const Run& r, std::size_t) -> json { return r.m.source; }},
+    {{"agents", T::integer, "", "N", ""}, [](const Run& r, std::size_t) -> json { return r.s.agents; }},
+    {{"dimensions", T::integer, "", "D, the coordinates of a state (1 or 2)", ""}, [](const Run& r, std::size_t) -> json { return r.s.dimensions; }},
+    {{"topology", T::text, "", "the graph, as the scene names it", ""}, [](const Run& r, std::size_t) -> json { return r.m.topology_label; }},
+    {{"model", T::text, "", "the update rule the law is closest to: `neighbor` or `full`", ""},
+     [](const Run& r, std::size_t) -> json { return r.m.consensus.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full"; }},
+    {{"delay", T::integer, "steps", "d, the uniform delay", ""}, [](const Run& r, std::size_t) -> json { return r.s.delay; }},
+    {{"gain", T::object, "", "the gain law", ""}, [](const Run&, std::size_t) -> json { return json::object(); }},
+    {{"gain.mode", T::text, "", "`constant`, `adaptive`, `local` or `age`", ""},
+     [](const Run& r, std::size_t) -> json { return std::string(core::to_string(r.m.consensus.def().gain.mode)); }},
+    {{"gain.value", T::number, "", "the constant gain a", "gain.mode = constant"}, [](const Run& r, std::size_t) -> json {
+       const core::GainDef& g = r.m.consensus.def().gain;
+       return g.mode == core::GainMode::constant ? json(g.value) : absent(); }},
+    {{"gain.min", T::number, "", "a_min", "gain.mode ≠ constant"}, [](const Run& r, std::size_t) -> json {
+       const core::GainDef& g = r.m.consensus.def().gain;
+       return g.mode == core::GainMode::constant ? absent() : json(g.min); }},
+    {{"gain.max", T::number, "", "a_max", "gain.mode ≠ constant"}, [](const Run& r, std::size_t) -> json {
+       const core::GainDef& g = r.m.consensus.def().gain;
+       return g.mode == core::GainMode::constant ? absent() : json(g.max); }},
+    {{"seed", T::integer, "", "the scene's seed", ""}, [](const Run& r, std::size_t) -> json { return r.m.seed; }},
+    {{"steps", T::integer, "steps", "K, the steps asked for", ""}, [](const Run& r, std::size_t) -> json { return r.s.steps; }},
+    {{"steps_run", T::integer, "steps", "the steps run (fewer when the state diverged or the run was stopped)", ""},
+     [](const Run& r, std::size_t) -> json { return r.s.steps_run; }},
+    {{"tolerance", T::number, "", "τ as a fraction of the reference", ""}, [](const Run& r, std::size_t) -> json { return r.s.tolerance; }},
+    {{"reference", T::text, "", "what the tolerance is a fraction of: `mean`, `spread` or `absolute`", ""},
+     [](const Run& r, std::size_t) -> json { return std::string(metrics::to_string(r.s.reference)); }},
+    {{"threshold", T::number, sd, "τ, the band δ must be within", ""}, [](const Run& r, std::size_t) -> json { return r.s.threshold; }},
+    {{"initial_disagreement", T::number, sd, "δ(0)", ""}, [](const Run& r, std::size_t) -> json { return r.s.initial_disagreement; }},
+    {{"initial_mean", T::coordinates, sd, "the mean of x(0), per coordinate", ""},
+     [](const Run& r, std::size_t) -> json { return per_coordinate(r.s.initial_mean); }},
+    {{"consensus_value", T::coordinates, sd, "the mean of the final state, per coordinate; null when it diverged", ""},
+     [](const Run& r, std::size_t) -> json { return per_coordinate(r.s.consensus_value); }},
+    {{"drift", T::coordinates, sd, "|mean x(K) − mean x(0)|, per coordinate; null when it diverged", ""},
+     [](const Run& r, std::size_t) -> json { return r.s.diverged ? json(nullptr) : per_coordinate(r.s.coordinate_drift); }},
+    {{"final_disagreement", T::number, sd, "δ(K); null when it diverged", ""},
+     [](const Run& r, std::size_t) -> json { return r.s.diverged ? json(nullptr) : json(r.s.final_disagreement); }},
+    {{"converged", T::boolean, "", "the study's first-hit: δ(k) ≤ τ at some k ≥ 1", ""}, [](const Run& r, std::size_t) -> json { return r.s.converged(); }},
+    {{"convergence_step", T::step, st, "the first-hit step", ""}, [](const Run& r, std::size_t) -> json { return step_or_null(r.s.convergence_step); }},
+    {{"settled", T::boolean, "", "δ stayed within τ from some step to the end", ""}, [](const Run& r, std::size_t) -> json { return r.s.settled(); }},
+    {{"settling_step", T::step, st, "the first step from which δ stays within τ", ""}, [](const Run& r, std::size_t) -> json { return step_or_null(r.s.settling_step); }},
+    {{"diverged", T::boolean, "", "the state stopped being finite", ""}, [](const Run& r, std::size_t) -> json { return r.s.diverged; }},
+    {{"divergence_step", T::step, st, "the first step whose state was not finite", ""}, [](const Run& r, std::size_t) -> json { return step_or_null(r.s.divergence_step); }},
+    {{"ended", T::text, "", "why the run ended early: `diverged` or `stopped`", "a run that did not run every step"},
+     [](const Run& r, std::size_t) -> json { return r.s.end == metrics::RunEnd::completed ? absent() : json(std::string(metrics::to_string(r.s.end))); }},
+    {{"verdict", T::text, "", "what became of the run (docs/model.md, \"Verdicts\")", ""},
+     [](const Run& r, std::size_t) -> json { return std::string(metrics::to_string(r.s.verdict)); }},
+    {{"growth_rate", T::number, "factor per step", "(E₂ / E₁)^(1/W) of δ's envelope at the end; null when not measured", ""},
+     [](const Run& r, std::size_t) -> json { return r.s.growth_rate && std::isfinite(*r.s.growth_rate) ? json(*r.s.growth_rate) : json(nullptr); }},
+    {{"growth_window", T::integer, "steps", "W, the window of that measurement (0: not measured)", ""}, [](const Run& r, std::size_t) -> json { return r.s.growth_window; }},
+    {{"physics", T::object, "", "what the robots did; null without robots", ""},
+     [](const Run& r, std::size_t) -> json { return r.s.physics ? json::object() : json(nullptr); }},
+    {{"physics.coupling", T::text, "", "`reference` or `feedback`", with_robots},
+     [](const Run& r, std::size_t) -> json { return r.m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback"; }},
+    {{"physics.robot_time", T::number, "s", "robot time simulated", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).robot_time; }},
+    {{"physics.threshold", T::number, sd, "the robots' band: τ + 2 position_tolerance / scale", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).threshold; }},
+    {{"physics.converged", T::boolean, "", "the robots' spread was once within their band", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).convergence_step.has_value(); }},
+    {{"physics.convergence_step", T::step, st, "the robots' first-hit step", with_robots}, [](const Run& r, std::size_t) -> json { return step_or_null(phys(r).convergence_step); }},
+    {{"physics.settled", T::boolean, "", "the robots' spread stayed within their band to the end", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).settling_step.has_value(); }},
+    {{"physics.settling_step", T::step, st, "the robots' settling step", with_robots}, [](const Run& r, std::size_t) -> json { return step_or_null(phys(r).settling_step); }},
+    {{"physics.final_disagreement", T::number, sd, "the spread of the robots' positions at the end", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).final_disagreement; }},
+    {{"physics.tracking_rms", T::number, m, "|robot − target|, root mean square over robots and steps k ≥ 1", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).tracking_rms; }},
+    {{"physics.tracking_max", T::number, m, "the largest |robot − target|", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).tracking_max; }},
+    {{"physics.robot_collisions", T::integer, "", "collisions begun between robots", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).robot_contacts; }},
+    {{"physics.wall_collisions", T::integer, "", "collisions begun with the arena's walls", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).wall_contacts; }},
+    {{"physics.max_wheel_force", T::number, "N", "the largest wheel force", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).max_wheel_force; }},
+    {{"physics.path_length", T::array, m, "the distance each robot drove, per robot", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).path_length; }},
+    {{"physics.verdict", T::text, "", "where the robots ended: `settled`, `not_at_target` or `stuck`", with_robots},
+     [](const Run& r, std::size_t) -> json { return std::string(metrics::to_string(phys(r).verdict)); }},
+    {{"physics.at_target", T::number, m, "a robot this close to its target is at it", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).at_target; }},
+    {{"physics.stuck_time", T::number, "s", "time without approaching its target that makes a robot stuck", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).stuck_time; }},
+    {{"physics.not_at_target", T::array, "", "the robots not at their targets at the end", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).not_at_target; }},
+    {{"physics.stuck", T::array, "", "the robots stuck at the end", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).stuck; }},
+    {{"physics.stuck_episodes", T::integer, "", "times a robot became stuck over the run (it may recover)", with_robots},
+     [](const Run& r, std::size_t) -> json { return phys(r).stuck_episodes; }},
+    {{"physics.final_distance", T::array, m, "each robot's distance to its target at the end", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).final_distance; }},
+    {{"physics.navigation", T::object, "", "what the navigator did", "robots.controller = \"navigate\""},
+     [](const Run& r, std::size_t) -> json { return phys(r).navigation ? json::object() : absent(); }},
+    {{"physics.navigation.plans", T::integer, "", "paths planned", "robots.controller = \"navigate\""},
+     [](const Run& r, std::size_t) -> json { return phys(r).navigation->plans; }},
+    {{"physics.navigation.failed_plans", T::integer, "", "of them, with no free way (the robot then heads straight on)", "robots.controller = \"navigate\""},
+     [](const Run& r, std::size_t) -> json { return phys(r).navigation->failed_plans; }},
+    {{"physics.navigation.avoiding_periods", T::integer, "", "robot-periods in which ORCA overrode the go-to law", "robots.controller = \"navigate\""},
+     [](const Run& r, std::size_t) -> json { return phys(r).navigation->avoiding; }},
+    {{"physics.obstacles", T::integer, "", "the obstacles' count", "with obstacles"},
+     [](const Run& r, std::size_t) -> json { return r.m.physics.obstacles.empty() ? absent() : json(r.m.physics.obstacles.size()); }},
+    {{"physics.map", T::object, "", "the occupancy map", "with [physics.map]"},
+     [](const Run& r, std::size_t) -> json { return r.m.physics.map ? json::object() : absent(); }},
+    {{"physics.map.image", T::text, "", "the image, as the scene names it", "with [physics.map]"}, [](const Run& r, std::size_t) -> json { return r.m.physics.map->image; }},
+    {{"physics.map.width", T::integer, "pixels", "the image's width", "with [physics.map]"}, [](const Run& r, std::size_t) -> json { return r.m.physics.map->width; }},
+    {{"physics.map.height", T::integer, "pixels", "the image's height", "with [physics.map]"}, [](const Run& r, std::size_t) -> json { return r.m.physics.map->height; }},
+    {{"physics.map.occupied_cells", T::integer, "", "its occupied cells", "with [physics.map]"}, [](const Run& r, std::size_t) -> json { return r.m.physics.map->occupied_cells; }},
+    {{"physics.map.boxes", T::integer, "", "the static boxes they became", "with [physics.map]"}, [](const Run& r, std::size_t) -> json { return r.m.physics.map->boxes; }},
+    {{"leader", T::object, "", "how the others follow the leader's reference r(k) (docs/protocols.md)", "with a leader"},
+     [](const Run& r, std::size_t) -> json { return r.s.leader ? json::object() : absent(); }},
+    {{"leader.agent", T::integer, "", "the leader", "with a leader"}, [](const Run& r, std::size_t) -> json { return r.s.leader->agent; }},
+    {{"leader.first_within", T::step, st, "the first step with e(k) = max_i |x_i(k) − r(k)| ≤ τ", "with a leader"},
+     [](const Run& r, std::size_t) -> json { return value_or_null(r.s.leader->first_within); }},
+    {{"leader.final_mean_error", T::number, sd, "the mean of e(k) over the last 10 % of the steps run", "with a leader"},
+     [](const Run& r, std::size_t) -> json { return finite_or_null(r.s.leader->final_mean_error); }},
+    {{"leader.max_error", T::number, sd, "the largest e(k) after step 0", "with a leader"},
+     [](const Run& r, std::size_t) -> json { return finite_or_null(r.s.leader->max_error); }},
+    {{"trigger", T::object, "", "what sending only on events saved", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger ? json::object() : absent(); }},
+    {{"trigger.saved_until_settled", T::number, "", "1 − messages(0..S) / ((S + 1) E), up to the settling step S; null when not settled", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return value_or_null(r.s.trigger->saved_until_settled); }},
+    {{"trigger.messages_until_settled", T::integer, "", "messages sent up to the settling step; null when not settled", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return value_or_null(r.s.trigger->messages_until_settled); }},
+    {{"trigger.broadcasts", T::integer, "", "broadcasts over steps 0..K, all N at step 0", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->broadcasts; }},
+    {{"trigger.messages", T::integer, "", "broadcasts times the sender's links", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->messages; }},
+    {{"trigger.periodic_messages", T::integer, "", "what sending every step would have sent: (K + 1) E", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->periodic_messages; }},
+    {{"trigger.saved_fraction", T::number, "", "1 − messages / periodic_messages", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->saved_fraction; }},
+    {{"trigger.mean_interval", T::number, "steps", "between an agent's broadcasts, after step 0", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->mean_interval; }},
+    {{"trigger.max_interval", T::integer, "steps", "the longest of them", "protocol.trigger = \"event\""},
+     [](const Run& r, std::size_t) -> json { return r.s.trigger->max_interval; }},
+    {{"velocities", T::object, "", "the velocities at the end", "protocol.law = \"second-order\""},
+     [](const Run& r, std::size_t) -> json { return r.s.velocities ? json::object() : absent(); }},
+    {{"velocities.final_spread", T::number, "state units per step", "the largest per-coordinate max_i v_i(K) − min_i v_i(K)", "protocol.law = \"second-order\""},
+     [](const Run& r, std::size_t) -> json { return finite_or_null(r.s.velocities->final_spread); }},
+    {{"velocities.final_mean", T::array, "state units per step", "the mean of v(K), per coordinate; null when not finite", "protocol.law = \"second-order\""},
+     [](const Run& r, std::size_t) -> json { const auto& v = *r.s.velocities; return std::isfinite(v.final_spread) ? json(v.final_mean) : json(nullptr); }},
+    {{"network", T::object, "", "what the per-link network did", "a per-link network"},
+     [](const Run& r, std::size_t) -> json { return r.s.network ? json::object() : absent(); }},
+    {{"network.messages", T::integer, "", "messages sent", "a per-link network"}, [](const Run& r, std::size_t) -> json { return net(r).messages; }},
+    {{"network.lost", T::integer, "", "of them, lost", "a per-link network"}, [](const Run& r, std::size_t) -> json { return net(r).lost; }},
+    {{"network.loss_rate", T::number, "", "lost / messages", "a per-link network"}, [](const Run& r, std::size_t) -> json { return net(r).loss_rate; }},
+    {{"network.mean_age", T::number, "steps", "the age of the values the receivers used, over links and steps", "a per-link network"},
+     [](const Run& r, std::size_t) -> json { return net(r).mean_age; }},
+    {{"network.max_age", T::integer, "steps", "the largest such age", "a per-link network"}, [](const Run& r, std::size_t) -> json { return net(r).max_age; }},
+    {{"network.links", T::array, "", "per link, for up to 1000 fixed links; null otherwise", "a per-link network"},
+     [](const Run& r, std::size_t) -> json { return net(r).links.empty() ? json(nullptr) : objects(net(r).links.size()); }},
+    {{"network.links[].from", T::integer, "", "the sender", "a per-link network"}, [](const Run& r, std::size_t i) -> json { return net(r).links[i].from; }},
+    {{"network.links[].to", T::integer, "", "the receiver", "a per-link network"}, [](const Run& r, std::size_t i) -> json { return net(r).links[i].to; }},
+    {{"network.links[].mean_age", T::number, "steps", "the age of the value the receiver used, over the run", "a per-link network"},
+     [](const Run& r, std::size_t i) -> json { return net(r).links[i].mean_age; }},
+    {{"network.links[].max_age", T::integer, "steps", "the largest such age", "a per-link network"}, [](const Run& r, std::size_t i) -> json { return net(r).links[i].max_age; }},
+    {{"network.links[].loss_rate", T::number, "", "of the messages sent on it, those lost", "a per-link network"},
+     [](const Run& r, std::size_t i) -> json { return net(r).links[i].loss_rate; }},
+    {{"network.radio_blocked", T::integer, "", "of the lost, those the radio did not carry", "with a radio"},
+     [](const Run& r, std::size_t) -> json { return net(r).radio_blocked ? json(*net(r).radio_blocked) : absent(); }},
+    {{"network.connectivity", T::object, "", "the graph of mutual working links over the run (network.csv)", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return net(r).connectivity ? json::object() : absent(); }},
+    {{"network.connectivity.min_lambda2", T::number, "", "the smallest λ₂ measured; null when none was", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return value_or_null(net(r).connectivity->min_lambda2); }},
+    {{"network.connectivity.lambda2_unresolved", T::integer, "", "measurements of λ₂ that gave no certain value", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return net(r).connectivity->lambda2_unresolved; }},
+    {{"network.connectivity.connected_fraction", T::number, "", "of the steps, those with one component", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return net(r).connectivity->connected_fraction; }},
+    {{"network.connectivity.first_disconnection", T::step, st, "the first step with more than one component", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return value_or_null(net(r).connectivity->first_disconnection); }},
+    {{"network.connectivity.max_components", T::integer, "", "the most components at any step", "with a radio or link_timeout"},
+     [](const Run& r, std::size_t) -> json { return net(r).connectivity->max_components; }},
+    {{"expectations", T::array, "", "the scene's [expect] checks, in order", ""}, [](const Run& r, std::size_t) -> json { return objects(r.checks.size()); }},
+    {{"expectations[].key", T::text, "", "the [expect] key", ""}, [](const Run& r, std::size_t i) -> json { return r.checks[i].key; }},
+    {{"expectations[].expected", T::text, "", "what it expects (\"first-hit <= 900\")", ""}, [](const Run& r, std::size_t i) -> json { return r.checks[i].expected; }},
+    {{"expectations[].actual", T::text, "", "what the run did (\"first-hit 800\")", ""}, [](const Run& r, std::size_t i) -> json { return r.checks[i].actual; }},
+    {{"expectations[].pass", T::boolean, "", "it held (a skipped check passes)", ""}, [](const Run& r, std::size_t i) -> json { return r.checks[i].pass; }},
+    {{"expectations_met", T::boolean, "", "every check held", ""}, [](const Run& r, std::size_t) -> json {
+       bool pass = true;
+       for (const metrics::Check& c : r.checks) pass = pass && c.pass;
+       return pass; }},
+  };
+  return table;
+}
+// clang-format on
+
+// the objects a key path's parents name in `j`, with each one's index in the array it is in
+void place(json& j, std::string_view path, const Row& row, const Run& run) {
+  std::vector<std::pair<json*, std::size_t>> parents = {{&j, 0}};
+  for (std::size_t dot = path.find('.'); dot != std::string_view::npos; dot = path.find('.')) {
+    std::string_view part = path.substr(0, dot);
+    path.remove_prefix(dot + 1);
+    const bool each = part.ends_with("[]");
+    if (each) part.remove_suffix(2);
+    std::vector<std::pair<json*, std::size_t>> next;
+    for (auto [parent, item] : parents) {
+      const auto at = parent->find(std::string(part));
+      if (at == parent->end()) continue;
+      if (each && at->is_array())
+        for (std::size_t e = 0; e < at->size(); ++e) next.emplace_back(&(*at)[e], e);
+      else if (!each && at->is_object())
+        next.emplace_back(&*at, item);
+    }
+    parents = std::move(next);
+  }
+  for (auto [parent, item] : parents) {
+    json v = row.value(run, item);
+    if (!v.is_discarded()) (*parent)[std::string(path)] = std::move(v);
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+OutputDoc metrics_doc() {
+  OutputDoc doc{"metrics.json", "One object per run: its model, its verdicts and what its parts did", {}};
+  for (const Row& r : rows()) doc.fields.push_back(r.doc);
+  return doc;
+}
+
+}  // namespace detail
+
+std::string metrics_json(const scene::Model& m, const metrics::Summary& s, const std::vector<metrics::Check>& checks) {
+  const Run run{m, s, checks};
+  json j = json::object();
+  for (const Row& r : rows()) place(j, r.doc.name, r, run);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace vipro::io
