@@ -77,7 +77,7 @@ figure::SweepPlot sweep_plot(const Table& t, const PlotOptions& o) {
   const std::size_t gc = grouped ? t.column(o.group, "--group") : 0;
   if (!numeric(t, yc)) throw InputError("--y", 0, 0, "'" + o.y + "' holds words, not numbers: plot a numeric column");
   figure::SweepPlot plot;
-  plot.x.label = o.x, plot.y.label = o.y + (from_summary ? " (median of the runs)" : "");
+  plot.x.label = o.x, plot.y.label = sweep::axis_label(o.y, from_summary);
   plot.x.log = o.log_x, plot.y.log = o.log_y;
   // x: numbers, or names placed 0, 1, 2, ... in order of appearance
   const bool x_numeric = numeric(t, xc);

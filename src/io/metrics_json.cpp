@@ -128,7 +128,7 @@ const std::vector<Row>& rows() {
     {{"physics.wall_collisions", T::integer, "", "collisions begun with the arena's walls", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).wall_contacts; }},
     {{"physics.max_wheel_force", T::number, "N", "the largest wheel force", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).max_wheel_force; }},
     {{"physics.path_length", T::array, m, "the distance each robot drove, per robot", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).path_length; }},
-    {{"physics.verdict", T::text, "", "where the robots ended: `settled`, `not_at_target` or `stuck`", with_robots},
+    {{"physics.verdict", T::text, "", "where the robots ended: `settled`, `not at target` or `stuck at the end`", with_robots},
      [](const Run& r, std::size_t) -> json { return std::string(metrics::to_string(phys(r).verdict)); }},
     {{"physics.at_target", T::number, m, "a robot this close to its target is at it", with_robots}, [](const Run& r, std::size_t) -> json { return phys(r).at_target; }},
     {{"physics.stuck_time", T::number, "s", "time without approaching its target that makes a robot stuck", with_robots},

@@ -182,3 +182,12 @@ TEST_CASE("a run of a scene that expects nothing has no expected value; a 2-D ru
   const std::string table = summary_csv(plan, {r, from_run(1, plan.assignment(1), s, {}, false)});
   CHECK(table.substr(table.size() - 3) == ",,\n");  // the group's expected fractions: empty, not 0
 }
+
+TEST_CASE("vipro plot's y label carries the column's unit from the tables", "[sweep]") {
+  CHECK(axis_label("convergence_step", false) == "convergence_step (step)");
+  CHECK(axis_label("tracking_rms", false) == "tracking_rms (m)");
+  CHECK(axis_label("converged", false) == "converged");      // a fraction once averaged: no unit
+  CHECK(axis_label("network.delay", false) == "network.delay");  // a varied key: the tables do not know it
+  CHECK(axis_label("first_hit", true) == "first_hit (step; median of the runs)");
+  CHECK(axis_label("converged", true) == "converged (median of the runs)");  // as before the units
+}

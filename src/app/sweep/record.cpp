@@ -86,7 +86,7 @@ const std::vector<Column>& columns() {
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(p.tracking_max); }); }},
     {{"collisions", T::integer, "", "collisions begun between robots and with the walls", phys},
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return std::to_string(p.robot_contacts + p.wall_contacts); }); }},
-    {{"physical_verdict", T::text, "", "where the robots ended: settled, not_at_target or stuck", phys},
+    {{"physical_verdict", T::text, "", "where the robots ended: settled, not at target, or stuck at the end", phys},
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return csv_field(std::string(metrics::to_string(p.verdict))); }); }},
     {{"expected", T::maybe_boolean, "", "the scene's [expect] held, judged on the first-hit; empty when it expects nothing", ""},
      [](const Run& r) { return r.rec.judged ? boolean_field(r.rec.expected) : std::string(); }},

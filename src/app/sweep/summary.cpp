@@ -116,6 +116,14 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
   return out;
 }
 
+std::string axis_label(const std::string& y, bool from_summary) {
+  const io::OutputDoc doc = from_summary ? summary_doc() : csv_doc();
+  const io::FieldDoc* field = io::find_field(doc, from_summary ? y + "_median" : y);
+  const std::string unit = field ? std::string(field->unit) : std::string();
+  if (from_summary) return y + " (" + (unit.empty() ? "" : unit + "; ") + "median of the runs)";
+  return field ? io::axis_label(*field) : y;
+}
+
 io::OutputDoc summary_doc() {
   io::OutputDoc doc{"sweep summary CSV",
                     "FILE with `.summary.csv` for its extension (and vipro.sweep's summary): one row per group of the "
