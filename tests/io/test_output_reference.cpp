@@ -47,7 +47,7 @@ void key_paths(const nlohmann::json& j, const std::string& prefix, std::set<std:
 
 }  // namespace
 
-TEST_CASE("docs/outputs-reference.md is the outputs' tables, field by field", "[io][docs]") {
+TEST_CASE("docs/outputs-reference.md is the outputs' tables field by field", "[io][docs]") {
   const fs::path file = fs::path(VIPRO_SOURCE_DIR) / "docs/outputs-reference.md";
   const std::vector<io::OutputDoc> outputs = every_output();
   const std::string expected = io::reference_markdown(outputs);
@@ -70,7 +70,7 @@ TEST_CASE("docs/outputs-reference.md is the outputs' tables, field by field", "[
   CHECK(fields > 150);  // every output is there, not an empty list
 }
 
-TEST_CASE("every key a scene's metrics.json holds is in the table, and every row is held by one", "[io][docs]") {
+TEST_CASE("every key a scene's metrics.json holds is in the table and every row is held by one", "[io][docs]") {
   const io::OutputDoc& doc = io::run_output("metrics.json");
   std::set<std::string> rows, held;
   for (const io::FieldDoc& f : doc.fields) rows.insert(std::string(f.name));
