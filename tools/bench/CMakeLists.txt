@@ -12,8 +12,13 @@ add_executable(vipro_bench_render bench_render.cpp)
 target_link_libraries(vipro_bench_render PRIVATE vipro::render vipro::sim vipro::options benchmark::benchmark)
 
 # whole runs as a process against a plain loop (the start-up target of the architecture issue)
-add_executable(vipro_bench_run bench_whole_run.cpp)
-target_link_libraries(vipro_bench_run PRIVATE vipro::core vipro::options benchmark::benchmark)
+# and the moving disk swarm against its plain C peer (swarm_peer.c), start-up at 10^6
+# (the peer is plain C, built as any C program is: -O3, not through vipro's C++ options)
+enable_language(C)
+add_library(vipro_swarm_peer STATIC swarm_peer.c)
+target_compile_options(vipro_swarm_peer PRIVATE -O3 -Wall -Wextra)
+add_executable(vipro_bench_run bench_whole_run.cpp bench_swarm.cpp)
+target_link_libraries(vipro_bench_run PRIVATE vipro::sim vipro::options vipro_swarm_peer benchmark::benchmark m)
 target_compile_definitions(vipro_bench_run PRIVATE VIPRO_BINARY="$<TARGET_FILE:vipro>")
 add_dependencies(vipro_bench_run vipro)
 
