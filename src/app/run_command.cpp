@@ -184,8 +184,9 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
     if (c.min_lambda2) std::snprintf(lambda2, sizeof lambda2, "min λ₂ %.4g", *c.min_lambda2);
     if (c.lambda2_unresolved > 0)
       std::snprintf(lambda2, sizeof lambda2, "λ₂ not resolved %lld times", static_cast<long long>(c.lambda2_unresolved));
-    std::printf("              connected at %.4g %% of the steps%s; %s; at most %d component%s\n",
-                100.0 * c.connected_fraction,
+    const std::string measured = c.every > 1 ? " measured (every " + std::to_string(c.every) + ")" : "";
+    std::printf("              connected at %.4g %% of the steps%s%s; %s; at most %d component%s\n",
+                100.0 * c.connected_fraction, measured.c_str(),
                 c.first_disconnection ? (", first split at step " + std::to_string(*c.first_disconnection)).c_str() : "",
                 lambda2, c.max_components, c.max_components == 1 ? "" : "s");
   }
@@ -318,7 +319,8 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     const metrics::Judgement judgement = metrics::judge(model.expect, summary);
     const std::vector<metrics::Check>& checks = judgement.checks;
     io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
-    io::write_file(staging / "graph.csv", io::graph_csv(model));
+    const bool graph = io::graph_csv_wanted(model);
+    if (graph) io::write_file(staging / "graph.csv", io::graph_csv(model));
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
@@ -340,9 +342,14 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
       if (robots) files += "robots.csv, ";
       if (messages) files += "messages.csv, ";
       if (network) files += "network.csv, ";
-      files += "graph.csv, metrics.json";
+      files += graph ? "graph.csv, metrics.json" : "metrics.json";
       if (render) files += render->written();
       std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
+      if (!graph && model.output.graph == io::GraphOutput::automatic)
+        std::printf("              graph.csv skipped (%s; output.graph = true writes it)\n",
+                    model.consensus.def().network.radio.on
+                        ? "the radio decides the links"
+                        : (std::to_string(model.consensus.graph().edge_count()) + " links of a generated graph").c_str());
     }
     if (failed_unexpectedly && summary.diverged)
       std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",

@@ -104,6 +104,13 @@ std::string graph_csv(const scene::Model& model) {
   return out;
 }
 
+bool graph_csv_wanted(const scene::Model& model) {
+  if (model.output.graph != GraphOutput::automatic) return model.output.graph == GraphOutput::always;
+  const core::Graph& g = model.consensus.graph();
+  if (g.topology() == core::Topology::custom) return true;
+  return !model.consensus.def().network.radio.on && g.edge_count() <= graph_csv_auto_links;
+}
+
 void StatesWriter::on_step(const sim::StepView& v) {
   const std::int64_t k = v.consensus.step();
   if (k % every_ == 0 || k == steps_) write_row(v.consensus);

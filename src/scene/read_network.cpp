@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -419,6 +420,8 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   out.links = read_links(net, out.graph, out.delay, seed);
   out.links.radio = read_radio(net);
   out.links.link_timeout = static_cast<std::int32_t>(net.integer("link_timeout", -1, 0, max_delay));
+  out.links.connectivity_every = net.optional_integer("connectivity_every", 1, std::numeric_limits<std::int32_t>::max())
+                                     .value_or(out.graph.agents() <= core::connectivity_dense_agents ? 1 : core::connectivity_sparse_every);
   if (out.topology == core::Topology::disk) {
     if (!out.links.radio.on || out.links.radio.range >= 1e300)
       net.fail("topology", "network.topology = \"disk\" needs a radio with a range ([network.radio] range): it "

@@ -341,6 +341,11 @@ io::OutputDef read_output(Section& s) {
   d.robots = s.boolean("robots", d.robots);
   d.messages = s.boolean("messages", d.messages);
   d.network = s.boolean("network", d.network);
+  if (const toml::node* g = s.find("graph")) {
+    if (const auto b = g->value<bool>(); b && g->is_boolean()) d.graph = *b ? io::GraphOutput::always : io::GraphOutput::never;
+    else if (g->is_string() && *g->value<std::string>() == "auto") d.graph = io::GraphOutput::automatic;
+    else s.fail(*g, "output.graph: expected true, false or \"auto\", found " + describe(*g));
+  }
   return d;
 }
 

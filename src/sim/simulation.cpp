@@ -69,7 +69,7 @@ struct Stepper::Impl {
     note_settling_candidate(judged);
     envelope.observe(state.step(), judged);
     if (robots) robots->observe(state.step());
-    const core::Connectivity* links = watch ? &watch->observe(state.step(), *state.links()) : nullptr;
+    const core::Connectivity* links = watch ? watch->observe(state.step(), *state.links()) : nullptr;
     const StepView view{state, robots ? robots->samples() : std::span<const physics::RobotSample>{},
                         robots ? static_cast<double>(state.step()) * model.physics.period : 0.0,
                         robots ? &robots->targets() : nullptr, robots ? &robots->world() : nullptr, links};

@@ -196,9 +196,23 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
-vipro_cli("every run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
+vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
   EXPECT_FILES ${cli_work}/graph-csv/graph.csv)
+# output.graph = "auto": a generated graph of more than 10^5 links, or a radio's, goes without it
+vipro_cli("graph.csv is skipped for a large generated graph, and the summary says so" ARGS run --no-render
+  --set network.agents=60000 --set steps=1 --set physics.enabled=false --set output.states=false
+  --out ${cli_work}/graph-skip EXIT 0 CLEAN ${cli_work}/graph-skip
+  STDOUT "wrote       metrics.json in .*graph.csv skipped \\(120000 links of a generated graph; output.graph = true writes it\\)"
+  ABSENT ${cli_work}/graph-skip/graph.csv)
+vipro_cli("output.graph = true writes a radio run's graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml --no-render
+  --set output.graph=true --out ${cli_work}/graph-radio EXIT 0 CLEAN ${cli_work}/graph-radio
+  EXPECT_FILES ${cli_work}/graph-radio/graph.csv)
+vipro_cli("output.graph takes true, false or auto" ARGS run --set output.graph=\"yes\" --out ${cli_work}/graph-bad
+  EXIT 2 STDERR "output.graph: expected true, false or \"auto\", found a string" ABSENT ${cli_work}/graph-bad)
+vipro_cli("network.connectivity_every: the summary says the steps were sampled" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml
+  --no-render --set network.connectivity_every=5 --out ${cli_work}/radio-every EXIT 0 CLEAN ${cli_work}/radio-every
+  STDOUT "connected at 0 % of the steps measured \\(every 5\\), first split at step 0")
 vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/protocols/second-order-robots.toml
   --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)

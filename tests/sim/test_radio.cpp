@@ -370,3 +370,51 @@ TEST_CASE("topology disk: agents that gather beyond the memory limit stop the ru
   CHECK_THROWS_AS(sim::run(m), core::LinkLimit);
   CHECK_THROWS_WITH(sim::run(m), Catch::Contains("raise memory_limit_gib"));
 }
+
+TEST_CASE("network.connectivity_every: measured at k = 0, K and the multiples; the states as every step", "[sim][radio]") {
+  // who is connected to whom is a measurement: it must not touch a state bit, and a sparse one
+  // must see exactly the steps it names, with the components an every-step measurement saw there
+  struct Measured final : sim::StepObserver {
+    Bits bits;
+    std::vector<std::int64_t> steps;
+    std::vector<std::int32_t> components;
+    void on_step(const sim::StepView& v) override {
+      bits.on_step(v);
+      if (!v.connectivity) return;
+      steps.push_back(v.consensus.step());
+      components.push_back(v.connectivity->components);
+    }
+  };
+  auto run = [](std::int64_t every, Measured& out) {
+    const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/radio/disk.toml",
+                                            {"steps=100", "render.enabled=false", "physics.enabled=false",
+                                             "network.radio.range=1.6", "network.connectivity_every=" + std::to_string(every)});
+    sim::StepObserver* o[] = {&out};
+    return sim::run(m, o);
+  };
+  Measured all, sparse;
+  const metrics::Summary s_all = run(1, all), s_sparse = run(7, sparse);
+  CHECK(sparse.bits.bits == all.bits.bits);
+  REQUIRE(all.steps.size() == 101);
+  std::vector<std::int64_t> expected;
+  std::int64_t connected = 0;
+  for (std::int64_t k = 0; k <= 100; ++k)
+    if (k % 7 == 0 || k == 100) {
+      expected.push_back(k);
+      connected += all.components[static_cast<std::size_t>(k)] == 1;
+    }
+  CHECK(sparse.steps == expected);
+  for (std::size_t q = 0; q < expected.size(); ++q)
+    CHECK(sparse.components[q] == all.components[static_cast<std::size_t>(expected[q])]);
+  REQUIRE(s_sparse.network->connectivity);
+  CHECK(s_sparse.network->connectivity->connected_fraction ==
+        static_cast<double>(connected) / static_cast<double>(expected.size()));
+  CHECK(s_sparse.network->connectivity->every == 7);
+  CHECK(s_all.network->connectivity->every == 1);
+  // the default: every step up to 5000 agents, every 10 beyond
+  const std::string radio = plane + "[network.radio]\nrange = 1.0\n";
+  CHECK(scene::load_string(radio, "d.toml", {"network.topology=\"disk\"", "network.agents=5000"})
+            .consensus.def().network.connectivity_every == 1);
+  CHECK(scene::load_string(radio, "d.toml", {"network.topology=\"disk\"", "network.agents=5001"})
+            .consensus.def().network.connectivity_every == 10);
+}

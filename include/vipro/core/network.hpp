@@ -56,6 +56,12 @@ struct RadioDef {
   double wall_attenuation_db = 0.0;    // per obstacle the path crosses
 };
 
+// network.connectivity_every's default: every step for up to this many agents (where λ₂ is
+// measured too, core::lambda2_max_agents), every 10 steps beyond (BM_SwarmProcess: a measurement
+// of the mutual links and their components costs 0.6 of a disk swarm's step)
+inline constexpr std::int32_t connectivity_dense_agents = 5000;
+inline constexpr std::int64_t connectivity_sparse_every = 10;
+
 struct NetworkDef {
   std::vector<std::int32_t> link_delay;  // base delay per CSR link (receiver-major); empty: uniform
   Jitter jitter = Jitter::none;
@@ -82,6 +88,11 @@ struct NetworkDef {
   // (-1, the default), or, after link_timeout steps without any message arriving on the link, drop
   // the neighbour from its sum until one arrives again (the law over the neighbours it hears)
   std::int32_t link_timeout = -1;
+  // with a radio or link_timeout: the steps between two measurements of the working links'
+  // connectivity (components, λ₂; sim's link watch, not the core), k = 0, K and every multiple.
+  // Default (scene key network.connectivity_every): every step up to connectivity_dense_agents,
+  // every connectivity_sparse_every steps beyond, where a measurement costs as much as the step
+  std::int64_t connectivity_every = 1;
   // topology "disk": the most links the receivers may hold at once (the scene's memory_limit_gib
   // sets it); a run whose agents gather until they hold more stops with core::LinkLimit
   std::int64_t max_links = std::numeric_limits<std::int64_t>::max();

@@ -5,12 +5,18 @@
 
 namespace vipro::io {
 
+// graph.csv: "auto" writes it where it says something a scene does not (custom graphs, and the
+// generated graphs of up to graph_csv_auto_links links without a radio); true always, false never
+enum class GraphOutput { automatic, always, never };
+inline constexpr std::int64_t graph_csv_auto_links = 100000;
+
 struct OutputDef {
   bool states = true;       // false: metrics only (large-N runs)
   bool robots = true;       // robots.csv when the physics runs
   bool messages = false;    // messages.csv: every message of a per-link network (trace)
   bool network = true;      // network.csv: the connectivity per step (with a radio or link_timeout)
   std::int64_t every = 1;   // keep every n-th row of states.csv; >= 1 (metrics use every step)
+  GraphOutput graph = GraphOutput::automatic;
 };
 
 }  // namespace vipro::io

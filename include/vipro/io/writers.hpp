@@ -89,6 +89,10 @@ class MessagesWriter final : public sim::StepObserver, public core::MessageObser
 // (receiver by receiver), the base delay of each (jitter comes on top); a disk's header only, as
 // its links come from the radio step by step
 std::string graph_csv(const scene::Model& model);
+// whether a run writes graph.csv (output.graph; "auto": a custom graph, or a generated one without
+// a radio and with at most graph_csv_auto_links links: at 10⁶ agents formatting 2·10⁶ rows took a
+// fifth of a one-step run, for a file the scene already says)
+bool graph_csv_wanted(const scene::Model& model);
 // the same links as values (the Python package's Result.graph)
 struct GraphLink {
   std::int32_t from = 0, to = 0;

@@ -107,12 +107,14 @@ struct NetworkSummary {
   std::vector<Link> links;
   std::optional<std::int64_t> radio_blocked;          // with a radio: of the lost, those it did not carry
   // with a radio or link_timeout: the graph of mutual working links over the run
-  // (core/connectivity.hpp), every step; λ₂ every output.every steps
+  // (core/connectivity.hpp), every network.connectivity_every steps; λ₂ at the measured steps
+  // that are multiples of output.every (and of K/500)
   struct Connectivity {
+    std::int64_t every = 1;                         // network.connectivity_every (not in metrics.json)
     std::optional<double> min_lambda2;              // none computed: more than core::lambda2_max_agents
     std::int64_t lambda2_unresolved = 0;            // measurements whose Lanczos did not converge
-    double connected_fraction = 0.0;                  // of the steps, those with one component
-    std::optional<std::int64_t> first_disconnection;  // the first step with more than one
+    double connected_fraction = 0.0;                  // of the steps measured, those with one component
+    std::optional<std::int64_t> first_disconnection;  // the first step measured with more than one
     std::int32_t max_components = 1;
   };
   std::optional<Connectivity> connectivity;
