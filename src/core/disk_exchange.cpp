@@ -94,7 +94,8 @@ class DiskExchange final : public LinkExchange {
  private:
   bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
   bool same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l);
-  void merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
+  bool merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
+  void flags_from_merge(LinkState& l);
   void rewrite(const History& h, std::int64_t k, LinkState& l);
   void renumber_arrivals(std::size_t old_count);
   void step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
@@ -117,6 +118,9 @@ class DiskExchange final : public LinkExchange {
   std::vector<std::uint64_t> flight_next_;
   std::vector<std::uint8_t> carried_, alive_;
   std::vector<std::uint8_t> in_reach_;           // per link: within range this step       (E)
+  // the last step's rows differed from the step before's: a moving swarm's next will too, so the
+  // step merges at once rather than first comparing (same_rows() then stops part-way, wasted)
+  bool changed_last_ = true;
 };
 
 // Whether this step's rows are last step's: every pair in reach is a link already, and every link
@@ -146,9 +150,11 @@ bool DiskExchange::same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l
 // The rows of step k: the old links still worth keeping, merged with this step's pairs in reach,
 // both in (receiver, sender) order. A link is kept while it is in reach, has a message in flight,
 // or was heard within link_timeout + H steps: after that, whatever is still to arrive on it is
-// fresher than what it held, so dropping it changes nothing.
-void DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
+// fresher than what it held, so dropping it changes nothing. Returns whether the rows differ from
+// the old ones (a link dropped or a pair new to them).
+bool DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
   const Graph& rows = l.graph();
+  bool changed = false;
   next_.clear();
   std::size_t r = 0;
   const std::vector<Reach>& reach = l.reach;
@@ -165,9 +171,11 @@ void DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t
         const bool carried = in_reach && reach[r].carried;
         if (in_reach) ++r;
         if (in_reach || k - l.last_heard[u] <= keep_for || in_flight(u, k)) next_.push_back({i, j, e, in_reach, carried});
+        else changed = true;
         ++e;
       } else {
         next_.push_back({i, reach[r].from, -1, true, reach[r].carried});
+        changed = true;
         ++r;
       }
     }
@@ -177,6 +185,13 @@ void DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t
                     std::to_string(next_.size()) + " links, more than memory_limit_gib allows (" +
                     std::to_string(m.network.max_links) + "): the agents gathered within range of one another. "
                     "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
+  return changed;
+}
+
+// the merge kept every link and added none: the rows stand, and only this step's flags change
+// (what same_rows() writes, and rewrite() would have written)
+void DiskExchange::flags_from_merge(LinkState& l) {
+  for (std::size_t e = 0; e < next_.size(); ++e) in_reach_[e] = next_[e].in_reach ? 1 : 0, l.carried[e] = next_[e].carried ? 1 : 0;
 }
 
 // every per-link array laid out by the merged rows
@@ -184,7 +199,7 @@ void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
   const std::size_t e_count = next_.size(), old_count = l.links();
   const std::size_t dims = static_cast<std::size_t>(l.dimensions), own_dims = keep_own_ ? dims : 0;
   offsets_.assign(static_cast<std::size_t>(agents_) + 1, 0);
-  renumber_.assign(old_count, -1);
+  if (!words_) renumber_.assign(old_count, -1);  // only the lists' messages need it
   senders_.resize(e_count), receiver_.resize(e_count);
   held_.resize(dims * e_count), held_own_.resize(own_dims * e_count);
   held_sent_.resize(e_count), last_heard_.resize(e_count);
@@ -197,7 +212,7 @@ void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
     senders_[e] = f.from, receiver_[e] = f.to, carried_[e] = f.carried ? 1 : 0, in_reach_[e] = f.in_reach ? 1 : 0;
     if (f.old >= 0) {
       const auto o = static_cast<std::size_t>(f.old);
-      renumber_[o] = static_cast<std::int64_t>(e);
+      if (!words_) renumber_[o] = static_cast<std::int64_t>(e);
       for (std::size_t c = 0; c < dims; ++c) held_[c * e_count + e] = l.held[c * old_count + o];
       for (std::size_t c = 0; c < own_dims; ++c) held_own_[c * e_count + e] = l.held_own[c * old_count + o];
       held_sent_[e] = l.held_sent[o], last_heard_[e] = l.last_heard[o];
@@ -323,9 +338,16 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
-  if (k == 0 || !same_rows(keep_for, k, l)) {
+  if (k == 0) {
     merge(m, keep_for, k, l);
     rewrite(h, k, l);
+  } else if (!changed_last_) {  // settled: most steps keep the rows, and the comparison is cheaper
+    changed_last_ = !same_rows(keep_for, k, l);
+    if (changed_last_) merge(m, keep_for, k, l), rewrite(h, k, l);
+  } else {
+    changed_last_ = merge(m, keep_for, k, l);
+    if (changed_last_) rewrite(h, k, l);
+    else flags_from_merge(l);
   }
   if (words_) step_words(m.network, h, k, l, trace);
   else step_lists(m, h, k, l, trace);
