@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "vipro/core/consensus.hpp"
@@ -179,4 +180,27 @@ TEST_CASE("the model validates its definition once", "[consensus]") {
   CHECK_THROWS_WITH(Consensus(def), Catch::Contains("finite"));
   def = paper(-1, GainMode::adaptive);
   CHECK_THROWS_WITH(Consensus(def), Catch::Contains("delay"));
+}
+
+TEST_CASE("a large history's padding reads 0 in every row, on a fresh mapping as on a cleared block", "[consensus]") {
+  // the kernels load past the last agent; a large history is a fresh mapping whose padding is
+  // not cleared (its pages read 0), a small one is cleared. Twice each: the second may reuse
+  // memory the first freed.
+  for (const auto& [agents, huge] : {std::pair{300000, true}, std::pair{300000, false}, std::pair{300000, true}, std::pair{1000, true}}) {
+    INFO(agents << (huge ? " agents, huge pages" : " agents"));
+    std::vector<double> x0(static_cast<std::size_t>(2 * agents), -2.5);
+    History h(agents, 2, 6, true, x0, huge);
+    for (std::int64_t s = 0; s < h.slots(); ++s)
+      for (std::int32_t c = 0; c < 2; ++c) {
+        const double* block = h.slot_row(s) + c * h.stride();
+        for (std::int64_t i = agents; i < h.stride(); ++i) REQUIRE(block[i] == 0.0);
+      }
+    CHECK(h.initial()[agents - 1] == -2.5);
+    CHECK(h.initial()[h.stride() + agents - 1] == -2.5);
+    CHECK(h.row(0)[0] == -2.5);
+    // the storage written through, end to end: every page of it is there to use
+    double* last = h.row(1);
+    last[2 * h.stride() - 1] = 7.0;
+    CHECK(h.row(1)[2 * h.stride() - 1] == 7.0);
+  }
 }

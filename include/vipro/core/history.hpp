@@ -74,12 +74,13 @@ class History {
 
  private:
   struct Free {
+    std::size_t mapped;  // (set by the constructor) bytes of an anonymous mapping (munmap); 0: from aligned_alloc (free)
     void operator()(double* p) const;
   };
   static std::int64_t stride_for(std::int32_t agents);
   std::int32_t agents_ = 0, dimensions_ = 1, depth_ = 0;
   std::int64_t stride_ = 0;
-  std::unique_ptr<double[], Free> storage_;  // 64-byte aligned, uncleared
+  std::unique_ptr<double[], Free> storage_;  // 64-byte aligned; uncleared, or a fresh mapping (zero)
   std::vector<double*> ring_;                // slot s: row k with k mod (H + 1) = s           (H + 1)
   double* spare_ = nullptr;
   double* initial_ = nullptr;
