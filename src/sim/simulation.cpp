@@ -65,7 +65,7 @@ void Stepper::Impl::observe() {
   note_settling_candidate(judged);
   envelope.observe(state.step(), judged);
   if (robots) robots->observe(state.step());
-  const core::Connectivity* links = watch ? &watch->observe(state.step(), *state.links()) : nullptr;
+  const core::Connectivity* links = watch ? watch->observe(state.step(), *state.links()) : nullptr;
   LiveMetrics live = robots ? robots->live() : LiveMetrics{};
   live.agreement = &agreement_tracker();
   const StepView view{.consensus = state,
