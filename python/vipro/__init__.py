@@ -256,7 +256,13 @@ class SweepResult(NamedTuple):
 
 
 def _vary_list(key: str, values: Iterable[Any]) -> str:
-    """KEY=a,b,c for the sweep's plan; words go bare (a bare word is a string, as on the command line)."""
+    """KEY=a,b,c for the sweep's plan; words go bare (a bare word is a string, as on the command line).
+    A range goes as the engine's range, LO:HI or LO:HI:step=S: its values are made on demand, and a
+    range of seeds is validated at its ends, not value by value."""
+    if (isinstance(values, range) and len(values) > 1 and values.step > 0 and len(values) <= 10**7
+            and max(abs(values.start), abs(values[-1])) < 2**53):  # the engine reads the ends as doubles
+        last = values[-1]
+        return f"{key}={values.start}:{last}" if values.step == 1 else f"{key}={values.start}:{last}:step={values.step}"
     items = []
     for v in values:
         text = v if isinstance(v, str) else _toml_value(v)

@@ -2,7 +2,7 @@
 # together in <build>/python/vipro, so that PYTHONPATH=<build>/python imports it from the build
 # tree; `cmake --install` puts the same folder into VIPRO_PYTHON_INSTALL_DIR.
 pybind11_add_module(vipro_python MODULE module.cpp scene_binding.cpp run_binding.cpp simulation_binding.cpp
-  recorder.cpp python_law.cpp sweep_binding.cpp engine_calls.cpp)
+  recorder.cpp python_law.cpp sweep_binding.cpp engine_calls.cpp call_stop.cpp)
 set_target_properties(vipro_python PROPERTIES OUTPUT_NAME _vipro
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/vipro)
 target_link_libraries(vipro_python PRIVATE vipro_app vipro::io vipro::options)

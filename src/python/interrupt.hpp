@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "engine_calls.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::python {
@@ -57,6 +58,8 @@ class PythonChecks final : public sim::StepObserver {
     stop_if_exiting();
     const std::int64_t k = view.consensus.step();
     if (k % 256 != 0 && k != steps_) return;  // a few hundred GIL round trips for a 10^5-step run
+    // a Ctrl-C the call's own stop check took (while a frame waited for ffmpeg, call_stop.hpp)
+    if (stop::requested()) throw Stopped();
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     if (!progress_.is_none()) progress_(k, steps_);

@@ -1,5 +1,6 @@
 // vipro._vipro: the engine's Python extension. Users import `vipro` (python/vipro/__init__.py).
 #include "bindings.hpp"
+#include "call_stop.hpp"
 #include "engine_calls.hpp"
 
 #include "vipro/version.hpp"
@@ -12,4 +13,5 @@ PYBIND11_MODULE(_vipro, m) {
   vipro::python::bind_simulation(m);
   vipro::python::bind_sweep(m);
   vipro::python::stop_engines_at_exit();
+  vipro::python::install_stop_check();  // Ctrl-C in a load, a sweep's planning, the video, the figures
 }

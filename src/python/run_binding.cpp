@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "call_stop.hpp"
 #include "commands.hpp"
 #include "engine_calls.hpp"
 #include "interrupt.hpp"
@@ -80,9 +81,9 @@ void bind_run(py::module_& m) {
         py::dict result;
         metrics::Summary summary;
         int exit_code = 0;
-        {
-          EngineCall call;
-          py::gil_scoped_release unlocked;
+        StopToken stop;  // the steps check Ctrl-C themselves (PythonChecks); the frames' video, the
+                         // figures and the last moment before the folder is swapped, through this
+        interruptible(stop, [&](CallStop&) {
           if (out) {
             app::RunOutcome o = app::write_run(*model, {.dir = *out, .render = render, .quiet = true}, observers);
             summary = std::move(o.summary);
@@ -90,7 +91,7 @@ void bind_run(py::module_& m) {
           } else {
             summary = sim::run(*model, observers);
           }
-        }
+        });
         const metrics::Judgement judgement = metrics::judge(model->expect, summary);
         result = arrays(recorder, *model);
         result["messages"] = messages_array(recorder, trace);
@@ -110,9 +111,9 @@ void bind_run(py::module_& m) {
           o.overrides = overrides;
           o.json = true;
           o.json_out = &json;
-          EngineCall call;  // analyze's measured run has no step hook: an exit waits for it to end
-          py::gil_scoped_release unlocked;
-          app::analyze_command(o);
+          StopToken stop;  // the scene's load stops on Ctrl-C; analyze's measured run has no step hook, and
+                           // an exit waits for it to end
+          interruptible(stop, [&](CallStop&) { app::analyze_command(o); });
           return json;
         },
         py::arg("source"), py::arg("overrides") = std::vector<std::string>{},

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "call_stop.hpp"
 #include "commands.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/scene/error.hpp"
@@ -16,6 +17,13 @@ namespace {
 std::string describe(const scene::Model& m) {
   return app::describe_network(m) + ", " + app::describe_gain(m) + " gain, " + std::to_string(m.steps) + " steps" +
          (m.physics.enabled ? ", robots" : "");
+}
+
+// a load with the GIL released: a random graph redrawn for hours, or 10^8 agents, stop on Ctrl-C
+template <class Load>
+Scene load_interruptibly(Load&& load) {
+  StopToken stop;
+  return interruptible(stop, [&](CallStop&) { return Scene{std::make_shared<const scene::Model>(load())}; });
 }
 
 }  // namespace
@@ -61,17 +69,17 @@ void bind_scene(py::module_& m) {
 
   m.def("load_file",
         [](const std::string& path, const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_file(path, overrides))};
+          return load_interruptibly([&] { return scene::load_file(path, overrides); });
         },
         py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_string",
         [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_string(text, name, overrides))};
+          return load_interruptibly([&] { return scene::load_string(text, name, overrides); });
         },
         py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_default",
         [](const std::vector<std::string>& overrides) {
-          return Scene{std::make_shared<const scene::Model>(scene::load_default(overrides))};
+          return load_interruptibly([&] { return scene::load_default(overrides); });
         },
         py::arg("overrides") = std::vector<std::string>{});
 }

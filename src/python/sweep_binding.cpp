@@ -1,16 +1,17 @@
 // vipro.sweep's engine side: the `vipro sweep` machinery (plan, models parsed once and reseeded,
 // the ordered pool, records, the summary), so Python gets the sweep CSV's rows and summary, byte
 // for byte as the command line writes them, with the GIL released while the pool runs. The pool
-// runs in the caller's thread, which checks for Ctrl-C while it waits for rows: whatever ends the
+// runs in the caller's thread, which checks for Ctrl-C while it waits for rows (and while the plan is
+// made and its values validated, call_stop.hpp): whatever ends the
 // sweep (rows, an error, Ctrl-C, the interpreter's exit), the pool's threads have been joined
 // before Python sees the result. (A Python thread waiting in Thread.join would not do: Python
 // 3.11's join can return on KeyboardInterrupt while the thread still runs.)
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "bindings.hpp"
+#include "call_stop.hpp"
 #include "engine_calls.hpp"
 #include "interrupt.hpp"
 #include "sweep/models.hpp"
@@ -43,6 +44,7 @@ SweepText sweep_text(const std::string& source, const std::vector<std::string>& 
   sw::OrderedPool pool(jobs, sw::Dealing{}, plan.runs, [&](std::int64_t run) {
     auto values = plan.assignment(run);
     const scene::Model model = models.model_for(values);
+    const WorkingFor job(stop);  // a load in this thread (a random graph) stops with the sweep
     StopCheck check(stop);
     sim::StepObserver* observers[] = {&check};
     return sw::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
@@ -71,24 +73,10 @@ void bind_sweep(py::module_& m) {
          int jobs, StopToken& stop) {
         if (jobs < 1 || jobs > 4096)  // as vipro sweep --jobs
           throw std::invalid_argument("sweep: jobs = " + std::to_string(jobs) + ": expected 1 to 4096 threads");
-        std::optional<py::error_already_set> interrupt;  // Ctrl-C, raised once the pool has stopped
-        auto check_signals = [&] {
-          py::gil_scoped_acquire gil;
-          if (!interrupt && PyErr_CheckSignals() != 0) {
-            interrupt.emplace();
-            stop.stop();
-          }
-        };
-        SweepText t;
-        try {
-          EngineCall call;
-          py::gil_scoped_release unlocked;
-          t = sweep_text(source, overrides, vary, jobs, stop, check_signals);
-        } catch (...) {
-          if (interrupt) throw *interrupt;
-          throw;
-        }
-        if (interrupt) throw *interrupt;  // the last rows came in before the runs saw the stop
+        // the planning, the validation of every value and the pool, Ctrl-C checked throughout
+        const SweepText t = interruptible(stop, [&](CallStop& call) {
+          return sweep_text(source, overrides, vary, jobs, stop, [&] { call.check_signals(); });
+        });
         return py::make_tuple(t.csv, t.summary);
       },
       py::arg("source"), py::arg("overrides"), py::arg("vary"), py::arg("jobs"), py::arg("stop"),

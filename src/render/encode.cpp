@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <condition_variable>
 #include <csignal>
@@ -105,6 +106,10 @@ struct Encoder::Sink {
   bool closing = false;
   std::string error;
   bool stopped = false;  // asked to stop (vipro/core/stop.hpp): error is "interrupted"
+  bool finished = false;  // the thread is done with every frame and the close
+  // raised by the thread that pushes frames when its stop check says so while it waits for this
+  // one: the check may answer in that thread only (a call from Python, src/python/call_stop.hpp)
+  std::atomic<bool> cancelled{false};
   std::int64_t count = 0;
   std::function<void(const Image&, std::int64_t)> consume;
   std::function<void()> close;  // after the last frame (and on error)
@@ -128,6 +133,10 @@ struct Encoder::Sink {
           queue.pop_front();
         }
         cv.notify_all();
+        if (error.empty() && cancelled) {
+          std::lock_guard lock(m);
+          error = Stopped().what(), stopped = true;  // the frames left are not written
+        }
         if (error.empty()) {
           try {
             consume(*img, count++);
@@ -148,21 +157,40 @@ struct Encoder::Sink {
       } catch (const std::exception& e) {
         if (error.empty()) error = e.what();
       }
+      {
+        std::lock_guard lock(m);
+        finished = true;
+      }
+      cv.notify_all();
     });
+  }
+  // waits until ready() in slices, asking the stop check of this (the pushing) thread in between
+  template <class Ready>
+  bool wait_or_cancel(std::unique_lock<std::mutex>& lock, Ready ready) {
+    while (!cv.wait_for(lock, FfmpegPipe::wait_slice, ready))
+      if (stop::requested()) {
+        cancelled = true;
+        cv.notify_all();
+        return false;
+      }
+    return true;
   }
   void push(std::shared_ptr<const Image> img) {
     std::unique_lock lock(m);
-    cv.wait(lock, [&] { return queue.size() < capacity; });
+    // once cancelled, frames are dropped: the run's own stop check ends it at a step boundary
+    if (cancelled || !wait_or_cancel(lock, [&] { return queue.size() < capacity; })) return;
     queue.push_back(std::move(img));
     cv.notify_all();
   }
   void join() {
+    if (!thread.joinable()) return;
     {
-      std::lock_guard lock(m);
+      std::unique_lock lock(m);
       closing = true;
+      cv.notify_all();
+      if (!wait_or_cancel(lock, [&] { return finished; })) cv.wait(lock, [&] { return finished; });
     }
-    cv.notify_all();
-    if (thread.joinable()) thread.join();
+    thread.join();
   }
 };
 
@@ -182,6 +210,7 @@ Encoder::Encoder(const fs::path& dir, const RenderDef& def, bool frames, bool vi
     if (const auto ffmpeg = find_ffmpeg()) {
       auto pipe = std::make_shared<FfmpegPipe>(dir, def, *ffmpeg);
       auto sink = std::make_unique<Sink>();
+      pipe->stop_when(sink->cancelled);
       sink->consume = [pipe](const Image& img, std::int64_t) { pipe->write(img); };
       sink->close = [pipe] { pipe->close(); };
       sinks_.push_back(std::move(sink));

@@ -70,7 +70,7 @@ void FfmpegPipe::close() {
 
 void FfmpegPipe::wait_writable() {
   for (;;) {
-    if (stop::requested()) stop();
+    if (stop_asked()) stop();
     pollfd p{.fd = fd_, .events = POLLOUT, .revents = 0};
     const int ready = ::poll(&p, 1, static_cast<int>(wait_slice.count()));
     if (ready > 0) return;  // room in the pipe, or a broken one: the write tells which
@@ -84,9 +84,13 @@ int FfmpegPipe::wait_for_exit() {
     const pid_t done = ::waitpid(pid_, &status, WNOHANG);
     if (done == pid_) return status;
     if (done < 0 && errno != EINTR) throw std::runtime_error("video: cannot wait for ffmpeg: " + std::string(std::strerror(errno)));
-    if (stop::requested()) stop();
+    if (stop_asked()) stop();
     std::this_thread::sleep_for(wait_slice);
   }
+}
+
+bool FfmpegPipe::stop_asked() const {
+  return stop::requested() || (cancelled_ != nullptr && cancelled_->load(std::memory_order_relaxed));
 }
 
 void FfmpegPipe::stop() {

@@ -6,10 +6,13 @@
 // so a Ctrl-C to the terminal's group reaches vipro alone, and vipro then kills ffmpeg (and whatever
 // it started) itself; the pipe is non-blocking and every wait for it, or for ffmpeg's exit, is a
 // poll of at most wait_slice that asks the stop check in between. So an ffmpeg that stops reading,
-// or never exits, cannot make a SIGTERM wait: the write or close throws Stopped.
+// or never exits, cannot make a SIGTERM wait: the write or close throws Stopped. It also stops when
+// the thread that feeds it is told to (stop_when): the stop check may answer only in the thread
+// that started the run (a Python call, src/python/call_stop.hpp), which then raises that flag.
 
 #include <sys/types.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 
@@ -27,6 +30,7 @@ class FfmpegPipe {
 
   void write(const Image& img);  // the first frame starts ffmpeg with its size
   void close();                  // end of input; waits for ffmpeg and renames the video into place
+  void stop_when(const std::atomic<bool>& flag) { cancelled_ = &flag; }
 
   static constexpr std::chrono::milliseconds wait_slice{50};
 
@@ -36,6 +40,7 @@ class FfmpegPipe {
   int wait_for_exit();       // ffmpeg's wait status; Stopped when asked to stop
   [[noreturn]] void stop();  // kills ffmpeg's process group, discards the video, throws Stopped
   void kill_encoder();
+  bool stop_asked() const;
 
   RenderDef def_;
   std::filesystem::path ffmpeg_;
@@ -43,6 +48,7 @@ class FfmpegPipe {
   std::filesystem::path log_;
   int fd_ = -1;
   pid_t pid_ = -1;  // also its process group
+  const std::atomic<bool>* cancelled_ = nullptr;
 };
 
 }  // namespace vipro::render

@@ -14,3 +14,8 @@ foreach(slow_test test_examples test_interrupt)  # every example script; interru
     set_property(TEST "python: ${slow_test}" APPEND PROPERTY LABELS slow)
   endif()
 endforeach()
+foreach(interrupt_test test_interrupt test_interrupt_phases)  # ctest -L interrupt: Ctrl-C at every phase
+  if(TEST "python: ${interrupt_test}")
+    set_property(TEST "python: ${interrupt_test}" APPEND PROPERTY LABELS interrupt)
+  endif()
+endforeach()

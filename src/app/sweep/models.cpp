@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "vipro/core/stop.hpp"
 
@@ -54,20 +55,45 @@ scene::Model Models::model_for(const std::vector<std::string>& values) {
   return again ? std::move(*again) : load(values);
 }
 
+namespace {
+
+// "123" or "-7" as its value; anything else (a sign '+', a '_', a float, a word, too many digits)
+// is no plain whole number, and is parsed as the loader reads it
+std::optional<long long> plain_whole_number(const std::string& v) {
+  const std::size_t digits_from = !v.empty() && v[0] == '-' ? 1 : 0;
+  if (v.size() == digits_from || v.size() - digits_from > 18) return std::nullopt;
+  for (std::size_t i = digits_from; i < v.size(); ++i)
+    if (v[i] < '0' || v[i] > '9') return std::nullopt;
+  if (v.size() - digits_from > 1 && v[digits_from] == '0') return std::nullopt;  // TOML has no leading zeros
+  return std::stoll(v);
+}
+
+}  // namespace
+
 // the values of key k that validation parses: each distinct value once; of a range of seeds, when
 // the scene's graph does not depend on the seed, only its two ends (a seed then only redraws x(0)
 // and the links' draws, so every whole number between two valid seeds is one too)
 std::vector<std::string> Models::values_to_check(std::size_t k, const scene::Model* first_seed_model) const {
   const ValueList& list = plan_.values[k];
-  if (list.is_range() && first_seed_model && !first_seed_model->graph_uses_seed)
-    return {list[list.size() - 1]};  // the first end is first_seed_model's
+  const bool seed_only_redraws = first_seed_model && !first_seed_model->graph_uses_seed;
+  if (list.is_range() && seed_only_redraws) return {list[list.size() - 1]};  // the first end is first_seed_model's
   std::vector<std::string> out;
   std::set<std::string> seen;
+  // a listed run of seeds (vipro.sweep's list of 10^6 seeds) likewise: its smallest and largest
+  // whole numbers stand for the rest, and only the other spellings are parsed one by one
+  std::optional<std::pair<long long, std::string>> lowest, highest;
   for (std::size_t i = 0; i < list.size(); ++i) {
     stop::throw_if_requested();  // 10^7 seeds of a random graph are 10^7 graphs to draw
     std::string v = list[i];
+    if (const auto whole = seed_only_redraws ? plain_whole_number(v) : std::nullopt) {
+      if (!lowest || *whole < lowest->first) lowest.emplace(*whole, v);
+      if (!highest || *whole > highest->first) highest.emplace(*whole, v);
+      continue;
+    }
     if (seen.insert(v).second) out.push_back(std::move(v));
   }
+  for (const auto* end : {&lowest, &highest})
+    if (*end && seen.insert((*end)->second).second) out.push_back((*end)->second);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "vipro/core/stop.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/scene/error.hpp"
 
@@ -94,6 +95,7 @@ ValueList value_list(const std::string& list, const std::string& where, std::siz
     const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (item.empty()) throw InputError(where, 1, static_cast<std::int64_t>(offset + start) + 1, "empty value in the list");
     out.push_back(item);
+    if (out.size() % 65536 == 0) stop::throw_if_requested();  // a list of 10^7 values takes a while
     if (comma == std::string::npos) break;
     start = comma + 1;
   }

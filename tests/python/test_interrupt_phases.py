@@ -1,0 +1,112 @@
+"""Ctrl-C in the phases of a call that are not steps: a scene's load (a random graph redrawn), a
+sweep's plan and the validation of its values, a run waiting for ffmpeg. Each case is one that,
+left alone, ends on its own with an error (SceneError, or a video that failed), so a stop check
+that is missing fails the test with that error instead of hanging; and each signal is sent at
+several moments, so it lands in different phases (no clock is checked: the moments only spread
+them)."""
+import os
+import signal
+import threading
+
+import pytest
+
+import vipro
+from conftest import ROOT
+
+
+@pytest.fixture(autouse=True)
+def ctrl_c_raises():
+    """Python's own SIGINT handler, even when the tests were started with SIGINT ignored"""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
+def ctrl_c_after(seconds: float) -> threading.Timer:
+    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    return timer
+
+
+@pytest.mark.parametrize("moment", [0.02, 0.2, 0.5])
+def test_ctrl_c_while_a_sweep_is_planned_and_its_values_validated(moment):
+    # 5·10^6 listed seeds, the last one out of range: the engine splits the list, looks at every
+    # value and would end with SceneError after a second or more; the plan is made beforehand (as
+    # vipro.sweep hands it over), so the signal lands in the engine's planning and validation
+    plan = ["seed=" + "7," * 5_000_000 + "-1"]
+    sets = ["render.enabled=false", "output.states=false", "output.robots=false"]
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro._vipro.sweep_csv(str(ROOT / "scenes/paper/05-constant-d70.toml"), sets, plan, 2,
+                                   vipro._vipro.StopToken())
+    finally:
+        timer.cancel()
+
+
+def test_a_range_of_seeds_is_handed_to_the_engine_as_a_range():
+    # not 2·10^6 values to format, split and check one by one: the engine's range, checked at its ends
+    assert vipro._vary_list("seed", range(0, 2_000_000)) == "seed=0:1999999"
+    assert vipro._vary_list("seed", range(3, 20, 4)) == "seed=3:19:step=4"
+    assert vipro._vary_list("seed", range(5, 0, -2)) == "seed=5,3,1"  # the engine's ranges go up
+    rows = vipro.sweep(None, vary={"seed": range(10, 40, 10)}, steps=20, physics={"enabled": False}).rows
+    assert list(rows["seed"]) == [10, 20, 30]
+
+
+def test_listed_seeds_are_checked_at_their_ends_and_a_bad_one_is_named():
+    with pytest.raises(vipro.SceneError, match=r"value '-1'.*seed: expected an integer in 0\.\.4294967295"):
+        vipro.sweep(None, vary={"seed": [5, 3, -1, 8]}, steps=20, physics={"enabled": False})
+    with pytest.raises(vipro.SceneError, match=r"value '4294967296'"):
+        vipro.sweep(None, vary={"seed": [5, 4294967296, 8]}, steps=20, physics={"enabled": False})
+    rows = vipro.sweep(None, vary={"seed": [7, 3, 9]}, steps=20, physics={"enabled": False}).rows
+    assert list(rows["seed"]) == [7, 3, 9]
+
+
+@pytest.mark.parametrize("moment", [0.05, 0.5])
+def test_ctrl_c_while_a_random_graph_is_redrawn(moment):
+    # p far below connectivity: 1000 draws of 2·10^6 pairs each, then SceneError, unless stopped
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro.load(network={"topology": "random", "agents": 2000, "p": 1e-6, "max_tries": 1000})
+    finally:
+        timer.cancel()
+
+
+@pytest.fixture
+def ffmpeg_that_never_reads(tmp_path, monkeypatch):
+    """an ffmpeg on PATH that takes no frame and exits 0 after 20 s without a video: a run waits
+    for it at its first full pipe; the test's pid file names it so the test sees it was killed"""
+    folder = tmp_path / "bin"
+    folder.mkdir()
+    pids = tmp_path / "ffmpeg.pid"
+    fake = folder / "ffmpeg"
+    fake.write_text(f"#!/bin/sh\necho $$ >> '{pids}'\nexec sleep 20\n")
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{folder}{os.pathsep}{os.environ['PATH']}")
+    return pids
+
+
+def video_scene(steps: int):
+    return vipro.load(steps=steps, render={"frames": False, "video": True, "figures": True, "width": 64,
+                                           "height": 48})
+
+
+@pytest.mark.parametrize("moment", [0.05, 0.6])
+def test_ctrl_c_while_a_run_waits_for_ffmpeg_leaves_the_folder_and_kills_ffmpeg(tmp_path, ffmpeg_that_never_reads,
+                                                                                 moment):
+    out = tmp_path / "run"
+    vipro.run(vipro.load(steps=10, render={"frames": False, "video": False}), out=out, render=True)
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro.run(video_scene(300), out=out, render=True)
+    finally:
+        timer.cancel()
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".run.lock", "bin", "ffmpeg.pid", "run"]
+    started = ffmpeg_that_never_reads.read_text().split() if ffmpeg_that_never_reads.exists() else []
+    for pid in started:  # killed with its group, and reaped
+        with pytest.raises(ProcessLookupError):
+            os.kill(int(pid), 0)
