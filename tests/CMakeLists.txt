@@ -26,7 +26,7 @@ vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
 vipro_test(test_sim SOURCES sim/test_simulation.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp LIBS vipro::io)
-vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp LIBS vipro_sweep)
+vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp app/test_signals.cpp LIBS vipro_sweep vipro_app)
 # the loader's bounds on hostile input (docs/limits.md)
 vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)
 # the map fuzz target's seeds, replayed beside the scene's (its own LLVMFuzzerTestOneInput left out)

@@ -21,8 +21,9 @@ extern "C" void exit_at_once(int) {
 
 void install_signal_handlers() { std::signal(SIGXFSZ, SIG_IGN); }
 
+// the flag is never cleared: a signal that came while check or analyze ended at once on one is
+// impossible (they would have exited), and one before main's own call must not be forgotten
 void catch_stop_signals() {
-  stop_requested = 0;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   stop::install(&interrupted);  // the libraries' long work (a random graph, the ffmpeg pipe) asks it too
@@ -33,6 +34,9 @@ bool interrupted() { return stop_requested != 0; }
 void exit_on_stop_signals() {
   std::signal(SIGINT, exit_at_once);
   std::signal(SIGTERM, exit_at_once);
+  // a signal caught as a flag before the handlers changed (while the command line was parsed) ends
+  // the command now, as one a moment later would; asked after both are in place, so none is lost
+  if (stop_requested != 0) exit_at_once(SIGINT);
 }
 
 }  // namespace vipro::app
