@@ -116,8 +116,8 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   for (std::int32_t i = 0; i < agents; ++i) {
     const Vec2 s = starts[static_cast<std::size_t>(i)];
     if (!(std::fabs(s.x) <= 1e6 && std::fabs(s.y) <= 1e6)) {
-      r.error_key = "enabled";
-      r.error = format("physics: robot %d would start at (%.4g, %.4g) m, beyond ±1e6 m, where Box2D's single "
+      r.error_key = "start";  // the scene names the key the starts come from
+      r.error = format("robot %d would start at (%.4g, %.4g) m, beyond ±1e6 m, where Box2D's single "
                        "precision cannot place it; keep the initial states and robots.scale smaller",
                        i, s.x, s.y);
       return r;

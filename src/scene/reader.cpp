@@ -37,6 +37,22 @@ bool bare_word(std::string_view v) {
   });
 }
 
+// a --set that toml++ cannot read, said in the scene's words (toml++'s own, "Error while parsing
+// floating-point", name neither the key nor what to write instead)
+InputError not_key_value(const std::string& source, const std::string& key, const std::string& value,
+                         const toml::parse_error& e) {
+  const auto value_column = static_cast<std::int64_t>(key.size()) + 2;
+  const auto column = static_cast<std::int64_t>(e.source().begin.column);
+  if (column < value_column)
+    return InputError(source, 1, std::max<std::int64_t>(column, 1),
+                      "not a valid KEY=VALUE: '" + shorten(key) + "' is no key (dotted words of letters, digits, "
+                      "'-' and '_', or quoted parts)");
+  return InputError(source, 1, value_column,
+                    "not a valid KEY=VALUE: " + shorten(key) + ": '" + shorten(value) + "' is no TOML value; write a "
+                    "string in quotes (" + shorten(key, 40) + "=\"...\"), a number, true or false, an array [...] "
+                    "or a table {...}");
+}
+
 }  // namespace
 
 void fail_at(const toml::source_region& where, const Origin& origin, const std::string& message) {
@@ -105,11 +121,7 @@ Overrides::Overrides(std::span<const std::string> args) {
     try {
       parsed = toml::parse(arg, source);
     } catch (const toml::parse_error& e) {
-      if (!bare_word(value)) {
-        throw InputError(source, static_cast<std::int64_t>(e.source().begin.line),
-                         static_cast<std::int64_t>(e.source().begin.column),
-                         "not a valid KEY=VALUE: " + std::string(e.description()));
-      }
+      if (!bare_word(value)) throw not_key_value(source, key, value, e);
       try {  // a bare word is a string: --set gain.mode=constant
         parsed = toml::parse(key + "=\"" + value + "\"", source);
       } catch (const toml::parse_error& e2) {

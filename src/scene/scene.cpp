@@ -197,6 +197,16 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
         detail::fail_at(obstacle_where[static_cast<std::size_t>(layout.obstacle)], origin, layout.error);
       phys.fail("map", "physics.map: a box of the map's occupied cells: " + layout.error);
     }
+    if (layout.error_key == "start") {  // at the key the far start comes from, with its position
+      double farthest = 0.0;
+      for (double v : def.initial) farthest = std::max(farthest, std::fabs(v));
+      if (farthest <= 1e6 && rob.has("scale")) rob.fail("scale", "robots.scale: " + layout.error);
+      if (!drawn) init.fail("values", "initial.values: " + layout.error);
+      const bool high_is_far = !init.has("low") || (init.has("high") && std::fabs(high) >= std::fabs(low));
+      const std::string key = high_is_far ? "high" : "low";
+      if (init.has(key)) init.fail(key, "initial." + key + ": " + layout.error);
+      phys.fail("enabled", "physics: " + layout.error);
+    }
     if (!layout.error.empty()) phys.fail(layout.error_key, layout.error);
     warnings.insert(warnings.end(), layout.warnings.begin(), layout.warnings.end());
   }

@@ -67,6 +67,7 @@ vipro_bad_scene(map-negative "map-negative.toml:8:9: physics.map.image: '.*map-n
 vipro_bad_scene(dotted-key "dotted-key.toml:2:1: a dotted key or table name of more than 32 parts")
 vipro_bad_scene(nesting "nesting.toml:2:37: arrays or inline tables nested more than 32 deep")
 vipro_bad_scene(long-key "long-key.toml:3:1: a key longer than 128 characters: 'k+\\.\\.\\. \\(129 characters\\)'")
+vipro_bad_scene(start-far "start-far.toml:5:8: initial.high: robot 0 would start at .* beyond ±1e6 m")
 vipro_bad_scene(name-long "name-long.toml:2:8: name: 300 characters, above 200 \\(it names the output folder")
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
@@ -82,6 +83,16 @@ string(REPEAT ".a" 32 set_parts)
 vipro_cli("--set with a dotted key of 33 parts" ARGS run --set a${set_parts}=1 --out ${cli_work}/bad-set-parts
   EXIT 2 STDERR "--set\\[1\\] 'a(\\.a)+=1':1:1: a dotted key or table name of more than 32 parts"
   ABSENT ${cli_work}/bad-set-parts)
+vipro_cli("--set of a start beyond 1e6 m names the key" ARGS run --set robots.scale=1e6 --out ${cli_work}/bad-set-far
+  EXIT 2 STDERR "--set\\[1\\] 'robots.scale=1e6':1:14: robots.scale: robot 0 would start at .* beyond ±1e6 m"
+  ABSENT ${cli_work}/bad-set-far)
+vipro_cli("--set of a value that is no TOML value names the key, not the parser's words" ARGS run --set name=../x
+  --out ${cli_work}/bad-set-word EXIT 2
+  STDERR "--set\\[1\\] 'name=\\.\\./x':1:6: not a valid KEY=VALUE: name: '\\.\\./x' is no TOML value; write a string in quotes \\(name=\"\\.\\.\\.\"\\)"
+  ABSENT ${cli_work}/bad-set-word)
+vipro_cli("--set of a value toml++ cannot read says no parser's words" ARGS run --set gain.value=1.2.3
+  --out ${cli_work}/bad-set-float EXIT 2 STDERR "^--set\\[1\\] 'gain.value=1.2.3':1:12: not a valid KEY=VALUE: gain.value: '1.2.3' is no TOML value[^\n]*\n$"
+  ABSENT ${cli_work}/bad-set-float)
 vipro_cli("--set of an unknown key" ARGS run --set gain.vlaue=0.1 --out ${cli_work}/bad-set3
   EXIT 2 STDERR "unknown key 'gain.vlaue' \\(did you mean 'gain.value'\\?\\)" ABSENT ${cli_work}/bad-set3)
 vipro_cli("--set out of range" ARGS run --set steps=0 --out ${cli_work}/bad-set4

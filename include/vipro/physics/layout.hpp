@@ -13,7 +13,8 @@ namespace vipro::physics {
 
 struct LayoutReport {
   std::string error;      // "" when the robots fit
-  std::string error_key;  // the [physics] key the error belongs to: "arena_width" or "arena_height"
+  std::string error_key;  // the [physics] key the error belongs to: "arena_width" or "arena_height"; "start"
+                          // for a start beyond ±1e6 m (the initial states' or robots.scale's)
   std::int32_t obstacle = -1;  // or the obstacle it belongs to (its index in physics.obstacles)
   std::vector<std::string> warnings;
 };
