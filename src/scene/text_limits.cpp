@@ -1,6 +1,7 @@
 #include "text_limits.hpp"
 
 #include <cctype>
+#include <vector>
 
 namespace vipro::scene::detail {
 
@@ -65,8 +66,17 @@ class Scanner {
       if (c == '[' && depth_ == 0 && first_on_line) header_ = true;
       if (++depth_ > max_nesting + (header_ ? 2 : 0))
         return problem(mark(), "arrays or inline tables nested more than " + std::to_string(max_nesting) + " deep");
+      open_.push_back({mark(), 1});
     } else if ((c == ']' || c == '}') && depth_ > 0) {
       if (--depth_ == 0) header_ = false;
+      if (!open_.empty()) open_.pop_back();
+    } else if (c == ',' && !open_.empty()) {
+      if (++open_.back().elements > max_array_elements)
+        return problem(open_.back().start, "an array or inline table of more than " + std::to_string(max_array_elements) +
+                                               " elements (the bound a scene's list may have)");
+      if (++elements_ > max_text_elements)
+        return problem(open_.front().start, "more than " + std::to_string(max_text_elements) +
+                                   " array elements in the scene's arrays together");
     }
     advance();
     return std::nullopt;
@@ -144,6 +154,12 @@ class Scanner {
   std::size_t at_ = 0;
   std::int64_t line_ = 1, column_ = 1;
   std::size_t dots_ = 0, depth_ = 0;
+  struct Open {
+    Mark start;                // the opening bracket or brace
+    std::size_t elements = 0;  // so far: 1 + the commas seen at this depth
+  };
+  std::vector<Open> open_;     // the arrays and inline tables open here, innermost last
+  std::size_t elements_ = 0;   // the commas of every array, for the text's bound
   Mark run_start_;
   bool header_ = false, line_has_content_ = false, stop_ = false;
 };

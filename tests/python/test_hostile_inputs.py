@@ -105,3 +105,14 @@ def test_a_long_unknown_key_is_refused_quickly_and_shown_short():
     with pytest.raises(vipro.SceneError) as e:
         vipro.load(RING + "[convergence]\n" + "z" * 10_000_000 + " = 1\n")
     assert "longer than 128 characters" in str(e.value) and len(str(e.value)) < 400
+
+
+def test_a_long_array_is_refused_before_it_is_parsed():
+    """2·10^6 elements took toml++ minutes and 2 GB; more than 10^6 in one array are refused at once,
+    in a text and in an override alike, with the bound in the message"""
+    text = "[initial]\nvalues = [" + "0," * 2_000_000 + "0]\n"
+    with pytest.raises(vipro.SceneError, match=r"more than 1000000 elements") as e:
+        vipro.load(text)
+    assert (e.value.line, e.value.column) == (2, 10)
+    with pytest.raises(vipro.SceneError, match=r"more than 1000000 elements"):
+        ring(initial={"values": [0.0] * 1_000_001})

@@ -67,6 +67,25 @@ TEST_CASE("dotted keys, nesting and key length are bounded before toml++ parses"
   CHECK_THAT(error_of("", {"gain.value=" + repeat("[", 40) + repeat("]", 40)}), Catch::StartsWith("1:44: arrays"));
 }
 
+TEST_CASE("array lengths are bounded before toml++ parses", "[scene][limits]") {
+  // 10^6 elements pass the text's check (and fail later, at the key); 10^6 + 1 are refused at the
+  // array's bracket, in a file, a --set and an inline table alike
+  const std::string million = "[initial]\nvalues = [" + repeat("0,", 999'999) + "0]\n";
+  CHECK_THAT(error_of(million), Catch::StartsWith("2:10: initial.values: expected 6 entries"));
+  const std::string over = "[initial]\nvalues = [" + repeat("0,", 1'000'000) + "0]\n";
+  CHECK_THAT(error_of(over), Catch::StartsWith("2:10: an array or inline table of more than 1000000 elements"));
+  CHECK_THAT(error_of("", {"initial.values=[[" + repeat("1,", 1'000'000) + "1]]"}),
+             Catch::StartsWith("1:17: an array or inline table of more than 1000000"));
+  CHECK_THAT(error_of("x = {" + repeat("a = 1, ", 1'000'001) + "}\n"), Catch::StartsWith("1:5: an array or inline table"));
+  // commas in strings and comments are no elements
+  CHECK_THAT(error_of("x = [\"" + repeat(",", 50) + "\"] # " + repeat(",", 2'000'000) + "\n"),
+             Catch::StartsWith("1:1: unknown key 'x'"));
+  // every array together: six of 10^6 elements are refused in the sixth, before toml++ parses any
+  std::string six;
+  for (int k = 0; k < 6; ++k) six += "a" + std::to_string(k) + " = [" + repeat("0,", 999'999) + "0]\n";
+  CHECK_THAT(error_of(six), Catch::StartsWith("6:6: more than 5000000 array elements in the scene's arrays together"));
+}
+
 TEST_CASE("echoes of long values are cut, and the suggestion search skips far-off lengths", "[scene][limits]") {
   const std::string e = error_of("[gain]\nmode = \"" + std::string(100000, 'm') + "\"\n");
   CHECK_THAT(e, Catch::Contains("... (100000 characters)"));
