@@ -14,6 +14,7 @@
 #include "render_output.hpp"
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/io/manifest.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/figure/draw.hpp"
@@ -116,6 +117,15 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   figure::write(map, dir / "stability", m.render.figure_formats, figure_page(m.render));
   io::write_file(dir / "stability.csv", csv);
 }
+
+// the measured run asks the stop check every 256 steps: from Python (analyze_json) it is the only
+// way a Ctrl-C reaches a run of 10^9 steps
+class StopBetweenSteps final : public sim::StepObserver {
+ public:
+  void on_step(const sim::StepView& v) override {
+    if (v.consensus.step() % 256 == 0) stop::throw_if_requested();
+  }
+};
 
 // about a minute of Aberth sweeps on the modes' polynomials at this delay
 constexpr std::int32_t max_analysed_delay = 20000;
@@ -220,7 +230,9 @@ int analyze_command(const AnalyzeOptions& o) {
   const double d0 = m.consensus.initial_disagreement();
   Stage stage;
   stage("the run itself (" + std::to_string(m.steps) + " steps)");
-  const metrics::Summary measured = sim::run(m);
+  StopBetweenSteps stop_check;  // vipro.analyze's Ctrl-C (the command line ends at once)
+  sim::StepObserver* observers[] = {&stop_check};
+  const metrics::Summary measured = sim::run(m, observers);
   const std::vector<std::string> ignored = ignored_by_analysis(m);
 
   json j;

@@ -1,5 +1,5 @@
 """Ctrl-C in the phases of a call that are not steps: a scene's load (a random graph redrawn), a
-sweep's plan and the validation of its values, a run waiting for ffmpeg. Each case is one that,
+sweep's plan and the validation of its values, a run waiting for ffmpeg, analyze's measured run. Each case is one that,
 left alone, ends on its own with an error (SceneError, or a video that failed), so a stop check
 that is missing fails the test with that error instead of hanging; and each signal is sent at
 several moments, so it lands in different phases (no clock is checked: the moments only spread
@@ -73,6 +73,20 @@ def test_ctrl_c_while_a_random_graph_is_redrawn(moment):
         timer.cancel()
 
 
+@pytest.mark.parametrize("moment", [0.1, 0.4])
+def test_ctrl_c_while_analyze_measures_the_run(tmp_path, moment):
+    # 3·10^8 steps of the ring: half a minute of measured run, then a report, unless stopped
+    scene = tmp_path / "long.toml"
+    scene.write_text('steps = 300000000\n[network]\nagents = 6\ndelay = 10\n[gain]\nmode = "constant"\nvalue = 0.12\n'
+                     '[physics]\nenabled = false\n[render]\nenabled = false\n[output]\nstates = false\n')
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro.analyze(scene)
+    finally:
+        timer.cancel()
+
+
 @pytest.fixture
 def ffmpeg_that_never_reads(tmp_path, monkeypatch):
     """an ffmpeg on PATH that takes no frame and exits 0 after 20 s without a video: a run waits
@@ -105,7 +119,8 @@ def test_ctrl_c_while_a_run_waits_for_ffmpeg_leaves_the_folder_and_kills_ffmpeg(
     finally:
         timer.cancel()
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == [".run.lock", "bin", "ffmpeg.pid", "run"]
+    # no staging folder left (ffmpeg.pid is there once ffmpeg had started: not at every moment)
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != "ffmpeg.pid") == [".run.lock", "bin", "run"]
     started = ffmpeg_that_never_reads.read_text().split() if ffmpeg_that_never_reads.exists() else []
     for pid in started:  # killed with its group, and reaped
         with pytest.raises(ProcessLookupError):
