@@ -263,8 +263,14 @@ def _vary_list(key: str, values: Iterable[Any]) -> str:
             and max(abs(values.start), abs(values[-1])) < 2**53):  # the engine reads the ends as doubles
         last = values[-1]
         return f"{key}={values.start}:{last}" if values.step == 1 else f"{key}={values.start}:{last}:step={values.step}"
+    too_many = (f"sweep: {key} has more than 10^7 values (a sweep's range holds at most 10^7; "
+                "10^8 runs in all)")
+    if hasattr(values, "__len__") and len(values) > 10**7:
+        raise ValueError(too_many)
     items = []
     for v in values:
+        if len(items) == 10**7:  # a generator without end, or 10^8 values as strings: gigabytes before any run
+            raise ValueError(too_many)
         text = v if isinstance(v, str) else _toml_value(v)
         if "," in text:
             raise ValueError(f"sweep: the value {v!r} of {key} has a comma, which a sweep's list cannot hold")

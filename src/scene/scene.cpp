@@ -12,7 +12,7 @@
 #include <initializer_list>
 #include <map>
 #include <set>
-#include <sstream>
+#include <vector>
 
 #include "budget.hpp"
 #include "names.hpp"
@@ -22,6 +22,7 @@
 #include "text_limits.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/core/stop.hpp"
+#include "vipro/scene/scene_file.hpp"
 
 namespace vipro::scene {
 
@@ -248,10 +249,17 @@ std::string read_text(const fs::path& path) {
   if (!in) throw InputError(path.string(), 0, 0, std::string("cannot read the scene file: ") + std::strerror(errno));
   if (fs::file_size(path, ec) > max_scene_bytes)
     throw InputError(path.string(), 0, 0, "is larger than 64 MiB, which no scene file is");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // read to the bound and one byte more: a file that grows while it is read (or reports no size)
+  // is refused, not read to the end of the disk
+  std::string text;
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_scene_bytes)
+      throw InputError(path.string(), 0, 0, "is larger than 64 MiB, which no scene file is");
+  }
   if (in.bad()) throw InputError(path.string(), 0, 0, "error while reading the scene file");
-  return ss.str();
+  return text;
 }
 
 // the output folder's name when the scene gives none: the file's stem, with anything but letters,
@@ -283,6 +291,8 @@ Model load_string(std::string_view text, const std::string& source_name,
   stop::throw_if_requested();  // a signal while loading ends the command before it writes anything
   return model;
 }
+
+std::string read_scene_text(const fs::path& path) { return read_text(path); }
 
 Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
   return load_string(read_text(path), path.string(), overrides);

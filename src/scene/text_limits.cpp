@@ -166,7 +166,12 @@ class Scanner {
 
 }  // namespace
 
-std::optional<TextProblem> check_text_limits(std::string_view text) { return Scanner(text).scan(); }
+std::optional<TextProblem> check_text_limits(std::string_view text) {
+  if (text.size() > max_text_bytes)
+    return TextProblem{1, 1, "the text is larger than 64 MiB (" + std::to_string(text.size() >> 20) +
+                                 " MiB), which no scene is"};
+  return Scanner(text).scan();
+}
 
 std::string shorten(std::string_view text, std::size_t keep) {
   if (text.size() <= keep) return std::string(text);

@@ -21,6 +21,8 @@ constexpr std::size_t max_key_length = 128;  // characters of one key part, bare
 // (initial.values of 10^6 agents); the whole text a 2000 x 2000 adjacency and more.
 constexpr std::size_t max_array_elements = 1'000'000;  // elements of one array or inline table
 constexpr std::size_t max_text_elements = 5'000'000;   // elements of every array of the text together
+// the bytes of one scene text or --set: a scene file's bound, for vipro.load's text and overrides too
+constexpr std::size_t max_text_bytes = std::size_t{64} << 20;
 
 struct TextProblem {
   std::int64_t line = 1, column = 1;  // 1-based; columns count characters (UTF-8 code points)

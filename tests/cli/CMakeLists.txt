@@ -72,6 +72,9 @@ vipro_bad_scene(name-long "name-long.toml:2:8: name: 300 characters, above 200 \
 
 vipro_cli("missing scene file" ARGS run ${bad}/no-such.toml --out ${cli_work}/bad-missing
   EXIT 2 STDERR "no-such.toml: cannot read the scene file: No such file or directory" ABSENT ${cli_work}/bad-missing)
+vipro_cli("sweep refuses a scene that is no regular file, and does not read it forever" ARGS sweep /dev/zero
+  --vary seed=0:1 --out ${cli_work}/bad-sweep-zero.csv EXIT 2
+  STDERR "/dev/zero: is not a regular file, expected a scene file" ABSENT ${cli_work}/bad-sweep-zero.csv)
 vipro_cli("scene path is a folder" ARGS run ${bad} --out ${cli_work}/bad-folder
   EXIT 2 STDERR "bad: is a folder, expected a scene file" ABSENT ${cli_work}/bad-folder)
 vipro_cli("--set without a value" ARGS run --set network.delay --out ${cli_work}/bad-set1

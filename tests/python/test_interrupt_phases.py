@@ -125,3 +125,10 @@ def test_ctrl_c_while_a_run_waits_for_ffmpeg_leaves_the_folder_and_kills_ffmpeg(
     for pid in started:  # killed with its group, and reaped
         with pytest.raises(ProcessLookupError):
             os.kill(int(pid), 0)
+
+
+def test_more_values_than_a_sweep_holds_are_refused_before_they_fill_the_memory():
+    with pytest.raises(ValueError, match=r"seed has more than 10\^7 values"):
+        vipro.sweep(None, vary={"seed": range(10**8)})
+    with pytest.raises(ValueError, match=r"seed has more than 10\^7 values"):
+        vipro.sweep(None, vary={"seed": [0] * (10**7 + 1)})

@@ -86,6 +86,12 @@ TEST_CASE("array lengths are bounded before toml++ parses", "[scene][limits]") {
   CHECK_THAT(error_of(six), Catch::StartsWith("6:6: more than 5000000 array elements in the scene's arrays together"));
 }
 
+TEST_CASE("a scene text or --set above 64 MiB is refused before it is scanned", "[scene][limits]") {
+  const std::string huge = "name = \"" + std::string((std::size_t{64} << 20) + 1, 'a') + "\"\n";
+  CHECK_THAT(error_of(huge), Catch::StartsWith("1:1: the text is larger than 64 MiB (64 MiB), which no scene is"));
+  CHECK_THAT(error_of("", {"name=" + huge}), Catch::StartsWith("1:1: the text is larger than 64 MiB"));
+}
+
 TEST_CASE("echoes of long values are cut, and the suggestion search skips far-off lengths", "[scene][limits]") {
   const std::string e = error_of("[gain]\nmode = \"" + std::string(100000, 'm') + "\"\n");
   CHECK_THAT(e, Catch::Contains("... (100000 characters)"));

@@ -2,27 +2,19 @@
 
 #include <algorithm>
 
-#include <filesystem>
-#include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <utility>
 
 #include "vipro/core/stop.hpp"
+#include "vipro/scene/scene_file.hpp"
 
 namespace vipro::app::sweep {
 
 Models::Models(const std::string& scene, std::vector<std::string> base_overrides, const Plan& plan)
     : source_(scene.empty() ? "<default>" : scene), default_scene_(scene.empty()), base_(std::move(base_overrides)),
       plan_(plan), seed_index_(plan.key_index("seed")) {
-  if (!default_scene_) {
-    std::ifstream in(scene, std::ios::binary);
-    if (!in || std::filesystem::is_directory(scene)) throw InputError(scene, 0, 0, "cannot read the scene file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    text_ = ss.str();
-  }
+  if (!default_scene_) text_ = scene::read_scene_text(scene);  // /dev/zero or a FIFO: refused, not read forever
 }
 
 scene::Model Models::parse(const std::vector<std::string>& sets) const {
