@@ -12,6 +12,7 @@
 #include "render_output.hpp"
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/io/manifest.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/figure/draw.hpp"

@@ -3,11 +3,21 @@
 
 #include "analyze_report.hpp"
 #include "commands.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::app {
 
 namespace {
+
+// the measured run asks the stop check every 256 steps: from Python (analyze_json) it is the only
+// way a Ctrl-C reaches a run of 10^9 steps
+class StopBetweenSteps final : public sim::StepObserver {
+ public:
+  void on_step(const sim::StepView& v) override {
+    if (v.consensus.step() % 256 == 0) stop::throw_if_requested();
+  }
+};
 
 // what the linear analysis leaves out of the scene, in words
 std::vector<std::string> ignored_by_analysis(const scene::Model& m) {
@@ -73,7 +83,9 @@ AnalyzeReport analyse(const scene::Model& m, const std::function<void(const std:
   r.threshold = sim::threshold(m);
   r.initial_disagreement = m.consensus.initial_disagreement();
   stage("the run itself (" + std::to_string(m.steps) + " steps)");
-  const metrics::Summary measured = sim::run(m);
+  StopBetweenSteps stop_check;  // vipro.analyze's Ctrl-C (the command line ends at once)
+  sim::StepObserver* observers[] = {&stop_check};
+  const metrics::Summary measured = sim::run(m, observers);
   r.convergence_step = measured.convergence_step;
   r.settling_step = measured.settling_step;
   r.verdict = measured.verdict;

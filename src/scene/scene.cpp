@@ -12,7 +12,7 @@
 #include <initializer_list>
 #include <map>
 #include <set>
-#include <sstream>
+#include <vector>
 
 #include "budget.hpp"
 #include "names.hpp"
@@ -23,6 +23,7 @@
 #include "vipro/core/rng.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/core/trigger_rules.hpp"
+#include "vipro/scene/scene_file.hpp"
 
 namespace vipro::scene {
 
@@ -191,6 +192,16 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
         detail::fail_at(obstacle_where[static_cast<std::size_t>(layout.obstacle)], origin, layout.error);
       phys.fail("map", "physics.map: a box of the map's occupied cells: " + layout.error);
     }
+    if (layout.error_key == "start") {  // at the key the far start comes from, with its position
+      double farthest = 0.0;
+      for (double v : def.initial) farthest = std::max(farthest, std::fabs(v));
+      if (farthest <= 1e6 && rob.has("scale")) rob.fail("scale", "robots.scale: " + layout.error);
+      if (!drawn) init.fail("values", "initial.values: " + layout.error);
+      const bool high_is_far = !init.has("low") || (init.has("high") && std::fabs(high) >= std::fabs(low));
+      const std::string key = high_is_far ? "high" : "low";
+      if (init.has(key)) init.fail(key, "initial." + key + ": " + layout.error);
+      phys.fail("enabled", "physics: " + layout.error);
+    }
     if (!layout.error.empty()) phys.fail(layout.error_key, layout.error);
     warnings.insert(warnings.end(), layout.warnings.begin(), layout.warnings.end());
   }
@@ -232,10 +243,17 @@ std::string read_text(const fs::path& path) {
   if (!in) throw InputError(path.string(), 0, 0, std::string("cannot read the scene file: ") + std::strerror(errno));
   if (fs::file_size(path, ec) > max_scene_bytes)
     throw InputError(path.string(), 0, 0, "is larger than 64 MiB, which no scene file is");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // read to the bound and one byte more: a file that grows while it is read (or reports no size)
+  // is refused, not read to the end of the disk
+  std::string text;
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_scene_bytes)
+      throw InputError(path.string(), 0, 0, "is larger than 64 MiB, which no scene file is");
+  }
   if (in.bad()) throw InputError(path.string(), 0, 0, "error while reading the scene file");
-  return ss.str();
+  return text;
 }
 
 // the output folder's name when the scene gives none: the file's stem, with anything but letters,
@@ -267,6 +285,8 @@ Model load_string(std::string_view text, const std::string& source_name,
   stop::throw_if_requested();  // a signal while loading ends the command before it writes anything
   return model;
 }
+
+std::string read_scene_text(const fs::path& path) { return read_text(path); }
 
 Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
   return load_string(read_text(path), path.string(), overrides);
