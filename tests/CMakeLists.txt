@@ -8,6 +8,14 @@ target_link_libraries(vipro_test_main PUBLIC Catch2::Catch2)
 # tests mirror the source tree: tests/<module>/ for src/<module>/
 function(vipro_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  # catch_discover_tests passes each name through a CMake list: a ';' in a TEST_CASE name splits it,
+  # and CTest then runs a filter that matches nothing and reports it passed
+  foreach(source ${T_SOURCES})
+    file(STRINGS ${source} semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(semicolon_names)
+      message(FATAL_ERROR "tests/${source}: a TEST_CASE name holds ';', which CTest cannot run: ${semicolon_names}")
+    endif()
+  endforeach()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE vipro_test_main ${T_LIBS} vipro::options)
   target_compile_definitions(${name} PRIVATE VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

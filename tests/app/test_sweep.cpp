@@ -34,7 +34,7 @@ std::filesystem::path write_file(const std::string& name, const std::string& tex
 
 }  // namespace
 
-TEST_CASE("plan: lists, ranges and counts; the last key varies fastest", "[sweep]") {
+TEST_CASE("plan: lists, ranges and counts, the last key varies fastest", "[sweep]") {
   const Plan p = make_plan({"network.delay=0,10,20", "seed=5:7"});
   CHECK(p.runs == 9);
   CHECK(p.assignment(0) == std::vector<std::string>{"0", "5"});
@@ -79,7 +79,7 @@ TEST_CASE("plan: bad lists are refused at their position", "[sweep]") {
   }
 }
 
-TEST_CASE("resume: complete rows of this plan are kept; a cut row, a wrong value or a wrong header is not", "[sweep]") {
+TEST_CASE("resume: complete rows of this plan are kept, a cut row, a wrong value or a wrong header is not", "[sweep]") {
   const Plan plan = make_plan({"network.delay=0,10", "seed=1:3"});
   const std::string head = header(plan.keys, false);
   std::string rows;
@@ -146,7 +146,7 @@ TEST_CASE("a record's expectations count an unexpected divergence as a failure",
   CHECK(from_run(0, plan.assignment(0), s, expects_it, false).expected);
 }
 
-TEST_CASE("fingerprint: the same sweep matches; another scene text, --set, --vary or physics says what differs", "[sweep]") {
+TEST_CASE("fingerprint: the same sweep matches, another scene text, --set, --vary or physics says what differs", "[sweep]") {
   using vipro::app::sweep::Fingerprint;
   const Fingerprint a = Fingerprint::of("s.toml", "steps = 10\n", {"gain.min=0.03"}, {"seed=0:9"}, false);
   CHECK(a.difference(a).empty());
@@ -167,7 +167,7 @@ TEST_CASE("fingerprint: the same sweep matches; another scene text, --set, --var
   CHECK_FALSE(Fingerprint::read(file.string() + ".none"));
 }
 
-TEST_CASE("a run of a scene that expects nothing has no expected value; a 2-D run one value per coordinate", "[sweep]") {
+TEST_CASE("a run of a scene that expects nothing has no expected value, a 2-D run one value per coordinate", "[sweep]") {
   const Plan plan = make_plan({"seed=1:2"});
   vipro::metrics::Summary s;
   s.dimensions = 2;

@@ -79,7 +79,7 @@ TEST_CASE("the ring fast path and the generic CSR kernel agree bit for bit", "[c
     }
 }
 
-TEST_CASE("while k < d every agent hears x(0); afterwards x(k - d)", "[consensus]") {
+TEST_CASE("while k < d every agent hears x(0), afterwards x(k - d)", "[consensus]") {
   const Consensus model(paper(3, GainMode::constant));
   ConsensusState s(model);
   const std::vector<double> x0(s.x(0).begin(), s.x(0).end());

@@ -59,7 +59,7 @@ double worst_drift(const ConsensusDef& def, int steps) {
 
 }  // namespace
 
-TEST_CASE("own_term = broadcast keeps the mean where the updates sum to zero; state drifts", "[core][protocol]") {
+TEST_CASE("own_term = broadcast keeps the mean where the updates sum to zero, state drifts", "[core][protocol]") {
   // the neighbor law at d = 0
   CHECK(worst_drift(events(UpdateRule::neighbor, 0, OwnTerm::broadcast), 3000) <= 1e-12);
   CHECK(worst_drift(events(UpdateRule::neighbor, 0, OwnTerm::state), 3000) > 1e-4);  // the default's drift

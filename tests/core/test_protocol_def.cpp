@@ -77,7 +77,7 @@ TEST_CASE("saturation: each change per step clamped to ±max_step, the law's bit
   CHECK(std::memcmp(sa.x(0).data(), sb.x(0).data(), 6 * sizeof(double)) == 0);
 }
 
-TEST_CASE("a leader holds its reference at every step; the others follow it", "[core][protocol]") {
+TEST_CASE("a leader holds its reference at every step, the others follow it", "[core][protocol]") {
   ProtocolDef p;
   p.leader = 2;
   SECTION("constant") {

@@ -37,7 +37,7 @@ TEST_CASE("the largest 32-bit seed and a 2-D draw match numpy", "[rng]") {
   CHECK(xy == expected);
 }
 
-TEST_CASE("two generators with one seed give one stream; another seed another", "[rng]") {
+TEST_CASE("two generators with one seed give one stream, another seed another", "[rng]") {
   NumpyRandom a(5), b(5), c(6);
   for (int i = 0; i < 1000; ++i) {
     const double va = a.sample();

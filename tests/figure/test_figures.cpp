@@ -130,7 +130,7 @@ void no_overlaps(const figure::Layout& l, const figure::Page& page) {
 
 }  // namespace
 
-TEST_CASE("figures: nice ticks step by 1, 2 or 5 times a power of ten; decades are written 10ⁿ", "[figure]") {
+TEST_CASE("figures: nice ticks step by 1, 2 or 5 times a power of ten, decades are written 10ⁿ", "[figure]") {
   CHECK(figure::nice_ticks(0, 2000, 7) == std::vector<double>{0, 500, 1000, 1500, 2000});
   CHECK(figure::nice_ticks(-1.6, 3.3, 6) == std::vector<double>{-1, 0, 1, 2, 3});
   CHECK(figure::nice_ticks(0.02, 0.12, 5).size() == 6);

@@ -21,7 +21,7 @@ TEST_CASE("first-hit and settled differ when δ dips below τ and comes back", "
   CHECK(t.settled() == 4);
 }
 
-TEST_CASE("no settling when the last step is above τ; first-hit ignores k = 0", "[metrics]") {
+TEST_CASE("no settling when the last step is above τ, first-hit ignores k = 0", "[metrics]") {
   const Tracker t = feed(1.0, {0.5, 2.0, 0.5, 3.0});
   CHECK(t.first_hit() == 2);
   CHECK_FALSE(t.settled());

@@ -58,7 +58,7 @@ TEST_CASE("a path around a U-shaped obstacle: in sight leg by leg, clear of the 
   CHECK(grid.plan(start, goal) == way);  // the same query, the same path
 }
 
-TEST_CASE("no path out of a closed box; a goal inside an obstacle is approached as near as the clearance allows",
+TEST_CASE("no path out of a closed box, a goal inside an obstacle is approached as near as the clearance allows",
           "[navigation][planning]") {
   const physics::Arena arena{-3.0, -2.0, 3.0, 2.0};
   auto closed = u_shape();

@@ -338,7 +338,7 @@ TEST_CASE("topology disk: a receiver counts whom it has heard, from step 0 those
   CHECK(s.network->connectivity->connected_fraction == 0.0);
 }
 
-TEST_CASE("topology disk needs a radio range and nothing fixed per link; it takes any number of agents", "[scene][radio]") {
+TEST_CASE("topology disk needs a radio range and nothing fixed per link, it takes any number of agents", "[scene][radio]") {
   CHECK_THROWS_WITH(scene::load_string(plane, "d.toml", {"network.topology=\"disk\""}),
                     Catch::Contains("needs a radio with a range"));
   const std::string radio = plane + "[network.radio]\nrange = 1.0\n";
@@ -371,7 +371,7 @@ TEST_CASE("topology disk: agents that gather beyond the memory limit stop the ru
   CHECK_THROWS_WITH(sim::run(m), Catch::Contains("raise memory_limit_gib"));
 }
 
-TEST_CASE("network.connectivity_every: measured at k = 0, K and the multiples; the states as every step", "[sim][radio]") {
+TEST_CASE("network.connectivity_every: measured at k = 0, K and the multiples, the states as every step", "[sim][radio]") {
   // who is connected to whom is a measurement: it must not touch a state bit, and a sparse one
   // must see exactly the steps it names, with the components an every-step measurement saw there
   struct Measured final : sim::StepObserver {

@@ -44,7 +44,7 @@ TEST_CASE("a run that diverges reports its robots as not at target, and why it e
   CHECK(metrics::judge(expected, s).pass);
 }
 
-TEST_CASE("a run that completes says nothing of its end; one stopped part-way says stopped", "[sim]") {
+TEST_CASE("a run that completes says nothing of its end, one stopped part-way says stopped", "[sim]") {
   const scene::Model m = load("steps = 300\n[network]\nagents = 6\ndelay = 5\n[physics]\nenabled = false\n");
   sim::Stepper run(m);
   for (int k = 0; k < 100; ++k) run.advance();

@@ -125,7 +125,7 @@ enabled = false
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("graph.csv lists every link with its weight and delay; metrics.json's links say who to whom", "[sim][io]") {
+TEST_CASE("graph.csv lists every link with its weight and delay, metrics.json's links say who to whom", "[sim][io]") {
   const scene::Model m = scene::load_string(R"(
 steps = 30
 [network]

@@ -80,7 +80,11 @@ ValueList value_list(const std::string& list, const std::string& where, std::siz
     const bool named = std::sscanf(list.c_str(), "%lf:%lf:n=%lld%n", &lo, &hi, &n, &used) == 3 &&
                        used == static_cast<int>(list.size());
     const int got = named ? 3 : std::sscanf(list.c_str(), "%lf:%lf:%lld%c", &lo, &hi, &n, &tail);
-    if (got == 2 && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7)
+    // LO:HI is whole only when nothing follows HI ("0:8:step=x" is no range of 0..8)
+    int whole_used = 0;
+    const bool whole = got == 2 && std::sscanf(list.c_str(), "%lf:%lf%n", &lo, &hi, &whole_used) == 2 &&
+                       whole_used == static_cast<int>(list.size());
+    if (whole && lo == std::floor(lo) && hi == std::floor(hi) && hi >= lo && hi - lo < 1e7)
       return ValueList::counted(static_cast<long long>(lo), static_cast<long long>(hi));
     if (got == 3 && n >= 1 && n <= 10'000'000 && hi >= lo && std::isfinite(lo) && std::isfinite(hi))
       return ValueList::spaced(lo, hi, n);
