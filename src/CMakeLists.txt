@@ -46,7 +46,7 @@ vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp ana
   analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
   analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
-vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/edges_file.cpp scene/read_protocol.cpp
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks

@@ -33,6 +33,10 @@ struct NetworkParse {
   std::vector<std::pair<std::int64_t, std::set<std::pair<std::int32_t, std::int32_t>>>> schedule;
 };
 NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib);
+// [[network.schedule]] (read_schedule.cpp): the phases' links into out.schedule, the union graph
+// into out.graph; then, once the graph is final, each phase as a mask over its links in CSR order
+void read_schedule(Section& net, NetworkParse& out);
+void schedule_masks(NetworkParse& out);
 
 // the world (read_world.cpp): [[obstacle]] tables (their positions in `where`) and [physics.map],
 // whose occupied cells become merged boxes appended to the physics' obstacles

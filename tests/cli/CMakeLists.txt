@@ -368,6 +368,10 @@ vipro_cli("a bad --vary value is named as the --vary's" ARGS sweep ${PROJECT_SOU
   --vary seed=1:2 --vary network.delay=0:80:10 --out ${cli_work}/vary-label.csv
   EXIT 2 STDERR "--vary\\[2\\] network.delay, value '8.8888888888888893': network.delay: expected an integer.*write LO:HI:step=S, as in network.delay=0:80:step=10"
   ABSENT ${cli_work}/vary-label.csv)
+vipro_cli("a seed range of N values between whole ends is refused at its first fraction" ARGS sweep
+  ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --vary seed=0:8:10 --out ${cli_work}/vary-seed-spaced.csv
+  EXIT 2 STDERR "--vary\\[1\\] seed, value '0.88888888888888884': seed: expected an integer.*LO:HI:step=S"
+  ABSENT ${cli_work}/vary-seed-spaced.csv)
 vipro_cli("--vary takes a step" ARGS sweep ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --set physics.enabled=false
   --vary network.delay=0:20:step=10 --out ${cli_work}/vary-step.csv EXIT 0
   EXPECT_FILES ${cli_work}/vary-step.csv STDOUT "3 runs")

@@ -68,7 +68,8 @@ std::optional<long long> plain_whole_number(const std::string& v) {
 std::vector<std::string> Models::values_to_check(std::size_t k, const scene::Model* first_seed_model) const {
   const ValueList& list = plan_.values[k];
   const bool seed_only_redraws = first_seed_model && !first_seed_model->graph_uses_seed;
-  if (list.is_range() && seed_only_redraws) return {list[list.size() - 1]};  // the first end is first_seed_model's
+  // (only a range of whole numbers: LO:HI:N and LO:HI:step=S can fall between them, 0:8:10 gives 0.888…)
+  if (list.is_whole_range() && seed_only_redraws) return {list[list.size() - 1]};  // the first end is first_seed_model's
   std::vector<std::string> out;
   std::set<std::string> seen;
   // a listed run of seeds (vipro.sweep's list of 10^6 seeds) likewise: its smallest and largest

@@ -19,6 +19,7 @@ class ValueList {
   std::size_t size() const;
   std::string operator[](std::size_t i) const;
   bool is_range() const { return kind_ != Kind::listed; }  // numbers of one kind from [0] to [size - 1]
+  bool is_whole_range() const { return kind_ == Kind::counted; }  // every whole number from [0] to [size - 1]
 
  private:
   enum class Kind { listed, counted, stepped, spaced };
