@@ -288,7 +288,7 @@ def _reloadable(scene: Scene | str | os.PathLike | None, command: str) -> tuple[
     if scene.source.startswith("<") and scene.source != "<default>":
         raise ValueError(f"{command}: give the scene as a file (a Scene from a dict or text cannot be loaded again "
                          "with other values)")
-    return scene.source, list(scene.overrides)
+    return scene.file or scene.source, list(scene.overrides)  # the file even after a chdir
 
 
 def sweep(scene: Scene | str | os.PathLike | None, vary: Mapping[str, Iterable[Any]], jobs: int | None = None,

@@ -19,6 +19,7 @@ class Scene:
     name: str
     source: str    # the file, "<text>", "<dict>" or "<default>"
     overrides: list[str]  # the KEY=VALUE overrides it was loaded with (vipro.sweep and vipro.analyze apply them)
+    file: str | None      # the scene file, made absolute when loaded (None for text, a dict, the default)
     seed: int
     steps: int
     agents: int

@@ -22,6 +22,8 @@ namespace py = pybind11;
 struct Scene {
   std::shared_ptr<const scene::Model> model;
   std::vector<std::string> overrides;
+  std::string file;  // the scene file made absolute when loaded ("" for text or the default), so a
+                     // sweep or analyze loads it again after the caller changed directory
 };
 
 // A buffer handed to numpy without a copy: the array owns the vector through a capsule.

@@ -1,5 +1,6 @@
 // Scenes from Python: the same loader, the same checks and the same errors as the command line.
 // A bad scene raises vipro.SceneError with the file, line and column the command line prints.
+#include <filesystem>
 #include <string>
 
 #include "bindings.hpp"
@@ -21,9 +22,11 @@ std::string describe(const scene::Model& m) {
 
 // a load with the GIL released: a random graph redrawn for hours, or 10^8 agents, stop on Ctrl-C
 template <class Load>
-Scene load_interruptibly(Load&& load, const std::vector<std::string>& overrides) {
+Scene load_interruptibly(Load&& load, const std::vector<std::string>& overrides, std::string file = {}) {
   StopToken stop;
-  return interruptible(stop, [&](CallStop&) { return Scene{std::make_shared<const scene::Model>(load()), overrides}; });
+  return interruptible(stop, [&](CallStop&) {
+    return Scene{std::make_shared<const scene::Model>(load()), overrides, std::move(file)};
+  });
 }
 
 }  // namespace
@@ -51,6 +54,9 @@ void bind_scene(py::module_& m) {
   py::class_<Scene>(m, "Scene", "A validated scene (vipro.load, vipro.Scene.from_dict)")
       .def_property_readonly("name", [](const Scene& s) { return s.model->name; })
       .def_property_readonly("source", [](const Scene& s) { return s.model->source; })
+      .def_property_readonly("file", [](const Scene& s) -> py::object {
+        return s.file.empty() ? py::none() : py::cast(s.file);
+      }, "the scene file it was loaded from, made absolute (None for text, a dict or the default)")
       .def_property_readonly("overrides", [](const Scene& s) { return s.overrides; },
                              "the dotted KEY=VALUE overrides it was loaded with, applied over its source")
       .def_property_readonly("seed", [](const Scene& s) { return s.model->seed; })
@@ -71,7 +77,10 @@ void bind_scene(py::module_& m) {
 
   m.def("load_file",
         [](const std::string& path, const std::vector<std::string>& overrides) {
-          return load_interruptibly([&] { return scene::load_file(path, overrides); }, overrides);
+          std::error_code ec;  // a path that cannot be made absolute fails in load_file, with its message
+          const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+          return load_interruptibly([&] { return scene::load_file(path, overrides); }, overrides,
+                                    ec ? path : absolute.string());
         },
         py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_string",

@@ -111,3 +111,15 @@ def test_the_columns_are_typed_by_the_engines_table(tmp_path):
     for name in summary.dtype.names:
         if name not in ("network.delay", "gain.mode"):
             assert kinds[summary.dtype[name].kind] == summary_table[name], name
+
+
+def test_a_scene_from_a_relative_path_is_swept_after_a_chdir(scenes, tmp_path, monkeypatch):
+    # a notebook loads "paper/02-….toml", then changes directory: the Scene still names its file
+    monkeypatch.chdir(scenes)
+    scene = vipro.load("paper/02-constant-d10.toml", steps=400, physics={"enabled": False})
+    assert scene.file == str(scenes / "paper" / "02-constant-d10.toml")
+    monkeypatch.chdir(tmp_path)
+    rows, _ = vipro.sweep(scene, vary={"seed": [scene.seed]}, jobs=1)  # the scene's own run
+    assert rows["convergence_step"][0] == vipro.analyze(scene)["measured"]["convergence_step"]
+    assert rows["convergence_step"][0] == vipro.run(scene).metrics["convergence_step"]
+    assert vipro.load("[network]\nagents = 5\n").file is None and vipro.load().file is None
