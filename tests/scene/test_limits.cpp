@@ -6,23 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "scene_error.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/physics/shape_limits.hpp"
 #include "vipro/scene/map_image.hpp"
 #include "vipro/scene/scene.hpp"
 
 using namespace vipro;
+using vipro::test::error_of;
 
 namespace {
-
-std::string error_of(const std::string& text, std::vector<std::string> sets = {}) {
-  try {
-    scene::load_string(text, "s.toml", sets);
-  } catch (const InputError& e) {
-    return std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " + e.message();
-  }
-  return "no error";
-}
 
 std::string repeat(const std::string& s, std::size_t n) {
   std::string out;

@@ -3,9 +3,11 @@
 #include <string>
 #include <vector>
 
+#include "scene_error.hpp"
 #include "vipro/scene/scene.hpp"
 
 using namespace vipro;
+using vipro::test::error_of;
 
 namespace {
 
@@ -14,15 +16,6 @@ namespace {
 std::string ring(const std::string& protocol) {
   return "[network]\nagents = 6\ndelay = 20\n[gain]\nmode = \"constant\"\nvalue = 0.05\n[protocol]\ntrigger = \"event\"\n" +
          protocol;
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    scene::load_string(text, "s.toml", {});
-  } catch (const InputError& e) {
-    return std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " + e.message();
-  }
-  return "no error";
 }
 
 bool warns(const scene::Model& m, const std::string& what) {
