@@ -70,6 +70,11 @@ unchanged() {
   cmp -s "$work/before" "$work/after" || { diff "$work/before" "$work/after"; fail "the earlier outputs changed"; }
   ls -A "$work" | grep -q "staging\|incomplete" && { ls -A "$work"; fail "a staging folder or OUT.incomplete was left"; }
 }
+# nothing_written: the interrupt was reported as such, and the work folder is still empty
+nothing_written() {
+  grep -q "interrupted: nothing was written" "$work.err" || fail "no message about the interrupt"
+  [ -z "$(ls -A "$work")" ] || { ls -A "$work"; fail "something was written"; }
+}
 # encoder_gone: the fake ffmpeg (the pid in its marker) and its children were killed
 encoder_gone() {
   encoder=$(cut -d' ' -f2 "$work/marker")
@@ -130,8 +135,7 @@ load)  # SIGTERM while the scene loads: a random graph redrawn up to 10^6 times
   pid=$!
   wait_cpu 30
   signal_and_wait TERM "$pid"
-  grep -q "interrupted: nothing was written" "$work.err" || fail "no message about the interrupt"
-  [ -z "$(ls -A "$work")" ] || { ls -A "$work"; fail "something was written"; }
+  nothing_written
   echo "SIGTERM while a random graph was redrawn: exit 130, nothing written" ;;
 sweep-count)  # 10^14 runs are refused from the lists' lengths, without making their values
   # the plan of two lists of 10^7 values took 900 MB before it was lazy; 600 MB of address space
@@ -167,8 +171,7 @@ sweep-validate)  # SIGTERM while 10^7 seeds of a random graph are validated (a g
   pid=$!
   wait_cpu 50
   signal_and_wait TERM "$pid"
-  grep -q "interrupted: nothing was written" "$work.err" || fail "no message about the interrupt"
-  [ -z "$(ls -A "$work")" ] || { ls -A "$work"; fail "something was written"; }
+  nothing_written
   echo "SIGTERM while 10^7 random graphs were validated: exit 130, nothing written" ;;
 *) fail "unknown case $4" ;;
 esac
