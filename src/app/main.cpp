@@ -11,6 +11,7 @@
 #include "vipro/core/stop.hpp"
 #include "vipro/core/link_network.hpp"
 #include "vipro/io/files.hpp"
+#include "vipro/scene/printable.hpp"
 #include "vipro/version.hpp"
 
 namespace {
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "command line: %s\nRun 'vipro --help' for usage.\n", e.what());
+    std::fprintf(stderr, "command line: %s\nRun 'vipro --help' for usage.\n", vipro::printable(e.what()).c_str());
     return bad_input;
   }
 
@@ -140,16 +141,16 @@ int main(int argc, char** argv) {
     if (*sweep_cmd) return sweep_command(sweep);
     if (*plot_cmd) return plot_command(plot);
   } catch (const vipro::InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    std::fprintf(stderr, "%s\n", vipro::printable(e.what()).c_str());
     return bad_input;
   } catch (const vipro::io::OutputRefused& e) {  // before anything was written
-    std::fprintf(stderr, "%s\n", e.what());
+    std::fprintf(stderr, "%s\n", vipro::printable(e.what()).c_str());
     return bad_input;
   } catch (const vipro::io::OutputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    std::fprintf(stderr, "%s\n", vipro::printable(e.what()).c_str());
     return failed;
   } catch (const vipro::core::LinkLimit& e) {  // a disk's agents gathered beyond the memory limit
-    std::fprintf(stderr, "vipro: %s\n", e.what());
+    std::fprintf(stderr, "vipro: %s\n", vipro::printable(e.what()).c_str());
     return failed;
   } catch (const vipro::Stopped&) {  // SIGINT or SIGTERM before any output (a scene loading, a sweep planned)
     std::fprintf(stderr, "interrupted: nothing was written\n");
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vipro: out of memory (lower the scene's size, or memory_limit_gib if it let this through)\n");
     return failed;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vipro: internal error: %s\n", e.what());
+    std::fprintf(stderr, "vipro: internal error: %s\n", vipro::printable(e.what()).c_str());
     return failed;
   }
   return bad_input;

@@ -15,6 +15,8 @@
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
 
+#include "vipro/scene/printable.hpp"
+
 namespace vipro::app {
 
 namespace fs = std::filesystem;
@@ -252,7 +254,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))  // before the GL context (a link: OutputFolder says so)
     throw io::OutputRefused(dir.string() + ": exists and is not a folder; vipro replaces only a folder it wrote");
   if (!o.quiet) {
-    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", printable(w).c_str());
   }
 
   // the GL context before any file: a machine that cannot render fails before writing

@@ -1,21 +1,24 @@
 #pragma once
 // Bad input: a scene, a flag or a --set. Carries the position so that every message starts with
-// file:line:column; the command line turns it into exit code 2.
+// file:line:column; the command line turns it into exit code 2. The file name and the message are
+// kept printable (printable.hpp): they quote what the user's file holds.
 
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+
+#include "vipro/scene/printable.hpp"
 
 namespace vipro {
 
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::int64_t line, std::int64_t column, const std::string& message)
-      : std::runtime_error(format(file, line, column, message)),
+      : std::runtime_error(format(printable(file), line, column, printable(message))),
         file_(std::move(file)),
         line_(line),
         column_(column),
-        message_(message) {}
+        message_(printable(message)) {}
 
   const std::string& file() const { return file_; }
   std::int64_t line() const { return line_; }      // 1-based; 0 when the file has no position
