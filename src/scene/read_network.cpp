@@ -361,6 +361,9 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
       net.fail("loss_model", "network.loss_model: topology = \"disk\" takes Bernoulli loss (network.loss); a "
                              "Gilbert-Elliott chain per pair would have to run for all N² pairs");
   }
+  if (net.has("connectivity_every") && !out.links.radio.on && out.links.link_timeout < 0)
+    net.fail("connectivity_every", "network.connectivity_every: the connectivity is measured with network.radio or "
+                                   "network.link_timeout (the links are fixed otherwise, and nothing would use it)");
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
     const std::int32_t depth = out.links.history_depth(out.delay);
