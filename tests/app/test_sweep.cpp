@@ -52,6 +52,16 @@ TEST_CASE("plan: lists, ranges and counts, the last key varies fastest", "[sweep
         std::vector<std::string>{"0", "0.10000000000000001", "0.20000000000000001", "0.30000000000000004"});
   CHECK_THROWS_WITH(expand_values("0:8:step=0", "w", 0), Catch::Contains("a step S > 0"));
   CHECK_THROWS_WITH(expand_values("0:8:step=x", "w", 0), Catch::Contains("LO:HI:step=S"));
+  // a range that reads but does not make values says which part to change
+  CHECK_THROWS_WITH(expand_values("8:0", "w", 0), Catch::Contains("LO is above HI"));
+  CHECK_THROWS_WITH(expand_values("1:0:n=3", "w", 0), Catch::Contains("LO is above HI"));
+  CHECK_THROWS_WITH(expand_values("0:nan", "w", 0), Catch::Contains("finite numbers"));
+  CHECK_THROWS_WITH(expand_values("nan:1:n=3", "w", 0), Catch::Contains("finite numbers"));
+  CHECK_THROWS_WITH(expand_values("0:inf:3", "w", 0), Catch::Contains("finite numbers"));
+  CHECK_THROWS_WITH(expand_values("0:8:n=0", "w", 0), Catch::Contains("a count N from 1 to 10^7"));
+  CHECK_THROWS_WITH(expand_values("0.5:2", "w", 0), Catch::Contains("whole ends"));
+  CHECK_THROWS_WITH(expand_values("0:10000000", "w", 0), Catch::Contains("at most 10^7 values"));
+  CHECK(value_list("0:9999999", "w", 0).size() == 10'000'000);
 }
 
 TEST_CASE("plan: lists are made on demand, and the run count is checked from their lengths", "[sweep]") {

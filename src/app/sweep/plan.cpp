@@ -61,6 +61,21 @@ std::string ValueList::operator[](std::size_t i) const {
   return s;
 }
 
+namespace {
+
+// What is wrong with a range whose parts read as numbers: the generic "expected LO:HI ..." would
+// not say which part to change.
+std::string range_problem(double lo, double hi, bool whole, long long n) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return "LO and HI must be finite numbers";
+  if (hi < lo) return "LO is above HI: write the smaller end first (LO:HI)";
+  if (!whole && (n < 1 || n > 10'000'000)) return "LO:HI:N needs a count N from 1 to 10^7";
+  if (lo != std::floor(lo) || hi != std::floor(hi))
+    return "LO:HI takes whole ends; between fractional ends give a count or a step (LO:HI:n=N, LO:HI:step=S)";
+  return "LO:HI gives at most 10^7 values";
+}
+
+}  // namespace
+
 ValueList value_list(const std::string& list, const std::string& where, std::size_t offset) {
   if (list.find(':') != std::string::npos && list.find(',') == std::string::npos && list.find('[') == std::string::npos) {
     double lo = 0, hi = 0, step = 0;
@@ -88,6 +103,8 @@ ValueList value_list(const std::string& list, const std::string& where, std::siz
       return ValueList::counted(static_cast<long long>(lo), static_cast<long long>(hi));
     if (got == 3 && n >= 1 && n <= 10'000'000 && hi >= lo && std::isfinite(lo) && std::isfinite(hi))
       return ValueList::spaced(lo, hi, n);
+    if (whole || got == 3)  // a range that reads, with ends or a count that do not make one
+      throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1, range_problem(lo, hi, whole, n));
     throw InputError(where, 1, static_cast<std::int64_t>(offset) + 1,
                      "expected LO:HI (whole numbers, inclusive), LO:HI:step=S (a step S apart), LO:HI:N or "
                      "LO:HI:n=N (N values, evenly spaced), or a comma-separated list");
