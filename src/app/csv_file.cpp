@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <string_view>
 
 #include "sweep/resume.hpp"
 #include "vipro/scene/error.hpp"
@@ -21,11 +22,22 @@ const std::filesystem::path& regular(const std::filesystem::path& file) {
   return file;
 }
 
+constexpr std::string_view utf8_bom = "\xEF\xBB\xBF";
+// states.csv has a column per agent and coordinate; at the output limit's default that is far
+// fewer than this
+constexpr std::ptrdiff_t max_columns = 10'000'000;
+
 }  // namespace
 
 CsvFile::CsvFile(const std::filesystem::path& file) : file_(file.string()), in_(regular(file)) {
   std::string line;
   if (!in_ || !std::getline(in_, line)) throw InputError(file_, 1, 1, "cannot read a CSV header");
+  // a spreadsheet's "CSV UTF-8" starts with a byte-order mark; it is no part of the first name
+  if (line.starts_with(utf8_bom)) line.erase(0, utf8_bom.size());
+  // counted before the split: a header of 50 million commas would take 1.5 GB as strings
+  if (const auto columns = std::count(line.begin(), line.end(), ',') + 1; columns > max_columns)
+    throw InputError(file_, 1, 1, "a header of " + std::to_string(columns) + " columns, more than the " +
+                                      std::to_string(max_columns) + " of any CSV vipro writes");
   header_ = sweep::split_csv(line);
 }
 

@@ -45,11 +45,15 @@ struct Fields {
   std::vector<std::int64_t> column;
 };
 
+// At most five fields: a line has four at most (from,to,weight,delay), and the fifth, holding the
+// rest of the line, is enough to refuse it; splitting a line of millions of commas would not be.
+constexpr std::size_t max_fields = 5;
+
 Fields split(std::string_view line) {
   Fields f;
   std::size_t start = 0;
   for (;;) {
-    const std::size_t comma = line.find(',', start);
+    const std::size_t comma = f.text.size() + 1 == max_fields ? std::string_view::npos : line.find(',', start);
     f.text.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     f.column.push_back(static_cast<std::int64_t>(start) + 1);
     if (comma == std::string_view::npos) return f;
@@ -93,7 +97,9 @@ EdgesFile read_edges_file(const fs::path& file) {
   bool has_weight = false, has_delay = false;
   std::size_t columns = 0;
   std::int64_t line_no = 0;
-  for (std::size_t pos = 0; pos < text.size();) {
+  // a spreadsheet's "CSV UTF-8" starts with a byte-order mark; it is no part of the header
+  const std::size_t bom = std::string_view(text).starts_with("\xEF\xBB\xBF") ? 3 : 0;
+  for (std::size_t pos = bom; pos < text.size();) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     std::string_view line(text.data() + pos, end - pos);
@@ -117,7 +123,8 @@ EdgesFile read_edges_file(const fs::path& file) {
     }
     if (f.text.size() != columns)
       r.fail(line_no, f.text.size() > columns ? f.column[columns] : static_cast<std::int64_t>(line.size()) + 1,
-             "expected " + std::to_string(columns) + " values, found " + std::to_string(f.text.size()));
+             "expected " + std::to_string(columns) + " values, found " +
+                 (f.text.size() == max_fields ? "more than 4" : std::to_string(f.text.size())));
     const auto from = static_cast<std::int32_t>(r.integer(f.text[0], line_no, f.column[0], max_agents - 1, "from"));
     const auto to = static_cast<std::int32_t>(r.integer(f.text[1], line_no, f.column[1], max_agents - 1, "to"));
     if (from == to) r.fail(line_no, f.column[0], "agent " + std::to_string(from) + " cannot be its own neighbour");

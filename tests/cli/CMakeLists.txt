@@ -43,6 +43,10 @@ vipro_bad_scene(edges-file-header "edges-file-header.csv:1:1: network.edges_file
 vipro_bad_scene(edges-file-control "edges-file-control.csv:2:3: network.edges_file: to: expected an integer in 0\\.\\.99999999, found '1\\\\x1b.31mRED'")
 vipro_bad_scene(edges-file-asymmetric "edges-file-asymmetric.csv:4:1: network.edges_file: the link 1 -> 2 has no reverse of the same weight")
 vipro_bad_scene(edges-file-columns "edges-file-columns.csv:3:4: network.edges_file: expected 3 values, found 2")
+# a spreadsheet's byte-order mark is no part of the header (the error is past it); a line of many
+# commas is refused without splitting it all
+vipro_bad_scene(edges-file-bom "edges-file-bom.csv:2:1: network.edges_file: the link 0 -> 1 has no reverse")
+vipro_bad_scene(edges-file-commas "edges-file-commas.csv:2:5: network.edges_file: expected 2 values, found more than 4")
 vipro_bad_scene(edges-file-missing "edges-file-missing.toml:3:14: network.edges_file: no such file: .*no-such-graph.csv")
 vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
 vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
@@ -201,6 +205,9 @@ vipro_cli("plot draws a sweep's column against a key, by group" ARGS plot ${PROJ
   --x network.delay --y convergence_step --group gain.mode --format pdf --format png --out ${cli_work}/sweep-plot/delay
   EXIT 0 CLEAN ${cli_work}/sweep-plot STDOUT "wrote .*delay.pdf, .*delay.png"
   EXPECT_FILES "${cli_work}/sweep-plot/delay.pdf|${cli_work}/sweep-plot/delay.png")
+vipro_cli("plot reads a CSV saved with a byte-order mark" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep-bom.csv
+  --x network.delay --y convergence_step --out ${cli_work}/sweep-bom-plot/delay
+  EXIT 0 CLEAN ${cli_work}/sweep-bom-plot STDOUT "wrote .*delay.png" EXPECT_FILES "${cli_work}/sweep-bom-plot/delay.png")
 vipro_cli("plot reads a sweep's summary" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.summary.csv
   --x network.delay --y first_hit --group gain.mode --log-y --out ${cli_work}/sweep-summary-plot/first_hit
   EXIT 0 CLEAN ${cli_work}/sweep-summary-plot EXPECT_FILES "${cli_work}/sweep-summary-plot/first_hit.svg")
