@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "vipro/core/stop.hpp"
+
 namespace vipro::analysis::detail {
 
 namespace {
@@ -39,6 +41,9 @@ bool aberth(std::vector<cd>& roots, const std::function<cd(cd)>& derivative_rati
   std::vector<double> last_step(n, std::numeric_limits<double>::infinity());
   std::vector<int> stalls(n, 0);
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    // a sweep of a large lifted system takes milliseconds, its hundred sweeps seconds: the one place
+    // where a Ctrl-C from Python (vipro.analyze) is seen in time
+    stop::throw_if_requested();
     const double cutoff = matters * third_largest(roots);
     bool all = true;
     for (std::size_t i = 0; i < n; ++i) {

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "vipro/core/stop.hpp"
+
 #include "delay_system.hpp"
 #include "lifted_modes.hpp"
 #include "period.hpp"
@@ -75,6 +77,7 @@ SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<c
   const std::int32_t n = sys.agents;
   std::vector<Term> terms;
   for (const detail::Root& r : detail::lifted_roots(sys)) {
+    stop::throw_if_requested();  // a mode is an SVD of the agents' matrix; there are N(d+1) of them
     const detail::Mode m = detail::mode_of(sys, r.z, r.multiplicity, x0, dims);
     if (detail::consensus_only(m.v)) {  // moves every agent alike: not in δ, but it moves their common value
       if (std::abs(r.z - 1.0) > 1e-9) out.common_growth = std::max(out.common_growth, std::abs(r.z));
