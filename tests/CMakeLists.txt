@@ -44,6 +44,29 @@ target_compile_definitions(test_fuzz_replay PRIVATE VIPRO_FUZZ_REPLAY=1)
 vipro_test(test_io SOURCES io/test_manifest.cpp io/test_atomic_file.cpp io/test_output_reference.cpp LIBS vipro::files vipro_sweep
   nlohmann_json::nlohmann_json)
 
+# after every catch_discover_tests above: it labels the slow Catch2 cases. CTest would ignore a
+# name that matches no test, so each must be a TEST_CASE of its binary's sources.
+file(STRINGS slow_unit_tests.txt slow_unit_tests REGEX "^[^#]" ENCODING UTF-8)
+foreach(slow_test IN LISTS slow_unit_tests)
+  string(FIND "${slow_test}" ":" colon)  # binary:case
+  string(SUBSTRING "${slow_test}" 0 ${colon} slow_binary)
+  math(EXPR colon "${colon} + 1")
+  string(SUBSTRING "${slow_test}" ${colon} -1 slow_case)
+  get_target_property(slow_sources ${slow_binary} SOURCES)
+  set(slow_found FALSE)
+  foreach(source IN LISTS slow_sources)
+    file(READ ${source} text)
+    string(FIND "${text}" "TEST_CASE(\"${slow_case}\"" at)
+    if(at GREATER -1)
+      set(slow_found TRUE)
+    endif()
+  endforeach()
+  if(NOT slow_found)
+    message(FATAL_ERROR "tests/slow_unit_tests.txt: '${slow_test}' is no TEST_CASE of ${slow_binary}")
+  endif()
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/slow_unit_tests.cmake)
+
 add_subdirectory(cli)
 add_subdirectory(regression)
 add_subdirectory(package)
