@@ -68,9 +68,13 @@ vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
 vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
-# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
-vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
-  render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
+# the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only.
+# OSMesa is not linked but loaded (dlopen) when the first frame is drawn (render/gl_library.hpp):
+# its LLVM cost every process ~80 ms before main, frames or not; only its headers are used here.
+vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_library.cpp render/gl_canvas.cpp render/encode.cpp
+  render/ffmpeg_pipe.cpp render/compose.cpp render/plot.cpp PUBLIC vipro::figure
+  PRIVATE vipro::files PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(vipro_render PRIVATE ${osmesa_INCLUDE_DIRS})
 vipro_layer(io SOURCES io/writers.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 

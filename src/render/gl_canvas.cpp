@@ -1,12 +1,11 @@
-// The only file in vipro that talks to OpenGL / OSMesa.
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
-#include <GL/glcorearb.h>
+// The only file in vipro that talks to OpenGL / OSMesa (through gl_library.hpp: the library is
+// loaded when the first canvas is made).
 
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
+#include "gl_library.hpp"
 #include "vipro/render/draw.hpp"
 
 namespace vipro::render {
@@ -64,14 +63,15 @@ void main() {
 )";
 
 GLuint compile(GLenum type, const char* src) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
+  const GlLibrary& gl = gl_library();
+  GLuint s = gl.glCreateShader(type);
+  gl.glShaderSource(s, 1, &src, nullptr);
+  gl.glCompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  gl.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[1024];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    gl.glGetShaderInfoLog(s, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("render: shader does not compile: ") + log);
   }
   return s;
@@ -93,17 +93,18 @@ struct GlCanvas::Impl {
 
   void resize(std::int32_t w, std::int32_t h) {
     if (w == width && h == height) return;
+    const GlLibrary& gl = gl_library();
     width = w, height = h;
     auto storage = [&](GLuint& fbo, GLuint& rb, std::int32_t s) {
-      if (!fbo) glGenFramebuffers(1, &fbo), glGenRenderbuffers(1, &rb);
-      glBindRenderbuffer(GL_RENDERBUFFER, rb);
+      if (!fbo) gl.glGenFramebuffers(1, &fbo), gl.glGenRenderbuffers(1, &rb);
+      gl.glBindRenderbuffer(GL_RENDERBUFFER, rb);
       if (s > 0)
-        glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, w, h);
+        gl.glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, w, h);
       else
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+      if (gl.glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("render: the off-screen framebuffer is incomplete");
     };
     storage(draw_fbo, draw_rb, aa == Antialiasing::msaa ? samples : 0);
@@ -111,49 +112,51 @@ struct GlCanvas::Impl {
   }
 };
 
-GlCanvas::GlCanvas(Antialiasing aa, std::int32_t samples, const Font& font) : impl_(new Impl()) {
+GlCanvas::GlCanvas(Antialiasing aa, std::int32_t samples, const Font& font) : impl_(nullptr) {
+  const GlLibrary& gl = gl_library();  // first: if OSMesa is missing, nothing is allocated yet
+  impl_ = new Impl();
   Impl& g = *impl_;
   // reproducible images: always Mesa's CPU rasteriser, whatever the machine has
   setenv("GALLIUM_DRIVER", "llvmpipe", 1);
   const int attrs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                        OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
                        OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-  g.context = OSMesaCreateContextAttribs(attrs, nullptr);
+  g.context = gl.OSMesaCreateContextAttribs(attrs, nullptr);
   if (!g.context) {
     delete impl_;
     throw std::runtime_error("render: OSMesa cannot create an OpenGL 3.3 core context");
   }
-  if (!OSMesaMakeCurrent(g.context, g.dummy, GL_UNSIGNED_BYTE, 1, 1)) {
-    OSMesaDestroyContext(g.context);
+  if (!gl.OSMesaMakeCurrent(g.context, g.dummy, GL_UNSIGNED_BYTE, 1, 1)) {
+    gl.OSMesaDestroyContext(g.context);
     delete impl_;
     throw std::runtime_error("render: OSMesa cannot make its context current");
   }
   g.aa = aa;
   if (aa == Antialiasing::msaa) {
     GLint max_samples = 0;
-    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    gl.glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     g.samples = std::max(1, std::min(samples, static_cast<std::int32_t>(max_samples)));
   }
   samples_ = g.samples;
 
   const GLuint vs = compile(GL_VERTEX_SHADER, vertex_src), fs = compile(GL_FRAGMENT_SHADER, fragment_src);
-  g.program = glCreateProgram();
-  glAttachShader(g.program, vs);
-  glAttachShader(g.program, fs);
-  glLinkProgram(g.program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  g.u_viewport = glGetUniformLocation(g.program, "viewport");
-  g.u_aa = glGetUniformLocation(g.program, "shader_aa");
+  g.program = gl.glCreateProgram();
+  gl.glAttachShader(g.program, vs);
+  gl.glAttachShader(g.program, fs);
+  gl.glLinkProgram(g.program);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
+  g.u_viewport = gl.glGetUniformLocation(g.program, "viewport");
+  g.u_aa = gl.glGetUniformLocation(g.program, "shader_aa");
 
-  glGenVertexArrays(1, &g.vao);
-  glBindVertexArray(g.vao);
-  glGenBuffers(1, &g.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.glGenVertexArrays(1, &g.vao);
+  gl.glBindVertexArray(g.vao);
+  gl.glGenBuffers(1, &g.vbo);
+  gl.glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   const auto stride = static_cast<GLsizei>(sizeof(Vertex));
   auto attr = [&](GLuint index, GLint n, std::size_t offset_floats) {
-    glEnableVertexAttribArray(index);
-    glVertexAttribPointer(index, n, GL_FLOAT, GL_FALSE, stride,
+    gl.glEnableVertexAttribArray(index);
+    gl.glVertexAttribPointer(index, n, GL_FLOAT, GL_FALSE, stride,
                           reinterpret_cast<const void*>(offset_floats * sizeof(float)));
   };
   attr(0, 2, 0);
@@ -162,66 +165,69 @@ GlCanvas::GlCanvas(Antialiasing aa, std::int32_t samples, const Font& font) : im
   attr(3, 2, 8);
   attr(4, 1, 10);
 
-  glGenTextures(1, &g.atlas);
-  glBindTexture(GL_TEXTURE_2D, g.atlas);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.glGenTextures(1, &g.atlas);
+  gl.glBindTexture(GL_TEXTURE_2D, g.atlas);
+  gl.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const std::vector<std::uint8_t> blank(1, 0);
   const bool tt = font.has_truetype();
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, tt ? Font::atlas_size : 1, tt ? Font::atlas_size : 1, 0, GL_RED,
+  gl.glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, tt ? Font::atlas_size : 1, tt ? Font::atlas_size : 1, 0, GL_RED,
                GL_UNSIGNED_BYTE, tt ? font.atlas().data() : blank.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   if (aa == Antialiasing::msaa) {
     // the shapes' edges are decided in the fragment shader, so it must run per sample for the
     // samples to differ (plain MSAA only smooths triangle edges)
-    glEnable(GL_SAMPLE_SHADING);
-    glMinSampleShading(1.0f);
+    gl.glEnable(GL_SAMPLE_SHADING);
+    gl.glMinSampleShading(1.0f);
   }
-  glEnable(GL_BLEND);
+  gl.glEnable(GL_BLEND);
   // colour blends over; alpha stays 1 on the opaque background
-  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 }
 
 GlCanvas::~GlCanvas() {
-  if (impl_->context) OSMesaDestroyContext(impl_->context);
+  const GlLibrary& gl = gl_library();
+  if (impl_->context) gl.OSMesaDestroyContext(impl_->context);
   delete impl_;
 }
 
 void GlCanvas::draw(const DrawList& list, std::int32_t width, std::int32_t height, Rgb bg) {
+  const GlLibrary& gl = gl_library();
   Impl& g = *impl_;
-  OSMesaMakeCurrent(g.context, g.dummy, GL_UNSIGNED_BYTE, 1, 1);
+  gl.OSMesaMakeCurrent(g.context, g.dummy, GL_UNSIGNED_BYTE, 1, 1);
   g.resize(width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.draw_fbo);
-  glViewport(0, 0, width, height);
-  glClearColor(bg.r, bg.g, bg.b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glUseProgram(g.program);
-  glUniform2f(g.u_viewport, static_cast<float>(width), static_cast<float>(height));
-  glUniform1i(g.u_aa, g.aa == Antialiasing::shader ? 1 : 0);
-  glBindVertexArray(g.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.glBindFramebuffer(GL_FRAMEBUFFER, g.draw_fbo);
+  gl.glViewport(0, 0, width, height);
+  gl.glClearColor(bg.r, bg.g, bg.b, 1.0f);
+  gl.glClear(GL_COLOR_BUFFER_BIT);
+  gl.glUseProgram(g.program);
+  gl.glUniform2f(g.u_viewport, static_cast<float>(width), static_cast<float>(height));
+  gl.glUniform1i(g.u_aa, g.aa == Antialiasing::shader ? 1 : 0);
+  gl.glBindVertexArray(g.vao);
+  gl.glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   const std::size_t bytes = list.vertices().size() * sizeof(Vertex);
   if (bytes > g.vbo_bytes) {
     g.vbo_bytes = bytes * 2;
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.vbo_bytes), nullptr, GL_STREAM_DRAW);
+    gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.vbo_bytes), nullptr, GL_STREAM_DRAW);
   }
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), list.vertices().data());
-  glBindTexture(GL_TEXTURE_2D, g.atlas);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(list.vertices().size()));
+  gl.glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), list.vertices().data());
+  gl.glBindTexture(GL_TEXTURE_2D, g.atlas);
+  gl.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(list.vertices().size()));
   if (g.aa == Antialiasing::msaa) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.draw_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.read_fbo);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, g.draw_fbo);
+    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.read_fbo);
+    gl.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
 }
 
 void GlCanvas::read_rgb(std::vector<std::uint8_t>& out, bool top_first) {
+  const GlLibrary& gl = gl_library();
   Impl& g = *impl_;
   const auto row = static_cast<std::size_t>(g.width) * 3;
   out.resize(row * static_cast<std::size_t>(g.height));
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.aa == Antialiasing::msaa ? g.read_fbo : g.draw_fbo);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, g.width, g.height, GL_RGB, GL_UNSIGNED_BYTE, out.data());
+  gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, g.aa == Antialiasing::msaa ? g.read_fbo : g.draw_fbo);
+  gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.glReadPixels(0, 0, g.width, g.height, GL_RGB, GL_UNSIGNED_BYTE, out.data());
   if (top_first)  // GL's row 0 is the bottom one
     for (std::size_t y = 0; y < static_cast<std::size_t>(g.height) / 2; ++y)
       std::swap_ranges(out.begin() + static_cast<std::ptrdiff_t>(y * row),
