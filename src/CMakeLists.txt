@@ -23,7 +23,7 @@ endfunction()
 include(GNUInstallDirs)
 
 # pure: no I/O, no Box2D, no GL
-vipro_layer(core SOURCES core/graph.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
+vipro_layer(core SOURCES core/graph.cpp core/large_pages.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
   core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
   core/trigger_rules.cpp
   # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk

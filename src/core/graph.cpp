@@ -7,6 +7,7 @@
 #include "vipro/core/assert.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/core/stop.hpp"
+#include "large_pages.hpp"
 
 namespace vipro::core {
 
@@ -37,9 +38,12 @@ void require_agents(std::string_view what, std::int32_t n, std::int32_t least) {
 // list and no sort, so that a ring of 10^6 agents costs its two arrays and nothing more.
 template <class Row>
 std::pair<std::vector<std::int64_t>, std::vector<std::int32_t>> rows_of(std::int32_t n, std::int64_t links, Row row) {
-  std::vector<std::int64_t> offsets(static_cast<std::size_t>(n) + 1, 0);
+  // fresh buffers advised for huge pages before their first write (large_pages.hpp)
+  std::vector<std::int64_t> offsets;
+  reserve_on_huge_pages(offsets, static_cast<std::size_t>(n) + 1);
+  offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   std::vector<std::int32_t> neighbours;
-  neighbours.reserve(static_cast<std::size_t>(links));
+  reserve_on_huge_pages(neighbours, static_cast<std::size_t>(links));
   auto push = [&](std::int32_t j) { neighbours.push_back(j); };
   for (std::int32_t i = 0; i < n; ++i) {
     row(i, push);
@@ -81,8 +85,9 @@ Graph::Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology ki
 }
 
 Graph::Graph(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours, Topology kind)
-    : offsets_(std::move(offsets)), neighbours_(std::move(neighbours)), weights_(neighbours_.size(), 1.0),
-      topology_(kind) {
+    : offsets_(std::move(offsets)), neighbours_(std::move(neighbours)), topology_(kind) {
+  reserve_on_huge_pages(weights_, neighbours_.size());
+  weights_.assign(neighbours_.size(), 1.0);
   check_rows();
 }
 
