@@ -13,6 +13,7 @@
 #include "agent_gains.hpp"
 #include "broadcasts.hpp"
 #include "row_range.hpp"
+#include "vipro/core/large_pages.hpp"
 #include "vipro/core/trigger_rules.hpp"
 
 namespace vipro::core {
@@ -148,6 +149,7 @@ Consensus::Consensus(ConsensusDef def) : def_(std::move(def)) {
       def_.initial[at] = def_.protocol.reference.at(0, static_cast<std::int32_t>(c));
       if (second) def_.initial_velocity[at] = def_.protocol.reference_velocity(0, static_cast<std::int32_t>(c));
     }
+  reserve_on_huge_pages(initial_by_coordinate_, def_.initial.size() * static_cast<std::size_t>(def_.protocol.order()));
   initial_by_coordinate_.resize(def_.initial.size() * static_cast<std::size_t>(def_.protocol.order()));
   const std::size_t block = def_.initial.size();  // v(0) follows x(0)
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i)

@@ -7,7 +7,7 @@
 #include "vipro/core/assert.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/core/stop.hpp"
-#include "large_pages.hpp"
+#include "vipro/core/large_pages.hpp"
 
 namespace vipro::core {
 

@@ -10,6 +10,7 @@
 #include "names.hpp"
 #include "sections.hpp"
 #include "values.hpp"
+#include "vipro/core/large_pages.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/physics/shape_limits.hpp"
 #include "vipro/scene/scene.hpp"
@@ -56,7 +57,9 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
   if (!(low < high)) init.fail(init.has("low") ? "low" : "high", "initial: low must be below high");
   if (!std::isfinite(high - low)) init.fail("high", "initial: high - low overflows a double");
   // numpy.random.RandomState(seed).uniform(low, high, (agents, dims)), row-major
-  std::vector<double> out(count);
+  std::vector<double> out;
+  core::reserve_on_huge_pages(out, count);  // 8 MB at 10^6 agents: 4 huge pages, not 2048 faults
+  out.resize(count);
   core::NumpyRandom rng(seed);
   rng.uniform(low, high, out);
   return out;
