@@ -19,7 +19,7 @@ add_library(vipro_swarm_peer STATIC swarm_peer.c)
 target_compile_options(vipro_swarm_peer PRIVATE -O3 -Wall -Wextra)
 add_executable(vipro_bench_run bench_whole_run.cpp bench_swarm.cpp)
 target_link_libraries(vipro_bench_run PRIVATE vipro::sim vipro::options vipro_swarm_peer benchmark::benchmark m)
-target_compile_definitions(vipro_bench_run PRIVATE VIPRO_BINARY="$<TARGET_FILE:vipro>")
+target_compile_definitions(vipro_bench_run PRIVATE VIPRO_BINARY="$<TARGET_FILE:vipro>" VIPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vipro_bench_run vipro)
 
 # the analysis: ρ per gain, dense against the Aberth continuation (the stability map's cost)

@@ -14,9 +14,6 @@
 // machine shared with other work the wall time measures the others too, the CPU time does not.
 // "Static" has a gain of 1e-9: the states move by 1e-10 m, so the links stay the same.
 #include <benchmark/benchmark.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <time.h>
 
 #include <cmath>
@@ -26,10 +23,10 @@
 #include <string>
 #include <vector>
 
+#include "run_process.hpp"
 #include "vipro/scene/scene.hpp"
 #include "vipro/sim/simulation.hpp"
 
-extern char** environ;
 extern "C" double swarm_peer_run(int n, int steps, int delay, double gain, double scale, double range, double low,
                                  double high, std::uint64_t seed);
 
@@ -52,23 +49,7 @@ std::string swarm_scene(std::int64_t agents, std::int64_t steps, bool moving) {
          std::to_string(swarm_scale(agents)) + "\n[render]\nenabled = false\n[output]\nstates = false\nrobots = false\n";
 }
 
-// vipro (or VIPRO_BENCH_BINARY, another build to compare with) with these arguments, as a process;
-// adds its CPU seconds to cpu_s
-bool run_vipro(std::vector<std::string> args, double& cpu_s) {
-  const char* other = std::getenv("VIPRO_BENCH_BINARY");
-  args.insert(args.begin(), other ? other : VIPRO_BINARY);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return false;
-  int status = 0;
-  rusage used{};
-  wait4(pid, &status, 0, &used);
-  cpu_s += static_cast<double>(used.ru_utime.tv_sec + used.ru_stime.tv_sec) +
-           1e-6 * static_cast<double>(used.ru_utime.tv_usec + used.ru_stime.tv_usec);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
+using bench::run_vipro;
 
 constexpr std::int64_t process_steps = 40;
 

@@ -5,10 +5,10 @@
 //   build/release/tools/bench/vipro_bench_run --benchmark_repetitions=5 --benchmark_report_aggregates_only
 //
 // BM_WholeRunProcess starts the vipro binary (fork and exec, wait) and times it as a whole;
-// BM_PlainLoopRun allocates the history, draws x(0) and runs the plain loop, all inside the timing.
+// BM_PlainLoopRun allocates the history, draws x(0) and runs the plain loop, all inside the timing;
+// BM_PaperSweepProcess times `vipro sweep` of 10 000 paper runs as a process. The process cases
+// report cpu_s too (user + system of the process, run_process.hpp).
 #include <benchmark/benchmark.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -17,45 +17,49 @@
 #include <string>
 #include <vector>
 
+#include "run_process.hpp"
 #include "vipro/core/rng.hpp"
 
-extern char** environ;
-
 namespace {
+
+using vipro::bench::run_vipro;
 
 constexpr std::size_t agents = 1'000'000, delay = 70, steps = 1000;
 
 void BM_WholeRunProcess(benchmark::State& st) {
   const std::string out = (std::filesystem::temp_directory_path() / "vipro_bench_whole_run").string();
-  // VIPRO_BENCH_BINARY: another vipro to time, for a before/after comparison in one run
-  const char* other = std::getenv("VIPRO_BENCH_BINARY");
-  std::vector<std::string> args = {other ? other : VIPRO_BINARY, "run", "--quiet", "--no-render",
-                                   "--set", "network.agents=" + std::to_string(agents),
-                                   "--set", "network.delay=" + std::to_string(delay),
-                                   "--set", "gain.mode=\"constant\"",
-                                   "--set", "steps=" + std::to_string(steps),
-                                   "--set", "physics.enabled=false",
-                                   "--set", "output.states=false",
-                                   "--set", "output.robots=false",
-                                   "--out", out};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  for (auto _ : st) {
-    pid_t pid = 0;
-    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
-      st.SkipWithError("cannot start vipro");
-      break;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  double cpu_s = 0.0;
+  for (auto _ : st)
+    if (!run_vipro({"run", "--quiet", "--no-render", "--set", "network.agents=" + std::to_string(agents), "--set",
+                    "network.delay=" + std::to_string(delay), "--set", "gain.mode=\"constant\"", "--set",
+                    "steps=" + std::to_string(steps), "--set", "physics.enabled=false", "--set", "output.states=false",
+                    "--set", "output.robots=false", "--out", out},
+                   cpu_s)) {
       st.SkipWithError("vipro run failed");
       break;
     }
-  }
   std::filesystem::remove_all(out);
+  st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(agents * steps));
+}
+
+// The paper sweep as a user runs it: `vipro sweep` of the d = 50 scene over 10 000 seeds (10 000
+// runs of 2000 steps on every core), the CSV and its summary written; start-up included.
+void BM_PaperSweepProcess(benchmark::State& st) {
+  const auto dir = std::filesystem::temp_directory_path() / "vipro_bench_paper_sweep";
+  double cpu_s = 0.0;
+  for (auto _ : st) {
+    std::filesystem::remove_all(dir);  // each iteration a fresh sweep, not a finished one
+    if (!run_vipro({"sweep", VIPRO_SOURCE_DIR "/scenes/paper/04-constant-d50.toml", "--vary", "seed=0:9999", "--out",
+                    (dir / "sweep.csv").string()},
+                   cpu_s)) {
+      st.SkipWithError("vipro sweep failed");
+      break;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
+  st.SetItemsProcessed(st.iterations() * 10000);  // runs
 }
 
 // The yardstick: what a plain program does. x(0) kept apart, d + 1 rows, the neighbour update
@@ -101,4 +105,5 @@ void BM_PlainLoopRun(benchmark::State& st) {
 
 BENCHMARK(BM_WholeRunProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_PlainLoopRun)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_PaperSweepProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK_MAIN();
