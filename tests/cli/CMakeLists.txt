@@ -389,6 +389,11 @@ add_test(NAME "cli: the README's first command builds the app preset"
 add_test(NAME "cli: a sweep's row for a seed is the run of that seed alone"
   COMMAND sh -c "d='${cli_work}/seed-order'; rm -rf \"$d\"; mkdir -p \"$d\" && cd '${PROJECT_SOURCE_DIR}' && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=1,2 --jobs 1 --out \"$d/both.csv\" >/dev/null 2>&1 && '$<TARGET_FILE:vipro>' sweep scenes/examples/lossy-links.toml --vary seed=2 --jobs 1 --out \"$d/two.csv\" >/dev/null 2>&1 && test \"$(sed -n 3p \"$d/both.csv\" | cut -d, -f2-)\" = \"$(sed -n 2p \"$d/two.csv\" | cut -d, -f2-)\"")
 
+# start-up: libOSMesa (and the LLVM it brings, 71 ms of CPU before main) is loaded when the first
+# frame is drawn, never linked; the frames tests above draw through that loading
+add_test(NAME "cli: vipro does not link libOSMesa: it loads it when a frame is drawn"
+  COMMAND sh -c "n=\$(readelf -d '$<TARGET_FILE:vipro>') && echo \"\$n\" | grep -q 'NEEDED.*libc\\.so' && ! echo \"\$n\" | grep -qi 'osmesa\\|libLLVM'")
+
 # the tests that take more than about ten seconds on a loaded 2-core machine: `ctest -LE slow`
 # (the `fast` test preset) leaves them out of the edit-build-test loop
 foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"
