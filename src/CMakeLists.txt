@@ -47,7 +47,7 @@ vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp ana
   analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/read_protocol.cpp
-  scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
+  scene/read_sections.cpp scene/read_world.cpp scene/read_robot_tables.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks
 # (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
@@ -60,7 +60,7 @@ vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipr
 # the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp PUBLIC vipro::physics)
-vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp
+vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/clearance.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp
   sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
 # atomic output files, the output folder's transaction and its manifest: the base of io, shared
 # with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)

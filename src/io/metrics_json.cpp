@@ -163,6 +163,26 @@ const std::vector<Row>& rows() {
      [](const Run& r) -> json { return phys(r).max_wheel_force; }},
     {{"physics.path_length", T::array, m, "the distance each robot drove, per robot", with_robots},
      [](const Run& r) -> json { return phys(r).path_length; }},
+    {{"physics.arrival_time", T::array, "s", "per robot: from when it stayed at its target (its last [[robot]] goal) to "
+      "the end; null for a robot not at its target at the end", with_robots},
+     [](const Run& r) -> json {
+       json a = json::array();
+       for (const auto& t : phys(r).arrival_time) a.push_back(value_or_null(t));
+       return a;
+     }},
+    {{"physics.all_arrived", T::boolean, "", "every robot at its target at the end", with_robots},
+     [](const Run& r) -> json { return phys(r).all_arrived(); }},
+    {{"physics.settling_time", T::number, "s", "the last robot's arrival time; null when one never arrived", with_robots},
+     [](const Run& r) -> json { return value_or_null(phys(r).settling_time()); }},
+    {{"physics.min_robot_distance", T::number, m, "the smallest distance between two robots' centres over the rows; "
+      "null for one robot", with_robots},
+     [](const Run& r) -> json { return finite_or_null(phys(r).min_robot_distance); }},
+    {{"physics.min_robot_clearance", T::number, m, "that minus the chassis' bounding diameter (the box's diagonal, the "
+      "disc's diameter): below 0, two robots' bounding discs overlapped", with_robots},
+     [](const Run& r) -> json { return finite_or_null(phys(r).min_robot_clearance); }},
+    {{"physics.min_wall_clearance", T::number, m, "the smallest distance from a robot's centre to a wall or obstacle "
+      "over the rows, minus the chassis' reach (half its bounding diameter)", with_robots},
+     [](const Run& r) -> json { return finite_or_null(phys(r).min_wall_clearance); }},
     {{"physics.verdict", T::text, "", "where the robots ended: `settled`, `not at target` or `stuck at the end`",
       with_robots},
      [](const Run& r) -> json { return std::string(metrics::to_string(phys(r).verdict)); }},

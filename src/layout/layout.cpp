@@ -31,11 +31,13 @@ struct Closest {
   double distance = std::numeric_limits<double>::infinity();
 };
 
-Closest closest_slots(const TargetMap& map) {
+// only robots that hold formation targets: a robot with [[robot]] goals drives to them instead
+Closest closest_slots(const RobotsDef& robots, const TargetMap& map) {
   Closest c;
   const std::int32_t n = map.robots();
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t j = i + 1; j < n; ++j) {
+      if (robots.has_goals(i) || robots.has_goals(j)) continue;
       const Vec2 a = map.offset(i), b = map.offset(j);
       const double d = std::hypot(a.x - b.x, a.y - b.y);
       if (d < c.distance) c = {i, j, d};
@@ -45,7 +47,7 @@ Closest closest_slots(const TargetMap& map) {
 
 void check_slots(const RobotsDef& robots, const TargetMap& map, std::vector<std::string>& warnings) {
   if (map.robots() < 2 || map.robots() > max_pairwise) return;
-  const Closest c = closest_slots(map);
+  const Closest c = closest_slots(robots, map);
   if (robots.mapping == Mapping::lanes) {
     const double across = robots.shape == Shape::disc ? 2.0 * robots.radius : robots.width;
     if (robots.lane_spacing < across)
@@ -55,7 +57,7 @@ void check_slots(const RobotsDef& robots, const TargetMap& map, std::vector<std:
     return;
   }
   const double size = 2.0 * body_reach(robots);
-  if (c.distance < size)
+  if (c.i >= 0 && c.distance < size)
     warnings.push_back(format("robots %d and %d are sent to formation slots %.4g m apart, below the chassis' size "
                               "%.4g m (%s): where the robots meet their footprints overlap, so they cannot all reach "
                               "their targets; raise robots.formation_spacing or choose another formation",
@@ -85,14 +87,84 @@ void check_starts(std::span<const Vec2> starts, const RobotsDef& robots, std::ve
   };
   std::int32_t pairs = 0;
   std::size_t a = 0, b = 0;
+  auto placed = [&](std::size_t i) { return robots.plan(static_cast<std::int32_t>(i)) && robots.plans[i].start; };
   for (std::size_t i = 0; i < starts.size(); ++i)
-    for (std::size_t j = i + 1; j < starts.size(); ++j)
-      if (overlap(starts[i], starts[j]) && pairs++ == 0) a = i, b = j;
+    for (std::size_t j = i + 1; j < starts.size(); ++j)  // a [[robot]] start overlapping is an error (check_plans)
+      if (!placed(i) && !placed(j) && overlap(starts[i], starts[j]) && pairs++ == 0) a = i, b = j;
   if (pairs > 0)
     warnings.push_back(format("%d pairs of robots start on top of each other (robots %zu and %zu first, %.3g m "
                               "apart): Box2D pushes them apart at the start, a contact each; spread the initial "
                               "states or raise robots.scale",
                               pairs, a, b, std::hypot(starts[a].x - starts[b].x, starts[a].y - starts[b].y)));
+}
+
+bool outside(const Arena& arena, Vec2 p, double reach) {
+  return p.x - reach < arena.min_x || p.x + reach > arena.max_x || p.y - reach < arena.min_y || p.y + reach > arena.max_y;
+}
+
+// the first obstacle closer to p than the robot's reach, or -1
+std::int32_t obstacle_at(const PhysicsDef& physics, Vec2 p, double reach, double& gap) {
+  for (std::size_t q = 0; q < physics.obstacles.size(); ++q)
+    if ((gap = distance_to(physics.obstacles[q], p)) < reach) return static_cast<std::int32_t>(q);
+  return -1;
+}
+
+// a [[robot]] start whose centre lies closer than the chassis' bounding diameter to another robot's
+// start (whichever way the two face): pairs found along x sorted, so thousands of robots stay cheap
+void check_start_overlaps(const RobotsDef& robots, std::span<const Vec2> starts, LayoutReport& r) {
+  const double diameter = 2.0 * body_reach(robots);
+  std::vector<std::size_t> order(starts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return starts[a].x < starts[b].x || (starts[a].x == starts[b].x && a < b);
+  });
+  auto placed = [&](std::size_t i) { return i < robots.plans.size() && robots.plans[i].start.has_value(); };
+  std::size_t best_i = 0, best_j = 0;
+  bool found = false;
+  for (std::size_t a = 0; a < order.size(); ++a)
+    for (std::size_t b = a + 1; b < order.size() && starts[order[b]].x - starts[order[a]].x < diameter; ++b) {
+      const std::size_t i = std::max(order[a], order[b]), j = std::min(order[a], order[b]);
+      if (!placed(i) && !placed(j)) continue;  // two starts of the consensus: a warning (check_starts)
+      const std::size_t at = placed(i) ? i : j, other = at == i ? j : i;
+      if (std::hypot(starts[i].x - starts[j].x, starts[i].y - starts[j].y) >= diameter) continue;
+      if (!found || at < best_i || (at == best_i && other < best_j)) best_i = at, best_j = other, found = true;
+    }
+  if (!found) return;
+  const Vec2 a = starts[best_i], b = starts[best_j];
+  r.robot = static_cast<std::int32_t>(best_i), r.robot_key = "start", r.goal_index = -1;
+  r.error = format("robot %zu starts at (%.4g, %.4g) m, %.4g m from robot %zu's start (%.4g, %.4g), closer than the "
+                   "chassis' bounding diameter %.4g m: their bodies may overlap",
+                   best_i, a.x, a.y, std::hypot(a.x - b.x, a.y - b.y), best_j, b.x, b.y, diameter);
+}
+
+// [[robot]] starts and goals: inside the walls, off the obstacles, and no start overlapping another
+// robot's (centres closer than the chassis' bounding diameter, whichever way they face)
+void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena& arena, std::span<const Vec2> starts,
+                 LayoutReport& r) {
+  const double reach = body_reach(robots);
+  auto fail = [&](std::int32_t i, const char* key, std::int32_t goal, std::string message) {
+    r.robot = i, r.robot_key = key, r.goal_index = goal, r.error = std::move(message);
+  };
+  auto check_point = [&](std::int32_t i, const char* key, std::int32_t goal, Vec2 p) {
+    const std::string what = goal < 0 ? std::string(key) : format("goal %d", goal);  // goal: `goal` or `goals`' entry
+    double gap = 0.0;
+    if (outside(arena, p, reach)) {
+      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is outside or across the walls of the arena (x %.4g .. %.4g, "
+                                "y %.4g .. %.4g; a robot reaches %.4g m from its centre)",
+                                i, what.c_str(), p.x, p.y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach));
+    } else if (const std::int32_t q = obstacle_at(physics, p, reach, gap); q >= 0) {
+      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is %.4g m from obstacle %d, less than its reach %.4g m: "
+                                "inside or against the obstacle", i, what.c_str(), p.x, p.y, gap, q, reach));
+    }
+    return r.robot >= 0;
+  };
+  for (std::int32_t i = 0; i < static_cast<std::int32_t>(robots.plans.size()); ++i) {
+    const RobotPlan& p = robots.plans[static_cast<std::size_t>(i)];
+    if (p.start && check_point(i, "start", -1, *p.start)) return;
+    for (std::size_t g = 0; g < p.goals.size(); ++g)
+      if (check_point(i, "goals", static_cast<std::int32_t>(g), p.goals[g])) return;
+  }
+  check_start_overlaps(robots, starts, r);
 }
 
 }  // namespace
@@ -131,6 +203,9 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
       r.error = "physics." + std::string(key) + ": a wall of the arena: " + p;
       return r;
     }
+
+  check_plans(physics, robots, arena, starts, r);  // first: its errors are at the [[robot]] table's own keys
+  if (!r.error.empty()) return r;
 
   // a start inside or beyond a wall: Box2D would push the robot out through the wall
   for (std::int32_t i = 0; i < agents; ++i) {
@@ -180,6 +255,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   const Range rx = range_of(xs), ry = range_of(ys);
   std::int32_t outside = 0, first = -1;
   for (std::int32_t i = 0; i < agents; ++i) {
+    if (robots.has_goals(i)) continue;  // it drives to its goals, checked above
     const Vec2 lo = map.target(i, rx.lo, ry.lo), hi = map.target(i, rx.hi, ry.hi);
     const bool out = std::min(lo.x, hi.x) - reach < arena.min_x || std::max(lo.x, hi.x) + reach > arena.max_x ||
                      (two_d && (std::min(lo.y, hi.y) - reach < arena.min_y || std::max(lo.y, hi.y) + reach > arena.max_y));

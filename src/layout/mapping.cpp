@@ -54,6 +54,7 @@ void TargetMap::assign(std::vector<std::int32_t> slot_of) {
 
 std::vector<Vec2> TargetMap::arena_points(std::span<const Vec2> starts) const {
   std::vector<Vec2> points(starts.begin(), starts.end());
+  for (const RobotPlan& p : def_.plans) points.insert(points.end(), p.goals.begin(), p.goals.end());
   if (def_.mapping != Mapping::plane || def_.assignment != Assignment::optimal || starts.empty()) return points;
   Vec2 mean;
   for (const Vec2& s : starts) mean.x += s.x, mean.y += s.y;
@@ -63,6 +64,7 @@ std::vector<Vec2> TargetMap::arena_points(std::span<const Vec2> starts) const {
 }
 
 Vec2 TargetMap::start(std::int32_t i, double x, double y) const {
+  if (const RobotPlan* p = def_.plan(i); p && p->start) return *p->start;
   if (def_.mapping == Mapping::plane && def_.assignment == Assignment::optimal) return point(x, y);
   return target(i, x, y);
 }

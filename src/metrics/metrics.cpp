@@ -111,6 +111,25 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
       out.push_back({"max_collisions", "collisions <= " + std::to_string(*e.max_collisions),
                      p ? std::to_string(c) + " collisions" : none, p && c <= *e.max_collisions});
     }
+    if (e.max_robot_contacts)
+      out.push_back({"max_robot_contacts", "robot contacts <= " + std::to_string(*e.max_robot_contacts),
+                     std::to_string(p->robot_contacts) + " robot contacts", p->robot_contacts <= *e.max_robot_contacts});
+    if (e.max_wall_contacts)
+      out.push_back({"max_wall_contacts", "wall contacts <= " + std::to_string(*e.max_wall_contacts),
+                     std::to_string(p->wall_contacts) + " wall contacts", p->wall_contacts <= *e.max_wall_contacts});
+    if (e.all_arrived) {
+      std::int64_t away = 0;
+      for (const auto& t : p->arrival_time) away += !t;
+      out.push_back({"all_arrived", "all_arrived = " + yes_no(*e.all_arrived),
+                     away ? std::to_string(away) + " of " + std::to_string(p->arrival_time.size()) + " robots not at their targets"
+                          : "every robot at its target, the last from " + number(p->settling_time().value_or(0.0)) + " s",
+                     p->all_arrived() == *e.all_arrived});
+    }
+    if (e.min_clearance_above)
+      out.push_back({"min_clearance_above", "clearance > " + number(*e.min_clearance_above) + " m",
+                     "clearance " + number(p->min_clearance()) + " m (robots " + number(p->min_robot_clearance) +
+                         ", walls " + number(p->min_wall_clearance) + ")",
+                     p->min_clearance() > *e.min_clearance_above});
     if (e.tracking_max_below)
       out.push_back({"tracking_max_below", "tracking error < " + number(*e.tracking_max_below) + " m",
                      p ? "tracking error " + number(p->tracking_max) + " m" : none,

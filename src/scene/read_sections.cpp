@@ -117,6 +117,10 @@ metrics::ExpectDef read_expect(Section& e, std::int64_t steps) {
   d.physical_within = e.optional_integer("physical_within", 0, steps);
   d.physical_settled = e.optional_boolean("physical_settled");
   d.max_collisions = e.optional_integer("max_collisions", 0, std::numeric_limits<std::int64_t>::max());
+  d.max_robot_contacts = e.optional_integer("max_robot_contacts", 0, std::numeric_limits<std::int64_t>::max());
+  d.max_wall_contacts = e.optional_integer("max_wall_contacts", 0, std::numeric_limits<std::int64_t>::max());
+  d.all_arrived = e.optional_boolean("all_arrived");
+  d.min_clearance_above = e.optional_number("min_clearance_above", -1e6, 1e6);
   d.tracking_max_below = e.optional_number("tracking_max_below", 0.0, 1e300);
   d.physical_verdict = choose_optional(e, "physical_verdict", physical_verdicts);
   d.stays_connected = e.optional_boolean("stays_connected");

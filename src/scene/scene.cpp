@@ -109,6 +109,15 @@ std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
   return warnings;
 }
 
+// a layout error about a [[robot]] table: at the key it names (the goals' entry), or the table
+[[noreturn]] void fail_at_plan(const toml::table& t, const physics::LayoutReport& layout, const detail::Origin& origin) {
+  const toml::node* at = t.get(layout.robot_key);
+  if (layout.robot_key == "goals" && t.get("goal")) at = t.get("goal");
+  else if (at && at->is_array() && layout.goal_index >= 0 && static_cast<std::size_t>(layout.goal_index) < at->as_array()->size())
+    at = at->as_array()->get(static_cast<std::size_t>(layout.goal_index));
+  detail::fail_at(at ? *at : static_cast<const toml::node&>(t), origin, layout.error);
+}
+
 Model build(const toml::table& root, const std::string& file, std::string default_name,
             const std::vector<std::string>& override_args) {
   detail::Overrides overrides(override_args);
@@ -170,7 +179,9 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   physics.obstacles = read_obstacles(top, obstacle_where);
   read_map(phys, physics);
   physics.sensing = read_sensing(sens, seed, physics.enabled);
-  const physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics);
+  physics::RobotsDef robots = read_robots(rob, network.dimensions, network.agents, physics);
+  std::vector<const toml::table*> robot_where;  // robot i's [[robot]] table, or nullptr
+  robots.plans = read_robot_tables(top, network.agents, physics, robots, robot_where);
   const render::RenderDef render = read_render(ren);
   const io::OutputDef output = read_output(outp);
 
@@ -187,6 +198,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t c = 0; c < dims; ++c) x0[c * n + i] = def.initial[i * dims + c];
     physics::LayoutReport layout = physics::check_layout(physics, robots, network.agents, x0);
+    if (!layout.error.empty() && layout.robot >= 0 && robot_where[static_cast<std::size_t>(layout.robot)])
+      fail_at_plan(*robot_where[static_cast<std::size_t>(layout.robot)], layout, origin);
     if (!layout.error.empty() && layout.obstacle >= 0) {
       if (static_cast<std::size_t>(layout.obstacle) < obstacle_where.size())
         detail::fail_at(obstacle_where[static_cast<std::size_t>(layout.obstacle)], origin, layout.error);

@@ -42,6 +42,10 @@ void schedule_masks(NetworkParse& out);
 // whose occupied cells become merged boxes appended to the physics' obstacles
 std::vector<physics::Obstacle> read_obstacles(Section& top, std::vector<toml::source_region>& where);
 void read_map(Section& phys, physics::PhysicsDef& d);
+// [[robot]] tables (read_robot_tables.cpp): one plan per robot (none without tables); where[i] is
+// robot i's table (nullptr without one), for the layout's errors at its keys
+std::vector<physics::RobotPlan> read_robot_tables(Section& top, std::int32_t agents, const physics::PhysicsDef& physics,
+                                                  const physics::RobotsDef& robots, std::vector<const toml::table*>& where);
 // [sensing]: measurement and actuation noise (needs the robots when any of it is on)
 physics::SensingDef read_sensing(Section& s, std::uint32_t seed, bool physics_enabled);
 

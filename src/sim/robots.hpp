@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "clearance.hpp"
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/navigation/assignment.hpp"
 #include "vipro/navigation/navigator.hpp"
@@ -31,17 +32,23 @@ class Robots {
         positions_(static_cast<std::size_t>(m.consensus.agents()) * static_cast<std::size_t>(m.consensus.dimensions())),
         tracker_(consensus_threshold + 2.0 * m.robots.position_tolerance / m.robots.scale),
         arrival_(m.consensus.agents(), m.robots.at_target(), m.robots.stuck_time),
-        tracking_(static_cast<std::size_t>(m.consensus.agents())) {
+        tracking_(static_cast<std::size_t>(m.consensus.agents())),
+        goal_(static_cast<std::size_t>(m.consensus.agents()), 0),
+        arrived_since_(static_cast<std::size_t>(m.consensus.agents())) {
     const std::int32_t n = m.consensus.agents();
     const bool two_d = m.consensus.dimensions() == 2;
     std::vector<physics::Vec2> starts;
     for (std::int32_t i = 0; i < n; ++i)
       starts.push_back(map_.start(i, m.consensus.initial(0)[static_cast<std::size_t>(i)],
                                   two_d ? m.consensus.initial(1)[static_cast<std::size_t>(i)] : 0.0));
-    std::vector<physics::Pose> poses;  // facing +x
-    for (const physics::Vec2& p : starts) poses.push_back({p.x, p.y, 0.0});
+    std::vector<physics::Pose> poses;  // facing +x, or their [[robot]] heading
+    for (std::int32_t i = 0; i < n; ++i) {
+      const physics::Vec2 p = starts[static_cast<std::size_t>(i)];
+      poses.push_back({p.x, p.y, m.robots.plan(i) ? m.robots.plan(i)->heading : 0.0});
+    }
     const physics::Arena arena = physics::fit_arena(m.physics, m.robots, map_.arena_points(starts));
     world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, arena, pick_controller(arena));
+    clearance_.emplace(m.physics, m.robots, arena);
     if (m.robots.assignment == physics::Assignment::optimal) assign(means(m.consensus, nullptr));
   }
 
@@ -66,7 +73,9 @@ class Robots {
       const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
       arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y);
       tracking_[static_cast<std::size_t>(i)] = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
+      observe_goal(i, t, r.pose, tracking_[static_cast<std::size_t>(i)]);
     }
+    clearance_->observe(world_->samples());
     if (k == 0) return;  // tracking_rms and tracking_max are over rows k >= 1
     for (double e : tracking_) {
       sum_sq_ += e * e;
@@ -90,12 +99,20 @@ class Robots {
     auto y = two_d ? state.x(1) : state.x(0);
     for (std::int32_t i = 0; i < n; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      world_->set_target(i, held_targets_.empty() || !held_targets_[u] ? map_.target(i, x[u], two_d ? y[u] : 0.0)
-                                                                       : *held_targets_[u]);
+      const bool held = !held_targets_.empty() && held_targets_[u];
+      world_->set_target(i, held                          ? *held_targets_[u]
+                            : model_.robots.has_goals(i) ? model_.robots.plans[u].goals[goal_[u]]
+                                                         : map_.target(i, x[u], two_d ? y[u] : 0.0));
     }
     world_->advance();
     if (model_.physics.coupling == physics::Coupling::feedback) {
       measure(true);  // the protocol: what the robots' sensors say
+      for (std::int32_t i = 0; i < n; ++i)  // a robot with goals is not coupled: its state runs on as it is
+        if (model_.robots.has_goals(i)) {
+          const auto u = static_cast<std::size_t>(i);
+          positions_[u] = x[u];
+          if (two_d) positions_[static_cast<std::size_t>(n) + u] = y[u];
+        }
       core::overwrite_current(model_.consensus, state, positions_);
     }
   }
@@ -115,6 +132,10 @@ class Robots {
     p.wall_contacts = st.wall_contacts;
     p.max_wheel_force = st.max_wheel_force;
     p.path_length = st.path_length;
+    p.arrival_time = arrived_since_;
+    p.min_robot_distance = clearance_->min_robot_distance();
+    p.min_robot_clearance = clearance_->min_robot_clearance();
+    p.min_wall_clearance = clearance_->min_wall_clearance();
     p.robot_time = world_->time();
     p.verdict = metrics::physical_verdict(arrival_);
     p.at_target = arrival_.at_target();
@@ -125,6 +146,7 @@ class Robots {
     if (ended_early) {
       p.not_at_target.clear();
       for (std::int32_t i = 0; i < model_.consensus.agents(); ++i) p.not_at_target.push_back(i);
+      p.arrival_time.assign(p.arrival_time.size(), std::nullopt);
       if (p.verdict == metrics::PhysicalVerdict::settled) p.verdict = metrics::PhysicalVerdict::not_at_target;
     }
     p.final_distance.assign(arrival_.distance().begin(), arrival_.distance().end());
@@ -136,6 +158,25 @@ class Robots {
   }
 
  private:
+  // a robot with goals moves on to the next once at its current one; a robot's arrival is the first
+  // row of the last stretch it spent at its (last) target, none while it is away
+  // (a goal is judged by itself: before the first advance() the world's target is the start)
+  void observe_goal(std::int32_t i, double t, const physics::Pose& pose, double distance) {
+    const auto u = static_cast<std::size_t>(i);
+    if (model_.robots.has_goals(i) && (held_targets_.empty() || !held_targets_[u])) {
+      const physics::Vec2 g = model_.robots.plans[u].goals[goal_[u]];
+      distance = std::hypot(pose.x - g.x, pose.y - g.y);
+    }
+    const bool at = distance <= model_.robots.at_target();
+    if (model_.robots.has_goals(i) && goal_[u] + 1 < model_.robots.plans[u].goals.size()) {
+      if (at) ++goal_[u];  // driven to the next from the next advance()
+      arrived_since_[u].reset();
+      return;
+    }
+    if (!at) arrived_since_[u].reset();
+    else if (!arrived_since_[u]) arrived_since_[u] = t;
+  }
+
   // the scene's controller: the go-to law alone, or the navigator (kept in navigator_ for its stats)
   std::unique_ptr<physics::Controller> pick_controller(const physics::Arena& arena) {
     if (model_.robots.controller == physics::ControllerKind::direct) return std::make_unique<physics::DirectController>(model_.robots);
@@ -196,6 +237,9 @@ class Robots {
   std::int64_t samples_ = 0;
   double spread_ = 0.0;            // the last observe(): the disagreement of the true positions
   std::vector<double> tracking_;   // the last observe(): |pose - target| of each robot, m (N)
+  std::vector<std::size_t> goal_;  // robot i's current [[robot]] goal (N)
+  std::vector<std::optional<double>> arrived_since_;  // s: since when robot i has been at its target (N)
+  std::optional<ClearanceWatch> clearance_;
 };
 
 }  // namespace vipro::sim::detail

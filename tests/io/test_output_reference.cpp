@@ -120,7 +120,8 @@ TEST_CASE("the headers read off the tables are the files' headers", "[io][docs]"
   CHECK(app::sweep::header({"seed"}, true, 2) ==
         "run,seed,converged,convergence_step,settled,settling_step,final_disagreement,consensus_value_x,"
         "consensus_value_y,drift,diverged,divergence_step,threshold,verdict,growth_rate,physical_convergence_step,"
-        "physical_settling_step,tracking_rms,tracking_max,collisions,physical_verdict,expected,expected_if_settled\n");
+        "physical_settling_step,tracking_rms,tracking_max,collisions,path_length,robot_settling_time,robot_contacts,"
+        "wall_contacts,min_clearance,physical_verdict,expected,expected_if_settled\n");
 }
 
 TEST_CASE("an axis label carries the column's unit", "[io][docs]") {

@@ -7,6 +7,7 @@
 //   settled:                 the smallest k with δ(j) <= τ for every j from k to the last step.
 // With delays δ oscillates, so the two can lie thousands of steps apart.
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -73,6 +74,13 @@ struct PhysicalSummary {
   std::int64_t wall_contacts = 0;    // collisions begun with the arena walls
   double max_wheel_force = 0.0;      // N
   std::vector<double> path_length;   // m per robot
+  // s per robot: the first row of the last stretch it spent at its target (its last [[robot]] goal),
+  // to the end; none when it was not at its target at the end
+  std::vector<std::optional<double>> arrival_time;
+  // over the rows: the smallest centre distance between two robots (infinite for one robot), that
+  // minus the chassis' bounding diameter, and the smallest centre distance to a wall or obstacle
+  // minus the chassis' reach (sim/clearance.hpp)
+  double min_robot_distance = 0.0, min_robot_clearance = 0.0, min_wall_clearance = 0.0;
   double robot_time = 0.0;           // s
   // where the robots ended (verdict.hpp, ArrivalTracker)
   PhysicalVerdict verdict = PhysicalVerdict::settled;
@@ -88,6 +96,23 @@ struct PhysicalSummary {
     std::int64_t avoiding = 0;      // robot-periods in which ORCA overrode the go-to law
   };
   std::optional<Navigation> navigation;
+
+  bool all_arrived() const {
+    for (const auto& t : arrival_time)
+      if (!t) return false;
+    return true;
+  }
+  // the last robot's arrival; none when one never arrived
+  std::optional<double> settling_time() const {
+    double last = 0.0;
+    for (const auto& t : arrival_time) {
+      if (!t) return std::nullopt;
+      last = std::fmax(last, *t);
+    }
+    return last;
+  }
+  // the smaller of the robots' and the walls' clearance, m
+  double min_clearance() const { return std::fmin(min_robot_clearance, min_wall_clearance); }
 };
 
 // What a per-link network did (metrics.json "network"): the age of information the agents used
@@ -209,6 +234,10 @@ struct ExpectDef {
   std::optional<std::int64_t> physical_within; // ... by this step
   std::optional<bool> physical_settled;
   std::optional<std::int64_t> max_collisions;  // robot-robot plus robot-wall contacts <= this
+  std::optional<std::int64_t> max_robot_contacts;  // robot-robot contacts <= this
+  std::optional<std::int64_t> max_wall_contacts;   // robot-wall contacts <= this
+  std::optional<bool> all_arrived;             // every robot at its target at the end (arrival_time)
+  std::optional<double> min_clearance_above;   // m: min_clearance (robots and walls) above this
   std::optional<double> tracking_max_below;    // m: the largest |robot - target| below this
   std::optional<PhysicalVerdict> physical_verdict;  // where the robots ended
   // the communication graph (needs network.radio or network.link_timeout)
@@ -223,7 +252,7 @@ struct ExpectDef {
 
   bool needs_physics() const {
     return physical_converged || physical_within || physical_settled || max_collisions || tracking_max_below ||
-           physical_verdict;
+           physical_verdict || max_robot_contacts || max_wall_contacts || all_arrived || min_clearance_above;
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Checks of where a scene puts its robots, run when the scene loads: a start outside the walls is
-// an error, slots on top of each other, targets that may leave the arena and a wheel servo that
+// an error, as are [[robot]] starts and goals outside the walls or inside an obstacle and [[robot]]
+// starts closer than the chassis' bounding diameter to another start; slots on top of each other, targets that may leave the arena and a wheel servo that
 // overshoots are warnings. Pure: no Box2D.
 
 #include <span>
@@ -16,6 +17,9 @@ struct LayoutReport {
   std::string error_key;  // the [physics] key the error belongs to: "arena_width" or "arena_height"; "start"
                           // for a start beyond ±1e6 m (the initial states' or robots.scale's)
   std::int32_t obstacle = -1;  // or the obstacle it belongs to (its index in physics.obstacles)
+  std::int32_t robot = -1;     // or the robot whose [[robot]] table it belongs to, at robot_key
+  std::string robot_key;       // "start", or "goals" for its goal goal_index (`goal` or an entry of `goals`)
+  std::int32_t goal_index = -1;
   std::vector<std::string> warnings;
 };
 

@@ -28,15 +28,16 @@ class TargetMap {
   Vec2 target(std::int32_t i, double x, double y) const;
   // the state a robot's measured position stands for (inverse of target)
   void to_state(std::int32_t i, const Pose& p, double& x, double& y) const;
-  // where robot i starts for the initial state (x, y)
+  // where robot i starts for the initial state (x, y), or its [[robot]] start
   Vec2 start(std::int32_t i, double x, double y) const;
   Vec2 offset(std::int32_t i) const { return slots_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])]; }
   // the formation's slots: offsets from the consensus point (or the lanes' offsets), metres
   std::span<const Vec2> slots() const { return slots_; }
   // the point of the plane the state (x, y) stands for, without a slot
   Vec2 point(double x, double y) const { return {def_.origin_x + def_.scale * x, def_.origin_y + def_.scale * y}; }
-  // the points the arena is fitted round (fit_arena): the starts, and with assignment = "optimal"
-  // the formation round the starts' mean as well, since the robots start off their slots
+  // the points the arena is fitted round (fit_arena): the starts, the [[robot]] goals, and with
+  // assignment = "optimal" the formation round the starts' mean as well, since the robots start
+  // off their slots
   std::vector<Vec2> arena_points(std::span<const Vec2> starts) const;
   // slot_of[i]: robot i's slot, a permutation of 0 .. robots - 1
   void assign(std::vector<std::int32_t> slot_of);

@@ -84,6 +84,15 @@ enum class Assignment {
   optimal,  // robots start where their states put them; slots minimise the total squared travel
 };
 
+// A [[robot]] table: where one robot starts and where it goes. A robot with goals drives to them
+// in order (its target is its current goal, not its state's) and is not coupled to the consensus;
+// its state still runs in the protocol with the others'.
+struct RobotPlan {
+  std::optional<Vec2> start;  // m; none: where its initial state puts it
+  double heading = 0.0;       // rad at the start (the scene gives degrees)
+  std::vector<Vec2> goals;    // m, visited in order; empty: the robot tracks its state's target
+};
+
 struct RobotsDef {
   Mapping mapping = Mapping::lanes;
   // mapping from state units to metres
@@ -124,6 +133,12 @@ struct RobotsDef {
   // the physical verdict: a robot within 2 position_tolerance of its target is at it; one that is
   // not, and has not come closer to a target that stayed put for stuck_time, is stuck
   double stuck_time = 5.0;      // s
+  // [[robot]] tables: one plan per robot (network.agents of them), or none at all
+  std::vector<RobotPlan> plans;
+  const RobotPlan* plan(std::int32_t i) const {
+    return static_cast<std::size_t>(i) < plans.size() ? &plans[static_cast<std::size_t>(i)] : nullptr;
+  }
+  bool has_goals(std::int32_t i) const { return plan(i) && !plan(i)->goals.empty(); }
   double at_target() const { return 2.0 * position_tolerance; }
 };
 

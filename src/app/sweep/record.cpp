@@ -28,6 +28,14 @@ std::string number_field(double v) {
 
 std::string boolean_field(bool b) { return b ? "true" : "false"; }
 
+std::string optional_field(const std::optional<double>& v) { return v ? number_field(*v) : std::string(); }
+
+double total_path(const metrics::PhysicalSummary& p) {
+  double total = 0.0;
+  for (double l : p.path_length) total += l;
+  return total;
+}
+
 // what a column's field is read from
 struct Run {
   const Record& rec;
@@ -99,6 +107,17 @@ const std::vector<Column>& columns() {
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(p.tracking_max); }); }},
     {{"collisions", T::integer, "", "collisions begun between robots and with the walls", phys},
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return std::to_string(p.robot_contacts + p.wall_contacts); }); }},
+    {{"path_length", T::number, m, "the distance the robots drove, all together", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(total_path(p)); }); }},
+    {{"robot_settling_time", T::number, "s", "the last robot's arrival at its target (metrics.json's"
+      " physics.settling_time); empty when one never arrived", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return optional_field(p.settling_time()); }); }},
+    {{"robot_contacts", T::integer, "", "collisions begun between robots", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return std::to_string(p.robot_contacts); }); }},
+    {{"wall_contacts", T::integer, "", "collisions begun with the walls and obstacles", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return std::to_string(p.wall_contacts); }); }},
+    {{"min_clearance", T::number, m, "the smaller of physics.min_robot_clearance and physics.min_wall_clearance", phys},
+     [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return number_field(p.min_clearance()); }); }},
     {{"physical_verdict", T::text, "", "where the robots ended: settled, not at target, or stuck at the end", phys},
      [](const Run& r) { return physical(r, [](const metrics::PhysicalSummary& p) { return csv_field(std::string(metrics::to_string(p.verdict))); }); }},
     {{"expected", T::maybe_boolean, "", "the scene's [expect] held, judged on the first-hit; empty when it"
@@ -155,6 +174,12 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   on_settling.convergence_step = s.settling_step;
   rec.expected_if_settled = metrics::judge(expect, on_settling).pass;
   rec.values = std::move(values);
+  if (physics && s.physics) {
+    const metrics::PhysicalSummary& p = *s.physics;
+    const double clearance = p.min_clearance();
+    rec.robots = Record::Robots{total_path(p), p.settling_time(), p.robot_contacts, p.wall_contacts,
+                                std::isfinite(clearance) ? std::optional<double>(clearance) : std::nullopt};
+  }
 
   const auto h = holding(physics, s.dimensions);
   const Run r{rec, s};

@@ -21,6 +21,14 @@ struct Record {
   bool expected = false;           // the scene's [expect] held (metrics::judge); CSV: empty unless judged
   bool expected_if_settled = false;  // ... with every first-hit claim judged on the settling step
   std::string row;                 // the CSV line, newline included
+  // --with-physics: the robots' figures the summary gathers (none without the physics)
+  struct Robots {
+    double path_length = 0.0;                   // m, all robots together
+    std::optional<double> settling_time;        // s, the last arrival; none when one never arrived
+    std::int64_t robot_contacts = 0, wall_contacts = 0;
+    std::optional<double> min_clearance;        // m (robots and walls); none when not finite
+  };
+  std::optional<Robots> robots;
 };
 
 // the sweep CSV's columns (name, type, unit, meaning; `KEY`: the varied keys), which header and

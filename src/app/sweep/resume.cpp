@@ -1,6 +1,7 @@
 #include "resume.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -30,6 +31,9 @@ namespace {
 // a kept row back into a record, by the header's column names
 struct Columns {
   std::size_t hit = 0, settled = 0, verdict = 0, expected = 0, expected_settled = 0, count = 0;
+  // --with-physics: the robots' columns (count when the header has none)
+  std::size_t path = 0, settling_time = 0, robot_contacts = 0, wall_contacts = 0, clearance = 0;
+  bool physics = false;
   explicit Columns(const std::string& header) {
     std::string h = header;
     if (!h.empty() && h.back() == '\n') h.pop_back();
@@ -42,13 +46,32 @@ struct Columns {
     };
     hit = at("convergence_step"), settled = at("settling_step"), verdict = at("verdict");
     expected = at("expected"), expected_settled = at("expected_if_settled");
+    path = at("path_length"), settling_time = at("robot_settling_time"), robot_contacts = at("robot_contacts");
+    wall_contacts = at("wall_contacts"), clearance = at("min_clearance");
     count = names.size();
+    physics = path < count;
   }
 };
 
 std::optional<std::int64_t> step_of(const std::string& field) {
   if (field.empty()) return std::nullopt;
   return std::stoll(field);
+}
+
+std::optional<double> number_of(const std::string& field) {
+  if (field.empty()) return std::nullopt;
+  return std::stod(field);
+}
+
+// the robots' figures of a kept row (std::invalid_argument or std::out_of_range when one is not a number)
+Record::Robots robots_of(const std::vector<std::string>& f, const Columns& cols) {
+  Record::Robots r;
+  r.path_length = number_of(f[cols.path]).value_or(NAN);
+  r.settling_time = number_of(f[cols.settling_time]);
+  r.robot_contacts = std::stoll(f[cols.robot_contacts]);
+  r.wall_contacts = std::stoll(f[cols.wall_contacts]);
+  r.min_clearance = number_of(f[cols.clearance]);
+  return r;
 }
 
 }  // namespace
@@ -65,6 +88,7 @@ std::optional<Record> parse_row(const std::string& line, const std::string& head
   try {
     r.first_hit = step_of(f[cols.hit]);
     r.settled = step_of(f[cols.settled]);
+    if (cols.physics) r.robots = robots_of(f, cols);
   } catch (const std::exception&) {
     return std::nullopt;
   }

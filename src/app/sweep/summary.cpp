@@ -22,6 +22,9 @@ struct Group {
   std::int64_t count = 0, converged = 0, settled = 0, expected = 0, expected_settled = 0, failed = 0;  // failed: unstable or diverged
   std::int64_t judged = 0;  // runs whose scene expects something
   std::vector<double> hit, set;
+  // --with-physics: each run's robots (settling: of the runs whose robots all arrived)
+  std::int64_t arrived = 0, robot_contacts = 0, wall_contacts = 0;
+  std::vector<double> path, settling, clearance;
 };
 
 std::string short_number(double v) {
@@ -47,7 +50,13 @@ struct Column {
 };
 
 using T = io::FieldType;
-constexpr std::string_view st = "step";
+constexpr std::string_view st = "step", phys = "--with-physics";
+
+std::string mean_of(std::int64_t total, std::int64_t count) { return fraction(total, count); }
+
+std::string smallest(const std::vector<double>& v) {
+  return v.empty() ? std::string() : short_number(*std::min_element(v.begin(), v.end()));
+}
 
 // clang-format off
 const std::vector<Column>& columns() {
@@ -74,6 +83,26 @@ const std::vector<Column>& columns() {
      [](const Group& g) { return g.judged ? fraction(g.expected, g.judged) : std::string(); }},
     {{"expected_if_settled", T::number, "", "the same, judged on the settling step", ""},
      [](const Group& g) { return g.judged ? fraction(g.expected_settled, g.judged) : std::string(); }},
+    {{"all_arrived", T::number, "", "the fraction whose robots all arrived (a robot_settling_time)", phys},
+     [](const Group& g) { return fraction(g.arrived, g.count); }},
+    {{"robot_settling_time_median", T::number, "s", "the median robot_settling_time of those runs", phys},
+     [](const Group& g) { return at_quantile(g.settling, 0.5); }},
+    {{"robot_settling_time_p90", T::number, "s", "their 90 % quantile", phys},
+     [](const Group& g) { return at_quantile(g.settling, 0.9); }},
+    {{"path_length_median", T::number, "m", "the median of the runs' path_length", phys},
+     [](const Group& g) { return at_quantile(g.path, 0.5); }},
+    {{"robot_contacts_mean", T::number, "", "robot_contacts per run (a mean: a median of mostly 0 hides the rest)", phys},
+     [](const Group& g) { return mean_of(g.robot_contacts, g.count); }},
+    {{"robot_contacts_total", T::integer, "", "robot_contacts over the group's runs", phys},
+     [](const Group& g) { return std::to_string(g.robot_contacts); }},
+    {{"wall_contacts_mean", T::number, "", "wall_contacts per run", phys},
+     [](const Group& g) { return mean_of(g.wall_contacts, g.count); }},
+    {{"wall_contacts_total", T::integer, "", "wall_contacts over the group's runs", phys},
+     [](const Group& g) { return std::to_string(g.wall_contacts); }},
+    {{"min_clearance_min", T::number, "m", "the smallest min_clearance of the group's runs", phys},
+     [](const Group& g) { return smallest(g.clearance); }},
+    {{"min_clearance_median", T::number, "m", "their median", phys},
+     [](const Group& g) { return at_quantile(g.clearance, 0.5); }},
   };
   return table;
 }
@@ -99,10 +128,22 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     g.judged += r.judged;
     g.expected += r.judged && r.expected;
     g.expected_settled += r.judged && r.expected_if_settled;
+    if (r.robots) {
+      g.arrived += r.robots->settling_time.has_value();
+      if (r.robots->settling_time) g.settling.push_back(*r.robots->settling_time);
+      if (std::isfinite(r.robots->path_length)) g.path.push_back(r.robots->path_length);
+      if (r.robots->min_clearance) g.clearance.push_back(*r.robots->min_clearance);
+      g.robot_contacts += r.robots->robot_contacts;
+      g.wall_contacts += r.robots->wall_contacts;
+    }
   }
+  // the robots' columns when the runs had robots (every run of a --with-physics sweep)
+  const bool physics = std::any_of(records.begin(), records.end(), [](const Record& r) { return r.robots.has_value(); });
+  auto shown = [&](const Column& c) { return physics || c.doc.when != phys; };
   std::string out, line;
   auto add = [&](const std::string& field) { line += (line.empty() ? "" : ",") + field; };
   for (const Column& c : columns()) {
+    if (!shown(c)) continue;
     if (c.field)
       add(std::string(c.doc.name));
     else
@@ -113,6 +154,7 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     const Group& g = groups[key];
     line.clear();
     for (const Column& c : columns()) {
+      if (!shown(c)) continue;
       if (c.field)
         add(c.field(g));
       else if (!key.empty())
