@@ -191,3 +191,45 @@ TEST_CASE("vipro plot's y label carries the column's unit from the tables", "[sw
   CHECK(axis_label("first_hit", true) == "first_hit (step; median of the runs)");
   CHECK(axis_label("converged", true) == "converged (median of the runs)");  // as before the units
 }
+
+TEST_CASE("--with-physics: the robots' columns, read back on resume, and their summary", "[sweep][physics]") {
+  const Plan plan = make_plan({"seed=1:3"});
+  auto robots_run = [&](std::int64_t run, std::vector<std::optional<double>> arrivals, std::int64_t robot_contacts,
+                        std::int64_t wall_contacts, double clearance) {
+    vipro::metrics::Summary s;
+    s.consensus_value = {0.5};
+    vipro::metrics::PhysicalSummary p;
+    p.path_length = {1.0, 2.5 + static_cast<double>(run)};
+    p.arrival_time = std::move(arrivals);
+    p.robot_contacts = robot_contacts, p.wall_contacts = wall_contacts;
+    p.min_robot_distance = 0.25 + clearance, p.min_robot_clearance = clearance, p.min_wall_clearance = 1.0;
+    s.physics = p;
+    return from_run(run, plan.assignment(run), s, {}, true);
+  };
+  std::vector<Record> made = {robots_run(0, {2.0, 7.5}, 0, 0, 0.02), robots_run(1, {3.0, std::nullopt}, 3, 1, -0.01),
+                              robots_run(2, {4.0, 6.0}, 0, 2, 0.04)};
+  const std::string head = header(plan.keys, true);
+  CHECK(head.find(",collisions,path_length,robot_settling_time,robot_contacts,wall_contacts,min_clearance,") !=
+        std::string::npos);
+  CHECK(made[0].row.find(",0,3.5,7.5,0,0,0.02,") != std::string::npos);  // 0 collisions, 1 + 2.5 m, the last arrival
+  CHECK(made[1].row.find(",4,4.5,,3,1,-0.01,") != std::string::npos);    // one robot never arrived: no settling time
+  std::string rows;
+  for (const Record& r : made) rows += r.row;
+  const Kept k = read_partial(write_file("vipro_resume_physics.csv", head + rows), head, plan);
+  REQUIRE(k.records.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    REQUIRE(k.records[i].robots);
+    CHECK(k.records[i].robots->path_length == made[i].robots->path_length);
+    CHECK(k.records[i].robots->settling_time == made[i].robots->settling_time);
+    CHECK(k.records[i].robots->min_clearance == made[i].robots->min_clearance);
+    CHECK(k.records[i].robots->wall_contacts == made[i].robots->wall_contacts);
+  }
+  // the summary of the kept rows is the summary of the runs: 2 of 3 arrived (settling 7.5 and 6:
+  // median 6.75, p90 7.35), path lengths 3.5, 4.5, 5.5, contacts 3 and 3 in all, clearance down to -0.01
+  const std::string s = summary_csv(plan, k.records);
+  CHECK(s == summary_csv(plan, made));
+  CHECK(s.substr(s.find('\n') + 1) == "3,0,0,,,,,,,0,,,0.666667,6.75,7.35,4.5,1,3,1,3,-0.01,0.02\n");
+  CHECK(s.find("all_arrived,robot_settling_time_median") != std::string::npos);
+  // a sweep without robots keeps the summary it had
+  CHECK(summary_csv(plan, {record(plan, 0, 1, 1)}).find("all_arrived") == std::string::npos);
+}
