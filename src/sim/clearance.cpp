@@ -16,21 +16,31 @@ void ClearanceWatch::observe(std::span<const physics::RobotSample> robots) {
   for (const physics::RobotSample& r : robots) min_wall_ = std::fmin(min_wall_, nearest_wall({r.pose.x, r.pose.y}, min_wall_));
 }
 
-// the closest two centres if closer than `below` (else `below`): sorted along x, a pair is only
-// measured while their x gap is below the best so far, so a crowd costs about N log N a row
+// the closest two centres if closer than `below` (else `below`): along x, a pair is only measured
+// while their x gap is below the best so far. The order is kept from row to row and mended by
+// insertion (robots move little in a period), so a crowd costs about N a row, on compact copies
 double ClearanceWatch::closest_pair(std::span<const physics::RobotSample> robots, double below) {
-  if (order_.size() != robots.size()) {
-    order_.resize(robots.size());
-    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  const std::size_t n = robots.size();
+  xs_.resize(n), ys_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) xs_[i] = robots[i].pose.x, ys_[i] = robots[i].pose.y;
+  auto before = [&](std::size_t a, std::size_t b) { return xs_[a] < xs_[b] || (xs_[a] == xs_[b] && a < b); };
+  if (order_.size() != n) {  // the first row: sorted from scratch
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[i] = i;
+    std::sort(order_.begin(), order_.end(), before);
   }
-  auto x = [&](std::size_t i) { return robots[i].pose.x; };
-  std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return x(a) < x(b) || (x(a) == x(b) && a < b); });
+  for (std::size_t k = 1; k < n; ++k)
+    for (std::size_t j = k; j > 0 && before(order_[j], order_[j - 1]); --j) std::swap(order_[j], order_[j - 1]);
   double best = below;
-  for (std::size_t a = 0; a < order_.size(); ++a) {
-    const physics::Pose& p = robots[order_[a]].pose;
-    for (std::size_t b = a + 1; b < order_.size() && x(order_[b]) - p.x < best; ++b) {
-      const physics::Pose& q = robots[order_[b]].pose;
-      best = std::fmin(best, std::hypot(p.x - q.x, p.y - q.y));
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t i = order_[a];
+    for (std::size_t b = a + 1; b < n && xs_[order_[b]] - xs_[i] < best; ++b) {
+      const std::size_t j = order_[b];
+      // robots in one column share x: skip on y first, and call hypot (the reported value) only
+      // for a pair the squares say may be closer (a hair of slack, so no last-bit winner is missed)
+      const double dx = xs_[i] - xs_[j], dy = ys_[i] - ys_[j];
+      if (std::fabs(dy) >= best || dx * dx + dy * dy > best * best * (1.0 + 1e-9)) continue;
+      best = std::fmin(best, std::hypot(dx, dy));
     }
   }
   return best;

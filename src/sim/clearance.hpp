@@ -38,6 +38,7 @@ class ClearanceWatch {
   double reach_ = 0.0;
   std::vector<physics::Bounds> bounds_;  // of each obstacle: a lower bound on the distance to it
   std::vector<std::size_t> order_;       // the robots along x, kept from row to row (nearly sorted)
+  std::vector<double> xs_, ys_;          // this row's centres, compact
   double min_pair_ = std::numeric_limits<double>::infinity();
   double min_wall_ = std::numeric_limits<double>::infinity();
 };

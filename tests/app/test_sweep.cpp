@@ -192,7 +192,7 @@ TEST_CASE("vipro plot's y label carries the column's unit from the tables", "[sw
   CHECK(axis_label("converged", true) == "converged (median of the runs)");  // as before the units
 }
 
-TEST_CASE("--with-physics: the robots' columns, read back on resume, and their summary", "[sweep][physics]") {
+TEST_CASE("a physics sweep's robot columns, read back on resume, and their summary", "[sweep][physics]") {
   const Plan plan = make_plan({"seed=1:3"});
   auto robots_run = [&](std::int64_t run, std::vector<std::optional<double>> arrivals, std::int64_t robot_contacts,
                         std::int64_t wall_contacts, double clearance) {
