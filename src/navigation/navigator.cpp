@@ -11,6 +11,9 @@ namespace {
 
 double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+// held up this long, a robot is jammed (and counts down as fast once it moves again)
+constexpr double jam_seconds = 2.0;
+
 // 20 degrees
 constexpr double keep_right_cos = 0.9396926207859084, keep_right_sin = 0.3420201433256687;
 
@@ -23,7 +26,10 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       footprint_(physics::body_reach(robots) + robots.safety_margin),
       robots_(count),
       positions_(count),
-      discs_(count) {
+      discs_(count),
+      intended_(count),
+      keep_(2.0 * physics::body_reach(robots) + robots.safety_margin),
+      approach_begin_(count + 1, 0) {
   if (!physics.obstacles.empty())
     grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);
   walls_ = physics.obstacles;
@@ -49,6 +55,39 @@ void Navigator::wall_planes(const Disc& robot) {
     if (d >= reach || d <= 1e-9) continue;  // out of reach, or inside (which the contacts prevent)
     planes_.push_back(avoid_static(robot, q, horizon, period_, def_.max_wheel_speed / 2.0));
   }
+}
+
+// Both robots of a pair see the same distance, so both keep the same bound. The positions are a
+// period old by its end and the wheel servo lags its set speed: a reaction time of two periods.
+// Braking at half the wheels' acceleration limit leaves the other half to the turn.
+void Navigator::guard(std::size_t i) {
+  const double decel = def_.max_wheel_accel / 2.0, lag = 2.0 * period_;
+  for (std::size_t j : near_) {
+    const Vec2 d = positions_[j] - positions_[i];
+    const double dist = std::hypot(d.x, d.y);
+    const double limit = approach_limit(dist, keep_, decel, lag);
+    if (limit >= def_.max_wheel_speed || dist <= 1e-12) continue;  // a bound no wheel speed reaches
+    approaches_.push_back({(1.0 / dist) * d, limit});
+  }
+}
+
+HalfPlane Navigator::pair_plane(std::size_t i, std::size_t j) const {
+  if (robots_[i].parked && robots_[j].jammed) {  // i gives way to j, coming on as it wants to
+    const Disc coming{discs_[j].position, intended_[j], footprint_};
+    return orca_half_plane(discs_[i], coming, def_.time_horizon, period_, def_.max_wheel_speed / 2.0, 1.0);
+  }
+  return orca_half_plane(discs_[i], discs_[j], def_.time_horizon, period_, def_.max_wheel_speed / 2.0);
+}
+
+void Navigator::judge_jam(std::size_t i, const physics::RobotSample& r) {
+  Robot& robot = robots_[i];
+  const auto periods = static_cast<std::int32_t>(std::max(1.0, std::round(jam_seconds / period_)));
+  const double want = std::hypot(intended_[i].x, intended_[i].y);
+  const bool held_up = want >= def_.max_wheel_speed / 2.0 &&
+                       dot(discs_[i].velocity, intended_[i]) < 0.1 * def_.max_wheel_speed * want;
+  robot.stalled = held_up ? std::min(robot.stalled + 1, 2 * periods) : std::max(robot.stalled - 1, 0);
+  robot.jammed = robot.stalled >= periods;
+  robot.parked = robot.route.size() == 1 && distance({r.measured.x, r.measured.y}, robot.route.front()) < footprint_;
 }
 
 void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {
@@ -116,20 +155,29 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
   neighbours_.rebuild(positions_, 2.0 * def_.max_wheel_speed * def_.time_horizon + 2.0 * footprint_);
   for (std::size_t i = 0; i < n; ++i) {
     follow_path(i, robots[i]);
+    intended_[i] = preferred(i, robots[i]);
+    judge_jam(i, robots[i]);
+  }
+  approaches_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
     Robot& robot = robots_[i];
     robot.follow = true;
     neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
+    approach_begin_[i] = approaches_.size();
+    guard(i);
+    approach_begin_[i + 1] = approaches_.size();
     planes_.clear();
     wall_planes(discs_[i]);  // first: the program meets them before the robots' planes
     if (near_.empty() && planes_.empty()) continue;
-    for (std::size_t j : near_) planes_.push_back(orca_half_plane(discs_[i], discs_[j], def_.time_horizon, period_, def_.max_wheel_speed / 2.0));
+    for (std::size_t j : near_)
+      if (!(robots_[i].jammed && robots_[j].parked)) planes_.push_back(pair_plane(i, j));  // a jammed robot goes first
     // the go-to law's own motion, if it is already safe
     const physics::WheelCommand direct = physics::go_to(robots[i].measured, robot.route.front(), def_);
     const double s = (direct.left + direct.right) / 2.0;
     if (satisfies(planes_, {s * std::cos(robots[i].measured.theta), s * std::sin(robots[i].measured.theta)}, 1e-9)) continue;
     // keep right: the preferred velocity turned clockwise, the same convention for all, so that a
     // symmetric jam (robots swapping through one point) turns into a roundabout instead of a standstill
-    const Vec2 want = preferred(i, robots[i]);
+    const Vec2 want = intended_[i];
     const Vec2 right{keep_right_cos * want.x + keep_right_sin * want.y, -keep_right_sin * want.x + keep_right_cos * want.y};
     avoid(i, robots[i], best_velocity(planes_, right, def_.max_wheel_speed), planes_);
     ++stats_.avoiding;
@@ -138,7 +186,12 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
 
 physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pose) const {
   const Robot& robot = robots_[i];
-  return robot.follow ? physics::go_to(pose, robot.route.front(), def_) : robot.wheels;
+  const physics::WheelCommand wheels = robot.follow ? physics::go_to(pose, robot.route.front(), def_) : robot.wheels;
+  const std::span<const Approach> bounds(approaches_.data() + approach_begin_[i], approach_begin_[i + 1] - approach_begin_[i]);
+  if (bounds.empty()) return wheels;
+  const double speed = (wheels.left + wheels.right) / 2.0, turn = (wheels.right - wheels.left) / 2.0;
+  const double guarded = guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds);
+  return {guarded - turn, guarded + turn};
 }
 
 }  // namespace vipro::navigation

@@ -146,9 +146,10 @@ Escape escape(const Disc& a, const Disc& b, double horizon, double step, double 
 
 }  // namespace
 
-HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed) {
+HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed,
+                          double share) {
   const Escape e = escape(a, b, horizon, step, parting_speed);
-  return {a.velocity + 0.5 * e.u, e.n};
+  return {a.velocity + share * e.u, e.n};
 }
 
 HalfPlane avoid_static(const Disc& a, Vec2 point, double horizon, double step, double parting_speed) {

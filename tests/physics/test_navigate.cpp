@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "vipro/navigation/navigator.hpp"
@@ -18,25 +19,40 @@ struct Outcome {
   std::vector<RobotSample> last;
   WorldStats stats;
   double worst_miss = 0.0;  // m: the farthest any robot ends from its target
+  double closest = 1e9;     // m: the nearest two robots' centres came, period by period
+  double arrival = -1.0;    // s: when every robot was within at_target() of its target
 };
 
-// robots start at `starts` facing their targets and drive there with "navigate" for `seconds`
+// robots start at `starts` facing their targets (or `heading`) and drive there with "navigate" for `seconds`
 Outcome swap(const std::vector<Vec2>& starts, const std::vector<Vec2>& targets, double seconds,
-             const PhysicsDef& phys = {}) {
+             const PhysicsDef& phys = {}, const double* heading = nullptr) {
   RobotsDef def;
   def.controller = ControllerKind::navigate;
   std::vector<Pose> poses;
   std::vector<Vec2> fit(starts);
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    poses.push_back({starts[i].x, starts[i].y, std::atan2(targets[i].y - starts[i].y, targets[i].x - starts[i].x)});
+    poses.push_back({starts[i].x, starts[i].y,
+                     heading ? *heading : std::atan2(targets[i].y - starts[i].y, targets[i].x - starts[i].x)});
     fit.push_back(targets[i]);
   }
   const Arena arena = fit_arena(phys, def, fit);
   World w(phys, def, poses, arena, std::make_unique<vipro::navigation::Navigator>(phys, def, arena, starts.size()));
   for (std::size_t i = 0; i < targets.size(); ++i) w.set_target(static_cast<std::int32_t>(i), targets[i]);
   const auto periods = static_cast<int>(seconds / phys.period);
-  for (int k = 0; k < periods; ++k) w.advance();
-  Outcome o{{w.samples().begin(), w.samples().end()}, w.stats(), 0.0};
+  Outcome o;
+  for (int k = 0; k < periods; ++k) {
+    w.advance();
+    const auto s = w.samples();
+    bool arrived = true;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      arrived = arrived && std::hypot(s[i].pose.x - targets[i].x, s[i].pose.y - targets[i].y) < def.at_target();
+      for (std::size_t j = i + 1; j < s.size(); ++j)
+        o.closest = std::min(o.closest, std::hypot(s[i].pose.x - s[j].pose.x, s[i].pose.y - s[j].pose.y));
+    }
+    if (arrived && o.arrival < 0.0) o.arrival = (k + 1) * phys.period;
+  }
+  o.last.assign(w.samples().begin(), w.samples().end());
+  o.stats = w.stats();
   for (std::size_t i = 0; i < targets.size(); ++i)
     o.worst_miss = std::max(o.worst_miss, std::hypot(o.last[i].pose.x - targets[i].x, o.last[i].pose.y - targets[i].y));
   return o;
@@ -91,4 +107,30 @@ TEST_CASE("navigate: a robot inside a U-shaped obstacle comes out and round it, 
   CHECK(o.stats.wall_contacts == 0);
   CHECK(o.worst_miss < RobotsDef{}.at_target());
   CHECK(o.stats.path_length[0] > 4.0);  // it went round: the straight line is 1.5 m
+}
+
+// Issue 31: at RVO2's spacing (3.35 footprint radii between neighbours on the circle) the robots
+// used to come closer than the chassis' diagonal (0.25 m): 64 facing their goals, 0.247 m and a
+// contact. The braking guard keeps them 2 · reach + margin = 0.28 m apart, and they arrive sooner
+// (38.9 s before, 34.5 s with it), facing +x or facing their goals.
+TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, whichever way they start", "[physics][navigate]") {
+  const RobotsDef def;
+  const double footprint = body_reach(def) + def.safety_margin, diagonal = std::hypot(def.length, def.width);
+  const double east = 0.0;
+  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{64, (const double*)nullptr, 40.0}}) {
+    const double radius = n * 3.35 * footprint / (2.0 * pi);  // 16: 1.32 m, 64: 5.29 m
+    std::vector<Vec2> ring, antipodes;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * pi * i / n;
+      ring.push_back({radius * std::cos(a), radius * std::sin(a)});
+      antipodes.push_back({-radius * std::cos(a), -radius * std::sin(a)});
+    }
+    const Outcome o = swap(ring, antipodes, seconds, {}, heading);
+    INFO(n << " robots, " << (heading ? "facing +x" : "facing their goals"));
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.closest >= diagonal);
+    CHECK(o.worst_miss < def.at_target());
+    CHECK(o.arrival > 0.0);
+    if (n == 64) CHECK(o.arrival < 38.0);
+  }
 }

@@ -22,6 +22,19 @@
 //      along its heading at the speed s closest to u's component there with s · heading inside
 //      every half-plane and |s| + |ω| b/2 <= max_wheel_speed, so neither wheel exceeds its limit;
 //      if no such s exists, the s that violates the worst half-plane least.
+//   5. parked robots give way: a robot held up for jam_seconds (its velocity towards its waypoint
+//      under a tenth of the top speed while it wants at least half of it) is jammed; a robot
+//      within its footprint of its target is parked. A jammed robot leaves the parked ones out of
+//      its program (the guard still keeps them apart), and a parked robot takes all of the
+//      avoidance of a jammed one, as if it came on at its preferred velocity: it steps aside and
+//      comes back. (A robot whose slot lies beyond a finished formation no longer waits outside
+//      it for ever.) Robots under way keep sharing the avoidance half and half.
+//   6. the braking guard (braking_guard.hpp), every Box2D step: whichever command 4 chose, its
+//      forward speed is cut so that no robot closes on a neighbour faster than it could brake
+//      before their centres are `keep` apart: twice the chassis' bounding radius plus the safety
+//      margin (Box2D gives a box a 1 cm skin, so two boxes touch from 2 · reach + 2 cm; ORCA's
+//      discs are the footprint's, a margin wider still, but hold only for robots that follow
+//      ORCA's velocity at once, which a differential drive turning first does not).
 //
 // Everything is computed from the robots' measured poses.
 
@@ -30,6 +43,7 @@
 #include <span>
 #include <vector>
 
+#include "vipro/navigation/braking_guard.hpp"
 #include "vipro/navigation/neighbour_grid.hpp"
 #include "vipro/navigation/orca.hpp"
 #include "vipro/navigation/plan_grid.hpp"
@@ -67,12 +81,17 @@ class Navigator final : public physics::Controller {
     bool planned = false;
     bool follow = true;            // drive with the go-to law towards route.front()
     physics::WheelCommand wheels;  // otherwise these set speeds for the period
+    std::int32_t stalled = 0;      // periods held up (5. above), counted down as it moves
+    bool jammed = false, parked = false;
   };
 
   void follow_path(std::size_t i, const physics::RobotSample& r);
   Vec2 preferred(std::size_t i, const physics::RobotSample& r) const;
   void avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes);
   void wall_planes(const Disc& robot);  // the obstacles and arena walls within reach, into planes_
+  void guard(std::size_t i);             // robot i's braking bounds against near_, into approaches_
+  void judge_jam(std::size_t i, const physics::RobotSample& r);  // 5.: jammed, parked
+  HalfPlane pair_plane(std::size_t i, std::size_t j) const;      // i's avoidance of j
 
   physics::RobotsDef def_;
   double period_;
@@ -84,8 +103,12 @@ class Navigator final : public physics::Controller {
   std::vector<Robot> robots_;
   std::vector<Vec2> positions_;
   std::vector<Disc> discs_;
+  std::vector<Vec2> intended_;  // every robot's preferred velocity: what it does when nothing is in the way
   std::vector<std::size_t> near_;
   std::vector<HalfPlane> planes_;
+  double keep_;                            // m between centres the braking guard keeps
+  std::vector<Approach> approaches_;       // every robot's braking bounds, robot by robot
+  std::vector<std::size_t> approach_begin_;  // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   NavigationStats stats_;
 };
 

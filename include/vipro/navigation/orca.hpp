@@ -38,9 +38,11 @@ struct Disc {
   double radius;  // m
 };
 
-// A's half of the avoidance of B within `horizon` seconds; overlapping discs part within `step`
-// seconds or at `parting_speed`, whichever is slower
-HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed);
+// A's half of the avoidance of B within `horizon` seconds (A's `share` of it: 1 when A gives way and
+// B does nothing); overlapping discs part within `step` seconds or at `parting_speed`, whichever is
+// slower
+HalfPlane orca_half_plane(const Disc& a, const Disc& b, double horizon, double step, double parting_speed,
+                          double share = 0.5);
 // A's avoidance of a fixed point (an obstacle's point nearest A): all of it A's, as the point
 // does not move: { v : (v - (v_A + u)) · n >= 0 }
 HalfPlane avoid_static(const Disc& a, Vec2 point, double horizon, double step, double parting_speed);
