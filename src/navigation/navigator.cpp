@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vipro/navigation/right_of_way.hpp"
 #include "vipro/physics/obstacles.hpp"
 
 namespace vipro::navigation {
@@ -13,6 +14,9 @@ double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 // held up this long, a robot is jammed (and counts down as fast once it moves again)
 constexpr double jam_seconds = 2.0;
+
+// a robot that gives way backs off this long, at half speed along the way it came
+constexpr double back_off_seconds = 4.0;
 
 // 20 degrees
 constexpr double keep_right_cos = 0.9396926207859084, keep_right_sin = 0.3420201433256687;
@@ -90,6 +94,23 @@ void Navigator::judge_jam(std::size_t i, const physics::RobotSample& r) {
   robot.parked = robot.route.size() == 1 && distance({r.measured.x, r.measured.y}, robot.route.front()) < footprint_;
 }
 
+// after judge_jam for all: a jammed robot facing a jammed robot head-on that has the right of way
+// (right_of_way.hpp) backs off for back_off_seconds
+void Navigator::give_way(std::size_t i) {
+  Robot& robot = robots_[i];
+  if (robot.backing > 0) {
+    --robot.backing;
+    return;
+  }
+  if (!robot.jammed) return;
+  neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
+  for (std::size_t j : near_)
+    if (robots_[j].jammed && distance(positions_[i], positions_[j]) < 2.0 * keep_ && gives_way(intended_[i], intended_[j])) {
+      robot.backing = static_cast<std::int32_t>(std::max(1.0, std::round(back_off_seconds / period_)));
+      return;
+    }
+}
+
 void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {
   Robot& robot = robots_[i];
   const Vec2 p{r.measured.x, r.measured.y};
@@ -158,6 +179,7 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     intended_[i] = preferred(i, robots[i]);
     judge_jam(i, robots[i]);
   }
+  for (std::size_t i = 0; i < n; ++i) give_way(i);
   approaches_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     Robot& robot = robots_[i];
@@ -168,9 +190,14 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     approach_begin_[i + 1] = approaches_.size();
     planes_.clear();
     wall_planes(discs_[i]);  // first: the program meets them before the robots' planes
-    if (near_.empty() && planes_.empty()) continue;
+    if (near_.empty() && planes_.empty() && robot.backing == 0) continue;
     for (std::size_t j : near_)
       if (!(robots_[i].jammed && robots_[j].parked)) planes_.push_back(pair_plane(i, j));  // a jammed robot goes first
+    if (robot.backing > 0) {
+      avoid(i, robots[i], best_velocity(planes_, -0.5 * intended_[i], def_.max_wheel_speed), planes_);
+      ++stats_.avoiding;
+      continue;
+    }
     // the go-to law's own motion, if it is already safe
     const physics::WheelCommand direct = physics::go_to(robots[i].measured, robot.route.front(), def_);
     const double s = (direct.left + direct.right) / 2.0;

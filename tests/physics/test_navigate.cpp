@@ -134,3 +134,29 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
     if (n == 64) CHECK(o.arrival < 38.0);
   }
 }
+
+// Issue 31: two groups of eight swapping rooms through scenes/navigation/doorway.toml's 0.7 m
+// door used to jam for good (12 of 16 stuck; with 1 mm/s wheel noise 3 seeds of 5 finished).
+// Jammed head-on, the robots heading west back off and the door drains one side at a time.
+TEST_CASE("navigate: eight robots a side cross one door, with and without wheel noise", "[physics][navigate]") {
+  PhysicsDef phys;
+  phys.arena_width = 6.4, phys.arena_height = 3.2;
+  Obstacle below, above;
+  below.shape = above.shape = ObstacleShape::polyline;
+  below.points = {{0.0, -1.6}, {0.0, -0.35}};
+  above.points = {{0.0, 0.35}, {0.0, 1.6}};
+  phys.obstacles = {below, above};
+  std::vector<Vec2> starts, goals;
+  for (double side : {-1.0, 1.0})
+    for (double x : {2.4, 1.8})
+      for (double y : {-0.9, -0.3, 0.3, 0.9}) starts.push_back({side * x, y}), goals.push_back({-side * x, y});
+  for (const auto& [noise, seed] : {std::pair{0.0, 0}, std::pair{0.001, 2}, std::pair{0.001, 7}}) {
+    phys.sensing.wheel_noise = noise, phys.sensing.seed = static_cast<std::uint64_t>(seed);
+    const Outcome o = swap(starts, goals, 200.0, phys);
+    INFO("wheel noise " << noise << ", seed " << seed);
+    CHECK(o.arrival > 0.0);
+    CHECK(o.worst_miss < RobotsDef{}.at_target());
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.closest >= std::hypot(RobotsDef{}.length, RobotsDef{}.width));
+  }
+}

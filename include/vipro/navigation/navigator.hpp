@@ -28,7 +28,11 @@
 //      its program (the guard still keeps them apart), and a parked robot takes all of the
 //      avoidance of a jammed one, as if it came on at its preferred velocity: it steps aside and
 //      comes back. (A robot whose slot lies beyond a finished formation no longer waits outside
-//      it for ever.) Robots under way keep sharing the avoidance half and half.
+//      it for ever.) Robots under way keep sharing the avoidance half and half. Two jammed robots
+//      head-on (their preferred velocities opposed, closer than twice `keep`): the one without
+//      the right of way (right_of_way.hpp: the one heading further east goes) backs off along
+//      the way it came, at half speed, for back_off_seconds, so a counterflow in a door drains
+//      one side at a time.
 //   6. the braking guard (braking_guard.hpp), every Box2D step: whichever command 4 chose, its
 //      forward speed is cut so that no robot closes on a neighbour faster than it could brake
 //      before their centres are `keep` apart: twice the chassis' bounding radius plus the safety
@@ -83,6 +87,7 @@ class Navigator final : public physics::Controller {
     physics::WheelCommand wheels;  // otherwise these set speeds for the period
     std::int32_t stalled = 0;      // periods held up (5. above), counted down as it moves
     bool jammed = false, parked = false;
+    std::int32_t backing = 0;      // periods still to back off, giving way (5. above)
   };
 
   void follow_path(std::size_t i, const physics::RobotSample& r);
@@ -91,6 +96,7 @@ class Navigator final : public physics::Controller {
   void wall_planes(const Disc& robot);  // the obstacles and arena walls within reach, into planes_
   void guard(std::size_t i);             // robot i's braking bounds against near_, into approaches_
   void judge_jam(std::size_t i, const physics::RobotSample& r);  // 5.: jammed, parked
+  void give_way(std::size_t i);                                   // 5.: backing
   HalfPlane pair_plane(std::size_t i, std::size_t j) const;      // i's avoidance of j
 
   physics::RobotsDef def_;
