@@ -354,9 +354,11 @@ TEST_CASE("topology disk needs a radio range and nothing fixed per link, it take
 
 TEST_CASE("a split radio network whose δ holds is stalled, not unstable", "[sim][radio]") {
   // the connected example with a range too short for the ring: the groups never meet, and δ is
-  // nudged (1.00000003 per step over 750 steps) by the links that come and go
+  // nudged by the links that come and go (at 1.0 m the groups used to stay apart; since the
+  // braking guard and the jam rules of issue 31 moved the robots, a robot of one passes within
+  // range of the other and they meet: 0.5 m keeps them apart)
   const scene::Model m = scene::load_file(VIPRO_SOURCE_DIR "/scenes/radio/connected.toml",
-                                          {"network.radio.range=1.0", "render.enabled=false"});
+                                          {"network.radio.range=0.5", "render.enabled=false"});
   CHECK(sim::irregular(m));
   const metrics::Summary s = sim::run(m);
   CHECK(s.verdict == metrics::Verdict::stalled);
