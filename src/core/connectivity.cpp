@@ -80,19 +80,24 @@ ConnectivityMeter::ConnectivityMeter(const Graph& graph)
   parent_.resize(static_cast<std::size_t>(graph.agents()));
 }
 
-// the reverse of every link of rows whose senders ascend: a binary search per link
-void ConnectivityMeter::sorted_reverse_links() {
+// the undirected edges i < j whose two directed links both work, in rows whose senders ascend
+// (changing rows: no reverse links kept). Row j's links j <- i are met in the order of i, as the
+// receivers i are visited, so one cursor per row finds each link's reverse: O(E) a measurement,
+// however many links changed since the last one.
+void ConnectivityMeter::mutual_edges_sorted(std::span<const std::uint8_t> works) {
   const Graph& g = *graph_;
-  back_.assign(static_cast<std::size_t>(g.edge_count()), -1);
-  for (std::int32_t i = 0; i < g.agents(); ++i) {
-    const auto nb = g.neighbours(i);
-    const auto base = static_cast<std::size_t>(g.offsets()[static_cast<std::size_t>(i)]);
-    for (std::size_t k = 0; k < nb.size(); ++k) {
-      const auto back = g.neighbours(nb[k]);
-      const auto it = std::lower_bound(back.begin(), back.end(), i);
-      if (it != back.end() && *it == i) back_[base + k] = g.offsets()[static_cast<std::size_t>(nb[k])] + (it - back.begin());
+  const std::int64_t* offsets = g.offsets().data();
+  const std::int32_t* senders = g.neighbours().data();
+  cursor_.assign(g.offsets().begin(), g.offsets().end() - 1);
+  edges_.clear();
+  for (std::int32_t i = 0; i < g.agents(); ++i)
+    for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const std::int32_t j = senders[static_cast<std::size_t>(e)];
+      if (j <= i || !works[static_cast<std::size_t>(e)]) continue;
+      std::int64_t& c = cursor_[static_cast<std::size_t>(j)];
+      while (c < offsets[j + 1] && senders[static_cast<std::size_t>(c)] < i) ++c;
+      if (c < offsets[j + 1] && senders[static_cast<std::size_t>(c)] == i && works[static_cast<std::size_t>(c)]) edges_.push_back({i, j});
     }
-  }
 }
 
 // the undirected edges i < j whose two directed links both work
@@ -193,7 +198,8 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   }
   Connectivity c;
   for (std::uint8_t w : works) c.links += w != 0;
-  mutual_edges(works);
+  if (changing_rows_) mutual_edges_sorted(works);
+  else mutual_edges(works);
   c.components = components();
   if (!with_lambda2)
     c.lambda2 = std::numeric_limits<double>::quiet_NaN();
@@ -217,7 +223,7 @@ Connectivity ConnectivityMeter::measure(const Graph& rows, std::int64_t version,
   if (graph_ != &rows || version != rows_version_) {
     graph_ = &rows;
     rows_version_ = version;
-    sorted_reverse_links();
+    changing_rows_ = true;
     last_valid_ = false;
   }
   return measure(works, with_lambda2);

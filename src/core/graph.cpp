@@ -151,6 +151,15 @@ void Graph::assign_rows(std::span<const std::int64_t> offsets, std::span<const s
   check_rows();
 }
 
+void Graph::swap_rows(std::vector<std::int64_t>& offsets, std::vector<std::int32_t>& neighbours) {
+  offsets_.swap(offsets);
+  neighbours_.swap(neighbours);
+  weights_.resize(neighbours_.size(), 1.0);
+  directed_ = true;
+  unit_weights_ = true;
+  check_rows();
+}
+
 Graph Graph::grid(std::int32_t rows, std::int32_t cols) {
   if (rows < 1 || cols < 1 || static_cast<std::int64_t>(rows) * cols < 2)
     throw GraphError("a grid needs rows >= 1, cols >= 1 and at least 2 agents, got " +

@@ -52,14 +52,16 @@ class ConnectivityMeter {
   struct Pair {
     std::int32_t a, b;
   };
-  void sorted_reverse_links();
   void mutual_edges(std::span<const std::uint8_t> works);
+  void mutual_edges_sorted(std::span<const std::uint8_t> works);
   std::int32_t components();
   double lambda2(std::int32_t& steps, bool& converged);
 
   const Graph* graph_;
-  std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i                          (E)
-  std::int64_t rows_version_ = -1;  // of the rows back_ was found for (changing rows)
+  std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i (fixed rows)             (E)
+  bool changing_rows_ = false;      // measured over changing rows: no back_, a cursor per row
+  std::vector<std::int64_t> cursor_;  // changing rows: per row, where its reverse links are met  (N)
+  std::int64_t rows_version_ = -1;  // of the rows last measured (changing rows)
   std::vector<Pair> edges_;
   std::vector<std::int32_t> parent_;
   std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat

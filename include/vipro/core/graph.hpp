@@ -67,6 +67,9 @@ class Graph {
   // change every step). offsets: N + 1; neighbours: each row's senders in ascending order; unit
   // weights; directed (a link may work one way only).
   void assign_rows(std::span<const std::int64_t> offsets, std::span<const std::int32_t> neighbours);
+  // the same, taking the rows by swap: offsets and neighbours get the old rows back (their memory
+  // to fill next time), so a change of rows copies nothing
+  void swap_rows(std::vector<std::int64_t>& offsets, std::vector<std::int32_t>& neighbours);
 
   std::span<const std::int32_t> neighbours(std::int32_t i) const {  // inline: the disk looks links up per message
     const auto b = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i)]);

@@ -1,8 +1,10 @@
 // The disk exchange (topology "disk"): no fixed links. Each step the radio lists the pairs within
 // its range (LinkGate::reach); the links a receiver holds are those pairs, the ones with a message
-// in flight and the ones heard lately. While they stay the same (robots that move little), a step
-// only rewrites each link's flags; otherwise one merge of the old rows with the new pairs lays every
-// per-link array out again. A step costs the links near each agent, never all N² pairs.
+// in flight and the ones heard lately. One pass over the old rows and the pairs writes each link's
+// flags in place and lists what changed (a pair new to the rows, a link to drop); only a step with
+// changes lays the per-link arrays out again, by copying the runs of links between the changes
+// whole (memcpy speed, whatever the layout's order asks), then swapping them in. A step costs the
+// links near each agent, never all N² pairs, and a few changes cost about what none do.
 //
 // Every draw is keyed by pair_link(to, from, N), the pair's index among all ordered pairs, so a
 // disk gives the bits of a complete graph whose every link the same radio decides (tested).
@@ -13,6 +15,7 @@
 // (H + 1 lists), each naming its link; a rewrite renumbers them.
 #include <algorithm>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -30,11 +33,13 @@ struct InFlight {
   std::int64_t sent;
 };
 
-// one link's fields, for the merge: where they come from (an old link, or none)
-struct LinkFields {
-  std::int32_t to, from;
-  std::int64_t old;  // index in the old arrays, -1 for a pair new to the rows
-  bool in_reach, carried;
+// One difference between the old rows and this step's, at old link `at`: a pair new to the rows
+// goes in before it (insert), or the old link goes (a drop). The edits of a step, in row order, are
+// all a change of rows costs beyond copying the runs of links between them.
+struct Edit {
+  std::int64_t at;
+  std::int32_t to, from;  // insert: the new pair
+  bool insert, carried;
 };
 
 // One step's view of the per-link arrays, as raw pointers (a store through a byte pointer would
@@ -93,10 +98,11 @@ class DiskExchange final : public LinkExchange {
 
  private:
   bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
-  bool same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l);
-  bool merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
-  void flags_from_merge(LinkState& l);
-  void rewrite(const History& h, std::int64_t k, LinkState& l);
+  std::size_t scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
+  void apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count);
+  void copy_run(const LinkState& l, std::size_t from, std::size_t to, std::size_t count, std::size_t old_count,
+                std::size_t e_count);
+  void add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count);
   void renumber_arrivals(std::size_t old_count);
   void step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
   void step_lists(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
@@ -108,132 +114,136 @@ class DiskExchange final : public LinkExchange {
   std::vector<std::uint64_t> flight_;            // words_: bit m, the message sent m steps ago   (E)
   std::vector<std::vector<InFlight>> arrivals_;  // lists: by arrival step mod (H + 1)
   std::vector<std::int64_t> last_arrival_;       // lists: the latest arrival scheduled (fifo)   (E)
-  std::vector<LinkFields> next_;                 // the merge's result
-  std::vector<std::int64_t> offsets_, renumber_;
-  std::vector<std::int32_t> senders_;
-  // the new per-link arrays, swapped with LinkState's
-  std::vector<std::int32_t> receiver_;
+  std::vector<std::uint8_t> in_reach_;           // per link: within range this step       (E)
+  std::vector<Edit> edits_;                      // this step's, from scan()
+  std::vector<std::int64_t> renumber_;           // lists: old link -> new
+  // the new rows and per-link arrays, filled from the old by runs, then swapped in (the old ones
+  // come back here, their memory reused by the next change)
+  std::vector<std::int64_t> offsets_;
+  std::vector<std::int32_t> senders_, receiver_;
   std::vector<double> held_, held_own_;
   std::vector<std::int64_t> held_sent_, last_heard_, last_arrival_next_;
   std::vector<std::uint64_t> flight_next_;
-  std::vector<std::uint8_t> carried_, alive_;
-  std::vector<std::uint8_t> in_reach_;           // per link: within range this step       (E)
-  // the last step's rows differed from the step before's: a moving swarm's next will too, so the
-  // step merges at once rather than first comparing (same_rows() then stops part-way, wasted)
-  bool changed_last_ = true;
+  std::vector<std::uint8_t> carried_, in_reach_next_;
 };
 
-// Whether this step's rows are last step's: every pair in reach is a link already, and every link
-// out of reach is still kept (below). Writes the links' flags as it goes; false at the first
-// difference, and then merge() writes them all again.
-bool DiskExchange::same_rows(std::int64_t keep_for, std::int64_t k, LinkState& l) {
+// One pass over the old rows and this step's pairs in reach, both in (receiver, sender) order: the
+// flags of every old link (in reach, carried) are written in place, and what differs is listed in
+// edits_: a pair new to the rows, or a link no longer worth keeping. A link is kept while it is in
+// reach, has a message in flight, or was heard within link_timeout + H steps: after that, whatever
+// is still to arrive on it is fresher than what it held, so dropping it changes nothing. Returns
+// the links of the new rows.
+std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
   const Graph& rows = l.graph();
-  const std::vector<Reach>& reach = l.reach;
-  const std::int32_t* senders = rows.neighbours().data();
   const std::int64_t* offsets = rows.offsets().data();
-  std::size_t r = 0;
-  for (std::int32_t i = 0; i < agents_; ++i)
-    for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {
-      const auto u = static_cast<std::size_t>(e);
-      if (r < reach.size() && reach[r].to == i && reach[r].from == senders[u]) {
-        in_reach_[u] = 1, l.carried[u] = reach[r].carried ? 1 : 0;
-        ++r;
-        continue;
-      }
-      if (r < reach.size() && reach[r].to == i && reach[r].from < senders[u]) return false;  // a pair new to the rows
-      if (k - l.last_heard[u] > keep_for && !in_flight(u, k)) return false;                  // a link to drop
-      in_reach_[u] = 0, l.carried[u] = 0;
-    }
-  return r == reach.size();
-}
-
-// The rows of step k: the old links still worth keeping, merged with this step's pairs in reach,
-// both in (receiver, sender) order. A link is kept while it is in reach, has a message in flight,
-// or was heard within link_timeout + H steps: after that, whatever is still to arrive on it is
-// fresher than what it held, so dropping it changes nothing. Returns whether the rows differ from
-// the old ones (a link dropped or a pair new to them).
-bool DiskExchange::merge(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
-  const Graph& rows = l.graph();
-  bool changed = false;
-  next_.clear();
-  std::size_t r = 0;
+  const std::int32_t* senders = rows.neighbours().data();
   const std::vector<Reach>& reach = l.reach;
+  const std::size_t pairs = reach.size();
+  std::uint8_t* in_reach = in_reach_.data();
+  std::uint8_t* carried = l.carried.data();
+  edits_.clear();
+  std::size_t r = 0, drops = 0;
   for (std::int32_t i = 0; i < agents_; ++i) {
-    std::int64_t e = rows.offsets()[static_cast<std::size_t>(i)];
-    const std::int64_t end = rows.offsets()[static_cast<std::size_t>(i) + 1];
-    while (e < end || (r < reach.size() && reach[r].to == i)) {
-      const bool from_old = e < end && (r >= reach.size() || reach[r].to != i ||
-                                        rows.neighbours()[static_cast<std::size_t>(e)] <= reach[r].from);
-      if (from_old) {
-        const auto u = static_cast<std::size_t>(e);
-        const std::int32_t j = rows.neighbours()[u];
-        const bool in_reach = r < reach.size() && reach[r].to == i && reach[r].from == j;
-        const bool carried = in_reach && reach[r].carried;
-        if (in_reach) ++r;
-        if (in_reach || k - l.last_heard[u] <= keep_for || in_flight(u, k)) next_.push_back({i, j, e, in_reach, carried});
-        else changed = true;
-        ++e;
-      } else {
-        next_.push_back({i, reach[r].from, -1, true, reach[r].carried});
-        changed = true;
-        ++r;
-      }
+    const std::int64_t end = offsets[i + 1];
+    for (std::int64_t e = offsets[i]; e < end; ++e) {
+      const auto u = static_cast<std::size_t>(e);
+      const std::int32_t j = senders[u];
+      for (; r < pairs && reach[r].to == i && reach[r].from < j; ++r) edits_.push_back({e, i, reach[r].from, true, reach[r].carried});
+      const bool reached = r < pairs && reach[r].to == i && reach[r].from == j;
+      in_reach[u] = reached ? 1 : 0, carried[u] = reached && reach[r].carried ? 1 : 0;
+      if (reached) ++r;
+      else if (k - l.last_heard[u] > keep_for && !in_flight(u, k)) edits_.push_back({e, i, j, false, false}), ++drops;
     }
+    for (; r < pairs && reach[r].to == i; ++r) edits_.push_back({end, i, reach[r].from, true, reach[r].carried});
   }
-  if (static_cast<std::int64_t>(next_.size()) > m.network.max_links)
-    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " +
-                    std::to_string(next_.size()) + " links, more than memory_limit_gib allows (" +
-                    std::to_string(m.network.max_links) + "): the agents gathered within range of one another. "
+  const std::size_t e_count = l.links() + (edits_.size() - drops) - drops;
+  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
+    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
+                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
+                    "): the agents gathered within range of one another. "
                     "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
-  return changed;
+  return e_count;
 }
 
-// the merge kept every link and added none: the rows stand, and only this step's flags change
-// (what same_rows() writes, and rewrite() would have written)
-void DiskExchange::flags_from_merge(LinkState& l) {
-  for (std::size_t e = 0; e < next_.size(); ++e) in_reach_[e] = next_[e].in_reach ? 1 : 0, l.carried[e] = next_[e].carried ? 1 : 0;
+// links [from, from + count) of the old arrays (old_count links) to [to, to + count) of the new
+// (e_count): what a link keeps, unchanged (alive: written by every step's count())
+void DiskExchange::copy_run(const LinkState& l, std::size_t from, std::size_t to, std::size_t count, std::size_t old_count,
+                            std::size_t e_count) {
+  if (count == 0) return;
+  const auto run = [&](const auto& src, auto& dst, std::size_t src_base, std::size_t dst_base) {
+    std::copy_n(src.data() + src_base + from, count, dst.data() + dst_base + to);
+  };
+  run(l.graph().neighbours(), senders_, 0, 0);
+  run(l.receiver, receiver_, 0, 0);
+  for (std::size_t c = 0; c < static_cast<std::size_t>(l.dimensions); ++c) {
+    run(l.held, held_, c * old_count, c * e_count);
+    if (keep_own_) run(l.held_own, held_own_, c * old_count, c * e_count);
+  }
+  run(l.held_sent, held_sent_, 0, 0);
+  run(l.last_heard, last_heard_, 0, 0);
+  run(l.carried, carried_, 0, 0);
+  run(in_reach_, in_reach_next_, 0, 0);
+  if (words_) {
+    run(flight_, flight_next_, 0, 0);
+  } else {
+    run(last_arrival_, last_arrival_next_, 0, 0);
+    std::iota(renumber_.begin() + static_cast<std::ptrdiff_t>(from), renumber_.begin() + static_cast<std::ptrdiff_t>(from + count),
+              static_cast<std::int64_t>(to));
+  }
 }
 
-// every per-link array laid out by the merged rows
-void DiskExchange::rewrite(const History& h, std::int64_t k, LinkState& l) {
-  const std::size_t e_count = next_.size(), old_count = l.links();
+// a pair new to the rows, as new link e: nothing heard yet, except at step 0, where x_j(0) stands
+// for the past of the pairs the radio carries (as the general exchange starts its links)
+void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count) {
+  const std::size_t dims = static_cast<std::size_t>(h.dimensions());
+  senders_[e] = f.from, receiver_[e] = f.to, carried_[e] = f.carried ? 1 : 0, in_reach_next_[e] = 1;
+  for (std::size_t c = 0; c < dims; ++c) {
+    held_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
+    if (keep_own_) held_own_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.to];
+  }
+  held_sent_[e] = k == 0 ? 0 : -1;
+  last_heard_[e] = k == 0 && f.carried ? 0 : never;
+  if (words_) flight_next_[e] = 0;
+  else last_arrival_next_[e] = -1;
+}
+
+// The new rows from the old and the edits: the runs of old links between edits are copied whole,
+// the new pairs written where they go, the dropped links skipped; then every array is swapped in.
+// The rows' order is the merge's (receiver, then sender), so nothing downstream sees the difference.
+void DiskExchange::apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count) {
+  const std::size_t old_count = l.links();
   const std::size_t dims = static_cast<std::size_t>(l.dimensions), own_dims = keep_own_ ? dims : 0;
-  offsets_.assign(static_cast<std::size_t>(agents_) + 1, 0);
-  if (!words_) renumber_.assign(old_count, -1);  // only the lists' messages need it
   senders_.resize(e_count), receiver_.resize(e_count);
   held_.resize(dims * e_count), held_own_.resize(own_dims * e_count);
   held_sent_.resize(e_count), last_heard_.resize(e_count);
   if (words_) flight_next_.resize(e_count);
-  else last_arrival_next_.resize(e_count);
-  carried_.resize(e_count), alive_.resize(e_count), in_reach_.resize(e_count);
-  for (std::size_t e = 0; e < e_count; ++e) {
-    const LinkFields& f = next_[e];
-    ++offsets_[static_cast<std::size_t>(f.to) + 1];
-    senders_[e] = f.from, receiver_[e] = f.to, carried_[e] = f.carried ? 1 : 0, in_reach_[e] = f.in_reach ? 1 : 0;
-    if (f.old >= 0) {
-      const auto o = static_cast<std::size_t>(f.old);
-      if (!words_) renumber_[o] = static_cast<std::int64_t>(e);
-      for (std::size_t c = 0; c < dims; ++c) held_[c * e_count + e] = l.held[c * old_count + o];
-      for (std::size_t c = 0; c < own_dims; ++c) held_own_[c * e_count + e] = l.held_own[c * old_count + o];
-      held_sent_[e] = l.held_sent[o], last_heard_[e] = l.last_heard[o];
-      if (words_) flight_next_[e] = flight_[o];
-      else last_arrival_next_[e] = last_arrival_[o];
-    } else {  // new to the rows: nothing heard yet, except at step 0, where x_j(0) stands for the past
-              // of the pairs the radio carries (as the general exchange starts its links)
-      for (std::size_t c = 0; c < dims; ++c) held_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
-      for (std::size_t c = 0; c < own_dims; ++c)
-        held_own_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.to];
-      held_sent_[e] = k == 0 ? 0 : -1;
-      last_heard_[e] = k == 0 && f.carried ? 0 : never;
-      if (words_) flight_next_[e] = 0;
-      else last_arrival_next_[e] = -1;
-    }
+  else last_arrival_next_.resize(e_count), renumber_.assign(old_count, -1);
+  carried_.resize(e_count), in_reach_next_.resize(e_count);
+  // the rows' ends move by the edits of the rows before them
+  const std::span<const std::int64_t> old_offsets = l.graph().offsets();
+  offsets_.resize(old_offsets.size());
+  offsets_[0] = 0;
+  std::int64_t shift = 0;
+  std::size_t q = 0;
+  for (std::int32_t i = 0; i < agents_; ++i) {
+    for (; q < edits_.size() && edits_[q].to == i; ++q) shift += edits_[q].insert ? 1 : -1;
+    offsets_[static_cast<std::size_t>(i) + 1] = old_offsets[static_cast<std::size_t>(i) + 1] + shift;
   }
-  for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
-  l.dynamic_rows().assign_rows(offsets_, senders_);
+  std::size_t from = 0, to = 0;  // the next old link, and where it goes
+  for (const Edit& f : edits_) {
+    const auto at = static_cast<std::size_t>(f.at);
+    copy_run(l, from, to, at - from, old_count, e_count);
+    to += at - from, from = at;
+    if (f.insert) add_link(h, k, f, to++, e_count);
+    else ++from;
+  }
+  copy_run(l, from, to, old_count - from, old_count, e_count);
+  l.dynamic_rows().swap_rows(offsets_, senders_);
   ++l.rows_version;
   l.receiver.swap(receiver_), l.held.swap(held_), l.held_own.swap(held_own_), l.held_sent.swap(held_sent_);
-  l.last_heard.swap(last_heard_), l.carried.swap(carried_), l.alive.swap(alive_);
+  l.last_heard.swap(last_heard_), l.carried.swap(carried_);
+  l.alive.resize(e_count);
+  in_reach_.swap(in_reach_next_);
   if (words_) {
     flight_.swap(flight_next_);
   } else {
@@ -338,17 +348,8 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
-  if (k == 0) {
-    merge(m, keep_for, k, l);
-    rewrite(h, k, l);
-  } else if (!changed_last_) {  // settled: most steps keep the rows, and the comparison is cheaper
-    changed_last_ = !same_rows(keep_for, k, l);
-    if (changed_last_) merge(m, keep_for, k, l), rewrite(h, k, l);
-  } else {
-    changed_last_ = merge(m, keep_for, k, l);
-    if (changed_last_) rewrite(h, k, l);
-    else flags_from_merge(l);
-  }
+  const std::size_t e_count = scan(m, keep_for, k, l);
+  if (!edits_.empty()) apply_edits(h, k, l, e_count);
   if (words_) step_words(m.network, h, k, l, trace);
   else step_lists(m, h, k, l, trace);
   l.up = l.alive.data();
