@@ -127,17 +127,48 @@ void Radio::carry(std::int64_t k, const core::History& history, std::span<std::u
   }
 }
 
-// the disk's candidates: the pairs a grid of cells a hair wider than range + skin puts within
-// range + skin (the hair: no pair the exact test accepts is missed by the grid's squared-distance
-// test rounding the other way)
+// The disk's candidates: the agents sorted into square cells (a counting sort, in index order
+// within each), then for each agent the pairs its 3 x 3 cells put within range + skin, senders
+// ascending. The cells are a hair wider than range + skin, and so is the test (the hair: no pair
+// the exact test accepts is missed by rounding the other way); at most about 4 cells per agent, so
+// an agent far from the rest widens the cells, not the memory (as navigation's NeighbourGrid, whose
+// nearest-first results this needs no copy or sort of).
 void Radio::rebuild_candidates() {
   const std::int32_t n = graph_.agents();
-  grid_.rebuild(now_, (def_.range + skin_) * (1.0 + 1e-9));
+  const double radius = (def_.range + skin_) * (1.0 + 1e-9), r2 = radius * radius;
+  double lo_x = now_[0].x, hi_x = lo_x, lo_y = now_[0].y, hi_y = lo_y;
+  for (const physics::Vec2& p : now_) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  double cell = std::max(radius, 1e-6);
+  const double budget = 4.0 * static_cast<double>(n) + 16.0;
+  while (((hi_x - lo_x) / cell + 1.0) * ((hi_y - lo_y) / cell + 1.0) > budget) cell *= 2.0;
+  const std::int64_t cols = static_cast<std::int64_t>((hi_x - lo_x) / cell) + 1, rows = static_cast<std::int64_t>((hi_y - lo_y) / cell) + 1;
+  const auto column = [&](double x) { return std::clamp(static_cast<std::int64_t>((x - lo_x) / cell), std::int64_t{0}, cols - 1); };
+  const auto row = [&](double y) { return std::clamp(static_cast<std::int64_t>((y - lo_y) / cell), std::int64_t{0}, rows - 1); };
+  cell_first_.assign(static_cast<std::size_t>(cols * rows) + 1, 0);
+  for (const physics::Vec2& p : now_) ++cell_first_[static_cast<std::size_t>(row(p.y) * cols + column(p.x)) + 1];
+  for (std::size_t c = 1; c < cell_first_.size(); ++c) cell_first_[c] += cell_first_[c - 1];
+  cell_fill_.assign(cell_first_.begin(), cell_first_.end() - 1);
+  cell_agents_.resize(static_cast<std::size_t>(n)), cell_placed_.resize(static_cast<std::size_t>(n));
+  for (std::int32_t i = 0; i < n; ++i) {
+    const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
+    const std::uint32_t k = cell_fill_[static_cast<std::size_t>(row(p.y) * cols + column(p.x))]++;
+    cell_agents_[k] = i, cell_placed_[k] = p;
+  }
   candidate_first_.assign(static_cast<std::size_t>(n) + 1, 0);
   candidate_from_.clear();
   for (std::int32_t i = 0; i < n; ++i) {
-    grid_.within(static_cast<std::size_t>(i), near_);
-    for (const navigation::NeighbourGrid::Near& j : near_) candidate_from_.push_back(static_cast<std::int32_t>(j.index));
+    const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
+    const std::int64_t cx = column(p.x), cy = row(p.y);
+    const std::size_t start = candidate_from_.size();
+    for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(rows - 1, cy + 1); ++y)
+      for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(cols - 1, cx + 1); ++x) {
+        const auto c = static_cast<std::size_t>(y * cols + x);
+        for (std::uint32_t k = cell_first_[c]; k < cell_first_[c + 1]; ++k) {
+          const double dx = cell_placed_[k].x - p.x, dy = cell_placed_[k].y - p.y;
+          if (cell_agents_[k] != i && dx * dx + dy * dy <= r2) candidate_from_.push_back(cell_agents_[k]);
+        }
+      }
+    std::sort(candidate_from_.begin() + static_cast<std::ptrdiff_t>(start), candidate_from_.end());
     candidate_first_[static_cast<std::size_t>(i) + 1] = static_cast<std::int64_t>(candidate_from_.size());
   }
   anchor_ = now_;

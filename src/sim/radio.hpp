@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "vipro/core/link_network.hpp"
-#include "vipro/navigation/neighbour_grid.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/scene/scene.hpp"
@@ -74,8 +73,9 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   // pair within range is among them, and a step tests the candidates alone (a Verlet list).
   void rebuild_candidates();
   bool candidates_hold() const;
-  navigation::NeighbourGrid grid_;
-  std::vector<navigation::NeighbourGrid::Near> near_;
+  std::vector<std::uint32_t> cell_first_, cell_fill_;  // the cells' agents: cell_agents_[first_[c] .. first_[c + 1])
+  std::vector<std::int32_t> cell_agents_;
+  std::vector<physics::Vec2> cell_placed_;             // their positions, in that order
   double skin_ = 0.0;                        // m
   std::vector<physics::Vec2> anchor_;        // positions at the last rebuild                     (N)
   std::vector<std::int64_t> candidate_first_;  // receiver i's candidates: candidate_from_[first_[i] .. first_[i + 1])
