@@ -73,6 +73,12 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp 
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
 vipro_layer(io SOURCES io/writers.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
+# one run split over MPI ranks (docs/distributed.md): the pure partition, and with MPI the halo
+# exchange and the split run's loop
+if(MPI_CXX_FOUND)
+  vipro_layer(distributed SOURCES distributed/partition.cpp distributed/refusal.cpp distributed/halo.cpp
+    distributed/run.cpp PUBLIC vipro::io PRIVATE MPI::MPI_CXX)
+endif()
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp
@@ -90,6 +96,9 @@ target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 add_executable(vipro app/main.cpp)
 target_link_libraries(vipro PRIVATE vipro_app vipro::options CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+if(MPI_CXX_FOUND)
+  target_link_libraries(vipro_app PUBLIC vipro::distributed)
+endif()
 foreach(target vipro vipro_app vipro_sweep)
   if(MPI_CXX_FOUND)
     target_link_libraries(${target} PRIVATE MPI::MPI_CXX)

@@ -45,6 +45,9 @@ vipro_test(test_io SOURCES io/test_manifest.cpp io/test_atomic_file.cpp io/test_
   nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
+if(TARGET vipro_distributed)
+  add_subdirectory(distributed)
+endif()
 add_subdirectory(regression)
 add_subdirectory(package)
 if(VIPRO_PYTHON)

@@ -14,6 +14,10 @@
 #include "vipro/core/stop.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
+#include "sweep/ranks.hpp"
+#if VIPRO_HAVE_MPI
+#include "vipro/distributed/run.hpp"
+#endif
 
 namespace vipro::app {
 
@@ -233,11 +237,68 @@ const std::vector<std::string_view>& run_outputs() {
 
 }  // namespace
 
-int run_command(const RunOptions& o) {
-  // setup: everything that can be wrong with the input is found before any file is touched
+namespace {
+
+scene::Model load_run_model(const RunOptions& o) {
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
-  const scene::Model model = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+  return o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+}
+
+#if VIPRO_HAVE_MPI
+// `mpirun -np R vipro run` (R > 1): one run split over the ranks (docs/distributed.md). Every rank
+// loads the scene (bad input: exit 2 on every rank, the message from rank 0 only); rank 0 writes
+// the outputs and tells the others whether its setup let the run start.
+int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
+  if (ranks.rank != 0) {
+    std::optional<scene::Model> model;
+    try {
+      model.emplace(load_run_model(o));
+    } catch (const InputError&) {
+      return bad_input;  // rank 0 says why
+    }
+    if (distributed::refusal(*model, ranks.size)) return bad_input;
+    if (const int code = distributed::wait_for_start(); code != ok) return code;
+    try {
+      distributed::run(*model, nullptr, [] { return interrupted(); });
+    } catch (const distributed::Interrupted&) {
+      return interrupted_exit;
+    }
+    return ok;
+  }
+  // the input is checked the same way on every rank: refused, every rank exits 2 at once
+  const scene::Model model = load_run_model(o);
+  if (const auto why = distributed::refusal(model, ranks.size)) throw InputError(model.source, 0, 0, *why);
+  // from here the others wait for the word to start: rank 0's setup failing tells them how
+  auto refuse = [](int code) {
+    if (!distributed::start_announced()) distributed::start_all(code);
+  };
+  try {
+    const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
+    return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = true}).exit_code;
+  } catch (const InputError&) {
+    refuse(bad_input);
+    throw;
+  } catch (const io::OutputRefused&) {
+    refuse(bad_input);
+    throw;
+  } catch (...) {
+    refuse(failed);
+    throw;
+  }
+}
+#endif
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  // MPI_Init when mpirun or srun launched us: more than one rank splits the run
+  const sweep::MpiSession session;
+#if VIPRO_HAVE_MPI
+  if (session.ranks().mpi) return split_run(o, session.ranks());
+#endif
+  // setup: everything that can be wrong with the input is found before any file is touched
+  const scene::Model model = load_run_model(o);
   const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
   return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet}).exit_code;
 }
@@ -309,8 +370,28 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     observers.insert(observers.begin() + 1, extra.begin(), extra.end());  // the caller's: may stop it too
     metrics::Summary& summary = outcome.summary;
     try {
+#if VIPRO_HAVE_MPI
+      if (target.split) {  // the other writers and the renderer are refused under R > 1
+        distributed::start_all(ok);
+        const distributed::Result split = distributed::run(model, states.get(), [] { return interrupted(); });
+        summary = split.summary;
+        if (states) states->on_finish(summary);  // commits states.csv, as sim::run's finish does
+      } else {
+        summary = sim::run(model, observers);
+      }
+#else
       summary = sim::run(model, observers);
-    } catch (const Interrupted& i) {
+#endif
+    }
+#if VIPRO_HAVE_MPI
+    catch (const distributed::Interrupted& i) {
+      std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
+                   static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
+      outcome.exit_code = interrupted_exit;
+      return outcome;
+    }
+#endif
+    catch (const Interrupted& i) {
       std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
                    static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
       outcome.exit_code = interrupted_exit;

@@ -86,6 +86,22 @@ Graph::Graph(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighb
   check_rows();
 }
 
+Graph Graph::from_rows(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours,
+                       std::vector<double> weights) {
+  if (offsets.empty() || offsets.front() != 0 || offsets.back() != static_cast<std::int64_t>(neighbours.size()) ||
+      weights.size() != neighbours.size())
+    throw GraphError("from_rows: offsets from 0 to the link count, one weight per link");
+  Graph g;
+  g.offsets_ = std::move(offsets);
+  g.neighbours_ = std::move(neighbours);
+  g.weights_ = std::move(weights);
+  g.directed_ = true;
+  for (double w : g.weights_)
+    if (w != 1.0) g.unit_weights_ = false;
+  g.check_rows();
+  return g;
+}
+
 void Graph::check_rows() const {
   VIPRO_ASSERT(!offsets_.empty() && offsets_.front() == 0, "a graph's offsets start at 0");
   VIPRO_ASSERT(offsets_.back() == static_cast<std::int64_t>(neighbours_.size()), "the last offset is the link count");

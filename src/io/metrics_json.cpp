@@ -57,7 +57,7 @@ constexpr std::string_view with_robots = "with robots", sd = "state units", st =
 // when a field is there
 constexpr std::string_view trig = "protocol.trigger = \"event\"", nav = "robots.controller = \"navigate\"",
                            conn = "with a radio or link_timeout", per_link = "a per-link network",
-                           second = "protocol.law = \"second-order\"", lead = "with a leader",
+                           second = "protocol.law = \"second-order\"", split = "over MPI ranks (mpirun -np R, R > 1)", lead = "with a leader",
                            map = "with [physics.map]";
 
 // clang-format off
@@ -301,6 +301,19 @@ const std::vector<Row>& rows() {
        bool pass = true;
        for (const metrics::Check& c : r.checks) pass = pass && c.pass;
        return pass; }},
+    // last, so that the rest of the file is the single process's, byte for byte
+    {{"distributed", T::object, "", "the halo traffic of a run split over MPI ranks (docs/distributed.md)", split},
+     [](const Run& r) -> json { return r.s.split ? json::object() : absent(); }},
+    {{"distributed.ranks", T::integer, "", "R, the MPI ranks the agents were split over", split},
+     [](const Run& r) -> json { return r.s.split->ranks; }},
+    {{"distributed.batch", T::integer, "steps", "rows of halo values per exchange: min(d, 64), 1 for d = 0", split},
+     [](const Run& r) -> json { return r.s.split->batch; }},
+    {{"distributed.exchanges", T::integer, "", "halo exchanges over the run", split},
+     [](const Run& r) -> json { return r.s.split->exchanges; }},
+    {{"distributed.messages_per_exchange", T::integer, "", "messages of one exchange, over all ranks (one per neighbour rank)", split},
+     [](const Run& r) -> json { return r.s.split->messages; }},
+    {{"distributed.bytes_per_exchange", T::integer, "bytes", "the values those messages carry", split},
+     [](const Run& r) -> json { return r.s.split->bytes; }},
   };
   return table;
 }

@@ -64,6 +64,19 @@ void StatesWriter::write_row(const core::ConsensusState& s) {
   file_.write(line_);
 }
 
+void StatesWriter::write_row(std::int64_t k, double gain, double disagreement, std::span<const double> x,
+                             std::span<const double> y) {
+  line_.clear();
+  append_integer(line_, k);
+  line_ += ',';
+  append_number(line_, gain);
+  line_ += ',';
+  append_number(line_, disagreement);
+  write_values(x, y);
+  line_ += '\n';
+  file_.write(line_);
+}
+
 std::vector<GraphLink> graph_links(const scene::Model& model) {
   const core::Graph& g = model.consensus.graph();
   const core::NetworkDef& net = model.consensus.def().network;
@@ -104,7 +117,7 @@ bool graph_csv_wanted(const scene::Model& model) {
 
 void StatesWriter::on_step(const sim::StepView& v) {
   const std::int64_t k = v.consensus.step();
-  if (k % every_ == 0 || k == steps_) write_row(v.consensus);
+  if (keeps(k)) write_row(v.consensus);
 }
 
 void StatesWriter::on_finish(const metrics::Summary&) { file_.commit(); }

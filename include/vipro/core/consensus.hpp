@@ -149,6 +149,17 @@ class ConsensusState {
   void set_link_loss(std::int32_t from, std::int32_t to, double rate);
   std::int64_t messages_lost() const { return links_ ? links_->messages_lost : 0; }
 
+  // Hooks for a run split over processes (src/distributed), where this state holds one block of
+  // agents and a halo of other blocks' boundary agents. halo_row(k): row k of the history, to write
+  // the halo agents' values received from their owners (k within the last H + 1 steps).
+  // adopt_disagreement: δ(k) of the whole run, reduced over the blocks, and a(k) from it and the
+  // whole run's δ(0), in place of this block's own.
+  double* halo_row(std::int64_t k) { return history_.row(k); }
+  void adopt_disagreement(const Consensus& model, double disagreement, double initial_disagreement) {
+    disagreement_ = disagreement;
+    gain_ = model.def().gain.at(disagreement, initial_disagreement);
+  }
+
  private:
   friend void step(const Consensus& model, ConsensusState& state);
   friend void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);

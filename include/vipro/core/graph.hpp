@@ -51,6 +51,11 @@ class Graph {
   // directed: a_ij need not equal a_ji. Must be connected (directed: some agent's information
   // reaches every other agent).
   static Graph from_edges(std::int32_t n, std::span<const Edge> edges, bool directed, Topology kind);
+  // Rows exactly as given, each in its own order, without the connectivity check: a part of a
+  // larger graph (a rank's block and its halo, src/distributed), whose sums must run in the whole
+  // graph's order. Topology custom, directed.
+  static Graph from_rows(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours,
+                         std::vector<double> weights);
 
   std::int32_t agents() const { return static_cast<std::int32_t>(offsets_.size()) - 1; }
   std::int64_t edge_count() const { return static_cast<std::int64_t>(neighbours_.size()); }

@@ -23,6 +23,11 @@ class StatesWriter final : public sim::StepObserver {
   StatesWriter(const std::filesystem::path& file, const scene::Model& model);
   void on_step(const sim::StepView& view) override;
   void on_finish(const metrics::Summary& summary) override;  // writes a pending last row, commits
+  // whether row k is one this file keeps
+  bool keeps(std::int64_t k) const { return k % every_ == 0 || k == steps_; }
+  // row k from its parts (a run split over processes gathers them: src/distributed), coordinate
+  // rows x and, for 2-D states, y; first order only
+  void write_row(std::int64_t k, double gain, double disagreement, std::span<const double> x, std::span<const double> y);
 
  private:
   void write_row(const core::ConsensusState& state);

@@ -156,6 +156,15 @@ enum class RunEnd { completed, diverged, stopped };
 std::string_view to_string(RunEnd e);
 
 // Everything metrics.json reports about the consensus of one run.
+// a run split over MPI ranks (src/distributed, docs/distributed.md): its halo traffic
+struct SplitSummary {
+  int ranks = 1;
+  std::int32_t batch = 1;          // steps of halo values per exchange
+  std::int64_t exchanges = 0;      // halo exchanges over the run (every rank takes part in each)
+  std::int64_t messages = 0;       // per exchange, over all ranks: one per neighbour rank
+  std::int64_t bytes = 0;          // per exchange, over all ranks: the values those messages carry
+};
+
 struct Summary {
   std::string scene;
   std::int32_t agents = 0;
@@ -186,6 +195,7 @@ struct Summary {
   std::optional<LeaderSummary> leader;
   std::optional<TriggerSummary> trigger;
   std::optional<VelocitySummary> velocities;
+  std::optional<SplitSummary> split;  // over MPI ranks only
 
   bool converged() const { return convergence_step.has_value(); }
   bool settled() const { return settling_step.has_value(); }

@@ -1,0 +1,59 @@
+#pragma once
+// `mpirun -np R vipro run SCENE`: one run over R processes, each holding its block of agents and
+// their delay history (docs/distributed.md). The outputs are the single process's, byte for byte:
+// rank 0 gathers the rows states.csv keeps in index order, δ(k) comes from exact max/min
+// reductions, and the final means are summed along the ranks in index order.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "vipro/io/writers.hpp"
+#include "vipro/metrics/metrics.hpp"
+#include "vipro/scene/scene.hpp"
+
+namespace vipro::distributed {
+
+// Halo values travel every `batch` steps: min(d, batch_limit) for d >= 1, every step for d = 0.
+// A value of step s is first read at step s + d, so a batch of rows sent at step k is waited for
+// only d - batch + 1 steps later: the delay hides the network's latency. The limit bounds the
+// buffers (and the messages) when d is long.
+inline constexpr std::int32_t batch_limit = 64;
+std::int32_t halo_batch(std::int32_t delay);
+
+// what a scene needs that the split run does not do yet, in words, or nullopt when it can run
+// over `ranks` ranks
+std::optional<std::string> refusal(const scene::Model& model, int ranks);
+
+// the halo traffic of one full exchange, summed over the ranks (what metrics.json reports)
+struct Traffic {
+  int ranks = 1;
+  std::int32_t batch = 1;           // steps per exchange
+  std::int64_t exchanges = 0;       // per rank, over the run
+  std::int64_t messages = 0;        // per exchange, all ranks: one per neighbour rank
+  std::int64_t bytes = 0;           // per exchange, all ranks
+};
+
+// A stop request (SIGINT, SIGTERM) seen by any rank at row k: every rank stops at k.
+struct Interrupted {
+  std::int64_t step;
+};
+
+struct Result {
+  metrics::Summary summary;  // rank 0 only
+  Traffic traffic;
+};
+
+// Rank 0 tells the other ranks whether its setup (the output folder, the files) let the run start:
+// 0, or the exit code it failed with. Every other rank waits for it before run().
+void start_all(int code);   // rank 0, once
+bool start_announced();     // rank 0: start_all was called
+int wait_for_start();       // the other ranks
+
+// Runs the model over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
+// states: rank 0's states.csv (null: none, and on the other ranks). stop_requested is polled once
+// a row on every rank; throws Interrupted on every rank when it was true on any.
+Result run(const scene::Model& model, io::StatesWriter* states, const std::function<bool()>& stop_requested);
+
+}  // namespace vipro::distributed

@@ -1,0 +1,35 @@
+#pragma once
+// Internal to distributed: one rank's part of the model, its block of agents and its halo, as a
+// core::Consensus of its own over the local graph (partition.hpp). The update of an own agent reads
+// the same values in the same order as in the single process, so it gives the same bits.
+
+#include <cstdint>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+#include "vipro/distributed/partition.hpp"
+
+namespace vipro::distributed::detail {
+
+// the local model: the whole model's law, delay, gain and dimensions over the block and its halo,
+// which start from their x(0)
+inline core::Consensus block_model(const core::Consensus& whole, const HaloPlan& plan, const core::Graph& local) {
+  const core::ConsensusDef& def = whole.def();
+  core::ConsensusDef part;
+  part.graph = local;
+  part.delay = def.delay;
+  part.rule = def.rule;
+  part.gain = def.gain;
+  part.dimensions = def.dimensions;
+  part.protocol = def.protocol;
+  const auto d = static_cast<std::size_t>(def.dimensions);
+  part.initial.reserve(static_cast<std::size_t>(plan.local_agents()) * d);
+  auto add = [&](std::int32_t global) {
+    for (std::size_t c = 0; c < d; ++c) part.initial.push_back(def.initial[static_cast<std::size_t>(global) * d + c]);
+  };
+  for (std::int32_t i = plan.block.begin; i < plan.block.end; ++i) add(i);
+  for (std::int32_t j : plan.halo) add(j);
+  return core::Consensus(std::move(part));
+}
+
+}  // namespace vipro::distributed::detail

@@ -1,0 +1,57 @@
+#pragma once
+// Internal to distributed: the halo exchange over MPI. Every `batch` steps each rank posts, to
+// each neighbour rank, one non-blocking message with its boundary agents' values of the last
+// `batch` rows, and one receive for the peer's. A row s is first read by the step that computes
+// x(s + d + 1), so an exchange is completed (and its values written into the halo's history rows)
+// only then: the delay hides the latency.
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "vipro/core/consensus.hpp"
+#include "vipro/distributed/partition.hpp"
+
+namespace vipro::distributed::detail {
+
+class HaloExchange {
+ public:
+  HaloExchange(const HaloPlan& plan, std::int32_t coordinates, std::int32_t delay, std::int32_t batch);
+  HaloExchange(const HaloExchange&) = delete;
+  HaloExchange& operator=(const HaloExchange&) = delete;
+  ~HaloExchange();
+
+  // rows last - batch + 1 .. last of the own boundary agents, out to the peers
+  void post(const core::ConsensusState& state, std::int64_t last);
+  // before the step that computes x(k): completes every exchange holding a row k - d - 1 or older
+  // and writes its values into the halo
+  void complete_due(core::ConsensusState& state, std::int64_t k);
+  // lets the transfers in flight move on (MPI progresses inside MPI calls)
+  void progress();
+  // completes everything in flight (the run's end)
+  void drain();
+
+  std::int64_t exchanges() const { return exchanges_; }
+  std::int64_t messages_per_exchange() const;  // this rank's sends
+  std::int64_t bytes_per_exchange() const;
+  double mpi_seconds() const { return mpi_seconds_; }  // wall time inside MPI calls (profiling only)
+
+ private:
+  struct Pending {
+    std::int64_t first = 0;                     // the first row it carries
+    std::vector<std::vector<double>> out, in;   // per peer: [row][coordinate][agent of the list]
+    std::vector<MPI_Request> requests;
+  };
+  void finish(core::ConsensusState* state, Pending& p);
+
+  const HaloPlan& plan_;
+  std::int32_t coordinates_, delay_, batch_;
+  std::deque<Pending> pending_;
+  std::vector<Pending> spare_;  // buffers of completed exchanges, reused
+  std::int64_t exchanges_ = 0;
+  double mpi_seconds_ = 0.0;
+};
+
+}  // namespace vipro::distributed::detail

@@ -1,0 +1,36 @@
+// What the split run does not do yet (run.hpp): refused before anything is written.
+#include <string>
+#include <vector>
+
+#include "vipro/distributed/run.hpp"
+
+namespace vipro::distributed {
+
+std::int32_t halo_batch(std::int32_t delay) { return delay < 1 ? 1 : delay < batch_limit ? delay : batch_limit; }
+
+std::optional<std::string> refusal(const scene::Model& model, int ranks) {
+  const core::ConsensusDef& def = model.consensus.def();
+  const core::NetworkDef& net = def.network;
+  std::vector<std::string> why;
+  if (model.physics.enabled) why.emplace_back("Box2D robots (physics.enabled)");
+  if (model.render.enabled) why.emplace_back("frames and video (render.enabled; --no-render turns them off)");
+  if (def.law) why.emplace_back("a law of one's own (Python)");
+  if (net.radio.on) why.emplace_back("the disk radio (topology disk, or network.radio)");
+  else if (net.active())
+    why.emplace_back("the per-link network (per-link delays, jitter, loss, schedules, link timeouts)");
+  if (def.protocol.order() == 2) why.emplace_back("the second-order law");
+  if (def.protocol.saturated()) why.emplace_back("saturation (protocol.max_step)");
+  if (def.protocol.led()) why.emplace_back("a leader (protocol.leader)");
+  if (def.protocol.event_triggered()) why.emplace_back("event-triggered sending (protocol.trigger)");
+  if (def.gain.per_agent()) why.emplace_back("per-agent gains (gain.mode local or age)");
+  if (model.consensus.agents() < 2 * ranks)
+    why.emplace_back("blocks of fewer than 2 agents (" + std::to_string(model.consensus.agents()) + " agents over " +
+                     std::to_string(ranks) + " ranks)");
+  if (why.empty()) return std::nullopt;
+  std::string text = "this scene cannot run over " + std::to_string(ranks) +
+                     " MPI ranks: the split run does not distribute ";
+  for (std::size_t k = 0; k < why.size(); ++k) text += (k ? "; " : "") + why[k];
+  return text + " yet. Run it in one process (without mpirun), or see docs/distributed.md";
+}
+
+}  // namespace vipro::distributed

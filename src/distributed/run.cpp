@@ -1,0 +1,279 @@
+// The split run's loop (run.hpp): every rank steps its block; once a row, one small reduction
+// gives every rank δ(k) (the adaptive gain needs it at once) and any stop request; every `batch`
+// steps the halo moves (halo.hpp); rank 0 gathers the rows states.csv keeps and builds the summary.
+#include "vipro/distributed/run.hpp"
+
+#include <mpi.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <vector>
+
+#include "block_state.hpp"
+#include "halo.hpp"
+#include "vipro/metrics/verdict.hpp"
+#include "vipro/sim/simulation.hpp"
+
+namespace vipro::distributed {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// δ(k) of the whole run from every block's extremes: max and min are exact in any order, so this
+// is the single process's δ(k) to the bit (spread per coordinate, the largest, NaN once not finite)
+class RowReduction {
+ public:
+  explicit RowReduction(std::int32_t dimensions) : dims_(dimensions), buf_(static_cast<std::size_t>(2 * dimensions + 2)) {}
+
+  // this block's own agents in row k of `state`; stop: this rank was asked to stop
+  void reduce(const core::ConsensusState& state, std::int32_t own, bool stop, double& mpi_seconds) {
+    bool bad = false;
+    for (std::int32_t c = 0; c < dims_; ++c) {
+      const double* x = state.x(c).data();
+      double lo = x[0], hi = x[0];
+      for (std::int32_t i = 0; i < own; ++i) {
+        bad = bad || !std::isfinite(x[i]);
+        lo = x[i] < lo ? x[i] : lo;
+        hi = x[i] > hi ? x[i] : hi;
+      }
+      buf_[static_cast<std::size_t>(2 * c)] = bad ? 0.0 : -lo;  // MPI_MAX of -lo: the smallest lo
+      buf_[static_cast<std::size_t>(2 * c + 1)] = bad ? 0.0 : hi;
+    }
+    buf_[static_cast<std::size_t>(2 * dims_)] = bad ? 1.0 : 0.0;
+    buf_[static_cast<std::size_t>(2 * dims_ + 1)] = stop ? 1.0 : 0.0;
+    const auto start = Clock::now();
+    MPI_Allreduce(MPI_IN_PLACE, buf_.data(), static_cast<int>(buf_.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    mpi_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    // as core::step: the largest spread, finite only if every value and every spread is
+    double worst = 0.0;
+    finite_ = buf_[static_cast<std::size_t>(2 * dims_)] == 0.0;
+    for (std::int32_t c = 0; c < dims_; ++c) {
+      const double spread = buf_[static_cast<std::size_t>(2 * c + 1)] - -buf_[static_cast<std::size_t>(2 * c)];
+      finite_ = finite_ && std::isfinite(spread);
+      worst = spread > worst ? spread : worst;
+    }
+    disagreement_ = finite_ ? worst : std::numeric_limits<double>::quiet_NaN();
+    stop_ = buf_[static_cast<std::size_t>(2 * dims_ + 1)] != 0.0;
+  }
+  bool finite() const { return finite_; }
+  bool stop() const { return stop_; }
+  double disagreement() const { return disagreement_; }
+
+ private:
+  std::int32_t dims_;
+  std::vector<double> buf_;
+  bool finite_ = true, stop_ = false;
+  double disagreement_ = 0.0;
+};
+
+// rank 0's rows of states.csv: each kept row gathered from the blocks in index order
+class RowGather {
+ public:
+  RowGather(std::int32_t agents, std::int32_t dimensions, int ranks, int rank, io::StatesWriter* states)
+      : dims_(dimensions), rank_(rank), states_(states) {
+    for (int r = 0; r < ranks; ++r) {
+      const Block b = block_of(agents, r, ranks);
+      counts_.push_back(b.size());
+      displs_.push_back(b.begin);
+    }
+    if (rank == 0) whole_.resize(static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions));
+  }
+  // every rank, for a row states.csv keeps
+  void gather(const core::ConsensusState& state, std::int32_t own, double& mpi_seconds) {
+    const auto n = whole_.size() / static_cast<std::size_t>(dims_);
+    const auto start = Clock::now();
+    for (std::int32_t c = 0; c < dims_; ++c)
+      MPI_Gatherv(state.x(c).data(), own, MPI_DOUBLE, rank_ == 0 ? whole_.data() + static_cast<std::size_t>(c) * n : nullptr,
+                  counts_.data(), displs_.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    mpi_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    if (rank_ != 0 || !states_) return;
+    const std::span<const double> all(whole_);
+    states_->write_row(state.step(), state.gain(), state.disagreement(), all.first(n),
+                       dims_ == 2 ? all.subspan(n, n) : std::span<const double>{});
+  }
+
+ private:
+  std::int32_t dims_;
+  int rank_;
+  io::StatesWriter* states_;
+  std::vector<int> counts_, displs_;
+  std::vector<double> whole_;
+};
+
+// the mean of each coordinate of the final row, summed in index order along the ranks (rank r
+// adds its block to rank r - 1's partial sum): the single process's sum, to the bit
+std::vector<double> final_means(const core::ConsensusState& state, std::int32_t own, std::int32_t agents, int rank,
+                                int ranks, double& mpi_seconds) {
+  std::vector<double> means;
+  const auto start = Clock::now();
+  for (std::int32_t c = 0; c < state.history().dimensions(); ++c) {
+    double sum = 0.0;
+    if (rank > 0) MPI_Recv(&sum, 1, MPI_DOUBLE, rank - 1, 34, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const double* x = state.x(c).data();
+    for (std::int32_t i = 0; i < own; ++i) sum += x[i];
+    if (rank + 1 < ranks) MPI_Send(&sum, 1, MPI_DOUBLE, rank + 1, 34, MPI_COMM_WORLD);
+    else if (rank != 0) MPI_Send(&sum, 1, MPI_DOUBLE, 0, 35, MPI_COMM_WORLD);
+    if (rank == 0 && ranks > 1) MPI_Recv(&sum, 1, MPI_DOUBLE, ranks - 1, 35, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    means.push_back(sum / static_cast<double>(agents));
+  }
+  mpi_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+  return means;
+}
+
+// what the step loop measured, as sim's summary puts it together (the distributed subset: no
+// robots, no per-link network, no leader, no events, first order)
+metrics::Summary summarise(const scene::Model& model, const metrics::Tracker& tracker, const metrics::Envelope& envelope,
+                           std::int64_t last_step, std::optional<std::int64_t> divergence, const std::vector<double>& means,
+                           double final_disagreement) {
+  const core::Consensus& cons = model.consensus;
+  metrics::Summary s;
+  s.scene = model.name;
+  s.agents = cons.agents();
+  s.dimensions = cons.dimensions();
+  s.delay = cons.delay();
+  s.steps = model.steps;
+  s.tolerance = model.convergence.tolerance;
+  s.reference = model.convergence.reference;
+  s.initial_disagreement = cons.initial_disagreement();
+  for (std::int32_t c = 0; c < cons.dimensions(); ++c) {  // sim's means of x(0): in index order
+    double sum = 0.0;
+    for (double v : cons.initial(c)) sum += v;
+    s.initial_mean.push_back(sum / static_cast<double>(cons.agents()));
+  }
+  s.threshold = tracker.threshold();
+  s.diverged = divergence.has_value();
+  s.divergence_step = divergence;
+  s.steps_run = s.diverged ? *divergence - 1 : last_step;
+  s.convergence_step = tracker.first_hit();
+  s.settling_step = s.diverged ? std::nullopt : tracker.settled();
+  if (s.diverged) {
+    s.final_disagreement = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    s.final_disagreement = final_disagreement;
+    s.consensus_value = means;
+    for (std::size_t c = 0; c < means.size(); ++c) {
+      s.coordinate_drift.push_back(std::fabs(means[c] - s.initial_mean[c]));
+      s.drift = std::fmax(s.drift, s.coordinate_drift.back());
+    }
+  }
+  s.end = s.diverged ? metrics::RunEnd::diverged
+          : last_step < model.steps ? metrics::RunEnd::stopped
+                                    : metrics::RunEnd::completed;
+  s.growth_window = envelope.window();
+  if (!s.diverged) s.growth_rate = envelope.growth_rate();
+  double scale = std::fmax(s.initial_disagreement, s.threshold);
+  for (double m : s.initial_mean) scale = std::fmax(scale, std::fabs(m));
+  s.verdict = metrics::classify({.diverged = s.diverged,
+                                 .first_hit = s.convergence_step.has_value(),
+                                 .settled = s.settling_step.has_value(),
+                                 .initial_disagreement = s.initial_disagreement,
+                                 .final_disagreement = s.final_disagreement,
+                                 .scale = scale,
+                                 .early = envelope.early(),
+                                 .late = envelope.late(),
+                                 .measured = envelope.window() > 0,
+                                 .irregular = sim::irregular(model)});
+  return s;
+}
+
+long peak_rss_kib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+bool announced = false;
+
+}  // namespace
+
+void start_all(int code) {
+  announced = true;
+  MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+}
+bool start_announced() { return announced; }
+int wait_for_start() {
+  int code = 0;
+  MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return code;
+}
+
+Result run(const scene::Model& model, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  const core::Consensus& whole = model.consensus;
+  const std::int32_t n = whole.agents(), dims = whole.dimensions(), d = whole.delay();
+  const HaloPlan plan = plan_halo(whole.graph(), rank, ranks);
+  const core::Consensus part = detail::block_model(whole, plan, local_graph(whole.graph(), plan));
+  core::ConsensusState state(part);
+  const double initial = whole.initial_disagreement();
+  state.adopt_disagreement(part, initial, initial);  // a(0) from the whole run's δ(0)
+  const std::int32_t own = plan.block.size();
+  const std::int32_t batch = halo_batch(d);
+  detail::HaloExchange halo(plan, dims, d, batch);
+  RowReduction reduction(dims);
+  RowGather rows(n, dims, ranks, rank, rank == 0 ? states : nullptr);
+  double mpi_seconds = 0.0;
+  const auto started = Clock::now();
+
+  const double threshold = sim::threshold(model);
+  metrics::Tracker tracker(threshold);
+  metrics::Envelope envelope(model.steps, whole.def().network.history_depth(d));
+  // every rank takes part in gathering the rows states.csv keeps; rank 0 writes them
+  auto kept = [&](std::int64_t k) { return model.output.states && (k % model.output.every == 0 || k == model.steps); };
+  auto observe_row = [&](std::int64_t k, double delta) {
+    tracker.observe(k, delta);
+    envelope.observe(k, delta);
+    if (kept(k)) rows.gather(state, own, mpi_seconds);
+  };
+
+  std::optional<std::int64_t> divergence;
+  observe_row(0, initial);
+  std::int64_t k = 0;
+  while (k < model.steps) {
+    halo.complete_due(state, k + 1);
+    core::step(part, state);
+    reduction.reduce(state, own, stop_requested(), mpi_seconds);
+    if (!reduction.finite()) {
+      divergence = k + 1;
+      break;
+    }
+    ++k;
+    state.adopt_disagreement(part, reduction.disagreement(), initial);
+    if (reduction.stop()) {
+      halo.drain();
+      throw Interrupted{k};
+    }
+    observe_row(k, reduction.disagreement());
+    if (k % batch == 0) halo.post(state, k);
+    else halo.progress();
+  }
+  halo.drain();
+  std::vector<double> means;
+  if (!divergence) means = final_means(state, own, n, rank, ranks, mpi_seconds);
+  mpi_seconds += halo.mpi_seconds();
+
+  Result result;
+  std::int64_t traffic[2] = {halo.messages_per_exchange(), halo.bytes_per_exchange()};
+  MPI_Allreduce(MPI_IN_PLACE, traffic, 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  result.traffic = {.ranks = ranks, .batch = batch, .exchanges = halo.exchanges(), .messages = traffic[0], .bytes = traffic[1]};
+  if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
+    const double total = std::chrono::duration<double>(Clock::now() - started).count();
+    std::fprintf(stderr, "rank %d/%d: agents %d (halo %zu), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",
+                 rank, ranks, own, plan.halo.size(), static_cast<long long>(k), total, mpi_seconds,
+                 100.0 * mpi_seconds / total, static_cast<double>(peak_rss_kib()) / 1024.0);
+  }
+  if (rank == 0) {
+    result.summary = summarise(model, tracker, envelope, k, divergence, means, state.disagreement());
+    const Traffic& t = result.traffic;
+    result.summary.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
+  }
+  return result;
+}
+
+}  // namespace vipro::distributed

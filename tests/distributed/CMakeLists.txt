@@ -1,0 +1,55 @@
+# One run split over MPI ranks (src/distributed, docs/distributed.md), under the `mpi` label:
+# byte-identical outputs against the single process, and the refusals. Tiny scenes: each test
+# runs the scene once alone and once per rank count.
+set(split_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${split_work})
+
+# the partition, pure (no MPI)
+add_executable(test_distributed test_partition.cpp)
+target_link_libraries(test_distributed PRIVATE vipro_test_main vipro::distributed vipro::options)
+catch_discover_tests(test_distributed TEST_PREFIX "test_distributed: " PROPERTIES LABELS mpi)
+
+if(NOT MPIEXEC_EXECUTABLE)
+  return()
+endif()
+function(vipro_split name)
+  cmake_parse_arguments(S "" "" "ARGS" ${ARGN})
+  list(JOIN S_ARGS "|" joined)
+  string(MAKE_C_IDENTIFIER "${name}" dir)
+  add_test(NAME "mpi: ${name} over 2 and 4 ranks is the single process, byte for byte"
+    COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} "-DARGS=${joined}"
+      "-DRANKS=2|4" -DWORK=${split_work}/${dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/split_run.cmake)
+  # OpenMPI leaks from plugins it has unloaded by exit (as the MPI sweep's test)
+  set_tests_properties("mpi: ${name} over 2 and 4 ranks is the single process, byte for byte" PROPERTIES
+    LABELS mpi ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endfunction()
+# the paper's ring (adaptive gain: δ reduced every step), d = 7: a halo of 7 rows per exchange
+vipro_split("a ring of 300, d = 7" ARGS --set physics.enabled=false --set network.agents=300 --set network.delay=7 --set steps=120)
+# d = 0: an exchange every step; the full law
+vipro_split("a ring of 200, d = 0, the full law" ARGS --set physics.enabled=false --set network.agents=200 --set network.delay=0
+  --set network.model=\"full\" --set steps=60 --set output.every=7)
+# a 2-D grid split into bands of rows, sums of up to four terms, d above the batch limit
+vipro_split("a 2-D grid of 18 x 16, d = 70" ARGS --set physics.enabled=false --set network.topology=\"grid\" --set network.agents=288
+  --set network.rows=18 --set network.cols=16 --set network.dimensions=2 --set network.delay=70 --set steps=200
+  --set output.every=10)
+# a weighted custom graph: blocks hear several blocks
+vipro_split("a weighted custom graph of 150" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/chords.toml)
+
+# refused under R > 1: exit 2, a message that says what is not distributed, nothing written
+function(vipro_split_refused name regex)
+  cmake_parse_arguments(S "" "" "ARGS" ${ARGN})
+  string(MAKE_C_IDENTIFIER "${name}" dir)
+  list(JOIN S_ARGS "|" joined)
+  add_test(NAME "mpi: refused over 2 ranks: ${name}"
+    COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} "-DARGS=${joined}"
+      "-DREGEX=${regex}" -DWORK=${split_work}/refused-${dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/split_refused.cmake)
+  set_tests_properties("mpi: refused over 2 ranks: ${name}" PROPERTIES
+    LABELS mpi ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endfunction()
+vipro_split_refused("Box2D robots" "the split run does not distribute Box2D robots \\(physics.enabled\\)"
+  ARGS --no-render --set physics.enabled=true --set steps=5)
+vipro_split_refused("frames" "frames and video \\(render.enabled; --no-render turns them off\\)"
+  ARGS --set physics.enabled=false --set render.enabled=true --set steps=10)
+vipro_split_refused("jitter" "the per-link network" ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set steps=10)
+vipro_split_refused("per-agent gains and a leader" "a leader \\(protocol.leader\\); per-agent gains \\(gain.mode local or age\\)"
+  ARGS --no-render --set physics.enabled=false --set gain.mode=\"local\" --set protocol.leader=0 --set steps=10)
