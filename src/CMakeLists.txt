@@ -97,6 +97,7 @@ target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro
 add_executable(vipro app/main.cpp)
 target_link_libraries(vipro PRIVATE vipro_app vipro::options CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 if(MPI_CXX_FOUND)
+  target_sources(vipro_app PRIVATE app/split_run.cpp)
   target_link_libraries(vipro_app PUBLIC vipro::distributed)
 endif()
 foreach(target vipro vipro_app vipro_sweep)

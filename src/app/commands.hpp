@@ -14,6 +14,10 @@
 
 namespace vipro::app {
 
+namespace sweep {
+struct Ranks;
+}
+
 enum Exit : int { ok = 0, failed = 1, bad_input = 2, interrupted_exit = 130 };  // 130: 128 + SIGINT
 
 struct RunOptions {
@@ -66,6 +70,10 @@ struct PlotOptions {
 };
 
 int run_command(const RunOptions& options);
+// the scene `vipro run` runs: the file (or the default) with the overrides
+scene::Model load_run_model(const RunOptions& options);
+// `mpirun -np R vipro run` with R > 1 (split_run.cpp, built with MPI): every rank calls it
+int split_run(const RunOptions& options, const sweep::Ranks& ranks);
 int plot_command(const PlotOptions& options);
 
 // What `vipro run` does with a loaded model: its outputs written into `dir` as one transaction
