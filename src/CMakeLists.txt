@@ -46,7 +46,7 @@ vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp ana
   analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
   analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
-vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/read_protocol.cpp
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/graphml_file.cpp scene/xml_scanner.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks
@@ -71,7 +71,7 @@ vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figu
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
   render/compose.cpp render/plot.cpp PUBLIC vipro::figure PRIVATE vipro::files PkgConfig::osmesa PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads)
-vipro_layer(io SOURCES io/writers.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
+vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own

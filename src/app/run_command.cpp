@@ -220,8 +220,8 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
 // holds anything else is refused
 const std::vector<std::string_view>& run_outputs() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {"states.csv", "robots.csv", "messages.csv", "network.csv", "graph.csv",
-                                  "metrics.json", "frames", "video.mp4", ".ffmpeg.log"};
+    std::vector<std::string> n = {"states.csv",    "robots.csv",   "messages.csv", "network.csv", "graph.csv",
+                                  "graph.graphml", "metrics.json", "frames",       "video.mp4",   ".ffmpeg.log"};
     for (figure::Kind k : figure::all_kinds)
       for (figure::Format f : {figure::Format::png, figure::Format::svg, figure::Format::pdf})
         n.push_back(std::string(figure::name(k)) + "." + figure::extension(f));
@@ -320,7 +320,9 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     const std::vector<metrics::Check>& checks = judgement.checks;
     io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
     const bool graph = io::graph_csv_wanted(model);
-    if (graph) io::write_file(staging / "graph.csv", io::graph_csv(model));
+    const bool graphml = model.output.graph_format == io::GraphFormat::graphml;
+    const char* graph_file = graphml ? "graph.graphml" : "graph.csv";
+    if (graph) io::write_file(staging / graph_file, graphml ? io::graph_graphml(model) : io::graph_csv(model));
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
@@ -342,11 +344,11 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
       if (robots) files += "robots.csv, ";
       if (messages) files += "messages.csv, ";
       if (network) files += "network.csv, ";
-      files += graph ? "graph.csv, metrics.json" : "metrics.json";
+      files += graph ? std::string(graph_file) + ", metrics.json" : "metrics.json";
       if (render) files += render->written();
       std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
       if (!graph && model.output.graph == io::GraphOutput::automatic)
-        std::printf("              graph.csv skipped (%s; output.graph = true writes it)\n",
+        std::printf("              %s skipped (%s; output.graph = true writes it)\n", graph_file,
                     model.consensus.def().network.radio.on
                         ? "the radio decides the links"
                         : (std::to_string(model.consensus.graph().edge_count()) + " links of a generated graph").c_str());

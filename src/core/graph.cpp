@@ -61,12 +61,16 @@ std::vector<Edge> mirrored(const std::vector<Edge>& half) {
 
 }  // namespace
 
-Graph::Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind)
+Graph::Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind, bool sorted_senders)
     : topology_(kind), directed_(directed) {
-  // sort by receiver, then sender: ascending neighbour order fixes the summation order
-  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
-    return a.to != b.to ? a.to < b.to : a.from < b.from;
-  });
+  // sort by receiver, then sender: ascending neighbour order fixes the summation order (or, from
+  // from_links, by receiver alone: the order given, which fixes it as well)
+  if (sorted_senders)
+    std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+      return a.to != b.to ? a.to < b.to : a.from < b.from;
+    });
+  else
+    std::stable_sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.to < b.to; });
   offsets_.assign(static_cast<std::size_t>(n) + 1, 0);
   neighbours_.reserve(edges.size());
   weights_.reserve(edges.size());
@@ -191,9 +195,7 @@ Graph Graph::erdos_renyi(std::int32_t n, double p, std::uint32_t seed, int max_t
                    std::to_string(threshold) + ") or network.max_tries");
 }
 
-Graph Graph::from_edges(std::int32_t n, std::span<const Edge> edges, bool directed, Topology kind) {
-  require_agents("a graph", n, 2);
-  std::vector<Edge> list;
+void Graph::check_links(std::int32_t n, std::span<const Edge> edges) {
   for (const Edge& e : edges) {
     const std::string where = "link " + std::to_string(e.to) + " <- " + std::to_string(e.from);
     if (e.to < 0 || e.to >= n || e.from < 0 || e.from >= n)
@@ -201,21 +203,43 @@ Graph Graph::from_edges(std::int32_t n, std::span<const Edge> edges, bool direct
     if (e.to == e.from) throw GraphError(where + ": an agent cannot be its own neighbour");
     if (!std::isfinite(e.weight) || e.weight <= 0.0)
       throw GraphError(where + ": weight must be a finite number > 0");
+  }
+}
+
+void Graph::check_duplicates_and_connected() const {
+  std::vector<std::int32_t> row;
+  for (std::int32_t i = 0; i < agents(); ++i) {
+    const auto nb = neighbours(i);
+    row.assign(nb.begin(), nb.end());
+    std::sort(row.begin(), row.end());  // from_links keeps a row's order: sort a copy to find a repeat
+    for (std::size_t k = 1; k < row.size(); ++k)
+      if (row[k] == row[k - 1])
+        throw GraphError("link " + std::to_string(i) + " <- " + std::to_string(row[k]) + " is given twice");
+  }
+  if (!connected())
+    throw GraphError(directed_ ? "the graph is not connected: no agent's information reaches every "
+                                 "other agent"
+                               : "the graph is not connected: some agents can never hear from others");
+}
+
+Graph Graph::from_edges(std::int32_t n, std::span<const Edge> edges, bool directed, Topology kind) {
+  require_agents("a graph", n, 2);
+  check_links(n, edges);
+  std::vector<Edge> list;
+  for (const Edge& e : edges) {
     list.push_back(e);
     if (!directed) list.push_back({e.from, e.to, e.weight});
   }
   Graph g(n, std::move(list), directed, kind);
-  for (std::int32_t i = 0; i < n; ++i) {
-    auto nb = g.neighbours(i);
-    for (std::size_t k = 1; k < nb.size(); ++k)
-      if (nb[k] == nb[k - 1])
-        throw GraphError("link " + std::to_string(i) + " <- " + std::to_string(nb[k]) +
-                         " is given twice");
-  }
-  if (!g.connected())
-    throw GraphError(directed ? "the graph is not connected: no agent's information reaches every "
-                                "other agent"
-                              : "the graph is not connected: some agents can never hear from others");
+  g.check_duplicates_and_connected();
+  return g;
+}
+
+Graph Graph::from_links(std::int32_t n, std::span<const Edge> links, bool directed, Topology kind) {
+  require_agents("a graph", n, 2);
+  check_links(n, links);
+  Graph g(n, std::vector<Edge>(links.begin(), links.end()), directed, kind, false);
+  g.check_duplicates_and_connected();
   return g;
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -88,6 +89,9 @@ class Reader {
 
 EdgesFile read_edges_file(const fs::path& file) {
   const std::string text = read_whole(file);
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension == ".graphml") return read_graphml_file(file, text);
   const Reader r(file.string());
   EdgesFile out;
   bool has_weight = false, has_delay = false;
@@ -128,6 +132,7 @@ EdgesFile read_edges_file(const fs::path& file) {
     }
     out.edges.push_back({to, from, w});
     out.lines.push_back(line_no);
+    out.columns.push_back(1);
     out.top_index = std::max({out.top_index, from, to});
   }
   if (columns == 0) r.fail(0, 0, "empty (expected the header from,to[,weight][,delay] and a line per link)");
@@ -135,7 +140,8 @@ EdgesFile read_edges_file(const fs::path& file) {
   return out;
 }
 
-void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, bool directed,
+void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents,
+                      std::optional<bool> directed_given,
                       const std::function<void(double, double, std::int32_t)>& guard) {
   // relative to the scene file, as physics.map.image is
   fs::path file(net.text("edges_file", ""));
@@ -145,40 +151,38 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   if (!fs::exists(file, ec))  // said at the scene's key: the path is the scene's mistake
     net.fail("edges_file", "network.edges_file: no such file: " + file.string());
   const EdgesFile ef = read_edges_file(file);
+  const bool directed = directed_given.value_or(ef.directed.value_or(false));
   const Reader r(file.string());
   out.agents = static_cast<std::int32_t>(agents.value_or(ef.top_index + 1));
   std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> seen;  // (from, to) -> its edge
   for (std::size_t e = 0; e < ef.edges.size(); ++e) {
     const core::Edge& l = ef.edges[e];
     if (std::max(l.from, l.to) >= out.agents)
-      r.fail(ef.lines[e], 1, "agent " + std::to_string(std::max(l.from, l.to)) + " is not among the " +
+      r.fail(ef.lines[e], ef.columns[e], "agent " + std::to_string(std::max(l.from, l.to)) + " is not among the " +
                                  std::to_string(out.agents) + " agents (network.agents)");
     if (!seen.emplace(std::pair{l.from, l.to}, e).second)
-      r.fail(ef.lines[e], 1, "the link " + std::to_string(l.from) + " -> " + std::to_string(l.to) + " is given twice");
+      r.fail(ef.lines[e], ef.columns[e], "the link " + std::to_string(l.from) + " -> " + std::to_string(l.to) + " is given twice");
   }
-  std::vector<core::Edge> list;  // undirected: each pair once, from_edges adds the reverse
-  for (std::size_t e = 0; e < ef.edges.size(); ++e) {
-    const core::Edge& l = ef.edges[e];
-    if (!directed) {
+  if (!directed)
+    for (std::size_t e = 0; e < ef.edges.size(); ++e) {
+      const core::Edge& l = ef.edges[e];
       const auto back = seen.find({l.to, l.from});
       if (back == seen.end() || ef.edges[back->second].weight != l.weight)  // delays may differ by direction
-        r.fail(ef.lines[e], 1, "the link " + std::to_string(l.from) + " -> " + std::to_string(l.to) +
+        r.fail(ef.lines[e], ef.columns[e], "the link " + std::to_string(l.from) + " -> " + std::to_string(l.to) +
                                    " has no reverse of the same weight (set network.directed = true for a "
                                    "directed graph)");
-      if (l.from > l.to) continue;
     }
-    list.push_back(l);
-  }
   guard(out.agents, static_cast<double>(ef.edges.size()), out.delay);
   try {
-    out.graph = core::Graph::from_edges(out.agents, list, directed, core::Topology::custom);
+    // the file's order, not sorted: a run's graph.csv gives back the rows (and so the draws) of its run
+    out.graph = core::Graph::from_links(out.agents, ef.edges, directed, core::Topology::custom);
   } catch (const core::GraphError& e) {
     net.fail("edges_file", std::string("network: ") + e.what());
   }
   if (ef.delays.empty()) return;
   if (net.has("delay"))
     net.fail("delay", "network.delay and the delay column of network.edges_file exclude each other");
-  // each link's delay in the graph's CSR order (receiver, then its sorted senders)
+  // each link's delay in the graph's CSR order (receiver, then its senders in the file's order)
   std::vector<std::int32_t> delays(static_cast<std::size_t>(out.graph.edge_count()));
   for (std::int32_t i = 0; i < out.graph.agents(); ++i) {
     const auto nb = out.graph.neighbours(i);

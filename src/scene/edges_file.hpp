@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "sections.hpp"
@@ -15,17 +16,24 @@ namespace vipro::scene::detail {
 struct EdgesFile {
   std::vector<core::Edge> edges;      // one per line: information flows from -> to
   std::vector<std::int64_t> lines;    // the line each edge is on, for later errors
+  std::vector<std::int64_t> columns;  // and its column
   std::vector<std::int32_t> delays;   // one per edge when the file has a delay column, else empty
   std::int32_t top_index = 0;         // the largest agent index named
+  std::optional<bool> directed;       // GraphML's edgedefault (a CSV does not say)
 };
 
-// the file's links; an InputError at its line and column (file, header, values) when it is bad
+// the file's links in the file's order, a .graphml file's (graphml_file.cpp) or a CSV's; an
+// InputError at its line and column (file, header, values) when it is bad
 EdgesFile read_edges_file(const std::filesystem::path& file);
+// a GraphML document's links: an undirected edge is its two links, one after the other
+EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text);
 
 // topology = "custom" with network.edges_file (relative to the scene file): the graph into out, and
 // the file's delays: one that every link shares becomes out.delay, different ones
 // out.file_link_delays (CSR order, for read_links). guard(agents, links, delay) checks the memory.
-void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents, bool directed,
+// directed_given: network.directed when the scene gives it, else the file's (GraphML) or false
+void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents,
+                      std::optional<bool> directed_given,
                       const std::function<void(double, double, std::int32_t)>& guard);
 
 }  // namespace vipro::scene::detail

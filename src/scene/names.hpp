@@ -10,6 +10,7 @@
 
 #include "reader.hpp"
 #include "vipro/core/consensus.hpp"
+#include "vipro/io/output_def.hpp"
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/render/render_def.hpp"
@@ -70,6 +71,8 @@ inline constexpr std::array<Named<core::GainMode>, 4> gain_modes{{{"constant", c
 inline constexpr std::array<Named<metrics::Reference>, 3> references{{{"mean", metrics::Reference::mean},
                                                                      {"spread", metrics::Reference::spread},
                                                                      {"absolute", metrics::Reference::absolute}}};
+inline constexpr std::array<Named<io::GraphFormat>, 2> graph_formats{
+    {{"csv", io::GraphFormat::csv}, {"graphml", io::GraphFormat::graphml}}};
 inline constexpr std::array<Named<physics::Coupling>, 2> couplings{
     {{"reference", physics::Coupling::reference}, {"feedback", physics::Coupling::feedback}}};
 inline constexpr std::array<Named<physics::Mapping>, 2> mappings{

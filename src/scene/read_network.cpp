@@ -244,12 +244,13 @@ void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> ag
   if ((adj != nullptr) + (edges != nullptr) + file != 1)
     net.fail(adj && (edges || file) ? (edges ? "edges" : "edges_file") : (edges && file ? "edges_file" : "topology"),
              "network: topology = \"custom\" needs exactly one of network.adjacency (an N x N matrix), "
-             "network.edges (a list of [from, to] or [from, to, weight]) or network.edges_file (a CSV)");
-  if (file) {
-    read_custom_file(net, out, agents, directed, [&](double n, double links, std::int32_t delay) {
+             "network.edges (a list of [from, to] or [from, to, weight]) or network.edges_file (a CSV or GraphML file)");
+  if (file) {  // a GraphML file says whether it is directed; network.directed, when given, decides
+    const std::optional<bool> given = net.has("directed") ? std::optional<bool>(directed) : std::nullopt;
+    read_custom_file(net, out, agents, given, [&](double n, double links, std::int32_t delay) {
       MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay}(n, links);
     });
-    out.label = directed ? "custom (directed)" : "custom";
+    out.label = out.graph.directed() ? "custom (directed)" : "custom";
     return;
   }
   const std::vector<core::Edge> list =

@@ -346,6 +346,7 @@ io::OutputDef read_output(Section& s) {
     else if (g->is_string() && *g->value<std::string>() == "auto") d.graph = io::GraphOutput::automatic;
     else s.fail(*g, "output.graph: expected true, false or \"auto\", found " + describe(*g));
   }
+  d.graph_format = choose(s, "graph_format", d.graph_format, graph_formats);
   return d;
 }
 

@@ -41,6 +41,11 @@ vipro_bad_scene(edges-file-header "edges-file-header.csv:1:1: network.edges_file
 vipro_bad_scene(edges-file-asymmetric "edges-file-asymmetric.csv:4:1: network.edges_file: the link 1 -> 2 has no reverse of the same weight")
 vipro_bad_scene(edges-file-columns "edges-file-columns.csv:3:4: network.edges_file: expected 3 values, found 2")
 vipro_bad_scene(edges-file-missing "edges-file-missing.toml:3:14: network.edges_file: no such file: .*no-such-graph.csv")
+# a .graphml edges_file: its errors at the GraphML file's line and column too
+vipro_bad_scene(graphml-unknown-node "graphml-unknown-node.graphml:6:5: network.edges_file: the edge names the node '3', which is not in the graph")
+vipro_bad_scene(graphml-weight "graphml-weight.graphml:7:7: network.edges_file: weight: expected a finite number > 0, found '-1'")
+vipro_bad_scene(graphml-nesting "graphml-nesting.graphml:5:3: network.edges_file: </graph> closes <edge>")
+vipro_bad_scene(graphml-doctype "graphml-doctype.graphml:2:1: network.edges_file: a DOCTYPE with an internal subset is not read")
 vipro_bad_scene(optimal-feedback "optimal-feedback.toml:8:14: robots.assignment = \"optimal\" needs physics.coupling = \"reference\"")
 vipro_bad_scene(optimal-lanes "optimal-lanes.toml:2:14: robots.assignment = \"optimal\" needs robots.mapping = \"plane\"")
 vipro_bad_scene(controller-name "controller-name.toml:5:14: robots.controller: expected one of direct \\| navigate, found 'navigat' \\(did you mean 'navigate'\\?\\)")
@@ -229,6 +234,11 @@ vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 E
 vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
   EXPECT_FILES ${cli_work}/graph-csv/graph.csv)
+vipro_cli("output.graph_format = graphml writes graph.graphml instead of graph.csv" ARGS run
+  ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render --set steps=5 --set output.graph_format=graphml
+  --out ${cli_work}/graph-graphml EXIT 0 CLEAN ${cli_work}/graph-graphml
+  STDOUT "wrote       states.csv, robots.csv, graph.graphml, metrics.json" EXPECT_FILES ${cli_work}/graph-graphml/graph.graphml
+  ABSENT ${cli_work}/graph-graphml/graph.csv)
 # output.graph = "auto": a generated graph of more than 10^5 links, or a radio's, goes without it
 vipro_cli("graph.csv is skipped for a large generated graph, and the summary says so" ARGS run --no-render
   --set network.agents=60000 --set steps=1 --set physics.enabled=false --set output.states=false

@@ -2,8 +2,9 @@
 // Communication graphs as sparse neighbour lists (CSR).
 //
 // Agent i receives from its neighbours j with weight a_ij > 0. Row i of the CSR lists i's neighbours
-// in ascending order (the ring lists i-1 before i+1), which fixes the order of the floating-point sum
-// in the consensus update, so every graph builder gives a bit-reproducible run.
+// in ascending order (the ring lists i-1 before i+1; a graph from_links in the order given), which
+// fixes the order of the floating-point sum in the consensus update, so every graph builder gives a
+// bit-reproducible run.
 
 #include <cstdint>
 #include <span>
@@ -51,6 +52,12 @@ class Graph {
   // directed: a_ij need not equal a_ji. Must be connected (directed: some agent's information
   // reaches every other agent).
   static Graph from_edges(std::int32_t n, std::span<const Edge> edges, bool directed, Topology kind);
+  // Every directed link given (an undirected graph's two directions each), and each receiver's
+  // senders kept in the order given rather than sorted: a graph read back from a run's graph.csv
+  // then has the rows of the graph that wrote it (the ring's [i-1, i+1]), and loss and jitter,
+  // which draw by a link's place in its row, draw the same. undirected: the caller has checked that
+  // every link has its reverse of the same weight. Duplicates are an error; must be connected.
+  static Graph from_links(std::int32_t n, std::span<const Edge> links, bool directed, Topology kind);
 
   std::int32_t agents() const { return static_cast<std::int32_t>(offsets_.size()) - 1; }
   std::int64_t edge_count() const { return static_cast<std::int64_t>(neighbours_.size()); }
@@ -81,7 +88,10 @@ class Graph {
   bool connected() const;               // undirected: one component; directed: a root reaches all
 
  private:
-  Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind);
+  // sorted_senders false: each row keeps its senders in the order of `edges` (from_links)
+  Graph(std::int32_t n, std::vector<Edge> edges, bool directed, Topology kind, bool sorted_senders = true);
+  static void check_links(std::int32_t n, std::span<const Edge> edges);  // GraphError for a bad index or weight
+  void check_duplicates_and_connected() const;
   // a generated topology's rows, laid out directly (no edge list, no sort): unit weights, undirected
   Graph(std::vector<std::int64_t> offsets, std::vector<std::int32_t> neighbours, Topology kind);
   void check_rows() const;  // VIPRO_ASSERT the CSR invariants (debug builds)

@@ -8,6 +8,8 @@ namespace vipro::io {
 // graph.csv: "auto" writes it where it says something a scene does not (custom graphs, and the
 // generated graphs of up to graph_csv_auto_links links without a radio); true always, false never
 enum class GraphOutput { automatic, always, never };
+// the run's graph file: graph.csv, or graph.graphml (the same links, for Gephi, igraph, networkx)
+enum class GraphFormat { csv, graphml };
 inline constexpr std::int64_t graph_csv_auto_links = 100000;
 
 struct OutputDef {
@@ -17,6 +19,7 @@ struct OutputDef {
   bool network = true;      // network.csv: the connectivity per step (with a radio or link_timeout)
   std::int64_t every = 1;   // keep every n-th row of states.csv; >= 1 (metrics use every step)
   GraphOutput graph = GraphOutput::automatic;
+  GraphFormat graph_format = GraphFormat::csv;
 };
 
 }  // namespace vipro::io

@@ -92,6 +92,10 @@ std::string graph_csv(const scene::Model& model);
 // a radio and with at most graph_csv_auto_links links: at 10⁶ agents formatting 2·10⁶ rows took a
 // fifth of a one-step run, for a file the scene already says)
 bool graph_csv_wanted(const scene::Model& model);
+// the same links as GraphML, graph.graphml (output.graph_format = "graphml"; graphml_writer.cpp):
+// undirected, a pair once, when the graph is and each pair's two links share their delay; else
+// every link, directed, in graph.csv's order
+std::string graph_graphml(const scene::Model& model);
 // the same links as values (the Python package's Result.graph)
 struct GraphLink {
   std::int32_t from = 0, to = 0;
