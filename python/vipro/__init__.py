@@ -45,6 +45,8 @@ def _toml_value(v: Any) -> str:
         return json.dumps(v)  # a TOML basic string: JSON's escapes are TOML's
     if isinstance(v, (list, tuple, np.ndarray)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, Mapping):  # an inline table ([[network.link]] entries)
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
     raise TypeError(f"cannot write {type(v).__name__} {v!r} as a scene value")
 
 
@@ -60,14 +62,73 @@ def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
     return out
 
 
-def load(path_or_text: str | os.PathLike | None = None, **overrides: Any) -> Scene:
+def _graph_overrides(graph: Any) -> dict[str, Any]:
+    """vipro.load's graph=: a networkx Graph or DiGraph, an N x N numpy adjacency matrix, or a list of
+    [from, to] / [from, to, weight] links, as the network keys of a custom topology."""
+    if hasattr(graph, "is_directed") and hasattr(graph, "edges"):  # networkx, imported by whoever made it
+        return _networkx_overrides(graph)
+    if isinstance(graph, np.ndarray):
+        if graph.ndim != 2 or graph.shape[0] != graph.shape[1]:
+            raise ValueError(f"graph: a numpy array is an adjacency matrix, N x N; this one is {graph.shape}")
+        return {"network.topology": "custom", "network.adjacency": graph}
+    if isinstance(graph, (list, tuple)):
+        return {"network.topology": "custom", "network.edges": [list(e) for e in graph]}
+    raise TypeError("graph: expected a networkx Graph or DiGraph, an N x N numpy adjacency matrix or a list of "
+                    "[from, to] or [from, to, weight] links")
+
+
+def _networkx_overrides(g: Any) -> dict[str, Any]:
+    """A networkx graph as network keys: the nodes in sorted order are agents 0..N-1 (nodes 0..N-1
+    stay themselves), an edge's `weight` attribute its weight (1 without), its `delay` attribute its
+    delay in steps (every edge has one, or none does). An undirected graph's edge is both links."""
+    if g.is_multigraph():
+        raise ValueError("graph: a multigraph has parallel links, which vipro does not have; "
+                         "give a Graph or a DiGraph")
+    try:
+        nodes = sorted(g.nodes)
+    except TypeError as e:
+        raise ValueError(f"graph: the nodes must sort (they become agents 0..N-1 in sorted order): {e}") from None
+    index = {v: i for i, v in enumerate(nodes)}
+    directed = bool(g.is_directed())
+    edges, delays = [], []
+    for u, v, data in g.edges(data=True):
+        edges.append([index[u], index[v], float(data.get("weight", 1.0))])
+        delays.append(data.get("delay"))
+    keys: dict[str, Any] = {"network.topology": "custom", "network.agents": len(nodes),
+                            "network.directed": directed, "network.edges": edges}
+    given = [d for d in delays if d is not None]
+    if given and len(given) != len(delays):
+        raise ValueError(f"graph: {len(given)} of {len(delays)} edges have a delay attribute; give every edge one, "
+                         "or none (then network.delay applies)")
+    for d in given:
+        if isinstance(d, bool) or not float(d).is_integer():
+            raise ValueError(f"graph: delay {d!r}: expected a whole number of steps")
+    if given and len(set(int(d) for d in given)) == 1:
+        keys["network.delay"] = int(given[0])  # one delay for every link: the uniform-delay run
+    elif given:  # per-link delays, each direction of an undirected edge alike
+        links = []
+        for (f, t, _), d in zip(edges, given):
+            links.append({"from": f, "to": t, "delay": int(d)})
+            if not directed:
+                links.append({"from": t, "to": f, "delay": int(d)})
+        keys["network.link"] = links
+    return keys
+
+
+def load(path_or_text: str | os.PathLike | None = None, graph: Any = None, **overrides: Any) -> Scene:
     """A validated scene from a file, from TOML text, or (no argument) the built-in default.
 
     Overrides use the command line's dotted keys, as keywords (`**{"network.delay": 20}`) or as
     nested dicts (`network={"delay": 20}`). A bad scene raises SceneError with file, line, column
     and message, as `vipro run` prints them.
+
+    graph: the network as a custom topology, before the overrides: a networkx Graph or DiGraph
+    (nodes in sorted order are agents 0..N-1; edge attributes `weight` and `delay`), an N x N
+    numpy adjacency matrix (row i: the weights agent i gives each j), or a list of [from, to] or
+    [from, to, weight] links.
     """
-    sets = _flatten(overrides)
+    sets = _flatten(_graph_overrides(graph)) if graph is not None else []
+    sets += _flatten(overrides)
     if path_or_text is None:
         return _vipro.load_default(sets)
     text = str(path_or_text)
@@ -154,6 +215,27 @@ class Result:
     @property
     def verdict(self) -> str:
         return self.metrics["verdict"]
+
+    def to_networkx(self) -> Any:
+        """The run's graph as a networkx DiGraph: agents 0..N-1, an edge per link j -> i (an
+        undirected graph's both directions, as the run has them) with its `weight` and `delay` (the
+        base delay, jitter on top) and, when the run was traced, `messages` (sent on it) and `lost`.
+        Needs networkx (imported here, not by `import vipro`)."""
+        import networkx as nx
+        g = nx.DiGraph(name=self.scene.name)
+        g.add_nodes_from(range(self.scene.agents))
+        for f, t, w, d in zip(self.graph["from"].tolist(), self.graph["to"].tolist(),
+                              self.graph["weight"].tolist(), self.graph["delay"].tolist()):
+            g.add_edge(f, t, weight=w, delay=d)
+        if self.messages is not None:
+            for u, v in g.edges:
+                g.edges[u, v].update(messages=0, lost=0)
+            for f, t, arrival in zip(self.messages["from"].tolist(), self.messages["to"].tolist(),
+                                     self.messages["arrival"].tolist()):
+                e = g.edges[f, t]
+                e["messages"] += 1
+                e["lost"] += arrival < 0
+        return g
 
     def __repr__(self) -> str:
         m = self.metrics
