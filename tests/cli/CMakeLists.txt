@@ -235,7 +235,7 @@ vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SO
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
   EXPECT_FILES ${cli_work}/graph-csv/graph.csv)
 vipro_cli("output.graph_format = graphml writes graph.graphml instead of graph.csv" ARGS run
-  ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render --set steps=5 --set output.graph_format=graphml
+  ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render --set steps=120 --set output.graph_format=graphml
   --out ${cli_work}/graph-graphml EXIT 0 CLEAN ${cli_work}/graph-graphml
   STDOUT "wrote       states.csv, robots.csv, graph.graphml, metrics.json" EXPECT_FILES ${cli_work}/graph-graphml/graph.graphml
   ABSENT ${cli_work}/graph-graphml/graph.csv)
