@@ -26,7 +26,7 @@ vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_con
   core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_exchange.cpp core/test_isa.cpp core/test_connectivity.cpp core/test_disk_rows.cpp core/test_protocol_def.cpp core/test_own_term.cpp core/test_second_order.cpp
   LIBS vipro::core Eigen3::Eigen)
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp LIBS vipro::metrics)
-vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_keys.cpp scene/test_robot_tables.cpp scene/test_trigger_scene.cpp scene/test_printable.cpp LIBS vipro::scene)
+vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_keys.cpp scene/test_robot_tables.cpp scene/test_trigger_scene.cpp scene/test_printable.cpp scene/test_graphml.cpp LIBS vipro::scene)
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp analysis/test_tracker_check.cpp analysis/test_stop.cpp LIBS vipro::analysis vipro::sim)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp navigation/test_braking_guard.cpp
@@ -34,7 +34,7 @@ vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_plan
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics vipro::navigation)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
-vipro_test(test_sim SOURCES sim/test_determinism.cpp sim/test_run_outputs.cpp sim/test_robots.cpp sim/test_verdicts.cpp sim/test_frames.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp sim/test_robot_goals.cpp LIBS vipro::io)
+vipro_test(test_sim SOURCES sim/test_determinism.cpp sim/test_run_outputs.cpp sim/test_robots.cpp sim/test_verdicts.cpp sim/test_frames.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_custom_law.cpp sim/test_run_end.cpp sim/test_robot_goals.cpp sim/test_graph_rerun.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp app/test_signals.cpp LIBS vipro_sweep vipro_app)
 # the loader's bounds on hostile input (docs/limits.md)
 vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)
