@@ -53,7 +53,7 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
 # (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
 # on). Its headers are include/vipro/physics/ (namespace physics): the robots' model the scene reads.
 vipro_layer(layout SOURCES layout/mapping.cpp layout/arena.cpp layout/layout.cpp layout/obstacles.cpp
-  layout/shape_limits.cpp)
+  layout/shape_limits.cpp layout/free_starts.cpp)
 # the only layer that sees Box2D (privately: its headers show no Box2D type), and the Controller
 # seam World calls, with the direct controller (controller.cpp)
 vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
@@ -76,7 +76,7 @@ vipro_layer(io SOURCES io/writers.cpp io/schema.cpp io/metrics_json.cpp PUBLIC v
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp
-  app/sweep/record.cpp app/sweep/resume.cpp app/sweep/summary.cpp app/sweep/fingerprint.cpp)
+  app/sweep/record.cpp app/sweep/run_one.cpp app/sweep/resume.cpp app/sweep/summary.cpp app/sweep/fingerprint.cpp)
 target_include_directories(vipro_sweep PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Threads::Threads)
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)

@@ -23,6 +23,7 @@
 #include "sweep/ranks.hpp"
 #include "sweep/record.hpp"
 #include "sweep/resume.hpp"
+#include "sweep/run_one.hpp"
 #include "sweep/summary.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/io/files.hpp"
@@ -176,7 +177,8 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   base.emplace_back("render.enabled=false");
   sweep::Models models(o.scene, base, plan);
   models.validate_each_value();  // first: a bad value is named as the --vary it came from
-  const scene::Model first = models.load(plan.assignment(0));
+  // the first run the loader accepts; none: exit 2, nothing written
+  const scene::Model first = models.first_accepted().second;
   // varying the seed of a random graph without its own graph_seed draws a new graph per run too:
   // a study of the gain across seeds would compare graphs as well, without saying so
   const bool varies_seed = std::find(plan.keys.begin(), plan.keys.end(), "seed") != plan.keys.end();
@@ -215,12 +217,13 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   const sweep::Dealing dealing{.start = static_cast<std::int64_t>(kept.records.size()), .ranks = ranks};
 
   // run: the pool computes this rank's runs; rank 0 appends every row in run order
+  const std::int32_t dimensions = first.consensus.dimensions();
   sweep::OrderedPool pool(jobs, dealing, plan.runs, [&](std::int64_t run) {
-    auto values = plan.assignment(run);
-    const scene::Model model = models.model_for(values);
-    StopWatch watch;
-    sim::StepObserver* observers[] = {&watch};
-    return sweep::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
+    return sweep::run_one(models, plan, run, physics, dimensions, [](const scene::Model& model) {
+      StopWatch watch;
+      sim::StepObserver* observers[] = {&watch};
+      return sim::run(model, observers);
+    });
   }, [] { return interrupted(); });
 #if VIPRO_HAVE_MPI
   if (ranks.mpi && !writer) return send_rows(pool, dealing, plan.runs);
@@ -269,6 +272,14 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
 
   const std::string summary = sweep::summary_csv(plan, records);
   io::write_file(summary_path, summary);
+  // some runs' scenes refused: the sweep is done (exit 0), and says so even with --quiet
+  const auto refused = std::count_if(records.begin(), records.end(), [](const Record& r) { return r.refused; });
+  if (refused > 0) {
+    const auto first_refused = std::find_if(records.begin(), records.end(), [](const Record& r) { return r.refused; });
+    std::fprintf(stderr, "warning: %lld of %lld runs were refused (verdict \"refused\", the reason in the error column; "
+                 "run %lld first: %s)\n", static_cast<long long>(refused), static_cast<long long>(plan.runs),
+                 static_cast<long long>(first_refused->run), first_refused->error.c_str());
+  }
   if (!o.quiet) {
     std::printf("%lld runs (%lld run now) x %d threads x %d processes -> %s\n", static_cast<long long>(plan.runs),
                 static_cast<long long>(plan.runs - dealing.start), jobs, ranks.size, out.c_str());

@@ -18,6 +18,7 @@
 #include "sweep/plan.hpp"
 #include "sweep/pool.hpp"
 #include "sweep/record.hpp"
+#include "sweep/run_one.hpp"
 #include "sweep/summary.hpp"
 
 namespace vipro::python {
@@ -37,17 +38,18 @@ SweepText sweep_text(const std::string& source, const std::vector<std::string>& 
   const sw::Plan plan = sw::make_plan(vary);
   sw::Models models(source == "<default>" ? std::string() : source, overrides, plan);
   models.validate_each_value();  // a bad value is named by the vary entry it came from
-  const scene::Model first = models.load(plan.assignment(0));
+  const scene::Model first = models.first_accepted().second;  // none: the first run's InputError
   const bool physics = first.physics.enabled;
+  const std::int32_t dimensions = first.consensus.dimensions();
   SweepText out;
-  out.csv = sw::header(plan.keys, physics, first.consensus.dimensions());
+  out.csv = sw::header(plan.keys, physics, dimensions);
   sw::OrderedPool pool(jobs, sw::Dealing{}, plan.runs, [&](std::int64_t run) {
-    auto values = plan.assignment(run);
-    const scene::Model model = models.model_for(values);
     const WorkingFor job(stop);  // a load in this thread (a random graph) stops with the sweep
-    StopCheck check(stop);
-    sim::StepObserver* observers[] = {&check};
-    return sw::from_run(run, std::move(values), sim::run(model, observers), model.expect, physics);
+    return sw::run_one(models, plan, run, physics, dimensions, [&](const scene::Model& model) {
+      StopCheck check(stop);
+      sim::StepObserver* observers[] = {&check};
+      return sim::run(model, observers);
+    });
   }, [&] { return stop.stopped() || engines_stopping(); });
   std::vector<sw::Record> records;
   for (std::int64_t run = 0; run < plan.runs; ++run) {

@@ -83,6 +83,8 @@ inline constexpr std::array<Named<physics::ControllerKind>, 2> controllers{
     {{"direct", physics::ControllerKind::direct}, {"navigate", physics::ControllerKind::navigate}}};
 inline constexpr std::array<Named<physics::Assignment>, 2> assignments{
     {{"fixed", physics::Assignment::fixed}, {"optimal", physics::Assignment::optimal}}};
+inline constexpr std::array<Named<physics::StartRule>, 2> start_rules{
+    {{"drawn", physics::StartRule::drawn}, {"free", physics::StartRule::free}}};
 inline constexpr std::array<Named<core::Jitter>, 3> jitters{
     {{"none", core::Jitter::none}, {"uniform", core::Jitter::uniform}, {"geometric", core::Jitter::geometric}}};
 inline constexpr std::array<Named<core::Delivery>, 2> deliveries{

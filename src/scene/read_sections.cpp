@@ -220,6 +220,7 @@ physics::RobotsDef read_robots(Section& s, std::int32_t dims, std::int32_t agent
   d.k_heading = s.number("k_heading", d.k_heading, 0.0, 1e4, true);
   d.position_tolerance = s.number("position_tolerance", d.position_tolerance, 0.0, 100.0, true);
   d.stuck_time = s.number("stuck_time", d.stuck_time, 0.0, 1e9, true);
+  d.start = choose(s, "start", physics::StartRule::drawn, start_rules);
   read_navigation(s, d, physics);
   if (enabled)
     if (const physics::ChassisProblem p = physics::chassis_problem(d); p.key)

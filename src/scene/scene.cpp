@@ -17,6 +17,8 @@
 #include "budget.hpp"
 #include "names.hpp"
 #include "reader.hpp"
+#include "vipro/core/counter_rng.hpp"
+#include "vipro/physics/free_starts.hpp"
 #include "vipro/physics/layout.hpp"
 #include "sections.hpp"
 #include "text_limits.hpp"
@@ -186,6 +188,15 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
     const auto n = static_cast<std::size_t>(network.agents), dims = static_cast<std::size_t>(network.dimensions);
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t c = 0; c < dims; ++c) x0[c * n + i] = def.initial[i * dims + c];
+    if (drawn && robots.start == physics::StartRule::free) {  // starts that do not fit drawn again
+      const physics::FreeStartDraw draw{.low = low, .high = high, .uniform = [seed](std::uint64_t index, std::uint64_t attempt) {
+        return core::counter_uniform(seed, index, attempt, core::Stream::start);
+      }};
+      if (const std::string why = physics::free_starts(physics, robots, network.agents, x0, draw); !why.empty())
+        rob.fail("start", why);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < dims; ++c) def.initial[i * dims + c] = x0[c * n + i];
+    }
     physics::LayoutReport layout = physics::check_layout(physics, robots, network.agents, x0);
     if (!layout.error.empty() && layout.obstacle >= 0) {
       if (static_cast<std::size_t>(layout.obstacle) < obstacle_where.size())
@@ -302,8 +313,20 @@ std::optional<Model> reseed(const Model& m, std::uint32_t seed) {
   // the links' draws (per-link delays drawn at load, loss, jitter, fading) follow the seed when
   // network.link_seed is not given: the scene is loaded again, as for a graph drawn from the seed
   if (m.graph_uses_seed || m.links_use_seed) return std::nullopt;
+  // robots start where the drawn states put them: with robots.start = "free" the load redraws
+  // them, and new starts that do not fit the arena and the obstacles are the load's to refuse
+  // (at the key, with its position)
+  const bool robots_drawn = m.physics.enabled && m.initial_drawn;
+  if (robots_drawn && m.robots.start == physics::StartRule::free) return std::nullopt;
   core::ConsensusDef def = m.consensus.def();
   if (m.initial_drawn) core::NumpyRandom(seed).uniform(m.initial_low, m.initial_high, def.initial);
+  if (robots_drawn) {
+    const auto n = static_cast<std::size_t>(m.consensus.agents()), dims = static_cast<std::size_t>(m.consensus.dimensions());
+    std::vector<double> x0(def.initial.size());  // agent-major -> coordinate-major
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < dims; ++c) x0[c * n + i] = def.initial[i * dims + c];
+    if (!physics::check_layout(m.physics, m.robots, m.consensus.agents(), x0).error.empty()) return std::nullopt;
+  }
   Model out = m;  // everything but the seed and what it draws is the same scene
   out.seed = seed;
   out.physics.sensing.seed = seed;  // the sensing and wheel noise are draws of the scene's seed

@@ -122,10 +122,10 @@ TEST_CASE("summary: one row per non-seed group, from the records, with quantiles
     records.push_back(record(plan, r, r < 5 ? std::optional<std::int64_t>{10 * (r + 1)} : std::nullopt, r < 5 ? std::optional<std::int64_t>{100} : std::nullopt));
   records[9].failed = true;  // one unstable run of delay 10
   const std::string s = summary_csv(plan, records);
-  CHECK(s == "network.delay,runs,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,"
+  CHECK(s == "network.delay,runs,refused,converged,settled,first_hit_p10,first_hit_median,first_hit_p90,settled_p10,"
              "settled_median,settled_p90,unstable,expected,expected_if_settled\n"
-             "0,5,1,1,14,30,46,100,100,100,0,1,1\n"
-             "10,5,0,0,,,,,,,0.2,0,0\n");
+             "0,5,0,1,1,14,30,46,100,100,100,0,1,1\n"
+             "10,5,0,0,0,,,,,,,0.2,0,0\n");
   CHECK(quantile({3, 1, 2}, 0.5) == 2);
   CHECK(quantile({1, 2}, 0.25) == 1.25);
   CHECK(std::isnan(quantile({}, 0.5)));
@@ -190,4 +190,30 @@ TEST_CASE("vipro plot's y label carries the column's unit from the tables", "[sw
   CHECK(axis_label("network.delay", false) == "network.delay");  // a varied key: the tables do not know it
   CHECK(axis_label("first_hit", true) == "first_hit (step; median of the runs)");
   CHECK(axis_label("converged", true) == "converged (median of the runs)");  // as before the units
+}
+
+TEST_CASE("a refused run: its values, verdict refused and the message on one line, the summary counts it apart", "[sweep]") {
+  const Plan plan = make_plan({"network.delay=0,10", "seed=1:2"});
+  const std::string head = header(plan.keys, true, 2);
+  const Record bad = refused(1, plan.assignment(1), "s.toml:25:1: robot 7 starts at (1, 2) m,\n \"inside\"", true, 2);
+  CHECK(bad.refused);
+  CHECK_FALSE(bad.judged);
+  // every field empty but the run, its values, the verdict and the error (quoted: a comma and quotes)
+  CHECK(bad.row == "1,0,2,,,,,,,,,,,,refused,\"s.toml:25:1: robot 7 starts at (1, 2) m,  \"\"inside\"\"\",,,,,,,,,\n");
+  CHECK(split_csv(head).size() == split_csv(bad.row.substr(0, bad.row.size() - 1)).size());
+  SECTION("a resumed sweep keeps it as refused") {
+    const Record first = refused(0, plan.assignment(0), "x", true, 2);
+    const Kept k = read_partial(write_file("vipro_resume_refused.csv", head + first.row + bad.row), head, plan);
+    REQUIRE(k.records.size() == 2);
+    CHECK(k.records[1].refused);
+    CHECK(k.records[1].error == "s.toml:25:1: robot 7 starts at (1, 2) m,  \"inside\"");
+    CHECK(k.records[1].row == bad.row);
+  }
+  SECTION("the summary: runs that ran, and the refused apart, a group of refusals only has empty fractions") {
+    std::vector<Record> records = {record(plan, 0, 10, 10), bad, refused(2, plan.assignment(2), "x", false, 1),
+                                   refused(3, plan.assignment(3), "x", false, 1)};
+    const std::string s = summary_csv(plan, records);
+    CHECK(s.find("\n0,1,1,1,1,10,10,10,10,10,10,0,1,1\n") != std::string::npos);
+    CHECK(s.find("\n10,0,2,,,,,,,,,,,\n") != std::string::npos);
+  }
 }

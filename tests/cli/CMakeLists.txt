@@ -217,6 +217,9 @@ add_test(NAME "cli: a sweep gives byte-identical CSVs with 1 and 2 threads"
 add_test(NAME "cli: a killed sweep resumes with no duplicate and no missing row"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=${PROJECT_SOURCE_DIR}/scenes/paper/07-adaptive-d50.toml|--vary|network.delay=20,50,70|--vary|seed=0:2999|--jobs|2"
     -DWORK=${cli_work}/sweep-resume -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.cmake)
+add_test(NAME "cli: a sweep records a seed whose starts are inside an obstacle as refused and goes on"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/examples/obstacles.toml
+    -DWORK=${cli_work}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_refused.cmake)
 vipro_cli("sweep rejects a bad --vary before writing" ARGS sweep --vary seed=5:x --out ${cli_work}/bad-sweep/s.csv
   EXIT 2 STDERR "--vary\\[1\\] 'seed=5:x':1:6: expected LO:HI" ABSENT ${cli_work}/bad-sweep)
 vipro_cli("sweep rejects a bad value in a list before writing" ARGS sweep --vary network.delay=1,-4 --out ${cli_work}/bad-sweep2/s.csv

@@ -119,7 +119,7 @@ TEST_CASE("the headers read off the tables are the files' headers", "[io][docs]"
   CHECK(app::sweep::header({"network.delay", "gain.mode", "seed"}, false) == sweep.substr(0, sweep.find('\n') + 1));
   CHECK(app::sweep::header({"seed"}, true, 2) ==
         "run,seed,converged,convergence_step,settled,settling_step,final_disagreement,consensus_value_x,"
-        "consensus_value_y,drift,diverged,divergence_step,threshold,verdict,growth_rate,physical_convergence_step,"
+        "consensus_value_y,drift,diverged,divergence_step,threshold,verdict,error,growth_rate,physical_convergence_step,"
         "physical_settling_step,tracking_rms,tracking_max,collisions,physical_verdict,expected,expected_if_settled\n");
 }
 

@@ -123,3 +123,17 @@ def test_a_scene_from_a_relative_path_is_swept_after_a_chdir(scenes, tmp_path, m
     assert rows["convergence_step"][0] == vipro.analyze(scene)["measured"]["convergence_step"]
     assert rows["convergence_step"][0] == vipro.run(scene).metrics["convergence_step"]
     assert vipro.load("[network]\nagents = 5\n").file is None and vipro.load().file is None
+
+
+def test_a_seed_whose_starts_are_inside_an_obstacle_is_a_refused_row(scenes):
+    # the obstacles example: seed 5 puts robot 7 on obstacle 0, seed 4 fits
+    rows, summary = vipro.sweep(scenes / "examples" / "obstacles.toml", vary={"seed": [4, 5]}, jobs=2, steps=5)
+    assert list(rows["verdict"][1:]) == ["refused"] and rows["verdict"][0] != "refused"
+    assert "cannot start inside an obstacle" in rows["error"][1] and rows["error"][0] == ""
+    assert rows["convergence_step"][1] == -1
+    assert list(summary["runs"]) == [1] and list(summary["refused"]) == [1]
+    free, _ = vipro.sweep(scenes / "examples" / "obstacles.toml", vary={"seed": [4, 5]}, jobs=2, steps=5,
+                          robots={"start": "free"})
+    assert "refused" not in list(free["verdict"])
+    with pytest.raises(vipro.SceneError, match="cannot start inside an obstacle"):
+        vipro.sweep(scenes / "examples" / "obstacles.toml", vary={"seed": [5]}, steps=5)

@@ -17,6 +17,7 @@ enum class Stream : std::uint64_t {
   odometry = 13,   // a robot's odometry drift, a random walk
   wheel = 17,      // a wheel's actuation noise, per Box2D step
   radio = 19,      // a message's shadowing on a radio link ([network.radio])
+  start = 23,      // a robot's initial state redrawn off an obstacle (robots.start = "free")
 };
 
 // 64 random bits, or a double in [0, 1) with 53 of them

@@ -84,6 +84,11 @@ enum class Assignment {
   optimal,  // robots start where their states put them; slots minimise the total squared travel
 };
 
+enum class StartRule {
+  drawn,  // robots start where the initial states put them; one inside an obstacle refuses the scene
+  free,   // a drawn start inside an obstacle, across a wall or on another robot is drawn again
+};
+
 struct RobotsDef {
   Mapping mapping = Mapping::lanes;
   // mapping from state units to metres
@@ -120,6 +125,7 @@ struct RobotsDef {
   double replan_distance = 0.2;   // m the target may move before the path is planned again
   std::int32_t max_neighbours = 10;  // the nearest robots ORCA avoids
   Assignment assignment = Assignment::fixed;
+  StartRule start = StartRule::drawn;  // what a drawn start that does not fit becomes
   double assignment_interval = 0.0;  // s between recomputed assignments (optimal); 0: once, at the start
   // the physical verdict: a robot within 2 position_tolerance of its target is at it; one that is
   // not, and has not come closer to a target that stayed put for stuck_time, is stuck

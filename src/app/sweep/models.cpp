@@ -36,13 +36,22 @@ scene::Model Models::model_for(const std::vector<std::string>& values) {
   {
     std::lock_guard lock(mutex_);
     auto it = cache_.find(rest);
-    if (it != cache_.end()) base_model = it->second;
+    if (it != cache_.end()) {
+      if (!it->second) return load(values);
+      base_model = it->second;
+    }
   }
   if (!base_model) {
-    base_model = std::make_shared<const scene::Model>(load(rest));
+    // the first seed's scene refused (its starts inside an obstacle): every seed is loaded whole
+    try {
+      base_model = std::make_shared<const scene::Model>(load(rest));
+    } catch (const InputError&) {
+      base_model = nullptr;
+    }
     std::lock_guard lock(mutex_);
     cache_.emplace(rest, base_model);
   }
+  if (!base_model) return load(values);
   auto again = scene::reseed(*base_model, static_cast<std::uint32_t>(std::stoull(values[seed_at])));
   return again ? std::move(*again) : load(values);
 }
@@ -98,9 +107,9 @@ void Models::validate_each_value() const {
       std::vector<std::string> sets = base_;
       sets.push_back(plan_.keys[k] + "=" + v);
       try {
-        return parse(sets);  // asks the stop check when done (scene::load_string)
+        return std::optional<scene::Model>(parse(sets));  // asks the stop check when done (scene::load_string)
       } catch (const InputError& e) {
-        if (e.file().rfind(label, 0) != 0) throw;
+        if (e.file().rfind(label, 0) != 0) return std::optional<scene::Model>();  // the scene's refusal: the runs'
         std::string why = e.message();
         // the trap: LO:HI:N reads N as a count, and a whole-number key then gets fractions
         if (why.find("expected an integer") != std::string::npos && plan_.spellings[k].find("step=") == std::string::npos &&
@@ -110,10 +119,57 @@ void Models::validate_each_value() const {
         throw InputError("--vary[" + std::to_string(k + 1) + "] " + plan_.keys[k] + ", value '" + v + "'", 0, 0, why);
       }
     };
-    std::optional<scene::Model> first_seed;
-    if (static_cast<std::int64_t>(k) == seed_index_) first_seed = check(plan_.values[k][0]);
-    for (const std::string& v : values_to_check(k, first_seed ? &*first_seed : nullptr)) check(v);
+    const ValueList& list = plan_.values[k];
+    if (static_cast<std::int64_t>(k) == seed_index_) {
+      const std::optional<scene::Model> first_seed = check(list[0]);
+      if (!first_seed) {  // refused with this seed: what the seed redraws is unknown, its last value stands for the rest
+        if (list.size() > 1) check(list[list.size() - 1]);
+        continue;
+      }
+      for (const std::string& v : values_to_check(k, &*first_seed)) check(v);
+    } else {
+      for (const std::string& v : values_to_check(k, nullptr)) check(v);
+    }
   }
+}
+
+std::optional<std::string> Models::refusal(const std::vector<std::string>& sets) const {
+  try {
+    parse(sets);
+    return std::nullopt;
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+}
+
+std::pair<std::int64_t, scene::Model> Models::first_accepted() const {
+  std::optional<InputError> first_refusal;
+  // a refusal the plan's values do not change (a file that is no TOML): the scene without them,
+  // the first run and the last all refused in the same words; no need to try every run
+  if (plan_.runs > 2) {
+    std::vector<std::string> last = base_;
+    const auto values = plan_.assignment(plan_.runs - 1);
+    for (std::size_t k = 0; k < plan_.keys.size(); ++k) last.push_back(plan_.keys[k] + "=" + values[k]);
+    const auto without = refusal(base_);
+    if (without && without == refusal(last)) try {
+        load(plan_.assignment(0));
+      } catch (const InputError& e) {
+        if (std::string(e.what()) == *without) throw;
+      }
+  }
+  for (std::int64_t run = 0; run < plan_.runs; ++run) {
+    stop::throw_if_requested();
+    try {
+      return {run, load(plan_.assignment(run))};
+    } catch (const InputError& e) {
+      if (!first_refusal) first_refusal = e;
+    }
+  }
+  if (!first_refusal) throw InputError(source_, 0, 0, "the sweep has no runs");
+  if (plan_.runs > 1)
+    throw InputError(first_refusal->file(), first_refusal->line(), first_refusal->column(),
+                     first_refusal->message() + " (and the scene of every other run of the sweep is refused too)");
+  throw *first_refusal;
 }
 
 }  // namespace vipro::app::sweep

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,14 +21,21 @@ class Models {
   Models(const std::string& scene, std::vector<std::string> base_overrides, const Plan& plan);
   scene::Model load(const std::vector<std::string>& values) const;  // parsed from scratch
   scene::Model model_for(const std::vector<std::string>& values);  // cached parse, reseeded
-  // every distinct listed value parsed once, alone, so a bad value is reported before any run (a
-  // range of seeds that only redraw x(0): its ends); Stopped when asked to stop
+  // every distinct listed value parsed once, alone, so a value the key cannot take is reported
+  // before any run (a range of seeds that only redraw x(0): its ends); Stopped when asked to stop.
+  // A value the key takes but whose scene the loader refuses (its random starts inside an
+  // obstacle) is left to its runs, which are refused rows (Record::refused).
   void validate_each_value() const;
+  // the first run whose scene the loader accepts, and its model (for the header, the name and the
+  // warnings); when it refuses every run, the first run's InputError, so a sweep of nothing but
+  // refusals is bad input and writes nothing
+  std::pair<std::int64_t, scene::Model> first_accepted() const;
   const std::string& text() const { return text_; }      // the scene file's text ("" for the default)
   const std::string& source() const { return source_; }
 
  private:
   scene::Model parse(const std::vector<std::string>& sets) const;  // the scene with these overrides
+  std::optional<std::string> refusal(const std::vector<std::string>& sets) const;  // parse's InputError, if any
   std::vector<std::string> values_to_check(std::size_t k, const scene::Model* first_seed_model) const;
   std::string text_, source_;
   bool default_scene_;

@@ -28,7 +28,7 @@ std::string number_field(double v) {
 
 std::string boolean_field(bool b) { return b ? "true" : "false"; }
 
-// what a column's field is read from
+// what a column's field is read from (s is all defaults in a refused run's, whose fields are empty)
 struct Run {
   const Record& rec;
   const metrics::Summary& s;
@@ -86,7 +86,10 @@ const std::vector<Column>& columns() {
      [](const Run& r) { return step_field(r.s.divergence_step); }},
     {{"threshold", T::number, sd, "τ", ""}, [](const Run& r) { return number_field(r.s.threshold); }},
     {{"verdict", T::text, "", "what became of the run (docs/model.md, \"Verdicts\")", ""},
-     [](const Run& r) { return std::string(metrics::to_string(r.s.verdict)); }},
+     [](const Run& r) { return r.rec.refused ? std::string("refused") : std::string(metrics::to_string(r.s.verdict)); }},
+    {{"error", T::text, "", "why the loader refused the run's scene (verdict \"refused\": the run did not run,"
+      " and every other field is empty); empty otherwise", ""},
+     [](const Run& r) { return csv_field(r.rec.error); }},
     {{"growth_rate", T::number, "factor per step", "of δ's envelope at the end; empty when not measured", ""},
      [](const Run& r) { return r.s.growth_rate ? number_field(*r.s.growth_rate) : std::string(); }},
     {{"physical_convergence_step", T::step, st, "the robots' first-hit step", phys},
@@ -117,6 +120,24 @@ std::vector<std::string_view> holding(bool physics, std::int32_t dimensions) {
   std::vector<std::string_view> h = {dimensions == 2 ? io::when::two_d : io::when::one_d};
   if (physics) h.push_back(phys);
   return h;
+}
+
+// a record's CSV line, newline included; a refused run's fields are empty but its run, values,
+// verdict and error
+std::string row_of(const Record& rec, const metrics::Summary& s, bool physics) {
+  const auto h = holding(physics, s.dimensions);
+  const Run r{rec, s};
+  std::string row;
+  for (const Column& c : columns()) {
+    if (!io::present(c.doc, h)) continue;
+    if (!c.field) {
+      for (const auto& v : rec.values) row += (row.empty() ? "" : ",") + csv_field(v);
+      continue;
+    }
+    const bool kept = !rec.refused || c.doc.name == "run" || c.doc.name == "verdict" || c.doc.name == "error";
+    row += (row.empty() ? "" : ",") + (kept ? c.field(r) : std::string());
+  }
+  return row + '\n';
 }
 
 }  // namespace
@@ -155,18 +176,24 @@ Record from_run(std::int64_t run, std::vector<std::string> values, const metrics
   on_settling.convergence_step = s.settling_step;
   rec.expected_if_settled = metrics::judge(expect, on_settling).pass;
   rec.values = std::move(values);
+  rec.row = row_of(rec, s, physics);
+  return rec;
+}
 
-  const auto h = holding(physics, s.dimensions);
-  const Run r{rec, s};
-  std::string& row = rec.row;
-  for (const Column& c : columns()) {
-    if (!io::present(c.doc, h)) continue;
-    if (c.field)
-      row += (row.empty() ? "" : ",") + c.field(r);
-    else
-      for (const auto& v : rec.values) row += (row.empty() ? "" : ",") + csv_field(v);
-  }
-  row += '\n';
+Record refused(std::int64_t run, std::vector<std::string> values, const std::string& error, bool physics,
+               std::int32_t dimensions) {
+  Record rec;
+  rec.run = run;
+  rec.values = std::move(values);
+  rec.refused = true;
+  rec.judged = false;
+  rec.error = error;
+  // one line per row: a --resume reads the partial file line by line
+  for (char& c : rec.error)
+    if (c == '\n' || c == '\r') c = ' ';
+  metrics::Summary none;
+  none.dimensions = dimensions;
+  rec.row = row_of(rec, none, physics);
   return rec;
 }
 

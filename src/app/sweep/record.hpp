@@ -20,6 +20,8 @@ struct Record {
   bool judged = true;              // the scene expects something ([expect] has checks)
   bool expected = false;           // the scene's [expect] held (metrics::judge); CSV: empty unless judged
   bool expected_if_settled = false;  // ... with every first-hit claim judged on the settling step
+  bool refused = false;            // the loader refused this run's scene (verdict "refused"): it did not run
+  std::string error;               // why, as the loader said it; empty unless refused
   std::string row;                 // the CSV line, newline included
 };
 
@@ -30,5 +32,9 @@ io::OutputDoc csv_doc();
 std::string header(const std::vector<std::string>& keys, bool physics, std::int32_t dimensions = 1);  // 2-D: x and y values
 Record from_run(std::int64_t run, std::vector<std::string> values, const metrics::Summary& s,
                 const metrics::ExpectDef& expect, bool physics);
+// the row of a run whose scene the loader refused (its starts inside an obstacle, say): the run's
+// values, verdict "refused", the message in `error`, every other field empty
+Record refused(std::int64_t run, std::vector<std::string> values, const std::string& error, bool physics,
+               std::int32_t dimensions);
 
 }  // namespace vipro::app::sweep

@@ -29,7 +29,7 @@ namespace {
 
 // a kept row back into a record, by the header's column names
 struct Columns {
-  std::size_t hit = 0, settled = 0, verdict = 0, expected = 0, expected_settled = 0, count = 0;
+  std::size_t hit = 0, settled = 0, verdict = 0, error = 0, expected = 0, expected_settled = 0, count = 0;
   explicit Columns(const std::string& header) {
     std::string h = header;
     if (!h.empty() && h.back() == '\n') h.pop_back();
@@ -40,7 +40,7 @@ struct Columns {
         throw std::logic_error(std::string("the sweep CSV's table has no column ") + name);
       return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
     };
-    hit = at("convergence_step"), settled = at("settling_step"), verdict = at("verdict");
+    hit = at("convergence_step"), settled = at("settling_step"), verdict = at("verdict"), error = at("error");
     expected = at("expected"), expected_settled = at("expected_if_settled");
     count = names.size();
   }
@@ -62,6 +62,13 @@ std::optional<Record> parse_row(const std::string& line, const std::string& head
   Record r;
   r.run = n;
   r.values = values;
+  if (f[cols.verdict] == "refused") {  // its scene was refused: nothing but its message to keep
+    r.refused = true;
+    r.judged = false;
+    r.error = f[cols.error];
+    r.row = line + "\n";
+    return r;
+  }
   try {
     r.first_hit = step_of(f[cols.hit]);
     r.settled = step_of(f[cols.settled]);

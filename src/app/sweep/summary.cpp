@@ -21,6 +21,7 @@ namespace {
 struct Group {
   std::int64_t count = 0, converged = 0, settled = 0, expected = 0, expected_settled = 0, failed = 0;  // failed: unstable or diverged
   std::int64_t judged = 0;  // runs whose scene expects something
+  std::int64_t refused = 0;  // runs whose scene was refused: in no other count
   std::vector<double> hit, set;
 };
 
@@ -31,6 +32,7 @@ std::string short_number(double v) {
 }
 
 std::string fraction(std::int64_t part, std::int64_t whole) {
+  if (whole == 0) return "";  // every run of the group was refused
   return short_number(static_cast<double>(part) / static_cast<double>(whole));
 }
 
@@ -53,8 +55,11 @@ constexpr std::string_view st = "step";
 const std::vector<Column>& columns() {
   static const std::vector<Column> table = {
     {{"KEY", T::varied, "", "one column per --vary key but seed, in their order: the group's value", ""}, nullptr},
-    {{"runs", T::integer, "", "the runs of the group (its seeds)", ""},
+    {{"runs", T::integer, "", "the runs of the group (its seeds) that ran; the fractions below are of these", ""},
      [](const Group& g) { return std::to_string(g.count); }},
+    {{"refused", T::integer, "", "the runs of the group whose scene the loader refused (verdict \"refused\" in the"
+      " sweep CSV), counted nowhere else", ""},
+     [](const Group& g) { return std::to_string(g.refused); }},
     {{"converged", T::number, "", "the fraction that first-hit", ""},
      [](const Group& g) { return fraction(g.converged, g.count); }},
     {{"settled", T::number, "", "the fraction that settled", ""},
@@ -92,6 +97,10 @@ std::string summary_csv(const Plan& plan, const std::vector<Record>& records) {
     for (std::size_t k : group_keys) key += (key.empty() ? "" : ",") + r.values[k];
     if (!groups.count(key)) order.push_back(key);
     Group& g = groups[key];
+    if (r.refused) {
+      ++g.refused;
+      continue;
+    }
     ++g.count;
     if (r.first_hit) ++g.converged, g.hit.push_back(static_cast<double>(*r.first_hit));
     if (r.settled) ++g.settled, g.set.push_back(static_cast<double>(*r.settled));

@@ -1,0 +1,81 @@
+#include "vipro/physics/free_starts.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "vipro/physics/arena.hpp"
+#include "vipro/physics/mapping.hpp"
+#include "vipro/physics/obstacles.hpp"
+
+namespace vipro::physics {
+
+namespace {
+
+// beyond this many robots the pairwise overlap check is skipped (it is O(N²) per round), as in
+// check_layout's
+constexpr std::int32_t max_pairwise = 4000;
+
+// why robot i's start does not fit ("" when it does): checked against the obstacles, the walls
+// of the arena fitted round the current starts, and the robots numbered before it
+std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDef& physics, const RobotsDef& robots,
+                   const Arena& arena) {
+  const Vec2 s = starts[static_cast<std::size_t>(i)];
+  const double reach = body_reach(robots);
+  for (std::size_t q = 0; q < physics.obstacles.size(); ++q)
+    if (distance_to(physics.obstacles[q], s) < reach) return "inside obstacle " + std::to_string(q);
+  if (s.x - reach < arena.min_x || s.x + reach > arena.max_x || s.y - reach < arena.min_y || s.y + reach > arena.max_y)
+    return "across the arena's walls";
+  if (starts.size() > static_cast<std::size_t>(max_pairwise)) return "";
+  // every robot starts facing +x: boxes overlap when both gaps are below length and width
+  for (std::int32_t j = 0; j < i; ++j) {
+    const Vec2 o = starts[static_cast<std::size_t>(j)];
+    const bool on = robots.shape == Shape::disc ? std::hypot(s.x - o.x, s.y - o.y) < 2.0 * robots.radius
+                                                : std::fabs(s.x - o.x) < robots.length && std::fabs(s.y - o.y) < robots.width;
+    if (on) return "on robot " + std::to_string(j);
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string free_starts(const PhysicsDef& physics, const RobotsDef& robots, std::int32_t agents, std::span<double> x0,
+                        const FreeStartDraw& draw) {
+  const TargetMap map(robots, agents);
+  const auto n = static_cast<std::size_t>(agents);
+  const std::size_t dims = n == 0 ? 1 : x0.size() / n;
+  auto start_of = [&](std::size_t i) { return map.start(static_cast<std::int32_t>(i), x0[i], x0[(dims - 1) * n + i]); };
+  std::vector<Vec2> starts(n);
+  for (std::size_t i = 0; i < n; ++i) starts[i] = start_of(i);
+  std::vector<std::int32_t> tries(n, 0);
+  // rounds until every start fits: the arena may be fitted round the starts, so it is fitted
+  // again after each round's redraws
+  for (bool moved = true; moved;) {
+    moved = false;
+    const Arena arena = fit_arena(physics, robots, map.arena_points(starts));
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string why = misfit(static_cast<std::int32_t>(i), starts, physics, robots, arena);
+      if (why.empty()) continue;
+      if (tries[i] == max_start_tries) {
+        char buf[300];
+        std::snprintf(buf, sizeof buf,
+                      "robots.start = \"free\": robot %zu found no free start in %d draws from initial.low .. "
+                      "initial.high (the last at (%.4g, %.4g) m, %s); give the robots more room: a wider "
+                      "initial range, a larger robots.scale or fewer obstacles",
+                      i, max_start_tries, starts[i].x, starts[i].y, why.c_str());
+        return buf;
+      }
+      ++tries[i];
+      for (std::size_t c = 0; c < dims; ++c) {
+        // keyed by (robot, coordinate) and the try: the same redraw whatever else was redrawn
+        const double u = draw.uniform(i * dims + c, static_cast<std::uint64_t>(tries[i]));
+        x0[c * n + i] = draw.low + (draw.high - draw.low) * u;
+      }
+      starts[i] = start_of(i);
+      moved = true;
+    }
+  }
+  return "";
+}
+
+}  // namespace vipro::physics

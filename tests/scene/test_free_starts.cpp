@@ -1,0 +1,75 @@
+// robots.start = "free": drawn starts inside an obstacle or on another robot are drawn again from
+// the seed; starts that fit stay; no room at all is refused at the key. The checks below compute
+// where the robots start by hand (formation "none": a robot starts at robots.scale · its state).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "vipro/scene/scene.hpp"
+
+using namespace vipro;
+
+namespace {
+
+// six robots in ±1 m round a pillar of 0.6 m at the origin
+std::string pillar_scene(const std::string& start, double radius = 0.6, std::int64_t seed = 3, int range = 4) {
+  return "seed = " + std::to_string(seed) + "\nsteps = 10\n[network]\nagents = 6\ndimensions = 2\n"
+         "[initial]\nlow = -" + std::to_string(range) + "\nhigh = " + std::to_string(range) + "\n[robots]\nformation = \"none\"\nstart = \"" + start + "\"\n"
+         "[[obstacle]]\nshape = \"circle\"\ncenter = [0.0, 0.0]\nradius = " + std::to_string(radius) + "\n";
+}
+
+std::vector<double> starts_of(const scene::Model& m) { return m.consensus.def().initial; }  // agent-major x, y
+
+std::string error_of(const std::string& text) {
+  try {
+    scene::load_string(text, "s.toml");
+  } catch (const InputError& e) {
+    return std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " + e.message();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("free starts: a start inside the obstacle is drawn again, clear of it and of the others", "[scene][free]") {
+  REQUIRE_THAT(error_of(pillar_scene("drawn")), Catch::Contains("cannot start inside an obstacle"));  // this seed's draw
+  const scene::Model m = scene::load_string(pillar_scene("free"), "s.toml");
+  const std::vector<double> x = starts_of(m);
+  const double reach = std::hypot(0.20, 0.15) / 2;  // the box chassis' half diagonal
+  for (std::size_t i = 0; i < 6; ++i) {
+    const double px = 0.25 * x[2 * i], py = 0.25 * x[2 * i + 1];
+    CHECK(std::hypot(px, py) - 0.6 >= reach);
+    CHECK(std::fabs(x[2 * i]) <= 4.0);  // still a draw from initial.low .. high
+    CHECK(std::fabs(x[2 * i + 1]) <= 4.0);
+    for (std::size_t j = 0; j < i; ++j)  // boxes facing +x overlap when both gaps are below length and width
+      CHECK_FALSE((std::fabs(px - 0.25 * x[2 * j]) < 0.20 && std::fabs(py - 0.25 * x[2 * j + 1]) < 0.15));
+  }
+  CHECK(starts_of(scene::load_string(pillar_scene("free"), "s.toml")) == x);  // the same every load
+}
+
+TEST_CASE("free starts: draws that fit are kept, so a scene that fits starts as with drawn", "[scene][free]") {
+  const std::string tiny = pillar_scene("drawn", 0.01, 4, 40);  // ±10 m: no two robots on one another
+  for (const std::string& w : scene::load_string(tiny, "s.toml").warnings) REQUIRE(w.find("on top of each other") == std::string::npos);
+  const scene::Model free = scene::load_string(pillar_scene("free", 0.01, 4, 40), "s.toml");
+  CHECK(starts_of(free) == starts_of(scene::load_string(tiny, "s.toml")));
+}
+
+TEST_CASE("free starts: no room is refused at robots.start after a bounded number of draws", "[scene][free]") {
+  CHECK_THAT(error_of(pillar_scene("free", 3.0)),
+             Catch::StartsWith("11:9: robots.start = \"free\": robot 0 found no free start in 1000 draws"));
+  CHECK_THAT(error_of(pillar_scene("anywhere")), Catch::StartsWith("11:9: robots.start: expected one of drawn | free"));
+}
+
+TEST_CASE("free starts: a reseeded scene is loaded again, as is one whose new starts do not fit", "[scene][free]") {
+  const scene::Model fits = scene::load_string(pillar_scene("drawn", 0.01, 4, 40), "s.toml");
+  const auto again = scene::reseed(fits, 5);
+  REQUIRE(again);  // the cached parse, reseeded: its starts checked as the load checks them
+  CHECK(again->consensus.def().initial == starts_of(scene::load_string(pillar_scene("drawn", 0.01, 5, 40), "s.toml")));
+  CHECK_FALSE(scene::reseed(scene::load_string(pillar_scene("free"), "s.toml"), 4));  // the load redraws
+  // round a pillar of 0.3 m seed 4's starts fit and seed 3 puts a robot on it: no reseeded model, the load says why
+  const scene::Model four = scene::load_string(pillar_scene("drawn", 0.3, 4), "s.toml");
+  CHECK_FALSE(scene::reseed(four, 3));
+  CHECK_THAT(error_of(pillar_scene("drawn", 0.3, 3)), Catch::Contains("cannot start inside an obstacle"));
+  CHECK(scene::reseed(four, 7));
+}
