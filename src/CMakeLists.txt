@@ -66,7 +66,7 @@ vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/fr
 # with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)
 vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
-vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
+vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp figure/palette.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only
 vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_canvas.cpp render/encode.cpp render/ffmpeg_pipe.cpp
@@ -83,7 +83,7 @@ target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/i
 
 # the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
 add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_report.cpp app/analyze_format.cpp app/sweep_command.cpp app/run_command.cpp
-  app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/run_files.cpp app/csv_file.cpp)
+  app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/sweep_plot.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro::analysis PRIVATE vipro::options

@@ -1,5 +1,5 @@
 // vipro plot: figures from files already written. A sweep's CSV (or its summary): a column
-// against a varied key, grouped by another, as median lines with p10-p90 bands. A run's folder:
+// against a varied key, grouped by another (sweep_plot.hpp). A run's folder:
 // its figures redrawn from states.csv, robots.csv, network.csv and metrics.json (run_files.hpp).
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "render_output.hpp"
 #include "run_files.hpp"
 #include "signals.hpp"
-#include "sweep/summary.hpp"
+#include "sweep_plot.hpp"
 #include "vipro/figure/sweep_figure.hpp"
 #include "vipro/io/files.hpp"
 #include "vipro/io/manifest.hpp"
@@ -23,109 +23,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Table {
-  std::string file;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name, const char* option) const {
-    const auto at = std::find(header.begin(), header.end(), name);
-    if (at != header.end()) return static_cast<std::size_t>(at - header.begin());
-    std::string names;
-    for (const std::string& h : header) names += (names.empty() ? "" : ", ") + h;
-    throw InputError(option, 0, 0, "'" + name + "' is not a column of " + file + " (its columns: " + names + ")");
-  }
-};
-
 Table read_table(const fs::path& file) {
   CsvFile csv(file);
   Table t{csv.file(), csv.header(), {}};
   while (csv.next()) t.rows.push_back(csv.fields());
   if (t.rows.empty()) throw InputError(t.file, 2, 1, "no rows under the header");
   return t;
-}
-
-// a field as a number: true/false as 1/0 (a fraction once averaged), "" as missing (NaN)
-double value_of(const std::string& field) {
-  if (field == "true") return 1.0;
-  if (field == "false") return 0.0;
-  if (field.empty()) return NAN;
-  char* end = nullptr;
-  const double v = std::strtod(field.c_str(), &end);
-  return end && *end == '\0' ? v : NAN;
-}
-
-bool numeric(const Table& t, std::size_t column) {
-  for (const auto& r : t.rows)
-    if (!r[column].empty() && std::isnan(value_of(r[column]))) return false;
-  return true;
-}
-
-// a summary CSV names its percentiles: first_hit_median, first_hit_p10, first_hit_p90
-bool summary_column(const Table& t, const std::string& y) {
-  return std::find(t.header.begin(), t.header.end(), y + "_median") != t.header.end() &&
-         std::find(t.header.begin(), t.header.end(), y + "_p10") != t.header.end();
-}
-
-figure::SweepPlot sweep_plot(const Table& t, const PlotOptions& o) {
-  if (o.x.empty()) throw InputError("--x", 0, 0, "plotting a sweep needs --x KEY (a varied key, a column of " + t.file + ")");
-  if (o.y.empty()) throw InputError("--y", 0, 0, "plotting a sweep needs --y COLUMN (first_hit, settled, converged, ...)");
-  const std::size_t xc = t.column(o.x, "--x");
-  const bool from_summary = summary_column(t, o.y);
-  const std::size_t yc = from_summary ? t.column(o.y + "_median", "--y") : t.column(o.y, "--y");
-  const std::size_t lo_c = from_summary ? t.column(o.y + "_p10", "--y") : yc, hi_c = from_summary ? t.column(o.y + "_p90", "--y") : yc;
-  const bool grouped = !o.group.empty();
-  const std::size_t gc = grouped ? t.column(o.group, "--group") : 0;
-  if (!numeric(t, yc)) throw InputError("--y", 0, 0, "'" + o.y + "' holds words, not numbers: plot a numeric column");
-  figure::SweepPlot plot;
-  plot.x.label = o.x, plot.y.label = sweep::axis_label(o.y, from_summary);
-  plot.x.log = o.log_x, plot.y.log = o.log_y;
-  // x: numbers, or names placed 0, 1, 2, ... in order of appearance
-  const bool x_numeric = numeric(t, xc);
-  if (!x_numeric && o.log_x) throw InputError("--log-x", 0, 0, "'" + o.x + "' holds words: it has no log scale");
-  std::vector<std::string> categories;
-  auto x_of = [&](const std::string& f) {
-    if (x_numeric) return value_of(f);
-    auto at = std::find(categories.begin(), categories.end(), f);
-    if (at == categories.end()) at = categories.insert(categories.end(), f);
-    return static_cast<double>(at - categories.begin());
-  };
-  // rows by group, then by x: the values behind each point
-  std::vector<std::string> group_order;
-  std::size_t missing = 0;
-  std::map<std::string, std::map<double, std::vector<std::array<double, 3>>>> cells;
-  for (const auto& r : t.rows) {
-    const std::string g = grouped ? r[gc] : "";
-    if (std::find(group_order.begin(), group_order.end(), g) == group_order.end()) group_order.push_back(g);
-    const double x = x_of(r[xc]);
-    if (std::isnan(x)) continue;
-    cells[g][x].push_back({value_of(r[yc]), value_of(r[lo_c]), value_of(r[hi_c])});
-  }
-  for (const std::string& g : group_order) {
-    figure::SweepGroup sg;
-    sg.label = grouped ? o.group + " = " + g : "";
-    for (const auto& [x, values] : cells[g]) {
-      std::vector<double> v, lo, hi;
-      for (const auto& c : values) {
-        if (!std::isnan(c[0])) v.push_back(c[0]), lo.push_back(c[1]), hi.push_back(c[2]);
-        else ++missing;
-      }
-      if (v.empty()) continue;  // no run of this point reached it (first_hit of runs that never agreed)
-      sg.x.push_back(x);
-      if (from_summary) {  // one row a point, its percentiles already taken
-        sg.median.push_back(v.front()), sg.p10.push_back(lo.front()), sg.p90.push_back(hi.front());
-      } else {
-        sg.median.push_back(sweep::quantile(v, 0.5)), sg.p10.push_back(sweep::quantile(v, 0.1)), sg.p90.push_back(sweep::quantile(v, 0.9));
-      }
-    }
-    plot.groups.push_back(std::move(sg));
-  }
-  // a median over the runs that have a value: say how many had none (never agreed, say)
-  if (missing > 0)
-    plot.note = std::to_string(missing) + " of " + std::to_string(t.rows.size()) + (from_summary ? " rows" : " runs") +
-                " have no " + o.y + " and are left out";
-  for (std::size_t i = 0; i < categories.size(); ++i) plot.x.ticks.emplace_back(static_cast<double>(i), categories[i]);
-  plot.title = fs::path(t.file).filename().string() + ": " + o.y + " against " + o.x + (grouped ? ", by " + o.group : "");
-  return plot;
 }
 
 figure::Page page_of(const PlotOptions& o, figure::Page page = {}) {

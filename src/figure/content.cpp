@@ -252,10 +252,14 @@ struct LegendGrid {
   double width = 0.0, height = 0.0;
 };
 
-// words of `text` in lines no wider than `width` (a word wider than that gets a line of its own)
+// words of `text` in lines no wider than `width` (a word wider than that gets a line of its own);
+// "τ = 0.0195" is one word: a line never ends or starts at an '='
 std::vector<std::string> wrap(const Text& t, const std::string& text, double size, double width) {
   std::vector<std::string> lines;
   std::string line, word;
+  auto glued = [&](std::size_t i) {  // the space at i joins its neighbours
+    return (i + 1 < text.size() && text[i + 1] == '=') || (i > 0 && text[i - 1] == '=');
+  };
   auto flush_word = [&] {
     if (word.empty()) return;
     const std::string longer = line.empty() ? word : line + " " + word;
@@ -263,9 +267,9 @@ std::vector<std::string> wrap(const Text& t, const std::string& text, double siz
     else line = longer;
     word.clear();
   };
-  for (char c : text) {
-    if (c == ' ') flush_word();
-    else word += c;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == ' ' && !glued(i)) flush_word();
+    else word += text[i];
   }
   flush_word();
   if (!line.empty()) lines.push_back(line);
@@ -345,24 +349,31 @@ namespace {
 constexpr double bar_width = 10.0;
 }
 
+// the panel's colour bar: its heat map's, else its own (empty colour: none)
+ColourBar bar_of(const Panel& p) {
+  if (!p.maps.empty() && p.maps.front().bar_colour)
+    return {p.maps.front().bar_colour, p.maps.front().bar_ticks, p.maps.front().bar_label};
+  return p.bar;
+}
+
 Size colour_bar_size(const Text& t, const Panel& p) {
-  if (p.maps.empty() || !p.maps.front().bar_colour) return {};
+  const ColourBar b = bar_of(p);
+  if (!b.colour) return {};
   double widest = 0.0;
-  for (const auto& tick : p.maps.front().bar_ticks) widest = std::max(widest, t.measure(tick.second, t.base()).width);
-  return {bar_width + 4.0 + widest + (p.maps.front().bar_label.empty() ? 0.0 : 4.0 + t.measure("M", t.base()).height()),
-          0.0};
+  for (const auto& tick : b.ticks) widest = std::max(widest, t.measure(tick.second, t.base()).width);
+  return {bar_width + 4.0 + widest + (b.label.empty() ? 0.0 : 4.0 + t.measure("M", t.base()).height()), 0.0};
 }
 
 void draw_colour_bar(cairo_t* cr, Text& t, const Panel& p, double x, double top, double bottom) {
-  if (p.maps.empty() || !p.maps.front().bar_colour) return;
-  const HeatMap& m = p.maps.front();
+  const ColourBar m = bar_of(p);
+  if (!m.colour) return;
   const int slices = 128;
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int q = 0; q < slices; ++q) {
     const double t0 = static_cast<double>(q) / slices, t1 = static_cast<double>(q + 1) / slices;
     const double y0 = bottom - t1 * (bottom - top), y1 = bottom - t0 * (bottom - top);
     cairo_rectangle(cr, x, y0, bar_width, y1 - y0);
-    set_colour(cr, m.bar_colour((t0 + t1) / 2));
+    set_colour(cr, m.colour((t0 + t1) / 2));
     cairo_fill(cr);
   }
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
@@ -370,16 +381,16 @@ void draw_colour_bar(cairo_t* cr, Text& t, const Panel& p, double x, double top,
   set_colour(cr, ink);
   cairo_set_line_width(cr, 0.6);
   cairo_stroke(cr);
-  for (const auto& [at, label] : m.bar_ticks) {
+  for (const auto& [at, label] : m.ticks) {
     const double y = bottom - at * (bottom - top);
     cairo_move_to(cr, x + bar_width, y), cairo_line_to(cr, x + bar_width + 3.0, y);
     cairo_stroke(cr);
     t.show(label, x + bar_width + 4.0, y, t.base(), ink, 0.0, 0.5);
   }
-  if (!m.bar_label.empty()) {
+  if (!m.label.empty()) {
     double widest = 0.0;
-    for (const auto& tick : m.bar_ticks) widest = std::max(widest, t.measure(tick.second, t.base()).width);
-    t.show(m.bar_label, x + bar_width + 8.0 + widest, (top + bottom) / 2, t.base(), ink, 0.5, 0.0, true);
+    for (const auto& tick : m.ticks) widest = std::max(widest, t.measure(tick.second, t.base()).width);
+    t.show(m.label, x + bar_width + 8.0 + widest, (top + bottom) / 2, t.base(), ink, 0.5, 0.0, true);
   }
 }
 

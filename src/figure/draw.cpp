@@ -40,10 +40,20 @@ struct Margins {
 struct PanelLayout {
   Frame frame;
   std::vector<Tick> xt, yt;
+  std::vector<Tick> x2t;  // the secondary x axis's, in its unit (Axis::secondary)
   bool x_labels = true;  // tick labels and the axis label under the box (not above a shared axis)
 };
 
 double title_size(const Text& t) { return 1.1 * t.base(); }
+
+bool has_secondary(const Panel& p) { return p.x.secondary.scale > 0.0; }
+
+// the room the secondary x axis takes above the box: its ticks, their labels and its label
+double secondary_height(const Text& t, const Panel& p) {
+  if (!has_secondary(p)) return 0.0;
+  const double line = t.measure("Mg", t.base()).height();
+  return tick_length + 2.0 + line + (p.x.secondary.label.empty() ? 0.0 : line + 4.0);
+}
 
 // legend_height: the height the legend may fill (its panel's box, or with share_x the column's)
 Margins margins(const Text& t, const Panel& p, const PanelLayout& l, double cell_height, double legend_height) {
@@ -53,7 +63,7 @@ Margins margins(const Text& t, const Panel& p, const PanelLayout& l, double cell
   const double line = t.measure("Mg", t.base()).height();
   m.left = pad + tick_length + 2.0 + widest + (p.y.label.empty() ? 0.0 : line + 4.0);
   m.bottom = pad + tick_length + (l.x_labels ? 2.0 + line + (p.x.label.empty() ? 0.0 : line + 4.0) : 0.0);
-  m.top = pad + (p.title.empty() ? 0.0 : t.measure(p.title, title_size(t)).height() + 4.0);
+  m.top = pad + (p.title.empty() ? 0.0 : t.measure(p.title, title_size(t)).height() + 4.0) + secondary_height(t, p);
   const double box_height = legend_height > 0 ? legend_height : std::max(20.0, cell_height - m.top - m.bottom);
   const Size legend = legend_size(t, p, box_height), bar = colour_bar_size(t, p);
   m.right = pad + (legend.width > 0 ? legend.width + 8.0 : 0.0) + (bar.width > 0 ? bar.width + 8.0 : 0.0);
@@ -62,6 +72,7 @@ Margins margins(const Text& t, const Panel& p, const PanelLayout& l, double cell
     const std::string last = l.xt.empty() ? tick_label(l.frame.x_hi, std::fabs(l.frame.x_hi - l.frame.x_lo) / 5) : l.xt.back().label;
     m.right = std::max(m.right, pad + t.measure(last, t.base()).width / 2);
   }
+  if (!l.x2t.empty()) m.right = std::max(m.right, pad + t.measure(l.x2t.back().label, t.base()).width / 2);
   return m;
 }
 
@@ -127,7 +138,20 @@ void draw_axes(cairo_t* cr, Text& t, const Panel& p, const PanelLayout& l) {
   if (!p.y.label.empty())
     t.show(t.fit(p.y.label, t.base(), f.height()), f.left - tick_length - 2.0 - widest - 4.0, (f.top + f.bottom) / 2,
            t.base(), ink, 0.5, 1.0, true);
-  if (!p.title.empty()) t.show(t.fit(p.title, title_size(t), f.width()), (f.left + f.right) / 2, f.top - 4.0, title_size(t), ink, 0.5, 1.0);
+  if (has_secondary(p)) {  // along the top: ticks up, their labels, the axis's label above them
+    const double scale = p.x.secondary.scale;
+    set_colour(cr, ink);
+    cairo_set_line_width(cr, 0.6);
+    for (const Tick& k : l.x2t) cairo_move_to(cr, f.px(k.value / scale), f.top), cairo_line_to(cr, f.px(k.value / scale), f.top - tick_length);
+    cairo_stroke(cr);
+    double highest = f.top - tick_length - 2.0;
+    for (const Tick& k : l.x2t)
+      highest = std::min(highest, t.show(k.label, f.px(k.value / scale), f.top - tick_length - 2.0, t.base(), ink, 0.5, 1.0).y0);
+    if (!p.x.secondary.label.empty())
+      t.show(p.x.secondary.label, (f.left + f.right) / 2, highest - 4.0, t.base(), ink, 0.5, 1.0);
+  }
+  if (!p.title.empty())
+    t.show(t.fit(p.title, title_size(t), f.width()), (f.left + f.right) / 2, f.top - 4.0 - secondary_height(t, p), title_size(t), ink, 0.5, 1.0);
 }
 
 // the panels' boxes: margins measured per panel, then made equal along each grid column and row
@@ -163,6 +187,12 @@ std::vector<PanelLayout> lay_out(const Text& t, const Figure& fig, double width,
       if (fig.panels[k].equal_aspect) equalise(f);
       out[k].xt = axis_ticks(t, fig.panels[k].x, f.x_lo, f.x_hi, f.width(), true);
       out[k].yt = axis_ticks(t, fig.panels[k].y, f.y_lo, f.y_hi, f.height(), false);
+      if (has_secondary(fig.panels[k])) {
+        Axis second;
+        second.log = fig.panels[k].x.log;
+        const double scale = fig.panels[k].x.secondary.scale;
+        out[k].x2t = axis_ticks(t, second, f.x_lo * scale, f.x_hi * scale, f.width(), true);
+      }
     }
   }
   return out;
@@ -196,7 +226,7 @@ void paint(cairo_t* cr, const Figure& fig, const Page& page, Layout* layout) {
     }
     const Size legend = legend_size(t, p, room);
     if (legend.width > 0) draw_legend(cr, t, p, f.right + 8.0, top, room);
-    if (!p.maps.empty()) draw_colour_bar(cr, t, p, f.right + 8.0 + (legend.width > 0 ? legend.width + 8.0 : 0.0), f.top, f.bottom);
+    draw_colour_bar(cr, t, p, f.right + 8.0 + (legend.width > 0 ? legend.width + 8.0 : 0.0), f.top, f.bottom);
   }
   for (std::size_t k = 0; k < panels.size(); ++k) draw_marks(cr, t, fig.panels[k], panels[k].frame);
 }

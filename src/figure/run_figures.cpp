@@ -6,16 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "vipro/figure/palette.hpp"
+
 namespace vipro::figure {
 
-Colour Style::agent(std::int32_t i) const {
-  static constexpr Colour tab10[10] = {
-      {0.122f, 0.467f, 0.706f}, {1.000f, 0.498f, 0.055f}, {0.173f, 0.627f, 0.173f}, {0.839f, 0.153f, 0.157f},
-      {0.580f, 0.404f, 0.741f}, {0.549f, 0.337f, 0.294f}, {0.890f, 0.467f, 0.761f}, {0.498f, 0.498f, 0.498f},
-      {0.737f, 0.741f, 0.133f}, {0.090f, 0.745f, 0.812f}};
-  if (!palette.empty()) return palette[static_cast<std::size_t>(i) % palette.size()];
-  return tab10[i % 10];
-}
+Colour Style::agent(std::int32_t i, std::int32_t count) const { return agent_colour(palette, i, count); }
 
 const char* name(Kind k) {
   switch (k) {
@@ -60,7 +55,7 @@ void plane_paths(Panel& p, const std::vector<float>& xs, const std::vector<float
     const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * n);
     l.x.assign(xs.begin() + at, xs.begin() + at + static_cast<std::ptrdiff_t>(n));
     l.y.assign(ys.begin() + at, ys.begin() + at + static_cast<std::ptrdiff_t>(n));
-    l.colour = style.agent(i);
+    l.colour = style.agent(i, count);
     l.width = 1.0;
     if (!name.empty()) l.label = name + std::to_string(i);
     p.points.push_back({Point::Shape::circle, l.x.front(), l.y.front(), l.colour, true, 5.0});
@@ -76,22 +71,42 @@ Figure one_panel(std::string title, Panel p) {
   return f;
 }
 
+// the agents can be told apart by colour and named in the legend: up to 20 (or the scene's
+// palette's length); beyond that the colours run along a colormap or cycle
+bool named_agents(std::int32_t count, const Style& style) {
+  return count <= (style.palette.empty() ? max_qualitative : static_cast<std::int32_t>(style.palette.size()));
+}
+
+// what the legend says of `count` unnamed agents (or robots), and the colour bar beside it when
+// their colours run along the colormap
+void unnamed_agents(Panel& p, const Series& s, std::int32_t count, const std::string& what, const Style& style) {
+  if (continuous_colours(style.palette, count)) {
+    p.bar.colour = colormap;
+    p.bar.ticks = {{0.0, "0"}, {1.0, std::to_string(count - 1)}};
+    if (count > 4) p.bar.ticks.emplace_back(0.5, std::to_string((count - 1) / 2));
+    p.bar.label = what + " number";
+    p.legend_note = std::to_string(count) + " " + what + "s" + with_alpha_note(s) + ", coloured by number";
+  } else {
+    p.legend_note = std::to_string(count) + " " + what + "s" + with_alpha_note(s) + ", colours cycle";
+  }
+}
+
 // one line per agent of an agent-major array; labelled "agent i" while the palette tells them apart
 void agent_lines(Panel& p, const Series& s, const std::vector<float>& per_agent, std::int32_t count,
-                 const std::vector<double>& xs, const Style& style, bool label) {
+                 const std::vector<double>& xs, const Style& style, bool label, const std::string& what = "agent") {
   const std::size_t n = xs.size();
-  const bool named = label && count <= (style.palette.empty() ? 10 : static_cast<std::int32_t>(style.palette.size()));
+  const bool named = label && named_agents(count, style);
   for (std::int32_t i = 0; i < count; ++i) {
     Line l;
     l.x = xs;
     l.y.assign(per_agent.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i) * n),
                per_agent.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(i + 1) * n));
-    l.colour = style.agent(i);
+    l.colour = style.agent(i, count);
     l.width = 1.0;
-    if (named) l.label = "agent " + std::to_string(i);
+    if (named) l.label = what + " " + std::to_string(i);
     p.lines.push_back(std::move(l));
   }
-  if (label && !named) p.legend_note = std::to_string(count) + " agents" + with_alpha_note(s) + ", colours cycle";
+  if (label && !named) unnamed_agents(p, s, count, what, style);
 }
 
 void verdict_marks(Panel& p, const Series& s, const std::string& hit = "first hit ", const std::string& settled = "settled ") {
@@ -99,9 +114,44 @@ void verdict_marks(Panel& p, const Series& s, const std::string& hit = "first hi
   if (s.settled) p.marks.push_back({static_cast<double>(*s.settled), settled + std::to_string(*s.settled), settle_ink});
 }
 
+// a round number of steps at or above v: 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten
+double round_up(double v) {
+  const double decade = std::pow(10.0, std::floor(std::log10(std::max(1.0, v))));
+  for (double m : {1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
+    if (m * decade >= v) return m * decade;
+  return 10.0 * decade;
+}
+
+// where a time axis ends: shortly after everything settled (the states and, with robots, the
+// robots), so the activity fills the box; the whole run when something never settled or when
+// little would be cut
+double activity_end(const Series& s) {
+  const auto total = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
+  if (!s.settled) return total;
+  double last = static_cast<double>(*s.settled);
+  if (s.robots > 0) {
+    if (!s.physical_settled) return total;
+    last = std::max(last, static_cast<double>(*s.physical_settled));
+  }
+  const double end = round_up(std::max(10.0, 1.25 * last));
+  return end >= 0.8 * total ? total : end;
+}
+
+// the note a cut time axis gets, under the legend
+std::string cut_note(const Series& s) {
+  return activity_end(s) < static_cast<double>(std::max<std::int64_t>(1, s.total_steps))
+             ? "the run went on to step " + std::to_string(s.total_steps)
+             : "";
+}
+
+void add_note(Panel& p, const std::string& note) {
+  if (!note.empty()) p.legend_note = p.legend_note.empty() ? note : p.legend_note + "; " + note;
+}
+
+// the consensus figures count steps
 void step_axis(Panel& p, const Series& s) {
   p.x.label = "time step k";
-  p.x.lo = 0.0, p.x.hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));
+  p.x.lo = 0.0, p.x.hi = activity_end(s);
 }
 
 std::string tau(double v) {
@@ -118,9 +168,9 @@ Panel states_panel(const Series& s, const std::vector<float>& states, double cen
   if (s.threshold > 0)
     p.strips.push_back({centre - s.threshold, centre + s.threshold, {good.r, good.g, good.b, 0.22f},
                         legend ? "consensus ± τ" : ""});
-  const std::string note = legend && s.threshold > 0 ? "τ = " + tau(s.threshold) : "";
   agent_lines(p, s, states, s.agents, as_doubles(s.steps), style, legend);
-  if (!note.empty()) p.legend_note = p.legend_note.empty() ? note : p.legend_note + "; " + note;
+  if (legend && s.threshold > 0) add_note(p, "τ = " + tau(s.threshold));
+  if (legend) add_note(p, cut_note(s));
   p.legend = legend;
   verdict_marks(p, s);
   return p;
@@ -161,6 +211,7 @@ Figure disagreement(const Series& s) {
   p.lines.push_back({xs, s.disagreement, blue, 1.2, false, "δ of the states"});
   if (s.threshold > 0) p.strips.push_back({s.threshold, s.threshold, bad, "τ = " + tau(s.threshold)});
   if (!s.physical_disagreement.empty()) {
+    if (s.period > 0) p.x.secondary = {s.period, "robot time t (s)"};  // the robots' δ: their time along the top
     p.lines.push_back({xs, s.physical_disagreement, physical_ink, 1.2, false, "δ of the robots' positions"});
     if (s.physical_threshold > 0)
       p.lines.push_back({{xs.front(), xs.back()}, {s.physical_threshold, s.physical_threshold}, physical_ink, 0.8, true,
@@ -169,6 +220,7 @@ Figure disagreement(const Series& s) {
   verdict_marks(p, s);
   if (s.physical_first_hit)
     p.marks.push_back({static_cast<double>(*s.physical_first_hit), "robots " + std::to_string(*s.physical_first_hit), physical_ink});
+  add_note(p, cut_note(s));
   return one_panel(s.title + ": disagreement δ(k)", std::move(p));
 }
 
@@ -178,12 +230,14 @@ Figure gain(const Series& s) {
   p.y.label = "a(k)";
   p.lines.push_back({as_doubles(s.steps), s.gain, blue, 1.2, false, ""});
   verdict_marks(p, s);
+  add_note(p, cut_note(s));
   return one_panel(s.title + ": gain a(k)", std::move(p));
 }
 
 Figure connectivity(const Series& s) {
   Panel p;
   step_axis(p, s);
+  p.x.hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps));  // a split can come at any step
   p.y.label = "λ₂(k)";
   p.y.lo = 0.0;
   double hi = 0.0;
@@ -215,26 +269,27 @@ Figure paths(const Series& s, const Style& style) {
     sh.xy = o.xy, sh.cx = o.cx, sh.cy = o.cy, sh.radius = o.radius;
     p.shapes.push_back(std::move(sh));
   }
-  plane_paths(p, s.robot_x, s.robot_y, s.robots, s.steps.size(), style, s.robots <= 10 ? "robot " : "");
+  plane_paths(p, s.robot_x, s.robot_y, s.robots, s.steps.size(), style, named_agents(s.robots, style) ? "robot " : "");
   for (std::size_t i = 0; i < s.slot_x.size(); ++i)
     p.points.push_back({Point::Shape::diamond, s.slot_x[i], s.slot_y[i], ink, false, 7.0});
   p.keys = {{"start", Point::Shape::circle, faint}, {"end", Point::Shape::square, faint},
             {"last target (slot)", Point::Shape::diamond, ink, false}};
   if (!s.obstacles.empty()) p.keys.push_back({"obstacle", Point::Shape::square, {0.55f, 0.55f, 0.58f}, true, true});
-  if (s.robots > 10) p.legend_note = std::to_string(s.robots) + " robots" + with_alpha_note(s) + ", colours cycle";
+  if (!named_agents(s.robots, style)) unnamed_agents(p, s, s.robots, "robot", style);
   return one_panel(s.title + ": the robots' paths", std::move(p));
 }
 
 Figure tracking(const Series& s, const Style& style) {
   Panel p;
+  // the robots' figures count seconds, with the steps along the top
   p.x.label = "robot time t (s)";
-  p.x.lo = 0.0, p.x.hi = static_cast<double>(std::max<std::int64_t>(1, s.total_steps)) * s.period;
+  p.x.lo = 0.0, p.x.hi = activity_end(s) * s.period;
+  if (s.period > 0) p.x.secondary = {1.0 / s.period, "time step k"};
   p.y.label = "|position − target| (m)";
   std::vector<double> ts;
   for (std::int64_t k : s.steps) ts.push_back(static_cast<double>(k) * s.period);
-  agent_lines(p, s, s.tracking, s.robots, ts, style, true);
-  for (Line& l : p.lines)
-    if (!l.label.empty()) l.label.replace(0, 5, "robot");
+  agent_lines(p, s, s.tracking, s.robots, ts, style, true, "robot");
+  add_note(p, cut_note(s));
   return one_panel(s.title + ": tracking error of each robot", std::move(p));
 }
 

@@ -122,19 +122,19 @@ void draw_links(const FrameSnapshot& s, const RenderDef& def, const Axes& a, flo
     const RobotGlyph& r = s.robots[static_cast<std::size_t>(s.range_robot)];
     const double ppm = (a.right - a.left) / (a.x_hi - a.x_lo);
     d.ring(X(r.x), Y(r.y), static_cast<float>(s.radio_range * ppm), 1.2f * u,
-           with_alpha(agent_colour(def, s.range_robot), 0.6f));
+           with_alpha(agent_colour(def, s.range_robot, static_cast<std::int32_t>(s.robots.size())), 0.6f));
   }
   for (const Message& m : s.messages) {
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];
     const double x = p.x + (q.x - p.x) * m.progress, y = p.y + (q.y - p.y) * m.progress;
-    d.disc(X(x), Y(y), 2.6f * u, with_alpha(agent_colour(def, m.from), 0.85f));
+    d.disc(X(x), Y(y), 2.6f * u, with_alpha(agent_colour(def, m.from, static_cast<std::int32_t>(s.robots.size())), 0.85f));
   }
   for (const Message& m : s.lost) {  // a cross in the sender's colour where the lost value would be
     const RobotGlyph& p = s.robots[static_cast<std::size_t>(m.from)];
     const RobotGlyph& q = s.robots[static_cast<std::size_t>(m.to)];
     const float x = X(p.x + (q.x - p.x) * m.progress), y = Y(p.y + (q.y - p.y) * m.progress), r = 3.2f * u;
-    const Rgba c = with_alpha(agent_colour(def, m.from), 0.9f);
+    const Rgba c = with_alpha(agent_colour(def, m.from, static_cast<std::int32_t>(s.robots.size())), 0.9f);
     d.line(x - r, y - r, x + r, y + r, 1.4f * u, c);
     d.line(x - r, y + r, x + r, y - r, 1.4f * u, c);
   }
@@ -149,7 +149,7 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
   const float body_px = static_cast<float>((s.shape.disc ? 2 * s.shape.radius : s.shape.width) * ppm);
   // trails, ghosts (the stale positions the others are using), targets
   for (std::size_t i = 0; i < n; ++i) {
-    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i));
+    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i), static_cast<std::int32_t>(s.robots.size()));
     if (s.trail_length > 1) {
       std::vector<float> pts;
       const float* t = s.trail.data() + i * static_cast<std::size_t>(s.trail_length) * 2;
@@ -171,7 +171,7 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
   // robots: chassis, wheels, heading
   for (std::size_t i = 0; i < n; ++i) {
     const RobotGlyph& r = s.robots[i];
-    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i));
+    const Rgb c = agent_colour(def, static_cast<std::int32_t>(i), static_cast<std::int32_t>(s.robots.size()));
     const float cx = X(r.x), cy = Y(r.y), th = static_cast<float>(r.theta);
     const float ct = std::cos(th), st = std::sin(th);
     const float hl = static_cast<float>((s.shape.disc ? s.shape.radius : s.shape.length / 2) * ppm);
@@ -192,7 +192,7 @@ void draw_robots(const FrameSnapshot& s, const RenderDef& def, const Axes& a, fl
   for (std::size_t i = 0; i < n; ++i) {
     const RobotGlyph& r = s.robots[i];
     if (r.stuck) d.ring(X(r.x), Y(r.y), reach + 4 * u, 2.5f * u, bad);
-    if (r.broadcast) d.ring(X(r.x), Y(r.y), reach + 8 * u, 2.0f * u, with_alpha(agent_colour(def, static_cast<std::int32_t>(i)), 0.85f));
+    if (r.broadcast) d.ring(X(r.x), Y(r.y), reach + 8 * u, 2.0f * u, with_alpha(agent_colour(def, static_cast<std::int32_t>(i), static_cast<std::int32_t>(s.robots.size())), 0.85f));
     if (n <= 64) d.text(X(r.x) + reach + 2 * u, Y(r.y) - reach, std::to_string(i), 12.0f * u, r.stuck ? bad : ink);
   }
 }

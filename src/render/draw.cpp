@@ -1,5 +1,7 @@
 #include "vipro/render/draw.hpp"
 
+#include "vipro/figure/palette.hpp"
+
 #include <algorithm>
 #include <utility>
 
@@ -7,13 +9,12 @@
 
 namespace vipro::render {
 
-Rgb agent_colour(const RenderDef& def, std::int32_t i) {
-  static constexpr Rgb tab10[10] = {
-      {0.122f, 0.467f, 0.706f}, {1.000f, 0.498f, 0.055f}, {0.173f, 0.627f, 0.173f}, {0.839f, 0.153f, 0.157f},
-      {0.580f, 0.404f, 0.741f}, {0.549f, 0.337f, 0.294f}, {0.890f, 0.467f, 0.761f}, {0.498f, 0.498f, 0.498f},
-      {0.737f, 0.741f, 0.133f}, {0.090f, 0.745f, 0.812f}};
-  if (!def.palette.empty()) return def.palette[static_cast<std::size_t>(i) % def.palette.size()];
-  return tab10[i % 10];
+Rgb agent_colour(const RenderDef& def, std::int32_t i, std::int32_t count) {
+  // the figures' colours (figure/palette.hpp), so a robot is the colour of its line in the plots
+  std::vector<figure::Colour> palette;
+  for (const Rgb& c : def.palette) palette.push_back({c.r, c.g, c.b, 1.0f});
+  const figure::Colour c = figure::agent_colour(palette, i, count);
+  return {c.r, c.g, c.b};
 }
 
 void DrawList::quad(float cx, float cy, float hx, float hy, float cosa, float sina, float pad, Rgba c,

@@ -92,7 +92,7 @@ void plot_states(DrawList& d, const Axes& a, const StatesPlot& p, const RenderDe
   }
   for (std::int32_t i = 0; i < p.agents; ++i)
     draw_series(d, a, p.steps, p.states + static_cast<std::size_t>(i) * p.points, p.points, 1, p.line_width * u,
-                with_alpha(agent_colour(def, i), 1.0f));
+                with_alpha(agent_colour(def, i, p.agents), 1.0f));
 }
 
 }  // namespace detail

@@ -220,6 +220,9 @@ add_test(NAME "cli: a killed sweep resumes with no duplicate and no missing row"
 add_test(NAME "cli: a sweep records a seed whose starts are inside an obstacle as refused and goes on"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/examples/obstacles.toml
     -DWORK=${cli_work}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_refused.cmake)
+add_test(NAME "cli: vipro plot draws every numeric and word column of a physics sweep"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/examples/obstacles.toml
+    -DWORK=${cli_work}/plot-every-column -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_every_column.cmake)
 vipro_cli("sweep rejects a bad --vary before writing" ARGS sweep --vary seed=5:x --out ${cli_work}/bad-sweep/s.csv
   EXIT 2 STDERR "--vary\\[1\\] 'seed=5:x':1:6: expected LO:HI" ABSENT ${cli_work}/bad-sweep)
 vipro_cli("sweep rejects a bad value in a list before writing" ARGS sweep --vary network.delay=1,-4 --out ${cli_work}/bad-sweep2/s.csv

@@ -198,7 +198,7 @@ TEST_CASE("figures: no label overlaps another or leaves the page, for every kind
   for (bool small : {false, true}) {
     figure::Page page;
     if (small) page.width_in = 3.4, page.height_in = 2.4;  // a column of a two-column paper
-    for (std::int32_t agents : {3, 12}) {
+    for (std::int32_t agents : {3, 12, 30}) {  // 30: the colour bar beside the legend
       const figure::Series s = synthetic(agents, true, true);
       for (figure::Kind k : figure::kinds_of(s)) {
         INFO(figure::name(k) << ", " << agents << " agents, " << page.width_in << " in");
@@ -235,6 +235,35 @@ TEST_CASE("figures: no label overlaps another or leaves the page, for every kind
     CHECK(hits == n);
     CHECK(settled == n);
   }
+}
+
+TEST_CASE("figures: up to 20 agents get colours of their own, more a colour bar, and the time axis ends after the settling", "[figure]") {
+  const figure::Style style;
+  for (std::int32_t n : {10, 15, 20}) {
+    for (std::int32_t i = 0; i < n; ++i)
+      for (std::int32_t j = 0; j < i; ++j) {
+        const figure::Colour a = style.agent(i, n), b = style.agent(j, n);
+        INFO(n << " agents: " << i << " and " << j);
+        CHECK(std::fabs(a.r - b.r) + std::fabs(a.g - b.g) + std::fabs(a.b - b.b) > 0.15f);
+      }
+  }
+  figure::Series s = synthetic(30, false, false);  // settled at 580 of 1000: not cut (more than 4/5)
+  const figure::Figure many = figure::run_figure(figure::Kind::states, s, style);
+  CHECK(many.panels[0].bar.colour);
+  CHECK(many.panels[0].x.hi == 1000);
+  s.total_steps = 20000;
+  const figure::Figure cut = figure::run_figure(figure::Kind::states, s, style);
+  CHECK(cut.panels[0].x.hi == 800);  // a round number past 1.25 x 580
+  figure::Layout l;
+  figure::draw(cut, figure::Format::png, figure::Page{}, &l);
+  bool note = false, tau_whole = false;
+  for (const auto& t : l.texts) {
+    note |= t.text.find("20000") != std::string::npos;  // "the run went on to step 20000", maybe wrapped
+    tau_whole |= t.text.find("τ = ") != std::string::npos;
+  }
+  CHECK(note);
+  CHECK(tau_whole);  // "τ" and "= 0.0…" on one line
+  CHECK_FALSE(figure::run_figure(figure::Kind::states, synthetic(12, false, false), style).panels[0].bar.colour);
 }
 
 TEST_CASE("figures: PNG, SVG and PDF come out the same bytes every time, sized as asked, fonts embedded", "[figure]") {

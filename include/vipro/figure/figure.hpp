@@ -31,6 +31,12 @@ struct Axis {
   // ticks at these values with these labels (categories: 0, 1, 2 named "neighbor", "full", ...);
   // empty: 1-2-5 steps or decades
   std::vector<std::pair<double, std::string>> ticks;
+  // the same axis in a second unit, along the top of the box (x only): value · scale, with its
+  // own ticks and label ("robot time t (s)" over the steps); scale 0: none
+  struct Secondary {
+    double scale = 0.0;
+    std::string label;
+  } secondary;
 };
 
 // y against x; a label makes it a legend entry
@@ -113,6 +119,14 @@ struct HeatMap {
   double contour = 1.0;
 };
 
+// a colour bar beside the panel that is no heat map's (the agents' colours by number, when there
+// are too many to name); colour(t) at t from 0 (bottom) to 1 (top), labels at ticks (t, text)
+struct ColourBar {
+  std::function<Colour(double)> colour;  // empty: no bar
+  std::vector<std::pair<double, std::string>> ticks;
+  std::string label;
+};
+
 struct Panel {
   std::string title;
   Axis x, y;
@@ -127,6 +141,7 @@ struct Panel {
   std::vector<Mark> marks;
   std::vector<Key> keys;      // legend entries after the lines'
   std::string legend_note;    // a line under the legend ("64 agents; colours cycle")
+  ColourBar bar;              // a heat map's own bar comes first
   bool legend = true;
 };
 

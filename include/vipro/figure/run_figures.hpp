@@ -13,8 +13,8 @@
 namespace vipro::figure {
 
 struct Style {
-  std::vector<Colour> palette;  // the agents' colours, cycled; empty: matplotlib's tab10
-  Colour agent(std::int32_t i) const;
+  std::vector<Colour> palette;  // the agents' colours, cycled; empty: sized to the count (palette.hpp)
+  Colour agent(std::int32_t i, std::int32_t count = 10) const;  // agent i of `count`
 };
 
 enum class Kind { states, xy, disagreement, gain, connectivity, paths, tracking };

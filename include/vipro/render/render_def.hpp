@@ -49,7 +49,7 @@ struct RenderDef {
 // the largest font file vipro reads (the scene checks render.font against it, the renderer too)
 inline constexpr std::uintmax_t max_font_bytes = std::uintmax_t{64} << 20;
 
-// robot i's colour: the palette, cycled
-Rgb agent_colour(const RenderDef& def, std::int32_t i);
+// robot i's colour of `count`: the figures' (figure/palette.hpp), the scene's palette cycled when it has one
+Rgb agent_colour(const RenderDef& def, std::int32_t i, std::int32_t count);  // agent i of `count`
 
 }  // namespace vipro::render
