@@ -53,7 +53,7 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
 # (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
 # on). Its headers are include/vipro/physics/ (namespace physics): the robots' model the scene reads.
 vipro_layer(layout SOURCES layout/mapping.cpp layout/arena.cpp layout/layout.cpp layout/obstacles.cpp
-  layout/shape_limits.cpp)
+  layout/shape_limits.cpp layout/free_starts.cpp)
 # the only layer that sees Box2D (privately: its headers show no Box2D type), and the Controller
 # seam World calls, with the direct controller (controller.cpp)
 vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
@@ -67,7 +67,7 @@ vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/cl
 # with figure and render (headers include/vipro/io/files.hpp, manifest.hpp)
 vipro_layer(files SOURCES files/files.cpp files/output_folder.cpp files/manifest.cpp)
 # the end-of-run figures, laid out and drawn by cairo into PNG, SVG and PDF (no GL)
-vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp
+vipro_layer(figure SOURCES figure/draw.cpp figure/text.cpp figure/frame.cpp figure/content.cpp figure/run_figures.cpp figure/stability_map.cpp figure/sweep_figure.cpp figure/palette.cpp
   PRIVATE vipro::files PkgConfig::cairo Freetype::Freetype)
 # the only layer that sees OpenGL (OSMesa), libpng, FreeType and stb; it reads plain snapshots only.
 # OSMesa is not linked but loaded (dlopen) when the first frame is drawn (render/gl_library.hpp):
@@ -87,14 +87,14 @@ endif()
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
 add_library(vipro_sweep STATIC app/sweep/plan.cpp app/sweep/models.cpp app/sweep/ranks.cpp app/sweep/pool.cpp
-  app/sweep/record.cpp app/sweep/resume.cpp app/sweep/summary.cpp app/sweep/fingerprint.cpp)
+  app/sweep/record.cpp app/sweep/run_one.cpp app/sweep/resume.cpp app/sweep/summary.cpp app/sweep/fingerprint.cpp)
 target_include_directories(vipro_sweep PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Threads::Threads)
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
 # the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
 add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_report.cpp app/analyze_format.cpp app/sweep_command.cpp app/run_command.cpp
-  app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/run_files.cpp app/csv_file.cpp)
+  app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/sweep_plot.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro::analysis PRIVATE vipro::options
