@@ -45,6 +45,11 @@ endif()
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
   analysis/settling.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
   analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
+if(VIPRO_FUZZ)
+  # the fuzzers reach it only through the event-trigger warning's ρ; its Eigen templates, optimised
+  # under clang's sanitizers, were most of the fuzz build (spectrum.cpp: 51 s of CPU at -O2, 28 s at -O0)
+  target_compile_options(vipro_analysis PRIVATE -O0)
+endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
 vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
