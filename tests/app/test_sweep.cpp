@@ -238,7 +238,7 @@ TEST_CASE("a physics sweep's robot columns, read back on resume, and their summa
   // median 6.75, p90 7.35), path lengths 3.5, 4.5, 5.5, contacts 3 and 3 in all, clearance down to -0.01
   const std::string s = summary_csv(plan, k.records);
   CHECK(s == summary_csv(plan, made));
-  CHECK(s.substr(s.find('\n') + 1) == "3,0,0,,,,,,,0,,,0.666667,6.75,7.35,4.5,1,3,1,3,-0.01,0.02\n");
+  CHECK(s.substr(s.find('\n') + 1) == "3,0,0,0,,,,,,,0,,,0.666667,6.75,7.35,4.5,1,3,1,3,-0.01,0.02\n");  // none refused
   CHECK(s.find("all_arrived,robot_settling_time_median") != std::string::npos);
   // a sweep without robots keeps the summary it had
   CHECK(summary_csv(plan, {record(plan, 0, 1, 1)}).find("all_arrived") == std::string::npos);
@@ -251,7 +251,7 @@ TEST_CASE("a refused run: its values, verdict refused and the message on one lin
   CHECK(bad.refused);
   CHECK_FALSE(bad.judged);
   // every field empty but the run, its values, the verdict and the error (quoted: a comma and quotes)
-  CHECK(bad.row == "1,0,2,,,,,,,,,,,,refused,\"s.toml:25:1: robot 7 starts at (1, 2) m,  \"\"inside\"\"\",,,,,,,,,\n");
+  CHECK(bad.row == "1,0,2,,,,,,,,,,,,refused,\"s.toml:25:1: robot 7 starts at (1, 2) m,  \"\"inside\"\"\",,,,,,,,,,,,,,\n");  // with the five robot columns
   CHECK(split_csv(head).size() == split_csv(bad.row.substr(0, bad.row.size() - 1)).size());
   SECTION("a resumed sweep keeps it as refused") {
     const Record first = refused(0, plan.assignment(0), "x", true, 2);
