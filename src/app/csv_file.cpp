@@ -99,7 +99,7 @@ double CsvFile::number(std::size_t c) const {
   if (f.empty()) return NAN;
   char* end = nullptr;
   const double v = std::strtod(f.c_str(), &end);
-  if (!end || *end != '\0')
+  if (!end || end != f.c_str() + f.size())  // the whole field: "2\0junk" is no number, though strtod stops at the NUL
     throw InputError(file_, line_, static_cast<std::int64_t>(c) + 1, "expected a number, found '" + f + "'");
   return v;
 }

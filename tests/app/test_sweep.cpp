@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "csv_file.hpp"
 #include "sweep/fingerprint.hpp"
 #include "sweep/plan.hpp"
 #include "sweep/record.hpp"
@@ -268,4 +269,15 @@ TEST_CASE("a refused run: its values, verdict refused and the message on one lin
     CHECK(s.find("\n0,1,1,1,1,10,10,10,10,10,10,0,1,1\n") != std::string::npos);
     CHECK(s.find("\n10,0,2,,,,,,,,,,,\n") != std::string::npos);
   }
+}
+
+TEST_CASE("a CSV's number is the whole field: a NUL byte inside one is no end of it", "[sweep][csv]") {
+  using namespace std::string_literals;
+  vipro::app::CsvFile f(write_file("vipro_csv_nul.csv", "a,b\n2,0.5\n2\0junk,1\n"s));
+  REQUIRE(f.next());
+  CHECK(f.number(0) == 2.0);
+  CHECK(f.number(1) == 0.5);
+  REQUIRE(f.next());
+  CHECK_THROWS_WITH(f.number(0), Catch::Contains("expected a number, found '2\\x00junk'"));
+  CHECK(f.number(1) == 1.0);
 }
