@@ -125,60 +125,28 @@ std::vector<double> final_means(const core::ConsensusState& state, std::int32_t 
   return means;
 }
 
-// what the step loop measured, as sim's summary puts it together (the distributed subset: no
+// what the step loop measured, summarised as sim's Stepper does (the distributed subset: no
 // robots, no per-link network, no leader, no events, first order)
 metrics::Summary summarise(const scene::Model& model, const metrics::Tracker& tracker, const metrics::Envelope& envelope,
                            std::int64_t last_step, std::optional<std::int64_t> divergence, const std::vector<double>& means,
                            double final_disagreement) {
   const core::Consensus& cons = model.consensus;
-  metrics::Summary s;
-  s.scene = model.name;
-  s.agents = cons.agents();
-  s.dimensions = cons.dimensions();
-  s.delay = cons.delay();
-  s.steps = model.steps;
-  s.tolerance = model.convergence.tolerance;
-  s.reference = model.convergence.reference;
-  s.initial_disagreement = cons.initial_disagreement();
+  std::vector<double> initial_mean;
   for (std::int32_t c = 0; c < cons.dimensions(); ++c) {  // sim's means of x(0): in index order
     double sum = 0.0;
     for (double v : cons.initial(c)) sum += v;
-    s.initial_mean.push_back(sum / static_cast<double>(cons.agents()));
+    initial_mean.push_back(sum / static_cast<double>(cons.agents()));
   }
-  s.threshold = tracker.threshold();
-  s.diverged = divergence.has_value();
-  s.divergence_step = divergence;
-  s.steps_run = s.diverged ? *divergence - 1 : last_step;
-  s.convergence_step = tracker.first_hit();
-  s.settling_step = s.diverged ? std::nullopt : tracker.settled();
-  if (s.diverged) {
-    s.final_disagreement = std::numeric_limits<double>::quiet_NaN();
-  } else {
-    s.final_disagreement = final_disagreement;
-    s.consensus_value = means;
-    for (std::size_t c = 0; c < means.size(); ++c) {
-      s.coordinate_drift.push_back(std::fabs(means[c] - s.initial_mean[c]));
-      s.drift = std::fmax(s.drift, s.coordinate_drift.back());
-    }
-  }
-  s.end = s.diverged ? metrics::RunEnd::diverged
-          : last_step < model.steps ? metrics::RunEnd::stopped
-                                    : metrics::RunEnd::completed;
-  s.growth_window = envelope.window();
-  if (!s.diverged) s.growth_rate = envelope.growth_rate();
-  double scale = std::fmax(s.initial_disagreement, s.threshold);
-  for (double m : s.initial_mean) scale = std::fmax(scale, std::fabs(m));
-  s.verdict = metrics::classify({.diverged = s.diverged,
-                                 .first_hit = s.convergence_step.has_value(),
-                                 .settled = s.settling_step.has_value(),
-                                 .initial_disagreement = s.initial_disagreement,
-                                 .final_disagreement = s.final_disagreement,
-                                 .scale = scale,
-                                 .early = envelope.early(),
-                                 .late = envelope.late(),
-                                 .measured = envelope.window() > 0,
-                                 .irregular = sim::irregular(model)});
-  return s;
+  return sim::consensus_summary(model, {.tracker = tracker,
+                                        .envelope = envelope,
+                                        .threshold = tracker.threshold(),
+                                        .last_step = last_step,
+                                        .divergence_step = divergence,
+                                        .initial_mean = std::move(initial_mean),
+                                        .final_mean = means,
+                                        .final_disagreement = final_disagreement,
+                                        .leader_initial_error = std::nullopt,
+                                        .leader_last_error = std::nullopt});
 }
 
 long peak_rss_kib() {

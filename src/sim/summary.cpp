@@ -82,7 +82,7 @@ metrics::NetworkSummary network_summary(const core::Consensus& cons, const core:
 
 }  // namespace
 
-metrics::Summary Stepper::Impl::summary() const {
+metrics::Summary consensus_summary(const scene::Model& model, const ConsensusMeasures& m) {
   const core::Consensus& cons = model.consensus;
   metrics::Summary s;
   s.scene = model.name;
@@ -93,40 +93,57 @@ metrics::Summary Stepper::Impl::summary() const {
   s.tolerance = model.convergence.tolerance;
   s.reference = model.convergence.reference;
   s.initial_disagreement = cons.initial_disagreement();
-  s.initial_mean = means(cons, nullptr);
-  s.threshold = threshold;
-  s.diverged = divergence_step.has_value();
-  s.divergence_step = divergence_step;
-  s.steps_run = s.diverged ? *s.divergence_step - 1 : state.step();
-  s.convergence_step = tracker.first_hit();
-  s.settling_step = s.diverged ? std::nullopt : tracker.settled();
+  s.initial_mean = m.initial_mean;
+  s.threshold = m.threshold;
+  s.diverged = m.divergence_step.has_value();
+  s.divergence_step = m.divergence_step;
+  s.steps_run = s.diverged ? *s.divergence_step - 1 : m.last_step;
+  s.convergence_step = m.tracker.first_hit();
+  s.settling_step = s.diverged ? std::nullopt : m.tracker.settled();
   if (s.diverged) {
     s.final_disagreement = std::numeric_limits<double>::quiet_NaN();
   } else {
-    s.final_disagreement = state.disagreement();
-    s.consensus_value = means(cons, &state);
+    s.final_disagreement = m.final_disagreement;
+    s.consensus_value = m.final_mean;
     for (std::size_t c = 0; c < s.consensus_value.size(); ++c) {
       s.coordinate_drift.push_back(std::fabs(s.consensus_value[c] - s.initial_mean[c]));
       s.drift = std::fmax(s.drift, s.coordinate_drift.back());
     }
   }
   s.end = s.diverged ? metrics::RunEnd::diverged
-          : state.step() < model.steps ? metrics::RunEnd::stopped
-                                       : metrics::RunEnd::completed;
-  s.growth_window = envelope.window();
-  if (!s.diverged) s.growth_rate = envelope.growth_rate();
+          : m.last_step < model.steps ? metrics::RunEnd::stopped
+                                      : metrics::RunEnd::completed;
+  s.growth_window = m.envelope.window();
+  if (!s.diverged) s.growth_rate = m.envelope.growth_rate();
   double scale = std::fmax(s.initial_disagreement, s.threshold);
-  for (double m : s.initial_mean) scale = std::fmax(scale, std::fabs(m));
+  for (double mean : s.initial_mean) scale = std::fmax(scale, std::fabs(mean));
   s.verdict = metrics::classify({.diverged = s.diverged,
                                  .first_hit = s.convergence_step.has_value(),
                                  .settled = s.settling_step.has_value(),
-                                 .initial_disagreement = leader ? leader->initial_error() : s.initial_disagreement,
-                                 .final_disagreement = leader ? leader->last_error() : s.final_disagreement,
+                                 .initial_disagreement = m.leader_initial_error.value_or(s.initial_disagreement),
+                                 .final_disagreement = m.leader_last_error.value_or(s.final_disagreement),
                                  .scale = scale,
-                                 .early = envelope.early(),
-                                 .late = envelope.late(),
-                                 .measured = envelope.window() > 0,
+                                 .early = m.envelope.early(),
+                                 .late = m.envelope.late(),
+                                 .measured = m.envelope.window() > 0,
                                  .irregular = irregular(model)});
+  return s;
+}
+
+metrics::Summary Stepper::Impl::summary() const {
+  const core::Consensus& cons = model.consensus;
+  const bool diverged = divergence_step.has_value();
+  metrics::Summary s = consensus_summary(
+      model, {.tracker = tracker,
+              .envelope = envelope,
+              .threshold = threshold,
+              .last_step = state.step(),
+              .divergence_step = divergence_step,
+              .initial_mean = means(cons, nullptr),
+              .final_mean = diverged ? std::vector<double>{} : means(cons, &state),
+              .final_disagreement = diverged ? 0.0 : state.disagreement(),
+              .leader_initial_error = leader ? std::optional<double>(leader->initial_error()) : std::nullopt,
+              .leader_last_error = leader ? std::optional<double>(leader->last_error()) : std::nullopt});
   if (robots) s.physics = robots->summary(s.end != metrics::RunEnd::completed);
   if (leader) s.leader = leader->summary();
   if (const auto t = state.trigger_counts()) s.trigger = trigger_summary(cons, state, *t, s.settling_step, messages_at_candidate);

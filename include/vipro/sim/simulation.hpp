@@ -10,10 +10,12 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "vipro/core/connectivity.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/metrics/metrics.hpp"
+#include "vipro/metrics/verdict.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/robot.hpp"
 #include "vipro/physics/world.hpp"
@@ -68,6 +70,23 @@ bool irregular(const scene::Model& model);
 
 // τ of a run: tolerance times |mean x(0)|, δ(0) or 1 (the largest |mean| over coordinates)
 double threshold(const scene::Model& model);
+
+// What a step loop measured of the consensus, for its summary. The Stepper and the split run over
+// MPI ranks (src/distributed) measure in their own ways but make their summaries here, so that a
+// rule of the verdict, the drift or the run's end cannot differ between them.
+struct ConsensusMeasures {
+  const metrics::Tracker& tracker;
+  const metrics::Envelope& envelope;
+  double threshold = 0.0;                          // τ
+  std::int64_t last_step = 0;                       // the step the run reached
+  std::optional<std::int64_t> divergence_step;      // the first step that was not finite
+  std::vector<double> initial_mean;                 // of x(0), per coordinate, summed in index order
+  std::vector<double> final_mean;                   // of x(K), the same; unused when it diverged
+  double final_disagreement = 0.0;                  // δ(K); unused when it diverged
+  std::optional<double> leader_initial_error, leader_last_error;  // a leader's e(0), e(K): δ's part in the verdict
+};
+// The summary's consensus part: everything but physics, leader, trigger, velocities and network.
+metrics::Summary consensus_summary(const scene::Model& model, const ConsensusMeasures& m);
 
 // One run, a step at a time (what `run` loops over, and what the Python package's Simulation
 // drives): built, it has shown row 0 to the observers; each advance() computes x(k+1), moves the
