@@ -15,30 +15,10 @@ def number(v):
 
 def circle(n, facing, seconds, claim):
     radius = SPACING / (2.0 * math.sin(math.pi / n))
-    lines = [
-        f"# {n} robots on a circle of radius {radius:.4f} m, neighbours {SPACING:.5f} m apart (3.35 footprint",
-        "# radii, RVO2's spacing), each driving to the antipode; the consensus runs on, uncoupled (every",
-        f"# robot has a goal). They start facing {facing}. Written by tools/navigation-scenes.py.",
-        f'name = "circle-{n}"',
-        f"steps = {int(round(seconds / 0.05))}",
-        "",
-        "[network]",
-        f"agents = {n}",
-        'topology = "ring"',
-        "dimensions = 2",
-        "delay = 0",
-        "",
-        "[render]",
-        "enabled = false",
-        "",
-        "[expect]",
-        f'claim = "{claim}"',
-        "all_arrived = true",
-        "max_robot_contacts = 0",
-        "min_clearance_above = 0.0",
-        'physical_verdict = "settled"',
-        "",
-    ]
+    comment = [f"{n} robots on a circle of radius {radius:.4f} m, neighbours {SPACING:.5f} m apart (3.35 footprint",
+               "radii, RVO2's spacing), each driving to the antipode; the consensus runs on, uncoupled (every",
+               f"robot has a goal). They start facing {facing}."]
+    lines = header(f"circle-{n}", comment, n, seconds, claim, [], [])
     for i in range(n):
         a = 2.0 * math.pi * i / n
         x, y = radius * math.cos(a), radius * math.sin(a)
@@ -61,9 +41,7 @@ def header(name, comment, n, seconds, claim, physics, obstacles):
         "dimensions = 2",
         "delay = 0",
         "",
-        "[physics]",
-    ] + physics + [
-        "",
+    ] + (["[physics]"] + physics + [""] if physics else []) + [
         "[render]",
         "enabled = false",
         "",
@@ -100,7 +78,7 @@ def doorway():
     comment = ["Counterflow through the door of doorway.toml (0.7 m, in the wall at x = 0): eight robots in",
                "each room, each driving to the other room's mirror point, so the groups meet in the door."]
     return "\n".join(header("doorway-counterflow", comment, 16, 150.0,
-                             "8 robots a side cross a 0.7 m door against each other: all arrive, none touch",
+                             "8 robots a side cross a 0.7 m door against each other: all arrive, no two touch",
                              ["arena_width = 6.4", "arena_height = 3.2"],
                              [("polyline", ["points = [[0.0, -1.6], [0.0, -0.35]]"]),
                               ("polyline", ["points = [[0.0, 0.35], [0.0, 1.6]]"])]) + swap(pairs))
