@@ -11,6 +11,12 @@
 
 namespace vipro::distributed::detail {
 
+// The block's part of a per-link network (block_network.cpp): the whole network's, with the
+// per-link delays and loss rates of the block's own links only (its rows of the whole graph's
+// CSR, which are contiguous: the halo's rows are empty), and the draws keyed by the whole
+// graph's link indices (NetworkDef::link_key_base). Inactive stays inactive.
+core::NetworkDef block_network(const core::NetworkDef& whole, const core::Graph& graph, const Block& block);
+
 // the local model: the whole model's law, delay, gain and dimensions over the block and its halo,
 // which start from their x(0)
 inline core::Consensus block_model(const core::Consensus& whole, const HaloPlan& plan, const core::Graph& local) {
@@ -22,6 +28,7 @@ inline core::Consensus block_model(const core::Consensus& whole, const HaloPlan&
   part.gain = def.gain;
   part.dimensions = def.dimensions;
   part.protocol = def.protocol;
+  part.network = block_network(def.network, def.graph, plan.block);
   const auto d = static_cast<std::size_t>(def.dimensions);
   part.initial.reserve(static_cast<std::size_t>(plan.local_agents()) * d);
   auto add = [&](std::int32_t global) {

@@ -16,8 +16,8 @@ struct MpiClock {
 };
 }  // namespace
 
-HaloExchange::HaloExchange(const HaloPlan& plan, std::int32_t coordinates, std::int32_t delay, std::int32_t batch)
-    : plan_(plan), coordinates_(coordinates), delay_(delay), batch_(batch) {}
+HaloExchange::HaloExchange(const HaloPlan& plan, std::int32_t coordinates, std::int32_t lead, std::int32_t batch)
+    : plan_(plan), coordinates_(coordinates), lead_(lead), batch_(batch) {}
 
 HaloExchange::~HaloExchange() {
   // an exception unwinds past a run: cancel nothing half-written into freed buffers
@@ -82,12 +82,25 @@ void HaloExchange::finish(core::ConsensusState* state, Pending& p) {
 }
 
 void HaloExchange::complete_due(core::ConsensusState& state, std::int64_t k) {
-  // computing x(k) reads row k - 1 - d: the oldest exchange is due when it holds that row
-  while (!pending_.empty() && pending_.front().first <= k - 1 - delay_) {
+  // computing x(k) reads row k - 1 - lead: the oldest exchange is due when it holds that row
+  while (!pending_.empty() && pending_.front().first <= k - 1 - lead_) {
     finish(&state, pending_.front());
     spare_.push_back(std::move(pending_.front()));
     pending_.pop_front();
   }
+}
+
+void HaloExchange::exchange_now(const core::Consensus& part, core::ConsensusState& state, std::int64_t k) {
+  post(state, k);
+  complete_due(state, k + 1 + lead_);
+  // the row as it now is, halo included, written back over itself: overwrite_current refreshes
+  // what the delay-0 links hold from it (and its δ and gain, which the caller replaces)
+  row_.clear();
+  for (std::int32_t c = 0; c < coordinates_; ++c) {
+    const auto x = state.x(c);
+    row_.insert(row_.end(), x.begin(), x.end());
+  }
+  core::overwrite_current(part, state, row_);
 }
 
 void HaloExchange::progress() {

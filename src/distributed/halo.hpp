@@ -16,18 +16,35 @@
 
 namespace vipro::distributed::detail {
 
+// When the halo moves (block_network.cpp). lead: the halo's row s must be in place before the
+// step computing x(s + lead + 1) (the uniform delay d: d; a per-link network whose shortest
+// cross-rank link has delay d_x: d_x - 1); batch: rows per exchange, min(lead + 1, batch_limit)
+// at most (halo_batch of d or d_x); same_step: d_x = 0, each row moves once computed, before the
+// next step.
+struct Cadence {
+  std::int32_t lead = 0;
+  std::int32_t batch = 1;
+  bool same_step = false;
+};
+Cadence exchange_cadence(const core::Consensus& whole, int ranks);
+
 class HaloExchange {
  public:
-  HaloExchange(const HaloPlan& plan, std::int32_t coordinates, std::int32_t delay, std::int32_t batch);
+  // lead: Cadence::lead
+  HaloExchange(const HaloPlan& plan, std::int32_t coordinates, std::int32_t lead, std::int32_t batch);
   HaloExchange(const HaloExchange&) = delete;
   HaloExchange& operator=(const HaloExchange&) = delete;
   ~HaloExchange();
 
   // rows last - batch + 1 .. last of the own boundary agents, out to the peers
   void post(const core::ConsensusState& state, std::int64_t last);
-  // before the step that computes x(k): completes every exchange holding a row k - d - 1 or older
+  // before the step that computes x(k): completes every exchange holding a row k - lead - 1 or older
   // and writes its values into the halo
   void complete_due(core::ConsensusState& state, std::int64_t k);
+  // cadence.same_step, after the step computing x(k): row k of the boundary goes out and the
+  // peers' comes in at once, and the links that delivered row k at step k (delay 0, read from the
+  // halo before it arrived) are given its values (core::overwrite_current)
+  void exchange_now(const core::Consensus& part, core::ConsensusState& state, std::int64_t k);
   // lets the transfers in flight move on (MPI progresses inside MPI calls)
   void progress();
   // completes everything in flight (the run's end)
@@ -47,9 +64,10 @@ class HaloExchange {
   void finish(core::ConsensusState* state, Pending& p);
 
   const HaloPlan& plan_;
-  std::int32_t coordinates_, delay_, batch_;
+  std::int32_t coordinates_, lead_, batch_;
   std::deque<Pending> pending_;
   std::vector<Pending> spare_;  // buffers of completed exchanges, reused
+  std::vector<double> row_;     // exchange_now's copy of the row
   std::int64_t exchanges_ = 0;
   double mpi_seconds_ = 0.0;
 };

@@ -15,6 +15,7 @@
 
 #include "block_state.hpp"
 #include "halo.hpp"
+#include "link_counts.hpp"
 #include "vipro/metrics/verdict.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -178,12 +179,14 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
   const std::int32_t n = whole.agents(), dims = whole.dimensions(), d = whole.delay();
   const HaloPlan plan = plan_halo(whole.graph(), rank, ranks);
   const core::Consensus part = detail::block_model(whole, plan, local_graph(whole.graph(), plan));
-  core::ConsensusState state(part);
+  // a per-link network: the general exchange, the one that keys its draws by the whole graph's links
+  core::ConsensusState state(part, {.exchange = core::ExchangeKind::general});
   const double initial = whole.initial_disagreement();
   state.adopt_disagreement(part, initial, initial);  // a(0) from the whole run's δ(0)
   const std::int32_t own = plan.block.size();
-  const std::int32_t batch = halo_batch(d);
-  detail::HaloExchange halo(plan, dims, d, batch);
+  const detail::Cadence cadence = detail::exchange_cadence(whole, ranks);
+  const std::int32_t batch = cadence.batch;
+  detail::HaloExchange halo(plan, dims, cadence.lead, batch);
   RowReduction reduction(dims);
   RowGather rows(n, dims, ranks, rank, rank == 0 ? states : nullptr);
   double mpi_seconds = 0.0;
@@ -206,6 +209,7 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
   while (k < model.steps) {
     halo.complete_due(state, k + 1);
     core::step(part, state);
+    if (cadence.same_step) halo.exchange_now(part, state, k + 1);
     reduction.reduce(state, own, stop_requested(), mpi_seconds);
     if (!reduction.finite()) {
       divergence = k + 1;
@@ -218,12 +222,15 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
       throw Interrupted{k};
     }
     observe_row(k, reduction.disagreement());
+    if (cadence.same_step) continue;
     if (k % batch == 0) halo.post(state, k);
     else halo.progress();
   }
   halo.drain();
   std::vector<double> means;
   if (!divergence) means = final_means(state, own, n, rank, ranks, mpi_seconds);
+  const std::int64_t steps_run = divergence ? *divergence - 1 : k;
+  std::optional<metrics::NetworkSummary> network = detail::network_summary(whole, plan, state, steps_run, mpi_seconds);
   mpi_seconds += halo.mpi_seconds();
 
   Result result;
@@ -238,6 +245,7 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
   }
   if (rank == 0) {
     result.summary = summarise(model, tracker, envelope, k, divergence, means, state.disagreement());
+    result.summary.network = std::move(network);
     const Traffic& t = result.traffic;
     result.summary.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
   }

@@ -51,36 +51,56 @@ metrics::NetworkSummary network_summary(const core::Consensus& cons, const core:
                                         std::int64_t steps_run, const LinkWatch* watch) {
   metrics::NetworkSummary n;
   const core::LinkState& l = *state.links();
-  n.messages = l.messages_sent;
-  n.lost = l.messages_lost;
-  n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
-  const double steps = static_cast<double>(std::max<std::int64_t>(1, steps_run));
   if (l.dynamic) {  // a disk: the age of what the counted links held, over every step
+    n.messages = l.messages_sent;
+    n.lost = l.messages_lost;
+    n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
     n.max_age = l.age_peak;
     n.mean_age = l.link_steps == 0 ? 0.0 : static_cast<double>(l.age_total) / static_cast<double>(l.link_steps);
   } else {
-    double total = 0.0;
+    FixedLinkCounts c{.links = static_cast<std::int64_t>(l.links()), .messages = l.messages_sent, .lost = l.messages_lost};
     for (std::size_t e = 0; e < l.links(); ++e) {
-      total += static_cast<double>(l.age_sum[e]);
-      n.max_age = std::max(n.max_age, l.age_max[e]);
+      c.age_total += static_cast<double>(l.age_sum[e]);
+      c.max_age = std::max(c.max_age, l.age_max[e]);
     }
-    n.mean_age = l.links() == 0 ? 0.0 : total / (steps * static_cast<double>(l.links()));
+    std::vector<std::int64_t> sent;
+    if (c.links <= listed_links_max) {
+      for (std::size_t e = 0; e < l.links(); ++e) sent.push_back(l.link_sent(e));
+      c.from = cons.graph().neighbours();
+      c.to = l.receiver;
+      c.age_sum = l.age_sum;
+      c.age_max = l.age_max;
+      c.lost_per_link = l.lost;
+      c.sent_per_link = sent;
+    }
+    n = fixed_link_summary(c, steps_run);
   }
   if (cons.def().network.radio.on) n.radio_blocked = l.messages_blocked;
   if (watch) n.connectivity = watch->summary();
-  if (!l.dynamic && l.links() <= 1000)  // a disk's links come and go: no figures per link
-    for (std::size_t e = 0; e < l.links(); ++e) {
-      const auto sent = l.link_sent(e);
-      n.links.push_back({.from = cons.graph().neighbours()[e],
-                         .to = l.receiver[e],
-                         .mean_age = static_cast<double>(l.age_sum[e]) / steps,
-                         .max_age = l.age_max[e],
-                         .loss_rate = sent > 0 ? static_cast<double>(l.lost[e]) / static_cast<double>(sent) : 0.0});
-    }
   return n;
 }
 
 }  // namespace
+
+metrics::NetworkSummary fixed_link_summary(const FixedLinkCounts& c, std::int64_t steps_run) {
+  metrics::NetworkSummary n;
+  n.messages = c.messages;
+  n.lost = c.lost;
+  n.loss_rate = n.messages > 0 ? static_cast<double>(n.lost) / static_cast<double>(n.messages) : 0.0;
+  const double steps = static_cast<double>(std::max<std::int64_t>(1, steps_run));
+  n.max_age = c.max_age;
+  n.mean_age = c.links == 0 ? 0.0 : c.age_total / (steps * static_cast<double>(c.links));
+  if (c.links <= listed_links_max)  // a disk's links come and go: no figures per link
+    for (std::size_t e = 0; e < c.age_sum.size(); ++e) {
+      const auto sent = c.sent_per_link[e];
+      n.links.push_back({.from = c.from[e],
+                         .to = c.to[e],
+                         .mean_age = static_cast<double>(c.age_sum[e]) / steps,
+                         .max_age = c.age_max[e],
+                         .loss_rate = sent > 0 ? static_cast<double>(c.lost_per_link[e]) / static_cast<double>(sent) : 0.0});
+    }
+  return n;
+}
 
 metrics::Summary consensus_summary(const scene::Model& model, const ConsensusMeasures& m) {
   const core::Consensus& cons = model.consensus;

@@ -35,6 +35,18 @@ vipro_split("a 2-D grid of 18 x 16, d = 70" ARGS --set physics.enabled=false --s
 # a weighted custom graph: blocks hear several blocks
 vipro_split("a weighted custom graph of 150" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/chords.toml)
 
+# per-link delays 0 .. 9 and Bernoulli loss: the draws keyed by the whole graph's links, a halo
+# every step (over 4 ranks some cross-rank link has delay 0: its row moves the step it is made),
+# and the per-link figures of metrics.json (600 links)
+vipro_split("a ring of 300, per-link delays 0..9, loss 0.2" ARGS --set physics.enabled=false --set network.agents=300
+  --set network.delay_min=0 --set network.delay_max=9 --set network.loss=0.2 --set steps=120)
+# per-link delays 3 .. 12 and the Gilbert–Elliott chain on a 2-D grid: a halo every 3 steps, more
+# than the 1000 links metrics.json lists one by one
+vipro_split("a 2-D grid of 18 x 16, per-link delays 3..12, Gilbert-Elliott loss" ARGS --set physics.enabled=false
+  --set network.topology=\"grid\" --set network.agents=288 --set network.rows=18 --set network.cols=16
+  --set network.dimensions=2 --set network.delay_min=3 --set network.delay_max=12 --set network.loss_model=\"gilbert-elliott\"
+  --set steps=150 --set output.every=10)
+
 # refused under R > 1: exit 2, a message that says what is not distributed, nothing written
 function(vipro_split_refused name regex)
   cmake_parse_arguments(S "" "" "ARGS" ${ARGN})
@@ -50,6 +62,6 @@ vipro_split_refused("Box2D robots" "the split run does not distribute Box2D robo
   ARGS --no-render --set physics.enabled=true --set steps=5)
 vipro_split_refused("frames" "frames and video \\(render.enabled; --no-render turns them off\\)"
   ARGS --set physics.enabled=false --set render.enabled=true --set steps=10)
-vipro_split_refused("jitter" "the per-link network" ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set steps=10)
+vipro_split_refused("jitter" "jitter \\(network.jitter\\)" ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set steps=10)
 vipro_split_refused("per-agent gains and a leader" "a leader \\(protocol.leader\\); per-agent gains \\(gain.mode local or age\\)"
   ARGS --no-render --set physics.enabled=false --set gain.mode=\"local\" --set protocol.leader=0 --set steps=10)

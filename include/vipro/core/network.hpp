@@ -103,6 +103,11 @@ struct NetworkDef {
   // a link's loss may be changed during the run (ConsensusState::set_link_loss, the Python
   // Simulation's adjustable_loss): the per-link machinery runs even when every link is alike
   bool loss_adjustable = false;
+  // the split run over MPI ranks (src/distributed): a rank's model holds only its block's links,
+  // numbered from 0, while a message's draws are keyed by its link's index in the whole graph,
+  // link_key_base + e (the block's first link), so that every rank draws what the single process
+  // draws. Only the general exchange reads it (exchange_kind gives general when it is not 0).
+  std::uint64_t link_key_base = 0;
 
   bool active() const {
     return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty() ||

@@ -88,6 +88,21 @@ struct ConsensusMeasures {
 // The summary's consensus part: everything but physics, leader, trigger, velocities and network.
 metrics::Summary consensus_summary(const scene::Model& model, const ConsensusMeasures& m);
 
+// What a fixed graph's per-link network did (metrics.json "network", less the radio's and the
+// link watch's parts), from its links' counters: the Stepper reads them from its LinkState, the
+// split run gathers them from the ranks. The per-link spans are in the graph's CSR order, and
+// given only for graphs of at most metrics' 1000 links.
+struct FixedLinkCounts {
+  std::int64_t links = 0;
+  std::int64_t messages = 0, lost = 0;
+  double age_total = 0.0;  // Σ over links, in CSR order, of each link's Σ of ages (as a double)
+  std::int64_t max_age = 0;
+  std::span<const std::int32_t> from = {}, to = {};
+  std::span<const std::int64_t> age_sum = {}, age_max = {}, lost_per_link = {}, sent_per_link = {};
+};
+inline constexpr std::int64_t listed_links_max = 1000;
+metrics::NetworkSummary fixed_link_summary(const FixedLinkCounts& c, std::int64_t steps_run);
+
 // One run, a step at a time (what `run` loops over, and what the Python package's Simulation
 // drives): built, it has shown row 0 to the observers; each advance() computes x(k+1), moves the
 // robots a period, and shows row k+1. The model and the observers must outlive it.

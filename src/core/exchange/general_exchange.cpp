@@ -115,7 +115,7 @@ class GeneralStep {
     if (!l_.loss_now.empty() && !std::isnan(l_.loss_now[e])) return u_loss < l_.loss_now[e];  // set during the run
     if (net_.loss_model == LossModel::bernoulli) return u_loss < (net_.link_loss.empty() ? net_.loss : net_.link_loss[e]);
     if (net_.loss_model != LossModel::gilbert_elliott) return false;
-    const double flip = jitter_uniform(mix_bits(state_key_, e));
+    const double flip = jitter_uniform(mix_bits(state_key_, net_.link_key_base + e));
     bad_[e] = bad_[e] ? (flip < net_.ge_bad_to_good ? 0 : 1) : (flip < net_.ge_good_to_bad ? 1 : 0);
     return u_loss < (bad_[e] ? net_.ge_loss_bad : net_.ge_loss_good);
   }
@@ -126,7 +126,7 @@ class GeneralStep {
   }
   // the message of step k on link e: lost, or put in the calendar at its arrival step
   void send(std::size_t e) {
-    const std::uint64_t bits = mix_bits(message_key_, e);  // one draw decides loss and jitter (counter.hpp)
+    const std::uint64_t bits = mix_bits(message_key_, net_.link_key_base + e);  // one draw decides loss and jitter (counter.hpp)
     const bool dropped = lost(e, loss_uniform(bits));     // the chain moves whatever the radio does
     if (l_.broadcasting && !l_.broadcasting[from_[e]]) {   // the sender is silent: no message at all
       ++l_.unsent[e];
