@@ -46,6 +46,8 @@ vipro_split("a 2-D grid of 18 x 16, per-link delays 3..12, Gilbert-Elliott loss"
   --set network.topology=\"grid\" --set network.agents=288 --set network.rows=18 --set network.cols=16
   --set network.dimensions=2 --set network.delay_min=3 --set network.delay_max=12 --set network.loss_model=\"gilbert-elliott\"
   --set steps=150 --set output.every=10)
+# a directed custom graph, a delay per link from its file (0 .. 8), Gilbert–Elliott loss
+vipro_split("a directed custom graph of 60, delays per link from its file" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml)
 
 # refused under R > 1: exit 2, a message that says what is not distributed, nothing written
 function(vipro_split_refused name regex)
@@ -62,6 +64,10 @@ vipro_split_refused("Box2D robots" "the split run does not distribute Box2D robo
   ARGS --no-render --set physics.enabled=true --set steps=5)
 vipro_split_refused("frames" "frames and video \\(render.enabled; --no-render turns them off\\)"
   ARGS --set physics.enabled=false --set render.enabled=true --set steps=10)
-vipro_split_refused("jitter" "jitter \\(network.jitter\\)" ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set steps=10)
+# of the per-link network: jitter, link timeouts and the message trace (fixed delays and loss run)
+vipro_split_refused("jitter, link timeouts, the message trace"
+  "jitter \\(network.jitter\\); link timeouts \\(network.link_timeout\\); the message trace \\(output.messages\\)"
+  ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set network.link_timeout=5
+  --set output.messages=true --set steps=10)
 vipro_split_refused("per-agent gains and a leader" "a leader \\(protocol.leader\\); per-agent gains \\(gain.mode local or age\\)"
   ARGS --no-render --set physics.enabled=false --set gain.mode=\"local\" --set protocol.leader=0 --set steps=10)
