@@ -65,7 +65,6 @@ ExchangeKind exchange_kind(const NetworkDef& net, std::int32_t base_delay) {
   for (std::int32_t d : net.link_delay) longest = std::max(longest, d);
   const bool gilbert = net.loss_model == LossModel::gilbert_elliott;
   const bool fits = net.schedule.empty() && net.link_timeout < 0 && !net.event_triggered && !net.loss_adjustable &&
-                    net.link_key_base == 0 &&  // a split run's block (network.hpp)
                     (net.jitter == Jitter::none || net.jitter_max <= detail::window_jitter_max) &&
                     (!(gilbert || net.radio.on) || longest <= detail::window_chain_delay_max);
   return fits ? ExchangeKind::windowed : ExchangeKind::general;

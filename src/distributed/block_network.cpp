@@ -1,6 +1,7 @@
 // A block's part of the per-link network, and when the halo must move (block_state.hpp, halo.hpp).
 #include <algorithm>
 #include <limits>
+#include <type_traits>
 
 #include "block_state.hpp"
 #include "halo.hpp"
@@ -13,11 +14,12 @@ core::NetworkDef block_network(const core::NetworkDef& whole, const core::Graph&
   const auto first = graph.offsets()[static_cast<std::size_t>(block.begin)];
   const auto last = graph.offsets()[static_cast<std::size_t>(block.end)];
   core::NetworkDef part = whole;
-  auto own_links = [&](auto& per_link) {
-    if (!per_link.empty()) per_link.assign(per_link.begin() + first, per_link.begin() + last);
+  // a new vector for the block's own (the copy of the whole one is freed, not kept as capacity)
+  auto own_links = [&](const auto& whole_links, auto& per_link) {
+    if (!whole_links.empty()) per_link = std::decay_t<decltype(per_link)>(whole_links.begin() + first, whole_links.begin() + last);
   };
-  own_links(part.link_delay);
-  own_links(part.link_loss);
+  own_links(whole.link_delay, part.link_delay);
+  own_links(whole.link_loss, part.link_loss);
   part.link_key_base = static_cast<std::uint64_t>(first);
   return part;
 }

@@ -127,7 +127,7 @@ std::vector<double> final_means(const core::ConsensusState& state, std::int32_t 
 }
 
 // what the step loop measured, summarised as sim's Stepper does (the distributed subset: no
-// robots, no per-link network, no leader, no events, first order)
+// robots, no leader, no events, first order; a per-link network's part is link_counts.hpp's)
 metrics::Summary summarise(const scene::Model& model, const metrics::Tracker& tracker, const metrics::Envelope& envelope,
                            std::int64_t last_step, std::optional<std::int64_t> divergence, const std::vector<double>& means,
                            double final_disagreement) {
@@ -179,8 +179,7 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
   const std::int32_t n = whole.agents(), dims = whole.dimensions(), d = whole.delay();
   const HaloPlan plan = plan_halo(whole.graph(), rank, ranks);
   const core::Consensus part = detail::block_model(whole, plan, local_graph(whole.graph(), plan));
-  // a per-link network: the general exchange, the one that keys its draws by the whole graph's links
-  core::ConsensusState state(part, {.exchange = core::ExchangeKind::general});
+  core::ConsensusState state(part);
   const double initial = whole.initial_disagreement();
   state.adopt_disagreement(part, initial, initial);  // a(0) from the whole run's δ(0)
   const std::int32_t own = plan.block.size();

@@ -40,11 +40,12 @@ vipro_split("a weighted custom graph of 150" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/ch
 # and the per-link figures of metrics.json (600 links)
 vipro_split("a ring of 300, per-link delays 0..9, loss 0.2" ARGS --set physics.enabled=false --set network.agents=300
   --set network.delay_min=0 --set network.delay_max=9 --set network.loss=0.2 --set steps=120)
-# per-link delays 3 .. 12 and the Gilbert–Elliott chain on a 2-D grid: a halo every 3 steps, more
-# than the 1000 links metrics.json lists one by one
-vipro_split("a 2-D grid of 18 x 16, per-link delays 3..12, Gilbert-Elliott loss" ARGS --set physics.enabled=false
+# per-link delays 3 .. 70 and the Gilbert–Elliott chain on a 2-D grid: a halo every 3 steps, the
+# general exchange (the chain beyond delay 63; the other tests run the windowed one), more than
+# the 1000 links metrics.json lists one by one
+vipro_split("a 2-D grid of 18 x 16, per-link delays 3..70, Gilbert-Elliott loss" ARGS --set physics.enabled=false
   --set network.topology=\"grid\" --set network.agents=288 --set network.rows=18 --set network.cols=16
-  --set network.dimensions=2 --set network.delay_min=3 --set network.delay_max=12 --set network.loss_model=\"gilbert-elliott\"
+  --set network.dimensions=2 --set network.delay_min=3 --set network.delay_max=70 --set network.loss_model=\"gilbert-elliott\"
   --set steps=150 --set output.every=10)
 # a directed custom graph, a delay per link from its file (0 .. 8), Gilbert–Elliott loss
 vipro_split("a directed custom graph of 60, delays per link from its file" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml)

@@ -106,7 +106,7 @@ struct NetworkDef {
   // the split run over MPI ranks (src/distributed): a rank's model holds only its block's links,
   // numbered from 0, while a message's draws are keyed by its link's index in the whole graph,
   // link_key_base + e (the block's first link), so that every rank draws what the single process
-  // draws. Only the general exchange reads it (exchange_kind gives general when it is not 0).
+  // draws (both fixed-graph exchanges read it; the disk exchange keys by pair_link instead).
   std::uint64_t link_key_base = 0;
 
   bool active() const {

@@ -209,7 +209,9 @@ std::int64_t window_links(const WindowStep& p, const WindowLinks& l, const Windo
   const WindowLoop<ScalarLanes> single{p, l, narrow};
   const RowPrefetch prefetch(p, wide.k_slot);
   const auto step_golden = L::set(golden * static_cast<std::uint64_t>(L::width));
-  auto link_golden = L::mul(L::iota(0), L::set(golden));
+  // the draws' link is link_key_base + e: its golden multiple, mod 2^64, is base·golden + e·golden
+  const std::uint64_t base_golden = p.link_key_base * golden;
+  auto link_golden = L::add(L::mul(L::iota(0), L::set(golden)), L::set(base_golden));
   std::int64_t lost_now = 0;
   std::size_t e = 0;
   if constexpr (L::width > 1) {
@@ -220,7 +222,7 @@ std::int64_t window_links(const WindowStep& p, const WindowLinks& l, const Windo
   }
   for (; e < p.links; ++e) {
     prefetch(p, e);
-    lost_now += single.step(e, ScalarLanes::mul(e, golden), trace);
+    lost_now += single.step(e, ScalarLanes::mul(e, golden) + base_golden, trace);
   }
   return lost_now;
 }

@@ -29,6 +29,7 @@ struct WindowLinks {
 
 struct WindowStep {
   std::uint64_t seed = 0;
+  std::uint64_t link_key_base = 0;             // draws keyed by link_key_base + e (network.hpp)
   std::int64_t k = 0;                          // this step: message k is sent, arrivals at k land
   std::int32_t base = 0;                       // the base delay, when link_delay is null
   const std::int32_t* link_delay = nullptr;    // per link                                     (E)

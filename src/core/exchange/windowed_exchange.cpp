@@ -38,6 +38,7 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   const NetworkDef& net = m.network;
   WindowStep p;
   p.seed = net.seed;
+  p.link_key_base = net.link_key_base;
   p.k = k;
   p.base = m.base_delay;
   p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
