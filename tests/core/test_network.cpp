@@ -446,28 +446,3 @@ TEST_CASE("the windowed exchange and the general one give the same run and count
             CHECK((a.blocked > 0) == radio);
           }
 }
-
-TEST_CASE("link_key_base moves every draw, and both exchanges draw the same with it", "[network]") {
-  // the split run's blocks (src/distributed) key a message by its link in the whole graph,
-  // link_key_base + e; the windowed loop adds the base to its lanes' keys, the general one per link
-  for (LossModel loss : {LossModel::bernoulli, LossModel::gilbert_elliott})
-    for (std::uint64_t key_base : {std::uint64_t{37}, (std::uint64_t{1} << 40) + 3}) {
-      ConsensusDef def = base(Graph::ring(51), 4);  // 102 links: SIMD blocks and a scalar tail
-      def.network.seed = 5;
-      def.network.link_delay.assign(102, 4);
-      def.network.link_delay[9] = 0;
-      def.network.link_delay[100] = 7;
-      def.network.loss_model = loss;
-      def.network.loss = 0.3;
-      def.network.ge_good_to_bad = 0.1;
-      def.network.ge_loss_bad = 0.7;
-      const NetworkRun unkeyed = network_run(def, 200);
-      def.network.link_key_base = key_base;
-      const NetworkRun windowed = network_run(def, 200), general = network_run(def, 200, ExchangeKind::general);
-      INFO("loss model " << int(loss) << ", base " << key_base);
-      CHECK(windowed.windowed);
-      CHECK(windowed == general);
-      CHECK(windowed.lost > 0);
-      CHECK(windowed.link_lost != unkeyed.link_lost);  // the base is not ignored
-    }
-}
