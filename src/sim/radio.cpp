@@ -155,22 +155,35 @@ void Radio::rebuild_candidates() {
     cell_agents_[k] = i, cell_placed_[k] = p;
   }
   candidate_first_.assign(static_cast<std::size_t>(n) + 1, 0);
-  candidate_from_.clear();
-  for (std::int32_t i = 0; i < n; ++i) {
-    const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
-    const std::int64_t cx = column(p.x), cy = row(p.y);
-    const std::size_t start = candidate_from_.size();
-    for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(rows - 1, cy + 1); ++y)
-      for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(cols - 1, cx + 1); ++x) {
-        const auto c = static_cast<std::size_t>(y * cols + x);
-        for (std::uint32_t k = cell_first_[c]; k < cell_first_[c + 1]; ++k) {
-          const double dx = cell_placed_[k].x - p.x, dy = cell_placed_[k].y - p.y;
-          if (cell_agents_[k] != i && dx * dx + dy * dy <= r2) candidate_from_.push_back(cell_agents_[k]);
+  candidate_.clear();
+  chosen_count_.assign(static_cast<std::size_t>(n), 0);
+  for (std::int64_t c0 = 0; c0 < cols * rows; ++c0) {
+    const std::int64_t cx = c0 % cols, cy = c0 / cols;
+    for (std::uint32_t k0 = cell_first_[static_cast<std::size_t>(c0)]; k0 < cell_first_[static_cast<std::size_t>(c0) + 1]; ++k0) {
+      const std::int32_t i = cell_agents_[k0];
+      const physics::Vec2 p = cell_placed_[k0];
+      const std::size_t start = candidate_.size();
+      for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(rows - 1, cy + 1); ++y)
+        for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(cols - 1, cx + 1); ++x) {
+          const auto c = static_cast<std::size_t>(y * cols + x);
+          for (std::uint32_t k = cell_first_[c]; k < cell_first_[c + 1]; ++k) {
+            const double dx = cell_placed_[k].x - p.x, dy = cell_placed_[k].y - p.y;
+            if (cell_agents_[k] != i && dx * dx + dy * dy <= r2)
+              candidate_.push_back(static_cast<std::uint64_t>(cell_agents_[k]) << 32 | k);
+          }
         }
-      }
-    std::sort(candidate_from_.begin() + static_cast<std::ptrdiff_t>(start), candidate_from_.end());
-    candidate_first_[static_cast<std::size_t>(i) + 1] = static_cast<std::int64_t>(candidate_from_.size());
+      std::sort(candidate_.begin() + static_cast<std::ptrdiff_t>(start), candidate_.end());  // by sender
+      candidate_first_[k0 + 1] = static_cast<std::int64_t>(candidate_.size());
+      chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(candidate_.size() - start);
+    }
   }
+  // receiver i's place in chosen_: its count, then room for every candidate
+  chosen_first_.resize(static_cast<std::size_t>(n) + 1);
+  chosen_first_[0] = 0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) chosen_first_[i + 1] = chosen_first_[i] + 1 + chosen_count_[i];
+  chosen_.resize(static_cast<std::size_t>(chosen_first_.back()));
+  chosen_at_.resize(static_cast<std::size_t>(n));
+  for (std::size_t k0 = 0; k0 < chosen_at_.size(); ++k0) chosen_at_[k0] = chosen_first_[static_cast<std::size_t>(cell_agents_[k0])];
   anchor_ = now_;
   have_candidates_ = true;
 }
@@ -187,7 +200,9 @@ bool Radio::candidates_hold() const {
   return true;
 }
 
-// the disk: each receiver's candidates within range, then the radio's own test. The distance is
+// the disk: each receiver's candidates within range, then the radio's own test. The positions are
+// gathered once per step into cell order, where a receiver's candidates lie in three short runs
+// (not ~15 agents anywhere in memory). The distance is
 // the grid's formula (sender minus receiver, squared, summed), so the pairs and their bits are
 // those of a grid built every step. Its square root is taken only where it decides (a squared
 // distance within a hair of range²) or where the radio needs it: a radio of range alone carries
@@ -197,23 +212,36 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   pairs.clear();
   if (skin_ == 0.0) skin_ = 0.2 * def_.range;
   if (!candidates_hold()) rebuild_candidates();
+  else
+    for (std::size_t slot = 0; slot < cell_agents_.size(); ++slot) cell_placed_[slot] = now_[static_cast<std::size_t>(cell_agents_[slot])];
   const std::int32_t n = graph_.agents();
   const bool range_only = range_alone();
-  for (std::int32_t i = 0; i < n; ++i) {
-    const physics::Vec2 p = now_[static_cast<std::size_t>(i)];
-    for (auto c = candidate_first_[static_cast<std::size_t>(i)]; c < candidate_first_[static_cast<std::size_t>(i) + 1]; ++c) {
-      const std::int32_t from = candidate_from_[static_cast<std::size_t>(c)];
-      const physics::Vec2 q = now_[static_cast<std::size_t>(from)];
+  const std::uint64_t* candidate = candidate_.data();
+  const physics::Vec2* placed = cell_placed_.data();
+  std::int32_t* chosen = chosen_.data();
+  for (std::size_t k0 = 0; k0 < cell_agents_.size(); ++k0) {
+    const std::int32_t i = cell_agents_[k0];
+    const physics::Vec2 p = placed[k0];
+    std::int32_t* out = chosen + chosen_at_[k0] + 1;
+    std::int32_t m = 0;
+    for (auto c = candidate_first_[k0]; c < candidate_first_[k0 + 1]; ++c) {
+      const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
+      const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
       const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
       if (s > range_outside_) continue;
       if (range_only && s < range_inside_) {
-        pairs.push_back({i, from, true});
+        out[m++] = from;
         continue;
       }
       const double d = std::sqrt(s);  // what distance() gives: the same bits
       if (d > def_.range) continue;
-      pairs.push_back({i, from, carries(from, i, d, core::pair_link(i, from, n), k)});
+      out[m++] = carries(from, i, d, core::pair_link(i, from, n), k) ? from : ~from;
     }
+    out[-1] = m;
+  }
+  for (std::int32_t i = 0; i < n; ++i) {
+    const std::int32_t* in = chosen + chosen_first_[static_cast<std::size_t>(i)];
+    for (std::int32_t t = 1; t <= in[0]; ++t) pairs.push_back({i, in[t] >= 0 ? in[t] : ~in[t], in[t] >= 0});
   }
 }
 

@@ -78,8 +78,19 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<physics::Vec2> cell_placed_;             // their positions, in that order
   double skin_ = 0.0;                        // m
   std::vector<physics::Vec2> anchor_;        // positions at the last rebuild                     (N)
-  std::vector<std::int64_t> candidate_first_;  // receiver i's candidates: candidate_from_[first_[i] .. first_[i + 1])
-  std::vector<std::int32_t> candidate_from_;   // senders ascending
+  // The receivers are visited in cell order (slot k: agent cell_agents_[k]), where consecutive
+  // receivers share their 3 x 3 cells and so the positions they read; each step's pairs are then
+  // put back in receiver order.
+  // slot k's candidates: candidate_[candidate_first_[k] .. candidate_first_[k + 1]), each as
+  // sender << 32 | the sender's slot, senders ascending (cell_placed_[slot]: its position now)
+  std::vector<std::int64_t> candidate_first_;
+  std::vector<std::uint64_t> candidate_;
+  // per receiver i, in receiver order: its place in chosen_, the count of its pairs this step
+  // followed by room for all its candidates, each the sender or ~sender where not carried;
+  // chosen_at_: the same places by slot (the pass in cell order reads them in turn)
+  std::vector<std::int64_t> chosen_first_, chosen_at_;
+  std::vector<std::int32_t> chosen_count_;  // the rebuild's candidates per receiver
+  std::vector<std::int32_t> chosen_;
   bool have_candidates_ = false;
 };
 

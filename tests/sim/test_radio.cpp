@@ -287,6 +287,30 @@ TEST_CASE("topology disk: the grid's pairs in reach give the bits of a complete 
   }
 }
 
+TEST_CASE("topology disk: spread over many cells, the pairs in reach give the bits of a complete graph", "[sim][radio]") {
+  // 40 agents over about 5 x 5 of the radio's cells: the radio visits the receivers in cell order
+  // and puts each step's pairs back in receiver order; a wall makes some pairs in range not carried
+  std::string spread = plane;
+  spread.replace(spread.find("agents = 12"), 11, "agents = 40");
+  spread.replace(spread.find("steps = 600"), 11, "steps = 300");
+  spread.replace(spread.find("value = 0.0002"), 14, "value = 0.004 ");
+  const std::string base = spread + "[network.radio]\nrange = 2.0\nline_of_sight = true\n"
+                                    "[[obstacle]]\nshape = \"box\"\ncenter = [0.0, 0.0]\nsize = [0.2, 8.0]\n";
+  const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
+  const scene::Model complete = scene::load_string(
+      base, "complete.toml", {"network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
+  Bits a, b;
+  sim::StepObserver* oa[] = {&a};
+  sim::StepObserver* ob[] = {&b};
+  const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
+  CHECK(a.bits == b.bits);
+  REQUIRE(sa.network);
+  REQUIRE(sb.network);
+  CHECK(*sa.network->radio_blocked > 0);  // the wall cut some pairs in range
+  CHECK(sa.network->messages < sb.network->messages / 4);  // most pairs are out of range
+  CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);
+}
+
 TEST_CASE("topology disk: a message trace changes nothing in the run", "[sim][radio]") {
   // the trace is told in two passes where the run without one makes a single pass over the links
   const std::string base = plane + "[network.radio]\nrange = 6.0\n";
