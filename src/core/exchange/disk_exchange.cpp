@@ -20,6 +20,7 @@
 #include <string>
 
 #include "../counter.hpp"
+#include "vipro/core/large_pages.hpp"
 #include "link_exchanges.hpp"
 
 namespace vipro::core::detail {
@@ -207,18 +208,33 @@ void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std
   else last_arrival_next_[e] = -1;
 }
 
+// v sized n: beyond its capacity with a quarter to spare, so that a swarm whose links grow a little
+// each step reallocates (and faults fresh pages in) every few steps, not every step, and on huge
+// pages (a fresh buffer of 4 KiB pages faults once per page); the buffers swap with the state's
+// arrays, so both keep that room
+template <typename T>
+void fit(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T> room;
+    reserve_on_huge_pages(room, n + n / 4);
+    room.assign(v.begin(), v.end());
+    v.swap(room);
+  }
+  v.resize(n);
+}
+
 // The new rows from the old and the edits: the runs of old links between edits are copied whole,
 // the new pairs written where they go, the dropped links skipped; then every array is swapped in.
 // The rows' order is the merge's (receiver, then sender), so nothing downstream sees the difference.
 void DiskExchange::apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count) {
   const std::size_t old_count = l.links();
   const std::size_t dims = static_cast<std::size_t>(l.dimensions), own_dims = keep_own_ ? dims : 0;
-  senders_.resize(e_count), receiver_.resize(e_count);
-  held_.resize(dims * e_count), held_own_.resize(own_dims * e_count);
-  held_sent_.resize(e_count), last_heard_.resize(e_count);
-  if (words_) flight_next_.resize(e_count);
-  else last_arrival_next_.resize(e_count), renumber_.assign(old_count, -1);
-  carried_.resize(e_count), in_reach_next_.resize(e_count);
+  fit(senders_, e_count), fit(receiver_, e_count);
+  fit(held_, dims * e_count), fit(held_own_, own_dims * e_count);
+  fit(held_sent_, e_count), fit(last_heard_, e_count);
+  if (words_) fit(flight_next_, e_count);
+  else fit(last_arrival_next_, e_count), renumber_.assign(old_count, -1);
+  fit(carried_, e_count), fit(in_reach_next_, e_count);
   // the rows' ends move by the edits of the rows before them
   const std::span<const std::int64_t> old_offsets = l.graph().offsets();
   offsets_.resize(old_offsets.size());
