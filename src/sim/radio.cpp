@@ -155,26 +155,33 @@ void Radio::rebuild_candidates() {
     cell_agents_[k] = i, cell_placed_[k] = p;
   }
   candidate_first_.assign(static_cast<std::size_t>(n) + 1, 0);
-  candidate_.clear();
   chosen_count_.assign(static_cast<std::size_t>(n), 0);
+  // every agent of the 3 x 3 cells is written, and counted only when within radius + skin (no
+  // branch to mispredict); candidate_ keeps its size between rebuilds, the first `used` of it filled
+  std::size_t used = 0;
   for (std::int64_t c0 = 0; c0 < cols * rows; ++c0) {
     const std::int64_t cx = c0 % cols, cy = c0 / cols;
+    const std::int64_t y0 = std::max<std::int64_t>(0, cy - 1), y1 = std::min(rows - 1, cy + 1);
+    const std::int64_t x0 = std::max<std::int64_t>(0, cx - 1), x1 = std::min(cols - 1, cx + 1);
+    std::size_t around = 0;
+    for (std::int64_t y = y0; y <= y1; ++y)
+      around += cell_first_[static_cast<std::size_t>(y * cols + x1) + 1] - cell_first_[static_cast<std::size_t>(y * cols + x0)];
     for (std::uint32_t k0 = cell_first_[static_cast<std::size_t>(c0)]; k0 < cell_first_[static_cast<std::size_t>(c0) + 1]; ++k0) {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = cell_placed_[k0];
-      const std::size_t start = candidate_.size();
-      for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(rows - 1, cy + 1); ++y)
-        for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(cols - 1, cx + 1); ++x) {
-          const auto c = static_cast<std::size_t>(y * cols + x);
-          for (std::uint32_t k = cell_first_[c]; k < cell_first_[c + 1]; ++k) {
-            const double dx = cell_placed_[k].x - p.x, dy = cell_placed_[k].y - p.y;
-            if (cell_agents_[k] != i && dx * dx + dy * dy <= r2)
-              candidate_.push_back(static_cast<std::uint64_t>(cell_agents_[k]) << 32 | k);
-          }
+      const std::size_t start = used;
+      if (candidate_.size() < used + around) candidate_.resize(std::max(2 * candidate_.size(), used + around));
+      std::uint64_t* out = candidate_.data();
+      for (std::int64_t y = y0; y <= y1; ++y)  // a row of cells is one run of slots
+        for (std::uint32_t k = cell_first_[static_cast<std::size_t>(y * cols + x0)];
+             k < cell_first_[static_cast<std::size_t>(y * cols + x1) + 1]; ++k) {
+          const double dx = cell_placed_[k].x - p.x, dy = cell_placed_[k].y - p.y;
+          out[used] = static_cast<std::uint64_t>(cell_agents_[k]) << 32 | k;
+          used += (cell_agents_[k] != i) & (dx * dx + dy * dy <= r2);
         }
-      std::sort(candidate_.begin() + static_cast<std::ptrdiff_t>(start), candidate_.end());  // by sender
-      candidate_first_[k0 + 1] = static_cast<std::int64_t>(candidate_.size());
-      chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(candidate_.size() - start);
+      std::sort(candidate_.begin() + static_cast<std::ptrdiff_t>(start), candidate_.begin() + static_cast<std::ptrdiff_t>(used));  // by sender
+      candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
+      chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(used - start);
     }
   }
   // receiver i's place in chosen_: its count, then room for every candidate
@@ -228,11 +235,12 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
       const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
       const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
       const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
-      if (s > range_outside_) continue;
-      if (range_only && s < range_inside_) {
-        out[m++] = from;
-        continue;
+      if (range_only) {  // written, and kept only when surely in range (no branch to mispredict)
+        out[m] = from;
+        m += s < range_inside_;
+        if (s < range_inside_ || s > range_outside_) continue;
       }
+      if (s > range_outside_) continue;
       const double d = std::sqrt(s);  // what distance() gives: the same bits
       if (d > def_.range) continue;
       out[m++] = carries(from, i, d, core::pair_link(i, from, n), k) ? from : ~from;

@@ -313,11 +313,26 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
     s.hold(e, then, then_row);
     if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
+  // what lands is read from the row of H steps ago at each sender: one cache miss per link (perf:
+  // most of this pass) unless asked for a few links ahead
+  const std::size_t ahead = 16;
+  // (gcc 12 at -O3 emits none of two or more prefetches in this loop unless their addresses are
+  // held live by an empty asm: the objdump of disk_exchange.cpp.o shows prefetcht0 with it only)
+  const std::size_t dims = then_row ? static_cast<std::size_t>(h.dimensions()) : 0;
+  auto prefetch = [&](std::size_t e) {
+    if (e + ahead >= s.links) return;
+    const std::int64_t j = s.senders[e + ahead];
+    for (std::size_t c = 0; c < dims; ++c) {
+      const double* at = then_row + static_cast<std::int64_t>(c) * h.stride() + j;
+      __builtin_prefetch(at);
+      asm volatile("" : : "r"(at));
+    }
+  };
   if (trace) {
     for (std::size_t e = 0; e < s.links; ++e) send(e);
-    for (std::size_t e = 0; e < s.links; ++e) land(e), s.count(e);
+    for (std::size_t e = 0; e < s.links; ++e) prefetch(e), land(e), s.count(e);
   } else {
-    for (std::size_t e = 0; e < s.links; ++e) send(e), land(e), s.count(e);
+    for (std::size_t e = 0; e < s.links; ++e) prefetch(e), send(e), land(e), s.count(e);
   }
   s.add_to(l);
 }
