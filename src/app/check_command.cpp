@@ -56,7 +56,7 @@ int check_command(const CheckOptions& o) {
 
   std::vector<Row> rows;
   std::vector<figure::Series> series;
-  int passed = 0, failed_count = 0;
+  int passed = 0, failed_count = 0, unchecked_count = 0;
   for (const scene::Model& m : models) {
     sim::SeriesRecorder recorder(m, m.name);
     std::vector<sim::StepObserver*> observers;
@@ -70,8 +70,11 @@ int check_command(const CheckOptions& o) {
       if (!c.pass) r.failures.push_back(c);
     r.pass = judged.pass;
     const std::string run_verdict(metrics::to_string(s.verdict));
+    // a scene whose expectations could not all be checked (physics off) neither passes nor fails
     const std::string result = checks.empty() ? (r.pass ? "no expectations" : "FAIL (" + run_verdict + ")")
-                                              : (r.pass ? "pass" : "FAIL");
+                               : judged.failed ? "FAIL"
+                               : r.pass        ? "pass"
+                                               : "not checked";
     if (judged.failed_unexpectedly)
       r.failures.push_back({"verdict", "a run that is neither unstable nor diverged", "verdict " + run_verdict, false});
     r.cells = {m.name,
@@ -84,14 +87,16 @@ int check_command(const CheckOptions& o) {
                s.physics ? std::string(metrics::to_string(s.physics->verdict)) : "-",  // where the robots ended
                m.expect.claim.empty() ? "-" : m.expect.claim,
                result};
-    (r.pass ? passed : failed_count)++;
+    (r.pass ? passed : judged.failed ? failed_count : unchecked_count)++;
     rows.push_back(std::move(r));
   }
   if (!o.quiet) print_table({"scenario", "delay", "gain", "first-hit", "settled", "verdict", "robots", "claim", "result"}, rows);
   for (std::size_t i = 0; i < rows.size(); ++i)
     for (const metrics::Check& c : rows[i].failures)
-      std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(),
-                   c.actual.c_str());
+      if (c.checked)
+        std::fprintf(stderr, "%s: expected %s, found %s\n", files[i].c_str(), c.expected.c_str(), c.actual.c_str());
+      else
+        std::fprintf(stderr, "%s: %s %s\n", files[i].c_str(), c.expected.c_str(), c.actual.c_str());
   if (!o.figures.empty()) {
     // all runs side by side, laid out for their number; from here a signal is a flag again (an exit
     // at once would leave a temporary file), asked before each drawing (figure::write)
@@ -106,8 +111,9 @@ int check_command(const CheckOptions& o) {
     additions.done();
     if (!o.quiet) std::printf("wrote %s\n", figure_files(out, formats).c_str());
   }
-  std::printf("%zu scenes: %d passed, %d failed\n", rows.size(), passed, failed_count);
-  return failed_count == 0 ? ok : failed;
+  std::printf("%zu scenes: %d passed, %d failed%s\n", rows.size(), passed, failed_count,
+              unchecked_count ? (", " + std::to_string(unchecked_count) + " not checked").c_str() : "");
+  return failed_count == 0 && unchecked_count == 0 ? ok : failed;
 }
 
 }  // namespace vipro::app

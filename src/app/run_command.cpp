@@ -218,8 +218,10 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
                 s.leader->first_within ? ("at step " + std::to_string(*s.leader->first_within)).c_str() : "never",
                 s.leader->final_mean_error, s.leader->max_error);
   for (const metrics::Check& c : checks)
-    std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(),
-                c.skipped ? "skipped" : c.pass ? "pass" : "FAIL");
+    if (c.checked)
+      std::printf("  expect      %-28s %-26s %s\n", c.expected.c_str(), c.actual.c_str(), c.pass ? "pass" : "FAIL");
+    else  // neither pass nor FAIL: its actual, "not checked (physics off)", says it once
+      std::printf("  expect      %-28s %s\n", c.expected.c_str(), c.actual.c_str());
 }
 
 // everything a run may leave in its output folder (each figure in each format); a folder that

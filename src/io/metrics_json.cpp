@@ -315,9 +315,9 @@ const std::vector<Row>& rows() {
      [](const Run& r) -> json { return r.checks[r.item].expected; }},
     {{"expectations[].actual", T::text, "", "what the run did (\"first-hit 800\")", ""},
      [](const Run& r) -> json { return r.checks[r.item].actual; }},
-    {{"expectations[].pass", T::boolean, "", "it held (a skipped check passes)", ""},
+    {{"expectations[].pass", T::boolean, "", "it was checked and held (false for physical expectations in a run without robots: actual \"not checked (physics off)\")", ""},
      [](const Run& r) -> json { return r.checks[r.item].pass; }},
-    {{"expectations_met", T::boolean, "", "every check held", ""}, [](const Run& r) -> json {
+    {{"expectations_met", T::boolean, "", "every check was checked and held", ""}, [](const Run& r) -> json {
        bool pass = true;
        for (const metrics::Check& c : r.checks) pass = pass && c.pass;
        return pass; }},

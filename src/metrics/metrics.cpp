@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 namespace vipro::metrics {
 
@@ -45,6 +47,21 @@ std::string number(double v) {
 }
 
 std::string yes_no(bool b) { return b ? "true" : "false"; }
+
+// the physical [expect] keys a scene gives, "all_arrived, max_robot_contacts": what a run without
+// robots could not check
+std::string physical_keys(const ExpectDef& e) {
+  const std::pair<const char*, bool> keys[] = {
+      {"physical_converged", e.physical_converged.has_value()}, {"physical_within", e.physical_within.has_value()},
+      {"physical_settled", e.physical_settled.has_value()},     {"max_collisions", e.max_collisions.has_value()},
+      {"tracking_max_below", e.tracking_max_below.has_value()}, {"physical_verdict", e.physical_verdict.has_value()},
+      {"max_robot_contacts", e.max_robot_contacts.has_value()}, {"max_wall_contacts", e.max_wall_contacts.has_value()},
+      {"all_arrived", e.all_arrived.has_value()},               {"min_clearance_above", e.min_clearance_above.has_value()}};
+  std::string out;
+  for (const auto& [key, given] : keys)
+    if (given) out += (out.empty() ? "" : ", ") + std::string(key);
+  return out;
+}
 
 }  // namespace
 
@@ -91,7 +108,7 @@ std::vector<Check> evaluate(const ExpectDef& e, const Summary& s) {
                    !s.diverged && worst <= e.consensus_tolerance});
   }
   if (e.needs_physics() && !s.physics) {
-    out.push_back({"physics", "physical expectations", "skipped: the robots did not run", true, true});
+    out.push_back({"physics", physical_keys(e), "not checked (physics off)", false, false});
   } else if (e.needs_physics()) {
     const PhysicalSummary* p = &*s.physics;
     const std::string none = "no physics in this run";
@@ -181,8 +198,12 @@ Judgement judge(const ExpectDef& expect, const Summary& summary) {
   const bool expected = expect.verdict == summary.verdict ||
                         (summary.verdict == Verdict::diverged && expect.diverged.value_or(false));
   j.failed_unexpectedly = is_failure(summary.verdict) && !expected;
-  j.pass = !j.failed_unexpectedly;
-  for (const Check& c : j.checks) j.pass = j.pass && c.pass;
+  j.failed = j.failed_unexpectedly;
+  for (const Check& c : j.checks) {
+    j.unchecked = j.unchecked || !c.checked;
+    j.failed = j.failed || (c.checked && !c.pass);
+  }
+  j.pass = !j.failed && !j.unchecked;
   return j;
 }
 

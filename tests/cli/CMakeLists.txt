@@ -184,6 +184,13 @@ vipro_cli("render.figure_formats chooses the figures' formats" ARGS run ${PROJEC
   EXPECT_FILES "${cli_work}/pdf-figures/states.pdf|${cli_work}/pdf-figures/xy.pdf|${cli_work}/pdf-figures/paths.pdf|${cli_work}/pdf-figures/tracking.pdf")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
+# physical expectations with the physics off: said once, "not checked", and no pass (exit 1)
+vipro_cli("physical expectations without robots are not checked and do not pass" ARGS run
+  ${good}/physics-off-expectations.toml --out ${cli_work}/physics-off EXIT 1 CLEAN ${cli_work}/physics-off
+  STDOUT "final δ 0.0[0-9]+ +pass.  expect      max_robot_contacts, all_arrived +not checked \\(physics off\\).  wrote")
+vipro_cli("check counts a scene it could not check apart" ARGS check ${good}/physics-off-expectations.toml EXIT 1
+  STDOUT "not checked.1 scenes: 0 passed, 0 failed, 1 not checked"
+  STDERR "physics-off-expectations.toml: max_robot_contacts, all_arrived not checked \\(physics off\\)")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
   --out ${cli_work}/grows EXIT 1 CLEAN ${cli_work}/grows STDOUT "verdict     unstable"
   STDERR "the run is unstable \\(δ's envelope changes by a factor 1.1 per step")

@@ -270,8 +270,9 @@ struct Check {
   std::string key;       // "within"
   std::string expected;  // "first-hit <= 900"
   std::string actual;    // "first-hit 800"
-  bool pass = false;     // true for a skipped check too
-  bool skipped = false;  // a physical expectation in a run without robots
+  bool pass = false;     // it was checked and held
+  bool checked = true;   // false: it could not be checked (physical expectations in a run without
+                         // robots); such a check does not pass, and so neither does its run
 };
 
 std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);
@@ -279,11 +280,14 @@ std::vector<Check> evaluate(const ExpectDef& expect, const Summary& summary);
 // A run judged against its scene's expectations: the one pass/fail that vipro run, check and sweep
 // all report. It passes when every check holds and its verdict is not a failure (unstable,
 // diverged), unless the scene expects that verdict (`[expect] verdict = "unstable"`; a divergence
-// also by `[expect] diverged = true`).
+// also by `[expect] diverged = true`). A check that could not be checked is no pass: the run
+// does not pass then, though nothing failed (`unchecked`).
 struct Judgement {
   std::vector<Check> checks;
   bool failed_unexpectedly = false;  // unstable or diverged, and not expected
-  bool pass = true;
+  bool unchecked = false;            // some expectation could not be checked (physics off)
+  bool failed = false;               // a check that ran did not hold, or failed_unexpectedly
+  bool pass = true;                  // every expectation checked, and none failed
 };
 Judgement judge(const ExpectDef& expect, const Summary& summary);
 
