@@ -125,7 +125,9 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   std::vector<std::string> sets = o.overrides;
   sets.emplace_back("physics.enabled=false");
   sets.emplace_back("render.enabled=false");
-  scene::Model m = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+  // it writes none of a run's files: output_limit_gib is not asked (scene::Purpose)
+  constexpr scene::Purpose analysis = scene::Purpose::analysis;
+  scene::Model m = o.scene.empty() ? scene::load_default(sets, analysis) : scene::load_file(o.scene, sets, analysis);
   for (std::size_t i = 0; i < o.maps.size(); ++i) maps.push_back(parse_map(o.maps[i], static_cast<int>(i) + 1));
   if (!maps.empty() && (maps.size() != 2 || maps[0].key == maps[1].key))
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");

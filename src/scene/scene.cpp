@@ -121,7 +121,7 @@ std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
 }
 
 Model build(const toml::table& root, const std::string& file, std::string default_name,
-            const std::vector<std::string>& override_args) {
+            const std::vector<std::string>& override_args, Purpose purpose) {
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
@@ -191,7 +191,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   top.finish();
   for (Section* s : {&net, &init, &gain, &proto, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
-  check_outputs(top, steps, network, def, output, physics, render, output_limit);
+  if (purpose == Purpose::run) check_outputs(top, steps, network, def, output, physics, render, output_limit);
   std::vector<std::string> warnings = warnings_for(def);
   for (std::string& w : trigger_warnings(def)) warnings.push_back(std::move(w));
   if (physics.enabled) {
@@ -294,7 +294,7 @@ std::string default_name(const std::string& source_name) {
 }  // namespace
 
 Model load_string(std::string_view text, const std::string& source_name,
-                  const std::vector<std::string>& overrides) {
+                  const std::vector<std::string>& overrides, Purpose purpose) {
   if (const auto problem = detail::check_text_limits(text))
     throw InputError(source_name, problem->line, problem->column, problem->message);
   toml::table root;
@@ -305,19 +305,19 @@ Model load_string(std::string_view text, const std::string& source_name,
                      static_cast<std::int64_t>(e.source().begin.column),
                      "not valid TOML: " + std::string(e.description()));
   }
-  Model model = build(root, source_name, default_name(source_name), overrides);
+  Model model = build(root, source_name, default_name(source_name), overrides, purpose);
   stop::throw_if_requested();  // a signal while loading ends the command before it writes anything
   return model;
 }
 
 std::string read_scene_text(const fs::path& path) { return read_text(path); }
 
-Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
-  return load_string(read_text(path), path.string(), overrides);
+Model load_file(const fs::path& path, const std::vector<std::string>& overrides, Purpose purpose) {
+  return load_string(read_text(path), path.string(), overrides, purpose);
 }
 
-Model load_default(const std::vector<std::string>& overrides) {
-  Model model = build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+Model load_default(const std::vector<std::string>& overrides, Purpose purpose) {
+  Model model = build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides, purpose);
   stop::throw_if_requested();
   return model;
 }

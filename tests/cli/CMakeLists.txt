@@ -260,6 +260,13 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
   EXIT 0 STDOUT "λ₂ = 1, λ_max = 4.*constant    a = 0.12: ρ = 0.88 ")
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
+# output_limit_gib bounds a run's files; analyze writes none of them, so it is no reason to refuse
+# (the same scene is refused by run: "too many messages" above)
+vipro_cli("analyze does not ask output_limit_gib, which bounds a run's files" ARGS analyze --set gain.mode=constant
+  --set network.delay=0 --set output_limit_gib=0.000001 EXIT 0 STDOUT "measured    first-hit 58, settled 58")
+vipro_cli("run refuses the scene analyze takes, for its states.csv" ARGS run --set gain.mode=constant
+  --set network.delay=0 --set output_limit_gib=0.000001 --out ${cli_work}/limit-run EXIT 2
+  STDERR "above output_limit_gib = 1e-06" ABSENT ${cli_work}/limit-run)
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
 vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"

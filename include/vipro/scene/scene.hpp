@@ -55,12 +55,18 @@ struct Model {
   std::vector<std::string> keys_read;
 };
 
+// What a scene is loaded for. A run writes states.csv and the rest, and output_limit_gib bounds
+// them; `vipro analyze` writes none of a run's files (only its stability map), so that limit is no
+// reason to refuse a scene it analyses. Every other check is the same for both.
+enum class Purpose { run, analysis };
+
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
-Model load_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+Model load_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {},
+                Purpose purpose = Purpose::run);
 Model load_string(std::string_view toml_text, const std::string& source_name,
-                  const std::vector<std::string>& overrides = {});
+                  const std::vector<std::string>& overrides = {}, Purpose purpose = Purpose::run);
 // The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
-Model load_default(const std::vector<std::string>& overrides = {});
+Model load_default(const std::vector<std::string>& overrides = {}, Purpose purpose = Purpose::run);
 
 // The same scene with another seed: x(0) and the sensing noise redrawn, everything else shared.
 // nullopt when the seed also draws the graph (topology = "random" without graph_seed) or the
