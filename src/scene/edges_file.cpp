@@ -9,12 +9,12 @@
 #include <cctype>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string_view>
 #include <map>
 #include <system_error>
 #include <utility>
 
+#include "vipro/core/stop.hpp"
 #include "vipro/scene/error.hpp"
 #include "vipro/scene/scene.hpp"
 
@@ -24,6 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr std::uintmax_t max_edges_file_bytes = 1u << 30;  // 1 GiB: ~40 million links, beyond any graph
+// lines (and links) between two asks of the stop check: a file of 4 million lines (58 MiB) takes
+// seconds to read and check, and Ctrl-C must stop it there, not at its end (vipro.load from Python)
+constexpr std::int64_t stop_every = 65536;
+constexpr std::streamsize read_chunk = 8 << 20;  // bytes read between two asks
 
 std::string read_whole(const fs::path& file) {
   const std::string name = file.string();
@@ -34,10 +38,16 @@ std::string read_whole(const fs::path& file) {
   if (fs::file_size(file, ec) > max_edges_file_bytes)
     throw InputError(name, 0, 0, "network.edges_file: larger than 1 GiB");
   std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw InputError(name, 0, 0, std::string("network.edges_file: cannot read it: ") + std::strerror(errno));
-  return text.str();
+  std::string text;
+  while (in) {
+    stop::throw_if_requested();
+    const std::size_t had = text.size();
+    text.resize(had + static_cast<std::size_t>(read_chunk));
+    in.read(text.data() + had, read_chunk);
+    text.resize(had + static_cast<std::size_t>(in.gcount()));
+  }
+  if (!in.eof()) throw InputError(name, 0, 0, std::string("network.edges_file: cannot read it: ") + std::strerror(errno));
+  return text;
 }
 
 // one line's fields and the 1-based column each starts at
@@ -108,7 +118,7 @@ EdgesFile read_edges_file(const fs::path& file) {
     if (end == std::string::npos) end = text.size();
     std::string_view line(text.data() + pos, end - pos);
     pos = end + 1;
-    ++line_no;
+    if (++line_no % stop_every == 0) stop::throw_if_requested();
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // a CSV saved with CRLF
     if (line.empty()) continue;
     const Fields f = split(line);
@@ -163,6 +173,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   out.agents = static_cast<std::int32_t>(agents.value_or(ef.top_index + 1));
   std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> seen;  // (from, to) -> its edge
   for (std::size_t e = 0; e < ef.edges.size(); ++e) {
+    if (static_cast<std::int64_t>(e) % stop_every == stop_every - 1) stop::throw_if_requested();
     const core::Edge& l = ef.edges[e];
     if (std::max(l.from, l.to) >= out.agents)
       r.fail(ef.lines[e], ef.columns[e], "agent " + std::to_string(std::max(l.from, l.to)) + " is not among the " +
@@ -172,6 +183,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   }
   if (!directed)
     for (std::size_t e = 0; e < ef.edges.size(); ++e) {
+      if (static_cast<std::int64_t>(e) % stop_every == stop_every - 1) stop::throw_if_requested();
       const core::Edge& l = ef.edges[e];
       const auto back = seen.find({l.to, l.from});
       if (back == seen.end() || ef.edges[back->second].weight != l.weight)  // delays may differ by direction

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "edges_file.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/scene/scene.hpp"
 #include "xml_scanner.hpp"
 
@@ -23,6 +24,9 @@ namespace {
 // GraphML nests five deep (graphml, graph, edge, data, yEd's drawing inside it): a file of a billion
 // opening tags would otherwise keep a billion open elements
 constexpr std::size_t max_depth = 256;
+// tags (and edges) between two asks of the stop check: a graph of a million links is seconds of
+// reading, and Ctrl-C must stop it there (vipro.load from Python)
+constexpr std::size_t stop_every = 65536;
 
 enum class Field { weight, delay, other };
 
@@ -79,7 +83,8 @@ class GraphmlReader {
   EdgesFile read() {
     XmlTag tag;
     std::string text;
-    while (xml_.next(tag, text)) {
+    for (std::size_t tags = 1; xml_.next(tag, text); ++tags) {
+      if (tags % stop_every == 0) stop::throw_if_requested();
       if (tag.closing) close(tag, text);
       else open(tag);
     }
@@ -223,7 +228,9 @@ class GraphmlReader {
     if (!all_indices) out.top_index = static_cast<std::int32_t>(nodes_.size()) - 1;
     const std::optional<std::string> weight_default = fallback(Field::weight), delay_default = fallback(Field::delay);
     LineCounter where(text_);
-    for (const RawEdge& e : edges_) {
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+      if (k % stop_every == stop_every - 1) stop::throw_if_requested();
+      const RawEdge& e = edges_[k];
       const std::int32_t from = agent(e, e.source, all_indices), to = agent(e, e.target, all_indices);
       if (from == to) xml_.fail(e.at, "the node '" + e.source.substr(0, 40) + "' cannot be its own neighbour");
       const double w = weight_of(e, weight_default);

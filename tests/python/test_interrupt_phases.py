@@ -73,6 +73,28 @@ def test_ctrl_c_while_a_random_graph_is_redrawn(moment):
         timer.cancel()
 
 
+@pytest.fixture(scope="module")
+def large_edges_file(tmp_path_factory):
+    """a CSV of 10^6 links (14 MB, generated, not committed) whose last line is bad: seconds of
+    reading, then SceneError, unless stopped"""
+    path = tmp_path_factory.mktemp("edges") / "ring.csv"
+    n = 500_000
+    lines = [f"{i},{(i + 1) % n}\n{(i + 1) % n},{i}\n" for i in range(n)]
+    path.write_text("from,to\n" + "".join(lines) + "0,x\n")
+    return path
+
+
+@pytest.mark.parametrize("moment", [0.05, 0.3])
+def test_ctrl_c_while_a_large_edges_file_is_read(large_edges_file, moment):
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro.load(network={"topology": "custom", "edges_file": str(large_edges_file)}, physics={"enabled": False},
+                       output={"states": False})
+    finally:
+        timer.cancel()
+
+
 @pytest.mark.parametrize("moment", [0.1, 0.4])
 def test_ctrl_c_while_analyze_measures_the_run(tmp_path, moment):
     # 3·10^8 steps of the ring: half a minute of measured run, then a report, unless stopped
