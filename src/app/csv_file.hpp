@@ -29,6 +29,7 @@ class CsvFile {
   // the next non-empty row (false at the end); InputError for a row of another width
   bool next();
   const std::vector<std::string>& fields() const { return fields_; }
+  std::int64_t line() const { return line_; }  // the current row's line in the file
   // field c as a number; NaN for an empty field; InputError for anything else
   double number(std::size_t c) const;
 

@@ -25,8 +25,11 @@ namespace {
 
 Table read_table(const fs::path& file) {
   CsvFile csv(file);
-  Table t{csv.file(), csv.header(), {}};
-  while (csv.next()) t.rows.push_back(csv.fields());
+  Table t{csv.file(), csv.header(), {}, {}};
+  while (csv.next()) {
+    t.rows.push_back(csv.fields());
+    t.lines.push_back(csv.line());
+  }
   if (t.rows.empty()) throw InputError(t.file, 2, 1, "no rows under the header");
   return t;
 }

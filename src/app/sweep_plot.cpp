@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <optional>
 
 #include "sweep/record.hpp"
 #include "sweep/summary.hpp"
 #include "vipro/scene/error.hpp"
+#include "vipro/scene/printable.hpp"
 
 namespace vipro::app {
 
@@ -23,6 +25,22 @@ double value_of(const std::string& field) {
   char* end = nullptr;
   const double v = std::strtod(field.c_str(), &end);
   return end && *end == '\0' ? v : NAN;
+}
+
+// A control byte (what vipro/scene/printable.hpp escapes: C0 but the tab, DEL, C1) in a plotted
+// field: vipro writes none there, and such a field would become a word, drawn raw into a legend or
+// an axis (an SVG may not hold it at all). Refused at its line and column, the field quoted
+// escaped, as the CSV reader refuses "2\0junk" as a number (csv_file.cpp).
+void refuse_control_bytes(const Table& t, std::initializer_list<std::size_t> columns) {
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    for (std::size_t c : columns) {
+      const std::string& f = t.rows[r][c];
+      const std::string shown = printable(f);
+      if (shown.size() == f.size()) continue;  // printable only ever adds, to escape
+      throw InputError(t.file, r < t.lines.size() ? t.lines[r] : 0, static_cast<std::int64_t>(c) + 1,
+                       "'" + t.header[c] + "': the field '" + shown.substr(0, 80) +
+                           "' holds a control byte (no CSV vipro writes has one there)");
+    }
 }
 
 bool numeric(const Table& t, std::size_t column) {
@@ -104,6 +122,7 @@ figure::SweepPlot sweep_plot(const Table& t, const PlotOptions& o) {
   const std::size_t lo_c = from_summary ? t.column(o.y + "_p10", "--y") : yc, hi_c = from_summary ? t.column(o.y + "_p90", "--y") : yc;
   const bool grouped = !o.group.empty();
   const std::size_t gc = grouped ? t.column(o.group, "--group") : 0;
+  refuse_control_bytes(t, {xc, yc, lo_c, hi_c, gc});
   const bool words = !numeric(t, yc);             // verdict, physical_verdict: a fraction per word
   const bool fraction = !words && !from_summary && boolean(t, yc);  // true/false: the fraction true
   if (words && o.log_y) throw InputError("--log-y", 0, 0, "'" + o.y + "' holds words: it is plotted as fractions, on a linear axis");

@@ -18,6 +18,7 @@ struct Table {
   std::string file;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::vector<std::int64_t> lines;  // each row's line in the file, for errors
   // the column's position; InputError at `option` naming the columns there are
   std::size_t column(const std::string& name, const char* option) const;
 };

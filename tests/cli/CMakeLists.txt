@@ -233,6 +233,14 @@ vipro_cli("plot names the columns a sweep has" ARGS plot ${PROJECT_SOURCE_DIR}/t
   --x network.dealy --y convergence_step --out ${cli_work}/sweep-plot-bad/x EXIT 2
   STDERR "--x: 'network.dealy' is not a column of .*sweep.csv \\(its columns: run, network.delay, gain.mode, seed, "
   ABSENT ${cli_work}/sweep-plot-bad)
+# a control byte in a plotted field (ESC, NUL) is refused at its line and column, quoted escaped as
+# every message quotes a file (no [ in a regex here, as above)
+vipro_cli("plot refuses an escape byte in a plotted field" ARGS plot ${bad}/sweep-control.csv --x network.delay
+  --y convergence_step --out ${cli_work}/sweep-control/x EXIT 2 ABSENT ${cli_work}/sweep-control
+  STDERR "sweep-control.csv:3:6: 'convergence_step': the field '58.x1b.31m' holds a control byte")
+vipro_cli("plot refuses a NUL in a field of words" ARGS plot ${bad}/sweep-nul.csv --x network.delay
+  --y verdict --out ${cli_work}/sweep-nul/x EXIT 2 ABSENT ${cli_work}/sweep-nul
+  STDERR "sweep-nul.csv:5:15: 'verdict': the field 'settled.x00x' holds a control byte")
 vipro_cli("plot of a sweep needs --y" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.csv --x network.delay
   --out ${cli_work}/sweep-plot-noy/x EXIT 2 STDERR "--y: plotting a sweep needs --y COLUMN" ABSENT ${cli_work}/sweep-plot-noy)
 vipro_cli("plot refuses a folder that is no run" ARGS plot ${PROJECT_SOURCE_DIR}/scenes --out ${cli_work}/plot-no-run
