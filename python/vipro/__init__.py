@@ -217,15 +217,18 @@ class Result:
         return self.metrics["verdict"]
 
     def to_networkx(self) -> Any:
-        """The run's graph as a networkx DiGraph: agents 0..N-1, an edge per link j -> i (an
-        undirected graph's both directions, as the run has them) with its `weight` and `delay` (the
-        base delay, jitter on top) and, when the run was traced, `messages` (sent on it) and `lost`.
-        Needs networkx (imported here, not by `import vipro`)."""
+        """The run's graph in networkx: agents 0..N-1, each link j -> i with its `weight` and `delay`
+        (the base delay, jitter on top) and, when the run was traced, `messages` (sent on it) and
+        `lost`. An undirected network (every link has its reverse of the same weight and delay) is a
+        networkx Graph, an edge per pair whose `messages` and `lost` count both directions; any other
+        is a DiGraph, an edge per link. Needs networkx (imported here, not by `import vipro`)."""
         import networkx as nx
-        g = nx.DiGraph(name=self.scene.name)
+        links = {(f, t): (w, d) for f, t, w, d in zip(self.graph["from"].tolist(), self.graph["to"].tolist(),
+                                                    self.graph["weight"].tolist(), self.graph["delay"].tolist())}
+        undirected = all(links.get((t, f)) == wd for (f, t), wd in links.items())
+        g = (nx.Graph if undirected else nx.DiGraph)(name=self.scene.name)
         g.add_nodes_from(range(self.scene.agents))
-        for f, t, w, d in zip(self.graph["from"].tolist(), self.graph["to"].tolist(),
-                              self.graph["weight"].tolist(), self.graph["delay"].tolist()):
+        for (f, t), (w, d) in links.items():
             g.add_edge(f, t, weight=w, delay=d)
         if self.messages is not None:
             for u, v in g.edges:

@@ -36,11 +36,31 @@ def test_a_networkx_graph_is_the_run_s_graph_and_its_first_step_is_the_laplacian
     a = nx.to_numpy_array(g, nodelist=range(7), weight="weight").T
     lap = np.diag(a.sum(axis=1)) - a
     assert np.allclose(r.states[1], x0 - 0.05 * lap @ x0, rtol=0, atol=1e-14)
-    back = r.to_networkx()
-    want = g if directed else g.to_directed()
-    assert isinstance(back, nx.DiGraph) and sorted(back.nodes) == list(range(7))
-    assert set(back.edges) == set(want.edges)
-    assert all(back.edges[e]["weight"] == want.edges[e]["weight"] for e in want.edges)
+    back = r.to_networkx()  # the kind of graph it was given: an undirected one is a Graph again
+    assert type(back) is (nx.DiGraph if directed else nx.Graph) and sorted(back.nodes) == list(range(7))
+    assert back.number_of_edges() == g.number_of_edges()
+    assert np.array_equal(nx.to_numpy_array(back, nodelist=range(7), weight="weight"),
+                          nx.to_numpy_array(g, nodelist=range(7), weight="weight"))
+    assert all(back.edges[e]["weight"] == g.edges[e]["weight"] for e in g.edges)
+
+
+def test_delays_that_differ_by_direction_keep_a_digraph_and_a_traced_graph_counts_both_directions():
+    # delays drawn per link: the ring's two directions differ somewhere, so each link is its own edge
+    drawn = vipro.run(vipro.load(network={"agents": 6, "delay_min": 1, "delay_max": 5}, **COMMON)).to_networkx()
+    assert type(drawn) is nx.DiGraph and drawn.number_of_edges() == 12
+    assert any(drawn.edges[u, v]["delay"] != drawn.edges[v, u]["delay"] for u, v in drawn.edges)
+    # a directed scene whose links are not symmetric
+    one_way = vipro.run(vipro.load(graph=nx.DiGraph(nx.cycle_graph(5, create_using=nx.DiGraph)), **COMMON))
+    assert type(one_way.to_networkx()) is nx.DiGraph
+    # an undirected edge's messages are those of both of its links
+    r = vipro.run(vipro.load(graph=nx.cycle_graph(4), network={"delay": 1, "loss": 0.3}, **COMMON), trace=True)
+    g = r.to_networkx()
+    assert type(g) is nx.Graph and g.number_of_edges() == 4
+    m = r.messages
+    for u, v in g.edges:
+        both = ((m["from"] == u) & (m["to"] == v)) | ((m["from"] == v) & (m["to"] == u))
+        assert g.edges[u, v]["messages"] == int(both.sum()) > 0
+        assert g.edges[u, v]["lost"] == int((both & (m["arrival"] < 0)).sum())
 
 
 def test_nodes_are_mapped_in_sorted_order_and_delays_come_from_the_delay_attribute():
