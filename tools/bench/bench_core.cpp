@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "private_dir.hpp"
 #include "vipro/analysis/spectrum.hpp"
 #include "../../src/core/exchange/window_dispatch.hpp"
 #include "vipro/core/connectivity.hpp"
@@ -120,14 +121,12 @@ void BM_PaperRun(benchmark::State& st) {
 
 void BM_PaperRunWithStatesCsv(benchmark::State& st) {
   const scene::Model m = scene::load_default({"physics.enabled=false", "render.enabled=false"});
-  const auto dir = std::filesystem::temp_directory_path() / "vipro_bench";
-  std::filesystem::create_directories(dir);
+  const bench::PrivateDir dir("vipro_bench");  // its own: two benchmark runs at once do not meet
   for (auto _ : st) {
     io::StatesWriter w(dir / "states.csv", m);
     sim::StepObserver* obs[] = {&w};
     benchmark::DoNotOptimize(sim::run(m, obs).convergence_step);
   }
-  std::filesystem::remove_all(dir);
 }
 
 // The paper's eight runs over 1000 seeds (8000 runs of 2000 steps, no robots, no frames) on two

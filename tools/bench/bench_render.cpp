@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "private_dir.hpp"
 #include "vipro/render/compose.hpp"
 #include "vipro/render/encode.hpp"
 #include "vipro/sim/frames.hpp"
@@ -76,16 +77,15 @@ void BM_EncodePng(benchmark::State& st) {
   g.canvas.draw(g.list, 1280, 720, {1, 1, 1});
   render::Image img{1280, 720, {}};
   g.canvas.read_rgb(img.rgb);
-  const fs::path dir = fs::temp_directory_path() / "vipro_bench_png";
-  fs::create_directories(dir);
+  const bench::PrivateDir dir("vipro_bench_png");  // its own: two benchmark runs at once do not meet
   for (auto _ : st) render::write_png(dir / "frame.png", img);
-  fs::remove_all(dir);
 }
 
 void BM_EndToEnd(benchmark::State& st) {
   const int mode = static_cast<int>(st.range(0));
   const scene::Model& m = model();
-  const fs::path dir = fs::temp_directory_path() / "vipro_bench_e2e";
+  const bench::PrivateDir top("vipro_bench_e2e");
+  const fs::path dir = top / "e2e";
   Gl g;
   std::int64_t frames = 0;
   for (auto _ : st) {
@@ -106,7 +106,6 @@ void BM_EndToEnd(benchmark::State& st) {
     if (!r.error.empty()) st.SkipWithError(r.error.c_str());
     frames += source.frames();
   }
-  fs::remove_all(dir);
   st.SetItemsProcessed(frames);
   st.SetLabel(mode == 0 ? "PNG frames" : mode == 1 ? "MP4 (libx264 veryfast)" : "PNG and MP4");
 }

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "private_dir.hpp"
 #include "run_process.hpp"
 #include "vipro/scene/scene.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -62,8 +63,7 @@ double thread_seconds() {
 void BM_SwarmProcess(benchmark::State& st) {
   const std::int64_t agents = st.range(0);
   const bool moving = st.range(1) != 0;
-  const auto dir = std::filesystem::temp_directory_path() / "vipro_bench_swarm";
-  std::filesystem::create_directories(dir);
+  const bench::PrivateDir dir("vipro_bench_swarm");  // its own: two benchmark runs at once do not meet
   const auto scene = dir / "swarm.toml";
   std::ofstream(scene) << swarm_scene(agents, process_steps, moving);
   double cpu_s = 0.0;
@@ -72,7 +72,6 @@ void BM_SwarmProcess(benchmark::State& st) {
       st.SkipWithError("vipro run failed");
       break;
     }
-  std::filesystem::remove_all(dir);
   st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
   st.SetItemsProcessed(st.iterations() * agents * process_steps);  // agent-steps
   st.SetLabel(moving ? "moving" : "static");
@@ -122,7 +121,8 @@ void BM_SwarmSteps(benchmark::State& st) {
 
 // the ring of 10⁶, d = 70, one step: what starting a run costs
 void BM_StartUpProcess(benchmark::State& st) {
-  const auto out = std::filesystem::temp_directory_path() / "vipro_bench_start_up";
+  const bench::PrivateDir dir("vipro_bench_start_up");
+  const auto out = dir / "out";
   double cpu_s = 0.0;
   for (auto _ : st)
     if (!run_vipro({"run", "--quiet", "--no-render", "--set", "network.agents=1000000", "--set", "network.delay=70", "--set",
@@ -132,7 +132,6 @@ void BM_StartUpProcess(benchmark::State& st) {
       st.SkipWithError("vipro run failed");
       break;
     }
-  std::filesystem::remove_all(out);
   st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
 }
 

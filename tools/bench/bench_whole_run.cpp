@@ -17,17 +17,20 @@
 #include <string>
 #include <vector>
 
+#include "private_dir.hpp"
 #include "run_process.hpp"
 #include "vipro/core/rng.hpp"
 
 namespace {
 
+using vipro::bench::PrivateDir;
 using vipro::bench::run_vipro;
 
 constexpr std::size_t agents = 1'000'000, delay = 70, steps = 1000;
 
 void BM_WholeRunProcess(benchmark::State& st) {
-  const std::string out = (std::filesystem::temp_directory_path() / "vipro_bench_whole_run").string();
+  const PrivateDir dir("vipro_bench_whole_run");  // its own: two benchmark runs at once do not meet
+  const std::string out = (dir / "out").string();
   double cpu_s = 0.0;
   for (auto _ : st)
     if (!run_vipro({"run", "--quiet", "--no-render", "--set", "network.agents=" + std::to_string(agents), "--set",
@@ -38,7 +41,6 @@ void BM_WholeRunProcess(benchmark::State& st) {
       st.SkipWithError("vipro run failed");
       break;
     }
-  std::filesystem::remove_all(out);
   st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(agents * steps));
 }
@@ -46,7 +48,8 @@ void BM_WholeRunProcess(benchmark::State& st) {
 // The paper sweep as a user runs it: `vipro sweep` of the d = 50 scene over 10 000 seeds (10 000
 // runs of 2000 steps on every core), the CSV and its summary written; start-up included.
 void BM_PaperSweepProcess(benchmark::State& st) {
-  const auto dir = std::filesystem::temp_directory_path() / "vipro_bench_paper_sweep";
+  const PrivateDir top("vipro_bench_paper_sweep");
+  const auto dir = top / "sweep";
   double cpu_s = 0.0;
   for (auto _ : st) {
     std::filesystem::remove_all(dir);  // each iteration a fresh sweep, not a finished one
@@ -57,7 +60,6 @@ void BM_PaperSweepProcess(benchmark::State& st) {
       break;
     }
   }
-  std::filesystem::remove_all(dir);
   st.counters["cpu_s"] = benchmark::Counter(cpu_s, benchmark::Counter::kAvgIterations);
   st.SetItemsProcessed(st.iterations() * 10000);  // runs
 }
