@@ -15,7 +15,7 @@ double memory_bytes(const MemoryNeed& n) {
   const double history = static_cast<double>(core::History::bytes(agents, n.dimensions, n.history_depth, true));
   const double copies_of_x0 = 3.0 * n.agents * n.dimensions * 8.0;
   const double per_link = n.link_window > 0.0 ? n.link_window / 10.0 + 2.0 : 0.0;  // calendar and counters
-  return history + copies_of_x0 + n.links * (1.0 + per_link) * 40.0;
+  return history + copies_of_x0 + n.links * (1.0 + per_link) * 40.0 + n.reader_bytes;
 }
 
 OutputEstimate output_bytes(const OutputNeed& n) {

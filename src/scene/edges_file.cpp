@@ -101,11 +101,11 @@ class Reader {
 
 }  // namespace
 
-EdgesFile read_edges_file(const fs::path& file) {
+EdgesFile read_edges_file(const fs::path& file, const ReaderBudget& budget) {
   const std::string text = read_whole(file);
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (extension == ".graphml") return read_graphml_file(file, text);
+  if (extension == ".graphml") return read_graphml_file(file, text, budget);
   const Reader r(file.string());
   EdgesFile out;
   bool has_weight = false, has_delay = false;
@@ -159,7 +159,7 @@ EdgesFile read_edges_file(const fs::path& file) {
 
 void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents,
                       std::optional<bool> directed_given,
-                      const std::function<void(double, double, std::int32_t)>& guard) {
+                      const std::function<void(double, double, std::int32_t, double)>& guard) {
   // relative to the scene file, as physics.map.image is
   fs::path file(net.text("edges_file", ""));
   if (file.is_relative() && net.origin_file() != "<default>" && !net.origin_file().starts_with("<"))
@@ -167,7 +167,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   std::error_code ec;
   if (!fs::exists(file, ec))  // said at the scene's key: the path is the scene's mistake
     net.fail("edges_file", "network.edges_file: no such file: " + file.string());
-  const EdgesFile ef = read_edges_file(file);
+  const EdgesFile ef = read_edges_file(file, [&](double bytes) { guard(0.0, 0.0, 0, bytes); });
   const bool directed = directed_given.value_or(ef.directed.value_or(false));
   const Reader r(file.string());
   out.agents = static_cast<std::int32_t>(agents.value_or(ef.top_index + 1));
@@ -191,7 +191,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
                                    " has no reverse of the same weight (set network.directed = true for a "
                                    "directed graph)");
     }
-  guard(out.agents, static_cast<double>(ef.edges.size()), out.delay);
+  guard(out.agents, static_cast<double>(ef.edges.size()), out.delay, ef.reader_bytes);
   try {
     // the file's order, not sorted: a run's graph.csv gives back the rows (and so the draws) of its run
     out.graph = core::Graph::from_links(out.agents, ef.edges, directed, core::Topology::custom);
@@ -211,7 +211,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   }
   if (std::all_of(delays.begin(), delays.end(), [&](std::int32_t d) { return d == delays.front(); })) {
     out.delay = delays.front();  // the uniform delay a run of one delay writes: the same run again
-    guard(out.agents, static_cast<double>(ef.edges.size()), out.delay);
+    guard(out.agents, static_cast<double>(ef.edges.size()), out.delay, ef.reader_bytes);
   } else {
     out.file_link_delays = std::move(delays);
   }

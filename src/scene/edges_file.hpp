@@ -20,20 +20,25 @@ struct EdgesFile {
   std::vector<std::int32_t> delays;   // one per edge when the file has a delay column, else empty
   std::int32_t top_index = 0;         // the largest agent index named
   std::optional<bool> directed;       // GraphML's edgedefault (a CSV does not say)
+  double reader_bytes = 0.0;          // GraphML: its node-id map, which lives until the graph is built
 };
+
+// asked as a reader's memory grows (bytes it holds): throws when that is past the memory budget
+using ReaderBudget = std::function<void(double)>;
 
 // the file's links in the file's order, a .graphml file's (graphml_file.cpp) or a CSV's; an
 // InputError at its line and column (file, header, values) when it is bad
-EdgesFile read_edges_file(const std::filesystem::path& file);
+EdgesFile read_edges_file(const std::filesystem::path& file, const ReaderBudget& budget = {});
 // a GraphML document's links: an undirected edge is its two links, one after the other
-EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text);
+EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text, const ReaderBudget& budget = {});
 
 // topology = "custom" with network.edges_file (relative to the scene file): the graph into out, and
 // the file's delays: one that every link shares becomes out.delay, different ones
-// out.file_link_delays (CSR order, for read_links). guard(agents, links, delay) checks the memory.
+// out.file_link_delays (CSR order, for read_links). guard(agents, links, delay, reader bytes) checks
+// the memory, with what the reader holds (a GraphML file's node ids) counted; asked while it reads too.
 // directed_given: network.directed when the scene gives it, else the file's (GraphML) or false
 void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents,
                       std::optional<bool> directed_given,
-                      const std::function<void(double, double, std::int32_t)>& guard);
+                      const std::function<void(double, double, std::int32_t, double)>& guard);
 
 }  // namespace vipro::scene::detail

@@ -78,7 +78,8 @@ class LineCounter {
 // the edges are checked once every node is known (links()): GraphML may name a node after its edge
 class GraphmlReader {
  public:
-  GraphmlReader(std::string_view text, const std::string& file) : text_(text), xml_(text, file, "network.edges_file") {}
+  GraphmlReader(std::string_view text, const std::string& file, const ReaderBudget& budget)
+      : text_(text), xml_(text, file, "network.edges_file"), budget_(budget) {}
 
   EdgesFile read() {
     XmlTag tag;
@@ -126,6 +127,8 @@ class GraphmlReader {
       if (nodes_.size() >= static_cast<std::size_t>(max_agents))
         xml_.fail(tag.at, "more than " + std::to_string(max_agents) + " nodes");
       nodes_.push_back(id);
+      node_bytes_ += id_bytes(id);
+      if (budget_ && nodes_.size() % stop_every == 0) budget_(node_bytes_);  // refused before it all is held
     } else if (n == "edge" && parent() == "graph") {
       open_edge(tag);
     } else if (n == "hyperedge") {
@@ -223,6 +226,7 @@ class GraphmlReader {
     for (const std::string& id : nodes_) all_indices = all_indices && index_of(id).has_value();
     EdgesFile out;
     out.directed = directed_;
+    out.reader_bytes = node_bytes_;
     for (const std::string& id : nodes_)
       out.top_index = std::max(out.top_index, static_cast<std::int32_t>(all_indices ? *index_of(id) : 0));
     if (!all_indices) out.top_index = static_cast<std::int32_t>(nodes_.size()) - 1;
@@ -259,15 +263,24 @@ class GraphmlReader {
   Key* current_key_ = nullptr;
   Field data_field_ = Field::other;
   bool has_delay_key_ = false;
+  // a node's id twice (the map's key, the list's entry), each a std::string and its heap beyond the
+  // short-string buffer, and the map's node: its three links, colour and value, and malloc's header
+  static double id_bytes(const std::string& id) {
+    const double heap = id.size() > 15 ? static_cast<double>(id.size() + 1 + 16) : 0.0;
+    return 2.0 * (static_cast<double>(sizeof(std::string)) + heap) + 48.0;
+  }
+
+  const ReaderBudget& budget_;
   std::map<std::string, std::size_t> node_;  // id -> its place in the file
+  double node_bytes_ = 0.0;                  // what node_ and nodes_ hold (id_bytes each)
   std::vector<std::string> nodes_;
   std::vector<RawEdge> edges_;
 };
 
 }  // namespace
 
-EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text) {
-  return GraphmlReader(text, file.string()).read();
+EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text, const ReaderBudget& budget) {
+  return GraphmlReader(text, file.string(), budget).read();
 }
 
 }  // namespace vipro::scene::detail

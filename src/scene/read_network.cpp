@@ -102,15 +102,16 @@ struct MemoryGuard {
   Section& net;
   double limit_gib;
   std::int32_t dimensions, delay;
-  void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1) const {
+  void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1,
+                  double reader_bytes = 0.0) const {
     const double need = gib(memory_bytes({.agents = agents, .dimensions = dimensions,
                                           .history_depth = depth < 0 ? delay : depth, .links = links,
-                                          .link_window = link_window}));
+                                          .link_window = link_window, .reader_bytes = reader_bytes}));
     if (need <= limit_gib) return;
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
-                  "dimensions doubles, and the graph), above memory_limit_gib = %.3g; raise "
+                  "dimensions doubles, the graph, and an edges file's node ids), above memory_limit_gib = %.3g; raise "
                   "memory_limit_gib or lower network.delay or network.agents",
                   need, limit_gib);
     net.fail(net.has("delay") ? "delay" : "agents", buf);
@@ -247,8 +248,8 @@ void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> ag
              "network.edges (a list of [from, to] or [from, to, weight]) or network.edges_file (a CSV or GraphML file)");
   if (file) {  // a GraphML file says whether it is directed; network.directed, when given, decides
     const std::optional<bool> given = net.has("directed") ? std::optional<bool>(directed) : std::nullopt;
-    read_custom_file(net, out, agents, given, [&](double n, double links, std::int32_t delay) {
-      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay}(n, links);
+    read_custom_file(net, out, agents, given, [&](double n, double links, std::int32_t delay, double reader_bytes) {
+      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay}(n, links, 0.0, -1, reader_bytes);
     });
     out.label = out.graph.directed() ? "custom (directed)" : "custom";
     return;
