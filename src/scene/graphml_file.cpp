@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "edges_file.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/scene/scene.hpp"
 #include "xml_scanner.hpp"
 
@@ -23,6 +24,9 @@ namespace {
 // GraphML nests five deep (graphml, graph, edge, data, yEd's drawing inside it): a file of a billion
 // opening tags would otherwise keep a billion open elements
 constexpr std::size_t max_depth = 256;
+// tags (and edges) between two asks of the stop check: a graph of a million links is seconds of
+// reading, and Ctrl-C must stop it there (vipro.load from Python)
+constexpr std::size_t stop_every = 65536;
 
 enum class Field { weight, delay, other };
 
@@ -74,12 +78,14 @@ class LineCounter {
 // the edges are checked once every node is known (links()): GraphML may name a node after its edge
 class GraphmlReader {
  public:
-  GraphmlReader(std::string_view text, const std::string& file) : text_(text), xml_(text, file, "network.edges_file") {}
+  GraphmlReader(std::string_view text, const std::string& file, const ReaderBudget& budget)
+      : text_(text), xml_(text, file, "network.edges_file"), budget_(budget) {}
 
   EdgesFile read() {
     XmlTag tag;
     std::string text;
-    while (xml_.next(tag, text)) {
+    for (std::size_t tags = 1; xml_.next(tag, text); ++tags) {
+      if (tags % stop_every == 0) stop::throw_if_requested();
       if (tag.closing) close(tag, text);
       else open(tag);
     }
@@ -121,6 +127,8 @@ class GraphmlReader {
       if (nodes_.size() >= static_cast<std::size_t>(max_agents))
         xml_.fail(tag.at, "more than " + std::to_string(max_agents) + " nodes");
       nodes_.push_back(id);
+      node_bytes_ += id_bytes(id);
+      if (budget_ && nodes_.size() % stop_every == 0) budget_(node_bytes_);  // refused before it all is held
     } else if (n == "edge" && parent() == "graph") {
       open_edge(tag);
     } else if (n == "hyperedge") {
@@ -218,12 +226,15 @@ class GraphmlReader {
     for (const std::string& id : nodes_) all_indices = all_indices && index_of(id).has_value();
     EdgesFile out;
     out.directed = directed_;
+    out.reader_bytes = node_bytes_;
     for (const std::string& id : nodes_)
       out.top_index = std::max(out.top_index, static_cast<std::int32_t>(all_indices ? *index_of(id) : 0));
     if (!all_indices) out.top_index = static_cast<std::int32_t>(nodes_.size()) - 1;
     const std::optional<std::string> weight_default = fallback(Field::weight), delay_default = fallback(Field::delay);
     LineCounter where(text_);
-    for (const RawEdge& e : edges_) {
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+      if (k % stop_every == stop_every - 1) stop::throw_if_requested();
+      const RawEdge& e = edges_[k];
       const std::int32_t from = agent(e, e.source, all_indices), to = agent(e, e.target, all_indices);
       if (from == to) xml_.fail(e.at, "the node '" + e.source.substr(0, 40) + "' cannot be its own neighbour");
       const double w = weight_of(e, weight_default);
@@ -252,15 +263,24 @@ class GraphmlReader {
   Key* current_key_ = nullptr;
   Field data_field_ = Field::other;
   bool has_delay_key_ = false;
+  // a node's id twice (the map's key, the list's entry), each a std::string and its heap beyond the
+  // short-string buffer, and the map's node: its three links, colour and value, and malloc's header
+  static double id_bytes(const std::string& id) {
+    const double heap = id.size() > 15 ? static_cast<double>(id.size() + 1 + 16) : 0.0;
+    return 2.0 * (static_cast<double>(sizeof(std::string)) + heap) + 48.0;
+  }
+
+  const ReaderBudget& budget_;
   std::map<std::string, std::size_t> node_;  // id -> its place in the file
+  double node_bytes_ = 0.0;                  // what node_ and nodes_ hold (id_bytes each)
   std::vector<std::string> nodes_;
   std::vector<RawEdge> edges_;
 };
 
 }  // namespace
 
-EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text) {
-  return GraphmlReader(text, file.string()).read();
+EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view text, const ReaderBudget& budget) {
+  return GraphmlReader(text, file.string(), budget).read();
 }
 
 }  // namespace vipro::scene::detail

@@ -184,6 +184,13 @@ vipro_cli("render.figure_formats chooses the figures' formats" ARGS run ${PROJEC
   EXPECT_FILES "${cli_work}/pdf-figures/states.pdf|${cli_work}/pdf-figures/xy.pdf|${cli_work}/pdf-figures/paths.pdf|${cli_work}/pdf-figures/tracking.pdf")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
+# physical expectations with the physics off: said once, "not checked", and no pass (exit 1)
+vipro_cli("physical expectations without robots are not checked and do not pass" ARGS run
+  ${good}/physics-off-expectations.toml --out ${cli_work}/physics-off EXIT 1 CLEAN ${cli_work}/physics-off
+  STDOUT "final δ 0.0[0-9]+ +pass.  expect      max_robot_contacts, all_arrived +not checked \\(physics off\\).  wrote")
+vipro_cli("check counts a scene it could not check apart" ARGS check ${good}/physics-off-expectations.toml EXIT 1
+  STDOUT "not checked.1 scenes: 0 passed, 0 failed, 1 not checked"
+  STDERR "physics-off-expectations.toml: max_robot_contacts, all_arrived not checked \\(physics off\\)")
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
   --out ${cli_work}/grows EXIT 1 CLEAN ${cli_work}/grows STDOUT "verdict     unstable"
   STDERR "the run is unstable \\(δ's envelope changes by a factor 1.1 per step")
@@ -226,6 +233,14 @@ vipro_cli("plot names the columns a sweep has" ARGS plot ${PROJECT_SOURCE_DIR}/t
   --x network.dealy --y convergence_step --out ${cli_work}/sweep-plot-bad/x EXIT 2
   STDERR "--x: 'network.dealy' is not a column of .*sweep.csv \\(its columns: run, network.delay, gain.mode, seed, "
   ABSENT ${cli_work}/sweep-plot-bad)
+# a control byte in a plotted field (ESC, NUL) is refused at its line and column, quoted escaped as
+# every message quotes a file (no [ in a regex here, as above)
+vipro_cli("plot refuses an escape byte in a plotted field" ARGS plot ${bad}/sweep-control.csv --x network.delay
+  --y convergence_step --out ${cli_work}/sweep-control/x EXIT 2 ABSENT ${cli_work}/sweep-control
+  STDERR "sweep-control.csv:3:6: 'convergence_step': the field '58.x1b.31m' holds a control byte")
+vipro_cli("plot refuses a NUL in a field of words" ARGS plot ${bad}/sweep-nul.csv --x network.delay
+  --y verdict --out ${cli_work}/sweep-nul/x EXIT 2 ABSENT ${cli_work}/sweep-nul
+  STDERR "sweep-nul.csv:5:15: 'verdict': the field 'settled.x00x' holds a control byte")
 vipro_cli("plot of a sweep needs --y" ARGS plot ${PROJECT_SOURCE_DIR}/tests/cli/good/sweep.csv --x network.delay
   --out ${cli_work}/sweep-plot-noy/x EXIT 2 STDERR "--y: plotting a sweep needs --y COLUMN" ABSENT ${cli_work}/sweep-plot-noy)
 vipro_cli("plot refuses a folder that is no run" ARGS plot ${PROJECT_SOURCE_DIR}/scenes --out ${cli_work}/plot-no-run
@@ -253,6 +268,13 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
   EXIT 0 STDOUT "λ₂ = 1, λ_max = 4.*constant    a = 0.12: ρ = 0.88 ")
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
+# output_limit_gib bounds a run's files; analyze writes none of them, so it is no reason to refuse
+# (the same scene is refused by run: "too many messages" above)
+vipro_cli("analyze does not ask output_limit_gib, which bounds a run's files" ARGS analyze --set gain.mode=constant
+  --set network.delay=0 --set output_limit_gib=0.000001 EXIT 0 STDOUT "measured    first-hit 58, settled 58")
+vipro_cli("run refuses the scene analyze takes, for its states.csv" ARGS run --set gain.mode=constant
+  --set network.delay=0 --set output_limit_gib=0.000001 --out ${cli_work}/limit-run EXIT 2
+  STDERR "above output_limit_gib = 1e-06" ABSENT ${cli_work}/limit-run)
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
 vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
