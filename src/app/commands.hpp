@@ -83,7 +83,9 @@ struct RunTarget {
   std::filesystem::path dir;
   bool render = true;   // frames and video, when the scene renders
   bool quiet = false;   // no summary or warnings on stdout/stderr
-  bool split = false;   // rank 0 of a run split over MPI ranks (src/distributed) in place of sim::run
+  // rank 0 of a run split over MPI ranks (src/distributed): its block in place of sim::run, and
+  // the whole model after the run from it (split_rank.hpp)
+  class SplitRank* split = nullptr;
 };
 struct RunOutcome {
   int exit_code = 0;           // ok, failed (an expectation or the render), interrupted_exit

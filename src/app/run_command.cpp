@@ -17,6 +17,7 @@
 #include "sweep/ranks.hpp"
 #if VIPRO_HAVE_MPI
 #include "vipro/distributed/run.hpp"
+#include "split_rank.hpp"
 #endif
 
 #include "vipro/scene/printable.hpp"
@@ -257,7 +258,8 @@ int run_command(const RunOptions& o) {
   return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet}).exit_code;
 }
 
-RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::span<sim::StepObserver* const> extra) {
+RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::span<sim::StepObserver* const> extra) {
+  const scene::Model& model = whole;  // until the run: a split run's rank drops it while it steps
   const fs::path& dir = target.dir;
   RunOptions o;
   o.no_render = !target.render;
@@ -323,12 +325,12 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
     observers.insert(observers.begin(), &watch);  // first: nothing is written for a step it stops
     observers.insert(observers.begin() + 1, extra.begin(), extra.end());  // the caller's: may stop it too
     metrics::Summary& summary = outcome.summary;
+    const std::int64_t steps = model.steps;
     try {
 #if VIPRO_HAVE_MPI
       if (target.split) {  // the other writers and the renderer are refused under R > 1
         distributed::start_all(ok);
-        const distributed::Result split = distributed::run(model, states.get(), [] { return interrupted(); });
-        summary = split.summary;
+        summary = target.split->run(states.get());
         if (states) states->on_finish(summary);  // commits states.csv, as sim::run's finish does
       } else {
         summary = sim::run(model, observers);
@@ -338,9 +340,9 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
 #endif
     }
 #if VIPRO_HAVE_MPI
-    catch (const distributed::Interrupted& i) {
+    catch (const distributed::Interrupted& i) {  // the whole model is gone here: steps as it had them
       std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
-                   static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
+                   static_cast<long long>(i.step), static_cast<long long>(steps), dir.c_str());
       outcome.exit_code = interrupted_exit;
       return outcome;
     }
@@ -351,13 +353,19 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
       outcome.exit_code = interrupted_exit;
       return outcome;
     }
-    const metrics::Judgement judgement = metrics::judge(model.expect, summary);
+#if VIPRO_HAVE_MPI
+    // a split run's rank loaded the whole model again after the run (it held only its block)
+    const scene::Model& shown = target.split ? target.split->model() : whole;
+#else
+    const scene::Model& shown = whole;
+#endif
+    const metrics::Judgement judgement = metrics::judge(shown.expect, summary);
     const std::vector<metrics::Check>& checks = judgement.checks;
-    io::write_file(staging / "metrics.json", io::metrics_json(model, summary, checks));
-    const bool graph = io::graph_csv_wanted(model);
-    const bool graphml = model.output.graph_format == io::GraphFormat::graphml;
+    io::write_file(staging / "metrics.json", io::metrics_json(shown, summary, checks));
+    const bool graph = io::graph_csv_wanted(shown);
+    const bool graphml = shown.output.graph_format == io::GraphFormat::graphml;
     const char* graph_file = graphml ? "graph.graphml" : "graph.csv";
-    if (graph) io::write_file(staging / graph_file, graphml ? io::graph_graphml(model) : io::graph_csv(model));
+    if (graph) io::write_file(staging / graph_file, graphml ? io::graph_graphml(shown) : io::graph_csv(shown));
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
@@ -373,7 +381,7 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
 
     const bool failed_unexpectedly = judgement.failed_unexpectedly;
     if (!o.quiet) {
-      print_summary(model, summary, checks);
+      print_summary(shown, summary, checks);
       std::string files;
       if (states) files += "states.csv, ";
       if (robots) files += "robots.csv, ";
@@ -382,19 +390,19 @@ RunOutcome write_run(const scene::Model& model, const RunTarget& target, std::sp
       files += graph ? std::string(graph_file) + ", metrics.json" : "metrics.json";
       if (render) files += render->written();
       std::printf("  wrote       %s in %s\n", files.c_str(), kept.c_str());
-      if (!graph && model.output.graph == io::GraphOutput::automatic)
+      if (!graph && shown.output.graph == io::GraphOutput::automatic)
         std::printf("              %s skipped (%s; output.graph = true writes it)\n", graph_file,
-                    model.consensus.def().network.radio.on
+                    shown.consensus.def().network.radio.on
                         ? "the radio decides the links"
-                        : (std::to_string(model.consensus.graph().edge_count()) + " links of a generated graph").c_str());
+                        : (std::to_string(shown.consensus.graph().edge_count()) + " links of a generated graph").c_str());
     }
     if (failed_unexpectedly && summary.diverged)
       std::fprintf(stderr, "%s: the run diverged at step %lld (the state stopped being finite)\n",
-                   model.source.c_str(), static_cast<long long>(*summary.divergence_step));
+                   shown.source.c_str(), static_cast<long long>(*summary.divergence_step));
     else if (failed_unexpectedly)
       std::fprintf(stderr,
                    "%s: the run is unstable%s (expect it with [expect] verdict = \"unstable\")\n",
-                   model.source.c_str(), verdict_detail(summary).c_str());
+                   shown.source.c_str(), verdict_detail(summary).c_str());
     for (std::size_t at; (at = render_note.find(staging.string())) != std::string::npos;)
       render_note.replace(at, staging.string().size(), kept.string());  // where its files are now
     if (!render_note.empty() && !o.quiet) std::fprintf(stderr, "%s\n", render_note.c_str());

@@ -4,36 +4,78 @@
 
 #include "commands.hpp"
 #include "signals.hpp"
+#include "split_rank.hpp"
 #include "vipro/distributed/run.hpp"
 #include "vipro/scene/error.hpp"
+#include "vipro/scene/scene_file.hpp"
 #include "sweep/ranks.hpp"
 
 namespace vipro::app {
 
 namespace fs = std::filesystem;
 
+// The scene as `vipro run` loads it, from text read once: rank 0 loads it again after the run from
+// the same text, so the model the outputs describe is the one that ran.
+SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ranks) {
+  std::vector<std::string> sets = o.overrides;
+  if (o.no_render) sets.emplace_back("render.enabled=false");  // as load_run_model
+  load_ = [file = o.scene, text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene), sets] {
+    return file.empty() ? scene::load_default(sets) : scene::load_string(text, fs::path(file).string(), sets);
+  };
+  model_.emplace(load_());
+  fingerprint_ = fingerprint(*model_);
+}
+
+SplitRank::~SplitRank() = default;
+
+// what the run took from the whole model, to the bit: a second load that differs (a file the
+// scene reads changed during the run) must not describe a run it did not make
+std::vector<double> SplitRank::fingerprint(const scene::Model& m) {
+  const core::Consensus& c = m.consensus;
+  std::vector<double> f = {static_cast<double>(c.agents()), static_cast<double>(c.graph().edge_count()),
+                           c.initial_disagreement()};
+  for (double w : c.graph().weights()) f[1] += w;
+  for (std::int32_t d = 0; d < c.dimensions(); ++d)
+    for (double v : c.initial(d)) f.push_back(v);
+  f.resize(std::min<std::size_t>(f.size(), 3 + 64));  // the first states are enough to tell a redraw
+  return f;
+}
+
+metrics::Summary SplitRank::run(io::StatesWriter* states) {
+  auto part = std::make_unique<distributed::RankRun>(*model_, ranks_.rank, ranks_.size);
+  model_.reset();  // the whole graph and x(0) go before the block's history is allocated
+  const distributed::Measured measured = distributed::run(*part, states, [] { return interrupted(); });
+  part.reset();
+  if (ranks_.rank != 0) return {};
+  model_.emplace(load_());
+  if (fingerprint(*model_) != fingerprint_)
+    throw InputError(model_->source, 0, 0, "the scene's files changed during the run; its outputs are not written");
+  return distributed::summarise(*model_, measured);
+}
+
 // `mpirun -np R vipro run` (R > 1): one run split over the ranks (docs/distributed.md). Every rank
 // loads the scene (bad input: exit 2 on every rank, the message from rank 0 only); rank 0 writes
 // the outputs and tells the others whether its setup let the run start.
 int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   if (ranks.rank != 0) {
-    std::optional<scene::Model> model;
+    std::optional<SplitRank> split;
     try {
-      model.emplace(load_run_model(o));
+      split.emplace(o, ranks);
     } catch (const InputError&) {
       return bad_input;  // rank 0 says why
     }
-    if (distributed::refusal(*model, ranks.size)) return bad_input;
+    if (distributed::refusal(split->model(), ranks.size)) return bad_input;
     if (const int code = distributed::wait_for_start(); code != ok) return code;
     try {
-      distributed::run(*model, nullptr, [] { return interrupted(); });
+      split->run(nullptr);
     } catch (const distributed::Interrupted&) {
       return interrupted_exit;
     }
     return ok;
   }
   // the input is checked the same way on every rank: refused, every rank exits 2 at once
-  const scene::Model model = load_run_model(o);
+  SplitRank split(o, ranks);
+  const scene::Model& model = split.model();
   if (const auto why = distributed::refusal(model, ranks.size)) throw InputError(model.source, 0, 0, *why);
   // from here the others wait for the word to start: rank 0's setup failing tells them how
   auto refuse = [](int code) {
@@ -41,7 +83,7 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   };
   try {
     const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
-    return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = true}).exit_code;
+    return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = &split}).exit_code;
   } catch (const InputError&) {
     refuse(bad_input);
     throw;

@@ -81,7 +81,9 @@ class RowGather {
       counts_.push_back(b.size());
       displs_.push_back(b.begin);
     }
-    if (rank == 0) whole_.resize(static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions));
+    // a whole row only where states.csv is written: the other ranks, and rank 0 without states.csv,
+    // hold their block alone
+    if (rank == 0 && states) whole_.resize(static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions));
   }
   // every rank, for a row states.csv keeps
   void gather(const core::ConsensusState& state, std::int32_t own, double& mpi_seconds) {
@@ -125,30 +127,6 @@ std::vector<double> final_means(const core::ConsensusState& state, std::int32_t 
   return means;
 }
 
-// what the step loop measured, summarised as sim's Stepper does (the distributed subset: no
-// robots, no per-link network, no leader, no events, first order)
-metrics::Summary summarise(const scene::Model& model, const metrics::Tracker& tracker, const metrics::Envelope& envelope,
-                           std::int64_t last_step, std::optional<std::int64_t> divergence, const std::vector<double>& means,
-                           double final_disagreement) {
-  const core::Consensus& cons = model.consensus;
-  std::vector<double> initial_mean;
-  for (std::int32_t c = 0; c < cons.dimensions(); ++c) {  // sim's means of x(0): in index order
-    double sum = 0.0;
-    for (double v : cons.initial(c)) sum += v;
-    initial_mean.push_back(sum / static_cast<double>(cons.agents()));
-  }
-  return sim::consensus_summary(model, {.tracker = tracker,
-                                        .envelope = envelope,
-                                        .threshold = tracker.threshold(),
-                                        .last_step = last_step,
-                                        .divergence_step = divergence,
-                                        .initial_mean = std::move(initial_mean),
-                                        .final_mean = means,
-                                        .final_disagreement = final_disagreement,
-                                        .leader_initial_error = std::nullopt,
-                                        .leader_last_error = std::nullopt});
-}
-
 long peak_rss_kib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -170,16 +148,60 @@ int wait_for_start() {
   return code;
 }
 
-Result run(const scene::Model& model, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
+// the block's model and the whole run's numbers the loop needs, taken from the whole model
+struct RankRun::Impl {
   int rank = 0, ranks = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  const core::Consensus& whole = model.consensus;
-  const std::int32_t n = whole.agents(), dims = whole.dimensions(), d = whole.delay();
-  const HaloPlan plan = plan_halo(whole.graph(), rank, ranks);
-  const core::Consensus part = detail::block_model(whole, plan, local_graph(whole.graph(), plan));
+  HaloPlan plan;
+  core::Consensus part;
+  std::int32_t agents = 0, dimensions = 1, delay = 0, history_depth = 0;
+  double initial_disagreement = 0.0, threshold = 0.0;
+  std::int64_t steps = 0, every = 1;
+  bool states = false;
+  Impl(const scene::Model& m, int r, int rs)
+      : rank(r), ranks(rs), plan(plan_halo(m.consensus.graph(), r, rs)),
+        part(detail::block_model(m.consensus, plan, local_graph(m.consensus.graph(), plan))),
+        agents(m.consensus.agents()), dimensions(m.consensus.dimensions()), delay(m.consensus.delay()),
+        history_depth(m.consensus.def().network.history_depth(m.consensus.delay())),
+        initial_disagreement(m.consensus.initial_disagreement()), threshold(sim::threshold(m)), steps(m.steps),
+        every(m.output.every), states(m.output.states) {}
+};
+
+RankRun::RankRun(const scene::Model& whole, int rank, int ranks) : impl_(std::make_unique<Impl>(whole, rank, ranks)) {}
+RankRun::~RankRun() = default;
+
+metrics::Summary summarise(const scene::Model& model, const Measured& m) {
+  const core::Consensus& cons = model.consensus;
+  std::vector<double> initial_mean;
+  for (std::int32_t c = 0; c < cons.dimensions(); ++c) {  // sim's means of x(0): in index order
+    double sum = 0.0;
+    for (double v : cons.initial(c)) sum += v;
+    initial_mean.push_back(sum / static_cast<double>(cons.agents()));
+  }
+  // what the step loop measured, summarised as sim's Stepper does (the distributed subset: no
+  // robots, no per-link network, no leader, no events, first order)
+  metrics::Summary s = sim::consensus_summary(model, {.tracker = m.tracker,
+                                                      .envelope = m.envelope,
+                                                      .threshold = m.tracker.threshold(),
+                                                      .last_step = m.last_step,
+                                                      .divergence_step = m.divergence,
+                                                      .initial_mean = std::move(initial_mean),
+                                                      .final_mean = m.final_means,
+                                                      .final_disagreement = m.final_disagreement,
+                                                      .leader_initial_error = std::nullopt,
+                                                      .leader_last_error = std::nullopt});
+  const Traffic& t = m.traffic;
+  s.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
+  return s;
+}
+
+Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
+  RankRun::Impl& r = whole_part.impl();
+  const int rank = r.rank, ranks = r.ranks;
+  const HaloPlan& plan = r.plan;
+  const core::Consensus& part = r.part;
+  const std::int32_t n = r.agents, dims = r.dimensions, d = r.delay;
   core::ConsensusState state(part);
-  const double initial = whole.initial_disagreement();
+  const double initial = r.initial_disagreement;
   state.adopt_disagreement(part, initial, initial);  // a(0) from the whole run's δ(0)
   const std::int32_t own = plan.block.size();
   const std::int32_t batch = halo_batch(d);
@@ -189,21 +211,27 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
   double mpi_seconds = 0.0;
   const auto started = Clock::now();
 
-  const double threshold = sim::threshold(model);
-  metrics::Tracker tracker(threshold);
-  metrics::Envelope envelope(model.steps, whole.def().network.history_depth(d));
+  Measured out{.tracker = metrics::Tracker(r.threshold),
+               .envelope = metrics::Envelope(r.steps, r.history_depth),
+               .last_step = 0,
+               .divergence = std::nullopt,
+               .final_means = {},
+               .final_disagreement = 0.0,
+               .traffic = {}};
+  metrics::Tracker& tracker = out.tracker;
+  metrics::Envelope& envelope = out.envelope;
   // every rank takes part in gathering the rows states.csv keeps; rank 0 writes them
-  auto kept = [&](std::int64_t k) { return model.output.states && (k % model.output.every == 0 || k == model.steps); };
+  auto kept = [&](std::int64_t k) { return r.states && (k % r.every == 0 || k == r.steps); };
   auto observe_row = [&](std::int64_t k, double delta) {
     tracker.observe(k, delta);
     envelope.observe(k, delta);
     if (kept(k)) rows.gather(state, own, mpi_seconds);
   };
 
-  std::optional<std::int64_t> divergence;
+  std::optional<std::int64_t>& divergence = out.divergence;
   observe_row(0, initial);
   std::int64_t k = 0;
-  while (k < model.steps) {
+  while (k < r.steps) {
     halo.complete_due(state, k + 1);
     core::step(part, state);
     reduction.reduce(state, own, stop_requested(), mpi_seconds);
@@ -222,26 +250,21 @@ Result run(const scene::Model& model, io::StatesWriter* states, const std::funct
     else halo.progress();
   }
   halo.drain();
-  std::vector<double> means;
-  if (!divergence) means = final_means(state, own, n, rank, ranks, mpi_seconds);
+  if (!divergence) out.final_means = final_means(state, own, n, rank, ranks, mpi_seconds);
   mpi_seconds += halo.mpi_seconds();
 
-  Result result;
   std::int64_t traffic[2] = {halo.messages_per_exchange(), halo.bytes_per_exchange()};
   MPI_Allreduce(MPI_IN_PLACE, traffic, 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
-  result.traffic = {.ranks = ranks, .batch = batch, .exchanges = halo.exchanges(), .messages = traffic[0], .bytes = traffic[1]};
+  out.traffic = {.ranks = ranks, .batch = batch, .exchanges = halo.exchanges(), .messages = traffic[0], .bytes = traffic[1]};
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
     const double total = std::chrono::duration<double>(Clock::now() - started).count();
     std::fprintf(stderr, "rank %d/%d: agents %d (halo %zu), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",
                  rank, ranks, own, plan.halo.size(), static_cast<long long>(k), total, mpi_seconds,
                  100.0 * mpi_seconds / total, static_cast<double>(peak_rss_kib()) / 1024.0);
   }
-  if (rank == 0) {
-    result.summary = summarise(model, tracker, envelope, k, divergence, means, state.disagreement());
-    const Traffic& t = result.traffic;
-    result.summary.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
-  }
-  return result;
+  out.last_step = k;
+  out.final_disagreement = state.disagreement();
+  return out;
 }
 
 }  // namespace vipro::distributed

@@ -6,11 +6,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vipro/io/writers.hpp"
 #include "vipro/metrics/metrics.hpp"
+#include "vipro/metrics/verdict.hpp"
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::distributed {
@@ -40,20 +43,45 @@ struct Interrupted {
   std::int64_t step;
 };
 
-struct Result {
-  metrics::Summary summary;  // rank 0 only
-  Traffic traffic;
-};
-
 // Rank 0 tells the other ranks whether its setup (the output folder, the files) let the run start:
 // 0, or the exit code it failed with. Every other rank waits for it before run().
 void start_all(int code);   // rank 0, once
 bool start_announced();     // rank 0: start_all was called
 int wait_for_start();       // the other ranks
 
-// Runs the model over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
+// One rank's part of the run, built from the whole model (its block, its halo, their x(0), and the
+// few numbers of the whole run the loop needs: δ(0), the threshold), so that the rank can drop the
+// whole model before the run allocates its history: during the run a rank holds only its block.
+class RankRun {
+ public:
+  RankRun(const scene::Model& whole, int rank, int ranks);
+  RankRun(const RankRun&) = delete;
+  RankRun& operator=(const RankRun&) = delete;
+  ~RankRun();
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// what the step loop measured; with the whole model, summarise() makes rank 0's summary of it
+struct Measured {
+  metrics::Tracker tracker;
+  metrics::Envelope envelope;
+  std::int64_t last_step = 0;
+  std::optional<std::int64_t> divergence;
+  std::vector<double> final_means;  // rank 0: summed along the ranks in index order
+  double final_disagreement = 0.0;
+  Traffic traffic;
+};
+
+// Runs this rank's part over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
 // states: rank 0's states.csv (null: none, and on the other ranks). stop_requested is polled once
 // a row on every rank; throws Interrupted on every rank when it was true on any.
-Result run(const scene::Model& model, io::StatesWriter* states, const std::function<bool()>& stop_requested);
+Measured run(RankRun& part, io::StatesWriter* states, const std::function<bool()>& stop_requested);
+
+// rank 0: the single process's summary of the run, from the whole model (loaded again after the run)
+metrics::Summary summarise(const scene::Model& whole, const Measured& measured);
 
 }  // namespace vipro::distributed

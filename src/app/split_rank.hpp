@@ -1,0 +1,37 @@
+#pragma once
+// Internal to app: one rank of `mpirun -np R vipro run` (split_run.cpp). It holds the whole model
+// only outside the run: before it, to build its block (distributed::RankRun) and to check the
+// input; during the run only the block; after it, rank 0 loads the scene again from the same text
+// for the outputs (metrics.json, the summary, graph.csv).
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "commands.hpp"
+#include "sweep/ranks.hpp"
+#include "vipro/io/writers.hpp"
+
+namespace vipro::app {
+
+class SplitRank {
+ public:
+  SplitRank(const RunOptions& options, const sweep::Ranks& ranks);  // InputError as load_run_model
+  SplitRank(const SplitRank&) = delete;
+  SplitRank& operator=(const SplitRank&) = delete;
+  ~SplitRank();
+
+  // the whole model: before run(), and on rank 0 after it (a reference to it does not outlive run())
+  const scene::Model& model() const { return *model_; }
+  // steps this rank's block (throws distributed::Interrupted); rank 0: the summary, from the whole
+  // model loaded again (InputError when it differs from the one that ran)
+  metrics::Summary run(io::StatesWriter* states);
+
+ private:
+  static std::vector<double> fingerprint(const scene::Model& m);
+  sweep::Ranks ranks_;
+  std::function<scene::Model()> load_;
+  std::optional<scene::Model> model_;
+  std::vector<double> fingerprint_;
+};
+
+}  // namespace vipro::app
