@@ -120,30 +120,36 @@ class Stage {
   bool on_;
 };
 
-// the scene (physics and render off) and the --map axes, validated before anything runs
+// why the spectral analysis cannot take this model, or "" when it can
+std::string beyond_analysis(const scene::Model& m) {
+  if (m.consensus.graph().topology() == core::Topology::disk)
+    return "analyze models a fixed graph, and topology = \"disk\" has none (the radio decides who hears "
+           "whom at every step); run the scene, or analyse the graph the robots end on as a custom topology";
+  if (m.consensus.order() == 2)
+    return "analyze models the first-order laws, and protocol.law = \"second-order\" is outside it (a double "
+           "integrator's modes have a characteristic equation of their own); run the scene, or sweep it";
+  if (m.consensus.agents() > 4000) return "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)";
+  const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
+  if (depth > max_analysed_delay)
+    return "analyze works on delays of up to " + std::to_string(max_analysed_delay) + " steps (this scene: " +
+           std::to_string(depth) + "); each mode's polynomial has d + 1 roots, found in O(d²) a sweep";
+  return "";
+}
+
+// the scene (physics and render off) and the --map axes, validated before anything runs. With
+// --ranks the memory budget is per rank (as in the split run), and a model the spectral analysis
+// cannot take still gets its memory report
 scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   std::vector<std::string> sets = o.overrides;
   sets.emplace_back("physics.enabled=false");
   sets.emplace_back("render.enabled=false");
-  scene::Model m = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+  const int ranks = o.ranks.value_or(1);
+  scene::Model m = o.scene.empty() ? scene::load_default(sets, ranks) : scene::load_file(o.scene, sets, ranks);
   for (std::size_t i = 0; i < o.maps.size(); ++i) maps.push_back(parse_map(o.maps[i], static_cast<int>(i) + 1));
   if (!maps.empty() && (maps.size() != 2 || maps[0].key == maps[1].key))
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
-  if (m.consensus.graph().topology() == core::Topology::disk)
-    throw InputError(m.source, 0, 0,
-                     "analyze models a fixed graph, and topology = \"disk\" has none (the radio decides who hears "
-                     "whom at every step); run the scene, or analyse the graph the robots end on as a custom topology");
-  if (m.consensus.order() == 2)
-    throw InputError(m.source, 0, 0,
-                     "analyze models the first-order laws, and protocol.law = \"second-order\" is outside it (a double "
-                     "integrator's modes have a characteristic equation of their own); run the scene, or sweep it");
-  if (m.consensus.agents() > 4000)
-    throw InputError(m.source, 0, 0, "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)");
-  const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
-  if (depth > max_analysed_delay)
-    throw InputError(m.source, 0, 0,
-                     "analyze works on delays of up to " + std::to_string(max_analysed_delay) + " steps (this scene: " +
-                         std::to_string(depth) + "); each mode's polynomial has d + 1 roots, found in O(d²) a sweep");
+  const std::string beyond = beyond_analysis(m);
+  if (!beyond.empty() && (!o.ranks || !maps.empty())) throw InputError(m.source, 0, 0, beyond);
   return m;
 }
 
@@ -163,8 +169,16 @@ int analyze_command(const AnalyzeOptions& o) {
     additions.emplace(dir, std::move(names));
   }
 
+  if (o.ranks && !beyond_analysis(m).empty()) {  // the memory alone: the spectrum is beyond the analysis
+    const MemoryReport memory{scene::memory_estimate(m, *o.ranks), m.memory_limit_gib, beyond_analysis(m)};
+    const std::string head = m.name + ": " + describe_network(m);
+    if (o.json_out) *o.json_out = memory_only_json(m.name, memory).dump(2);
+    else std::printf("%s", o.json ? (memory_only_json(m.name, memory).dump(2) + "\n").c_str() : memory_only_text(head, memory).c_str());
+    return ok;
+  }
   Stage stage;
   AnalyzeReport report = analyse(m, [&](const std::string& what) { stage(what); });
+  if (o.ranks) report.memory = MemoryReport{scene::memory_estimate(m, *o.ranks), m.memory_limit_gib, ""};
   if (!maps.empty()) {
     const Range& gr = maps[0].key == "gain" ? maps[0] : maps[1];
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];

@@ -94,6 +94,7 @@ std::string report_text(const AnalyzeReport& r) {
   for (std::size_t i = 0; i < r.ignored.size(); ++i)
     txt << (i == 0 ? "  ignored     " : "              ") << r.ignored[i] << "\n";
   if (r.map) txt << "  map         " << r.map->csv << ", " << r.map->listed << "\n";
+  if (r.memory) txt << memory_text(*r.memory);
   return txt.str();
 }
 
@@ -134,6 +135,7 @@ json report_json(const AnalyzeReport& r) {
     j["map"] = {{"csv", r.map->csv}};
     for (const auto& [extension, path] : r.map->figures) j["map"][extension] = path;
   }
+  if (r.memory) j["memory"] = memory_json(*r.memory);
   return j;
 }
 

@@ -27,6 +27,13 @@ struct GainReport {
   std::optional<analysis::SettlingPrediction> settling;
 };
 
+// `--ranks R`: the memory the budget counts, one process or per rank of a split run
+struct MemoryReport {
+  scene::MemoryEstimate estimate;
+  double limit_gib = 0.0;      // memory_limit_gib
+  std::string not_analysed;    // why the spectrum was not analysed (only the memory reported), or ""
+};
+
 struct AnalyzeReport {
   std::string scene;
   std::string network;  // describe_network's words
@@ -57,6 +64,7 @@ struct AnalyzeReport {
     std::string listed;  // the figures as the text lists them
   };
   std::optional<MapFiles> map;
+  std::optional<MemoryReport> memory;  // --ranks
 };
 
 // the report of model (physics and render off); stage tells what it is doing, for the terminal
@@ -66,5 +74,11 @@ std::string report_text(const AnalyzeReport& r);
 // "%.6g"; "not resolved" for a NaN ρ (one the method could not vouch for), "inf"
 std::string report_number(double v);
 nlohmann::ordered_json report_json(const AnalyzeReport& r);
+// the memory report (analyze_memory.cpp): a line of the text report, a member of the JSON one, and
+// the whole report when the spectrum is beyond the analysis
+std::string memory_text(const MemoryReport& m);
+nlohmann::ordered_json memory_json(const MemoryReport& m);
+std::string memory_only_text(const std::string& head, const MemoryReport& m);
+nlohmann::ordered_json memory_only_json(const std::string& scene, const MemoryReport& m);
 
 }  // namespace vipro::app

@@ -41,6 +41,7 @@ struct AnalyzeOptions {
   std::vector<std::string> overrides;
   std::vector<std::string> maps;       // gain=LO:HI:N, delay=LO:HI:N
   std::string out;                     // folder of the stability map (default renders/<name>)
+  std::optional<int> ranks;            // --ranks R: the memory per rank of a run split over R MPI ranks
   bool json = false;
   std::string* json_out = nullptr;     // set: the JSON report goes here, not to stdout (Python)
 };

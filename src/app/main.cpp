@@ -55,6 +55,11 @@ CLI::App* add_analyze(CLI::App& cli, AnalyzeOptions& analyze) {
       ->type_name("AXIS=LO:HI:N")
       ->allow_extra_args(false);
   analyze_cmd->add_option("--out", analyze.out, "Folder for stability.csv and stability.png (default renders/<name>)");
+  analyze_cmd->add_option("--ranks", analyze.ranks,
+                          "Report the memory each of R MPI ranks needs for the run split over them (1: one process; "
+                          "docs/distributed.md)")
+      ->type_name("R")
+      ->check(CLI::Range(1, 1000000));
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON instead of text");
   return analyze_cmd;
 }

@@ -25,6 +25,7 @@ class SplitRank {
   // steps this rank's block (throws distributed::Interrupted); rank 0: the summary, from the whole
   // model loaded again (InputError when it differs from the one that ran)
   metrics::Summary run(io::StatesWriter* states);
+  bool was_interrupted() const { return interrupted_; }  // run() threw distributed::Interrupted
 
  private:
   static std::vector<double> fingerprint(const scene::Model& m);
@@ -32,6 +33,7 @@ class SplitRank {
   std::function<scene::Model()> load_;
   std::optional<scene::Model> model_;
   std::vector<double> fingerprint_;
+  bool interrupted_ = false;
 };
 
 }  // namespace vipro::app

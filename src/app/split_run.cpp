@@ -19,8 +19,10 @@ namespace fs = std::filesystem;
 SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ranks) {
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // as load_run_model
-  load_ = [file = o.scene, text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene), sets] {
-    return file.empty() ? scene::load_default(sets) : scene::load_string(text, fs::path(file).string(), sets);
+  // the memory budget holds per rank
+  load_ = [file = o.scene, text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene), sets,
+           r = ranks.size] {
+    return file.empty() ? scene::load_default(sets, r) : scene::load_string(text, fs::path(file).string(), sets, r);
   };
   model_.emplace(load_());
   fingerprint_ = fingerprint(*model_);
@@ -44,13 +46,19 @@ std::vector<double> SplitRank::fingerprint(const scene::Model& m) {
 metrics::Summary SplitRank::run(io::StatesWriter* states) {
   auto part = std::make_unique<distributed::RankRun>(*model_, ranks_.rank, ranks_.size);
   model_.reset();  // the whole graph and x(0) go before the block's history is allocated
-  const distributed::Measured measured = distributed::run(*part, states, [] { return interrupted(); });
+  std::optional<distributed::Measured> measured;
+  try {
+    measured.emplace(distributed::run(*part, states, [] { return interrupted(); }));
+  } catch (const distributed::Interrupted&) {
+    interrupted_ = true;
+    throw;
+  }
   part.reset();
   if (ranks_.rank != 0) return {};
   model_.emplace(load_());
   if (fingerprint(*model_) != fingerprint_)
     throw InputError(model_->source, 0, 0, "the scene's files changed during the run; its outputs are not written");
-  return distributed::summarise(*model_, measured);
+  return distributed::summarise(*model_, *measured);
 }
 
 // `mpirun -np R vipro run` (R > 1): one run split over the ranks (docs/distributed.md). Every rank
@@ -69,6 +77,7 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
     try {
       split->run(nullptr);
     } catch (const distributed::Interrupted&) {
+      distributed::finish_together();  // once rank 0 has put its output folder back as it was
       return interrupted_exit;
     }
     return ok;
@@ -83,7 +92,9 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   };
   try {
     const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
-    return write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = &split}).exit_code;
+    const int code = write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = &split}).exit_code;
+    if (split.was_interrupted()) distributed::finish_together();  // the staging folder is gone: the others may end
+    return code;
   } catch (const InputError&) {
     refuse(bad_input);
     throw;

@@ -142,6 +142,7 @@ void start_all(int code) {
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
 }
 bool start_announced() { return announced; }
+void finish_together() { MPI_Barrier(MPI_COMM_WORLD); }
 int wait_for_start() {
   int code = 0;
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);

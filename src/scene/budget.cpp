@@ -1,6 +1,7 @@
 #include "budget.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "vipro/core/history.hpp"
 
@@ -16,6 +17,29 @@ double memory_bytes(const MemoryNeed& n) {
   const double copies_of_x0 = 3.0 * n.agents * n.dimensions * 8.0;
   const double per_link = n.link_window > 0.0 ? n.link_window / 10.0 + 2.0 : 0.0;  // calendar and counters
   return history + copies_of_x0 + n.links * (1.0 + per_link) * 40.0;
+}
+
+RankMemory rank_memory(const MemoryNeed& need, int ranks) {
+  if (ranks <= 1) return {.load = 0.0, .run = memory_bytes(need)};
+  const double share = std::ceil(need.agents / ranks) / std::max(1.0, need.agents);
+  MemoryNeed block = need;
+  block.agents = std::ceil(need.agents / ranks);
+  block.links = need.links * share;
+  // the load: no history yet, the graph and the copies of x(0)
+  return {.load = 3.0 * need.agents * need.dimensions * 8.0 + need.links * 40.0, .run = memory_bytes(block)};
+}
+
+int ranks_needed(const MemoryNeed& need, double limit_bytes, int from) {
+  const int most = static_cast<int>(std::min(need.agents / 2.0, 1.0e6));  // blocks of 2 agents at least
+  auto fits = [&](int r) { return rank_memory(need, r).bytes() <= limit_bytes; };
+  if (from > most || !fits(most)) return from <= 1 && fits(1) ? 1 : 0;
+  int lo = std::max(from, 1), hi = most;  // the need falls as the ranks grow: the first that fits
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (fits(mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
 }
 
 OutputEstimate output_bytes(const OutputNeed& n) {

@@ -18,6 +18,18 @@ struct MemoryNeed {
 // bytes: the history, three more copies of x(0), the graph, and per link the network's state
 double memory_bytes(const MemoryNeed& need);
 double gib(double bytes);
+// Over R > 1 MPI ranks (a split run, docs/distributed.md) each rank first loads the whole model,
+// the graph and x(0) (`load`), and drops it before it allocates its block's history: then it holds
+// the history of the largest block, ⌈N / R⌉ agents, x(0) of it and its share of the links (`run`;
+// the few halo agents a block hears from the others are not counted). A rank needs the larger.
+struct RankMemory {
+  double load = 0.0, run = 0.0;
+  double bytes() const { return load > run ? load : run; }
+};
+RankMemory rank_memory(const MemoryNeed& need, int ranks);  // ranks 1: the single process's, all `run`
+// the fewest ranks (from `from` on) a rank of which needs at most limit_bytes, or 0 when no number
+// of ranks does (the load alone is above it, or blocks would hold fewer than 2 agents)
+int ranks_needed(const MemoryNeed& need, double limit_bytes, int from = 1);
 
 struct OutputNeed {
   std::int64_t steps = 0, every = 1;      // output.every

@@ -97,22 +97,39 @@ core::NetworkDef read_links(Section& net, const NetworkParse& p, std::uint32_t s
 
 namespace {
 
-// Refuses a run that would not fit before allocating any of it (budget.hpp).
+// Refuses a run that would not fit before allocating any of it (budget.hpp): the single process,
+// or each rank of a run split over `ranks` MPI ranks; the message says how many ranks it needs.
 struct MemoryGuard {
   Section& net;
   double limit_gib;
   std::int32_t dimensions, delay;
+  int ranks = 1;
   void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1) const {
-    const double need = gib(memory_bytes({.agents = agents, .dimensions = dimensions,
-                                          .history_depth = depth < 0 ? delay : depth, .links = links,
-                                          .link_window = link_window}));
-    if (need <= limit_gib) return;
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
-                  "dimensions doubles, and the graph), above memory_limit_gib = %.3g; raise "
-                  "memory_limit_gib or lower network.delay or network.agents",
-                  need, limit_gib);
+    const MemoryNeed need{.agents = agents, .dimensions = dimensions, .history_depth = depth < 0 ? delay : depth,
+                          .links = links, .link_window = link_window};
+    const RankMemory rank = rank_memory(need, ranks);
+    if (gib(rank.bytes()) <= limit_gib) return;
+    const int enough = ranks_needed(need, limit_gib * 1073741824.0, ranks + 1);
+    char split[200] = "";
+    if (enough > 0)
+      std::snprintf(split, sizeof split, "; or split it over %d MPI ranks of this machine's memory (mpirun -np %d, "
+                    "docs/distributed.md)", enough, enough);
+    else if (ranks > 1 || link_window == 0.0)
+      std::snprintf(split, sizeof split, "; no number of MPI ranks fits it: every rank loads the whole graph and x(0) "
+                    "first (about %.3g GiB)", gib(rank_memory(need, 2).load));
+    char buf[640];
+    if (ranks <= 1)
+      std::snprintf(buf, sizeof buf,
+                    "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
+                    "dimensions doubles, and the graph), above memory_limit_gib = %.3g; raise "
+                    "memory_limit_gib or lower network.delay or network.agents%s",
+                    gib(rank.bytes()), limit_gib, link_window == 0.0 ? split : "");
+    else
+      std::snprintf(buf, sizeof buf,
+                    "network: over %d MPI ranks each rank needs about %.3g GiB (the whole graph and x(0) it "
+                    "loads first: %.3g GiB; then its block's delay history and links: %.3g GiB), above "
+                    "memory_limit_gib = %.3g, which holds per rank; raise memory_limit_gib%s",
+                    ranks, gib(rank.bytes()), gib(rank.load), gib(rank.run), limit_gib, split);
     net.fail(net.has("delay") ? "delay" : "agents", buf);
   }
 };
@@ -319,7 +336,7 @@ core::RadioDef read_radio(Section& net) {
 
 }  // namespace
 
-NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib) {
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks) {
   NetworkParse out;
   out.topology = choose(net, "topology", core::Topology::ring, topologies);
   out.delay = static_cast<std::int32_t>(net.integer("delay", 50, 0, max_delay));
@@ -338,7 +355,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
                     "or a schedule of their own; the radio decides who hears whom, and delay, jitter and loss "
                     "apply to every message");
   }
-  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay};
+  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay, ranks};
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
   out.links = read_links(net, out, seed);

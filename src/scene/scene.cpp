@@ -121,7 +121,7 @@ std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
 }
 
 Model build(const toml::table& root, const std::string& file, std::string default_name,
-            const std::vector<std::string>& override_args) {
+            const std::vector<std::string>& override_args, int ranks) {
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
@@ -140,7 +140,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
           exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
           ren = section("render"), outp = section("output");
 
-  NetworkParse network = read_network(net, seed, memory_limit);
+  NetworkParse network = read_network(net, seed, memory_limit, ranks);
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
                          .gain = {}, .dimensions = network.dimensions,
                          .initial = read_initial(init, network.agents, network.dimensions, seed),
@@ -294,7 +294,7 @@ std::string default_name(const std::string& source_name) {
 }  // namespace
 
 Model load_string(std::string_view text, const std::string& source_name,
-                  const std::vector<std::string>& overrides) {
+                  const std::vector<std::string>& overrides, int ranks) {
   if (const auto problem = detail::check_text_limits(text))
     throw InputError(source_name, problem->line, problem->column, problem->message);
   toml::table root;
@@ -305,21 +305,36 @@ Model load_string(std::string_view text, const std::string& source_name,
                      static_cast<std::int64_t>(e.source().begin.column),
                      "not valid TOML: " + std::string(e.description()));
   }
-  Model model = build(root, source_name, default_name(source_name), overrides);
+  Model model = build(root, source_name, default_name(source_name), overrides, ranks);
   stop::throw_if_requested();  // a signal while loading ends the command before it writes anything
   return model;
 }
 
 std::string read_scene_text(const fs::path& path) { return read_text(path); }
 
-Model load_file(const fs::path& path, const std::vector<std::string>& overrides) {
-  return load_string(read_text(path), path.string(), overrides);
+Model load_file(const fs::path& path, const std::vector<std::string>& overrides, int ranks) {
+  return load_string(read_text(path), path.string(), overrides, ranks);
 }
 
-Model load_default(const std::vector<std::string>& overrides) {
-  Model model = build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides);
+Model load_default(const std::vector<std::string>& overrides, int ranks) {
+  Model model = build(toml::table{}, "<default>", "ring6-d50-adaptive", overrides, ranks);
   stop::throw_if_requested();
   return model;
+}
+
+MemoryEstimate memory_estimate(const Model& model, int ranks) {
+  const core::Consensus& c = model.consensus;
+  const bool per_link = c.def().network.active();
+  const detail::MemoryNeed need{.agents = static_cast<double>(c.agents()), .dimensions = c.state_rows(),
+                                .history_depth = c.history_depth(),
+                                .links = static_cast<double>(c.graph().edge_count()),
+                                .link_window = per_link ? c.history_depth() + 1.0 : 0.0};
+  const detail::RankMemory rank = detail::rank_memory(need, ranks);
+  return {.ranks = ranks,
+          .load_gib = detail::gib(rank.load),
+          .run_gib = detail::gib(rank.run),
+          .rank_gib = detail::gib(rank.bytes()),
+          .ranks_needed = detail::ranks_needed(need, model.memory_limit_gib * 1073741824.0)};
 }
 
 std::optional<Model> reseed(const Model& m, std::uint32_t seed) {

@@ -32,7 +32,8 @@ struct NetworkParse {
   // switching topologies: from each step on, the set of directed links (receiver, sender)
   std::vector<std::pair<std::int64_t, std::set<std::pair<std::int32_t, std::int32_t>>>> schedule;
 };
-NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib);
+// ranks: the MPI ranks a split run runs over (the memory budget is per rank)
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks = 1);
 // [[network.schedule]] (read_schedule.cpp): the phases' links into out.schedule, the union graph
 // into out.graph; then, once the graph is final, each phase as a mask over its links in CSR order
 void read_schedule(Section& net, NetworkParse& out);

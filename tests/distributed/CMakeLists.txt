@@ -53,3 +53,19 @@ vipro_split_refused("frames" "frames and video \\(render.enabled; --no-render tu
 vipro_split_refused("jitter" "the per-link network" ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set steps=10)
 vipro_split_refused("per-agent gains and a leader" "a leader \\(protocol.leader\\); per-agent gains \\(gain.mode local or age\\)"
   ARGS --no-render --set physics.enabled=false --set gain.mode=\"local\" --set protocol.leader=0 --set steps=10)
+
+# the memory budget per rank: runs once split, refused with the number of ranks it needs
+add_test(NAME "mpi: the memory budget holds per rank, and a refusal says how many ranks a run needs"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${split_work}/budget
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/split_budget.cmake)
+set_tests_properties("mpi: the memory budget holds per rank, and a refusal says how many ranks a run needs" PROPERTIES
+  LABELS mpi ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
+# SIGINT to a rank (mpirun exits 130) and to mpirun itself (exit 1, OpenMPI's): the earlier outputs
+# as they were, no staging folder left
+foreach(case rank mpirun)
+  add_test(NAME "mpi: interrupt: SIGINT to ${case} leaves the earlier outputs as they were"
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/split_interrupt.sh $<TARGET_FILE:vipro> ${MPIEXEC_EXECUTABLE} ${split_work} ${case})
+  set_tests_properties("mpi: interrupt: SIGINT to ${case} leaves the earlier outputs as they were" PROPERTIES
+    LABELS "mpi;interrupt" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endforeach()

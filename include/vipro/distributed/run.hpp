@@ -48,6 +48,9 @@ struct Interrupted {
 void start_all(int code);   // rank 0, once
 bool start_announced();     // rank 0: start_all was called
 int wait_for_start();       // the other ranks
+// Every rank, after an interrupted run once rank 0 has removed its staging folder: no rank exits
+// (and has mpirun end the job) before rank 0's outputs are as they were.
+void finish_together();
 
 // One rank's part of the run, built from the whole model (its block, its halo, their x(0), and the
 // few numbers of the whole run the loop needs: δ(0), the threshold), so that the rank can drop the

@@ -56,11 +56,24 @@ struct Model {
 };
 
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
-Model load_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+// ranks: the MPI ranks a split run runs over (docs/distributed.md); memory_limit_gib then holds
+// per rank
+Model load_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {}, int ranks = 1);
 Model load_string(std::string_view toml_text, const std::string& source_name,
-                  const std::vector<std::string>& overrides = {});
+                  const std::vector<std::string>& overrides = {}, int ranks = 1);
 // The built-in default: the paper's ring of 6, d = 50, adaptive gain (every key at its default).
-Model load_default(const std::vector<std::string>& overrides = {});
+Model load_default(const std::vector<std::string>& overrides = {}, int ranks = 1);
+
+// What the memory budget (memory_limit_gib) counts for a model: one process (ranks 1), or each
+// rank of a run split over `ranks` MPI ranks, which loads the whole graph and x(0) first and then
+// holds its block (docs/distributed.md). ranks_needed: the fewest ranks within memory_limit_gib,
+// 0 when no number of ranks is.
+struct MemoryEstimate {
+  int ranks = 1;
+  double load_gib = 0.0, run_gib = 0.0, rank_gib = 0.0;  // rank_gib: the larger of the two
+  int ranks_needed = 0;
+};
+MemoryEstimate memory_estimate(const Model& model, int ranks);
 
 // The same scene with another seed: x(0) and the sensing noise redrawn, everything else shared.
 // nullopt when the seed also draws the graph (topology = "random" without graph_seed) or the

@@ -1,0 +1,64 @@
+// `vipro analyze --ranks R`: the memory the budget counts (memory_limit_gib), for one process or
+// per rank of a run split over R MPI ranks (docs/distributed.md), and the fewest ranks it needs.
+#include <cstdio>
+#include <sstream>
+
+#include "analyze_report.hpp"
+
+namespace vipro::app {
+
+namespace {
+
+std::string gib_text(double gib) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g GiB", gib);
+  return buf;
+}
+
+std::string needed_text(const MemoryReport& m) {
+  const int n = m.estimate.ranks_needed;
+  if (n == 0) return "no number of ranks fits it (every rank loads the whole graph and x(0) first)";
+  return n == 1 ? "one process fits it" : "it needs " + std::to_string(n) + " ranks of this machine's memory";
+}
+
+}  // namespace
+
+std::string memory_text(const MemoryReport& m) {
+  const scene::MemoryEstimate& e = m.estimate;
+  std::ostringstream txt;
+  if (e.ranks <= 1)
+    txt << "  memory      one process: about " << gib_text(e.rank_gib);
+  else
+    txt << "  memory      over " << e.ranks << " ranks: about " << gib_text(e.rank_gib) << " per rank (the whole graph and "
+        << "x(0) it loads first: " << gib_text(e.load_gib) << "; its block: " << gib_text(e.run_gib) << ")";
+  txt << "; memory_limit_gib = " << m.limit_gib << (e.rank_gib <= m.limit_gib ? " holds it" : " does not")
+      << "; " << needed_text(m) << "\n";
+  return txt.str();
+}
+
+nlohmann::ordered_json memory_json(const MemoryReport& m) {
+  const scene::MemoryEstimate& e = m.estimate;
+  nlohmann::ordered_json j;
+  j["ranks"] = e.ranks;
+  j["per_rank_gib"] = e.rank_gib;
+  j["load_gib"] = e.load_gib;
+  j["block_gib"] = e.run_gib;
+  j["limit_gib"] = m.limit_gib;
+  j["fits"] = e.rank_gib <= m.limit_gib;
+  j["ranks_needed"] = e.ranks_needed > 0 ? nlohmann::ordered_json(e.ranks_needed) : nlohmann::ordered_json(nullptr);
+  return j;
+}
+
+std::string memory_only_text(const std::string& head, const MemoryReport& m) {
+  return head + "\n" + memory_text(m) + "  spectrum    not analysed: " + m.not_analysed + "\n";
+}
+
+nlohmann::ordered_json memory_only_json(const std::string& scene, const MemoryReport& m) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene;
+  j["memory"] = memory_json(m);
+  j["not_analysed"] = m.not_analysed;
+  return j;
+}
+
+}  // namespace vipro::app
