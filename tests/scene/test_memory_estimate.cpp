@@ -1,0 +1,66 @@
+// scene::memory_estimate: what the memory budget counts, one process or per rank of a split run
+// (docs/distributed.md), against the formula written out here, and the fewest ranks it reports
+// against the estimates of its neighbours.
+#include <catch2/catch.hpp>
+
+#include "vipro/core/history.hpp"
+#include "vipro/scene/scene.hpp"
+
+using namespace vipro;
+
+namespace {
+
+constexpr double gib = 1024.0 * 1024.0 * 1024.0;
+
+std::vector<std::string> ring_keys(std::int32_t agents, std::int32_t delay, double limit_gib) {
+  return {"physics.enabled=false", "render.enabled=false", "output.states=false",
+          "network.agents=" + std::to_string(agents), "network.delay=" + std::to_string(delay),
+          "memory_limit_gib=" + std::to_string(limit_gib)};
+}
+// loaded as a split run over `ranks` (the budget per rank), so that a limit one process is above loads
+scene::Model ring(std::int32_t agents, std::int32_t delay, double limit_gib, int ranks = 1) {
+  return scene::load_default(ring_keys(agents, delay, limit_gib), ranks);
+}
+
+}  // namespace
+
+TEST_CASE("memory_estimate: one process is the history, three copies of x(0) and 40 B a link") {
+  const scene::MemoryEstimate e = scene::memory_estimate(ring(10000, 30, 16.0), 1);
+  const double expected = static_cast<double>(core::History::bytes(10000, 1, 30, true)) + 3.0 * 10000 * 8 + 20000 * 40.0;
+  CHECK(e.ranks == 1);
+  CHECK(e.load_gib == 0.0);
+  CHECK(e.rank_gib == Approx(expected / gib).epsilon(1e-12));
+  CHECK(e.ranks_needed == 1);
+}
+
+TEST_CASE("memory_estimate: a rank loads the whole graph and x(0), then holds the largest block") {
+  // 10001 agents over 3 ranks: blocks of 3333 and 3334; the estimate takes ⌈N / R⌉ = 3334
+  const scene::MemoryEstimate e = scene::memory_estimate(ring(10001, 30, 16.0), 3);
+  const double load = 3.0 * 10001 * 8 + 20002 * 40.0;
+  const double run = static_cast<double>(core::History::bytes(3334, 1, 30, true)) + 3.0 * 3334 * 8 +
+                     20002 * 40.0 * 3334.0 / 10001.0;
+  CHECK(e.load_gib == Approx(load / gib).epsilon(1e-12));
+  CHECK(e.run_gib == Approx(run / gib).epsilon(1e-12));
+  CHECK(e.rank_gib == Approx(std::max(load, run) / gib).epsilon(1e-12));
+}
+
+TEST_CASE("memory_estimate: the fewest ranks within memory_limit_gib, and none when the load is above it") {
+  const double limit = 0.001;
+  const scene::Model m = ring(10000, 30, limit, 8);
+  const int n = scene::memory_estimate(m, 1).ranks_needed;
+  REQUIRE(n > 1);
+  CHECK(scene::memory_estimate(m, n).rank_gib <= limit);
+  CHECK(scene::memory_estimate(m, n - 1).rank_gib > limit);
+  // the whole graph and x(0) alone (3 x 8 B + 2 x 40 B per ring agent) above the limit: refused
+  // over any number of ranks, and the refusal says so
+  const double below_load = 104.0 * 20000 * 0.9 / gib;
+  CHECK_THROWS_WITH(scene::load_default(ring_keys(20000, 30, below_load), 64),
+                    Catch::Contains("no number of MPI ranks fits it"));
+}
+
+TEST_CASE("memory_estimate: the loader's budget holds per rank") {
+  const std::vector<std::string> sets = {"physics.enabled=false", "render.enabled=false", "output.states=false",
+                                         "network.agents=10000", "network.delay=30", "memory_limit_gib=0.002"};
+  CHECK_THROWS_WITH(scene::load_default(sets), Catch::Contains("or split it over 2 MPI ranks"));
+  CHECK_NOTHROW(scene::load_default(sets, 2));
+}
