@@ -349,7 +349,7 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
 #endif
     catch (const Interrupted& i) {
       std::fprintf(stderr, "interrupted at step %lld of %lld: this run's outputs were removed, %s is as it was\n",
-                   static_cast<long long>(i.step), static_cast<long long>(model.steps), dir.c_str());
+                   static_cast<long long>(i.step), static_cast<long long>(steps), dir.c_str());
       outcome.exit_code = interrupted_exit;
       return outcome;
     }
