@@ -41,6 +41,7 @@ struct AnalyzeOptions {
   std::vector<std::string> overrides;
   std::vector<std::string> maps;       // gain=LO:HI:N, delay=LO:HI:N
   std::string out;                     // folder of the stability map (default renders/<name>)
+  std::optional<int> ranks;            // --ranks R: the memory per rank of a run split over R MPI ranks
   bool json = false;
   std::string* json_out = nullptr;     // set: the JSON report goes here, not to stdout (Python)
 };
@@ -83,7 +84,9 @@ struct RunTarget {
   std::filesystem::path dir;
   bool render = true;   // frames and video, when the scene renders
   bool quiet = false;   // no summary or warnings on stdout/stderr
-  bool split = false;   // rank 0 of a run split over MPI ranks (src/distributed) in place of sim::run
+  // rank 0 of a run split over MPI ranks (src/distributed): its block in place of sim::run, and
+  // the whole model after the run from it (split_rank.hpp)
+  class SplitRank* split = nullptr;
 };
 struct RunOutcome {
   int exit_code = 0;           // ok, failed (an expectation or the render), interrupted_exit

@@ -38,20 +38,36 @@ std::vector<std::int64_t> gather_links(const std::vector<std::int64_t>& own, con
 
 }  // namespace
 
-std::optional<metrics::NetworkSummary> network_summary(const core::Consensus& whole, const HaloPlan& plan,
-                                                       const core::ConsensusState& state, std::int64_t steps_run,
-                                                       double& mpi_seconds) {
-  if (!whole.def().network.active()) return std::nullopt;
+LinkLayout link_layout(const core::Consensus& whole, const HaloPlan& plan, int ranks) {
+  LinkLayout out;
+  out.active = whole.def().network.active();
+  if (!out.active) return out;
+  const core::Graph& g = whole.graph();
+  const auto offset = [&](std::int32_t i) { return g.offsets()[static_cast<std::size_t>(i)]; };
+  out.links = g.edge_count();
+  out.own_links = static_cast<std::int32_t>(offset(plan.block.end) - offset(plan.block.begin));
+  if (out.links <= sim::listed_links_max)
+    for (int r = 0; r < ranks; ++r) {
+      const Block b = block_of(g.agents(), r, ranks);
+      out.counts.push_back(static_cast<int>(offset(b.end) - offset(b.begin)));
+      out.displs.push_back(static_cast<int>(offset(b.begin)));
+    }
+  return out;
+}
+
+std::optional<LinkCounts> gather_link_counts(const LinkLayout& layout, const core::ConsensusState& state,
+                                             std::int64_t steps_run, double& mpi_seconds) {
+  if (!layout.active) return std::nullopt;
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   const auto start = std::chrono::steady_clock::now();
   const core::LinkState& l = *state.links();
-  const core::Graph& g = whole.graph();
-  const auto offset = [&](std::int32_t i) { return g.offsets()[static_cast<std::size_t>(i)]; };
-  const auto own_links = static_cast<std::int32_t>(offset(plan.block.end) - offset(plan.block.begin));
+  const std::int32_t own_links = layout.own_links;
 
-  sim::FixedLinkCounts c{.links = g.edge_count()};
+  LinkCounts c;
+  c.links = layout.links;
+  c.steps_run = steps_run;
   std::int64_t age_max = 0;
   for (std::int32_t e = 0; e < own_links; ++e) age_max = std::max(age_max, l.age_max[static_cast<std::size_t>(e)]);
   std::int64_t sums[2] = {l.messages_sent, l.messages_lost};
@@ -63,35 +79,37 @@ std::optional<metrics::NetworkSummary> network_summary(const core::Consensus& wh
   c.age_total = age_total_along_ranks(l, own_links, rank, ranks);
 
   // the per-link figures of a small graph: every block's counters, in link order
-  std::vector<std::int64_t> age_sum, age_max_all, lost, sent;
-  std::vector<std::int32_t> receivers;
-  if (c.links <= sim::listed_links_max) {
-    std::vector<int> counts, displs;
-    for (int r = 0; r < ranks; ++r) {
-      const Block b = block_of(g.agents(), r, ranks);
-      counts.push_back(static_cast<int>(offset(b.end) - offset(b.begin)));
-      displs.push_back(static_cast<int>(offset(b.begin)));
-    }
+  if (layout.links <= sim::listed_links_max) {
     auto own = [&](const std::vector<std::int64_t>& v) { return std::vector<std::int64_t>(v.begin(), v.begin() + own_links); };
     std::vector<std::int64_t> own_sent;
     for (std::int32_t e = 0; e < own_links; ++e) own_sent.push_back(l.link_sent(static_cast<std::size_t>(e)));
-    age_sum = gather_links(own(l.age_sum), counts, displs, c.links, rank);
-    age_max_all = gather_links(own(l.age_max), counts, displs, c.links, rank);
-    lost = gather_links(own(l.lost), counts, displs, c.links, rank);
-    sent = gather_links(own_sent, counts, displs, c.links, rank);
-    if (rank == 0) {
-      for (std::int32_t i = 0; i < g.agents(); ++i) receivers.insert(receivers.end(), g.neighbours(i).size(), i);
-      c.from = g.neighbours();
-      c.to = receivers;
-      c.age_sum = age_sum;
-      c.age_max = age_max_all;
-      c.lost_per_link = lost;
-      c.sent_per_link = sent;
-    }
+    c.age_sum = gather_links(own(l.age_sum), layout.counts, layout.displs, c.links, rank);
+    c.age_max = gather_links(own(l.age_max), layout.counts, layout.displs, c.links, rank);
+    c.lost_per_link = gather_links(own(l.lost), layout.counts, layout.displs, c.links, rank);
+    c.sent_per_link = gather_links(own_sent, layout.counts, layout.displs, c.links, rank);
   }
   mpi_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (rank != 0) return std::nullopt;
-  return sim::fixed_link_summary(c, steps_run);
+  return c;
+}
+
+metrics::NetworkSummary network_summary(const LinkCounts& counts, const core::Graph& whole) {
+  sim::FixedLinkCounts c{.links = counts.links,
+                         .messages = counts.messages,
+                         .lost = counts.lost,
+                         .age_total = counts.age_total,
+                         .max_age = counts.max_age};
+  std::vector<std::int32_t> receivers;
+  if (counts.links <= sim::listed_links_max) {
+    for (std::int32_t i = 0; i < whole.agents(); ++i) receivers.insert(receivers.end(), whole.neighbours(i).size(), i);
+    c.from = whole.neighbours();
+    c.to = receivers;
+    c.age_sum = counts.age_sum;
+    c.age_max = counts.age_max;
+    c.lost_per_link = counts.lost_per_link;
+    c.sent_per_link = counts.sent_per_link;
+  }
+  return sim::fixed_link_summary(c, counts.steps_run);
 }
 
 }  // namespace vipro::distributed::detail
