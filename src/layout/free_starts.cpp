@@ -16,6 +16,9 @@ namespace {
 // check_layout's
 constexpr std::int32_t max_pairwise = 4000;
 
+// m: the skin (b2_polygonRadius) Box2D 2.4 puts round every polygon
+constexpr double box_skin = 0.01;
+
 // why robot i's start does not fit ("" when it does): checked against the obstacles, the walls
 // of the arena fitted round the current starts, and the robots numbered before it
 std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDef& physics, const RobotsDef& robots,
@@ -27,11 +30,14 @@ std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDe
   if (s.x - reach < arena.min_x || s.x + reach > arena.max_x || s.y - reach < arena.min_y || s.y + reach > arena.max_y)
     return "across the arena's walls";
   if (starts.size() > static_cast<std::size_t>(max_pairwise)) return "";
-  // every robot starts facing +x: boxes overlap when both gaps are below length and width
+  // every robot starts facing +x: boxes touch when both gaps are below length and width plus the
+  // 1 cm skin Box2D gives each polygon (closer than the diagonal they may still touch by turning:
+  // the navigation's turn guard is for that)
+  const double skin = robots.shape == Shape::box ? 2.0 * box_skin : 0.0;
   for (std::int32_t j = 0; j < i; ++j) {
     const Vec2 o = starts[static_cast<std::size_t>(j)];
     const bool on = robots.shape == Shape::disc ? std::hypot(s.x - o.x, s.y - o.y) < 2.0 * robots.radius
-                                                : std::fabs(s.x - o.x) < robots.length && std::fabs(s.y - o.y) < robots.width;
+                                                : std::fabs(s.x - o.x) < robots.length + skin && std::fabs(s.y - o.y) < robots.width + skin;
     if (on) return "on robot " + std::to_string(j);
   }
   return "";

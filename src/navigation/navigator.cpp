@@ -18,6 +18,10 @@ constexpr double jam_seconds = 2.0;
 // a robot that gives way backs off this long, at half speed along the way it came
 constexpr double back_off_seconds = 4.0;
 
+// m: the least separating-axis gap a turn may leave between two boxes. Box2D gives each polygon a
+// 1 cm skin, so two touch from a 2 cm gap; the rest is for the neighbour's own turn meanwhile.
+constexpr double turn_needed = 0.035;
+
 // 20 degrees
 constexpr double keep_right_cos = 0.9396926207859084, keep_right_sin = 0.3420201433256687;
 
@@ -33,7 +37,11 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       discs_(count),
       intended_(count),
       keep_(2.0 * physics::body_reach(robots) + robots.safety_margin),
-      approach_begin_(count + 1, 0) {
+      approach_begin_(count + 1, 0),
+      box_(robots.shape == physics::Shape::box),
+      shape_{robots.length / 2.0, robots.width / 2.0},
+      poses_(count),
+      close_begin_(count + 1, 0) {
   if (!physics.obstacles.empty())
     grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);
   walls_ = physics.obstacles;
@@ -70,6 +78,7 @@ void Navigator::guard(std::size_t i) {
     const Vec2 d = positions_[j] - positions_[i];
     const double dist = std::hypot(d.x, d.y);
     const double limit = approach_limit(dist, keep_, decel, lag);
+    if (box_ && dist < 2.0 * physics::body_reach(def_) + turn_needed) close_.push_back(poses_[j]);
     if (limit >= def_.max_wheel_speed || dist <= 1e-12) continue;  // a bound no wheel speed reaches
     approaches_.push_back({(1.0 / dist) * d, limit});
   }
@@ -170,6 +179,7 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     const physics::Pose& q = robots[i].measured;
     const double c = std::cos(q.theta), s = std::sin(q.theta);
     positions_[i] = {q.x, q.y};
+    poses_[i] = q;
     discs_[i] = {positions_[i], {robots[i].v * c - robots[i].lateral * s, robots[i].v * s + robots[i].lateral * c}, footprint_};
   }
   // anyone who could touch within the horizon: both at full speed, towards each other
@@ -181,13 +191,16 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
   }
   for (std::size_t i = 0; i < n; ++i) give_way(i);
   approaches_.clear();
+  close_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     Robot& robot = robots_[i];
     robot.follow = true;
     neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
     approach_begin_[i] = approaches_.size();
+    close_begin_[i] = close_.size();
     guard(i);
     approach_begin_[i + 1] = approaches_.size();
+    close_begin_[i + 1] = close_.size();
     planes_.clear();
     wall_planes(discs_[i]);  // first: the program meets them before the robots' planes
     if (near_.empty() && planes_.empty() && robot.backing == 0) continue;
@@ -215,8 +228,17 @@ physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pos
   const Robot& robot = robots_[i];
   const physics::WheelCommand wheels = robot.follow ? physics::go_to(pose, robot.route.front(), def_) : robot.wheels;
   const std::span<const Approach> bounds(approaches_.data() + approach_begin_[i], approach_begin_[i + 1] - approach_begin_[i]);
-  if (bounds.empty()) return wheels;
-  const double speed = (wheels.left + wheels.right) / 2.0, turn = (wheels.right - wheels.left) / 2.0;
+  const std::span<const physics::Pose> close(close_.data() + close_begin_[i], close_begin_[i + 1] - close_begin_[i]);
+  if (bounds.empty() && close.empty()) return wheels;
+  double speed = (wheels.left + wheels.right) / 2.0, turn = (wheels.right - wheels.left) / 2.0;
+  if (!close.empty()) {
+    // the turn a period of this command makes (omega = 2 turn / wheel_base)
+    const TurnVerdict v = judge_turn(pose, 2.0 * turn / def_.wheel_base * period_, close, shape_, turn_needed);
+    if (v.blocked) {
+      turn = 0.0;
+      if (std::fabs(speed) < def_.max_wheel_speed / 4.0) speed = v.away * def_.max_wheel_speed / 4.0;
+    }
+  }
   const double guarded = guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds);
   return {guarded - turn, guarded + turn};
 }

@@ -1,4 +1,4 @@
-// robots.start = "free": drawn starts inside an obstacle or on another robot are drawn again from
+// robots.start = "free": drawn starts inside an obstacle or touching another robot are drawn again from
 // the seed; starts that fit stay; no room at all is refused at the key. The checks below compute
 // where the robots start by hand (formation "none": a robot starts at robots.scale · its state).
 #include <catch2/catch.hpp>
@@ -42,8 +42,8 @@ TEST_CASE("free starts: a start inside the obstacle is drawn again, clear of it 
     CHECK(std::hypot(px, py) - 0.6 >= reach);
     CHECK(std::fabs(x[2 * i]) <= 4.0);  // still a draw from initial.low .. high
     CHECK(std::fabs(x[2 * i + 1]) <= 4.0);
-    for (std::size_t j = 0; j < i; ++j)  // boxes facing +x overlap when both gaps are below length and width
-      CHECK_FALSE((std::fabs(px - 0.25 * x[2 * j]) < 0.20 && std::fabs(py - 0.25 * x[2 * j + 1]) < 0.15));
+    for (std::size_t j = 0; j < i; ++j)  // boxes facing +x touch when both gaps are below length and width plus two 1 cm skins
+      CHECK_FALSE((std::fabs(px - 0.25 * x[2 * j]) < 0.22 && std::fabs(py - 0.25 * x[2 * j + 1]) < 0.17));
   }
   CHECK(starts_of(scene::load_string(pillar_scene("free"), "s.toml")) == x);  // the same every load
 }

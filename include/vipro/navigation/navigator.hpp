@@ -39,6 +39,9 @@
 //      margin (Box2D gives a box a 1 cm skin, so two boxes touch from 2 · reach + 2 cm; ORCA's
 //      discs are the footprint's, a margin wider still, but hold only for robots that follow
 //      ORCA's velocity at once, which a differential drive turning first does not).
+//   7. the turn guard (turn_guard.hpp), every Box2D step, for box chassis: a turn that would bring
+//      the box within turn_needed of a neighbour closer than twice the reach (and nearer than it
+//      is now) is not made; a robot so held drives away from that neighbour along its heading.
 //
 // Everything is computed from the robots' measured poses.
 
@@ -51,6 +54,7 @@
 #include "vipro/navigation/neighbour_grid.hpp"
 #include "vipro/navigation/orca.hpp"
 #include "vipro/navigation/plan_grid.hpp"
+#include "vipro/navigation/turn_guard.hpp"
 #include "vipro/physics/arena.hpp"
 #include "vipro/physics/controller.hpp"
 #include "vipro/physics/obstacles.hpp"
@@ -115,6 +119,11 @@ class Navigator final : public physics::Controller {
   double keep_;                            // m between centres the braking guard keeps
   std::vector<Approach> approaches_;       // every robot's braking bounds, robot by robot
   std::vector<std::size_t> approach_begin_;  // robot i's are [begin[i], begin[i + 1])  (robots + 1)
+  bool box_ = false;                         // the turn guard (turn_guard.hpp) is for box chassis
+  BoxShape shape_{};
+  std::vector<physics::Pose> poses_;         // every robot's measured pose at the update
+  std::vector<physics::Pose> close_;         // the neighbours a turn could touch, robot by robot
+  std::vector<std::size_t> close_begin_;     // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   NavigationStats stats_;
 };
 
