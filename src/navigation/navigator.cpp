@@ -113,11 +113,20 @@ void Navigator::give_way(std::size_t i) {
   }
   if (!robot.jammed) return;
   neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
-  for (std::size_t j : near_)
-    if (robots_[j].jammed && distance(positions_[i], positions_[j]) < 2.0 * keep_ && gives_way(intended_[i], intended_[j])) {
+  for (std::size_t j : near_) {
+    if (!robots_[j].jammed || distance(positions_[i], positions_[j]) >= 2.0 * keep_) continue;
+    // head-on: the convention decides; otherwise two robots that each want to go towards the
+    // other (a ring closing on its centre, where no pair is head-on) are decided by number: the
+    // higher gives way to a lower one that is not giving way itself (robots_[j] for j < i is
+    // already decided this period), so every other robot of a jammed ring backs off
+    const Vec2 d = positions_[j] - positions_[i];
+    const bool converging = dot(intended_[i], d) > 0.0 && dot(intended_[j], d) < 0.0;
+    const bool by_number = converging && dot(intended_[i], intended_[j]) >= 0.0 && j < i && robots_[j].backing == 0;
+    if (gives_way(intended_[i], intended_[j]) || by_number) {
       robot.backing = static_cast<std::int32_t>(std::max(1.0, std::round(back_off_seconds / period_)));
       return;
     }
+  }
 }
 
 void Navigator::follow_path(std::size_t i, const physics::RobotSample& r) {

@@ -165,10 +165,10 @@ vipro_cli("check refuses an unknown figure format" ARGS check ${PROJECT_SOURCE_D
   --format eps EXIT 2 STDERR "--format: 'eps': expected png, svg or pdf" ABSENT ${cli_work}/figs-eps)
 vipro_cli("the examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/examples EXIT 0 STDOUT " 0 failed")
 # the navigation scenes that meet their targets today (tests/regression/pending.txt lists the others)
-set(navigation_holding doorway doorway-counterflow noisy-feedback rendezvous-10 rendezvous-20 circle-64 corridor-crossing intersection)
+set(navigation_holding doorway doorway-counterflow noisy-feedback rendezvous-10 rendezvous-20 circle-16 circle-64 corridor-crossing intersection)
 list(TRANSFORM navigation_holding PREPEND ${PROJECT_SOURCE_DIR}/scenes/navigation/)
 list(TRANSFORM navigation_holding APPEND .toml)
-vipro_cli("the navigation examples" ARGS check ${navigation_holding} EXIT 0 STDOUT "8 scenes: 8 passed, 0 failed")
+vipro_cli("the navigation examples" ARGS check ${navigation_holding} EXIT 0 STDOUT "9 scenes: 9 passed, 0 failed")
 vipro_cli("the radio examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/radio EXIT 0 STDOUT " 0 failed")
 vipro_cli("the protocol examples" ARGS check ${PROJECT_SOURCE_DIR}/scenes/protocols EXIT 0 STDOUT " 0 failed")
 vipro_cli("a radio run writes network.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/split.toml --no-render

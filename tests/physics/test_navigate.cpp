@@ -117,7 +117,10 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
   const RobotsDef def;
   const double footprint = body_reach(def) + def.safety_margin, diagonal = std::hypot(def.length, def.width);
   const double east = 0.0;
-  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{64, (const double*)nullptr, 40.0}}) {
+  const double* goals = nullptr;
+  // 16 facing their goals used to jam for good in a ring at the ORCA distance (no pair head-on):
+  // every other robot now backs off, by number
+  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{16, goals, 40.0}, std::tuple{64, goals, 40.0}}) {
     const double radius = n * 3.35 * footprint / (2.0 * pi);  // 16: 1.32 m, 64: 5.29 m
     std::vector<Vec2> ring, antipodes;
     for (int i = 0; i < n; ++i) {
@@ -132,6 +135,20 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
     CHECK(o.worst_miss < def.at_target());
     CHECK(o.arrival > 0.0);
     if (n == 64) CHECK(o.arrival < 38.0);
+  }
+}
+
+// Random starts put robots closer than the chassis diagonal; a box turning on the spot there
+// swings a corner into its neighbour (rendezvous-10, seeds 15, 16, 19). The turn guard holds the
+// turn and backs the robot out first.
+TEST_CASE("navigate: robots started closer than the diagonal turn away without touching", "[physics][navigate]") {
+  const double east = 0.0;
+  for (const auto& [beside, ahead] : {std::pair{0.18, 0.05}, std::pair{0.175, 0.12}, std::pair{0.24, 0.0}}) {
+    // side by side, 2.5-3 cm apart (Box2D touches at 2 cm), each to a goal abeam: the go-to law turns first
+    const Outcome o = swap({{0.0, 0.0}, {ahead, beside}}, {{0.0, -2.0}, {ahead, beside + 2.0}}, 20.0, {}, &east);
+    INFO(beside << " m beside, " << ahead << " m ahead");
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.worst_miss < RobotsDef{}.at_target());
   }
 }
 
