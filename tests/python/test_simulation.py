@@ -103,3 +103,18 @@ def test_a_links_loss_set_between_steps():
         sim.set_link_loss(0, 1, 1.5)
     with pytest.raises(RuntimeError, match="adjustable_loss=True"):
         vipro.Simulation(scene).set_link_loss(0, 1, 0.5)
+
+
+def test_robot_poses_are_float64_arrays_of_box2ds_float32_values():
+    # docs/robots.md "Precision of the poses": vipro's poses and sim.robots are float64, and their
+    # source is Box2D 2.4.1's float32 bodies, so a pose is a float32 value widened, never more exact
+    sim = vipro.Simulation(ring(steps=50))
+    half = np.sqrt(0.5)
+    sim.place_robot(0, half, 0.0, theta=0.3)
+    assert all(values.dtype == np.float64 for values in sim.robots.values())
+    assert {"v", "omega"} <= set(sim.robots)
+    assert sim.robots["x"][0] == float(np.float32(half)) != half  # 0.70710676908493042
+    sim.step(20)
+    for name in ("x", "y", "theta"):
+        values = sim.robots[name]
+        assert np.array_equal(values.astype(np.float32).astype(np.float64), values), name
