@@ -22,6 +22,10 @@ constexpr double back_off_seconds = 4.0;
 // 1 cm skin, so two touch from a 2 cm gap; the rest is for the neighbour's own turn meanwhile.
 constexpr double turn_needed = 0.035;
 
+// m: the least a robot's centre keeps from a wall beyond its chassis' reach: Box2D's two 1 cm
+// skins (the chassis' and the wall's) and 5 mm for the wheel noise of a period
+constexpr double wall_skin = 0.025;
+
 // 20 degrees
 constexpr double keep_right_cos = 0.9396926207859084, keep_right_sin = 0.3420201433256687;
 
@@ -37,10 +41,14 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       discs_(count),
       intended_(count),
       keep_(2.0 * physics::body_reach(robots) + robots.safety_margin),
+      wall_keep_(physics::body_reach(robots) + wall_skin),
+      wall_range_(robots.max_wheel_speed * robots.max_wheel_speed / robots.max_wheel_accel + robots.max_wheel_speed * physics.period),
+      walls_begin_(count + 1, 0),
       approach_begin_(count + 1, 0),
       box_(robots.shape == physics::Shape::box),
       shape_{robots.length / 2.0, robots.width / 2.0},
       poses_(count),
+      speeds_(count),
       close_begin_(count + 1, 0) {
   if (!physics.obstacles.empty())
     grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);
@@ -82,6 +90,36 @@ void Navigator::guard(std::size_t i) {
     if (limit >= def_.max_wheel_speed || dist <= 1e-12) continue;  // a bound no wheel speed reaches
     approaches_.push_back({(1.0 / dist) * d, limit});
   }
+}
+
+// The walls bound the speed towards them as the neighbours do (a wall stands still: only the
+// robot closes the gap), keeping the centre wall_keep_ from the nearest point of each: then no
+// heading of the chassis touches the wall, and no guard's manoeuvre (the turn guard's drive away,
+// a back-off) drives into one. Here: the walls within reach of a period at full speed; command()
+// bounds against them from the pose of each Box2D step, since the nearest point of a wall's end
+// (a door's jamb) swings round fast as a robot passes it.
+void Navigator::wall_guard(std::size_t i) {
+  const Vec2 p = positions_[i];
+  const double reach = wall_keep_ + wall_range_ + def_.max_wheel_speed * period_;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const physics::Bounds& b = wall_bounds_[k];
+    if (p.x < b.min_x - reach || p.x > b.max_x + reach || p.y < b.min_y - reach || p.y > b.max_y + reach) continue;
+    if (physics::distance_to(walls_[k], p) < reach) near_walls_.push_back(k);
+  }
+}
+
+double Navigator::wall_guarded(double speed, const physics::Pose& pose, std::span<const std::size_t> walls) const {
+  const double decel = def_.max_wheel_accel / 2.0, lag = 2.0 * period_;
+  const Vec2 p{pose.x, pose.y}, heading{std::cos(pose.theta), std::sin(pose.theta)};
+  for (std::size_t k : walls) {
+    const Vec2 d = physics::closest_point(walls_[k], p) - p;
+    const double dist = std::hypot(d.x, d.y);
+    if (dist <= 1e-12) continue;
+    // the pair's bound for one mover: c lag + c² / (2 decel) <= x is the pair's with 2 decel, lag / 2
+    const Approach bound{(1.0 / dist) * d, approach_limit(dist, wall_keep_, 2.0 * decel, lag / 2.0)};
+    speed = guarded_speed(speed, heading, std::span<const Approach>(&bound, 1));
+  }
+  return speed;
 }
 
 HalfPlane Navigator::pair_plane(std::size_t i, std::size_t j) const {
@@ -189,6 +227,7 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     const double c = std::cos(q.theta), s = std::sin(q.theta);
     positions_[i] = {q.x, q.y};
     poses_[i] = q;
+    speeds_[i] = robots[i].v;
     discs_[i] = {positions_[i], {robots[i].v * c - robots[i].lateral * s, robots[i].v * s + robots[i].lateral * c}, footprint_};
   }
   // anyone who could touch within the horizon: both at full speed, towards each other
@@ -201,15 +240,19 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
   for (std::size_t i = 0; i < n; ++i) give_way(i);
   approaches_.clear();
   close_.clear();
+  near_walls_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     Robot& robot = robots_[i];
     robot.follow = true;
     neighbours_.near(i, static_cast<std::size_t>(def_.max_neighbours), near_);
     approach_begin_[i] = approaches_.size();
     close_begin_[i] = close_.size();
+    walls_begin_[i] = near_walls_.size();
     guard(i);
+    wall_guard(i);
     approach_begin_[i + 1] = approaches_.size();
     close_begin_[i + 1] = close_.size();
+    walls_begin_[i + 1] = near_walls_.size();
     planes_.clear();
     wall_planes(discs_[i]);  // first: the program meets them before the robots' planes
     if (near_.empty() && planes_.empty() && robot.backing == 0) continue;
@@ -238,7 +281,8 @@ physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pos
   const physics::WheelCommand wheels = robot.follow ? physics::go_to(pose, robot.route.front(), def_) : robot.wheels;
   const std::span<const Approach> bounds(approaches_.data() + approach_begin_[i], approach_begin_[i + 1] - approach_begin_[i]);
   const std::span<const physics::Pose> close(close_.data() + close_begin_[i], close_begin_[i + 1] - close_begin_[i]);
-  if (bounds.empty() && close.empty()) return wheels;
+  const std::span<const std::size_t> walls(near_walls_.data() + walls_begin_[i], walls_begin_[i + 1] - walls_begin_[i]);
+  if (bounds.empty() && close.empty() && walls.empty()) return wheels;
   double speed = (wheels.left + wheels.right) / 2.0, turn = (wheels.right - wheels.left) / 2.0;
   if (!close.empty()) {
     // the turn a period of this command makes (omega = 2 turn / wheel_base)
@@ -248,7 +292,10 @@ physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pos
       if (std::fabs(speed) < def_.max_wheel_speed / 4.0) speed = v.away * def_.max_wheel_speed / 4.0;
     }
   }
-  const double guarded = guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds);
+  // the wheels reach a new mean speed at the acceleration limit only while the turn leaves them
+  // room: a robot whose speed (at the update) drives into a wall's bound brakes first, then turns
+  if (!walls.empty() && wall_guarded(speeds_[i], pose, walls) != speeds_[i]) turn = 0.0;
+  const double guarded = wall_guarded(guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds), pose, walls);
   return {guarded - turn, guarded + turn};
 }
 

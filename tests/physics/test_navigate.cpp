@@ -152,6 +152,24 @@ TEST_CASE("navigate: robots started closer than the diagonal turn away without t
   }
 }
 
+// doorway.toml with 1 mm/s wheel noise touched the wall on seeds 1, 2, 6 and 10: the turn guard,
+// holding a turn towards a neighbour, drove the robot away along its heading, and that led into
+// the wall ahead. The braking guard bounds the speed towards walls as towards robots.
+TEST_CASE("navigate: a robot the turn guard drives away from a neighbour stops short of the wall ahead",
+          "[physics][navigate]") {
+  PhysicsDef phys;
+  Obstacle wall;
+  wall.shape = ObstacleShape::polyline;
+  wall.points = {{0.16, -3.0}, {0.16, 3.0}};  // 3.5 cm beyond the nose's skin
+  phys.obstacles = {wall};
+  const double east = 0.0;
+  // side by side, 2.5 cm apart along y, the neighbour a little behind and parked, the robot to a goal abeam
+  const Outcome o = swap({{0.0, 0.0}, {-0.05, 0.175}}, {{0.0, -2.0}, {-0.05, 0.175}}, 20.0, phys, &east);
+  CHECK(o.stats.wall_contacts == 0);
+  CHECK(o.stats.robot_contacts == 0);
+  CHECK(o.worst_miss < RobotsDef{}.at_target());
+}
+
 // Issue 31: two groups of eight swapping rooms through scenes/navigation/doorway.toml's 0.7 m
 // door used to jam for good (12 of 16 stuck; with 1 mm/s wheel noise 3 seeds of 5 finished).
 // Jammed head-on, the robots heading west back off and the door drains one side at a time.

@@ -99,6 +99,9 @@ class Navigator final : public physics::Controller {
   void avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes);
   void wall_planes(const Disc& robot);  // the obstacles and arena walls within reach, into planes_
   void guard(std::size_t i);             // robot i's braking bounds against near_, into approaches_
+  void wall_guard(std::size_t i);  // the walls robot i's braking guard sees, into near_walls_
+  // `speed` bounded so that the robot at `pose` keeps wall_keep_ from each of `walls`
+  double wall_guarded(double speed, const physics::Pose& pose, std::span<const std::size_t> walls) const;
   void judge_jam(std::size_t i, const physics::RobotSample& r);  // 5.: jammed, parked
   void give_way(std::size_t i);                                   // 5.: backing
   HalfPlane pair_plane(std::size_t i, std::size_t j) const;      // i's avoidance of j
@@ -117,11 +120,16 @@ class Navigator final : public physics::Controller {
   std::vector<std::size_t> near_;
   std::vector<HalfPlane> planes_;
   double keep_;                            // m between centres the braking guard keeps
+  double wall_keep_;                       // m from a centre to a wall
+  double wall_range_;                      // m beyond wall_keep_ from which a full-speed robot can stop
+  std::vector<std::size_t> near_walls_;    // every robot's walls for the guard, robot by robot
+  std::vector<std::size_t> walls_begin_;   // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   std::vector<Approach> approaches_;       // every robot's braking bounds, robot by robot
   std::vector<std::size_t> approach_begin_;  // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   bool box_ = false;                         // the turn guard (turn_guard.hpp) is for box chassis
   BoxShape shape_{};
   std::vector<physics::Pose> poses_;         // every robot's measured pose at the update
+  std::vector<double> speeds_;               // and its forward speed (m/s)
   std::vector<physics::Pose> close_;         // the neighbours a turn could touch, robot by robot
   std::vector<std::size_t> close_begin_;     // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   NavigationStats stats_;
