@@ -16,9 +16,6 @@ namespace {
 // check_layout's
 constexpr std::int32_t max_pairwise = 4000;
 
-// m: the skin (b2_polygonRadius) Box2D 2.4 puts round every polygon
-constexpr double box_skin = 0.01;
-
 // why robot i's start does not fit ("" when it does): checked against the obstacles, the walls
 // of the arena fitted round the current starts, and the robots numbered before it
 std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDef& physics, const RobotsDef& robots,

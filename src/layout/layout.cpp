@@ -109,10 +109,11 @@ std::int32_t obstacle_at(const PhysicsDef& physics, Vec2 p, double reach, double
   return -1;
 }
 
-// a [[robot]] start whose centre lies closer than the chassis' bounding diameter to another robot's
-// start (whichever way the two face): pairs found along x sorted, so thousands of robots stay cheap
+// a [[robot]] start whose centre lies closer than touch_distance to another robot's start (whichever
+// way the two face; a box's Box2D skin touches before the box does): pairs found along x sorted, so
+// thousands of robots stay cheap
 void check_start_overlaps(const RobotsDef& robots, std::span<const Vec2> starts, LayoutReport& r) {
-  const double diameter = 2.0 * body_reach(robots);
+  const double diameter = touch_distance(robots);
   std::vector<std::size_t> order(starts.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -132,13 +133,15 @@ void check_start_overlaps(const RobotsDef& robots, std::span<const Vec2> starts,
   if (!found) return;
   const Vec2 a = starts[best_i], b = starts[best_j];
   r.robot = static_cast<std::int32_t>(best_i), r.robot_key = "start", r.goal_index = -1;
+  const std::string skin = robots.shape == Shape::box ? format(" plus Box2D's %.4g m skin on each box", box_skin) : "";
   r.error = format("robot %zu starts at (%.4g, %.4g) m, %.4g m from robot %zu's start (%.4g, %.4g), closer than the "
-                   "chassis' bounding diameter %.4g m: their bodies may overlap",
-                   best_i, a.x, a.y, std::hypot(a.x - b.x, a.y - b.y), best_j, b.x, b.y, diameter);
+                   "chassis' bounding diameter %.4g m%s: their bodies may touch",
+                   best_i, a.x, a.y, std::hypot(a.x - b.x, a.y - b.y), best_j, b.x, b.y, 2.0 * body_reach(robots),
+                   skin.c_str());
 }
 
 // [[robot]] starts and goals: inside the walls, off the obstacles, and no start overlapping another
-// robot's (centres closer than the chassis' bounding diameter, whichever way they face)
+// robot's (centres closer than touch_distance, whichever way they face)
 void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena& arena, std::span<const Vec2> starts,
                  LayoutReport& r) {
   const double reach = body_reach(robots);

@@ -73,7 +73,13 @@ TEST_CASE("[[robot]] starts and goals outside the arena, in an obstacle or on an
   // centres 0.2 m apart: under the 0.25 m diagonal even though the boxes, both facing +x, do not overlap
   CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.2, 0.0]\n")) ==
         "14:9: robot 1 starts at (0.2, 0) m, 0.2 m from robot 0's start (0, 0), closer than the chassis' bounding diameter "
-        "0.25 m: their bodies may overlap");
+        "0.25 m plus Box2D's 0.01 m skin on each box: their bodies may touch");
+  // a diagonal apart, and a diagonal and 1 cm: Box2D's 1 cm skins still touch (2 cm in all)
+  CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.25, 0.0]\n"))
+            .rfind("14:9: robot 1 starts at (0.25, 0) m, 0.25 m from robot 0's start", 0) == 0);
+  CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.0, 0.26]\n"))
+            .rfind("14:9: robot 1 starts at (0, 0.26) m", 0) == 0);
+  CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.28, 0.0]\n")) == "no error");
   CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.3, 0.0]\n")) == "no error");
 }
 

@@ -16,6 +16,14 @@ struct Arena {
 // half the chassis' largest extent: the disc's radius, half the box's diagonal
 double body_reach(const RobotsDef& robots);
 
+// m: the skin (b2_polygonRadius) Box2D 2.4 puts round every polygon: two boxes touch from a gap
+// of twice this (a disc has none)
+constexpr double box_skin = 0.01;
+
+// the distance between two robots' centres below which their bodies may touch, whichever way they
+// face: the bounding diameter, plus both skins for boxes
+double touch_distance(const RobotsDef& robots);
+
 // the walls: the box around the initial targets and the obstacles plus arena_margin and the body,
 // or of arena_width x arena_height (when set) centred on that box
 Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets);
