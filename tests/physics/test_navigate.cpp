@@ -170,6 +170,30 @@ TEST_CASE("navigate: a robot the turn guard drives away from a neighbour stops s
   CHECK(o.worst_miss < RobotsDef{}.at_target());
 }
 
+// intersection.toml with 1 mm/s wheel noise touched a wall on seeds 4 and 5: a robot whose turn
+// command flipped sign each period kept backing at its old speed (the saturated turn left the
+// wheels no room to change their mean), into the corner of a block. It now brakes, then turns.
+TEST_CASE("navigate: four arms of three cross an intersection with wheel noise, touching no wall", "[physics][navigate]") {
+  PhysicsDef phys;
+  phys.arena_width = 7.0, phys.arena_height = 7.0;
+  for (double x : {-2.0, 2.0})
+    for (double y : {-2.0, 2.0}) phys.obstacles.push_back(make_box({x, y}, 2.8, 2.8, 0.0));
+  std::vector<Vec2> starts, goals;
+  for (const auto& [a, b] : {std::pair{3.0, 0.25}, {2.4, -0.25}, {1.8, 0.25}})
+    for (double side : {-1.0, 1.0}) {
+      starts.push_back({-side * a, -side * b}), goals.push_back({side * a, side * b});  // west-east
+      starts.push_back({side * b, -side * a}), goals.push_back({-side * b, side * a});  // south-north
+    }
+  for (std::uint64_t seed : {4, 5}) {
+    phys.sensing.wheel_noise = 0.001, phys.sensing.seed = seed;
+    const Outcome o = swap(starts, goals, 40.0, phys);
+    INFO("seed " << seed);
+    CHECK(o.stats.wall_contacts == 0);
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.arrival > 0.0);
+  }
+}
+
 // Issue 31: two groups of eight swapping rooms through scenes/navigation/doorway.toml's 0.7 m
 // door used to jam for good (12 of 16 stuck; with 1 mm/s wheel noise 3 seeds of 5 finished).
 // Jammed head-on, the robots heading west back off and the door drains one side at a time.
