@@ -117,7 +117,10 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
   const RobotsDef def;
   const double footprint = body_reach(def) + def.safety_margin, diagonal = std::hypot(def.length, def.width);
   const double east = 0.0;
-  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{64, (const double*)nullptr, 40.0}}) {
+  const double* goals = nullptr;
+  // 16 facing their goals used to jam for good in a ring at the ORCA distance (no pair head-on):
+  // every other robot now backs off, by number
+  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{16, goals, 40.0}, std::tuple{64, goals, 40.0}}) {
     const double radius = n * 3.35 * footprint / (2.0 * pi);  // 16: 1.32 m, 64: 5.29 m
     std::vector<Vec2> ring, antipodes;
     for (int i = 0; i < n; ++i) {
@@ -132,6 +135,62 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
     CHECK(o.worst_miss < def.at_target());
     CHECK(o.arrival > 0.0);
     if (n == 64) CHECK(o.arrival < 38.0);
+  }
+}
+
+// Random starts put robots closer than the chassis diagonal; a box turning on the spot there
+// swings a corner into its neighbour (rendezvous-10, seeds 15, 16, 19). The turn guard holds the
+// turn and backs the robot out first.
+TEST_CASE("navigate: robots started closer than the diagonal turn away without touching", "[physics][navigate]") {
+  const double east = 0.0;
+  for (const auto& [beside, ahead] : {std::pair{0.18, 0.05}, std::pair{0.175, 0.12}, std::pair{0.24, 0.0}}) {
+    // side by side, 2.5-3 cm apart (Box2D touches at 2 cm), each to a goal abeam: the go-to law turns first
+    const Outcome o = swap({{0.0, 0.0}, {ahead, beside}}, {{0.0, -2.0}, {ahead, beside + 2.0}}, 20.0, {}, &east);
+    INFO(beside << " m beside, " << ahead << " m ahead");
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.worst_miss < RobotsDef{}.at_target());
+  }
+}
+
+// doorway.toml with 1 mm/s wheel noise touched the wall on seeds 1, 2, 6 and 10: the turn guard,
+// holding a turn towards a neighbour, drove the robot away along its heading, and that led into
+// the wall ahead. The braking guard bounds the speed towards walls as towards robots.
+TEST_CASE("navigate: a robot the turn guard drives away from a neighbour stops short of the wall ahead",
+          "[physics][navigate]") {
+  PhysicsDef phys;
+  Obstacle wall;
+  wall.shape = ObstacleShape::polyline;
+  wall.points = {{0.16, -3.0}, {0.16, 3.0}};  // 3.5 cm beyond the nose's skin
+  phys.obstacles = {wall};
+  const double east = 0.0;
+  // side by side, 2.5 cm apart along y, the neighbour a little behind and parked, the robot to a goal abeam
+  const Outcome o = swap({{0.0, 0.0}, {-0.05, 0.175}}, {{0.0, -2.0}, {-0.05, 0.175}}, 20.0, phys, &east);
+  CHECK(o.stats.wall_contacts == 0);
+  CHECK(o.stats.robot_contacts == 0);
+  CHECK(o.worst_miss < RobotsDef{}.at_target());
+}
+
+// intersection.toml with 1 mm/s wheel noise touched a wall on seeds 4 and 5: a robot whose turn
+// command flipped sign each period kept backing at its old speed (the saturated turn left the
+// wheels no room to change their mean), into the corner of a block. It now brakes, then turns.
+TEST_CASE("navigate: four arms of three cross an intersection with wheel noise, touching no wall", "[physics][navigate]") {
+  PhysicsDef phys;
+  phys.arena_width = 7.0, phys.arena_height = 7.0;
+  for (double x : {-2.0, 2.0})
+    for (double y : {-2.0, 2.0}) phys.obstacles.push_back(make_box({x, y}, 2.8, 2.8, 0.0));
+  std::vector<Vec2> starts, goals;
+  for (const auto& [a, b] : {std::pair{3.0, 0.25}, {2.4, -0.25}, {1.8, 0.25}})
+    for (double side : {-1.0, 1.0}) {
+      starts.push_back({-side * a, -side * b}), goals.push_back({side * a, side * b});  // west-east
+      starts.push_back({side * b, -side * a}), goals.push_back({-side * b, side * a});  // south-north
+    }
+  for (std::uint64_t seed : {4, 5}) {
+    phys.sensing.wheel_noise = 0.001, phys.sensing.seed = seed;
+    const Outcome o = swap(starts, goals, 40.0, phys);
+    INFO("seed " << seed);
+    CHECK(o.stats.wall_contacts == 0);
+    CHECK(o.stats.robot_contacts == 0);
+    CHECK(o.arrival > 0.0);
   }
 }
 
