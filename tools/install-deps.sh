@@ -16,12 +16,12 @@ app_packages=(
   libcairo2-dev                        # the figures: PNG, SVG and PDF drawn by one code path
   fonts-dejavu-core                    # DejaVu Sans for the frames and figures
   ffmpeg                               # video.mp4 (and ffprobe for the tests)
-  stress                               # tools/stress-ctest.sh: the suite beside a CPU load
   libeigen3-dev                        # spectral analysis
   libspectra-dev                       # Arnoldi (GenEigsSolver) for lifted matrices beyond the dense limit
 )
 test_packages=(
   catch2                               # unit tests (Catch2 2.13)
+  stress                               # tools/stress-ctest.sh: the suite beside a CPU load
   libbenchmark-dev                     # tools/bench (Google Benchmark)
   libopenmpi-dev openmpi-bin           # vipro sweep across machines (MPI)
   clang                                # libFuzzer for the scene loader (tools/fuzz.sh)
