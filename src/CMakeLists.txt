@@ -120,3 +120,5 @@ foreach(target vipro vipro_app vipro_sweep)
 endforeach()
 # build/<preset>/vipro, the path the README uses
 set_target_properties(vipro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# the app preset's batches (CMAKE_UNITY_BUILD): the sources that compile alone
+include(${PROJECT_SOURCE_DIR}/cmake/vipro_unity.cmake)

@@ -416,6 +416,13 @@ add_test(NAME "cli: .ci/run calls the README's test command verbatim"
   COMMAND sh -c "cmd=$(grep -E '^    bash tools/install-deps.sh && ' '${PROJECT_SOURCE_DIR}/README.md' | sed 's/^    //'); test -n \"$cmd\" && grep -qxF \"$cmd\" '${PROJECT_SOURCE_DIR}/.ci/run'")
 add_test(NAME "cli: the README's first command builds the app preset"
   COMMAND sh -c "grep -qxF '    bash tools/install-deps.sh --app && cmake --preset app && cmake --build --preset app && build/app/vipro run' '${PROJECT_SOURCE_DIR}/README.md'")
+# ... and that preset configures, plans vipro, and compiles at most half of what this build does
+# (configured and planned only: ninja -n, nothing compiled)
+if(CMAKE_GENERATOR STREQUAL "Ninja")
+  add_test(NAME "cli: the app preset plans vipro in at most half the full build's compile commands"
+    COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${cli_work}/app-preset -DFULL=${PROJECT_BINARY_DIR}
+      -DNINJA=${CMAKE_MAKE_PROGRAM} -P ${CMAKE_CURRENT_SOURCE_DIR}/app_preset.cmake)
+endif()
 
 # a sweep's row for a seed does not depend on the seeds before it in the list: each seed draws
 # its own links (lossy-links.toml has no link_seed) as a run of that seed alone does

@@ -1,0 +1,31 @@
+# The README's first command, configured but not built: `cmake --preset app` into WORK, then
+# `ninja -n vipro` (what it would run, nothing compiled). It must plan the vipro program, and at
+# most half the compile commands of the full build in FULL (this test's own build tree: the
+# program, its tests, benchmarks and Python package). A fresh machine compiles all of them.
+file(REMOVE_RECURSE "${WORK}")
+execute_process(COMMAND "${CMAKE_COMMAND}" --preset app -S "${SOURCE}" -B "${WORK}"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --preset app failed (${rc}):\n${out}${err}")
+endif()
+execute_process(COMMAND "${NINJA}" -C "${WORK}" -n vipro RESULT_VARIABLE rc OUTPUT_VARIABLE plan ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ninja -n vipro failed (${rc}):\n${plan}${err}")
+endif()
+if(NOT plan MATCHES "Linking CXX executable vipro\n")
+  message(FATAL_ERROR "the app preset's build does not link vipro:\n${plan}")
+endif()
+string(REGEX MATCHALL "Building CXX object" app_compiles "${plan}")
+list(LENGTH app_compiles app)
+execute_process(COMMAND "${NINJA}" -C "${FULL}" -t commands RESULT_VARIABLE rc OUTPUT_VARIABLE all ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ninja -t commands in ${FULL} failed (${rc}):\n${err}")
+endif()
+string(REGEX MATCHALL "[^\n]* -c [^\n]*" full_compiles "${all}")
+list(LENGTH full_compiles full)
+math(EXPR twice "2 * ${app}")
+message(STATUS "the app preset compiles ${app} sources; the full build ${full}")
+if(app EQUAL 0 OR twice GREATER full)
+  message(FATAL_ERROR "the app preset compiles ${app} sources, more than half of the full build's ${full}")
+endif()
+file(REMOVE_RECURSE "${WORK}")
