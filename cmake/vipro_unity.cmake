@@ -11,6 +11,7 @@ set_source_files_properties(
   layout/free_starts.cpp         # max_pairwise, as in layout.cpp
   figure/frame.cpp               # a parameter pad, beside draw.cpp's constant pad (-Wshadow)
   io/graphml_writer.cpp          # append_integer(), as in writers.cpp
+  app/sweep/summary.cpp          # Column, columns(), st, phys, as in record.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The analysis library compiles file by file: its sources are few and each heavy (Eigen), and 7 of
 # them in one batch were the build's longest job by far (15 minutes on a loaded 2-core machine,
