@@ -443,7 +443,7 @@ foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished row
     "two runs give byte-identical outputs" "vipro plot RUN_DIR redraws a run's figures byte for byte"
     "vipro plot RUN_DIR redraws a radio run's connectivity byte for byte" "output folder transaction: stale"
     "never damages what vipro did not write: during" "never damages what vipro did not write: not-regular"
-    "interrupt: stuck")
+    "interrupt: stuck" "the app preset plans vipro in at most half the full build's compile commands")
   if(TEST "cli: ${slow_test}")
     set_property(TEST "cli: ${slow_test}" APPEND PROPERTY LABELS slow)
   endif()
