@@ -151,6 +151,12 @@ double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
   deflate(v_.data());
   double len = std::sqrt(dot(v_.data(), v_.data(), n));
   for (double& x : v_) x /= len;
+  if (warm_.size() == n) {  // warm: the last graph's Fiedler vector, with some of the generic one
+    for (std::size_t i = 0; i < n; ++i) v_[i] = warm_[i] + lanczos_warm_mix * v_[i];
+    deflate(v_.data());
+    len = std::sqrt(dot(v_.data(), v_.data(), n));
+    for (double& x : v_) x /= len;
+  }
   converged = false;
   double theta = 0.0;
   for (std::size_t j = 0; j < steps; ++j) {
@@ -170,7 +176,10 @@ double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
     steps_taken = static_cast<std::int32_t>(j + 1);
     if (len <= 1e-12 * std::max(1.0, std::fabs(alpha_.back()))) {  // an invariant subspace: exact
       converged = true;
-      return std::max(0.0, smallest_eigenvalue(alpha_, beta_));
+      theta = smallest_eigenvalue(alpha_, beta_);
+      last_component(alpha_, beta_, theta, ritz_, sweep_);
+      keep_ritz_vector(n);
+      return std::max(0.0, theta);
     }
     // every 8 steps (and at the last): has the smallest Ritz value converged?
     if ((j + 1) % 8 == 0 || j + 1 == steps) {
@@ -178,14 +187,27 @@ double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
       const double residual = len * std::fabs(last_component(alpha_, beta_, theta, ritz_, sweep_));
       if (residual <= lambda2_tolerance * std::fabs(theta) || j + 1 == n - 1) {
         converged = true;
+        keep_ritz_vector(n);
         return std::max(0.0, theta);
       }
     }
-    if (j + 1 == steps) break;
+    if (j + 1 == steps) {
+      keep_ritz_vector(n);  // not converged, but still nearer the Fiedler vector than a generic start
+      break;
+    }
     beta_.push_back(len);
     for (std::size_t i = 0; i < n; ++i) v_[i] = w_[i] / len;
   }
   return std::max(0.0, theta);
+}
+
+void ConnectivityMeter::keep_ritz_vector(std::size_t n) {
+  warm_.assign(n, 0.0);
+  for (std::size_t b = 0; b < ritz_.size(); ++b) {
+    const double s = ritz_[b];
+    const double* q = basis_.data() + b * n;
+    for (std::size_t i = 0; i < n; ++i) warm_[i] += s * q[i];
+  }
 }
 
 Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, bool with_lambda2) {

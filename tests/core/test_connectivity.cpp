@@ -1,5 +1,6 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -81,4 +82,55 @@ TEST_CASE("λ₂ of a large lattice: resolved to the tolerance, or reported as n
     if (side == 10) CHECK_FALSE(c.lambda2_unresolved);
     if (side == 70) CHECK(c.lambda2_unresolved);  // 64 steps gave 1.84 λ₂ here; 285 still do not converge
   }
+}
+
+namespace {
+
+// a random geometric graph (both directions of every pair within `range`), from a fixed LCG
+Graph geometric_graph(std::int32_t n, double side, double range) {
+  std::uint64_t state = 11;
+  auto draw = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  std::vector<double> x(static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n));
+  for (std::int32_t i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = side * draw(), y[static_cast<std::size_t>(i)] = side * draw();
+  std::vector<Edge> edges;
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t j = i + 1; j < n; ++j)
+      if (std::hypot(x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)], y[static_cast<std::size_t>(i)] - y[static_cast<std::size_t>(j)]) < range)
+        edges.push_back({i, j, 1.0});
+  return Graph::from_edges(n, edges, false, Topology::custom);
+}
+
+}  // namespace
+
+TEST_CASE("a meter measuring again starts λ₂ warm: the same values as a cold start, in fewer steps", "[core][connectivity]") {
+  const Graph g = geometric_graph(300, 10.0, 1.6);
+  std::uint64_t state = 3;
+  auto draw = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  ConnectivityMeter warm(g);
+  std::int64_t warm_steps = 0, cold_steps = 0;
+  int resolved = 0;
+  for (int round = 0; round < 12; ++round) {
+    std::vector<std::uint8_t> works(static_cast<std::size_t>(g.edge_count()));
+    for (auto& w : works) w = draw() < 0.97 ? 1 : 0;  // a few links down, different ones each round
+    const Connectivity w = warm.measure(works, true);
+    const Connectivity c = connectivity(g, works, true);
+    INFO("round " << round << ", " << c.components << " components");
+    if (c.components > 1) continue;
+    REQUIRE_FALSE(w.lambda2_unresolved);
+    REQUIRE_FALSE(c.lambda2_unresolved);
+    const double expected = dense_lambda2(g, works);
+    CHECK(w.lambda2 == Approx(expected).epsilon(1e-9));
+    CHECK(c.lambda2 == Approx(expected).epsilon(1e-9));
+    if (round > 0) warm_steps += w.lanczos_steps, cold_steps += c.lanczos_steps;
+    ++resolved;
+  }
+  CHECK(resolved >= 8);
+  INFO("Lanczos steps after the first round: warm " << warm_steps << ", cold " << cold_steps);
+  CHECK(warm_steps < cold_steps);
 }

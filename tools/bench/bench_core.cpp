@@ -295,7 +295,44 @@ void BM_Lambda2(benchmark::State& st) {
   st.SetLabel(std::to_string(side * side) + " agents");
 }
 
+// What a run's repeated λ₂ costs: one measurement each of 16 working graphs of a random geometric
+// graph (2000 agents, about 20 neighbours each; 2 % of the links down, different ones each time,
+// as loss or a moving swarm changes them), by one meter that starts each Lanczos from the last
+// Ritz vector (arg 1) or by a fresh meter each time (arg 0, a cold start)
+void BM_Lambda2Changing(benchmark::State& st) {
+  const bool warm = st.range(0) == 1;
+  constexpr std::int32_t n = 2000;
+  std::uint64_t state = 11;
+  auto draw = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = 20.0 * draw(), y[i] = 20.0 * draw();
+  std::vector<core::Edge> edges;
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t j = i + 1; j < n; ++j)
+      if (std::hypot(x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)], y[static_cast<std::size_t>(i)] - y[static_cast<std::size_t>(j)]) < 1.3)
+        edges.push_back({i, j, 1.0});
+  const core::Graph g = core::Graph::from_edges(n, edges, false, core::Topology::custom);
+  std::vector<std::vector<std::uint8_t>> rounds(16, std::vector<std::uint8_t>(static_cast<std::size_t>(g.edge_count())));
+  for (auto& works : rounds)
+    for (auto& w : works) w = draw() < 0.98 ? 1 : 0;
+  std::int64_t steps = 0, measured = 0, unresolved = 0;
+  for (auto _ : st) {
+    core::ConnectivityMeter meter(g);
+    for (const auto& works : rounds) {
+      const core::Connectivity c = warm ? meter.measure(works, true) : core::ConnectivityMeter(g).measure(works, true);
+      steps += c.lanczos_steps, ++measured, unresolved += c.lambda2_unresolved ? 1 : 0;
+    }
+  }
+  st.counters["lanczos_steps"] = static_cast<double>(steps) / static_cast<double>(measured);
+  st.counters["unresolved"] = static_cast<double>(unresolved) / static_cast<double>(measured);
+  st.SetLabel(warm ? "warm" : "cold");
+}
+
 BENCHMARK(BM_Lambda2)->Arg(20)->Arg(70)->Arg(316)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Lambda2Changing)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RadioStep)->ArgsProduct({{158, 316, 632}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_NetworkLossJitter)->ArgsProduct({{0, 1}, {1000, 100000}, {0}})->Args({0, 100000, 1})->Args({0, 100000, 2})->UseRealTime();
 BENCHMARK(BM_WindowExchange)->Arg(0)->Arg(1)->Arg(2)->UseRealTime();

@@ -35,6 +35,12 @@ inline constexpr double lanczos_work = 4e8;  // m² N: the reorthogonalisation's
 // by λ₃, λ₄, ..., and the steps that would resolve it cost more than the run (BM_Lambda2: 64
 // steps on 10⁵ agents take 0.5 s and give 30 λ₂)
 inline constexpr std::int32_t lambda2_max_agents = 5000;
+// A meter that measures again starts Lanczos from the last Ritz vector (the last graph's Fiedler
+// vector: a run's graph changes by a few links between measurements, so it is close to the new
+// one) plus this much of the fixed generic start, which keeps every eigenvector in the start
+// (a start orthogonal to the new Fiedler vector would converge to λ₃). BM_Lambda2Changing: the
+// steps it takes against a cold start on the same sequence of graphs.
+inline constexpr double lanczos_warm_mix = 0.1;
 
 // Measures one graph's working subgraphs again and again, reusing its buffers: after the first
 // measurement (and the first λ₂) it allocates nothing, so a run can measure every step.
@@ -56,6 +62,7 @@ class ConnectivityMeter {
   void mutual_edges_sorted(std::span<const std::uint8_t> works);
   std::int32_t components();
   double lambda2(std::int32_t& steps, bool& converged);
+  void keep_ritz_vector(std::size_t n);  // warm_ = the basis times ritz_, the next start
 
   const Graph* graph_;
   std::vector<std::int64_t> back_;  // per link i <- j: the link j <- i (fixed rows)             (E)
@@ -66,6 +73,7 @@ class ConnectivityMeter {
   std::vector<std::int32_t> parent_;
   std::vector<double> degree_, v_, w_, basis_, alpha_, beta_;  // basis_: the Lanczos vectors, flat
   std::vector<double> ritz_, sweep_;                            // the tridiagonal eigenvector and its solve
+  std::vector<double> warm_;  // the last λ₂'s Ritz vector (N), the next Lanczos start; empty before one
   // the last measurement and the links it was of: a step whose working links are the same as the
   // last one's (the usual case once the robots settle) costs one comparison of E bytes
   std::vector<std::uint8_t> last_works_;
