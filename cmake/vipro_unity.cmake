@@ -1,7 +1,10 @@
-# The app preset (the README's first command) compiles each library in batches of sources
-# (CMAKE_UNITY_BUILD, 8 to a batch): a fresh machine's first build parses the standard library,
-# toml++, CLI11, Eigen and Box2D once a batch instead of once a file. The other presets compile
-# file by file. A batch is one translation unit, so two files of a library that define the same
+# The app preset (the README's first command) and the release preset compile each library in
+# batches of sources (VIPRO_UNITY_LIBRARIES: CMAKE_UNITY_BUILD for src/ alone, 8 to a batch): a
+# fresh machine's first build parses the standard library, toml++, CLI11, Eigen and Box2D once a
+# batch instead of once a file. The release preset does it too so that CI builds the batches the
+# README's first command builds (a name two files share breaks only a batched build); the tests,
+# the benchmarks and the asan and fuzz presets compile file by file (a missing include that a
+# batch hides still fails there). A batch is one translation unit, so two files of a library that define the same
 # name in an anonymous namespace cannot share one; these compile alone (the compiler names the
 # file when a new pair collides: rename one, or add it here).
 set_source_files_properties(

@@ -4,6 +4,10 @@
 #   physics <- navigation <- sim (navigation implements physics' Controller seam; physics knows no
 #   controller but the direct one); files <- figure <- render <- app; files <- io
 #   (render reads only the plain snapshot structs of include/vipro/render/snapshot.hpp)
+# batches for src/ alone (a directory's variable): the tests and benchmarks compile file by file
+if(VIPRO_UNITY_LIBRARIES)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
   ${PROJECT_BINARY_DIR}/generated/include/vipro/version.hpp @ONLY)
 

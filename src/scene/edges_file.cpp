@@ -24,9 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr std::uintmax_t max_edges_file_bytes = 1u << 30;  // 1 GiB: ~40 million links, beyond any graph
-// lines (and links) between two asks of the stop check: a file of 4 million lines (58 MiB) takes
-// seconds to read and check, and Ctrl-C must stop it there, not at its end (vipro.load from Python)
-constexpr std::int64_t stop_every = 65536;
 constexpr std::streamsize read_chunk = 8 << 20;  // bytes read between two asks
 
 std::string read_whole(const fs::path& file) {
@@ -118,7 +115,7 @@ EdgesFile read_edges_file(const fs::path& file, const ReaderBudget& budget) {
     if (end == std::string::npos) end = text.size();
     std::string_view line(text.data() + pos, end - pos);
     pos = end + 1;
-    if (++line_no % stop_every == 0) stop::throw_if_requested();
+    if (++line_no % stop_check_every == 0) stop::throw_if_requested();
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // a CSV saved with CRLF
     if (line.empty()) continue;
     const Fields f = split(line);
@@ -173,7 +170,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   out.agents = static_cast<std::int32_t>(agents.value_or(ef.top_index + 1));
   std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> seen;  // (from, to) -> its edge
   for (std::size_t e = 0; e < ef.edges.size(); ++e) {
-    if (static_cast<std::int64_t>(e) % stop_every == stop_every - 1) stop::throw_if_requested();
+    if (static_cast<std::int64_t>(e) % stop_check_every == stop_check_every - 1) stop::throw_if_requested();
     const core::Edge& l = ef.edges[e];
     if (std::max(l.from, l.to) >= out.agents)
       r.fail(ef.lines[e], ef.columns[e], "agent " + std::to_string(std::max(l.from, l.to)) + " is not among the " +
@@ -183,7 +180,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   }
   if (!directed)
     for (std::size_t e = 0; e < ef.edges.size(); ++e) {
-      if (static_cast<std::int64_t>(e) % stop_every == stop_every - 1) stop::throw_if_requested();
+      if (static_cast<std::int64_t>(e) % stop_check_every == stop_check_every - 1) stop::throw_if_requested();
       const core::Edge& l = ef.edges[e];
       const auto back = seen.find({l.to, l.from});
       if (back == seen.end() || ef.edges[back->second].weight != l.weight)  // delays may differ by direction

@@ -13,6 +13,11 @@
 
 namespace vipro::scene::detail {
 
+// lines, tags or links between two asks of the stop check, for both readers: a file of 4 million
+// lines (58 MiB) takes seconds to read and check, and Ctrl-C must stop it there, not at its end
+// (vipro.load from Python)
+inline constexpr std::int64_t stop_check_every = 65536;
+
 struct EdgesFile {
   std::vector<core::Edge> edges;      // one per line: information flows from -> to
   std::vector<std::int64_t> lines;    // the line each edge is on, for later errors

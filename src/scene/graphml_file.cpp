@@ -24,9 +24,8 @@ namespace {
 // GraphML nests five deep (graphml, graph, edge, data, yEd's drawing inside it): a file of a billion
 // opening tags would otherwise keep a billion open elements
 constexpr std::size_t max_depth = 256;
-// tags (and edges) between two asks of the stop check: a graph of a million links is seconds of
-// reading, and Ctrl-C must stop it there (vipro.load from Python)
-constexpr std::size_t stop_every = 65536;
+// tags (and edges) between two asks of the stop check (edges_file.hpp)
+constexpr auto tag_stop_every = static_cast<std::size_t>(stop_check_every);
 
 enum class Field { weight, delay, other };
 
@@ -85,7 +84,7 @@ class GraphmlReader {
     XmlTag tag;
     std::string text;
     for (std::size_t tags = 1; xml_.next(tag, text); ++tags) {
-      if (tags % stop_every == 0) stop::throw_if_requested();
+      if (tags % tag_stop_every == 0) stop::throw_if_requested();
       if (tag.closing) close(tag, text);
       else open(tag);
     }
@@ -128,7 +127,7 @@ class GraphmlReader {
         xml_.fail(tag.at, "more than " + std::to_string(max_agents) + " nodes");
       nodes_.push_back(id);
       node_bytes_ += id_bytes(id);
-      if (budget_ && nodes_.size() % stop_every == 0) budget_(node_bytes_);  // refused before it all is held
+      if (budget_ && nodes_.size() % tag_stop_every == 0) budget_(node_bytes_);  // refused before it all is held
     } else if (n == "edge" && parent() == "graph") {
       open_edge(tag);
     } else if (n == "hyperedge") {
@@ -233,7 +232,7 @@ class GraphmlReader {
     const std::optional<std::string> weight_default = fallback(Field::weight), delay_default = fallback(Field::delay);
     LineCounter where(text_);
     for (std::size_t k = 0; k < edges_.size(); ++k) {
-      if (k % stop_every == stop_every - 1) stop::throw_if_requested();
+      if (k % tag_stop_every == tag_stop_every - 1) stop::throw_if_requested();
       const RawEdge& e = edges_[k];
       const std::int32_t from = agent(e, e.source, all_indices), to = agent(e, e.target, all_indices);
       if (from == to) xml_.fail(e.at, "the node '" + e.source.substr(0, 40) + "' cannot be its own neighbour");

@@ -7,6 +7,7 @@ them)."""
 import os
 import signal
 import threading
+import time
 
 import pytest
 
@@ -73,24 +74,33 @@ def test_ctrl_c_while_a_random_graph_is_redrawn(moment):
         timer.cancel()
 
 
+def load_edges_file(path):
+    return vipro.load(network={"topology": "custom", "edges_file": str(path)}, physics={"enabled": False},
+                      output={"states": False})
+
+
 @pytest.fixture(scope="module")
 def large_edges_file(tmp_path_factory):
-    """a CSV of 10^6 links (14 MB, generated, not committed) whose last line is bad: seconds of
-    reading, then SceneError, unless stopped"""
+    """a CSV of 10^6 links (14 MB, generated, not committed) whose last line is bad, and how long
+    reading it to that SceneError takes on this machine now: the signal is sent at a fraction of
+    that, so it lands while the file is read on a fast idle machine as on a loaded one"""
     path = tmp_path_factory.mktemp("edges") / "ring.csv"
     n = 500_000
     lines = [f"{i},{(i + 1) % n}\n{(i + 1) % n},{i}\n" for i in range(n)]
     path.write_text("from,to\n" + "".join(lines) + "0,x\n")
-    return path
+    start = time.monotonic()
+    with pytest.raises(vipro.SceneError, match="found 'x'"):
+        load_edges_file(path)
+    return path, time.monotonic() - start
 
 
-@pytest.mark.parametrize("moment", [0.05, 0.3])
-def test_ctrl_c_while_a_large_edges_file_is_read(large_edges_file, moment):
-    timer = ctrl_c_after(moment)
+@pytest.mark.parametrize("fraction", [0.1, 0.4])
+def test_ctrl_c_while_a_large_edges_file_is_read(large_edges_file, fraction):
+    path, seconds = large_edges_file
+    timer = ctrl_c_after(fraction * seconds)
     try:
         with pytest.raises(KeyboardInterrupt):
-            vipro.load(network={"topology": "custom", "edges_file": str(large_edges_file)}, physics={"enabled": False},
-                       output={"states": False})
+            load_edges_file(path)
     finally:
         timer.cancel()
 
