@@ -1,10 +1,12 @@
 // `mpirun -np R vipro run` with R > 1: one run split over the ranks (src/distributed,
 // docs/distributed.md), its outputs written by rank 0 through write_run.
+#include <cstdio>
 #include <optional>
 
 #include "commands.hpp"
 #include "signals.hpp"
 #include "split_rank.hpp"
+#include "vipro/core/stop.hpp"
 #include "vipro/distributed/run.hpp"
 #include "vipro/scene/error.hpp"
 #include "vipro/scene/scene_file.hpp"
@@ -68,12 +70,18 @@ metrics::Summary SplitRank::run(io::StatesWriter* states) {
 int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   if (ranks.rank != 0) {
     std::optional<SplitRank> split;
+    int loaded = ok;
     try {
       split.emplace(o, ranks);
     } catch (const InputError&) {
-      return bad_input;  // rank 0 says why
+      loaded = bad_input;  // rank 0 says why
+    } catch (const Stopped&) {
+      loaded = interrupted_exit;
+    } catch (...) {
+      loaded = failed;
     }
-    if (distributed::refusal(split->model(), ranks.size)) return bad_input;
+    if (loaded == ok && distributed::refusal(split->model(), ranks.size)) loaded = bad_input;
+    if (const int code = distributed::agree_loaded(loaded); code != ok) return code;
     if (const int code = distributed::wait_for_start(); code != ok) return code;
     try {
       split->run(nullptr);
@@ -84,9 +92,29 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
     return ok;
   }
   // the input is checked the same way on every rank: refused, every rank exits 2 at once
-  SplitRank split(o, ranks);
+  std::optional<SplitRank> loaded;
+  try {
+    loaded.emplace(o, ranks);
+  } catch (const InputError&) {
+    distributed::agree_loaded(bad_input);
+    throw;
+  } catch (const Stopped&) {
+    distributed::agree_loaded(interrupted_exit);
+    throw;
+  } catch (...) {
+    distributed::agree_loaded(failed);
+    throw;
+  }
+  SplitRank& split = *loaded;
   const scene::Model& model = split.model();
-  if (const auto why = distributed::refusal(model, ranks.size)) throw InputError(model.source, 0, 0, *why);
+  const auto why = distributed::refusal(model, ranks.size);
+  const int others = distributed::agree_loaded(why ? bad_input : ok);
+  if (why) throw InputError(model.source, 0, 0, *why);
+  if (others == interrupted_exit) throw Stopped();  // another rank was asked to stop while it loaded
+  if (others != ok) {
+    std::fprintf(stderr, "vipro: another MPI rank could not load the scene (do its files differ from rank 0's?)\n");
+    return others;
+  }
   // from here the others wait for the word to start: rank 0's setup failing tells them how
   auto refuse = [](int code) {
     if (!distributed::start_announced()) distributed::start_all(code);

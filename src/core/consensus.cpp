@@ -307,6 +307,11 @@ void ConsensusState::update_gains(const Consensus& model) {
 }
 
 void step(const Consensus& model, ConsensusState& s) {
+  step_rows(model, s);
+  s.prepare_next(model);
+}
+
+void step_rows(const Consensus& model, ConsensusState& s) {
   if (!s.finite_) return;
   History& h = s.history_;
   double* out = h.next();  // the slot of x(k - H), or the spare row
@@ -363,7 +368,6 @@ void step(const Consensus& model, ConsensusState& s) {
   s.finite_ = finite;
   s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
   s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
-  if (finite) s.prepare(model);
 }
 
 void overwrite_current(const Consensus& model, ConsensusState& s, std::span<const double> values) {

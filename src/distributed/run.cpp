@@ -138,6 +138,11 @@ bool announced = false;
 
 }  // namespace
 
+int agree_loaded(int code) {
+  MPI_Allreduce(MPI_IN_PLACE, &code, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return code;
+}
+
 void start_all(int code) {
   announced = true;
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -241,13 +246,14 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
   std::int64_t k = 0;
   while (k < r.steps) {
     halo.complete_due(state, k + 1);
-    core::step(part, state);
-    if (cadence.same_step) halo.exchange_now(part, state, k + 1);
+    core::step_rows(part, state);
     reduction.reduce(state, own, stop_requested(), mpi_seconds);
-    if (!reduction.finite()) {
+    if (!reduction.finite()) {  // as the single process: no messages of the row that diverged
       divergence = k + 1;
       break;
     }
+    state.prepare_next(part);
+    if (cadence.same_step) halo.exchange_now(part, state, k + 1);
     ++k;
     state.adopt_disagreement(part, reduction.disagreement(), initial);
     if (reduction.stop()) {

@@ -49,6 +49,12 @@ vipro_split("a 2-D grid of 18 x 16, per-link delays 3..70, Gilbert-Elliott loss"
   --set steps=150 --set output.every=10)
 # a directed custom graph, a delay per link from its file (0 .. 8), Gilbert–Elliott loss
 vipro_split("a directed custom graph of 60, delays per link from its file" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml)
+# a run that diverges (step 600) on per-link delays: a block whose own row is still finite sends
+# none of that row's messages, as the single process does not (a tester found the ranks above 0
+# counting one step more in metrics.json's network part)
+vipro_split("a ring of 40, per-link delays 2..6, diverging" ARGS --set physics.enabled=false --set network.agents=40
+  --set network.delay_min=2 --set network.delay_max=6 --set gain.mode=\"constant\" --set gain.value=2.0 --set steps=700
+  --set expect.verdict=\"diverged\")
 
 # refused under R > 1: exit 2, a message that says what is not distributed, nothing written
 function(vipro_split_refused name regex)

@@ -159,9 +159,15 @@ class ConsensusState {
     disagreement_ = disagreement;
     gain_ = model.def().gain.at(disagreement, initial_disagreement);
   }
+  // step_rows() and then, once every block's row is known to be finite, prepare_next(): what
+  // step() does in one, split so that a block whose own row is finite does not send (and count)
+  // the messages of a step at which another block diverged; the single process sends none then
+  void prepare_next(const Consensus& model) {
+    if (finite_) prepare(model);
+  }
 
  private:
-  friend void step(const Consensus& model, ConsensusState& state);
+  friend void step_rows(const Consensus& model, ConsensusState& state);
   friend void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
   // once row k is complete: the network's sends and deliveries of step k, then the per-agent gains
   // from what each agent holds at k (so observers of row k see a(k))
@@ -191,5 +197,7 @@ void overwrite_current(const Consensus& model, ConsensusState& state, std::span<
 // Advances x(k) to x(k+1), computing δ(k+1) in the same pass and then a(k+1).
 // Once the state is not finite, the step does nothing more.
 void step(const Consensus& model, ConsensusState& state);
+// step() without the network's sends and deliveries of the new row (ConsensusState::prepare_next)
+void step_rows(const Consensus& model, ConsensusState& state);
 
 }  // namespace vipro::core

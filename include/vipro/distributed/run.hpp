@@ -45,6 +45,10 @@ struct Interrupted {
 
 // Rank 0 tells the other ranks whether its setup (the output folder, the files) let the run start:
 // 0, or the exit code it failed with. Every other rank waits for it before run().
+// Every rank, once it has loaded the scene (or failed to): the largest of the ranks' codes (0, or
+// the exit code its load failed with), so that no rank goes on to the run while another has
+// ended (a SIGINT to one rank while it loads: every rank exits 130, none waits for it forever)
+int agree_loaded(int code);
 void start_all(int code);   // rank 0, once
 bool start_announced();     // rank 0: start_all was called
 int wait_for_start();       // the other ranks
