@@ -1,6 +1,7 @@
 // `mpirun -np R vipro run` with R > 1: one run split over the ranks (src/distributed,
 // docs/distributed.md), its outputs written by rank 0 through write_run.
 #include <cstdio>
+#include <exception>
 #include <optional>
 
 #include "commands.hpp"
@@ -64,6 +65,23 @@ metrics::Summary SplitRank::run(io::StatesWriter* states) {
   return distributed::summarise(*model_, *measured);
 }
 
+namespace {
+
+// the exit code a rank's failed load of the scene stands for, as main gives it
+int load_failure(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const InputError&) {
+    return bad_input;
+  } catch (const Stopped&) {
+    return interrupted_exit;
+  } catch (...) {
+    return failed;
+  }
+}
+
+}  // namespace
+
 // `mpirun -np R vipro run` (R > 1): one run split over the ranks (docs/distributed.md). Every rank
 // loads the scene (bad input: exit 2 on every rank, the message from rank 0 only); rank 0 writes
 // the outputs and tells the others whether its setup let the run start.
@@ -73,12 +91,8 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
     int loaded = ok;
     try {
       split.emplace(o, ranks);
-    } catch (const InputError&) {
-      loaded = bad_input;  // rank 0 says why
-    } catch (const Stopped&) {
-      loaded = interrupted_exit;
     } catch (...) {
-      loaded = failed;
+      loaded = load_failure(std::current_exception());  // rank 0 says why
     }
     if (loaded == ok && distributed::refusal(split->model(), ranks.size)) loaded = bad_input;
     if (const int code = distributed::agree_loaded(loaded); code != ok) return code;
@@ -95,15 +109,9 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   std::optional<SplitRank> loaded;
   try {
     loaded.emplace(o, ranks);
-  } catch (const InputError&) {
-    distributed::agree_loaded(bad_input);
-    throw;
-  } catch (const Stopped&) {
-    distributed::agree_loaded(interrupted_exit);
-    throw;
   } catch (...) {
-    distributed::agree_loaded(failed);
-    throw;
+    distributed::agree_loaded(load_failure(std::current_exception()));
+    throw;  // main prints it
   }
   SplitRank& split = *loaded;
   const scene::Model& model = split.model();

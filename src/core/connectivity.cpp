@@ -147,15 +147,17 @@ double ConnectivityMeter::lambda2(std::int32_t& steps_taken, bool& converged) {
     const double mean = std::accumulate(v, v + n, 0.0) / static_cast<double>(n);
     for (std::size_t i = 0; i < n; ++i) v[i] -= mean;
   };
-  for (std::size_t i = 0; i < n; ++i) v_[i] = std::sin(1.0 + 1.618033988749895 * static_cast<double>(i));  // fixed, generic
-  deflate(v_.data());
-  double len = std::sqrt(dot(v_.data(), v_.data(), n));
-  for (double& x : v_) x /= len;
-  if (warm_.size() == n) {  // warm: the last graph's Fiedler vector, with some of the generic one
-    for (std::size_t i = 0; i < n; ++i) v_[i] = warm_[i] + lanczos_warm_mix * v_[i];
+  double len = 0.0;
+  auto unit = [&] {  // v_ deflated and of length 1
     deflate(v_.data());
     len = std::sqrt(dot(v_.data(), v_.data(), n));
     for (double& x : v_) x /= len;
+  };
+  for (std::size_t i = 0; i < n; ++i) v_[i] = std::sin(1.0 + 1.618033988749895 * static_cast<double>(i));  // fixed, generic
+  unit();
+  if (warm_.size() == n) {  // warm: the last graph's Fiedler vector, with some of the generic one
+    for (std::size_t i = 0; i < n; ++i) v_[i] = warm_[i] + lanczos_warm_mix * v_[i];
+    unit();
   }
   converged = false;
   double theta = 0.0;

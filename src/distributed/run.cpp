@@ -162,7 +162,7 @@ struct RankRun::Impl {
   core::Consensus part;
   detail::Cadence cadence;    // when the halo moves (per-link delays: the shortest cross-rank link's)
   detail::LinkLayout links;   // where the block's links lie in the whole graph (a per-link network)
-  std::int32_t agents = 0, dimensions = 1, delay = 0, history_depth = 0;
+  std::int32_t agents = 0, dimensions = 1, history_depth = 0;
   double initial_disagreement = 0.0, threshold = 0.0;
   std::int64_t steps = 0, every = 1;
   bool states = false;
@@ -170,7 +170,7 @@ struct RankRun::Impl {
       : rank(r), ranks(rs), plan(plan_halo(m.consensus.graph(), r, rs)),
         part(detail::block_model(m.consensus, plan, local_graph(m.consensus.graph(), plan))),
         cadence(detail::exchange_cadence(m.consensus, rs)), links(detail::link_layout(m.consensus, plan, rs)),
-        agents(m.consensus.agents()), dimensions(m.consensus.dimensions()), delay(m.consensus.delay()),
+        agents(m.consensus.agents()), dimensions(m.consensus.dimensions()),
         history_depth(m.consensus.def().network.history_depth(m.consensus.delay())),
         initial_disagreement(m.consensus.initial_disagreement()), threshold(sim::threshold(m)), steps(m.steps),
         every(m.output.every), states(m.output.states) {}

@@ -19,17 +19,6 @@ endif()
 
 execute_process(COMMAND ${mpi} "${VIPRO}" run ${ring} --set memory_limit_gib=0.001 --out "${WORK}/refused"
   RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 2)
-  message(FATAL_ERROR "mpirun -np 2 under 0.001 GiB exited ${rc}, expected 2\n${err}")
-endif()
-if(NOT err MATCHES "over 2 MPI ranks each rank needs about .* GiB \\(the whole graph and x\\(0\\) it loads first: .* GiB; then its block's delay history and links: .* GiB\\), above memory_limit_gib = 0.001, which holds per rank.*split it over 4 MPI ranks")
-  message(FATAL_ERROR "the refusal does not say what a rank needs and how many ranks fit:\n${err}")
-endif()
-string(REGEX MATCHALL "each rank needs about" copies "${err}")
-list(LENGTH copies n)
-if(NOT n EQUAL 1)
-  message(FATAL_ERROR "the refusal is printed ${n} times, expected once:\n${err}")
-endif()
-if(EXISTS "${WORK}/refused")
-  message(FATAL_ERROR "${WORK}/refused was written")
-endif()
+refused_once("mpirun -np 2 under 0.001 GiB" "${rc}" "${err}"
+  "over 2 MPI ranks each rank needs about .* GiB \\(the whole graph and x\\(0\\) it loads first: .* GiB; then its block's delay history and links: .* GiB\\), above memory_limit_gib = 0.001, which holds per rank.*split it over 4 MPI ranks"
+  "each rank needs about" "${WORK}/refused")

@@ -1,20 +1,9 @@
 # A scene the split run does not do, over 2 MPI ranks: exit 2, the message on stderr (once, from
 # rank 0), and no output folder.
+include(${CMAKE_CURRENT_LIST_DIR}/../cli/common.cmake)
 string(REPLACE "|" ";" args "${ARGS}")
 file(REMOVE_RECURSE "${WORK}")
 execute_process(COMMAND "${MPIEXEC}" -np 2 --oversubscribe --allow-run-as-root "${VIPRO}" run ${args} --out "${WORK}"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 2)
-  message(FATAL_ERROR "exited ${rc}, expected 2\n${out}\n${err}")
-endif()
-if(NOT err MATCHES "cannot run over 2 MPI ranks: .*${REGEX}")
-  message(FATAL_ERROR "stderr does not say what is refused (${REGEX}):\n${err}")
-endif()
-string(REGEX MATCHALL "cannot run over 2 MPI ranks" copies "${err}")
-list(LENGTH copies n)
-if(NOT n EQUAL 1)
-  message(FATAL_ERROR "the refusal is printed ${n} times, expected once:\n${err}")
-endif()
-if(EXISTS "${WORK}")
-  message(FATAL_ERROR "${WORK} was written")
-endif()
+refused_once("mpirun -np 2" "${rc}" "${err}" "cannot run over 2 MPI ranks: .*${REGEX}" "cannot run over 2 MPI ranks"
+  "${WORK}")
