@@ -151,16 +151,19 @@ sweep::Kept resume_point(const SweepOptions& o, const SweepFiles& f, const sweep
 }
 
 // rows in run order from `take` until every run is in or take returns none (a failure or an
-// interrupt); each row is flushed, so a killed sweep keeps every row written so far
-template <class Take>
-void append_rows(std::vector<Record>& records, std::int64_t runs, Take& take, io::AtomicFile& csv, bool progress) {
+// interrupt); the rows are flushed whenever the next is not ready yet, so a killed sweep keeps
+// every row written before it waited (a write per row was 10 000 writes for the paper's sweep)
+template <class Take, class Ready>
+void append_rows(std::vector<Record>& records, std::int64_t runs, Take& take, Ready& ready, io::AtomicFile& csv,
+                 bool progress) {
   auto last_draw = std::chrono::steady_clock::now();
   while (static_cast<std::int64_t>(records.size()) < runs) {
     auto rec = take(static_cast<std::int64_t>(records.size()));
     if (!rec) break;
     csv.write(rec->row);
-    csv.flush();
     records.push_back(std::move(*rec));
+    if (static_cast<std::int64_t>(records.size()) == runs || !ready(static_cast<std::int64_t>(records.size())))
+      csv.flush();
     if (progress && std::chrono::steady_clock::now() - last_draw > std::chrono::milliseconds(100)) {
       last_draw = std::chrono::steady_clock::now();
       std::fprintf(stderr, "\r%zu / %lld runs", records.size(), static_cast<long long>(runs));
@@ -238,6 +241,12 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
     if (!rec) failure = pool.failure();
     return rec;
   };
+  auto ready = [&](std::int64_t run) {
+#if VIPRO_HAVE_MPI
+    if (ranks.mpi && dealing.owner(run) != 0) return false;  // another rank's: flush before waiting for it
+#endif
+    return pool.ready(run);
+  };
   std::vector<Record> records = std::move(kept.records);
   const bool finished = static_cast<std::int64_t>(records.size()) == plan.runs;  // resumed, nothing left
   // the partial file survives a failure or an interrupt for --resume; renamed onto out when complete
@@ -247,7 +256,7 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
     io::write_file(files.partial_fingerprint, fingerprint.text());
     csv->write(header);
   }
-  if (csv) append_rows(records, plan.runs, take, *csv, !o.quiet && ::isatty(STDERR_FILENO));
+  if (csv) append_rows(records, plan.runs, take, ready, *csv, !o.quiet && ::isatty(STDERR_FILENO));
   const auto written = static_cast<std::int64_t>(records.size());
   if (!failure.empty()) {
     std::fprintf(stderr, "%s\n", failure.c_str());

@@ -65,3 +65,33 @@ TEST_CASE("pool: take's while_waiting runs in the caller's thread until the run 
   REQUIRE(r);
   CHECK(waits >= 3);
 }
+
+TEST_CASE("pool: a run done while fewer than a batch are is handed back, the next still running", "[sweep]") {
+  // run 2 ends only once the caller holds runs 0 and 1: were take() to wait for a batch (or for
+  // every worker to end) before handing back a run that is done, it would never return run 1
+  std::atomic<int> taken{0};
+  OrderedPool pool(2, Dealing{}, 3, [&](std::int64_t run) {
+    while (run == 2 && taken < 2) std::this_thread::yield();
+    return numbered(run);
+  }, [] { return false; });
+  for (std::int64_t run = 0; run < 3; ++run) {
+    const auto r = pool.take(run);
+    REQUIRE(r);
+    CHECK(r->run == run);
+    ++taken;
+  }
+}
+
+TEST_CASE("pool: many more runs than a batch come back in order, each once, on several threads", "[sweep]") {
+  const std::int64_t runs = 5 * static_cast<std::int64_t>(OrderedPool::batch) + 3;
+  for (int threads : {1, 3}) {
+    OrderedPool pool(threads, Dealing{}, runs, [](std::int64_t run) { return numbered(run); }, [] { return false; });
+    for (std::int64_t run = 0; run < runs; ++run) {
+      const auto r = pool.take(run);
+      REQUIRE(r);
+      CHECK(r->run == run);
+      if (run + 1 < runs) (void)pool.ready(run + 1);  // asks only; take() still returns it
+    }
+    CHECK(!pool.ready(runs));  // no such run
+  }
+}

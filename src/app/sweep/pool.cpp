@@ -22,8 +22,16 @@ void OrderedPool::start(int threads) {
   threads_.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) {
     try {
+      {
+        std::lock_guard lock(m_);
+        ++working_;  // before the thread exists: take() must not see every worker done before it starts
+      }
       threads_.emplace_back([this] { work(); });
     } catch (const std::exception& e) {  // system_error (EAGAIN), or bad_alloc for its state
+      {
+        std::lock_guard lock(m_);
+        --working_;
+      }
       halt_and_join();
       throw std::runtime_error("sweep: could not start thread " + std::to_string(t + 1) + " of " +
                                std::to_string(threads) + " (" + e.what() + "); use fewer jobs");
@@ -42,38 +50,68 @@ OrderedPool::~OrderedPool() { halt_and_join(); }
 void OrderedPool::work() {
   for (;;) {
     const std::int64_t run = dealing_.owned(next_.fetch_add(1));
-    if (run >= runs_ || halt_ || stop_()) return;
+    if (run >= runs_ || halt_ || stop_()) break;
     try {
-      Record r = job_(run);
-      std::lock_guard lock(m_);
-      done_.emplace(run, std::move(r));
+      hand_in(run, job_(run));
+      continue;
     } catch (const Stopped&) {  // a run's scene stopped loading: the sweep is interrupted, not failed
       halt_ = true;
-      return;
     } catch (const std::exception& e) {
       std::lock_guard lock(m_);
       if (failure_.empty()) failure_ = "run " + std::to_string(run) + ": " + e.what();
       halt_ = true;
     }
-    cv_.notify_all();
+    break;
   }
+  {
+    std::lock_guard lock(m_);
+    --working_;
+  }
+  cv_.notify_all();  // the last runs, a failure or an interrupt: the caller need not wait for its 50 ms
+}
+
+void OrderedPool::hand_in(std::int64_t run, Record r) {
+  bool wake = false;
+  {
+    std::lock_guard lock(m_);
+    done_.emplace(run, std::move(r));
+    wake = wake_caller();
+  }
+  if (wake) cv_.notify_all();
+}
+
+bool OrderedPool::wake_caller() const {
+  return awaited_ >= 0 && done_.size() >= batch && done_.count(awaited_) > 0;
 }
 
 std::optional<Record> OrderedPool::take(std::int64_t run, const std::function<void()>& while_waiting) {
   std::unique_lock lock(m_);
-  while (!cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return done_.count(run) || !failure_.empty(); })) {
+  awaited_ = run;
+  // a run already done is taken at once, so a caller woken for a batch takes it whole; one not
+  // done yet is waited for until a batch is done with it (or nothing more is to come), or after a
+  // 50 ms wait until it is done alone
+  auto batch_ready = [&] { return done_.count(run) && (done_.size() >= batch || working_ == 0); };
+  while (!done_.count(run) && !cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return batch_ready() || !failure_.empty(); })) {
+    if (done_.count(run)) break;
     if (while_waiting) {
       lock.unlock();  // it may take a while (the GIL): the workers keep handing in rows meanwhile
       while_waiting();
       lock.lock();
     }
+    if (done_.count(run)) break;
     if (stop_()) return std::nullopt;
   }
+  awaited_ = -1;
   auto it = done_.find(run);
   if (it == done_.end()) return std::nullopt;
   Record r = std::move(it->second);
   done_.erase(it);
   return r;
+}
+
+bool OrderedPool::ready(std::int64_t run) const {
+  std::lock_guard lock(m_);
+  return done_.count(run) > 0;
 }
 
 std::string OrderedPool::failure() const {
