@@ -218,6 +218,7 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
     broadcasts_ = std::make_unique<detail::Broadcasts>(model.agents(), model.dimensions(), model.state_rows(),
                                                        model.history_depth(), model.initial_rows(), std::move(out_links));
   }
+  plain_ = !links_ && !gains_ && !broadcasts_ && model.order() == 1 && !model.def().protocol.active();
   prepare(model);
   if (gains_) {
     gains_->keep_initial_spread();  // s_i(0)
@@ -307,8 +308,41 @@ void ConsensusState::update_gains(const Consensus& model) {
 }
 
 void step(const Consensus& model, ConsensusState& s) {
+  if (s.plain_) return step_plain(model, s);  // prepare() has nothing to do for it
   step_rows(model, s);
   s.prepare_next(model);
+}
+
+// The paper's runs: at N = 6 the general loop's assembly of what a step may read (the per-link
+// values, the velocities, the broadcasts, the saturation) was more than the law's arithmetic
+// (callgrind: 200 instructions a step against the kernel's 129; docs/speed.md)
+void step_plain(const Consensus& model, ConsensusState& s) {
+  if (!s.plain_) throw std::logic_error("step_plain: the state is not plain (a network, per-agent gains, events, "
+                                        "a second-order law, saturation or a leader)");
+  if (!s.finite_) return;
+  History& h = s.history_;
+  const double* current = h.newest();
+  const double* delayed = h.oldest();  // x(k - d), x(0) while k < d
+  double* out = h.next();
+  Delivered in;
+  in.gain = s.gain_;
+  double worst = 0.0;
+  bool finite = true;
+  for (std::int32_t c = 0; c < model.dimensions(); ++c) {
+    const std::ptrdiff_t o = c * h.stride();
+    in.current = current + o;
+    in.delayed = delayed + o;
+    in.own = delayed + o;
+    const RowRange r = model.protocol().advance(model.graph(), in, out + o);
+    const double spread = r.hi - r.lo;
+    finite = finite && r.finite && std::isfinite(spread);
+    worst = spread > worst ? spread : worst;
+  }
+  h.advance();
+  ++s.step_;
+  s.finite_ = finite;
+  s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
+  s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
 }
 
 void step_rows(const Consensus& model, ConsensusState& s) {

@@ -38,6 +38,18 @@ Stepper::Impl::Impl(const scene::Model& m, std::span<StepObserver* const> obs)
     leader.emplace(cons, model.steps, threshold);
     agreement.emplace(threshold);
   }
+  if (!robots && !watch)
+    fixed_view.emplace(StepView{.consensus = state,
+                                .robots = {},
+                                .time = 0.0,
+                                .targets = nullptr,
+                                .world = nullptr,
+                                .connectivity = nullptr,
+                                .live = LiveMetrics{.agreement = &agreement_tracker(),
+                                                    .arrival = nullptr,
+                                                    .positions = {},
+                                                    .physical_disagreement = 0.0,
+                                                    .tracking = {}}});
   observe();
 }
 
@@ -64,6 +76,10 @@ void Stepper::Impl::observe() {
   if (agreement) agreement->observe(state.step(), state.disagreement());
   note_settling_candidate(judged);
   envelope.observe(state.step(), judged);
+  if (fixed_view) {
+    for (StepObserver* o : observers) o->on_step(*fixed_view);
+    return;
+  }
   if (robots) robots->observe(state.step());
   const core::Connectivity* links = watch ? watch->observe(state.step(), *state.links()) : nullptr;
   LiveMetrics live = robots ? robots->live() : LiveMetrics{};

@@ -50,6 +50,9 @@ struct Stepper::Impl {
   bool above_threshold = true;  // the last row judged was above τ (true before row 0: it may settle at 0)
   std::optional<std::pair<std::int64_t, std::int64_t>> messages_at_candidate;  // step, messages 0..step
   bool told = false;  // the observers have had on_finish
+  // without robots or a link watch the view of every row is the same (the state, the agreement
+  // tracker): made once, instead of once a step (observe())
+  std::optional<StepView> fixed_view;
 };
 
 }  // namespace vipro::sim

@@ -167,7 +167,9 @@ class ConsensusState {
   }
 
  private:
+  friend void step(const Consensus& model, ConsensusState& state);
   friend void step_rows(const Consensus& model, ConsensusState& state);
+  friend void step_plain(const Consensus& model, ConsensusState& state);
   friend void overwrite_current(const Consensus& model, ConsensusState& state, std::span<const double> values);
   // once row k is complete: the network's sends and deliveries of step k, then the per-agent gains
   // from what each agent holds at k (so observers of row k see a(k))
@@ -179,6 +181,10 @@ class ConsensusState {
   double disagreement_ = 0.0;
   double gain_ = 0.0;
   bool finite_ = true;
+  // the first-order law on the uniform delay alone: no per-link network, per-agent gains, events,
+  // saturation or leader. Its step reads x(k) and x(k - d) and nothing else, and prepare() has
+  // nothing to do (step_plain)
+  bool plain_ = false;
   History history_;
   std::unique_ptr<LinkState> links_;         // per-link network; null under the uniform delay
   std::unique_ptr<LinkExchange> exchange_;
@@ -199,5 +205,9 @@ void overwrite_current(const Consensus& model, ConsensusState& state, std::span<
 void step(const Consensus& model, ConsensusState& state);
 // step() without the network's sends and deliveries of the new row (ConsensusState::prepare_next)
 void step_rows(const Consensus& model, ConsensusState& state);
+// step_rows() of a plain state (ConsensusState::plain_), which step() takes for one: the same
+// arithmetic without assembling what such a state does not read. Exposed for the test that holds
+// it against the general path (tests/core); a state that is not plain is a std::logic_error.
+void step_plain(const Consensus& model, ConsensusState& state);
 
 }  // namespace vipro::core
