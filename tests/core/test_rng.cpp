@@ -2,6 +2,7 @@
 // printed by numpy 1.24 (repr, i.e. round-trip exact).
 #include <catch2/catch.hpp>
 #include <vector>
+#include <random>
 
 #include "vipro/core/rng.hpp"
 
@@ -47,4 +48,15 @@ TEST_CASE("two generators with one seed give one stream, another seed another", 
   }
   NumpyRandom a2(5);
   CHECK(a2.sample() != c.sample());
+}
+
+TEST_CASE("NumpyRandom's engine gives std::mt19937's outputs, through its first 227 twisted one by one and past them", "[rng]") {
+  for (std::uint32_t seed : {0u, 1u, 5u, 302u, 4294967295u}) {
+    NumpyRandom lazy(seed);
+    std::mt19937 whole(seed);
+    for (int k = 0; k < 1500; ++k) {
+      CAPTURE(seed, k);
+      REQUIRE(lazy.next() == static_cast<std::uint32_t>(whole()));
+    }
+  }
 }
