@@ -15,11 +15,13 @@ std::optional<std::string> refusal(const scene::Model& model, int ranks) {
   if (model.physics.enabled) why.emplace_back("Box2D robots (physics.enabled)");
   if (model.render.enabled) why.emplace_back("frames and video (render.enabled; --no-render turns them off)");
   if (def.law) why.emplace_back("a law of one's own (Python)");
-  // of the per-link network, fixed delays per link and loss (counter-based draws) are distributed
-  if (net.radio.on) why.emplace_back("the disk radio (topology disk, or network.radio)");
+  // of the per-link network, fixed delays per link and loss (counter-based draws) are distributed,
+  // and the disk radio (its link_timeout is how long a receiver keeps a silent pair: disk_run.hpp)
+  const bool disk = def.graph.topology() == core::Topology::disk;
+  if (net.radio.on && !disk) why.emplace_back("the radio on a fixed graph (network.radio without topology disk)");
   if (net.jitter != core::Jitter::none) why.emplace_back("jitter (network.jitter)");
   if (!net.schedule.empty()) why.emplace_back("switching topologies (network.schedule)");
-  if (net.link_timeout >= 0) why.emplace_back("link timeouts (network.link_timeout)");
+  if (net.link_timeout >= 0 && !disk) why.emplace_back("link timeouts (network.link_timeout)");
   if (net.loss_adjustable) why.emplace_back("a loss changed during the run");
   if (net.active() && model.output.messages) why.emplace_back("the message trace (output.messages)");
   if (def.protocol.order() == 2) why.emplace_back("the second-order law");

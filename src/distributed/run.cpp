@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "block_state.hpp"
+#include "disk_run.hpp"
 #include "halo.hpp"
 #include "link_counts.hpp"
 #include "vipro/metrics/verdict.hpp"
@@ -176,7 +177,10 @@ struct RankRun::Impl {
         every(m.output.every), states(m.output.states) {}
 };
 
-RankRun::RankRun(const scene::Model& whole, int rank, int ranks) : impl_(std::make_unique<Impl>(whole, rank, ranks)) {}
+RankRun::RankRun(const scene::Model& whole, int rank, int ranks) {
+  if (detail::is_disk(whole)) disk_ = std::make_unique<detail::DiskPart>(whole, rank, ranks);
+  else impl_ = std::make_unique<Impl>(whole, rank, ranks);
+}
 RankRun::~RankRun() = default;
 
 metrics::Summary summarise(const scene::Model& model, const Measured& m) {
@@ -202,10 +206,12 @@ metrics::Summary summarise(const scene::Model& model, const Measured& m) {
   const Traffic& t = m.traffic;
   s.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
   if (m.links) s.network = detail::network_summary(*m.links, cons.graph());
+  if (m.disk_network) s.network = *m.disk_network;
   return s;
 }
 
 Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
+  if (const detail::DiskPart* disk = whole_part.disk()) return detail::run_disk(*disk, states, stop_requested);
   RankRun::Impl& r = whole_part.impl();
   const int rank = r.rank, ranks = r.ranks;
   const HaloPlan& plan = r.plan;
@@ -230,7 +236,8 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
                .final_means = {},
                .final_disagreement = 0.0,
                .traffic = {},
-               .links = std::nullopt};
+               .links = std::nullopt,
+               .disk_network = std::nullopt};
   metrics::Tracker& tracker = out.tracker;
   metrics::Envelope& envelope = out.envelope;
   // every rank takes part in gathering the rows states.csv keeps; rank 0 writes them

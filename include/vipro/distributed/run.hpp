@@ -18,6 +18,10 @@
 
 namespace vipro::distributed {
 
+namespace detail {
+struct DiskPart;  // topology "disk" (src/distributed/disk_run.hpp)
+}
+
 // Halo values travel every `batch` steps: min(d, batch_limit) for d >= 1, every step for d = 0.
 // A value of step s is first read at step s + d, so a batch of rows sent at step k is waited for
 // only d - batch + 1 steps later: the delay hides the network's latency. The limit bounds the
@@ -67,9 +71,11 @@ class RankRun {
   ~RankRun();
   struct Impl;
   Impl& impl() { return *impl_; }
+  const detail::DiskPart* disk() const { return disk_.get(); }
 
  private:
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;             // a fixed graph: the block and its halo
+  std::unique_ptr<detail::DiskPart> disk_;  // a disk: every agent's row, the block's links
 };
 
 // a per-link network's message counters of the whole run, gathered on rank 0 in link order
@@ -90,6 +96,7 @@ struct Measured {
   double final_disagreement = 0.0;
   Traffic traffic;
   std::optional<LinkCounts> links;  // rank 0, a per-link network
+  std::optional<metrics::NetworkSummary> disk_network;  // rank 0, topology "disk": the whole part
 };
 
 // Runs this rank's part over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
