@@ -25,26 +25,21 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// The single process's radio over every agent (the rows are whole on every rank), asked for the
-// pairs whose receiver is in this block. Its pairs are sorted by receiver, so the block's are one
-// run of them, and their order within it is the single process's.
+// The single process's radio over every agent's position (the rows are whole on every rank),
+// listing the pairs whose receiver is in this block alone (Radio::only_receivers): the same pairs,
+// in the same order, as the single process's list has for those receivers.
 class BlockRadio final : public core::LinkGate {
  public:
-  BlockRadio(const scene::Model& whole, Block block) : radio_(whole, nullptr), block_(block) {}
+  BlockRadio(const scene::Model& whole, Block block) : radio_(whole, nullptr) { radio_.only_receivers(block.begin, block.end); }
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override {
     radio_.carry(k, history, carried);  // a fixed graph's: not a disk, never called here
   }
   void reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) override {
     radio_.reach(k, history, pairs);
-    const auto before = [](const core::Reach& p, std::int32_t to) { return p.to < to; };
-    const auto last = std::lower_bound(pairs.begin(), pairs.end(), block_.end, before);
-    pairs.erase(last, pairs.end());
-    pairs.erase(pairs.begin(), std::lower_bound(pairs.begin(), pairs.end(), block_.begin, before));
   }
 
  private:
   sim::Radio radio_;
-  Block block_;
 };
 
 // every rank's block of the new row to every rank: the whole row, coordinate-major

@@ -170,6 +170,10 @@ void Radio::rebuild_candidates() {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = cell_placed_[k0];
       const std::size_t start = used;
+      if (i < receivers_.begin || (receivers_.end >= 0 && i >= receivers_.end)) {  // no pairs listed: none needed
+        candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
+        continue;
+      }
       if (candidate_.size() < used + around) candidate_.resize(std::max(2 * candidate_.size(), used + around));
       std::uint64_t* out = candidate_.data();
       for (std::int64_t y = y0; y <= y1; ++y)  // a row of cells is one run of slots
@@ -247,7 +251,7 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
     }
     out[-1] = m;
   }
-  for (std::int32_t i = 0; i < n; ++i) {
+  for (std::int32_t i = receivers_.begin; i < (receivers_.end >= 0 ? receivers_.end : n); ++i) {
     const std::int32_t* in = chosen + chosen_first_[static_cast<std::size_t>(i)];
     for (std::int32_t t = 1; t <= in[0]; ++t) pairs.push_back({i, in[t] >= 0 ? in[t] : ~in[t], in[t] >= 0});
   }

@@ -30,6 +30,10 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   // with the physics: the robots' samples (their storage must stay put while the run lasts)
   void watch(std::span<const physics::RobotSample> robots) { robots_ = robots; }
 
+  // topology "disk": list only the pairs whose receiver is in [begin, end) (one MPI rank's block,
+  // src/distributed/disk_run.hpp); every agent's position is still read. Default: every receiver.
+  void only_receivers(std::int32_t begin, std::int32_t end) { receivers_ = {begin, end}; }
+
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override;
   void reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) override;
   void on_message(const core::MessageEvent& event) override;
@@ -92,6 +96,9 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<std::int32_t> chosen_count_;  // the rebuild's candidates per receiver
   std::vector<std::int32_t> chosen_;
   bool have_candidates_ = false;
+  struct {
+    std::int32_t begin = 0, end = -1;  // -1: every agent
+  } receivers_;
 };
 
 }  // namespace vipro::sim
