@@ -330,10 +330,11 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
     const std::int64_t steps = model.steps;
     try {
 #if VIPRO_HAVE_MPI
-      if (target.split) {  // the other writers and the renderer are refused under R > 1
+      if (target.split) {  // messages.csv, robots.csv and the renderer are refused under R > 1
         distributed::start_all(ok);
-        summary = target.split->run(states.get());
-        if (states) states->on_finish(summary);  // commits states.csv, as sim::run's finish does
+        summary = target.split->run(states.get(), network.get());
+        if (states) states->on_finish(summary);  // commits states.csv and network.csv, as sim::run's finish does
+        if (network) network->on_finish(summary);
       } else {
         summary = sim::run(model, observers);
       }

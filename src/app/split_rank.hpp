@@ -24,7 +24,8 @@ class SplitRank {
   const scene::Model& model() const { return *model_; }
   // steps this rank's block (throws distributed::Interrupted); rank 0: the summary, from the whole
   // model loaded again (InputError when it differs from the one that ran)
-  metrics::Summary run(io::StatesWriter* states);
+  // network: rank 0's network.csv, or null
+  metrics::Summary run(io::StatesWriter* states, sim::StepObserver* network);
   bool was_interrupted() const { return interrupted_; }  // run() threw distributed::Interrupted
 
  private:

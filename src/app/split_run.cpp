@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "signals.hpp"
 #include "split_rank.hpp"
+#include "vipro/core/link_network.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/distributed/run.hpp"
 #include "vipro/scene/error.hpp"
@@ -47,12 +48,12 @@ std::vector<double> SplitRank::fingerprint(const scene::Model& m) {
   return f;
 }
 
-metrics::Summary SplitRank::run(io::StatesWriter* states) {
+metrics::Summary SplitRank::run(io::StatesWriter* states, sim::StepObserver* network) {
   auto part = std::make_unique<distributed::RankRun>(*model_, ranks_.rank, ranks_.size);
   model_.reset();  // the whole graph and x(0) go before the block's history is allocated
   std::optional<distributed::Measured> measured;
   try {
-    measured.emplace(distributed::run(*part, states, [] { return interrupted(); }));
+    measured.emplace(distributed::run(*part, states, [] { return interrupted(); }, network));
   } catch (const distributed::Interrupted&) {
     interrupted_ = true;
     throw;
@@ -98,10 +99,13 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
     if (const int code = distributed::agree_loaded(loaded); code != ok) return code;
     if (const int code = distributed::wait_for_start(); code != ok) return code;
     try {
-      split->run(nullptr);
+      split->run(nullptr, nullptr);
     } catch (const distributed::Interrupted&) {
       distributed::finish_together();  // once rank 0 has put its output folder back as it was
       return interrupted_exit;
+    } catch (const core::LinkLimit&) {  // a disk's, thrown on every rank: rank 0 says why
+      distributed::finish_together();
+      return failed;
     }
     return ok;
   }
@@ -137,6 +141,9 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
     throw;
   } catch (const io::OutputRefused&) {
     refuse(bad_input);
+    throw;
+  } catch (const core::LinkLimit&) {  // a disk's, on every rank: the others end once the staging folder is gone
+    distributed::finish_together();
     throw;
   } catch (...) {
     refuse(failed);

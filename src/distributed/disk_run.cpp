@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <string>
 #include <optional>
 #include <span>
 #include <vector>
@@ -90,9 +92,10 @@ class DiskWatch {
     }
   }
 
-  // every rank, at row k once its exchange is done (collective at a measured step)
-  void observe(std::int64_t k, const core::LinkState& links, double& mpi_seconds) {
-    if (k % every_ != 0 && k != last_step_) return;
+  // every rank, at row k once its exchange is done (collective at a measured step); rank 0: the
+  // measurement, or null at a step not measured (as sim::LinkWatch::observe)
+  const core::Connectivity* observe(std::int64_t k, const core::LinkState& links, double& mpi_seconds) {
+    if (k % every_ != 0 && k != last_step_) return nullptr;
     const auto start = Clock::now();
     const core::Graph& g = links.graph();
     degrees_.resize(static_cast<std::size_t>(block_.size()));
@@ -116,14 +119,14 @@ class DiskWatch {
     MPI_Gatherv(works_.data(), own, MPI_UINT8_T, all_works_.data(), link_counts_.data(), link_displs_.data(), MPI_UINT8_T,
                 0, MPI_COMM_WORLD);
     mpi_seconds += since(start);
-    if (rank_ == 0) measure(k, version);
+    return rank_ == 0 ? measure(k, version) : nullptr;
   }
 
   // rank 0: metrics.json's connectivity
   metrics::NetworkSummary::Connectivity summary() const { return watch_->summary(); }
 
  private:
-  void measure(std::int64_t k, std::int64_t version) {
+  const core::Connectivity* measure(std::int64_t k, std::int64_t version) {
     core::LinkState& l = *rows_;
     offsets_.assign(all_degrees_.size() + 1, 0);
     for (std::size_t i = 0; i < all_degrees_.size(); ++i) offsets_[i + 1] = offsets_[i] + all_degrees_[i];
@@ -134,7 +137,7 @@ class DiskWatch {
     l.carried.swap(all_works_);
     l.up = nullptr;
     l.rows_version = version;
-    watch_->observe(k, l);
+    return watch_->observe(k, l);
   }
 
   Block block_;
@@ -167,6 +170,24 @@ std::optional<metrics::NetworkSummary> disk_summary(const core::LinkState& l, co
   return n;
 }
 
+// Once a step, every rank: whether any rank was asked to stop, and a disk's link limit
+// (core::LinkLimit, from a rank's exchange) hit on any rank, which every rank then throws with
+// the message of the lowest rank that hit it, so that none waits for the others forever
+bool agree_on_step(bool stop, const std::optional<std::string>& limit, int rank, double& mpi_seconds) {
+  const auto start = Clock::now();
+  int flags[2] = {stop ? 1 : 0, limit ? -rank : std::numeric_limits<int>::min()};  // MPI_MAX: the lowest rank
+  MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  mpi_seconds += since(start);
+  if (flags[1] == std::numeric_limits<int>::min()) return flags[0] != 0;
+  const int lowest = -flags[1];
+  std::string text = rank == lowest ? *limit : std::string();
+  int size = static_cast<int>(text.size());
+  MPI_Bcast(&size, 1, MPI_INT, lowest, MPI_COMM_WORLD);
+  text.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(text.data(), size, MPI_CHAR, lowest, MPI_COMM_WORLD);
+  throw core::LinkLimit(text);
+}
+
 // the mean of each coordinate of the final row: the whole row is here, summed in index order
 std::vector<double> means_of(const core::ConsensusState& state) {
   std::vector<double> means;
@@ -191,7 +212,8 @@ bool is_disk(const scene::Model& model) { return model.consensus.graph().topolog
 DiskPart::DiskPart(const scene::Model& whole, int r, int rs)
     : model(whole), rank(r), ranks(rs), block(block_of(whole.consensus.agents(), r, rs)) {}
 
-Measured run_disk(const DiskPart& part, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
+Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObserver* network,
+                  const std::function<bool()>& stop_requested) {
   const scene::Model& m = part.model;
   const core::Consensus& cons = m.consensus;
   const std::int32_t n = cons.agents(), dims = cons.dimensions();
@@ -199,7 +221,15 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, const std::fun
   double mpi_seconds = 0.0;
   const auto started = Clock::now();
   BlockRadio radio(m, part.block);
-  core::ConsensusState state(cons, {.gate = &radio});  // the exchange of step 0: the block's pairs
+  std::optional<core::ConsensusState> made;
+  std::optional<std::string> limit;
+  try {
+    made.emplace(cons, core::ConsensusState::Options{.gate = &radio});  // the exchange of step 0: the block's pairs
+  } catch (const core::LinkLimit& e) {
+    limit = e.what();
+  }
+  agree_on_step(false, limit, rank, mpi_seconds);  // throws on every rank when the limit was hit
+  core::ConsensusState& state = *made;
   RowShare share(n, dims, ranks);
   DiskWatch watch(m, part, state);
   Measured out{.tracker = metrics::Tracker(sim::threshold(m)),
@@ -214,7 +244,10 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, const std::fun
   auto observe_row = [&](std::int64_t k) {
     out.tracker.observe(k, state.disagreement());
     out.envelope.observe(k, state.disagreement());
-    watch.observe(k, *state.links(), mpi_seconds);
+    const core::Connectivity* measured = watch.observe(k, *state.links(), mpi_seconds);
+    if (rank == 0 && network)
+      network->on_step({.consensus = state, .robots = {}, .time = 0.0, .targets = nullptr, .world = nullptr,
+                        .connectivity = measured, .live = {}});
     if (rank == 0 && states && m.output.states && (k % m.output.every == 0 || k == m.steps))
       states->write_row(k, state.gain(), state.disagreement(), state.x(0), dims == 2 ? state.x(1) : std::span<const double>{});
   };
@@ -224,15 +257,16 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, const std::fun
     core::step_rows(cons, state);  // the block's rows (the others hear nobody here)
     // every block's rows: δ(k + 1), the gain and finiteness are then the whole row's
     core::overwrite_current(cons, state, share.share(state, part.block, mpi_seconds));
-    int stop = stop_requested() ? 1 : 0;
-    const auto start = Clock::now();
-    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    mpi_seconds += since(start);
-    if (!state.finite()) {  // as the single process: no messages of the row that diverged
+    if (!state.finite()) {  // as the single process: no messages of the row that diverged (every rank sees it)
       out.divergence = k + 1;
       break;
     }
-    state.prepare_next(cons);  // the radio over the whole row, the block's links
+    try {
+      state.prepare_next(cons);  // the radio over the whole row, the block's links
+    } catch (const core::LinkLimit& e) {
+      limit = e.what();
+    }
+    const bool stop = agree_on_step(stop_requested(), limit, rank, mpi_seconds);
     ++k;
     if (stop) throw Interrupted{k};
     observe_row(k);

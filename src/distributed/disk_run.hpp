@@ -32,7 +32,9 @@ struct DiskPart {
   Block block;
 };
 
-// run.hpp's run() for a disk; Measured::disk_network is set on rank 0
-Measured run_disk(const DiskPart& part, io::StatesWriter* states, const std::function<bool()>& stop_requested);
+// run.hpp's run() for a disk; Measured::disk_network is set on rank 0, and network (rank 0's
+// network.csv, or null) sees every row with the connectivity measured at it
+Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObserver* network,
+                  const std::function<bool()>& stop_requested);
 
 }  // namespace vipro::distributed::detail

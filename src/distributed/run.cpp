@@ -210,8 +210,10 @@ metrics::Summary summarise(const scene::Model& model, const Measured& m) {
   return s;
 }
 
-Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<bool()>& stop_requested) {
-  if (const detail::DiskPart* disk = whole_part.disk()) return detail::run_disk(*disk, states, stop_requested);
+Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<bool()>& stop_requested,
+             sim::StepObserver* network) {
+  // a fixed graph measures no connectivity here: a radio on it and link timeouts are refused
+  if (const detail::DiskPart* disk = whole_part.disk()) return detail::run_disk(*disk, states, network, stop_requested);
   RankRun::Impl& r = whole_part.impl();
   const int rank = r.rank, ranks = r.ranks;
   const HaloPlan& plan = r.plan;

@@ -64,10 +64,17 @@ vipro_split("a ring of 40, per-link delays 2..6, diverging" ARGS --set physics.e
 vipro_split("a moving disk of 240, d = 2, loss 0.15" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml)
 vipro_split("a moving disk of 240, d = 0, the full law, path loss and shadowing" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set network.delay=0 --set network.loss=0.3 --set network.connectivity_every=3 --set network.model=\"full\"
-  --set network.radio.sensitivity_dbm=-40.0 --set network.radio.shadowing_db=4.0)
+  --set network.radio.sensitivity_dbm=-40.0 --set network.radio.shadowing_db=4.0 --set steps=80)
 vipro_split("a static disk (a grid formation), d = 3" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set robots.formation=\"grid\" --set robots.scale=1e-6 --set network.radio.range=0.5 --set network.delay=3
   --set network.loss=0.1)
+
+# a disk's link limit passed by one rank's receivers at step 1: every rank stops, none hangs
+add_test(NAME "mpi: a disk's link limit on one rank stops every rank, the earlier outputs as they were"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+    -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/disk.toml -DWORK=${split_work}/link-limit -P ${CMAKE_CURRENT_SOURCE_DIR}/split_link_limit.cmake)
+set_tests_properties("mpi: a disk's link limit on one rank stops every rank, the earlier outputs as they were" PROPERTIES
+  LABELS mpi ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 # refused under R > 1: exit 2, a message that says what is not distributed, nothing written
 function(vipro_split_refused name regex)

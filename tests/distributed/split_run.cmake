@@ -1,6 +1,6 @@
-# One scene in one process and over each of RANKS MPI ranks (on this one machine): states.csv is
-# byte-identical, and metrics.json is too once its last member, "distributed" (the halo traffic,
-# which only a split run has), is taken out.
+# One scene in one process and over each of RANKS MPI ranks (on this one machine): states.csv (and
+# network.csv where one process writes it) is byte-identical, and metrics.json is too once its last
+# member, "distributed" (the halo traffic, which only a split run has), is taken out.
 include(${CMAKE_CURRENT_LIST_DIR}/../cli/common.cmake)
 string(REPLACE "|" ";" args "${ARGS}")
 string(REPLACE "|" ";" ranks "${RANKS}")
@@ -12,6 +12,9 @@ foreach(r ${ranks})
   run_vipro("mpirun -np ${r}" "${MPIEXEC}" -np ${r} --oversubscribe --allow-run-as-root
     "${VIPRO}" run ${args} --no-render --quiet --out "${WORK}/r${r}")
   same_file("${WORK}/one/states.csv" "${WORK}/r${r}/states.csv" "states.csv over ${r} ranks")
+  if(EXISTS "${WORK}/one/network.csv")  # a disk's connectivity, measured on rank 0
+    same_file("${WORK}/one/network.csv" "${WORK}/r${r}/network.csv" "network.csv over ${r} ranks")
+  endif()
   file(READ "${WORK}/r${r}/metrics.json" split)
   string(FIND "${split}" ",\n  \"distributed\": {" at)
   if(at EQUAL -1)
