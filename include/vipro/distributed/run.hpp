@@ -100,9 +100,12 @@ struct Measured {
 };
 
 // Runs this rank's part over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
-// states: rank 0's states.csv (null: none, and on the other ranks). stop_requested is polled once
-// a row on every rank; throws Interrupted on every rank when it was true on any.
-Measured run(RankRun& part, io::StatesWriter* states, const std::function<bool()>& stop_requested);
+// states: rank 0's states.csv (null: none, and on the other ranks). network: rank 0's network.csv
+// (null: none), told of every row with its connectivity (a disk: the only split run that measures
+// it). stop_requested is polled once a row on every rank; throws Interrupted on every rank when it
+// was true on any.
+Measured run(RankRun& part, io::StatesWriter* states, const std::function<bool()>& stop_requested,
+             sim::StepObserver* network = nullptr);
 
 // rank 0: the single process's summary of the run, from the whole model (loaded again after the run)
 metrics::Summary summarise(const scene::Model& whole, const Measured& measured);
