@@ -19,7 +19,7 @@ std::optional<std::string> refusal(const scene::Model& model, int ranks) {
   // and the disk radio (its link_timeout is how long a receiver keeps a silent pair: disk_run.hpp)
   const bool disk = def.graph.topology() == core::Topology::disk;
   if (net.radio.on && !disk) why.emplace_back("the radio on a fixed graph (network.radio without topology disk)");
-  if (net.jitter != core::Jitter::none) why.emplace_back("jitter (network.jitter)");
+  if (net.jitter != core::Jitter::none && !disk) why.emplace_back("jitter (network.jitter)");
   if (!net.schedule.empty()) why.emplace_back("switching topologies (network.schedule)");
   if (net.link_timeout >= 0 && !disk) why.emplace_back("link timeouts (network.link_timeout)");
   if (net.loss_adjustable) why.emplace_back("a loss changed during the run");

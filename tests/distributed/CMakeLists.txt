@@ -60,11 +60,14 @@ vipro_split("a ring of 40, per-link delays 2..6, diverging" ARGS --set physics.e
 # the connectivity measured on rank 0 from the links it gathers (disk_run.hpp). A moving swarm at
 # d = 2 with loss (pairs entering and leaving range, λ₂ every 4 steps); at d = 0 with the full law,
 # heavier loss, log-distance path loss with shadowing drawn per pair (the radio blocks messages),
-# connectivity every 3 steps and disconnected at times; a static grid formation at d = 3
+# connectivity every 3 steps and disconnected at times; jitter; a static grid formation at d = 3
 vipro_split("a moving disk of 240, d = 2, loss 0.15" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml)
 vipro_split("a moving disk of 240, d = 0, the full law, path loss and shadowing" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set network.delay=0 --set network.loss=0.3 --set network.connectivity_every=3 --set network.model=\"full\"
   --set network.radio.sensitivity_dbm=-40.0 --set network.radio.shadowing_db=4.0 --set steps=80)
+# jitter on a disk: each receiver's messages wait in the lists of their arrival steps, fifo
+vipro_split("a moving disk of 240, jitter up to 4 steps, fifo, d = 1" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
+  --set network.delay=1 --set network.jitter=\"uniform\" --set network.jitter_max=4 --set network.delivery=\"fifo\" --set steps=100)
 vipro_split("a static disk (a grid formation), d = 3" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set robots.formation=\"grid\" --set robots.scale=1e-6 --set network.radio.range=0.5 --set network.delay=3
   --set network.loss=0.1)
@@ -96,11 +99,9 @@ vipro_split_refused("jitter, link timeouts, the message trace"
   "jitter \\(network.jitter\\); link timeouts \\(network.link_timeout\\); the message trace \\(output.messages\\)"
   ARGS --no-render --set physics.enabled=false --set network.jitter=\"uniform\" --set network.link_timeout=5
   --set output.messages=true --set steps=10)
-# the radio on a fixed graph (its carry() needs every sender's row of this step), and a disk's jitter
+# the radio on a fixed graph (its carry() needs every sender's row of this step)
 vipro_split_refused("the radio on a fixed graph" "the radio on a fixed graph \\(network.radio without topology disk\\)"
   ARGS --no-render --set physics.enabled=false --set network.radio.range=2.0 --set steps=10)
-vipro_split_refused("a disk with jitter" "the split run does not distribute jitter \\(network.jitter\\) yet"
-  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml --no-render --set network.jitter=\"uniform\" --set network.jitter_max=2 --set steps=10)
 vipro_split_refused("per-agent gains and a leader" "a leader \\(protocol.leader\\); per-agent gains \\(gain.mode local or age\\)"
   ARGS --no-render --set physics.enabled=false --set gain.mode=\"local\" --set protocol.leader=0 --set steps=10)
 
