@@ -25,7 +25,7 @@ class Scene:
     agents: int
     dimensions: int
     order: int     # 1: x; 2: x and v (protocol.law = "second-order")
-    delay: int
+    delay: int | None  # d, every message's delay; None when they differ (per-link delays, jitter)
     every: int     # output.every: the rows kept
     physics: bool
     per_link: bool

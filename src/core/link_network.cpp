@@ -48,6 +48,16 @@ void LinkState::refresh_current(const History& h, std::int64_t k) {
       }
 }
 
+std::pair<std::int32_t, std::int32_t> NetworkDef::delay_range(std::int32_t base_delay) const {
+  std::pair<std::int32_t, std::int32_t> range{base_delay, base_delay};
+  if (!link_delay.empty()) {
+    const auto [lo, hi] = std::minmax_element(link_delay.begin(), link_delay.end());
+    range = {*lo, *hi};
+  }
+  if (jitter != Jitter::none) range.second += jitter_max;
+  return range;
+}
+
 std::string NetworkDef::delay_label(std::int32_t base_delay) const {
   std::string s;
   if (link_delay.empty()) {

@@ -58,7 +58,7 @@ constexpr std::string_view with_robots = "with robots", sd = "state units", st =
 constexpr std::string_view trig = "protocol.trigger = \"event\"", nav = "robots.controller = \"navigate\"",
                            conn = "with a radio or link_timeout", per_link = "a per-link network",
                            second = "protocol.law = \"second-order\"", split = "over MPI ranks (mpirun -np R, R > 1)", lead = "with a leader",
-                           map = "with [physics.map]";
+                           map = "with [physics.map]", per_delay = "delay is null";
 
 // clang-format off
 const std::vector<Row>& rows() {
@@ -72,7 +72,12 @@ const std::vector<Row>& rows() {
      [](const Run& r) -> json { return r.m.topology_label; }},
     {{"model", T::text, "", "the update rule the law is closest to: `neighbor` or `full`", ""},
      [](const Run& r) -> json { return r.m.consensus.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full"; }},
-    {{"delay", T::integer, "steps", "d, the uniform delay", ""}, [](const Run& r) -> json { return r.s.delay; }},
+    {{"delay", T::integer, "steps", "d, the delay of every message; null when they differ (per-link delays, jitter)", ""},
+     [](const Run& r) -> json { return r.s.uniform_delay() ? json(r.s.delay_min) : json(nullptr); }},
+    {{"delay_min", T::integer, "steps", "the fewest steps a message may take: the shortest link's base delay", per_delay},
+     [](const Run& r) -> json { return r.s.uniform_delay() ? absent() : json(r.s.delay_min); }},
+    {{"delay_max", T::integer, "steps", "the most: the longest link's base delay plus jitter_max", per_delay},
+     [](const Run& r) -> json { return r.s.uniform_delay() ? absent() : json(r.s.delay_max); }},
     {{"gain", T::object, "", "the gain law", ""}, [](const Run&) -> json { return json::object(); }},
     {{"gain.mode", T::text, "", "`constant`, `adaptive`, `local` or `age`", ""},
      [](const Run& r) -> json { return std::string(core::to_string(r.m.consensus.def().gain.mode)); }},

@@ -65,7 +65,12 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("dimensions", [](const Scene& s) { return s.model->consensus.dimensions(); })
       .def_property_readonly("order", [](const Scene& s) { return s.model->consensus.order(); },
                              "1: the state is x; 2 (protocol.law = \"second-order\"): x and v")
-      .def_property_readonly("delay", [](const Scene& s) { return s.model->consensus.delay(); })
+      .def_property_readonly("delay", [](const Scene& s) -> py::object {
+          const core::Consensus& c = s.model->consensus;
+          const auto [lo, hi] = c.def().network.delay_range(c.delay());
+          return lo == hi ? py::object(py::int_(lo)) : py::object(py::none());
+        },
+        "d, the delay of every message; None when they differ (per-link delays, jitter: metrics' delay_min, delay_max)")
       .def_property_readonly("every", [](const Scene& s) { return s.model->output.every; },
                              "output.every: the steps kept in states.csv and in Result's arrays")
       .def_property_readonly("physics", [](const Scene& s) { return s.model->physics.enabled; })

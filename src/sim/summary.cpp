@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 #include "stepper.hpp"
@@ -108,7 +109,7 @@ metrics::Summary consensus_summary(const scene::Model& model, const ConsensusMea
   s.scene = model.name;
   s.agents = cons.agents();
   s.dimensions = cons.dimensions();
-  s.delay = cons.delay();
+  std::tie(s.delay_min, s.delay_max) = cons.def().network.delay_range(cons.delay());
   s.steps = model.steps;
   s.tolerance = model.convergence.tolerance;
   s.reference = model.convergence.reference;

@@ -19,6 +19,11 @@ def run_twice(tmp_path, network: str):
 def test_a_random_graph_with_per_link_delays_runs_again_from_its_graph_csv(tmp_path):
     a, b = run_twice(tmp_path, 'agents = 9\ntopology = "random"\np = 0.4\ngraph_seed = 5\ndelay_min = 1\ndelay_max = 7\n')
     assert len(set(a.graph["delay"])) > 1 and b.scene.per_link  # the per-link delays came with the file
+    # no one delay (network.delay's default 50 was never used): the range the links' delays span
+    drawn = (int(a.graph["delay"].min()), int(a.graph["delay"].max()))
+    for r in (a, b):
+        assert r.scene.delay is None and r.metrics["delay"] is None
+        assert (r.metrics["delay_min"], r.metrics["delay_max"]) == drawn
     assert np.array_equal(a.graph, b.graph)
     assert np.array_equal(a.states, b.states) and a.states.shape == (401, 9)
     assert a.metrics["convergence_step"] == b.metrics["convergence_step"]
@@ -27,6 +32,7 @@ def test_a_random_graph_with_per_link_delays_runs_again_from_its_graph_csv(tmp_p
 def test_a_ring_of_one_delay_runs_again_as_the_same_uniform_delay(tmp_path):
     a, b = run_twice(tmp_path, 'agents = 7\ndelay = 12\n')
     assert b.scene.delay == 12 and not b.scene.per_link  # one delay for every link: the uniform run
+    assert a.metrics["delay"] == b.metrics["delay"] == 12 and "delay_min" not in b.metrics
     assert np.array_equal(a.states, b.states)
 
 

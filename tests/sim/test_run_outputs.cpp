@@ -1,12 +1,14 @@
 // What a run writes: states.csv (every n-th row, exact numbers, no NaN after a divergence),
-// velocities of a second-order law, graph.csv and the links of metrics.json.
+// velocities of a second-order law, graph.csv, the links of metrics.json and its delay.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "trajectory_hash.hpp"
@@ -148,4 +150,33 @@ enabled = false
   for (const char* key : {"\"from\"", "\"to\"", "\"mean_age\"", "\"max_age\"", "\"loss_rate\""})
     CHECK(list.find(key) != std::string::npos);
   CHECK(json.find("link_mean_age") == std::string::npos);
+}
+
+// metrics.json's delay is what the messages took: 50, network.delay's default, is not reported
+// for a run whose links have delays of their own
+TEST_CASE("metrics.json's delay is the run's: a number when every message took it, else null and the range", "[sim][io]") {
+  const auto delay_fields = [](const std::string& keys) {
+    const scene::Model m = scene::load_string("steps = 20\n[network]\nagents = 4\n" + keys + "\n[physics]\nenabled = false\n",
+                                              "delays.toml");
+    const auto j = nlohmann::json::parse(io::metrics_json(m, sim::run(m), {}));
+    return std::tuple{j["delay"], j.value("delay_min", nlohmann::json()), j.value("delay_max", nlohmann::json())};
+  };
+  using nlohmann::json;
+  CHECK(delay_fields("delay = 7") == std::tuple{json(7), json(), json()});
+  {  // drawn per link in 3..9: the shortest and longest drawn (graph.csv's delay column)
+    const scene::Model m = scene::load_string("steps = 20\n[network]\nagents = 4\ndelay_min = 3\ndelay_max = 9\n"
+                                              "[physics]\nenabled = false\n", "drawn.toml");
+    const std::vector<std::int32_t>& drawn = m.consensus.def().network.link_delay;
+    const auto [lo, hi] = std::minmax_element(drawn.begin(), drawn.end());
+    REQUIRE(*lo < *hi);
+    const auto j = nlohmann::json::parse(io::metrics_json(m, sim::run(m), {}));
+    CHECK(std::tuple{j["delay"], j["delay_min"], j["delay_max"]} == std::tuple{json(nullptr), json(*lo), json(*hi)});
+  }
+  // one link slower than the rest, every message of the others at the uniform 5
+  CHECK(delay_fields("delay = 5\n[[network.link]]\nfrom = 0\nto = 1\ndelay = 2") ==
+        std::tuple{json(nullptr), json(2), json(5)});
+  CHECK(delay_fields("delay = 5\njitter = \"uniform\"\njitter_max = 3") == std::tuple{json(nullptr), json(5), json(8)});
+  // per-link delays that all agree, and jitter that adds nothing: one delay again
+  CHECK(delay_fields("delay_min = 4\ndelay_max = 4") == std::tuple{json(4), json(), json()});
+  CHECK(delay_fields("delay = 6\njitter = \"geometric\"\njitter_max = 0") == std::tuple{json(6), json(), json()});
 }

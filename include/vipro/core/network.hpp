@@ -19,6 +19,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vipro/core/counter_rng.hpp"
@@ -125,6 +126,9 @@ struct NetworkDef {
     if (!active()) return base_delay;
     return longest_delay(base_delay) + (jitter == Jitter::none ? 0 : jitter_max);
   }
+  // the fewest and most steps a message may take: the links' base delays (base_delay for a network
+  // without per-link delays), plus 0 .. jitter_max with jitter
+  std::pair<std::int32_t, std::int32_t> delay_range(std::int32_t base_delay) const;
   // the delays in words for summaries and frames: "50", "15..24" (per-link), "+j5" with jitter
   std::string delay_label(std::int32_t base_delay) const;
   // stationary loss rate of the Gilbert–Elliott chain

@@ -194,7 +194,11 @@ struct Summary {
   std::string scene;
   std::int32_t agents = 0;
   std::int32_t dimensions = 1;
-  std::int32_t delay = 0;
+  // the fewest and most steps a message took to arrive: the links' base delays, plus the jitter;
+  // one number when every message took the same (the uniform delay d)
+  std::int32_t delay_min = 0;
+  std::int32_t delay_max = 0;
+  bool uniform_delay() const { return delay_min == delay_max; }
   std::int64_t steps = 0;          // steps requested
   std::int64_t steps_run = 0;      // steps completed (fewer when the state diverged)
   double tolerance = 0.0;
