@@ -52,7 +52,8 @@ int check_command(const CheckOptions& o) {
   const std::vector<figure::Format> formats = figure_formats(o.formats, {figure::Format::png, figure::Format::svg});
   std::vector<scene::Model> models;
   models.reserve(files.size());
-  for (const auto& f : files) models.push_back(scene::load_file(f, o.overrides));
+  for (const auto& f : files)  // it writes none of a run's files: output_limit_gib is not asked (scene::Purpose)
+    models.push_back(scene::load_file(f, o.overrides, scene::Purpose::no_files));
 
   std::vector<Row> rows;
   std::vector<figure::Series> series;

@@ -75,6 +75,8 @@ void bind_run(py::module_& m) {
         if (trace && out && model->output.messages)
           throw std::invalid_argument("trace=True with out=: the run writes messages.csv (output.messages); read it, or "
                                       "set output.messages = false");
+        // vipro.load asked no output_limit_gib: the files this run writes (out=, frames with render=) are refused here
+        if (const auto& refused = model->outputs_refused.of(render); out && refused) throw *refused;
         Recorder recorder(*model, trace, record);
         PythonChecks checks(progress, model->steps);
         sim::StepObserver* observers[] = {&checks, &recorder};

@@ -21,6 +21,9 @@ std::string describe(const scene::Model& m) {
 }
 
 // a load with the GIL released: a random graph redrawn for hours, or 10^8 agents, stop on Ctrl-C
+// a Scene writes nothing until vipro.run(out=...), which asks output_limit_gib (Model::outputs_refused)
+constexpr scene::Purpose no_files = scene::Purpose::no_files;
+
 template <class Load>
 Scene load_interruptibly(Load&& load, const std::vector<std::string>& overrides, std::string file = {}) {
   StopToken stop;
@@ -84,18 +87,18 @@ void bind_scene(py::module_& m) {
         [](const std::string& path, const std::vector<std::string>& overrides) {
           std::error_code ec;  // a path that cannot be made absolute fails in load_file, with its message
           const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
-          return load_interruptibly([&] { return scene::load_file(path, overrides); }, overrides,
+          return load_interruptibly([&] { return scene::load_file(path, overrides, no_files); }, overrides,
                                     ec ? path : absolute.string());
         },
         py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_string",
         [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-          return load_interruptibly([&] { return scene::load_string(text, name, overrides); }, overrides);
+          return load_interruptibly([&] { return scene::load_string(text, name, overrides, no_files); }, overrides);
         },
         py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
   m.def("load_default",
         [](const std::vector<std::string>& overrides) {
-          return load_interruptibly([&] { return scene::load_default(overrides); }, overrides);
+          return load_interruptibly([&] { return scene::load_default(overrides, no_files); }, overrides);
         },
         py::arg("overrides") = std::vector<std::string>{});
 }

@@ -65,11 +65,13 @@ std::string valid_name(Section& top, std::string name) {
   return name;
 }
 
-// refuses a run that would write more than output_limit_gib, at its `steps` key (the run itself may
-// be fine: 10^9 steps without files are only time)
-void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network, const core::ConsensusDef& def,
-                   const io::OutputDef& output, const physics::PhysicsDef& physics, const render::RenderDef& render,
-                   double output_limit) {
+// the refusal of a run that would write more than output_limit_gib, at its `steps` key (the run
+// itself may be fine: 10^9 steps without files are only time); none within the limit. Section::fail
+// throws the error with its position: caught here, to be thrown by whoever writes the files.
+std::optional<InputError> output_refusal(Section& top, std::int64_t steps, const NetworkParse& network,
+                                         const core::ConsensusDef& def, const io::OutputDef& output,
+                                         const physics::PhysicsDef& physics, const render::RenderDef& render,
+                                         double output_limit) {
   const detail::OutputEstimate writes = detail::output_bytes(
       {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
        .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
@@ -77,14 +79,18 @@ void check_outputs(Section& top, std::int64_t steps, const NetworkParse& network
        .messages = output.messages && def.network.active(), .placed = def.network.radio.on,
        .links = static_cast<double>(def.graph.edge_count()), .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
        .height = render.height});
-  if (detail::gib(writes.bytes) <= output_limit) return;
+  if (detail::gib(writes.bytes) <= output_limit) return std::nullopt;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
                 "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
                 "(output.states, output.robots, output.messages, render.frames)",
                 detail::gib(writes.bytes), writes.largest.c_str(), output_limit);
-  top.fail("steps", buf);
+  try {
+    top.fail("steps", buf);
+  } catch (const InputError& e) {
+    return e;
+  }
 }
 
 // valid but questionable settings, printed unless --quiet
@@ -191,7 +197,12 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   top.finish();
   for (Section* s : {&net, &init, &gain, &proto, &conv, &exp, &phys, &rob, &sens, &ren, &outp}) s->finish();
   overrides.check_all_used(known);
-  if (purpose == Purpose::run) check_outputs(top, steps, network, def, output, physics, render, output_limit);
+  render::RenderDef unrendered = render;
+  unrendered.enabled = false;
+  Model::OutputRefusal outputs_refused{
+      .rendered = output_refusal(top, steps, network, def, output, physics, render, output_limit),
+      .unrendered = output_refusal(top, steps, network, def, output, physics, unrendered, output_limit)};
+  if (purpose == Purpose::run && outputs_refused.rendered) throw *outputs_refused.rendered;
   std::vector<std::string> warnings = warnings_for(def);
   for (std::string& w : trigger_warnings(def)) warnings.push_back(std::move(w));
   if (physics.enabled) {
@@ -249,6 +260,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .graph_uses_seed = graph_uses_seed,
                  .links_use_seed = links_use_seed,
                  .warnings = std::move(warnings),
+                 .outputs_refused = std::move(outputs_refused),
                  .keys_read = {known.begin(), known.end()}};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position

@@ -184,6 +184,16 @@ vipro_cli("render.figure_formats chooses the figures' formats" ARGS run ${PROJEC
   EXPECT_FILES "${cli_work}/pdf-figures/states.pdf|${cli_work}/pdf-figures/xy.pdf|${cli_work}/pdf-figures/paths.pdf|${cli_work}/pdf-figures/tracking.pdf")
 vipro_cli("a failed expectation exits 1" ARGS check ${good}/wrong-expectation.toml EXIT 1
   STDERR "expected converged = true, found first-hit none" STDOUT "1 scenes: 0 passed, 1 failed")
+# output_limit_gib bounds what a run writes: asked of `vipro run`, not of check and sweep, which
+# write none of a run's files
+vipro_cli("a run above output_limit_gib is refused" ARGS run ${good}/output-limit.toml --out ${cli_work}/output-limit
+  EXIT 2 STDERR "output-limit.toml:4:9: this run would write about .* above output_limit_gib = 1e-09"
+  ABSENT ${cli_work}/output-limit)
+vipro_cli("check does not ask output_limit_gib" ARGS check ${good}/output-limit.toml EXIT 0
+  STDOUT "1 scenes: 1 passed, 0 failed")
+vipro_cli("sweep does not ask output_limit_gib" ARGS sweep ${good}/output-limit.toml --vary network.delay=0:1
+  --out ${cli_work}/output-limit-sweep/sweep.csv --quiet EXIT 0 CLEAN ${cli_work}/output-limit-sweep
+  EXPECT_FILES ${cli_work}/output-limit-sweep/sweep.csv)
 # physical expectations with the physics off: said once, "not checked", and no pass (exit 1)
 vipro_cli("physical expectations without robots are not checked and do not pass" ARGS run
   ${good}/physics-off-expectations.toml --out ${cli_work}/physics-off EXIT 1 CLEAN ${cli_work}/physics-off

@@ -1,6 +1,7 @@
 """A run from Python is refused before it starts when what it would keep or write is above the
 scene's limits: the message trace (trace=True) counts toward memory_limit_gib, messages.csv
-toward output_limit_gib, and the message names the key to raise."""
+toward output_limit_gib when a run writes its files (out=; the frames with render=True), and the
+message names the key to raise."""
 import pytest
 
 import vipro
@@ -29,10 +30,27 @@ def test_the_trace_estimate_bounds_the_trace():
                   record=False)
 
 
-def test_messages_csv_above_the_output_limit_is_refused_at_load():
+def test_messages_csv_above_the_output_limit_is_refused_when_written(tmp_path):
     quiet = {"physics": {"enabled": False}, "render": {"enabled": False}, "output_limit_gib": 1}
-    # 10^7 steps x 12 links x about 60 bytes a row: 6.7 GiB
+    # 10^7 steps x 12 links x about 60 bytes a row: 6.7 GiB; loading writes none of it
+    scene = vipro.load(LOSSY, steps=10_000_000, output={"states": False, "messages": True}, **quiet)
     with pytest.raises(vipro.SceneError, match="most of it messages.csv\\), above output_limit_gib = 1; raise "
                                                "output_limit_gib.*output.messages"):
-        vipro.load(LOSSY, steps=10_000_000, output={"states": False, "messages": True}, **quiet)
-    vipro.load(LOSSY, steps=10_000_000, output={"states": False}, **quiet)  # without messages.csv it fits
+        vipro.run(scene, out=tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+def test_the_output_limit_applies_to_what_a_run_writes(tmp_path):
+    # states.csv of 50 steps fits in 10^-4 GiB, its frames (1280 x 720) do not
+    scene = vipro.load(LOSSY, steps=50, physics={"enabled": False}, output_limit_gib=1e-4)
+    assert vipro.run(scene).metrics["steps_run"] == 50  # no files: no limit
+    assert vipro.run(scene, out=tmp_path / "files").metrics["steps_run"] == 50
+    assert (tmp_path / "files" / "states.csv").is_file()
+    with pytest.raises(vipro.SceneError, match="most of it frames/\\), above output_limit_gib = 0.0001"):
+        vipro.run(scene, out=tmp_path / "frames", render=True)
+    assert not (tmp_path / "frames").exists()
+    tiny = vipro.load(LOSSY, steps=50, physics={"enabled": False}, output_limit_gib=1e-9)
+    with pytest.raises(vipro.SceneError, match="most of it states.csv\\), above output_limit_gib = 1e-09"):
+        vipro.run(tiny, out=tmp_path / "states")
+    assert not (tmp_path / "states").exists()
+    assert vipro.run(tiny).metrics["steps_run"] == 50

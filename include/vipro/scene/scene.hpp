@@ -50,15 +50,26 @@ struct Model {
   bool links_use_seed = false;    // per-link draws (loss, jitter, drawn delays, fading) from `seed` (no network.link_seed)
   // valid but questionable settings (a gain past the convexity bound, τ = 0); printed unless --quiet
   std::vector<std::string> warnings;
+  // output_limit_gib against what a run's files would take (states.csv, robots.csv, network.csv,
+  // messages.csv; frames/ when rendered): the error, at the `steps` key, that a run writing them
+  // raises; none within the limit. Purpose::run throws the first at once.
+  struct OutputRefusal {
+    std::optional<InputError> rendered;    // the files and frames/ (render.enabled)
+    std::optional<InputError> unrendered;  // the files alone (--no-render, vipro.run(render=False))
+    const std::optional<InputError>& of(bool render) const { return render ? rendered : unrendered; }
+  };
+  OutputRefusal outputs_refused;
   // every key the loader asked for while reading this scene ("network.delay", "obstacle.center"),
   // sorted: what the documentation of the keys is checked against (tests/scene/test_keys.cpp)
   std::vector<std::string> keys_read;
 };
 
 // What a scene is loaded for. A run writes states.csv and the rest, and output_limit_gib bounds
-// them; `vipro analyze` writes none of a run's files (only its stability map), so that limit is no
-// reason to refuse a scene it analyses. Every other check is the same for both.
-enum class Purpose { run, analysis };
+// them; `vipro analyze`, `vipro check`, `vipro sweep` and `vipro.load` write none of a run's files
+// (a stability map, figures, a CSV row per run), so that limit is no reason to refuse the scene:
+// loaded for no_files, a scene above it keeps its refusal in Model::outputs_refused, for a use that
+// writes them after all (`vipro.run(scene, out=...)`). Every other check is the same for both.
+enum class Purpose { run, no_files };
 
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
 // ranks: the MPI ranks a split run runs over (docs/distributed.md); memory_limit_gib then holds

@@ -18,7 +18,9 @@ Models::Models(const std::string& scene, std::vector<std::string> base_overrides
 }
 
 scene::Model Models::parse(const std::vector<std::string>& sets) const {
-  return default_scene_ ? scene::load_default(sets) : scene::load_string(text_, source_, sets);
+  // a sweep writes a CSV row per run, none of a run's files: output_limit_gib is not asked
+  constexpr scene::Purpose no_files = scene::Purpose::no_files;
+  return default_scene_ ? scene::load_default(sets, no_files) : scene::load_string(text_, source_, sets, no_files);
 }
 
 scene::Model Models::load(const std::vector<std::string>& values) const {
