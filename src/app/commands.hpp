@@ -107,5 +107,8 @@ std::string describe_delay(const scene::Model& model);  // "50", "15..25+j5"
 std::string describe_loss(const scene::Model& model);   // "", "5 % loss", "bursty loss (4.8 % on average)"
 std::string describe_law(const scene::Model& model);   // "", ", second order (T 0.5, damping 4)"
 std::string describe_caption(const scene::Model& model);  // parts joined by " · " (the frame's caption)
+// the [expect] checks that did not pass, in one line ("" when all did): "expected first-hit <= 10,
+// found first-hit 466; physical_converged = true not checked (physics off)"
+std::string describe_failures(const std::vector<metrics::Check>& checks);
 
 }  // namespace vipro::app

@@ -68,4 +68,14 @@ std::string describe_caption(const scene::Model& m) {
   return s;
 }
 
+std::string describe_failures(const std::vector<metrics::Check>& checks) {
+  std::string out;
+  for (const metrics::Check& c : checks) {
+    if (c.pass) continue;
+    out += out.empty() ? "" : "; ";
+    out += c.checked ? "expected " + c.expected + ", found " + c.actual : c.expected + " " + c.actual;
+  }
+  return out;
+}
+
 }  // namespace vipro::app

@@ -407,7 +407,10 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
                    shown.source.c_str(), verdict_detail(summary).c_str());
     for (std::size_t at; (at = render_note.find(staging.string())) != std::string::npos;)
       render_note.replace(at, staging.string().size(), kept.string());  // where its files are now
-    if (!render_note.empty() && !o.quiet) std::fprintf(stderr, "%s\n", render_note.c_str());
+    // --quiet prints nothing but errors: a run that fails says why (its [expect], its frames) all the same
+    if (o.quiet && !judgement.pass && !failed_unexpectedly)
+      std::fprintf(stderr, "%s: [expect] not met: %s\n", shown.source.c_str(), describe_failures(checks).c_str());
+    if (!render_note.empty() && (!o.quiet || render_failed)) std::fprintf(stderr, "%s\n", render_note.c_str());
     outcome.render_note = render_note;
     outcome.kept = kept;
     outcome.exit_code = judgement.pass && !render_failed ? ok : failed;

@@ -194,6 +194,13 @@ vipro_cli("check does not ask output_limit_gib" ARGS check ${good}/output-limit.
 vipro_cli("sweep does not ask output_limit_gib" ARGS sweep ${good}/output-limit.toml --vary network.delay=0:1
   --out ${cli_work}/output-limit-sweep/sweep.csv --quiet EXIT 0 CLEAN ${cli_work}/output-limit-sweep
   EXPECT_FILES ${cli_work}/output-limit-sweep/sweep.csv)
+# --quiet prints nothing but errors: a run that fails its [expect] says why on stderr, in one line
+vipro_cli("a quiet run says which expectation failed" ARGS run ${good}/wrong-expectation.toml --no-render
+  --set physics.enabled=false --quiet --out ${cli_work}/quiet-wrong EXIT 1 CLEAN ${cli_work}/quiet-wrong
+  STDOUT "^$" STDERR "wrong-expectation.toml: .expect. not met: expected converged = true, found first-hit none")
+vipro_cli("a quiet run says which expectation it could not check" ARGS run ${good}/physics-off-expectations.toml
+  --quiet --out ${cli_work}/quiet-physics-off EXIT 1 CLEAN ${cli_work}/quiet-physics-off STDOUT "^$"
+  STDERR "physics-off-expectations.toml: .expect. not met: max_robot_contacts, all_arrived not checked \\(physics off\\)")
 # physical expectations with the physics off: said once, "not checked", and no pass (exit 1)
 vipro_cli("physical expectations without robots are not checked and do not pass" ARGS run
   ${good}/physics-off-expectations.toml --out ${cli_work}/physics-off EXIT 1 CLEAN ${cli_work}/physics-off
@@ -347,6 +354,11 @@ add_test(NAME "cli: an ffmpeg that exits at once: a clear message, the run's out
     -DCLEAN=${cli_work}/ffmpeg-dies.incomplete
     "-DEXPECT_FILES=${cli_work}/ffmpeg-dies.incomplete/frames/frame_000010.png|${cli_work}/ffmpeg-dies.incomplete/metrics.json"
     -DABSENT=${cli_work}/ffmpeg-dies -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+add_test(NAME "cli: a quiet run whose video failed says so, exit 1"
+  COMMAND ${CMAKE_COMMAND} -E env PATH=${CMAKE_CURRENT_SOURCE_DIR}/fake-ffmpeg:/usr/bin:/bin
+    ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--quiet|--set|steps=40|--set|physics.enabled=false|--set|render.width=160|--set|render.height=96|--out|${cli_work}/ffmpeg-dies-quiet"
+    -DEXIT=1 "-DSTDERR=video: (ffmpeg stopped taking frames|ffmpeg failed).*incomplete: they are in .*ffmpeg-dies-quiet.incomplete"
+    -DCLEAN=${cli_work}/ffmpeg-dies-quiet.incomplete -DABSENT=${cli_work}/ffmpeg-dies-quiet -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
 add_test(NAME "cli: a full disk (ulimit -f) names the file and leaves nothing under its final name"
   COMMAND sh -c "rm -rf '${cli_work}/full'; ( ulimit -f 64; exec '$<TARGET_FILE:vipro>' run --no-render --set physics.enabled=false --out '${cli_work}/full' ) 2>'${cli_work}/full.err'; rc=$?; cat '${cli_work}/full.err'; test $rc -eq 1 && grep -q 'states.csv: write failed: File too large' '${cli_work}/full.err' && test ! -e '${cli_work}/full/states.csv' && ! ls -A '${cli_work}/full' | grep -q tmp")
 add_test(NAME "cli: SIGINT during a run exits 130 and leaves no partial file"
