@@ -168,6 +168,12 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   const bool directed = directed_given.value_or(ef.directed.value_or(false));
   const Reader r(file.string());
   out.agents = static_cast<std::int32_t>(agents.value_or(ef.top_index + 1));
+  // beside the graph: the file's links, with the map of their pairs made here or, earlier, what the
+  // reader held while it made them (a GraphML file's nodes and edges as read), whichever is larger;
+  // asked before the map is made
+  const double links = static_cast<double>(ef.edges.size());
+  const double held = ef.bytes() + std::max(ef.reader_bytes, pair_map_bytes_per_link * links);
+  guard(out.agents, links, out.delay, held);
   std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> seen;  // (from, to) -> its edge
   for (std::size_t e = 0; e < ef.edges.size(); ++e) {
     if (static_cast<std::int64_t>(e) % stop_check_every == stop_check_every - 1) stop::throw_if_requested();
@@ -188,7 +194,6 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
                                    " has no reverse of the same weight (set network.directed = true for a "
                                    "directed graph)");
     }
-  guard(out.agents, static_cast<double>(ef.edges.size()), out.delay, ef.reader_bytes);
   try {
     // the file's order, not sorted: a run's graph.csv gives back the rows (and so the draws) of its run
     out.graph = core::Graph::from_links(out.agents, ef.edges, directed, core::Topology::custom);
@@ -208,7 +213,7 @@ void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_
   }
   if (std::all_of(delays.begin(), delays.end(), [&](std::int32_t d) { return d == delays.front(); })) {
     out.delay = delays.front();  // the uniform delay a run of one delay writes: the same run again
-    guard(out.agents, static_cast<double>(ef.edges.size()), out.delay, ef.reader_bytes);
+    guard(out.agents, links, out.delay, held);
   } else {
     out.file_link_delays = std::move(delays);
   }

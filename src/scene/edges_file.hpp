@@ -25,8 +25,25 @@ struct EdgesFile {
   std::vector<std::int32_t> delays;   // one per edge when the file has a delay column, else empty
   std::int32_t top_index = 0;         // the largest agent index named
   std::optional<bool> directed;       // GraphML's edgedefault (a CSV does not say)
-  double reader_bytes = 0.0;          // GraphML: its node-id map, which lives until the graph is built
+  // GraphML: its node-id map and its edges as read (their ids and data as text), which the reader
+  // holds until these links are made from them
+  double reader_bytes = 0.0;
+
+  // what these links hold (their capacity), beside the graph built from them
+  double bytes() const {
+    return static_cast<double>(edges.capacity() * sizeof(core::Edge) + lines.capacity() * sizeof(std::int64_t) +
+                               columns.capacity() * sizeof(std::int64_t) + delays.capacity() * sizeof(std::int32_t));
+  }
+  // the same for `links` links, before they are made (`delays`: with a delay each)
+  static double bytes_for(double links, bool delays) {
+    return links * static_cast<double>(sizeof(core::Edge) + 2 * sizeof(std::int64_t) + (delays ? sizeof(std::int32_t) : 0));
+  }
 };
+
+// read_custom_file's map of the links' (from, to) pairs, while the graph is built: a std::map node a
+// link, its three links and colour (32 bytes), the pair and the link's index (16), and malloc's
+// header and rounding (16)
+inline constexpr double pair_map_bytes_per_link = 64.0;
 
 // asked as a reader's memory grows (bytes it holds): throws when that is past the memory budget
 using ReaderBudget = std::function<void(double)>;
@@ -40,7 +57,8 @@ EdgesFile read_graphml_file(const std::filesystem::path& file, std::string_view 
 // topology = "custom" with network.edges_file (relative to the scene file): the graph into out, and
 // the file's delays: one that every link shares becomes out.delay, different ones
 // out.file_link_delays (CSR order, for read_links). guard(agents, links, delay, reader bytes) checks
-// the memory, with what the reader holds (a GraphML file's node ids) counted; asked while it reads too.
+// the memory, with what reading holds counted (the links as read and the map of their pairs; a
+// GraphML file's node ids and edges); asked while it reads too, and before the map is made.
 // directed_given: network.directed when the scene gives it, else the file's (GraphML) or false
 void read_custom_file(Section& net, NetworkParse& out, std::optional<std::int64_t> agents,
                       std::optional<bool> directed_given,

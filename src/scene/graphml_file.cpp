@@ -156,6 +156,7 @@ class GraphmlReader {
     if (tag.name == "data" && parent() == "edge") {
       if (data_field_ == Field::weight) edges_.back().weight = text;
       if (data_field_ == Field::delay) edges_.back().delay = text;
+      if (data_field_ != Field::other) edge_text_bytes_ += text_bytes(text);
       data_field_ = Field::other;
     }
   }
@@ -180,7 +181,9 @@ class GraphmlReader {
     if (const std::string* d = tag.attribute("directed"); d != nullptr && (*d == "true") != directed_)
       xml_.fail(tag.at, "an edge with directed=\"" + d->substr(0, 10) + "\" in a graph whose edgedefault is " +
                             (directed_ ? "directed" : "undirected") + ": mixed graphs are not read");
+    edge_text_bytes_ += text_bytes(e.source) + text_bytes(e.target);
     edges_.push_back(std::move(e));
+    if (budget_ && edges_.size() % tag_stop_every == 0) budget_(held_bytes());  // refused before it all is held
   }
 
   double weight_of(const RawEdge& e, const std::optional<std::string>& fallback) const {
@@ -225,7 +228,10 @@ class GraphmlReader {
     for (const std::string& id : nodes_) all_indices = all_indices && index_of(id).has_value();
     EdgesFile out;
     out.directed = directed_;
-    out.reader_bytes = node_bytes_;
+    out.reader_bytes = held_bytes();
+    // the links are made while the edges as read are still held: refused before they are
+    const double links = static_cast<double>(edges_.size()) * (directed_ ? 1.0 : 2.0);
+    if (budget_) budget_(out.reader_bytes + EdgesFile::bytes_for(links, has_delay_key_));
     for (const std::string& id : nodes_)
       out.top_index = std::max(out.top_index, static_cast<std::int32_t>(all_indices ? *index_of(id) : 0));
     if (!all_indices) out.top_index = static_cast<std::int32_t>(nodes_.size()) - 1;
@@ -265,8 +271,13 @@ class GraphmlReader {
   // a node's id twice (the map's key, the list's entry), each a std::string and its heap beyond the
   // short-string buffer, and the map's node: its three links, colour and value, and malloc's header
   static double id_bytes(const std::string& id) {
-    const double heap = id.size() > 15 ? static_cast<double>(id.size() + 1 + 16) : 0.0;
-    return 2.0 * (static_cast<double>(sizeof(std::string)) + heap) + 48.0;
+    return 2.0 * (static_cast<double>(sizeof(std::string)) + text_bytes(id)) + 48.0;
+  }
+  // a string's heap beyond the short-string buffer, with malloc's header
+  static double text_bytes(const std::string& s) { return s.size() > 15 ? static_cast<double>(s.size() + 1 + 16) : 0.0; }
+  // the node ids, and the edges as read: each RawEdge (its capacity in the list) and its strings' heap
+  double held_bytes() const {
+    return node_bytes_ + static_cast<double>(edges_.capacity() * sizeof(RawEdge)) + edge_text_bytes_;
   }
 
   const ReaderBudget& budget_;
@@ -274,6 +285,7 @@ class GraphmlReader {
   double node_bytes_ = 0.0;                  // what node_ and nodes_ hold (id_bytes each)
   std::vector<std::string> nodes_;
   std::vector<RawEdge> edges_;
+  double edge_text_bytes_ = 0.0;  // the heap of edges_' strings (text_bytes each)
 };
 
 }  // namespace

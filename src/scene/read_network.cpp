@@ -122,8 +122,9 @@ struct MemoryGuard {
     if (ranks <= 1)
       std::snprintf(buf, sizeof buf,
                     "network: this run needs about %.3g GiB (a delay history of (delay + 2) x agents x "
-                    "dimensions doubles, the graph, and an edges file's node ids), above memory_limit_gib = %.3g; raise "
-                    "memory_limit_gib or lower network.delay or network.agents%s",
+                    "dimensions doubles, the graph, and what reading an edges file holds: its links, their pairs, "
+                    "node ids), above memory_limit_gib = %.3g; raise memory_limit_gib or lower network.delay or "
+                    "network.agents%s",
                     gib(rank.bytes()), limit_gib, link_window == 0.0 ? split : "");
     else
       std::snprintf(buf, sizeof buf,

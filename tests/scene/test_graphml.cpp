@@ -120,9 +120,10 @@ TEST_CASE("a bad GraphML file is refused at its line and column", "[scene][graph
   fs::remove_all(fs::temp_directory_path() / ("vipro_test_graphml_" + std::to_string(::getpid())));
 }
 
-TEST_CASE("a GraphML file's node ids count toward memory_limit_gib", "[scene][graphml][budget]") {
+TEST_CASE("a GraphML file's node ids and edges count toward memory_limit_gib", "[scene][graphml][budget]") {
   // 20000 agents in a ring: the run itself needs about 3.5 MB, the ids (200 characters each, held
-  // twice while the graph is built) about 11 MB more; a limit of 5.4 MB passes the one, not both
+  // twice while the graph is built) about 11 MB more, the edges as read (two such ids each, in a
+  // list of 32768 places) 14 MB more, about 0.027 GiB with the links; 5.4 MB passes the run alone
   const int n = 20000;
   const auto id = [](int i) { return std::string(190, 'n') + std::to_string(1000000000 + i); };
   std::string text = head + "<graph edgedefault=\"undirected\">\n";
@@ -132,9 +133,8 @@ TEST_CASE("a GraphML file's node ids count toward memory_limit_gib", "[scene][gr
   const std::string scene = scene_of(text, "delay = 0\n");
   const std::string error = test::error_of(scene, {"memory_limit_gib=0.005"});
   INFO(error);
-  CHECK(error.find("network: this run needs about 0.01") != std::string::npos);
-  CHECK(error.find("an edges file's node ids), above memory_limit_gib = 0.005") != std::string::npos);
-  // the run alone fits: the same ids as plain indices hold no heap, and the limit passes
-  CHECK(test::error_of(scene, {"memory_limit_gib=0.02"}) == "no error");
+  CHECK(error.find("network: this run needs about 0.024") != std::string::npos);
+  CHECK(error.find("their pairs, node ids), above memory_limit_gib = 0.005") != std::string::npos);
+  CHECK(test::error_of(scene, {"memory_limit_gib=0.03"}) == "no error");
   fs::remove_all(fs::temp_directory_path() / ("vipro_test_graphml_" + std::to_string(::getpid())));
 }
