@@ -91,7 +91,7 @@ vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/met
 # exchange and the split run's loop
 if(MPI_CXX_FOUND)
   vipro_layer(distributed SOURCES distributed/partition.cpp distributed/refusal.cpp distributed/halo.cpp
-    distributed/block_network.cpp distributed/link_counts.cpp distributed/run.cpp PUBLIC vipro::io PRIVATE MPI::MPI_CXX)
+    distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/run.cpp PUBLIC vipro::io PRIVATE MPI::MPI_CXX)
 endif()
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own

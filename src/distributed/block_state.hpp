@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vipro/core/consensus.hpp"
+#include "band_law.hpp"
 #include "vipro/distributed/partition.hpp"
 
 namespace vipro::distributed::detail {
@@ -29,6 +30,9 @@ inline core::Consensus block_model(const core::Consensus& whole, const HaloPlan&
   part.dimensions = def.dimensions;
   part.protocol = def.protocol;
   part.network = block_network(def.network, def.graph, plan.block);
+  // a block of a ring or a path steps with the band kernel (band_law.hpp), the others with the engine's
+  if (!def.law && !def.protocol.active() && def.protocol.order() == 1)
+    part.law = band_law(def.rule, band_of(local, plan.block.size()));
   const auto d = static_cast<std::size_t>(def.dimensions);
   part.initial.reserve(static_cast<std::size_t>(plan.local_agents()) * d);
   auto add = [&](std::int32_t global) {

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "block_state.hpp"
@@ -134,6 +135,15 @@ long peak_rss_kib() {
   return u.ru_maxrss;
 }
 
+// this process's user and system CPU seconds so far (the profile's: a loaded machine's wall time
+// says little of what a rank computes)
+std::pair<double, double> cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return {s(u.ru_utime), s(u.ru_stime)};
+}
+
 bool announced = false;
 
 }  // namespace
@@ -222,6 +232,7 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
   RowGather rows(n, dims, ranks, rank, rank == 0 ? states : nullptr);
   double mpi_seconds = 0.0;
   const auto started = Clock::now();
+  const auto cpu_started = cpu_seconds();
 
   Measured out{.tracker = metrics::Tracker(r.threshold),
                .envelope = metrics::Envelope(r.steps, r.history_depth),
@@ -275,9 +286,13 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
   out.traffic = {.ranks = ranks, .batch = batch, .exchanges = halo.exchanges(), .messages = traffic[0], .bytes = traffic[1]};
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
     const double total = std::chrono::duration<double>(Clock::now() - started).count();
-    std::fprintf(stderr, "rank %d/%d: agents %d (halo %zu), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",
-                 rank, ranks, own, plan.halo.size(), static_cast<long long>(k), total, mpi_seconds,
-                 100.0 * mpi_seconds / total, static_cast<double>(peak_rss_kib()) / 1024.0);
+    const auto cpu = cpu_seconds();
+    std::fprintf(stderr,
+                 "rank %d/%d: agents %d (halo %zu), %lld steps in %.3f s (CPU %.3f s user, %.3f s sys), MPI %.3f s "
+                 "(%.1f %%), peak RSS %.1f MiB\n",
+                 rank, ranks, own, plan.halo.size(), static_cast<long long>(k), total, cpu.first - cpu_started.first,
+                 cpu.second - cpu_started.second, mpi_seconds, 100.0 * mpi_seconds / total,
+                 static_cast<double>(peak_rss_kib()) / 1024.0);
   }
   out.last_step = k;
   out.final_disagreement = state.disagreement();

@@ -5,7 +5,7 @@ set(split_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${split_work})
 
 # the partition, pure (no MPI)
-add_executable(test_distributed test_partition.cpp)
+add_executable(test_distributed test_partition.cpp test_band.cpp)
 target_link_libraries(test_distributed PRIVATE vipro_test_main vipro::distributed vipro::options)
 catch_discover_tests(test_distributed TEST_PREFIX "test_distributed: " PROPERTIES LABELS mpi)
 
@@ -25,6 +25,9 @@ function(vipro_split name)
 endfunction()
 # the paper's ring (adaptive gain: δ reduced every step), d = 7: a halo of 7 rows per exchange
 vipro_split("a ring of 300, d = 7" ARGS --set physics.enabled=false --set network.agents=300 --set network.delay=7 --set steps=120)
+# a path: its first and last blocks' end agents hear one neighbour (the band kernel's ends), 2-D
+vipro_split("a path of 301, 2-D, d = 5" ARGS --set physics.enabled=false --set network.topology=\"path\" --set network.agents=301
+  --set network.dimensions=2 --set network.delay=5 --set steps=80 --set output.every=3)
 # d = 0: an exchange every step; the full law
 vipro_split("a ring of 200, d = 0, the full law" ARGS --set physics.enabled=false --set network.agents=200 --set network.delay=0
   --set network.model=\"full\" --set steps=60 --set output.every=7)
