@@ -104,10 +104,12 @@ struct MemoryGuard {
   double limit_gib;
   std::int32_t dimensions, delay;
   int ranks = 1;
+  bool analysis = false;  // vipro analyze: it holds the whole graph and x(0), never a history
   void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1,
                   double reader_bytes = 0.0) const {
     const MemoryNeed need{.agents = agents, .dimensions = dimensions, .history_depth = depth < 0 ? delay : depth,
                           .links = links, .link_window = link_window, .reader_bytes = reader_bytes};
+    if (analysis) return refuse_analysis(need);
     const RankMemory rank = rank_memory(need, ranks);
     if (gib(rank.bytes()) <= limit_gib) return;
     const int enough = ranks_needed(need, limit_gib * 1073741824.0, ranks + 1);
@@ -131,6 +133,18 @@ struct MemoryGuard {
                     "loads first: %.3g GiB; then its block's delay history and links: %.3g GiB), above "
                     "memory_limit_gib = %.3g, which holds per rank; raise memory_limit_gib%s",
                     ranks, gib(rank.bytes()), gib(rank.load), gib(rank.run), limit_gib, split);
+    net.fail(net.has("delay") ? "delay" : "agents", buf);
+  }
+  // analyze says whether a run fits ("fits": false, ranks_needed); it refuses only a model it could
+  // not hold itself: the whole graph and x(0), and an edges file's reader
+  void refuse_analysis(const MemoryNeed& need) const {
+    const double held = rank_memory(need, 2).load + need.reader_bytes;
+    if (gib(held) <= limit_gib) return;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "network: analyze holds the whole graph and x(0), about %.3g GiB, above memory_limit_gib = %.3g; "
+                  "raise memory_limit_gib or lower network.agents",
+                  gib(held), limit_gib);
     net.fail(net.has("delay") ? "delay" : "agents", buf);
   }
 };
@@ -266,7 +280,8 @@ void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> ag
   if (file) {  // a GraphML file says whether it is directed; network.directed, when given, decides
     const std::optional<bool> given = net.has("directed") ? std::optional<bool>(directed) : std::nullopt;
     read_custom_file(net, out, agents, given, [&](double n, double links, std::int32_t delay, double reader_bytes) {
-      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay, guard.ranks}(n, links, 0.0, -1, reader_bytes);
+      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay, guard.ranks, guard.analysis}(n, links, 0.0, -1,
+                                                                                              reader_bytes);
     });
     out.label = out.graph.directed() ? "custom (directed)" : "custom";
     return;
@@ -337,7 +352,7 @@ core::RadioDef read_radio(Section& net) {
 
 }  // namespace
 
-NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks) {
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks, bool analysis) {
   NetworkParse out;
   out.topology = choose(net, "topology", core::Topology::ring, topologies);
   out.delay = static_cast<std::int32_t>(net.integer("delay", 50, 0, max_delay));
@@ -356,7 +371,7 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
                     "or a schedule of their own; the radio decides who hears whom, and delay, jitter and loss "
                     "apply to every message");
   }
-  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay, ranks};
+  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay, ranks, analysis};
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
   out.links = read_links(net, out, seed);

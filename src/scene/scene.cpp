@@ -140,7 +140,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
           exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
           ren = section("render"), outp = section("output");
 
-  NetworkParse network = read_network(net, seed, memory_limit, ranks);
+  NetworkParse network = read_network(net, seed, memory_limit, ranks, purpose == Purpose::analysis);
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
                          .gain = {}, .dimensions = network.dimensions,
                          .initial = read_initial(init, network.agents, network.dimensions, seed),

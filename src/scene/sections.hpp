@@ -33,7 +33,10 @@ struct NetworkParse {
   std::vector<std::pair<std::int64_t, std::set<std::pair<std::int32_t, std::int32_t>>>> schedule;
 };
 // ranks: the MPI ranks a split run runs over (the memory budget is per rank)
-NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks = 1);
+// analysis: the model is loaded for `vipro analyze`, which holds the whole graph and x(0) but no
+// history: the budget refuses only a graph and x(0) above the limit (analyze reports the rest)
+NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_gib, int ranks = 1,
+                          bool analysis = false);
 // [[network.schedule]] (read_schedule.cpp): the phases' links into out.schedule, the union graph
 // into out.graph; then, once the graph is final, each phase as a mask over its links in CSR order
 void read_schedule(Section& net, NetworkParse& out);

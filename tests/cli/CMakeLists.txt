@@ -275,6 +275,14 @@ vipro_cli("analyze does not ask output_limit_gib, which bounds a run's files" AR
 vipro_cli("run refuses the scene analyze takes, for its states.csv" ARGS run --set gain.mode=constant
   --set network.delay=0 --set output_limit_gib=0.000001 --out ${cli_work}/limit-run EXIT 2
   STDERR "above output_limit_gib = 1e-06" ABSENT ${cli_work}/limit-run)
+# analyze is the tool that says whether a run fits: a run over memory_limit_gib gets "fits": false
+# and the ranks it needs, exit 0 (it exited 2 with the run's refusal); only a graph and x(0) too
+# large for analyze itself to hold are refused
+vipro_cli("analyze reports a run over the memory limit, it does not refuse it" ARGS analyze --ranks 2 --json
+  --set network.agents=200000 --set network.delay=3000 --set memory_limit_gib=1
+  EXIT 0 STDOUT "\"fits\": false,[^}]*\"ranks_needed\": 5")
+vipro_cli("analyze refuses a graph and x(0) it cannot hold" ARGS analyze --ranks 2 --set network.agents=200000
+  --set memory_limit_gib=0.001 EXIT 2 STDERR "network.agents.*analyze holds the whole graph and x\\(0\\), about 0.0194 GiB")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
 vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"
