@@ -14,6 +14,7 @@ struct MemoryNeed {
   std::int32_t history_depth = 0;  // H
   double links = 0.0;              // directed links of the graph, with its build lists
   double link_window = 0.0;        // per-link network: the exchange's window (H + 1), 0 without
+  bool windowed = false;           // per-link network: the windowed exchange runs (core::exchange_kind)
   double reader_bytes = 0.0;       // what the edges file's reader holds while the graph is built
 };
 // bytes: the history, three more copies of x(0), the graph, and per link the network's state

@@ -106,9 +106,9 @@ struct MemoryGuard {
   int ranks = 1;
   bool analysis = false;  // vipro analyze: it holds the whole graph and x(0), never a history
   void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1,
-                  double reader_bytes = 0.0) const {
+                  double reader_bytes = 0.0, bool windowed = false) const {
     const MemoryNeed need{.agents = agents, .dimensions = dimensions, .history_depth = depth < 0 ? delay : depth,
-                          .links = links, .link_window = link_window, .reader_bytes = reader_bytes};
+                          .links = links, .link_window = link_window, .windowed = windowed, .reader_bytes = reader_bytes};
     if (analysis) return refuse_analysis(need);
     const RankMemory rank = rank_memory(need, ranks);
     if (gib(rank.bytes()) <= limit_gib) return;
@@ -401,7 +401,8 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   if (!out.schedule.empty()) schedule_masks(out);
   if (out.links.active()) {  // the history to the longest delay plus jitter, and per link the exchange's state
     const std::int32_t depth = out.links.history_depth(out.delay);
-    guard(out.agents, static_cast<double>(out.graph.edge_count()), depth + 1.0, depth);
+    guard(out.agents, static_cast<double>(out.graph.edge_count()), depth + 1.0, depth, 0.0,
+          core::exchange_kind(out.links, out.delay) == core::ExchangeKind::windowed);
   }
   return out;
 }

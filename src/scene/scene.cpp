@@ -328,7 +328,9 @@ MemoryEstimate memory_estimate(const Model& model, int ranks) {
   const detail::MemoryNeed need{.agents = static_cast<double>(c.agents()), .dimensions = c.state_rows(),
                                 .history_depth = c.history_depth(),
                                 .links = static_cast<double>(c.graph().edge_count()),
-                                .link_window = per_link ? c.history_depth() + 1.0 : 0.0};
+                                .link_window = per_link ? c.history_depth() + 1.0 : 0.0,
+                                .windowed = per_link && core::exchange_kind(c.def().network, c.delay()) ==
+                                                            core::ExchangeKind::windowed};
   const detail::RankMemory rank = detail::rank_memory(need, ranks);
   return {.ranks = ranks,
           .load_gib = detail::gib(rank.load),

@@ -64,3 +64,24 @@ TEST_CASE("memory_estimate: the loader's budget holds per rank") {
   CHECK_THROWS_WITH(scene::load_default(sets), Catch::Contains("or split it over 2 MPI ranks"));
   CHECK_NOTHROW(scene::load_default(sets, scene::Purpose::run, 2));
 }
+
+TEST_CASE("memory_estimate: a per-link network's windowed exchange is 120 B a link, whatever the window") {
+  // measured 90-100 B of link state a link beside the graph's (docs/distributed.md); the window
+  // term, which is the general exchange's calendar, made the estimate 1.5-2.8x the peak RSS
+  auto per_link = [](const std::string& delays) {
+    const scene::Model m = scene::load_default({"physics.enabled=false", "render.enabled=false", "output.states=false",
+                                                "network.agents=10000", "network.delay_min=1", delays});
+    const double history = static_cast<double>(core::History::bytes(10000, 1, m.consensus.history_depth(), true));
+    return (scene::memory_estimate(m, 1).rank_gib * gib - history - 3.0 * 10000 * 8) / 20000.0;
+  };
+  CHECK(per_link("network.delay_max=8") == Approx(120.0));
+  CHECK(per_link("network.delay_max=100") == Approx(120.0));
+  // jitter: the general exchange, with a calendar of the window's steps
+  const scene::Model jittered = scene::load_default({"physics.enabled=false", "render.enabled=false",
+                                                     "output.states=false", "network.agents=10000", "network.delay=20",
+                                                     "network.jitter=\"uniform\"", "network.jitter_max=20"});
+  const std::int32_t h = jittered.consensus.history_depth();
+  const double history = static_cast<double>(core::History::bytes(10000, 1, h, true));
+  CHECK((scene::memory_estimate(jittered, 1).rank_gib * gib - history - 3.0 * 10000 * 8) / 20000.0 ==
+        Approx(40.0 * (3.0 + (h + 1.0) / 10.0)));
+}
