@@ -169,8 +169,9 @@ TEST_CASE("bad scenes name the line, the column and the key", "[scene]") {
   CHECK_THAT(error_of("[network]\ndimensions = 2\n[robots]\nmapping = \"lanes\"\n"),
              Catch::Contains("needs network.dimensions = 1"));
   CHECK_THAT(error_of("[network]\nagents = 100000000\ndelay = 1000\n"), Catch::Contains("memory_limit_gib"));
-  // per-link delays set the history too (delay keeps its default)
-  CHECK_THAT(error_of("[network]\nagents = 100000\ndelay_min = 20000\ndelay_max = 20000\n"),
+  // per-link delays set the history too (delay keeps its default): 25001 rows of 10^5 doubles,
+  // 18.6 GiB (at 20000 rows, 14.9 GiB, only the links' old overcount put it above the limit)
+  CHECK_THAT(error_of("[network]\nagents = 100000\ndelay_min = 25000\ndelay_max = 25000\n"),
              Catch::Contains("memory_limit_gib"));
   CHECK_THAT(error_of("x = \"\xff\xfe\"\n"), Catch::Contains("not valid TOML"));
   CHECK_THAT(error_of("[initial]\nvalues = [1.7e308, -1.7e308, 0, 0, 0, 0]\n"),
