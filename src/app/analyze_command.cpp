@@ -143,8 +143,9 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   std::vector<std::string> sets = o.overrides;
   sets.emplace_back("physics.enabled=false");
   sets.emplace_back("render.enabled=false");
-  // it writes none of a run's files: output_limit_gib is not asked (scene::Purpose)
-  constexpr scene::Purpose analysis = scene::Purpose::no_files;
+  // it writes none of a run's files and never runs it: output_limit_gib is not asked, and
+  // memory_limit_gib refuses only what analyze holds (scene::Purpose)
+  constexpr scene::Purpose analysis = scene::Purpose::analysis;
   const int ranks = o.ranks.value_or(1);
   scene::Model m = o.scene.empty() ? scene::load_default(sets, analysis, ranks)
                                    : scene::load_file(o.scene, sets, analysis, ranks);

@@ -68,8 +68,11 @@ struct Model {
 // them; `vipro analyze`, `vipro check`, `vipro sweep` and `vipro.load` write none of a run's files
 // (a stability map, figures, a CSV row per run), so that limit is no reason to refuse the scene:
 // loaded for no_files, a scene above it keeps its refusal in Model::outputs_refused, for a use that
-// writes them after all (`vipro.run(scene, out=...)`). Every other check is the same for both.
-enum class Purpose { run, no_files };
+// writes them after all (`vipro.run(scene, out=...)`). analysis is no_files for `vipro analyze`,
+// which never runs the scene: its memory_limit_gib refuses only the graph and x(0) analyze holds,
+// and a run beyond the limit is reported ("fits": false), not refused. Every other check is the
+// same for all three.
+enum class Purpose { run, no_files, analysis };
 
 // overrides: `KEY=VALUE` strings from --set; VALUE is a TOML value, or a bare word taken as a string.
 // ranks: the MPI ranks a split run runs over (docs/distributed.md); memory_limit_gib then holds
