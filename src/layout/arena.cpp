@@ -15,6 +15,10 @@ double touch_distance(const RobotsDef& robots) {
   return 2.0 * body_reach(robots) + (robots.shape == Shape::box ? 2.0 * box_skin : 0.0);
 }
 
+double wall_touch_distance(const RobotsDef& robots, bool circle_obstacle) {
+  return body_reach(robots) + (robots.shape == Shape::box ? box_skin : 0.0) + (circle_obstacle ? 0.0 : box_skin);
+}
+
 Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets) {
   double lo_x = targets.empty() ? 0.0 : targets[0].x, hi_x = lo_x;
   double lo_y = targets.empty() ? 0.0 : targets[0].y, hi_y = lo_y;

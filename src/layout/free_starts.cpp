@@ -17,25 +17,23 @@ namespace {
 constexpr std::int32_t max_pairwise = 4000;
 
 // why robot i's start does not fit ("" when it does): checked against the obstacles, the walls
-// of the arena fitted round the current starts, and the robots numbered before it
+// of the arena fitted round the current starts, and the robots numbered before it, each closer than
+// the distance from which the bodies (Box2D's skins counted) may touch whichever way they face:
+// a robot that touches nothing facing +x could still touch a neighbour on its first turn
 std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDef& physics, const RobotsDef& robots,
                    const Arena& arena) {
   const Vec2 s = starts[static_cast<std::size_t>(i)];
-  const double reach = body_reach(robots);
   for (std::size_t q = 0; q < physics.obstacles.size(); ++q)
-    if (distance_to(physics.obstacles[q], s) < reach) return "inside obstacle " + std::to_string(q);
-  if (s.x - reach < arena.min_x || s.x + reach > arena.max_x || s.y - reach < arena.min_y || s.y + reach > arena.max_y)
-    return "across the arena's walls";
+    if (distance_to(physics.obstacles[q], s) < wall_touch_distance(robots, physics.obstacles[q].shape == ObstacleShape::circle))
+      return "on obstacle " + std::to_string(q);
+  const double wall = wall_touch_distance(robots, false);
+  if (s.x - wall < arena.min_x || s.x + wall > arena.max_x || s.y - wall < arena.min_y || s.y + wall > arena.max_y)
+    return "across or against the arena's walls";
   if (starts.size() > static_cast<std::size_t>(max_pairwise)) return "";
-  // every robot starts facing +x: boxes touch when both gaps are below length and width plus the
-  // 1 cm skin Box2D gives each polygon (closer than the diagonal they may still touch by turning:
-  // the navigation's turn guard is for that)
-  const double skin = robots.shape == Shape::box ? 2.0 * box_skin : 0.0;
+  const double apart = touch_distance(robots);
   for (std::int32_t j = 0; j < i; ++j) {
     const Vec2 o = starts[static_cast<std::size_t>(j)];
-    const bool on = robots.shape == Shape::disc ? std::hypot(s.x - o.x, s.y - o.y) < 2.0 * robots.radius
-                                                : std::fabs(s.x - o.x) < robots.length + skin && std::fabs(s.y - o.y) < robots.width + skin;
-    if (on) return "on robot " + std::to_string(j);
+    if (std::hypot(s.x - o.x, s.y - o.y) < apart) return "on robot " + std::to_string(j);
   }
   return "";
 }

@@ -102,10 +102,12 @@ bool outside(const Arena& arena, Vec2 p, double reach) {
   return p.x - reach < arena.min_x || p.x + reach > arena.max_x || p.y - reach < arena.min_y || p.y + reach > arena.max_y;
 }
 
-// the first obstacle closer to p than the robot's reach, or -1
-std::int32_t obstacle_at(const PhysicsDef& physics, Vec2 p, double reach, double& gap) {
-  for (std::size_t q = 0; q < physics.obstacles.size(); ++q)
-    if ((gap = distance_to(physics.obstacles[q], p)) < reach) return static_cast<std::int32_t>(q);
+// the first obstacle p's robot would touch (closer than wall_touch_distance), or -1
+std::int32_t obstacle_touched(const PhysicsDef& physics, const RobotsDef& robots, Vec2 p, double& gap, double& touch) {
+  for (std::size_t q = 0; q < physics.obstacles.size(); ++q) {
+    touch = wall_touch_distance(robots, physics.obstacles[q].shape == ObstacleShape::circle);
+    if ((gap = distance_to(physics.obstacles[q], p)) < touch) return static_cast<std::int32_t>(q);
+  }
   return -1;
 }
 
@@ -150,14 +152,18 @@ void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena
   };
   auto check_point = [&](std::int32_t i, const char* key, std::int32_t goal, Vec2 p) {
     const std::string what = goal < 0 ? std::string(key) : format("goal %d", goal);  // goal: `goal` or `goals`' entry
-    double gap = 0.0;
-    if (outside(arena, p, reach)) {
-      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is outside or across the walls of the arena (x %.4g .. %.4g, "
-                                "y %.4g .. %.4g; a robot reaches %.4g m from its centre)",
-                                i, what.c_str(), p.x, p.y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach));
-    } else if (const std::int32_t q = obstacle_at(physics, p, reach, gap); q >= 0) {
-      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is %.4g m from obstacle %d, less than its reach %.4g m: "
-                                "inside or against the obstacle", i, what.c_str(), p.x, p.y, gap, q, reach));
+    // the arena's walls are Box2D edges, with a skin: a body within it touches them
+    const double wall = wall_touch_distance(robots, false);
+    double gap = 0.0, touch = 0.0;
+    if (outside(arena, p, wall)) {
+      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is outside, across or against the walls of the arena (x %.4g .. "
+                                "%.4g, y %.4g .. %.4g; a robot reaches %.4g m from its centre, and touches a wall from "
+                                "%.4g m with Box2D's skins)",
+                                i, what.c_str(), p.x, p.y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach, wall));
+    } else if (const std::int32_t q = obstacle_touched(physics, robots, p, gap, touch); q >= 0) {
+      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is %.4g m from obstacle %d, less than its reach %.4g m plus "
+                                "Box2D's skins (%.4g m): inside or against the obstacle",
+                                i, what.c_str(), p.x, p.y, gap, q, reach, touch));
     }
     return r.robot >= 0;
   };

@@ -29,6 +29,7 @@ vipro_bad_scene(negative-delay "negative-delay.toml:2:9: network.delay: expected
 vipro_bad_scene(zero-gain "zero-gain.toml:3:9: gain.value: expected a number in \\(0, ")
 vipro_bad_scene(robot-starts-overlap "robot-starts-overlap.toml:7:9: robot 1 starts at \\(0\\.1, 0\\.1\\) m, 0\\.1414 m from robot 0's start")
 vipro_bad_scene(robot-goal-in-obstacle "robot-goal-in-obstacle.toml:10:22: robot 0's goal 1 \\(1\\.1, 0\\) m is 0 m from obstacle 0")
+vipro_bad_scene(robot-start-against-wall "robot-start-against-wall.toml:10:9: robot 0.s start \\(-1\\.86, 0\\) m is outside, across or against the walls of the arena")
 vipro_bad_scene(min-above-max "min-above-max.toml:3:7: gain: min must not exceed max")
 vipro_bad_scene(low-above-high "low-above-high.toml:2:7: initial: low must be below high")
 vipro_bad_scene(values-length "values-length.toml:5:10: initial.values: expected 6 entries \\(network.agents\\), found 3")

@@ -2,6 +2,7 @@
 // the seed; starts that fit stay; no room at all is refused at the key. The checks below compute
 // where the robots start by hand (formation "none": a robot starts at robots.scale · its state).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -42,10 +43,27 @@ TEST_CASE("free starts: a start inside the obstacle is drawn again, clear of it 
     CHECK(std::hypot(px, py) - 0.6 >= reach);
     CHECK(std::fabs(x[2 * i]) <= 4.0);  // still a draw from initial.low .. high
     CHECK(std::fabs(x[2 * i + 1]) <= 4.0);
-    for (std::size_t j = 0; j < i; ++j)  // boxes facing +x touch when both gaps are below length and width plus two 1 cm skins
-      CHECK_FALSE((std::fabs(px - 0.25 * x[2 * j]) < 0.22 && std::fabs(py - 0.25 * x[2 * j + 1]) < 0.17));
+    CHECK(std::hypot(px, py) - 0.6 >= reach + 0.01);  // the box's 1 cm skin (a circle obstacle has none)
+    for (std::size_t j = 0; j < i; ++j)  // boxes touch, whichever way they face, from a diagonal and two 1 cm skins
+      CHECK(std::hypot(px - 0.25 * x[2 * j], py - 0.25 * x[2 * j + 1]) >= 2 * reach + 0.02);
   }
   CHECK(starts_of(scene::load_string(pillar_scene("free"), "s.toml")) == x);  // the same every load
+}
+
+TEST_CASE("free starts: no two robots start closer than the chassis diagonal plus the skins", "[scene][free]") {
+  // 20 robots in ±2.5 m, rendezvous-20's density: seed 1 drew robots 0 and 5 0.176 m apart (0.011 m
+  // and 0.176 m along x and y), clear of each other facing +x but under the 0.25 m diagonal, and
+  // passed: a turn on the spot would touch. Every pair is now 0.27 m apart at least (two 1 cm skins).
+  for (std::int64_t seed : {1, 2, 3}) {
+    const std::string text = "seed = " + std::to_string(seed) + "\nsteps = 10\n[network]\nagents = 20\ndimensions = 2\n"
+                             "[initial]\nlow = -10\nhigh = 10\n[robots]\nformation = \"none\"\nstart = \"free\"\n";
+    const std::vector<double> x = starts_of(scene::load_string(text, "s.toml"));
+    double closest = 1e9;
+    for (std::size_t i = 0; i < 20; ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        closest = std::min(closest, std::hypot(0.25 * (x[2 * i] - x[2 * j]), 0.25 * (x[2 * i + 1] - x[2 * j + 1])));
+    CHECK(closest >= std::hypot(0.20, 0.15) + 0.02);
+  }
 }
 
 TEST_CASE("free starts: draws that fit are kept, so a scene that fits starts as with drawn", "[scene][free]") {

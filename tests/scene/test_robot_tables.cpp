@@ -65,9 +65,9 @@ TEST_CASE("[[robot]] starts and goals outside the arena, in an obstacle or on an
   // a fixed arena is centred on the box round the starts, goals and obstacles: these span x -3 .. 3,
   // the arena's width, so a robot (reaching 0.125 m) at either end is across a wall
   CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\ngoals = [[-3.0, 0.0], [3.0, 0.0]]\n"))
-            .rfind("13:10: robot 0's goal 0 (-3, 0) m is outside or across the walls of the arena (x -3 .. 3", 0) == 0);
+            .rfind("13:10: robot 0's goal 0 (-3, 0) m is outside, across or against the walls of the arena (x -3 .. 3", 0) == 0);
   CHECK(error_of(with_tables("[[robot]]\nstart = [-3.0, 0.0]\ngoal = [3.0, 0.0]\n"))
-            .rfind("12:9: robot 0's start (-3, 0) m is outside or across the walls", 0) == 0);
+            .rfind("12:9: robot 0's start (-3, 0) m is outside, across or against the walls", 0) == 0);
   CHECK(error_of(with_tables("[[robot]]\nstart = [2.0, 1.5]\n")).rfind("12:9: robot 0's start (2, 1.5) m is 0 m from obstacle 0", 0) == 0);
   CHECK(error_of(with_tables("[[robot]]\ngoals = [[0.0, 0.0], [2.2, 1.5]]\n")).rfind("12:22: robot 0's goal 1 (2.2, 1.5) m is", 0) == 0);
   // centres 0.2 m apart: under the 0.25 m diagonal even though the boxes, both facing +x, do not overlap
@@ -81,6 +81,27 @@ TEST_CASE("[[robot]] starts and goals outside the arena, in an obstacle or on an
             .rfind("14:9: robot 1 starts at (0, 0.26) m", 0) == 0);
   CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.28, 0.0]\n")) == "no error");
   CHECK(error_of(with_tables("[[robot]]\nstart = [0.0, 0.0]\n[[robot]]\nstart = [0.3, 0.0]\n")) == "no error");
+}
+
+TEST_CASE("[[robot]] starts within Box2D's skin of a wall or an obstacle are refused", "[scene][robot]") {
+  // the box reaches 0.125 m from its centre; its skin and a wall's (1 cm each) touch from 2 cm more,
+  // a circle obstacle's from 1 cm (Box2D gives circles none): each start below is clear of the body
+  // itself, so only the skins make it touch (these loaded before)
+  CHECK(error_of(with_tables("[[robot]]\nstart = [-2.86, 0.0]\ngoal = [2.86, 0.0]\n"))  // 0.14 m from the wall x = -3
+            .rfind("12:9: robot 0's start (-2.86, 0) m is outside, across or against the walls of the arena (x -3 .. 3, y -1.81 "
+                   ".. 2.19; a robot reaches 0.125 m from its centre, and touches a wall from 0.145 m with Box2D's skins)",
+                   0) == 0);
+  CHECK(error_of(with_tables("[[robot]]\nstart = [-2.855, 0.0]\ngoal = [2.855, 0.0]\n")) == "no error");
+  // the box obstacle's left side is x = 1.8: 0.13 m from it
+  CHECK(error_of(with_tables("[[robot]]\nstart = [1.67, 1.5]\n")) ==
+        "12:9: robot 0's start (1.67, 1.5) m is 0.13 m from obstacle 0, less than its reach 0.125 m plus Box2D's skins "
+        "(0.145 m): inside or against the obstacle");
+  CHECK(error_of(with_tables("[[robot]]\nstart = [1.65, 1.5]\n")) == "no error");
+  const std::string pillar = "[network]\nagents = 3\ndimensions = 2\n[[obstacle]]\nshape = \"circle\"\ncenter = [3.0, 0.0]\n"
+                             "radius = 0.5\n[[robot]]\nstart = ";
+  CHECK(error_of(pillar + "[3.63, 0.0]\n").rfind("9:9: robot 0's start (3.63, 0) m is 0.13 m from obstacle 0, less than its "
+                                                  "reach 0.125 m plus Box2D's skins (0.135 m)", 0) == 0);
+  CHECK(error_of(pillar + "[3.64, 0.0]\n") == "no error");
 }
 
 TEST_CASE("the formation-slot warning counts only the robots that hold formation targets", "[scene][robot]") {

@@ -24,6 +24,11 @@ constexpr double box_skin = 0.01;
 // face: the bounding diameter, plus both skins for boxes
 double touch_distance(const RobotsDef& robots);
 
+// the distance from a robot's centre to a wall or obstacle below which its body may touch it,
+// whichever way it faces: its reach plus the skins between them, the box's and the wall's (every
+// Box2D shape of a wall has one but a circle obstacle's b2CircleShape)
+double wall_touch_distance(const RobotsDef& robots, bool circle_obstacle);
+
 // the walls: the box around the initial targets and the obstacles plus arena_margin and the body,
 // or of arena_width x arena_height (when set) centred on that box
 Arena fit_arena(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> targets);
