@@ -69,7 +69,7 @@ vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipr
 # the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
 vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp navigation/braking_guard.cpp
-  navigation/right_of_way.cpp navigation/turn_guard.cpp PUBLIC vipro::physics)
+  navigation/right_of_way.cpp navigation/turn_guard.cpp navigation/arrival.cpp PUBLIC vipro::physics)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/clearance.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp
   sim/link_watch.cpp sim/reference_watch.cpp PUBLIC vipro::scene vipro::physics vipro::navigation)
 # atomic output files, the output folder's transaction and its manifest: the base of io, shared

@@ -31,7 +31,7 @@ vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_free_starts.cpp sc
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
 vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp analysis/test_tracker_check.cpp analysis/test_stop.cpp LIBS vipro::analysis vipro::sim)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp navigation/test_braking_guard.cpp
-  navigation/test_right_of_way.cpp navigation/test_turn_guard.cpp LIBS vipro::navigation)
+  navigation/test_right_of_way.cpp navigation/test_turn_guard.cpp navigation/test_arrival.cpp LIBS vipro::navigation)
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics vipro::navigation)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)

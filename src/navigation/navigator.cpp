@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vipro/navigation/arrival.hpp"
 #include "vipro/navigation/right_of_way.hpp"
 #include "vipro/physics/obstacles.hpp"
 
@@ -141,8 +142,24 @@ void Navigator::judge_jam(std::size_t i, const physics::RobotSample& r) {
   robot.parked = robot.route.size() == 1 && distance({r.measured.x, r.measured.y}, robot.route.front()) < footprint_;
 }
 
-// after judge_jam for all: a jammed robot facing a jammed robot head-on that has the right of way
-// (right_of_way.hpp) backs off for back_off_seconds
+// In the open two robots head-on pass side by side (the keep-right turn of ORCA's preferred
+// velocity moves both aside); only walls close by keep them from it: a door, a corridor. (Used for
+// robots with [[robot]] goals only: the robots that track the consensus keep the back-off
+// everywhere, so that scenes coupling robots to the consensus, radio/fading.toml among them, keep
+// their states.csv.)
+bool Navigator::in_passage(std::size_t i) const {
+  const double room = 2.0 * keep_;
+  const Vec2 p = positions_[i];
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const physics::Bounds& b = wall_bounds_[k];
+    if (p.x < b.min_x - room || p.x > b.max_x + room || p.y < b.min_y - room || p.y > b.max_y + room) continue;
+    if (physics::distance_to(walls_[k], p) < room) return true;
+  }
+  return false;
+}
+
+// after judge_jam for all: a jammed robot in a passage facing a jammed robot head-on that has the
+// right of way (right_of_way.hpp) backs off for back_off_seconds
 void Navigator::give_way(std::size_t i) {
   Robot& robot = robots_[i];
   if (robot.backing > 0) {
@@ -160,7 +177,8 @@ void Navigator::give_way(std::size_t i) {
     const Vec2 d = positions_[j] - positions_[i];
     const bool converging = dot(intended_[i], d) > 0.0 && dot(intended_[j], d) < 0.0;
     const bool by_number = converging && dot(intended_[i], intended_[j]) >= 0.0 && j < i && robots_[j].backing == 0;
-    if (gives_way(intended_[i], intended_[j]) || by_number) {
+    if ((gives_way(intended_[i], intended_[j]) && (!def_.has_goals(static_cast<std::int32_t>(i)) || in_passage(i))) ||
+        by_number) {
       robot.backing = static_cast<std::int32_t>(std::max(1.0, std::round(back_off_seconds / period_)));
       return;
     }
@@ -200,8 +218,19 @@ Vec2 Navigator::preferred(std::size_t i, const physics::RobotSample& r) const {
   const double dx = w.x - r.measured.x, dy = w.y - r.measured.y, rho = std::hypot(dx, dy);
   if (rho <= 1e-12) return {};
   const bool last_leg = robots_[i].route.size() == 1;
-  const double speed = last_leg ? std::min(def_.max_wheel_speed, def_.k_distance * rho) : def_.max_wheel_speed;
+  const double speed = !last_leg        ? def_.max_wheel_speed
+                       : fixed_goal(i) ? arrival_speed(rho, def_)
+                                       : std::min(def_.max_wheel_speed, def_.k_distance * rho);
   return {dx * speed / rho, dy * speed / rho};
+}
+
+bool Navigator::fixed_goal(std::size_t i) const {
+  return def_.has_goals(static_cast<std::int32_t>(i)) && robots_[i].route.size() == 1;
+}
+
+physics::WheelCommand Navigator::drive(std::size_t i, const physics::Pose& pose) const {
+  const Vec2 w = robots_[i].route.front();
+  return fixed_goal(i) ? arrive(pose, w, def_) : physics::go_to(pose, w, def_);
 }
 
 void Navigator::avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes) {
@@ -264,7 +293,7 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
       continue;
     }
     // the go-to law's own motion, if it is already safe
-    const physics::WheelCommand direct = physics::go_to(robots[i].measured, robot.route.front(), def_);
+    const physics::WheelCommand direct = drive(i, robots[i].measured);
     const double s = (direct.left + direct.right) / 2.0;
     if (satisfies(planes_, {s * std::cos(robots[i].measured.theta), s * std::sin(robots[i].measured.theta)}, 1e-9)) continue;
     // keep right: the preferred velocity turned clockwise, the same convention for all, so that a
@@ -278,7 +307,7 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
 
 physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pose) const {
   const Robot& robot = robots_[i];
-  const physics::WheelCommand wheels = robot.follow ? physics::go_to(pose, robot.route.front(), def_) : robot.wheels;
+  const physics::WheelCommand wheels = robot.follow ? drive(i, pose) : robot.wheels;
   const std::span<const Approach> bounds(approaches_.data() + approach_begin_[i], approach_begin_[i + 1] - approach_begin_[i]);
   const std::span<const physics::Pose> close(close_.data() + close_begin_[i], close_begin_[i + 1] - close_begin_[i]);
   const std::span<const std::size_t> walls(near_walls_.data() + walls_begin_[i], walls_begin_[i + 1] - walls_begin_[i]);

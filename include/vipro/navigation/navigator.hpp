@@ -95,6 +95,10 @@ class Navigator final : public physics::Controller {
   };
 
   void follow_path(std::size_t i, const physics::RobotSample& r);
+  // on the last leg to a [[robot]] table's goal, which stays put: arrival.hpp's braking approach
+  bool fixed_goal(std::size_t i) const;
+  // the go-to law towards route.front(), or arrive() on a fixed goal
+  physics::WheelCommand drive(std::size_t i, const physics::Pose& pose) const;
   Vec2 preferred(std::size_t i, const physics::RobotSample& r) const;
   void avoid(std::size_t i, const physics::RobotSample& r, Vec2 u, std::span<const HalfPlane> planes);
   void wall_planes(const Disc& robot);  // the obstacles and arena walls within reach, into planes_
@@ -103,6 +107,7 @@ class Navigator final : public physics::Controller {
   // `speed` bounded so that the robot at `pose` keeps wall_keep_ from each of `walls`
   double wall_guarded(double speed, const physics::Pose& pose, std::span<const std::size_t> walls) const;
   void judge_jam(std::size_t i, const physics::RobotSample& r);  // 5.: jammed, parked
+  bool in_passage(std::size_t i) const;  // a wall or obstacle within 2 keep_ of robot i (5.)
   void give_way(std::size_t i);                                   // 5.: backing
   HalfPlane pair_plane(std::size_t i, std::size_t j) const;      // i's avoidance of j
 
