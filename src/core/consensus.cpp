@@ -316,6 +316,14 @@ void step(const Consensus& model, ConsensusState& s) {
 // The paper's runs: at N = 6 the general loop's assembly of what a step may read (the per-link
 // values, the velocities, the broadcasts, the saturation) was more than the law's arithmetic
 // (callgrind: 200 instructions a step against the kernel's 129; docs/speed.md)
+void ConsensusState::close_step(const Consensus& model, bool finite, double worst_spread) {
+  history_.advance();
+  ++step_;
+  finite_ = finite;
+  disagreement_ = finite ? worst_spread : std::numeric_limits<double>::quiet_NaN();
+  gain_ = model.def().gain.at(disagreement_, model.initial_disagreement());
+}
+
 void step_plain(const Consensus& model, ConsensusState& s) {
   if (!s.plain_) throw std::logic_error("step_plain: the state is not plain (a network, per-agent gains, events, "
                                         "a second-order law, saturation or a leader)");
@@ -338,11 +346,7 @@ void step_plain(const Consensus& model, ConsensusState& s) {
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
   }
-  h.advance();
-  ++s.step_;
-  s.finite_ = finite;
-  s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
-  s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+  s.close_step(model, finite, worst);
 }
 
 void step_rows(const Consensus& model, ConsensusState& s) {
@@ -397,11 +401,7 @@ void step_rows(const Consensus& model, ConsensusState& s) {
     finite = finite && r.finite && std::isfinite(spread);
     worst = spread > worst ? spread : worst;
   }
-  h.advance();
-  ++s.step_;
-  s.finite_ = finite;
-  s.disagreement_ = finite ? worst : std::numeric_limits<double>::quiet_NaN();
-  s.gain_ = model.def().gain.at(s.disagreement_, model.initial_disagreement());
+  s.close_step(model, finite, worst);
 }
 
 void overwrite_current(const Consensus& model, ConsensusState& s, std::span<const double> values) {

@@ -232,15 +232,8 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObser
   core::ConsensusState& state = *made;
   RowShare share(n, dims, ranks);
   DiskWatch watch(m, part, state);
-  Measured out{.tracker = metrics::Tracker(sim::threshold(m)),
-               .envelope = metrics::Envelope(m.steps, cons.def().network.history_depth(cons.delay())),
-               .last_step = 0,
-               .divergence = std::nullopt,
-               .final_means = {},
-               .final_disagreement = 0.0,
-               .traffic = {},
-               .links = std::nullopt,
-               .disk_network = std::nullopt};
+  Measured out = Measured::before_first_row(metrics::Tracker(sim::threshold(m)),
+                                            metrics::Envelope(m.steps, cons.def().network.history_depth(cons.delay())));
   auto observe_row = [&](std::int64_t k) {
     out.tracker.observe(k, state.disagreement());
     out.envelope.observe(k, state.disagreement());

@@ -220,6 +220,18 @@ metrics::Summary summarise(const scene::Model& model, const Measured& m) {
   return s;
 }
 
+Measured Measured::before_first_row(metrics::Tracker tracker, metrics::Envelope envelope) {
+  return {.tracker = std::move(tracker),
+          .envelope = std::move(envelope),
+          .last_step = 0,
+          .divergence = std::nullopt,
+          .final_means = {},
+          .final_disagreement = 0.0,
+          .traffic = {},
+          .links = std::nullopt,
+          .disk_network = std::nullopt};
+}
+
 Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<bool()>& stop_requested,
              sim::StepObserver* network) {
   // a fixed graph measures no connectivity here: a radio on it and link timeouts are refused
@@ -242,15 +254,7 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
   const auto started = Clock::now();
   const auto cpu_started = cpu_seconds();
 
-  Measured out{.tracker = metrics::Tracker(r.threshold),
-               .envelope = metrics::Envelope(r.steps, r.history_depth),
-               .last_step = 0,
-               .divergence = std::nullopt,
-               .final_means = {},
-               .final_disagreement = 0.0,
-               .traffic = {},
-               .links = std::nullopt,
-               .disk_network = std::nullopt};
+  Measured out = Measured::before_first_row(metrics::Tracker(r.threshold), metrics::Envelope(r.steps, r.history_depth));
   metrics::Tracker& tracker = out.tracker;
   metrics::Envelope& envelope = out.envelope;
   // every rank takes part in gathering the rows states.csv keeps; rank 0 writes them

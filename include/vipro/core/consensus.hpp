@@ -175,6 +175,9 @@ class ConsensusState {
   // from what each agent holds at k (so observers of row k see a(k))
   void prepare(const Consensus& model);
   void update_gains(const Consensus& model);
+  // once the step's rows are written: row k + 1 becomes x(k), with its δ (NaN when some row is
+  // not finite) and the gain a(k + 1) from it
+  void close_step(const Consensus& model, bool finite, double worst_spread);
 
   std::int64_t step_ = 0;
   std::int32_t positions_ = 1;  // D: the history's first D coordinate rows are x, any after them v

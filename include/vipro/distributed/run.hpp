@@ -97,6 +97,9 @@ struct Measured {
   Traffic traffic;
   std::optional<LinkCounts> links;  // rank 0, a per-link network
   std::optional<metrics::NetworkSummary> disk_network;  // rank 0, topology "disk": the whole part
+
+  // before the run's first row: nothing observed, nothing sent
+  static Measured before_first_row(metrics::Tracker tracker, metrics::Envelope envelope);
 };
 
 // Runs this rank's part over MPI_COMM_WORLD (MPI initialised, more than one rank, refusal() empty).
