@@ -28,7 +28,7 @@ RankMemory rank_memory(const MemoryNeed& need, int ranks) {
   if (ranks <= 1) return {.load = 0.0, .run = memory_bytes(need)};
   const double share = std::ceil(need.agents / ranks) / std::max(1.0, need.agents);
   MemoryNeed block = need;
-  block.agents = std::ceil(need.agents / ranks);
+  block.agents = need.whole_rows_per_rank ? need.agents : std::ceil(need.agents / ranks);
   block.links = need.links * share;
   // the load: no history yet, the graph and the copies of x(0)
   return {.load = 3.0 * need.agents * need.dimensions * 8.0 + need.links * 40.0, .run = memory_bytes(block)};

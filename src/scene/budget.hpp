@@ -16,6 +16,8 @@ struct MemoryNeed {
   double link_window = 0.0;        // per-link network: the exchange's window (H + 1), 0 without
   bool windowed = false;           // per-link network: the windowed exchange runs (core::exchange_kind)
   double reader_bytes = 0.0;       // what the edges file's reader holds while the graph is built
+  // a split run keeps every agent's rows on every rank (the disk radio: src/distributed/disk_run)
+  bool whole_rows_per_rank = false;
 };
 // bytes: the history, three more copies of x(0), the graph, and per link the network's state
 double memory_bytes(const MemoryNeed& need);
@@ -24,6 +26,8 @@ double gib(double bytes);
 // the graph and x(0) (`load`), and drops it before it allocates its block's history: then it holds
 // the history of the largest block, ⌈N / R⌉ agents, x(0) of it and its share of the links (`run`;
 // the few halo agents a block hears from the others are not counted). A rank needs the larger.
+// A split disk run holds every agent's history and x(0) on every rank, and only its share of the
+// links (whole_rows_per_rank): ranks then do not shrink its rows.
 struct RankMemory {
   double load = 0.0, run = 0.0;
   double bytes() const { return load > run ? load : run; }

@@ -105,10 +105,12 @@ struct MemoryGuard {
   std::int32_t dimensions, delay;
   int ranks = 1;
   bool analysis = false;  // vipro analyze: it holds the whole graph and x(0), never a history
+  bool whole_rows = false;  // topology disk: a split run keeps every agent's rows on every rank
   void operator()(double agents, double links, double link_window = 0.0, std::int32_t depth = -1,
                   double reader_bytes = 0.0, bool windowed = false) const {
     const MemoryNeed need{.agents = agents, .dimensions = dimensions, .history_depth = depth < 0 ? delay : depth,
-                          .links = links, .link_window = link_window, .windowed = windowed, .reader_bytes = reader_bytes};
+                          .links = links, .link_window = link_window, .windowed = windowed, .reader_bytes = reader_bytes,
+                          .whole_rows_per_rank = whole_rows};
     if (analysis) return refuse_analysis(need);
     const RankMemory rank = rank_memory(need, ranks);
     if (gib(rank.bytes()) <= limit_gib) return;
@@ -117,6 +119,9 @@ struct MemoryGuard {
     if (enough > 0)
       std::snprintf(split, sizeof split, "; or split it over %d MPI ranks of this machine's memory (mpirun -np %d, "
                     "docs/distributed.md)", enough, enough);
+    else if (whole_rows)
+      std::snprintf(split, sizeof split, "; no number of MPI ranks fits it: a split disk run keeps every agent's "
+                    "delay history on every rank (docs/distributed.md)");
     else if (ranks > 1 || link_window == 0.0)
       std::snprintf(split, sizeof split, "; no number of MPI ranks fits it: every rank loads the whole graph and x(0) "
                     "first (about %.3g GiB)", gib(rank_memory(need, 2).load));
@@ -131,9 +136,12 @@ struct MemoryGuard {
     else
       std::snprintf(buf, sizeof buf,
                     "network: over %d MPI ranks each rank needs about %.3g GiB (the whole graph and x(0) it "
-                    "loads first: %.3g GiB; then its block's delay history and links: %.3g GiB), above "
+                    "loads first: %.3g GiB; then %s: %.3g GiB), above "
                     "memory_limit_gib = %.3g, which holds per rank; raise memory_limit_gib%s",
-                    ranks, gib(rank.bytes()), gib(rank.load), gib(rank.run), limit_gib, split);
+                    ranks, gib(rank.bytes()), gib(rank.load),
+                    whole_rows ? "every agent's delay history, as a split disk run keeps it, and its block's links"
+                               : "its block's delay history and links",
+                    gib(rank.run), limit_gib, split);
     net.fail(net.has("delay") ? "delay" : "agents", buf);
   }
   // analyze says whether a run fits ("fits": false, ranks_needed); it refuses only a model it could
@@ -281,8 +289,8 @@ void read_custom(Section& net, NetworkParse& out, std::optional<std::int64_t> ag
   if (file) {  // a GraphML file says whether it is directed; network.directed, when given, decides
     const std::optional<bool> given = net.has("directed") ? std::optional<bool>(directed) : std::nullopt;
     read_custom_file(net, out, agents, given, [&](double n, double links, std::int32_t delay, double reader_bytes) {
-      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay, guard.ranks, guard.analysis}(n, links, 0.0, -1,
-                                                                                              reader_bytes);
+      MemoryGuard{guard.net, guard.limit_gib, guard.dimensions, delay, guard.ranks, guard.analysis, guard.whole_rows}(
+          n, links, 0.0, -1, reader_bytes);
     });
     out.label = out.graph.directed() ? "custom (directed)" : "custom";
     return;
@@ -372,7 +380,8 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
                     "or a schedule of their own; the radio decides who hears whom, and delay, jitter and loss "
                     "apply to every message");
   }
-  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay, ranks, analysis};
+  const MemoryGuard guard{net, memory_limit_gib, out.dimensions, out.delay, ranks, analysis,
+                          out.topology == core::Topology::disk};
   read_graph(net, out, agents, seed, guard);
   read_schedule(net, out);
   out.links = read_links(net, out, seed);

@@ -342,7 +342,9 @@ MemoryEstimate memory_estimate(const Model& model, int ranks) {
                                 .links = static_cast<double>(c.graph().edge_count()),
                                 .link_window = per_link ? c.history_depth() + 1.0 : 0.0,
                                 .windowed = per_link && core::exchange_kind(c.def().network, c.delay()) ==
-                                                            core::ExchangeKind::windowed};
+                                                            core::ExchangeKind::windowed,
+                                .reader_bytes = 0.0,
+                                .whole_rows_per_rank = c.graph().topology() == core::Topology::disk};
   const detail::RankMemory rank = detail::rank_memory(need, ranks);
   return {.ranks = ranks,
           .load_gib = detail::gib(rank.load),

@@ -85,3 +85,20 @@ TEST_CASE("memory_estimate: a per-link network's windowed exchange is 120 B a li
   CHECK((scene::memory_estimate(jittered, 1).rank_gib * gib - history - 3.0 * 10000 * 8) / 20000.0 ==
         Approx(40.0 * (3.0 + (h + 1.0) / 10.0)));
 }
+
+TEST_CASE("memory_estimate: a split disk run holds every agent's history on every rank") {
+  // src/distributed/disk_run: every rank keeps every agent's rows (the radio needs every position),
+  // so ranks shrink only its share of the links, and a disk one process cannot hold no rank can
+  const std::vector<std::string> sets = {"physics.enabled=false", "render.enabled=false", "output.states=false",
+                                         "network.topology=disk", "network.radio.range=1.0",
+                                         "network.dimensions=2", "network.agents=10000", "network.delay=30"};
+  const scene::Model m = scene::load_default(sets, scene::Purpose::run, 1);
+  const scene::MemoryEstimate one = scene::memory_estimate(m, 1), split = scene::memory_estimate(m, 4);
+  const double history = static_cast<double>(core::History::bytes(10000, 2, 30, true));
+  CHECK(split.run_gib * gib >= history);
+  CHECK(split.run_gib == Approx(one.rank_gib).epsilon(1e-12));  // a disk's graph has no fixed links
+  std::vector<std::string> tight = sets;
+  tight.push_back("memory_limit_gib=" + std::to_string(0.5 * history / gib));
+  CHECK_THROWS_WITH(scene::load_default(tight, scene::Purpose::run, 4),
+                    Catch::Contains("keeps every agent's delay history on every rank"));
+}
