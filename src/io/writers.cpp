@@ -109,10 +109,9 @@ std::string graph_csv(const scene::Model& model) {
 }
 
 bool graph_csv_wanted(const scene::Model& model) {
-  if (model.output.graph != GraphOutput::automatic) return model.output.graph == GraphOutput::always;
   const core::Graph& g = model.consensus.graph();
-  if (g.topology() == core::Topology::custom) return true;
-  return !model.consensus.def().network.radio.on && g.edge_count() <= graph_csv_auto_links;
+  return graph_file_wanted(model.output.graph, g.topology() == core::Topology::custom,
+                           model.consensus.def().network.radio.on, g.edge_count());
 }
 
 void StatesWriter::on_step(const sim::StepView& v) {

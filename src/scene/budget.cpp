@@ -61,6 +61,12 @@ OutputEstimate output_bytes(const OutputNeed& n) {
   // every link's message of every step (fewer when event-triggered), about 60 characters a row,
   // four more numbers with the radio's positions
   if (n.messages) add("messages.csv", static_cast<double>(n.steps) * n.links * (n.placed ? 150.0 : 60.0));
+  // a row of graph.csv is its two ends, the weight and the delay (20 B a link measured on a ring of
+  // 10^6); a GraphML edge element about 64 B there; both grow with the ids' digits, and a weight
+  // that is not 1 takes up to 17 digits more
+  const double digits = std::floor(std::log10(std::max(n.agents - 1.0, 1.0))) + 1.0;  // of the largest id
+  const double per_link = 2.0 * digits + (n.graphml ? 54.0 : 10.0) + (n.unit_weights ? 0.0 : 18.0);
+  if (n.graph_links > 0.0) add(n.graphml ? "graph.graphml" : "graph.csv", n.graph_links * per_link);
   if (n.frames) add("frames/", static_cast<double>(n.steps / n.frame_every + 2) * n.width * n.height * 0.25);
   if (e.largest.empty()) e.largest = "states.csv";
   return e;

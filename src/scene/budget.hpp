@@ -49,6 +49,9 @@ struct OutputNeed {
   bool frames = false;                    // render.frames (render on)
   std::int64_t frame_every = 1;
   std::int32_t width = 0, height = 0;
+  double graph_links = 0.0;               // graph.csv's rows (0: not written; io::graph_file_wanted)
+  bool graphml = false;                   // written as graph.graphml instead
+  bool unit_weights = true;               // every weight prints as 1 (else up to 17 digits)
 };
 struct OutputEstimate {
   double bytes = 0.0;

@@ -73,18 +73,32 @@ std::optional<InputError> output_refusal(Section& top, std::int64_t steps, const
                                          const physics::PhysicsDef& physics, const render::RenderDef& render,
                                          double output_limit) {
   const detail::OutputEstimate writes = detail::output_bytes(
-      {.steps = steps, .every = output.every, .agents = static_cast<double>(network.agents),
-       .dimensions = network.dimensions, .states = output.states, .robots = physics.enabled && output.robots,
+      {.steps = steps,
+       .every = output.every,
+       .agents = static_cast<double>(network.agents),
+       .dimensions = network.dimensions,
+       .states = output.states,
+       .robots = physics.enabled && output.robots,
        .network = output.network && (def.network.radio.on || def.network.link_timeout >= 0),
-       .messages = output.messages && def.network.active(), .placed = def.network.radio.on,
-       .links = static_cast<double>(def.graph.edge_count()), .frames = render.enabled && render.frames, .frame_every = render.every, .width = render.width,
-       .height = render.height});
+       .messages = output.messages && def.network.active(),
+       .placed = def.network.radio.on,
+       .links = static_cast<double>(def.graph.edge_count()),
+       .frames = render.enabled && render.frames,
+       .frame_every = render.every,
+       .width = render.width,
+       .height = render.height,
+       .graph_links = io::graph_file_wanted(output.graph, def.graph.topology() == core::Topology::custom,
+                                            def.network.radio.on, def.graph.edge_count())
+                          ? static_cast<double>(def.graph.edge_count())
+                          : 0.0,
+       .graphml = output.graph_format == io::GraphFormat::graphml,
+       .unit_weights = def.graph.unit_weights()});
   if (detail::gib(writes.bytes) <= output_limit) return std::nullopt;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "this run would write about %.3g GiB (most of it %s), above output_limit_gib = %.3g; raise "
                 "output_limit_gib, keep fewer rows (output.every, render.every) or turn outputs off "
-                "(output.states, output.robots, output.messages, render.frames)",
+                "(output.states, output.robots, output.messages, output.graph, render.frames)",
                 detail::gib(writes.bytes), writes.largest.c_str(), output_limit);
   try {
     top.fail("steps", buf);

@@ -102,3 +102,16 @@ TEST_CASE("memory_estimate: a split disk run holds every agent's history on ever
   CHECK_THROWS_WITH(scene::load_default(tight, scene::Purpose::run, 4),
                     Catch::Contains("keeps every agent's delay history on every rank"));
 }
+
+TEST_CASE("output_limit_gib counts the graph file a run writes") {
+  // a ring of 10^5 (2*10^5 links): graph.csv about 4 MB, graph.graphml about 13 MB, above 0.002 GiB;
+  // the rest of the run (metrics.json) is a few KiB
+  std::vector<std::string> sets = {"physics.enabled=false", "render.enabled=false", "output.states=false",
+                                   "network.agents=100000", "steps=2", "output_limit_gib=0.002"};
+  CHECK_NOTHROW(scene::load_default(sets));  // "auto": a generated graph that large is not written
+  sets.push_back("output.graph=true");
+  CHECK_THROWS_WITH(scene::load_default(sets), Catch::Contains("most of it graph.csv"));
+  sets.push_back("output.graph_format=\"graphml\"");
+  CHECK_THROWS_WITH(scene::load_default(sets), Catch::Contains("most of it graph.graphml"));
+  CHECK_NOTHROW(scene::load_default(sets, scene::Purpose::no_files));  // check and sweep write none of it
+}

@@ -11,6 +11,13 @@ enum class GraphOutput { automatic, always, never };
 // the run's graph file: graph.csv, or graph.graphml (the same links, for Gephi, igraph, networkx)
 enum class GraphFormat { csv, graphml };
 inline constexpr std::int64_t graph_csv_auto_links = 100000;
+// whether a run writes its graph file under `graph`: "auto" for a custom graph, or a generated one
+// without a radio and with at most graph_csv_auto_links links (io::graph_csv_wanted; the output
+// budget asks it too, before the run)
+inline bool graph_file_wanted(GraphOutput graph, bool custom, bool radio, std::int64_t links) {
+  if (graph != GraphOutput::automatic) return graph == GraphOutput::always;
+  return custom || (!radio && links <= graph_csv_auto_links);
+}
 
 struct OutputDef {
   bool states = true;       // false: metrics only (large-N runs)
