@@ -27,9 +27,11 @@ class SplitRank {
   // network: rank 0's network.csv, or null
   metrics::Summary run(io::StatesWriter* states, sim::StepObserver* network);
   bool was_interrupted() const { return interrupted_; }  // run() threw distributed::Interrupted
+  // what a run takes from the whole model (agents, links and their senders, weights and delays,
+  // δ(0), the first states): rank 0's second load must give the first's
+  static std::vector<double> fingerprint(const scene::Model& m);
 
  private:
-  static std::vector<double> fingerprint(const scene::Model& m);
   sweep::Ranks ranks_;
   std::function<scene::Model()> load_;
   std::optional<scene::Model> model_;

@@ -1,8 +1,11 @@
 // `mpirun -np R vipro run` with R > 1: one run split over the ranks (src/distributed,
 // docs/distributed.md), its outputs written by rank 0 through write_run.
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <span>
 
 #include "commands.hpp"
 #include "signals.hpp"
@@ -35,6 +38,26 @@ SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ra
 
 SplitRank::~SplitRank() = default;
 
+namespace {
+
+// the CSR rows (each row's senders in order), the weights' bits and the base delays folded a word
+// at a time (FNV's multiplier, with a shift so high bits reach low ones): a change detector, not a
+// cryptographic hash, and a few ms for 10^6 links
+std::uint64_t links_hash(const core::Graph& g, std::span<const std::int32_t> delays) {
+  std::uint64_t h = 14695981039346656037ull;
+  auto fold = [&h](std::uint64_t word) {
+    h = (h ^ word) * 1099511628211ull;
+    h ^= h >> 29;
+  };
+  for (std::int64_t o : g.offsets()) fold(static_cast<std::uint64_t>(o));
+  for (std::int32_t j : g.neighbours()) fold(static_cast<std::uint32_t>(j));
+  for (double w : g.weights()) fold(std::bit_cast<std::uint64_t>(w));
+  for (std::int32_t d : delays) fold(static_cast<std::uint32_t>(d));
+  return h;
+}
+
+}  // namespace
+
 // what the run took from the whole model, to the bit: a second load that differs (a file the
 // scene reads changed during the run) must not describe a run it did not make
 std::vector<double> SplitRank::fingerprint(const scene::Model& m) {
@@ -42,9 +65,15 @@ std::vector<double> SplitRank::fingerprint(const scene::Model& m) {
   std::vector<double> f = {static_cast<double>(c.agents()), static_cast<double>(c.graph().edge_count()),
                            c.initial_disagreement()};
   for (double w : c.graph().weights()) f[1] += w;
+  // which sender each link has, its weight's and its base delay's bits: a file rewired with the
+  // same number of links and weights (0,1 made 0,2) changes only these. Two 32-bit halves, each
+  // exact in a double
+  const std::uint64_t links = links_hash(c.graph(), c.def().network.link_delay);
+  f.push_back(static_cast<double>(links >> 32));
+  f.push_back(static_cast<double>(links & 0xffffffffu));
   for (std::int32_t d = 0; d < c.dimensions(); ++d)
     for (double v : c.initial(d)) f.push_back(v);
-  f.resize(std::min<std::size_t>(f.size(), 3 + 64));  // the first states are enough to tell a redraw
+  f.resize(std::min<std::size_t>(f.size(), 5 + 64));  // the first states are enough to tell a redraw
   return f;
 }
 

@@ -4,9 +4,9 @@
 set(split_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${split_work})
 
-# the partition, pure (no MPI)
-add_executable(test_distributed test_partition.cpp test_band.cpp)
-target_link_libraries(test_distributed PRIVATE vipro_test_main vipro::distributed vipro::options)
+# the partition and the band kernel, pure (no MPI), and the split run's check of its second load
+add_executable(test_distributed test_partition.cpp test_band.cpp test_split_fingerprint.cpp)
+target_link_libraries(test_distributed PRIVATE vipro_test_main vipro::distributed vipro_app vipro::options)
 catch_discover_tests(test_distributed TEST_PREFIX "test_distributed: " PROPERTIES LABELS mpi)
 
 if(NOT MPIEXEC_EXECUTABLE)
