@@ -17,11 +17,12 @@ namespace {
 constexpr std::int32_t max_pairwise = 4000;
 
 // why robot i's start does not fit ("" when it does): checked against the obstacles, the walls
-// of the arena fitted round the current starts, and the robots numbered before it, each closer than
+// of the arena fitted round the current starts, the robots numbered before it and every robot whose
+// start a [[robot]] table fixes (it cannot be drawn again: the drawn one moves), each closer than
 // the distance from which the bodies (Box2D's skins counted) may touch whichever way they face:
 // a robot that touches nothing facing +x could still touch a neighbour on its first turn
-std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDef& physics, const RobotsDef& robots,
-                   const Arena& arena) {
+std::string misfit(std::int32_t i, std::span<const Vec2> starts, std::span<const char> fixed, const PhysicsDef& physics,
+                   const RobotsDef& robots, const Arena& arena) {
   const Vec2 s = starts[static_cast<std::size_t>(i)];
   for (std::size_t q = 0; q < physics.obstacles.size(); ++q)
     if (distance_to(physics.obstacles[q], s) < wall_touch_distance(robots, physics.obstacles[q].shape == ObstacleShape::circle))
@@ -31,7 +32,8 @@ std::string misfit(std::int32_t i, std::span<const Vec2> starts, const PhysicsDe
     return "across or against the arena's walls";
   if (starts.size() > static_cast<std::size_t>(max_pairwise)) return "";
   const double apart = touch_distance(robots);
-  for (std::int32_t j = 0; j < i; ++j) {
+  for (std::int32_t j = 0; j < static_cast<std::int32_t>(starts.size()); ++j) {
+    if (j == i || (j > i && !fixed[static_cast<std::size_t>(j)])) continue;
     const Vec2 o = starts[static_cast<std::size_t>(j)];
     if (std::hypot(s.x - o.x, s.y - o.y) < apart) return "on robot " + std::to_string(j);
   }
@@ -49,13 +51,21 @@ std::string free_starts(const PhysicsDef& physics, const RobotsDef& robots, std:
   std::vector<Vec2> starts(n);
   for (std::size_t i = 0; i < n; ++i) starts[i] = start_of(i);
   std::vector<std::int32_t> tries(n, 0);
+  // a [[robot]] start: the table's checks (src/scene) refuse it against walls, obstacles and the
+  // other tables; the drawn robots give way to it
+  std::vector<char> fixed(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotPlan* plan = robots.plan(static_cast<std::int32_t>(i));
+    fixed[i] = plan && plan->start ? 1 : 0;
+  }
   // rounds until every start fits: the arena may be fitted round the starts, so it is fitted
   // again after each round's redraws
   for (bool moved = true; moved;) {
     moved = false;
     const Arena arena = fit_arena(physics, robots, map.arena_points(starts));
     for (std::size_t i = 0; i < n; ++i) {
-      const std::string why = misfit(static_cast<std::int32_t>(i), starts, physics, robots, arena);
+      if (fixed[i]) continue;
+      const std::string why = misfit(static_cast<std::int32_t>(i), starts, fixed, physics, robots, arena);
       if (why.empty()) continue;
       if (tries[i] == max_start_tries) {
         char buf[300];

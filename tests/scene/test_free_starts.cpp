@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -90,4 +91,19 @@ TEST_CASE("free starts: a reseeded scene is loaded again, as is one whose new st
   CHECK_FALSE(scene::reseed(four, 3));
   CHECK_THAT(error_of(pillar_scene("drawn", 0.3, 3)), Catch::Contains("cannot start inside an obstacle"));
   CHECK(scene::reseed(four, 7));
+}
+
+TEST_CASE("free starts: a drawn robot on a [[robot]] table's start is the one drawn again", "[scene][free]") {
+  // robot 5's start is fixed by its table, on robot 0's draw: redrawing robot 5 cannot help (it
+  // was refused after 1000 draws, "robot 5 found no free start"); robot 0 gives way
+  const std::string drawn = pillar_scene("drawn", 0.01, 4, 40);
+  const std::vector<double> x = starts_of(scene::load_string(drawn, "s.toml"));
+  char table[160];
+  std::snprintf(table, sizeof table, "[[robot]]\nid = 5\nstart = [%.17g, %.17g]\n", 0.25 * x[0], 0.25 * x[1]);
+  const std::string text = pillar_scene("free", 0.01, 4, 40) + table;
+  REQUIRE(error_of(text) == "no error");
+  const std::vector<double> moved = starts_of(scene::load_string(text, "s.toml"));
+  const double fx = 0.25 * x[0], fy = 0.25 * x[1];
+  CHECK(std::hypot(0.25 * moved[0] - fx, 0.25 * moved[1] - fy) >= std::hypot(0.20, 0.15) + 0.02);
+  for (std::size_t i = 1; i < 5; ++i) CHECK(moved[2 * i] == x[2 * i]);  // the others keep their draws
 }
