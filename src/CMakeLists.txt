@@ -87,11 +87,14 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_library.cpp
 target_include_directories(vipro_render PRIVATE ${osmesa_INCLUDE_DIRS})
 vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
-# one run split over MPI ranks (docs/distributed.md): the pure partition, and with MPI the halo
+# one run split over MPI ranks (docs/distributed.md): what it refuses, from the model alone and
+# built without MPI too (vipro analyze --ranks reports it); with MPI the partition, the halo
 # exchange and the split run's loop
+vipro_layer(distributed_refusal SOURCES distributed/refusal.cpp PUBLIC vipro::scene)
 if(MPI_CXX_FOUND)
-  vipro_layer(distributed SOURCES distributed/partition.cpp distributed/refusal.cpp distributed/halo.cpp
-    distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/disk_run.cpp distributed/run.cpp PUBLIC vipro::io PRIVATE MPI::MPI_CXX)
+  vipro_layer(distributed SOURCES distributed/partition.cpp distributed/halo.cpp
+    distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/disk_run.cpp distributed/run.cpp
+    PUBLIC vipro::io vipro::distributed_refusal PRIVATE MPI::MPI_CXX)
 endif()
 
 # the sweep's units (plan, models, ranks, pool, records, resume, summary), unit-tested on their own
@@ -106,7 +109,7 @@ add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze
   app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/sweep_plot.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
-target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro::analysis PRIVATE vipro::options
+target_link_libraries(vipro_app PUBLIC vipro_sweep vipro::io vipro::render vipro::analysis vipro::distributed_refusal PRIVATE vipro::options
   CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 add_executable(vipro app/main.cpp)
 target_link_libraries(vipro PRIVATE vipro_app vipro::options CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)

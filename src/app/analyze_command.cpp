@@ -13,6 +13,7 @@
 #include "signals.hpp"
 #include "vipro/analysis/spectrum.hpp"
 #include "vipro/core/stop.hpp"
+#include "vipro/distributed/refusal.hpp"
 #include "vipro/io/manifest.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/figure/draw.hpp"
@@ -157,11 +158,35 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   return m;
 }
 
+// What `mpirun -np R vipro run SCENE` refuses (R > 1), in the split run's own words: asked of the
+// scene as that run loads it (analyze's model has the robots and frames turned off, and either is
+// a reason to refuse). A scene that loads for analysis but not with its robots is refused too.
+std::optional<std::string> split_refusal(const AnalyzeOptions& o, int ranks) {
+  if (ranks <= 1) return std::nullopt;
+  constexpr scene::Purpose analysis = scene::Purpose::analysis;  // the memory is reported, not refused
+  try {
+    const scene::Model run = o.scene.empty() ? scene::load_default(o.overrides, analysis, ranks)
+                                             : scene::load_file(o.scene, o.overrides, analysis, ranks);
+    return distributed::refusal(run, ranks);
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+}
+
+MemoryReport memory_report(const AnalyzeOptions& o, const scene::Model& m, std::string not_analysed,
+                           std::optional<std::string> split_refused) {
+  return {.estimate = scene::memory_estimate(m, *o.ranks), .limit_gib = m.memory_limit_gib,
+          .not_analysed = std::move(not_analysed), .disk = m.consensus.graph().topology() == core::Topology::disk,
+          .split_refused = std::move(split_refused)};
+}
+
 }  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
   if (!o.json_out) exit_on_stop_signals();  // it writes nothing until the end: SIGINT/SIGTERM end it at once,
                                             // exit 130 (not inside Python, whose Ctrl-C is its own)
+  // the split run's model first, and gone before analyze's own is loaded: the peak is one model's
+  const std::optional<std::string> split_refused = split_refusal(o, o.ranks.value_or(1));
   std::vector<Range> maps;
   const scene::Model m = analysis_model(o, maps);
   const fs::path dir = o.out.empty() ? fs::path("renders") / m.name : fs::path(o.out);
@@ -174,7 +199,7 @@ int analyze_command(const AnalyzeOptions& o) {
   }
 
   if (o.ranks && !beyond_analysis(m).empty()) {  // the memory alone: the spectrum is beyond the analysis
-    const MemoryReport memory{scene::memory_estimate(m, *o.ranks), m.memory_limit_gib, beyond_analysis(m)};
+    const MemoryReport memory = memory_report(o, m, beyond_analysis(m), split_refused);
     const std::string head = m.name + ": " + describe_network(m);
     if (o.json_out) *o.json_out = memory_only_json(m.name, memory).dump(2);
     else std::printf("%s", o.json ? (memory_only_json(m.name, memory).dump(2) + "\n").c_str() : memory_only_text(head, memory).c_str());
@@ -182,7 +207,7 @@ int analyze_command(const AnalyzeOptions& o) {
   }
   Stage stage;
   AnalyzeReport report = analyse(m, [&](const std::string& what) { stage(what); });
-  if (o.ranks) report.memory = MemoryReport{scene::memory_estimate(m, *o.ranks), m.memory_limit_gib, ""};
+  if (o.ranks) report.memory = memory_report(o, m, "", split_refused);
   if (!maps.empty()) {
     const Range& gr = maps[0].key == "gain" ? maps[0] : maps[1];
     const Range& dr = maps[0].key == "delay" ? maps[0] : maps[1];

@@ -105,7 +105,10 @@ json report_json(const AnalyzeReport& r) {
   j["agents"] = r.agents;
   j["topology"] = r.topology;
   j["model"] = r.neighbor ? "neighbor" : "full";
-  j["delay"] = r.delay;
+  // as metrics.json: d when every message takes it, else null and the range (per-link delays, jitter)
+  const bool uniform = r.delay_min == r.delay_max;
+  j["delay"] = uniform ? json(r.delay_min) : json(nullptr);
+  if (!uniform) j["delay_min"] = r.delay_min, j["delay_max"] = r.delay_max;
   j["per_link_delays"] = r.per_link_delays;
   j["laplacian"] = {{"lambda2", spec.lambda2}, {"lambda_max", spec.lambda_max}, {"symmetric", spec.symmetric},
                     {"eigenvalues", spec.laplacian.size() <= 64 ? json(spec.laplacian) : json(nullptr)}};

@@ -9,6 +9,9 @@ namespace vipro::app {
 
 namespace {
 
+// a disk's links are the radio's, step by step: the estimate (and the budget) counts none of them
+constexpr const char* radio_links = "the radio's links (a disk's are not known before the run)";
+
 std::string gib_text(double gib) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g GiB", gib);
@@ -17,7 +20,9 @@ std::string gib_text(double gib) {
 
 std::string needed_text(const MemoryReport& m) {
   const int n = m.estimate.ranks_needed;
-  if (n == 0) return "no number of ranks fits it (every rank loads the whole graph and x(0) first)";
+  if (n == 0)
+    return m.disk ? "no number of ranks fits it (a split disk run keeps every agent's delay history on every rank)"
+                  : "no number of ranks fits it (every rank loads the whole graph and x(0) first)";
   return n == 1 ? "one process fits it" : "it needs " + std::to_string(n) + " ranks of this machine's memory";
 }
 
@@ -30,9 +35,13 @@ std::string memory_text(const MemoryReport& m) {
     txt << "  memory      one process: about " << gib_text(e.rank_gib);
   else
     txt << "  memory      over " << e.ranks << " ranks: about " << gib_text(e.rank_gib) << " per rank (the whole graph and "
-        << "x(0) it loads first: " << gib_text(e.load_gib) << "; its block: " << gib_text(e.run_gib) << ")";
+        << "x(0) it loads first: " << gib_text(e.load_gib) << "; "
+        << (m.disk ? "every agent's delay history and its block's links: " : "its block: ") << gib_text(e.run_gib) << ")";
   txt << "; memory_limit_gib = " << m.limit_gib << (e.rank_gib <= m.limit_gib ? " holds it" : " does not")
       << "; " << needed_text(m) << "\n";
+  if (m.disk) txt << "              not counted: " << radio_links << "\n";
+  if (e.ranks > 1)
+    txt << "  split run   " << (m.split_refused ? "refused: " + *m.split_refused : "distributes all this scene needs") << "\n";
   return txt.str();
 }
 
@@ -44,8 +53,10 @@ nlohmann::ordered_json memory_json(const MemoryReport& m) {
   j["load_gib"] = e.load_gib;
   j["block_gib"] = e.run_gib;
   j["limit_gib"] = m.limit_gib;
-  j["fits"] = e.rank_gib <= m.limit_gib;
+  j["fits"] = m.fits();
   j["ranks_needed"] = e.ranks_needed > 0 ? nlohmann::ordered_json(e.ranks_needed) : nlohmann::ordered_json(nullptr);
+  j["split_refused"] = m.split_refused ? nlohmann::ordered_json(*m.split_refused) : nlohmann::ordered_json(nullptr);
+  j["uncounted"] = m.disk ? nlohmann::ordered_json(radio_links) : nlohmann::ordered_json(nullptr);
   return j;
 }
 

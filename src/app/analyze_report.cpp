@@ -1,4 +1,5 @@
 // The numbers of `vipro analyze`, in the order they are computed; the words are analyze_format.cpp's.
+#include <tuple>
 #include <cmath>
 
 #include "analyze_report.hpp"
@@ -76,6 +77,7 @@ AnalyzeReport analyse(const scene::Model& m, const std::function<void(const std:
   r.topology = m.topology_label;
   r.neighbor = rule == core::UpdateRule::neighbor;
   r.delay = d;
+  std::tie(r.delay_min, r.delay_max) = m.consensus.def().network.delay_range(d);
   r.spectrum = analysis::laplacian_spectrum(g);
   const analysis::Spectrum& spec = r.spectrum;
   const analysis::LinearModel linear{&g, rule, d, m.consensus.def().network.link_delay};

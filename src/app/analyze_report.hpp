@@ -32,6 +32,12 @@ struct MemoryReport {
   scene::MemoryEstimate estimate;
   double limit_gib = 0.0;      // memory_limit_gib
   std::string not_analysed;    // why the spectrum was not analysed (only the memory reported), or ""
+  // topology disk: a split run keeps every agent's delay history on every rank, and the radio's
+  // links are not known before the run (the estimate counts none of them)
+  bool disk = false;
+  // R > 1: what the split run refuses (distributed::refusal, its own words), nullopt when it runs
+  std::optional<std::string> split_refused;
+  bool fits() const { return estimate.rank_gib <= limit_gib && !split_refused; }
 };
 
 struct AnalyzeReport {
@@ -40,7 +46,9 @@ struct AnalyzeReport {
   std::int32_t agents = 0;
   std::string topology;
   bool neighbor = true;  // the neighbor law (else the full law)
-  std::int32_t delay = 0;
+  std::int32_t delay = 0;  // the base delay d the model is analysed at
+  // the fewest and most steps a message may take, as metrics.json has them (core::NetworkDef::delay_range)
+  std::int32_t delay_min = 0, delay_max = 0;
   bool per_link_delays = false;
   analysis::Spectrum spectrum;
   double threshold = 0.0, initial_disagreement = 0.0;  // τ and δ(0)

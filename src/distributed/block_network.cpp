@@ -7,6 +7,12 @@
 #include "halo.hpp"
 #include "vipro/distributed/run.hpp"
 
+namespace vipro::distributed {
+
+std::int32_t halo_batch(std::int32_t delay) { return delay < 1 ? 1 : delay < batch_limit ? delay : batch_limit; }
+
+}  // namespace vipro::distributed
+
 namespace vipro::distributed::detail {
 
 core::NetworkDef block_network(const core::NetworkDef& whole, const core::Graph& graph, const Block& block) {

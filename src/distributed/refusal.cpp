@@ -1,12 +1,9 @@
-// What the split run does not do yet (run.hpp): refused before anything is written.
-#include <string>
+// What the split run does not do yet (refusal.hpp): refused before anything is written.
+#include "vipro/distributed/refusal.hpp"
+
 #include <vector>
 
-#include "vipro/distributed/run.hpp"
-
 namespace vipro::distributed {
-
-std::int32_t halo_batch(std::int32_t delay) { return delay < 1 ? 1 : delay < batch_limit ? delay : batch_limit; }
 
 std::optional<std::string> refusal(const scene::Model& model, int ranks) {
   const core::ConsensusDef& def = model.consensus.def();

@@ -301,6 +301,27 @@ vipro_cli("analyze reports a run over the memory limit, it does not refuse it" A
   EXIT 0 STDOUT "\"fits\": false,[^}]*\"ranks_needed\": 5")
 vipro_cli("analyze refuses a graph and x(0) it cannot hold" ARGS analyze --ranks 2 --set network.agents=200000
   --set memory_limit_gib=0.001 EXIT 2 STDERR "network.agents.*analyze holds the whole graph and x\\(0\\), about 0.0194 GiB")
+# with --ranks R > 1 analyze says what the split run refuses, in its words (distributed::refusal):
+# it said "fits": true of scenes mpirun -np R refuses (blocks of one agent, the robots, a radio on a
+# fixed graph)
+vipro_cli("analyze --ranks reports what the split run refuses" ARGS analyze --ranks 3 --json --set network.agents=5
+  --set physics.enabled=false --set render.enabled=false --set steps=50 EXIT 0
+  STDOUT "\"fits\": false,[^}]*\"split_refused\": \"this scene cannot run over 3 MPI ranks: [^\"]*blocks of fewer than 2 agents \\(5 agents over 3 ranks\\)")
+vipro_cli("analyze --ranks reports the robots the split run refuses" ARGS analyze --ranks 2 --set steps=50
+  EXIT 0 STDOUT "split run   refused: this scene cannot run over 2 MPI ranks: [^\n]*Box2D robots \\(physics.enabled\\)")
+vipro_cli("analyze --ranks reports a split run that is not refused" ARGS analyze --ranks 2 --json --set network.agents=6
+  --set physics.enabled=false --set render.enabled=false --set steps=50 EXIT 0
+  STDOUT "\"fits\": true,[^}]*\"split_refused\": null")
+# a disk's split run keeps every agent's history on every rank (not "loads the whole graph"), and
+# its radio's links are not known before the run
+vipro_cli("analyze --ranks of a disk says why no number of ranks fits" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/radio/disk.toml
+  --ranks 4 --set physics.enabled=false --set render.enabled=false --set network.agents=2000 --set network.delay=3000
+  --set memory_limit_gib=0.05 EXIT 0
+  STDOUT "does not. no number of ranks fits it \\(a split disk run keeps every agent's delay history on every rank\\)\n *not counted: the radio's links")
+# "delay" as metrics.json has it: null with per-link delays, and their range
+vipro_cli("analyze's delay is null with per-link delays, as in metrics.json" ARGS analyze --json --set network.delay_min=10
+  --set network.delay_max=20 --set steps=50 EXIT 0
+  STDOUT "\"delay\": null,\n *\"delay_min\": 10,\n *\"delay_max\": 19,\n *\"per_link_delays\": true")
 vipro_cli("analyze rejects a one-axis map" ARGS analyze --map gain=0.01:0.3:12 EXIT 2 STDERR "needs both")
 vipro_cli("a small generated graph's run writes graph.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml --no-render
   --out ${cli_work}/graph-csv EXIT 0 CLEAN ${cli_work}/graph-csv STDOUT "wrote       states.csv, robots.csv, graph.csv, metrics.json"

@@ -14,6 +14,7 @@
 #include "vipro/io/writers.hpp"
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/metrics/verdict.hpp"
+#include "vipro/distributed/refusal.hpp"
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::distributed {
@@ -28,10 +29,6 @@ struct DiskPart;  // topology "disk" (src/distributed/disk_run.hpp)
 // buffers (and the messages) when d is long.
 inline constexpr std::int32_t batch_limit = 64;
 std::int32_t halo_batch(std::int32_t delay);
-
-// what a scene needs that the split run does not do yet, in words, or nullopt when it can run
-// over `ranks` ranks
-std::optional<std::string> refusal(const scene::Model& model, int ranks);
 
 // the halo traffic of one full exchange, summed over the ranks (what metrics.json reports)
 struct Traffic {
