@@ -158,15 +158,19 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   return m;
 }
 
-// What `mpirun -np R vipro run SCENE` refuses (R > 1), in the split run's own words: asked of the
-// scene as that run loads it (analyze's model has the robots and frames turned off, and either is
-// a reason to refuse). A scene that loads for analysis but not with its robots is refused too.
+// What `mpirun -np R vipro run SCENE --no-render` refuses (R > 1), in the split run's own words:
+// asked of the scene as that run loads it (analyze's model has the robots turned off, which are a
+// reason to refuse). Frames are left out, as a split run is launched without them (the default
+// scene renders, and a report that it does not fit for its frames alone would mislead); a scene
+// that loads for analysis but not with its robots is refused too.
 std::optional<std::string> split_refusal(const AnalyzeOptions& o, int ranks) {
   if (ranks <= 1) return std::nullopt;
   constexpr scene::Purpose analysis = scene::Purpose::analysis;  // the memory is reported, not refused
+  std::vector<std::string> sets = o.overrides;
+  sets.emplace_back("render.enabled=false");
   try {
-    const scene::Model run = o.scene.empty() ? scene::load_default(o.overrides, analysis, ranks)
-                                             : scene::load_file(o.scene, o.overrides, analysis, ranks);
+    const scene::Model run = o.scene.empty() ? scene::load_default(sets, analysis, ranks)
+                                             : scene::load_file(o.scene, sets, analysis, ranks);
     return distributed::refusal(run, ranks);
   } catch (const InputError& e) {
     return std::string(e.what());

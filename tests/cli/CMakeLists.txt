@@ -312,6 +312,11 @@ vipro_cli("analyze --ranks reports the robots the split run refuses" ARGS analyz
 vipro_cli("analyze --ranks reports a split run that is not refused" ARGS analyze --ranks 2 --json --set network.agents=6
   --set physics.enabled=false --set render.enabled=false --set steps=50 EXIT 0
   STDOUT "\"fits\": true,[^}]*\"split_refused\": null")
+# a scene that renders is judged as the split run is launched, with --no-render: its frames are no
+# reason to say it does not fit
+vipro_cli("analyze --ranks judges the split run without its frames" ARGS analyze --ranks 2 --json --set network.agents=6
+  --set physics.enabled=false --set steps=50 EXIT 0
+  STDOUT "\"fits\": true,[^}]*\"split_refused\": null")
 # a disk's split run keeps every agent's history on every rank (not "loads the whole graph"), and
 # its radio's links are not known before the run
 vipro_cli("analyze --ranks of a disk says why no number of ranks fits" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/radio/disk.toml
