@@ -372,6 +372,10 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
     std::string render_note;
     const auto rendered = render ? render->finish(staging, render_note) : RenderOutput::Status::complete;
     const bool render_failed = rendered != RenderOutput::Status::complete;
+#if VIPRO_HAVE_MPI
+    // a split run: a stop flag raised on any rank since the last row counts as rank 0's own
+    if (target.split && target.split->agree_outputs(stop::requested() ? interrupted_exit : ok) != ok) throw Stopped();
+#endif
     stop::throw_if_requested();  // the last moment a signal can leave dir as it was: then one rename
     fs::path kept = dir;
     if (rendered == RenderOutput::Status::incomplete) {  // the earlier outputs stay; this run's beside them
@@ -417,6 +421,9 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
     outcome.exit_code = judgement.pass && !render_failed ? ok : failed;
     return outcome;
   } catch (const Stopped&) {  // after the last step: while the video, the figures or the files were written
+#if VIPRO_HAVE_MPI
+    if (target.split) target.split->agree_outputs(interrupted_exit);  // the other ranks stop too (once only)
+#endif
     std::fprintf(stderr, "interrupted after the last step, while the outputs were written: this run's outputs were "
                  "removed, %s is as it was\n", dir.c_str());
     outcome.exit_code = interrupted_exit;

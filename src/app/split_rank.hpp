@@ -3,6 +3,7 @@
 // only outside the run: before it, to build its block (distributed::RankRun) and to check the
 // input; during the run only the block; after it, rank 0 loads the scene again from the same text
 // for the outputs (metrics.json, the summary, graph.csv).
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -27,6 +28,14 @@ class SplitRank {
   // network: rank 0's network.csv, or null
   metrics::Summary run(io::StatesWriter* states, sim::StepObserver* network);
   bool was_interrupted() const { return interrupted_; }  // run() threw distributed::Interrupted
+  // what this rank loaded, for distributed::agree_loaded: the scene's text, the --set, and the
+  // numbers of the model it drew from them (a graph or states file the text names)
+  std::uint64_t loaded_fingerprint() const { return loaded_; }
+  // every rank once run() returned, rank 0 before its commit (or on its way out): the ranks' codes
+  // agreed (distributed::agree_outputs); once only, later calls give `code` back
+  int agree_outputs(int code);
+  // the ranks end together: an interrupt, or an agreement of the outputs that was not ok
+  bool must_finish_together() const { return interrupted_ || outputs_refused_; }
 
  private:
   static std::vector<double> fingerprint(const scene::Model& m);
@@ -34,7 +43,10 @@ class SplitRank {
   std::function<scene::Model()> load_;
   std::optional<scene::Model> model_;
   std::vector<double> fingerprint_;
+  std::uint64_t loaded_ = 0;
   bool interrupted_ = false;
+  bool outputs_pending_ = false;  // the run ended whole; the ranks have not agreed on its outputs
+  bool outputs_refused_ = false;
 };
 
 }  // namespace vipro::app

@@ -1,6 +1,10 @@
 // `mpirun -np R vipro run` with R > 1: one run split over the ranks (src/distributed,
 // docs/distributed.md), its outputs written by rank 0 through write_run.
+#include <bit>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <optional>
 
@@ -18,22 +22,67 @@ namespace vipro::app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// FNV-1a, as the sweep's fingerprint: a change to any byte shows (not a defence against tampering)
+class Fnv {
+ public:
+  void add(const std::string& text) {
+    for (unsigned char c : text) byte(c);
+    byte(0);  // "ab" + "c" is not "a" + "bc"
+  }
+  void add(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) byte(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  void byte(unsigned char c) { h_ = (h_ ^ c) * 0x100000001b3ull; }
+  std::uint64_t h_ = 0xcbf29ce484222325ull;
+};
+
+// tests only: VIPRO_TEST_STOP_AFTER_RUN=R raises SIGINT on rank R once its run has ended whole,
+// the moment a signal can otherwise not be timed (the outputs being written)
+void test_stop_after_run(int rank) {
+  const char* r = std::getenv("VIPRO_TEST_STOP_AFTER_RUN");
+  if (r && *r && std::atoi(r) == rank) std::raise(SIGINT);
+}
+
+}  // namespace
+
 // The scene as `vipro run` loads it, from text read once: rank 0 loads it again after the run from
 // the same text, so the model the outputs describe is the one that ran.
 SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ranks) {
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // as load_run_model
   // the memory budget holds per rank
-  load_ = [file = o.scene, text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene), sets,
-           r = ranks.size] {
+  const std::string text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene);
+  load_ = [file = o.scene, text, sets, r = ranks.size] {
     constexpr scene::Purpose run = scene::Purpose::run;
     return file.empty() ? scene::load_default(sets, run, r) : scene::load_string(text, fs::path(file).string(), sets, run, r);
   };
   model_.emplace(load_());
   fingerprint_ = fingerprint(*model_);
+  Fnv f;
+  f.add(text);
+  for (const std::string& set : sets) f.add(set);
+  const scene::Model& m = *model_;
+  for (double v : fingerprint_) f.add(std::bit_cast<std::uint64_t>(v));
+  for (std::int64_t v : {std::int64_t{m.steps}, std::int64_t{m.seed}, std::int64_t{m.consensus.delay()},
+                         std::int64_t{m.output.every}, std::int64_t{m.output.states}})
+    f.add(static_cast<std::uint64_t>(v));
+  loaded_ = f.value();
 }
 
 SplitRank::~SplitRank() = default;
+
+int SplitRank::agree_outputs(int code) {
+  if (!outputs_pending_) return code;
+  outputs_pending_ = false;
+  const int all = distributed::agree_outputs(code);
+  outputs_refused_ = all != ok;
+  return all;
+}
 
 // what the run took from the whole model, to the bit: a second load that differs (a file the
 // scene reads changed during the run) must not describe a run it did not make
@@ -59,6 +108,8 @@ metrics::Summary SplitRank::run(io::StatesWriter* states, sim::StepObserver* net
     throw;
   }
   part.reset();
+  outputs_pending_ = true;
+  test_stop_after_run(ranks_.rank);
   if (ranks_.rank != 0) return {};
   model_.emplace(load_());
   if (fingerprint(*model_) != fingerprint_)
@@ -96,7 +147,12 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
       loaded = load_failure(std::current_exception());  // rank 0 says why
     }
     if (loaded == ok && distributed::refusal(split->model(), ranks.size)) loaded = bad_input;
-    if (const int code = distributed::agree_loaded(loaded); code != ok) return code;
+    const auto agreed = distributed::agree_loaded(loaded, split ? split->loaded_fingerprint() : 0);
+    if (agreed.code != ok) return agreed.code;
+    if (!agreed.same) {  // rank 0 says so: it prints before any rank exits (and mpirun ends the job)
+      distributed::finish_together();
+      return bad_input;
+    }
     if (const int code = distributed::wait_for_start(); code != ok) return code;
     try {
       split->run(nullptr, nullptr);
@@ -107,34 +163,49 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
       distributed::finish_together();
       return failed;
     }
-    return ok;
+    // rank 0 has not committed its outputs yet: a stop flag raised since the last row still counts
+    const int code = split->agree_outputs(interrupted() ? interrupted_exit : ok);
+    if (code != ok) distributed::finish_together();  // once rank 0 has put its output folder back
+    return code;
   }
   // the input is checked the same way on every rank: refused, every rank exits 2 at once
   std::optional<SplitRank> loaded;
   try {
     loaded.emplace(o, ranks);
   } catch (...) {
-    distributed::agree_loaded(load_failure(std::current_exception()));
+    distributed::agree_loaded(load_failure(std::current_exception()), 0);
     throw;  // main prints it
   }
   SplitRank& split = *loaded;
   const scene::Model& model = split.model();
   const auto why = distributed::refusal(model, ranks.size);
-  const int others = distributed::agree_loaded(why ? bad_input : ok);
+  const auto agreed = distributed::agree_loaded(why ? bad_input : ok, split.loaded_fingerprint());
+  const int others = agreed.code;
   if (why) throw InputError(model.source, 0, 0, *why);
   if (others == interrupted_exit) throw Stopped();  // another rank was asked to stop while it loaded
   if (others != ok) {
     std::fprintf(stderr, "vipro: another MPI rank could not load the scene (do its files differ from rank 0's?)\n");
     return others;
   }
-  // from here the others wait for the word to start: rank 0's setup failing tells them how
-  auto refuse = [](int code) {
+  if (!agreed.same) {  // another file, another --set: the blocks would not be one run's
+    std::fprintf(stderr,
+                 "vipro: the MPI ranks loaded different scenes (their scene files, --set or the files a scene reads "
+                 "differ); every rank must run the same one; nothing was written\n");
+    distributed::finish_together();
+    return bad_input;
+  }
+  // from here the others wait for the word to start: rank 0's setup failing tells them how; once
+  // the run has ended whole, they wait for the agreement of the outputs (and end with rank 0)
+  auto refuse = [&split](int code) {
     if (!distributed::start_announced()) distributed::start_all(code);
+    split.agree_outputs(code);
+    if (split.must_finish_together()) distributed::finish_together();  // the staging folder is gone
   };
   try {
     const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
     const int code = write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = &split}).exit_code;
-    if (split.was_interrupted()) distributed::finish_together();  // the staging folder is gone: the others may end
+    if (!distributed::start_announced()) distributed::start_all(code);  // stopped before the run: the others too
+    if (split.must_finish_together()) distributed::finish_together();  // the staging folder is gone: the others may end
     return code;
   } catch (const InputError&) {
     refuse(bad_input);

@@ -149,7 +149,15 @@ bool announced = false;
 
 }  // namespace
 
-int agree_loaded(int code) {
+LoadAgreement agree_loaded(int code, std::uint64_t fingerprint) {
+  // one reduction: max(code), max(f) and max(~f) = ~min(f); a failed load adds 0, 0 (no scene)
+  const bool loaded = code == 0;
+  std::uint64_t v[3] = {static_cast<std::uint64_t>(code), loaded ? fingerprint : 0, loaded ? ~fingerprint : 0};
+  MPI_Allreduce(MPI_IN_PLACE, v, 3, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  return {.code = static_cast<int>(v[0]), .same = v[1] == ~v[2]};
+}
+
+int agree_outputs(int code) {
   MPI_Allreduce(MPI_IN_PLACE, &code, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return code;
 }

@@ -123,3 +123,18 @@ foreach(case rank mpirun)
   set_tests_properties("mpi: interrupt: SIGINT to ${case} leaves the earlier outputs as they were" PROPERTIES
     LABELS "mpi;interrupt" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endforeach()
+
+# a stop flag on a rank other than 0 after the last row, while rank 0 writes: every rank stops,
+# exit 130, the earlier outputs as they were (a test-only hook raises it: the moment cannot be timed)
+add_test(NAME "mpi: interrupt: a stop on rank 1 of 2 or 2 of 3 after the last step leaves the earlier outputs as they were"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} "-DRANKS=1 of 2|2 of 3"
+    -DWORK=${split_work}/stop-after-run -P ${CMAKE_CURRENT_SOURCE_DIR}/split_stop_after_run.cmake)
+set_tests_properties("mpi: interrupt: a stop on rank 1 of 2 or 2 of 3 after the last step leaves the earlier outputs as they were"
+  PROPERTIES LABELS "mpi;interrupt" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
+# ranks that loaded different scenes (mpirun A : B): exit 2 on every rank, one message, nothing written
+add_test(NAME "mpi: refused: ranks that loaded different scenes"
+  COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${split_work}/mismatch
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/split_mismatch.cmake)
+set_tests_properties("mpi: refused: ranks that loaded different scenes" PROPERTIES
+  LABELS mpi ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")

@@ -51,14 +51,26 @@ struct Interrupted {
 // 0, or the exit code it failed with. Every other rank waits for it before run().
 // Every rank, once it has loaded the scene (or failed to): the largest of the ranks' codes (0, or
 // the exit code its load failed with), so that no rank goes on to the run while another has
-// ended (a SIGINT to one rank while it loads: every rank exits 130, none waits for it forever)
-int agree_loaded(int code);
+// ended (a SIGINT to one rank while it loads: every rank exits 130, none waits for it forever).
+// fingerprint: a hash of what this rank loaded (ignored when its load failed); `same` is false
+// when two ranks that loaded the scene hold different ones (another file, another --set: their
+// halo plans differ and the run would hang or mix two runs' rows)
+struct LoadAgreement {
+  int code = 0;
+  bool same = true;
+};
+LoadAgreement agree_loaded(int code, std::uint64_t fingerprint);
 void start_all(int code);   // rank 0, once
 bool start_announced();     // rank 0: start_all was called
 int wait_for_start();       // the other ranks
 // Every rank, after an interrupted run once rank 0 has removed its staging folder: no rank exits
 // (and has mpirun end the job) before rank 0's outputs are as they were.
 void finish_together();
+// Every rank, once the run ended whole, before rank 0 swaps its outputs into place: the largest of
+// the ranks' codes (0; interrupted_exit, a stop flag raised after the last row; rank 0's exit
+// code when writing its outputs failed), so that a stop on any rank still counts until rank 0
+// commits and no rank waits for a rank 0 that has failed
+int agree_outputs(int code);
 
 // One rank's part of the run, built from the whole model (its block, its halo, their x(0), and the
 // few numbers of the whole run the loop needs: δ(0), the threshold), so that the rank can drop the
