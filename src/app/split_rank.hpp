@@ -32,8 +32,12 @@ class SplitRank {
   // numbers of the model it drew from them (a graph or states file the text names)
   std::uint64_t loaded_fingerprint() const { return loaded_; }
   // every rank once run() returned, rank 0 before its commit (or on its way out): the ranks' codes
-  // agreed (distributed::agree_outputs); once only, later calls give `code` back
-  int agree_outputs(int code);
+  // agreed (distributed::agree_outputs; `code` is asked once rank 0 is ready); once only, later
+  // calls give code() back
+  int agree_outputs(const std::function<int()>& code);
+  int agree_outputs(int code) {
+    return agree_outputs([code] { return code; });
+  }
   // the ranks end together: an interrupt, or an agreement of the outputs that was not ok
   bool must_finish_together() const { return interrupted_ || outputs_refused_; }
 

@@ -76,8 +76,8 @@ SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ra
 
 SplitRank::~SplitRank() = default;
 
-int SplitRank::agree_outputs(int code) {
-  if (!outputs_pending_) return code;
+int SplitRank::agree_outputs(const std::function<int()>& code) {
+  if (!outputs_pending_) return code();
   outputs_pending_ = false;
   const int all = distributed::agree_outputs(code);
   outputs_refused_ = all != ok;
@@ -164,7 +164,7 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
       return failed;
     }
     // rank 0 has not committed its outputs yet: a stop flag raised since the last row still counts
-    const int code = split->agree_outputs(interrupted() ? interrupted_exit : ok);
+    const int code = split->agree_outputs([] { return interrupted() ? interrupted_exit : ok; });
     if (code != ok) distributed::finish_together();  // once rank 0 has put its output folder back
     return code;
   }

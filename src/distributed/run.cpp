@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -157,9 +158,20 @@ LoadAgreement agree_loaded(int code, std::uint64_t fingerprint) {
   return {.code = static_cast<int>(v[0]), .same = v[1] == ~v[2]};
 }
 
-int agree_outputs(int code) {
-  MPI_Allreduce(MPI_IN_PLACE, &code, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return code;
+int agree_outputs(const std::function<int()>& code) {
+  // rank 0's word that it is ready, waited for by polling (a rank blocked in MPI would read its
+  // stop flag too early); a millisecond between polls keeps the waiting ranks off the CPU
+  int ready = 0;
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Ibcast(&ready, 1, MPI_INT, 0, MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  int all = code();
+  MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return all;
 }
 
 void start_all(int code) {

@@ -69,8 +69,10 @@ void finish_together();
 // Every rank, once the run ended whole, before rank 0 swaps its outputs into place: the largest of
 // the ranks' codes (0; interrupted_exit, a stop flag raised after the last row; rank 0's exit
 // code when writing its outputs failed), so that a stop on any rank still counts until rank 0
-// commits and no rank waits for a rank 0 that has failed
-int agree_outputs(int code);
+// commits and no rank waits for a rank 0 that has failed. The other ranks wait for rank 0 to be
+// ready (it writes its outputs meanwhile) and only then ask `code`: a signal that comes while they
+// wait counts (a flag read when they began to wait would miss it).
+int agree_outputs(const std::function<int()>& code);
 
 // One rank's part of the run, built from the whole model (its block, its halo, their x(0), and the
 // few numbers of the whole run the loop needs: δ(0), the threshold), so that the rank can drop the
