@@ -374,7 +374,7 @@ RunOutcome write_run(const scene::Model& whole, const RunTarget& target, std::sp
     const bool render_failed = rendered != RenderOutput::Status::complete;
 #if VIPRO_HAVE_MPI
     // a split run: a stop flag raised on any rank since the last row counts as rank 0's own
-    if (target.split && target.split->agree_outputs(stop::requested() ? interrupted_exit : ok) != ok) throw Stopped();
+    if (target.split && target.split->agree_outputs([] { return stop::requested() ? interrupted_exit : ok; }) != ok) throw Stopped();
 #endif
     stop::throw_if_requested();  // the last moment a signal can leave dir as it was: then one rename
     fs::path kept = dir;

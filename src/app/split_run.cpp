@@ -41,9 +41,10 @@ class Fnv {
   std::uint64_t h_ = 0xcbf29ce484222325ull;
 };
 
-// tests only: VIPRO_TEST_STOP_AFTER_RUN=R raises SIGINT on rank R once its run has ended whole,
-// the moment a signal can otherwise not be timed (the outputs being written)
-void test_stop_after_run(int rank) {
+// tests only: VIPRO_TEST_STOP_AFTER_RUN=R raises SIGINT on rank R once its run has ended whole and
+// it begins to wait for rank 0's commit (rank 0: at its commit), the moment a signal cannot be
+// timed to from outside (rank 0 writing its outputs)
+void test_stop_while_waiting(int rank) {
   const char* r = std::getenv("VIPRO_TEST_STOP_AFTER_RUN");
   if (r && *r && std::atoi(r) == rank) std::raise(SIGINT);
 }
@@ -79,6 +80,7 @@ SplitRank::~SplitRank() = default;
 int SplitRank::agree_outputs(const std::function<int()>& code) {
   if (!outputs_pending_) return code();
   outputs_pending_ = false;
+  test_stop_while_waiting(ranks_.rank);  // before code() reads the flag: a flag read earlier misses it
   const int all = distributed::agree_outputs(code);
   outputs_refused_ = all != ok;
   return all;
@@ -109,7 +111,6 @@ metrics::Summary SplitRank::run(io::StatesWriter* states, sim::StepObserver* net
   }
   part.reset();
   outputs_pending_ = true;
-  test_stop_after_run(ranks_.rank);
   if (ranks_.rank != 0) return {};
   model_.emplace(load_());
   if (fingerprint(*model_) != fingerprint_)

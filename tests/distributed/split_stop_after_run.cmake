@@ -1,7 +1,8 @@
 # A stop flag raised on a rank other than 0 after the last row, while rank 0 writes its outputs
 # (a tester's SIGINT to rank 1 once the staging folder held metrics.json: mpirun exited 0 and the
 # earlier outputs were replaced). The moment cannot be timed from outside, so the test-only
-# VIPRO_TEST_STOP_AFTER_RUN=R has rank R raise SIGINT on itself once its run has ended whole.
+# VIPRO_TEST_STOP_AFTER_RUN=R has rank R raise SIGINT on itself once its run has ended whole, as it
+# begins to wait for rank 0's commit (a rank that read its flag before that wait exits 0 here).
 # Every rank must stop: mpirun exits 130, rank 0 says so once, the earlier outputs are as they
 # were byte for byte, and nothing is left beside them. RANKS: "STOPPED of TOTAL" cases.
 include(${CMAKE_CURRENT_LIST_DIR}/../cli/common.cmake)
