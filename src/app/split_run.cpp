@@ -2,7 +2,10 @@
 // docs/distributed.md), its outputs written by rank 0 through write_run.
 #include <bit>
 #include <cstdint>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <optional>
 #include <span>
@@ -21,42 +24,90 @@ namespace vipro::app {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// FNV-1a, as the sweep's fingerprint: a change to any byte shows (not a defence against tampering)
+class Fnv {
+ public:
+  void add(const std::string& text) {
+    for (unsigned char c : text) byte(c);
+    byte(0);  // "ab" + "c" is not "a" + "bc"
+  }
+  void add(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) byte(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  // a word at a time, with a shift so high bits reach low ones: for arrays of millions (a graph's
+  // rows), eight times fewer steps than add()
+  void fold(std::uint64_t word) {
+    h_ = (h_ ^ word) * 0x100000001b3ull;
+    h_ ^= h_ >> 29;
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  void byte(unsigned char c) { h_ = (h_ ^ c) * 0x100000001b3ull; }
+  std::uint64_t h_ = 0xcbf29ce484222325ull;
+};
+
+// tests only: VIPRO_TEST_STOP_AFTER_RUN=R raises SIGINT on rank R once its run has ended whole and
+// it begins to wait for rank 0's commit (rank 0: at its commit), the moment a signal cannot be
+// timed to from outside (rank 0 writing its outputs)
+void test_stop_while_waiting(int rank) {
+  const char* r = std::getenv("VIPRO_TEST_STOP_AFTER_RUN");
+  if (r && *r && std::atoi(r) == rank) std::raise(SIGINT);
+}
+
+}  // namespace
+
 // The scene as `vipro run` loads it, from text read once: rank 0 loads it again after the run from
 // the same text, so the model the outputs describe is the one that ran.
 SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ranks) {
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // as load_run_model
   // the memory budget holds per rank
-  load_ = [file = o.scene, text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene), sets,
-           r = ranks.size] {
+  const std::string text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene);
+  load_ = [file = o.scene, text, sets, r = ranks.size] {
     constexpr scene::Purpose run = scene::Purpose::run;
     return file.empty() ? scene::load_default(sets, run, r) : scene::load_string(text, fs::path(file).string(), sets, run, r);
   };
   model_.emplace(load_());
   fingerprint_ = fingerprint(*model_);
+  Fnv f;
+  f.add(text);
+  for (const std::string& set : sets) f.add(set);
+  const scene::Model& m = *model_;
+  for (double v : fingerprint_) f.add(std::bit_cast<std::uint64_t>(v));
+  for (std::int64_t v : {std::int64_t{m.steps}, std::int64_t{m.seed}, std::int64_t{m.consensus.delay()},
+                         std::int64_t{m.output.every}, std::int64_t{m.output.states}})
+    f.add(static_cast<std::uint64_t>(v));
+  loaded_ = f.value();
 }
 
 SplitRank::~SplitRank() = default;
 
 namespace {
 
-// the CSR rows (each row's senders in order), the weights' bits and the base delays folded a word
-// at a time (FNV's multiplier, with a shift so high bits reach low ones): a change detector, not a
-// cryptographic hash, and a few ms for 10^6 links
+// the CSR rows (each row's senders in order), the weights' bits and the base delays: a few ms for
+// 10^6 links
 std::uint64_t links_hash(const core::Graph& g, std::span<const std::int32_t> delays) {
-  std::uint64_t h = 14695981039346656037ull;
-  auto fold = [&h](std::uint64_t word) {
-    h = (h ^ word) * 1099511628211ull;
-    h ^= h >> 29;
-  };
-  for (std::int64_t o : g.offsets()) fold(static_cast<std::uint64_t>(o));
-  for (std::int32_t j : g.neighbours()) fold(static_cast<std::uint32_t>(j));
-  for (double w : g.weights()) fold(std::bit_cast<std::uint64_t>(w));
-  for (std::int32_t d : delays) fold(static_cast<std::uint32_t>(d));
-  return h;
+  Fnv f;
+  for (std::int64_t o : g.offsets()) f.fold(static_cast<std::uint64_t>(o));
+  for (std::int32_t j : g.neighbours()) f.fold(static_cast<std::uint32_t>(j));
+  for (double w : g.weights()) f.fold(std::bit_cast<std::uint64_t>(w));
+  for (std::int32_t d : delays) f.fold(static_cast<std::uint32_t>(d));
+  return f.value();
 }
 
 }  // namespace
+
+int SplitRank::agree_outputs(const std::function<int()>& code) {
+  if (!outputs_pending_) return code();
+  outputs_pending_ = false;
+  test_stop_while_waiting(ranks_.rank);  // before code() reads the flag: a flag read earlier misses it
+  const int all = distributed::agree_outputs(code);
+  outputs_refused_ = all != ok;
+  return all;
+}
 
 // what the run took from the whole model, to the bit: a second load that differs (a file the
 // scene reads changed during the run) must not describe a run it did not make
@@ -88,6 +139,7 @@ metrics::Summary SplitRank::run(io::StatesWriter* states, sim::StepObserver* net
     throw;
   }
   part.reset();
+  outputs_pending_ = true;
   if (ranks_.rank != 0) return {};
   model_.emplace(load_());
   if (fingerprint(*model_) != fingerprint_)
@@ -125,7 +177,12 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
       loaded = load_failure(std::current_exception());  // rank 0 says why
     }
     if (loaded == ok && distributed::refusal(split->model(), ranks.size)) loaded = bad_input;
-    if (const int code = distributed::agree_loaded(loaded); code != ok) return code;
+    const auto agreed = distributed::agree_loaded(loaded, split ? split->loaded_fingerprint() : 0);
+    if (agreed.code != ok) return agreed.code;
+    if (!agreed.same) {  // rank 0 says so: it prints before any rank exits (and mpirun ends the job)
+      distributed::finish_together();
+      return bad_input;
+    }
     if (const int code = distributed::wait_for_start(); code != ok) return code;
     try {
       split->run(nullptr, nullptr);
@@ -136,34 +193,49 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
       distributed::finish_together();
       return failed;
     }
-    return ok;
+    // rank 0 has not committed its outputs yet: a stop flag raised since the last row still counts
+    const int code = split->agree_outputs([] { return interrupted() ? interrupted_exit : ok; });
+    if (code != ok) distributed::finish_together();  // once rank 0 has put its output folder back
+    return code;
   }
   // the input is checked the same way on every rank: refused, every rank exits 2 at once
   std::optional<SplitRank> loaded;
   try {
     loaded.emplace(o, ranks);
   } catch (...) {
-    distributed::agree_loaded(load_failure(std::current_exception()));
+    distributed::agree_loaded(load_failure(std::current_exception()), 0);
     throw;  // main prints it
   }
   SplitRank& split = *loaded;
   const scene::Model& model = split.model();
   const auto why = distributed::refusal(model, ranks.size);
-  const int others = distributed::agree_loaded(why ? bad_input : ok);
+  const auto agreed = distributed::agree_loaded(why ? bad_input : ok, split.loaded_fingerprint());
+  const int others = agreed.code;
   if (why) throw InputError(model.source, 0, 0, *why);
   if (others == interrupted_exit) throw Stopped();  // another rank was asked to stop while it loaded
   if (others != ok) {
     std::fprintf(stderr, "vipro: another MPI rank could not load the scene (do its files differ from rank 0's?)\n");
     return others;
   }
-  // from here the others wait for the word to start: rank 0's setup failing tells them how
-  auto refuse = [](int code) {
+  if (!agreed.same) {  // another file, another --set: the blocks would not be one run's
+    std::fprintf(stderr,
+                 "vipro: the MPI ranks loaded different scenes (their scene files, --set or the files a scene reads "
+                 "differ); every rank must run the same one; nothing was written\n");
+    distributed::finish_together();
+    return bad_input;
+  }
+  // from here the others wait for the word to start: rank 0's setup failing tells them how; once
+  // the run has ended whole, they wait for the agreement of the outputs (and end with rank 0)
+  auto refuse = [&split](int code) {
     if (!distributed::start_announced()) distributed::start_all(code);
+    split.agree_outputs(code);
+    if (split.must_finish_together()) distributed::finish_together();  // the staging folder is gone
   };
   try {
     const fs::path dir = o.out.empty() ? fs::path("renders") / model.name : fs::path(o.out);
     const int code = write_run(model, {.dir = dir, .render = !o.no_render, .quiet = o.quiet, .split = &split}).exit_code;
-    if (split.was_interrupted()) distributed::finish_together();  // the staging folder is gone: the others may end
+    if (!distributed::start_announced()) distributed::start_all(code);  // stopped before the run: the others too
+    if (split.must_finish_together()) distributed::finish_together();  // the staging folder is gone: the others may end
     return code;
   } catch (const InputError&) {
     refuse(bad_input);
