@@ -44,3 +44,23 @@ function(refused_once what rc err pattern once path)
     message(FATAL_ERROR "${what}: ${path} was written")
   endif()
 endfunction()
+
+# printed_once(<what> <pattern> <err>): <pattern> matches stderr exactly once (a message every rank
+# or every retry would print again)
+function(printed_once what pattern err)
+  string(REGEX MATCHALL "${pattern}" copies "${err}")
+  list(LENGTH copies n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "${what}: the message is printed ${n} times, expected once:\n${err}")
+  endif()
+endfunction()
+
+# only_output_beside(<what> <work>): <work> holds the output folder `out` and its lock, nothing
+# else (no staging folder left by a run that failed or was interrupted)
+function(only_output_beside what work)
+  file(GLOB left RELATIVE "${work}" "${work}/*")
+  list(REMOVE_ITEM left "out" ".out.lock")  # the folder's lock stays, as after every run
+  if(left)
+    message(FATAL_ERROR "${what}: beside the output folder: ${left}")
+  endif()
+endfunction()
