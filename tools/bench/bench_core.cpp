@@ -22,6 +22,7 @@
 #include "../../src/core/exchange/window_dispatch.hpp"
 #include "vipro/core/connectivity.hpp"
 #include "vipro/core/consensus.hpp"
+#include "ring_def.hpp"
 #include "vipro/core/rng.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -32,15 +33,7 @@ namespace {
 
 constexpr int delay = 70;
 
-core::ConsensusDef ring_def(std::int32_t n) {
-  core::ConsensusDef def;
-  def.graph = core::Graph::ring(n);
-  def.delay = delay;
-  def.gain.mode = core::GainMode::adaptive;
-  def.initial.resize(static_cast<std::size_t>(n));
-  core::NumpyRandom(302).uniform(-5.0, 5.0, def.initial);
-  return def;
-}
+core::ConsensusDef ring_def(std::int32_t n) { return bench::ring_def(n, delay); }
 
 void BM_Step(benchmark::State& st) {
   const auto n = static_cast<std::int32_t>(st.range(0));

@@ -10,7 +10,7 @@
 
 #include "../../src/distributed/block_state.hpp"
 #include "vipro/core/consensus.hpp"
-#include "vipro/core/rng.hpp"
+#include "ring_def.hpp"
 #include "vipro/distributed/partition.hpp"
 
 using namespace vipro;
@@ -19,15 +19,7 @@ namespace {
 
 constexpr int delay = 30;
 
-core::Consensus ring(std::int32_t n) {
-  core::ConsensusDef def;
-  def.graph = core::Graph::ring(n);
-  def.delay = delay;
-  def.gain.mode = core::GainMode::adaptive;
-  def.initial.resize(static_cast<std::size_t>(n));
-  core::NumpyRandom(302).uniform(-5.0, 5.0, def.initial);
-  return core::Consensus(std::move(def));
-}
+core::Consensus ring(std::int32_t n) { return core::Consensus(bench::ring_def(n, delay)); }
 
 void steps(benchmark::State& st, const core::Consensus& model, std::int64_t agents) {
   core::ConsensusState s(model);
