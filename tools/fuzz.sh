@@ -10,8 +10,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz >/dev/null
+# quiet when the build succeeds; its whole log when it fails (clang warns where gcc does not)
+log=$(mktemp)
+if ! { cmake --preset fuzz && cmake --build --preset fuzz; } >"$log" 2>&1; then
+  cat "$log" >&2
+  rm -f "$log"
+  echo "tools/fuzz.sh: the fuzz build (clang) failed; its log is above" >&2
+  exit 1
+fi
+rm -f "$log"
 corpus=build/fuzz/corpus
 mkdir -p "$corpus"
 find scenes tests/cli/bad tests/fuzz/regressions -type f \( -name '*.toml' -o -path '*regressions*' \) -exec cp {} "$corpus"/ \; 2>/dev/null || true

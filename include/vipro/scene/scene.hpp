@@ -56,7 +56,7 @@ struct Model {
   struct OutputRefusal {
     std::optional<InputError> rendered;    // the files and frames/ (render.enabled)
     std::optional<InputError> unrendered;  // the files alone (--no-render, vipro.run(render=False))
-    const std::optional<InputError>& of(bool render) const { return render ? rendered : unrendered; }
+    const std::optional<InputError>& of(bool rendering) const { return rendering ? rendered : unrendered; }
   };
   OutputRefusal outputs_refused;
   // every key the loader asked for while reading this scene ("network.delay", "obstacle.center"),
