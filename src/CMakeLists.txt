@@ -85,7 +85,7 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_library.cpp
   render/ffmpeg_pipe.cpp render/compose.cpp render/plot.cpp PUBLIC vipro::figure
   PRIVATE vipro::files PkgConfig::stb Freetype::Freetype PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
 target_include_directories(vipro_render PRIVATE ${osmesa_INCLUDE_DIRS})
-vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/metrics_json.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
+vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/metrics_json.cpp io/metrics_network_rows.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
 # one run split over MPI ranks (docs/distributed.md): what it refuses, from the model alone and
 # built without MPI too (vipro analyze --ranks reports it); with MPI the partition, the halo

@@ -245,7 +245,9 @@ const std::vector<std::string_view>& run_outputs() {
 scene::Model load_run_model(const RunOptions& o) {
   std::vector<std::string> sets = o.overrides;
   if (o.no_render) sets.emplace_back("render.enabled=false");  // so the model (and its estimates) agree
-  return o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+  scene::Model model = o.scene.empty() ? scene::load_default(sets) : scene::load_file(o.scene, sets);
+  model.overrides = o.overrides;  // what the user set: --no-render changes no number
+  return model;
 }
 
 int run_command(const RunOptions& o) {

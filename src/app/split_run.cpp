@@ -66,9 +66,12 @@ SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ra
   if (o.no_render) sets.emplace_back("render.enabled=false");  // as load_run_model
   // the memory budget holds per rank
   const std::string text = o.scene.empty() ? std::string() : scene::read_scene_text(o.scene);
-  load_ = [file = o.scene, text, sets, r = ranks.size] {
+  load_ = [file = o.scene, text, sets, given = o.overrides, r = ranks.size] {
     constexpr scene::Purpose run = scene::Purpose::run;
-    return file.empty() ? scene::load_default(sets, run, r) : scene::load_string(text, fs::path(file).string(), sets, run, r);
+    scene::Model m = file.empty() ? scene::load_default(sets, run, r)
+                                  : scene::load_string(text, fs::path(file).string(), sets, run, r);
+    m.overrides = given;  // as load_run_model: what the user set
+    return m;
   };
   model_.emplace(load_());
   fingerprint_ = fingerprint(*model_);

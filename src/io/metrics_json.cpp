@@ -1,70 +1,47 @@
 // metrics.json, one table: each row is a field's documentation and the value it takes in a run.
 // The writer walks the rows in order (ordered keys: the file's order is the table's), so a new
-// field is one row here; docs/outputs-reference.md is generated from the same rows.
+// field is one row here (or in metrics_network_rows.cpp, the network object's); docs/outputs-reference.md
+// is generated from the same rows. The run's settings come first in each object: with the scene
+// file and `overrides`, they say what made the numbers.
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "metrics_json.hpp"
+#include "metrics_rows.hpp"
 #include "vipro/io/writers.hpp"
 
 namespace vipro::io {
 
 namespace {
 
-using json = nlohmann::ordered_json;
-using T = FieldType;
+using namespace detail::metrics_rows;
 
-struct Run {
-  const scene::Model& m;
-  const metrics::Summary& s;
-  const std::vector<metrics::Check>& checks;
-  std::size_t item = 0;  // for a field inside an array: the element's index
-};
-
-// the value of a field in a run; absent() leaves it out
-using Value = json (*)(const Run&);
-
-struct Row {
-  FieldDoc doc;
-  Value value;
-};
-
-json absent() { return json(json::value_t::discarded); }
 json step_or_null(const std::optional<std::int64_t>& s) { return s ? json(*s) : json(nullptr); }
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-template <class V>
-json value_or_null(const std::optional<V>& v) {
-  return v ? json(*v) : json(nullptr);
-}
 json per_coordinate(const std::vector<double>& v) {
   if (v.empty()) return nullptr;
   if (v.size() == 1) return v[0];
   return v;
 }
-// `size` empty objects, each filled by the rows under the array's name
-json objects(std::size_t size) {
-  json a = json::array();
-  for (std::size_t i = 0; i < size; ++i) a.push_back(json::object());
-  return a;
-}
 
 const metrics::PhysicalSummary& phys(const Run& r) { return *r.s.physics; }
-const metrics::NetworkSummary& net(const Run& r) { return *r.s.network; }
+const core::ProtocolDef& proto(const Run& r) { return r.m.consensus.def().protocol; }
 
 constexpr std::string_view with_robots = "with robots", sd = "state units", st = "step", m = "m";
 // when a field is there
 constexpr std::string_view trig = "protocol.trigger = \"event\"", nav = "robots.controller = \"navigate\"",
-                           conn = "with a radio or link_timeout", per_link = "a per-link network",
                            second = "protocol.law = \"second-order\"", split = "over MPI ranks (mpirun -np R, R > 1)", lead = "with a leader",
                            map = "with [physics.map]", per_delay = "delay is null";
 
 // clang-format off
-const std::vector<Row>& rows() {
+const std::vector<Row>& opening_rows() {
   static const std::vector<Row> table = {
     {{"scene", T::text, "", "the scene's name", ""}, [](const Run& r) -> json { return r.s.scene; }},
     {{"source", T::text, "", "the scene file, or `<default>`", ""}, [](const Run& r) -> json { return r.m.source; }},
+    {{"overrides", T::array, "", "the --set KEY=VALUE overrides applied over the source, as given, in order (vipro.load's "
+      "keywords and graph as the same strings); with the source they make the run's scene again", ""},
+     [](const Run& r) -> json { return r.m.overrides; }},
     {{"agents", T::integer, "", "N", ""}, [](const Run& r) -> json { return r.s.agents; }},
     {{"dimensions", T::integer, "", "D, the coordinates of a state (1 or 2)", ""},
      [](const Run& r) -> json { return r.s.dimensions; }},
@@ -90,6 +67,33 @@ const std::vector<Row>& rows() {
     {{"gain.max", T::number, "", "a_max", "gain.mode ≠ constant"}, [](const Run& r) -> json {
        const core::GainDef& g = r.m.consensus.def().gain;
        return g.mode == core::GainMode::constant ? absent() : json(g.max); }},
+    {{"gain.age_scale", T::number, "steps", "the age that halves the gain's range", "gain.mode = age"},
+     [](const Run& r) -> json {
+       const core::GainDef& g = r.m.consensus.def().gain;
+       return g.mode == core::GainMode::age ? json(g.age_scale) : absent(); }},
+    {{"protocol", T::object, "", "the update law's settings ([protocol], docs/protocols.md)", ""},
+     [](const Run&) -> json { return json::object(); }},
+    {{"protocol.law", T::text, "", "`first-order` or `second-order`", ""},
+     [](const Run& r) -> json { return proto(r).law == core::Law::second_order ? "second-order" : "first-order"; }},
+    {{"protocol.dt", T::number, "", "T, the integration step", second},
+     [](const Run& r) -> json { return proto(r).law == core::Law::second_order ? json(proto(r).dt) : absent(); }},
+    {{"protocol.damping", T::number, "", "γ, the weight of the velocity differences", second},
+     [](const Run& r) -> json { return proto(r).law == core::Law::second_order ? json(proto(r).damping) : absent(); }},
+    {{"protocol.max_step", T::number, sd, "the saturation: each agent's change per step clamped to ± this; null: none",
+      ""},
+     [](const Run& r) -> json { return proto(r).saturated() ? json(proto(r).max_step) : json(nullptr); }},
+    {{"protocol.trigger", T::text, "", "`periodic` or `event`", ""},
+     [](const Run& r) -> json { return proto(r).event_triggered() ? "event" : "periodic"; }},
+    {{"protocol.threshold", T::number, sd, "c0 of the event threshold c0 + c1 exp(−α k)", trig},
+     [](const Run& r) -> json { return proto(r).event_triggered() ? json(proto(r).threshold) : absent(); }},
+    {{"protocol.threshold_decay_start", T::number, sd, "c1", trig},
+     [](const Run& r) -> json { return proto(r).event_triggered() ? json(proto(r).threshold_decay_start) : absent(); }},
+    {{"protocol.threshold_decay_rate", T::number, "per step", "α", trig},
+     [](const Run& r) -> json { return proto(r).event_triggered() ? json(proto(r).threshold_decay_rate) : absent(); }},
+    {{"protocol.own_term", T::text, "", "the neighbor law's own term: `state` or `broadcast`", trig},
+     [](const Run& r) -> json {
+       if (!proto(r).event_triggered()) return absent();
+       return proto(r).own_term == core::OwnTerm::broadcast ? "broadcast" : "state"; }},
     {{"seed", T::integer, "", "the scene's seed", ""}, [](const Run& r) -> json { return r.m.seed; }},
     {{"steps", T::integer, "steps", "K, the steps asked for", ""}, [](const Run& r) -> json { return r.s.steps; }},
     {{"steps_run", T::integer, "steps", "the steps run (fewer when the state diverged or the run was stopped)", ""},
@@ -273,45 +277,15 @@ const std::vector<Row>& rows() {
      [](const Run& r) -> json {
        const auto& v = *r.s.velocities; return std::isfinite(v.final_spread) ? json(v.final_mean) : json(nullptr);
      }},
-    {{"network", T::object, "", "what the per-link network did", per_link},
-     [](const Run& r) -> json { return r.s.network ? json::object() : absent(); }},
-    {{"network.messages", T::integer, "", "messages sent", per_link},
-     [](const Run& r) -> json { return net(r).messages; }},
-    {{"network.lost", T::integer, "", "of them, lost", per_link},
-     [](const Run& r) -> json { return net(r).lost; }},
-    {{"network.loss_rate", T::number, "", "lost / messages", per_link},
-     [](const Run& r) -> json { return net(r).loss_rate; }},
-    {{"network.mean_age", T::number, "steps", "the age of the values the receivers used, over links and steps",
-      per_link},
-     [](const Run& r) -> json { return net(r).mean_age; }},
-    {{"network.max_age", T::integer, "steps", "the largest such age", per_link},
-     [](const Run& r) -> json { return net(r).max_age; }},
-    {{"network.links", T::array, "", "per link, for up to 1000 fixed links; null otherwise", per_link},
-     [](const Run& r) -> json { return net(r).links.empty() ? json(nullptr) : objects(net(r).links.size()); }},
-    {{"network.links[].from", T::integer, "", "the sender", per_link},
-     [](const Run& r) -> json { return net(r).links[r.item].from; }},
-    {{"network.links[].to", T::integer, "", "the receiver", per_link},
-     [](const Run& r) -> json { return net(r).links[r.item].to; }},
-    {{"network.links[].mean_age", T::number, "steps", "the age of the value the receiver used, over the run", per_link},
-     [](const Run& r) -> json { return net(r).links[r.item].mean_age; }},
-    {{"network.links[].max_age", T::integer, "steps", "the largest such age", per_link},
-     [](const Run& r) -> json { return net(r).links[r.item].max_age; }},
-    {{"network.links[].loss_rate", T::number, "", "of the messages sent on it, those lost", per_link},
-     [](const Run& r) -> json { return net(r).links[r.item].loss_rate; }},
-    {{"network.radio_blocked", T::integer, "", "of the lost, those the radio did not carry", "with a radio"},
-     [](const Run& r) -> json { return net(r).radio_blocked ? json(*net(r).radio_blocked) : absent(); }},
-    {{"network.connectivity", T::object, "", "the graph of mutual working links over the run (network.csv)", conn},
-     [](const Run& r) -> json { return net(r).connectivity ? json::object() : absent(); }},
-    {{"network.connectivity.min_lambda2", T::number, "", "the smallest λ₂ measured; null when none was", conn},
-     [](const Run& r) -> json { return value_or_null(net(r).connectivity->min_lambda2); }},
-    {{"network.connectivity.lambda2_unresolved", T::integer, "", "measurements of λ₂ that gave no certain value", conn},
-     [](const Run& r) -> json { return net(r).connectivity->lambda2_unresolved; }},
-    {{"network.connectivity.connected_fraction", T::number, "", "of the measured steps, those with one component", conn},
-     [](const Run& r) -> json { return net(r).connectivity->connected_fraction; }},
-    {{"network.connectivity.first_disconnection", T::step, st, "the first measured step with more than one component", conn},
-     [](const Run& r) -> json { return value_or_null(net(r).connectivity->first_disconnection); }},
-    {{"network.connectivity.max_components", T::integer, "", "the most components at any step", conn},
-     [](const Run& r) -> json { return net(r).connectivity->max_components; }},
+  };
+  return table;
+}
+// clang-format on
+
+// the rows after the network object's
+// clang-format off
+const std::vector<Row>& closing_rows() {
+  static const std::vector<Row> table = {
     {{"expectations", T::array, "", "the scene's [expect] checks, in order", ""},
      [](const Run& r) -> json { return objects(r.checks.size()); }},
     {{"expectations[].key", T::text, "", "the [expect] key", ""},
@@ -346,6 +320,16 @@ const std::vector<Row>& rows() {
   return table;
 }
 // clang-format on
+
+// every row, in the file's order
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = [] {
+    std::vector<Row> all = opening_rows();
+    for (const auto* part : {&network_rows(), &closing_rows()}) all.insert(all.end(), part->begin(), part->end());
+    return all;
+  }();
+  return table;
+}
 
 // the objects a key path's parents name in `j`, with each one's index in the array it is in
 void place(json& j, std::string_view path, const Row& row, const Run& run) {

@@ -257,6 +257,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   try {
     return Model{.name = std::move(name),
                  .source = file,
+                 .overrides = override_args,
                  .seed = seed,
                  .steps = steps,
                  .memory_limit_gib = memory_limit,

@@ -513,6 +513,11 @@ add_test(NAME "cli: a sweep's row for a seed is the run of that seed alone"
 add_test(NAME "cli: vipro does not link libOSMesa: it loads it when a frame is drawn"
   COMMAND sh -c "n=\$(readelf -d '$<TARGET_FILE:vipro>') && echo \"\$n\" | grep -q 'NEEDED.*libc\\.so' && ! echo \"\$n\" | grep -qi 'osmesa\\|libLLVM'")
 
+# metrics.json names the --set a run was given, as given and in order; --no-render, which changes
+# no number, is not one of them
+add_test(NAME "cli: metrics.json records the --set overrides as given, not --no-render"
+  COMMAND sh -c "d='${cli_work}/overrides'; rm -rf \"$d\"; '$<TARGET_FILE:vipro>' run --quiet --no-render --set seed=0x9 --set steps=3 --set physics.enabled=false --out \"$d\" && tr -d ' \\n' < \"$d/metrics.json\" | grep -q '\"overrides\":\\[\"seed=0x9\",\"steps=3\",\"physics.enabled=false\"\\],' && grep -q '\"seed\": 9,' \"$d/metrics.json\"")
+
 # the tests that take more than about ten seconds on a loaded 2-core machine: `ctest -LE slow`
 # (the `fast` test preset) leaves them out of the edit-build-test loop
 foreach(slow_test "the examples" "SIGINT during a sweep flushes the finished rows, exits 130, and --resume completes it"

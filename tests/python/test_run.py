@@ -125,3 +125,11 @@ def test_the_gil_is_released_while_the_engine_runs():
         time.sleep(0.001)
     worker.join()
     assert ticks > 10
+
+
+def test_metrics_name_the_overrides_and_the_settings_the_run_used(scenes):
+    scene = ring(network={"delay": 3, "jitter": "uniform", "jitter_max": 2}, steps=30)
+    m = vipro.run(scene).metrics
+    assert m["overrides"] == list(scene.overrides) == ["network.delay=3", 'network.jitter="uniform"',
+                                                      "network.jitter_max=2", "steps=30"]
+    assert (m["network"]["jitter"], m["network"]["jitter_max"], m["network"]["delivery"]) == ("uniform", 2, "latest")

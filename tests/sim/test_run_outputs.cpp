@@ -144,7 +144,7 @@ enabled = false
   REQUIRE(s.network->links.size() == 4);
   CHECK((s.network->links[2].from == 2 && s.network->links[2].to == 1));
   const std::string json = io::metrics_json(m, s, {});
-  const auto links = json.find("\"links\"");
+  const auto links = json.find("\"links\": [");  // not the scene's name, "links"
   REQUIRE(links != std::string::npos);
   const std::string list = json.substr(links, json.find(']', links) - links);
   for (const char* key : {"\"from\"", "\"to\"", "\"mean_age\"", "\"max_age\"", "\"loss_rate\""})

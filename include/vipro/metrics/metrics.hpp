@@ -135,7 +135,7 @@ struct NetworkSummary {
   // (core/connectivity.hpp), every network.connectivity_every steps; λ₂ at the measured steps
   // that are multiples of output.every (and of K/500)
   struct Connectivity {
-    std::int64_t every = 1;                         // network.connectivity_every (not in metrics.json)
+    std::int64_t every = 1;                         // network.connectivity_every
     std::optional<double> min_lambda2;              // none computed: more than core::lambda2_max_agents
     std::int64_t lambda2_unresolved = 0;            // measurements whose Lanczos did not converge
     double connected_fraction = 0.0;                  // of the steps measured, those with one component

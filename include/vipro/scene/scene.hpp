@@ -31,6 +31,9 @@ inline constexpr std::int64_t max_delay = 1'000'000;
 struct Model {
   std::string name;           // output folder name; default: the file's stem
   std::string source;         // the scene file, or "<default>"
+  // the --set KEY=VALUE strings applied over the source, as given, in order: with the source they
+  // make the model again (metrics.json's `overrides`)
+  std::vector<std::string> overrides;
   std::uint32_t seed = 302;   // initial states (and the random graph unless network.graph_seed)
   std::int64_t steps = 2000;  // consensus steps K; 1..max_steps
   double memory_limit_gib = 16.0;  // refuse a run whose state would take more
