@@ -62,9 +62,10 @@ std::string describe_caption(const scene::Model& m) {
   if (const std::string loss = describe_loss(m); !loss.empty()) s += ", " + loss;
   s += std::string(", ") + (c.def().rule == core::UpdateRule::neighbor ? "neighbor" : "full") + " model" +
        describe_law(m) + " · " + describe_gain(m) + " gain";
-  if (m.physics.enabled)
-    s += std::string(" · robots: ") + (m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback") +
-         " coupling";
+  if (m.physics.enabled && m.robots.all_have_goals(c.agents()))
+    s += " · robots: driving to their goals, not coupled";
+  else if (m.physics.enabled)
+    s += std::string(" · robots: ") + physics::coupling_name(m.physics.coupling, m.robots, c.agents()) + " coupling";
   return s;
 }
 

@@ -168,9 +168,14 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
   }
   if (s.physics) {
     const metrics::PhysicalSummary& p = *s.physics;
-    std::printf("  robots      %s coupling, %.4g s of robot time; physical first-hit %s, settled %s "
+    // robots that all drive to [[robot]] goals follow no consensus, whatever physics.coupling says
+    const bool coupled = !m.robots.all_have_goals(m.consensus.agents());
+    std::printf("  robots      %s, %.4g s of robot time; physical first-hit %s, settled %s "
                 "(threshold %.4g)\n",
-                m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback", p.robot_time,
+                coupled ? (std::string(physics::coupling_name(m.physics.coupling, m.robots, m.consensus.agents())) +
+                           " coupling").c_str()
+                        : "driving to their goals, not coupled",
+                p.robot_time,
                 metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
                 p.threshold);
     std::printf("              %s\n", physical_verdict_line(p, s.end).c_str());

@@ -141,9 +141,10 @@ const std::vector<Row>& opening_rows() {
      [](const Run& r) -> json { return r.s.growth_window; }},
     {{"physics", T::object, "", "what the robots did; null without robots", ""},
      [](const Run& r) -> json { return r.s.physics ? json::object() : json(nullptr); }},
-    {{"physics.coupling", T::text, "", "`reference` or `feedback`", with_robots},
+    {{"physics.coupling", T::text, "", "how the robots without [[robot]] goals follow the consensus: `reference` "
+      "or `feedback`; `none` when every robot has goals (none follows it)", with_robots},
      [](const Run& r) -> json {
-       return r.m.physics.coupling == physics::Coupling::reference ? "reference" : "feedback";
+       return physics::coupling_name(r.m.physics.coupling, r.m.robots, r.m.consensus.agents());
      }},
     {{"physics.robot_time", T::number, "s", "robot time simulated", with_robots},
      [](const Run& r) -> json { return phys(r).robot_time; }},

@@ -513,6 +513,11 @@ add_test(NAME "cli: a sweep's row for a seed is the run of that seed alone"
 add_test(NAME "cli: vipro does not link libOSMesa: it loads it when a frame is drawn"
   COMMAND sh -c "n=\$(readelf -d '$<TARGET_FILE:vipro>') && echo \"\$n\" | grep -q 'NEEDED.*libc\\.so' && ! echo \"\$n\" | grep -qi 'osmesa\\|libLLVM'")
 
+# robots that all drive to [[robot]] goals follow no consensus: the summary does not call them coupled
+vipro_cli("robots that all have goals are not called coupled" ARGS run ${PROJECT_SOURCE_DIR}/scenes/navigation/circle-16.toml
+  --no-render --set steps=2 --out ${cli_work}/all-goals EXIT 1 CLEAN ${cli_work}/all-goals
+  STDOUT "robots      driving to their goals, not coupled, 0.1 s of robot time")
+
 # metrics.json names the --set a run was given, as given and in order; --no-render, which changes
 # no number, is not one of them
 add_test(NAME "cli: metrics.json records the --set overrides as given, not --no-render"

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -98,4 +99,18 @@ TEST_CASE("the [expect] keys of the robots' arrival, clearance and contacts", "[
   CHECK(!metrics::judge(tight.expect, sim::run(tight)).pass);
   const scene::Model short_run = load(swap_scene + "[expect]\nall_arrived = true\n", {"steps=20"});
   CHECK(!metrics::judge(short_run.expect, sim::run(short_run)).pass);
+}
+
+// physics.coupling says how the robots followed the consensus: with goals for every robot, none did
+TEST_CASE("physics.coupling is none when every robot has goals, the coupling of the others otherwise", "[sim][robot]") {
+  const std::string two = "steps = 3\n[network]\nagents = 2\ntopology = \"path\"\ndimensions = 2\ndelay = 1\n[render]\nenabled = false\n"
+                          "[[robot]]\nstart = [-1.0, -2.0]\ngoal = [1.0, -2.0]\n";
+  auto coupling = [](const scene::Model& m) {
+    return nlohmann::json::parse(io::metrics_json(m, sim::run(m), {})).at("physics").at("coupling");
+  };
+  CHECK(coupling(load(two)) == "reference");  // robot 1 tracks its state
+  CHECK(coupling(load(two, {"physics.coupling=\"feedback\""})) == "feedback");
+  const std::string both = two + "[[robot]]\nstart = [1.0, 2.0]\ngoal = [-1.0, 2.0]\n";
+  CHECK(coupling(load(both)) == "none");
+  CHECK(coupling(load(both, {"physics.coupling=\"feedback\""})) == "none");
 }

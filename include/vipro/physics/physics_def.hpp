@@ -145,7 +145,20 @@ struct RobotsDef {
     return static_cast<std::size_t>(i) < plans.size() ? &plans[static_cast<std::size_t>(i)] : nullptr;
   }
   bool has_goals(std::int32_t i) const { return plan(i) && !plan(i)->goals.empty(); }
+  // every one of `robots` drives to [[robot]] goals: none tracks the consensus, whatever the coupling
+  bool all_have_goals(std::int32_t robots) const {
+    for (std::int32_t i = 0; i < robots; ++i)
+      if (!has_goals(i)) return false;
+    return robots > 0;
+  }
   double at_target() const { return 2.0 * position_tolerance; }
 };
+
+// how the robots and the consensus were coupled in a run, for metrics.json and the captions:
+// `reference` or `feedback` for the robots without goals, `none` when every robot has goals
+inline const char* coupling_name(Coupling c, const RobotsDef& robots, std::int32_t agents) {
+  if (robots.all_have_goals(agents)) return "none";
+  return c == Coupling::reference ? "reference" : "feedback";
+}
 
 }  // namespace vipro::physics
