@@ -98,6 +98,33 @@ void check_starts(std::span<const Vec2> starts, const RobotsDef& robots, std::ve
                               pairs, a, b, std::hypot(starts[a].x - starts[b].x, starts[a].y - starts[b].y)));
 }
 
+// what a message calls obstacle q: the map's boxes come after the [[obstacle]] tables, and the user
+// knows them as the map's walls (its occupied cells), not by a number the scene never gives
+std::string obstacle_name(const PhysicsDef& physics, std::size_t q) {
+  const std::size_t first_map_box = physics.obstacles.size() - (physics.map ? static_cast<std::size_t>(physics.map->boxes) : 0);
+  if (q < first_map_box) return format("obstacle %zu", q);
+  const Bounds b = bounds_of(physics.obstacles[q]);
+  return format("a wall of the map (its occupied cells at x %.4g .. %.4g, y %.4g .. %.4g m)", b.min_x, b.max_x, b.min_y,
+                b.max_y);
+}
+
+// a point off the map's image: the map draws the room the robots move in, and beyond its edges it
+// says nothing (no walls, no free cells)
+bool outside_map(const PhysicsDef& physics, Vec2 p) {
+  if (!physics.map) return false;
+  const MapInfo& m = *physics.map;
+  const double max_x = m.origin_x + m.width * m.resolution, max_y = m.origin_y + m.height * m.resolution;
+  return !(p.x >= m.origin_x && p.x <= max_x && p.y >= m.origin_y && p.y <= max_y);
+}
+
+std::string outside_map_message(const PhysicsDef& physics, const std::string& what, Vec2 p) {
+  const MapInfo& m = *physics.map;
+  return format("%s (%.4g, %.4g) m is outside the map %s (x %.4g .. %.4g, y %.4g .. %.4g m): the robots move in the "
+                "room it draws; put it on one of its free cells",
+                what.c_str(), p.x, p.y, m.image.c_str(), m.origin_x, m.origin_x + m.width * m.resolution, m.origin_y,
+                m.origin_y + m.height * m.resolution);
+}
+
 bool outside(const Arena& arena, Vec2 p, double reach) {
   return p.x - reach < arena.min_x || p.x + reach > arena.max_x || p.y - reach < arena.min_y || p.y + reach > arena.max_y;
 }
@@ -155,15 +182,18 @@ void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena
     // the arena's walls are Box2D edges, with a skin: a body within it touches them
     const double wall = wall_touch_distance(robots, false);
     double gap = 0.0, touch = 0.0;
-    if (outside(arena, p, wall)) {
+    if (outside_map(physics, p)) {
+      fail(i, key, goal, outside_map_message(physics, format("robot %d's %s", i, what.c_str()), p));
+    } else if (outside(arena, p, wall)) {
       fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is outside, across or against the walls of the arena (x %.4g .. "
                                 "%.4g, y %.4g .. %.4g; a robot reaches %.4g m from its centre, and touches a wall from "
                                 "%.4g m with Box2D's skins)",
                                 i, what.c_str(), p.x, p.y, arena.min_x, arena.max_x, arena.min_y, arena.max_y, reach, wall));
     } else if (const std::int32_t q = obstacle_touched(physics, robots, p, gap, touch); q >= 0) {
-      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is %.4g m from obstacle %d, less than its reach %.4g m plus "
-                                "Box2D's skins (%.4g m): inside or against the obstacle",
-                                i, what.c_str(), p.x, p.y, gap, q, reach, touch));
+      fail(i, key, goal, format("robot %d's %s (%.4g, %.4g) m is %.4g m from %s, less than its reach %.4g m plus "
+                                "Box2D's skins (%.4g m): inside or against it",
+                                i, what.c_str(), p.x, p.y, gap, obstacle_name(physics, static_cast<std::size_t>(q)).c_str(),
+                                reach, touch));
     }
     return r.robot >= 0;
   };
@@ -232,6 +262,16 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
     }
   }
 
+  // a start off the map: outside the room it draws (a [[robot]] start is checked above, at its key)
+  for (std::int32_t i = 0; i < agents; ++i)
+    if (const Vec2 s = starts[static_cast<std::size_t>(i)]; outside_map(physics, s)) {
+      r.error_key = "map";
+      r.error = "physics.map: " + outside_map_message(physics, format("robot %d's start", i), s) +
+                " (its start comes from its initial state: move the map's origin, or robots.origin_x/origin_y, "
+                "robots.scale or the initial states)";
+      return r;
+    }
+
   // obstacles: inside a fixed arena, and no robot starting on one
   for (std::size_t q = 0; q < physics.obstacles.size(); ++q) {
     const Obstacle& o = physics.obstacles[q];
@@ -239,8 +279,8 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
     if ((physics.arena_width > 0.0 && (b.min_x < arena.min_x || b.max_x > arena.max_x)) ||
         (physics.arena_height > 0.0 && (b.min_y < arena.min_y || b.max_y > arena.max_y))) {
       r.obstacle = static_cast<std::int32_t>(q);
-      r.error = format("obstacle %zu reaches x %.4g .. %.4g, y %.4g .. %.4g m, outside the arena (x %.4g .. %.4g, "
-                       "y %.4g .. %.4g)", q, b.min_x, b.max_x, b.min_y, b.max_y, arena.min_x, arena.max_x, arena.min_y,
+      r.error = format("%s reaches x %.4g .. %.4g, y %.4g .. %.4g m, outside the arena (x %.4g .. %.4g, "
+                       "y %.4g .. %.4g)", obstacle_name(physics, q).c_str(), b.min_x, b.max_x, b.min_y, b.max_y, arena.min_x, arena.max_x, arena.min_y,
                        arena.max_y);
       return r;
     }
@@ -249,9 +289,9 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
       const double gap = distance_to(o, s);
       if (gap < reach) {
         r.obstacle = static_cast<std::int32_t>(q);
-        r.error = format("robot %d starts at (%.4g, %.4g) m, %.4g m from obstacle %zu, less than its reach %.4g m: "
+        r.error = format("robot %d starts at (%.4g, %.4g) m, %.4g m from %s, less than its reach %.4g m: "
                          "a robot cannot start inside an obstacle; move the obstacle or the robot's initial state",
-                         i, s.x, s.y, gap, q, reach);
+                         i, s.x, s.y, gap, obstacle_name(physics, q).c_str(), reach);
         return r;
       }
     }

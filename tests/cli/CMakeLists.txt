@@ -95,6 +95,10 @@ vipro_bad_scene(map-fine "map-fine.toml:9:14: physics.map: a box of the map's oc
 vipro_bad_scene(map-too-many-boxes "map-too-many-boxes.toml:8:9: physics.map.image: .*more than the 20000 obstacle parts a scene may have")
 vipro_bad_scene(map-truncated "map-truncated.toml:8:9: physics.map.image: '.*map-truncated.pgm' is truncated: 50 bytes of pixels, where 10 x 10 pixels need 100")
 vipro_bad_scene(map-maxval0 "map-maxval0.toml:8:9: physics.map.image: '.*map-maxval0.pgm' has maxval 0 in its header; it must be 1 to 65535")
+# robots off the map are outside the room it draws; its walls are named as the map's, not "obstacle N"
+vipro_bad_scene(map-start-outside "map-start-outside.toml:10:9: robot 0's start \\(-3, 1\\) m is outside the map .*room.pgm \\(x 0 \\.\\. 3, y 0 \\.\\. 2 m\\)")
+vipro_bad_scene(map-drawn-start-outside "map-drawn-start-outside.toml:8:1: physics.map: robot 0's start \\(10.74, 0.8126\\) m is outside the map")
+vipro_bad_scene(map-start-in-wall "map-start-in-wall.toml:10:9: robot 0's start \\(0.02, 0.02\\) m is 0 m from a wall of the map \\(its occupied cells at x 0 \\.\\. 3, y 0 \\.\\. 0.1 m\\)")
 vipro_bad_scene(map-negative "map-negative.toml:8:9: physics.map.image: '.*map-negative.pgm' has a negative width in its header")
 vipro_bad_scene(dotted-key "dotted-key.toml:2:1: a dotted key or table name of more than 32 parts")
 vipro_bad_scene(nesting "nesting.toml:2:37: arrays or inline tables nested more than 32 deep")

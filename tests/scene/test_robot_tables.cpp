@@ -95,7 +95,7 @@ TEST_CASE("[[robot]] starts within Box2D's skin of a wall or an obstacle are ref
   // the box obstacle's left side is x = 1.8: 0.13 m from it
   CHECK(error_of(with_tables("[[robot]]\nstart = [1.67, 1.5]\n")) ==
         "12:9: robot 0's start (1.67, 1.5) m is 0.13 m from obstacle 0, less than its reach 0.125 m plus Box2D's skins "
-        "(0.145 m): inside or against the obstacle");
+        "(0.145 m): inside or against it");
   CHECK(error_of(with_tables("[[robot]]\nstart = [1.65, 1.5]\n")) == "no error");
   const std::string pillar = "[network]\nagents = 3\ndimensions = 2\n[[obstacle]]\nshape = \"circle\"\ncenter = [3.0, 0.0]\n"
                              "radius = 0.5\n[[robot]]\nstart = ";
