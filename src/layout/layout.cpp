@@ -290,7 +290,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
       if (gap < reach) {
         r.obstacle = static_cast<std::int32_t>(q);
         r.error = format("robot %d starts at (%.4g, %.4g) m, %.4g m from %s, less than its reach %.4g m: "
-                         "a robot cannot start inside an obstacle; move the obstacle or the robot's initial state",
+                         "a robot cannot start inside an obstacle or a wall of the map; move it or the robot's initial state",
                          i, s.x, s.y, gap, obstacle_name(physics, q).c_str(), reach);
         return r;
       }

@@ -239,7 +239,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
     if (!layout.error.empty() && layout.obstacle >= 0) {
       if (static_cast<std::size_t>(layout.obstacle) < obstacle_where.size())
         detail::fail_at(obstacle_where[static_cast<std::size_t>(layout.obstacle)], origin, layout.error);
-      phys.fail("map", "physics.map: a box of the map's occupied cells: " + layout.error);
+      phys.fail("map", "physics.map: " + layout.error);  // the error names the map's wall and where it is
     }
     if (layout.error_key == "start") {  // at the key the far start comes from, with its position
       double farthest = 0.0;

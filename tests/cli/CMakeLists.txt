@@ -99,6 +99,7 @@ vipro_bad_scene(map-maxval0 "map-maxval0.toml:8:9: physics.map.image: '.*map-max
 vipro_bad_scene(map-start-outside "map-start-outside.toml:10:9: robot 0's start \\(-3, 1\\) m is outside the map .*room.pgm \\(x 0 \\.\\. 3, y 0 \\.\\. 2 m\\)")
 vipro_bad_scene(map-drawn-start-outside "map-drawn-start-outside.toml:8:1: physics.map: robot 0's start \\(10.74, 0.8126\\) m is outside the map")
 vipro_bad_scene(map-start-in-wall "map-start-in-wall.toml:10:9: robot 0's start \\(0.02, 0.02\\) m is 0 m from a wall of the map \\(its occupied cells at x 0 \\.\\. 3, y 0 \\.\\. 0.1 m\\)")
+vipro_bad_scene(map-drawn-start-in-wall "map-drawn-start-in-wall.toml:13:1: physics.map: robot 0 starts at \\(0.03681, 1.016\\) m, 0 m from a wall of the map \\(its occupied cells at x 0 \\.\\. 0.1, y 0.1 \\.\\. 1.9 m\\)")
 vipro_bad_scene(map-negative "map-negative.toml:8:9: physics.map.image: '.*map-negative.pgm' has a negative width in its header")
 vipro_bad_scene(dotted-key "dotted-key.toml:2:1: a dotted key or table name of more than 32 parts")
 vipro_bad_scene(nesting "nesting.toml:2:37: arrays or inline tables nested more than 32 deep")
