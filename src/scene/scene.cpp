@@ -68,6 +68,14 @@ std::string valid_name(Section& top, std::string name) {
 // the refusal of a run that would write more than output_limit_gib, at its `steps` key (the run
 // itself may be fine: 10^9 steps without files are only time); none within the limit. Section::fail
 // throws the error with its position: caught here, to be thrown by whoever writes the files.
+// the links a message of each step may go on: the graph's; a disk's are not known before the run,
+// so every ordered pair, as many as its links may reach (network.max_links, from memory_limit_gib)
+double messaged_links(const core::ConsensusDef& def) {
+  if (def.graph.topology() != core::Topology::disk) return static_cast<double>(def.graph.edge_count());
+  const double agents = static_cast<double>(def.graph.agents());
+  return std::min(agents * (agents - 1.0), static_cast<double>(def.network.max_links));
+}
+
 std::optional<InputError> output_refusal(Section& top, std::int64_t steps, const NetworkParse& network,
                                          const core::ConsensusDef& def, const io::OutputDef& output,
                                          const physics::PhysicsDef& physics, const render::RenderDef& render,
@@ -82,7 +90,7 @@ std::optional<InputError> output_refusal(Section& top, std::int64_t steps, const
        .network = output.network && (def.network.radio.on || def.network.link_timeout >= 0),
        .messages = output.messages && def.network.active(),
        .placed = def.network.radio.on,
-       .links = static_cast<double>(def.graph.edge_count()),
+       .links = messaged_links(def),
        .frames = render.enabled && render.frames,
        .frame_every = render.every,
        .width = render.width,

@@ -523,6 +523,12 @@ vipro_cli("robots that all have goals are not called coupled" ARGS run ${PROJECT
   --no-render --set steps=2 --out ${cli_work}/all-goals EXIT 1 CLEAN ${cli_work}/all-goals
   STDOUT "robots      driving to their goals, not coupled, 0.1 s of robot time")
 
+# a disk radio's messages.csv counts against output_limit_gib (it did not: the run wrote 0.056 GiB
+# past a 0.03 GiB limit)
+vipro_cli("output_limit_gib refuses a disk radio's messages.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/disk.toml
+  --no-render --set output.messages=true --set output_limit_gib=0.03 --out ${cli_work}/disk-messages
+  EXIT 2 STDERR "disk.toml:[0-9]+:[0-9]+: this run would write about 0.0639 GiB \\(most of it messages.csv\\)" ABSENT ${cli_work}/disk-messages)
+
 # metrics.json names the --set a run was given, as given and in order; --no-render, which changes
 # no number, is not one of them
 add_test(NAME "cli: metrics.json records the --set overrides as given, not --no-render"

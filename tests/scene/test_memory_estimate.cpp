@@ -115,3 +115,18 @@ TEST_CASE("output_limit_gib counts the graph file a run writes") {
   CHECK_THROWS_WITH(scene::load_default(sets), Catch::Contains("most of it graph.graphml"));
   CHECK_NOTHROW(scene::load_default(sets, scene::Purpose::no_files));  // check and sweep write none of it
 }
+
+TEST_CASE("output_limit_gib counts a disk radio's messages.csv: every pair, every step, at most") {
+  // 12 agents: 132 ordered pairs x 3000 steps x about 150 B a placed row = 0.055 GiB; the rest
+  // (states.csv, robots.csv, network.csv) about 0.0085 GiB. scenes/radio/disk.toml with messages
+  // wrote 0.056 GiB, 0.047 of it messages.csv (its robots gather: most pairs are in range)
+  auto load = [](bool messages, const char* limit) {
+    return scene::load_default({"render.enabled=false", "steps=3000", "network.agents=12", "network.topology=\"disk\"",
+                                "network.dimensions=2", "network.radio.range=2.0",
+                                std::string("output.messages=") + (messages ? "true" : "false"),
+                                std::string("output_limit_gib=") + limit});
+  };
+  CHECK_NOTHROW(load(false, "0.03"));
+  CHECK_THROWS_WITH(load(true, "0.03"), Catch::Contains("most of it messages.csv"));
+  CHECK_NOTHROW(load(true, "0.07"));
+}
