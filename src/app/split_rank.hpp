@@ -31,8 +31,9 @@ class SplitRank {
   // what a run takes from the whole model (agents, links and their senders, weights and delays,
   // δ(0), the first states): rank 0's second load must give the first's
   static std::vector<double> fingerprint(const scene::Model& m);
-  // what this rank loaded, for distributed::agree_loaded: the scene's text, the --set, and the
-  // numbers of the model it drew from them (a graph or states file the text names)
+  // what this rank loaded, for distributed::agree_loaded: the values its scene's keys held (the
+  // file's and the --set's, by value: Model::values_fingerprint), and the numbers of the model it
+  // drew from them (a graph or states file the text names)
   std::uint64_t loaded_fingerprint() const { return loaded_; }
   // every rank once run() returned, rank 0 before its commit (or on its way out): the ranks' codes
   // agreed (distributed::agree_outputs; `code` is asked once rank 0 is ready); once only, later

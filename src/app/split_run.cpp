@@ -75,10 +75,11 @@ SplitRank::SplitRank(const RunOptions& o, const sweep::Ranks& ranks) : ranks_(ra
   };
   model_.emplace(load_());
   fingerprint_ = fingerprint(*model_);
-  Fnv f;
-  f.add(text);
-  for (const std::string& set : sets) f.add(set);
+  // the scene by value (its text's layout and how a --set writes a number do not count), and what
+  // it drew from the files it reads
   const scene::Model& m = *model_;
+  Fnv f;
+  f.add(m.values_fingerprint);
   for (double v : fingerprint_) f.add(std::bit_cast<std::uint64_t>(v));
   for (std::int64_t v : {std::int64_t{m.steps}, std::int64_t{m.seed}, std::int64_t{m.consensus.delay()},
                          std::int64_t{m.output.every}, std::int64_t{m.output.states}})
@@ -222,8 +223,8 @@ int split_run(const RunOptions& o, const sweep::Ranks& ranks) {
   }
   if (!agreed.same) {  // another file, another --set: the blocks would not be one run's
     std::fprintf(stderr,
-                 "vipro: the MPI ranks loaded different scenes (their scene files, --set or the files a scene reads "
-                 "differ); every rank must run the same one; nothing was written\n");
+                 "vipro: the MPI ranks loaded different scenes (the values their scene files and --set give, or "
+                 "the files a scene reads, differ); every rank must run the same one; nothing was written\n");
     distributed::finish_together();
     return bad_input;
   }

@@ -1,9 +1,12 @@
 #include "reader.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <sstream>
+#include <vector>
 
 #include "text_limits.hpp"
 #include "vipro/scene/error.hpp"
@@ -158,9 +161,82 @@ void Overrides::check_all_used(const std::set<std::string>& known) const {
       fail_at(*node, Origin{"--set"}, "unknown key '" + key + "'" + did_you_mean(key, known));
 }
 
+namespace {
+
+// FNV-1a over bytes, with a tag before each value so that types and nesting cannot alias
+struct NodeHash {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void byte(unsigned char c) { h = (h ^ c) * 0x100000001b3ull; }
+  void word(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) byte(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  void text(std::string_view t) {
+    word(t.size());
+    for (unsigned char c : t) byte(c);
+  }
+  void number(double v) {
+    byte('n');
+    word(std::bit_cast<std::uint64_t>(v == 0.0 ? 0.0 : v));  // -0.0 is 0.0 to every reader
+  }
+  void node(const toml::node& n) {
+    if (const auto* i = n.as_integer()) {
+      const std::int64_t v = i->get();
+      constexpr std::int64_t exact = std::int64_t{1} << 53;  // a double holds it exactly
+      if (v > -exact && v < exact) return number(static_cast<double>(v));
+      byte('i');
+      return word(static_cast<std::uint64_t>(v));
+    }
+    if (const auto* f = n.as_floating_point()) return number(f->get());
+    if (const auto* b = n.as_boolean()) return byte(b->get() ? 'T' : 'F');
+    if (const auto* s = n.as_string()) {
+      byte('s');
+      return text(s->get());
+    }
+    if (const auto* a = n.as_array()) {
+      byte('[');
+      word(a->size());
+      for (const toml::node& e : *a) node(e);
+      return;
+    }
+    if (const auto* t = n.as_table()) {
+      std::vector<std::pair<std::string_view, const toml::node*>> entries;
+      for (const auto& [k, v] : *t) entries.emplace_back(k.str(), &v);
+      std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      byte('{');
+      word(entries.size());
+      for (const auto& [k, v] : entries) {
+        text(k);
+        node(*v);
+      }
+      return;
+    }
+    std::ostringstream other;  // dates and times: as toml++ writes them
+    n.visit([&](const auto& v) { other << v; });
+    byte('d');
+    text(other.str());
+  }
+};
+
+}  // namespace
+
+std::uint64_t value_hash(const toml::node& node) {
+  NodeHash h;
+  h.node(node);
+  return h.h;
+}
+
+std::uint64_t values_hash(const ReadValues& values) {
+  NodeHash h;
+  for (const auto& [key, value] : values) {
+    h.text(key);
+    h.word(value);
+  }
+  return h.h;
+}
+
 Section::Section(const toml::table* table, std::string name, Overrides& overrides,
-                 const Origin& origin, std::set<std::string>& known)
-    : table_(table), name_(std::move(name)), overrides_(overrides), origin_(origin), known_(known) {}
+                 const Origin& origin, std::set<std::string>& known, ReadValues* values)
+    : table_(table), name_(std::move(name)), overrides_(overrides), origin_(origin), known_(known), values_(values) {}
 
 std::string Section::key_name(std::string_view key) const {
   return name_.empty() ? std::string(key) : name_ + "." + std::string(key);
@@ -170,15 +246,18 @@ Section Section::subsection(std::string_view key) {
   const toml::node* n = find(key);
   if (n && !n->is_table())
     fail(*n, "'" + key_name(key) + "' must be a table ([" + key_name(key) + "]), found " + describe(*n));
-  return Section(n ? n->as_table() : nullptr, key_name(key), overrides_, origin_, known_);
+  return Section(n ? n->as_table() : nullptr, key_name(key), overrides_, origin_, known_, values_);
 }
 
 const toml::node* Section::find(std::string_view key) {
   const std::string full = key_name(key);
   known_.insert(full);
   local_.insert(std::string(key));
-  if (const toml::node* o = overrides_.take(full)) return o;
-  return table_ ? table_->get(key) : nullptr;
+  const toml::node* o = overrides_.take(full);
+  const toml::node* n = o ? o : table_ ? table_->get(key) : nullptr;
+  // a sub-table's keys are read one by one (subsection): only the values themselves are kept
+  if (n && values_ && !n->is_table() && !values_->contains(full)) (*values_)[full] = value_hash(*n);
+  return n;
 }
 
 void Section::fail(std::string_view key, const std::string& message) {

@@ -42,11 +42,21 @@ struct Origin {
 std::string describe(const toml::node& node);  // "an integer (3)", "a string ('rng')"
 std::string did_you_mean(std::string_view word, const std::set<std::string>& candidates);
 
+// what a scene's keys hold, by value: per key read, a hash of the node it read (an override's or
+// the file's) with integers and floats alike by their double's bits where that is exact, strings,
+// booleans, arrays and tables element by element (keys sorted). Two texts that differ only in
+// layout, comments, key order or how a number is written (8, +8, 0x8; 0.5, 5e-1) read the same.
+using ReadValues = std::map<std::string, std::uint64_t>;
+std::uint64_t value_hash(const toml::node& node);
+// one hash of every key and its value's hash, in key order
+std::uint64_t values_hash(const ReadValues& values);
+
 class Section {
  public:
-  // table may be null (section absent); name is "" for the top level
+  // table may be null (section absent); name is "" for the top level; values, when given, gets
+  // every key found (find) and its value's hash
   Section(const toml::table* table, std::string name, Overrides& overrides, const Origin& origin,
-          std::set<std::string>& known);
+          std::set<std::string>& known, ReadValues* values = nullptr);
 
   const std::string& name() const { return name_; }
   const std::string& origin_file() const { return origin_.file; }  // the scene file (or "<default>")
@@ -82,6 +92,7 @@ class Section {
   Overrides& overrides_;
   const Origin& origin_;
   std::set<std::string>& known_;
+  ReadValues* values_;
   std::set<std::string> local_;  // keys asked for in this section
 };
 

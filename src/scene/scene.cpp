@@ -153,7 +153,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
-  Section top(&root, "", overrides, origin, known);
+  detail::ReadValues values;  // what each key read held: the model's fingerprint of its scene
+  Section top(&root, "", overrides, origin, known, &values);
   std::string name = valid_name(top, top.text("name", std::move(default_name)));
   const auto seed = static_cast<std::uint32_t>(top.integer("seed", 302, 0, 4294967295LL));
   const std::int64_t steps = top.integer("steps", 2000, 1, max_steps);
@@ -162,7 +163,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
 
   std::map<std::string_view, const toml::table*> tables;
   for (std::string_view s : detail::section_names) tables[s] = section_table(top, s);
-  auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known); };
+  auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known, &values); };
   Section net = section("network"), init = section("initial"), gain = section("gain"), proto = section("protocol"),
           conv = section("convergence"),
           exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
@@ -284,7 +285,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .links_use_seed = links_use_seed,
                  .warnings = std::move(warnings),
                  .outputs_refused = std::move(outputs_refused),
-                 .keys_read = {known.begin(), known.end()}};
+                 .keys_read = {known.begin(), known.end()},
+                 .values_fingerprint = detail::values_hash(values)};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position
   }

@@ -15,3 +15,11 @@ foreach(other "network.delay=3" "seed=8")
   refused_once("rank 1 with --set ${other}" "${rc}" "${err}" "the MPI ranks loaded different scenes.*nothing was written"
     "the MPI ranks loaded different scenes" "${WORK}/${dir}")
 endforeach()
+# the same scene written two ways (a --set on one rank, the same value in hex on the other) is one
+# scene: the ranks compare values, not text, and run it
+execute_process(COMMAND ${mpi} -np 1 "${VIPRO}" run ${scene} --set seed=8 --out "${WORK}/same"
+    : -np 1 "${VIPRO}" run ${scene} --set seed=0x8 --out "${WORK}/same"
+  RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${WORK}/same/states.csv")
+  message(FATAL_ERROR "seed=8 beside seed=0x8: exit ${rc}, expected 0 and a run\n${err}")
+endif()

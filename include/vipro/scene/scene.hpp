@@ -65,6 +65,10 @@ struct Model {
   // every key the loader asked for while reading this scene ("network.delay", "obstacle.center"),
   // sorted: what the documentation of the keys is checked against (tests/scene/test_keys.cpp)
   std::vector<std::string> keys_read;
+  // a hash of every key read and the value it held (an override's or the file's), by value: the
+  // same for texts that differ only in layout, comments, key order or how a number is written
+  // (seed = 8, --set seed=0x8); what a split run's ranks compare (a scene's files: see the graph)
+  std::uint64_t values_fingerprint = 0;
 };
 
 // What a scene is loaded for. A run writes states.csv and the rest, and output_limit_gib bounds
