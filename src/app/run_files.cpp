@@ -190,6 +190,13 @@ RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
   const std::string source = !scene_file.empty()                      ? scene_file
                              : named != metrics.end() && named->is_string() ? named->get<std::string>()
                                                                             : std::string();
+  // the run's --set (metrics.json's overrides), so that the scene is the one that ran: its arena,
+  // obstacles and [render] as the run had them; a scene the user names is taken as it is
+  std::vector<std::string> sets;
+  if (const json::const_iterator given = metrics.find("overrides"); scene_file.empty() && given != metrics.end() &&
+                                                                       given->is_array())
+    for (const json& set : *given)
+      if (set.is_string()) sets.push_back(set.get<std::string>());
   if (!source.empty() && source != "<default>") {
     std::error_code ec;
     try {
@@ -197,14 +204,19 @@ RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
       // quoted: the user did not name it, and it may be anything
       if (scene_file.empty() && !fs::is_regular_file(fs::status(source, ec)))
         throw InputError(source, 0, 0, "not a regular file");
-      model = scene::load_file(source);
+      model = scene::load_file(source, sets);
     } catch (const InputError&) {
       if (!scene_file.empty()) throw;  // the user named it: its error is theirs to see
       out.note += "note: the scene " + source + " (named in metrics.json) did not load: the figures leave out its "
                   "obstacles (pass --scene FILE)\n";
     }
   } else if (source == "<default>") {
-    model = scene::load_default({});
+    try {
+      model = scene::load_default(sets);
+    } catch (const InputError&) {  // overrides a vipro of another version wrote: the default as it is
+      model = scene::load_default({});
+      out.note += "note: the run's overrides (named in metrics.json) did not load: the figures use the default scene\n";
+    }
   }
   read_states(dir / "states.csv", s);
   read_network(dir / "network.csv", s);

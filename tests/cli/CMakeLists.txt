@@ -235,6 +235,10 @@ add_test(NAME "cli: vipro plot RUN_DIR redraws a run's figures byte for byte"
 add_test(NAME "cli: vipro plot RUN_DIR redraws a radio run's connectivity byte for byte"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/radio/split.toml
     "-DFILES=connectivity.png|connectivity.svg|states.png|xy.png" -DWORK=${cli_work}/replot-radio -P ${CMAKE_CURRENT_SOURCE_DIR}/replot.cmake)
+# a run's --set are metrics.json's overrides, and vipro plot redraws with them: the paths over the
+# 12 m arena of --set physics.arena_width=12, not the default scene's fitted one
+add_test(NAME "cli: vipro plot RUN_DIR redraws with the run's --set overrides"
+  COMMAND sh -c "d='${cli_work}/replot-set'; rm -rf \"$d\"; '$<TARGET_FILE:vipro>' run --quiet --set steps=60 --set physics.arena_width=12 --set render.frames=false --set render.video=false '--set=render.figure_formats=[\"svg\"]' --out \"$d/run\" && '$<TARGET_FILE:vipro>' plot \"$d/run\" --format svg --out \"$d/plot\" --quiet && cmp \"$d/run/paths.svg\" \"$d/plot/paths.svg\"")
 add_test(NAME "cli: reference coupling leaves states.csv as the run without physics"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--no-render|--set|network.delay=20"
     "-DARGS_B=run|--no-render|--set|network.delay=20|--set|physics.enabled=false"
