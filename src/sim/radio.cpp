@@ -156,16 +156,30 @@ void Radio::rebuild_candidates() {
   }
   candidate_first_.assign(static_cast<std::size_t>(n) + 1, 0);
   chosen_count_.assign(static_cast<std::size_t>(n), 0);
-  // every agent of the 3 x 3 cells is written, and counted only when within radius + skin (no
-  // branch to mispredict); candidate_ keeps its size between rebuilds, the first `used` of it filled
-  std::size_t used = 0;
-  for (std::int64_t c0 = 0; c0 < cols * rows; ++c0) {
+  // the agents of cell c0's 3 x 3 cells
+  const auto around_cell = [&](std::int64_t c0) {
     const std::int64_t cx = c0 % cols, cy = c0 / cols;
     const std::int64_t y0 = std::max<std::int64_t>(0, cy - 1), y1 = std::min(rows - 1, cy + 1);
     const std::int64_t x0 = std::max<std::int64_t>(0, cx - 1), x1 = std::min(cols - 1, cx + 1);
     std::size_t around = 0;
     for (std::int64_t y = y0; y <= y1; ++y)
       around += cell_first_[static_cast<std::size_t>(y * cols + x1) + 1] - cell_first_[static_cast<std::size_t>(y * cols + x0)];
+    return around;
+  };
+  // every agent of the 3 x 3 cells is written, and counted only when within radius + skin (no
+  // branch to mispredict), so candidate_ needs room for all of them: sized once to that bound (it
+  // was doubled as it filled, each time zeroing and copying tens of MB; only the pages the pass
+  // writes are ever touched)
+  std::size_t bound = 0;
+  for (std::int64_t c0 = 0; c0 < cols * rows; ++c0)
+    bound += (cell_first_[static_cast<std::size_t>(c0) + 1] - cell_first_[static_cast<std::size_t>(c0)]) * around_cell(c0);
+  candidate_.assign_unwritten(bound);
+  std::uint64_t* out = candidate_.data();
+  std::size_t used = 0;
+  for (std::int64_t c0 = 0; c0 < cols * rows; ++c0) {
+    const std::int64_t cx = c0 % cols, cy = c0 / cols;
+    const std::int64_t y0 = std::max<std::int64_t>(0, cy - 1), y1 = std::min(rows - 1, cy + 1);
+    const std::int64_t x0 = std::max<std::int64_t>(0, cx - 1), x1 = std::min(cols - 1, cx + 1);
     for (std::uint32_t k0 = cell_first_[static_cast<std::size_t>(c0)]; k0 < cell_first_[static_cast<std::size_t>(c0) + 1]; ++k0) {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = cell_placed_[k0];
@@ -174,8 +188,6 @@ void Radio::rebuild_candidates() {
         candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
         continue;
       }
-      if (candidate_.size() < used + around) candidate_.resize(std::max(2 * candidate_.size(), used + around));
-      std::uint64_t* out = candidate_.data();
       for (std::int64_t y = y0; y <= y1; ++y)  // a row of cells is one run of slots
         for (std::uint32_t k = cell_first_[static_cast<std::size_t>(y * cols + x0)];
              k < cell_first_[static_cast<std::size_t>(y * cols + x1) + 1]; ++k) {
@@ -183,7 +195,7 @@ void Radio::rebuild_candidates() {
           out[used] = static_cast<std::uint64_t>(cell_agents_[k]) << 32 | k;
           used += (cell_agents_[k] != i) & (dx * dx + dy * dy <= r2);
         }
-      std::sort(candidate_.begin() + static_cast<std::ptrdiff_t>(start), candidate_.begin() + static_cast<std::ptrdiff_t>(used));  // by sender
+      std::sort(out + start, out + used);  // by sender
       candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
       chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(used - start);
     }
@@ -192,7 +204,7 @@ void Radio::rebuild_candidates() {
   chosen_first_.resize(static_cast<std::size_t>(n) + 1);
   chosen_first_[0] = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) chosen_first_[i + 1] = chosen_first_[i] + 1 + chosen_count_[i];
-  chosen_.resize(static_cast<std::size_t>(chosen_first_.back()));
+  chosen_.assign_unwritten(static_cast<std::size_t>(chosen_first_.back()));
   chosen_at_.resize(static_cast<std::size_t>(n));
   for (std::size_t k0 = 0; k0 < chosen_at_.size(); ++k0) chosen_at_[k0] = chosen_first_[static_cast<std::size_t>(cell_agents_[k0])];
   anchor_ = now_;
@@ -220,40 +232,58 @@ bool Radio::candidates_hold() const {
 // every pair in reach.
 void Radio::reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) {
   place(k, history);
-  pairs.clear();
   if (skin_ == 0.0) skin_ = 0.2 * def_.range;
   if (!candidates_hold()) rebuild_candidates();
   else
     for (std::size_t slot = 0; slot < cell_agents_.size(); ++slot) cell_placed_[slot] = now_[static_cast<std::size_t>(cell_agents_[slot])];
   const std::int32_t n = graph_.agents();
   const bool range_only = range_alone();
+  // locals, not members: a store through `out` would otherwise reload them at every candidate
+  const double inside = range_inside_, outside = range_outside_;
+  const double range2 = def_.range * def_.range, near = 1e-11 * range2;  // near: ten times the hair
   const std::uint64_t* candidate = candidate_.data();
+  const std::int64_t* first = candidate_first_.data();
   const physics::Vec2* placed = cell_placed_.data();
   std::int32_t* chosen = chosen_.data();
+  std::size_t total = 0;
   for (std::size_t k0 = 0; k0 < cell_agents_.size(); ++k0) {
     const std::int32_t i = cell_agents_[k0];
     const physics::Vec2 p = placed[k0];
     std::int32_t* out = chosen + chosen_at_[k0] + 1;
     std::int32_t m = 0;
-    for (auto c = candidate_first_[k0]; c < candidate_first_[k0 + 1]; ++c) {
+    const std::int64_t end = first[k0 + 1];
+    for (auto c = first[k0]; c < end; ++c) {
       const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
       const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
       const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
-      if (range_only) {  // written, and kept only when surely in range (no branch to mispredict)
+      if (range_only) {
+        // written, and kept only when surely in range; the one branch is on the rare squared
+        // distance within a hair of range² (a branch on in / out of range, taken for a third of
+        // the candidates at random, was most of this loop's time)
+        // (near: one comparison, a superset of [inside, outside]; gcc makes two branches of
+        // s >= inside && s <= outside, the first as unpredictable as before)
         out[m] = from;
-        m += s < range_inside_;
-        if (s < range_inside_ || s > range_outside_) continue;
+        m += s < inside;
+        if (__builtin_expect(std::fabs(s - range2) <= near, 0) && !(s < inside) && s <= outside &&
+            carries(from, i, std::sqrt(s), core::pair_link(i, from, n), k))
+          out[m++] = from;
+        continue;
       }
-      if (s > range_outside_) continue;
+      if (s > outside) continue;
       const double d = std::sqrt(s);  // what distance() gives: the same bits
       if (d > def_.range) continue;
       out[m++] = carries(from, i, d, core::pair_link(i, from, n), k) ? from : ~from;
     }
     out[-1] = m;
+    total += static_cast<std::size_t>(m);
   }
+  // in receiver order; pairs is not cleared first, so resize zeroes only what it gains (every
+  // element is written here)
+  pairs.resize(total);
+  core::Reach* w = pairs.data();
   for (std::int32_t i = receivers_.begin; i < (receivers_.end >= 0 ? receivers_.end : n); ++i) {
     const std::int32_t* in = chosen + chosen_first_[static_cast<std::size_t>(i)];
-    for (std::int32_t t = 1; t <= in[0]; ++t) pairs.push_back({i, in[t] >= 0 ? in[t] : ~in[t], in[t] >= 0});
+    for (std::int32_t t = 1; t <= in[0]; ++t) *w++ = {i, in[t] ^ (in[t] >> 31), in[t] >= 0};  // ~v for v < 0
   }
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vipro/core/link_network.hpp"
+#include "vipro/core/overwrite_buffer.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/scene/scene.hpp"
@@ -87,14 +88,15 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   // put back in receiver order.
   // slot k's candidates: candidate_[candidate_first_[k] .. candidate_first_[k + 1]), each as
   // sender << 32 | the sender's slot, senders ascending (cell_placed_[slot]: its position now)
+  // (candidate_ and chosen_ are written before they are read, so never zeroed: OverwriteBuffer)
   std::vector<std::int64_t> candidate_first_;
-  std::vector<std::uint64_t> candidate_;
+  core::OverwriteBuffer<std::uint64_t> candidate_;
   // per receiver i, in receiver order: its place in chosen_, the count of its pairs this step
   // followed by room for all its candidates, each the sender or ~sender where not carried;
   // chosen_at_: the same places by slot (the pass in cell order reads them in turn)
   std::vector<std::int64_t> chosen_first_, chosen_at_;
   std::vector<std::int32_t> chosen_count_;  // the rebuild's candidates per receiver
-  std::vector<std::int32_t> chosen_;
+  core::OverwriteBuffer<std::int32_t> chosen_;
   bool have_candidates_ = false;
   struct {
     std::int32_t begin = 0, end = -1;  // -1: every agent

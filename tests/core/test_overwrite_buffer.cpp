@@ -1,0 +1,52 @@
+// OverwriteBuffer (the disk radio's candidates and chosen pairs): one buffer reused over sizes that
+// grow and shrink must hold what a fresh std::vector filled the same way holds, keep what it held
+// when it grows, and move only when its capacity is exceeded.
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "vipro/core/overwrite_buffer.hpp"
+
+using vipro::core::OverwriteBuffer;
+
+namespace {
+
+// the values a pass of round r writes at size n
+std::vector<std::uint64_t> pattern(std::size_t n, std::uint64_t r) {
+  std::vector<std::uint64_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = (r << 40) ^ (i * 0x9E3779B97F4A7C15ull);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("an overwrite buffer reused over changing sizes holds what fresh vectors hold", "[overwrite_buffer]") {
+  OverwriteBuffer<std::uint64_t> buffer;
+  const std::vector<std::size_t> sizes{0, 3, 1000, 17, 1000, 1001, 250000, 5, 600000, 600000, 12};
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    const std::size_t n = sizes[r];
+    buffer.assign_unwritten(n);
+    REQUIRE(buffer.size() == n);
+    REQUIRE(buffer.capacity() >= n);
+    const std::vector<std::uint64_t> fresh = pattern(n, r);
+    for (std::size_t i = 0; i < n; ++i) buffer[i] = fresh[i];
+    REQUIRE(std::vector<std::uint64_t>(buffer.data(), buffer.data() + n) == fresh);
+  }
+}
+
+TEST_CASE("an overwrite buffer keeps its elements when it grows and its place while it has room", "[overwrite_buffer]") {
+  OverwriteBuffer<std::int32_t> buffer;
+  buffer.resize(100);
+  for (std::int32_t i = 0; i < 100; ++i) buffer[static_cast<std::size_t>(i)] = 7 * i - 3;
+  const std::size_t room = buffer.capacity();
+  REQUIRE(room >= 125);  // a quarter to spare
+  const std::int32_t* at = buffer.data();
+  buffer.resize(room);  // within capacity: same place, same elements
+  REQUIRE(buffer.data() == at);
+  buffer.resize(10 * room);  // beyond: moved, the first 'room' elements kept (100 of them written)
+  REQUIRE(buffer.size() == 10 * room);
+  for (std::int32_t i = 0; i < 100; ++i) REQUIRE(buffer[static_cast<std::size_t>(i)] == 7 * i - 3);
+  buffer.resize(4);  // shrinking keeps the first elements and the capacity
+  REQUIRE(buffer.capacity() >= 10 * room);
+  REQUIRE(buffer[3] == 18);
+}
