@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "vipro/core/counter_rng.hpp"
 #include "vipro/physics/arena.hpp"
@@ -237,7 +238,6 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   else
     for (std::size_t slot = 0; slot < cell_agents_.size(); ++slot) cell_placed_[slot] = now_[static_cast<std::size_t>(cell_agents_[slot])];
   const std::int32_t n = graph_.agents();
-  const bool range_only = range_alone();
   // locals, not members: a store through `out` would otherwise reload them at every candidate
   const double inside = range_inside_, outside = range_outside_;
   const double range2 = def_.range * def_.range, near = 1e-11 * range2;  // near: ten times the hair
@@ -246,37 +246,43 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   const physics::Vec2* placed = cell_placed_.data();
   std::int32_t* chosen = chosen_.data();
   std::size_t total = 0;
-  for (std::size_t k0 = 0; k0 < cell_agents_.size(); ++k0) {
-    const std::int32_t i = cell_agents_[k0];
-    const physics::Vec2 p = placed[k0];
-    std::int32_t* out = chosen + chosen_at_[k0] + 1;
-    std::int32_t m = 0;
-    const std::int64_t end = first[k0 + 1];
-    for (auto c = first[k0]; c < end; ++c) {
-      const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
-      const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
-      const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
-      if (range_only) {
-        // written, and kept only when surely in range; the one branch is on the rare squared
-        // distance within a hair of range² (a branch on in / out of range, taken for a third of
-        // the candidates at random, was most of this loop's time)
-        // (near: one comparison, a superset of [inside, outside]; gcc makes two branches of
-        // s >= inside && s <= outside, the first as unpredictable as before)
-        out[m] = from;
-        m += s < inside;
-        if (__builtin_expect(std::fabs(s - range2) <= near, 0) && !(s < inside) && s <= outside &&
-            carries(from, i, std::sqrt(s), core::pair_link(i, from, n), k))
-          out[m++] = from;
-        continue;
+  // one loop for each kind of radio (no test of the kind at every candidate)
+  const auto pass = [&](auto range_alone_tag) {
+    constexpr bool range_only = decltype(range_alone_tag)::value;
+    for (std::size_t k0 = 0; k0 < cell_agents_.size(); ++k0) {
+      const std::int32_t i = cell_agents_[k0];
+      const physics::Vec2 p = placed[k0];
+      std::int32_t* out = chosen + chosen_at_[k0] + 1;
+      std::int32_t m = 0;
+      const std::int64_t end = first[k0 + 1];
+      for (auto c = first[k0]; c < end; ++c) {
+        const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
+        const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
+        const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
+        if constexpr (range_only) {
+          // written, and kept only when surely in range; the one branch is on the rare squared
+          // distance within a hair of range² (a branch on in / out of range, taken for a third of
+          // the candidates at random, was most of this loop's time). `near` makes that one
+          // comparison, a superset of [inside, outside]: gcc makes two branches of
+          // s >= inside && s <= outside, the first as unpredictable as before.
+          out[m] = from;
+          m += s < inside;
+          if (__builtin_expect(std::fabs(s - range2) <= near, 0) && !(s < inside) && s <= outside &&
+              carries(from, i, std::sqrt(s), core::pair_link(i, from, n), k))
+            out[m++] = from;
+        } else {
+          if (s > outside) continue;
+          const double d = std::sqrt(s);  // what distance() gives: the same bits
+          if (d > def_.range) continue;
+          out[m++] = carries(from, i, d, core::pair_link(i, from, n), k) ? from : ~from;
+        }
       }
-      if (s > outside) continue;
-      const double d = std::sqrt(s);  // what distance() gives: the same bits
-      if (d > def_.range) continue;
-      out[m++] = carries(from, i, d, core::pair_link(i, from, n), k) ? from : ~from;
+      out[-1] = m;
+      total += static_cast<std::size_t>(m);
     }
-    out[-1] = m;
-    total += static_cast<std::size_t>(m);
-  }
+  };
+  if (range_alone()) pass(std::true_type{});
+  else pass(std::false_type{});
   // in receiver order; pairs is not cleared first, so resize zeroes only what it gains (every
   // element is written here)
   pairs.resize(total);

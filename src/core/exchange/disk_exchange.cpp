@@ -143,6 +143,10 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
   std::uint8_t* in_reach = in_reach_.data();
   std::uint8_t* carried = l.carried.data();
   edits_.clear();
+  // at most every pair new and every old link dropped: room for that, on huge pages, so that step 0
+  // (every pair new) does not grow the list by doubling, copying and faulting in each larger copy
+  // (only the pages the edits fill are touched)
+  if (edits_.capacity() < pairs + l.links()) reserve_on_huge_pages(edits_, (pairs + l.links()) + (pairs + l.links()) / 4);
   std::size_t r = 0, drops = 0;
   for (std::int32_t i = 0; i < agents_; ++i) {
     const std::int64_t end = offsets[i + 1];
@@ -211,13 +215,12 @@ void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std
 // v sized n: beyond its capacity with a quarter to spare, so that a swarm whose links grow a little
 // each step reallocates (and faults fresh pages in) every few steps, not every step, and on huge
 // pages (a fresh buffer of 4 KiB pages faults once per page); the buffers swap with the state's
-// arrays, so both keep that room
+// arrays, so both keep that room. What v held is not kept: apply_edits overwrites every element.
 template <typename T>
 void fit(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) {
     std::vector<T> room;
     reserve_on_huge_pages(room, n + n / 4);
-    room.assign(v.begin(), v.end());
     v.swap(room);
   }
   v.resize(n);
