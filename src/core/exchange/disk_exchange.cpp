@@ -317,8 +317,10 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
     if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
   // what lands is read from the row of H steps ago at each sender: one cache miss per link (perf:
-  // most of this pass) unless asked for a few links ahead
-  const std::size_t ahead = 16;
+  // most of this pass) unless asked for a few links ahead; 48 rather than 16: at 4·10⁵ agents the
+  // rows of two 3.2 MB coordinates miss the cache, and 16 links (~90 ns) hid too little of it
+  // (the 400 k moving swarm: 7.50 / 7.13 s CPU against 7.10 / 6.97 s, two runs each)
+  const std::size_t ahead = 48;
   // (gcc 12 at -O3 emits none of two or more prefetches in this loop unless their addresses are
   // held live by an empty asm: the objdump of disk_exchange.cpp.o shows prefetcht0 with it only)
   const std::size_t dims = then_row ? static_cast<std::size_t>(h.dimensions()) : 0;
