@@ -170,17 +170,21 @@ void Radio::rebuild_candidates() {
   // every agent of the 3 x 3 cells is written, and counted only when within radius + skin (no
   // branch to mispredict), so candidate_ needs room for all of them: sized once to that bound (it
   // was doubled as it filled, each time zeroing and copying tens of MB; only the pages the pass
-  // writes are ever touched)
+  // writes are ever touched). A bound far above a spread swarm's (~40 per agent, ~60 once it has
+  // drawn together), as when the agents crowd into a few cells, is not reserved up front: the
+  // buffer then grows as it fills, as before, and a crowd too large for memory reaches the
+  // exchange's link limit and its message rather than a failed allocation here.
   std::size_t bound = 0;
   for (std::int64_t c0 = 0; c0 < cols * rows; ++c0)
     bound += (cell_first_[static_cast<std::size_t>(c0) + 1] - cell_first_[static_cast<std::size_t>(c0)]) * around_cell(c0);
-  candidate_.assign_unwritten(bound);
+  candidate_.assign_unwritten(std::min(bound, 128 * static_cast<std::size_t>(n) + 1024));
   std::uint64_t* out = candidate_.data();
   std::size_t used = 0;
   for (std::int64_t c0 = 0; c0 < cols * rows; ++c0) {
     const std::int64_t cx = c0 % cols, cy = c0 / cols;
     const std::int64_t y0 = std::max<std::int64_t>(0, cy - 1), y1 = std::min(rows - 1, cy + 1);
     const std::int64_t x0 = std::max<std::int64_t>(0, cx - 1), x1 = std::min(cols - 1, cx + 1);
+    const std::size_t around = around_cell(c0);
     for (std::uint32_t k0 = cell_first_[static_cast<std::size_t>(c0)]; k0 < cell_first_[static_cast<std::size_t>(c0) + 1]; ++k0) {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = cell_placed_[k0];
@@ -188,6 +192,11 @@ void Radio::rebuild_candidates() {
       if (i < receivers_.begin || (receivers_.end >= 0 && i >= receivers_.end)) {  // no pairs listed: none needed
         candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
         continue;
+      }
+      if (candidate_.size() < used + around) {  // the first `used` kept
+        candidate_.resize(used);
+        candidate_.resize(2 * (used + around));
+        out = candidate_.data();
       }
       for (std::int64_t y = y0; y <= y1; ++y)  // a row of cells is one run of slots
         for (std::uint32_t k = cell_first_[static_cast<std::size_t>(y * cols + x0)];

@@ -311,6 +311,29 @@ TEST_CASE("topology disk: spread over many cells, the pairs in reach give the bi
   CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);
 }
 
+TEST_CASE("topology disk: crowded into a few cells, the pairs in reach give the bits of a complete graph", "[sim][radio]") {
+  // 160 agents over 2 x 2 of the radio's cells: every receiver's 3 x 3 cells hold all of them, a
+  // bound (25 600 candidates) above what the radio sizes its candidates to at once (128 per agent),
+  // so they grow as the rebuild fills them; some pairs are beyond range all the same
+  std::string crowd = plane;
+  crowd.replace(crowd.find("agents = 12"), 11, "agents = 160");
+  crowd.replace(crowd.find("steps = 600"), 11, "steps = 100");
+  crowd.replace(crowd.find("value = 0.0002"), 14, "value = 0.004 ");
+  const std::string base = crowd + "[network.radio]\nrange = 6.0\n";
+  const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
+  const scene::Model complete = scene::load_string(
+      base, "complete.toml", {"network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
+  Bits a, b;
+  sim::StepObserver* oa[] = {&a};
+  sim::StepObserver* ob[] = {&b};
+  const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
+  CHECK(a.bits == b.bits);
+  REQUIRE(sa.network);
+  REQUIRE(sb.network);
+  CHECK(sa.network->messages < sb.network->messages);  // some pairs are out of range
+  CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);
+}
+
 TEST_CASE("topology disk: a message trace changes nothing in the run", "[sim][radio]") {
   // the trace is told in two passes where the run without one makes a single pass over the links
   const std::string base = plane + "[network.radio]\nrange = 6.0\n";
