@@ -210,6 +210,9 @@ void Radio::rebuild_candidates() {
       chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(used - start);
     }
   }
+  // a step reads each candidate's slot alone (its sender is cell_agents_ there): half the bytes
+  candidate_slot_.assign_unwritten(used);
+  for (std::size_t c = 0; c < used; ++c) candidate_slot_[c] = static_cast<std::uint32_t>(out[c]);
   // receiver i's place in chosen_: its count, then room for every candidate
   chosen_first_.resize(static_cast<std::size_t>(n) + 1);
   chosen_first_[0] = 0;
@@ -250,7 +253,8 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   // locals, not members: a store through `out` would otherwise reload them at every candidate
   const double inside = range_inside_, outside = range_outside_;
   const double range2 = def_.range * def_.range, near = 1e-11 * range2;  // near: ten times the hair
-  const std::uint64_t* candidate = candidate_.data();
+  const std::uint32_t* candidate = candidate_slot_.data();
+  const std::int32_t* agent_at = cell_agents_.data();
   const std::int64_t* first = candidate_first_.data();
   const physics::Vec2* placed = cell_placed_.data();
   std::int32_t* chosen = chosen_.data();
@@ -265,8 +269,9 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
       std::int32_t m = 0;
       const std::int64_t end = first[k0 + 1];
       for (auto c = first[k0]; c < end; ++c) {
-        const auto from = static_cast<std::int32_t>(candidate[c] >> 32);
-        const physics::Vec2 q = placed[candidate[c] & 0xffffffffu];  // now_[from]
+        const std::uint32_t slot = candidate[c];
+        const std::int32_t from = agent_at[slot];
+        const physics::Vec2 q = placed[slot];  // now_[from]
         const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
         if constexpr (range_only) {
           // written, and kept only when surely in range; the one branch is on the rare squared

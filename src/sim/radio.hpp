@@ -91,6 +91,7 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   // (candidate_ and chosen_ are written before they are read, so never zeroed: OverwriteBuffer)
   std::vector<std::int64_t> candidate_first_;
   core::OverwriteBuffer<std::uint64_t> candidate_;
+  core::OverwriteBuffer<std::uint32_t> candidate_slot_;  // the same, the slot alone (what a step reads)
   // per receiver i, in receiver order: its place in chosen_, the count of its pairs this step
   // followed by room for all its candidates, each the sender or ~sender where not carried;
   // chosen_at_: the same places by slot (the pass in cell order reads them in turn)
