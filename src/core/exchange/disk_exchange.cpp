@@ -143,6 +143,10 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
   std::uint8_t* in_reach = in_reach_.data();
   std::uint8_t* carried = l.carried.data();
   edits_.clear();
+  // at most every pair new and every old link dropped: room for that, on huge pages, so that step 0
+  // (every pair new) does not grow the list by doubling, copying and faulting in each larger copy
+  // (only the pages the edits fill are touched)
+  if (edits_.capacity() < pairs + l.links()) reserve_on_huge_pages(edits_, (pairs + l.links()) + (pairs + l.links()) / 4);
   std::size_t r = 0, drops = 0;
   for (std::int32_t i = 0; i < agents_; ++i) {
     const std::int64_t end = offsets[i + 1];
@@ -211,13 +215,12 @@ void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std
 // v sized n: beyond its capacity with a quarter to spare, so that a swarm whose links grow a little
 // each step reallocates (and faults fresh pages in) every few steps, not every step, and on huge
 // pages (a fresh buffer of 4 KiB pages faults once per page); the buffers swap with the state's
-// arrays, so both keep that room
+// arrays, so both keep that room. What v held is not kept: apply_edits overwrites every element.
 template <typename T>
 void fit(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) {
     std::vector<T> room;
     reserve_on_huge_pages(room, n + n / 4);
-    room.assign(v.begin(), v.end());
     v.swap(room);
   }
   v.resize(n);
@@ -314,8 +317,10 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
     if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
   // what lands is read from the row of H steps ago at each sender: one cache miss per link (perf:
-  // most of this pass) unless asked for a few links ahead
-  const std::size_t ahead = 16;
+  // most of this pass) unless asked for a few links ahead; 48 rather than 16: at 4·10⁵ agents the
+  // rows of two 3.2 MB coordinates miss the cache, and 16 links (~90 ns) hid too little of it
+  // (the 400 k moving swarm: 7.50 / 7.13 s CPU against 7.10 / 6.97 s, two runs each)
+  const std::size_t ahead = 48;
   // (gcc 12 at -O3 emits none of two or more prefetches in this loop unless their addresses are
   // held live by an empty asm: the objdump of disk_exchange.cpp.o shows prefetcht0 with it only)
   const std::size_t dims = then_row ? static_cast<std::size_t>(h.dimensions()) : 0;
