@@ -168,16 +168,18 @@ void print_summary(const scene::Model& m, const metrics::Summary& s,
   }
   if (s.physics) {
     const metrics::PhysicalSummary& p = *s.physics;
-    // robots that all drive to [[robot]] goals follow no consensus, whatever physics.coupling says
+    // robots that all drive to [[robot]] goals follow no consensus, whatever physics.coupling says;
+    // nor do their positions agree, so the spread's first-hit and settling say nothing of them:
+    // their verdict (next line) is whether each reached its last goal
     const bool coupled = !m.robots.all_have_goals(m.consensus.agents());
-    std::printf("  robots      %s, %.4g s of robot time; physical first-hit %s, settled %s "
-                "(threshold %.4g)\n",
-                coupled ? (std::string(physics::coupling_name(m.physics.coupling, m.robots, m.consensus.agents())) +
-                           " coupling").c_str()
-                        : "driving to their goals, not coupled",
-                p.robot_time,
-                metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
-                p.threshold);
+    if (coupled)
+      std::printf("  robots      %s coupling, %.4g s of robot time; physical first-hit %s, settled %s "
+                  "(threshold %.4g)\n",
+                  physics::coupling_name(m.physics.coupling, m.robots, m.consensus.agents()), p.robot_time,
+                  metrics::format_step(p.convergence_step).c_str(), metrics::format_step(p.settling_step).c_str(),
+                  p.threshold);
+    else
+      std::printf("  robots      driving to their goals, not coupled, %.4g s of robot time\n", p.robot_time);
     std::printf("              %s\n", physical_verdict_line(p, s.end).c_str());
     std::printf("              tracking error rms %.4g m, max %.4g m; collisions %lld robot, %lld wall; "
                 "largest wheel force %.3g N\n",

@@ -239,8 +239,13 @@ void FrameSource::on_step(const StepView& v) {
     const auto u = static_cast<std::size_t>(i);
     render::RobotGlyph& r = snap_.robots[u];
     const physics::TargetMap& map = v.targets ? *v.targets : map_;  // the run's slots as assigned now
-    const physics::Vec2 t = map.target(i, x[u], two_d ? y[u] : 0.0);
-    const physics::Vec2 ghost = map.target(i, seen[u], two_d ? seen[u + static_cast<std::size_t>(n)] : 0.0);
+    // the ring is where the robot drives: its [[robot]] goal when it has goals, its state's point if not
+    const physics::Vec2 t = !v.robots.empty() && model_.robots.has_goals(i) ? v.robots[u].target
+                                                                             : map.target(i, x[u], two_d ? y[u] : 0.0);
+    // a robot with goals follows no state: no belief of it to show apart from its ring
+    const physics::Vec2 ghost = !v.robots.empty() && model_.robots.has_goals(i)
+                                    ? t
+                                    : map.target(i, seen[u], two_d ? seen[u + static_cast<std::size_t>(n)] : 0.0);
     r.target_x = t.x, r.target_y = t.y, r.ghost_x = ghost.x, r.ghost_y = ghost.y;
     if (!v.robots.empty()) {  // the robots' real poses; without physics they stand on their targets
       r.x = v.robots[u].pose.x, r.y = v.robots[u].pose.y, r.theta = v.robots[u].pose.theta;

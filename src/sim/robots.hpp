@@ -48,6 +48,10 @@ class Robots {
     }
     const physics::Arena arena = physics::fit_arena(m.physics, m.robots, map_.arena_points(starts));
     world_ = std::make_unique<physics::World>(m.physics, m.robots, poses, arena, pick_controller(arena));
+    // row 0 (robots.csv, frame 0, the arrival tracker) shows a robot with goals its first goal, the
+    // target advance() gives it, not its start
+    for (std::int32_t i = 0; i < n; ++i)
+      if (m.robots.has_goals(i)) world_->set_target(i, m.robots.plans[static_cast<std::size_t>(i)].goals.front());
     clearance_.emplace(m.physics, m.robots, arena);
     if (m.robots.assignment == physics::Assignment::optimal) assign(means(m.consensus, nullptr));
   }

@@ -58,3 +58,24 @@ TEST_CASE("frames mark the values lost on their link and only those", "[sim][fra
   CHECK(some_lost > none_flying / 4);
   CHECK(some_lost < none_flying / 2);
 }
+
+TEST_CASE("frames ring a robot with goals at its goal, with its status from frame 0", "[sim][frames][robot]") {
+  // robot 0 drives from (-1, -2) to (1, -2); robot 1 has no goal and follows the consensus
+  const scene::Model m = scene::load_string(
+      "steps = 40\n[network]\ntopology = \"path\"\nagents = 2\ndimensions = 2\ndelay = 2\n[render]\nenabled = true\nevery = 20\n"
+      "[[robot]]\nstart = [-1.0, -2.0]\ngoal = [1.0, -2.0]\n",
+      "goal.toml", {});
+  std::int64_t frames = 0;
+  sim::FrameSource source(m, "goal", [&](const render::FrameSnapshot& s) {
+    ++frames;
+    const render::RobotGlyph& r = s.robots[0];
+    CHECK(r.target_x == 1.0);  // the goal, not the consensus state's point
+    CHECK(r.target_y == -2.0);
+    CHECK(r.ghost_x == r.target_x);  // no belief of a state it does not follow
+    CHECK(r.ghost_y == r.target_y);
+    if (s.step == 0) CHECK(s.robots_status.find("not at target: 0") != std::string::npos);
+  });
+  sim::StepObserver* o[] = {&source};
+  sim::run(m, o);
+  CHECK(frames == 3);
+}

@@ -114,3 +114,17 @@ TEST_CASE("physics.coupling is none when every robot has goals, the coupling of 
   CHECK(coupling(load(both)) == "none");
   CHECK(coupling(load(both, {"physics.coupling=\"feedback\""})) == "none");
 }
+
+TEST_CASE("row 0 shows a robot with goals its first goal as target, the others their state's point", "[sim][robot]") {
+  const scene::Model m = load(swap_scene);
+  sim::Stepper run(m);
+  const auto r = run.robots();  // before the first step: robots.csv's row 0, frame 0
+  CHECK(r[0].target.x == 1.0);
+  CHECK(r[0].target.y == -2.0);
+  CHECK(r[1].target.x == 0.0);  // robot 1's first of two goals
+  CHECK(r[1].target.y == -2.6);
+  for (std::size_t i = 2; i < 4; ++i) {  // the consensus robots stand on their targets
+    CHECK(r[i].target.x == Approx(r[i].pose.x).margin(1e-6));
+    CHECK(r[i].target.y == Approx(r[i].pose.y).margin(1e-6));
+  }
+}
