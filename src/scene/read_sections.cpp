@@ -1,6 +1,7 @@
 // The sections of a scene file other than [network]: [initial], [gain], [convergence], [expect],
 // [physics], [robots], [render] and [output].
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -16,6 +17,17 @@
 #include "vipro/scene/scene.hpp"
 
 namespace vipro::scene::detail {
+
+namespace {
+
+// a number as the user wrote it, in its shortest exact form (1e+308, not 309 digits)
+std::string shortest(double x) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+}  // namespace
 
 std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_t dims,
                                  std::uint32_t seed) {
@@ -37,7 +49,7 @@ std::vector<double> read_initial(Section& init, std::int32_t agents, std::int32_
       for (double x : v)  // so that (x_j - x_i) + (x_k - x_i) in the update cannot overflow
         if (std::fabs(x) > 1e300)
           init.fail(*values, "initial.values: states must lie within ±1e300 (the update's differences and sums "
-                             "must stay finite doubles); found " + std::to_string(x));
+                             "must stay finite doubles); found " + shortest(x));
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
       if (!v.empty() && !std::isfinite(*hi - *lo))
         init.fail(*values, "initial.values: the spread of the states overflows a double (largest minus smallest "

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "text_limits.hpp"
@@ -40,6 +44,28 @@ bool bare_word(std::string_view v) {
   });
 }
 
+// a number TOML cannot hold: an integer beyond 64 bits, or a float beyond a double's range, said as
+// such (toml++ refuses both as it refuses any text that is no value)
+std::optional<std::string> out_of_range_number(const std::string& value) {
+  std::string digits;  // the value without its sign and TOML's digit separators
+  for (std::size_t i = (value.starts_with('+') || value.starts_with('-')) ? 1 : 0; i < value.size(); ++i)
+    if (value[i] != '_') digits += value[i];
+  if (digits.empty() || !std::isdigit(static_cast<unsigned char>(digits[0]))) return std::nullopt;
+  const bool integer = std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  if (integer) {
+    const std::string_view largest = "9223372036854775807";
+    const bool beyond = digits[0] != '0' && (digits.size() > largest.size() || (digits.size() == largest.size() && digits > largest));
+    if (beyond) return "'" + shorten(value) + "' is an integer beyond 64 bits (±9223372036854775807); write it as a float (1e20)";
+    return std::nullopt;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(digits.c_str(), &end);
+  if (end == digits.c_str() + digits.size() && errno == ERANGE && std::isinf(v))
+    return "'" + shorten(value) + "' is beyond a double's range (magnitudes up to 1.8e308)";
+  return std::nullopt;
+}
+
 // a --set that toml++ cannot read, said in the scene's words (toml++'s own, "Error while parsing
 // floating-point", name neither the key nor what to write instead)
 InputError not_key_value(const std::string& source, const std::string& key, const std::string& value,
@@ -50,6 +76,8 @@ InputError not_key_value(const std::string& source, const std::string& key, cons
     return InputError(source, 1, std::max<std::int64_t>(column, 1),
                       "not a valid KEY=VALUE: '" + shorten(key) + "' is no key (dotted words of letters, digits, "
                       "'-' and '_', or quoted parts)");
+  if (const auto range = out_of_range_number(value))
+    return InputError(source, 1, value_column, "not a valid KEY=VALUE: " + shorten(key) + ": " + *range);
   return InputError(source, 1, value_column,
                     "not a valid KEY=VALUE: " + shorten(key) + ": '" + shorten(value) + "' is no TOML value; write a "
                     "string in quotes (" + shorten(key, 40) + "=\"...\"), a number, true or false, an array [...] "

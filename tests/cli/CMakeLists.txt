@@ -133,6 +133,16 @@ vipro_cli("--set of a value that is no TOML value names the key, not the parser'
 vipro_cli("--set of a value toml++ cannot read says no parser's words" ARGS run --set gain.value=1.2.3
   --out ${cli_work}/bad-set-float EXIT 2 STDERR "^--set\\[1\\] 'gain.value=1.2.3':1:12: not a valid KEY=VALUE: gain.value: '1.2.3' is no TOML value[^\n]*\n$"
   ABSENT ${cli_work}/bad-set-float)
+vipro_cli("--set of a float beyond a double says so, not 'no TOML value'" ARGS run --set network.delay=1e400
+  --out ${cli_work}/bad-set-huge EXIT 2
+  STDERR "^--set\\[1\\] 'network.delay=1e400':1:15: not a valid KEY=VALUE: network.delay: '1e400' is beyond a double's range[^\n]*\n$"
+  ABSENT ${cli_work}/bad-set-huge)
+vipro_cli("--set of an integer beyond 64 bits says so" ARGS run --set network.delay=1180591620717411303424
+  --out ${cli_work}/bad-set-long EXIT 2
+  STDERR "'1180591620717411303424' is an integer beyond 64 bits" ABSENT ${cli_work}/bad-set-long)
+vipro_cli("a state beyond 1e300 is printed short" ARGS run --set "initial.values=[1e308,1,1,1,1,1]"
+  --out ${cli_work}/bad-set-state EXIT 2 STDERR "states must lie within ±1e300 [^\n]*; found 1e\\+308\n$"
+  ABSENT ${cli_work}/bad-set-state)
 vipro_cli("--set of an unknown key" ARGS run --set gain.vlaue=0.1 --out ${cli_work}/bad-set3
   EXIT 2 STDERR "unknown key 'gain.vlaue' \\(did you mean 'gain.value'\\?\\)" ABSENT ${cli_work}/bad-set3)
 vipro_cli("--set out of range" ARGS run --set steps=0 --out ${cli_work}/bad-set4
