@@ -72,6 +72,8 @@ def _graph_overrides(graph: Any) -> dict[str, Any]:
             raise ValueError(f"graph: a numpy array is an adjacency matrix, N x N; this one is {graph.shape}")
         return {"network.topology": "custom", "network.adjacency": graph}
     if isinstance(graph, (list, tuple)):
+        if not graph:
+            raise ValueError("graph: an empty list of links (a custom graph needs at least one, [from, to])")
         return {"network.topology": "custom", "network.edges": [list(e) for e in graph]}
     raise TypeError("graph: expected a networkx Graph or DiGraph, an N x N numpy adjacency matrix or a list of "
                     "[from, to] or [from, to, weight] links")
@@ -131,6 +133,8 @@ def load(path_or_text: str | os.PathLike | None = None, graph: Any = None, **ove
     sets += _flatten(overrides)
     if path_or_text is None:
         return _vipro.load_default(sets)
+    if not isinstance(path_or_text, (str, os.PathLike)):
+        raise TypeError(f"load: expected a scene file's path, TOML text or None, got {type(path_or_text).__name__}")
     text = str(path_or_text)
     if isinstance(path_or_text, os.PathLike) or ("\n" not in text and "=" not in text):
         return _vipro.load_file(text, sets)
@@ -261,6 +265,8 @@ def run(scene: Scene, out: str | os.PathLike | None = None, render: bool = False
     every 256 steps. Ctrl-C raises KeyboardInterrupt and stops the run within 256 steps.
     record: False keeps only the last step's row (none when the run diverged), not the history.
     """
+    if out is not None and os.fspath(out) == "":
+        raise ValueError("run: out = '': give a folder to write into, or None to write nothing")
     raw = _vipro.run(scene, None if out is None else os.fspath(out), render, law, trace, progress, record)
     return Result(scene, raw)
 
@@ -347,6 +353,8 @@ def _vary_list(key: str, values: Iterable[Any]) -> str:
             and max(abs(values.start), abs(values[-1])) < 2**53):  # the engine reads the ends as doubles
         last = values[-1]
         return f"{key}={values.start}:{last}" if values.step == 1 else f"{key}={values.start}:{last}:step={values.step}"
+    if isinstance(values, (str, bytes)):
+        raise ValueError(f"sweep: vary[{key!r}] is the text {values!r}; give a list of values ([{values!r}] for one)")
     too_many = (f"sweep: {key} has more than 10^7 values (a sweep's range holds at most 10^7; "
                 "10^8 runs in all)")
     if hasattr(values, "__len__") and len(values) > 10**7:
@@ -369,6 +377,10 @@ def _reloadable(scene: Scene | str | os.PathLike | None, command: str) -> tuple[
     Scene from vipro.load(name=..., network=...) would be swept or analysed as its bare file (or
     as the built-in default, named ring6-d50-adaptive)."""
     if not isinstance(scene, _vipro.Scene):
+        if isinstance(scene, str) and ("\n" in scene or "=" in scene) and not os.path.exists(scene):  # TOML text
+            raise ValueError(f"{command}: give the scene as a file (TOML text cannot be loaded again with other values)")
+        if scene is not None and not isinstance(scene, (str, os.PathLike)):
+            raise TypeError(f"{command}: expected a Scene, a scene file's path or None, got {type(scene).__name__}")
         return ("<default>" if scene is None else os.fspath(scene)), []
     if scene.source.startswith("<") and scene.source != "<default>":
         raise ValueError(f"{command}: give the scene as a file (a Scene from a dict or text cannot be loaded again "

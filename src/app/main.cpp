@@ -4,9 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <string_view>
+#include <utility>
 #include <new>
 
 #include "commands.hpp"
+#include "launcher.hpp"
 #include "signals.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/core/link_network.hpp"
@@ -138,6 +141,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "command line: %s\nRun 'vipro --help' for usage.\n", vipro::printable(e.what()).c_str());
     return bad_input;
   }
+
+  for (const auto& [cmd, name] : {std::pair{check_cmd, "check"}, std::pair{analyze_cmd, "analyze"}, std::pair{plot_cmd, "plot"}})
+    if (*cmd && launched_processes() > 1) {
+      if (launched_rank() == 0)  // one message, not one per rank
+        std::fprintf(stderr,
+                     "vipro %s runs in one process, and was started as %lld MPI processes (mpirun -np, srun): "
+                     "run it without the launcher%s\n",
+                     name, static_cast<long long>(launched_processes()),
+                     std::string_view(name) == "analyze" ? " (--ranks R reports a run split over R ranks)" : "");
+      return bad_input;
+    }
 
   try {
     if (*run_cmd) return run_command(run);

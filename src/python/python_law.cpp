@@ -52,6 +52,7 @@ class PythonLaw final : public core::Protocol {
     // copies, not views of the delay history: f may keep them past the step and past the run
     const py::array x = read_only_copy(in.current, n), held = read_only_copy(in.delayed, n);
     py::object out = law.f_(k, x, held, in.gain);
+    refuse_unreal(out, k);
     const auto result = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(out);
     if (!result || result.ndim() != 1 || result.shape(0) != n)
       throw std::invalid_argument("the Python law returned " + describe(out, result) + " at step " + std::to_string(k) +
@@ -65,6 +66,17 @@ class PythonLaw final : public core::Protocol {
       range.finite = range.finite && std::isfinite(r[i]);
     }
     return range;
+  }
+
+  // complex values would lose their imaginary part in the cast, None or text in an object array
+  // would fail inside it: each is said as what it is
+  static void refuse_unreal(const py::object& out, std::int64_t k) {
+    const py::array as_returned = py::array::ensure(out);
+    if (!as_returned) return;
+    const char kind = as_returned.dtype().kind();
+    if (kind == 'b' || kind == 'i' || kind == 'u' || kind == 'f') return;
+    throw std::invalid_argument("the Python law returned an array of dtype " + py::str(as_returned.dtype()).cast<std::string>() +
+                                " at step " + std::to_string(k) + "; expected real numbers (float or int), one per agent");
   }
 
   py::object f_;

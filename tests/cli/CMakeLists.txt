@@ -371,6 +371,17 @@ vipro_cli("network.connectivity_every: the summary says the steps were sampled" 
   STDOUT "connected at 0 % of the steps measured \\(every 5\\), first split at step 0")
 vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/protocols/second-order-robots.toml
   --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
+# check, analyze and plot are one-process commands: under a launcher of several they would do the
+# same work in each (the launcher's environment is all they read, so no mpirun is needed here)
+add_test(NAME "cli: check, analyze and plot refuse a launch over several MPI processes"
+  COMMAND sh -c "v='$<TARGET_FILE:vipro>'; s='${PROJECT_SOURCE_DIR}/scenes/paper/01-constant-d00.toml'; \
+    for c in check analyze plot; do \
+      OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=0 \"$v\" $c \"$s\" >/dev/null 2>'${cli_work}/launch.err'; rc=$?; \
+      test $rc -eq 2 || { echo \"$c: exit $rc\"; exit 1; }; \
+      grep -q \"^vipro $c runs in one process, and was started as 2 MPI processes\" '${cli_work}/launch.err' || exit 1; \
+      PMI_SIZE=3 PMI_RANK=1 \"$v\" $c \"$s\" >/dev/null 2>'${cli_work}/launch.err'; test $? -eq 2 || exit 1; \
+      test ! -s '${cli_work}/launch.err' || { echo \"$c: rank 1 printed\"; exit 1; }; \
+    done; OMPI_COMM_WORLD_SIZE=1 \"$v\" check \"$s\" >/dev/null")
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME "cli: a sweep over 2 MPI ranks writes the single-process CSV"
     COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE}

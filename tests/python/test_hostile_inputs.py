@@ -116,3 +116,31 @@ def test_a_long_array_is_refused_before_it_is_parsed():
     assert (e.value.line, e.value.column) == (2, 10)
     with pytest.raises(vipro.SceneError, match=r"more than 1000000 elements"):
         ring(initial={"values": [0.0] * 1_000_001})
+
+
+def test_a_law_returning_none_or_complex_values_raises_value_error():
+    scene = ring(steps=5, physics={"enabled": False})
+    with pytest.raises(ValueError, match="dtype object"):
+        vipro.run(scene, law=lambda k, x, held, gain: np.array(list(x[:-1]) + [None], dtype=object))
+    with pytest.raises(ValueError, match="dtype complex128"):  # its imaginary part would be dropped
+        vipro.run(scene, law=lambda k, x, held, gain: x + 1j)
+    ints = vipro.run(scene, law=lambda k, x, held, gain: np.zeros(len(x), dtype=np.int64))
+    assert (ints.states[-1] == 0).all()  # whole numbers are real numbers
+
+
+def test_wrong_kinds_of_scene_and_values_are_named():
+    with pytest.raises(TypeError, match="load: expected a scene file's path, TOML text or None, got int"):
+        vipro.load(5)
+    with pytest.raises(TypeError, match="got bytes"):
+        vipro.load(b"steps = 5")
+    with pytest.raises(ValueError, match="an empty list of links"):
+        vipro.load(graph=[])
+    with pytest.raises(ValueError, match="out = ''"):
+        vipro.run(ring(steps=5, physics={"enabled": False}), out="")
+    with pytest.raises(ValueError, match=r"vary\['gain.mode'\] is the text 'constant'"):
+        vipro.sweep(None, vary={"gain.mode": "constant"})
+    for call in (vipro.sweep, vipro.analyze):
+        with pytest.raises(ValueError, match="give the scene as a file"):
+            call(RING, **({"vary": {"seed": [1]}} if call is vipro.sweep else {}))
+        with pytest.raises(TypeError, match="got int"):
+            call(5, **({"vary": {"seed": [1]}} if call is vipro.sweep else {}))
