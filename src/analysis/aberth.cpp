@@ -41,12 +41,13 @@ bool aberth(std::vector<cd>& roots, const std::function<cd(cd)>& derivative_rati
   std::vector<double> last_step(n, std::numeric_limits<double>::infinity());
   std::vector<int> stalls(n, 0);
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    // a sweep of a large lifted system takes milliseconds, its hundred sweeps seconds: the one place
-    // where a Ctrl-C from Python (vipro.analyze) is seen in time
-    stop::throw_if_requested();
+    // the place where a Ctrl-C (vipro.analyze, or the exit of the interpreter it runs in) is seen in
+    // time: a root of a lifted system of N agents costs an N x N factorisation, so one sweep of its
+    // N(d + 1) roots takes minutes at N = 1500; asked once a root, it waits for one factorisation
     const double cutoff = matters * third_largest(roots);
     bool all = true;
     for (std::size_t i = 0; i < n; ++i) {
+      stop::throw_if_requested();
       if (done[i]) continue;
       const cd z = roots[i];
       const cd ratio = derivative_ratio(z);  // f'/f

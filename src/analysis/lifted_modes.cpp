@@ -3,6 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "vipro/core/stop.hpp"
 
 namespace vipro::analysis::detail {
 
@@ -51,8 +54,10 @@ bool consensus_only(const Eigen::MatrixXcd& v) {
 
 std::optional<Root> slowest_disagreement(const DelaySystem& sys, const std::vector<Root>& roots) {
   const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
-  for (const Root& root : roots)
+  for (const Root& root : roots) {
+    stop::throw_if_requested();  // a mode is an SVD of an N x N matrix: seconds each for thousands of agents
     if (!consensus_only(mode_of(sys, root.z, root.multiplicity, zeros, 1).v)) return root;
+  }
   return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 // files `vipro run` writes (one transaction: an error or Ctrl-C leaves the folder as it was).
 #include <optional>
 
+#include "abandonable.hpp"
 #include "bindings.hpp"
 #include "call_stop.hpp"
 #include "commands.hpp"
@@ -107,16 +108,17 @@ void bind_run(py::module_& m) {
       py::arg("trace") = false, py::arg("progress") = py::none(), py::arg("record") = true);
   m.def("analyze_json",
         [](const std::string& source, const std::vector<std::string>& overrides) {
-          std::string json;
           app::AnalyzeOptions o;
           o.scene = source == "<default>" ? std::string() : source;
           o.overrides = overrides;
           o.json = true;
-          o.json_out = &json;
-          StopToken stop;  // the scene's load stops on Ctrl-C; analyze's measured run has no step hook, and
-                           // an exit waits for it to end
-          interruptible(stop, [&](CallStop&) { app::analyze_command(o); });
-          return json;
+          // its eigen-solves cannot stop mid-way: Ctrl-C answers at once and leaves them to end
+          return abandonable<std::string>([o]() mutable {
+            std::string json;
+            o.json_out = &json;
+            app::analyze_command(o);
+            return json;
+          });
         },
         py::arg("source"), py::arg("overrides") = std::vector<std::string>{},
         "`vipro analyze --json`'s report of the scene file at `source`");

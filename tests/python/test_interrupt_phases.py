@@ -1,5 +1,6 @@
 """Ctrl-C in the phases of a call that are not steps: a scene's load (a random graph redrawn), a
-sweep's plan and the validation of its values, a run waiting for ffmpeg, analyze's measured run. Each case is one that,
+sweep's plan and the validation of its values, a run waiting for ffmpeg, analyze's measured run
+and its dense solves. Each case is one that,
 left alone, ends on its own with an error (SceneError, or a video that failed), so a stop check
 that is missing fails the test with that error instead of hanging; and each signal is sent at
 several moments, so it lands in different phases (no clock is checked: the moments only spread
@@ -117,6 +118,27 @@ def test_ctrl_c_while_analyze_measures_the_run(tmp_path, moment):
             vipro.analyze(scene)
     finally:
         timer.cancel()
+
+
+@pytest.mark.parametrize("moment", [0.5, 3.0])
+def test_ctrl_c_while_analyze_solves_a_large_graph(tmp_path, moment):
+    # 1500 agents: minutes of dense factorisations (one N x N solve per root and gain), each seconds
+    # long inside Eigen, where no stop check can be; the call answers at once all the same, and the
+    # work it leaves stops at its next check (the interpreter's exit waits for that)
+    scene = tmp_path / "large.toml"
+    scene.write_text('steps = 10\n[network]\nagents = 1500\ntopology = "random"\np = 0.01\ndelay = 0\n'
+                     '[gain]\nmode = "constant"\nvalue = 0.01\n[physics]\nenabled = false\n[render]\nenabled = false\n')
+    started = time.monotonic()
+    timer = ctrl_c_after(moment)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vipro.analyze(scene)
+        answered = time.monotonic()
+    finally:
+        timer.cancel()
+    # a generous bound (the call polls every 20 ms; left alone it takes minutes): a solve that
+    # holds the call until it ends fails it, a loaded machine does not
+    assert answered - started < moment + 30
 
 
 @pytest.fixture
