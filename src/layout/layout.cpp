@@ -65,6 +65,30 @@ void check_slots(const RobotsDef& robots, const TargetMap& map, std::vector<std:
                               robots.shape == Shape::disc ? "its diameter" : "its diagonal"));
 }
 
+// robots with [[robot]] goals whose last goals are closer than a footprint cannot both stand at
+// them: one never arrives, and the run would only say STUCK (a tester gave three robots one goal)
+void check_last_goals(const RobotsDef& robots, std::int32_t agents, std::vector<std::string>& warnings) {
+  if (agents < 2 || agents > max_pairwise) return;
+  const double size = 2.0 * body_reach(robots);
+  std::int32_t pairs = 0, a = -1, b = -1;
+  double apart = 0.0;
+  for (std::int32_t i = 0; i < agents; ++i) {
+    if (!robots.has_goals(i)) continue;
+    const Vec2 p = robots.plans[static_cast<std::size_t>(i)].goals.back();
+    for (std::int32_t j = i + 1; j < agents; ++j) {
+      if (!robots.has_goals(j)) continue;
+      const Vec2 q = robots.plans[static_cast<std::size_t>(j)].goals.back();
+      const double d = std::hypot(p.x - q.x, p.y - q.y);
+      if (d < size && pairs++ == 0) a = i, b = j, apart = d;
+    }
+  }
+  if (pairs > 0)
+    warnings.push_back(format("%d pairs of robots end at goals closer than the chassis' size %.4g m (robots %d and %d "
+                              "first, %.4g m apart): both cannot stand there, so one of each pair never arrives; "
+                              "move their last goals apart",
+                              pairs, size, a, b, apart));
+}
+
 // the state each coordinate can reach: a convex update keeps it in the initial states' range
 struct Range {
   double lo = 0.0, hi = 0.0;
@@ -298,6 +322,7 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
   }
 
   check_slots(robots, map, r.warnings);
+  check_last_goals(robots, agents, r.warnings);
   if (two_d) check_starts(starts, robots, r.warnings);
 
   // where the targets can go: each state stays in the initial range under a convex update

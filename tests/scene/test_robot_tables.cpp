@@ -131,3 +131,20 @@ TEST_CASE("the formation-slot warning counts only the robots that hold formation
   for (const std::string& w : m.warnings)
     if (w.find("formation slots") != std::string::npos) CHECK(w.rfind("robots 1 and 3 are sent", 0) == 0);
 }
+
+TEST_CASE("robots whose last goals are closer than a footprint are warned of, at load", "[scene][robot]") {
+  auto goal_warnings = [](const std::string& goals) {
+    const scene::Model m = scene::load_string("[network]\nagents = 4\ndimensions = 2\n" + goals, "s.toml");
+    std::vector<std::string> found;
+    for (const std::string& w : m.warnings)
+      if (w.find("end at goals") != std::string::npos) found.push_back(w);
+    return found;
+  };
+  // three robots sent to one point: three pairs, robots 0 and 1 named first
+  const std::string three = "[[robot]]\ngoal = [2.0, 2.0]\n[[robot]]\ngoal = [2.0, 2.0]\n[[robot]]\ngoals = [[0.0, 3.0], [2.1, 2.0]]\n";
+  const auto w = goal_warnings(three);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].rfind("3 pairs of robots end at goals closer than the chassis' size 0.25 m (robots 0 and 1 first, 0 m apart)", 0) == 0);
+  // a waypoint in common is no conflict, nor are last goals a footprint apart
+  CHECK(goal_warnings("[[robot]]\ngoals = [[0.0, 3.0], [2.0, 2.0]]\n[[robot]]\ngoals = [[0.0, 3.0], [2.3, 2.0]]\n").empty());
+}
