@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace vipro::core {
@@ -82,6 +83,9 @@ class Graph {
   // the same, taking the rows by swap: offsets and neighbours get the old rows back (their memory
   // to fill next time), so a change of rows copies nothing
   void swap_rows(std::vector<std::int64_t>& offsets, std::vector<std::int32_t>& neighbours);
+  // the rows' senders, handed over to be edited in place (the disk exchange shifts them rather than
+  // copying them into a second array): the graph holds none until swap_rows gives them back
+  std::vector<std::int32_t> release_neighbours() { return std::exchange(neighbours_, {}); }
 
   std::span<const std::int32_t> neighbours(std::int32_t i) const {  // inline: the disk looks links up per message
     const auto b = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(i)]);

@@ -2,8 +2,8 @@
 // its range (LinkGate::reach); the links a receiver holds are those pairs, the ones with a message
 // in flight and the ones heard lately. One pass over the old rows and the pairs writes each link's
 // flags in place and lists what changed (a pair new to the rows, a link to drop); only a step with
-// changes lays the per-link arrays out again, by copying the runs of links between the changes
-// whole (memcpy speed, whatever the layout's order asks), then swapping them in. A step costs the
+// changes lays the per-link arrays out again, by moving the runs of links between the changes whole
+// (memmove speed, whatever the layout's order asks) within the arrays themselves. A step costs the
 // links near each agent, never all N² pairs, and a few changes cost about what none do.
 //
 // Every draw is keyed by pair_link(to, from, N), the pair's index among all ordered pairs, so a
@@ -14,6 +14,7 @@
 // pass over the links: send, deliver, count. With jitter they wait in one list per arrival step
 // (H + 1 lists), each naming its link; a rewrite renumbers them.
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -41,6 +42,12 @@ struct Edit {
   std::int64_t at;
   std::int32_t to, from;  // insert: the new pair
   bool insert, carried;
+};
+
+// A run of old links between two edits: [from, from + count) of the old arrays is
+// [to, to + count) of the new.
+struct Run {
+  std::size_t from, to, count;
 };
 
 // One step's view of the per-link arrays, as raw pointers (a store through a byte pointer would
@@ -101,9 +108,8 @@ class DiskExchange final : public LinkExchange {
   bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
   std::size_t scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
   void apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count);
-  void copy_run(const LinkState& l, std::size_t from, std::size_t to, std::size_t count, std::size_t old_count,
-                std::size_t e_count);
-  void add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count);
+  void list_runs(std::size_t old_count);
+  void add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count, LinkState& l);
   void renumber_arrivals(std::size_t old_count);
   void step_words(const NetworkDef& net, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
   void step_lists(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace);
@@ -117,15 +123,12 @@ class DiskExchange final : public LinkExchange {
   std::vector<std::int64_t> last_arrival_;       // lists: the latest arrival scheduled (fifo)   (E)
   std::vector<std::uint8_t> in_reach_;           // per link: within range this step       (E)
   std::vector<Edit> edits_;                      // this step's, from scan()
+  std::vector<Run> runs_;                        // the old links between them, from list_runs()
   std::vector<std::int64_t> renumber_;           // lists: old link -> new
-  // the new rows and per-link arrays, filled from the old by runs, then swapped in (the old ones
-  // come back here, their memory reused by the next change)
+  // the new rows' offsets, swapped in (the old ones come back here, their memory reused by the next
+  // change), and the rows' senders while apply_edits shifts them (the graph's, handed over)
   std::vector<std::int64_t> offsets_;
-  std::vector<std::int32_t> senders_, receiver_;
-  std::vector<double> held_, held_own_;
-  std::vector<std::int64_t> held_sent_, last_heard_, last_arrival_next_;
-  std::vector<std::uint64_t> flight_next_;
-  std::vector<std::uint8_t> carried_, in_reach_next_;
+  std::vector<std::int32_t> senders_;
 };
 
 // One pass over the old rows and this step's pairs in reach, both in (receiver, sender) order: the
@@ -170,74 +173,78 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
   return e_count;
 }
 
-// links [from, from + count) of the old arrays (old_count links) to [to, to + count) of the new
-// (e_count): what a link keeps, unchanged (alive: written by every step's count())
-void DiskExchange::copy_run(const LinkState& l, std::size_t from, std::size_t to, std::size_t count, std::size_t old_count,
-                            std::size_t e_count) {
-  if (count == 0) return;
-  const auto run = [&](const auto& src, auto& dst, std::size_t src_base, std::size_t dst_base) {
-    std::copy_n(src.data() + src_base + from, count, dst.data() + dst_base + to);
-  };
-  run(l.graph().neighbours(), senders_, 0, 0);
-  run(l.receiver, receiver_, 0, 0);
-  for (std::size_t c = 0; c < static_cast<std::size_t>(l.dimensions); ++c) {
-    run(l.held, held_, c * old_count, c * e_count);
-    if (keep_own_) run(l.held_own, held_own_, c * old_count, c * e_count);
+// the runs of old links between this step's edits (old_count links before them)
+void DiskExchange::list_runs(std::size_t old_count) {
+  runs_.clear();
+  std::size_t from = 0, to = 0;  // the next old link, and where it goes
+  for (const Edit& f : edits_) {
+    const auto at = static_cast<std::size_t>(f.at);
+    if (at > from) runs_.push_back({from, to, at - from});
+    to += at - from, from = at;
+    if (f.insert) ++to;
+    else ++from;
   }
-  run(l.held_sent, held_sent_, 0, 0);
-  run(l.last_heard, last_heard_, 0, 0);
-  run(l.carried, carried_, 0, 0);
-  run(in_reach_, in_reach_next_, 0, 0);
-  if (words_) {
-    run(flight_, flight_next_, 0, 0);
-  } else {
-    run(last_arrival_, last_arrival_next_, 0, 0);
-    std::iota(renumber_.begin() + static_cast<std::ptrdiff_t>(from), renumber_.begin() + static_cast<std::ptrdiff_t>(from + count),
-              static_cast<std::int64_t>(to));
-  }
+  if (old_count > from) runs_.push_back({from, to, old_count - from});
 }
 
 // a pair new to the rows, as new link e: nothing heard yet, except at step 0, where x_j(0) stands
 // for the past of the pairs the radio carries (as the general exchange starts its links)
-void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count) {
+void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count,
+                            LinkState& l) {
   const std::size_t dims = static_cast<std::size_t>(h.dimensions());
-  senders_[e] = f.from, receiver_[e] = f.to, carried_[e] = f.carried ? 1 : 0, in_reach_next_[e] = 1;
+  senders_[e] = f.from, l.receiver[e] = f.to, l.carried[e] = f.carried ? 1 : 0, in_reach_[e] = 1;
   for (std::size_t c = 0; c < dims; ++c) {
-    held_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
-    if (keep_own_) held_own_[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.to];
+    l.held[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.from];
+    if (keep_own_) l.held_own[c * e_count + e] = h.initial()[static_cast<std::int64_t>(c) * h.stride() + f.to];
   }
-  held_sent_[e] = k == 0 ? 0 : -1;
-  last_heard_[e] = k == 0 && f.carried ? 0 : never;
-  if (words_) flight_next_[e] = 0;
-  else last_arrival_next_[e] = -1;
+  l.held_sent[e] = k == 0 ? 0 : -1;
+  l.last_heard[e] = k == 0 && f.carried ? 0 : never;
+  if (words_) flight_[e] = 0;
+  else last_arrival_[e] = -1;
 }
 
-// v sized n: beyond its capacity with a quarter to spare, so that a swarm whose links grow a little
-// each step reallocates (and faults fresh pages in) every few steps, not every step, and on huge
-// pages (a fresh buffer of 4 KiB pages faults once per page); the buffers swap with the state's
-// arrays, so both keep that room. What v held is not kept: apply_edits overwrites every element.
+// v sized n, keeping what it holds: beyond its capacity with a quarter to spare, so that a swarm
+// whose links grow a little each step reallocates (and faults fresh pages in) every few steps, not
+// every step, and on huge pages (a fresh buffer of 4 KiB pages faults once per page)
 template <typename T>
-void fit(std::vector<T>& v, std::size_t n) {
+void grow(std::vector<T>& v, std::size_t n) {
   if (n > v.capacity()) {
     std::vector<T> room;
     reserve_on_huge_pages(room, n + n / 4);
+    room.assign(v.begin(), v.end());
     v.swap(room);
   }
   v.resize(n);
 }
 
-// The new rows from the old and the edits: the runs of old links between edits are copied whole,
-// the new pairs written where they go, the dropped links skipped; then every array is swapped in.
-// The rows' order is the merge's (receiver, then sender), so nothing downstream sees the difference.
+// One per-link array laid out again in its own memory: `sections` blocks of old_count links become
+// blocks of e_count (held: one per coordinate), each run moved whole. A link's new index grows with
+// its old one, so a run moving left lands only on links already moved or dropped when those runs go
+// first to last, and a run moving right only on links moved or free when they go last to first.
+// The slots left over are the new pairs', written after. One array, not a second to copy into: half
+// the memory a change of rows streams through, and no fresh pages but for growth.
+template <typename T>
+void shift_runs(std::vector<T>& v, const std::vector<Run>& runs, std::size_t sections, std::size_t old_count,
+                std::size_t e_count) {
+  grow(v, sections * std::max(old_count, e_count));
+  T* p = v.data();
+  const auto move = [&](std::size_t c, const Run& r, bool left) {
+    const std::size_t src = c * old_count + r.from, dst = c * e_count + r.to;
+    if (left ? dst < src : dst > src) std::memmove(p + dst, p + src, r.count * sizeof(T));
+  };
+  for (std::size_t c = 0; c < sections; ++c)
+    for (const Run& r : runs) move(c, r, true);
+  for (std::size_t c = sections; c-- > 0;)
+    for (auto r = runs.rbegin(); r != runs.rend(); ++r) move(c, *r, false);
+  v.resize(sections * e_count);
+}
+
+// The new rows from the old and the edits: the runs of old links between edits are moved whole
+// within each array, the new pairs written where they go, the dropped links overwritten. The rows'
+// order is the merge's (receiver, then sender), so nothing downstream sees the difference.
 void DiskExchange::apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count) {
   const std::size_t old_count = l.links();
   const std::size_t dims = static_cast<std::size_t>(l.dimensions), own_dims = keep_own_ ? dims : 0;
-  fit(senders_, e_count), fit(receiver_, e_count);
-  fit(held_, dims * e_count), fit(held_own_, own_dims * e_count);
-  fit(held_sent_, e_count), fit(last_heard_, e_count);
-  if (words_) fit(flight_next_, e_count);
-  else fit(last_arrival_next_, e_count), renumber_.assign(old_count, -1);
-  fit(carried_, e_count), fit(in_reach_next_, e_count);
   // the rows' ends move by the edits of the rows before them
   const std::span<const std::int64_t> old_offsets = l.graph().offsets();
   offsets_.resize(old_offsets.size());
@@ -248,27 +255,36 @@ void DiskExchange::apply_edits(const History& h, std::int64_t k, LinkState& l, s
     for (; q < edits_.size() && edits_[q].to == i; ++q) shift += edits_[q].insert ? 1 : -1;
     offsets_[static_cast<std::size_t>(i) + 1] = old_offsets[static_cast<std::size_t>(i) + 1] + shift;
   }
+  list_runs(old_count);
+  senders_ = l.dynamic_rows().release_neighbours();
+  shift_runs(senders_, runs_, 1, old_count, e_count);
+  shift_runs(l.receiver, runs_, 1, old_count, e_count);
+  shift_runs(l.held, runs_, dims, old_count, e_count);
+  shift_runs(l.held_own, runs_, own_dims, old_count, e_count);
+  shift_runs(l.held_sent, runs_, 1, old_count, e_count);
+  shift_runs(l.last_heard, runs_, 1, old_count, e_count);
+  shift_runs(l.carried, runs_, 1, old_count, e_count);
+  shift_runs(in_reach_, runs_, 1, old_count, e_count);
+  if (words_) {
+    shift_runs(flight_, runs_, 1, old_count, e_count);
+  } else {
+    shift_runs(last_arrival_, runs_, 1, old_count, e_count);
+    renumber_.assign(old_count, -1);
+    for (const Run& r : runs_)
+      std::iota(renumber_.begin() + static_cast<std::ptrdiff_t>(r.from),
+                renumber_.begin() + static_cast<std::ptrdiff_t>(r.from + r.count), static_cast<std::int64_t>(r.to));
+  }
   std::size_t from = 0, to = 0;  // the next old link, and where it goes
   for (const Edit& f : edits_) {
     const auto at = static_cast<std::size_t>(f.at);
-    copy_run(l, from, to, at - from, old_count, e_count);
     to += at - from, from = at;
-    if (f.insert) add_link(h, k, f, to++, e_count);
+    if (f.insert) add_link(h, k, f, to++, e_count, l);
     else ++from;
   }
-  copy_run(l, from, to, old_count - from, old_count, e_count);
   l.dynamic_rows().swap_rows(offsets_, senders_);
   ++l.rows_version;
-  l.receiver.swap(receiver_), l.held.swap(held_), l.held_own.swap(held_own_), l.held_sent.swap(held_sent_);
-  l.last_heard.swap(last_heard_), l.carried.swap(carried_);
   l.alive.resize(e_count);
-  in_reach_.swap(in_reach_next_);
-  if (words_) {
-    flight_.swap(flight_next_);
-  } else {
-    last_arrival_.swap(last_arrival_next_);
-    renumber_arrivals(old_count);
-  }
+  if (!words_) renumber_arrivals(old_count);
 }
 
 // the messages in flight name their links by the new rows (merge() kept every link with one)
