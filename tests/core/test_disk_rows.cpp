@@ -48,13 +48,14 @@ struct SpellGate final : LinkGate {
   }
 };
 
-ConsensusDef swarm(Graph g, std::int32_t delay, std::int32_t timeout) {
+ConsensusDef swarm(Graph g, std::int32_t delay, std::int32_t timeout, std::int32_t dims) {
   ConsensusDef def;
   const std::int32_t n = g.agents();
   def.graph = std::move(g);
   def.delay = delay;
+  def.dimensions = dims;
   def.gain.mode = GainMode::constant, def.gain.value = 0.05;
-  def.initial.resize(static_cast<std::size_t>(n));
+  def.initial.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(dims));
   NumpyRandom(41).uniform(-5.0, 5.0, def.initial);
   def.network.radio.on = true;
   def.network.link_timeout = timeout;
@@ -72,8 +73,10 @@ std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> links_of(const Link
 }
 
 void check_against_complete(std::int32_t agents, std::int32_t delay, std::int32_t timeout, double in_share,
-                            std::uint64_t seed, std::int32_t steps, std::int64_t least_changes, const NetworkDef* network = nullptr) {
-  ConsensusDef disk_def = swarm(Graph::disk(agents), delay, timeout), complete_def = swarm(Graph::complete(agents), delay, timeout);
+                            std::uint64_t seed, std::int32_t steps, std::int64_t least_changes, const NetworkDef* network = nullptr,
+                            std::int32_t dims = 1) {
+  ConsensusDef disk_def = swarm(Graph::disk(agents), delay, timeout, dims);
+  ConsensusDef complete_def = swarm(Graph::complete(agents), delay, timeout, dims);
   if (network) {
     for (ConsensusDef* d : {&disk_def, &complete_def}) {
       d->network.jitter = network->jitter, d->network.jitter_max = network->jitter_max;
@@ -94,7 +97,8 @@ void check_against_complete(std::int32_t agents, std::int32_t delay, std::int32_
     step(disk_model, disk);
     step(complete_model, complete);
     INFO("step " << k);
-    REQUIRE(std::memcmp(disk.x(0).data(), complete.x(0).data(), sizeof(double) * static_cast<std::size_t>(agents)) == 0);
+    for (std::int32_t d = 0; d < dims; ++d)
+      REQUIRE(std::memcmp(disk.x(d).data(), complete.x(d).data(), sizeof(double) * static_cast<std::size_t>(agents)) == 0);
     const LinkState& l = *disk.links();
     const LinkState& c = *complete.links();
     changed_steps += l.rows_version != version ? 1 : 0, version = l.rows_version;
@@ -118,7 +122,8 @@ void check_against_complete(std::int32_t agents, std::int32_t delay, std::int32_
       if (l.alive[e]) {
         REQUIRE(l.held_sent[e] == c.held_sent[ce]);
         REQUIRE(l.last_heard[e] == c.last_heard[ce]);
-        REQUIRE(std::memcmp(&l.held[e], &c.held[ce], sizeof(double)) == 0);
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dims); ++d)  // each coordinate's block of links
+          REQUIRE(std::memcmp(&l.held[d * l.links() + e], &c.held[d * c.links() + ce], sizeof(double)) == 0);
       }
     }
   }
@@ -145,4 +150,17 @@ TEST_CASE("topology disk: with jitter the messages in flight follow their links 
     net.delivery = delivery;
     check_against_complete(8, 2, 2, 0.5, 5, 60, 30, &net);
   }
+}
+
+TEST_CASE("topology disk: in two dimensions each coordinate's block of links moves with the rows", "[core][network][disk]") {
+  // the held values are one block of links per coordinate: a change of the link count moves the
+  // second block's start, so links grow and shrink here (in reach half the time, then less)
+  for (const std::uint64_t seed : {4u, 5u}) {
+    INFO("seed " << seed);
+    check_against_complete(9, 2, 3, 0.5, seed, 60, 30, nullptr, 2);
+    check_against_complete(7, 0, 0, 0.3, seed, 40, 20, nullptr, 2);
+  }
+  NetworkDef net;
+  net.jitter = Jitter::uniform, net.jitter_max = 3, net.loss = 0.1;
+  check_against_complete(8, 2, 2, 0.5, 6, 60, 30, &net, 2);
 }
