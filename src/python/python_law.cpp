@@ -70,11 +70,13 @@ class PythonLaw final : public core::Protocol {
 
   // complex values would lose their imaginary part in the cast, None or text in an object array
   // would fail inside it: each is said as what it is
+  // (what is no array and would make one of objects, None or a dict, is described by the caller)
   static void refuse_unreal(const py::object& out, std::int64_t k) {
+    const bool array = py::isinstance<py::array>(out);
     const py::array as_returned = py::array::ensure(out);
     if (!as_returned) return;
     const char kind = as_returned.dtype().kind();
-    if (kind == 'b' || kind == 'i' || kind == 'u' || kind == 'f') return;
+    if (kind == 'b' || kind == 'i' || kind == 'u' || kind == 'f' || (!array && kind != 'c')) return;
     throw std::invalid_argument("the Python law returned an array of dtype " + py::str(as_returned.dtype()).cast<std::string>() +
                                 " at step " + std::to_string(k) + "; expected real numbers (float or int), one per agent");
   }

@@ -124,6 +124,8 @@ def test_a_law_returning_none_or_complex_values_raises_value_error():
         vipro.run(scene, law=lambda k, x, held, gain: np.array(list(x[:-1]) + [None], dtype=object))
     with pytest.raises(ValueError, match="dtype complex128"):  # its imaginary part would be dropped
         vipro.run(scene, law=lambda k, x, held, gain: x + 1j)
+    with pytest.raises(ValueError, match="dtype complex128"):  # a list of them too
+        vipro.run(scene, law=lambda k, x, held, gain: [complex(v, 1.0) for v in x])
     ints = vipro.run(scene, law=lambda k, x, held, gain: np.zeros(len(x), dtype=np.int64))
     assert (ints.states[-1] == 0).all()  # whole numbers are real numbers
 
