@@ -35,6 +35,25 @@ struct Bits final : sim::StepObserver {
 
 double distance(const core::MessageEvent& e) { return std::hypot(e.to_x - e.from_x, e.to_y - e.from_y); }
 
+// a scene run as a disk radio and as the complete graph under the disk's link timeout: the states'
+// bits of each, and their network summaries (both present)
+struct DiskAgainstComplete {
+  bool same_bits = false;
+  metrics::NetworkSummary disk, complete;
+};
+DiskAgainstComplete disk_against_complete(const std::string& base) {
+  const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
+  const scene::Model complete = scene::load_string(
+      base, "complete.toml", {"network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
+  Bits a, b;
+  sim::StepObserver* oa[] = {&a};
+  sim::StepObserver* ob[] = {&b};
+  const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
+  REQUIRE(sa.network);
+  REQUIRE(sb.network);
+  return {a.bits == b.bits, *sa.network, *sb.network};
+}
+
 // three agents in the plane on a line at x = 0, 1 m and `far` m (scale 0.25), no formation slots;
 // `extra`: the scene's last tables ([physics], [network.radio], ...)
 std::string three_on_a_line(const std::string& topology, double far, int delay, const std::string& gain, int steps,
@@ -296,19 +315,11 @@ TEST_CASE("topology disk: spread over many cells, the pairs in reach give the bi
   spread.replace(spread.find("value = 0.0002"), 14, "value = 0.004 ");
   const std::string base = spread + "[network.radio]\nrange = 2.0\nline_of_sight = true\n"
                                     "[[obstacle]]\nshape = \"box\"\ncenter = [0.0, 0.0]\nsize = [0.2, 8.0]\n";
-  const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
-  const scene::Model complete = scene::load_string(
-      base, "complete.toml", {"network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
-  Bits a, b;
-  sim::StepObserver* oa[] = {&a};
-  sim::StepObserver* ob[] = {&b};
-  const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
-  CHECK(a.bits == b.bits);
-  REQUIRE(sa.network);
-  REQUIRE(sb.network);
-  CHECK(*sa.network->radio_blocked > 0);  // the wall cut some pairs in range
-  CHECK(sa.network->messages < sb.network->messages / 4);  // most pairs are out of range
-  CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);
+  const auto [same_bits, disk, complete] = disk_against_complete(base);
+  CHECK(same_bits);
+  CHECK(*disk.radio_blocked > 0);  // the wall cut some pairs in range
+  CHECK(disk.messages < complete.messages / 4);  // most pairs are out of range
+  CHECK(disk.messages - disk.lost == complete.messages - complete.lost);
 }
 
 TEST_CASE("topology disk: crowded into a few cells, the pairs in reach give the bits of a complete graph", "[sim][radio]") {
@@ -320,18 +331,10 @@ TEST_CASE("topology disk: crowded into a few cells, the pairs in reach give the 
   crowd.replace(crowd.find("steps = 600"), 11, "steps = 100");
   crowd.replace(crowd.find("value = 0.0002"), 14, "value = 0.004 ");
   const std::string base = crowd + "[network.radio]\nrange = 6.0\n";
-  const scene::Model d = scene::load_string(base, "disk.toml", {"network.topology=\"disk\""});
-  const scene::Model complete = scene::load_string(
-      base, "complete.toml", {"network.link_timeout=" + std::to_string(d.consensus.def().network.link_timeout)});
-  Bits a, b;
-  sim::StepObserver* oa[] = {&a};
-  sim::StepObserver* ob[] = {&b};
-  const metrics::Summary sa = sim::run(d, oa), sb = sim::run(complete, ob);
-  CHECK(a.bits == b.bits);
-  REQUIRE(sa.network);
-  REQUIRE(sb.network);
-  CHECK(sa.network->messages < sb.network->messages);  // some pairs are out of range
-  CHECK(sa.network->messages - sa.network->lost == sb.network->messages - sb.network->lost);
+  const auto [same_bits, disk, complete] = disk_against_complete(base);
+  CHECK(same_bits);
+  CHECK(disk.messages < complete.messages);  // some pairs are out of range
+  CHECK(disk.messages - disk.lost == complete.messages - complete.lost);
 }
 
 TEST_CASE("topology disk: a message trace changes nothing in the run", "[sim][radio]") {
