@@ -1,9 +1,9 @@
 #pragma once
 // What an MPI launcher (mpirun, srun) tells the processes it starts, read from the environment
-// before MPI is initialised: how many were started and which one this is. `vipro run` and `vipro
-// sweep` use MPI themselves; the commands that run in one process ask these to refuse a launch
-// over several, which would do the same work in each (the same table printed, the same files
-// written, N times).
+// before MPI is initialised: whether one did, how many were started and which one this is.
+// `vipro run` and `vipro sweep` join MPI when one did (sweep/ranks.cpp); the commands that run in
+// one process refuse a launch over several, which would do the same work in each (the same table
+// printed, the same files written, N times).
 
 #include <cstdint>
 #include <cstdlib>
@@ -22,6 +22,13 @@ inline std::optional<std::int64_t> whole_number_in(const char* variable) {
   return v;
 }
 }  // namespace detail
+
+// whether a launcher started this process (any of Open MPI's, PMI's, PMIx's or MPICH's variables)
+inline bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+    if (std::getenv(v)) return true;
+  return false;
+}
 
 // the processes the launcher started (1 without one): Open MPI's, then PMI's (Slurm, MPICH)
 inline std::int64_t launched_processes() {

@@ -1,21 +1,14 @@
 #include "ranks.hpp"
 
 #include <cstdio>
-#include <cstdlib>
+
+#include "../launcher.hpp"
 
 #if VIPRO_HAVE_MPI
 #include <mpi.h>
 #endif
 
 namespace vipro::app::sweep {
-
-namespace {
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-}  // namespace
 
 MpiSession::MpiSession() {
   if (!launched_by_mpi()) return;
