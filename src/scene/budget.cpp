@@ -56,7 +56,9 @@ OutputEstimate output_bytes(const OutputNeed& n) {
   };
   const double rows = static_cast<double>(n.steps / n.every + 2);
   if (n.states) add("states.csv", rows * (3.0 + n.agents * n.dimensions) * 22.0);
-  if (n.robots) add("robots.csv", rows * n.agents * 200.0);
+  // a robots.csv row is ten doubles (22 B each, as states.csv's) and its time, step and robot:
+  // rows of 199-231 B were measured on the navigation scenes, which 200 B undercounted
+  if (n.robots) add("robots.csv", rows * n.agents * (10.0 * 22.0 + 30.0));
   if (n.network) add("network.csv", rows * 60.0);
   // every link's message of every step (fewer when event-triggered), about 60 characters a row,
   // four more numbers with the radio's positions

@@ -249,6 +249,18 @@ add_test(NAME "cli: vipro plot RUN_DIR redraws a radio run's connectivity byte f
 # 12 m arena of --set physics.arena_width=12, not the default scene's fitted one
 add_test(NAME "cli: vipro plot RUN_DIR redraws with the run's --set overrides"
   COMMAND sh -c "d='${cli_work}/replot-set'; rm -rf \"$d\"; '$<TARGET_FILE:vipro>' run --quiet --set steps=60 --set physics.arena_width=12 --set render.frames=false --set render.video=false '--set=render.figure_formats=[\"svg\"]' --out \"$d/run\" && '$<TARGET_FILE:vipro>' plot \"$d/run\" --format svg --out \"$d/plot\" --quiet && cmp \"$d/run/paths.svg\" \"$d/plot/paths.svg\"")
+# output_limit_gib's estimate is not below what the run writes (robots.csv, states.csv,
+# network.csv, messages.csv, graph.csv): a limit at the written total refuses the run
+foreach(case IN ITEMS "navigation/rendezvous-10.toml|" "navigation/doorway.toml|"
+        "paper/07-adaptive-d50.toml|" "radio/disk.toml|--set|output.messages=true|--set|steps=400")
+  string(REPLACE "|" ";" parts "${case}")
+  list(POP_FRONT parts scene)
+  string(REPLACE ";" "|" rest "${parts}")
+  get_filename_component(stem "${scene}" NAME_WE)
+  add_test(NAME "cli: output_limit_gib at what ${stem} writes refuses it"
+    COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DSCENE=${PROJECT_SOURCE_DIR}/scenes/${scene} "-DARGS=${rest}"
+      -DWORK=${cli_work}/output-estimate-${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/output_estimate.cmake)
+endforeach()
 add_test(NAME "cli: reference coupling leaves states.csv as the run without physics"
   COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> "-DARGS=run|--no-render|--set|network.delay=20"
     "-DARGS_B=run|--no-render|--set|network.delay=20|--set|physics.enabled=false"
@@ -552,7 +564,7 @@ vipro_cli("robots that all have goals are not called coupled" ARGS run ${PROJECT
 # past a 0.03 GiB limit)
 vipro_cli("output_limit_gib refuses a disk radio's messages.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/disk.toml
   --no-render --set output.messages=true --set output_limit_gib=0.03 --out ${cli_work}/disk-messages
-  EXIT 2 STDERR "disk.toml:[0-9]+:[0-9]+: this run would write about 0.0639 GiB \\(most of it messages.csv\\)" ABSENT ${cli_work}/disk-messages)
+  EXIT 2 STDERR "disk.toml:[0-9]+:[0-9]+: this run would write about 0.0655 GiB \\(most of it messages.csv\\)" ABSENT ${cli_work}/disk-messages)
 
 # metrics.json names the --set a run was given, as given and in order; --no-render, which changes
 # no number, is not one of them
