@@ -71,17 +71,19 @@ ArrivalTracker::ArrivalTracker(std::int32_t robots, double at_target, double stu
       stuck_time_(stuck_time),
       distance_(static_cast<std::size_t>(robots), 0.0),
       mark_(static_cast<std::size_t>(robots)),
-      was_stuck_(static_cast<std::size_t>(robots), 0) {}
+      was_stuck_(static_cast<std::size_t>(robots), 0),
+      sensed_home_(static_cast<std::size_t>(robots), 0) {}
 
-void ArrivalTracker::observe(std::int32_t i, double t, double x, double y, double tx, double ty) {
+void ArrivalTracker::observe(std::int32_t i, double t, double x, double y, double tx, double ty, double sensed) {
   const auto u = static_cast<std::size_t>(i);
   now_ = t;
   const double dist = std::hypot(x - tx, y - ty);
   distance_[u] = dist;
+  sensed_home_[u] = sensed <= at_target_ ? 1 : 0;  // NaN (not given): the true distance decides
   Mark& m = mark_[u];
   const bool target_moved = std::hypot(tx - m.tx, ty - m.ty) > at_target_ / 2.0;
   if (!m.set || target_moved || dist < m.distance - at_target_ / 2.0) m = {t, dist, tx, ty, true};
-  const bool stuck_now = !(dist <= at_target_) && t - m.time >= stuck_time_;  // as stuck() reads it
+  const bool stuck_now = !(dist <= at_target_) && !sensed_home_[u] && t - m.time >= stuck_time_;  // as stuck() reads it
   if (stuck_now && !was_stuck_[u]) ++episodes_;
   was_stuck_[u] = stuck_now ? 1 : 0;
 }
@@ -96,7 +98,8 @@ std::vector<std::int32_t> ArrivalTracker::not_at_target() const {
 std::vector<std::int32_t> ArrivalTracker::stuck() const {
   std::vector<std::int32_t> out;
   for (std::int32_t i : not_at_target())
-    if (now_ - mark_[static_cast<std::size_t>(i)].time >= stuck_time_) out.push_back(i);
+    if (!sensed_home_[static_cast<std::size_t>(i)] && now_ - mark_[static_cast<std::size_t>(i)].time >= stuck_time_)
+      out.push_back(i);
   return out;
 }
 

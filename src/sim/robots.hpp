@@ -75,7 +75,8 @@ class Robots {
     const double t = static_cast<double>(k) * model_.physics.period;
     for (std::int32_t i = 0; i < n; ++i) {
       const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
-      arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y);
+      arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y,
+                       std::hypot(r.measured.x - r.target.x, r.measured.y - r.target.y));
       tracking_[static_cast<std::size_t>(i)] = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
       observe_goal(i, t, r.pose, tracking_[static_cast<std::size_t>(i)]);
     }

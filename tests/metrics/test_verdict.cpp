@@ -109,6 +109,22 @@ TEST_CASE("a robot still approaching is not stuck, only not at its target", "[me
   CHECK(physical_verdict(home) == PhysicalVerdict::settled);
 }
 
+TEST_CASE("a robot its sensors put at its target is off it by their error, not stuck", "[metrics][verdict]") {
+  // noisy feedback: the controller drives the measured pose to the target; the true pose stays
+  // 3 cm off (the odometry's drift), no closer for 5 s
+  ArrivalTracker t(2, 0.01, 2.0);
+  for (int k = 0; k <= 100; ++k) {
+    t.observe(0, 0.05 * k, 0.03, 0.0, 0.0, 0.0, 0.004);  // sensed at the target
+    t.observe(1, 0.05 * k, 0.03, 0.0, 0.0, 0.0, 0.03);   // sensed off it too: jammed
+  }
+  CHECK(t.not_at_target() == std::vector<std::int32_t>{0, 1});
+  CHECK(t.stuck() == std::vector<std::int32_t>{1});
+  CHECK(t.stuck_episodes() == 1);
+  ArrivalTracker alone(1, 0.01, 2.0);
+  for (int k = 0; k <= 100; ++k) alone.observe(0, 0.05 * k, 0.03, 0.0, 0.0, 0.0, 0.004);
+  CHECK(physical_verdict(alone) == PhysicalVerdict::not_at_target);
+}
+
 TEST_CASE("a run too short to measure its envelope is judged by δ(K) against δ(0)", "[metrics][verdict]") {
   VerdictInputs in{.initial_disagreement = 1.0, .final_disagreement = 0.5, .scale = 1.0, .early = 0.1, .late = 0.5,
                    .measured = false};

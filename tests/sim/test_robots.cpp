@@ -61,8 +61,14 @@ TEST_CASE("sensing noise in feedback coupling moves the consensus value by what 
     clean.push_back("sensing.position_noise=0");
     clean.push_back("sensing.odometry_drift=0");
     const scene::Model a = scene::load_file(scene, noisy), b = scene::load_file(scene, clean);
-    const double moved = (sim::run(a).consensus_value[0] - sim::run(b).consensus_value[0]) * a.robots.scale;
+    const metrics::Summary with_noise = sim::run(a);
+    const double moved = (with_noise.consensus_value[0] - sim::run(b).consensus_value[0]) * a.robots.scale;
     sum_sq += moved * moved;
+    // off their targets by their sensing errors, where their sensors put them at the targets: not
+    // stuck (seeds 3, 6, 7 and 10 were "stuck at the end", failing the scene's [expect])
+    INFO("seed " << seed);
+    REQUIRE(with_noise.physics);
+    CHECK(with_noise.physics->verdict == metrics::PhysicalVerdict::not_at_target);
   }
   const scene::Model m = scene::load_file(scene, shorter);
   const double t = 1200 * m.physics.period, n = m.consensus.agents();

@@ -20,6 +20,7 @@
 // δ(K) against δ(0) decides between unstable, contracting and stalled.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -110,8 +111,11 @@ class ArrivalTracker {
  public:
   ArrivalTracker(std::int32_t robots, double at_target, double stuck_time);
 
-  // robot i at time t (s) at (x, y), its target at (tx, ty)
-  void observe(std::int32_t i, double t, double x, double y, double tx, double ty);
+  // robot i at time t (s) at (x, y), its target at (tx, ty); `sensed` its distance to the target
+  // by its own sensors (the true one without [sensing] noise). A robot whose sensors put it at its
+  // target has nothing left to drive: it may be off the target by its sensing error, never stuck.
+  void observe(std::int32_t i, double t, double x, double y, double tx, double ty,
+               double sensed = std::numeric_limits<double>::quiet_NaN());
 
   double at_target() const { return at_target_; }
   double stuck_time() const { return stuck_time_; }
@@ -133,6 +137,7 @@ class ArrivalTracker {
   std::vector<double> distance_;  // (robots)
   std::vector<Mark> mark_;        // (robots)
   std::vector<std::uint8_t> was_stuck_;  // at its previous observation   (robots)
+  std::vector<std::uint8_t> sensed_home_;  // its sensors put it at its target (robots)
   std::int64_t episodes_ = 0;
 };
 
