@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <cerrno>
 #include <cstring>
 #include <chrono>
@@ -172,6 +173,27 @@ void append_rows(std::vector<Record>& records, std::int64_t runs, Take& take, Re
   if (progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 }
 
+// Without --with-physics the sweep turns the robots off, and a scene that cannot run without them
+// ([[robot]] tables) is refused in the loader's words, which name physics.enabled, a key the user
+// never set. When the same sweep would load with its robots, the refusal says what to do.
+scene::Model with_robots_hint(const SweepOptions& o, const sweep::Plan& plan,
+                              const std::function<scene::Model()>& load) {
+  try {
+    return load();
+  } catch (const InputError& e) {
+    if (o.with_physics) throw;
+    std::vector<std::string> with_robots = o.overrides;
+    with_robots.emplace_back("render.enabled=false");
+    try {
+      sweep::Models(o.scene, with_robots, plan).first_accepted();
+    } catch (const InputError&) {
+      throw e;  // refused with its robots too: the refusal is the scene's own
+    }
+    throw InputError(e.file(), e.line(), e.column(),
+                     e.message() + "; vipro sweep leaves the robots out unless --with-physics, which this scene needs");
+  }
+}
+
 int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   // setup: the scene once, every listed value once, before any file
   const sweep::Plan plan = sweep::make_plan(o.vary);
@@ -179,9 +201,11 @@ int sweep_on(const SweepOptions& o, const sweep::Ranks& ranks) {
   if (!o.with_physics) base.emplace_back("physics.enabled=false");
   base.emplace_back("render.enabled=false");
   sweep::Models models(o.scene, base, plan);
-  models.validate_each_value();  // first: a bad value is named as the --vary it came from
-  // the first run the loader accepts; none: exit 2, nothing written
-  const scene::Model first = models.first_accepted().second;
+  const scene::Model first = with_robots_hint(o, plan, [&] {
+    models.validate_each_value();  // first: a bad value is named as the --vary it came from
+    // the first run the loader accepts; none: exit 2, nothing written
+    return models.first_accepted().second;
+  });
   // varying the seed of a random graph without its own graph_seed draws a new graph per run too:
   // a study of the gain across seeds would compare graphs as well, without saying so
   const bool varies_seed = std::find(plan.keys.begin(), plan.keys.end(), "seed") != plan.keys.end();

@@ -207,6 +207,12 @@ vipro_cli("a run above output_limit_gib is refused" ARGS run ${good}/output-limi
   ABSENT ${cli_work}/output-limit)
 vipro_cli("check does not ask output_limit_gib" ARGS check ${good}/output-limit.toml EXIT 0
   STDOUT "1 scenes: 1 passed, 0 failed")
+# a sweep leaves the robots out unless --with-physics: a scene whose [[robot]] tables need them is
+# refused with what to do, not with physics.enabled, a key the user never set
+vipro_cli("a sweep of a scene that needs its robots says --with-physics" ARGS sweep
+  ${PROJECT_SOURCE_DIR}/scenes/navigation/doorway-counterflow.toml --vary robots.safety_margin=0.03,0.3 --set steps=20
+  --out ${cli_work}/sweep-needs-robots/sweep.csv
+  EXIT 2 STDERR "doorway-counterflow.toml:[0-9]+:[0-9]+: .*leaves the robots out unless --with-physics" ABSENT ${cli_work}/sweep-needs-robots)
 vipro_cli("sweep does not ask output_limit_gib" ARGS sweep ${good}/output-limit.toml --vary network.delay=0:1
   --out ${cli_work}/output-limit-sweep/sweep.csv --quiet EXIT 0 CLEAN ${cli_work}/output-limit-sweep
   EXPECT_FILES ${cli_work}/output-limit-sweep/sweep.csv)
