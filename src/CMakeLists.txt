@@ -61,13 +61,17 @@ vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scen
 # where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks
 # (pure: no Box2D code; shape_limits.cpp reads Box2D's constants, to refuse what Box2D would assert
 # on). Its headers are include/vipro/physics/ (namespace physics): the robots' model the scene reads.
+# The navigator's plan grid (include/vipro/navigation/plan_grid.hpp, plan_regions.hpp) is built here
+# too, pure as the rest: the load checks that each [[robot]] goal is reachable on the very grid the
+# planner searches (layout/goal_paths.cpp), and scene links layout, not navigation.
 vipro_layer(layout SOURCES layout/mapping.cpp layout/arena.cpp layout/layout.cpp layout/obstacles.cpp
-  layout/shape_limits.cpp layout/free_starts.cpp)
+  layout/shape_limits.cpp layout/free_starts.cpp layout/plan_grid.cpp layout/plan_regions.cpp layout/goal_paths.cpp
+  layout/unknown_cells.cpp)
 # the only layer that sees Box2D (privately: its headers show no Box2D type), and the Controller
 # seam World calls, with the direct controller (controller.cpp)
 vipro_layer(physics SOURCES physics/controller.cpp physics/world.cpp PUBLIC vipro::layout PRIVATE vipro::core box2d::box2d)
 # the "navigate" controller: paths, ORCA, formation slots (pure: it includes no Box2D header)
-vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp navigation/plan_grid.cpp
+vipro_layer(navigation SOURCES navigation/orca.cpp navigation/neighbour_grid.cpp
   navigation/assignment.cpp navigation/navigator.cpp navigation/braking_guard.cpp
   navigation/right_of_way.cpp navigation/turn_guard.cpp navigation/arrival.cpp PUBLIC vipro::physics)
 vipro_layer(sim SOURCES sim/simulation.cpp sim/summary.cpp sim/robots.cpp sim/clearance.cpp sim/frames.cpp sim/series_recorder.cpp sim/radio.cpp

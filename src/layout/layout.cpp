@@ -8,9 +8,11 @@
 #include <tuple>
 
 #include "vipro/physics/arena.hpp"
+#include "vipro/physics/goal_paths.hpp"
 #include "vipro/physics/mapping.hpp"
 #include "vipro/physics/obstacles.hpp"
 #include "vipro/physics/shape_limits.hpp"
+#include "vipro/physics/unknown_cells.hpp"
 
 namespace vipro::physics {
 
@@ -230,6 +232,45 @@ void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena
   check_start_overlaps(robots, starts, r);
 }
 
+// Robots on the map's unknown (grey) cells: a warning, since Box2D and the planner treat them as
+// floor (unknown_cells.hpp). One for the [[robot]] starts and goals, at the first one's key, and one
+// for the starts the initial states give, at [physics.map].
+void check_unknown_cells(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> starts, LayoutReport& r) {
+  if (!physics.map || !physics.map->unknown) return;
+  const std::string advice = format("no wall is there, and the robots drive across such cells, but the map %s does not "
+                                    "say there is floor; paint the cells free (white) in the image or raise "
+                                    "physics.map.free_threshold",
+                                    physics.map->image.c_str());
+  LayoutReport::Located first;
+  std::int32_t placed = 0, drawn = 0, drawn_first = -1;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const auto robot = static_cast<std::int32_t>(i);
+    const RobotPlan* plan = robots.plan(robot);
+    auto note = [&](const char* key, std::int32_t goal, Vec2 p) {
+      if (!on_unknown_cell(physics, p) || placed++ > 0) return;
+      const std::string what = goal < 0 ? std::string(key) : format("goal %d", goal);
+      first = {robot, key, goal, format("robot %d's %s (%.4g, %.4g) m is on an unknown (grey) cell of the map: ", robot,
+                                        what.c_str(), p.x, p.y)};
+    };
+    if (plan && plan->start) note("start", -1, *plan->start);
+    else if (on_unknown_cell(physics, starts[i]) && drawn++ == 0) drawn_first = robot;
+    if (plan)
+      for (std::size_t g = 0; g < plan->goals.size(); ++g) note("goals", static_cast<std::int32_t>(g), plan->goals[g]);
+  }
+  if (placed > 0) {
+    first.message += advice;
+    if (placed > 1) first.message += format(" (%d [[robot]] starts and goals are on unknown cells)", placed);
+    r.located_warnings.push_back(std::move(first));
+  }
+  if (drawn > 0) {
+    const Vec2 s = starts[static_cast<std::size_t>(drawn_first)];
+    r.located_warnings.push_back({-1, "", -1,
+                                  format("physics.map: %d robots start on unknown (grey) cells of the map (robot %d first, at "
+                                         "(%.4g, %.4g) m, where its initial state puts it): %s",
+                                         drawn, drawn_first, s.x, s.y, advice.c_str())});
+  }
+}
+
 }  // namespace
 
 LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, std::int32_t agents,
@@ -321,8 +362,15 @@ LayoutReport check_layout(const PhysicsDef& physics, const RobotsDef& robots, st
     }
   }
 
+  // last of the errors: the navigator's grid is the costliest check, and the starts are valid now
+  if (const UnreachableGoal u = unreachable_goal(physics, robots, arena, starts); u.robot >= 0) {
+    r.robot = u.robot, r.robot_key = "goals", r.goal_index = u.goal, r.error = u.message;
+    return r;
+  }
+
   check_slots(robots, map, r.warnings);
   check_last_goals(robots, agents, r.warnings);
+  check_unknown_cells(physics, robots, starts, r);
   if (two_d) check_starts(starts, robots, r.warnings);
 
   // where the targets can go: each state stays in the initial range under a convex update

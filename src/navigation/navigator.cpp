@@ -36,7 +36,7 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
                      std::size_t count)
     : def_(robots),
       period_(physics.period),
-      footprint_(physics::body_reach(robots) + robots.safety_margin),
+      footprint_(plan_clearance(robots)),
       robots_(count),
       positions_(count),
       discs_(count),
@@ -52,7 +52,7 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       speeds_(count),
       close_begin_(count + 1, 0) {
   if (!physics.obstacles.empty())
-    grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);
+    grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);  // as goal_paths.cpp checks
   walls_ = physics.obstacles;
   const Vec2 corner[4] = {{arena.min_x, arena.min_y}, {arena.max_x, arena.min_y}, {arena.max_x, arena.max_y}, {arena.min_x, arena.max_y}};
   for (int k = 0; k < 4; ++k) {

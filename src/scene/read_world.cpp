@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <span>
 
@@ -189,12 +190,15 @@ void read_map(Section& phys, physics::PhysicsDef& d) {
   // map_server: p = (255 − v) / 255 is the occupancy (v / 255 with negate); above occupied_threshold
   // a cell is occupied, below free_threshold free, between them unknown (not a wall here)
   std::vector<std::uint8_t> cells(g.grey.size(), 0);
+  auto unknown = std::make_shared<std::vector<bool>>(g.grey.size(), false);
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const double v = g.grey[i] / 255.0;
     const double p = negate ? v : 1.0 - v;
     cells[i] = p > occupied ? 1 : 0;
     info.occupied_cells += cells[i];
+    if (p <= occupied && !(p < free)) (*unknown)[i] = true, ++info.unknown_cells;
   }
+  if (info.unknown_cells > 0) info.unknown = std::move(unknown);
   const std::size_t room = physics::max_obstacle_parts - std::min(physics::max_obstacle_parts, obstacle_parts(d.obstacles));
   std::vector<physics::Obstacle> boxes =
       physics::merge_occupied(cells, g.width, g.height, info.resolution, {info.origin_x, info.origin_y}, room + 1);

@@ -139,13 +139,28 @@ std::vector<std::string> warnings_for(const core::ConsensusDef& def) {
   return warnings;
 }
 
-// a layout error about a [[robot]] table: at the key it names (the goals' entry), or the table
+// the node of a [[robot]] table a layout report names: the key (the goals' entry), or the table
+const toml::node& plan_node(const toml::table& t, const std::string& key, std::int32_t goal_index) {
+  const toml::node* at = t.get(key);
+  if (key == "goals" && t.get("goal")) at = t.get("goal");
+  else if (at && at->is_array() && goal_index >= 0 && static_cast<std::size_t>(goal_index) < at->as_array()->size())
+    at = at->as_array()->get(static_cast<std::size_t>(goal_index));
+  return at ? *at : static_cast<const toml::node&>(t);
+}
+
+// a layout error about a [[robot]] table, at its key
 [[noreturn]] void fail_at_plan(const toml::table& t, const physics::LayoutReport& layout, const detail::Origin& origin) {
-  const toml::node* at = t.get(layout.robot_key);
-  if (layout.robot_key == "goals" && t.get("goal")) at = t.get("goal");
-  else if (at && at->is_array() && layout.goal_index >= 0 && static_cast<std::size_t>(layout.goal_index) < at->as_array()->size())
-    at = at->as_array()->get(static_cast<std::size_t>(layout.goal_index));
-  detail::fail_at(at ? *at : static_cast<const toml::node&>(t), origin, layout.error);
+  detail::fail_at(plan_node(t, layout.robot_key, layout.goal_index), origin, layout.error);
+}
+
+// "file:line:column: message", as an error at `at` would print it (nullptr: the message alone)
+std::string located(const toml::node* at, const detail::Origin& origin, const std::string& message) {
+  if (!at) return message;
+  try {
+    detail::fail_at(*at, origin, message);
+  } catch (const InputError& e) {
+    return e.what();
+  }
 }
 
 Model build(const toml::table& root, const std::string& file, std::string default_name,
@@ -262,6 +277,10 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
     }
     if (!layout.error.empty()) phys.fail(layout.error_key, layout.error);
     warnings.insert(warnings.end(), layout.warnings.begin(), layout.warnings.end());
+    for (const physics::LayoutReport::Located& w : layout.located_warnings) {
+      const toml::table* t = w.robot >= 0 ? robot_where[static_cast<std::size_t>(w.robot)] : nullptr;
+      warnings.push_back(located(t ? &plan_node(*t, w.robot_key, w.goal_index) : phys.find("map"), origin, w.message));
+    }
   }
   try {
     return Model{.name = std::move(name),

@@ -7,6 +7,9 @@
 // never squeezes between two blocked corners) with the octile distance as its heuristic, and
 // breaks ties by cell index so the same query always gives the same path. The cell path is then
 // pulled straight: from each waypoint the path jumps to the last cell still in sight.
+//
+// Built in the layout layer (src/layout/plan_grid.cpp): the scene's load checks [[robot]] goals on
+// this same grid (plan_regions.hpp), so that its verdict is the planner's.
 
 #include <cstdint>
 #include <span>
@@ -18,6 +21,10 @@
 namespace vipro::navigation {
 
 using physics::Vec2;
+
+// m: how far the navigator keeps a robot's centre from the obstacles and walls when it plans: the
+// footprint, the chassis' reach plus robots.safety_margin
+inline double plan_clearance(const physics::RobotsDef& robots) { return physics::body_reach(robots) + robots.safety_margin; }
 
 class PlanGrid {
  public:
@@ -35,6 +42,12 @@ class PlanGrid {
   // blocked cell is first moved to the nearest free cell (the goal is still the last waypoint: the
   // robot drives as close as the obstacle lets it). Empty when no free way connects them.
   std::vector<Vec2> plan(Vec2 start, Vec2 goal) const;
+
+  // the free cell plan() searches from (or towards) for the point p: p's own cell, or the nearest
+  // free one when p's is blocked (a point outside the arena taken to its edge); -1 if none is free
+  std::int64_t endpoint(Vec2 p) const;
+  std::int64_t cells() const { return static_cast<std::int64_t>(blocked_.size()); }
+  bool blocked_cell(std::int64_t cell) const { return blocked_[static_cast<std::size_t>(cell)] != 0; }
 
  private:
   std::int64_t index(Vec2 p) const;  // -1 outside

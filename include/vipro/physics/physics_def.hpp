@@ -4,6 +4,7 @@
 // them. Units are SI: metres, seconds, kilograms, newtons.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -36,6 +37,11 @@ struct MapInfo {
   std::int32_t width = 0, height = 0;     // pixels
   std::int64_t occupied_cells = 0;
   std::int32_t boxes = 0;         // the static fixtures they became
+  // the unknown cells (occupancy between free_threshold and occupied_threshold: grey), row-major
+  // from the image's top row; shared, as a model is copied (a sweep's runs); null when there are none.
+  // No wall: paths and bodies cross them; a robot that starts or ends on one gets a warning.
+  std::shared_ptr<const std::vector<bool>> unknown;
+  std::int64_t unknown_cells = 0;
 };
 
 // Sensing and actuation noise ([sensing]), all counter-based draws of the scene's seed: the

@@ -85,13 +85,15 @@ std::int64_t PlanGrid::nearest_free(std::int64_t cell) const {
   return -1;
 }
 
+std::int64_t PlanGrid::endpoint(Vec2 p) const {
+  std::int64_t c = index(p);
+  if (c < 0) c = index({std::clamp(p.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(p.y, arena_.min_y, arena_.max_y - 1e-9)});
+  return nearest_free(c);
+}
+
 std::vector<Vec2> PlanGrid::plan(Vec2 start, Vec2 goal) const {
   if (visible(start, goal)) return {goal};
-  std::int64_t from = index(start), to = index(goal);
-  if (from < 0) from = index({std::clamp(start.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(start.y, arena_.min_y, arena_.max_y - 1e-9)});
-  if (to < 0) to = index({std::clamp(goal.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(goal.y, arena_.min_y, arena_.max_y - 1e-9)});
-  from = nearest_free(from);
-  to = nearest_free(to);
+  const std::int64_t from = endpoint(start), to = endpoint(goal);
   if (from < 0 || to < 0) return {};
 
   const double diagonal = std::sqrt(2.0);
