@@ -100,6 +100,13 @@ vipro_bad_scene(map-start-outside "map-start-outside.toml:10:9: robot 0's start 
 vipro_bad_scene(map-drawn-start-outside "map-drawn-start-outside.toml:8:1: physics.map: robot 0's start \\(10.74, 0.8126\\) m is outside the map")
 vipro_bad_scene(map-start-in-wall "map-start-in-wall.toml:10:9: robot 0's start \\(0.02, 0.02\\) m is 0 m from a wall of the map \\(its occupied cells at x 0 \\.\\. 3, y 0 \\.\\. 0.1 m\\)")
 vipro_bad_scene(map-drawn-start-in-wall "map-drawn-start-in-wall.toml:13:1: physics.map: robot 0 starts at \\(0.03681, 1.016\\) m, 0 m from a wall of the map \\(its occupied cells at x 0 \\.\\. 0.1, y 0.1 \\.\\. 1.9 m\\)")
+# [[robot]] goals the navigator finds no way to (a closed pen, a gap the clearance closes): at the goal
+vipro_bad_scene(goal-in-pen "goal-in-pen.toml:18:22: robot 0's goal 1 \\(2, 0\\) m: no path from its goal 0 \\(0, 1\\) to it: the goal is enclosed by walls / obstacles .*at the planner's clearance of 0.155 m")
+vipro_bad_scene(goal-past-narrow-gap "goal-past-narrow-gap.toml:21:8: robot 0's goal 0 \\(2, 0\\) m: no path from its start \\(-2, 0\\) to it: every gap between them is narrower than the planner's clearance of 0.155 m")
+# a start on the map's unknown (grey) cells: no wall, so a warning at the start's key, and the run goes on
+vipro_cli("a start on a map's unknown cell is warned about at its key" ARGS run ${good}/map-grey.toml --no-render
+  --out ${cli_work}/map-grey EXIT 0 CLEAN ${cli_work}/map-grey
+  STDERR "warning: .*map-grey.toml:11:9: robot 0's start \\(1.6, 0.5\\) m is on an unknown \\(grey\\) cell of the map")
 vipro_bad_scene(map-negative "map-negative.toml:8:9: physics.map.image: '.*map-negative.pgm' has a negative width in its header")
 vipro_bad_scene(dotted-key "dotted-key.toml:2:1: a dotted key or table name of more than 32 parts")
 vipro_bad_scene(nesting "nesting.toml:2:37: arrays or inline tables nested more than 32 deep")
