@@ -67,6 +67,7 @@ bool PlanGrid::visible(Vec2 a, Vec2 b) const {
 // breadth-first over the 4-neighbours: the first free cell found
 std::int64_t PlanGrid::nearest_free(std::int64_t cell) const {
   if (cell < 0) return -1;
+  if (!blocked_[static_cast<std::size_t>(cell)]) return cell;  // before the O(cells) `seen`: the load asks per goal
   std::vector<std::uint8_t> seen(blocked_.size(), 0);
   std::deque<std::int64_t> queue{cell};
   seen[static_cast<std::size_t>(cell)] = 1;
