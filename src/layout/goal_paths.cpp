@@ -20,17 +20,18 @@ std::string printed(const char* f, auto... args) {
 // The same obstacles inflated by a single cell only (a wall still a closed band of cells) tell
 // them apart; built only when a goal is refused.
 // (from_name: what a is, "its start" or "its goal k - 1")
-std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const Arena& arena, const navigation::PlanGrid& grid,
-                      Vec2 a, Vec2 b, const std::string& from_name) {
+std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const Arena& arena,
+                      const navigation::PlanGrid& grid, Vec2 a, Vec2 b, const std::string& from_name) {
   const double clearance = navigation::plan_clearance(robots);
   const navigation::PlanGrid thin(arena, physics.obstacles, grid.resolution(), grid.resolution());
   const navigation::PlanRegions open(thin);
   if (open.connected(a, b))
-    return printed("every gap between them is narrower than the planner's clearance of %.4g m on each side (the "
-                  "chassis' reach %.4g m plus robots.safety_margin %.4g m, on %.4g m cells), so the navigator finds no "
-                  "way and the robot would never arrive; widen the gap beyond %.4g m (twice the clearance) plus a cell, or lower "
-                  "robots.safety_margin",
-                  clearance, body_reach(robots), robots.safety_margin, grid.resolution(), 2.0 * clearance);
+    return printed(
+        "every gap between them is narrower than the planner's clearance of %.4g m on each side (the "
+        "chassis' reach %.4g m plus robots.safety_margin %.4g m, on %.4g m cells), so the navigator finds no "
+        "way and the robot would never arrive; widen the gap beyond %.4g m (twice the clearance) plus a cell, or lower "
+        "robots.safety_margin",
+        clearance, body_reach(robots), robots.safety_margin, grid.resolution(), 2.0 * clearance);
   // which of the two is shut in: the smaller region (the pen), the goal's when they are the same size
   std::vector<std::int64_t> size(static_cast<std::size_t>(open.regions()), 0);
   for (std::int64_t c = 0; c < thin.cells(); ++c)
@@ -40,9 +41,10 @@ std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const 
     return c < 0 ? std::int64_t{0} : size[static_cast<std::size_t>(open.region(c))];
   };
   const std::string shut = cells_of(a) < cells_of(b) ? from_name : "the goal";
-  return printed("%s is enclosed by walls / obstacles (no gap wider than the planner's %.4g m cells) at the "
-                "planner's clearance of %.4g m, so the navigator finds no way and the robot would never arrive",
-                shut.c_str(), grid.resolution(), clearance);
+  return printed(
+      "%s is enclosed by walls / obstacles (no gap wider than the planner's %.4g m cells) at the "
+      "planner's clearance of %.4g m, so the navigator finds no way and the robot would never arrive",
+      shut.c_str(), grid.resolution(), clearance);
 }
 
 }  // namespace
@@ -67,7 +69,7 @@ UnreachableGoal unreachable_goal(const PhysicsDef& physics, const RobotsDef& rob
         const std::string why = why_apart(physics, robots, arena, grid, from, goals[g], name);
         return {robot, static_cast<std::int32_t>(g),
                 printed("robot %d's goal %zu (%.4g, %.4g) m: no path from %s (%.4g, %.4g) to it: %s", robot, g,
-                       goals[g].x, goals[g].y, name.c_str(), from.x, from.y, why.c_str())};
+                        goals[g].x, goals[g].y, name.c_str(), from.x, from.y, why.c_str())};
       }
       from = goals[g];
     }

@@ -235,12 +235,14 @@ void check_plans(const PhysicsDef& physics, const RobotsDef& robots, const Arena
 // Robots on the map's unknown (grey) cells: a warning, since Box2D and the planner treat them as
 // floor (unknown_cells.hpp). One for the [[robot]] starts and goals, at the first one's key, and one
 // for the starts the initial states give, at [physics.map].
-void check_unknown_cells(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> starts, LayoutReport& r) {
+void check_unknown_cells(const PhysicsDef& physics, const RobotsDef& robots, std::span<const Vec2> starts,
+                         LayoutReport& r) {
   if (!physics.map || !physics.map->unknown) return;
-  const std::string advice = format("no wall is there, and the robots drive across such cells, but the map %s does not "
-                                    "say there is floor; paint the cells free (white) in the image or raise "
-                                    "physics.map.free_threshold",
-                                    physics.map->image.c_str());
+  const std::string advice = format(
+      "no wall is there, and the robots drive across such cells, but the map %s does not "
+      "say there is floor; paint the cells free (white) in the image or raise "
+      "physics.map.free_threshold",
+      physics.map->image.c_str());
   LayoutReport::Located first;
   std::int32_t placed = 0, drawn = 0, drawn_first = -1;
   for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -249,11 +251,14 @@ void check_unknown_cells(const PhysicsDef& physics, const RobotsDef& robots, std
     auto note = [&](const char* key, std::int32_t goal, Vec2 p) {
       if (!on_unknown_cell(physics, p) || placed++ > 0) return;
       const std::string what = goal < 0 ? std::string(key) : format("goal %d", goal);
-      first = {robot, key, goal, format("robot %d's %s (%.4g, %.4g) m is on an unknown (grey) cell of the map: ", robot,
-                                        what.c_str(), p.x, p.y)};
+      first = {robot, key, goal,
+               format("robot %d's %s (%.4g, %.4g) m is on an unknown (grey) cell of the map: ", robot, what.c_str(),
+                      p.x, p.y)};
     };
-    if (plan && plan->start) note("start", -1, *plan->start);
-    else if (on_unknown_cell(physics, starts[i]) && drawn++ == 0) drawn_first = robot;
+    if (plan && plan->start)
+      note("start", -1, *plan->start);
+    else if (on_unknown_cell(physics, starts[i]) && drawn++ == 0)
+      drawn_first = robot;
     if (plan)
       for (std::size_t g = 0; g < plan->goals.size(); ++g) note("goals", static_cast<std::int32_t>(g), plan->goals[g]);
   }
@@ -264,10 +269,11 @@ void check_unknown_cells(const PhysicsDef& physics, const RobotsDef& robots, std
   }
   if (drawn > 0) {
     const Vec2 s = starts[static_cast<std::size_t>(drawn_first)];
-    r.located_warnings.push_back({-1, "", -1,
-                                  format("physics.map: %d robots start on unknown (grey) cells of the map (robot %d first, at "
-                                         "(%.4g, %.4g) m, where its initial state puts it): %s",
-                                         drawn, drawn_first, s.x, s.y, advice.c_str())});
+    r.located_warnings.push_back(
+        {-1, "", -1,
+         format("physics.map: %d robots start on unknown (grey) cells of the map (robot %d first, at "
+                "(%.4g, %.4g) m, where its initial state puts it): %s",
+                drawn, drawn_first, s.x, s.y, advice.c_str())});
   }
 }
 

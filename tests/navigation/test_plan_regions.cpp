@@ -51,7 +51,8 @@ struct Scene {
 };
 
 // robots navigating to [[robot]] goals (the default disc-free box chassis: reach 0.125 m, clearance 0.155 m)
-Scene scene_of(std::vector<physics::Obstacle> obstacles, std::vector<Vec2> starts, std::vector<std::vector<Vec2>> goals) {
+Scene scene_of(std::vector<physics::Obstacle> obstacles, std::vector<Vec2> starts,
+               std::vector<std::vector<Vec2>> goals) {
   Scene s;
   s.physics.obstacles = std::move(obstacles);
   s.robots.controller = physics::ControllerKind::navigate;
@@ -60,7 +61,9 @@ Scene scene_of(std::vector<physics::Obstacle> obstacles, std::vector<Vec2> start
   return s;
 }
 
-physics::UnreachableGoal check(const Scene& s) { return physics::unreachable_goal(s.physics, s.robots, arena, s.starts); }
+physics::UnreachableGoal check(const Scene& s) {
+  return physics::unreachable_goal(s.physics, s.robots, arena, s.starts);
+}
 
 }  // namespace
 
@@ -95,7 +98,8 @@ TEST_CASE("the regions' verdict is plan()'s on random maps: connected exactly wh
 TEST_CASE("goals no path reaches are refused at load: a pen, a wall without a gap, a gap the clearance closes",
           "[navigation][planning][layout]") {
   SECTION("a goal in a closed pen") {
-    const auto u = check(scene_of(pen({1.5, 0.0}, 0.6, 0.0), {{-2.0, 0.0}, {-2.0, 1.0}}, {{{-1.0, 1.0}}, {{0.0, -1.0}, {1.5, 0.1}}}));
+    const auto u = check(
+        scene_of(pen({1.5, 0.0}, 0.6, 0.0), {{-2.0, 0.0}, {-2.0, 1.0}}, {{{-1.0, 1.0}}, {{0.0, -1.0}, {1.5, 0.1}}}));
     CHECK(u.robot == 1);
     CHECK(u.goal == 1);
     CHECK_THAT(u.message, Catch::StartsWith("robot 1's goal 1 (1.5, 0.1) m: no path from its goal 0 (0, -1) to it: "
@@ -116,8 +120,9 @@ TEST_CASE("goals no path reaches are refused at load: a pen, a wall without a ga
   SECTION("a gap wide enough for the chassis but narrower than twice the clearance") {
     const auto u = check(scene_of(pen({1.5, 0.0}, 0.6, 0.28), {{-2.0, 0.0}}, {{{1.5, 0.0}}}));
     CHECK(u.robot == 0);
-    CHECK_THAT(u.message, Catch::Contains("every gap between them is narrower than the planner's clearance of 0.155 m") &&
-                              Catch::Contains("beyond 0.31 m"));
+    CHECK_THAT(u.message,
+               Catch::Contains("every gap between them is narrower than the planner's clearance of 0.155 m") &&
+                   Catch::Contains("beyond 0.31 m"));
   }
   SECTION("successive goals: each from the one before") {
     // goal 0 in the pen with the start, goal 1 outside it

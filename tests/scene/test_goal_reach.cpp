@@ -17,12 +17,14 @@ namespace {
 // side, 0: closed); then the tables
 std::string pen_scene(double gap, const std::string& tables) {
   std::string walls = gap <= 0.0 ? "points = [[1.5, -0.5], [2.5, -0.5], [2.5, 0.5], [1.5, 0.5], [1.5, -0.5]]\n"
-                                 : "points = [[2.5, " + std::to_string(-gap / 2) + "], [2.5, -0.5], [1.5, -0.5], [1.5, 0.5], [2.5, 0.5], [2.5, " +
+                                 : "points = [[2.5, " + std::to_string(-gap / 2) +
+                                       "], [2.5, -0.5], [1.5, -0.5], [1.5, 0.5], [2.5, 0.5], [2.5, " +
                                        std::to_string(gap / 2) + "]]\n";
   return "[network]\nagents = 2\ntopology = \"path\"\ndimensions = 2\n"
          "[physics]\narena_width = 6.0\narena_height = 4.0\n"
          "[robots]\ncontroller = \"navigate\"\n"
-         "[[obstacle]]\nshape = \"polyline\"\n" + walls + tables;
+         "[[obstacle]]\nshape = \"polyline\"\n" +
+         walls + tables;
 }
 
 const std::string grey_map = "[physics.map]\nimage = \"" VIPRO_SOURCE_DIR "/tests/cli/good/map-grey.pgm\"\n";
@@ -39,8 +41,10 @@ std::vector<std::string> unknown_warnings(const std::string& text) {
 TEST_CASE("a goal no path reaches is refused at its key, one that a path reaches loads", "[scene][robot][navigation]") {
   const std::string free_robot = "[[robot]]\nstart = [-2.0, 1.0]\ngoal = [-1.0, -1.0]\n";
   // line 15 is the first [[robot]]'s goals; column 22 its second entry
-  CHECK_THAT(error_of(pen_scene(0.0, "[[robot]]\nstart = [-2.0, 0.0]\ngoals = [[0.0, 1.0], [2.0, 0.0]]\n" + free_robot)),
-             Catch::StartsWith("15:22: robot 0's goal 1 (2, 0) m: no path from its goal 0 (0, 1) to it: the goal is enclosed"));
+  CHECK_THAT(
+      error_of(pen_scene(0.0, "[[robot]]\nstart = [-2.0, 0.0]\ngoals = [[0.0, 1.0], [2.0, 0.0]]\n" + free_robot)),
+      Catch::StartsWith(
+          "15:22: robot 0's goal 1 (2, 0) m: no path from its goal 0 (0, 1) to it: the goal is enclosed"));
   CHECK_THAT(error_of(pen_scene(0.0, free_robot + "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.0]\n")),
              Catch::StartsWith("18:8: robot 1's goal 0 (2, 0) m: no path from its start (-2, 0) to it"));
   // a 0.28 m gap: wider than the chassis (0.25 m), narrower than twice the planner's clearance
@@ -57,16 +61,22 @@ TEST_CASE("a goal no path reaches is refused at its key, one that a path reaches
 TEST_CASE("starts and goals on a map's unknown cells are warned of at their key, not refused", "[scene][robot][map]") {
   const std::string two = "[network]\nagents = 2\ntopology = \"path\"\ndimensions = 2\n";
   // a [[robot]] start (line 8) and a goal (line 12, its second entry) on the grey patch
-  const auto placed = unknown_warnings(two + grey_map + "[[robot]]\nstart = [1.6, 0.5]\ngoal = [0.5, 0.5]\n"
-                                                        "[[robot]]\nstart = [0.5, 0.25]\ngoals = [[1.0, 0.75], [1.5, 0.4]]\n");
+  const auto placed = unknown_warnings(two + grey_map +
+                                       "[[robot]]\nstart = [1.6, 0.5]\ngoal = [0.5, 0.5]\n"
+                                       "[[robot]]\nstart = [0.5, 0.25]\ngoals = [[1.0, 0.75], [1.5, 0.4]]\n");
   REQUIRE(placed.size() == 1);
   CHECK_THAT(placed[0], Catch::StartsWith("s.toml:8:9: robot 0's start (1.6, 0.5) m is on an unknown (grey) cell") &&
                             Catch::EndsWith("(2 [[robot]] starts and goals are on unknown cells)"));
   // where the initial states put the robots: at [physics.map]
-  const auto drawn = unknown_warnings(two + "[initial]\nvalues = [[0.5, 0.5], [1.6, 0.5]]\n[robots]\nscale = 1.0\nformation = \"none\"\n" + grey_map);
+  const auto drawn = unknown_warnings(
+      two + "[initial]\nvalues = [[0.5, 0.5], [1.6, 0.5]]\n[robots]\nscale = 1.0\nformation = \"none\"\n" + grey_map);
   REQUIRE(drawn.size() == 1);
-  CHECK_THAT(drawn[0], Catch::StartsWith("s.toml:10:1: physics.map: 1 robots start on unknown (grey) cells of the map (robot 1 first"));
+  CHECK_THAT(
+      drawn[0],
+      Catch::StartsWith("s.toml:10:1: physics.map: 1 robots start on unknown (grey) cells of the map (robot 1 first"));
   // on free cells, or with the grey made free: nothing
   CHECK(unknown_warnings(two + grey_map + "[[robot]]\nstart = [0.5, 0.5]\n[[robot]]\nstart = [1.2, 0.5]\n").empty());
-  CHECK(unknown_warnings(two + grey_map + "free_threshold = 0.2\n[[robot]]\nstart = [1.6, 0.5]\n[[robot]]\nstart = [0.5, 0.5]\n").empty());
+  CHECK(unknown_warnings(two + grey_map +
+                         "free_threshold = 0.2\n[[robot]]\nstart = [1.6, 0.5]\n[[robot]]\nstart = [0.5, 0.5]\n")
+            .empty());
 }

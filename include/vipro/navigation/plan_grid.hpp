@@ -24,7 +24,9 @@ using physics::Vec2;
 
 // m: how far the navigator keeps a robot's centre from the obstacles and walls when it plans: the
 // footprint, the chassis' reach plus robots.safety_margin
-inline double plan_clearance(const physics::RobotsDef& robots) { return physics::body_reach(robots) + robots.safety_margin; }
+inline double plan_clearance(const physics::RobotsDef& robots) {
+  return physics::body_reach(robots) + robots.safety_margin;
+}
 
 class PlanGrid {
  public:
