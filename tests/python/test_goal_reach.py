@@ -105,3 +105,16 @@ def test_the_gap_the_grid_needs_lies_between_the_chassis_and_twice_the_clearance
     far = (1.67, 0.63)
     assert not vipro_reaches(0.24, far) and not vipro_reaches(0.3, far)
     assert vipro_reaches(0.4, far) and vipro_reaches(0.5, far)
+
+
+@pytest.mark.parametrize("gap", [0.3, 0.34])
+def test_the_run_s_planner_agrees_a_target_held_past_the_gap_fails_to_plan_exactly_when_the_load_refuses(gap):
+    # robot 1 tracks the consensus (no goals, so the load checks none for it); held at run time on
+    # the target the load judges as robot 0's goal, its plans fail exactly when that goal is refused
+    far = (1.67, 0.63)
+    sim = vipro.Simulation(vipro.load(scene_text(gap, (-1.0, 0.31))))
+    sim.hold_target(1, far)
+    sim.step(10)
+    navigation = sim.metrics()["physics"]["navigation"]
+    assert navigation["plans"] >= 2
+    assert (navigation["failed_plans"] == 0) == vipro_reaches(gap, far)
