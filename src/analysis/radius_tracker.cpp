@@ -62,7 +62,7 @@ Trinomial trinomial(core::UpdateRule rule, double a, std::int32_t d, double degr
 }  // namespace
 
 RadiusTracker::RadiusTracker(const LinearModel& model, const Spectrum& s) : model_(model), spectrum_(&s) {
-  modes_ = model.link_delay.empty() && s.symmetric && (s.regular || model.rule == core::UpdateRule::full);
+  modes_ = decouples(model, s);
   if (modes_) {
     double last = -1.0;
     for (std::size_t m = 1; m < s.laplacian.size(); ++m)
@@ -90,6 +90,12 @@ Radius RadiusTracker::modes_at(double a) {
   for (std::size_t m = 0; m < lambdas_.size(); ++m) {
     const Trinomial t = trinomial(model_.rule, a, d, spectrum_->degree_max, lambdas_[m]);
     std::vector<cd>& roots = mode_roots_[m];
+    if (d == 0) {  // one root, −(c_d + c_0): nothing to iterate
+      roots = mode_roots(model_.rule, a, d, spectrum_->degree_max, lambdas_[m]);
+      for (const cd& z : roots)
+        if (std::abs(z) > r.rho) r.rho = std::abs(z), r.root = z, r.mode_laplacian = lambdas_[m];
+      continue;
+    }
     const bool warm = !roots.empty();
     if (!warm) roots = detail::trinomial_start(t.c_d, t.c_0, d);
     const bool converged = detail::aberth(roots, [&](cd z) { return t.ratio(z); }, warm ? warm_sweeps : cold_sweeps, warm);

@@ -12,6 +12,8 @@
 #include "delay_system.hpp"
 #include "lifted_modes.hpp"
 #include "period.hpp"
+#include "settling_modes.hpp"
+#include "settling_search.hpp"
 #include "vipro/analysis/spectrum.hpp"
 
 namespace vipro::analysis {
@@ -20,10 +22,13 @@ namespace {
 
 using detail::cd;
 
-// the dense path's limit: the lifted matrix's rows
+// the dense path's limits: the lifted matrix's rows, and for the prediction, which takes an SVD of
+// the N x N matrix P(z) for each of its N(d + 1) roots, rows x N³ (N = 64 at d = 38 is 6.5e8)
 constexpr std::size_t max_lifted = 2500;
-// modes below this fraction of τ at a step are left out of the sum there
-constexpr double negligible = 1e-9;
+constexpr double max_prediction_work = 1e9;
+// above this many agents a graph that decouples takes the modes (settling_modes.cpp), whose cost is
+// one eigen-decomposition of L, instead of an SVD of P(z) per root
+constexpr std::int32_t max_dense_agents = 64;
 
 // one mode's part of the state, per coordinate: x(k) += weight · Re(z^k y)
 struct Term {
@@ -63,15 +68,21 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-}  // namespace
+std::string beyond_dense(const detail::DelaySystem& sys) {
+  return "the lifted matrix has " + std::to_string(sys.lifted_size()) + " rows, above the dense limit of " +
+         std::to_string(max_lifted);
+}
 
-SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<const double> x0, std::int32_t dims,
-                                    double threshold) {
+SettlingPrediction predict_settling_dense(const LinearModel& lm, double a, std::span<const double> x0, std::int32_t dims,
+                                          double threshold) {
   SettlingPrediction out;
   const auto sys = detail::DelaySystem::of(*lm.graph, lm.rule, a, lm.delay, lm.link_delay);
-  if (sys.lifted_size() > max_lifted) {
-    out.note = "the lifted matrix has " + std::to_string(sys.lifted_size()) + " rows, above the dense limit of " +
-               std::to_string(max_lifted);
+  const double agents = sys.agents;
+  if (sys.lifted_size() > max_lifted) return out.note = beyond_dense(sys), out;
+  if (static_cast<double>(sys.lifted_size()) * agents * agents * agents > max_prediction_work) {
+    out.note = "not predicted: " + std::to_string(sys.lifted_size()) + " roots, each an SVD of a " +
+               std::to_string(sys.agents) + " x " + std::to_string(sys.agents) +
+               " matrix, is beyond the dense prediction's work limit (rows x N³ <= 1e9)";
     return out;
   }
   const std::int32_t n = sys.agents;
@@ -104,39 +115,64 @@ SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<c
     out.note = "τ = 0: δ never falls to it";
     return out;
   }
-  // the first k at which no sum of the modes can exceed τ any more (the bound only falls) ...
-  std::int64_t hi = 1;
-  while (bound_at(terms, hi) > threshold) {
-    if (hi > (std::int64_t{1} << 40)) {
-      out.note = "beyond 10^12 steps";
-      return out;
-    }
-    hi *= 2;
-  }
-  std::int64_t lo = 0;
-  if (bound_at(terms, 0) <= threshold) hi = 0;
-  while (hi - lo > 1) {
-    const std::int64_t mid = lo + (hi - lo) / 2;
-    (bound_at(terms, mid) > threshold ? lo : hi) = mid;
-  }
-  // ... then back from there to the last k whose predicted δ is above τ
-  const double floor = negligible * threshold;
-  std::int64_t k = hi - 1;
-  while (k >= 0 && predicted_delta(terms, k, dims, n, floor) <= threshold) --k;
-  out.step = k + 1;
+  const auto step = detail::settling_step([&](std::int64_t k) { return bound_at(terms, k); },
+                                          [&](std::int64_t k, double floor) { return predicted_delta(terms, k, dims, n, floor); },
+                                          threshold, std::numeric_limits<std::int64_t>::max(), out.note);
+  if (!step) return out;
+  out.step = *step;
   if (out.common_growth > 1.0)
     out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
                " per step: the states diverge together";
   return out;
 }
 
+// the slowest mode in words: its pattern on the graph, its motion, its speed
+std::string describe_mode(const SlowestMode& m, const Spectrum& s) {
+  const double span = s.lambda_max - s.lambda2;
+  const double where = span > 1e-12 ? (m.pattern - s.lambda2) / span : 0.0;
+  std::string shape = span <= 1e-9 * s.lambda_max ? "any disagreement alike (every nonzero eigenvalue of L is equal)"
+                      : where < 0.25   ? "a smooth, large-scale disagreement (groups of agents far apart on the graph "
+                                       "against each other, like λ₂'s eigenvector)"
+                      : where > 0.75 ? "neighbours against each other (like λ_max's eigenvector)"
+                                     : "a disagreement of medium scale on the graph";
+  std::string motion = m.period > 0.0 ? "oscillating with a period of " + fmt("%.4g", m.period) + " steps"
+                       : m.root.real() < 0.0 ? "flipping sign every step"
+                                             : "without oscillating";
+  const double rate = m.rho < 1.0 ? std::log(2.0) / std::log(1.0 / m.rho) : 0.0;
+  std::string speed = m.rho < 1.0 ? "δ halves every " + fmt("%.4g", rate) + " steps"
+                                  : "it grows by " + fmt("%.6g", m.rho) + " per step";
+  return shape + ", " + motion + "; " + speed + " (vᴴLv / vᴴv = " + fmt("%.4g", m.pattern) + ")";
+}
+
+}  // namespace
+
+SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<const double> x0, std::int32_t dims,
+                                    double threshold) {
+  return predict_settling_dense(lm, a, x0, dims, threshold);
+}
+
+SettlingPrediction predict_settling(const LinearModel& lm, const Spectrum& s, double a, std::span<const double> x0,
+                                    std::int32_t dims, double threshold) {
+  if (decouples(lm, s) && lm.graph->agents() > max_dense_agents)
+    return detail::predict_settling_modes(lm, s, a, x0, dims, threshold);
+  return predict_settling_dense(lm, a, x0, dims, threshold);
+}
+
 SlowestMode slowest_mode(const LinearModel& lm, double a, const Spectrum& s) {
   SlowestMode out;
-  const auto sys = detail::DelaySystem::of(*lm.graph, lm.rule, a, lm.delay, lm.link_delay);
-  if (sys.lifted_size() > max_lifted) {
-    out.description = "not described: the lifted matrix is above the dense limit";
+  if (decouples(lm, s) && lm.graph->agents() > max_dense_agents) {
+    // the slowest mode's root and λ from the scalar recursions: its eigenvector is one of L's, whose
+    // Rayleigh quotient is λ itself (no N x N SVD per root)
+    const Radius r = spectral_radius(lm, s, a);
+    out.rho = r.rho;
+    out.root = r.root;
+    out.period = std::fabs(r.root.imag()) > 1e-7 * std::max(1.0, std::abs(r.root)) ? detail::period_of(r.root) : 0.0;
+    out.pattern = r.mode_laplacian;
+    out.description = describe_mode(out, s);
     return out;
   }
+  const auto sys = detail::DelaySystem::of(*lm.graph, lm.rule, a, lm.delay, lm.link_delay);
+  if (sys.lifted_size() > max_lifted) return out.description = "not described: " + beyond_dense(sys), out;
   const std::vector<double> zeros(static_cast<std::size_t>(sys.agents), 0.0);
   if (const auto slowest = detail::slowest_disagreement(sys, detail::lifted_roots(sys))) {
     const detail::Root& r = *slowest;
@@ -155,20 +191,7 @@ SlowestMode slowest_mode(const LinearModel& lm, double a, const Spectrum& s) {
     }
     const Eigen::VectorXcd v = m.v.col(0);
     out.pattern = (v.adjoint() * l * v)(0).real() / v.squaredNorm();
-    const double span = s.lambda_max - s.lambda2;
-    const double where = span > 1e-12 ? (out.pattern - s.lambda2) / span : 0.0;
-    std::string shape = span <= 1e-9 * s.lambda_max ? "any disagreement alike (every nonzero eigenvalue of L is equal)"
-                        : where < 0.25   ? "a smooth, large-scale disagreement (groups of agents far apart on the graph "
-                                         "against each other, like λ₂'s eigenvector)"
-                        : where > 0.75 ? "neighbours against each other (like λ_max's eigenvector)"
-                                       : "a disagreement of medium scale on the graph";
-    std::string motion = out.period > 0.0 ? "oscillating with a period of " + fmt("%.4g", out.period) + " steps"
-                         : r.z.real() < 0.0 ? "flipping sign every step"
-                                            : "without oscillating";
-    const double rate = out.rho < 1.0 ? std::log(2.0) / std::log(1.0 / out.rho) : 0.0;
-    std::string speed = out.rho < 1.0 ? "δ halves every " + fmt("%.4g", rate) + " steps"
-                                      : "it grows by " + fmt("%.6g", out.rho) + " per step";
-    out.description = shape + ", " + motion + "; " + speed + " (vᴴLv / vᴴv = " + fmt("%.4g", out.pattern) + ")";
+    out.description = describe_mode(out, s);
     return out;
   }
   out.description = "no mode carries disagreement";

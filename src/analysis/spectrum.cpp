@@ -162,10 +162,15 @@ Radius radius_lifted(const core::Graph& g, core::UpdateRule rule, double a, std:
   return r;
 }
 
-Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
+bool decouples(const LinearModel& m, const Spectrum& s) {
   // the full law's blocks are I and L: any symmetric graph decouples by L's eigenvectors; the
-  // neighbor law's B₀ = I − aD does so only when D is a multiple of I
-  if (s.symmetric && (s.regular || rule == core::UpdateRule::full)) return radius_from_modes(s, rule, a, d);
+  // neighbor law's B₀ = I − aD does so only when D is a multiple of I, or when d = 0 merges the
+  // blocks into I − aL (its mode root −(c_d + c_0) = 1 − aλ does not depend on the degree)
+  return m.link_delay.empty() && s.symmetric && (s.regular || m.rule == core::UpdateRule::full || m.delay == 0);
+}
+
+Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {
+  if (decouples(LinearModel{&g, rule, d, {}}, s)) return radius_from_modes(s, rule, a, d);
   if (static_cast<std::int64_t>(g.agents()) * (d + 1) <= 2500) return radius_lifted(g, rule, a, d);
   return RadiusTracker(LinearModel{&g, rule, d, {}}, s).at(a);  // Aberth on det P, or Arnoldi
 }
@@ -173,8 +178,7 @@ Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule
 Radius spectral_radius(const LinearModel& m, const Spectrum& s, double a) {
   // long delays: the modes' polynomials by Aberth from a circle (O(d²) a sweep) rather than their
   // (d+1)-square companion matrices (O(d³)), which take seconds each from d ~ 500
-  if (m.link_delay.empty() && m.delay > 200 && s.symmetric && (s.regular || m.rule == core::UpdateRule::full))
-    return RadiusTracker(m, s).at(a);
+  if (m.delay > 200 && decouples(m, s)) return RadiusTracker(m, s).at(a);
   if (m.link_delay.empty()) return spectral_radius(*m.graph, s, m.rule, a, m.delay);
   const auto sys = detail::DelaySystem::of(*m.graph, m.rule, a, m.delay, m.link_delay);
   if (sys.lifted_size() > 2500) return RadiusTracker(m, s).at(a);  // Aberth on det P, or Arnoldi

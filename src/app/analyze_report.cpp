@@ -59,7 +59,7 @@ GainReport at_gain(const scene::Model& m, const analysis::LinearModel& linear, c
   g.slowest_mode = analysis::slowest_mode(linear, a, spec).description;
   if (!predict) return g;
   stage("the settling step from the initial state's modes");
-  g.settling = analysis::predict_settling(linear, a, m.consensus.initial(), m.consensus.dimensions(), tau);
+  g.settling = analysis::predict_settling(linear, spec, a, m.consensus.initial(), m.consensus.dimensions(), tau);
   return g;
 }
 

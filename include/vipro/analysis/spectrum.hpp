@@ -83,6 +83,12 @@ struct LinearModel {
   std::span<const std::int32_t> link_delay;
 };
 
+// Whether the lifted system splits into one scalar delay recursion per Laplacian eigenvalue (the
+// "modes"): a uniform delay on a symmetric graph with the full law (blocks I and L), or on a
+// regular graph (B₀ = (1 − aΔ) I), or at d = 0, where either law is x(k+1) = (I − aL) x(k). The
+// neighbor law on an irregular graph at d > 0 does not split (D and A do not commute).
+bool decouples(const LinearModel& model, const Spectrum& s);
+
 // ρ of the lifted matrix over the modes that carry disagreement (a mode whose eigenvector moves
 // every agent alike never shows in δ), and a description of the slowest one
 struct SlowestMode {
@@ -103,9 +109,14 @@ struct SettlingPrediction {
   double common_growth = 0.0;        // the largest |z| of the modes that move all agents alike, z = 1 aside
   std::string note;                  // why there is no step, or that the states diverge together
 };
-// x0: coordinate-major (D x N); dense: the lifted matrix must have at most 2500 rows
+// x0: coordinate-major (D x N); dense: the lifted matrix must have at most 2500 rows, and its rows
+// x N³ (an SVD of P(z) per root) at most 1e9
 SettlingPrediction predict_settling(const LinearModel& model, double a, std::span<const double> x0, std::int32_t dims,
                                     double threshold);
+// the same, from the modes when the model decouples and has more than 64 agents (one
+// eigen-decomposition of L instead of an SVD per root), else the dense path above
+SettlingPrediction predict_settling(const LinearModel& model, const Spectrum& s, double a, std::span<const double> x0,
+                                    std::int32_t dims, double threshold);
 
 // The neighbor model's stability limit: the smallest gain above which ρ >= 1, by bracketing up
 // from `stable` (a gain with ρ < 1) in steps of 5 % and bisection to 1e-12, then checked: ρ at
