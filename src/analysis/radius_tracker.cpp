@@ -72,7 +72,10 @@ RadiusTracker::RadiusTracker(const LinearModel& model, const Spectrum& s) : mode
     const auto sys = detail::DelaySystem::of(*model.graph, model.rule, 1.0, model.delay, model.link_delay);
     dense_ = sys.lifted_size() <= max_dense;
     zeros_ = detail::exact_zero_roots(sys);
-    aberth_ = dense_ || (sys.blocks.size() == 2 && sys.agents <= max_aberth_agents);
+    // without a delay (a directed graph: M = I − aL) the top of the spectrum is separated and Arnoldi
+    // finds it; Aberth's N x N factorisation per root would cost O(N⁴) a sweep there
+    const bool arnoldi_at_once = sys.depth == 0 && sys.agents > max_aberth_agents;
+    aberth_ = (dense_ && !arnoldi_at_once) || (sys.blocks.size() == 2 && sys.agents <= max_aberth_agents);
   }
 }
 

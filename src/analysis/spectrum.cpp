@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -167,6 +168,27 @@ bool decouples(const LinearModel& m, const Spectrum& s) {
   // neighbor law's B₀ = I − aD does so only when D is a multiple of I, or when d = 0 merges the
   // blocks into I − aL (its mode root −(c_d + c_0) = 1 − aλ does not depend on the degree)
   return m.link_delay.empty() && s.symmetric && (s.regular || m.rule == core::UpdateRule::full || m.delay == 0);
+}
+
+std::string beyond_general_path(const LinearModel& m) {
+  constexpr double max_general_work = 3e7;
+  const core::Graph& g = *m.graph;
+  const bool symmetric_modes = g.symmetric() && (g.regular() || m.rule == core::UpdateRule::full || m.delay == 0);
+  if (m.link_delay.empty() && symmetric_modes) return "";
+  std::int32_t depth = m.delay;
+  for (const std::int32_t s : m.link_delay) depth = std::max(depth, s);
+  const double n = g.agents(), work = n * (depth + 1.0) * n * n * n;
+  if (depth == 0 || work <= max_general_work) return "";
+  const std::string why = !m.link_delay.empty() ? "per-link delays"
+                          : !g.symmetric()      ? "a directed graph"
+                                                : "the neighbor law on an irregular graph at d > 0";
+  char work_text[32];
+  std::snprintf(work_text, sizeof work_text, "%.2g", work);
+  return "analyze's general path (" + why + ": no mode decomposition) takes at most rows x N³ = 3e7 of the lifted "
+         "matrix, about 45 CPU s (62 agents at d = 1, 30 at d = 36, 12 at d = 1445); this model has " + std::to_string(g.agents()) +
+         " agents and delays up to " + std::to_string(depth) + " (" + work_text +
+         "), beyond it. The modes path has no such limit up to 4000 agents: d = 0 on any undirected graph, the full "
+         "law on any undirected graph, or a regular graph";
 }
 
 Radius spectral_radius(const core::Graph& g, const Spectrum& s, core::UpdateRule rule, double a, std::int32_t d) {

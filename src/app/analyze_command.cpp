@@ -121,6 +121,10 @@ class Stage {
   bool on_;
 };
 
+analysis::LinearModel linear_model(const scene::Model& m, std::int32_t delay) {
+  return {&m.consensus.graph(), m.consensus.def().rule, delay, m.consensus.def().network.link_delay};
+}
+
 // why the spectral analysis cannot take this model, or "" when it can
 std::string beyond_analysis(const scene::Model& m) {
   if (m.consensus.graph().topology() == core::Topology::disk)
@@ -130,6 +134,8 @@ std::string beyond_analysis(const scene::Model& m) {
     return "analyze models the first-order laws, and protocol.law = \"second-order\" is outside it (a double "
            "integrator's modes have a characteristic equation of their own); run the scene, or sweep it";
   if (m.consensus.agents() > 4000) return "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)";
+  const std::string general = analysis::beyond_general_path(linear_model(m, m.consensus.delay()));
+  if (!general.empty()) return general;
   const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
   if (depth > max_analysed_delay)
     return "analyze works on delays of up to " + std::to_string(max_analysed_delay) + " steps (this scene: " +
@@ -155,6 +161,11 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
   const std::string beyond = beyond_analysis(m);
   if (!beyond.empty() && (!o.ranks || !maps.empty())) throw InputError(m.source, 0, 0, beyond);
+  for (const Range& r : maps)  // the map's rows run at its delays, the largest the costliest
+    if (r.key == "delay") {
+      const std::string general = analysis::beyond_general_path(linear_model(m, static_cast<std::int32_t>(r.hi)));
+      if (!general.empty()) throw InputError("--map delay", 0, 0, general + " (at the map's largest delay)");
+    }
   return m;
 }
 

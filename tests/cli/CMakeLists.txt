@@ -371,6 +371,11 @@ vipro_cli("network.connectivity_every: the summary says the steps were sampled" 
   STDOUT "connected at 0 % of the steps measured \\(every 5\\), first split at step 0")
 vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/protocols/second-order-robots.toml
   --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
+# the general path (no mode decomposition) costs rows x N³ a gain: beyond 3e7 it is refused, not run for hours;
+# the same graph at d = 0 decouples and is analysed
+vipro_cli("analyze refuses the general path beyond its limit" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/examples/random-graph.toml
+  --set network.agents=63 --set network.delay=1 --map gain=0.01:0.02:2 --map delay=0:1:2 --out ${cli_work}/analyze-general
+  EXIT 2 STDERR "general path \\(the neighbor law on an irregular graph at d > 0.*63 agents" ABSENT ${cli_work}/analyze-general)
 # check, analyze and plot are one-process commands: under a launcher of several they would do the
 # same work in each (the launcher's environment is all they read, so no mpirun is needed here)
 add_test(NAME "cli: check, analyze and plot refuse a launch over several MPI processes"

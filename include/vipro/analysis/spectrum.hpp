@@ -89,6 +89,14 @@ struct LinearModel {
 // neighbor law on an irregular graph at d > 0 does not split (D and A do not commute).
 bool decouples(const LinearModel& model, const Spectrum& s);
 
+// Why analyze's general path cannot take a model that does not decouple in reasonable time, or ""
+// when it can (docs/analysis.md, "Limits"). With a delay, every root of det P costs an N x N
+// factorisation in each Aberth sweep (or, above 64 agents, Arnoldi on a ring of close roots): its
+// work per gain is the lifted matrix's rows times N³, and analyze evaluates ~200 gains. Measured:
+// 30 agents at d = 8 (7.3e6) take 10.5 CPU s, 40 agents at d = 60 (1.6e8) more than 77 s; the limit
+// is 3e7 (43 CPU s measured for 40 agents at d = 10, 2.8e7), which no graph of 63 agents or more meets.
+std::string beyond_general_path(const LinearModel& model);
+
 // ρ of the lifted matrix over the modes that carry disagreement (a mode whose eigenvector moves
 // every agent alike never shows in δ), and a description of the slowest one
 struct SlowestMode {
