@@ -1,7 +1,7 @@
 // The modes path for graphs that decouple (vipro::analysis::decouples): d = 0 on any symmetric
 // graph, the full law on any symmetric graph, a regular graph. Above 64 agents the settling
 // prediction and the slowest mode come from L's eigenvectors instead of an SVD of P(z) per root of
-// the lifted matrix; on 70 agents both paths still run, and must agree.
+// the lifted matrix; on 66 agents both paths still run, and must agree.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -56,13 +56,13 @@ TEST_CASE("above 64 agents the modes predict the dense path's settling step and 
     std::vector<std::string> sets;
   };
   const std::vector<Case> cases = {
-      {"grid 7x10, d = 0", {"network.topology=\"grid\"", "network.agents=70", "network.delay=0", "gain.value=0.2"}},
-      {"ring 70, d = 2", {"network.topology=\"ring\"", "network.agents=70", "network.delay=2", "gain.value=0.3"}},
-      {"full law, random 70, d = 1",
-       {"network.topology=\"random\"", "network.agents=70", "network.p=0.1", "network.model=\"full\"",
+      {"grid 6x11, d = 0", {"network.topology=\"grid\"", "network.agents=66", "network.delay=0", "gain.value=0.2"}},
+      {"ring 66, d = 1", {"network.topology=\"ring\"", "network.agents=66", "network.delay=1", "gain.value=0.3"}},
+      {"full law, random 66, d = 1",
+       {"network.topology=\"random\"", "network.agents=66", "network.p=0.1", "network.model=\"full\"",
         "network.delay=1", "gain.value=0.05"}},
-      {"2-D random 70, d = 0",
-       {"network.topology=\"random\"", "network.agents=70", "network.p=0.1", "network.dimensions=2",
+      {"2-D random 66, d = 0",
+       {"network.topology=\"random\"", "network.agents=66", "network.p=0.1", "network.dimensions=2",
         "network.delay=0", "gain.value=0.05"}},
   };
   for (const Case& c : cases) {

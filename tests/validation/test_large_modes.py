@@ -28,6 +28,16 @@ CASES = {
 }
 
 
+def _directed(n, seed):
+    """A ring of arcs i -> i+1 and random extra arcs (as cases.py), weights 1."""
+    rng = np.random.default_rng(seed)
+    adj = (rng.random((n, n)) < 0.05).astype(float)
+    np.fill_diagonal(adj, 0.0)
+    for i in range(n):
+        adj[(i + 1) % n, i] = 1.0
+    return adj
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_modes_against_the_lifted_matrix(tmp_path, name):
     make, d, model = CASES[name]
@@ -47,3 +57,18 @@ def test_modes_against_the_lifted_matrix(tmp_path, name):
     for a in ((best["gain"] + limit) / 2, limit * (1 - 1e-6)):
         assert rho(adj, a, d, model) < 1.0, a
     assert rho(adj, limit * (1 + 1e-6), d, model) >= 1.0
+
+
+def test_a_directed_graph_at_d0_goes_to_arnoldi(tmp_path):
+    """No mode decomposition (L is not symmetric) and no delay: the searches run Arnoldi at once
+    above 64 agents (an LU of P(z) per root would cost O(N⁴) a sweep); the limit against numpy."""
+    adj = _directed(100, 5)
+    gain = 0.5 / adj.sum(axis=1).max()
+    x0 = np.random.default_rng(8).uniform(-1, 1, 100)
+    j = analyze(tmp_path, scene(adj, 0, "neighbor", gain, x0, 20, directed=True))
+    assert j["constant"]["rho"] == pytest.approx(rho(adj, gain, 0, "neighbor"), abs=1e-9)
+    assert j["critical_gain_check"]["method"].startswith("lifted (Arnoldi)"), j["critical_gain_check"]
+    limit = j["critical_gain"]
+    assert limit is not None, j["critical_gain_check"]
+    assert rho(adj, limit * (1 - 1e-6), 0, "neighbor") < 1.0
+    assert rho(adj, limit * (1 + 1e-6), 0, "neighbor") >= 1.0
