@@ -1,9 +1,10 @@
 """The modes path on 300 agents (docs/analysis.md, "Mode decomposition"): ρ at the scene's gain and
 at the best gain, and the stability limit, against numpy's eigenvalues of the lifted companion
 matrix built from first principles (lifted.py), on graphs that decouple: d = 0 on an irregular
-graph (either law is I - aL), the full law on an irregular graph at d = 1, a regular graph at d = 1.
-numpy's bisection on ρ would take minutes at this size, so the limit is checked where it matters:
-numpy's ρ below 1 on a row of gains from the best gain up to it, and at or above 1 just past it."""
+graph (either law is I - aL), the full law on an irregular graph at d = 1, a regular graph at d = 1;
+and a directed graph of 100 agents at d = 0, whose searches run Arnoldi. numpy's bisection on ρ
+would take minutes at this size, so the limit is checked where it matters: numpy's ρ below 1
+halfway from the best gain to it and just below it, and at or above 1 just past it."""
 import networkx as nx
 import numpy as np
 import pytest
