@@ -29,7 +29,7 @@ include(GNUInstallDirs)
 # pure: no I/O, no Box2D, no GL
 vipro_layer(core SOURCES core/graph.cpp core/large_pages.cpp core/connectivity.cpp core/gain.cpp core/counter.cpp core/history.cpp core/protocol.cpp core/second_order.cpp core/second_order_ring.cpp
   core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
-  core/trigger_rules.cpp
+  core/trigger_rules.cpp core/graph_order.cpp
   # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
   core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
   core/exchange/window_dispatch.cpp)
@@ -87,12 +87,12 @@ vipro_layer(render SOURCES render/draw.cpp render/font.cpp render/gl_library.cpp
 target_include_directories(vipro_render PRIVATE ${osmesa_INCLUDE_DIRS})
 vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/metrics_json.cpp io/metrics_network_rows.cpp PUBLIC vipro::sim vipro::files PRIVATE nlohmann_json::nlohmann_json)
 
-# one run split over MPI ranks (docs/distributed.md): what it refuses, from the model alone and
-# built without MPI too (vipro analyze --ranks reports it); with MPI the partition, the halo
-# exchange and the split run's loop
-vipro_layer(distributed_refusal SOURCES distributed/refusal.cpp PUBLIC vipro::scene)
+# one run split over MPI ranks (docs/distributed.md): what it refuses and how it partitions the
+# agents, from the model alone and built without MPI too (vipro analyze --ranks reports both);
+# with MPI the halo exchange and the split run's loop
+vipro_layer(distributed_refusal SOURCES distributed/refusal.cpp distributed/partition.cpp PUBLIC vipro::scene)
 if(MPI_CXX_FOUND)
-  vipro_layer(distributed SOURCES distributed/partition.cpp distributed/halo.cpp
+  vipro_layer(distributed SOURCES distributed/halo.cpp
     distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/disk_run.cpp distributed/run.cpp
     PUBLIC vipro::io vipro::distributed_refusal PRIVATE MPI::MPI_CXX)
 endif()
@@ -105,7 +105,7 @@ target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Thread
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
 # the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
-add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_report.cpp app/analyze_format.cpp app/analyze_memory.cpp app/sweep_command.cpp app/run_command.cpp
+add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_report.cpp app/analyze_format.cpp app/analyze_memory.cpp app/analyze_partition.cpp app/sweep_command.cpp app/run_command.cpp
   app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/sweep_plot.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)

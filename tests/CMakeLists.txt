@@ -24,6 +24,7 @@ endfunction()
 
 vipro_test(test_core SOURCES core/test_rng.cpp core/test_graph.cpp core/test_consensus.cpp
   core/test_oracle.cpp core/test_kernels.cpp core/test_network.cpp core/test_link_key.cpp core/test_exchange.cpp core/test_isa.cpp core/test_connectivity.cpp core/test_disk_rows.cpp core/test_protocol_def.cpp core/test_own_term.cpp core/test_second_order.cpp core/test_plain_step.cpp core/test_overwrite_buffer.cpp
+  core/test_graph_order.cpp
   LIBS vipro::core Eigen3::Eigen)
 vipro_test(test_bench SOURCES bench/test_private_dir.cpp)  # tools/bench
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp metrics/test_unchecked.cpp LIBS vipro::metrics)

@@ -179,9 +179,12 @@ std::optional<std::string> split_refusal(const AnalyzeOptions& o, int ranks) {
 
 MemoryReport memory_report(const AnalyzeOptions& o, const scene::Model& m, std::string not_analysed,
                            std::optional<std::string> split_refused) {
+  const bool disk = m.consensus.graph().topology() == core::Topology::disk;
+  std::optional<PartitionReport> partition;
+  if (*o.ranks > 1 && !disk && m.consensus.agents() >= *o.ranks) partition = partition_report(m, *o.ranks);
   return {.estimate = scene::memory_estimate(m, *o.ranks), .limit_gib = m.memory_limit_gib,
-          .not_analysed = std::move(not_analysed), .disk = m.consensus.graph().topology() == core::Topology::disk,
-          .split_refused = std::move(split_refused)};
+          .not_analysed = std::move(not_analysed), .disk = disk, .split_refused = std::move(split_refused),
+          .partition = std::move(partition)};
 }
 
 }  // namespace

@@ -139,6 +139,7 @@ json report_json(const AnalyzeReport& r) {
     for (const auto& [extension, path] : r.map->figures) j["map"][extension] = path;
   }
   if (r.memory) j["memory"] = memory_json(*r.memory);
+  if (r.memory && r.memory->partition) j["partition"] = partition_json(*r.memory->partition);
   return j;
 }
 

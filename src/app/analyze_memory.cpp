@@ -1,5 +1,6 @@
 // `vipro analyze --ranks R`: the memory the budget counts (memory_limit_gib), for one process or
 // per rank of a run split over R MPI ranks (docs/distributed.md), and the fewest ranks it needs.
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -42,6 +43,14 @@ std::string memory_text(const MemoryReport& m) {
   if (m.disk) txt << "              not counted: " << radio_links << "\n";
   if (e.ranks > 1)
     txt << "  split run   " << (m.split_refused ? "refused: " + *m.split_refused : "distributes all this scene needs") << "\n";
+  if (const auto& p = m.partition) {
+    const auto [low, high] = std::minmax_element(p->halo_agents.begin(), p->halo_agents.end());
+    std::int64_t total = 0;
+    for (std::int64_t h : p->halo_agents) total += h;
+    txt << "  partition   " << p->order << " order, bandwidth " << p->bandwidth << "; halo " << *low << ".." << *high
+        << " agents per rank (" << total << " over " << e.ranks << " ranks); " << p->messages << " messages and "
+        << p->values_per_row << " values per row of an exchange\n";
+  }
   return txt.str();
 }
 
@@ -60,6 +69,16 @@ nlohmann::ordered_json memory_json(const MemoryReport& m) {
   return j;
 }
 
+nlohmann::ordered_json partition_json(const PartitionReport& p) {
+  nlohmann::ordered_json j;
+  j["order"] = p.order;
+  j["bandwidth"] = p.bandwidth;
+  j["halo_agents"] = p.halo_agents;
+  j["messages_per_exchange"] = p.messages;
+  j["values_per_row"] = p.values_per_row;
+  return j;
+}
+
 std::string memory_only_text(const std::string& head, const MemoryReport& m) {
   return head + "\n" + memory_text(m) + "  spectrum    not analysed: " + m.not_analysed + "\n";
 }
@@ -68,6 +87,7 @@ nlohmann::ordered_json memory_only_json(const std::string& scene, const MemoryRe
   nlohmann::ordered_json j;
   j["scene"] = scene;
   j["memory"] = memory_json(m);
+  if (m.partition) j["partition"] = partition_json(*m.partition);
   j["not_analysed"] = m.not_analysed;
   return j;
 }

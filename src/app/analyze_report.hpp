@@ -27,6 +27,16 @@ struct GainReport {
   std::optional<analysis::SettlingPrediction> settling;
 };
 
+// `--ranks R` (R > 1) of a fixed graph: how the split run cuts it (analyze_partition.cpp)
+struct PartitionReport {
+  std::string order;                      // network.partition: "index" or "rcm"
+  std::int64_t bandwidth = 0;             // of that order: the largest distance in it of two linked agents
+  std::vector<std::int64_t> halo_agents;  // per rank: the other blocks' agents its own agents hear
+  std::int64_t messages = 0;              // per halo exchange, over all ranks (one per neighbour rank)
+  std::int64_t values_per_row = 0;        // per exchange and row of history, over all ranks (× D coordinates)
+};
+PartitionReport partition_report(const scene::Model& m, int ranks);
+
 // `--ranks R`: the memory the budget counts, one process or per rank of a split run
 struct MemoryReport {
   scene::MemoryEstimate estimate;
@@ -37,6 +47,7 @@ struct MemoryReport {
   bool disk = false;
   // R > 1: what the split run refuses (distributed::refusal, its own words), nullopt when it runs
   std::optional<std::string> split_refused;
+  std::optional<PartitionReport> partition;  // R > 1, a fixed graph
   bool fits() const { return estimate.rank_gib <= limit_gib && !split_refused; }
 };
 
@@ -86,6 +97,7 @@ nlohmann::ordered_json report_json(const AnalyzeReport& r);
 // the whole report when the spectrum is beyond the analysis
 std::string memory_text(const MemoryReport& m);
 nlohmann::ordered_json memory_json(const MemoryReport& m);
+nlohmann::ordered_json partition_json(const PartitionReport& p);
 std::string memory_only_text(const std::string& head, const MemoryReport& m);
 nlohmann::ordered_json memory_only_json(const std::string& scene, const MemoryReport& m);
 

@@ -269,7 +269,8 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObser
   // each step every block goes to every other rank
   const auto rows_bytes = static_cast<std::int64_t>(n) * dims * static_cast<std::int64_t>(sizeof(double));
   out.traffic = {.ranks = ranks, .batch = 1, .exchanges = k, .messages = static_cast<std::int64_t>(ranks) * (ranks - 1),
-                 .bytes = rows_bytes * (ranks - 1)};
+                 .bytes = rows_bytes * (ranks - 1), .partition = "index", .bandwidth = std::nullopt,
+                 .halo_agents = std::nullopt};  // every rank holds every row: no halo, no order
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
     const double total = since(started);
     std::fprintf(stderr, "rank %d/%d: agents %d (disk: every row whole), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",

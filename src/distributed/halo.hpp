@@ -26,7 +26,7 @@ struct Cadence {
   std::int32_t batch = 1;
   bool same_step = false;
 };
-Cadence exchange_cadence(const core::Consensus& whole, int ranks);
+Cadence exchange_cadence(const core::Consensus& whole, const AgentOrder& order, int ranks);
 
 class HaloExchange {
  public:

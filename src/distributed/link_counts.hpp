@@ -22,9 +22,14 @@ struct LinkLayout {
   bool active = false;     // a per-link network: there are counters to gather
   std::int64_t links = 0;  // of the whole graph
   std::int32_t own_links = 0;
-  std::vector<int> counts, displs;  // per rank, when links <= sim::listed_links_max
+  // index order: each block's links are one range of the whole CSR, per rank (when links <=
+  // sim::listed_links_max); another order: the block's links' indices in it, run by run
+  std::vector<int> counts, displs;
+  bool reordered = false;
+  std::vector<core::LinkKeyRun> runs;  // reordered: the block model's NetworkDef::link_keys
 };
-LinkLayout link_layout(const core::Consensus& whole, const HaloPlan& plan, int ranks);
+LinkLayout link_layout(const core::Consensus& whole, const core::Consensus& part, const HaloPlan& plan, int ranks,
+                       bool reordered);
 
 // every rank (collective): the counters on rank 0, nullopt on the others and without a network
 std::optional<LinkCounts> gather_link_counts(const LinkLayout& layout, const core::ConsensusState& state,

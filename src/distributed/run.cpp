@@ -19,6 +19,7 @@
 #include "disk_run.hpp"
 #include "halo.hpp"
 #include "link_counts.hpp"
+#include "vipro/core/graph_order.hpp"
 #include "vipro/metrics/verdict.hpp"
 #include "vipro/sim/simulation.hpp"
 
@@ -75,49 +76,91 @@ class RowReduction {
   double disagreement_ = 0.0;
 };
 
-// rank 0's rows of states.csv: each kept row gathered from the blocks in index order
+// rank 0's rows of states.csv: each kept row gathered from the blocks in rank order, which is the
+// order's (index order, or another: then put back in index order)
 class RowGather {
  public:
-  RowGather(std::int32_t agents, std::int32_t dimensions, int ranks, int rank, io::StatesWriter* states)
-      : dims_(dimensions), rank_(rank), states_(states) {
+  RowGather(std::int32_t agents, std::int32_t dimensions, int ranks, int rank, bool gathering, const AgentOrder& order)
+      : dims_(dimensions), rank_(rank), order_(order) {
     for (int r = 0; r < ranks; ++r) {
       const Block b = block_of(agents, r, ranks);
       counts_.push_back(b.size());
       displs_.push_back(b.begin);
     }
-    // a whole row only where states.csv is written: the other ranks, and rank 0 without states.csv,
-    // hold their block alone
-    if (rank == 0 && states) whole_.resize(static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions));
+    // a whole row only where it is used: the other ranks, and rank 0 without states.csv, hold
+    // their block alone
+    const auto n = static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions);
+    if (rank == 0 && gathering) whole_.resize(n);
+    if (rank == 0 && gathering && !order.by_index()) by_position_.resize(n);
   }
-  // every rank, for a row states.csv keeps
-  void gather(const core::ConsensusState& state, std::int32_t own, double& mpi_seconds) {
+  // every rank: the row of `state` (its own agents), whole on rank 0 in index order
+  std::span<const double> gather(const core::ConsensusState& state, std::int32_t own, double& mpi_seconds) {
     const auto n = whole_.size() / static_cast<std::size_t>(dims_);
+    double* into = by_position_.empty() ? whole_.data() : by_position_.data();
     const auto start = Clock::now();
     for (std::int32_t c = 0; c < dims_; ++c)
-      MPI_Gatherv(state.x(c).data(), own, MPI_DOUBLE, rank_ == 0 ? whole_.data() + static_cast<std::size_t>(c) * n : nullptr,
+      MPI_Gatherv(state.x(c).data(), own, MPI_DOUBLE, rank_ == 0 ? into + static_cast<std::size_t>(c) * n : nullptr,
                   counts_.data(), displs_.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
     mpi_seconds += std::chrono::duration<double>(Clock::now() - start).count();
-    if (rank_ != 0 || !states_) return;
-    const std::span<const double> all(whole_);
-    states_->write_row(state.step(), state.gain(), state.disagreement(), all.first(n),
-                       dims_ == 2 ? all.subspan(n, n) : std::span<const double>{});
+    if (!by_position_.empty())
+      for (std::size_t c = 0; c < static_cast<std::size_t>(dims_); ++c)
+        for (std::size_t p = 0; p < n; ++p)
+          whole_[c * n + static_cast<std::size_t>(order_.agent_at(static_cast<std::int32_t>(p)))] = by_position_[c * n + p];
+    return whole_;
   }
 
  private:
   std::int32_t dims_;
   int rank_;
-  io::StatesWriter* states_;
+  const AgentOrder& order_;
   std::vector<int> counts_, displs_;
-  std::vector<double> whole_;
+  std::vector<double> whole_, by_position_;
 };
 
-// the mean of each coordinate of the final row, summed in index order along the ranks (rank r
-// adds its block to rank r - 1's partial sum): the single process's sum, to the bit
+// rank 0's states.csv: the rows it keeps
+class StatesRows {
+ public:
+  StatesRows(std::int32_t agents, std::int32_t dimensions, int ranks, int rank, io::StatesWriter* states,
+             const AgentOrder& order)
+      : gather_(agents, dimensions, ranks, rank, rank == 0 && states, order), dims_(dimensions), rank_(rank),
+        states_(states) {}
+  // every rank, for a row states.csv keeps
+  void gather(const core::ConsensusState& state, std::int32_t own, double& mpi_seconds) {
+    const std::span<const double> all = gather_.gather(state, own, mpi_seconds);
+    if (rank_ != 0 || !states_) return;
+    const auto n = all.size() / static_cast<std::size_t>(dims_);
+    states_->write_row(state.step(), state.gain(), state.disagreement(), all.first(n),
+                       dims_ == 2 ? all.subspan(n, n) : std::span<const double>{});
+  }
+
+ private:
+  RowGather gather_;
+  std::int32_t dims_;
+  int rank_;
+  io::StatesWriter* states_;
+};
+
+// the mean of each coordinate of the final row, summed in index order as the single process's
+// loop: along the ranks (rank r adds its block to rank r - 1's partial sum) in index order; in
+// another order the blocks are not runs of the index, and rank 0 gathers the row to add it up
 std::vector<double> final_means(const core::ConsensusState& state, std::int32_t own, std::int32_t agents, int rank,
-                                int ranks, double& mpi_seconds) {
+                                int ranks, const AgentOrder& order, bool reordered, double& mpi_seconds) {
   std::vector<double> means;
+  const std::int32_t dims = state.history().dimensions();
+  if (reordered) {  // (only rank 0 holds the order)
+    RowGather whole(agents, dims, ranks, rank, true, order);
+    const std::span<const double> row = whole.gather(state, own, mpi_seconds);
+    if (rank != 0) return means;
+    const auto n = static_cast<std::size_t>(agents);
+    for (std::size_t c = 0; c < static_cast<std::size_t>(dims); ++c) {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < n; ++i) sum += row[c * n + i];
+      means.push_back(sum / static_cast<double>(agents));
+    }
+    return means;
+  }
   const auto start = Clock::now();
-  for (std::int32_t c = 0; c < state.history().dimensions(); ++c) {
+  for (std::int32_t c = 0; c < dims; ++c) {
     double sum = 0.0;
     if (rank > 0) MPI_Recv(&sum, 1, MPI_DOUBLE, rank - 1, 34, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     const double* x = state.x(c).data();
@@ -189,6 +232,11 @@ int wait_for_start() {
 // the block's model and the whole run's numbers the loop needs, taken from the whole model
 struct RankRun::Impl {
   int rank = 0, ranks = 1;
+  // the order the blocks are cut along: rank 0 keeps it (4 B per agent twice) to put rows back in
+  // index order; the other ranks drop it once planned
+  AgentOrder order;
+  std::int64_t bandwidth = 0;  // of that order
+  bool reordered = false;      // not index order
   HaloPlan plan;
   core::Consensus part;
   detail::Cadence cadence;    // when the halo moves (per-link delays: the shortest cross-rank link's)
@@ -198,13 +246,18 @@ struct RankRun::Impl {
   std::int64_t steps = 0, every = 1;
   bool states = false;
   Impl(const scene::Model& m, int r, int rs)
-      : rank(r), ranks(rs), plan(plan_halo(m.consensus.graph(), r, rs)),
+      : rank(r), ranks(rs), order(agent_order(m.consensus.graph(), m.partition == scene::Partition::rcm)),
+        bandwidth(core::bandwidth(m.consensus.graph(), order.order())), plan(plan_halo(m.consensus.graph(), r, rs, order)),
         part(detail::block_model(m.consensus, plan, local_graph(m.consensus.graph(), plan))),
-        cadence(detail::exchange_cadence(m.consensus, rs)), links(detail::link_layout(m.consensus, plan, rs)),
-        agents(m.consensus.agents()), dimensions(m.consensus.dimensions()),
+        cadence(detail::exchange_cadence(m.consensus, order, rs)),
+        links(detail::link_layout(m.consensus, part, plan, rs, !order.by_index())), agents(m.consensus.agents()),
+        dimensions(m.consensus.dimensions()),
         history_depth(m.consensus.def().network.history_depth(m.consensus.delay())),
         initial_disagreement(m.consensus.initial_disagreement()), threshold(sim::threshold(m)), steps(m.steps),
-        every(m.output.every), states(m.output.states) {}
+        every(m.output.every), states(m.output.states) {
+    reordered = !order.by_index();
+    if (rank != 0) order = AgentOrder();
+  }
 };
 
 RankRun::RankRun(const scene::Model& whole, int rank, int ranks) {
@@ -234,7 +287,14 @@ metrics::Summary summarise(const scene::Model& model, const Measured& m) {
                                                       .leader_initial_error = std::nullopt,
                                                       .leader_last_error = std::nullopt});
   const Traffic& t = m.traffic;
-  s.split = metrics::SplitSummary{t.ranks, t.batch, t.exchanges, t.messages, t.bytes};
+  s.split = metrics::SplitSummary{.ranks = t.ranks,
+                                  .batch = t.batch,
+                                  .exchanges = t.exchanges,
+                                  .messages = t.messages,
+                                  .bytes = t.bytes,
+                                  .partition = t.partition,
+                                  .bandwidth = t.bandwidth,
+                                  .halo_agents = t.halo_agents};
   if (m.links) s.network = detail::network_summary(*m.links, cons.graph());
   if (m.disk_network) s.network = *m.disk_network;
   return s;
@@ -269,7 +329,7 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
   const std::int32_t batch = cadence.batch;
   detail::HaloExchange halo(plan, dims, cadence.lead, batch);
   RowReduction reduction(dims);
-  RowGather rows(n, dims, ranks, rank, rank == 0 ? states : nullptr);
+  StatesRows rows(n, dims, ranks, rank, rank == 0 ? states : nullptr, r.order);
   double mpi_seconds = 0.0;
   const auto started = Clock::now();
   const auto cpu_started = cpu_seconds();
@@ -310,13 +370,21 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
     else halo.progress();
   }
   halo.drain();
-  if (!divergence) out.final_means = final_means(state, own, n, rank, ranks, mpi_seconds);
+  if (!divergence) out.final_means = final_means(state, own, n, rank, ranks, r.order, r.reordered, mpi_seconds);
   out.links = detail::gather_link_counts(r.links, state, divergence ? *divergence - 1 : k, mpi_seconds);
   mpi_seconds += halo.mpi_seconds();
 
-  std::int64_t traffic[2] = {halo.messages_per_exchange(), halo.bytes_per_exchange()};
-  MPI_Allreduce(MPI_IN_PLACE, traffic, 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
-  out.traffic = {.ranks = ranks, .batch = batch, .exchanges = halo.exchanges(), .messages = traffic[0], .bytes = traffic[1]};
+  std::int64_t traffic[3] = {halo.messages_per_exchange(), halo.bytes_per_exchange(),
+                             static_cast<std::int64_t>(plan.halo.size())};
+  MPI_Allreduce(MPI_IN_PLACE, traffic, 3, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  out.traffic = {.ranks = ranks,
+                 .batch = batch,
+                 .exchanges = halo.exchanges(),
+                 .messages = traffic[0],
+                 .bytes = traffic[1],
+                 .partition = r.reordered ? "rcm" : "index",
+                 .bandwidth = r.bandwidth,
+                 .halo_agents = traffic[2]};
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
     const double total = std::chrono::duration<double>(Clock::now() - started).count();
     const auto cpu = cpu_seconds();

@@ -317,6 +317,15 @@ const std::vector<Row>& closing_rows() {
      [](const Run& r) -> json { return r.s.split->messages; }},
     {{"distributed.bytes_per_exchange", T::integer, "bytes", "the values those messages carry", split},
      [](const Run& r) -> json { return r.s.split->bytes; }},
+    {{"distributed.partition", T::text, "", "the order the agents were cut into rank blocks along: index, or rcm (network.partition)", split},
+     [](const Run& r) -> json { return r.s.split->partition; }},
+    {{"distributed.bandwidth", T::integer, "",
+      "the largest distance in that order between two agents a link joins (a fixed graph; the halo of a block is within it)",
+      "over MPI ranks, a fixed graph (not topology disk)"},
+     [](const Run& r) -> json { return r.s.split->bandwidth ? json(*r.s.split->bandwidth) : absent(); }},
+    {{"distributed.halo_agents", T::integer, "", "Σ over the ranks of the agents of other blocks that a block's agents hear",
+      "over MPI ranks, a fixed graph (not topology disk)"},
+     [](const Run& r) -> json { return r.s.split->halo_agents ? json(*r.s.split->halo_agents) : absent(); }},
   };
   return table;
 }

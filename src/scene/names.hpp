@@ -14,6 +14,7 @@
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/render/render_def.hpp"
+#include "vipro/scene/scene.hpp"
 
 namespace vipro::scene::detail {
 
@@ -92,6 +93,8 @@ inline constexpr std::array<Named<core::Jitter>, 3> jitters{
     {{"none", core::Jitter::none}, {"uniform", core::Jitter::uniform}, {"geometric", core::Jitter::geometric}}};
 inline constexpr std::array<Named<core::Delivery>, 2> deliveries{
     {{"latest", core::Delivery::latest}, {"fifo", core::Delivery::fifo}}};
+inline constexpr std::array<Named<Partition>, 2> partitions{
+    {{"index", Partition::index}, {"rcm", Partition::rcm}}};
 // [network] loss_model: the Bernoulli rate is `loss`; "none" is not a name (no loss is loss = 0)
 inline constexpr std::array<Named<core::LossModel>, 2> loss_models{
     {{"bernoulli", core::LossModel::bernoulli}, {"gilbert-elliott", core::LossModel::gilbert_elliott}}};

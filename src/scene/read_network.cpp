@@ -405,6 +405,10 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
       net.fail("loss_model", "network.loss_model: topology = \"disk\" takes Bernoulli loss (network.loss); a "
                              "Gilbert-Elliott chain per pair would have to run for all N² pairs");
   }
+  out.partition = choose(net, "partition", Partition::index, partitions);
+  if (out.topology == core::Topology::disk && out.partition != Partition::index)
+    net.fail("partition", "network.partition: topology = \"disk\" has no fixed graph to reorder (a split disk run "
+                          "gives each rank a block by index and lists the radio's pairs of its receivers)");
   if (net.has("connectivity_every") && !out.links.radio.on && out.links.link_timeout < 0)
     net.fail("connectivity_every", "network.connectivity_every: the connectivity is measured with network.radio or "
                                    "network.link_timeout (the links are fixed otherwise, and nothing would use it)");

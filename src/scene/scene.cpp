@@ -272,6 +272,7 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .memory_limit_gib = memory_limit,
                  .consensus = core::Consensus(std::move(def)),
                  .topology_label = network.label,
+                 .partition = network.partition,
                  .convergence = convergence,
                  .expect = std::move(expect),
                  .physics = physics,

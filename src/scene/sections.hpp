@@ -15,6 +15,7 @@
 #include "vipro/metrics/metrics.hpp"
 #include "vipro/physics/physics_def.hpp"
 #include "vipro/render/render_def.hpp"
+#include "vipro/scene/scene.hpp"
 
 namespace vipro::scene::detail {
 
@@ -27,6 +28,7 @@ struct NetworkParse {
   std::int32_t dimensions = 1;
   core::Graph graph;
   std::string label;
+  Partition partition = Partition::index;  // network.partition
   core::NetworkDef links;
   std::vector<std::int32_t> file_link_delays;  // network.edges_file's delays when they differ, CSR order
   // switching topologies: from each step on, the set of directed links (receiver, sender)

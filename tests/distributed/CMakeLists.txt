@@ -12,12 +12,17 @@ catch_discover_tests(test_distributed TEST_PREFIX "test_distributed: " PROPERTIE
 if(NOT MPIEXEC_EXECUTABLE)
   return()
 endif()
+# PARTITION: the order metrics.json's distributed member must say the blocks were cut along
 function(vipro_split name)
-  cmake_parse_arguments(S "" "" "ARGS" ${ARGN})
+  cmake_parse_arguments(S "" "PARTITION" "ARGS" ${ARGN})
   list(JOIN S_ARGS "|" joined)
   string(MAKE_C_IDENTIFIER "${name}" dir)
+  if(NOT S_PARTITION)
+    set(S_PARTITION index)
+  endif()
   add_test(NAME "mpi: ${name} over 2 and 4 ranks is the single process, byte for byte"
     COMMAND ${CMAKE_COMMAND} -DVIPRO=$<TARGET_FILE:vipro> -DMPIEXEC=${MPIEXEC_EXECUTABLE} "-DARGS=${joined}"
+      -DPARTITION=${S_PARTITION}
       "-DRANKS=2|4" -DWORK=${split_work}/${dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/split_run.cmake)
   # OpenMPI leaks from plugins it has unloaded by exit (as the MPI sweep's test)
   set_tests_properties("mpi: ${name} over 2 and 4 ranks is the single process, byte for byte" PROPERTIES
@@ -58,6 +63,24 @@ vipro_split("a directed custom graph of 60, delays per link from its file" ARGS 
 vipro_split("a ring of 40, per-link delays 2..6, diverging" ARGS --set physics.enabled=false --set network.agents=40
   --set network.delay_min=2 --set network.delay_max=6 --set gain.mode=\"constant\" --set gain.value=2.0 --set steps=700
   --set expect.verdict=\"diverged\")
+
+# network.partition = "rcm": a grid of 15 x 20 numbered at random (shuffled_grid.toml), its blocks
+# cut along the reverse Cuthill–McKee order (not runs of the index: states.csv and the final means
+# put back in index order on rank 0); the uniform delay; a delay per link from
+# shuffled_grid_delays.csv (0 .. 70: cross-rank links of delay 0, a halo every step) with Bernoulli
+# loss (the windowed exchange, a key run per row) and with the Gilbert–Elliott chain (beyond delay
+# 63: the general exchange's key runs); the directed
+# graph of links.toml (the order of its undirected graph, its 100 links listed one by one)
+vipro_split("a shuffled grid of 15 x 20, partition rcm, d = 6" PARTITION rcm ARGS ${CMAKE_CURRENT_SOURCE_DIR}/shuffled_grid.toml
+  --set network.delay=6)
+vipro_split("a shuffled grid of 15 x 20, partition rcm, per-link delays 0..70, loss 0.2" PARTITION rcm
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/shuffled_grid.toml --set network.edges_file=\"shuffled_grid_delays.csv\"
+  --set network.loss=0.2 --set output.every=5)
+vipro_split("a shuffled grid of 15 x 20, partition rcm, per-link delays 0..70, Gilbert-Elliott loss" PARTITION rcm
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/shuffled_grid.toml --set network.edges_file=\"shuffled_grid_delays.csv\"
+  --set network.loss_model=\"gilbert-elliott\" --set network.dimensions=2 --set output.every=10)
+vipro_split("a directed custom graph of 60, partition rcm, delays per link from its file" PARTITION rcm
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml --set network.partition=\"rcm\")
 
 # topology "disk": the whole row on every rank, the radio's pairs cut to each block's receivers,
 # the connectivity measured on rank 0 from the links it gathers (disk_run.hpp). A moving swarm at

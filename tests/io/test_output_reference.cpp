@@ -93,7 +93,8 @@ TEST_CASE("every key a scene's metrics.json holds is in the table and every row 
   // setting no scene uses (geometric jitter: tests/sim/test_metrics_settings.cpp)
   const std::set<std::string> not_in_a_scene = {"ended", "distributed", "distributed.ranks", "distributed.batch",
                                                 "distributed.exchanges", "distributed.messages_per_exchange",
-                                                "distributed.bytes_per_exchange", "network.jitter_p"};
+                                                "distributed.bytes_per_exchange", "distributed.partition",
+                                                "distributed.bandwidth", "distributed.halo_agents", "network.jitter_p"};
   for (const std::string& r : rows) {
     INFO("metrics.json's table has '" << r << "', which no scene's golden metrics.json holds");
     CHECK((held.count(r) == 1 || not_in_a_scene.count(r) == 1));

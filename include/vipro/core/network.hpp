@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "vipro/core/counter_rng.hpp"
+#include "vipro/core/link_key.hpp"
 
 namespace vipro::core {
 
@@ -105,10 +106,12 @@ struct NetworkDef {
   // Simulation's adjustable_loss): the per-link machinery runs even when every link is alike
   bool loss_adjustable = false;
   // the split run over MPI ranks (src/distributed): a rank's model holds only its block's links,
-  // numbered from 0, while a message's draws are keyed by its link's index in the whole graph,
-  // link_key_base + e (the block's first link), so that every rank draws what the single process
-  // draws (both fixed-graph exchanges read it; the disk exchange keys by pair_link instead).
-  std::uint64_t link_key_base = 0;
+  // numbered from 0, while a message's draws are keyed by its link's index in the whole graph, so
+  // that every rank draws what the single process draws (both fixed-graph exchanges read it; the
+  // disk exchange keys by pair_link instead). The block's rows are each a run of the whole graph's
+  // links; rows whose links follow each other in the whole graph share one run (an index block:
+  // one run; a block of a reordered graph: about one per row). Empty: link e is keyed e.
+  std::vector<LinkKeyRun> link_keys;
 
   bool active() const {
     return !link_delay.empty() || jitter != Jitter::none || loss_model != LossModel::none || !schedule.empty() ||

@@ -37,6 +37,9 @@ struct Traffic {
   std::int64_t exchanges = 0;       // per rank, over the run
   std::int64_t messages = 0;        // per exchange, all ranks: one per neighbour rank
   std::int64_t bytes = 0;           // per exchange, all ranks
+  std::string partition = "index";  // the order the blocks are cut along (network.partition)
+  std::optional<std::int64_t> bandwidth;  // of that order (a fixed graph)
+  std::optional<std::int64_t> halo_agents;  // Σ over the ranks of their halos (a fixed graph)
 };
 
 // A stop request (SIGINT, SIGTERM) seen by any rank at row k: every rank stops at k.

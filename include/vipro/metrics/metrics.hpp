@@ -188,6 +188,9 @@ struct SplitSummary {
   std::int64_t exchanges = 0;      // halo exchanges over the run (every rank takes part in each)
   std::int64_t messages = 0;       // per exchange, over all ranks: one per neighbour rank
   std::int64_t bytes = 0;          // per exchange, over all ranks: the values those messages carry
+  std::string partition = "index"; // the order the agents were cut into blocks along (network.partition)
+  std::optional<std::int64_t> bandwidth;    // a fixed graph: the largest distance in that order of two linked agents
+  std::optional<std::int64_t> halo_agents;  // a fixed graph: Σ over the ranks of the other blocks' agents each hears
 };
 
 struct Summary {

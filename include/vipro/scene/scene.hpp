@@ -28,6 +28,10 @@ inline constexpr std::int64_t max_steps = 1'000'000'000;
 inline constexpr std::int64_t max_agents = 100'000'000;
 inline constexpr std::int64_t max_delay = 1'000'000;
 
+// network.partition: the order a run split over MPI ranks cuts its agents into rank blocks in
+// (docs/distributed.md); one process runs the same whichever it is
+enum class Partition { index, rcm };
+
 struct Model {
   std::string name;           // output folder name; default: the file's stem
   std::string source;         // the scene file, or "<default>"
@@ -40,6 +44,7 @@ struct Model {
   core::Consensus consensus;
   // how the graph was described, for summaries (the graph itself is in consensus)
   std::string topology_label;
+  Partition partition = Partition::index;
   metrics::ConvergenceDef convergence;
   metrics::ExpectDef expect;
   physics::PhysicsDef physics;

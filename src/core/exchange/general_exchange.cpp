@@ -48,6 +48,7 @@ class GeneralStep {
     for (const NetworkDef::Phase& p : net_.schedule)
       if (p.step <= k_) l_.up = p.links.data();
     for (std::size_t e = 0; e < links_; ++e) {
+      key_of(e);
       if (l_.up && !l_.up[e]) {
         down(e);
         continue;
@@ -71,6 +72,17 @@ class GeneralStep {
     for (std::size_t e = 0; e < links_; ++e)
       l_.alive[e] = (l_.up == nullptr || l_.up[e]) && k_ - l_.last_heard[e] <= net_.link_timeout ? 1 : 0;
     l_.up = l_.alive.data();
+  }
+  // the whole graph's index of link e (NetworkDef::link_keys), for its draws: the links come in
+  // order, so the run in force only moves forward
+  void key_of(std::size_t e) {
+    const std::vector<LinkKeyRun>& runs = net_.link_keys;
+    if (runs.empty()) {
+      key_ = e;
+      return;
+    }
+    while (run_ + 1 < runs.size() && runs[run_ + 1].first <= e) ++run_;
+    key_ = runs[run_].key + (e - runs[run_].first);
   }
   // at step 0 a receiver counts x_j(0) from the neighbours its radio reaches; the others count
   // once heard (without a radio every link carries, and all count from the start)
@@ -115,7 +127,7 @@ class GeneralStep {
     if (!l_.loss_now.empty() && !std::isnan(l_.loss_now[e])) return u_loss < l_.loss_now[e];  // set during the run
     if (net_.loss_model == LossModel::bernoulli) return u_loss < (net_.link_loss.empty() ? net_.loss : net_.link_loss[e]);
     if (net_.loss_model != LossModel::gilbert_elliott) return false;
-    const double flip = jitter_uniform(mix_bits(state_key_, net_.link_key_base + e));
+    const double flip = jitter_uniform(mix_bits(state_key_, key_));
     bad_[e] = bad_[e] ? (flip < net_.ge_bad_to_good ? 0 : 1) : (flip < net_.ge_good_to_bad ? 1 : 0);
     return u_loss < (bad_[e] ? net_.ge_loss_bad : net_.ge_loss_good);
   }
@@ -126,7 +138,7 @@ class GeneralStep {
   }
   // the message of step k on link e: lost, or put in the calendar at its arrival step
   void send(std::size_t e) {
-    const std::uint64_t bits = mix_bits(message_key_, net_.link_key_base + e);  // one draw decides loss and jitter (counter.hpp)
+    const std::uint64_t bits = mix_bits(message_key_, key_);  // one draw decides loss and jitter (counter.hpp)
     const bool dropped = lost(e, loss_uniform(bits));     // the chain moves whatever the radio does
     if (l_.broadcasting && !l_.broadcasting[from_[e]]) {   // the sender is silent: no message at all
       ++l_.unsent[e];
@@ -176,6 +188,8 @@ class GeneralStep {
   std::uint8_t* bad_;
   std::uint64_t message_key_, state_key_;
   std::int64_t lost_here_ = 0, down_here_ = 0, unsent_here_ = 0;
+  std::size_t run_ = 0;     // key_of's run
+  std::uint64_t key_ = 0;   // the draws' key of the link in hand
 };
 
 void GeneralExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {

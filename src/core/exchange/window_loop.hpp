@@ -200,29 +200,44 @@ struct WindowLoop {
   }
 };
 
-// every link: blocks of L's width, the rest one at a time
-template <class L, class Trace = NoTrace>
-std::int64_t window_links(const WindowStep& p, const WindowLinks& l, const WindowKeys& keys, Trace trace = {}) {
-  const WindowConstants<L> wide(p, keys);
-  const WindowConstants<ScalarLanes> narrow(p, keys);
-  [[maybe_unused]] const WindowLoop<L> block{p, l, wide};
-  const WindowLoop<ScalarLanes> single{p, l, narrow};
-  const RowPrefetch prefetch(p, wide.k_slot);
-  const auto step_golden = L::set(golden * static_cast<std::uint64_t>(L::width));
-  // the draws' link is link_key_base + e: its golden multiple, mod 2^64, is base·golden + e·golden
-  const std::uint64_t base_golden = p.link_key_base * golden;
-  auto link_golden = L::add(L::mul(L::iota(0), L::set(golden)), L::set(base_golden));
+// links [first, end), keyed key_shift + e: blocks of L's width, the rest one at a time
+template <class L, class Trace>
+[[gnu::always_inline]] inline std::int64_t window_link_run(const WindowStep& p, [[maybe_unused]] const WindowLoop<L>& block, const WindowLoop<ScalarLanes>& single,
+                             const RowPrefetch& prefetch, std::size_t first, std::size_t end, std::uint64_t key_shift,
+                             Trace& trace) {
+  [[maybe_unused]] const auto step_golden = L::set(golden * static_cast<std::uint64_t>(L::width));
+  // the draws' link is key_shift + e: its golden multiple, mod 2^64, is shift·golden + e·golden
+  const std::uint64_t shift_golden = key_shift * golden;
+  auto link_golden = L::add(L::mul(L::iota(0), L::set(golden)), L::set(shift_golden + first * golden));
   std::int64_t lost_now = 0;
-  std::size_t e = 0;
+  std::size_t e = first;
   if constexpr (L::width > 1) {
-    for (; e + L::width <= p.links; e += L::width, link_golden = L::add(link_golden, step_golden)) {
+    for (; e + L::width <= end; e += L::width, link_golden = L::add(link_golden, step_golden)) {
       prefetch(p, e);
       lost_now += block.step(e, link_golden, trace);
     }
   }
-  for (; e < p.links; ++e) {
+  for (; e < end; ++e) {
     prefetch(p, e);
-    lost_now += single.step(e, ScalarLanes::mul(e, golden) + base_golden, trace);
+    lost_now += single.step(e, ScalarLanes::mul(e, golden) + shift_golden, trace);
+  }
+  return lost_now;
+}
+
+// every link, run by run of its keys (one run without key_runs)
+template <class L, class Trace = NoTrace>
+std::int64_t window_links(const WindowStep& p, const WindowLinks& l, const WindowKeys& keys, Trace trace = {}) {
+  const WindowConstants<L> wide(p, keys);
+  const WindowConstants<ScalarLanes> narrow(p, keys);
+  const WindowLoop<L> block{p, l, wide};
+  const WindowLoop<ScalarLanes> single{p, l, narrow};
+  const RowPrefetch prefetch(p, wide.k_slot);
+  if (p.key_run_count == 0) return window_link_run(p, block, single, prefetch, 0, p.links, 0, trace);
+  std::int64_t lost_now = 0;
+  for (std::size_t r = 0; r < p.key_run_count; ++r) {
+    const std::size_t first = p.key_runs[r].first;
+    const std::size_t end = r + 1 < p.key_run_count ? p.key_runs[r + 1].first : p.links;
+    lost_now += window_link_run(p, block, single, prefetch, first, end, p.key_runs[r].key - first, trace);  // mod 2^64
   }
   return lost_now;
 }

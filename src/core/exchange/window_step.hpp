@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "vipro/core/link_key.hpp"
+
 namespace vipro::core::detail {
 
 inline constexpr std::int32_t window_jitter_max = 7;     // a link's window fits one 64-bit word
@@ -29,7 +31,8 @@ struct WindowLinks {
 
 struct WindowStep {
   std::uint64_t seed = 0;
-  std::uint64_t link_key_base = 0;             // draws keyed by link_key_base + e (network.hpp)
+  const LinkKeyRun* key_runs = nullptr;        // the draws' keys (NetworkDef::link_keys); null: e
+  std::size_t key_run_count = 0;
   std::int64_t k = 0;                          // this step: message k is sent, arrivals at k land
   std::int32_t base = 0;                       // the base delay, when link_delay is null
   const std::int32_t* link_delay = nullptr;    // per link                                     (E)

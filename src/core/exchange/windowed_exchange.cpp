@@ -38,7 +38,8 @@ void WindowedExchange::exchange(const LinkModel& m, const History& h, std::int64
   const NetworkDef& net = m.network;
   WindowStep p;
   p.seed = net.seed;
-  p.link_key_base = net.link_key_base;
+  p.key_runs = net.link_keys.data();
+  p.key_run_count = net.link_keys.size();
   p.k = k;
   p.base = m.base_delay;
   p.link_delay = net.link_delay.empty() ? nullptr : net.link_delay.data();
