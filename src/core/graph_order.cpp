@@ -2,6 +2,7 @@
 #include "vipro/core/graph_order.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace vipro::core {
@@ -87,13 +88,23 @@ std::int32_t least_degree(const Undirected& u, const std::vector<std::int32_t>& 
   return best;
 }
 
+// the bandwidth of one component laid out as `list` (where: scratch, a position per agent)
+std::int64_t component_bandwidth(const Undirected& u, const std::vector<std::int32_t>& list, std::vector<std::int32_t>& where) {
+  for (std::size_t p = 0; p < list.size(); ++p) where[static_cast<std::size_t>(list[p])] = static_cast<std::int32_t>(p);
+  std::int64_t widest = 0;
+  for (std::int32_t a : list)
+    for (std::int32_t b : u.row(a))
+      widest = std::max<std::int64_t>(widest, std::abs(where[static_cast<std::size_t>(a)] - where[static_cast<std::size_t>(b)]));
+  return widest;
+}
+
 }  // namespace
 
 std::vector<std::int32_t> reverse_cuthill_mckee(const Graph& g) {
   const Undirected u = undirected(g);
   const auto n = static_cast<std::size_t>(g.agents());
   std::vector<char> numbered(n, 0);
-  std::vector<std::int32_t> mark(n, -1), order, scratch, last_level;
+  std::vector<std::int32_t> mark(n, -1), order, scratch, last_level, where(n, 0);
   order.reserve(n);
   std::int32_t stamp = 0;
   for (std::int32_t lowest = 0; lowest < g.agents(); ++lowest) {
@@ -101,7 +112,8 @@ std::vector<std::int32_t> reverse_cuthill_mckee(const Graph& g) {
     // the component: its least-degree agent starts the search for a pseudo-peripheral one
     scratch.clear();
     search(u, lowest, numbered, mark, stamp++, scratch, last_level);
-    std::int32_t start = least_degree(u, scratch);
+    const std::int32_t least = least_degree(u, scratch);
+    std::int32_t start = least;
     scratch.clear();
     std::int32_t levels = search(u, start, numbered, mark, stamp++, scratch, last_level);
     // George and Liu: move to a least-degree agent of the last level while that deepens the levels
@@ -113,8 +125,13 @@ std::vector<std::int32_t> reverse_cuthill_mckee(const Graph& g) {
       start = far;
       levels = deeper;
     }
+    // Cuthill–McKee from the start found, and from the least-degree agent itself: the narrower
+    // of the two (neither start is always better; two searches cost little beside the order's use)
     scratch.clear();
-    search(u, start, numbered, mark, stamp++, scratch, last_level);  // Cuthill–McKee from the start found
+    search(u, start, numbered, mark, stamp++, scratch, last_level);
+    std::vector<std::int32_t> other;
+    search(u, least, numbered, mark, stamp++, other, last_level);
+    if (component_bandwidth(u, other, where) < component_bandwidth(u, scratch, where)) scratch.swap(other);
     for (std::int32_t a : scratch) numbered[static_cast<std::size_t>(a)] = 1;
     order.insert(order.end(), scratch.begin(), scratch.end());
   }
