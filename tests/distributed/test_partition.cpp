@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <set>
+#include <vector>
 
 #include "vipro/distributed/partition.hpp"
 
@@ -30,10 +31,10 @@ core::Graph directed_chords(std::int32_t n) {
   return core::Graph::from_edges(n, edges, true, core::Topology::custom);
 }
 
-void check_plans(const core::Graph& g, int ranks) {
+void check_plans(const core::Graph& g, int ranks, const distributed::AgentOrder& order = {}) {
   const std::int32_t n = g.agents();
   std::vector<HaloPlan> plans;
-  for (int r = 0; r < ranks; ++r) plans.push_back(distributed::plan_halo(g, r, ranks));
+  for (int r = 0; r < ranks; ++r) plans.push_back(distributed::plan_halo(g, r, ranks, order));
   std::int32_t next = 0;
   for (int r = 0; r < ranks; ++r) {
     const HaloPlan& p = plans[static_cast<std::size_t>(r)];
@@ -41,11 +42,17 @@ void check_plans(const core::Graph& g, int ranks) {
     next = p.block.end;
     CHECK(p.block.size() >= n / ranks);
     CHECK(p.block.size() <= n / ranks + 1);
-    for (std::int32_t i = p.block.begin; i < p.block.end; ++i) CHECK(distributed::owner_of(i, n, ranks) == r);
+    std::set<std::int32_t> own;  // the agents at the block's positions of the order
+    for (std::int32_t q = p.block.begin; q < p.block.end; ++q) {
+      const std::int32_t i = order.by_index() ? q : order.order()[static_cast<std::size_t>(q)];
+      own.insert(i);
+      CHECK(distributed::owner_of(q, n, ranks) == r);
+      CHECK(p.agent(q - p.block.begin) == i);
+    }
     std::set<std::int32_t> heard;
-    for (std::int32_t i = p.block.begin; i < p.block.end; ++i)
+    for (std::int32_t i : own)
       for (std::int32_t j : g.neighbours(i))
-        if (j < p.block.begin || j >= p.block.end) heard.insert(j);
+        if (own.count(j) == 0) heard.insert(j);
     CHECK(std::vector<std::int32_t>(heard.begin(), heard.end()) == p.halo);
     // what r receives from q is what q sends to r, agent for agent
     for (const distributed::Peer& peer : p.peers) {
@@ -55,7 +62,7 @@ void check_plans(const core::Graph& g, int ranks) {
       REQUIRE(back->send.size() == peer.receive.size());
       for (std::size_t k = 0; k < peer.receive.size(); ++k) {
         const std::int32_t global_received = p.halo[static_cast<std::size_t>(peer.receive[k] - p.block.size())];
-        CHECK(global_received == q.block.begin + back->send[k]);
+        CHECK(global_received == q.agent(back->send[k]));
       }
     }
   }
@@ -72,6 +79,30 @@ TEST_CASE("distributed: blocks, owners and halos of a ring, a grid and a directe
   }
 }
 
+TEST_CASE("distributed: blocks along a reverse Cuthill–McKee order of a shuffled grid, and of a directed graph") {
+  // the grid 12 x 10 with its agents renamed at random
+  const core::Graph grid = core::Graph::grid(12, 10);
+  std::vector<std::int32_t> label(120);
+  for (std::int32_t i = 0; i < 120; ++i) label[static_cast<std::size_t>(i)] = (i * 37 + 11) % 120;  // 37 is prime to 120
+  std::vector<core::Edge> links;
+  for (std::int32_t i = 0; i < 120; ++i)
+    for (std::int32_t j : grid.neighbours(i)) links.push_back({label[static_cast<std::size_t>(i)], label[static_cast<std::size_t>(j)], 1.0});
+  const core::Graph shuffled = core::Graph::from_links(120, links, true, core::Topology::custom);
+  const distributed::AgentOrder order = distributed::agent_order(shuffled, true);
+  std::size_t halo_index = 0, halo_rcm = 0;
+  for (int ranks : {2, 3, 4}) {
+    check_plans(shuffled, ranks, order);
+    check_plans(directed_chords(40), ranks, distributed::agent_order(directed_chords(40), true));
+    for (int r = 0; r < ranks; ++r) {
+      halo_index += distributed::plan_halo(shuffled, r, ranks).halo.size();
+      halo_rcm += distributed::plan_halo(shuffled, r, ranks, order).halo.size();
+    }
+  }
+  CHECK(halo_rcm * 3 < halo_index);  // the point of the order: a band's halo, about a row a side
+  CHECK_THROWS(distributed::AgentOrder({0, 0, 1}));
+  CHECK_THROWS(distributed::plan_halo(shuffled, 0, 2, distributed::AgentOrder({1, 0})));
+}
+
 TEST_CASE("distributed: a ring's block hears one agent on each side, from the two neighbour ranks") {
   const HaloPlan p = distributed::plan_halo(core::Graph::ring(12), 0, 3);
   CHECK(p.block.begin == 0);
@@ -86,20 +117,20 @@ TEST_CASE("distributed: a ring's block hears one agent on each side, from the tw
 
 TEST_CASE("distributed: the local graph keeps each own row's order and weights, and the halo hears nobody") {
   const core::Graph g = directed_chords(40);
-  const HaloPlan p = distributed::plan_halo(g, 1, 3);
-  const core::Graph local = distributed::local_graph(g, p);
-  REQUIRE(local.agents() == p.local_agents());
-  auto global = [&](std::int32_t l) {
-    return l < p.block.size() ? p.block.begin + l : p.halo[static_cast<std::size_t>(l - p.block.size())];
-  };
-  for (std::int32_t l = 0; l < p.block.size(); ++l) {
-    const auto whole = g.neighbours(p.block.begin + l);
-    const auto part = local.neighbours(l);
-    REQUIRE(part.size() == whole.size());
-    for (std::size_t k = 0; k < part.size(); ++k) {
-      CHECK(global(part[k]) == whole[k]);
-      CHECK(local.weights(l)[k] == g.weights(p.block.begin + l)[k]);
+  for (const bool rcm : {false, true}) {
+    const HaloPlan p = distributed::plan_halo(g, 1, 3, distributed::agent_order(g, rcm));
+    const core::Graph local = distributed::local_graph(g, p);
+    REQUIRE(local.agents() == p.local_agents());
+    auto global = [&](std::int32_t l) { return l < p.block.size() ? p.agent(l) : p.halo[static_cast<std::size_t>(l - p.block.size())]; };
+    for (std::int32_t l = 0; l < p.block.size(); ++l) {
+      const auto whole = g.neighbours(p.agent(l));
+      const auto part = local.neighbours(l);
+      REQUIRE(part.size() == whole.size());
+      for (std::size_t k = 0; k < part.size(); ++k) {
+        CHECK(global(part[k]) == whole[k]);
+        CHECK(local.weights(l)[k] == g.weights(p.agent(l))[k]);
+      }
     }
+    for (std::int32_t l = p.block.size(); l < local.agents(); ++l) CHECK(local.neighbours(l).empty());
   }
-  for (std::int32_t l = p.block.size(); l < local.agents(); ++l) CHECK(local.neighbours(l).empty());
 }
