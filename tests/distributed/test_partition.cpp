@@ -93,6 +93,9 @@ TEST_CASE("distributed: blocks along a reverse Cuthill–McKee order of a shuffl
   for (int ranks : {2, 3, 4}) {
     check_plans(shuffled, ranks, order);
     check_plans(directed_chords(40), ranks, distributed::agent_order(directed_chords(40), true));
+    // generated graphs, whose sends come from the block's own rows (mirrored)
+    check_plans(core::Graph::grid(9, 7), ranks, distributed::agent_order(core::Graph::grid(9, 7), true));
+    check_plans(core::Graph::ring(50), ranks, distributed::agent_order(core::Graph::ring(50), true));
     for (int r = 0; r < ranks; ++r) {
       halo_index += distributed::plan_halo(shuffled, r, ranks).halo.size();
       halo_rcm += distributed::plan_halo(shuffled, r, ranks, order).halo.size();
