@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "vipro/core/large_pages.hpp"
+
 namespace vipro::core {
 
 namespace {
@@ -222,6 +224,12 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   }
   Connectivity c;
   for (std::uint8_t w : works) c.links += w != 0;
+  // the mutual edges are at most half the links: room for that once, on huge pages, so that the
+  // list never grows by doubling into fresh 4 KiB pages as a swarm's links grow
+  if (edges_.capacity() < works.size() / 2) {
+    edges_ = {};
+    reserve_on_huge_pages(edges_, works.size() / 2 + works.size() / 8);
+  }
   if (changing_rows_) mutual_edges_sorted(works);
   else mutual_edges(works);
   c.components = components();
@@ -234,6 +242,10 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
     const double l2 = lambda2(c.lanczos_steps, converged);
     c.lambda2 = converged ? l2 : std::numeric_limits<double>::quiet_NaN();
     c.lambda2_unresolved = !converged;
+  }
+  if (last_works_.capacity() < works.size()) {
+    last_works_ = {};
+    reserve_on_huge_pages(last_works_, works.size() + works.size() / 4);
   }
   last_works_.assign(works.begin(), works.end());
   last_ = c;

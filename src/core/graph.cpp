@@ -179,7 +179,7 @@ void Graph::assign_rows(std::span<const std::int64_t> offsets, std::span<const s
 void Graph::swap_rows(std::vector<std::int64_t>& offsets, std::vector<std::int32_t>& neighbours) {
   offsets_.swap(offsets);
   neighbours_.swap(neighbours);
-  weights_.resize(neighbours_.size(), 1.0);
+  resize_on_huge_pages(weights_, neighbours_.size(), 1.0);
   directed_ = true;
   unit_weights_ = true;
   check_rows();

@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "vipro/core/counter_rng.hpp"
+#include "vipro/core/large_pages.hpp"
 #include "vipro/physics/arena.hpp"
 
 namespace vipro::sim {
@@ -298,7 +299,12 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   if (range_alone()) pass(std::true_type{});
   else pass(std::false_type{});
   // in receiver order; pairs is not cleared first, so resize zeroes only what it gains (every
-  // element is written here)
+  // element is written here); a larger list is a fresh one on huge pages, with room to grow (what
+  // it held need not be copied): one fault per 2 MiB, not per 4 KiB, at each growth
+  if (total > pairs.capacity()) {
+    pairs = {};
+    core::reserve_on_huge_pages(pairs, total + total / 4);
+  }
   pairs.resize(total);
   core::Reach* w = pairs.data();
   for (std::int32_t i = receivers_.begin; i < (receivers_.end >= 0 ? receivers_.end : n); ++i) {

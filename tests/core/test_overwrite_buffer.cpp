@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vipro/core/large_pages.hpp"
 #include "vipro/core/overwrite_buffer.hpp"
 
 using vipro::core::OverwriteBuffer;
@@ -49,4 +50,23 @@ TEST_CASE("an overwrite buffer keeps its elements when it grows and its place wh
   buffer.resize(4);  // shrinking keeps the first elements and the capacity
   REQUIRE(buffer.capacity() >= 10 * room);
   REQUIRE(buffer[3] == 18);
+}
+
+// resize_on_huge_pages (a graph's weights, grown with a swarm's links): what a plain resize gives,
+// the old elements kept and the new ones the value, moving only beyond the capacity, with a quarter
+// to spare
+TEST_CASE("a vector resized on huge pages holds what a plain resize gives and grows with room", "[overwrite_buffer]") {
+  std::vector<double> grown, plain;
+  const std::vector<std::size_t> sizes{0, 5, 3, 4000000, 4000001, 4100000, 10, 6000000};
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    const double value = 1.0 + static_cast<double>(r);
+    const std::size_t before = grown.capacity();
+    const double* at = grown.data();
+    vipro::core::resize_on_huge_pages(grown, sizes[r], value);
+    plain.resize(sizes[r], value);
+    REQUIRE(grown == plain);
+    if (sizes[r] <= before) REQUIRE(grown.data() == at);           // room enough: not moved
+    else REQUIRE(grown.capacity() >= sizes[r] + sizes[r] / 4);  // moved, with a quarter to spare
+    for (std::size_t i = 0; i < grown.size(); i += 999983) grown[i] = plain[i] = -static_cast<double>(i);  // kept next time
+  }
 }

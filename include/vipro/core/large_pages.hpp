@@ -23,4 +23,18 @@ void reserve_on_huge_pages(std::vector<T>& v, std::size_t n) {
   advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
+// v resized to n (value for what it gains), keeping what it holds; beyond its capacity, into a fresh
+// buffer on huge pages with a quarter to spare: an array that grows a little at every step of a
+// swarm moves every few steps, not at each, and faults its pages in 2 MiB at a time
+template <class T>
+void resize_on_huge_pages(std::vector<T>& v, std::size_t n, const T& value = T{}) {
+  if (n > v.capacity()) {
+    std::vector<T> room;
+    reserve_on_huge_pages(room, n + n / 4);
+    room.assign(v.begin(), v.end());
+    v.swap(room);
+  }
+  v.resize(n, value);
+}
+
 }  // namespace vipro::core
