@@ -21,8 +21,9 @@
 #include <string>
 
 #include "../counter.hpp"
-#include "vipro/core/large_pages.hpp"
 #include "link_exchanges.hpp"
+#include "vipro/core/large_pages.hpp"
+#include "vipro/core/overwrite_buffer.hpp"
 
 namespace vipro::core::detail {
 
@@ -78,6 +79,15 @@ struct StepLinks {
       if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + receivers[e]];
     }
   }
+  // the same, from the row's coordinates side by side per agent (packed[j * dims + c])
+  void hold_packed(std::size_t e, std::int64_t at, const double* packed, const double* row) {
+    held_sent[e] = at;
+    const double* value = packed + static_cast<std::size_t>(senders[e]) * static_cast<std::size_t>(dims);
+    for (std::int32_t c = 0; c < dims; ++c) {
+      held[static_cast<std::size_t>(c) * links + e] = value[c];
+      if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + receivers[e]];
+    }
+  }
   // whether link e counts (heard within link_timeout), and the age of what it holds
   void count(std::size_t e) {
     const bool counts = k - last_heard[e] <= timeout;
@@ -129,6 +139,7 @@ class DiskExchange final : public LinkExchange {
   // change), and the rows' senders while apply_edits shifts them (the graph's, handed over)
   std::vector<std::int64_t> offsets_;
   std::vector<std::int32_t> senders_;
+  core::OverwriteBuffer<double> packed_;  // step_words: the landing row, coordinates side by side (D x N)
 };
 
 // One pass over the old rows and this step's pairs in reach, both in (receiver, sender) order: the
@@ -141,17 +152,21 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
   const Graph& rows = l.graph();
   const std::int64_t* offsets = rows.offsets().data();
   const std::int32_t* senders = rows.neighbours().data();
-  const std::vector<Reach>& reach = l.reach;
-  const std::size_t pairs = reach.size();
+  // raw pointers and locals: a store through a byte pointer (in_reach, carried) would otherwise
+  // make the compiler reload every vector's data and every member at each link
+  const Reach* reach = l.reach.data();
+  const std::size_t pairs = l.reach.size();
   std::uint8_t* in_reach = in_reach_.data();
   std::uint8_t* carried = l.carried.data();
+  const std::int64_t* last_heard = l.last_heard.data();
+  const std::int32_t agents = agents_;
   edits_.clear();
   // at most every pair new and every old link dropped: room for that, on huge pages, so that step 0
   // (every pair new) does not grow the list by doubling, copying and faulting in each larger copy
   // (only the pages the edits fill are touched)
   if (edits_.capacity() < pairs + l.links()) reserve_on_huge_pages(edits_, (pairs + l.links()) + (pairs + l.links()) / 4);
   std::size_t r = 0, drops = 0;
-  for (std::int32_t i = 0; i < agents_; ++i) {
+  for (std::int32_t i = 0; i < agents; ++i) {
     const std::int64_t end = offsets[i + 1];
     for (std::int64_t e = offsets[i]; e < end; ++e) {
       const auto u = static_cast<std::size_t>(e);
@@ -160,7 +175,7 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
       const bool reached = r < pairs && reach[r].to == i && reach[r].from == j;
       in_reach[u] = reached ? 1 : 0, carried[u] = reached && reach[r].carried ? 1 : 0;
       if (reached) ++r;
-      else if (k - l.last_heard[u] > keep_for && !in_flight(u, k)) edits_.push_back({e, i, j, false, false}), ++drops;
+      else if (k - last_heard[u] > keep_for && !in_flight(u, k)) edits_.push_back({e, i, j, false, false}), ++drops;
     }
     for (; r < pairs && reach[r].to == i; ++r) edits_.push_back({end, i, reach[r].from, true, reach[r].carried});
   }
@@ -311,6 +326,21 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
   const std::int32_t agents = agents_;
   std::uint64_t* flight = flight_.data();
   StepLinks s(net, h, k, l, in_reach_.data(), keep_own_);
+  // What lands is read at each link's sender, in no order the cache can follow (the receivers'
+  // indices are not their places): with the coordinates in D separate rows, each value landing
+  // is D cache misses; copied side by side first (one pass over N agents), it is one, at a cost
+  // of 2·D·N sequential loads and stores against D·E scattered ones (E ≈ 10 N on a swarm).
+  const double* packed = nullptr;
+  if (then_row && h.dimensions() > 1) {
+    const auto d = static_cast<std::size_t>(h.dimensions()), n = static_cast<std::size_t>(agents_);
+    packed_.assign_unwritten(d * n);
+    double* out = packed_.data();
+    for (std::size_t c = 0; c < d; ++c) {
+      const double* in = then_row + static_cast<std::int64_t>(c) * h.stride();
+      for (std::size_t j = 0; j < n; ++j) out[j * d + c] = in[j];
+    }
+    packed = out;
+  }
   auto send = [&](std::size_t e) {
     std::uint64_t word = flight[e] << 1;
     if (s.in_reach[e]) {
@@ -329,7 +359,8 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
     if (!(flight[e] & landing)) return;
     flight[e] &= ~landing;
     s.last_heard[e] = k;
-    s.hold(e, then, then_row);
+    if (packed) s.hold_packed(e, then, packed, then_row);
+    else s.hold(e, then, then_row);
     if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
   // what lands is read from the row of H steps ago at each sender: one cache miss per link (perf:
@@ -343,6 +374,14 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
   auto prefetch = [&](std::size_t e) {
     if (e + ahead >= s.links) return;
     const std::int64_t j = s.senders[e + ahead];
+    if (packed) {  // the first and last coordinate: one line, or the two a value straddles
+      const double* at = packed + static_cast<std::size_t>(j) * dims;
+      const double* last = at + (dims - 1);
+      __builtin_prefetch(at);
+      __builtin_prefetch(last);
+      asm volatile("" : : "r"(at), "r"(last));
+      return;
+    }
     for (std::size_t c = 0; c < dims; ++c) {
       const double* at = then_row + static_cast<std::int64_t>(c) * h.stride() + j;
       __builtin_prefetch(at);
