@@ -22,6 +22,7 @@
 
 #include "../counter.hpp"
 #include "link_exchanges.hpp"
+#include "shift_runs.hpp"
 #include "vipro/core/large_pages.hpp"
 #include "vipro/core/overwrite_buffer.hpp"
 
@@ -43,12 +44,6 @@ struct Edit {
   std::int64_t at;
   std::int32_t to, from;  // insert: the new pair
   bool insert, carried;
-};
-
-// A run of old links between two edits: [from, from + count) of the old arrays is
-// [to, to + count) of the new.
-struct Run {
-  std::size_t from, to, count;
 };
 
 // One step's view of the per-link arrays, as raw pointers (a store through a byte pointer would
@@ -102,6 +97,15 @@ struct StepLinks {
   }
 };
 
+// a step's new rows, e_count links, within what memory_limit_gib allows (else nothing is changed)
+void check_link_limit(const LinkModel& m, std::int64_t k, std::size_t e_count) {
+  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
+    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
+                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
+                    "): the agents gathered within range of one another. "
+                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
+}
+
 class DiskExchange final : public LinkExchange {
  public:
   explicit DiskExchange(const LinkModel& m)
@@ -117,6 +121,7 @@ class DiskExchange final : public LinkExchange {
  private:
   bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
   std::size_t scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
+  void first_rows(const LinkModel& m, const History& h, std::int64_t k, LinkState& l);
   void apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count);
   void list_runs(std::size_t old_count);
   void add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count, LinkState& l);
@@ -180,12 +185,32 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
     for (; r < pairs && reach[r].to == i; ++r) edits_.push_back({end, i, reach[r].from, true, reach[r].carried});
   }
   const std::size_t e_count = l.links() + (edits_.size() - drops) - drops;
-  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
-    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
-                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
-                    "): the agents gathered within range of one another. "
-                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
+  check_link_limit(m, k, e_count);
   return e_count;
+}
+
+// No old links (step 0, or a swarm that had none): the new rows are the pairs in reach as they
+// come, each started as add_link starts it. What scan and apply_edits would do, without listing
+// every pair as an edit first (24 B a pair, all in fresh pages, at step 0).
+void DiskExchange::first_rows(const LinkModel& m, const History& h, std::int64_t k, LinkState& l) {
+  const std::vector<Reach>& reach = l.reach;
+  const std::size_t e_count = reach.size(), dims = static_cast<std::size_t>(l.dimensions);
+  check_link_limit(m, k, e_count);
+  offsets_.assign(static_cast<std::size_t>(agents_) + 1, 0);
+  for (const Reach& p : reach) ++offsets_[static_cast<std::size_t>(p.to) + 1];
+  std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
+  senders_ = l.dynamic_rows().release_neighbours();
+  resize_on_huge_pages(senders_, e_count), resize_on_huge_pages(l.receiver, e_count);
+  resize_on_huge_pages(l.held, dims * e_count), resize_on_huge_pages(l.held_sent, e_count);
+  resize_on_huge_pages(l.last_heard, e_count), resize_on_huge_pages(l.carried, e_count);
+  resize_on_huge_pages(in_reach_, e_count);
+  if (keep_own_) resize_on_huge_pages(l.held_own, dims * e_count);
+  if (words_) resize_on_huge_pages(flight_, e_count);
+  else resize_on_huge_pages(last_arrival_, e_count);
+  for (std::size_t e = 0; e < e_count; ++e) add_link(h, k, {0, reach[e].to, reach[e].from, true, reach[e].carried}, e, e_count, l);
+  l.dynamic_rows().swap_rows(offsets_, senders_);
+  ++l.rows_version;
+  l.alive.resize(e_count);
 }
 
 // the runs of old links between this step's edits (old_count links before them)
@@ -216,42 +241,6 @@ void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std
   l.last_heard[e] = k == 0 && f.carried ? 0 : never;
   if (words_) flight_[e] = 0;
   else last_arrival_[e] = -1;
-}
-
-// v sized n, keeping what it holds: beyond its capacity with a quarter to spare, so that a swarm
-// whose links grow a little each step reallocates (and faults fresh pages in) every few steps, not
-// every step, and on huge pages (a fresh buffer of 4 KiB pages faults once per page)
-template <typename T>
-void grow(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) {
-    std::vector<T> room;
-    reserve_on_huge_pages(room, n + n / 4);
-    room.assign(v.begin(), v.end());
-    v.swap(room);
-  }
-  v.resize(n);
-}
-
-// One per-link array laid out again in its own memory: `sections` blocks of old_count links become
-// blocks of e_count (held: one per coordinate), each run moved whole. A link's new index grows with
-// its old one, so a run moving left lands only on links already moved or dropped when those runs go
-// first to last, and a run moving right only on links moved or free when they go last to first.
-// The slots left over are the new pairs', written after. One array, not a second to copy into: half
-// the memory a change of rows streams through, and no fresh pages but for growth.
-template <typename T>
-void shift_runs(std::vector<T>& v, const std::vector<Run>& runs, std::size_t sections, std::size_t old_count,
-                std::size_t e_count) {
-  grow(v, sections * std::max(old_count, e_count));
-  T* p = v.data();
-  const auto move = [&](std::size_t c, const Run& r, bool left) {
-    const std::size_t src = c * old_count + r.from, dst = c * e_count + r.to;
-    if (left ? dst < src : dst > src) std::memmove(p + dst, p + src, r.count * sizeof(T));
-  };
-  for (std::size_t c = 0; c < sections; ++c)
-    for (const Run& r : runs) move(c, r, true);
-  for (std::size_t c = sections; c-- > 0;)
-    for (auto r = runs.rbegin(); r != runs.rend(); ++r) move(c, *r, false);
-  v.resize(sections * e_count);
 }
 
 // The new rows from the old and the edits: the runs of old links between edits are moved whole
@@ -439,8 +428,12 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
-  const std::size_t e_count = scan(m, keep_for, k, l);
-  if (!edits_.empty()) apply_edits(h, k, l, e_count);
+  if (l.links() == 0 && !l.reach.empty()) {
+    first_rows(m, h, k, l);
+  } else {
+    const std::size_t e_count = scan(m, keep_for, k, l);
+    if (!edits_.empty()) apply_edits(h, k, l, e_count);
+  }
   if (words_) step_words(m.network, h, k, l, trace);
   else step_lists(m, h, k, l, trace);
   l.up = l.alive.data();
