@@ -10,6 +10,30 @@
 
 namespace vipro::sim {
 
+namespace {
+
+// keys (sender << 32 | slot, no two with one sender) in ascending order, each put at its rank: the
+// count of smaller senders, a sum over all of them with no branch (m² compares, which gcc makes
+// four at a time). A comparison sort of a receiver's ~15 candidates mispredicts at about every
+// step: it was a quarter of the Verlet rebuild (perf annotate).
+void sort_by_rank(std::uint64_t* keys, std::size_t m) {
+  constexpr std::size_t most = 64;
+  if (m > most) {  // a crowd: the ranks' m² would cost more than the mispredictions
+    std::sort(keys, keys + m);
+    return;
+  }
+  std::int32_t sender[most];
+  std::uint64_t key[most];
+  for (std::size_t a = 0; a < m; ++a) key[a] = keys[a], sender[a] = static_cast<std::int32_t>(keys[a] >> 32);
+  for (std::size_t a = 0; a < m; ++a) {
+    std::int32_t rank = 0;
+    for (std::size_t b = 0; b < m; ++b) rank += sender[b] < sender[a] ? 1 : 0;
+    keys[rank] = key[a];
+  }
+}
+
+}  // namespace
+
 Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
     : def_(model.consensus.def().network.radio),
       graph_(model.consensus.graph()),
@@ -206,7 +230,7 @@ void Radio::rebuild_candidates() {
           out[used] = static_cast<std::uint64_t>(cell_agents_[k]) << 32 | k;
           used += (cell_agents_[k] != i) & (dx * dx + dy * dy <= r2);
         }
-      std::sort(out + start, out + used);  // by sender
+      sort_by_rank(out + start, used - start);  // by sender
       candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
       chosen_count_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(used - start);
     }
