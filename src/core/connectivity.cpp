@@ -92,8 +92,29 @@ void ConnectivityMeter::mutual_edges_sorted(std::span<const std::uint8_t> works)
   const std::int32_t* senders = g.neighbours().data();
   cursor_.assign(g.offsets().begin(), g.offsets().end() - 1);
   edges_.clear();
+  const auto links = static_cast<std::int64_t>(g.neighbours().size());
+  // row j's cursor, its end and the link it points at are anywhere in memory (the senders of a row
+  // are near in space, not in index): asked for ahead, the cursor and end 16 links ahead, the link
+  // 8 ahead (by then its cursor has arrived)
+  const auto prefetch = [&](std::int64_t e) {
+    if (e + 16 < links) {
+      const auto j = static_cast<std::size_t>(senders[e + 16]);
+      const void *at = cursor_.data() + j, *end = offsets + j + 1;
+      __builtin_prefetch(at);
+      __builtin_prefetch(end);
+      asm volatile("" : : "r"(at), "r"(end));  // (as in the disk exchange: else gcc 12 drops them)
+    }
+    if (e + 8 < links) {
+      const auto c = static_cast<std::size_t>(cursor_[static_cast<std::size_t>(senders[e + 8])]);
+      const void *link = senders + c, *up = works.data() + c;
+      __builtin_prefetch(link);
+      __builtin_prefetch(up);
+      asm volatile("" : : "r"(link), "r"(up));
+    }
+  };
   for (std::int32_t i = 0; i < g.agents(); ++i)
     for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      prefetch(e);
       const std::int32_t j = senders[static_cast<std::size_t>(e)];
       if (j <= i || !works[static_cast<std::size_t>(e)]) continue;
       std::int64_t& c = cursor_[static_cast<std::size_t>(j)];
