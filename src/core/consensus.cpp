@@ -315,7 +315,7 @@ void step(const Consensus& model, ConsensusState& s) {
 
 // The paper's runs: at N = 6 the general loop's assembly of what a step may read (the per-link
 // values, the velocities, the broadcasts, the saturation) was more than the law's arithmetic
-// (callgrind: 200 instructions a step against the kernel's 129; docs/speed.md)
+// (callgrind: 200 instructions a step against the kernel's 129; docs/speed-history.md)
 void ConsensusState::close_step(const Consensus& model, bool finite, double worst_spread) {
   history_.advance();
   ++step_;
