@@ -57,7 +57,7 @@ TEST_CASE("an overwrite buffer keeps its elements when it grows and its place wh
 // to spare
 TEST_CASE("a vector resized on huge pages holds what a plain resize gives and grows with room", "[overwrite_buffer]") {
   std::vector<double> grown, plain;
-  const std::vector<std::size_t> sizes{0, 5, 3, 4000000, 4000001, 4100000, 10, 6000000};
+  const std::vector<std::size_t> sizes{0, 5, 3, 600000, 600001, 700000, 10, 1000000};  // past 4 MiB: advised
   for (std::size_t r = 0; r < sizes.size(); ++r) {
     const double value = 1.0 + static_cast<double>(r);
     const std::size_t before = grown.capacity();
@@ -67,6 +67,6 @@ TEST_CASE("a vector resized on huge pages holds what a plain resize gives and gr
     REQUIRE(grown == plain);
     if (sizes[r] <= before) REQUIRE(grown.data() == at);           // room enough: not moved
     else REQUIRE(grown.capacity() >= sizes[r] + sizes[r] / 4);  // moved, with a quarter to spare
-    for (std::size_t i = 0; i < grown.size(); i += 999983) grown[i] = plain[i] = -static_cast<double>(i);  // kept next time
+    for (std::size_t i = 0; i < grown.size(); i += 99991) grown[i] = plain[i] = -static_cast<double>(i);  // kept next time
   }
 }
