@@ -175,6 +175,11 @@ std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::i
     const std::int64_t end = offsets[i + 1];
     for (std::int64_t e = offsets[i]; e < end; ++e) {
       const auto u = static_cast<std::size_t>(e);
+      if ((u & 7) == 0) {  // last_heard, read only for the links out of reach: a line asked for ahead
+        const std::int64_t* ahead = last_heard + u + 64;
+        __builtin_prefetch(ahead);
+        asm volatile("" : : "r"(ahead));
+      }
       const std::int32_t j = senders[u];
       for (; r < pairs && reach[r].to == i && reach[r].from < j; ++r) edits_.push_back({e, i, reach[r].from, true, reach[r].carried});
       const bool reached = r < pairs && reach[r].to == i && reach[r].from == j;
