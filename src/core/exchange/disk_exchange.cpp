@@ -154,21 +154,18 @@ class DiskExchange final : public LinkExchange {
 // is still to arrive on it is fresher than what it held, so dropping it changes nothing. Returns
 // the links of the new rows.
 std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
-  const Graph& rows = l.graph();
-  const std::int64_t* offsets = rows.offsets().data();
-  const std::int32_t* senders = rows.neighbours().data();
   // raw pointers and locals: a store through a byte pointer (in_reach, carried) would otherwise
   // make the compiler reload every vector's data and every member at each link
+  const std::int64_t* offsets = l.graph().offsets().data();
+  const std::int32_t* senders = l.graph().neighbours().data();
   const Reach* reach = l.reach.data();
   const std::size_t pairs = l.reach.size();
-  std::uint8_t* in_reach = in_reach_.data();
-  std::uint8_t* carried = l.carried.data();
+  std::uint8_t *in_reach = in_reach_.data(), *carried = l.carried.data();
   const std::int64_t* last_heard = l.last_heard.data();
   const std::int32_t agents = agents_;
   edits_.clear();
-  // at most every pair new and every old link dropped: room for that, on huge pages, so that step 0
-  // (every pair new) does not grow the list by doubling, copying and faulting in each larger copy
-  // (only the pages the edits fill are touched)
+  // at most every pair new and every old link dropped: room for that once, on huge pages (only the
+  // pages the edits fill are touched), never grown by doubling
   if (edits_.capacity() < pairs + l.links()) reserve_on_huge_pages(edits_, (pairs + l.links()) + (pairs + l.links()) / 4);
   std::size_t r = 0, drops = 0;
   for (std::int32_t i = 0; i < agents; ++i) {
