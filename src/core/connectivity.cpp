@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "vipro/core/large_pages.hpp"
+
 namespace vipro::core {
 
 namespace {
@@ -90,8 +92,29 @@ void ConnectivityMeter::mutual_edges_sorted(std::span<const std::uint8_t> works)
   const std::int32_t* senders = g.neighbours().data();
   cursor_.assign(g.offsets().begin(), g.offsets().end() - 1);
   edges_.clear();
+  const auto links = static_cast<std::int64_t>(g.neighbours().size());
+  // row j's cursor, its end and the link it points at are anywhere in memory (the senders of a row
+  // are near in space, not in index): asked for ahead, the cursor and end 16 links ahead, the link
+  // 8 ahead (by then its cursor has arrived)
+  const auto prefetch = [&](std::int64_t e) {
+    if (e + 16 < links) {
+      const auto j = static_cast<std::size_t>(senders[e + 16]);
+      const void *at = cursor_.data() + j, *end = offsets + j + 1;
+      __builtin_prefetch(at);
+      __builtin_prefetch(end);
+      asm volatile("" : : "r"(at), "r"(end));  // (as in the disk exchange: else gcc 12 drops them)
+    }
+    if (e + 8 < links) {
+      const auto c = static_cast<std::size_t>(cursor_[static_cast<std::size_t>(senders[e + 8])]);
+      const void *link = senders + c, *up = works.data() + c;
+      __builtin_prefetch(link);
+      __builtin_prefetch(up);
+      asm volatile("" : : "r"(link), "r"(up));
+    }
+  };
   for (std::int32_t i = 0; i < g.agents(); ++i)
     for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      prefetch(e);
       const std::int32_t j = senders[static_cast<std::size_t>(e)];
       if (j <= i || !works[static_cast<std::size_t>(e)]) continue;
       std::int64_t& c = cursor_[static_cast<std::size_t>(j)];
@@ -222,6 +245,12 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
   }
   Connectivity c;
   for (std::uint8_t w : works) c.links += w != 0;
+  // the mutual edges are at most half the links: room for that once, on huge pages, so that the
+  // list never grows by doubling into fresh 4 KiB pages as a swarm's links grow
+  if (edges_.capacity() < works.size() / 2) {
+    edges_ = {};
+    reserve_on_huge_pages(edges_, works.size() / 2 + works.size() / 8);
+  }
   if (changing_rows_) mutual_edges_sorted(works);
   else mutual_edges(works);
   c.components = components();
@@ -234,6 +263,10 @@ Connectivity ConnectivityMeter::measure(std::span<const std::uint8_t> works, boo
     const double l2 = lambda2(c.lanczos_steps, converged);
     c.lambda2 = converged ? l2 : std::numeric_limits<double>::quiet_NaN();
     c.lambda2_unresolved = !converged;
+  }
+  if (last_works_.capacity() < works.size()) {
+    last_works_ = {};
+    reserve_on_huge_pages(last_works_, works.size() + works.size() / 4);
   }
   last_works_.assign(works.begin(), works.end());
   last_ = c;

@@ -21,8 +21,10 @@
 #include <string>
 
 #include "../counter.hpp"
-#include "vipro/core/large_pages.hpp"
 #include "link_exchanges.hpp"
+#include "shift_runs.hpp"
+#include "vipro/core/large_pages.hpp"
+#include "vipro/core/overwrite_buffer.hpp"
 
 namespace vipro::core::detail {
 
@@ -42,12 +44,6 @@ struct Edit {
   std::int64_t at;
   std::int32_t to, from;  // insert: the new pair
   bool insert, carried;
-};
-
-// A run of old links between two edits: [from, from + count) of the old arrays is
-// [to, to + count) of the new.
-struct Run {
-  std::size_t from, to, count;
 };
 
 // One step's view of the per-link arrays, as raw pointers (a store through a byte pointer would
@@ -78,6 +74,15 @@ struct StepLinks {
       if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + receivers[e]];
     }
   }
+  // the same, from the row's coordinates side by side per agent (packed[j * dims + c])
+  void hold_packed(std::size_t e, std::int64_t at, const double* packed, const double* row) {
+    held_sent[e] = at;
+    const double* value = packed + static_cast<std::size_t>(senders[e]) * static_cast<std::size_t>(dims);
+    for (std::int32_t c = 0; c < dims; ++c) {
+      held[static_cast<std::size_t>(c) * links + e] = value[c];
+      if (held_own) held_own[static_cast<std::size_t>(c) * links + e] = row[c * h.stride() + receivers[e]];
+    }
+  }
   // whether link e counts (heard within link_timeout), and the age of what it holds
   void count(std::size_t e) {
     const bool counts = k - last_heard[e] <= timeout;
@@ -91,6 +96,15 @@ struct StepLinks {
     l.age_total += age_total, l.age_peak = age_peak, l.link_steps += link_steps;
   }
 };
+
+// a step's new rows, e_count links, within what memory_limit_gib allows (else nothing is changed)
+void check_link_limit(const LinkModel& m, std::int64_t k, std::size_t e_count) {
+  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
+    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
+                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
+                    "): the agents gathered within range of one another. "
+                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
+}
 
 class DiskExchange final : public LinkExchange {
  public:
@@ -107,6 +121,7 @@ class DiskExchange final : public LinkExchange {
  private:
   bool in_flight(std::size_t e, std::int64_t k) const { return words_ ? flight_[e] != 0 : last_arrival_[e] >= k; }
   std::size_t scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l);
+  void first_rows(const LinkModel& m, const History& h, std::int64_t k, LinkState& l);
   void apply_edits(const History& h, std::int64_t k, LinkState& l, std::size_t e_count);
   void list_runs(std::size_t old_count);
   void add_link(const History& h, std::int64_t k, const Edit& f, std::size_t e, std::size_t e_count, LinkState& l);
@@ -129,6 +144,7 @@ class DiskExchange final : public LinkExchange {
   // change), and the rows' senders while apply_edits shifts them (the graph's, handed over)
   std::vector<std::int64_t> offsets_;
   std::vector<std::int32_t> senders_;
+  core::OverwriteBuffer<double> packed_;  // step_words: the landing row, coordinates side by side (D x N)
 };
 
 // One pass over the old rows and this step's pairs in reach, both in (receiver, sender) order: the
@@ -138,39 +154,65 @@ class DiskExchange final : public LinkExchange {
 // is still to arrive on it is fresher than what it held, so dropping it changes nothing. Returns
 // the links of the new rows.
 std::size_t DiskExchange::scan(const LinkModel& m, std::int64_t keep_for, std::int64_t k, LinkState& l) {
-  const Graph& rows = l.graph();
-  const std::int64_t* offsets = rows.offsets().data();
-  const std::int32_t* senders = rows.neighbours().data();
-  const std::vector<Reach>& reach = l.reach;
-  const std::size_t pairs = reach.size();
-  std::uint8_t* in_reach = in_reach_.data();
-  std::uint8_t* carried = l.carried.data();
+  // raw pointers and locals: a store through a byte pointer (in_reach, carried) would otherwise
+  // make the compiler reload every vector's data and every member at each link
+  const std::int64_t* offsets = l.graph().offsets().data();
+  const std::int32_t* senders = l.graph().neighbours().data();
+  const Reach* reach = l.reach.data();
+  const std::size_t pairs = l.reach.size();
+  std::uint8_t *in_reach = in_reach_.data(), *carried = l.carried.data();
+  const std::int64_t* last_heard = l.last_heard.data();
+  const std::int32_t agents = agents_;
   edits_.clear();
-  // at most every pair new and every old link dropped: room for that, on huge pages, so that step 0
-  // (every pair new) does not grow the list by doubling, copying and faulting in each larger copy
-  // (only the pages the edits fill are touched)
+  // at most every pair new and every old link dropped: room for that once, on huge pages (only the
+  // pages the edits fill are touched), never grown by doubling
   if (edits_.capacity() < pairs + l.links()) reserve_on_huge_pages(edits_, (pairs + l.links()) + (pairs + l.links()) / 4);
   std::size_t r = 0, drops = 0;
-  for (std::int32_t i = 0; i < agents_; ++i) {
+  for (std::int32_t i = 0; i < agents; ++i) {
     const std::int64_t end = offsets[i + 1];
     for (std::int64_t e = offsets[i]; e < end; ++e) {
       const auto u = static_cast<std::size_t>(e);
+      if ((u & 7) == 0) {  // last_heard, read only for the links out of reach: a line asked for ahead
+        const std::int64_t* ahead = last_heard + u + 64;
+        __builtin_prefetch(ahead);
+        asm volatile("" : : "r"(ahead));
+      }
       const std::int32_t j = senders[u];
       for (; r < pairs && reach[r].to == i && reach[r].from < j; ++r) edits_.push_back({e, i, reach[r].from, true, reach[r].carried});
       const bool reached = r < pairs && reach[r].to == i && reach[r].from == j;
       in_reach[u] = reached ? 1 : 0, carried[u] = reached && reach[r].carried ? 1 : 0;
       if (reached) ++r;
-      else if (k - l.last_heard[u] > keep_for && !in_flight(u, k)) edits_.push_back({e, i, j, false, false}), ++drops;
+      else if (k - last_heard[u] > keep_for && !in_flight(u, k)) edits_.push_back({e, i, j, false, false}), ++drops;
     }
     for (; r < pairs && reach[r].to == i; ++r) edits_.push_back({end, i, reach[r].from, true, reach[r].carried});
   }
   const std::size_t e_count = l.links() + (edits_.size() - drops) - drops;
-  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
-    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
-                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
-                    "): the agents gathered within range of one another. "
-                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
+  check_link_limit(m, k, e_count);
   return e_count;
+}
+
+// No old links (step 0, or a swarm that had none): the new rows are the pairs in reach as they
+// come, each started as add_link starts it. What scan and apply_edits would do, without listing
+// every pair as an edit first (24 B a pair, all in fresh pages, at step 0).
+void DiskExchange::first_rows(const LinkModel& m, const History& h, std::int64_t k, LinkState& l) {
+  const std::vector<Reach>& reach = l.reach;
+  const std::size_t e_count = reach.size(), dims = static_cast<std::size_t>(l.dimensions);
+  check_link_limit(m, k, e_count);
+  offsets_.assign(static_cast<std::size_t>(agents_) + 1, 0);
+  for (const Reach& p : reach) ++offsets_[static_cast<std::size_t>(p.to) + 1];
+  std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
+  senders_ = l.dynamic_rows().release_neighbours();
+  resize_on_huge_pages(senders_, e_count), resize_on_huge_pages(l.receiver, e_count);
+  resize_on_huge_pages(l.held, dims * e_count), resize_on_huge_pages(l.held_sent, e_count);
+  resize_on_huge_pages(l.last_heard, e_count), resize_on_huge_pages(l.carried, e_count);
+  resize_on_huge_pages(in_reach_, e_count);
+  if (keep_own_) resize_on_huge_pages(l.held_own, dims * e_count);
+  if (words_) resize_on_huge_pages(flight_, e_count);
+  else resize_on_huge_pages(last_arrival_, e_count);
+  for (std::size_t e = 0; e < e_count; ++e) add_link(h, k, {0, reach[e].to, reach[e].from, true, reach[e].carried}, e, e_count, l);
+  l.dynamic_rows().swap_rows(offsets_, senders_);
+  ++l.rows_version;
+  l.alive.resize(e_count);
 }
 
 // the runs of old links between this step's edits (old_count links before them)
@@ -201,42 +243,6 @@ void DiskExchange::add_link(const History& h, std::int64_t k, const Edit& f, std
   l.last_heard[e] = k == 0 && f.carried ? 0 : never;
   if (words_) flight_[e] = 0;
   else last_arrival_[e] = -1;
-}
-
-// v sized n, keeping what it holds: beyond its capacity with a quarter to spare, so that a swarm
-// whose links grow a little each step reallocates (and faults fresh pages in) every few steps, not
-// every step, and on huge pages (a fresh buffer of 4 KiB pages faults once per page)
-template <typename T>
-void grow(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) {
-    std::vector<T> room;
-    reserve_on_huge_pages(room, n + n / 4);
-    room.assign(v.begin(), v.end());
-    v.swap(room);
-  }
-  v.resize(n);
-}
-
-// One per-link array laid out again in its own memory: `sections` blocks of old_count links become
-// blocks of e_count (held: one per coordinate), each run moved whole. A link's new index grows with
-// its old one, so a run moving left lands only on links already moved or dropped when those runs go
-// first to last, and a run moving right only on links moved or free when they go last to first.
-// The slots left over are the new pairs', written after. One array, not a second to copy into: half
-// the memory a change of rows streams through, and no fresh pages but for growth.
-template <typename T>
-void shift_runs(std::vector<T>& v, const std::vector<Run>& runs, std::size_t sections, std::size_t old_count,
-                std::size_t e_count) {
-  grow(v, sections * std::max(old_count, e_count));
-  T* p = v.data();
-  const auto move = [&](std::size_t c, const Run& r, bool left) {
-    const std::size_t src = c * old_count + r.from, dst = c * e_count + r.to;
-    if (left ? dst < src : dst > src) std::memmove(p + dst, p + src, r.count * sizeof(T));
-  };
-  for (std::size_t c = 0; c < sections; ++c)
-    for (const Run& r : runs) move(c, r, true);
-  for (std::size_t c = sections; c-- > 0;)
-    for (auto r = runs.rbegin(); r != runs.rend(); ++r) move(c, *r, false);
-  v.resize(sections * e_count);
 }
 
 // The new rows from the old and the edits: the runs of old links between edits are moved whole
@@ -311,6 +317,21 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
   const std::int32_t agents = agents_;
   std::uint64_t* flight = flight_.data();
   StepLinks s(net, h, k, l, in_reach_.data(), keep_own_);
+  // What lands is read at each link's sender, in no order the cache can follow (the receivers'
+  // indices are not their places): with the coordinates in D separate rows, each value landing
+  // is D cache misses; copied side by side first (one pass over N agents), it is one, at a cost
+  // of 2·D·N sequential loads and stores against D·E scattered ones (E ≈ 10 N on a swarm).
+  const double* packed = nullptr;
+  if (then_row && h.dimensions() > 1) {
+    const auto d = static_cast<std::size_t>(h.dimensions()), n = static_cast<std::size_t>(agents_);
+    packed_.assign_unwritten(d * n);
+    double* out = packed_.data();
+    for (std::size_t c = 0; c < d; ++c) {
+      const double* in = then_row + static_cast<std::int64_t>(c) * h.stride();
+      for (std::size_t j = 0; j < n; ++j) out[j * d + c] = in[j];
+    }
+    packed = out;
+  }
   auto send = [&](std::size_t e) {
     std::uint64_t word = flight[e] << 1;
     if (s.in_reach[e]) {
@@ -329,7 +350,8 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
     if (!(flight[e] & landing)) return;
     flight[e] &= ~landing;
     s.last_heard[e] = k;
-    s.hold(e, then, then_row);
+    if (packed) s.hold_packed(e, then, packed, then_row);
+    else s.hold(e, then, then_row);
     if (trace) trace->on_message({then, k, s.senders[e], s.receivers[e], then_row[s.senders[e]], true});
   };
   // what lands is read from the row of H steps ago at each sender: one cache miss per link (perf:
@@ -343,6 +365,14 @@ void DiskExchange::step_words(const NetworkDef& net, const History& h, std::int6
   auto prefetch = [&](std::size_t e) {
     if (e + ahead >= s.links) return;
     const std::int64_t j = s.senders[e + ahead];
+    if (packed) {  // the first and last coordinate: one line, or the two a value straddles
+      const double* at = packed + static_cast<std::size_t>(j) * dims;
+      const double* last = at + (dims - 1);
+      __builtin_prefetch(at);
+      __builtin_prefetch(last);
+      asm volatile("" : : "r"(at), "r"(last));
+      return;
+    }
     for (std::size_t c = 0; c < dims; ++c) {
       const double* at = then_row + static_cast<std::int64_t>(c) * h.stride() + j;
       __builtin_prefetch(at);
@@ -400,8 +430,12 @@ void DiskExchange::step_lists(const LinkModel& m, const History& h, std::int64_t
 
 void DiskExchange::exchange(const LinkModel& m, const History& h, std::int64_t k, LinkState& l, MessageObserver* trace) {
   const std::int64_t keep_for = static_cast<std::int64_t>(m.network.link_timeout) + window_ - 1;
-  const std::size_t e_count = scan(m, keep_for, k, l);
-  if (!edits_.empty()) apply_edits(h, k, l, e_count);
+  if (l.links() == 0 && !l.reach.empty()) {
+    first_rows(m, h, k, l);
+  } else {
+    const std::size_t e_count = scan(m, keep_for, k, l);
+    if (!edits_.empty()) apply_edits(h, k, l, e_count);
+  }
   if (words_) step_words(m.network, h, k, l, trace);
   else step_lists(m, h, k, l, trace);
   l.up = l.alive.data();
