@@ -21,6 +21,7 @@ namespace vipro::analysis {
 namespace {
 
 using detail::cd;
+using detail::fmt;
 
 // the dense path's limits: the lifted matrix's rows, and for the prediction, which takes an SVD of
 // the N x N matrix P(z) for each of its N(d + 1) roots, rows x N³ (N = 64 at d = 38 is 6.5e8)
@@ -60,12 +61,6 @@ double predicted_delta(const std::vector<Term>& terms, std::int64_t k, std::int3
     delta = std::max(delta, *hi - *lo);
   }
   return delta;
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 std::string beyond_dense(const detail::DelaySystem& sys) {
@@ -118,12 +113,7 @@ SettlingPrediction predict_settling_dense(const LinearModel& lm, double a, std::
   const auto step = detail::settling_step([&](std::int64_t k) { return bound_at(terms, k); },
                                           [&](std::int64_t k, double floor) { return predicted_delta(terms, k, dims, n, floor); },
                                           threshold, std::numeric_limits<std::int64_t>::max(), out.note);
-  if (!step) return out;
-  out.step = *step;
-  if (out.common_growth > 1.0)
-    out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
-               " per step: the states diverge together";
-  return out;
+  return detail::with_settling_step(std::move(out), step);
 }
 
 // the slowest mode in words: its pattern on the graph, its motion, its speed

@@ -42,12 +42,6 @@ Eigen::MatrixXd laplacian_of(const core::Graph& g) {
   return l;
 }
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 }  // namespace
 
 cd scalar_amplitude(cd z, double b_d, std::int32_t d) {
@@ -139,12 +133,7 @@ SettlingPrediction predict_settling_modes(const LinearModel& lm, const Spectrum&
   const double per_step = static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(dims);
   const auto max_walk = static_cast<std::int64_t>(std::max(1000.0, max_walk_work / per_step));
   const auto step = settling_step(bound, delta, threshold, max_walk, out.note);
-  if (!step) return out;
-  out.step = *step;
-  if (out.common_growth > 1.0)
-    out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
-               " per step: the states diverge together";
-  return out;
+  return with_settling_step(std::move(out), step);
 }
 
 }  // namespace vipro::analysis::detail

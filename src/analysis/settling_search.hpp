@@ -5,12 +5,20 @@
 // modes below `floor` at step k left out.
 
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string>
 
 #include "vipro/core/stop.hpp"
 
 namespace vipro::analysis::detail {
+
+// one number in a note, printf-formatted
+inline std::string fmt(const char* format, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
 
 // modes below this fraction of τ at a step are left out of the sum there
 inline constexpr double negligible_mode = 1e-9;
@@ -48,6 +56,18 @@ std::optional<std::int64_t> settling_step(const Bound& bound, const Delta& delta
     }
   }
   return k + 1;
+}
+
+// `out` with the step settling_step found (none: `out` as it is, its note saying why), and the
+// note of agents that agree while their common value grows
+template <class Prediction>
+Prediction with_settling_step(Prediction out, std::optional<std::int64_t> step) {
+  if (!step) return out;
+  out.step = *step;
+  if (out.common_growth > 1.0)
+    out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
+               " per step: the states diverge together";
+  return out;
 }
 
 }  // namespace vipro::analysis::detail
