@@ -122,12 +122,14 @@ def test_ctrl_c_while_analyze_measures_the_run(tmp_path, moment):
 
 @pytest.mark.parametrize("moment", [0.5, 3.0])
 def test_ctrl_c_while_analyze_solves_a_large_graph(tmp_path, moment):
-    # 1500 agents: minutes of dense factorisations (one N x N solve per root and gain), each seconds
-    # long inside Eigen, where no stop check can be; the call answers at once all the same, and the
-    # work it leaves stops at its next check (the interpreter's exit waits for that)
+    # a ring of 2000 at d = 30: 17 CPU s of analysis (L's eigen-decompositions, a few seconds each
+    # inside Eigen, where no stop check can be, then the modes' settling walk); the call answers at
+    # once all the same, and the work it leaves stops at its next check (the interpreter's exit
+    # waits for that). A 1500-agent random graph at d = 0 took minutes once; it takes 4 s now, and
+    # finished before the 3 s Ctrl-C on an idle machine.
     scene = tmp_path / "large.toml"
-    scene.write_text('steps = 10\n[network]\nagents = 1500\ntopology = "random"\np = 0.01\ndelay = 0\n'
-                     '[gain]\nmode = "constant"\nvalue = 0.01\n[physics]\nenabled = false\n[render]\nenabled = false\n')
+    scene.write_text('steps = 10\n[network]\nagents = 2000\ntopology = "ring"\ndelay = 30\n'
+                     '[gain]\nmode = "constant"\nvalue = 0.05\n[physics]\nenabled = false\n[render]\nenabled = false\n')
     started = time.monotonic()
     timer = ctrl_c_after(moment)
     try:
@@ -136,7 +138,7 @@ def test_ctrl_c_while_analyze_solves_a_large_graph(tmp_path, moment):
         answered = time.monotonic()
     finally:
         timer.cancel()
-    # a generous bound (the call polls every 20 ms; left alone it takes minutes): a solve that
+    # a generous bound (the call polls every 20 ms; left alone it takes 17 CPU s): a solve that
     # holds the call until it ends fails it, a loaded machine does not
     assert answered - started < moment + 30
 
