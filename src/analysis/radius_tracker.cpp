@@ -22,6 +22,11 @@ using detail::period_of;
 constexpr int warm_sweeps = 80;   // from the last gain's roots
 constexpr int cold_sweeps = 600;  // from a circle
 constexpr std::size_t max_dense = 2500;
+// up to this many rows the dense eigenvalues are cheap (500³ flops: tens of ms a gain) and are
+// taken at every gain: the warm start from the last gain's roots passed its check with the
+// dominant root lost (a star of 20 at d = 1: the best gain 0.00066 at ρ 0.99934 where 0.0526 gives
+// 0.947; a 7 x 7 grid at d = 1: its stability limit "not resolved", ρ 1.077 on both sides)
+constexpr std::size_t always_dense = 500;
 // det P(z) by LU costs N³ per root and sweep: beyond this many agents the lifted matrix is too
 // large for the dense solver and det P too costly for Aberth, and Arnoldi takes over
 constexpr std::int32_t max_aberth_agents = 64;
@@ -115,7 +120,8 @@ Radius RadiusTracker::lifted_at(double a) {
   const auto sys = detail::DelaySystem::of(*model_.graph, model_.rule, a, model_.delay, model_.link_delay);
   // from the last gain's roots; else the dense eigenvalues (small enough), else from the scalar
   // equations' roots (a uniform delay on a few agents); a set that fails the check is never used
-  bool found = !roots_.empty() && detail::refine_roots(sys, roots_, zeros_, warm_sweeps, true);
+  const bool warm = !roots_.empty() && sys.lifted_size() > always_dense;
+  bool found = warm && detail::refine_roots(sys, roots_, zeros_, warm_sweeps, true);
   const char* method = "lifted (Aberth, checked)";
   if (!found && dense_) {
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(sys.lifted(), false);
