@@ -79,10 +79,12 @@ void ArrivalTracker::observe(std::int32_t i, double t, double x, double y, doubl
   now_ = t;
   const double dist = std::hypot(x - tx, y - ty);
   distance_[u] = dist;
-  sensed_home_[u] = sensed <= at_target_ ? 1 : 0;  // NaN (not given): the true distance decides
   Mark& m = mark_[u];
   const bool target_moved = std::hypot(tx - m.tx, ty - m.ty) > at_target_ / 2.0;
-  if (!m.set || target_moved || dist < m.distance - at_target_ / 2.0) m = {t, dist, tx, ty, true};
+  if (!m.set || target_moved || dist < m.distance - at_target_ / 2.0)
+    m = {.time = t, .distance = dist, .tx = tx, .ty = ty, .set = true};
+  if (!std::isnan(sensed)) m.sensed_sum += sensed, ++m.sensed_count;  // NaN (not given): the true distance decides
+  sensed_home_[u] = m.sensed_count > 0 && m.sensed_sum / static_cast<double>(m.sensed_count) <= at_target_ ? 1 : 0;
   const bool stuck_now = !(dist <= at_target_) && !sensed_home_[u] && t - m.time >= stuck_time_;  // as stuck() reads it
   if (stuck_now && !was_stuck_[u]) ++episodes_;
   was_stuck_[u] = stuck_now ? 1 : 0;

@@ -4,6 +4,7 @@
 // drives them; and the per-coordinate means of the states, which the slots are assigned round.
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -75,8 +76,12 @@ class Robots {
     const double t = static_cast<double>(k) * model_.physics.period;
     for (std::int32_t i = 0; i < n; ++i) {
       const physics::RobotSample& r = world_->samples()[static_cast<std::size_t>(i)];
+      // what its sensors say, when they can say something else than the truth ([sensing] position
+      // noise or drift); without, the true distance alone decides
+      const bool sensed = model_.physics.sensing.position_noise > 0.0 || model_.physics.sensing.odometry_drift > 0.0;
       arrival_.observe(i, t, r.pose.x, r.pose.y, r.target.x, r.target.y,
-                       std::hypot(r.measured.x - r.target.x, r.measured.y - r.target.y));
+                       sensed ? std::hypot(r.measured.x - r.target.x, r.measured.y - r.target.y)
+                              : std::numeric_limits<double>::quiet_NaN());
       tracking_[static_cast<std::size_t>(i)] = std::hypot(r.pose.x - r.target.x, r.pose.y - r.target.y);
       observe_goal(i, t, r.pose, tracking_[static_cast<std::size_t>(i)]);
     }

@@ -123,6 +123,11 @@ TEST_CASE("a robot its sensors put at its target is off it by their error, not s
   ArrivalTracker alone(1, 0.01, 2.0);
   for (int k = 0; k <= 100; ++k) alone.observe(0, 0.05 * k, 0.03, 0.0, 0.0, 0.0, 0.004);
   CHECK(physical_verdict(alone) == PhysicalVerdict::not_at_target);
+  // jammed 0.307 m from its target against a band of 0.3 m, its sensors noisy: readings on both
+  // sides of the band, the last one inside it, their mean outside: stuck, whatever the last draw
+  ArrivalTracker jammed(1, 0.3, 2.0);
+  for (int k = 0; k <= 100; ++k) jammed.observe(0, 0.05 * k, 0.307, 0.0, 0.0, 0.0, k % 2 == 0 ? 0.217 : 0.397);
+  CHECK(jammed.stuck() == std::vector<std::int32_t>{0});
 }
 
 TEST_CASE("a run too short to measure its envelope is judged by δ(K) against δ(0)", "[metrics][verdict]") {

@@ -113,7 +113,9 @@ class ArrivalTracker {
 
   // robot i at time t (s) at (x, y), its target at (tx, ty); `sensed` its distance to the target
   // by its own sensors (the true one without [sensing] noise). A robot whose sensors put it at its
-  // target has nothing left to drive: it may be off the target by its sensing error, never stuck.
+  // target, on average since it last came closer, has nothing left to drive: it may be off the
+  // target by its sensing error, never stuck (the average, not the last sample: a robot jammed
+  // at the edge of the band is not "home" because one noisy reading put it inside).
   void observe(std::int32_t i, double t, double x, double y, double tx, double ty,
                double sensed = std::numeric_limits<double>::quiet_NaN());
 
@@ -128,8 +130,10 @@ class ArrivalTracker {
   std::int64_t stuck_episodes() const { return episodes_; }
 
  private:
-  struct Mark {  // the last approach: when, how far, where the target was
+  struct Mark {  // the last approach: when, how far, where the target was; the sensed distances since
     double time = 0.0, distance = 0.0, tx = 0.0, ty = 0.0;
+    double sensed_sum = 0.0;
+    std::int64_t sensed_count = 0;
     bool set = false;
   };
   double at_target_, stuck_time_;
@@ -137,7 +141,7 @@ class ArrivalTracker {
   std::vector<double> distance_;  // (robots)
   std::vector<Mark> mark_;        // (robots)
   std::vector<std::uint8_t> was_stuck_;  // at its previous observation   (robots)
-  std::vector<std::uint8_t> sensed_home_;  // its sensors put it at its target (robots)
+  std::vector<std::uint8_t> sensed_home_;  // its sensors put it at its target, on average (robots)
   std::int64_t episodes_ = 0;
 };
 
