@@ -55,10 +55,13 @@ OutputEstimate output_bytes(const OutputNeed& n) {
     if (b > largest) largest = b, e.largest = what;
   };
   const double rows = static_cast<double>(n.steps / n.every + 2);
-  if (n.states) add("states.csv", rows * (3.0 + n.agents * n.dimensions) * 22.0);
-  // a robots.csv row is ten doubles (22 B each, as states.csv's) and its time, step and robot:
-  // rows of 199-231 B were measured on the navigation scenes, which 200 B undercounted
-  if (n.robots) add("robots.csv", rows * n.agents * (10.0 * 22.0 + 30.0));
+  // a double printed shortest takes at most 24 characters (-2.2250738585072014e-308) and its comma:
+  // 25 B bounds it (22 B undercounted states near -1e-200, 24-25 B a value)
+  constexpr double value_bytes = 25.0;
+  if (n.states) add("states.csv", rows * (3.0 + n.agents * n.dimensions) * value_bytes);
+  // a robots.csv row is ten doubles and its time, step and robot: rows of 199-238 B were measured
+  // on the navigation scenes, which 200 B undercounted
+  if (n.robots) add("robots.csv", rows * n.agents * (10.0 * value_bytes + 30.0));
   if (n.network) add("network.csv", rows * 60.0);
   // every link's message of every step (fewer when event-triggered), about 60 characters a row,
   // four more numbers with the radio's positions

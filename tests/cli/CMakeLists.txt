@@ -265,7 +265,8 @@ add_test(NAME "cli: vipro plot RUN_DIR redraws with the run's --set overrides"
 # output_limit_gib's estimate is not below what the run writes (robots.csv, states.csv,
 # network.csv, messages.csv, graph.csv): a limit at the written total refuses the run
 foreach(case IN ITEMS "navigation/rendezvous-10.toml|" "navigation/doorway.toml|"
-        "paper/07-adaptive-d50.toml|" "radio/disk.toml|--set|output.messages=true|--set|steps=400")
+        "paper/07-adaptive-d50.toml|" "radio/disk.toml|--set|output.messages=true|--set|steps=400"
+        "../tests/cli/good/tiny-states.toml|")
   string(REPLACE "|" ";" parts "${case}")
   list(POP_FRONT parts scene)
   string(REPLACE ";" "|" rest "${parts}")
@@ -582,7 +583,7 @@ vipro_cli("robots that all have goals are not called coupled" ARGS run ${PROJECT
 # past a 0.03 GiB limit)
 vipro_cli("output_limit_gib refuses a disk radio's messages.csv" ARGS run ${PROJECT_SOURCE_DIR}/scenes/radio/disk.toml
   --no-render --set output.messages=true --set output_limit_gib=0.03 --out ${cli_work}/disk-messages
-  EXIT 2 STDERR "disk.toml:[0-9]+:[0-9]+: this run would write about 0.0655 GiB \\(most of it messages.csv\\)" ABSENT ${cli_work}/disk-messages)
+  EXIT 2 STDERR "disk.toml:[0-9]+:[0-9]+: this run would write about 0.0668 GiB \\(most of it messages.csv\\)" ABSENT ${cli_work}/disk-messages)
 
 # metrics.json names the --set a run was given, as given and in order; --no-render, which changes
 # no number, is not one of them
