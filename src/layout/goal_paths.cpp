@@ -16,6 +16,17 @@ std::string printed(const char* f, auto... args) {
   return buf;
 }
 
+// The planner coarsens robots.plan_resolution to keep a large arena within its cell limit; a gap
+// of a few coarse cells then closes, and the message says why rather than "no gap"
+std::string coarsened(const RobotsDef& robots, const Arena& arena, const navigation::PlanGrid& grid) {
+  if (!(grid.resolution() > robots.plan_resolution)) return "";
+  return printed(
+      "; the planner's cells are %.4g m, not robots.plan_resolution %.4g m, because the %.4g x %.4g m arena "
+      "would need more cells at that size: a smaller arena (physics.arena_width, arena_height) plans on finer "
+      "cells",
+      grid.resolution(), robots.plan_resolution, arena.max_x - arena.min_x, arena.max_y - arena.min_y);
+}
+
 // Why a and b are apart, for the message: walls with no gap at all, or gaps the clearance closes.
 // The same obstacles inflated by a single cell only (a wall still a closed band of cells) tell
 // them apart; built only when a goal is refused.
@@ -30,8 +41,9 @@ std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const 
         "every gap between them is narrower than the planner's clearance of %.4g m on each side (the "
         "chassis' reach %.4g m plus robots.safety_margin %.4g m, on %.4g m cells), so the navigator finds no "
         "way and the robot would never arrive; widen the gap beyond %.4g m (twice the clearance) plus a cell, or lower "
-        "robots.safety_margin",
-        clearance, body_reach(robots), robots.safety_margin, grid.resolution(), 2.0 * clearance);
+        "robots.safety_margin%s",
+        clearance, body_reach(robots), robots.safety_margin, grid.resolution(), 2.0 * clearance,
+        coarsened(robots, arena, grid).c_str());
   // which of the two is shut in: the smaller region (the pen), the goal's when they are the same size
   std::vector<std::int64_t> size(static_cast<std::size_t>(open.regions()), 0);
   for (std::int64_t c = 0; c < thin.cells(); ++c)
@@ -42,9 +54,9 @@ std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const 
   };
   const std::string shut = cells_of(a) < cells_of(b) ? from_name : "the goal";
   return printed(
-      "%s is enclosed by walls / obstacles (no gap wider than the planner's %.4g m cells) at the "
-      "planner's clearance of %.4g m, so the navigator finds no way and the robot would never arrive",
-      shut.c_str(), grid.resolution(), clearance);
+      "%s is enclosed by walls / obstacles (no gap of more than about a cell of the planner's %.4g m) at "
+      "the planner's clearance of %.4g m, so the navigator finds no way and the robot would never arrive%s",
+      shut.c_str(), grid.resolution(), clearance, coarsened(robots, arena, grid).c_str());
 }
 
 }  // namespace

@@ -53,6 +53,17 @@ TEST_CASE("a goal no path reaches is refused at its key, one that a path reaches
   // a 0.6 m gap: in and out again
   CHECK(error_of(pen_scene(0.6, "[[robot]]\nstart = [-2.0, 0.0]\ngoals = [[2.0, 0.0], [-2.0, -1.5]]\n" + free_robot)) ==
         "no error");
+  // a wall across a 1000 m arena with a 1 m gap: the planner's cells coarsen to 0.8 m and close it,
+  // and the message says so (it said "no gap wider than the planner's 0.8 m cells", past a 1 m gap)
+  const std::string wide = "[network]\nagents = 2\ntopology = \"path\"\ndimensions = 2\n"
+                           "[physics]\narena_width = 1000.0\narena_height = 1000.0\n"
+                           "[robots]\ncontroller = \"navigate\"\n"
+                           "[[obstacle]]\nshape = \"polyline\"\npoints = [[0.0, -500.0], [0.0, -0.5]]\n"
+                           "[[obstacle]]\nshape = \"polyline\"\npoints = [[0.0, 0.5], [0.0, 500.0]]\n"
+                           "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.3]\n"
+                           "[[robot]]\nstart = [-2.0, 3.0]\ngoal = [-3.0, 3.0]\n";
+  CHECK_THAT(error_of(wide), Catch::Contains("the planner's cells are 0.8 m, not robots.plan_resolution 0.05 m, "
+                                             "because the 1000 x 1000 m arena"));
   // the direct controller plans nothing: its robot would stop at the wall (the verdict's "stuck")
   CHECK(error_of(pen_scene(0.0, "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.0]\n" + free_robot),
                  {"robots.controller=\"direct\""}) == "no error");
