@@ -31,7 +31,7 @@ vipro_layer(core SOURCES core/graph.cpp core/large_pages.cpp core/connectivity.c
   core/isa.cpp core/ring_kernel.cpp core/agent_gains.cpp core/link_network.cpp core/reference.cpp core/broadcasts.cpp core/consensus.cpp
   core/trigger_rules.cpp core/graph_order.cpp
   # the link exchanges behind LinkExchange: general, windowed (its dispatcher and lanes), disk
-  core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/windowed_exchange.cpp
+  core/exchange/general_exchange.cpp core/exchange/disk_exchange.cpp core/exchange/disk_link_limit.cpp core/exchange/windowed_exchange.cpp
   core/exchange/window_dispatch.cpp)
 # The windowed exchange's loop per instruction set: one translation unit each, compiled with its own
 # -m flags and picked at run time (src/core/exchange/window_dispatch.cpp); its results are

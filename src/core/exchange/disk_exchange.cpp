@@ -97,15 +97,6 @@ struct StepLinks {
   }
 };
 
-// a step's new rows, e_count links, within what memory_limit_gib allows (else nothing is changed)
-void check_link_limit(const LinkModel& m, std::int64_t k, std::size_t e_count) {
-  if (static_cast<std::int64_t>(e_count) > m.network.max_links)
-    throw LinkLimit("topology disk: at step " + std::to_string(k) + " the receivers would hold " + std::to_string(e_count) +
-                    " links, more than memory_limit_gib allows (" + std::to_string(m.network.max_links) +
-                    "): the agents gathered within range of one another. "
-                    "Shorten network.radio.range, spread the robots' formation, or raise memory_limit_gib");
-}
-
 class DiskExchange final : public LinkExchange {
  public:
   explicit DiskExchange(const LinkModel& m)

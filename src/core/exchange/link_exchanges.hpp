@@ -1,7 +1,9 @@
 #pragma once
 // Internal: the LinkExchange implementations (general_exchange.cpp, windowed_exchange.cpp,
-// disk_exchange.cpp).
+// disk_exchange.cpp, disk_link_limit.cpp).
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include "vipro/core/link_network.hpp"
@@ -23,5 +25,9 @@ inline std::int64_t jitter_steps(const NetworkDef& net, double u) {
 std::unique_ptr<LinkExchange> make_general_exchange(const LinkModel& model);
 std::unique_ptr<LinkExchange> make_windowed_exchange(const LinkModel& model);
 std::unique_ptr<LinkExchange> make_disk_exchange(const LinkModel& model);
+
+// a disk step's new rows, e_count links, within what memory_limit_gib allows, else LinkLimit
+// before anything is changed (disk_link_limit.cpp)
+void check_link_limit(const LinkModel& m, std::int64_t k, std::size_t e_count);
 
 }  // namespace vipro::core::detail
