@@ -94,10 +94,10 @@ vipro_layer(io SOURCES io/writers.cpp io/graphml_writer.cpp io/schema.cpp io/met
 # one run split over MPI ranks (docs/distributed.md): what it refuses and how it partitions the
 # agents, from the model alone and built without MPI too (vipro analyze --ranks reports both);
 # with MPI the halo exchange and the split run's loop
-vipro_layer(distributed_refusal SOURCES distributed/refusal.cpp distributed/partition.cpp PUBLIC vipro::scene)
+vipro_layer(distributed_refusal SOURCES distributed/refusal.cpp distributed/partition.cpp distributed/strips.cpp PUBLIC vipro::scene)
 if(MPI_CXX_FOUND)
   vipro_layer(distributed SOURCES distributed/halo.cpp
-    distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/disk_run.cpp distributed/run.cpp
+    distributed/block_network.cpp distributed/band_law.cpp distributed/link_counts.cpp distributed/disk_run.cpp distributed/disk_watch.cpp distributed/ghost_share.cpp distributed/run.cpp
     PUBLIC vipro::io vipro::distributed_refusal PRIVATE MPI::MPI_CXX)
 endif()
 

@@ -1,5 +1,5 @@
-// Topology "disk" over R ranks (disk_run.hpp): the whole row on every rank, the radio's pairs cut to
-// the block's receivers, and rank 0's connectivity watch over the links it gathers.
+// Topology "disk" over R ranks (disk_run.hpp): strips of where the agents start, the radio's pairs
+// cut to a rank's receivers, the ghosts' rows each step, and rank 0's connectivity watch.
 #include "disk_run.hpp"
 
 #include <mpi.h>
@@ -10,13 +10,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <string>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
-#include "../sim/link_watch.hpp"
 #include "../sim/radio.hpp"
+#include "disk_watch.hpp"
+#include "ghost_share.hpp"
+#include "vipro/distributed/strips.hpp"
+#include "vipro/physics/mapping.hpp"
 #include "vipro/sim/simulation.hpp"
 
 namespace vipro::distributed::detail {
@@ -27,128 +30,60 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// The single process's radio over every agent's position (the rows are whole on every rank),
-// listing the pairs whose receiver is in this block alone (Radio::only_receivers): the same pairs,
-// in the same order, as the single process's list has for those receivers.
+// The single process's radio, listing the pairs whose receiver is this rank's alone
+// (Radio::only_receivers) and hearing only the senders whose row is here this step
+// (Radio::hear_only): the same pairs, in the same order, as the single process's list has for
+// those receivers, since every agent within range of one of them is here (ghost_share.hpp).
 class BlockRadio final : public core::LinkGate {
  public:
-  BlockRadio(const scene::Model& whole, Block block) : radio_(whole, nullptr) { radio_.only_receivers(block.begin, block.end); }
+  BlockRadio(const scene::Model& whole, const std::vector<std::int32_t>& own) : radio_(whole, nullptr) {
+    radio_.only_receivers(own);
+  }
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override {
     radio_.carry(k, history, carried);  // a fixed graph's: not a disk, never called here
   }
   void reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) override {
     radio_.reach(k, history, pairs);
   }
+  sim::Radio& radio() { return radio_; }
 
  private:
   sim::Radio radio_;
 };
 
-// every rank's block of the new row to every rank: the whole row, coordinate-major
-class RowShare {
+// rank 0's whole row (coordinate-major, index order) from every rank's own agents: for states.csv
+// and the final means (collective)
+class RowGather {
  public:
-  RowShare(std::int32_t agents, std::int32_t dimensions, int ranks)
-      : agents_(agents), dims_(dimensions), whole_(static_cast<std::size_t>(agents) * static_cast<std::size_t>(dimensions)) {
-    for (int r = 0; r < ranks; ++r) {
-      const Block b = block_of(agents, r, ranks);
-      counts_.push_back(b.size());
-      displs_.push_back(b.begin);
-    }
+  RowGather(const DiskPart& part, std::int32_t dimensions)
+      : part_(part), dims_(dimensions), own_values_(part.own().size()) {
+    int displ = 0;
+    for (const auto& own : part.owners) counts_.push_back(static_cast<int>(own.size())), displs_.push_back(displ), displ += counts_.back();
+    if (part.rank == 0) gathered_.resize(static_cast<std::size_t>(displ)), whole_.resize(static_cast<std::size_t>(displ) * static_cast<std::size_t>(dims_));
   }
-  std::span<const double> share(const core::ConsensusState& state, const Block& block, double& mpi_seconds) {
-    const auto start = Clock::now();
-    for (std::int32_t c = 0; c < dims_; ++c)
-      MPI_Allgatherv(state.x(c).data() + block.begin, block.size(), MPI_DOUBLE,
-                     whole_.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(agents_), counts_.data(),
-                     displs_.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-    mpi_seconds += since(start);
+  std::span<const double> gather(const core::ConsensusState& state, double& mpi_seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t n = gathered_.size();
+    for (std::int32_t c = 0; c < dims_; ++c) {
+      const double* x = state.x(c).data();
+      for (std::size_t l = 0; l < own_values_.size(); ++l) own_values_[l] = x[part_.own()[l]];
+      MPI_Gatherv(own_values_.data(), static_cast<int>(own_values_.size()), MPI_DOUBLE, gathered_.data(), counts_.data(),
+                  displs_.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+      if (part_.rank != 0) continue;
+      double* out = whole_.data() + static_cast<std::size_t>(c) * n;
+      for (std::size_t r = 0; r < part_.owners.size(); ++r)
+        for (std::size_t l = 0; l < part_.owners[r].size(); ++l)
+          out[part_.owners[r][l]] = gathered_[static_cast<std::size_t>(displs_[r]) + l];
+    }
+    mpi_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return whole_;
   }
 
  private:
-  std::int32_t agents_, dims_;
+  const DiskPart& part_;
+  std::int32_t dims_;
+  std::vector<double> own_values_, gathered_, whole_;
   std::vector<int> counts_, displs_;
-  std::vector<double> whole_;
-};
-
-// The connectivity of the links the run used, measured on rank 0 by sim's own LinkWatch at the
-// steps it measures: every rank's rows (its receivers' links, whether each works) gathered in rank
-// order, which is the single process's receiver order, into one LinkState. The rows' version is
-// the sum of the ranks' (each counts its own rewrites): it changes exactly when one process's would.
-class DiskWatch {
- public:
-  DiskWatch(const scene::Model& whole, const DiskPart& part, const core::ConsensusState& state)
-      : block_(part.block), rank_(part.rank), ranks_(part.ranks), every_(whole.consensus.def().network.connectivity_every),
-        last_step_(whole.steps) {
-    if (rank_ != 0) return;
-    watch_.emplace(whole);
-    rows_.emplace(whole.consensus.graph(), state.history());
-    link_counts_.resize(static_cast<std::size_t>(ranks_));
-    link_displs_.resize(static_cast<std::size_t>(ranks_));
-    for (int r = 0; r < ranks_; ++r) {
-      const Block b = block_of(whole.consensus.agents(), r, ranks_);
-      row_counts_.push_back(b.size());
-      row_displs_.push_back(b.begin);
-    }
-  }
-
-  // every rank, at row k once its exchange is done (collective at a measured step); rank 0: the
-  // measurement, or null at a step not measured (as sim::LinkWatch::observe)
-  const core::Connectivity* observe(std::int64_t k, const core::LinkState& links, double& mpi_seconds) {
-    if (k % every_ != 0 && k != last_step_) return nullptr;
-    const auto start = Clock::now();
-    const core::Graph& g = links.graph();
-    degrees_.resize(static_cast<std::size_t>(block_.size()));
-    for (std::int32_t i = block_.begin; i < block_.end; ++i)
-      degrees_[static_cast<std::size_t>(i - block_.begin)] = g.offsets()[static_cast<std::size_t>(i) + 1] - g.offsets()[static_cast<std::size_t>(i)];
-    works_.resize(links.links());
-    for (std::size_t e = 0; e < works_.size(); ++e) works_[e] = links.carried[e] && (links.up == nullptr || links.up[e]) ? 1 : 0;
-    std::int64_t version = links.rows_version;
-    MPI_Reduce(rank_ == 0 ? MPI_IN_PLACE : &version, &version, 1, MPI_INT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
-    int own = static_cast<int>(links.links());
-    MPI_Gather(&own, 1, MPI_INT, link_counts_.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::size_t total = 0;
-    if (rank_ == 0)
-      for (int r = 0; r < ranks_; ++r) link_displs_[static_cast<std::size_t>(r)] = static_cast<int>(total), total += static_cast<std::size_t>(link_counts_[static_cast<std::size_t>(r)]);
-    all_degrees_.resize(rank_ == 0 ? static_cast<std::size_t>(g.agents()) : 0);
-    all_senders_.resize(total), all_works_.resize(total);
-    MPI_Gatherv(degrees_.data(), block_.size(), MPI_INT64_T, all_degrees_.data(), row_counts_.data(), row_displs_.data(),
-                MPI_INT64_T, 0, MPI_COMM_WORLD);
-    MPI_Gatherv(g.neighbours().data(), own, MPI_INT32_T, all_senders_.data(), link_counts_.data(), link_displs_.data(),
-                MPI_INT32_T, 0, MPI_COMM_WORLD);
-    MPI_Gatherv(works_.data(), own, MPI_UINT8_T, all_works_.data(), link_counts_.data(), link_displs_.data(), MPI_UINT8_T,
-                0, MPI_COMM_WORLD);
-    mpi_seconds += since(start);
-    return rank_ == 0 ? measure(k, version) : nullptr;
-  }
-
-  // rank 0: metrics.json's connectivity
-  metrics::NetworkSummary::Connectivity summary() const { return watch_->summary(); }
-
- private:
-  const core::Connectivity* measure(std::int64_t k, std::int64_t version) {
-    core::LinkState& l = *rows_;
-    offsets_.assign(all_degrees_.size() + 1, 0);
-    for (std::size_t i = 0; i < all_degrees_.size(); ++i) offsets_[i + 1] = offsets_[i] + all_degrees_[i];
-    l.receiver.resize(all_senders_.size());
-    for (std::size_t i = 0; i < all_degrees_.size(); ++i)
-      std::fill(l.receiver.begin() + offsets_[i], l.receiver.begin() + offsets_[i + 1], static_cast<std::int32_t>(i));
-    l.dynamic_rows().swap_rows(offsets_, all_senders_);
-    l.carried.swap(all_works_);
-    l.up = nullptr;
-    l.rows_version = version;
-    return watch_->observe(k, l);
-  }
-
-  Block block_;
-  int rank_, ranks_;
-  std::int64_t every_, last_step_;
-  std::optional<sim::LinkWatch> watch_;
-  std::optional<core::LinkState> rows_;  // rank 0: the whole run's links at the step measured
-  std::vector<std::int64_t> degrees_, all_degrees_, offsets_;
-  std::vector<std::uint8_t> works_, all_works_;
-  std::vector<std::int32_t> all_senders_;
-  std::vector<int> row_counts_, row_displs_, link_counts_, link_displs_;
 };
 
 // metrics.json's network part: the block's counters summed over the ranks (integers: exact), the
@@ -188,15 +123,40 @@ bool agree_on_step(bool stop, const std::optional<std::string>& limit, int rank,
   throw core::LinkLimit(text);
 }
 
-// the mean of each coordinate of the final row: the whole row is here, summed in index order
-std::vector<double> means_of(const core::ConsensusState& state) {
+// the mean of each coordinate of the final row (rank 0's whole row), summed in index order
+std::vector<double> means_of(std::span<const double> whole, std::int32_t agents, std::int32_t dimensions) {
   std::vector<double> means;
-  for (std::int32_t c = 0; c < state.history().dimensions(); ++c) {
+  for (std::int32_t c = 0; c < dimensions; ++c) {
     double sum = 0.0;
-    for (double v : state.x(c)) sum += v;
-    means.push_back(sum / static_cast<double>(state.x(c).size()));
+    for (double v : whole.subspan(static_cast<std::size_t>(c) * static_cast<std::size_t>(agents), static_cast<std::size_t>(agents))) sum += v;
+    means.push_back(sum / static_cast<double>(agents));
   }
   return means;
+}
+
+// every rank's strip of where the agents stand at row 0 (the points their states stand for)
+std::vector<std::vector<std::int32_t>> strips_of(const scene::Model& whole, int ranks) {
+  const core::Consensus& cons = whole.consensus;
+  const std::int32_t n = cons.agents();
+  const physics::TargetMap map(whole.robots, n);
+  const std::span<const double> x0 = cons.initial();
+  std::vector<double> x(static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n));
+  for (std::int32_t i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const physics::Vec2 p = map.target(i, x0[u], cons.dimensions() == 2 ? x0[static_cast<std::size_t>(n) + u] : 0.0);
+    x[u] = p.x, y[u] = p.y;
+  }
+  return cut_into_strips(x, y, ranks);
+}
+
+// metrics.json's distributed member: the ghosts' messages and bytes per exchange (one a step), the
+// run's mean over all ranks rounded to the nearest, and the ghosts likewise (collective)
+Traffic ghost_traffic(const GhostShare& ghosts, int ranks, std::int64_t exchanges) {
+  std::int64_t sums[3] = {ghosts.messages(), ghosts.bytes(), ghosts.ghosts()};
+  MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  const auto mean = [&](std::int64_t total) { return exchanges == 0 ? std::int64_t{0} : (total + exchanges / 2) / exchanges; };
+  return {.ranks = ranks, .batch = 1, .exchanges = exchanges, .messages = mean(sums[0]), .bytes = mean(sums[1]),
+          .partition = "strips", .bandwidth = std::nullopt, .halo_agents = mean(sums[2])};
 }
 
 double peak_rss_mib() {
@@ -209,8 +169,7 @@ double peak_rss_mib() {
 
 bool is_disk(const scene::Model& model) { return model.consensus.graph().topology() == core::Topology::disk; }
 
-DiskPart::DiskPart(const scene::Model& whole, int r, int rs)
-    : model(whole), rank(r), ranks(rs), block(block_of(whole.consensus.agents(), r, rs)) {}
+DiskPart::DiskPart(const scene::Model& whole, int r, int rs) : model(whole), rank(r), ranks(rs), owners(strips_of(whole, rs)) {}
 
 Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObserver* network,
                   const std::function<bool()>& stop_requested) {
@@ -220,18 +179,20 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObser
   const int rank = part.rank, ranks = part.ranks;
   double mpi_seconds = 0.0;
   const auto started = Clock::now();
-  BlockRadio radio(m, part.block);
+  BlockRadio radio(m, part.own());
   std::optional<core::ConsensusState> made;
   std::optional<std::string> limit;
   try {
-    made.emplace(cons, core::ConsensusState::Options{.gate = &radio});  // the exchange of step 0: the block's pairs
+    made.emplace(cons, core::ConsensusState::Options{.gate = &radio});  // step 0: every row is here
   } catch (const core::LinkLimit& e) {
     limit = e.what();
   }
   agree_on_step(false, limit, rank, mpi_seconds);  // throws on every rank when the limit was hit
   core::ConsensusState& state = *made;
-  RowShare share(n, dims, ranks);
-  DiskWatch watch(m, part, state);
+  GhostShare ghosts(m, rank, part.owners, radio.radio());
+  radio.radio().hear_only(ghosts.present());
+  RowGather rows(part, dims);
+  DiskWatch watch(m, rank, part.owners, state);
   Measured out = Measured::before_first_row(metrics::Tracker(sim::threshold(m)),
                                             metrics::Envelope(m.steps, cons.def().network.history_depth(cons.delay())));
   auto observe_row = [&](std::int64_t k) {
@@ -241,21 +202,26 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObser
     if (rank == 0 && network)
       network->on_step({.consensus = state, .robots = {}, .time = 0.0, .targets = nullptr, .world = nullptr,
                         .connectivity = measured, .live = {}});
-    if (rank == 0 && states && m.output.states && (k % m.output.every == 0 || k == m.steps))
-      states->write_row(k, state.gain(), state.disagreement(), state.x(0), dims == 2 ? state.x(1) : std::span<const double>{});
+    if (m.output.states && (k % m.output.every == 0 || k == m.steps)) {  // every rank: the gather is collective
+      const std::span<const double> whole = rows.gather(state, mpi_seconds);
+      if (rank == 0 && states)
+        states->write_row(k, state.gain(), state.disagreement(), whole.first(static_cast<std::size_t>(n)),
+                          dims == 2 ? whole.subspan(static_cast<std::size_t>(n)) : std::span<const double>{});
+    }
   };
   observe_row(0);
   std::int64_t k = 0;
   while (k < m.steps) {
-    core::step_rows(cons, state);  // the block's rows (the others hear nobody here)
-    // every block's rows: δ(k + 1), the gain and finiteness are then the whole row's
-    core::overwrite_current(cons, state, share.share(state, part.block, mpi_seconds));
-    if (!state.finite()) {  // as the single process: no messages of the row that diverged (every rank sees it)
+    core::step_rows(cons, state);  // this rank's rows (the others hear nobody here)
+    // δ(k + 1) and the gain of the whole row, and the ghosts' rows from their owners
+    const GhostShare::Row row = ghosts.share(state, k + 1, mpi_seconds);
+    state.adopt_disagreement(cons, row.disagreement, cons.initial_disagreement());
+    if (!row.finite) {  // as the single process: no messages of the row that diverged (every rank sees it)
       out.divergence = k + 1;
       break;
     }
     try {
-      state.prepare_next(cons);  // the radio over the whole row, the block's links
+      state.prepare_next(cons);  // the radio over this rank's agents and ghosts, its receivers' links
     } catch (const core::LinkLimit& e) {
       limit = e.what();
     }
@@ -264,17 +230,16 @@ Measured run_disk(const DiskPart& part, io::StatesWriter* states, sim::StepObser
     if (stop) throw Interrupted{k};
     observe_row(k);
   }
-  if (!out.divergence && rank == 0) out.final_means = means_of(state);
+  if (!out.divergence) {
+    const std::span<const double> whole = rows.gather(state, mpi_seconds);
+    if (rank == 0) out.final_means = means_of(whole, n, dims);
+  }
   out.disk_network = disk_summary(*state.links(), watch, rank);
-  // each step every block goes to every other rank
-  const auto rows_bytes = static_cast<std::int64_t>(n) * dims * static_cast<std::int64_t>(sizeof(double));
-  out.traffic = {.ranks = ranks, .batch = 1, .exchanges = k, .messages = static_cast<std::int64_t>(ranks) * (ranks - 1),
-                 .bytes = rows_bytes * (ranks - 1), .partition = "index", .bandwidth = std::nullopt,
-                 .halo_agents = std::nullopt};  // every rank holds every row: no halo, no order
+  out.traffic = ghost_traffic(ghosts, ranks, k);
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs
     const double total = since(started);
-    std::fprintf(stderr, "rank %d/%d: agents %d (disk: every row whole), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",
-                 rank, ranks, part.block.size(), static_cast<long long>(k), total, mpi_seconds, 100.0 * mpi_seconds / total,
+    std::fprintf(stderr, "rank %d/%d: agents %zu (disk: a strip, its ghosts' rows each step), %lld steps in %.3f s, MPI %.3f s (%.1f %%), peak RSS %.1f MiB\n",
+                 rank, ranks, part.own().size(), static_cast<long long>(k), total, mpi_seconds, 100.0 * mpi_seconds / total,
                  peak_rss_mib());
   }
   out.last_step = k;

@@ -1,17 +1,20 @@
 #pragma once
 // Internal to distributed: topology "disk" over R ranks (docs/distributed.md, "The disk radio").
-// A disk's links come from where the agents are, so every rank holds every agent's row: each step
-// the ranks share their blocks' new rows (MPI_Allgatherv), and each rank then runs the single
-// process's radio over the whole row and keeps the pairs whose receiver is in its block. Its
+// The agents are cut into strips of where they stand at row 0 (cut_into_strips), one a rank: a
+// rank steps its strip's agents, and its radio (the single process's, told to list only pairs
+// whose receiver is its own, Radio::only_receivers) pairs them with its own agents and their
+// ghosts, the other ranks' agents within range of its strip's box, whose rows come each step from
+// their owners (ghost_share.hpp). Every rank keeps a row for every agent (the others' stale, never
+// heard), so the history is one process's; what travels each step is the ghosts' values. Its
 // exchange (the single process's, over the whole run's agent ids, so every draw is keyed by the
-// same pair_link) holds, sends and counts only the block's receivers' links, and its law writes
-// only the block's rows right (the others hear nobody here and are overwritten by their owners'
-// rows). Integer counters are summed over the ranks (exact in any order); rank 0 measures the
-// connectivity of the links it gathers, in the single process's order, with sim's own watch.
+// same pair_link) holds, sends and counts only its receivers' links, and its law writes only its
+// own rows right. Integer counters are summed over the ranks (exact in any order); rank 0
+// measures the connectivity of the links it gathers, in receiver order (disk_watch.hpp).
 
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "vipro/distributed/partition.hpp"
 #include "vipro/distributed/run.hpp"
@@ -24,12 +27,13 @@ namespace vipro::distributed::detail {
 bool is_disk(const scene::Model& model);
 
 // a rank's part of a disk run: the whole model (its x(0) and the radio's settings: a disk has no
-// fixed links, so this is small) and the rank's block
+// fixed links, so this is small) and every rank's strip (ascending ids)
 struct DiskPart {
   DiskPart(const scene::Model& whole, int rank, int ranks);
   scene::Model model;
   int rank = 0, ranks = 1;
-  Block block;
+  std::vector<std::vector<std::int32_t>> owners;
+  const std::vector<std::int32_t>& own() const { return owners[static_cast<std::size_t>(rank)]; }
 };
 
 // run.hpp's run() for a disk; Measured::disk_network is set on rank 0, and network (rank 0's

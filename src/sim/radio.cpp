@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "vipro/core/counter_rng.hpp"
 #include "vipro/core/large_pages.hpp"
@@ -56,6 +57,18 @@ Radio::Radio(const scene::Model& model, core::MessageObserver* trace)
     window_ = model.consensus.def().network.history_depth(model.consensus.delay()) + 1;
     kept_.resize(static_cast<std::size_t>(window_) * n);
   }
+}
+
+void Radio::only_receivers(std::vector<std::int32_t> agents) {
+  is_receiver_.assign(static_cast<std::size_t>(graph_.agents()), 0);
+  for (std::int32_t i : agents) is_receiver_[static_cast<std::size_t>(i)] = 1;
+  receiver_list_ = std::move(agents);
+  have_candidates_ = false;
+}
+
+physics::Vec2 Radio::position(std::int32_t i, const core::History& history, std::int64_t k) const {
+  const double* row = history.row(k);
+  return map_.target(i, row[i], two_d_ ? row[history.stride() + i] : 0.0);
 }
 
 void Radio::place(std::int64_t k, const core::History& history) {
@@ -214,7 +227,7 @@ void Radio::rebuild_candidates() {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = cell_placed_[k0];
       const std::size_t start = used;
-      if (i < receivers_.begin || (receivers_.end >= 0 && i >= receivers_.end)) {  // no pairs listed: none needed
+      if (!lists(i)) {  // no pairs listed: none needed
         candidate_first_[k0 + 1] = static_cast<std::int64_t>(used);
         continue;
       }
@@ -285,8 +298,12 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   std::int32_t* chosen = chosen_.data();
   std::size_t total = 0;
   // one loop for each kind of radio (no test of the kind at every candidate)
-  const auto pass = [&](auto range_alone_tag) {
+  // hear_only: a sender whose row is stale here is never a pair (a branch in one loop only: the
+  // single process's has none)
+  const std::uint8_t* present = present_;
+  const auto pass = [&](auto range_alone_tag, auto some_heard_tag) {
     constexpr bool range_only = decltype(range_alone_tag)::value;
+    constexpr bool some_heard = decltype(some_heard_tag)::value;
     for (std::size_t k0 = 0; k0 < cell_agents_.size(); ++k0) {
       const std::int32_t i = cell_agents_[k0];
       const physics::Vec2 p = placed[k0];
@@ -296,6 +313,8 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
       for (auto c = first[k0]; c < end; ++c) {
         const std::uint32_t slot = candidate[c];
         const std::int32_t from = agent_at[slot];
+        if constexpr (some_heard)
+          if (present[from] == 0) continue;
         const physics::Vec2 q = placed[slot];  // now_[from]
         const double dx = q.x - p.x, dy = q.y - p.y, s = dx * dx + dy * dy;
         if constexpr (range_only) {
@@ -320,8 +339,14 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
       total += static_cast<std::size_t>(m);
     }
   };
-  if (range_alone()) pass(std::true_type{});
-  else pass(std::false_type{});
+  if (present != nullptr) {
+    if (range_alone()) pass(std::true_type{}, std::true_type{});
+    else pass(std::false_type{}, std::true_type{});
+  } else if (range_alone()) {
+    pass(std::true_type{}, std::false_type{});
+  } else {
+    pass(std::false_type{}, std::false_type{});
+  }
   // in receiver order; pairs is not cleared first, so resize zeroes only what it gains (every
   // element is written here); a larger list is a fresh one on huge pages, with room to grow (what
   // it held need not be copied): one fault per 2 MiB, not per 4 KiB, at each growth
@@ -331,10 +356,14 @@ void Radio::reach(std::int64_t k, const core::History& history, std::vector<core
   }
   pairs.resize(total);
   core::Reach* w = pairs.data();
-  for (std::int32_t i = receivers_.begin; i < (receivers_.end >= 0 ? receivers_.end : n); ++i) {
+  const auto list = [&](std::int32_t i) {
     const std::int32_t* in = chosen + chosen_first_[static_cast<std::size_t>(i)];
     for (std::int32_t t = 1; t <= in[0]; ++t) *w++ = {i, in[t] ^ (in[t] >> 31), in[t] >= 0};  // ~v for v < 0
-  }
+  };
+  if (receiver_list_.empty())
+    for (std::int32_t i = 0; i < n; ++i) list(i);
+  else
+    for (std::int32_t i : receiver_list_) list(i);
 }
 
 void Radio::on_message(const core::MessageEvent& event) {

@@ -31,9 +31,14 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   // with the physics: the robots' samples (their storage must stay put while the run lasts)
   void watch(std::span<const physics::RobotSample> robots) { robots_ = robots; }
 
-  // topology "disk": list only the pairs whose receiver is in [begin, end) (one MPI rank's block,
-  // src/distributed/disk_run.hpp); every agent's position is still read. Default: every receiver.
-  void only_receivers(std::int32_t begin, std::int32_t end) { receivers_ = {begin, end}; }
+  // topology "disk", split over MPI ranks (src/distributed/disk_run.hpp): list only the pairs
+  // whose receiver is among `agents` (one rank's, ascending ids), and hear only the senders whose
+  // mask entry is 1 (`present`, N entries, kept by the caller: the agents whose row this rank has
+  // for the step; the others' rows are stale). Default: every receiver, every sender.
+  void only_receivers(std::vector<std::int32_t> agents);
+  void hear_only(const std::uint8_t* present) { present_ = present; }
+  // where agent i stands at row k of `history` (the point its state stands for; not with robots)
+  physics::Vec2 position(std::int32_t agent, const core::History& history, std::int64_t k) const;
 
   void carry(std::int64_t k, const core::History& history, std::span<std::uint8_t> carried) override;
   void reach(std::int64_t k, const core::History& history, std::vector<core::Reach>& pairs) override;
@@ -99,9 +104,10 @@ class Radio final : public core::LinkGate, public core::MessageObserver {
   std::vector<std::int32_t> chosen_count_;  // the rebuild's candidates per receiver
   core::OverwriteBuffer<std::int32_t> chosen_;
   bool have_candidates_ = false;
-  struct {
-    std::int32_t begin = 0, end = -1;  // -1: every agent
-  } receivers_;
+  std::vector<std::int32_t> receiver_list_;  // only_receivers: ascending (empty: every agent)
+  std::vector<std::uint8_t> is_receiver_;     // only_receivers: per agent                       (N)
+  const std::uint8_t* present_ = nullptr;     // hear_only: per agent (null: every agent)
+  bool lists(std::int32_t i) const { return is_receiver_.empty() || is_receiver_[static_cast<std::size_t>(i)] != 0; }
 };
 
 }  // namespace vipro::sim

@@ -5,7 +5,7 @@ set(split_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${split_work})
 
 # the partition and the band kernel, pure (no MPI), and the split run's check of its second load
-add_executable(test_distributed test_partition.cpp test_band.cpp test_split_fingerprint.cpp)
+add_executable(test_distributed test_partition.cpp test_strips.cpp test_band.cpp test_split_fingerprint.cpp)
 target_link_libraries(test_distributed PRIVATE vipro_test_main vipro::distributed vipro_app vipro::options)
 catch_discover_tests(test_distributed TEST_PREFIX "test_distributed: " PROPERTIES LABELS mpi)
 
@@ -82,19 +82,20 @@ vipro_split("a shuffled grid of 15 x 20, partition rcm, per-link delays 0..70, G
 vipro_split("a directed custom graph of 60, partition rcm, delays per link from its file" PARTITION rcm
   ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml --set network.partition=\"rcm\")
 
-# topology "disk": the whole row on every rank, the radio's pairs cut to each block's receivers,
-# the connectivity measured on rank 0 from the links it gathers (disk_run.hpp). A moving swarm at
+# topology "disk": strips of where the agents start, each rank's radio over its own agents and
+# the ghosts its owners send each step, its pairs cut to its receivers, the connectivity measured
+# on rank 0 from the links it gathers (disk_run.hpp, ghost_share.hpp). A moving swarm at
 # d = 2 with loss (pairs entering and leaving range, λ₂ every 4 steps); at d = 0 with the full law,
 # heavier loss, log-distance path loss with shadowing drawn per pair (the radio blocks messages),
 # connectivity every 3 steps and disconnected at times; jitter; a static grid formation at d = 3
-vipro_split("a moving disk of 240, d = 2, loss 0.15" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml)
-vipro_split("a moving disk of 240, d = 0, the full law, path loss and shadowing" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
+vipro_split("a moving disk of 240, d = 2, loss 0.15" PARTITION strips ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml)
+vipro_split("a moving disk of 240, d = 0, the full law, path loss and shadowing" PARTITION strips ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set network.delay=0 --set network.loss=0.3 --set network.connectivity_every=3 --set network.model=\"full\"
   --set network.radio.sensitivity_dbm=-40.0 --set network.radio.shadowing_db=4.0 --set steps=80)
 # jitter on a disk: each receiver's messages wait in the lists of their arrival steps, fifo
-vipro_split("a moving disk of 240, jitter up to 4 steps, fifo, d = 1" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
+vipro_split("a moving disk of 240, jitter up to 4 steps, fifo, d = 1" PARTITION strips ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set network.delay=1 --set network.jitter=\"uniform\" --set network.jitter_max=4 --set network.delivery=\"fifo\" --set steps=100)
-vipro_split("a static disk (a grid formation), d = 3" ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
+vipro_split("a static disk (a grid formation), d = 3" PARTITION strips ARGS ${CMAKE_CURRENT_SOURCE_DIR}/disk.toml
   --set robots.formation=\"grid\" --set robots.scale=1e-6 --set network.radio.range=0.5 --set network.delay=3
   --set network.loss=0.1)
 
