@@ -32,3 +32,7 @@ if(TARGET vipro_distributed)
   add_executable(vipro_bench_split bench_split.cpp)
   target_link_libraries(vipro_bench_split PRIVATE vipro::distributed vipro::options benchmark::benchmark)
 endif()
+
+# the planner on its largest grid: a plan from and to blocked cells, the nearest-free-cell lookup
+add_executable(vipro_bench_plan bench_plan.cpp)
+target_link_libraries(vipro_bench_plan PRIVATE vipro::layout vipro::options benchmark::benchmark)
