@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
+#include <cstdlib>
 #include <limits>
 #include <queue>
 
@@ -64,24 +64,52 @@ bool PlanGrid::visible(Vec2 a, Vec2 b) const {
   return true;
 }
 
-// breadth-first over the 4-neighbours: the first free cell found
+namespace {
+
+// Where the offset (dx, dy), |dx| + |dy| = d >= 1, sits on the ring of Manhattan distance d: a
+// slot in [0, 4d), each quadrant's d cells in turn (the east axis in the first, the north in the
+// second, ...)
+std::size_t ring_slot(std::int64_t dx, std::int64_t dy, std::int64_t d) {
+  if (dx > 0 && dy >= 0) return static_cast<std::size_t>(dy);
+  if (dx <= 0 && dy > 0) return static_cast<std::size_t>(d - dx);
+  if (dx < 0 && dy <= 0) return static_cast<std::size_t>(2 * d - dy);
+  return static_cast<std::size_t>(3 * d + dx);
+}
+
+}  // namespace
+
+// The free cell that a breadth-first search over the 4-neighbours from `cell` meets first, without
+// the search's O(cells) visited array: plan() asks it on every plan for an end by a wall. That
+// search takes the cells in rings of equal Manhattan distance d from `cell` (a 4-neighbour is one
+// ring in or out), each ring in the order it reached them from the ring before: that ring's cells in
+// turn, each one's neighbours +x, -x, +y, -y. The rings are built here in that order, each from the
+// last, so the first free cell of the first ring holding one is the search's; no farther ring can
+// beat it, as the search ends ring d before it starts ring d + 1. O(d²) for a free cell d away.
 std::int64_t PlanGrid::nearest_free(std::int64_t cell) const {
   if (cell < 0) return -1;
-  if (!blocked_[static_cast<std::size_t>(cell)]) return cell;  // before the O(cells) `seen`: the load asks per goal
-  std::vector<std::uint8_t> seen(blocked_.size(), 0);
-  std::deque<std::int64_t> queue{cell};
-  seen[static_cast<std::size_t>(cell)] = 1;
-  while (!queue.empty()) {
-    const std::int64_t c = queue.front();
-    queue.pop_front();
-    if (!blocked_[static_cast<std::size_t>(c)]) return c;
-    const std::int64_t x = c % cols_, y = c / cols_;
-    const std::int64_t next[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-    for (const auto& q : next) {
-      if (q[0] < 0 || q[1] < 0 || q[0] >= cols_ || q[1] >= rows_) continue;
-      const std::int64_t n = q[1] * cols_ + q[0];
-      if (!seen[static_cast<std::size_t>(n)]) seen[static_cast<std::size_t>(n)] = 1, queue.push_back(n);
+  if (!blocked_[static_cast<std::size_t>(cell)]) return cell;
+  const std::int64_t x0 = cell % cols_, y0 = cell / cols_;
+  std::vector<std::int64_t> ring{cell}, outer;
+  std::vector<std::uint8_t> reached;  // by slot of the outer ring
+  for (std::int64_t d = 1; !ring.empty(); ++d) {
+    outer.clear();
+    reached.assign(static_cast<std::size_t>(4 * d), 0);
+    for (const std::int64_t c : ring) {
+      const std::int64_t x = c % cols_, y = c / cols_;
+      const std::int64_t next[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+      for (const auto& q : next) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= cols_ || q[1] >= rows_) continue;
+        const std::int64_t dx = q[0] - x0, dy = q[1] - y0;
+        if (std::abs(dx) + std::abs(dy) != d) continue;  // back on the ring within
+        const std::size_t slot = ring_slot(dx, dy, d);
+        if (reached[slot]) continue;
+        reached[slot] = 1;
+        const std::int64_t n = q[1] * cols_ + q[0];
+        if (!blocked_[static_cast<std::size_t>(n)]) return n;  // the ring's first free cell in the search's order
+        outer.push_back(n);
+      }
     }
+    ring.swap(outer);
   }
   return -1;
 }
