@@ -1,17 +1,19 @@
 #include "vipro/physics/goal_paths.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "vipro/navigation/plan_grid.hpp"
 #include "vipro/navigation/plan_regions.hpp"
+#include "vipro/physics/obstacles.hpp"
 
 namespace vipro::physics {
 
 namespace {
 
 std::string printed(const char* f, auto... args) {
-  char buf[700];
+  char buf[1500];
   std::snprintf(buf, sizeof buf, f, args...);
   return buf;
 }
@@ -20,11 +22,44 @@ std::string printed(const char* f, auto... args) {
 // of a few coarse cells then closes, and the message says why rather than "no gap"
 std::string coarsened(const RobotsDef& robots, const Arena& arena, const navigation::PlanGrid& grid) {
   if (!(grid.resolution() > robots.plan_resolution)) return "";
+  std::string shut;
+  if (grid.conservative())
+    shut = printed(", and cells wider than twice the clearance are blocked wherever they come within it of a wall or "
+                   "an obstacle, so that none vanishes: a gap narrower than about %.4g m is shut",
+                   2.0 * navigation::plan_clearance(robots) + (1.0 + std::sqrt(2.0)) * grid.resolution());
   return printed(
       "; the planner's cells are %.4g m, not robots.plan_resolution %.4g m, because the %.4g x %.4g m arena "
-      "would need more cells at that size: a smaller arena (physics.arena_width, arena_height) plans on finer "
+      "would need more cells at that size%s: a smaller arena (physics.arena_width, arena_height) plans on finer "
       "cells",
-      grid.resolution(), robots.plan_resolution, arena.max_x - arena.min_x, arena.max_y - arena.min_y);
+      grid.resolution(), robots.plan_resolution, arena.max_x - arena.min_x, arena.max_y - arena.min_y, shut.c_str());
+}
+
+// plan() drives from a start in a blocked cell to its cell's nearest free one, and from the nearest
+// free cell of a goal in a blocked cell to the goal, in straight lines. On fine cells such a leg
+// stays on the near side of the wall the point is close to (both its ends are the chassis' reach
+// from every obstacle, and each obstacle is convex or made of segments). On conservative cells the
+// whole of a small pen is blocked, its nearest free cell outside: the leg must keep the reach from
+// every obstacle, or the robot drives into a wall. Empty when it does, else why not.
+std::string blocked_leg(const PhysicsDef& physics, const RobotsDef& robots, const navigation::PlanGrid& grid, Vec2 p,
+                        const std::string& name) {
+  if (!grid.blocked(p)) return "";
+  const std::int64_t cell = grid.endpoint(p);
+  if (cell < 0) return "";
+  const Vec2 free = grid.centre(cell);
+  const double reach = body_reach(robots);
+  for (std::size_t q = 0; q < physics.obstacles.size(); ++q) {
+    const double gap = segment_distance(physics.obstacles[q], free, p);
+    if (gap >= reach) continue;
+    const std::string how = gap > 0.0 ? printed("passes %.4g m from obstacle %zu, less than the chassis' reach %.4g m",
+                                                gap, q, reach)
+                                      : printed("crosses obstacle %zu", q);
+    return printed(
+        "%s lies in a blocked cell of the planner's %.4g m cells, and the straight way between it and the nearest "
+        "free cell (%.4g, %.4g) %s: the walls round it are closer together than the cells can tell apart, so the "
+        "navigator would drive into them",
+        name.c_str(), grid.resolution(), free.x, free.y, how.c_str());
+  }
+  return "";
 }
 
 // Why a and b are apart, for the message: walls with no gap at all, or gaps the clearance closes.
@@ -82,6 +117,16 @@ UnreachableGoal unreachable_goal(const PhysicsDef& physics, const RobotsDef& rob
         return {robot, static_cast<std::int32_t>(g),
                 printed("robot %d's goal %zu (%.4g, %.4g) m: no path from %s (%.4g, %.4g) to it: %s", robot, g,
                         goals[g].x, goals[g].y, name.c_str(), from.x, from.y, why.c_str())};
+      }
+      if (!grid.visible(from, goals[g])) {
+        const std::string name = g == 0 ? "its start" : printed("its goal %zu", g - 1);
+        std::string why = blocked_leg(physics, robots, grid, from, name);
+        if (why.empty()) why = blocked_leg(physics, robots, grid, goals[g], "the goal");
+        if (!why.empty())
+          return {robot, static_cast<std::int32_t>(g),
+                  printed("robot %d's goal %zu (%.4g, %.4g) m: no path from %s (%.4g, %.4g) to it: %s%s", robot, g,
+                          goals[g].x, goals[g].y, name.c_str(), from.x, from.y, why.c_str(),
+                          coarsened(robots, arena, grid).c_str())};
       }
       from = goals[g];
     }

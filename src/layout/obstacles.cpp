@@ -68,6 +68,31 @@ bool crosses(const Obstacle& o, Vec2 a, Vec2 b) {
   return false;
 }
 
+namespace {
+
+// the least distance between two segments that do not meet: from an end of one to the other
+double apart(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  auto gap = [](Vec2 p, Vec2 u, Vec2 v) {
+    const Vec2 q = segment_closest(p, u, v);
+    return std::hypot(q.x - p.x, q.y - p.y);
+  };
+  return std::min({gap(a, c, d), gap(b, c, d), gap(c, a, b), gap(d, a, b)});
+}
+
+}  // namespace
+
+double segment_distance(const Obstacle& o, Vec2 a, Vec2 b) {
+  if (crosses(o, a, b)) return 0.0;
+  if (o.shape == ObstacleShape::circle) {
+    const Vec2 q = segment_closest(o.center, a, b);
+    return std::hypot(q.x - o.center.x, q.y - o.center.y) - o.radius;
+  }
+  const std::size_t n = o.points.size(), edges = o.shape != ObstacleShape::polyline ? n : n - 1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < edges; ++i) best = std::min(best, apart(a, b, o.points[i], o.points[(i + 1) % n]));
+  return n == 1 ? distance_to(o, a) : best;
+}
+
 Vec2 closest_point(const Obstacle& o, Vec2 p) {
   if (o.shape == ObstacleShape::circle) {
     const double dx = p.x - o.center.x, dy = p.y - o.center.y, d = std::hypot(dx, dy);

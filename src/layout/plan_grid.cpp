@@ -12,27 +12,35 @@ namespace vipro::navigation {
 
 PlanGrid::PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
                    double resolution, std::int64_t max_cells)
-    : arena_(arena), resolution_(resolution) {
+    : arena_(arena), resolution_(resolution), clearance_(clearance) {
   const double w = arena.max_x - arena.min_x, h = arena.max_y - arena.min_y;
   while ((w / resolution_ + 1.0) * (h / resolution_ + 1.0) > static_cast<double>(max_cells)) resolution_ *= 2.0;
+  // A wall's band of 2 clearance blocks a closed chain of cells by their centres only while the
+  // cells are no wider than it; wider cells are blocked by their squares, so that no wall vanishes.
+  conservative_ = resolution_ > 2.0 * clearance;
+  // how far past the clearance a blocked cell's centre may lie: the arena's walls by the square's
+  // half side (exact), the obstacles by its half diagonal (any point of the square within reach)
+  const double wall_slack = conservative_ ? resolution_ / 2.0 : 0.0;
+  const double obstacle_slack = conservative_ ? resolution_ * std::sqrt(0.5) : 0.0;
+  const double reach = clearance + obstacle_slack;
   cols_ = std::max(1, static_cast<std::int32_t>(std::ceil(w / resolution_)));
   rows_ = std::max(1, static_cast<std::int32_t>(std::ceil(h / resolution_)));
   blocked_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0);
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(blocked_.size()); ++c) {
     const Vec2 p = centre(c);
     const double wall = std::min({p.x - arena.min_x, arena.max_x - p.x, p.y - arena.min_y, arena.max_y - p.y});
-    if (wall < clearance) blocked_[static_cast<std::size_t>(c)] = 1;
+    if (wall < clearance + wall_slack) blocked_[static_cast<std::size_t>(c)] = 1;
   }
   for (const physics::Obstacle& o : obstacles) {
     const physics::Bounds b = physics::bounds_of(o);
-    const auto x0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_x - clearance - arena.min_x) / resolution_)));
-    const auto y0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_y - clearance - arena.min_y) / resolution_)));
-    const auto x1 = std::min(cols_ - 1, static_cast<std::int32_t>(std::floor((b.max_x + clearance - arena.min_x) / resolution_)));
-    const auto y1 = std::min(rows_ - 1, static_cast<std::int32_t>(std::floor((b.max_y + clearance - arena.min_y) / resolution_)));
+    const auto x0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_x - reach - arena.min_x) / resolution_)));
+    const auto y0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_y - reach - arena.min_y) / resolution_)));
+    const auto x1 = std::min(cols_ - 1, static_cast<std::int32_t>(std::floor((b.max_x + reach - arena.min_x) / resolution_)));
+    const auto y1 = std::min(rows_ - 1, static_cast<std::int32_t>(std::floor((b.max_y + reach - arena.min_y) / resolution_)));
     for (std::int32_t y = y0; y <= y1; ++y)
       for (std::int32_t x = x0; x <= x1; ++x) {
         const std::int64_t c = static_cast<std::int64_t>(y) * cols_ + x;
-        if (!blocked_[static_cast<std::size_t>(c)] && physics::distance_to(o, centre(c)) < clearance)
+        if (!blocked_[static_cast<std::size_t>(c)] && physics::distance_to(o, centre(c)) < reach)
           blocked_[static_cast<std::size_t>(c)] = 1;
       }
   }
@@ -54,9 +62,13 @@ bool PlanGrid::blocked(Vec2 p) const {
   return c < 0 || blocked_[static_cast<std::size_t>(c)] != 0;
 }
 
+// On conservative cells every point within the clearance of an obstacle lies in a blocked cell, and
+// a segment that meets an obstacle runs at least the clearance through such points (from the point
+// it meets, towards an end, or an end is itself one of them): samples a clearance apart catch it.
 bool PlanGrid::visible(Vec2 a, Vec2 b) const {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const auto n = static_cast<std::int64_t>(std::ceil(len / (0.5 * resolution_)));
+  const double step = conservative_ ? std::min(0.5 * resolution_, clearance_) : 0.5 * resolution_;
+  const auto n = static_cast<std::int64_t>(std::ceil(len / step));
   for (std::int64_t k = 0; k <= n; ++k) {
     const double t = n == 0 ? 0.0 : static_cast<double>(k) / static_cast<double>(n);
     if (blocked({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return false;

@@ -3,6 +3,13 @@
 // its centre lies closer than `clearance` to an obstacle or a wall (the obstacles inflated by the
 // robot's footprint), searched with A* and shortened along lines of sight. Pure: no Box2D.
 //
+// Cells wider than twice the clearance (a large arena coarsens them: the cell limit) are blocked
+// conservatively instead: when any point of the cell may lie within the clearance (its centre
+// within the clearance plus half its diagonal of an obstacle, plus half its side of the arena's
+// wall). By their centres alone a wall's band of 2 clearance would fall between them and the wall
+// vanish; so no wall is lost and a free cell is clear all over, at the price of gaps: one is open
+// only when wider than about 2 clearance + (1 + sqrt 2) cells (docs/robots.md).
+//
 // A* runs on the 8-connected cells (a diagonal step only between two free side cells, so a path
 // never squeezes between two blocked corners) with the octile distance as its heuristic, and
 // breaks ties by cell index so the same query always gives the same path. The cell path is then
@@ -37,8 +44,11 @@ class PlanGrid {
   double resolution() const { return resolution_; }
   std::int32_t columns() const { return cols_; }
   std::int32_t rows() const { return rows_; }
+  // its cells are blocked conservatively (above): they are wider than twice the clearance
+  bool conservative() const { return conservative_; }
   bool blocked(Vec2 p) const;  // outside the arena counts as blocked
-  // the segment a-b keeps out of blocked cells (checked every half cell)
+  // the segment a-b keeps out of blocked cells (checked every half cell; on conservative cells
+  // every clearance, so that it never meets an obstacle)
   bool visible(Vec2 a, Vec2 b) const;
   // Waypoints from `start` to `goal`, the last one `goal` itself. A start or goal inside a
   // blocked cell is first moved to the nearest free cell (the goal is still the last waypoint: the
@@ -50,14 +60,16 @@ class PlanGrid {
   std::int64_t endpoint(Vec2 p) const;
   std::int64_t cells() const { return static_cast<std::int64_t>(blocked_.size()); }
   bool blocked_cell(std::int64_t cell) const { return blocked_[static_cast<std::size_t>(cell)] != 0; }
+  Vec2 centre(std::int64_t cell) const;
 
  private:
   std::int64_t index(Vec2 p) const;  // -1 outside
-  Vec2 centre(std::int64_t cell) const;
   std::int64_t nearest_free(std::int64_t cell) const;  // -1 if none
 
   physics::Arena arena_;
   double resolution_;
+  double clearance_;
+  bool conservative_ = false;
   std::int32_t cols_ = 0, rows_ = 0;
   std::vector<std::uint8_t> blocked_;  // row-major from the arena's lower-left corner
 };

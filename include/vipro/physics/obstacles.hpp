@@ -20,6 +20,8 @@ void place_chassis(const RobotsDef& robots, Pose pose, Obstacle& into);
 Vec2 closest_point(const Obstacle& o, Vec2 p);
 // whether the segment a-b meets the obstacle's region (its edges, or its inside)
 bool crosses(const Obstacle& o, Vec2 a, Vec2 b);
+// the least distance from a point of the segment a-b to the obstacle's region (0 if it crosses)
+double segment_distance(const Obstacle& o, Vec2 a, Vec2 b);
 // the axis-aligned box around it
 struct Bounds {
   double min_x, min_y, max_x, max_y;

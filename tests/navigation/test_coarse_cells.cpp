@@ -1,0 +1,182 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vipro/navigation/plan_grid.hpp"
+#include "vipro/navigation/plan_regions.hpp"
+#include "vipro/physics/goal_paths.hpp"
+#include "vipro/physics/obstacles.hpp"
+
+using namespace vipro;
+using namespace vipro::navigation;
+
+// Cells wider than twice the clearance (a large arena coarsens them) are blocked by their squares:
+// no wall vanishes between their centres, a line of sight never meets an obstacle, and a goal whose
+// pen is smaller than a cell is refused at load instead of driven into.
+
+namespace {
+
+// a counter-based uniform draw in [lo, hi): the same maps on every run
+double uniform(std::uint64_t k, double lo, double hi) {
+  std::uint64_t z = (k + 1) * 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+physics::Obstacle wall(Vec2 a, Vec2 b) {
+  physics::Obstacle o;
+  o.shape = physics::ObstacleShape::polyline;
+  o.points = {a, b};
+  return o;
+}
+
+// a closed square of polylines round c, half-side h, with a door of `door` m in its east side (0: none)
+std::vector<physics::Obstacle> room(Vec2 c, double h, double door) {
+  const double x0 = c.x - h, x1 = c.x + h, y0 = c.y - h, y1 = c.y + h;
+  std::vector<physics::Obstacle> out = {wall({x0, y0}, {x1, y0}), wall({x0, y1}, {x1, y1}), wall({x0, y0}, {x0, y1})};
+  if (door <= 0.0) {
+    out.push_back(wall({x1, y0}, {x1, y1}));
+  } else {
+    out.push_back(wall({x1, y0}, {x1, c.y - door / 2.0}));
+    out.push_back(wall({x1, c.y + door / 2.0}, {x1, y1}));
+  }
+  return out;
+}
+
+std::vector<physics::Obstacle> random_walls(std::uint64_t& k, double span) {
+  std::vector<physics::Obstacle> out;
+  for (int q = 0; q < 8; ++q) {
+    double u[5];
+    for (double& v : u) v = uniform(k++, 0.0, 1.0);
+    const Vec2 c{span * (u[0] - 0.5), span * (u[1] - 0.5)};
+    out.push_back(q % 4 == 3 ? physics::make_box(c, 0.02 + 0.3 * u[2], 0.02 + 0.3 * u[3], 3.0 * u[4])
+                             : wall(c, {c.x + span * (u[2] - 0.5), c.y + span * (u[3] - 0.5)}));
+  }
+  return out;
+}
+
+bool meets_any(const std::vector<physics::Obstacle>& obstacles, Vec2 a, Vec2 b) {
+  for (const physics::Obstacle& o : obstacles)
+    if (physics::segment_distance(o, a, b) <= 0.0) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("coarse cells lose no wall: every point within the clearance of one is in a blocked cell",
+          "[navigation][planning]") {
+  const physics::Arena arena{-10.0, -10.0, 10.0, 10.0};
+  std::uint64_t k = 0;
+  for (int map = 0; map < 12; ++map) {
+    const auto obstacles = random_walls(k, 18.0);
+    const double clearance = 0.05 + 0.1 * uniform(k++, 0.0, 1.0), resolution = map % 2 == 0 ? 0.8 : 0.45;
+    const PlanGrid grid(arena, obstacles, clearance, resolution);
+    REQUIRE(grid.conservative());
+    std::int64_t near = 0;
+    for (int probe = 0; probe < 4000; ++probe) {
+      const Vec2 p{uniform(k++, -9.99, 9.99), uniform(k++, -9.99, 9.99)};
+      double gap = std::min({p.x - arena.min_x, arena.max_x - p.x, p.y - arena.min_y, arena.max_y - p.y});
+      for (const physics::Obstacle& o : obstacles) gap = std::min(gap, physics::distance_to(o, p));
+      if (gap >= clearance) continue;
+      ++near;
+      REQUIRE(grid.blocked(p));
+    }
+    // and points by the walls themselves: on a wall, or up to the clearance off it either way
+    for (const physics::Obstacle& o : obstacles) {
+      if (o.shape != physics::ObstacleShape::polyline) continue;
+      const Vec2 a = o.points[0], b = o.points[1];
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      for (int probe = 0; probe < 200; ++probe) {
+        const double t = uniform(k++, 0.0, 1.0), off = uniform(k++, -0.999, 0.999) * clearance;
+        const Vec2 p{a.x + t * (b.x - a.x) - off * (b.y - a.y) / len, a.y + t * (b.y - a.y) + off * (b.x - a.x) / len};
+        if (std::fabs(p.x) >= 10.0 || std::fabs(p.y) >= 10.0) continue;
+        ++near;
+        REQUIRE(grid.blocked(p));
+      }
+    }
+    CHECK(near > 1000);
+  }
+  // the centres alone, on cells as wide, would have lost it: a wall between two rows of centres
+  const std::vector<physics::Obstacle> across = {wall({-10.0, 0.4}, {10.0, 0.4})};
+  const PlanGrid coarse(arena, across, 0.1, 0.8);
+  CHECK(coarse.blocked({3.0, 0.4}));
+  CHECK(coarse.plan({3.0, -5.0}, {3.0, 5.0}).empty());
+}
+
+TEST_CASE("on coarse cells no line of sight meets an obstacle, and regions still say what plan() finds",
+          "[navigation][planning]") {
+  const physics::Arena arena{-10.0, -10.0, 10.0, 10.0};
+  std::uint64_t k = 1000;
+  std::int64_t seen = 0, found = 0, refused = 0;
+  for (int map = 0; map < 12; ++map) {
+    const auto obstacles = random_walls(k, 18.0);
+    const PlanGrid grid(arena, obstacles, 0.1, map % 2 == 0 ? 0.8 : 0.45);
+    REQUIRE(grid.conservative());
+    const PlanRegions regions(grid);
+    for (int query = 0; query < 40; ++query) {
+      const Vec2 a{uniform(k++, -9.9, 9.9), uniform(k++, -9.9, 9.9)}, b{uniform(k++, -9.9, 9.9), uniform(k++, -9.9, 9.9)};
+      if (grid.visible(a, b)) {
+        ++seen;
+        REQUIRE_FALSE(meets_any(obstacles, a, b));
+      }
+      const std::vector<Vec2> way = grid.plan(a, b);
+      CHECK(regions.connected(a, b) == !way.empty());
+      ++(way.empty() ? refused : found);
+      // between the free cells a path keeps clear of every obstacle (its ends may be in blocked cells)
+      for (std::size_t w = 0; w + 2 < way.size(); ++w) REQUIRE_FALSE(meets_any(obstacles, way[w], way[w + 1]));
+    }
+  }
+  CHECK(seen > 40);
+  CHECK(found > 100);
+  CHECK(refused > 20);
+}
+
+TEST_CASE("a 5000 m arena: a goal in a closed 2 x 2 m pen is refused, one behind a wide door accepted",
+          "[navigation][planning][layout]") {
+  const physics::Arena arena{-2500.0, -2500.0, 2500.0, 2500.0};
+  physics::PhysicsDef physics;
+  physics::RobotsDef robots;
+  robots.controller = physics::ControllerKind::navigate;
+  physics.obstacles = room({40.0, 0.0}, 1.0, 0.0);  // the pen
+  for (const physics::Obstacle& o : room({0.0, 0.0}, 15.0, 12.0)) physics.obstacles.push_back(o);  // the room
+  const std::vector<Vec2> starts = {{-60.0, 0.0}};
+
+  SECTION("the pen") {
+    robots.plans = {{starts[0], 0.0, {{40.3, 0.2}}}};
+    const auto u = physics::unreachable_goal(physics, robots, arena, starts);
+    CHECK(u.robot == 0);
+    CHECK(u.goal == 0);
+    CHECK_THAT(u.message, Catch::Contains("the goal lies in a blocked cell of the planner's 3.2 m cells") &&
+                              Catch::Contains("crosses obstacle") &&
+                              Catch::Contains("not robots.plan_resolution 0.05 m, because the 5000 x 5000 m arena"));
+  }
+  SECTION("into the room and out by its door, past the pen") {
+    robots.plans = {{starts[0], 0.0, {{0.0, 0.0}, {-12.0, 12.0}, {60.0, 0.0}}}};
+    CHECK(physics::unreachable_goal(physics, robots, arena, starts).robot == -1);
+    const PlanGrid grid(arena, physics.obstacles, plan_clearance(robots), robots.plan_resolution);
+    REQUIRE(grid.resolution() > 3.0);
+    REQUIRE(grid.conservative());
+    Vec2 from = starts[0];
+    for (const Vec2& goal : robots.plans[0].goals) {
+      const std::vector<Vec2> way = grid.plan(from, goal);
+      REQUIRE_FALSE(way.empty());
+      Vec2 at = from;
+      for (const Vec2& w : way) {
+        REQUIRE_FALSE(meets_any(physics.obstacles, at, w));
+        at = w;
+      }
+      from = goal;
+    }
+  }
+  SECTION("a door the chassis fits through but coarse cells shut") {
+    physics.obstacles = room({0.0, 0.0}, 15.0, 1.0);
+    robots.plans = {{starts[0], 0.0, {{0.0, 0.0}}}};
+    const auto u = physics::unreachable_goal(physics, robots, arena, starts);
+    CHECK(u.robot == 0);
+    CHECK_THAT(u.message, Catch::Contains("a gap narrower than about 8.035 m is shut"));
+  }
+}
