@@ -18,20 +18,27 @@ std::string printed(const char* f, auto... args) {
   return buf;
 }
 
-// The planner coarsens robots.plan_resolution to keep a large arena within its cell limit; a gap
-// of a few coarse cells then closes, and the message says why rather than "no gap"
+// The planner coarsens robots.plan_resolution when even the obstacles' region (a large arena's
+// cells cover only that) needs more cells than its limit; a gap of a few coarse cells then closes,
+// and the message says why rather than "no gap"
 std::string coarsened(const RobotsDef& robots, const Arena& arena, const navigation::PlanGrid& grid) {
   if (!(grid.resolution() > robots.plan_resolution)) return "";
+  const Arena& c = grid.covered();
+  const bool whole = c.min_x == arena.min_x && c.min_y == arena.min_y && c.max_x == arena.max_x && c.max_y == arena.max_y;
+  const std::string what =
+      whole ? printed("the %.4g x %.4g m arena", arena.max_x - arena.min_x, arena.max_y - arena.min_y)
+            : printed("the %.4g x %.4g m region round the obstacles (the cells cover their bounds only)",
+                      c.max_x - c.min_x, c.max_y - c.min_y);
   std::string shut;
   if (grid.conservative())
     shut = printed(", and cells wider than twice the clearance are blocked wherever they come within it of a wall or "
                    "an obstacle, so that none vanishes: a gap narrower than about %.4g m is shut",
                    2.0 * navigation::plan_clearance(robots) + (1.0 + std::sqrt(2.0)) * grid.resolution());
   return printed(
-      "; the planner's cells are %.4g m, not robots.plan_resolution %.4g m, because the %.4g x %.4g m arena "
-      "would need more cells at that size%s: a smaller arena (physics.arena_width, arena_height) plans on finer "
-      "cells",
-      grid.resolution(), robots.plan_resolution, arena.max_x - arena.min_x, arena.max_y - arena.min_y, shut.c_str());
+      "; the planner's cells are %.4g m, not robots.plan_resolution %.4g m, because %s would need more than its "
+      "limit of 4 million cells at that size%s; %s plans on finer cells",
+      grid.resolution(), robots.plan_resolution, what.c_str(), shut.c_str(),
+      whole ? "a smaller arena (physics.arena_width, arena_height)" : "a smaller region (the obstacles closer together)");
 }
 
 // plan() drives from a start in a blocked cell to its cell's nearest free one, and from the nearest
@@ -83,6 +90,14 @@ std::string why_apart(const PhysicsDef& physics, const RobotsDef& robots, const 
   std::vector<std::int64_t> size(static_cast<std::size_t>(open.regions()), 0);
   for (std::int64_t c = 0; c < thin.cells(); ++c)
     if (open.region(c) >= 0) ++size[static_cast<std::size_t>(open.region(c))];
+  // when the cells cover the obstacles' region only, a region on its edge goes on beyond it: the open
+  const Arena& w = thin.covered();
+  if (w.min_x != arena.min_x || w.min_y != arena.min_y || w.max_x != arena.max_x || w.max_y != arena.max_y)
+    for (std::int64_t c = 0; c < thin.cells(); ++c) {
+      const std::int64_t x = c % thin.columns(), y = c / thin.columns();
+      const bool edge = x == 0 || y == 0 || x == thin.columns() - 1 || y == thin.rows() - 1;
+      if (edge && open.region(c) >= 0) size[static_cast<std::size_t>(open.region(c))] = thin.cells() + 1;
+    }
   auto cells_of = [&](Vec2 p) {
     const std::int64_t c = thin.endpoint(p);
     return c < 0 ? std::int64_t{0} : size[static_cast<std::size_t>(open.region(c))];

@@ -10,11 +10,47 @@
 
 namespace vipro::navigation {
 
+namespace {
+
+bool fits(const physics::Arena& a, double resolution, std::int64_t max_cells) {
+  const double w = a.max_x - a.min_x, h = a.max_y - a.min_y;
+  return (w / resolution + 1.0) * (h / resolution + 1.0) <= static_cast<double>(max_cells);
+}
+
+// What the cells cover: the arena, when it fits in max_cells at this resolution (every scene's
+// arena up to 100 x 100 m at the default 0.05 m); else only the obstacles' bounds, padded by the
+// clearance (what a conservative cell adds, too) and two cells, so that its outer cells are free
+// and any point beyond them, where there is no obstacle, reaches them in a straight line. A side
+// that comes within that pad of the arena's wall goes to the wall: no strip too thin to plan in is
+// left outside.
+physics::Arena cells_region(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
+                            double resolution, std::int64_t max_cells) {
+  if (obstacles.empty() || fits(arena, resolution, max_cells)) return arena;
+  physics::Bounds u = physics::bounds_of(obstacles[0]);
+  for (const physics::Obstacle& o : obstacles) {
+    const physics::Bounds b = physics::bounds_of(o);
+    u = {std::min(u.min_x, b.min_x), std::min(u.min_y, b.min_y), std::max(u.max_x, b.max_x), std::max(u.max_y, b.max_y)};
+  }
+  const double slack = resolution > 2.0 * clearance ? resolution * std::sqrt(0.5) : 0.0;
+  const double pad = clearance + slack + 2.0 * resolution;
+  physics::Arena w{u.min_x - pad, u.min_y - pad, u.max_x + pad, u.max_y + pad};
+  if (w.min_x < arena.min_x + pad) w.min_x = arena.min_x;
+  if (w.min_y < arena.min_y + pad) w.min_y = arena.min_y;
+  if (w.max_x > arena.max_x - pad) w.max_x = arena.max_x;
+  if (w.max_y > arena.max_y - pad) w.max_y = arena.max_y;
+  return w;
+}
+
+}  // namespace
+
 PlanGrid::PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
                    double resolution, std::int64_t max_cells)
     : arena_(arena), resolution_(resolution), clearance_(clearance) {
-  const double w = arena.max_x - arena.min_x, h = arena.max_y - arena.min_y;
-  while ((w / resolution_ + 1.0) * (h / resolution_ + 1.0) > static_cast<double>(max_cells)) resolution_ *= 2.0;
+  for (;; resolution_ *= 2.0) {
+    window_ = cells_region(arena, obstacles, clearance, resolution_, max_cells);
+    if (fits(window_, resolution_, max_cells)) break;
+  }
+  const double w = window_.max_x - window_.min_x, h = window_.max_y - window_.min_y;
   // A wall's band of 2 clearance blocks a closed chain of cells by their centres only while the
   // cells are no wider than it; wider cells are blocked by their squares, so that no wall vanishes.
   conservative_ = resolution_ > 2.0 * clearance;
@@ -33,10 +69,10 @@ PlanGrid::PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacl
   }
   for (const physics::Obstacle& o : obstacles) {
     const physics::Bounds b = physics::bounds_of(o);
-    const auto x0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_x - reach - arena.min_x) / resolution_)));
-    const auto y0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_y - reach - arena.min_y) / resolution_)));
-    const auto x1 = std::min(cols_ - 1, static_cast<std::int32_t>(std::floor((b.max_x + reach - arena.min_x) / resolution_)));
-    const auto y1 = std::min(rows_ - 1, static_cast<std::int32_t>(std::floor((b.max_y + reach - arena.min_y) / resolution_)));
+    const auto x0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_x - reach - window_.min_x) / resolution_)));
+    const auto y0 = std::max(0, static_cast<std::int32_t>(std::floor((b.min_y - reach - window_.min_y) / resolution_)));
+    const auto x1 = std::min(cols_ - 1, static_cast<std::int32_t>(std::floor((b.max_x + reach - window_.min_x) / resolution_)));
+    const auto y1 = std::min(rows_ - 1, static_cast<std::int32_t>(std::floor((b.max_y + reach - window_.min_y) / resolution_)));
     for (std::int32_t y = y0; y <= y1; ++y)
       for (std::int32_t x = x0; x <= x1; ++x) {
         const std::int64_t c = static_cast<std::int64_t>(y) * cols_ + x;
@@ -47,19 +83,22 @@ PlanGrid::PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacl
 }
 
 std::int64_t PlanGrid::index(Vec2 p) const {
-  const double fx = (p.x - arena_.min_x) / resolution_, fy = (p.y - arena_.min_y) / resolution_;
+  const double fx = (p.x - window_.min_x) / resolution_, fy = (p.y - window_.min_y) / resolution_;
   if (!(fx >= 0.0 && fy >= 0.0 && fx < cols_ && fy < rows_)) return -1;
   return static_cast<std::int64_t>(fy) * cols_ + static_cast<std::int64_t>(fx);
 }
 
 Vec2 PlanGrid::centre(std::int64_t cell) const {
-  return {arena_.min_x + (static_cast<double>(cell % cols_) + 0.5) * resolution_,
-          arena_.min_y + (static_cast<double>(cell / cols_) + 0.5) * resolution_};
+  return {window_.min_x + (static_cast<double>(cell % cols_) + 0.5) * resolution_,
+          window_.min_y + (static_cast<double>(cell / cols_) + 0.5) * resolution_};
 }
 
+// beyond the cells: free but for the arena's wall (the cells cover every obstacle)
 bool PlanGrid::blocked(Vec2 p) const {
   const std::int64_t c = index(p);
-  return c < 0 || blocked_[static_cast<std::size_t>(c)] != 0;
+  if (c >= 0) return blocked_[static_cast<std::size_t>(c)] != 0;
+  if (!(p.x >= arena_.min_x && p.x < arena_.max_x && p.y >= arena_.min_y && p.y < arena_.max_y)) return true;
+  return std::min({p.x - arena_.min_x, arena_.max_x - p.x, p.y - arena_.min_y, arena_.max_y - p.y}) < clearance_;
 }
 
 // On conservative cells every point within the clearance of an obstacle lies in a blocked cell, and
@@ -128,7 +167,8 @@ std::int64_t PlanGrid::nearest_free(std::int64_t cell) const {
 
 std::int64_t PlanGrid::endpoint(Vec2 p) const {
   std::int64_t c = index(p);
-  if (c < 0) c = index({std::clamp(p.x, arena_.min_x, arena_.max_x - 1e-9), std::clamp(p.y, arena_.min_y, arena_.max_y - 1e-9)});
+  // beyond the cells: the cell it faces on their edge (the straight way there meets no obstacle)
+  if (c < 0) c = index({std::clamp(p.x, window_.min_x, window_.max_x - 1e-9), std::clamp(p.y, window_.min_y, window_.max_y - 1e-9)});
   return nearest_free(c);
 }
 

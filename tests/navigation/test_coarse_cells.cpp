@@ -135,34 +135,31 @@ TEST_CASE("on coarse cells no line of sight meets an obstacle, and regions still
   CHECK(refused > 20);
 }
 
-TEST_CASE("a 5000 m arena: a goal in a closed 2 x 2 m pen is refused, one behind a wide door accepted",
-          "[navigation][planning][layout]") {
+namespace {
+
+struct Large {
   const physics::Arena arena{-2500.0, -2500.0, 2500.0, 2500.0};
   physics::PhysicsDef physics;
   physics::RobotsDef robots;
-  robots.controller = physics::ControllerKind::navigate;
-  physics.obstacles = room({40.0, 0.0}, 1.0, 0.0);  // the pen
-  for (const physics::Obstacle& o : room({0.0, 0.0}, 15.0, 12.0)) physics.obstacles.push_back(o);  // the room
   const std::vector<Vec2> starts = {{-60.0, 0.0}};
 
-  SECTION("the pen") {
-    robots.plans = {{starts[0], 0.0, {{40.3, 0.2}}}};
-    const auto u = physics::unreachable_goal(physics, robots, arena, starts);
-    CHECK(u.robot == 0);
-    CHECK(u.goal == 0);
-    CHECK_THAT(u.message, Catch::Contains("the goal lies in a blocked cell of the planner's 3.2 m cells") &&
-                              Catch::Contains("crosses obstacle") &&
-                              Catch::Contains("not robots.plan_resolution 0.05 m, because the 5000 x 5000 m arena"));
+  // a closed 2 x 2 m pen at (40, 0) and a 30 x 30 m room round (0, 0) with a door of `door` m
+  explicit Large(double door) {
+    robots.controller = physics::ControllerKind::navigate;
+    physics.obstacles = room({40.0, 0.0}, 1.0, 0.0);
+    for (const physics::Obstacle& o : room({0.0, 0.0}, 15.0, door)) physics.obstacles.push_back(o);
   }
-  SECTION("into the room and out by its door, past the pen") {
-    robots.plans = {{starts[0], 0.0, {{0.0, 0.0}, {-12.0, 12.0}, {60.0, 0.0}}}};
-    CHECK(physics::unreachable_goal(physics, robots, arena, starts).robot == -1);
-    const PlanGrid grid(arena, physics.obstacles, plan_clearance(robots), robots.plan_resolution);
-    REQUIRE(grid.resolution() > 3.0);
-    REQUIRE(grid.conservative());
+  physics::UnreachableGoal check(std::vector<Vec2> goals) {
+    robots.plans = {{starts[0], 0.0, std::move(goals)}};
+    return physics::unreachable_goal(physics, robots, arena, starts);
+  }
+  PlanGrid grid() const { return {arena, physics.obstacles, plan_clearance(robots), robots.plan_resolution}; }
+  // each goal from the one before: a way is found, and none of its legs meets an obstacle
+  void drive(const std::vector<Vec2>& goals) const {
+    const PlanGrid g = grid();
     Vec2 from = starts[0];
-    for (const Vec2& goal : robots.plans[0].goals) {
-      const std::vector<Vec2> way = grid.plan(from, goal);
+    for (const Vec2& goal : goals) {
+      const std::vector<Vec2> way = g.plan(from, goal);
       REQUIRE_FALSE(way.empty());
       Vec2 at = from;
       for (const Vec2& w : way) {
@@ -172,11 +169,48 @@ TEST_CASE("a 5000 m arena: a goal in a closed 2 x 2 m pen is refused, one behind
       from = goal;
     }
   }
-  SECTION("a door the chassis fits through but coarse cells shut") {
-    physics.obstacles = room({0.0, 0.0}, 15.0, 1.0);
-    robots.plans = {{starts[0], 0.0, {{0.0, 0.0}}}};
-    const auto u = physics::unreachable_goal(physics, robots, arena, starts);
-    CHECK(u.robot == 0);
-    CHECK_THAT(u.message, Catch::Contains("a gap narrower than about 8.035 m is shut"));
-  }
+};
+
+}  // namespace
+
+TEST_CASE("a 5000 m arena plans on fine cells over its obstacles: a 2 x 2 m pen is seen, a 1 m door passed",
+          "[navigation][planning][layout]") {
+  Large large(1.0);
+  const PlanGrid grid = large.grid();
+  CHECK(grid.resolution() == large.robots.plan_resolution);
+  CHECK_FALSE(grid.conservative());
+  CHECK(grid.covered().max_x - grid.covered().min_x < 60.0);  // 57 x 31 m, not 5000 x 5000
+  CHECK(grid.blocked({40.0, 1.0}));  // the pen's north wall
+  CHECK_FALSE(grid.blocked({-60.0, 0.0}));  // beyond the cells: free
+  CHECK(grid.blocked({-2499.9, 0.0}));      // but for the arena's wall
+  const auto pen = large.check({{40.3, 0.2}});
+  CHECK(pen.robot == 0);
+  CHECK_THAT(pen.message, Catch::Contains("the goal is enclosed by walls / obstacles"));
+  const std::vector<Vec2> tour = {{0.0, 0.0}, {-12.0, 12.0}, {60.0, 0.0}, {0.0, 2000.0}};
+  CHECK(large.check(tour).robot == -1);
+  large.drive(tour);
+}
+
+TEST_CASE("obstacles 3400 m apart coarsen the cells to 1.6 m: blocked conservatively, the pen is refused, not driven into",
+          "[navigation][planning][layout]") {
+  Large large(12.0);
+  large.physics.obstacles.push_back(physics::make_box({2400.0, 2400.0}, 2.0, 2.0, 0.0));
+  REQUIRE(large.grid().resolution() == Approx(1.6));
+  REQUIRE(large.grid().conservative());
+  const auto pen = large.check({{40.3, 0.2}});
+  CHECK(pen.robot == 0);
+  CHECK(pen.goal == 0);
+  CHECK_THAT(pen.message, Catch::Contains("the goal lies in a blocked cell of the planner's 1.6 m cells") &&
+                              Catch::Contains("crosses obstacle") &&
+                              Catch::Contains("not robots.plan_resolution 0.05 m, because the ") &&
+                              Catch::Contains("2425 x 2425 m region round the obstacles (the cells cover their bounds only)"));
+  const std::vector<Vec2> tour = {{0.0, 0.0}, {-10.0, 10.0}, {60.0, 0.0}};
+  CHECK(large.check(tour).robot == -1);
+  large.drive(tour);
+
+  Large narrow(1.0);  // a door the chassis fits through, shut by coarse cells
+  narrow.physics.obstacles.push_back(large.physics.obstacles.back());
+  const auto door = narrow.check({{0.0, 0.0}});
+  CHECK(door.robot == 0);
+  CHECK_THAT(door.message, Catch::Contains("a gap narrower than about 4.173 m is shut"));
 }

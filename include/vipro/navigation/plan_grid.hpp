@@ -3,8 +3,13 @@
 // its centre lies closer than `clearance` to an obstacle or a wall (the obstacles inflated by the
 // robot's footprint), searched with A* and shortened along lines of sight. Pure: no Box2D.
 //
-// Cells wider than twice the clearance (a large arena coarsens them: the cell limit) are blocked
-// conservatively instead: when any point of the cell may lie within the clearance (its centre
+// The cells cover the arena when it fits in the cell limit at the resolution asked for; a larger
+// arena gets cells over the obstacles' bounds only (padded by the clearance and two cells), and the
+// rest of it, where there is no obstacle, is free but for the clearance of the arena's wall: a
+// point out there is taken to the cell it faces on their edge, in a straight line. Only when the
+// obstacles' bounds themselves are too large are the cells coarsened (doubled until they fit).
+//
+// Cells wider than twice the clearance (so coarsened) are blocked conservatively instead: when any point of the cell may lie within the clearance (its centre
 // within the clearance plus half its diagonal of an obstacle, plus half its side of the arena's
 // wall). By their centres alone a wall's band of 2 clearance would fall between them and the wall
 // vanish; so no wall is lost and a free cell is clear all over, at the price of gaps: one is open
@@ -37,16 +42,18 @@ inline double plan_clearance(const physics::RobotsDef& robots) {
 
 class PlanGrid {
  public:
-  // at most `max_cells` cells: a finer resolution than that allows is coarsened
+  // at most `max_cells` cells: over the obstacles' bounds if the arena needs more, and a finer
+  // resolution than those allow is coarsened
   PlanGrid(const physics::Arena& arena, std::span<const physics::Obstacle> obstacles, double clearance,
            double resolution, std::int64_t max_cells = 4'000'000);
 
   double resolution() const { return resolution_; }
+  const physics::Arena& covered() const { return window_; }  // what the cells cover (above)
   std::int32_t columns() const { return cols_; }
   std::int32_t rows() const { return rows_; }
   // its cells are blocked conservatively (above): they are wider than twice the clearance
   bool conservative() const { return conservative_; }
-  bool blocked(Vec2 p) const;  // outside the arena counts as blocked
+  bool blocked(Vec2 p) const;  // outside the arena counts as blocked; beyond the cells, the wall's clearance
   // the segment a-b keeps out of blocked cells (checked every half cell; on conservative cells
   // every clearance, so that it never meets an obstacle)
   bool visible(Vec2 a, Vec2 b) const;
@@ -56,7 +63,7 @@ class PlanGrid {
   std::vector<Vec2> plan(Vec2 start, Vec2 goal) const;
 
   // the free cell plan() searches from (or towards) for the point p: p's own cell, or the nearest
-  // free one when p's is blocked (a point outside the arena taken to its edge); -1 if none is free
+  // free one when p's is blocked (a point beyond the cells taken to their edge); -1 if none is free
   std::int64_t endpoint(Vec2 p) const;
   std::int64_t cells() const { return static_cast<std::int64_t>(blocked_.size()); }
   bool blocked_cell(std::int64_t cell) const { return blocked_[static_cast<std::size_t>(cell)] != 0; }
@@ -67,6 +74,7 @@ class PlanGrid {
   std::int64_t nearest_free(std::int64_t cell) const;  // -1 if none
 
   physics::Arena arena_;
+  physics::Arena window_;  // what the cells cover: the arena, or the obstacles' region
   double resolution_;
   double clearance_;
   bool conservative_ = false;
