@@ -135,6 +135,38 @@ TEST_CASE("on coarse cells no line of sight meets an obstacle, and regions still
   CHECK(refused > 20);
 }
 
+TEST_CASE("cells over the obstacles only: regions say what plan() finds from points far beyond them, paths clear",
+          "[navigation][planning]") {
+  const physics::Arena arena{-200.0, -200.0, 200.0, 200.0};  // 64 million cells at 0.05 m: too many
+  std::uint64_t k = 5000;
+  std::int64_t beyond = 0, found = 0, refused = 0;
+  for (int map = 0; map < 6; ++map) {
+    auto obstacles = random_walls(k, 8.0);
+    for (const physics::Obstacle& o : room({uniform(k++, -3.0, 3.0), uniform(k++, -3.0, 3.0)}, 1.5, 0.0))
+      obstacles.push_back(o);  // a closed pen among them
+    const PlanGrid grid(arena, obstacles, 0.155, 0.05);
+    REQUIRE(grid.resolution() == 0.05);
+    REQUIRE(grid.cells() < 200'000);
+    const PlanRegions regions(grid);
+    for (int query = 0; query < 25; ++query) {
+      auto point = [&] {
+        const double scale = uniform(k++, 0.0, 1.0) < 0.5 ? 5.0 : 30.0;  // among the walls, or beyond the cells
+        return Vec2{uniform(k++, -scale, scale), uniform(k++, -scale, scale)};
+      };
+      const Vec2 a = point(), b = point();
+      if (grid.covered().min_x > a.x || a.x > grid.covered().max_x || grid.covered().min_y > a.y || a.y > grid.covered().max_y) ++beyond;
+      if (grid.visible(a, b)) REQUIRE_FALSE(meets_any(obstacles, a, b));
+      const std::vector<Vec2> way = grid.plan(a, b);
+      CHECK(regions.connected(a, b) == !way.empty());
+      ++(way.empty() ? refused : found);
+      for (std::size_t w = 0; w + 2 < way.size(); ++w) REQUIRE_FALSE(meets_any(obstacles, way[w], way[w + 1]));
+    }
+  }
+  CHECK(beyond > 30);
+  CHECK(found > 60);
+  CHECK(refused > 5);
+}
+
 namespace {
 
 struct Large {
@@ -213,4 +245,30 @@ TEST_CASE("obstacles 3400 m apart coarsen the cells to 1.6 m: blocked conservati
   const auto door = narrow.check({{0.0, 0.0}});
   CHECK(door.robot == 0);
   CHECK_THAT(door.message, Catch::Contains("a gap narrower than about 4.173 m is shut"));
+}
+
+TEST_CASE("cells over the obstacles reach the arena's wall where they come near it: no way round beyond it",
+          "[navigation][planning]") {
+  const physics::Arena arena{-2500.0, -2500.0, 2500.0, 2500.0};
+  // a wall out from the west wall: the way from south to north of it goes round its east end
+  const std::vector<physics::Obstacle> spur = {wall({-2500.0, 0.0}, {-2480.0, 0.0})};
+  const PlanGrid west(arena, spur, 0.155, 0.05);
+  CHECK(west.covered().min_x == arena.min_x);
+  const std::vector<Vec2> way = west.plan({-2490.0, -5.0}, {-2490.0, 5.0});
+  REQUIRE(way.size() >= 2);
+  Vec2 at{-2490.0, -5.0};
+  for (const Vec2& w : way) {
+    REQUIRE_FALSE(meets_any(spur, at, w));
+    at = w;
+  }
+  // a wall across the whole arena: 100000 x 9 cells, and no way between its two sides
+  const std::vector<physics::Obstacle> across = {wall({-2500.0, 0.0}, {2500.0, 0.0})};
+  const PlanGrid split(arena, across, 0.155, 0.05);
+  CHECK(split.resolution() == 0.05);
+  CHECK(split.covered().min_x == arena.min_x);
+  CHECK(split.covered().max_x == arena.max_x);
+  const PlanRegions regions(split);
+  CHECK_FALSE(regions.connected({100.0, -50.0}, {-100.0, 50.0}));
+  CHECK(split.plan({100.0, -50.0}, {-100.0, 50.0}).empty());
+  CHECK(regions.connected({100.0, -50.0}, {-1000.0, -70.0}));
 }

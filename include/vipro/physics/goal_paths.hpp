@@ -10,7 +10,9 @@
 // arena, clearance and resolution) and its connected regions (plan_regions.hpp), so it refuses
 // exactly the goals plan() finds no way to: goal 0 from the robot's start, goal k from goal k - 1
 // (where the robot stands when it sets off for goal k; a goal in a blocked cell near a wall is
-// approached from its nearest free cell, as plan() does, and is no error).
+// approached from its nearest free cell, as plan() does, and is no error; unless the straight way
+// between them crosses an obstacle or passes closer than the chassis' reach, which only coarse,
+// conservative cells allow: a pen smaller than a cell is blocked whole).
 
 #include <cstdint>
 #include <span>
