@@ -227,8 +227,9 @@ TEST_CASE("obstacles 3400 m apart coarsen the cells to 1.6 m: blocked conservati
           "[navigation][planning][layout]") {
   Large large(12.0);
   large.physics.obstacles.push_back(physics::make_box({2400.0, 2400.0}, 2.0, 2.0, 0.0));
-  REQUIRE(large.grid().resolution() == Approx(1.6));
-  REQUIRE(large.grid().conservative());
+  const PlanGrid coarse = large.grid();
+  REQUIRE(coarse.resolution() == Approx(1.6));
+  REQUIRE(coarse.conservative());
   const auto pen = large.check({{40.3, 0.2}});
   CHECK(pen.robot == 0);
   CHECK(pen.goal == 0);
