@@ -53,17 +53,23 @@ TEST_CASE("a goal no path reaches is refused at its key, one that a path reaches
   // a 0.6 m gap: in and out again
   CHECK(error_of(pen_scene(0.6, "[[robot]]\nstart = [-2.0, 0.0]\ngoals = [[2.0, 0.0], [-2.0, -1.5]]\n" + free_robot)) ==
         "no error");
-  // a wall across a 1000 m arena with a 1 m gap: the planner's cells coarsen to 0.8 m and close it,
-  // and the message says so (it said "no gap wider than the planner's 0.8 m cells", past a 1 m gap)
+  // a wall across a 1000 m arena with a 1 m gap: the planner's cells cover the obstacles' bounds
+  // only, at 0.05 m, and the robot passes
   const std::string wide = "[network]\nagents = 2\ntopology = \"path\"\ndimensions = 2\n"
                            "[physics]\narena_width = 1000.0\narena_height = 1000.0\n"
                            "[robots]\ncontroller = \"navigate\"\n"
                            "[[obstacle]]\nshape = \"polyline\"\npoints = [[0.0, -500.0], [0.0, -0.5]]\n"
-                           "[[obstacle]]\nshape = \"polyline\"\npoints = [[0.0, 0.5], [0.0, 500.0]]\n"
-                           "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.3]\n"
-                           "[[robot]]\nstart = [-2.0, 3.0]\ngoal = [-3.0, 3.0]\n";
-  CHECK_THAT(error_of(wide), Catch::Contains("the planner's cells are 0.8 m, not robots.plan_resolution 0.05 m, "
-                                             "because the 1000 x 1000 m arena"));
+                           "[[obstacle]]\nshape = \"polyline\"\npoints = [[0.0, 0.5], [0.0, 500.0]]\n";
+  const std::string tables = "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.3]\n"
+                             "[[robot]]\nstart = [-2.0, 3.0]\ngoal = [-3.0, 3.0]\n";
+  CHECK(error_of(wide + tables) == "no error");
+  // a box 400 m away makes that region too large: its cells coarsen to 0.4 m and close the gap,
+  // and the message says so (it said "no gap wider than the planner's 0.8 m cells", past a 1 m gap)
+  const std::string far = "[[obstacle]]\nshape = \"box\"\ncenter = [400.0, 400.0]\nsize = [2.0, 2.0]\n";
+  CHECK_THAT(error_of(wide + far + tables),
+             Catch::Contains("the planner's cells are 0.4 m, not robots.plan_resolution 0.05 m, because the ") &&
+                 Catch::Contains(" x 1000 m region round the obstacles") &&
+                 Catch::Contains("a gap narrower than about 1.276 m is shut"));
   // the direct controller plans nothing: its robot would stop at the wall (the verdict's "stuck")
   CHECK(error_of(pen_scene(0.0, "[[robot]]\nstart = [-2.0, 0.0]\ngoal = [2.0, 0.0]\n" + free_robot),
                  {"robots.controller=\"direct\""}) == "no error");
