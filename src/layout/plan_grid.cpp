@@ -105,12 +105,44 @@ bool PlanGrid::blocked(Vec2 p) const {
 // a segment that meets an obstacle runs at least the clearance through such points (from the point
 // it meets, towards an end, or an end is itself one of them): samples a clearance apart catch it.
 bool PlanGrid::visible(Vec2 a, Vec2 b) const {
+  const bool whole = window_.min_x == arena_.min_x && window_.min_y == arena_.min_y && window_.max_x == arena_.max_x &&
+                     window_.max_y == arena_.max_y;
+  if (!whole) return visible_through_cells(a, b);
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const double step = conservative_ ? std::min(0.5 * resolution_, clearance_) : 0.5 * resolution_;
   const auto n = static_cast<std::int64_t>(std::ceil(len / step));
   for (std::int64_t k = 0; k <= n; ++k) {
     const double t = n == 0 ? 0.0 : static_cast<double>(k) / static_cast<double>(n);
     if (blocked({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)})) return false;
+  }
+  return true;
+}
+
+// When the cells cover the obstacles' region only, a segment beyond them is blocked only by the
+// arena's wall, and its distance to each of the four walls is least at one of its ends: the ends
+// are tested, then the samples are taken along the part within the cells alone (a robot 2 km out
+// would otherwise sample its whole way every half cell, every period).
+bool PlanGrid::visible_through_cells(Vec2 a, Vec2 b) const {
+  if (blocked(a) || blocked(b)) return false;
+  double t0 = 0.0, t1 = 1.0;  // the part of a-b within the cells' rectangle (Liang-Barsky)
+  const double d[2] = {b.x - a.x, b.y - a.y}, from[2] = {a.x, a.y};
+  const double lo[2] = {window_.min_x, window_.min_y}, hi[2] = {window_.max_x, window_.max_y};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (d[axis] == 0.0) {
+      if (from[axis] < lo[axis] || from[axis] > hi[axis]) return true;
+      continue;
+    }
+    double enter = (lo[axis] - from[axis]) / d[axis], leave = (hi[axis] - from[axis]) / d[axis];
+    if (enter > leave) std::swap(enter, leave);
+    t0 = std::max(t0, enter), t1 = std::min(t1, leave);
+  }
+  if (t0 > t1) return true;
+  const double len = std::hypot(d[0], d[1]) * (t1 - t0);
+  const double step = conservative_ ? std::min(0.5 * resolution_, clearance_) : 0.5 * resolution_;
+  const auto n = static_cast<std::int64_t>(std::ceil(len / step));
+  for (std::int64_t k = 0; k <= n; ++k) {
+    const double t = t0 + (n == 0 ? 0.0 : (t1 - t0) * static_cast<double>(k) / static_cast<double>(n));
+    if (blocked({a.x + t * d[0], a.y + t * d[1]})) return false;
   }
   return true;
 }

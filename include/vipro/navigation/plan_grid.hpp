@@ -72,6 +72,7 @@ class PlanGrid {
  private:
   std::int64_t index(Vec2 p) const;  // -1 outside
   std::int64_t nearest_free(std::int64_t cell) const;  // -1 if none
+  bool visible_through_cells(Vec2 a, Vec2 b) const;   // visible(), for cells over the obstacles only
 
   physics::Arena arena_;
   physics::Arena window_;  // what the cells cover: the arena, or the obstacles' region
