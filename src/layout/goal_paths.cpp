@@ -20,9 +20,16 @@ std::string printed(const char* f, auto... args) {
 
 // The planner coarsens robots.plan_resolution when even the obstacles' region (a large arena's
 // cells cover only that) needs more cells than its limit; a gap of a few coarse cells then closes,
-// and the message says why rather than "no gap"
+// and the message says why rather than "no gap" (as it does for cells asked for that coarse)
 std::string coarsened(const RobotsDef& robots, const Arena& arena, const navigation::PlanGrid& grid) {
-  if (!(grid.resolution() > robots.plan_resolution)) return "";
+  const double open_gap = 2.0 * navigation::plan_clearance(robots) + (1.0 + std::sqrt(2.0)) * grid.resolution();
+  if (!(grid.resolution() > robots.plan_resolution))  // cells that wide asked for
+    return grid.conservative()
+               ? printed("; robots.plan_resolution %.4g m is wider than twice the clearance, so the cells are "
+                         "blocked wherever they come within it of a wall or an obstacle, so that none vanishes: a gap "
+                         "narrower than about %.4g m is shut; a finer robots.plan_resolution opens it",
+                         grid.resolution(), open_gap)
+               : "";
   const Arena& c = grid.covered();
   const bool whole = c.min_x == arena.min_x && c.min_y == arena.min_y && c.max_x == arena.max_x && c.max_y == arena.max_y;
   const std::string what =
@@ -33,7 +40,7 @@ std::string coarsened(const RobotsDef& robots, const Arena& arena, const navigat
   if (grid.conservative())
     shut = printed(", and cells wider than twice the clearance are blocked wherever they come within it of a wall or "
                    "an obstacle, so that none vanishes: a gap narrower than about %.4g m is shut",
-                   2.0 * navigation::plan_clearance(robots) + (1.0 + std::sqrt(2.0)) * grid.resolution());
+                   open_gap);
   return printed(
       "; the planner's cells are %.4g m, not robots.plan_resolution %.4g m, because %s would need more than its "
       "limit of 4 million cells at that size%s; %s plans on finer cells",

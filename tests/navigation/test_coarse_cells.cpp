@@ -273,3 +273,21 @@ TEST_CASE("cells over the obstacles reach the arena's wall where they come near 
   CHECK(split.plan({100.0, -50.0}, {-100.0, 50.0}).empty());
   CHECK(regions.connected({100.0, -50.0}, {-1000.0, -70.0}));
 }
+
+TEST_CASE("a plan_resolution wider than twice the clearance is blocked conservatively too, and the message says so",
+          "[navigation][planning][layout]") {
+  physics::PhysicsDef physics;
+  physics::RobotsDef robots;
+  robots.controller = physics::ControllerKind::navigate;
+  robots.plan_resolution = 0.4;  // a 0.155 m clearance: by their centres such cells could lose a wall
+  physics.obstacles = room({2.0, 0.0}, 1.5, 1.0);
+  const physics::Arena arena{-6.0, -4.0, 6.0, 4.0};
+  const std::vector<Vec2> starts = {{-4.0, 0.0}};
+  robots.plans = {{starts[0], 0.0, {{2.0, 0.0}}}};
+  const PlanGrid grid(arena, physics.obstacles, plan_clearance(robots), robots.plan_resolution);
+  CHECK(grid.conservative());
+  const auto u = physics::unreachable_goal(physics, robots, arena, starts);
+  CHECK(u.robot == 0);
+  CHECK_THAT(u.message, Catch::Contains("robots.plan_resolution 0.4 m is wider than twice the clearance") &&
+                            Catch::Contains("a gap narrower than about 1.276 m is shut"));
+}
