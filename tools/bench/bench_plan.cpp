@@ -1,7 +1,8 @@
-// The planner's cost on the largest grid it builds (4 million cells: a 100 x 100 m arena at the
-// default 0.05 m): one plan() whose start and goal lie in blocked cells by walls (each is first
-// moved to its nearest free cell, as a robot parked by a wall is on every plan), and that lookup
-// alone, for a point by a wall and one deep inside a 2 x 2 m box.
+// The planner's cost on the largest grid it builds (4 million cells: a 99.9 x 99.9 m arena at the
+// default 0.05 m, 1998² cells, just within the limit): one plan() whose start and goal lie in
+// blocked cells by walls (each is first moved to its nearest free cell, as a robot parked by a wall
+// is on every plan), and that lookup alone, for a point by a wall and one deep inside a 2 x 2 m
+// box; and a plan into a walled room in a 5000 m arena (cells over the obstacles only).
 // Run: build/release/tools/bench/vipro_bench_plan
 #include <benchmark/benchmark.h>
 
@@ -25,9 +26,9 @@ physics::Obstacle wall(Vec2 a, Vec2 b) {
 
 // a wall across most of the arena at x = 0 (the way goes round its end at y = 40) and a 2 m box
 const PlanGrid& large_grid() {
-  static const std::vector<physics::Obstacle> obstacles = {wall({0.0, -50.0}, {0.0, 40.0}),
+  static const std::vector<physics::Obstacle> obstacles = {wall({0.0, -49.95}, {0.0, 40.0}),
                                                            physics::make_box({20.0, 0.0}, 2.0, 2.0, 0.0)};
-  static const PlanGrid grid({-50.0, -50.0, 50.0, 50.0}, obstacles, 0.155, 0.05);
+  static const PlanGrid grid({-49.95, -49.95, 49.95, 49.95}, obstacles, 0.155, 0.05);
   return grid;
 }
 
@@ -45,6 +46,22 @@ void BM_EndpointBlocked(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(grid.endpoint(p));
 }
 BENCHMARK(BM_EndpointBlocked)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// a 30 x 30 m room with a 1 m door in its east side, and a closed 2 x 2 m pen east of it
+void BM_PlanLargeArena(benchmark::State& st) {
+  auto polyline = [](std::vector<Vec2> points) {
+    physics::Obstacle o;
+    o.shape = physics::ObstacleShape::polyline;
+    o.points = std::move(points);
+    return o;
+  };
+  const std::vector<physics::Obstacle> obstacles = {
+      polyline({{15.0, -0.5}, {15.0, -15.0}, {-15.0, -15.0}, {-15.0, 15.0}, {15.0, 15.0}, {15.0, 0.5}}),
+      polyline({{39.0, -1.0}, {41.0, -1.0}, {41.0, 1.0}, {39.0, 1.0}, {39.0, -1.0}})};
+  const PlanGrid grid({-2500.0, -2500.0, 2500.0, 2500.0}, obstacles, 0.155, 0.05);
+  for (auto _ : st) benchmark::DoNotOptimize(grid.plan({-60.0, 0.0}, {0.0, 0.0}).size());
+}
+BENCHMARK(BM_PlanLargeArena)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
