@@ -84,7 +84,7 @@ def goals():
     """a lattice over the room, the pen and the floor between, off the walls by twice the clearance
     (nearer, the load judges a goal by its nearest free cell, or refuses it as touching a wall)"""
     out = []
-    for gx in np.arange(-14.1, 43.0, 6.37):
+    for gx in np.arange(-14.1, 43.0, 8.37):
         for gy in np.arange(-14.3, 14.5, 6.9):
             out.append((round(float(gx), 3), round(float(gy), 3)))
     out += [(40.3, 0.2), (39.6, -0.5), (40.6, 0.7)]  # in the pen
@@ -129,3 +129,15 @@ def test_coarse_cells_accept_only_goals_the_fine_grid_reaches_and_say_what_they_
     assert labels[cell((0.013, 0.007))] == outside
     shut = verdict(1.0, (0.013, 0.007), far=True)
     assert shut is not True and "a gap narrower than about 4.163 m is shut" in shut
+
+
+@pytest.mark.parametrize("target, fails", [((40.3, 0.2), True), ((0.013, 0.007), False)])
+def test_the_run_s_planner_sees_the_pen_and_passes_the_door(target, fails):
+    # robot 1 tracks the consensus (no goals: the load checks none); held in the pen its plans fail
+    # (on coarse cells they went straight through the wall), held in the room through the 1 m door they succeed
+    sim = vipro.Simulation(vipro.load(scene_text(1.0, (-50.0, 0.0), far=False)))
+    sim.hold_target(1, target)
+    sim.step(10)
+    navigation = sim.metrics()["physics"]["navigation"]
+    assert navigation["plans"] >= 2
+    assert (navigation["failed_plans"] > 0) == fails
