@@ -55,7 +55,7 @@ if(VIPRO_FUZZ)
   target_compile_options(vipro_analysis PRIVATE -O0)
 endif()
 vipro_layer(metrics SOURCES metrics/metrics.cpp metrics/verdict.cpp)
-vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/graphml_file.cpp scene/xml_scanner.cpp scene/read_protocol.cpp
+vipro_layer(scene SOURCES scene/scene.cpp scene/reader.cpp scene/values.cpp scene/budget.cpp scene/link_bytes.cpp scene/read_network.cpp scene/read_schedule.cpp scene/edges_file.cpp scene/graphml_file.cpp scene/xml_scanner.cpp scene/read_protocol.cpp
   scene/read_sections.cpp scene/read_world.cpp scene/read_robot_tables.cpp scene/text_limits.cpp scene/map_image.cpp scene/trigger_warnings.cpp
   PUBLIC vipro::core vipro::metrics PRIVATE vipro::layout vipro::analysis tomlplusplus::tomlplusplus PkgConfig::stb)
 # where the robots are: the state-to-target mapping, the arena, the obstacles, the layout checks

@@ -15,13 +15,8 @@ double memory_bytes(const MemoryNeed& n) {
   const auto agents = static_cast<std::int32_t>(std::min(n.agents, 2.0e9));
   const double history = static_cast<double>(core::History::bytes(agents, n.dimensions, n.history_depth, true));
   const double copies_of_x0 = 3.0 * n.agents * n.dimensions * 8.0;
-  // per link, beyond the graph's 40 B: the general exchange's calendar (a 32-bit send step per
-  // step of the window) and its counters; the windowed exchange keeps no calendar, and its link
-  // state (held and own values, send step, ages, losses, the next arrivals' word) measured about
-  // 90-100 B a link of peak RSS on rings and grids of 3*10^5..2*10^6 agents at H = 8..100
-  // (docs/distributed.md): 80 B more, whatever the window
-  const double per_link = n.link_window <= 0.0 ? 0.0 : n.windowed ? 2.0 : n.link_window / 10.0 + 2.0;
-  return history + copies_of_x0 + n.links * (1.0 + per_link) * 40.0 + n.reader_bytes;
+  const LinkKind kind = n.link_window <= 0.0 ? LinkKind::graph : n.windowed ? LinkKind::windowed : LinkKind::general;
+  return history + copies_of_x0 + n.links * link_bytes({.kind = kind, .window = n.link_window}) + n.reader_bytes;
 }
 
 RankMemory rank_memory(const MemoryNeed& need, int ranks) {

@@ -21,6 +21,23 @@ struct MemoryNeed {
 };
 // bytes: the history, three more copies of x(0), the graph, and per link the network's state
 double memory_bytes(const MemoryNeed& need);
+
+// What one link costs, by the exchange that keeps it (link_bytes.cpp; docs/limits.md, "What a
+// link costs", has each figure against the peak RSS it was measured by):
+//   graph:    a fixed graph without a per-link network: its CSR and build lists;
+//   windowed: a per-link network's windowed exchange (core::exchange_kind), whatever the window;
+//   general:  the general exchange, whose calendar holds a send step per step of the window;
+//   disk:     topology "disk": the exchange's arrays, the radio's pairs and candidates, and with
+//             jitter the messages in flight, listed by arrival step.
+enum class LinkKind { graph, windowed, general, disk };
+struct LinkCost {
+  LinkKind kind = LinkKind::graph;
+  std::int32_t dimensions = 1;  // D: a link holds D values (and D of the receiver's own with keep_own)
+  double window = 0.0;          // H + 1 (general, disk)
+  bool keep_own = false;        // disk: network.model = "full" reads the receiver's own value at the send step
+  bool lists = false;           // disk: messages in flight in lists (jitter, or H >= 64), not a word a link
+};
+double link_bytes(const LinkCost& cost);
 double gib(double bytes);
 // Over R > 1 MPI ranks (a split run, docs/distributed.md) each rank first loads the whole model,
 // the graph and x(0) (`load`), and drops it before it allocates its block's history: then it holds

@@ -396,11 +396,15 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
     // who is out of range is out of the sum: keeping their last values forever would make the
     // disk a complete graph of stale values
     if (!net.has("link_timeout")) out.links.link_timeout = out.links.history_depth(out.delay) + 1;
-    // what its links may take, about 200 bytes each (the per-link arrays twice, the merge, the
-    // connectivity), beside the history
+    // what its links may take beside the history, at what a disk link costs (link_bytes.cpp):
+    // about 108 B a link of a 2-D swarm, 124 B under the full law, 260-390 B with jitter
+    const std::int32_t depth = out.links.history_depth(out.delay);
     const double history = memory_bytes({.agents = static_cast<double>(out.agents), .dimensions = out.dimensions,
-                                         .history_depth = out.links.history_depth(out.delay), .links = 0.0, .link_window = 0.0});
-    out.links.max_links = static_cast<std::int64_t>(std::max(0.0, (memory_limit_gib * 1073741824.0 - history) / 200.0));
+                                         .history_depth = depth, .links = 0.0, .link_window = 0.0});
+    const double per_link = link_bytes({.kind = LinkKind::disk, .dimensions = out.dimensions, .window = depth + 1.0,
+                                        .keep_own = out.rule == core::UpdateRule::full,
+                                        .lists = out.links.jitter != core::Jitter::none || depth + 1 > 64});
+    out.links.max_links = static_cast<std::int64_t>(std::max(0.0, (memory_limit_gib * 1073741824.0 - history) / per_link));
     if (out.links.loss_model == core::LossModel::gilbert_elliott)
       net.fail("loss_model", "network.loss_model: topology = \"disk\" takes Bernoulli loss (network.loss); a "
                              "Gilbert-Elliott chain per pair would have to run for all N² pairs");

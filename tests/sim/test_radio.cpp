@@ -415,7 +415,7 @@ TEST_CASE("a split radio network whose δ holds is stalled, not unstable", "[sim
 }
 
 TEST_CASE("topology disk: agents that gather beyond the memory limit stop the run with a message", "[sim][radio]") {
-  // 200 agents all within range of one another: 39 800 links, where 0.0005 GiB allows about 2600
+  // 200 agents all within range of one another: 39 800 links, where 0.0005 GiB allows a few thousand
   const scene::Model m = scene::load_string(plane + "[network.radio]\nrange = 1000.0\n", "d.toml",
                                             {"network.topology=\"disk\"", "network.agents=200", "memory_limit_gib=0.0005"});
   REQUIRE(m.consensus.def().network.max_links < 39800);
