@@ -10,6 +10,7 @@ docs/python.md is the guide; every function here has a docstring.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -20,7 +21,8 @@ import numpy as np
 from . import _vipro
 from ._vipro import SceneError, Simulation as _EngineSimulation
 
-__all__ = ["SceneError", "Scene", "Result", "Simulation", "SweepResult", "load", "run", "sweep", "analyze", "__version__"]
+__all__ = ["SceneError", "Scene", "Result", "Simulation", "SweepResult", "load", "run", "sweep", "analyze", "graph_summary",
+           "__version__"]
 __version__ = _vipro.__version__
 
 Scene = _vipro.Scene
@@ -129,16 +131,62 @@ def load(path_or_text: str | os.PathLike | None = None, graph: Any = None, **ove
     numpy adjacency matrix (row i: the weights agent i gives each j), or a list of [from, to] or
     [from, to, weight] links.
     """
-    sets = _flatten(_graph_overrides(graph)) if graph is not None else []
-    sets += _flatten(overrides)
+    graph_sets = _flatten(_graph_overrides(graph)) if graph is not None else []
+    sets = graph_sets + _flatten(overrides)
+    # metrics.json's `overrides` names the graph by its summary, not by its links (10^5 edges
+    # would be megabytes of it); the Scene keeps them all, to be swept or analysed again
+    recorded = None
+    if graph is not None:
+        recorded = [s for s in graph_sets if s.split("=", 1)[0] not in _GRAPH_LISTS]
+        recorded += [f"graph={graph_summary(graph)}"] + _flatten(overrides)
     if path_or_text is None:
-        return _vipro.load_default(sets)
+        return _vipro.load_default(sets, recorded)
     if not isinstance(path_or_text, (str, os.PathLike)):
         raise TypeError(f"load: expected a scene file's path, TOML text or None, got {type(path_or_text).__name__}")
     text = str(path_or_text)
     if isinstance(path_or_text, os.PathLike) or ("\n" not in text and "=" not in text):
-        return _vipro.load_file(text, sets)
-    return _vipro.load_string(text, "<text>", sets)
+        return _vipro.load_file(text, sets, recorded)
+    return _vipro.load_string(text, "<text>", sets, recorded)
+
+
+# the keys graph= fills with one entry per link or per agent pair: summarised in metrics.json
+_GRAPH_LISTS = ("network.edges", "network.adjacency", "network.link")
+
+
+def _graph_links(graph: Any) -> tuple[str, int, list[tuple]]:
+    """graph='s kind, its agents, and its links (from, to, weight[, delay]) as vipro builds them:
+    an undirected networkx edge is two links, an adjacency's a_ij != 0 the link j -> i, a list's
+    entries are taken as given."""
+    if hasattr(graph, "is_directed") and hasattr(graph, "edges"):
+        keys = _networkx_overrides(graph)
+        delays = {(link["from"], link["to"]): link["delay"] for link in keys.get("network.link", [])}
+        uniform = keys.get("network.delay")
+        links = []
+        for f, t, w in keys["network.edges"]:
+            pairs = [(f, t)] if keys["network.directed"] else [(f, t), (t, f)]
+            for a, b in pairs:
+                d = delays.get((a, b), uniform)
+                links.append((a, b, float(w)) if d is None else (a, b, float(w), int(d)))
+        kind = "networkx " + type(graph).__name__
+        return kind, keys["network.agents"], links
+    if isinstance(graph, np.ndarray):
+        _graph_overrides(graph)  # its checks
+        rows, cols = np.nonzero(graph)
+        return "adjacency", graph.shape[0], [(int(j), int(i), float(graph[i, j])) for i, j in zip(rows, cols)]
+    entries = [list(e) for e in _graph_overrides(graph)["network.edges"]]
+    links = [(int(e[0]), int(e[1]), float(e[2]) if len(e) > 2 else 1.0) for e in entries]
+    return "list", 1 + max(max(f, t) for f, t, _ in links), links
+
+
+def graph_summary(graph: Any) -> str:
+    """What metrics.json's `overrides` records of vipro.load's graph= (any of its forms): its kind,
+    agents, links, and the SHA-256 of its links sorted, one line `from,to,weight[,delay]` each
+    (weight as Python's repr of the float; delay where the edges give one). The same graph gives
+    the same summary however it was built; docs/python.md says how to get the graph back."""
+    kind, agents, links = _graph_links(graph)
+    text = "".join(",".join(repr(v) for v in link) + "\n" for link in sorted(links))
+    digest = hashlib.sha256(text.encode()).hexdigest()
+    return f"{kind}: {agents} agents, {len(links)} links, sha256 {digest}"
 
 
 def _scene_toml(d: Mapping[str, Any]) -> str:

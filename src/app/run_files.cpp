@@ -171,6 +171,17 @@ void read_robots(const fs::path& file, const scene::Model* model, figure::Series
   }
 }
 
+// vipro.load's graph= is named in metrics.json by its summary ("graph=networkx Graph: ..."), its
+// links left to graph.csv: the scene is loaded on graph.csv's links, which carry the run's delays
+// (so no network.delay beside them). Without graph.csv the scene does not load (the note says so).
+void graph_from_its_file(std::vector<std::string>& sets, const fs::path& graph_csv) {
+  const auto named = std::find_if(sets.begin(), sets.end(), [](const std::string& s) { return s.starts_with("graph="); });
+  if (named == sets.end() || !fs::is_regular_file(graph_csv)) return;
+  *named = "network.edges_file=" + nlohmann::json(fs::absolute(graph_csv).string()).dump();  // a TOML basic string
+  std::erase_if(sets, [](const std::string& s) { return s.starts_with("network.delay=") || s.starts_with("network.directed="); });
+  sets.push_back("network.directed=true");  // every link is a row of graph.csv
+}
+
 }  // namespace
 
 RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
@@ -197,6 +208,7 @@ RunFiles read_run_files(const fs::path& dir, const std::string& scene_file) {
                                                                        given->is_array())
     for (const json& set : *given)
       if (set.is_string()) sets.push_back(set.get<std::string>());
+  graph_from_its_file(sets, dir / "graph.csv");
   if (!source.empty() && source != "<default>") {
     std::error_code ec;
     try {

@@ -40,7 +40,8 @@ const std::vector<Row>& opening_rows() {
     {{"scene", T::text, "", "the scene's name", ""}, [](const Run& r) -> json { return r.s.scene; }},
     {{"source", T::text, "", "the scene file, or `<default>`", ""}, [](const Run& r) -> json { return r.m.source; }},
     {{"overrides", T::array, "", "the --set KEY=VALUE overrides applied over the source, as given, in order (vipro.load's "
-      "keywords and graph as the same strings); with the source they make the run's scene again", ""},
+      "keywords as the same strings; its graph= as `graph=KIND: N agents, E links, sha256 HEX`, vipro.graph_summary's, "
+      "in place of its links, which graph.csv holds); with the source they make the run's scene again", ""},
      [](const Run& r) -> json { return r.m.overrides; }},
     {{"agents", T::integer, "", "N", ""}, [](const Run& r) -> json { return r.s.agents; }},
     {{"dimensions", T::integer, "", "D, the coordinates of a state (1 or 2)", ""},

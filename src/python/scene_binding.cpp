@@ -1,7 +1,9 @@
 // Scenes from Python: the same loader, the same checks and the same errors as the command line.
 // A bad scene raises vipro.SceneError with the file, line and column the command line prints.
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "bindings.hpp"
 #include "call_stop.hpp"
@@ -24,11 +26,16 @@ std::string describe(const scene::Model& m) {
 // a Scene writes nothing until vipro.run(out=...), which asks output_limit_gib (Model::outputs_refused)
 constexpr scene::Purpose no_files = scene::Purpose::no_files;
 
+// recorded: what metrics.json's `overrides` says in place of the overrides applied (vipro.load's
+// graph= as its summary, not its 10^5 links); the Scene keeps the applied ones, to load it again
 template <class Load>
-Scene load_interruptibly(Load&& load, const std::vector<std::string>& overrides, std::string file = {}) {
+Scene load_interruptibly(Load&& load, const std::vector<std::string>& overrides,
+                         const std::optional<std::vector<std::string>>& recorded, std::string file = {}) {
   StopToken stop;
   return interruptible(stop, [&](CallStop&) {
-    return Scene{std::make_shared<const scene::Model>(load()), overrides, std::move(file)};
+    scene::Model model = load();
+    if (recorded) model.overrides = *recorded;
+    return Scene{std::make_shared<const scene::Model>(std::move(model)), overrides, std::move(file)};
   });
 }
 
@@ -83,24 +90,28 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("description", [](const Scene& s) { return describe(*s.model); })
       .def("__repr__", [](const Scene& s) { return "<vipro.Scene '" + s.model->name + "': " + describe(*s.model) + ">"; });
 
+  using Recorded = std::optional<std::vector<std::string>>;
   m.def("load_file",
-        [](const std::string& path, const std::vector<std::string>& overrides) {
+        [](const std::string& path, const std::vector<std::string>& overrides, const Recorded& recorded) {
           std::error_code ec;  // a path that cannot be made absolute fails in load_file, with its message
           const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
-          return load_interruptibly([&] { return scene::load_file(path, overrides, no_files); }, overrides,
+          return load_interruptibly([&] { return scene::load_file(path, overrides, no_files); }, overrides, recorded,
                                     ec ? path : absolute.string());
         },
-        py::arg("path"), py::arg("overrides") = std::vector<std::string>{});
+        py::arg("path"), py::arg("overrides") = std::vector<std::string>{}, py::arg("recorded") = Recorded{});
   m.def("load_string",
-        [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
-          return load_interruptibly([&] { return scene::load_string(text, name, overrides, no_files); }, overrides);
+        [](const std::string& text, const std::string& name, const std::vector<std::string>& overrides,
+           const Recorded& recorded) {
+          return load_interruptibly([&] { return scene::load_string(text, name, overrides, no_files); }, overrides,
+                                    recorded);
         },
-        py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
+        py::arg("text"), py::arg("name"), py::arg("overrides") = std::vector<std::string>{},
+        py::arg("recorded") = Recorded{});
   m.def("load_default",
-        [](const std::vector<std::string>& overrides) {
-          return load_interruptibly([&] { return scene::load_default(overrides, no_files); }, overrides);
+        [](const std::vector<std::string>& overrides, const Recorded& recorded) {
+          return load_interruptibly([&] { return scene::load_default(overrides, no_files); }, overrides, recorded);
         },
-        py::arg("overrides") = std::vector<std::string>{});
+        py::arg("overrides") = std::vector<std::string>{}, py::arg("recorded") = Recorded{});
 }
 
 }  // namespace vipro::python

@@ -155,3 +155,46 @@ def test_a_bad_graphml_is_refused_at_its_line_and_column(tmp_path):
     with pytest.raises(vipro.SceneError) as e:
         vipro.load(scene)
     assert (e.value.line, e.value.column) == (4, 5) and "'2', which is not in the graph" in e.value.message
+
+
+def test_metrics_json_names_a_networkx_graph_by_its_summary_and_graph_csv_gives_it_back(tmp_path):
+    # a 300-edge graph: its links would be ~9 kB of metrics.json's overrides; the summary is one line
+    g = nx.gnm_random_graph(60, 300, seed=5)
+    g.add_edges_from([(i, (i + 1) % 60) for i in range(60)])
+    for k, (u, v) in enumerate(g.edges):
+        g.edges[u, v]["weight"] = 0.5 + 0.125 * (k % 5)
+    scene = vipro.load(graph=g, network={"delay": 2}, **COMMON)
+    assert any(s.startswith("network.edges=") for s in scene.overrides)  # the Scene keeps the links, to reload
+    r = vipro.run(scene, out=str(tmp_path / "out"))
+    recorded = r.metrics["overrides"]
+    summary = vipro.graph_summary(g)
+    assert f"graph={summary}" in recorded and not any(s.startswith("network.edges=") for s in recorded)
+    assert summary.startswith(f"networkx Graph: 60 agents, {2 * g.number_of_edges()} links, sha256 ")
+    assert len((tmp_path / "out" / "metrics.json").read_text()) < 20000
+    # the same graph built in another order has the same summary; one weight changed, another
+    assert vipro.graph_summary(nx.Graph(sorted(g.edges(data=True), reverse=True))) == summary
+    h = g.copy()
+    h.edges[0, 1]["weight"] = 2.0 if g.edges[0, 1]["weight"] != 2.0 else 1.0
+    assert vipro.graph_summary(h) != summary
+    # graph.csv beside metrics.json holds every link: read as a DiGraph it is the graph that ran
+    rows = np.genfromtxt(tmp_path / "out" / "graph.csv", delimiter=",", names=True)
+    back = nx.DiGraph()
+    back.add_nodes_from(range(60))
+    back.add_weighted_edges_from((int(f), int(t), float(w)) for f, t, w in zip(rows["from"], rows["to"], rows["weight"]))
+    assert vipro.graph_summary(back).split(", sha256 ")[1] == summary.split(", sha256 ")[1]
+    # and as network.edges_file (its delay column the links' delays) it runs again to the same states
+    again = vipro.run(vipro.load(network={"topology": "custom", "directed": True, "agents": 60,
+                                          "edges_file": str(tmp_path / "out" / "graph.csv")}, **COMMON))
+    assert np.array_equal(again.states, r.states)
+
+
+def test_an_adjacency_and_a_list_are_summarised_too():
+    a = np.array([[0.0, 1.0, 0.0], [2.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
+    scene = vipro.load(graph=a, network={"directed": True}, **COMMON)
+    run = vipro.run(scene)
+    assert not any(s.startswith("network.adjacency=") for s in run.metrics["overrides"])
+    # a_ij: the weight agent i gives j, the link j -> i; its text is what the summary hashes
+    import hashlib
+    text = "0,1,2.0\n1,0,1.0\n1,2,1.0\n2,1,1.0\n"
+    assert f"graph=adjacency: 3 agents, 4 links, sha256 {hashlib.sha256(text.encode()).hexdigest()}" in run.metrics["overrides"]
+    assert vipro.graph_summary([[0, 1], [1, 2, 0.5]]).startswith("list: 3 agents, 2 links, sha256 ")
