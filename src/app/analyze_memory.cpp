@@ -47,7 +47,9 @@ std::string memory_text(const MemoryReport& m) {
     const auto [low, high] = std::minmax_element(p->halo_agents.begin(), p->halo_agents.end());
     std::int64_t total = 0;
     for (std::int64_t h : p->halo_agents) total += h;
-    txt << "  partition   " << p->order << " order, bandwidth " << p->bandwidth << "; halo " << *low << ".." << *high
+    // "index (rcm not narrower)" reads "index order (rcm not narrower)"
+    const std::size_t why = std::min(p->order.find(" ("), p->order.size());
+    txt << "  partition   " << p->order.substr(0, why) << " order" << p->order.substr(why) << ", bandwidth " << p->bandwidth << "; halo " << *low << ".." << *high
         << " agents per rank (" << total << " over " << e.ranks << " ranks); " << p->messages << " messages and "
         << p->values_per_row << " values per row of an exchange\n";
   }

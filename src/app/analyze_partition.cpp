@@ -9,11 +9,12 @@ namespace vipro::app {
 
 PartitionReport partition_report(const scene::Model& m, int ranks) {
   const core::Graph& g = m.consensus.graph();
-  const bool rcm = m.partition == scene::Partition::rcm;
-  const distributed::AgentOrder order = distributed::agent_order(g, rcm);
+  // the split run's own choice: RCM only where it is narrower than index order (choose_order)
+  const distributed::ChosenOrder chosen = distributed::choose_order(g, m.partition == scene::Partition::rcm, ranks);
+  const distributed::AgentOrder& order = chosen.order;
   PartitionReport p;
-  p.order = rcm ? "rcm" : "index";
-  p.bandwidth = core::bandwidth(g, order.order());
+  p.order = chosen.partition;
+  p.bandwidth = chosen.bandwidth;
   for (int r = 0; r < ranks; ++r) {
     const distributed::HaloPlan plan = distributed::plan_halo(g, r, ranks, order);
     p.halo_agents.push_back(static_cast<std::int64_t>(plan.halo.size()));

@@ -29,7 +29,7 @@ struct GainReport {
 
 // `--ranks R` (R > 1) of a fixed graph: how the split run cuts it (analyze_partition.cpp)
 struct PartitionReport {
-  std::string order;                      // network.partition: "index" or "rcm"
+  std::string order;                      // "index", "rcm" or "index (rcm not narrower)" (distributed::choose_order)
   std::int64_t bandwidth = 0;             // of that order: the largest distance in it of two linked agents
   std::vector<std::int64_t> halo_agents;  // per rank: the other blocks' agents its own agents hear
   std::int64_t messages = 0;              // per halo exchange, over all ranks (one per neighbour rank)

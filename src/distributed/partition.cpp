@@ -33,6 +33,33 @@ AgentOrder agent_order(const core::Graph& g, bool reverse_cuthill_mckee) {
   return reverse_cuthill_mckee ? AgentOrder(core::reverse_cuthill_mckee(g)) : AgentOrder();
 }
 
+std::int64_t halo_agents(const core::Graph& g, const AgentOrder& order, int ranks) {
+  // the positions in order: a rank's block is a run of them, so one mark per agent (the last rank
+  // that counted it) finds each rank's distinct outside senders in one pass over the links
+  const std::int32_t n = g.agents();
+  std::vector<int> counted_by(static_cast<std::size_t>(n), -1);
+  std::int64_t total = 0;
+  for (std::int32_t p = 0; p < n; ++p) {
+    const int q = owner_of(p, n, ranks);
+    for (std::int32_t j : g.neighbours(order.agent_at(p)))
+      if (order.owner(j, n, ranks) != q && counted_by[static_cast<std::size_t>(j)] != q)
+        counted_by[static_cast<std::size_t>(j)] = q, ++total;
+  }
+  return total;
+}
+
+ChosenOrder choose_order(const core::Graph& g, bool reverse_cuthill_mckee, int ranks) {
+  ChosenOrder index{.order = AgentOrder(), .partition = "index", .bandwidth = core::bandwidth(g, {})};
+  if (!reverse_cuthill_mckee) return index;
+  AgentOrder rcm = agent_order(g, true);
+  const std::int64_t rcm_halo = halo_agents(g, rcm, ranks), index_halo = halo_agents(g, index.order, ranks);
+  const std::int64_t rcm_bandwidth = core::bandwidth(g, rcm.order());
+  if (rcm_halo < index_halo || (rcm_halo == index_halo && rcm_bandwidth < index.bandwidth))
+    return {.order = std::move(rcm), .partition = "rcm", .bandwidth = rcm_bandwidth};
+  index.partition = "index (rcm not narrower)";
+  return index;
+}
+
 namespace {
 
 // own agents (global ids) that rank `q`'s agents hear, ascending. The generated undirected graphs

@@ -237,6 +237,7 @@ struct RankRun::Impl {
   AgentOrder order;
   std::int64_t bandwidth = 0;  // of that order
   bool reordered = false;      // not index order
+  std::string partition;       // metrics.json's distributed.partition: the order, and why (choose_order)
   HaloPlan plan;
   core::Consensus part;
   detail::Cadence cadence;    // when the halo moves (per-link delays: the shortest cross-rank link's)
@@ -246,8 +247,10 @@ struct RankRun::Impl {
   std::int64_t steps = 0, every = 1;
   bool states = false;
   Impl(const scene::Model& m, int r, int rs)
-      : rank(r), ranks(rs), order(agent_order(m.consensus.graph(), m.partition == scene::Partition::rcm)),
-        bandwidth(core::bandwidth(m.consensus.graph(), order.order())), plan(plan_halo(m.consensus.graph(), r, rs, order)),
+      : Impl(m, r, rs, choose_order(m.consensus.graph(), m.partition == scene::Partition::rcm, rs)) {}
+  Impl(const scene::Model& m, int r, int rs, ChosenOrder chosen)
+      : rank(r), ranks(rs), order(std::move(chosen.order)), bandwidth(chosen.bandwidth),
+        partition(std::move(chosen.partition)), plan(plan_halo(m.consensus.graph(), r, rs, order)),
         part(detail::block_model(m.consensus, plan, local_graph(m.consensus.graph(), plan))),
         cadence(detail::exchange_cadence(m.consensus, order, rs)),
         links(detail::link_layout(m.consensus, part, plan, rs, !order.by_index())), agents(m.consensus.agents()),
@@ -382,7 +385,7 @@ Measured run(RankRun& whole_part, io::StatesWriter* states, const std::function<
                  .exchanges = halo.exchanges(),
                  .messages = traffic[0],
                  .bytes = traffic[1],
-                 .partition = r.reordered ? "rcm" : "index",
+                 .partition = r.partition,
                  .bandwidth = r.bandwidth,
                  .halo_agents = traffic[2]};
   if (std::getenv("VIPRO_MPI_PROFILE")) {  // wall time and memory, for docs/distributed.md; never in the outputs

@@ -318,7 +318,7 @@ const std::vector<Row>& closing_rows() {
      [](const Run& r) -> json { return r.s.split->messages; }},
     {{"distributed.bytes_per_exchange", T::integer, "bytes", "the values those messages carry", split},
      [](const Run& r) -> json { return r.s.split->bytes; }},
-    {{"distributed.partition", T::text, "", "the order the agents were cut into rank blocks along: index, or rcm (network.partition)", split},
+    {{"distributed.partition", T::text, "", "the order the agents were cut into rank blocks along: index, rcm, or `index (rcm not narrower)` (network.partition = \"rcm\" whose order would not shrink the halo, nor at the same halo the bandwidth)", split},
      [](const Run& r) -> json { return r.s.split->partition; }},
     {{"distributed.bandwidth", T::integer, "",
       "the largest distance in that order between two agents a link joins (a fixed graph; the halo of a block is within it)",

@@ -70,7 +70,8 @@ vipro_split("a ring of 40, per-link delays 2..6, diverging" ARGS --set physics.e
 # shuffled_grid_delays.csv (0 .. 70: cross-rank links of delay 0, a halo every step) with Bernoulli
 # loss (the windowed exchange, a key run per row) and with the Gilbert–Elliott chain (beyond delay
 # 63: the general exchange's key runs); the directed
-# graph of links.toml (the order of its undirected graph, its 100 links listed one by one)
+# graph of links.toml, its agents numbered at random (links_shuffled.csv: index order's halo is
+# RCM's twice; the order of its undirected graph, its 100 links listed one by one)
 vipro_split("a shuffled grid of 15 x 20, partition rcm, d = 6" PARTITION rcm ARGS ${CMAKE_CURRENT_SOURCE_DIR}/shuffled_grid.toml
   --set network.delay=6)
 vipro_split("a shuffled grid of 15 x 20, partition rcm, per-link delays 0..70, loss 0.2" PARTITION rcm
@@ -80,7 +81,11 @@ vipro_split("a shuffled grid of 15 x 20, partition rcm, per-link delays 0..70, G
   ARGS ${CMAKE_CURRENT_SOURCE_DIR}/shuffled_grid.toml --set network.edges_file=\"shuffled_grid_delays.csv\"
   --set network.loss_model=\"gilbert-elliott\" --set network.dimensions=2 --set output.every=10)
 vipro_split("a directed custom graph of 60, partition rcm, delays per link from its file" PARTITION rcm
-  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml --set network.partition=\"rcm\")
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/links.toml --set network.partition=\"rcm\"
+  --set network.edges_file=\"links_shuffled.csv\")
+# RCM where it is not narrower: a star whose hub is agent 63 keeps index order, and says why
+vipro_split("a star of 200 whose hub is agent 63, partition rcm" PARTITION "index (rcm not narrower)"
+  ARGS ${CMAKE_CURRENT_SOURCE_DIR}/star.toml)
 
 # topology "disk": the whole row on every rank, the radio's pairs cut to each block's receivers,
 # the connectivity measured on rank 0 from the links it gathers (disk_run.hpp). A moving swarm at

@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "vipro/core/graph_order.hpp"
 #include "vipro/distributed/partition.hpp"
 
 using namespace vipro;
@@ -136,4 +137,53 @@ TEST_CASE("distributed: the local graph keeps each own row's order and weights, 
     }
     for (std::int32_t l = p.block.size(); l < local.agents(); ++l) CHECK(local.neighbours(l).empty());
   }
+}
+
+namespace {
+
+// a star of n whose hub is agent `hub`, both links of every spoke
+core::Graph star_at(std::int32_t n, std::int32_t hub) {
+  std::vector<core::Edge> links;
+  for (std::int32_t i = 0; i < n; ++i)
+    if (i != hub) links.push_back({hub, i, 1.0}), links.push_back({i, hub, 1.0});
+  return core::Graph::from_links(n, links, true, core::Topology::custom);
+}
+
+std::int64_t planned_halo(const core::Graph& g, const distributed::AgentOrder& order, int ranks) {
+  std::int64_t total = 0;
+  for (int r = 0; r < ranks; ++r) total += static_cast<std::int64_t>(distributed::plan_halo(g, r, ranks, order).halo.size());
+  return total;
+}
+
+}  // namespace
+
+TEST_CASE("distributed: halo_agents is the plans' halos summed over the ranks") {
+  for (int ranks : {2, 3, 5})
+    for (const core::Graph& g : {directed_chords(40), core::Graph::grid(9, 7), star_at(30, 11), core::Graph::ring(50)}) {
+      CHECK(distributed::halo_agents(g, {}, ranks) == planned_halo(g, {}, ranks));
+      const distributed::AgentOrder rcm = distributed::agent_order(g, true);
+      CHECK(distributed::halo_agents(g, rcm, ranks) == planned_halo(g, rcm, ranks));
+    }
+}
+
+TEST_CASE("distributed: partition rcm keeps index order where RCM is not narrower, and says so") {
+  // a star of 200, hub 63: index order's bandwidth 136, RCM's 198 (hub at an end), halo 101 both
+  const core::Graph star = star_at(200, 63);
+  const distributed::ChosenOrder kept = distributed::choose_order(star, true, 2);
+  CHECK(kept.order.by_index());
+  CHECK(kept.partition == "index (rcm not narrower)");
+  CHECK(kept.bandwidth == 136);
+  CHECK(core::bandwidth(star, distributed::agent_order(star, true).order()) > 136);
+  CHECK(distributed::choose_order(star, false, 2).partition == "index");  // not asked: no reason given
+  // a path in index order: RCM's bandwidth 1 too, the halo the same: not narrower
+  CHECK(distributed::choose_order(core::Graph::path(40), true, 4).partition == "index (rcm not narrower)");
+  // a ring: the same halo, bandwidth 2 against index order's N - 1 (the link closing it): RCM
+  const distributed::ChosenOrder ring = distributed::choose_order(core::Graph::ring(50), true, 2);
+  CHECK(ring.partition == "rcm");
+  CHECK(ring.bandwidth == 2);
+  CHECK(!ring.order.by_index());
+  // a star of 199 with its hub at 62: RCM's halo (100) below index order's (101): RCM, though wider
+  const core::Graph odd = star_at(199, 62);
+  CHECK(distributed::halo_agents(odd, distributed::agent_order(odd, true), 2) < distributed::halo_agents(odd, {}, 2));
+  CHECK(distributed::choose_order(odd, true, 2).partition == "rcm");
 }

@@ -4,7 +4,9 @@ scipy.sparse.csgraph.reverse_cuthill_mckee's on the same graphs: shuffled grids,
 graph and clusters joined by single links (vipro refuses a graph that is not connected, so a graph
 of several components never reaches a run; its unit test, test_core's [graph_order], covers them).
 vipro's must be no worse than 1.1 times scipy's. The index order's bandwidth and halo per rank are
-checked against numpy's reading of the same links. Graphs above analyze's 4000 agents, so that it
+checked against numpy's reading of the same links. Where RCM is no narrower (a star whose hub is in
+the middle, a path in order: scipy's RCM has no smaller halo, no smaller bandwidth) vipro keeps
+index order and says "index (rcm not narrower)". Graphs above analyze's 4000 agents, so that it
 reports the memory and the partition without the spectrum."""
 import json
 import math
@@ -102,3 +104,51 @@ def test_index_order_bandwidth_and_halo_against_numpy(tmp_path, ranks):
     both = np.concatenate([links, links[:, ::-1]])
     halo = [np.unique(both[(owner[both[:, 0]] == r) & (owner[both[:, 1]] != r), 1]).size for r in range(ranks)]
     assert got["halo_agents"] == halo
+
+
+def halo_total(links, order, ranks):
+    """Σ over the ranks of the outside agents a block's agents hear, blocks along `order`"""
+    n = order.size
+    position = np.empty(n, dtype=np.int64)
+    position[order] = np.arange(n)
+    owner = np.searchsorted([n * r // ranks for r in range(1, ranks)], position, side="right")
+    both = np.concatenate([links, links[:, ::-1]])
+    return sum(np.unique(both[(owner[both[:, 0]] == r) & (owner[both[:, 1]] != r), 1]).size for r in range(ranks))
+
+
+def star_links(n, hub):
+    return np.array([[hub, i] for i in range(n) if i != hub])
+
+
+NOT_NARROWER = [
+    # a star whose hub is in the middle: RCM puts it at one end (bandwidth ~N against ~N/2), same halo
+    ("star of 200, hub 63", lambda: (star_links(200, 63), 200)),
+    # a path numbered along itself: bandwidth 1 either way, the same halo
+    ("path of 300 in order", lambda: (np.stack([np.arange(299), np.arange(1, 300)], axis=1), 300)),
+]
+
+
+@pytest.mark.parametrize("name,make", NOT_NARROWER, ids=[c[0] for c in NOT_NARROWER])
+@pytest.mark.parametrize("ranks", [2, 4])
+def test_rcm_not_narrower_than_index_order_keeps_index_order(tmp_path, name, make, ranks):
+    links, n = make()
+    index = np.arange(n)
+    scipy_rcm = reverse_cuthill_mckee(undirected(links, n), symmetric_mode=True)
+    # scipy's RCM is no better than index order here: not a smaller halo, not a smaller bandwidth
+    assert halo_total(links, scipy_rcm, ranks) >= halo_total(links, index, ranks)
+    assert bandwidth(links, scipy_rcm) >= bandwidth(links, index)
+    got = vipro_partition(tmp_path, links, n, "rcm", ranks)
+    assert got["order"] == "index (rcm not narrower)"
+    assert got["bandwidth"] == bandwidth(links, index)
+    assert sum(got["halo_agents"]) == halo_total(links, index, ranks)
+
+
+def test_rcm_kept_where_it_is_narrower(tmp_path):
+    # the shuffled grid: scipy's RCM halves the halo and more; vipro keeps its own RCM order
+    links, n = shuffled(grid_links(70, 60), 4200, 7), 4200
+    scipy_rcm = reverse_cuthill_mckee(undirected(links, n), symmetric_mode=True)
+    assert 2 * halo_total(links, scipy_rcm, 4) < halo_total(links, np.arange(n), 4)
+    got = vipro_partition(tmp_path, links, n, "rcm", 4)
+    assert got["order"] == "rcm"
+    assert sum(got["halo_agents"]) < halo_total(links, np.arange(n), 4)
+    assert got["bandwidth"] <= math.ceil(1.1 * bandwidth(links, scipy_rcm))

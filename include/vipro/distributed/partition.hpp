@@ -7,6 +7,7 @@
 // arcs and a grid, numbered row by row, into bands of rows.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "vipro/core/graph.hpp"
@@ -42,6 +43,20 @@ class AgentOrder {
 
 // index order, or the reverse Cuthill–McKee order of g's undirected graph (core/graph_order.hpp)
 AgentOrder agent_order(const core::Graph& g, bool reverse_cuthill_mckee);
+
+// the halo agents of every rank's block along `order`, summed over the ranks (plan_halo's)
+std::int64_t halo_agents(const core::Graph& g, const AgentOrder& order, int ranks);
+
+// The order a split run cuts its blocks along, and why. network.partition = "rcm" takes the
+// reverse Cuthill–McKee order only when it is better than index order: a smaller halo over the
+// ranks (what each exchange carries), or the same halo and a smaller bandwidth; else index order,
+// named "index (rcm not narrower)" (a star whose hub is in the middle: RCM puts it at one end).
+struct ChosenOrder {
+  AgentOrder order;
+  std::string partition;       // "index", "rcm" or "index (rcm not narrower)": metrics.json's distributed.partition
+  std::int64_t bandwidth = 0;  // of that order
+};
+ChosenOrder choose_order(const core::Graph& g, bool reverse_cuthill_mckee, int ranks);
 
 // What one rank exchanges with one other rank, in local agent ids (the block's agents are
 // 0 .. size-1 in the order's positions, the halo's size .. size+halo-1 in index order). Both lists
