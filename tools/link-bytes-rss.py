@@ -61,6 +61,7 @@ states = false
 # name, scene, the key that sets the links, its two values, further --set overrides
 KINDS = [
     ("windowed (loss 0.1, d = 3)", FIXED, "network.p", (0.0025, 0.01), []),
+    ("windowed, D = 2", FIXED, "network.p", (0.0025, 0.01), ["network.dimensions=2"]),
     ("general (jitter 0..10, d = 3)", FIXED, "network.p", (0.0025, 0.01),
      ["network.jitter=uniform", "network.jitter_max=10"]),
     ("disk, no jitter, neighbor", DISK, "network.radio.range", (10, 30), []),

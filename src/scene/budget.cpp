@@ -16,7 +16,8 @@ double memory_bytes(const MemoryNeed& n) {
   const double history = static_cast<double>(core::History::bytes(agents, n.dimensions, n.history_depth, true));
   const double copies_of_x0 = 3.0 * n.agents * n.dimensions * 8.0;
   const LinkKind kind = n.link_window <= 0.0 ? LinkKind::graph : n.windowed ? LinkKind::windowed : LinkKind::general;
-  return history + copies_of_x0 + n.links * link_bytes({.kind = kind, .window = n.link_window}) + n.reader_bytes;
+  const double per_link = link_bytes({.kind = kind, .dimensions = n.dimensions, .window = n.link_window});
+  return history + copies_of_x0 + n.links * per_link + n.reader_bytes;
 }
 
 RankMemory rank_memory(const MemoryNeed& need, int ranks) {

@@ -49,12 +49,13 @@ double link_bytes(const LinkCost& c) {
       // the next arrivals' word (8 B) beside the graph's 12 B: 98 B of arrays, 100 B a link of peak
       // RSS measured (random graphs of 2*10^4 agents, 10^6..4*10^6 links, loss 0.1); 90-100 B on
       // rings and grids of 3*10^5..2*10^6 agents at H = 8..100 (docs/distributed.md): counted
-      // at 120 B, whatever the window
-      return 120.0;
+      // at 120 B, whatever the window; each coordinate past the first holds a value and the
+      // receiver's own more (16 B: 118 B measured at D = 2, counted 136)
+      return 120.0 + 16.0 * (c.dimensions - 1);
     case LinkKind::general:
       // the same link state, and the calendar: a 32-bit send step per step of the window (156 B
       // of arrays at H + 1 = 14; 158 B a link of peak RSS measured, counted 176 B)
-      return 120.0 + 4.0 * c.window;
+      return 120.0 + 4.0 * c.window + 16.0 * (c.dimensions - 1);
     case LinkKind::disk:
       return disk_link_bytes(c);
   }

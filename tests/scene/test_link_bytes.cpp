@@ -19,6 +19,10 @@ TEST_CASE("link_bytes: a fixed graph's link, its windowed and its general exchan
   CHECK(link_bytes({.kind = LinkKind::windowed, .window = 9}) == 120.0);
   CHECK(link_bytes({.kind = LinkKind::windowed, .window = 101}) == 120.0);  // whatever the window
   CHECK(link_bytes({.kind = LinkKind::general, .window = 14}) == 120.0 + 4.0 * 14);  // the calendar's 4 B a step
+  // a second coordinate: its held value and the receiver's own, 16 B more a link
+  CHECK(link_bytes({.kind = LinkKind::windowed, .dimensions = 2, .window = 9}) == 136.0);
+  CHECK(link_bytes({.kind = LinkKind::general, .dimensions = 2, .window = 14}) == 136.0 + 4.0 * 14);
+  CHECK(link_bytes({.kind = LinkKind::graph, .dimensions = 2}) == 40.0);  // the CSR holds no values
 }
 
 TEST_CASE("link_bytes: a disk link is its arrays, the radio's pairs and candidates, and what RSS measured beyond") {
