@@ -6,11 +6,12 @@ add_test(NAME "package: find_package(vipro) from a project outside the tree"
 set_property(TEST "package: find_package(vipro) from a project outside the tree" APPEND PROPERTY LABELS slow)
 
 # The Python package, pip-installed from the source tree into a fresh venv (offline); the backend
-# reuses this build tree, so the test compiles nothing and takes seconds.
+# builds the extension in a tree of its own (the clone's build/pip-test/build, kept between runs
+# and shared by its build trees' suites, under a lock), never in this one: rebuilt here, a source
+# edited mid-suite gave the Python tests beside it a half-written _vipro.so to import.
 if(TARGET vipro_python)
   add_test(NAME "package: pip install into a venv, import vipro from outside the tree"
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pip_install.py ${PROJECT_SOURCE_DIR}
-      ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-work ${PROJECT_VERSION})
-  # ~2 s of CPU, but pip's start-up and the venv take 27 s on a loaded machine (load 21 on 2 cores)
+      ${PROJECT_SOURCE_DIR}/build/pip-test ${PROJECT_VERSION})
   set_property(TEST "package: pip install into a venv, import vipro from outside the tree" APPEND PROPERTY LABELS slow)
 endif()

@@ -1,11 +1,19 @@
 """`pip install` of the source tree into a fresh venv, offline, then vipro imported from outside the
 tree: the installed package is the wheel's (its version the project's) and runs a scene.
 
-Usage: pip_install.py SOURCE BUILD WORK VERSION. The backend reuses BUILD (--config-settings
-build-dir=), which the suite has just built, so nothing is compiled: the test costs seconds.
+Usage: pip_install.py SOURCE WORK VERSION. The backend builds the extension in a tree of its own,
+WORK/build (--config-settings build-dir=), never in the suite's build tree: a source edited while
+the suite runs would otherwise have this test rebuild the shared _vipro.so under the Python tests
+importing it beside it. WORK/build is kept from one run to the next (configured and compiled once,
+incremental after; with a compiler cache such as CMAKE_CXX_COMPILER_LAUNCHER=ccache in the
+environment, mostly its hits); the venv is made afresh each time. WORK is the clone's
+build/pip-test, one for every build tree of the clone (the release and asan suites build it once
+between them; it is a Release build either way), so the test holds a lock on WORK/.lock while it
+runs: two suites at once take turns.
 The venv has no pip of its own (--without-pip: ensurepip takes ~15 s): `python -m pip` in it is the
 system's pip, seen through --system-site-packages with numpy, and installs into the venv.
 """
+import fcntl
 import os
 import shutil
 import subprocess
@@ -47,14 +55,26 @@ def run(command: list[str], cwd: Path) -> None:
 
 
 def main() -> None:
-    source, build, work, version = Path(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3]), sys.argv[4]
-    shutil.rmtree(work, ignore_errors=True)
-    work.mkdir(parents=True)
+    source, work, version = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3]
+    work.mkdir(parents=True, exist_ok=True)
+    with open(work / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # another suite's run of this test: wait for it
+        install_and_check(source, work, version)
+
+
+def install_and_check(source: Path, work: Path, version: str) -> None:
+    build = work / "build"  # the backend's own tree, kept; everything else made afresh
+    for old in work.iterdir():
+        if old not in (build, work / ".lock"):
+            shutil.rmtree(old) if old.is_dir() and not old.is_symlink() else old.unlink()
     venv = work / "venv"
     run([sys.executable, "-m", "venv", "--without-pip", "--system-site-packages", str(venv)], work)
     python = str(venv / "bin" / "python")
     run([python, "-m", "pip", "install", "--quiet", "--no-build-isolation", "--no-index", "--no-cache-dir",
          "--config-settings", f"build-dir={build}", str(source)], work)
+    # the wheel's extension is the one built in WORK/build, and the suite's tree was not touched
+    built = sorted((build / "python" / "vipro").glob("_vipro*.so"))
+    assert built, f"no _vipro*.so in {build / 'python' / 'vipro'}: the backend did not build in its own tree"
     run([python, "-c", CHECK, str(venv.resolve()), version], work)
 
 

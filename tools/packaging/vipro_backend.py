@@ -3,9 +3,12 @@ own CMake build and packs <build>/python/vipro into a wheel. Standard library on
 offline and with --no-build-isolation (Debian 12 packages no CMake-driving backend).
 
 The build tree: `-C build-dir=PATH` (pip's --config-settings) or VIPRO_BUILD_DIR names an existing,
-configured one to reuse (the package test's: seconds, nothing recompiled when it is up to date);
-otherwise build/pip in the source tree, configured here for the interpreter pip runs under and
-built for the extension alone (the libraries it links; no program, tests or benchmarks).
+configured one to reuse (seconds, nothing recompiled when it is up to date; it is rebuilt when the
+sources changed since), or a folder that does not exist yet or is empty, which becomes a tree of
+the backend's own (the package test's: never the suite's shared build tree, whose _vipro.so the
+Python tests beside it import); otherwise build/pip in the source tree. A tree of its own is
+configured here for the interpreter pip runs under and built for the extension alone (the
+libraries it links; no program, tests or benchmarks).
 The version and summary are CMakeLists.txt's project(), the one source of both.
 """
 from __future__ import annotations
@@ -76,34 +79,39 @@ def _cache_value(build: Path, key: str) -> str | None:
     return None
 
 
-def _reused_tree(config_settings: dict | None) -> Path | None:
-    """The build tree named by -C build-dir= or VIPRO_BUILD_DIR, checked to be this source's."""
+def _named_tree(config_settings: dict | None) -> Path | None:
+    """The build tree named by -C build-dir= or VIPRO_BUILD_DIR: a configured one checked to be this
+    source's, or a new one configured there (a folder not there yet, or empty)."""
     named = (config_settings or {}).get("build-dir") or os.environ.get("VIPRO_BUILD_DIR")
     if not named:
         return None
     build = Path(named).resolve()
+    if not build.exists() or (build.is_dir() and not any(build.iterdir())):
+        return _own_tree(build)
     if not (build / "CMakeCache.txt").is_file():
-        raise BuildError(f"vipro_backend: build-dir {build} is not a configured CMake build tree (no CMakeCache.txt)")
+        raise BuildError(f"vipro_backend: build-dir {build} is not a configured CMake build tree (no CMakeCache.txt) "
+                         "nor an empty folder for one")
     configured_from = _cache_value(build, "vipro_SOURCE_DIR")
     if configured_from is None or Path(configured_from).resolve() != SOURCE:
         raise BuildError(f"vipro_backend: build-dir {build} was configured from {configured_from}, not from {SOURCE}")
     return build
 
 
-def _own_tree() -> Path:
-    """build/pip, configured for the interpreter running this backend (once; later builds are
-    incremental)."""
-    build = SOURCE / "build" / "pip"
+def _own_tree(build: Path) -> Path:
+    """A tree of the backend's own (build/pip unless named), configured for the interpreter
+    running this backend (once; later builds are incremental). The libraries compile in batches of
+    sources (VIPRO_UNITY_LIBRARIES, as the release preset does): fewer compilations a first build. A
+    compiler cache in the environment (CMAKE_CXX_COMPILER_LAUNCHER=ccache) is CMake's to use."""
     generator = ["-G", "Ninja"] if shutil.which("ninja") and not (build / "CMakeCache.txt").exists() else []
     _run(["cmake", "-S", str(SOURCE), "-B", str(build), *generator, "-DCMAKE_BUILD_TYPE=Release",
           f"-DPython_EXECUTABLE={sys.executable}", "-DVIPRO_PYTHON=ON", "-DVIPRO_BUILD_TESTS=OFF",
-          "-DVIPRO_BUILD_BENCH=OFF", "-DVIPRO_WARNINGS_AS_ERRORS=OFF"])
+          "-DVIPRO_BUILD_BENCH=OFF", "-DVIPRO_WARNINGS_AS_ERRORS=OFF", "-DVIPRO_UNITY_LIBRARIES=ON"])
     return build
 
 
 def _built_package(config_settings: dict | None) -> Path:
     """<build>/python/vipro with the extension up to date and built for this interpreter."""
-    build = _reused_tree(config_settings) or _own_tree()
+    build = _named_tree(config_settings) or _own_tree(SOURCE / "build" / "pip")
     _run(["cmake", "--build", str(build), "--target", "vipro_python"])
     package = build / "python" / NAME
     suffix = sysconfig.get_config_var("EXT_SUFFIX")
