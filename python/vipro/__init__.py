@@ -18,9 +18,11 @@ from typing import Any, Callable, Iterable, Mapping, NamedTuple
 import numpy as np
 
 from . import _vipro
+from ._graphs import _GRAPH_LISTS, _graph_overrides, graph_summary
 from ._vipro import SceneError, Simulation as _EngineSimulation
 
-__all__ = ["SceneError", "Scene", "Result", "Simulation", "SweepResult", "load", "run", "sweep", "analyze", "__version__"]
+__all__ = ["SceneError", "Scene", "Result", "Simulation", "SweepResult", "load", "run", "sweep", "analyze", "graph_summary",
+           "__version__"]
 __version__ = _vipro.__version__
 
 Scene = _vipro.Scene
@@ -62,61 +64,6 @@ def _flatten(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
     return out
 
 
-def _graph_overrides(graph: Any) -> dict[str, Any]:
-    """vipro.load's graph=: a networkx Graph or DiGraph, an N x N numpy adjacency matrix, or a list of
-    [from, to] / [from, to, weight] links, as the network keys of a custom topology."""
-    if hasattr(graph, "is_directed") and hasattr(graph, "edges"):  # networkx, imported by whoever made it
-        return _networkx_overrides(graph)
-    if isinstance(graph, np.ndarray):
-        if graph.ndim != 2 or graph.shape[0] != graph.shape[1]:
-            raise ValueError(f"graph: a numpy array is an adjacency matrix, N x N; this one is {graph.shape}")
-        return {"network.topology": "custom", "network.adjacency": graph}
-    if isinstance(graph, (list, tuple)):
-        if not graph:
-            raise ValueError("graph: an empty list of links (a custom graph needs at least one, [from, to])")
-        return {"network.topology": "custom", "network.edges": [list(e) for e in graph]}
-    raise TypeError("graph: expected a networkx Graph or DiGraph, an N x N numpy adjacency matrix or a list of "
-                    "[from, to] or [from, to, weight] links")
-
-
-def _networkx_overrides(g: Any) -> dict[str, Any]:
-    """A networkx graph as network keys: the nodes in sorted order are agents 0..N-1 (nodes 0..N-1
-    stay themselves), an edge's `weight` attribute its weight (1 without), its `delay` attribute its
-    delay in steps (every edge has one, or none does). An undirected graph's edge is both links."""
-    if g.is_multigraph():
-        raise ValueError("graph: a multigraph has parallel links, which vipro does not have; "
-                         "give a Graph or a DiGraph")
-    try:
-        nodes = sorted(g.nodes)
-    except TypeError as e:
-        raise ValueError(f"graph: the nodes must sort (they become agents 0..N-1 in sorted order): {e}") from None
-    index = {v: i for i, v in enumerate(nodes)}
-    directed = bool(g.is_directed())
-    edges, delays = [], []
-    for u, v, data in g.edges(data=True):
-        edges.append([index[u], index[v], float(data.get("weight", 1.0))])
-        delays.append(data.get("delay"))
-    keys: dict[str, Any] = {"network.topology": "custom", "network.agents": len(nodes),
-                            "network.directed": directed, "network.edges": edges}
-    given = [d for d in delays if d is not None]
-    if given and len(given) != len(delays):
-        raise ValueError(f"graph: {len(given)} of {len(delays)} edges have a delay attribute; give every edge one, "
-                         "or none (then network.delay applies)")
-    for d in given:
-        if isinstance(d, bool) or not float(d).is_integer():
-            raise ValueError(f"graph: delay {d!r}: expected a whole number of steps")
-    if given and len(set(int(d) for d in given)) == 1:
-        keys["network.delay"] = int(given[0])  # one delay for every link: the uniform-delay run
-    elif given:  # per-link delays, each direction of an undirected edge alike
-        links = []
-        for (f, t, _), d in zip(edges, given):
-            links.append({"from": f, "to": t, "delay": int(d)})
-            if not directed:
-                links.append({"from": t, "to": f, "delay": int(d)})
-        keys["network.link"] = links
-    return keys
-
-
 def load(path_or_text: str | os.PathLike | None = None, graph: Any = None, **overrides: Any) -> Scene:
     """A validated scene from a file, from TOML text, or (no argument) the built-in default.
 
@@ -129,16 +76,22 @@ def load(path_or_text: str | os.PathLike | None = None, graph: Any = None, **ove
     numpy adjacency matrix (row i: the weights agent i gives each j), or a list of [from, to] or
     [from, to, weight] links.
     """
-    sets = _flatten(_graph_overrides(graph)) if graph is not None else []
-    sets += _flatten(overrides)
+    graph_sets = _flatten(_graph_overrides(graph)) if graph is not None else []
+    sets = graph_sets + _flatten(overrides)
+    # metrics.json's `overrides` names the graph by its summary, not by its links (10^5 edges
+    # would be megabytes of it); the Scene keeps them all, to be swept or analysed again
+    recorded = None
+    if graph is not None:
+        recorded = [s for s in graph_sets if s.split("=", 1)[0] not in _GRAPH_LISTS]
+        recorded += [f"graph={graph_summary(graph)}"] + _flatten(overrides)
     if path_or_text is None:
-        return _vipro.load_default(sets)
+        return _vipro.load_default(sets, recorded)
     if not isinstance(path_or_text, (str, os.PathLike)):
         raise TypeError(f"load: expected a scene file's path, TOML text or None, got {type(path_or_text).__name__}")
     text = str(path_or_text)
     if isinstance(path_or_text, os.PathLike) or ("\n" not in text and "=" not in text):
-        return _vipro.load_file(text, sets)
-    return _vipro.load_string(text, "<text>", sets)
+        return _vipro.load_file(text, sets, recorded)
+    return _vipro.load_string(text, "<text>", sets, recorded)
 
 
 def _scene_toml(d: Mapping[str, Any]) -> str:

@@ -40,7 +40,8 @@ const std::vector<Row>& opening_rows() {
     {{"scene", T::text, "", "the scene's name", ""}, [](const Run& r) -> json { return r.s.scene; }},
     {{"source", T::text, "", "the scene file, or `<default>`", ""}, [](const Run& r) -> json { return r.m.source; }},
     {{"overrides", T::array, "", "the --set KEY=VALUE overrides applied over the source, as given, in order (vipro.load's "
-      "keywords and graph as the same strings); with the source they make the run's scene again", ""},
+      "keywords as the same strings; its graph= as `graph=KIND: N agents, E links, sha256 HEX`, vipro.graph_summary's, "
+      "in place of its links, which graph.csv holds); with the source they make the run's scene again", ""},
      [](const Run& r) -> json { return r.m.overrides; }},
     {{"agents", T::integer, "", "N", ""}, [](const Run& r) -> json { return r.s.agents; }},
     {{"dimensions", T::integer, "", "D, the coordinates of a state (1 or 2)", ""},
@@ -317,7 +318,7 @@ const std::vector<Row>& closing_rows() {
      [](const Run& r) -> json { return r.s.split->messages; }},
     {{"distributed.bytes_per_exchange", T::integer, "bytes", "the values those messages carry (a disk: the run's mean; each ghost's id and values, 8 B each)", split},
      [](const Run& r) -> json { return r.s.split->bytes; }},
-    {{"distributed.partition", T::text, "", "the order the agents were cut into rank blocks along: index, or rcm (network.partition); a disk: strips (of where the agents start)", split},
+    {{"distributed.partition", T::text, "", "the order the agents were cut into rank blocks along: index, rcm, or `index (rcm not narrower)` (network.partition = \"rcm\" whose order would not shrink the halo, nor at the same halo the bandwidth); a disk: strips (of where the agents start)", split},
      [](const Run& r) -> json { return r.s.split->partition; }},
     {{"distributed.bandwidth", T::integer, "",
       "the largest distance in that order between two agents a link joins (a fixed graph; the halo of a block is within it)",
