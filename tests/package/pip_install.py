@@ -1,15 +1,17 @@
 """`pip install` of the source tree into a fresh venv, offline, then vipro imported from outside the
 tree: the installed package is the wheel's (its version the project's) and runs a scene.
 
-Usage: pip_install.py SOURCE WORK VERSION. The backend builds the extension in a tree of its own,
-WORK/build (--config-settings build-dir=), never in the suite's build tree: a source edited while
-the suite runs would otherwise have this test rebuild the shared _vipro.so under the Python tests
-importing it beside it. WORK/build is kept from one run to the next (configured and compiled once,
-incremental after; with a compiler cache such as CMAKE_CXX_COMPILER_LAUNCHER=ccache in the
-environment, mostly its hits); the venv is made afresh each time. WORK is the clone's
-build/pip-test, one for every build tree of the clone (the release and asan suites build it once
-between them; it is a Release build either way), so the test holds a lock on WORK/.lock while it
-runs: two suites at once take turns.
+Usage: pip_install.py SOURCE SUITE_TREE WORK VERSION. The backend builds the extension in the
+suite's own build tree (--config-settings build-dir=) when that tree's extension is newer than every
+source it is built from (pip then compiles nothing, in seconds; CI's case, a fresh clone built once), and
+otherwise in a tree of the test's own, WORK/build: a source edited while the suite runs would have
+this test rebuild the shared _vipro.so under the Python tests importing it beside it. (An edit in the
+seconds between the check and pip's build can still do so.) WORK/build is kept from one run to the
+next (configured and compiled once, incremental after; with a compiler cache such as
+CMAKE_CXX_COMPILER_LAUNCHER=ccache in the environment, mostly its hits); the venv is made afresh
+each time. WORK is the clone's build/pip-test, one for every build tree of the clone (it is a
+Release build either way), so the test holds a lock on WORK/.lock while it runs: two suites at once
+take turns.
 The venv has no pip of its own (--without-pip: ensurepip takes ~15 s): `python -m pip` in it is the
 system's pip, seen through --system-site-packages with numpy, and installs into the venv.
 """
@@ -54,27 +56,44 @@ def run(command: list[str], cwd: Path) -> None:
     print(f"[{time.monotonic() - start:.1f} s] {' '.join(command[:4])} ...\n{done.stdout.strip()}")
 
 
+def up_to_date(source: Path, tree: Path) -> bool:
+    """whether `tree`'s extension is newer than every file it is built from (then pip compiles
+    nothing there). Ninja's dry run cannot tell: the globs' re-check always shows as work to do."""
+    built = list((tree / "python" / "vipro").glob("_vipro*.so"))
+    if not built:
+        return False
+    newest = 0.0
+    for part in ("src", "include", "python", "cmake", "tools/packaging", "CMakeLists.txt", "CMakePresets.json", "pyproject.toml"):
+        path = source / part
+        files = [path] if path.is_file() else (p for p in path.rglob("*") if p.is_file()) if path.is_dir() else []
+        for f in files:
+            newest = max(newest, f.stat().st_mtime)
+    return min(b.stat().st_mtime for b in built) > newest
+
+
 def main() -> None:
-    source, work, version = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3]
+    source, suite_tree, work, version = Path(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3]), sys.argv[4]
     work.mkdir(parents=True, exist_ok=True)
     with open(work / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # another suite's run of this test: wait for it
-        install_and_check(source, work, version)
+        build = suite_tree if up_to_date(source, suite_tree) else work / "build"
+        print(f"the backend builds in {build}" + (" (up to date: nothing to compile)" if build == suite_tree else ""))
+        install_and_check(source, work, build, version)
 
 
-def install_and_check(source: Path, work: Path, version: str) -> None:
-    build = work / "build"  # the backend's own tree, kept; everything else made afresh
+def install_and_check(source: Path, work: Path, build: Path, version: str) -> None:
+    # build: the tree the backend builds in; everything in WORK but its own tree made afresh
     for old in work.iterdir():
-        if old not in (build, work / ".lock"):
+        if old not in (work / "build", work / ".lock"):
             shutil.rmtree(old) if old.is_dir() and not old.is_symlink() else old.unlink()
     venv = work / "venv"
     run([sys.executable, "-m", "venv", "--without-pip", "--system-site-packages", str(venv)], work)
     python = str(venv / "bin" / "python")
     run([python, "-m", "pip", "install", "--quiet", "--no-build-isolation", "--no-index", "--no-cache-dir",
          "--config-settings", f"build-dir={build}", str(source)], work)
-    # the wheel's extension is the one built in WORK/build, and the suite's tree was not touched
+    # the wheel's extension is the one built in the tree it was given
     built = sorted((build / "python" / "vipro").glob("_vipro*.so"))
-    assert built, f"no _vipro*.so in {build / 'python' / 'vipro'}: the backend did not build in its own tree"
+    assert built, f"no _vipro*.so in {build / 'python' / 'vipro'}: the backend did not build there"
     run([python, "-c", CHECK, str(venv.resolve()), version], work)
 
 
