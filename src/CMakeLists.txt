@@ -47,7 +47,7 @@ else()
 endif()
 # the spectral analysis (pure, like core): before scene, whose load warnings use it
 vipro_layer(analysis SOURCES analysis/spectrum.cpp analysis/delay_system.cpp analysis/lifted_modes.cpp
-  analysis/settling.cpp analysis/settling_modes.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
+  analysis/settling.cpp analysis/settling_modes.cpp analysis/settling_envelope.cpp analysis/aberth.cpp analysis/radius_tracker.cpp
   analysis/lifted_aberth.cpp analysis/arnoldi.cpp PUBLIC vipro::core PRIVATE Eigen3::Eigen)
 if(VIPRO_FUZZ)
   # the fuzzers reach it only through the event-trigger warning's ρ; its Eigen templates, optimised

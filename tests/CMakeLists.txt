@@ -30,7 +30,7 @@ vipro_test(test_bench SOURCES bench/test_private_dir.cpp)  # tools/bench
 vipro_test(test_metrics SOURCES metrics/test_metrics.cpp metrics/test_verdict.cpp metrics/test_unchecked.cpp LIBS vipro::metrics)
 vipro_test(test_scene SOURCES scene/test_scene.cpp scene/test_free_starts.cpp scene/test_keys.cpp scene/test_robot_tables.cpp scene/test_goal_reach.cpp scene/test_trigger_scene.cpp scene/test_printable.cpp scene/test_graphml.cpp scene/test_edges_stop.cpp scene/test_edges_budget.cpp scene/test_memory_estimate.cpp scene/test_values_fingerprint.cpp LIBS vipro::scene)
 vipro_test(test_fuzz_replay SOURCES fuzz/test_replay.cpp fuzz/fuzz_scene.cpp LIBS vipro::scene)
-vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp analysis/test_tracker_check.cpp analysis/test_stop.cpp analysis/test_modes_path.cpp LIBS vipro::analysis vipro::sim)
+vipro_test(test_analysis SOURCES analysis/test_spectrum.cpp analysis/test_prediction.cpp analysis/test_tracker_check.cpp analysis/test_stop.cpp analysis/test_modes_path.cpp analysis/test_slow_settling.cpp LIBS vipro::analysis vipro::sim Eigen3::Eigen)
 vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_planning.cpp navigation/test_plan_regions.cpp navigation/test_braking_guard.cpp
   navigation/test_right_of_way.cpp navigation/test_turn_guard.cpp navigation/test_arrival.cpp LIBS vipro::navigation)
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics vipro::navigation)

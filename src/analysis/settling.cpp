@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "vipro/core/factor_text.hpp"
 #include "vipro/core/stop.hpp"
 
 #include "delay_system.hpp"
@@ -63,6 +64,26 @@ double predicted_delta(const std::vector<Term>& terms, std::int64_t k, std::int3
   return delta;
 }
 
+// the terms at the slowest root z0 (of those with a part in δ̂) and at its conjugate: their summed part
+// of the state per coordinate, Re(z0^k w); `slow` marks them
+detail::Envelope slowest_envelope(const std::vector<Term>& terms, std::int32_t dims, std::int32_t n,
+                                  std::vector<bool>& slow) {
+  cd z0 = 0.0;
+  for (const Term& t : terms)
+    if (t.bound > 0.0 && std::abs(t.z) > std::abs(z0)) z0 = t.z;
+  std::vector<Eigen::VectorXcd> w(static_cast<std::size_t>(dims), Eigen::VectorXcd::Zero(n));
+  slow.assign(terms.size(), false);
+  std::vector<double> bounds;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const Term& t = terms[i];
+    const bool same = t.z == z0, mirrored = !same && t.z == std::conj(z0);
+    if (!same && !mirrored) continue;
+    slow[i] = true, bounds.push_back(t.bound);
+    for (std::size_t c = 0; c < w.size(); ++c) w[c] += t.weight * (same ? t.y[c] : t.y[c].conjugate());
+  }
+  return detail::envelope_of(z0, w, std::move(bounds));
+}
+
 std::string beyond_dense(const detail::DelaySystem& sys) {
   return "the lifted matrix has " + std::to_string(sys.lifted_size()) + " rows, above the dense limit of " +
          std::to_string(max_lifted);
@@ -103,14 +124,22 @@ SettlingPrediction predict_settling_dense(const LinearModel& lm, double a, std::
   for (const Term& t : terms)
     if (t.bound > 0.0) rho = std::max(rho, std::abs(t.z));
   if (!(rho < 1.0)) {
-    out.note = "ρ = " + fmt("%.6g", rho) + " >= 1: δ does not settle";
+    out.note = "ρ = " + core::factor_text(rho) + " >= 1: δ does not settle";
     return out;
   }
   if (!(threshold > 0.0)) {
     out.note = "τ = 0: δ never falls to it";
     return out;
   }
-  const auto step = detail::settling_step([&](std::int64_t k) { return bound_at(terms, k); },
+  std::vector<bool> slow;
+  const detail::Envelope slowest = slowest_envelope(terms, dims, n, slow);
+  const auto rest = [&](std::int64_t k) {  // the bound of every other term
+    double b = 0.0;
+    for (std::size_t i = 0; i < terms.size(); ++i)
+      if (!slow[i]) b += terms[i].bound * std::pow(std::abs(terms[i].z), static_cast<double>(k));
+    return b;
+  };
+  const auto step = detail::settling_step([&](std::int64_t k) { return bound_at(terms, k); }, slowest, rest,
                                           [&](std::int64_t k, double floor) { return predicted_delta(terms, k, dims, n, floor); },
                                           threshold, std::numeric_limits<std::int64_t>::max(), out.note);
   return detail::with_settling_step(std::move(out), step);
@@ -130,7 +159,7 @@ std::string describe_mode(const SlowestMode& m, const Spectrum& s) {
                                              : "without oscillating";
   const double rate = m.rho < 1.0 ? std::log(2.0) / std::log(1.0 / m.rho) : 0.0;
   std::string speed = m.rho < 1.0 ? "δ halves every " + fmt("%.4g", rate) + " steps"
-                                  : "it grows by " + fmt("%.6g", m.rho) + " per step";
+                                  : "it grows by " + core::factor_text(m.rho) + " per step";
   return shape + ", " + motion + "; " + speed + " (vᴴLv / vᴴv = " + fmt("%.4g", m.pattern) + ")";
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "settling_search.hpp"
+#include "vipro/core/factor_text.hpp"
 #include "vipro/core/stop.hpp"
 
 namespace vipro::analysis::detail {
@@ -106,8 +107,31 @@ SettlingPrediction predict_settling_modes(const LinearModel& lm, const Spectrum&
   double rho = 0.0;
   for (const ModeTerm& t : terms)
     if (t.bound > 0.0) rho = std::max(rho, std::abs(t.z));
-  if (!(rho < 1.0)) return out.note = "ρ = " + fmt("%.6g", rho) + " >= 1: δ does not settle", out;
+  if (!(rho < 1.0)) return out.note = "ρ = " + core::factor_text(rho) + " >= 1: δ does not settle", out;
   if (!(threshold > 0.0)) return out.note = "τ = 0: δ never falls to it", out;
+  // the terms at the slowest root z0 and at its conjugate (settling_envelope.hpp): their summed part of
+  // the state per coordinate, u_m Re(amplitude z0^k) = Re(z0^k w)
+  cd z0 = 0.0;
+  for (const ModeTerm& t : terms)
+    if (t.bound > 0.0 && std::abs(t.z) > std::abs(z0)) z0 = t.z;
+  std::vector<Eigen::VectorXcd> w(static_cast<std::size_t>(dims), Eigen::VectorXcd::Zero(n));
+  std::vector<bool> slow(terms.size(), false);
+  std::vector<double> slow_bounds;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const ModeTerm& t = terms[i];
+    const bool same = t.z == z0, mirrored = !same && t.z == std::conj(z0);
+    if (!same && !mirrored) continue;
+    slow[i] = true, slow_bounds.push_back(t.bound);
+    for (std::size_t c = 0; c < w.size(); ++c)
+      w[c] += (same ? t.amplitude[c] : std::conj(t.amplitude[c])) * u.col(t.column).cast<cd>();
+  }
+  const Envelope slowest = envelope_of(z0, w, std::move(slow_bounds));
+  auto rest = [&](std::int64_t k) {  // the bound of every other term
+    double b = 0.0;
+    for (std::size_t i = 0; i < terms.size(); ++i)
+      if (!slow[i]) b += terms[i].bound * std::pow(std::abs(terms[i].z), static_cast<double>(k));
+    return b;
+  };
   auto bound = [&](std::int64_t k) {
     double b = 0.0;
     for (const ModeTerm& t : terms) b += t.bound * std::pow(std::abs(t.z), static_cast<double>(k));
@@ -132,7 +156,7 @@ SettlingPrediction predict_settling_modes(const LinearModel& lm, const Spectrum&
   };
   const double per_step = static_cast<double>(n) * static_cast<double>(n) * static_cast<double>(dims);
   const auto max_walk = static_cast<std::int64_t>(std::max(1000.0, max_walk_work / per_step));
-  const auto step = settling_step(bound, delta, threshold, max_walk, out.note);
+  const auto step = settling_step(bound, slowest, rest, delta, threshold, max_walk, out.note);
   return with_settling_step(std::move(out), step);
 }
 

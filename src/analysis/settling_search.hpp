@@ -4,12 +4,17 @@
 // bound(k) must fall monotonically and bound δ̂(k) from above; delta(k, floor) is δ̂(k) with the
 // modes below `floor` at step k left out.
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 
+#include "vipro/core/factor_text.hpp"
 #include "vipro/core/stop.hpp"
+
+#include "settling_envelope.hpp"
 
 namespace vipro::analysis::detail {
 
@@ -23,26 +28,54 @@ inline std::string fmt(const char* format, double v) {
 // modes below this fraction of τ at a step are left out of the sum there
 inline constexpr double negligible_mode = 1e-9;
 
-// the step after the last k with δ̂(k) > τ; none (and `note` says why) beyond 2^40 steps, or when
-// the walk back from the bound's crossing takes more than `max_walk` evaluations of δ̂
-template <class Bound, class Delta>
-std::optional<std::int64_t> settling_step(const Bound& bound, const Delta& delta, double threshold,
-                                          std::int64_t max_walk, std::string& note) {
-  // the first k at which no sum of the modes can exceed τ any more (the bound only falls) ...
-  std::int64_t hi = 1;
-  while (bound(hi) > threshold) {
-    if (hi > (std::int64_t{1} << 40)) {
-      note = "beyond 10^12 steps";
-      return std::nullopt;
-    }
-    hi *= 2;
+// the first k >= 0 at which falls(k) holds, falls monotone (false, then true for good); none when
+// it does not hold at the largest int64
+template <class Falls>
+std::optional<std::int64_t> first_step(const Falls& falls) {
+  if (falls(0)) return 0;
+  constexpr std::int64_t last = std::numeric_limits<std::int64_t>::max();
+  std::int64_t lo = 0, hi = 1;  // falls(lo) is false
+  while (!falls(hi)) {
+    if (hi == last) return std::nullopt;
+    lo = hi, hi = hi > last / 2 ? last : 2 * hi;
   }
-  std::int64_t lo = 0;
-  if (bound(0) <= threshold) hi = 0;
   while (hi - lo > 1) {
     const std::int64_t mid = lo + (hi - lo) / 2;
-    (bound(mid) > threshold ? lo : hi) = mid;
+    (falls(mid) ? hi : lo) = mid;
   }
+  return hi;
+}
+
+// The step after the last k with δ̂(k) > τ. δ̂(k) <= envelope(k) = (amplitude ρ^k + rest(k))
+// (1 + 10⁻¹²) + 10⁻¹³ bound(k), which falls monotonically (the margins: δ̂'s round-off, a few ulps of
+// each term it sums, and of ρ^k's exponent): from the first k where the envelope is at most τ (the
+// closed form's step, found by bisection), the search walks back to the last k whose δ̂ is above τ,
+// checking each step (an oscillating slowest root crosses τ again within about a period; the margins
+// add ~10⁻¹² / (1 − ρ) steps). rest(k): the bound of the terms other than the slowest root's. Any
+// ρ < 1 gets a step that fits an int64; none (and `note` says why) beyond, or when the walk takes
+// more than `max_walk` evaluations of δ̂.
+template <class Bound, class Rest, class Delta>
+std::optional<std::int64_t> settling_step(const Bound& bound, const Envelope& slowest, const Rest& rest,
+                                          const Delta& delta, double threshold, std::int64_t max_walk,
+                                          std::string& note) {
+  const auto envelope = [&](std::int64_t k) {
+    const double kd = static_cast<double>(k);
+    // a term of the slowest root's that δ̂ leaves out at k (below the floor) changes it by at most its bound
+    double left_out = 0.0;
+    for (const double b : slowest.bounds)
+      if (const double size = b * std::pow(slowest.rho, kd); size < negligible_mode * threshold) left_out += size;
+    return (slowest.amplitude * std::pow(slowest.rho, kd) + rest(k)) * (1.0 + 1e-12) + 1e-13 * bound(k) + left_out;
+  };
+  // the closed form, amplitude ρ^k = τ, in logarithms: ρ^k itself underflows long before an int64 ends
+  const double closed = (std::log(slowest.amplitude) - std::log(threshold)) / -std::log(slowest.rho);
+  const auto below = closed < 0x1p63 ? first_step([&](std::int64_t k) { return envelope(k) <= threshold; })
+                                     : std::nullopt;
+  if (!below) {
+    note = "not predicted: δ̂ falls below τ after about " + fmt("%.3g", closed) + " steps (ρ = " +
+           core::factor_text(slowest.rho) + "), beyond an int64's 9.2e18";
+    return std::nullopt;
+  }
+  const std::int64_t hi = *below;
   // ... then back from there to the last k whose predicted δ is above τ
   const double floor = negligible_mode * threshold;
   std::int64_t k = hi - 1, walked = 0;
@@ -51,7 +84,7 @@ std::optional<std::int64_t> settling_step(const Bound& bound, const Delta& delta
     if (++walked % 256 == 0) stop::throw_if_requested();
     if (walked > max_walk) {
       note = "not predicted: δ̂ stays below τ for more than " + std::to_string(max_walk) +
-             " steps back from where its bound reaches τ (step " + std::to_string(hi) + ")";
+             " steps back from where its envelope reaches τ (step " + std::to_string(hi) + ")";
       return std::nullopt;
     }
   }
@@ -65,7 +98,7 @@ Prediction with_settling_step(Prediction out, std::optional<std::int64_t> step) 
   if (!step) return out;
   out.step = *step;
   if (out.common_growth > 1.0)
-    out.note = "the agents agree, but their common value grows by " + fmt("%.6g", out.common_growth) +
+    out.note = "the agents agree, but their common value grows by " + core::factor_text(out.common_growth) +
                " per step: the states diverge together";
   return out;
 }

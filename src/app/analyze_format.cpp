@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "analyze_report.hpp"
+#include "vipro/core/factor_text.hpp"
 
 namespace vipro::app {
 
@@ -18,9 +19,12 @@ std::string report_number(double v) {
   return b;
 }
 
+std::string report_factor(double v) { return std::isfinite(v) ? core::factor_text(v) : report_number(v); }
+
 namespace {
 
 const auto num = report_number;
+const auto factor = report_factor;
 
 json radius_json(const analysis::Radius& r) {
   return {{"rho", r.rho}, {"root", {r.root.real(), r.root.imag()}}, {"slowest_mode_laplacian", r.mode_laplacian},
@@ -44,7 +48,7 @@ json gain_json(const GainReport& g) {
 }
 
 void gain_text(std::ostringstream& txt, const char* label, const GainReport& g) {
-  txt << "  " << label << " a = " << num(g.gain) << ": ρ = " << num(g.radius.rho) << " (" << g.radius.method << ")\n";
+  txt << "  " << label << " a = " << num(g.gain) << ": ρ = " << factor(g.radius.rho) << " (" << g.radius.method << ")\n";
   txt << "              slowest mode: " << g.slowest_mode << "\n";
   if (!g.settling) return;
   const analysis::SettlingPrediction& p = *g.settling;
@@ -64,7 +68,7 @@ void stability_text(std::ostringstream& txt, const AnalyzeReport& r) {
         << (r.closed_form ? ": a*(d) = 2 sin(π/(2(2d+1)))/λ_max" : "") << "\n";
   else if (!limit.resolved)
     txt << "  stability   the limit is not resolved (" << limit.method
-        << (limit.below > 0.0 ? "; ρ just below and above the crossing: " + num(limit.below) + ", " + num(limit.above) : "")
+        << (limit.below > 0.0 ? "; ρ just below and above the crossing: " + factor(limit.below) + ", " + factor(limit.above) : "")
         << ")\n";
   else if (r.best.radius.rho >= 1.0)
     txt << "  stability   no constant gain up to " << num(r.search_upper) << " gives ρ < 1\n";
@@ -89,7 +93,7 @@ std::string report_text(const AnalyzeReport& r) {
   txt << "  measured    first-hit " << metrics::format_step(r.convergence_step) << ", settled "
       << metrics::format_step(r.settling_step) << ", verdict " << metrics::to_string(r.verdict)
       << " (τ = " << num(r.threshold) << ", δ(0) = " << num(r.initial_disagreement) << ")\n";
-  txt << "  best const. a = " << num(r.best.gain) << ": ρ = " << num(r.best.radius.rho) << " (the smallest ρ for a <= "
+  txt << "  best const. a = " << num(r.best.gain) << ": ρ = " << factor(r.best.radius.rho) << " (the smallest ρ for a <= "
       << num(r.search_upper) << ")\n";
   for (std::size_t i = 0; i < r.ignored.size(); ++i)
     txt << (i == 0 ? "  ignored     " : "              ") << r.ignored[i] << "\n";

@@ -92,6 +92,9 @@ AnalyzeReport analyse(const scene::Model& model, const std::function<void(const 
 std::string report_text(const AnalyzeReport& r);
 // "%.6g"; "not resolved" for a NaN ρ (one the method could not vouch for), "inf"
 std::string report_number(double v);
+// a spectral radius or a per-step factor: as report_number, but never "1" for a number that is not 1
+// (core::factor_text)
+std::string report_factor(double v);
 nlohmann::ordered_json report_json(const AnalyzeReport& r);
 // the memory report (analyze_memory.cpp): a line of the text report, a member of the JSON one, and
 // the whole report when the spectrum is beyond the analysis

@@ -11,6 +11,7 @@
 #include "render_output.hpp"
 #include "vipro/figure/run_figures.hpp"
 #include "signals.hpp"
+#include "vipro/core/factor_text.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -86,8 +87,8 @@ std::string verdict_detail(const metrics::Summary& s) {
     std::snprintf(buf, sizeof buf, " (%s envelope grew from 0 over the last %lld steps)", judged,
                   static_cast<long long>(s.growth_window));
   else
-    std::snprintf(buf, sizeof buf, " (%s envelope changes by a factor %.6g per step over the last %lld steps)", judged,
-                  *s.growth_rate, static_cast<long long>(2 * s.growth_window));
+    std::snprintf(buf, sizeof buf, " (%s envelope changes by a factor %s per step over the last %lld steps)", judged,
+                  core::factor_text(*s.growth_rate).c_str(), static_cast<long long>(2 * s.growth_window));
   return buf;
 }
 
