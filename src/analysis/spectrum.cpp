@@ -170,12 +170,20 @@ bool decouples(const LinearModel& m, const Spectrum& s) {
   return m.link_delay.empty() && s.symmetric && (s.regular || m.rule == core::UpdateRule::full || m.delay == 0);
 }
 
+namespace {
+constexpr double max_general_work = 3e7;
+}  // namespace
+
+std::int32_t longest_general_delay(std::int32_t agents) {
+  const double n = agents;
+  return static_cast<std::int32_t>(std::max(0.0, std::floor(max_general_work / (n * n * n * n)) - 1.0));
+}
+
 std::string beyond_general_path(const LinearModel& m) {
-  constexpr double max_general_work = 3e7;
   const core::Graph& g = *m.graph;
   const bool symmetric_modes = g.symmetric() && (g.regular() || m.rule == core::UpdateRule::full || m.delay == 0);
   if (m.link_delay.empty() && symmetric_modes) return "";
-  std::int32_t depth = m.delay;
+  std::int32_t depth = m.link_delay.empty() ? m.delay : 0;  // per-link delays replace the uniform one
   for (const std::int32_t s : m.link_delay) depth = std::max(depth, s);
   const double n = g.agents(), work = n * (depth + 1.0) * n * n * n;
   if (depth == 0 || work <= max_general_work) return "";

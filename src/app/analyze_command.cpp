@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "analyze_refusal.hpp"
 #include "analyze_report.hpp"
 #include "commands.hpp"
 #include "render_output.hpp"
@@ -100,9 +101,6 @@ void write_map(const scene::Model& m, const analysis::Spectrum& spec, const Rang
   io::write_file(dir / "stability.csv", csv);
 }
 
-// about a minute of Aberth sweeps on the modes' polynomials at this delay
-constexpr std::int32_t max_analysed_delay = 20000;
-
 // what analyze is doing, on one line of the terminal (nothing when stderr is not one)
 class Stage {
  public:
@@ -121,28 +119,6 @@ class Stage {
   bool on_;
 };
 
-analysis::LinearModel linear_model(const scene::Model& m, std::int32_t delay) {
-  return {&m.consensus.graph(), m.consensus.def().rule, delay, m.consensus.def().network.link_delay};
-}
-
-// why the spectral analysis cannot take this model, or "" when it can
-std::string beyond_analysis(const scene::Model& m) {
-  if (m.consensus.graph().topology() == core::Topology::disk)
-    return "analyze models a fixed graph, and topology = \"disk\" has none (the radio decides who hears "
-           "whom at every step); run the scene, or analyse the graph the robots end on as a custom topology";
-  if (m.consensus.order() == 2)
-    return "analyze models the first-order laws, and protocol.law = \"second-order\" is outside it (a double "
-           "integrator's modes have a characteristic equation of their own); run the scene, or sweep it";
-  if (m.consensus.agents() > 4000) return "analyze works on graphs of up to 4000 agents (dense eigen-decompositions)";
-  const std::string general = analysis::beyond_general_path(linear_model(m, m.consensus.delay()));
-  if (!general.empty()) return general;
-  const std::int32_t depth = m.consensus.def().network.history_depth(m.consensus.delay());
-  if (depth > max_analysed_delay)
-    return "analyze works on delays of up to " + std::to_string(max_analysed_delay) + " steps (this scene: " +
-           std::to_string(depth) + "); each mode's polynomial has d + 1 roots, found in O(d²) a sweep";
-  return "";
-}
-
 // the scene (physics and render off) and the --map axes, validated before anything runs. With
 // --ranks the memory budget is per rank (as in the split run), and a model the spectral analysis
 // cannot take still gets its memory report
@@ -159,8 +135,8 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   for (std::size_t i = 0; i < o.maps.size(); ++i) maps.push_back(parse_map(o.maps[i], static_cast<int>(i) + 1));
   if (!maps.empty() && (maps.size() != 2 || maps[0].key == maps[1].key))
     throw InputError("--map", 0, 0, "a stability map needs both --map gain=LO:HI:N and --map delay=LO:HI:N");
-  const std::string beyond = beyond_analysis(m);
-  if (!beyond.empty() && (!o.ranks || !maps.empty())) throw InputError(m.source, 0, 0, beyond);
+  const AnalysisRefusal beyond = beyond_analysis(m);
+  if (beyond.refused() && (!o.ranks || !maps.empty())) throw beyond.error(m);
   for (const Range& r : maps)  // the map's rows run at its delays, the largest the costliest
     if (r.key == "delay") {
       const std::string general = analysis::beyond_general_path(linear_model(m, static_cast<std::int32_t>(r.hi)));
@@ -216,8 +192,9 @@ int analyze_command(const AnalyzeOptions& o) {
     additions.emplace(dir, std::move(names));
   }
 
-  if (o.ranks && !beyond_analysis(m).empty()) {  // the memory alone: the spectrum is beyond the analysis
-    const MemoryReport memory = memory_report(o, m, beyond_analysis(m), split_refused);
+  const AnalysisRefusal beyond = beyond_analysis(m);
+  if (o.ranks && beyond.refused()) {  // the memory alone: the spectrum is beyond the analysis
+    const MemoryReport memory = memory_report(o, m, beyond.why, split_refused);
     const std::string head = m.name + ": " + describe_network(m);
     if (o.json_out) *o.json_out = memory_only_json(m.name, memory).dump(2);
     else std::printf("%s", o.json ? (memory_only_json(m.name, memory).dump(2) + "\n").c_str() : memory_only_text(head, memory).c_str());

@@ -263,8 +263,8 @@ std::uint64_t values_hash(const ReadValues& values) {
 }
 
 Section::Section(const toml::table* table, std::string name, Overrides& overrides,
-                 const Origin& origin, std::set<std::string>& known, ReadValues* values)
-    : table_(table), name_(std::move(name)), overrides_(overrides), origin_(origin), known_(known), values_(values) {}
+                 const Origin& origin, std::set<std::string>& known, KeysRead* read)
+    : table_(table), name_(std::move(name)), overrides_(overrides), origin_(origin), known_(known), read_(read) {}
 
 std::string Section::key_name(std::string_view key) const {
   return name_.empty() ? std::string(key) : name_ + "." + std::string(key);
@@ -274,7 +274,7 @@ Section Section::subsection(std::string_view key) {
   const toml::node* n = find(key);
   if (n && !n->is_table())
     fail(*n, "'" + key_name(key) + "' must be a table ([" + key_name(key) + "]), found " + describe(*n));
-  return Section(n ? n->as_table() : nullptr, key_name(key), overrides_, origin_, known_, values_);
+  return Section(n ? n->as_table() : nullptr, key_name(key), overrides_, origin_, known_, read_);
 }
 
 const toml::node* Section::find(std::string_view key) {
@@ -284,7 +284,12 @@ const toml::node* Section::find(std::string_view key) {
   const toml::node* o = overrides_.take(full);
   const toml::node* n = o ? o : table_ ? table_->get(key) : nullptr;
   // a sub-table's keys are read one by one (subsection): only the values themselves are kept
-  if (n && values_ && !n->is_table() && !values_->contains(full)) (*values_)[full] = value_hash(*n);
+  if (n && read_ && !n->is_table() && !read_->values.contains(full)) {
+    read_->values[full] = value_hash(*n);
+    const toml::source_region& where = n->source();
+    read_->places[full] = {where.path ? *where.path : origin_.file, static_cast<std::int64_t>(where.begin.line),
+                           static_cast<std::int64_t>(where.begin.column)};
+  }
   return n;
 }
 

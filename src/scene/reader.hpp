@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vipro/scene/scene.hpp"
+
 namespace vipro::scene::detail {
 
 // --set KEY=VALUE arguments, parsed and flattened to their leaves ("network.delay" -> node).
@@ -51,12 +53,18 @@ std::uint64_t value_hash(const toml::node& node);
 // one hash of every key and its value's hash, in key order
 std::uint64_t values_hash(const ReadValues& values);
 
+// what each key read held (values) and where it was given (places: Model::key_places)
+struct KeysRead {
+  ReadValues values;
+  std::map<std::string, KeyPlace> places;
+};
+
 class Section {
  public:
-  // table may be null (section absent); name is "" for the top level; values, when given, gets
-  // every key found (find) and its value's hash
+  // table may be null (section absent); name is "" for the top level; read, when given, gets every
+  // key found (find), its value's hash and where it was given
   Section(const toml::table* table, std::string name, Overrides& overrides, const Origin& origin,
-          std::set<std::string>& known, ReadValues* values = nullptr);
+          std::set<std::string>& known, KeysRead* read = nullptr);
 
   const std::string& name() const { return name_; }
   const std::string& origin_file() const { return origin_.file; }  // the scene file (or "<default>")
@@ -92,7 +100,7 @@ class Section {
   Overrides& overrides_;
   const Origin& origin_;
   std::set<std::string>& known_;
-  ReadValues* values_;
+  KeysRead* read_;
   std::set<std::string> local_;  // keys asked for in this section
 };
 

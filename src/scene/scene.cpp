@@ -168,8 +168,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
   detail::Overrides overrides(override_args);
   const detail::Origin origin{file};
   std::set<std::string> known;
-  detail::ReadValues values;  // what each key read held: the model's fingerprint of its scene
-  Section top(&root, "", overrides, origin, known, &values);
+  detail::KeysRead read;  // what each key read held (the model's fingerprint of its scene), where it was given
+  Section top(&root, "", overrides, origin, known, &read);
   std::string name = valid_name(top, top.text("name", std::move(default_name)));
   const auto seed = static_cast<std::uint32_t>(top.integer("seed", 302, 0, 4294967295LL));
   const std::int64_t steps = top.integer("steps", 2000, 1, max_steps);
@@ -178,11 +178,10 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
 
   std::map<std::string_view, const toml::table*> tables;
   for (std::string_view s : detail::section_names) tables[s] = section_table(top, s);
-  auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known, &values); };
+  auto section = [&](std::string_view s) { return Section(tables[s], std::string(s), overrides, origin, known, &read); };
   Section net = section("network"), init = section("initial"), gain = section("gain"), proto = section("protocol"),
-          conv = section("convergence"),
-          exp = section("expect"), phys = section("physics"), rob = section("robots"), sens = section("sensing"),
-          ren = section("render"), outp = section("output");
+          conv = section("convergence"), exp = section("expect"), phys = section("physics"), rob = section("robots"),
+          sens = section("sensing"), ren = section("render"), outp = section("output");
 
   NetworkParse network = read_network(net, seed, memory_limit, ranks, purpose == Purpose::analysis);
   core::ConsensusDef def{.graph = std::move(network.graph), .delay = network.delay, .rule = network.rule,
@@ -306,7 +305,8 @@ Model build(const toml::table& root, const std::string& file, std::string defaul
                  .warnings = std::move(warnings),
                  .outputs_refused = std::move(outputs_refused),
                  .keys_read = {known.begin(), known.end()},
-                 .values_fingerprint = detail::values_hash(values)};
+                 .values_fingerprint = detail::values_hash(read.values),
+                 .key_places = std::move(read.places)};
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, 0, e.what());  // every case is caught above with a position
   }

@@ -399,9 +399,20 @@ vipro_cli("analyze refuses a second-order law" ARGS analyze ${PROJECT_SOURCE_DIR
   --out ${cli_work}/analyze-second EXIT 2 STDERR "analyze models the first-order laws" ABSENT ${cli_work}/analyze-second)
 # the general path (no mode decomposition) costs rows x N³ a gain: beyond 3e7 it is refused, not run for hours;
 # the same graph at d = 0 decouples and is analysed
+# It points at the key to change, file:line:column: from 63 agents on no delay > 0 fits, so the graph
+# (random-graph.toml's topology, line 8); below, the delay (here a --set's), while a shorter one fits
 vipro_cli("analyze refuses the general path beyond its limit" ARGS analyze ${PROJECT_SOURCE_DIR}/scenes/examples/random-graph.toml
   --set network.agents=63 --set network.delay=1 --map gain=0.01:0.02:2 --map delay=0:1:2 --out ${cli_work}/analyze-general
-  EXIT 2 STDERR "general path \\(the neighbor law on an irregular graph at d > 0.*63 agents" ABSENT ${cli_work}/analyze-general)
+  EXIT 2 STDERR "random-graph.toml:8:12: analyze's general path \\(the neighbor law on an irregular graph at d > 0.*63 agents.*At 63 agents no delay > 0 fits it.*so the graph is what to change"
+  ABSENT ${cli_work}/analyze-general)
+vipro_cli("analyze's general-path refusal points at the delay while a shorter one fits" ARGS analyze
+  ${PROJECT_SOURCE_DIR}/scenes/examples/random-graph.toml --set network.delay=100 --map gain=0.01:0.02:2 --map delay=0:1:2
+  --out ${cli_work}/analyze-general-delay EXIT 2
+  STDERR "^--set.1. 'network.delay=100':1:15: analyze's general path.*At 30 agents it takes delays up to 36 on this graph: network.delay is what to change"
+  ABSENT ${cli_work}/analyze-general-delay)
+vipro_cli("analyze's general-path refusal of per-link delays points at them" ARGS analyze --set network.topology=\"random\"
+  --set network.agents=40 --set network.p=0.2 --set network.delay_min=5 --set network.delay_max=30
+  EXIT 2 STDERR "^--set.4. 'network.delay_min=5':1:19: analyze's general path \\(per-link delays.*At 40 agents it takes per-link delays up to 10")
 # check, analyze and plot are one-process commands: under a launcher of several they would do the
 # same work in each (the launcher's environment is all they read, so no mpirun is needed here)
 add_test(NAME "cli: check, analyze and plot refuse a launch over several MPI processes"

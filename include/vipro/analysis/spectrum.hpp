@@ -96,6 +96,9 @@ bool decouples(const LinearModel& model, const Spectrum& s);
 // 30 agents at d = 8 (7.3e6) take 10.5 CPU s, 40 agents at d = 60 (1.6e8) more than 77 s; the limit
 // is 3e7 (43 CPU s measured for 40 agents at d = 10, 2.8e7), which no graph of 63 agents or more meets.
 std::string beyond_general_path(const LinearModel& model);
+// the longest delay H the general path takes on `agents` agents (agents x (H + 1) x agents³ <= 3e7);
+// 0 when no delay above 0 fits (63 agents or more)
+std::int32_t longest_general_delay(std::int32_t agents);
 
 // ρ of the lifted matrix over the modes that carry disagreement (a mode whose eigenvector moves
 // every agent alike never shows in δ), and a description of the slowest one

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -31,6 +32,12 @@ inline constexpr std::int64_t max_delay = 1'000'000;
 // network.partition: the order a run split over MPI ranks cuts its agents into rank blocks in
 // (docs/distributed.md); one process runs the same whichever it is
 enum class Partition { index, rcm };
+
+// where a key's value was given: its node in the scene file, or in a --set argument
+struct KeyPlace {
+  std::string file;
+  std::int64_t line = 0, column = 0;
+};
 
 struct Model {
   std::string name;           // output folder name; default: the file's stem
@@ -74,7 +81,14 @@ struct Model {
   // same for texts that differ only in layout, comments, key order or how a number is written
   // (seed = 8, --set seed=0x8); what a split run's ranks compare (a scene's files: see the graph)
   std::uint64_t values_fingerprint = 0;
+  // where each key read was given (a sub-table's keys one by one; a key at its default has none): what
+  // a refusal made after loading points at (error_at)
+  std::map<std::string, KeyPlace> key_places;
 };
+
+// An InputError at the first of `keys` the scene gave a value ("network.delay"), as the loader's
+// errors are, file:line:column; at the scene file without a position when it gave none of them
+InputError error_at(const Model& model, std::span<const std::string_view> keys, const std::string& message);
 
 // What a scene is loaded for. A run writes states.csv and the rest, and output_limit_gib bounds
 // them; `vipro analyze`, `vipro check`, `vipro sweep` and `vipro.load` write none of a run's files
