@@ -145,6 +145,27 @@ SettlingPrediction predict_settling_dense(const LinearModel& lm, double a, std::
   return detail::with_settling_step(std::move(out), step);
 }
 
+// Whether roots of distinct λ come closer than the dense path's grouping (lifted_modes.cpp: roots
+// within 1e-7, relative, are one eigenvalue of multiplicity > 1) in a model that decouples. At a tiny
+// gain the roots near 1, about 1 − aλ/(1 + ad), crowd: the ring of 12 at d = 2 and a = 3.7e-7 (1 − ρ
+// = 1e-7) had its six λ's roots near 1 merged, and the dense path predicted step 18894444 where the
+// lifted matrix's own powers settle at 86610670. The modes keep each λ's roots apart.
+bool roots_crowd(const LinearModel& lm, const Spectrum& s, double a) {
+  std::vector<std::pair<cd, std::size_t>> roots;  // each root with its λ's index
+  double last = 0.0;
+  for (std::size_t m = 0; m < s.laplacian.size(); ++m) {
+    if (m > 0 && std::fabs(s.laplacian[m] - last) < 1e-9) continue;  // a repeated λ: the same polynomial
+    last = s.laplacian[m];
+    for (const cd& z : mode_roots(lm.rule, a, lm.delay, s.degree_max, last)) roots.emplace_back(z, m);
+  }
+  for (std::size_t i = 0; i < roots.size(); ++i)
+    for (std::size_t j = i + 1; j < roots.size(); ++j)
+      if (roots[i].second != roots[j].second &&
+          std::abs(roots[i].first - roots[j].first) <= 1e-7 * std::max(1.0, std::abs(roots[i].first)))
+        return true;
+  return false;
+}
+
 // the slowest mode in words: its pattern on the graph, its motion, its speed
 std::string describe_mode(const SlowestMode& m, const Spectrum& s) {
   const double span = s.lambda_max - s.lambda2;
@@ -172,7 +193,7 @@ SettlingPrediction predict_settling(const LinearModel& lm, double a, std::span<c
 
 SettlingPrediction predict_settling(const LinearModel& lm, const Spectrum& s, double a, std::span<const double> x0,
                                     std::int32_t dims, double threshold) {
-  if (decouples(lm, s) && lm.graph->agents() > max_dense_agents)
+  if (decouples(lm, s) && (lm.graph->agents() > max_dense_agents || roots_crowd(lm, s, a)))
     return detail::predict_settling_modes(lm, s, a, x0, dims, threshold);
   return predict_settling_dense(lm, a, x0, dims, threshold);
 }

@@ -64,8 +64,9 @@ struct Slow {
 
 TEST_CASE("a ring with ρ within 1e-7 of 1 gets a settling step, the lifted matrix's own", "[analysis][prediction]") {
   // 100 agents: the modes path, whose walk back was at most 10⁶ steps ("not predicted" before);
-  // 12 agents at d = 2: the dense path, which walked back ~10⁷ steps one at a time
-  for (const Slow c : {Slow{100, 0, 1e-7}, Slow{100, 0, 3e-9}}) {
+  // 12 agents at d = 2: roots of distinct λ within 1e-7 of each other, which the dense path merged
+  // (it predicted 18894444): the modes take it
+  for (const Slow c : {Slow{100, 0, 1e-7}, Slow{12, 2, 1e-7}, Slow{100, 0, 3e-9}}) {
     const double lambda2 = 2.0 - 2.0 * std::cos(2.0 * M_PI / c.agents);
     const double a = c.gap / lambda2;
     const scene::Model m = scene::load_default({"physics.enabled=false", "gain.mode=constant", "steps=10",
