@@ -18,14 +18,16 @@ AnalysisRefusal general_path_refusal(const scene::Model& m, std::string why) {
   const std::int32_t agents = g.agents(), longest = analysis::longest_general_delay(agents);
   const std::string at = " At " + std::to_string(agents) + " agents ";
   if (!m.consensus.def().network.link_delay.empty())
-    return {why + "." + at + (longest > 0 ? "it takes per-link delays up to " + std::to_string(longest) : "no delay > 0 fits it") +
+    return {why + "." + at +
+                (longest > 0 ? "it takes per-link delays up to " + std::to_string(longest) : "no delay > 0 fits it") +
                 ": the per-link delays are what to change (one network.delay on a regular graph, or network.model = "
                 "\"full\", takes the modes path)",
             {"network.delay_min", "network.delay_max", "network.link", "network.edges_file", "network.topology"}};
   if (longest > 0)
     return {why + "." + at + "it takes delays up to " + std::to_string(longest) +
                 " on this graph: network.delay is what to change to keep the graph (" +
-                (g.symmetric() ? "a regular graph, or network.model = \"full\"," : "an undirected graph with network.model = \"full\"") +
+                (g.symmetric() ? "a regular graph, or network.model = \"full\","
+                               : "an undirected graph with network.model = \"full\"") +
                 " takes the modes path at any delay)",
             {"network.delay", "network.topology"}};
   if (!g.symmetric())
