@@ -30,6 +30,8 @@ struct Range {
   std::string key;  // "gain" or "delay"
   double lo = 0, hi = 0;
   int count = 0;
+  std::string where;          // "--map[2] 'delay=0:80:9'", and the column of HI in it: what a refusal points at
+  std::int64_t hi_column = 0;
   double at(int i) const { return count == 1 ? lo : lo + (hi - lo) * i / (count - 1); }
 };
 
@@ -50,6 +52,7 @@ Range parse_map(const std::string& arg, int index) {
   if (r.key == "delay" && (lo < 0 || hi > 10000 || lo != std::floor(lo) || hi != std::floor(hi)))
     throw InputError(where, 1, static_cast<std::int64_t>(eq) + 2, "delays must be whole numbers in 0..10000");
   r.lo = lo, r.hi = hi, r.count = n;
+  r.where = where, r.hi_column = static_cast<std::int64_t>(arg.find(':', eq)) + 2;
   return r;
 }
 
@@ -140,7 +143,7 @@ scene::Model analysis_model(const AnalyzeOptions& o, std::vector<Range>& maps) {
   for (const Range& r : maps)  // the map's rows run at its delays, the largest the costliest
     if (r.key == "delay") {
       const std::string general = analysis::beyond_general_path(linear_model(m, static_cast<std::int32_t>(r.hi)));
-      if (!general.empty()) throw InputError("--map delay", 0, 0, general + " (at the map's largest delay)");
+      if (!general.empty()) throw InputError(r.where, 1, r.hi_column, general + " (at the map's largest delay)");
     }
   return m;
 }

@@ -410,6 +410,11 @@ vipro_cli("analyze's general-path refusal points at the delay while a shorter on
   --out ${cli_work}/analyze-general-delay EXIT 2
   STDERR "^--set.1. 'network.delay=100':1:15: analyze's general path.*At 30 agents it takes delays up to 36 on this graph: network.delay is what to change"
   ABSENT ${cli_work}/analyze-general-delay)
+vipro_cli("analyze's general-path refusal at a --map's largest delay points at it" ARGS analyze
+  ${PROJECT_SOURCE_DIR}/scenes/examples/random-graph.toml --set network.delay=0 --map gain=0.01:0.02:2 --map delay=0:80:2
+  --out ${cli_work}/analyze-general-map EXIT 2
+  STDERR "^--map.2. 'delay=0:80:2':1:9: analyze's general path.*\\(at the map's largest delay\\)"
+  ABSENT ${cli_work}/analyze-general-map)
 vipro_cli("analyze's general-path refusal of per-link delays points at them" ARGS analyze --set network.topology=\"random\"
   --set network.agents=40 --set network.p=0.2 --set network.delay_min=5 --set network.delay_max=30
   EXIT 2 STDERR "^--set.4. 'network.delay_min=5':1:19: analyze's general path \\(per-link delays.*At 40 agents it takes per-link delays up to 10")
