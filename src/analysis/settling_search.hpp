@@ -68,8 +68,9 @@ std::optional<std::int64_t> settling_step(const Bound& bound, const Envelope& sl
   };
   // the closed form, amplitude ρ^k = τ, in logarithms: ρ^k itself underflows long before an int64 ends
   const double closed = (std::log(slowest.amplitude) - std::log(threshold)) / -std::log(slowest.rho);
-  const auto below = closed < 0x1p63 ? first_step([&](std::int64_t k) { return envelope(k) <= threshold; })
-                                     : std::nullopt;
+  // (a NaN, 0/0 of a root at 0 whose part has no spread, goes to the search)
+  const auto below = !(closed >= 0x1p63) ? first_step([&](std::int64_t k) { return envelope(k) <= threshold; })
+                                         : std::nullopt;
   if (!below) {
     note = "not predicted: δ̂ falls below τ after about " + fmt("%.3g", closed) + " steps (ρ = " +
            core::factor_text(slowest.rho) + "), beyond an int64's 9.2e18";
