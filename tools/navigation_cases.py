@@ -8,11 +8,15 @@ contacts and the CPU seconds per simulated second (the driver's own pairwise che
     PYTHONPATH=build/release/python python3 tools/navigation_cases.py circle 128 goal
     PYTHONPATH=build/release/python python3 tools/navigation_cases.py circle 64 x
     PYTHONPATH=build/release/python python3 tools/navigation_cases.py doorway 1,2,3 0.001
+    PYTHONPATH=build/release/python python3 tools/navigation_cases.py grid 500 0.4
 
 circle N goal|x: N robots on a circle at RVO2's spacing (3.35 footprint radii of arc between
 neighbours), facing their goals or +x, swapping to the antipodes. doorway / corridor /
 intersection SEEDS [WHEEL_NOISE]: 8 vs 8 through doorway.toml's 0.7 m door; 4 vs 4 through a
 1 m x 4 m corridor; 3 robots from each arm of a crossing of two 1 m corridors, straight across.
+grid N SPACING [SECONDS]: N robots on a square grid SPACING m apart (ceil(sqrt N) columns, filled row
+by row), facing +x, each driving to its cell's mirror image through the grid's centre, so that the
+whole crowd crosses in the middle; run for SECONDS (120) and report how many arrived.
 """
 import math
 import sys
@@ -100,6 +104,18 @@ def intersection(seed, noise):
     return scene_text(12, 6.0, 6.0, seed, walls, noise), starts, goals
 
 
+def grid(n, spacing):
+    columns = math.ceil(math.sqrt(n))
+    rows = math.ceil(n / columns)
+    cx, cy = (columns - 1) * spacing / 2, (rows - 1) * spacing / 2
+    starts, goals = [], []
+    for i in range(n):
+        x, y = (i % columns) * spacing - cx, (i // columns) * spacing - cy
+        starts.append((x, y, 0.0))
+        goals.append((-x, -y))
+    return scene_text(n, 2 * cx + 2, 2 * cy + 2), starts, goals
+
+
 def run(case, limit_s):
     text, starts, goals = case
     sim = vipro.Simulation(vipro.load(text))
@@ -129,6 +145,10 @@ def run(case, limit_s):
 def main(argv):
     if argv[0] == "circle":
         print("circle", argv[1], argv[2], run(circle(int(argv[1]), argv[2]), 200.0))
+        return
+    if argv[0] == "grid":
+        limit = float(argv[3]) if len(argv) > 3 else 120.0
+        print("grid", argv[1], argv[2], run(grid(int(argv[1]), float(argv[2])), limit), flush=True)
         return
     make = {"doorway": doorway, "corridor": corridor, "intersection": intersection}[argv[0]]
     noise = float(argv[2]) if len(argv) > 2 else 0.0

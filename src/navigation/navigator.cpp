@@ -15,6 +15,8 @@ double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 // held up this long, a robot is jammed (and counts down as fast once it moves again)
 constexpr double jam_seconds = 2.0;
+// the distance from its goal at whose arrival speed a robot counts as under way (judge_jam)
+constexpr double jam_reference_distance = 1.0;
 
 // a robot that gives way backs off this long, at half speed along the way it came
 constexpr double back_off_seconds = 4.0;
@@ -50,7 +52,11 @@ Navigator::Navigator(const physics::PhysicsDef& physics, const physics::RobotsDe
       shape_{robots.length / 2.0, robots.width / 2.0},
       poses_(count),
       speeds_(count),
+      turn_rates_(count),
       close_begin_(count + 1, 0) {
+  // beyond this the braking guard's bound (guard) is above the top speed: v²/a + 2 v lag past keep
+  const double v = robots.max_wheel_speed, a = robots.max_wheel_accel / 2.0, lag = 2.0 * period_;
+  guard_range_ = std::max(keep_ + v * v / a + 2.0 * v * lag, 2.0 * physics::body_reach(robots) + turn_needed);
   if (!physics.obstacles.empty())
     grid_ = std::make_unique<PlanGrid>(arena, physics.obstacles, footprint_, robots.plan_resolution);  // as goal_paths.cpp checks
   walls_ = physics.obstacles;
@@ -81,9 +87,19 @@ void Navigator::wall_planes(const Disc& robot) {
 // Both robots of a pair see the same distance, so both keep the same bound. The positions are a
 // period old by its end and the wheel servo lags its set speed: a reaction time of two periods.
 // Braking at half the wheels' acceleration limit leaves the other half to the turn.
+//
+// Every robot within guard_range_ is guarded against, not only ORCA's max_neighbours nearest: with
+// fast wheels a robot across a ring (circle-64 at 5 m/s: two robots 8 m apart head-on) closes at
+// 7.5 m/s from beyond the ten nearest, and in a dense crowd more than ten stand within the range.
+// Nearest first (ties by index), as ORCA's list: the turn guard's first blocking neighbour decides.
 void Navigator::guard(std::size_t i) {
   const double decel = def_.max_wheel_accel / 2.0, lag = 2.0 * period_;
-  for (std::size_t j : near_) {
+  neighbours_.within(i, within_);
+  guarded_.clear();
+  for (const NeighbourGrid::Near& w : within_)
+    if (w.distance_squared < guard_range_ * guard_range_) guarded_.emplace_back(w.distance_squared, w.index);
+  std::sort(guarded_.begin(), guarded_.end());
+  for (const auto& [distance_squared, j] : guarded_) {
     const Vec2 d = positions_[j] - positions_[i];
     const double dist = std::hypot(d.x, d.y);
     const double limit = approach_limit(dist, keep_, decel, lag);
@@ -123,6 +139,11 @@ double Navigator::wall_guarded(double speed, const physics::Pose& pose, std::spa
   return speed;
 }
 
+double Navigator::bounded(double speed, const physics::Pose& pose, std::span<const Approach> bounds,
+                          std::span<const std::size_t> walls) const {
+  return wall_guarded(guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds), pose, walls);
+}
+
 HalfPlane Navigator::pair_plane(std::size_t i, std::size_t j) const {
   if (robots_[i].parked && robots_[j].jammed) {  // i gives way to j, coming on as it wants to
     const Disc coming{discs_[j].position, intended_[j], footprint_};
@@ -135,7 +156,11 @@ void Navigator::judge_jam(std::size_t i, const physics::RobotSample& r) {
   Robot& robot = robots_[i];
   const auto periods = static_cast<std::int32_t>(std::max(1.0, std::round(jam_seconds / period_)));
   const double want = std::hypot(intended_[i].x, intended_[i].y);
-  const bool held_up = want >= def_.max_wheel_speed / 2.0 &&
+  // wanting half the speed it would want a metre from its goal: under way, not creeping in (with
+  // fast wheels the arrival law's braking, not the wheels, caps that speed, and half the wheels'
+  // top was never wanted: a ring closed on its centre stood still for good)
+  const double under_way = arrival_speed(jam_reference_distance, def_) / 2.0;
+  const bool held_up = want >= under_way &&
                        dot(discs_[i].velocity, intended_[i]) < 0.1 * def_.max_wheel_speed * want;
   robot.stalled = held_up ? std::min(robot.stalled + 1, 2 * periods) : std::max(robot.stalled - 1, 0);
   robot.jammed = robot.stalled >= periods;
@@ -257,10 +282,11 @@ void Navigator::update(std::span<const physics::RobotSample> robots) {
     positions_[i] = {q.x, q.y};
     poses_[i] = q;
     speeds_[i] = robots[i].v;
+    turn_rates_[i] = robots[i].omega;
     discs_[i] = {positions_[i], {robots[i].v * c - robots[i].lateral * s, robots[i].v * s + robots[i].lateral * c}, footprint_};
   }
   // anyone who could touch within the horizon: both at full speed, towards each other
-  neighbours_.rebuild(positions_, 2.0 * def_.max_wheel_speed * def_.time_horizon + 2.0 * footprint_);
+  neighbours_.rebuild(positions_, std::max(2.0 * def_.max_wheel_speed * def_.time_horizon + 2.0 * footprint_, guard_range_));
   for (std::size_t i = 0; i < n; ++i) {
     follow_path(i, robots[i]);
     intended_[i] = preferred(i, robots[i]);
@@ -321,10 +347,37 @@ physics::WheelCommand Navigator::command(std::size_t i, const physics::Pose& pos
       if (std::fabs(speed) < def_.max_wheel_speed / 4.0) speed = v.away * def_.max_wheel_speed / 4.0;
     }
   }
-  // the wheels reach a new mean speed at the acceleration limit only while the turn leaves them
-  // room: a robot whose speed (at the update) drives into a wall's bound brakes first, then turns
-  if (!walls.empty() && wall_guarded(speeds_[i], pose, walls) != speeds_[i]) turn = 0.0;
-  const double guarded = wall_guarded(guarded_speed(speed, {std::cos(pose.theta), std::sin(pose.theta)}, bounds), pose, walls);
+  // The wheels reach a new mean speed at the acceleration limit only while the turn leaves them
+  // room: each wheel's set speed moves at the rate limit towards its own command, so while the
+  // turn's change exceeds the mean's, the two wheels move opposite ways and the mean speed does not
+  // move at all. A robot whose speed at the update breaks a bound (a neighbour's or a wall's) keeps
+  // the turn the wheels have, changing it no faster than the mean must change (a 500-robot crowd: a
+  // robot backing at 0.11 m/s into a neighbour 0.27 m off for three periods while the guard asked
+  // for 0, because it was turning from one side to the other). Stopping the turn instead (this
+  // code's rule for walls before) spends the braking on unwinding the turn just the same.
+  const Vec2 heading{std::cos(pose.theta), std::sin(pose.theta)};
+  if (bounded(speeds_[i], pose, bounds, walls) != speeds_[i]) {
+    const double now = turn_rates_[i] * def_.wheel_base / 2.0;
+    const double room = std::fabs(wall_guarded(guarded_speed(speed, heading, bounds), pose, walls) - speeds_[i]);
+    turn = std::clamp(turn, now - room, now + room);
+  }
+  // A turn swings the velocity round at v ω, which the braking guard's bound on the speed towards
+  // each neighbour (and wall) does not see: near them, the turn swings it no faster than the guard
+  // assumes the robot brakes, half max_wheel_accel. (With the default 0.5 m/s wheels the go-to
+  // law's and ORCA's commands keep v ω under 0.9 m/s², so this hardly binds; with 5 m/s wheels robots
+  // backing off at 1.5 m/s turned at 1.3 rad/s and closed on a neighbour faster than they braked.)
+  if (!bounds.empty() || !walls.empty()) {
+    const double v = std::fabs(bounded(speed, pose, bounds, walls));
+    const double most = def_.max_wheel_accel / 2.0 * (def_.wheel_base / 2.0);  // |v turn| at v ω = a / 2
+    if (v * std::fabs(turn) > most) turn = std::copysign(most / v, turn);
+  }
+  // The bounds hold for the heading a period of the turn leads to as well: a robot turning its
+  // heading towards a neighbour raises its closing speed by v ω, faster than braking lowers it
+  // once v is large (circle-16 at 5 m/s wheels: a robot backing off at 1.1 m/s and turning at
+  // 3.8 rad/s closed on its neighbour at 0.4 m/s where the bound was 0.12 m/s, and touched).
+  const physics::Pose ahead{pose.x, pose.y, pose.theta + 2.0 * turn / def_.wheel_base * period_};
+  const double here = bounded(speed, pose, bounds, walls), later = bounded(speed, ahead, bounds, walls);
+  const double guarded = std::fabs(later) < std::fabs(here) ? later : here;
   return {guarded - turn, guarded + turn};
 }
 

@@ -111,8 +111,11 @@ TEST_CASE("navigate: a robot inside a U-shaped obstacle comes out and round it, 
 
 // Issue 31: at RVO2's spacing (3.35 footprint radii between neighbours on the circle) the robots
 // used to come closer than the chassis' diagonal (0.25 m): 64 facing their goals, 0.247 m and a
-// contact. The braking guard keeps them 2 · reach + margin = 0.28 m apart, and they arrive sooner
-// (38.9 s before, 34.5 s with it), facing +x or facing their goals.
+// contact. The braking guard keeps them 2 · reach + margin = 0.28 m apart, and they arrived sooner
+// (38.9 s before, 34.5 s with it), facing +x or facing their goals. 43.1 s since the guard's
+// rules for robots that turn (navigator.cpp, command(): a robot braking for a bound keeps its
+// turn, and the bounds hold a period of the turn ahead), which dense crowds and fast wheels needed
+// (they touched): the ring's crowd in the middle is chaotic, and its arrival moves by seconds.
 TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, whichever way they start", "[physics][navigate]") {
   const RobotsDef def;
   const double footprint = body_reach(def) + def.safety_margin, diagonal = std::hypot(def.length, def.width);
@@ -120,7 +123,7 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
   const double* goals = nullptr;
   // 16 facing their goals used to jam for good in a ring at the ORCA distance (no pair head-on):
   // every other robot now backs off, by number
-  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{16, goals, 40.0}, std::tuple{64, goals, 40.0}}) {
+  for (const auto& [n, heading, seconds] : {std::tuple{16, &east, 20.0}, std::tuple{16, goals, 40.0}, std::tuple{64, goals, 50.0}}) {
     const double radius = n * 3.35 * footprint / (2.0 * pi);  // 16: 1.32 m, 64: 5.29 m
     std::vector<Vec2> ring, antipodes;
     for (int i = 0; i < n; ++i) {
@@ -134,7 +137,7 @@ TEST_CASE("navigate: robots in a tight ring keep a chassis diagonal apart, which
     CHECK(o.closest >= diagonal);
     CHECK(o.worst_miss < def.at_target());
     CHECK(o.arrival > 0.0);
-    if (n == 64) CHECK(o.arrival < 38.0);
+    if (n == 64) CHECK(o.arrival < 45.0);
   }
 }
 

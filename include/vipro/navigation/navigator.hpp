@@ -106,6 +106,9 @@ class Navigator final : public physics::Controller {
   void wall_guard(std::size_t i);  // the walls robot i's braking guard sees, into near_walls_
   // `speed` bounded so that the robot at `pose` keeps wall_keep_ from each of `walls`
   double wall_guarded(double speed, const physics::Pose& pose, std::span<const std::size_t> walls) const;
+  // `speed` at `pose` bounded by the braking guard's `bounds` and `walls`
+  double bounded(double speed, const physics::Pose& pose, std::span<const Approach> bounds,
+                 std::span<const std::size_t> walls) const;
   void judge_jam(std::size_t i, const physics::RobotSample& r);  // 5.: jammed, parked
   bool in_passage(std::size_t i) const;  // a wall or obstacle within 2 keep_ of robot i (5.)
   void give_way(std::size_t i);                                   // 5.: backing
@@ -135,6 +138,10 @@ class Navigator final : public physics::Controller {
   BoxShape shape_{};
   std::vector<physics::Pose> poses_;         // every robot's measured pose at the update
   std::vector<double> speeds_;               // and its forward speed (m/s)
+  std::vector<double> turn_rates_;           // and its turn rate (rad/s)
+  double guard_range_ = 0.0;                 // m between centres within which the braking guard binds
+  std::vector<NeighbourGrid::Near> within_;  // guard(): the robots within the grid's radius
+  std::vector<std::pair<double, std::size_t>> guarded_;  // and those within guard_range_, nearest first
   std::vector<physics::Pose> close_;         // the neighbours a turn could touch, robot by robot
   std::vector<std::size_t> close_begin_;     // robot i's are [begin[i], begin[i + 1])  (robots + 1)
   NavigationStats stats_;
