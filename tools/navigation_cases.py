@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Issue 31's navigation cases, set up with Simulation.place_robot / hold_target (docs/robots.md
-"Crowds and counterflow" has the table these rows go in). Each robot drives to its held goal with
+"""Issue 31's navigation cases, set up with Simulation.place_robot / hold_target
+(docs/robots-measured.md has the tables these rows go in). Each robot drives to its held goal with
 `navigate`; the driver steps one period at a time and records when every robot is within 0.01 m
 of its goal, the closest two centres came (period by period), Box2D's robot-robot and wall
 contacts and the CPU seconds per simulated second (the driver's own pairwise check included).
