@@ -8,44 +8,17 @@
 #include "vipro/navigation/plan_regions.hpp"
 #include "vipro/physics/goal_paths.hpp"
 #include "vipro/physics/obstacles.hpp"
+#include "test_maps.hpp"
 
 using namespace vipro;
 using namespace vipro::navigation;
+using namespace vipro::navigation::test_maps;
 
 // Cells wider than twice the clearance (a large arena coarsens them) are blocked by their squares:
 // no wall vanishes between their centres, a line of sight never meets an obstacle, and a goal whose
 // pen is smaller than a cell is refused at load instead of driven into.
 
 namespace {
-
-// a counter-based uniform draw in [lo, hi): the same maps on every run
-double uniform(std::uint64_t k, double lo, double hi) {
-  std::uint64_t z = (k + 1) * 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-}
-
-physics::Obstacle wall(Vec2 a, Vec2 b) {
-  physics::Obstacle o;
-  o.shape = physics::ObstacleShape::polyline;
-  o.points = {a, b};
-  return o;
-}
-
-// a closed square of polylines round c, half-side h, with a door of `door` m in its east side (0: none)
-std::vector<physics::Obstacle> room(Vec2 c, double h, double door) {
-  const double x0 = c.x - h, x1 = c.x + h, y0 = c.y - h, y1 = c.y + h;
-  std::vector<physics::Obstacle> out = {wall({x0, y0}, {x1, y0}), wall({x0, y1}, {x1, y1}), wall({x0, y0}, {x0, y1})};
-  if (door <= 0.0) {
-    out.push_back(wall({x1, y0}, {x1, y1}));
-  } else {
-    out.push_back(wall({x1, y0}, {x1, c.y - door / 2.0}));
-    out.push_back(wall({x1, c.y + door / 2.0}, {x1, y1}));
-  }
-  return out;
-}
 
 std::vector<physics::Obstacle> random_walls(std::uint64_t& k, double span) {
   std::vector<physics::Obstacle> out;
@@ -142,7 +115,7 @@ TEST_CASE("cells over the obstacles only: regions say what plan() finds from poi
   std::int64_t beyond = 0, found = 0, refused = 0;
   for (int map = 0; map < 6; ++map) {
     auto obstacles = random_walls(k, 8.0);
-    for (const physics::Obstacle& o : room({uniform(k++, -3.0, 3.0), uniform(k++, -3.0, 3.0)}, 1.5, 0.0))
+    for (const physics::Obstacle& o : pen({uniform(k++, -3.0, 3.0), uniform(k++, -3.0, 3.0)}, 1.5, 0.0))
       obstacles.push_back(o);  // a closed pen among them
     const PlanGrid grid(arena, obstacles, 0.155, 0.05);
     REQUIRE(grid.resolution() == 0.05);
@@ -178,8 +151,8 @@ struct Large {
   // a closed 2 x 2 m pen at (40, 0) and a 30 x 30 m room round (0, 0) with a door of `door` m
   explicit Large(double door) {
     robots.controller = physics::ControllerKind::navigate;
-    physics.obstacles = room({40.0, 0.0}, 1.0, 0.0);
-    for (const physics::Obstacle& o : room({0.0, 0.0}, 15.0, door)) physics.obstacles.push_back(o);
+    physics.obstacles = pen({40.0, 0.0}, 1.0, 0.0);
+    for (const physics::Obstacle& o : pen({0.0, 0.0}, 15.0, door)) physics.obstacles.push_back(o);
   }
   physics::UnreachableGoal check(std::vector<Vec2> goals) {
     robots.plans = {{starts[0], 0.0, std::move(goals)}};
@@ -280,7 +253,7 @@ TEST_CASE("a plan_resolution wider than twice the clearance is blocked conservat
   physics::RobotsDef robots;
   robots.controller = physics::ControllerKind::navigate;
   robots.plan_resolution = 0.4;  // a 0.155 m clearance: by their centres such cells could lose a wall
-  physics.obstacles = room({2.0, 0.0}, 1.5, 1.0);
+  physics.obstacles = pen({2.0, 0.0}, 1.5, 1.0);
   const physics::Arena arena{-6.0, -4.0, 6.0, 4.0};
   const std::vector<Vec2> starts = {{-4.0, 0.0}};
   robots.plans = {{starts[0], 0.0, {{2.0, 0.0}}}};

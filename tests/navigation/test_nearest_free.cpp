@@ -7,20 +7,13 @@
 
 #include "vipro/navigation/plan_grid.hpp"
 #include "vipro/physics/obstacles.hpp"
+#include "test_maps.hpp"
 
 using namespace vipro;
 using namespace vipro::navigation;
+using namespace vipro::navigation::test_maps;
 
 namespace {
-
-// a counter-based uniform draw in [lo, hi): the same grids on every run
-double uniform(std::uint64_t k, double lo, double hi) {
-  std::uint64_t z = (k + 1) * 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-}
 
 // The reference: the planner's former lookup, a breadth-first search over the 4-neighbours (+x, -x,
 // +y, -y) with a visited array over the whole grid, the first free cell it takes off its queue
