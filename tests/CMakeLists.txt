@@ -36,7 +36,7 @@ vipro_test(test_navigation SOURCES navigation/test_orca.cpp navigation/test_plan
 vipro_test(test_physics SOURCES physics/test_physics.cpp physics/test_obstacles.cpp physics/test_navigate.cpp LIBS vipro::physics vipro::navigation)
 vipro_test(test_render SOURCES render/test_render.cpp LIBS vipro::render vipro::sim)
 vipro_test(test_figure SOURCES figure/test_figures.cpp LIBS vipro::figure vipro::render)
-vipro_test(test_sim SOURCES sim/test_determinism.cpp sim/test_run_outputs.cpp sim/test_robots.cpp sim/test_verdicts.cpp sim/test_frames.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_radio_receivers.cpp sim/test_custom_law.cpp sim/test_run_end.cpp sim/test_robot_goals.cpp sim/test_graph_rerun.cpp sim/test_metrics_settings.cpp LIBS vipro::io)
+vipro_test(test_sim SOURCES sim/test_determinism.cpp sim/test_run_outputs.cpp sim/test_robots.cpp sim/test_verdicts.cpp sim/test_frames.cpp sim/test_live_metrics.cpp sim/test_radio.cpp sim/test_radio_receivers.cpp sim/test_disk_gains.cpp sim/test_custom_law.cpp sim/test_run_end.cpp sim/test_robot_goals.cpp sim/test_graph_rerun.cpp sim/test_metrics_settings.cpp LIBS vipro::io)
 vipro_test(test_app SOURCES app/test_sweep.cpp app/test_pool.cpp app/test_signals.cpp LIBS vipro_sweep vipro_app)
 # the loader's bounds on hostile input (docs/limits.md)
 vipro_test(test_limits SOURCES scene/test_limits.cpp LIBS vipro::scene vipro::layout)

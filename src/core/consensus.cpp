@@ -224,8 +224,11 @@ ConsensusState::ConsensusState(const Consensus& model, Options options)
     gains_->keep_initial_spread();  // s_i(0)
     // the step-0 exchange and gains once more, now with s_i(0) known. (The exchange running twice at
     // step 0 with per-agent gains on a network is how vipro has always run; kept for bit-identical
-    // outputs, and noted on the architecture issue.)
-    prepare(model);
+    // outputs, and noted on the architecture issue.) A disk's exchange sends each step's messages
+    // as it runs, so a second run would send step 0's twice and land the first at once, from a
+    // row before 0 (it crashed): it runs once, and only the gains are made again.
+    if (links_ && links_->dynamic) update_gains(model);
+    else prepare(model);
   }
 }
 
