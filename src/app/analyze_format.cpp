@@ -1,6 +1,7 @@
 // `vipro analyze`'s report in words (report_text) and as JSON (report_json, --json): the same
 // AnalyzeReport, each number computed once by analyze_report.cpp.
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <sstream>
 
@@ -35,6 +36,14 @@ json steps_json(double s) { return std::isfinite(s) ? json(std::ceil(s)) : json(
 
 json step_json(const std::optional<std::int64_t>& k) { return k ? json(*k) : json(nullptr); }
 
+// how far the predicted settling step may be from the true one, from ρ's accuracy alone: the step
+// k ≈ ln(A/τ)/(1 − ρ) moves by k·Δρ/(1 − ρ) when ρ moves by Δρ, which near ρ = 1 is many steps
+// (NaN without a step)
+double settling_spread(const GainReport& g) {
+  if (!g.settling || !g.settling->step || !(g.radius.rho < 1.0)) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(*g.settling->step) * g.radius.accuracy / (1.0 - g.radius.rho);
+}
+
 json gain_json(const GainReport& g) {
   json j = radius_json(g.radius);
   j["gain"] = g.gain;
@@ -42,6 +51,8 @@ json gain_json(const GainReport& g) {
   j["slowest_mode"] = g.slowest_mode;
   if (g.settling) {
     j["predicted_settling_step"] = step_json(g.settling->step);
+    const double spread = settling_spread(g);
+    j["predicted_settling_step_within"] = std::isfinite(spread) ? json(std::ceil(spread)) : json(nullptr);
     j["common_mode_growth"] = g.settling->common_growth;
   }
   return j;
@@ -56,6 +67,9 @@ void gain_text(std::ostringstream& txt, const char* label, const GainReport& g) 
       << (p.step ? std::to_string(*p.step) + " (the initial state in its " + std::to_string(p.modes) + " modes)"
                  : "none (" + p.note + ")")
       << "; from ρ alone " << (std::isfinite(g.predicted_steps) ? num(std::ceil(g.predicted_steps)) : "never") << "\n";
+  if (const double spread = settling_spread(g); spread >= 1.0)
+    txt << "              that step is within about ±" << num(std::ceil(spread)) << " steps: ρ is known to ±"
+        << num(g.radius.accuracy) << ", and near 1 each Δρ moves the step by k·Δρ/(1 − ρ)\n";
   if (p.step && !p.note.empty()) txt << "              WARNING: " << p.note << "\n";
 }
 

@@ -93,5 +93,11 @@ def test_slow_settling_step(tmp_path, n, d, gap):
     if d == 0 and n <= 20:  # the two references agree
         assert abs(last_crossing(closed_form(adj, gain, x0), tau, int(3 * envelope)) - ref) <= 1
     assert abs(predicted - ref) <= 1, (predicted, ref, envelope)
+    # the spread analyze gives the step, from ρ's accuracy: k·Δρ/(1 − ρ), and it covers the error
+    c_json = j["constant"]
+    within = c_json["predicted_settling_step_within"]
+    bound = predicted * c_json["accuracy"] / (1.0 - c_json["rho"])
+    assert within == (np.ceil(bound) if bound >= 0 else None), (within, bound)
+    assert within >= abs(predicted - ref), (within, predicted, ref)
     # the other modes decay faster: the envelope formula is within a step per mille
     assert abs(predicted - envelope) <= 1e-3 * envelope, (predicted, envelope)
