@@ -109,7 +109,7 @@ target_link_libraries(vipro_sweep PUBLIC vipro::io PRIVATE vipro::options Thread
 target_include_directories(vipro_sweep PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
 
 # the subcommands, a library so that the Python package (src/python) runs scenes as `vipro run` does
-add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_refusal.cpp app/analyze_report.cpp app/analyze_format.cpp app/analyze_memory.cpp app/analyze_partition.cpp app/sweep_command.cpp app/run_command.cpp
+add_library(vipro_app STATIC app/signals.cpp app/analyze_command.cpp app/analyze_refusal.cpp app/analyze_report.cpp app/analyze_format.cpp app/analyze_memory.cpp app/analyze_partition.cpp app/sweep_command.cpp app/run_command.cpp app/verdict_detail.cpp
   app/check_command.cpp app/describe.cpp app/render_output.cpp app/plot_command.cpp app/sweep_plot.cpp app/run_files.cpp app/csv_file.cpp)
 set_target_properties(vipro_app vipro_sweep PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vipro_app PUBLIC ${PROJECT_SOURCE_DIR}/src/app)

@@ -11,7 +11,6 @@
 #include "render_output.hpp"
 #include "vipro/figure/run_figures.hpp"
 #include "signals.hpp"
-#include "vipro/core/factor_text.hpp"
 #include "vipro/core/stop.hpp"
 #include "vipro/io/writers.hpp"
 #include "vipro/sim/simulation.hpp"
@@ -19,6 +18,7 @@
 #if VIPRO_HAVE_MPI
 #include "vipro/distributed/run.hpp"
 #include "split_rank.hpp"
+#include "verdict_detail.hpp"
 #endif
 
 #include "vipro/scene/printable.hpp"
@@ -77,20 +77,6 @@ class ProgressBar final : public sim::StepObserver {
   std::int64_t steps_;
   clock::time_point start_, last_;
 };
-
-// why the verdict: the envelope's measured rate
-std::string verdict_detail(const metrics::Summary& s) {
-  if (!s.growth_rate) return "";
-  char buf[200];
-  const char* judged = s.leader ? "the tracking error's" : "δ's";  // what the verdict judged
-  if (!std::isfinite(*s.growth_rate))
-    std::snprintf(buf, sizeof buf, " (%s envelope grew from 0 over the last %lld steps)", judged,
-                  static_cast<long long>(s.growth_window));
-  else
-    std::snprintf(buf, sizeof buf, " (%s envelope changes by a factor %s per step over the last %lld steps)", judged,
-                  core::factor_text(*s.growth_rate).c_str(), static_cast<long long>(2 * s.growth_window));
-  return buf;
-}
 
 std::string robot_list(const std::vector<std::int32_t>& robots, const std::vector<double>& distance) {
   std::string out;

@@ -240,6 +240,10 @@ vipro_cli("check counts a scene it could not check apart" ARGS check ${good}/phy
 vipro_cli("a run whose δ grows below τ is unstable and exits 1" ARGS run ${good}/grows-below-threshold.toml
   --out ${cli_work}/grows EXIT 1 CLEAN ${cli_work}/grows STDOUT "verdict     unstable"
   STDERR "the run is unstable \\(δ's envelope changes by a factor 1.1 per step")
+# unstable for ending above δ(0), its envelope flat: the reason first, never "a factor 1 per step"
+vipro_cli("a run blown apart says it ended above δ(0), not that δ grew by a factor 1" ARGS run
+  ${good}/blown-apart.toml --no-render --quiet --out ${cli_work}/blown-apart EXIT 1 CLEAN ${cli_work}/blown-apart
+  STDERR "the run is unstable \\(δ ended at [0-9.e+]+, above δ\\(0\\) = 3.8895; δ's envelope is flat over the last 40 steps\\)")
 vipro_cli("an expected unstable verdict passes" ARGS run ${good}/grows-below-threshold.toml --quiet
   --set "expect.verdict=\"unstable\"" --out ${cli_work}/grows-expected EXIT 0 CLEAN ${cli_work}/grows-expected)
 vipro_cli("check shows the verdict and fails an unexpected one" ARGS check ${good}/grows-below-threshold.toml
