@@ -1,5 +1,6 @@
 // `vipro analyze`'s report in words (report_text) and as JSON (report_json, --json): the same
 // AnalyzeReport, each number computed once by analyze_report.cpp.
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -26,6 +27,15 @@ namespace {
 
 const auto num = report_number;
 const auto factor = report_factor;
+
+// the scene's own gain as it was given (the shortest text that reads back as it): at 6 digits a
+// gain of 0.49999999 printed as 0.5, right under "ρ < 1 for constant gains below a = 0.5"
+std::string given(double v) {
+  if (!std::isfinite(v)) return report_number(v);
+  char b[40];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
 
 json radius_json(const analysis::Radius& r) {
   return {{"rho", r.rho}, {"root", {r.root.real(), r.root.imag()}}, {"slowest_mode_laplacian", r.mode_laplacian},
@@ -58,8 +68,8 @@ json gain_json(const GainReport& g) {
   return j;
 }
 
-void gain_text(std::ostringstream& txt, const char* label, const GainReport& g) {
-  txt << "  " << label << " a = " << num(g.gain) << ": ρ = " << factor(g.radius.rho) << " (" << g.radius.method << ")\n";
+void gain_text(std::ostringstream& txt, const char* label, const GainReport& g, bool scene_gain = false) {
+  txt << "  " << label << " a = " << (scene_gain ? given(g.gain) : num(g.gain)) << ": ρ = " << factor(g.radius.rho) << " (" << g.radius.method << ")\n";
   txt << "              slowest mode: " << g.slowest_mode << "\n";
   if (!g.settling) return;
   const analysis::SettlingPrediction& p = *g.settling;
@@ -101,7 +111,7 @@ std::string report_text(const AnalyzeReport& r) {
   txt << "  Laplacian   λ₂ = " << num(spec.lambda2) << ", λ_max = " << num(spec.lambda_max) << "; degrees "
       << num(spec.degree_min) << ".." << num(spec.degree_max) << (spec.regular ? " (regular)" : "") << "\n";
   stability_text(txt, r);
-  if (r.constant) gain_text(txt, "constant   ", *r.constant);
+  if (r.constant) gain_text(txt, "constant   ", *r.constant, /*scene_gain=*/true);
   if (r.at_max) gain_text(txt, "adaptive, at", *r.at_max);
   if (r.at_min) gain_text(txt, "adaptive, at", *r.at_min);
   txt << "  measured    first-hit " << metrics::format_step(r.convergence_step) << ", settled "

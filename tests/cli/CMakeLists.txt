@@ -333,6 +333,10 @@ vipro_cli("sweep rejects a bad value in a list before writing" ARGS sweep --vary
   EXIT 2 STDERR "network.delay: expected an integer in 0" ABSENT ${cli_work}/bad-sweep2)
 vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=constant --set network.delay=0
   EXIT 0 STDOUT "λ₂ = 1, λ_max = 4.*constant    a = 0.12: ρ = 0.88 ")
+# the scene's gain as given: 0.49999999 at 6 digits read as the critical 0.5 printed above it
+vipro_cli("analyze prints the scene's gain as it was given, not rounded to the critical one" ARGS analyze
+  --set gain.mode=constant --set gain.value=0.49999999 --set network.delay=0 --set network.agents=6
+  EXIT 0 STDOUT "below a = 0.5 .*constant    a = 0.49999999: ρ = ")
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 # output_limit_gib bounds a run's files; analyze writes none of them, so it is no reason to refuse
