@@ -390,6 +390,9 @@ NetworkParse read_network(Section& net, std::uint32_t seed, double memory_limit_
   out.links.connectivity_every = net.optional_integer("connectivity_every", 1, std::numeric_limits<std::int32_t>::max())
                                      .value_or(out.graph.agents() <= core::connectivity_dense_agents ? 1 : core::connectivity_sparse_every);
   if (out.topology == core::Topology::disk) {
+    if (Section radio = net.subsection("radio"); radio.has("range") && out.links.radio.range >= 1e300)
+      radio.fail("range", "network.radio.range: a disk needs a range below 1e300 (1e300 is the radio without "
+                          "a range, where every pair hears each other: a complete graph's)");
     if (!out.links.radio.on || out.links.radio.range >= 1e300)
       net.fail("topology", "network.topology = \"disk\" needs a radio with a range ([network.radio] range): it "
                            "decides which pairs hear each other");

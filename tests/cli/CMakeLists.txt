@@ -337,6 +337,10 @@ vipro_cli("analyze prints the spectral radius" ARGS analyze --set gain.mode=cons
 vipro_cli("analyze prints the scene's gain as it was given, not rounded to the critical one" ARGS analyze
   --set gain.mode=constant --set gain.value=0.49999999 --set network.delay=0 --set network.agents=6
   EXIT 0 STDOUT "below a = 0.5 .*constant    a = 0.49999999: ρ = ")
+# a disk's range of 1e300 is the radio without a range: refused at the range, not at the topology
+vipro_cli("a disk's range of 1e300 is refused at the range key" ARGS run ${PROJECT_SOURCE_DIR}/tests/distributed/disk.toml
+  --set network.radio.range=1e300 --no-render --out ${cli_work}/disk-range-1e300 EXIT 2 CLEAN ${cli_work}/disk-range-1e300
+  STDERR "'network.radio.range=1e300':1:21: network.radio.range: a disk needs a range below 1e300")
 vipro_cli("analyze writes a stability map" ARGS analyze --map gain=0.01:0.3:12 --map delay=0:30:7 --out ${cli_work}/map
   EXIT 0 CLEAN ${cli_work}/map EXPECT_FILES "${cli_work}/map/stability.csv|${cli_work}/map/stability.png")
 # output_limit_gib bounds a run's files; analyze writes none of them, so it is no reason to refuse
