@@ -94,7 +94,8 @@ void GhostShare::exchange_rows(core::ConsensusState& state, std::int64_t k, doub
     return Box{b[0], b[1], b[2], b[3]};
   };
   const Box mine = box(rank_);
-  std::vector<MPI_Request> requests;
+  std::vector<MPI_Request>& requests = requests_;
+  requests.clear();  // its room kept from step to step
   const auto start = Clock::now();
   for (int q = 0; q < ranks_; ++q) {
     std::vector<double>& out = out_[static_cast<std::size_t>(q)];

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <mpi.h>
+
 #include "../sim/radio.hpp"
 #include "vipro/core/consensus.hpp"
 #include "vipro/distributed/strips.hpp"
@@ -52,6 +54,7 @@ class GhostShare {
   std::vector<double> mine_, all_;  // each rank's box, extremes per coordinate and a bad flag
   std::vector<physics::Vec2> where_;  // own agents' positions at the row shared
   std::vector<std::vector<double>> out_, in_;  // per rank: (id, values) of the agents sent / received
+  std::vector<MPI_Request> requests_;            // the share's sends
   std::vector<std::int32_t> ghosts_;  // the last share's
   std::vector<std::uint8_t> present_;
   std::int64_t messages_ = 0, bytes_ = 0, ghosts_total_ = 0;

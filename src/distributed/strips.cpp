@@ -34,15 +34,22 @@ std::vector<std::vector<std::int32_t>> cut_into_strips(std::span<const double> x
   return strips;
 }
 
+namespace {
+
+// range with a margin far above the rounding of the radio's distance test and of the boxes
+double margin_reach(double range) { return range * (1.0 + 1e-6) + 1e-9; }
+
+}  // namespace
+
 bool Box::within(double px, double py, double range) const {
   const double dx = std::max({lo_x - px, 0.0, px - hi_x}), dy = std::max({lo_y - py, 0.0, py - hi_y});
-  const double reach = range * (1.0 + 1e-6) + 1e-9;
+  const double reach = margin_reach(range);
   return dx * dx + dy * dy <= reach * reach;
 }
 
 bool Box::near(const Box& o, double range) const {
   const double dx = std::max({lo_x - o.hi_x, 0.0, o.lo_x - hi_x}), dy = std::max({lo_y - o.hi_y, 0.0, o.lo_y - hi_y});
-  const double reach = range * (1.0 + 1e-6) + 1e-9;
+  const double reach = margin_reach(range);
   return dx * dx + dy * dy <= reach * reach;
 }
 
